@@ -1,0 +1,260 @@
+"""The spine of wheeliso: a labelled, linear, second-order system with a spinning rotor.
+
+Every model (the reduced 6-DOF wheel-on-support model, the finite element platform,
+the piezo-controlled platform) produces a :class:`SecondOrderSystem`; every analysis
+(modal, Campbell, critical speeds, frequency and time response, criteria, reports)
+consumes one.
+
+Equations (SI units throughout)::
+
+    M q'' + (C + Omega G1) q' + K q = B u                   (equations of motion)
+    y = Cd q + Cv q' + Ca q''                                 (outputs)
+
+``Omega`` is the rotor spin speed in rad/s; ``G1`` is the gyroscopic matrix per unit
+spin speed (skew-symmetric), so that ``G(Omega) = Omega * G1`` as in Zhou & Li (2012)
+Eq. (7) where ``G[3, 4] = Omega Ifz``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.errors import InputError
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["SecondOrderSystem", "ROTOR_DOF_NAMES"]
+
+#: Names of the six rigid-body coordinates of the rotor reference point, in the order
+#: expected by :attr:`SecondOrderSystem.rotor_dofs` (translations, then small rotations
+#: about x, y, z; the wheel spins about +z).
+ROTOR_DOF_NAMES = ("x", "y", "z", "alpha", "beta", "gamma")
+
+
+def _as_matrix(name: str, value: ArrayLike, shape: tuple[int, int]) -> FloatArray:
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != shape:
+        raise InputError(f"{name} must have shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{name} contains non-finite entries")
+    return arr
+
+
+def _names(name: str, values: Sequence[str], count: int) -> tuple[str, ...]:
+    out = tuple(str(v) for v in values)
+    if len(out) != count:
+        raise InputError(f"{name} must hold {count} names, got {len(out)}")
+    if len(set(out)) != len(out):
+        raise InputError(f"{name} must be unique, got {out}")
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class SecondOrderSystem:
+    """Labelled linear second-order system ``M q'' + (C + Omega G1) q' + K q = B u``.
+
+    Parameters
+    ----------
+    M, C, K : ndarray, shape (n, n)
+        Mass [kg, kg m^2], non-rotating viscous damping and stiffness matrices in the
+        generalised coordinates ``q``. ``M`` and ``K`` must be symmetric.
+    G1 : ndarray, shape (n, n)
+        Gyroscopic matrix per unit spin speed [kg m^2]; skew-symmetric.
+    dofs : sequence of str, length n
+        Names of the generalised coordinates (``"x"``, ``"beta"``, ``"n7_uz"``, ``"q3"``...).
+    B : ndarray, shape (n, m)
+        Input map: generalised force ``B u`` for the input vector ``u``.
+    inputs : sequence of str, length m
+        Names of the inputs, e.g. ``"Fx"``, ``"Tx"`` (forces/torques on the wheel CoM).
+    Cd, Cv, Ca : ndarray, shape (p, n)
+        Output maps on displacement, velocity and acceleration:
+        ``y = Cd q + Cv q' + Ca q''``. ``Ca`` is needed where outputs are support
+        reactions of a model with distributed mass.
+    outputs : sequence of str, length p
+        Names of the outputs, e.g. ``"Fx_out"``, ``"My_out"`` (force/moment at O).
+    rotor_dofs : sequence of int, length 6, optional
+        Indices into ``q`` of the rotor reference point's ``x, y, z, alpha, beta, gamma``
+        (see :data:`ROTOR_DOF_NAMES`). Used to classify modes (forward/backward whirl,
+        axial, torsional). ``None`` when ``q`` has no such coordinates (e.g. a modal
+        basis); then :attr:`rotor_map` must be given instead.
+    rotor_map : ndarray, shape (6, n), optional
+        Linear map from ``q`` to the rotor's six coordinates. Derived from
+        ``rotor_dofs`` when not given.
+    name : str
+        Human-readable name used in reports.
+    """
+
+    M: FloatArray
+    C: FloatArray
+    K: FloatArray
+    G1: FloatArray
+    dofs: tuple[str, ...]
+    B: FloatArray
+    inputs: tuple[str, ...]
+    Cd: FloatArray
+    Cv: FloatArray
+    Ca: FloatArray
+    outputs: tuple[str, ...]
+    rotor_map: FloatArray | None = None
+    name: str = "system"
+    meta: dict[str, object] = field(default_factory=dict)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def build(
+        cls,
+        *,
+        M: ArrayLike,
+        K: ArrayLike,
+        dofs: Sequence[str],
+        C: ArrayLike | None = None,
+        G1: ArrayLike | None = None,
+        B: ArrayLike | None = None,
+        inputs: Sequence[str] | None = None,
+        Cd: ArrayLike | None = None,
+        Cv: ArrayLike | None = None,
+        Ca: ArrayLike | None = None,
+        outputs: Sequence[str] | None = None,
+        rotor_dofs: Sequence[int] | None = None,
+        rotor_map: ArrayLike | None = None,
+        name: str = "system",
+        meta: dict[str, object] | None = None,
+        symmetry_rtol: float = 1e-9,
+    ) -> SecondOrderSystem:
+        """Validate and assemble a system; omitted matrices default to zero/identity.
+
+        ``B`` defaults to the identity (one input per dof, named after the dofs) and the
+        outputs default to the displacements of all dofs.
+        """
+        Mm = np.asarray(M, dtype=float)
+        if Mm.ndim != 2 or Mm.shape[0] != Mm.shape[1]:
+            raise InputError(f"M must be a square matrix, got shape {Mm.shape}")
+        n = Mm.shape[0]
+        sq = (n, n)
+        Mm = _as_matrix("M", Mm, sq)
+        Km = _as_matrix("K", K, sq)
+        Cm = _as_matrix("C", np.zeros(sq) if C is None else C, sq)
+        Gm = _as_matrix("G1", np.zeros(sq) if G1 is None else G1, sq)
+        dof_names = _names("dofs", dofs, n)
+        if B is None:
+            Bm = np.eye(n)
+            in_names = dof_names if inputs is None else _names("inputs", inputs, n)
+        else:
+            Bm = np.asarray(B, dtype=float)
+            if Bm.ndim != 2 or Bm.shape[0] != n:
+                raise InputError(f"B must have shape ({n}, m), got {Bm.shape}")
+            if inputs is None:
+                raise InputError("inputs (names) are required when B is given")
+            in_names = _names("inputs", inputs, Bm.shape[1])
+        if Cd is None and Cv is None and Ca is None:
+            Cdm = np.eye(n)
+            p = n
+            out_names = dof_names if outputs is None else _names("outputs", outputs, n)
+        else:
+            given = next(np.asarray(a) for a in (Cd, Cv, Ca) if a is not None)
+            p = given.shape[0]
+            Cdm = _as_matrix("Cd", np.zeros((p, n)) if Cd is None else Cd, (p, n))
+            if outputs is None:
+                raise InputError("outputs (names) are required when an output map is given")
+            out_names = _names("outputs", outputs, p)
+        Cvm = _as_matrix("Cv", np.zeros((p, n)) if Cv is None else Cv, (p, n))
+        Cam = _as_matrix("Ca", np.zeros((p, n)) if Ca is None else Ca, (p, n))
+
+        scale_m = max(np.abs(Mm).max(), 1e-300)
+        scale_k = max(np.abs(Km).max(), 1e-300)
+        if np.abs(Mm - Mm.T).max() > symmetry_rtol * scale_m:
+            raise InputError("M must be symmetric")
+        if np.abs(Km - Km.T).max() > symmetry_rtol * scale_k:
+            raise InputError("K must be symmetric")
+        scale_g = max(np.abs(Gm).max(), 1e-300)
+        if np.abs(Gm + Gm.T).max() > symmetry_rtol * scale_g:
+            raise InputError("G1 must be skew-symmetric")
+
+        if rotor_map is not None:
+            Rm = _as_matrix("rotor_map", rotor_map, (6, n))
+        elif rotor_dofs is not None:
+            idx = [int(i) for i in rotor_dofs]
+            if len(idx) != 6 or min(idx) < 0 or max(idx) >= n:
+                raise InputError(
+                    f"rotor_dofs must be 6 indices in [0, {n - 1}], got {list(rotor_dofs)}"
+                )
+            Rm = np.zeros((6, n))
+            Rm[np.arange(6), idx] = 1.0
+        else:
+            Rm = None
+        return cls(
+            M=Mm, C=Cm, K=Km, G1=Gm, dofs=dof_names, B=Bm, inputs=in_names,
+            Cd=Cdm, Cv=Cvm, Ca=Cam, outputs=out_names, rotor_map=Rm, name=name,
+            meta=dict(meta or {}),
+        )
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def n_dofs(self) -> int:
+        """Number of generalised coordinates ``n``."""
+        return int(self.M.shape[0])
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of inputs ``m``."""
+        return int(self.B.shape[1])
+
+    @property
+    def n_outputs(self) -> int:
+        """Number of outputs ``p``."""
+        return int(self.Cd.shape[0])
+
+    def G(self, speed: float) -> FloatArray:
+        """Gyroscopic matrix ``G(Omega) = Omega G1`` at spin speed ``speed`` [rad/s]."""
+        return float(speed) * self.G1
+
+    def input_index(self, name: str) -> int:
+        """Index of the input called ``name``; raises with the available names."""
+        return _index("input", name, self.inputs)
+
+    def output_index(self, name: str) -> int:
+        """Index of the output called ``name``; raises with the available names."""
+        return _index("output", name, self.outputs)
+
+    def dof_index(self, name: str) -> int:
+        """Index of the dof called ``name``; raises with the available names."""
+        return _index("dof", name, self.dofs)
+
+    # ------------------------------------------------------------------ state space
+    def state_matrices(
+        self, speed: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """First-order form ``X' = A X + Bs u``, ``y = Cs X + Ds u`` with ``X = [q, q']``.
+
+        The acceleration output map ``Ca`` is folded in through
+        ``q'' = M^-1 (B u - (C + Omega G1) q' - K q)``.
+        """
+        n = self.n_dofs
+        Minv_K = np.linalg.solve(self.M, self.K)
+        Minv_D = np.linalg.solve(self.M, self.C + speed * self.G1)
+        Minv_B = np.linalg.solve(self.M, self.B)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_D]])
+        Bs = np.vstack([np.zeros((n, self.n_inputs)), Minv_B])
+        Cs = np.hstack([self.Cd - self.Ca @ Minv_K, self.Cv - self.Ca @ Minv_D])
+        Ds = self.Ca @ Minv_B
+        return A, Bs, Cs, Ds
+
+    # ------------------------------------------------------------------ builders
+    def with_damping(self, C: ArrayLike) -> SecondOrderSystem:
+        """A copy with the non-rotating damping matrix replaced by ``C``."""
+        return replace(self, C=_as_matrix("C", C, self.M.shape))
+
+    def without_gyroscopics(self) -> SecondOrderSystem:
+        """A copy with ``G1 = 0`` (Zhou & Li 2012, section 3.3.3 comparison)."""
+        return replace(self, G1=np.zeros_like(self.G1), name=f"{self.name} (no gyroscopic)")
+
+
+def _index(kind: str, name: str, names: tuple[str, ...]) -> int:
+    try:
+        return names.index(name)
+    except ValueError:
+        raise InputError(f"unknown {kind} {name!r}; available: {', '.join(names)}") from None
