@@ -1,0 +1,179 @@
+"""Campbell diagram: natural frequencies versus spin speed, with modes tracked.
+
+Modes are followed from one speed to the next by eigenvector similarity (a kinetic-
+energy-weighted modal assurance criterion solved as an assignment problem), not by
+sorting frequencies, so branches keep their identity where their curves cross.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import linear_sum_assignment
+
+from wheeliso.analysis.modal import classify, damping_ratio, energy_factor, modes_stack
+from wheeliso.errors import InputError
+from wheeliso.models.system import SecondOrderSystem
+
+__all__ = ["CampbellResult", "campbell", "mac_matrix"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+#: Number of speeds solved per batched eigen-call (bounds memory; drives progress).
+CHUNK = 250
+
+
+def mac_matrix(U: FloatArray, va: ComplexArray, vb: ComplexArray) -> FloatArray:
+    """Kinetic-energy MAC ``|(U va)^H (U vb)|^2`` between unit-norm mode sets.
+
+    ``va`` and ``vb`` are ``(..., n_dofs, n_modes)``; the result is
+    ``(..., n_modes_a, n_modes_b)`` with entries in [0, 1].
+    """
+    wa = np.einsum("ij,...jk->...ik", U, va)
+    wb = np.einsum("ij,...jk->...ik", U, vb)
+    return np.abs(np.einsum("...ia,...ib->...ab", wa.conj(), wb)) ** 2
+
+
+@dataclass(frozen=True)
+class CampbellResult:
+    """Tracked modal branches over a speed grid.
+
+    Attributes
+    ----------
+    speeds : ndarray, shape (N,)
+        Spin speeds [rad/s], increasing.
+    eigenvalues : ndarray of complex, shape (N, n_branches)
+        ``eigenvalues[i, b]`` is branch ``b`` at ``speeds[i]``.
+    shapes : ndarray of complex, shape (N, n_dofs, n_branches)
+        Displacement eigenvectors, unit kinetic-energy norm, phase-aligned along
+        each branch.
+    types : ndarray of str, shape (N, n_branches)
+        Mode type per speed (see :mod:`wheeliso.analysis.modal`).
+    labels : tuple of str
+        One type per branch: the most common type over the spinning speeds.
+    system_name : str
+        Name of the analysed system.
+    """
+
+    speeds: FloatArray
+    eigenvalues: ComplexArray
+    shapes: ComplexArray
+    types: NDArray[np.str_]
+    labels: tuple[str, ...]
+    system_name: str = ""
+
+    @property
+    def frequencies_hz(self) -> FloatArray:
+        """Damped natural frequencies ``(N, n_branches)`` [Hz]."""
+        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self) -> FloatArray:
+        """Damping ratios ``(N, n_branches)``."""
+        return damping_ratio(self.eigenvalues)
+
+    @property
+    def n_branches(self) -> int:
+        """Number of tracked branches."""
+        return int(self.eigenvalues.shape[1])
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Draw the diagram with :func:`wheeliso.plot.plot_campbell`; returns the axes."""
+        from wheeliso.plot import plot_campbell
+
+        return plot_campbell(self, ax=ax, **kwargs)
+
+
+def _track(U: FloatArray, lam: ComplexArray, vec: ComplexArray) -> NDArray[np.intp]:
+    """Permutation ``perm (N, n)``: branch b at speed i is raw mode ``perm[i, b]``.
+
+    The similarity of every pair of neighbouring speeds is computed in one batch; only
+    the small assignment problems (n x n) run per speed.
+    """
+    n_speeds, n = lam.shape
+    mac = mac_matrix(U, vec[:-1], vec[1:])  # (N-1, n, n), raw order
+    f = np.abs(lam.imag)
+    scale = np.maximum(f[:-1, :, None], 1e-12)
+    # frequency proximity breaks ties between (near-)degenerate modes
+    cost = -mac + 1e-3 * np.abs(f[:-1, :, None] - f[1:, None, :]) / scale
+    perm = np.empty((n_speeds, n), dtype=np.intp)
+    perm[0] = np.arange(n)
+    for i in range(1, n_speeds):
+        _, cols = linear_sum_assignment(cost[i - 1])
+        perm[i] = cols[perm[i - 1]]
+    return perm
+
+
+def _align_phases(U: FloatArray, vec: ComplexArray) -> ComplexArray:
+    """Rotate each eigenvector's phase so that a branch's shape varies smoothly."""
+    w = np.einsum("ij,sjk->sik", U, vec)
+    step = np.angle(np.einsum("sik,sik->sk", w[:-1].conj(), w[1:]))
+    total = np.vstack([np.zeros((1, vec.shape[2])), np.cumsum(step, axis=0)])
+    return vec * np.exp(-1j * total)[:, None, :]
+
+
+def campbell(
+    system: SecondOrderSystem,
+    speeds: ArrayLike,
+    *,
+    progress: Callable[[int], None] | None = None,
+) -> CampbellResult:
+    """Campbell diagram of ``system`` over ``speeds`` [rad/s] with tracked modes.
+
+    Parameters
+    ----------
+    system : SecondOrderSystem
+        Any model; for large FE models pass a modal reduction.
+    speeds : array_like, shape (N,)
+        Strictly increasing spin speeds [rad/s]; may include negative values (a
+        reaction wheel spinning backwards). Tracking is reliable when the grid is fine
+        enough that modes change little between neighbouring speeds.
+    progress : callable, optional
+        Called with the number of speeds finished after each batch (for progress bars).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wheeliso import campbell, reduced_model, rpm, zhou_li_2012
+    >>> d = zhou_li_2012()
+    >>> res = campbell(reduced_model(d.wheel, d.support), rpm(np.linspace(0, 6000, 601)))
+    >>> res.labels
+    ('backward', 'torsional', 'forward', 'axial', 'backward', 'forward')
+    """
+    w = np.atleast_1d(np.asarray(speeds, dtype=float))
+    if w.ndim != 1 or w.size < 2:
+        raise InputError(f"speeds must be a 1-D grid of at least 2 values, got shape {w.shape}")
+    if not np.all(np.isfinite(w)) or np.any(np.diff(w) <= 0):
+        raise InputError("speeds must be finite and strictly increasing")
+    n = system.n_dofs
+    lam = np.empty((w.size, n), dtype=complex)
+    vec = np.empty((w.size, n, n), dtype=complex)
+    for start in range(0, w.size, CHUNK):
+        stop = min(start + CHUNK, w.size)
+        lam[start:stop], vec[start:stop] = modes_stack(system, w[start:stop])
+        if progress is not None:
+            progress(stop - start)
+    U = energy_factor(system)
+    perm = _track(U, lam, vec)
+    lam = np.take_along_axis(lam, perm, axis=1)
+    vec = _align_phases(U, np.take_along_axis(vec, perm[:, None, :], axis=2))
+    # branches in order of frequency at the first speed; of a degenerate pair
+    # (x/y at rest) the one lower at the last speed (backward whirl) first
+    f = np.abs(lam.imag)
+    order = np.lexsort((f[-1], np.round(f[0], 9)))
+    lam, vec = lam[:, order], vec[:, :, order]
+    types = classify(system, w, vec)
+    labels = []
+    for b in range(n):
+        col = types[:, b][w != 0.0] if np.any(w != 0.0) else types[:, b]
+        labels.append(Counter(col.tolist()).most_common(1)[0][0])
+    return CampbellResult(
+        speeds=w, eigenvalues=lam, shapes=vec, types=types, labels=tuple(labels),
+        system_name=system.name,
+    )

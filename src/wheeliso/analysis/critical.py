@@ -1,0 +1,135 @@
+"""Critical speeds: crossings of tracked Campbell branches with ``omega = k |Omega|``.
+
+Crossings are bracketed on the Campbell grid and refined by Brent's method on the
+branch followed by eigenvector similarity, to a speed tolerance of 1e-6 rad/s
+(~1e-5 rpm). A crossing of a forward-whirl branch (or, without gyroscopic coupling, of
+a radial branch) is excited by imbalance: that is a critical speed in the sense of the
+paper (Zhou & Li 2012, section 3.3.2). Backward, axial and torsional crossings are
+reported too, flagged as not excited by imbalance in an axisymmetric system.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from wheeliso.analysis.campbell import CampbellResult, mac_matrix
+from wheeliso.analysis.modal import energy_factor, modes_stack
+from wheeliso.errors import InputError
+from wheeliso.models.system import SecondOrderSystem
+
+__all__ = ["CriticalSpeed", "critical_speeds", "IMBALANCE_EXCITED"]
+
+#: Branch types whose crossing with omega = Omega is excited by a rotating imbalance.
+IMBALANCE_EXCITED = ("forward", "radial")
+
+#: Tolerance of the root refinement [rad/s].
+XTOL = 1e-6
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """One crossing of a Campbell branch with ``omega = order * |Omega|``.
+
+    Attributes
+    ----------
+    speed : float
+        Spin speed [rad/s] (signed, as on the Campbell grid).
+    frequency_hz : float
+        Natural frequency of the branch there [Hz] (= order * |speed| / 2 pi).
+    branch : int
+        Branch index in the Campbell result.
+    mode_type : str
+        Type of the branch at the crossing (``forward``, ``backward``, ...).
+    order : int
+        Harmonic order ``k`` of the excitation.
+    """
+
+    speed: float
+    frequency_hz: float
+    branch: int
+    mode_type: str
+    order: int
+
+    @property
+    def excited_by_imbalance(self) -> bool:
+        """True for forward-whirl (or non-gyroscopic radial) crossings at order 1."""
+        return self.mode_type in IMBALANCE_EXCITED
+
+
+def _branch_frequency(
+    system: SecondOrderSystem, U: np.ndarray, ref: np.ndarray, speed: float
+) -> float:
+    lam, vec = modes_stack(system, [speed])
+    mac = mac_matrix(U, ref[:, None], vec[0])[0]
+    return float(abs(lam[0, int(np.argmax(mac))].imag))
+
+
+def critical_speeds(
+    system: SecondOrderSystem,
+    diagram: CampbellResult,
+    *,
+    orders: tuple[int, ...] = (1,),
+) -> list[CriticalSpeed]:
+    """All crossings of ``diagram``'s branches with ``omega = k |Omega|``, k in ``orders``.
+
+    Parameters
+    ----------
+    system : SecondOrderSystem
+        The system the diagram was computed for (used to refine each root).
+    diagram : CampbellResult
+        Tracked branches; crossings outside its speed grid are not found.
+    orders : tuple of int
+        Harmonic orders ``k >= 1`` of the excitation (1: imbalance).
+
+    Returns
+    -------
+    list of CriticalSpeed
+        Sorted by speed; duplicates from degenerate branches (x/y pairs without
+        gyroscopic coupling) are merged.
+    """
+    for k in orders:
+        if int(k) != k or k < 1:
+            raise InputError(f"orders must be whole numbers >= 1, got {orders!r}")
+    w = diagram.speeds
+    U = energy_factor(system)
+    omega = np.abs(diagram.eigenvalues.imag)
+    found: list[CriticalSpeed] = []
+    for k in orders:
+        g = omega - k * np.abs(w)[:, None]
+        for b in range(diagram.n_branches):
+            gb = g[:, b]
+            idx = np.nonzero(np.sign(gb[:-1]) * np.sign(gb[1:]) < 0)[0]
+            exact = np.nonzero(gb == 0.0)[0]
+            for i in idx:
+                ref = diagram.shapes[i, :, b]
+                lo, hi = float(w[i]), float(w[i + 1])
+
+                def resid(s: float, ref: np.ndarray = ref, k: int = k) -> float:
+                    return _branch_frequency(system, U, ref, s) - k * abs(s)
+
+                try:
+                    root = float(brentq(resid, lo, hi, xtol=XTOL))
+                except ValueError:  # tracking jumped inside the bracket: keep grid estimate
+                    root = float(lo - gb[i] * (hi - lo) / (gb[i + 1] - gb[i]))
+                found.append(_make(root, k, b, str(diagram.types[i, b])))
+            for i in exact:
+                found.append(_make(float(w[i]), k, b, str(diagram.types[i, b])))
+    found.sort(key=lambda c: (c.speed, c.order))
+    merged: list[CriticalSpeed] = []
+    for c in found:
+        if merged and abs(c.speed - merged[-1].speed) < 1e3 * XTOL and (
+            c.mode_type == merged[-1].mode_type and c.order == merged[-1].order
+        ):
+            continue
+        merged.append(c)
+    return merged
+
+
+def _make(speed: float, order: int, branch: int, mode_type: str) -> CriticalSpeed:
+    return CriticalSpeed(
+        speed=speed, frequency_hz=order * abs(speed) / (2 * np.pi), branch=branch,
+        mode_type=mode_type, order=order,
+    )

@@ -1,0 +1,183 @@
+"""Complex modal analysis of a spinning system and the classification of its modes.
+
+Modes are computed from the first-order form ``X' = A(W) X`` (``X = [q, q']``); each
+mode keeps the eigenvalue ``lambda = s + i wd`` with ``wd > 0``, its damping ratio
+``z = -s / |lambda|`` (Zhou & Li 2012, Eq. 29) and the displacement part of its
+eigenvector. Stacks of speeds are solved in one batched call.
+
+Mode types, read from the rotor point's six coordinates weighted by kinetic energy:
+
+``forward`` / ``backward``
+    radial (translation + tilt) motion whose orbit turns with / against the spin;
+``radial``
+    radial motion without a whirl sense (the system does not spin, or has no
+    gyroscopic coupling);
+``axial``
+    translation along the spin axis; ``torsional``: rotation about it (the paper's
+    "axial rotation");
+``local``
+    the rotor point hardly moves (less than :data:`LOCAL_SHARE` of the mode's
+    kinetic energy is at the rotor), e.g. a platform beam mode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.models.system import SecondOrderSystem
+
+__all__ = ["ModalResult", "modal", "MODE_TYPES", "LOCAL_SHARE", "WHIRL_THRESHOLD"]
+
+MODE_TYPES = ("forward", "backward", "radial", "axial", "torsional", "local")
+#: Below this share of kinetic energy at the rotor point a mode is "local".
+LOCAL_SHARE = 0.02
+#: A radial mode whose orbit is more than this circular (|a+|^2 - |a-|^2 over their sum)
+#: gets a whirl sense; below it, the orbit is nearly a line and the mode is "radial".
+WHIRL_THRESHOLD = 0.05
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Modes of a system at one spin speed, sorted by damped natural frequency.
+
+    Attributes
+    ----------
+    speed : float
+        Spin speed [rad/s].
+    eigenvalues : ndarray of complex, shape (n_modes,)
+        ``lambda = s + i wd`` [rad/s], ``wd >= 0``.
+    shapes : ndarray of complex, shape (n_dofs, n_modes)
+        Displacement part of the eigenvectors, unit kinetic-energy norm.
+    types : tuple of str
+        Mode type per mode, one of :data:`MODE_TYPES`.
+    dofs : tuple of str
+        Names of the rows of ``shapes``.
+    """
+
+    speed: float
+    eigenvalues: ComplexArray
+    shapes: ComplexArray
+    types: tuple[str, ...]
+    dofs: tuple[str, ...]
+
+    @property
+    def frequencies_hz(self) -> FloatArray:
+        """Damped natural frequencies ``wd / 2 pi`` [Hz]."""
+        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self) -> FloatArray:
+        """Damping ratios ``-s / |lambda|`` (Zhou & Li 2012, Eq. 29)."""
+        return damping_ratio(self.eigenvalues)
+
+
+def damping_ratio(eigenvalues: ArrayLike) -> FloatArray:
+    """``z = -Re(lambda) / |lambda|`` for each eigenvalue (0 where ``lambda = 0``)."""
+    lam = np.asarray(eigenvalues, dtype=complex)
+    mag = np.abs(lam)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 0.0)
+
+
+def _state_stack(system: SecondOrderSystem, speeds: FloatArray) -> FloatArray:
+    n = system.n_dofs
+    Minv_K = np.linalg.solve(system.M, system.K)
+    Minv_C = np.linalg.solve(system.M, system.C)
+    Minv_G = np.linalg.solve(system.M, system.G1)
+    A = np.zeros((speeds.size, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -Minv_K
+    A[:, n:, n:] = -Minv_C[None] - speeds[:, None, None] * Minv_G[None]
+    return A
+
+
+def energy_factor(system: SecondOrderSystem) -> FloatArray:
+    """Upper Cholesky factor ``U`` of ``M`` so that ``|U v|^2 = v^H M v``."""
+    return np.linalg.cholesky(system.M).T
+
+
+def modes_stack(
+    system: SecondOrderSystem, speeds: ArrayLike
+) -> tuple[ComplexArray, ComplexArray]:
+    """Eigenvalues ``(N, n)`` and displacement eigenvectors ``(N, n_dofs, n)`` per speed.
+
+    Keeps the ``n = n_dofs`` eigenvalues with the largest imaginary parts (the
+    upper half of each conjugate pair for an underdamped system), sorted by
+    frequency, with eigenvectors normalised to unit kinetic-energy norm
+    ``v^H M v = 1``.
+    """
+    w = np.atleast_1d(np.asarray(speeds, dtype=float))
+    n = system.n_dofs
+    lam, vec = np.linalg.eig(_state_stack(system, w))
+    order = np.argsort(-lam.imag, axis=1)[:, :n]
+    lam = np.take_along_axis(lam, order, axis=1)
+    vec = np.take_along_axis(vec[:, :n, :], order[:, None, :], axis=2)
+    by_freq = np.argsort(np.abs(lam.imag), axis=1, kind="stable")
+    lam = np.take_along_axis(lam, by_freq, axis=1)
+    vec = np.take_along_axis(vec, by_freq[:, None, :], axis=2)
+    U = energy_factor(system)
+    norms = np.linalg.norm(np.einsum("ij,sjk->sik", U, vec), axis=1)
+    vec = vec / np.where(norms > 0, norms, 1.0)[:, None, :]
+    return lam, vec
+
+
+def classify(
+    system: SecondOrderSystem, speeds: ArrayLike, shapes: ComplexArray
+) -> NDArray[np.str_]:
+    """Mode types ``(N, n_modes)`` for eigenvector stacks ``shapes`` (N, n_dofs, n_modes).
+
+    Requires ``system.rotor_map``; without it every mode is labelled ``"local"``.
+    """
+    w = np.atleast_1d(np.asarray(speeds, dtype=float))
+    n_speeds, _, n_modes = shapes.shape
+    if system.rotor_map is None:
+        return np.full((n_speeds, n_modes), "local")
+    R = system.rotor_map
+    r = np.einsum("ij,sjk->sik", R, shapes)  # (N, 6, modes) rotor coordinates
+    # kinetic-energy weights of the rotor coordinates: 1 / diag(R M^-1 R^T)
+    # (exactly the mass and inertias for a rigid rotor on massless supports)
+    mob = np.einsum("ij,ji->i", R, np.linalg.solve(system.M, R.T))
+    wts = 1.0 / np.where(mob > 0, mob, np.inf)
+    e = wts[None, :, None] * np.abs(r) ** 2  # energies, modal norm is 1
+    radial = e[:, [0, 1, 3, 4]].sum(axis=1)
+    axial, torsion = e[:, 2], e[:, 5]
+    share = radial + axial + torsion
+    # orbit sense: translation (x, y) and axis-tip (beta, -alpha) both turning about +z
+    x, y, a, b = r[:, 0], r[:, 1], r[:, 3], r[:, 4]
+    sense = wts[0] * np.imag(x * np.conj(y)) + wts[3] * np.imag(b * np.conj(-a))
+    sense = 2.0 * sense / np.where(radial > 0, radial, 1.0)  # in [-1, 1]
+    spinning = (w != 0.0)[:, None] & bool(np.any(system.G1))
+    direction = np.sign(w)[:, None] * sense
+    out = np.full((n_speeds, n_modes), "radial", dtype="<U9")
+    out[spinning & (direction > WHIRL_THRESHOLD)] = "forward"
+    out[spinning & (direction < -WHIRL_THRESHOLD)] = "backward"
+    out[(axial > radial) & (axial >= torsion)] = "axial"
+    out[(torsion > radial) & (torsion > axial)] = "torsional"
+    out[share < LOCAL_SHARE] = "local"
+    return out
+
+
+def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
+    """Complex modes of ``system`` at spin speed ``speed`` [rad/s].
+
+    Examples
+    --------
+    >>> from wheeliso.designs import zhou_li_2012
+    >>> from wheeliso.models import reduced_model
+    >>> d = zhou_li_2012()
+    >>> res = modal(reduced_model(d.wheel, d.support), 0.0)
+    >>> [round(f, 2) for f in res.frequencies_hz]
+    [7.49, 7.49, 9.37, 13.94, 16.16, 16.16]
+    """
+    lam, vec = modes_stack(system, [speed])
+    types = classify(system, [speed], vec)[0]
+    return ModalResult(
+        speed=float(speed), eigenvalues=lam[0], shapes=vec[0],
+        types=tuple(str(t) for t in types), dofs=system.dofs,
+    )

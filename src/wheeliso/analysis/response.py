@@ -1,0 +1,175 @@
+"""Steady-state harmonic response, in particular to wheel imbalance, versus spin speed.
+
+For an input ``u(t) = Re(F e^{i w t})`` at spin speed ``W`` the steady state is
+``q = Re(X e^{i w t})`` with ``(K + i w (C + W G1) - w^2 M) X = B F`` and the outputs
+``y = Re(Y e^{i w t})``, ``Y = (Cd + i w Cv - w^2 Ca) X``. For imbalance ``w = W``.
+All speeds are solved in batched linear solves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
+from wheeliso.errors import InputError
+from wheeliso.models.system import SecondOrderSystem
+from wheeliso.wheel import Wheel
+
+__all__ = ["HarmonicResponse", "harmonic_response", "imbalance_response", "rotating_components"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+CHUNK = 500
+
+
+def rotating_components(
+    cx: ArrayLike, cy: ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """Forward and backward rotating amplitudes of a planar harmonic vector.
+
+    For ``vx = Re(cx e^{i w t})``, ``vy = Re(cy e^{i w t})``, the vector
+    ``vx + i vy = a+ e^{i w t} + a- e^{-i w t}`` with ``|a+| = |cx + i cy| / 2`` and
+    ``|a-| = |cx - i cy| / 2`` (for ``w > 0``; a+ turns counter-clockwise about +z).
+    Its magnitude oscillates between ``| |a+| - |a-| |`` and ``|a+| + |a-|``.
+    """
+    x = np.asarray(cx, dtype=complex)
+    y = np.asarray(cy, dtype=complex)
+    return np.abs(x + 1j * y) / 2, np.abs(x - 1j * y) / 2
+
+
+@dataclass(frozen=True)
+class HarmonicResponse:
+    """Complex amplitudes of inputs, dofs and outputs over a speed grid.
+
+    Attributes
+    ----------
+    speeds : ndarray, shape (N,)
+        Spin speeds [rad/s].
+    frequencies : ndarray, shape (N,)
+        Excitation angular frequencies [rad/s].
+    inputs, outputs : ndarray of complex, shapes (N, m) and (N, p)
+        Phasors of inputs and outputs (``y(t) = Re(Y e^{i w t})``).
+    dofs : ndarray of complex, shape (N, n)
+        Phasors of the generalised coordinates.
+    input_names, output_names : tuple of str
+    """
+
+    speeds: FloatArray
+    frequencies: FloatArray
+    inputs: ComplexArray
+    dofs: ComplexArray
+    outputs: ComplexArray
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+
+    def output(self, name: str) -> ComplexArray:
+        """Phasors of the output ``name`` (e.g. ``"Fx_out"``), shape (N,)."""
+        return self.outputs[:, _index(name, self.output_names, "output")]
+
+    def input(self, name: str) -> ComplexArray:
+        """Phasors of the input ``name`` (e.g. ``"Fx"``), shape (N,)."""
+        return self.inputs[:, _index(name, self.input_names, "input")]
+
+    def phasor(self, name: str) -> ComplexArray:
+        """Phasors of the output ``name``, or of the input ``name`` if no output has it."""
+        if name in self.output_names:
+            return self.output(name)
+        return self.input(name)
+
+    def amplitude(self, name: str) -> FloatArray:
+        """Amplitude ``|Y|`` of an output (or input) called ``name``, shape (N,)."""
+        return np.abs(self.phasor(name))
+
+    def resultant(self, x_name: str, y_name: str) -> FloatArray:
+        """Peak magnitude ``|a+| + |a-|`` of the planar vector (x_name, y_name)."""
+        fwd, bwd = rotating_components(self.phasor(x_name), self.phasor(y_name))
+        return fwd + bwd
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Draw with :func:`wheeliso.plot.plot_transmission`; returns the axes."""
+        from wheeliso.plot import plot_transmission
+
+        return plot_transmission(self, ax=ax, **kwargs)
+
+
+def _index(name: str, names: tuple[str, ...], kind: str) -> int:
+    if name not in names:
+        raise InputError(f"unknown {kind} {name!r}; available: {', '.join(names)}")
+    return names.index(name)
+
+
+def harmonic_response(
+    system: SecondOrderSystem,
+    speeds: ArrayLike,
+    forcing: ArrayLike,
+    *,
+    order: float = 1.0,
+    progress: Callable[[int], None] | None = None,
+) -> HarmonicResponse:
+    """Steady response to ``u = Re(F e^{i order W t})`` at each spin speed ``W``.
+
+    Parameters
+    ----------
+    system : SecondOrderSystem
+    speeds : array_like, shape (N,)
+        Spin speeds [rad/s].
+    forcing : array_like of complex, shape (N, m)
+        Input phasors ``F`` per speed, in the order of ``system.inputs``.
+    order : float
+        Excitation frequency over spin speed (1 for imbalance).
+    progress : callable, optional
+        Called with the number of speeds done after each batch.
+    """
+    w = np.atleast_1d(np.asarray(speeds, dtype=float))
+    F = np.asarray(forcing, dtype=complex)
+    if F.shape != (w.size, system.n_inputs):
+        raise InputError(
+            f"forcing must have shape ({w.size}, {system.n_inputs}) for {w.size} speeds and "
+            f"inputs {system.inputs}, got {F.shape}"
+        )
+    om = float(order) * w
+    n = system.n_dofs
+    X = np.empty((w.size, n), dtype=complex)
+    for start in range(0, w.size, CHUNK):
+        sl = slice(start, min(start + CHUNK, w.size))
+        o = om[sl][:, None, None]
+        Z = (system.K[None] + 1j * o * (system.C[None] + w[sl][:, None, None] * system.G1[None])
+             - o**2 * system.M[None])
+        rhs = F[sl] @ system.B.T
+        X[sl] = np.linalg.solve(Z, rhs[..., None])[..., 0]
+        if progress is not None:
+            progress(sl.stop - sl.start)
+    o1 = om[:, None]
+    Y = X @ system.Cd.T + 1j * o1 * (X @ system.Cv.T) - o1**2 * (X @ system.Ca.T)
+    return HarmonicResponse(
+        speeds=w, frequencies=om, inputs=F, dofs=X, outputs=Y,
+        input_names=system.inputs, output_names=system.outputs,
+    )
+
+
+def imbalance_response(
+    system: SecondOrderSystem,
+    wheel: Wheel,
+    speeds: ArrayLike,
+    *,
+    case: ImbalanceCase = "combined",
+    progress: Callable[[int], None] | None = None,
+) -> HarmonicResponse:
+    """Steady response to the wheel's imbalance (Zhou & Li 2012, Eq. 5) versus speed.
+
+    ``system`` must have the six disturbance inputs ``Fx, Fy, Fz, Tx, Ty, Tz`` at the
+    wheel CoM (as every wheeliso model does). ``case`` selects static, dynamic or both
+    imbalances with their phases.
+    """
+    names = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
+    idx = [system.input_index(nm) for nm in names]
+    w = np.atleast_1d(np.asarray(speeds, dtype=float))
+    F = np.zeros((w.size, system.n_inputs), dtype=complex)
+    F[:, idx] = imbalance_phasor(wheel, w, case=case)
+    return harmonic_response(system, w, F, order=1.0, progress=progress)

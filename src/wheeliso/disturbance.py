@@ -1,0 +1,84 @@
+"""Wheel imbalance disturbances, Zhou & Li (2012) Eqs. (1)-(5).
+
+The input vector at the wheel CoM (node 1, body-fixed axes, z = spin axis) is::
+
+    f1(t) = [Us W^2 cos(W t + phs), Us W^2 sin(W t + phs), 0,
+             Ud W^2 cos(W t + phd), Ud W^2 sin(W t + phd), 0]
+
+with ``W`` the spin speed [rad/s]. As a rotating phasor, ``f1(t) = Re(F e^{i W t})``
+with ``F = [Us W^2 e^{i phs}, -i Us W^2 e^{i phs}, 0, Ud W^2 e^{i phd}, -i Ud W^2 e^{i phd}, 0]``.
+The same formulas hold for negative ``W`` (a reaction wheel spinning backwards).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.wheel import Wheel
+
+__all__ = ["INPUT_NAMES", "imbalance_force", "imbalance_phasor", "ImbalanceCase"]
+
+#: Names of the six disturbance inputs at the wheel CoM, in the order of f1.
+INPUT_NAMES = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
+
+ImbalanceCase = Literal["static", "dynamic", "combined"]
+
+
+def _amplitudes(wheel: Wheel, case: ImbalanceCase) -> tuple[float, float]:
+    if case == "static":
+        return wheel.static_imbalance, 0.0
+    if case == "dynamic":
+        return 0.0, wheel.dynamic_imbalance
+    if case == "combined":
+        return wheel.static_imbalance, wheel.dynamic_imbalance
+    raise ValueError(f"case must be 'static', 'dynamic' or 'combined', got {case!r}")
+
+
+def imbalance_phasor(
+    wheel: Wheel, speeds: ArrayLike, *, case: ImbalanceCase = "combined"
+) -> NDArray[np.complex128]:
+    """Complex amplitudes ``F`` of f1 at each spin speed, shape ``(n_speeds, 6)``.
+
+    Parameters
+    ----------
+    wheel : Wheel
+        Supplies ``Us``, ``Ud`` and their phases.
+    speeds : array_like
+        Spin speeds ``W`` [rad/s].
+    case : {"static", "dynamic", "combined"}
+        Which imbalance to include (the paper shows static and dynamic separately).
+    """
+    w = np.atleast_1d(np.asarray(speeds, dtype=float))
+    us, ud = _amplitudes(wheel, case)
+    es = np.exp(1j * wheel.static_phase)
+    ed = np.exp(1j * wheel.dynamic_phase)
+    f = np.zeros((w.size, 6), dtype=complex)
+    w2 = w**2
+    f[:, 0] = us * w2 * es
+    f[:, 1] = -1j * us * w2 * es
+    f[:, 3] = ud * w2 * ed
+    f[:, 4] = -1j * ud * w2 * ed
+    return f
+
+
+def imbalance_force(
+    wheel: Wheel, speed: float, t: ArrayLike, *, case: ImbalanceCase = "combined"
+) -> NDArray[np.float64]:
+    """Time history of f1(t) at constant spin speed, shape ``(len(t), 6)`` [N, N m].
+
+    Zhou & Li (2012) Eq. (5).
+    """
+    tt = np.atleast_1d(np.asarray(t, dtype=float))
+    us, ud = _amplitudes(wheel, case)
+    w = float(speed)
+    ps = w * tt + wheel.static_phase
+    pd = w * tt + wheel.dynamic_phase
+    f = np.zeros((tt.size, 6))
+    f[:, 0] = us * w**2 * np.cos(ps)
+    f[:, 1] = us * w**2 * np.sin(ps)
+    f[:, 3] = ud * w**2 * np.cos(pd)
+    f[:, 4] = ud * w**2 * np.sin(pd)
+    return f

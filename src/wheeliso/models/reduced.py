@@ -1,0 +1,73 @@
+"""Reduced 6-DOF model of a wheel on a decoupled elastic support (Zhou & Li 2012, Eq. 7).
+
+::
+
+    M1 x1'' + G(W) x1' + Ts1 Cs Tsx1 x1' + Ts1 Ks Tsx1 x1 = f1
+    f2 = Ts2 Cs Tsx1 x1' + Ts2 Ks Tsx1 x1
+
+``x1 = [x, y, z, alpha, beta, gamma]`` at the wheel CoM P1, ``f1`` the disturbance at
+P1 and ``f2`` the force and moment transmitted to the spacecraft at O.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wheeliso.disturbance import INPUT_NAMES
+from wheeliso.models.support import ElasticSupport, displacement_transfer, force_transfer
+from wheeliso.models.system import ROTOR_DOF_NAMES, SecondOrderSystem
+from wheeliso.wheel import Wheel
+
+__all__ = ["reduced_model", "OUTPUT_NAMES"]
+
+#: Force and moment transmitted to the spacecraft at O (Zhou & Li 2012, Eq. 8 outputs).
+OUTPUT_NAMES = ("Fx_out", "Fy_out", "Fz_out", "Mx_out", "My_out", "Mz_out")
+
+
+def reduced_model(wheel: Wheel, support: ElasticSupport) -> SecondOrderSystem:
+    """The wheel-on-support model of Eq. (7) as a labelled second-order system.
+
+    Parameters
+    ----------
+    wheel : Wheel
+        Mass properties (only the flywheel's ``Ifz`` enters the gyroscopic matrix).
+    support : ElasticSupport
+        ``Ks``, ``Cs`` at S and the heights ``h_AS``, ``h_AF``, ``h_AO``.
+
+    Returns
+    -------
+    SecondOrderSystem
+        dofs ``x, y, z, alpha, beta, gamma`` at P1; inputs ``Fx..Tz`` at P1;
+        outputs ``Fx_out..Mz_out`` at O.
+
+    Examples
+    --------
+    >>> from wheeliso.designs import zhou_li_2012
+    >>> design = zhou_li_2012()
+    >>> sys = reduced_model(design.wheel, design.support)
+    >>> sys.dofs
+    ('x', 'y', 'z', 'alpha', 'beta', 'gamma')
+    """
+    M1 = np.diag([wheel.mass] * 3 + list(wheel.inertia))  # appendix, M1
+    G1 = np.zeros((6, 6))
+    G1[3, 4] = wheel.spin_inertia  # appendix, G = Omega * G1
+    G1[4, 3] = -wheel.spin_inertia
+    Tsx1 = displacement_transfer(support.h1)  # P1 -> S
+    Ts1 = Tsx1.T  # force S -> P1
+    Ts2 = force_transfer(support.h2)  # force S -> O
+    Ks, Cs = support.Ks, support.Cs
+    return SecondOrderSystem.build(
+        M=M1,
+        C=Ts1 @ Cs @ Tsx1,
+        K=Ts1 @ Ks @ Tsx1,
+        G1=G1,
+        dofs=ROTOR_DOF_NAMES,
+        B=np.eye(6),
+        inputs=INPUT_NAMES,
+        Cd=Ts2 @ Ks @ Tsx1,
+        Cv=Ts2 @ Cs @ Tsx1,
+        outputs=OUTPUT_NAMES,
+        rotor_dofs=range(6),
+        name="reduced 6-DOF model",
+        meta={"model": "reduced", "h1_m": support.h1, "h2_m": support.h2},
+    )
