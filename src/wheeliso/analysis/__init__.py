@@ -1,0 +1,1 @@
+"""Analyses consuming a :class:`~wheeliso.models.system.SecondOrderSystem`."""

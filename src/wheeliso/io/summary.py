@@ -1,0 +1,207 @@
+"""``summary.json`` and ``summary.md``: every reported number, units in keys or beside them."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from wheeliso import __version__
+from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.pipeline import DesignAnalysis
+from wheeliso.units import to_g_cm, to_g_cm2, to_rpm
+
+__all__ = ["summary_dict", "summary_markdown", "peak_table"]
+
+_PEAK_OUTPUTS = (("Fx_out", "N"), ("Fy_out", "N"), ("Fz_out", "N"),
+                 ("Mx_out", "N_m"), ("My_out", "N_m"), ("Mz_out", "N_m"))
+_DISPLAY = {"torsional": "axial rotation", "axial": "axial translation",
+            "forward": "forward whirl", "backward": "backward whirl",
+            "radial": "radial", "local": "local"}
+
+
+def _num(x: float | None, digits: int = 10) -> float | None:
+    if x is None or not math.isfinite(float(x)):
+        return None
+    return float(f"{float(x):.{digits}g}")
+
+
+def _critical(c: CriticalSpeed) -> dict[str, Any]:
+    return {
+        "speed_rpm": _num(float(to_rpm(c.speed))),
+        "frequency_hz": _num(c.frequency_hz),
+        "mode_type": c.mode_type,
+        "order": c.order,
+        "excited_by_imbalance": c.excited_by_imbalance,
+    }
+
+
+def peak_table(analysis: DesignAnalysis, *, in_range: bool) -> dict[str, dict[str, Any]]:
+    """Peak output amplitudes per imbalance case, over the working range or the sweep."""
+    out: dict[str, dict[str, Any]] = {}
+    lo, hi = analysis.speed_range
+    for case, resp in analysis.responses.items():
+        w = np.abs(resp.speeds)
+        mask = (w >= lo - 1e-9) & (w <= hi + 1e-9) if in_range else np.ones_like(w, bool)
+        row: dict[str, Any] = {}
+        if not np.any(mask):
+            out[case] = row
+            continue
+        for name, unit in _PEAK_OUTPUTS:
+            amp = resp.amplitude(name)[mask]
+            i = int(np.argmax(amp))
+            row[f"{name}_{unit}"] = {
+                "amplitude": _num(amp[i]),
+                "at_speed_rpm": _num(float(to_rpm(resp.speeds[mask][i]))),
+            }
+        for label, (xn, yn), unit in (("F_radial_out", ("Fx_out", "Fy_out"), "N"),
+                                      ("M_radial_out", ("Mx_out", "My_out"), "N_m")):
+            amp = resp.resultant(xn, yn)[mask]
+            i = int(np.argmax(amp))
+            row[f"{label}_{unit}"] = {
+                "amplitude": _num(amp[i]),
+                "at_speed_rpm": _num(float(to_rpm(resp.speeds[mask][i]))),
+            }
+        out[case] = row
+    return out
+
+
+def summary_dict(analysis: DesignAnalysis) -> dict[str, Any]:
+    """All reported numbers as plain JSON types."""
+    d = analysis.design
+    w = d.wheel
+    lo, hi = (float(to_rpm(v)) for v in analysis.speed_range)
+    res = analysis.at_rest
+    modes = [
+        {"mode": i + 1, "frequency_hz": _num(f), "mode_type": t, "damping_ratio": _num(z)}
+        for i, (f, t, z) in enumerate(zip(res.frequencies_hz, res.types, res.damping_ratios,
+                                          strict=True))
+    ]
+    criteria = []
+    for c in analysis.criteria:
+        thr: Any = list(c.threshold) if isinstance(c.threshold, tuple) else c.threshold
+        criteria.append({
+            "key": c.key, "description": c.description,
+            "threshold": [_num(t) for t in thr] if isinstance(thr, list) else _num(thr),
+            "value": _num(c.value), "margin": _num(c.margin), "unit": c.unit,
+            "verdict": c.verdict, "note": c.note,
+        })
+    out: dict[str, Any] = {
+        "wheeliso_version": __version__,
+        "summary_schema_version": 1,
+        "design": d.name,
+        "model": analysis.system.name,
+        "wheel": {
+            "kind": w.kind,
+            "mass_kg": _num(w.mass),
+            "inertia_kg_m2": [_num(v) for v in w.inertia],
+            "spin_inertia_kg_m2": _num(w.spin_inertia),
+            "inertia_ratio_Ifz_over_Ifx_plus_Ibx": _num(w.inertia_ratio),
+            "static_imbalance_g_cm": _num(to_g_cm(w.static_imbalance)),
+            "dynamic_imbalance_g_cm2": _num(to_g_cm2(w.dynamic_imbalance)),
+            "speed_range_rpm": [_num(float(to_rpm(v))) for v in w.speed_range],
+        },
+        "abs_speed_range_rpm": [_num(lo), _num(hi)],
+        "sweep_rpm": {
+            "start": _num(float(to_rpm(analysis.campbell.speeds[0]))),
+            "stop": _num(float(to_rpm(analysis.campbell.speeds[-1]))),
+            "n_speeds": int(analysis.campbell.speeds.size),
+        },
+        "natural_frequencies_at_rest": modes,
+        "campbell_branches": list(analysis.campbell.labels),
+        "critical_speeds": {
+            "with_gyroscopic": [_critical(c) for c in analysis.critical],
+            "without_gyroscopic": [_critical(c) for c in analysis.critical_no_gyro],
+        },
+        "criteria": criteria,
+        "all_criteria_pass": all(c.verdict != "fail" for c in analysis.criteria),
+        "peak_transmission_in_speed_range": peak_table(analysis, in_range=True),
+        "peak_transmission_over_sweep": peak_table(analysis, in_range=False),
+    }
+    if d.compare_with_paper:
+        from wheeliso.papers.zhou_li_2012 import comparison
+
+        out["paper_comparison"] = [
+            {"quantity": r.quantity, "unit": r.unit, "paper": _num(r.paper),
+             "wheeliso": _num(r.wheeliso), "difference": _num(r.difference),
+             "note": r.note}
+            for r in comparison(analysis)
+        ]
+    return out
+
+
+def _fmt(x: Any, fmt: str = ".4g") -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, list):
+        return "[" + ", ".join(_fmt(v, fmt) for v in x) + "]"
+    return format(x, fmt)
+
+
+def summary_markdown(summary: dict[str, Any]) -> str:
+    """Human-readable report built from :func:`summary_dict`'s output."""
+    s = summary
+    w = s["wheel"]
+    lines = [
+        f"# wheeliso analysis: {s['design']}",
+        "",
+        f"Model: {s['model']}. Wheel: {w['kind']}, {w['mass_kg']:g} kg, "
+        f"Ifz/(Ifx+Ibx) = {w['inertia_ratio_Ifz_over_Ifx_plus_Ibx']:.4g}, "
+        f"Us = {w['static_imbalance_g_cm']:g} g cm, Ud = {w['dynamic_imbalance_g_cm2']:g} g cm^2. "
+        f"Working speed range {_fmt(w['speed_range_rpm'], 'g')} rpm "
+        f"(|Omega| in {_fmt(s['abs_speed_range_rpm'], 'g')} rpm). "
+        f"Sweeps: {s['sweep_rpm']['n_speeds']} speeds from {s['sweep_rpm']['start']:g} "
+        f"to {s['sweep_rpm']['stop']:g} rpm.",
+        "",
+        "## Natural frequencies at rest",
+        "",
+        "| mode | frequency [Hz] | type | damping ratio |",
+        "|---|---|---|---|",
+    ]
+    for m in s["natural_frequencies_at_rest"]:
+        lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | "
+                     f"{_DISPLAY.get(m['mode_type'], m['mode_type'])} | "
+                     f"{m['damping_ratio']:.5f} |")
+    lines += ["", "## Critical speeds (crossings with omega = k Omega)", ""]
+    for key, title in (("with_gyroscopic", "With gyroscopic coupling"),
+                       ("without_gyroscopic", "Without gyroscopic coupling (G = 0)")):
+        lines += [f"**{title}**", "", "| speed [rpm] | frequency [Hz] | branch | k | "
+                  "excited by imbalance |", "|---|---|---|---|---|"]
+        for c in s["critical_speeds"][key]:
+            lines.append(f"| {c['speed_rpm']:.1f} | {c['frequency_hz']:.3f} | "
+                         f"{_DISPLAY.get(c['mode_type'], c['mode_type'])} | {c['order']} | "
+                         f"{'yes' if c['excited_by_imbalance'] else 'no'} |")
+        lines.append("")
+    lines += ["## Design criteria (Zhou & Li 2012, section 3.1)", "",
+              "| criterion | threshold | value | margin | verdict |", "|---|---|---|---|---|"]
+    for c in s["criteria"]:
+        u = c["unit"]
+        note = f" ({c['note']})" if c["note"] else ""
+        lines.append(f"| {c['description']}{note} | {_fmt(c['threshold'])} {u} | "
+                     f"{_fmt(c['value'])} {u} | {_fmt(c['margin'])} {u} | "
+                     f"**{c['verdict']}** |")
+    lines += ["", "## Peak transmitted force and moment at O", ""]
+    for key, title in (("peak_transmission_in_speed_range", "inside the working speed range"),
+                       ("peak_transmission_over_sweep", "over the whole sweep")):
+        lines += [f"**{title}**", "", "| imbalance | output | amplitude | at [rpm] |",
+                  "|---|---|---|---|"]
+        for case, row in s[key].items():
+            for name, val in row.items():
+                label, _, unit = name.partition("_out_")
+                lines.append(f"| {case} | {label}_out | {_fmt(val['amplitude'])} "
+                             f"{unit.replace('_', ' ')} | {_fmt(val['at_speed_rpm'], '.0f')} |")
+        lines.append("")
+    if "paper_comparison" in s:
+        lines += ["## Beside the paper (Zhou & Li 2012)", "",
+                  "Reproduced from the paper's stated inputs; nothing is tuned to a printed "
+                  "number. The paper's Table 3 radial values do not follow from its own "
+                  "Ks, hAS and hAF (see docs/zhou_li_2012.md).", "",
+                  "| quantity | paper | wheeliso | difference | note |", "|---|---|---|---|---|"]
+        for r in s["paper_comparison"]:
+            u = r["unit"] if r["unit"] != "-" else ""
+            lines.append(f"| {r['quantity']} | {_fmt(r['paper'])} {u} | "
+                         f"{_fmt(r['wheeliso'])} {u} | {_fmt(r['difference'], '+.3g')} {u} | "
+                         f"{r['note']} |")
+        lines.append("")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,1 @@
+"""Reference papers reproduced by wheeliso, with their printed values."""

@@ -1,0 +1,124 @@
+"""Printed results of Zhou & Li (2012) and their comparison with wheeliso's.
+
+Zhou, W.-Y., Li, D.-X., "Design and analysis of an intelligent vibration isolation
+platform for reaction/momentum wheel assemblies", J. Sound Vib. 331 (2012) 2984-3005.
+
+The paper is not self-consistent (see ``docs/zhou_li_2012.md``): its Table 3
+"mathematical model" radial frequencies (8.74 / 14.49 Hz) do not follow from its own
+Ks, hAS and hAF, while its no-gyroscope critical speeds (449 / 969 rpm) do. wheeliso
+reproduces from the stated inputs and prints each paper value beside its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wheeliso.analysis.campbell import campbell
+from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.models.reduced import reduced_model
+from wheeliso.pipeline import DesignAnalysis
+from wheeliso.units import rpm, to_rpm
+
+__all__ = ["PaperRow", "comparison", "TABLE3_MATH_MODEL_HZ", "TABLE3_FEM_HZ"]
+
+#: Table 3, "mathematical model" row [Hz] (radial values inconsistent, digest section 7).
+TABLE3_MATH_MODEL_HZ = (8.74, 8.74, 9.37, 13.94, 14.49, 14.49)
+#: Table 3, "FEM" row [Hz].
+TABLE3_FEM_HZ = (8.72, 8.72, 9.36, 13.80, 14.39, 14.39, 330.23)
+#: Section 3.3.2: forward-whirl critical speed read off Fig. 6 [rpm].
+CRITICAL_GYRO_RPM = 650.0
+#: Section 3.3.3: critical speeds without the gyroscopic term [rpm].
+CRITICAL_NO_GYRO_RPM = (449.0, 969.0)
+#: Section 3.3.2: axial translation and axial rotation frequencies [Hz].
+AXIAL_TRANSLATION_HZ = 13.9
+AXIAL_ROTATION_HZ = 9.3
+#: Section 3.3.2: slope of the second forward branch, Ifz / (Ifx + Ibx).
+ASYMPTOTE_RATIO = 1.143
+#: Section 3.3.3: second critical speed for a wheel with Ifz / (Ifx + Ibx) = 0.98 [rpm].
+RATIO_098_CRITICAL_RPM = 4600.0
+
+
+@dataclass(frozen=True)
+class PaperRow:
+    """One printed value beside wheeliso's."""
+
+    quantity: str
+    unit: str
+    paper: float
+    wheeliso: float | None
+    note: str = ""
+
+    @property
+    def difference(self) -> float | None:
+        """``wheeliso - paper`` in ``unit``."""
+        return None if self.wheeliso is None else self.wheeliso - self.paper
+
+    @property
+    def relative_difference(self) -> float | None:
+        """``(wheeliso - paper) / paper``."""
+        return None if self.wheeliso is None else (self.wheeliso - self.paper) / self.paper
+
+
+def _excited(crit: list[CriticalSpeed]) -> list[float]:
+    return [abs(float(to_rpm(c.speed))) for c in crit if c.excited_by_imbalance and c.order == 1]
+
+
+def _nearest(values: list[float], target: float) -> float | None:
+    return min(values, key=lambda v: abs(v - target)) if values else None
+
+
+def ratio_098_critical_speeds(analysis: DesignAnalysis) -> list[float]:
+    """Forward critical speeds [rpm] of the design's wheel with Ifz = 0.98 (Ifx + Ibx).
+
+    Section 3.3.3's what-if: only the flywheel's polar inertia changes.
+    """
+    wheel = analysis.design.wheel
+    alt = wheel.with_spin_inertia(0.98 * float(wheel.inertia[0]))
+    sys = reduced_model(alt, analysis.design.support)
+    speeds = rpm(np.linspace(0.0, 8000.0, 1601))
+    return _excited(critical_speeds(sys, campbell(sys, speeds)))
+
+
+def comparison(analysis: DesignAnalysis) -> list[PaperRow]:
+    """The paper's printed passive-analysis values beside this analysis's."""
+    rows: list[PaperRow] = []
+    f = np.sort(analysis.at_rest.frequencies_hz)
+    for i, p in enumerate(TABLE3_MATH_MODEL_HZ):
+        note = ""
+        if i in (0, 1, 4, 5):
+            note = "radial: paper value inconsistent with its Ks, hAS, hAF (digest s. 7)"
+        rows.append(PaperRow(f"Table 3 mode {i + 1} (mathematical model)", "Hz", p,
+                             float(f[i]), note))
+    types = analysis.at_rest.types
+    freqs = analysis.at_rest.frequencies_hz
+    axial = [float(x) for x, t in zip(freqs, types, strict=True) if t == "axial"]
+    tors = [float(x) for x, t in zip(freqs, types, strict=True) if t == "torsional"]
+    rows.append(PaperRow("axial translation w5", "Hz", AXIAL_TRANSLATION_HZ,
+                         axial[0] if axial else None))
+    rows.append(PaperRow("axial rotation w6", "Hz", AXIAL_ROTATION_HZ,
+                         tors[0] if tors else None, "Table 3 prints 9.37"))
+    gyro = _excited(analysis.critical)
+    rows.append(PaperRow("critical speed, forward whirl w2", "rpm", CRITICAL_GYRO_RPM,
+                         _nearest(gyro, CRITICAL_GYRO_RPM), "paper read it off Fig. 6"))
+    plain = _excited(analysis.critical_no_gyro)
+    for p in CRITICAL_NO_GYRO_RPM:
+        rows.append(PaperRow("critical speed without gyroscopic term", "rpm", p,
+                             _nearest(plain, p)))
+    diag = analysis.campbell
+    fwd = [b for b, lab in enumerate(diag.labels) if lab == "forward"]
+    if fwd:
+        top = diag.frequencies_hz[-1, fwd].argmax()
+        b = fwd[int(top)]
+        w = diag.speeds
+        slope = float(np.gradient(diag.eigenvalues[:, b].imag, w)[-1])
+        rows.append(PaperRow("slope of the second forward branch d(omega)/d(Omega)", "-",
+                             ASYMPTOTE_RATIO, slope,
+                             f"at {to_rpm(w[-1]):.0f} rpm; tends to Ifz/(Ifx+Ibx) from below"))
+    alt = ratio_098_critical_speeds(analysis)
+    high = [s for s in alt if s > 2000.0]
+    rows.append(PaperRow("second critical speed, Ifz/(Ifx+Ibx) = 0.98", "rpm",
+                         RATIO_098_CRITICAL_RPM, high[0] if high else None,
+                         "only Ifz changed"))
+    return rows

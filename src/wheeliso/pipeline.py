@@ -1,0 +1,107 @@
+"""The main job: from a design to every result the reports need.
+
+``analyze_design`` builds the model, sweeps the Campbell diagram with and without
+gyroscopic coupling, finds the critical speeds, sweeps the imbalance responses and
+checks the design criteria. Drawing and writing live in :mod:`wheeliso.plot` and
+:mod:`wheeliso.io`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from wheeliso.analysis.campbell import CampbellResult, campbell
+from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.analysis.modal import ModalResult, modal
+from wheeliso.analysis.response import HarmonicResponse, imbalance_response
+from wheeliso.design.criteria import Criterion, check_criteria
+from wheeliso.designs import Design
+from wheeliso.io.config import AnalysisSettings
+from wheeliso.models.reduced import reduced_model
+from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import rpm
+
+__all__ = ["DesignAnalysis", "analyze_design", "speed_grid", "IMBALANCE_CASES"]
+
+IMBALANCE_CASES = ("static", "dynamic", "combined")
+
+
+@dataclass(frozen=True)
+class DesignAnalysis:
+    """Everything ``wheeliso analyze`` reports for one design."""
+
+    design: Design
+    settings: AnalysisSettings
+    system: SecondOrderSystem
+    at_rest: ModalResult
+    campbell: CampbellResult
+    campbell_no_gyro: CampbellResult
+    critical: list[CriticalSpeed]
+    critical_no_gyro: list[CriticalSpeed]
+    responses: dict[str, HarmonicResponse]
+    criteria: list[Criterion]
+
+    @property
+    def speed_range(self) -> tuple[float, float]:
+        """Working range of |Omega| [rad/s]."""
+        return self.design.wheel.abs_speed_range
+
+
+def speed_grid(design: Design, settings: AnalysisSettings) -> np.ndarray:
+    """Sweep speeds [rad/s]: ``n_speeds`` points from 0 to the sweep top."""
+    top_rpm = settings.campbell_max_rpm
+    top = rpm(top_rpm) if top_rpm is not None else 1.1 * design.wheel.max_abs_speed
+    return np.linspace(0.0, float(top), settings.n_speeds)
+
+
+def sweep_size(settings: AnalysisSettings) -> int:
+    """Number of speed evaluations ``analyze_design`` performs (for progress bars)."""
+    return settings.n_speeds * (2 + len(IMBALANCE_CASES))
+
+
+def analyze_design(
+    design: Design,
+    settings: AnalysisSettings | None = None,
+    *,
+    system: SecondOrderSystem | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> DesignAnalysis:
+    """Run the full passive analysis of ``design``.
+
+    Parameters
+    ----------
+    design : Design
+        Wheel, support and criteria.
+    settings : AnalysisSettings, optional
+        Sweep settings; defaults to :class:`AnalysisSettings()`.
+    system : SecondOrderSystem, optional
+        Model to analyse; defaults to the reduced 6-DOF model of the design.
+    progress : callable, optional
+        Called with the number of speeds done after each batch.
+    """
+    settings = settings or AnalysisSettings()
+    sys = system if system is not None else reduced_model(design.wheel, design.support)
+    speeds = speed_grid(design, settings)
+    diagram = campbell(sys, speeds, progress=progress)
+    plain = sys.without_gyroscopics()
+    diagram0 = campbell(plain, speeds, progress=progress)
+    orders = settings.harmonic_orders
+    crit = critical_speeds(sys, diagram, orders=orders)
+    crit0 = critical_speeds(plain, diagram0, orders=orders)
+    # resolve resonance peaks: add the imbalance-excited critical speeds to the grid
+    peaks = [c.speed for c in crit if c.excited_by_imbalance and c.order == 1]
+    resp_speeds = np.union1d(speeds, np.asarray(peaks, dtype=float))
+    responses = {
+        case: imbalance_response(sys, design.wheel, resp_speeds, case=case, progress=progress)
+        for case in IMBALANCE_CASES
+    }
+    at_rest = modal(sys, 0.0)
+    criteria = check_criteria(design.wheel, at_rest, crit, design.criteria)
+    return DesignAnalysis(
+        design=design, settings=settings, system=sys, at_rest=at_rest, campbell=diagram,
+        campbell_no_gyro=diagram0, critical=crit, critical_no_gyro=crit0,
+        responses=responses, criteria=criteria,
+    )
