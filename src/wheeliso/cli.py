@@ -103,6 +103,7 @@ def _analyze(args: argparse.Namespace) -> int:
 
 
 def _write_all(analysis, folder: Path, *, log: bool) -> dict:  # type: ignore[no-untyped-def,type-arg]
+    import numpy as np
     from matplotlib.figure import Figure
 
     from wheeliso.io.summary import summary_dict, summary_markdown
@@ -114,12 +115,16 @@ def _write_all(analysis, folder: Path, *, log: bool) -> dict:  # type: ignore[no
                                          encoding="utf-8")
     (folder / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
 
-    fig = Figure(figsize=(8.0, 5.5), layout="constrained")
-    ax = fig.add_subplot()
-    plot_campbell(analysis.campbell, ax, critical=analysis.critical,
-                  speed_range=analysis.speed_range,
-                  orders=analysis.settings.harmonic_orders,
-                  title=f"Campbell diagram: {analysis.design.name}")
+    fig = Figure(figsize=(13.0, 5.5), layout="constrained")
+    ax_full, ax_zoom = fig.subplots(1, 2)
+    common = dict(critical=analysis.critical, speed_range=analysis.speed_range,
+                  orders=analysis.settings.harmonic_orders)
+    plot_campbell(analysis.campbell, ax_full, title="full view", **common)
+    f0 = float(analysis.at_rest.frequencies_hz.max())
+    w_zoom = 2.0 * np.pi * 1.6 * f0  # where the omega = Omega line leaves the view
+    plot_campbell(analysis.campbell, ax_zoom, title="local view", speed_max=min(
+        w_zoom, float(analysis.campbell.speeds[-1])), frequency_max_hz=1.6 * f0, **common)
+    fig.suptitle(f"Campbell diagram: {analysis.design.name} ({analysis.system.name})")
     _save(fig, folder / "campbell")
 
     wheel = analysis.design.wheel

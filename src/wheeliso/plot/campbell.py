@@ -23,13 +23,16 @@ def plot_campbell(
     speed_range: tuple[float, float] | None = None,
     orders: Sequence[int] = (1,),
     title: str | None = None,
+    speed_max: float | None = None,
+    frequency_max_hz: float | None = None,
 ) -> Any:
     """Draw natural frequency [Hz] versus spin speed [rpm].
 
     Branches are styled by whirl direction / mode type, the lines
     ``omega = k Omega`` are drawn for ``orders``, critical speeds are marked (filled:
     excited by imbalance; open: not), and the working range ``speed_range`` [rad/s]
-    of |Omega| is shaded.
+    of |Omega| is shaded. ``speed_max`` [rad/s] and ``frequency_max_hz`` crop the view
+    (default: the whole grid, and every branch's range).
     """
     ax = new_axes(ax)
     x = np.asarray(to_rpm(result.speeds))
@@ -40,7 +43,6 @@ def plot_campbell(
         ax.plot(x, f[:, b], color=colour, linestyle=style, linewidth=1.6,
                 label=None if label in seen else text)
         seen.add(label)
-    top = float(np.nanmax(f[0])) * 1.6 if f.size else 1.0
     for k in orders:
         lbl = r"$\omega = \Omega$" if k == 1 else rf"$\omega = {k}\,\Omega$"
         ax.plot(x, k * np.abs(x) / 60.0, color="black", linewidth=1.0, label=lbl)
@@ -58,8 +60,10 @@ def plot_campbell(
         if filled:
             ax.annotate(f"{to_rpm(c.speed):.0f} rpm", (float(to_rpm(c.speed)), c.frequency_hz),
                         textcoords="offset points", xytext=(6, -12), fontsize=8)
-    ax.set_xlim(float(x[0]), float(x[-1]))
-    ax.set_ylim(0.0, max(top, 1.2 * float(np.nanmax(f[0])) if f.size else 1.0))
+    x_max = float(x[-1]) if speed_max is None else float(to_rpm(speed_max))
+    ax.set_xlim(float(x[0]), x_max)
+    f_max = 1.05 * float(np.nanmax(f)) if frequency_max_hz is None else frequency_max_hz
+    ax.set_ylim(0.0, f_max)
     ax.set_xlabel("spin speed [rpm]")
     ax.set_ylabel("natural frequency [Hz]")
     ax.set_title(title or f"Campbell diagram: {result.system_name}")

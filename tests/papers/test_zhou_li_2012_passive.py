@@ -1,0 +1,86 @@
+"""Zhou & Li (2012) section 3.3: the reduced model's results beside the paper's.
+
+Tolerances: the paper prints 3-4 significant digits in its text and tables (half a unit
+of the last digit, or 1 rpm where the issue asks it), and reads the 650 rpm critical
+speed off Fig. 6(b), whose speed grid lines are 200 rpm apart (we allow 15 rpm).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wheeliso import analyze_design, campbell, critical_speeds, reduced_model, rpm, to_rpm
+from wheeliso.papers import zhou_li_2012 as paper
+
+
+@pytest.fixture(scope="module")
+def analysis(paper_design):
+    return analyze_design(paper_design)
+
+
+def _excited_rpm(crit):
+    return [float(to_rpm(c.speed)) for c in crit if c.excited_by_imbalance]
+
+
+def test_no_gyroscope_critical_speeds_449_and_969(analysis):
+    got = _excited_rpm(analysis.critical_no_gyro)
+    # section 3.3.3: 449 and 969 rpm, +/- 1 rpm (the issue's tolerance; printed to 1 rpm)
+    assert got == pytest.approx([449.0, 969.0], abs=1.0)
+
+
+def test_single_forward_critical_speed_near_650(analysis):
+    got = _excited_rpm(analysis.critical)
+    assert len(got) == 1  # section 3.3.2: "only one critical speed"
+    # read off Fig. 6(b) by the paper; ours is 644.09 rpm (-5.9 rpm, -0.9 %)
+    assert got[0] == pytest.approx(paper.CRITICAL_GYRO_RPM, abs=15.0)
+    assert got[0] == pytest.approx(644.094, abs=0.01)  # closed form, see verification tests
+
+
+def test_axial_frequencies(analysis):
+    f = dict(zip(analysis.at_rest.types, analysis.at_rest.frequencies_hz, strict=False))
+    assert f["axial"] == pytest.approx(13.9, abs=0.05)  # text: 13.9 Hz
+    assert f["axial"] == pytest.approx(13.94, abs=0.005)  # Table 3, mathematical model
+    assert f["torsional"] == pytest.approx(9.37, abs=0.005)  # Table 3 (text rounds to 9.3)
+
+
+def test_second_forward_branch_tends_to_1143_omega_and_never_crosses(paper_design):
+    sys = reduced_model(paper_design.wheel, paper_design.support)
+    speeds = rpm(np.linspace(0.0, 60000.0, 3001))
+    diag = campbell(sys, speeds)
+    fwd = [b for b, lab in enumerate(diag.labels) if lab == "forward"]
+    top = fwd[int(np.argmax(diag.frequencies_hz[-1, fwd]))]
+    ratio = diag.eigenvalues[-1, top].imag / speeds[-1]
+    # asymptote Ifz / (Ifx + Ibx) = 0.040 / 0.035 = 1.143 (section 3.3.2); at 60000 rpm the
+    # support stiffness still adds k/(It w): 0.3 % above
+    assert ratio == pytest.approx(0.040 / 0.035, rel=5e-3)
+    assert np.all(diag.eigenvalues[1:, top].imag > speeds[1:])  # never crosses omega = Omega
+    crit = critical_speeds(sys, diag)
+    assert all(c.branch != top for c in crit)
+
+
+def test_ratio_098_gives_a_second_critical_speed(analysis):
+    speeds = paper.ratio_098_critical_speeds(analysis)
+    assert len(speeds) == 2
+    # the paper says "about 4600 rpm"; from its stated inputs the crossing is at
+    # 4983.8 rpm (closed form in tests/verification), 8 % higher: reported, not tuned
+    assert speeds[1] == pytest.approx(4983.78, abs=0.05)
+
+
+def test_table3_radial_values_are_shown_beside_ours(analysis):
+    rows = {r.quantity: r for r in paper.comparison(analysis)}
+    r1 = rows["Table 3 mode 1 (mathematical model)"]
+    assert r1.paper == 8.74
+    # from Ks, hAS + hAF (Eq. 7): 7.490 Hz, not the printed 8.74 (digest section 7)
+    assert r1.wheeliso == pytest.approx(7.4902, abs=1e-3)
+    assert "inconsistent" in r1.note
+
+
+def test_input_force_at_6000_rpm_is_about_7_newton(analysis):
+    resp = analysis.responses["static"]
+    # Fr = Us W^2 = 1.8e-5 kg m * (6000 rpm)^2 = 7.106 N (Eq. 1; Fig. 7 "about 7 N")
+    i = int(np.argmin(np.abs(resp.speeds - rpm(6000.0))))
+    assert resp.amplitude("Fx")[i] == pytest.approx(1.8e-5 * resp.speeds[i] ** 2, rel=1e-12)
+    assert resp.amplitude("Fx")[i] == pytest.approx(7.1, abs=0.05)
+    # isolation: the output at the top of the range is a small fraction of the input
+    assert resp.amplitude("Fx_out")[i] < 0.05 * resp.amplitude("Fx")[i]

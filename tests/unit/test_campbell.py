@@ -1,0 +1,38 @@
+"""Mode tracking and whirl labels of the Campbell diagram."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wheeliso import campbell, rpm
+
+
+def test_tracking_keeps_branches_through_crossings(paper_system):
+    # the backward branch w3 falls through the constant axial branch w5 near 2500 rpm;
+    # sorting frequencies would swap them there. Tracked, the axial branch stays flat.
+    diag = campbell(paper_system, rpm(np.linspace(0.0, 6000.0, 601)))
+    assert sorted(diag.labels) == sorted(
+        ["backward", "forward", "backward", "forward", "axial", "torsional"])
+    f = diag.frequencies_hz
+    axial = diag.labels.index("axial")
+    tors = diag.labels.index("torsional")
+    assert np.ptp(f[:, axial]) < 1e-9 * f[0, axial]
+    assert np.ptp(f[:, tors]) < 1e-9 * f[0, tors]
+    # every tracked whirl branch is monotonic: forward rise, backward fall
+    for b, lab in enumerate(diag.labels):
+        d = np.diff(f[:, b])
+        if lab == "forward":
+            assert np.all(d > 0)
+        elif lab == "backward":
+            assert np.all(d < 0)
+    # the types along each branch agree with its label at every spinning speed
+    assert np.all(diag.types[1:] == np.array(diag.labels)[None, :])
+
+
+def test_negative_speeds_mirror_positive_ones(paper_system):
+    # an RWA spinning backwards: same frequencies, whirl senses relative to the spin
+    w = rpm(np.linspace(-3000.0, 3000.0, 301))
+    diag = campbell(paper_system, w)
+    f = diag.frequencies_hz
+    np.testing.assert_allclose(np.sort(f[0]), np.sort(f[-1]), rtol=1e-10)
+    assert sorted(diag.types[0]) == sorted(diag.types[-1])
