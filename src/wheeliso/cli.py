@@ -14,9 +14,14 @@ import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
 
 from wheeliso import __version__
 from wheeliso.errors import InputError
+
+if TYPE_CHECKING:
+    from wheeliso.disturbance import ImbalanceCase
+    from wheeliso.pipeline import DesignAnalysis
 
 __all__ = ["main"]
 
@@ -102,7 +107,7 @@ def _analyze(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_all(analysis, folder: Path, *, log: bool) -> dict:  # type: ignore[no-untyped-def,type-arg]
+def _write_all(analysis: DesignAnalysis, folder: Path, *, log: bool) -> dict[str, Any]:
     import numpy as np
     from matplotlib.figure import Figure
 
@@ -117,8 +122,8 @@ def _write_all(analysis, folder: Path, *, log: bool) -> dict:  # type: ignore[no
 
     fig = Figure(figsize=(13.0, 5.5), layout="constrained")
     ax_full, ax_zoom = fig.subplots(1, 2)
-    common = dict(critical=analysis.critical, speed_range=analysis.speed_range,
-                  orders=analysis.settings.harmonic_orders)
+    common: dict[str, Any] = dict(critical=analysis.critical, speed_range=analysis.speed_range,
+                                  orders=analysis.settings.harmonic_orders)
     plot_campbell(analysis.campbell, ax_full, title="full view", **common)
     f0 = float(analysis.at_rest.frequencies_hz.max())
     w_zoom = 2.0 * np.pi * 1.6 * f0  # where the omega = Omega line leaves the view
@@ -128,13 +133,17 @@ def _write_all(analysis, folder: Path, *, log: bool) -> dict:  # type: ignore[no
     _save(fig, folder / "campbell")
 
     wheel = analysis.design.wheel
-    for case, what in (("static", f"static imbalance Us = {to_g_cm(wheel.static_imbalance):g} g cm"),
-                       ("dynamic",
-                        f"dynamic imbalance Ud = {to_g_cm2(wheel.dynamic_imbalance):g} g cm^2")):
+    us, ud = to_g_cm(wheel.static_imbalance), to_g_cm2(wheel.dynamic_imbalance)
+    cases: tuple[tuple[ImbalanceCase, str], ...] = (
+        ("static", f"static imbalance Us = {us:g} g cm"),
+        ("dynamic", f"dynamic imbalance Ud = {ud:g} g cm^2"))
+    for case, what in cases:
         fig = Figure(figsize=(11.0, 4.5), layout="constrained")
         ax_f, ax_m = fig.subplots(1, 2)
         resp = analysis.responses[case]
-        for ax, q in ((ax_f, "force"), (ax_m, "moment")):
+        quantities: tuple[tuple[Any, Literal["force", "moment"]], ...] = (
+            (ax_f, "force"), (ax_m, "moment"))
+        for ax, q in quantities:
             plot_transmission(resp, ax, quantity=q, log=log, speed_range=analysis.speed_range,
                               title=f"{q}: input at the wheel, output at O")
         fig.suptitle(f"Transmitted to the spacecraft, {what} ({analysis.design.name})")
@@ -142,12 +151,12 @@ def _write_all(analysis, folder: Path, *, log: bool) -> dict:  # type: ignore[no
     return summary
 
 
-def _save(fig, stem: Path) -> None:  # type: ignore[no-untyped-def]
+def _save(fig: Any, stem: Path) -> None:
     fig.savefig(stem.with_suffix(".png"), dpi=130)
     fig.savefig(stem.with_suffix(".svg"))
 
 
-def _table(summary: dict) -> str:  # type: ignore[type-arg]
+def _table(summary: dict[str, Any]) -> str:
     rows = ["", f"{summary['design']} ({summary['model']})", "",
             "natural frequencies at rest [Hz]: " + ", ".join(
                 f"{m['frequency_hz']:.2f} ({m['mode_type']})"

@@ -19,6 +19,7 @@ from wheeliso.analysis.modal import ModalResult, modal
 from wheeliso.analysis.response import HarmonicResponse, imbalance_response
 from wheeliso.design.criteria import Criterion, check_criteria
 from wheeliso.designs import Design
+from wheeliso.disturbance import ImbalanceCase
 from wheeliso.io.config import AnalysisSettings
 from wheeliso.models.reduced import reduced_model
 from wheeliso.models.system import SecondOrderSystem
@@ -26,7 +27,7 @@ from wheeliso.units import rpm
 
 __all__ = ["DesignAnalysis", "analyze_design", "speed_grid", "IMBALANCE_CASES"]
 
-IMBALANCE_CASES = ("static", "dynamic", "combined")
+IMBALANCE_CASES: tuple[ImbalanceCase, ...] = ("static", "dynamic", "combined")
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,7 @@ class DesignAnalysis:
     campbell_no_gyro: CampbellResult
     critical: list[CriticalSpeed]
     critical_no_gyro: list[CriticalSpeed]
-    responses: dict[str, HarmonicResponse]
+    responses: dict[ImbalanceCase, HarmonicResponse]
     criteria: list[Criterion]
 
     @property

@@ -144,7 +144,7 @@ def campbell(
     >>> d = zhou_li_2012()
     >>> res = campbell(reduced_model(d.wheel, d.support), rpm(np.linspace(0, 6000, 601)))
     >>> res.labels
-    ('backward', 'torsional', 'forward', 'axial', 'backward', 'forward')
+    ('backward', 'forward', 'torsional', 'axial', 'backward', 'forward')
     """
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     if w.ndim != 1 or w.size < 2:

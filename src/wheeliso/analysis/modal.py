@@ -82,7 +82,8 @@ def damping_ratio(eigenvalues: ArrayLike) -> FloatArray:
     lam = np.asarray(eigenvalues, dtype=complex)
     mag = np.abs(lam)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 0.0)
+        out = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 0.0)
+    return out.astype(float)
 
 
 def _state_stack(system: SecondOrderSystem, speeds: FloatArray) -> FloatArray:
@@ -99,7 +100,7 @@ def _state_stack(system: SecondOrderSystem, speeds: FloatArray) -> FloatArray:
 
 def energy_factor(system: SecondOrderSystem) -> FloatArray:
     """Upper Cholesky factor ``U`` of ``M`` so that ``|U v|^2 = v^H M v``."""
-    return np.linalg.cholesky(system.M).T
+    return np.asarray(np.linalg.cholesky(system.M).T, dtype=float)
 
 
 def modes_stack(
@@ -124,7 +125,7 @@ def modes_stack(
     U = energy_factor(system)
     norms = np.linalg.norm(np.einsum("ij,sjk->sik", U, vec), axis=1)
     vec = vec / np.where(norms > 0, norms, 1.0)[:, None, :]
-    return lam, vec
+    return lam.astype(complex), vec.astype(complex)
 
 
 def classify(
@@ -172,7 +173,7 @@ def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
     >>> from wheeliso.models import reduced_model
     >>> d = zhou_li_2012()
     >>> res = modal(reduced_model(d.wheel, d.support), 0.0)
-    >>> [round(f, 2) for f in res.frequencies_hz]
+    >>> [round(float(f), 2) for f in res.frequencies_hz]
     [7.49, 7.49, 9.37, 13.94, 16.16, 16.16]
     """
     lam, vec = modes_stack(system, [speed])

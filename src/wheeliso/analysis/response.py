@@ -146,7 +146,7 @@ def harmonic_response(
         if progress is not None:
             progress(sl.stop - sl.start)
     o1 = om[:, None]
-    Y = X @ system.Cd.T + 1j * o1 * (X @ system.Cv.T) - o1**2 * (X @ system.Ca.T)
+    Y = (X @ system.Cd.T + 1j * o1 * (X @ system.Cv.T) - o1**2 * (X @ system.Ca.T)).astype(complex)
     return HarmonicResponse(
         speeds=w, frequencies=om, inputs=F, dofs=X, outputs=Y,
         input_names=system.inputs, output_names=system.outputs,

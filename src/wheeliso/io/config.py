@@ -21,7 +21,10 @@ from wheeliso.models.support import ElasticSupport
 from wheeliso.units import deg, g_cm, g_cm2, rpm
 from wheeliso.wheel import RigidBody, Wheel
 
-__all__ = ["SCHEMA_VERSION", "AnalysisSettings", "load_default", "load_design", "parse_design", "template_text"]
+__all__ = [
+    "SCHEMA_VERSION", "AnalysisSettings", "load_default", "load_design", "parse_design",
+    "template_text",
+]
 
 SCHEMA_VERSION = 1
 

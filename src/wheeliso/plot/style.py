@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 #: (colour, line style, legend label) per mode type.
-MODE_STYLE: dict[str, tuple[str, str, str]] = {
+MODE_STYLE: dict[str, tuple[str, str | tuple[int, tuple[int, int]], str]] = {
     "forward": ("tab:red", "-", "forward whirl"),
     "backward": ("tab:blue", "--", "backward whirl"),
     "radial": ("tab:gray", "-", "radial (no whirl sense)"),
@@ -13,7 +15,7 @@ MODE_STYLE: dict[str, tuple[str, str, str]] = {
 }
 
 
-def new_axes(ax, figsize=(7.0, 4.5)):  # type: ignore[no-untyped-def]
+def new_axes(ax: Any, figsize: tuple[float, float] = (7.0, 4.5)) -> Any:
     """Return ``ax`` or a fresh axes on a new figure (no pyplot state)."""
     if ax is not None:
         return ax

@@ -1,0 +1,114 @@
+"""The command line: outputs, the template, errors without tracebacks or partial output."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from wheeliso import zhou_li_2012
+from wheeliso.cli import main
+from wheeliso.io.config import load_design, template_text
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def default_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "out"
+    assert main(["analyze", "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_analyze_writes_every_output(default_run):
+    names = {p.name for p in default_run.iterdir()}
+    for stem in ("campbell", "transmission_static", "transmission_dynamic"):
+        assert {f"{stem}.png", f"{stem}.svg"} <= names
+    assert {"summary.md", "summary.json"} <= names
+    assert not [n for n in names if n.startswith(".")]
+
+
+def _walk(x):
+    if isinstance(x, dict):
+        for v in x.values():
+            yield from _walk(v)
+    elif isinstance(x, list):
+        for v in x:
+            yield from _walk(v)
+    else:
+        yield x
+
+
+def test_summary_json_holds_plain_numbers(default_run):
+    s = json.loads((default_run / "summary.json").read_text())
+    assert all(isinstance(v, (int, float, str, bool, type(None))) for v in _walk(s))
+    crit = [c for c in s["critical_speeds"]["with_gyroscopic"] if c["excited_by_imbalance"]]
+    assert [round(c["speed_rpm"], 1) for c in crit] == [644.1]  # closed form: 644.094 rpm
+    plain = [c["speed_rpm"] for c in s["critical_speeds"]["without_gyroscopic"]
+             if c["excited_by_imbalance"]]
+    assert plain == pytest.approx([449.0, 969.0], abs=1.0)  # paper section 3.3.3
+    verdicts = {c["key"]: c["verdict"] for c in s["criteria"]}
+    assert verdicts == {"first_six_below_limit": "pass", "seventh_above_max_speed": "n/a",
+                        "axial_rotation_above_limit": "pass",
+                        "no_critical_speed_in_range": "pass"}
+    peak = s["peak_transmission_in_speed_range"]["static"]["Fx_out_N"]
+    assert 3600 <= peak["at_speed_rpm"] <= 6000
+    assert all(k.endswith(("_N", "_N_m")) for k in s["peak_transmission_in_speed_range"]
+               ["static"])
+
+
+def test_summary_md_shows_the_paper_beside_ours(default_run):
+    md = (default_run / "summary.md").read_text()
+    row = next(line for line in md.splitlines() if "Table 3 mode 1" in line)
+    assert "8.74" in row and "7.49" in row  # paper's printed value beside ours
+    assert "4600" in md and "4984" in md
+
+
+def test_init_config_writes_the_example(tmp_path):
+    target = tmp_path / "design.toml"
+    assert main(["init-config", str(target)]) == 0
+    # examples/zhou_li_2012.toml is this template; regenerate it with
+    #   wheeliso init-config --force examples/zhou_li_2012.toml
+    assert target.read_text() == (ROOT / "examples" / "zhou_li_2012.toml").read_text()
+    assert target.read_text() == template_text()
+    design, _ = load_design(target)
+    assert design == zhou_li_2012()  # the file and the built-in design agree
+    assert main(["init-config", str(target)]) == 2  # no silent overwrite
+
+
+def test_bad_config_exits_2_without_traceback_or_output(tmp_path):
+    bad = tmp_path / "bad.toml"
+    text = template_text().replace("flywheel_mass_kg = 4.0", "flywheel_mass_kg = -4.0")
+    bad.write_text(text)
+    out = tmp_path / "out"
+    proc = subprocess.run(
+        [sys.executable, "-m", "wheeliso.cli", "analyze", str(bad), "--out", str(out)],
+        capture_output=True, text=True, check=False,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert re.search(r"flywheel mass \[kg\] must be finite and > 0, got -4\.0", proc.stderr)
+    assert not out.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".wheeliso-")]
+
+
+def test_missing_config_file(tmp_path, capsys):
+    assert main(["analyze", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "o")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_readme_quick_start_and_ci_run_the_same_test_command():
+    readme = (ROOT / "README.md").read_text()
+    ci = (ROOT / ".ci" / "run").read_text()
+    ci_cmd = [ln.strip() for ln in ci.splitlines() if "pytest" in ln]
+    assert len(ci_cmd) == 1
+    quick = readme.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```(?:bash|sh)?\n(.*?)```", quick, flags=re.S)
+    commands = [ln.strip() for b in blocks for ln in b.splitlines() if ln.strip()]
+    assert len(commands) == 2, commands
+    assert commands[1] == ci_cmd[0]
+    assert "wheeliso analyze" in commands[0]

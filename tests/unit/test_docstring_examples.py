@@ -1,0 +1,20 @@
+"""The runnable examples in the public docstrings give what they print."""
+
+from __future__ import annotations
+
+import doctest
+
+import pytest
+
+import wheeliso.analysis.campbell
+import wheeliso.analysis.modal
+import wheeliso.models.reduced
+import wheeliso.units
+
+
+@pytest.mark.parametrize("module", [wheeliso.analysis.campbell, wheeliso.analysis.modal,
+                                    wheeliso.models.reduced, wheeliso.units])
+def test_docstring_examples(module):
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0
+    assert result.failed == 0
