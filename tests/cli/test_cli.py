@@ -107,7 +107,7 @@ def test_readme_quick_start_and_ci_run_the_same_test_command():
     ci_cmd = [ln.strip() for ln in ci.splitlines() if "pytest" in ln]
     assert len(ci_cmd) == 1
     quick = readme.split("## Quick start", 1)[1].split("\n## ", 1)[0]
-    blocks = re.findall(r"```(?:bash|sh)?\n(.*?)```", quick, flags=re.S)
+    blocks = re.findall(r"```bash\n(.*?)```", quick, flags=re.S)
     commands = [ln.strip() for b in blocks for ln in b.splitlines() if ln.strip()]
     assert len(commands) == 2, commands
     assert commands[1] == ci_cmd[0]
