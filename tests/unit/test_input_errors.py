@@ -48,7 +48,7 @@ def test_mwa_cannot_reverse(paper_design):
 def test_unknown_key_is_an_error():
     data = _template()
     data["wheel"]["colour"] = "blue"
-    with pytest.raises(InputError, match=r"unknown key wheel\.'colour'"):
+    with pytest.raises(InputError, match=r"unknown key 'wheel\.colour'"):
         parse_design(data)
 
 

@@ -88,7 +88,7 @@ def check_criteria(
     f6 = float(f[:6].max()) if f.size >= 6 else float(f.max())
     out.append(Criterion(
         key="first_six_below_limit",
-        description=f"first six natural frequencies below the isolation limit ({rule6})",
+        description=f"first six frequencies below isolation limit ({rule6})",
         threshold=float(limit6), value=f6, margin=float(limit6) - f6, unit="Hz",
         verdict=_verdict(float(limit6) - f6),
         note="" if lo > 0 else "the working range reaches 0 rpm: no passive isolation "
@@ -100,14 +100,14 @@ def check_criteria(
         f7 = float(f[6])
         out.append(Criterion(
             key="seventh_above_max_speed",
-            description="seventh natural frequency above the highest excitation R2/60",
+            description="seventh frequency above highest excitation R2/60",
             threshold=float(limit7), value=f7, margin=f7 - float(limit7), unit="Hz",
             verdict=_verdict(f7 - float(limit7)),
         ))
     else:
         out.append(Criterion(
             key="seventh_above_max_speed",
-            description="seventh natural frequency above the highest excitation R2/60",
+            description="seventh frequency above highest excitation R2/60",
             threshold=float(limit7), value=None, margin=None, unit="Hz", verdict="n/a",
             note=f"the model has only {f.size} modes; use the FE platform model",
         ))
@@ -119,13 +119,13 @@ def check_criteria(
         fa = float(min(torsional))
         out.append(Criterion(
             key="axial_rotation_above_limit",
-            description="axial rotation frequency above the attitude-control limit",
+            description="axial rotation frequency above attitude-control limit",
             threshold=amin, value=fa, margin=fa - amin, unit="Hz", verdict=_verdict(fa - amin),
         ))
     else:
         out.append(Criterion(
             key="axial_rotation_above_limit",
-            description="axial rotation frequency above the attitude-control limit",
+            description="axial rotation frequency above attitude-control limit",
             threshold=amin, value=None, margin=None, unit="Hz", verdict="n/a",
             note="no torsional mode identified",
         ))
@@ -145,7 +145,7 @@ def check_criteria(
         value, margin = None, None
     out.append(Criterion(
         key="no_critical_speed_in_range",
-        description=f"no imbalance-excited critical speed in |Omega| = [{lo:g}, {hi:g}] rpm",
+        description=f"no imbalance-excited critical speed at speeds {lo:g} to {hi:g} rpm",
         threshold=(lo, hi), value=value, margin=margin, unit="rpm",
         verdict="pass" if not inside else "fail",
         note="value: nearest critical speed; margin: its distance to the range"

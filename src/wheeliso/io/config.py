@@ -93,7 +93,7 @@ def _check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
             close = difflib.get_close_matches(key, sorted(allowed), n=1, cutoff=0.5)
             hint = f"; did you mean {close[0]!r}? (units are part of the key)" if close else ""
             raise InputError(
-                f"unknown key {where}{key!r}{hint}; allowed keys: {', '.join(sorted(allowed))}"
+                f"unknown key '{where}{key}'{hint}; allowed keys: {', '.join(sorted(allowed))}"
             )
 
 

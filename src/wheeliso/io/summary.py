@@ -184,13 +184,15 @@ def summary_markdown(summary: dict[str, Any]) -> str:
     lines += ["", "## Peak transmitted force and moment at O", ""]
     for key, title in (("peak_transmission_in_speed_range", "inside the working speed range"),
                        ("peak_transmission_over_sweep", "over the whole sweep")):
-        lines += [f"**{title}**", "", "| imbalance | output | amplitude | at [rpm] |",
-                  "|---|---|---|---|"]
+        names = [f"{n}_{u}" for n, u in _PEAK_OUTPUTS]
+        lines += [f"**{title}** (amplitude @ speed)", "",
+                  "| imbalance | " + " | ".join(n.replace("_N_m", " [N m]").replace("_N", " [N]")
+                                               for n in names) + " |",
+                  "|---" * (len(names) + 1) + "|"]
         for case, row in s[key].items():
-            for name, val in row.items():
-                label, _, unit = name.partition("_out_")
-                lines.append(f"| {case} | {label}_out | {_fmt(val['amplitude'])} "
-                             f"{unit.replace('_', ' ')} | {_fmt(val['at_speed_rpm'], '.0f')} |")
+            cells = [f"{_fmt(row[n]['amplitude'])} @ {_fmt(row[n]['at_speed_rpm'], '.0f')} rpm"
+                     if n in row and row[n]["amplitude"] else "0" for n in names]
+            lines.append(f"| {case} | " + " | ".join(cells) + " |")
         lines.append("")
     if "paper_comparison" in s:
         lines += ["## Beside the paper (Zhou & Li 2012)", "",
