@@ -1,0 +1,137 @@
+"""Global assembly, rigid links and clamps by constraint transformation.
+
+The constrained coordinates ``q`` relate to all nodal dofs ``u`` by ``u = T q``: clamped
+nodes contribute nothing, a slave node of a rigid body follows its master by the
+small-rotation rigid-body kinematics ``u_s = u_m + theta_m x (x_s - x_m)``,
+``theta_s = theta_m``, and every other node keeps its six dofs. Then
+``K_q = T^T K T``, ``M_q = T^T M T`` and nodal loads map as ``f_q = T^T f``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from wheeliso.errors import InputError
+from wheeliso.fe.beam import global_matrices, local_mass, local_stiffness, rotation_matrices
+from wheeliso.fe.mesh import DOF_NAMES, FrameMesh
+
+FloatArray = NDArray[np.float64]
+
+__all__ = [
+    "element_matrices",
+    "assemble",
+    "ConstrainedFrame",
+    "constrain",
+    "check_constrained",
+]
+
+
+def element_matrices(mesh: FrameMesh) -> tuple[FloatArray, FloatArray]:
+    """Global-axis element stiffness and mass matrices, each of shape ``(ne, 12, 12)``."""
+    a = mesh.nodes[mesh.elements[:, 0]]
+    b = mesh.nodes[mesh.elements[:, 1]]
+    L, R = rotation_matrices(a, b, mesh.reference)
+    ke = global_matrices(local_stiffness(mesh.props, L), R)
+    me = global_matrices(local_mass(mesh.props, L), R)
+    return ke, me
+
+
+def assemble(mesh: FrameMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Unconstrained global stiffness ``K`` and consistent mass ``M`` (sparse, 6 nn square)."""
+    ke, me = element_matrices(mesh)
+    dofs = (6 * mesh.elements[:, :, None] + np.arange(6)[None, None, :]).reshape(-1, 12)
+    rows = np.repeat(dofs, 12, axis=1).ravel()
+    cols = np.tile(dofs, (1, 12)).ravel()
+    n = 6 * mesh.n_nodes
+    K = sp.coo_matrix((ke.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+    M = sp.coo_matrix((me.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+    # Exact symmetry (the einsum rotation leaves round-off of order 1e-16 relative).
+    return (K + K.T) * 0.5, (M + M.T) * 0.5
+
+
+def _skew(r: FloatArray) -> FloatArray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+@dataclass(frozen=True, eq=False)
+class ConstrainedFrame:
+    """Constraint transformation of a mesh.
+
+    Attributes
+    ----------
+    T : scipy.sparse.csr_matrix, shape (6 nn, nq)
+        ``u = T q``.
+    dofs : tuple of str
+        Names of the constrained coordinates ``q`` (``"n1_ux"`` ...).
+    free_nodes : ndarray of int
+        Nodes that keep their own six dofs, in the order of ``q``.
+    clamped_dofs : ndarray of int
+        Indices into ``u`` of the clamped dofs (for reactions).
+    """
+
+    T: sp.csr_matrix
+    dofs: tuple[str, ...]
+    free_nodes: NDArray[np.int64]
+    clamped_dofs: NDArray[np.int64]
+
+    def node_slice(self, node: int) -> slice:
+        """Slice of ``q`` holding the six dofs of free node ``node``."""
+        pos = int(np.flatnonzero(self.free_nodes == node)[0]) if np.any(
+            self.free_nodes == node) else -1
+        if pos < 0:
+            raise InputError(f"node index {node} is not a free node (clamped or a slave)")
+        return slice(6 * pos, 6 * pos + 6)
+
+
+def constrain(mesh: FrameMesh) -> ConstrainedFrame:
+    """Build the transformation ``u = T q`` for the mesh's rigid links and clamps."""
+    nn = mesh.n_nodes
+    slave_of = {s: m for m, ss in mesh.rigid.items() for s in ss}
+    clamped = set(mesh.clamped)
+    free = np.array([i for i in range(nn) if i not in slave_of and i not in clamped],
+                    dtype=np.int64)
+    col_of = {int(node): 6 * k for k, node in enumerate(free)}
+    rows: list[int] = []
+    cols: list[int] = []
+    vals: list[float] = []
+    for node in range(nn):
+        if node in clamped:
+            continue
+        if node in slave_of:
+            m = slave_of[node]
+            c = col_of[m]
+            block = np.eye(6)
+            # u_s = u_m + theta_m x r = u_m - [r]x theta_m
+            block[:3, 3:] = -_skew(mesh.nodes[node] - mesh.nodes[m])
+        else:
+            c = col_of[node]
+            block = np.eye(6)
+        ii, jj = np.nonzero(block)
+        rows.extend((6 * node + ii).tolist())
+        cols.extend((c + jj).tolist())
+        vals.extend(block[ii, jj].tolist())
+    T = sp.coo_matrix((vals, (rows, cols)), shape=(6 * nn, 6 * free.size)).tocsr()
+    labels = tuple(f"n{mesh.node_ids[i]}_{d}" for i in free for d in DOF_NAMES)
+    cdofs = np.array(sorted(6 * c + k for c in clamped for k in range(6)), dtype=np.int64)
+    return ConstrainedFrame(T=T, dofs=labels, free_nodes=free, clamped_dofs=cdofs)
+
+
+def check_constrained(K: FloatArray, dofs: tuple[str, ...]) -> None:
+    """Raise :class:`InputError` if the constrained stiffness is not positive definite.
+
+    A failed Cholesky factorisation means a mechanism: the structure (or part of it) is
+    not held by the clamps, so statics and the effective stiffness are undefined.
+    """
+    w, v = np.linalg.eigh(K)
+    if w.size == 0 or w[0] <= 1e-12 * max(abs(w[-1]), 1e-300):
+        worst = dofs[int(np.argmax(np.abs(v[:, 0])))] if len(dofs) else "?"
+        smallest = w[0] if w.size else float("nan")
+        raise InputError(
+            "structure is not fully constrained (stiffness matrix singular, smallest "
+            f"eigenvalue {smallest:.3g}); a mechanism involves dof {worst!r}; clamp the "
+            "base nodes and link every free part"
+        )

@@ -1,0 +1,132 @@
+"""Immutable frame meshes: nodes, beam elements, rigid links and clamps."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.errors import InputError
+from wheeliso.fe.beam import ElementProperties
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+__all__ = ["FrameMesh", "DOF_NAMES"]
+
+#: Nodal dof names, in the order of the 6 dofs of every node.
+DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
+
+
+@dataclass(frozen=True, eq=False)
+class FrameMesh:
+    """A 3-D frame: nodes, 2-node beam elements, rigid links and clamped nodes.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (nn, 3)
+        Node coordinates in the global frame [m].
+    elements : ndarray of int, shape (ne, 2)
+        Node indices (0-based) of each beam element.
+    reference : ndarray, shape (ne, 3)
+        Reference vector of each element (the section's width direction, see
+        :func:`wheeliso.fe.beam.rotation_matrices`).
+    props : ElementProperties
+        Rigidities and mass per length of each element.
+    rigid : mapping int -> tuple of int
+        Rigid bodies: ``{master: (slave, ...)}``; every slave node moves with its master.
+    clamped : tuple of int
+        Nodes whose six dofs are fixed (the base).
+    node_ids : tuple of int
+        Labels of the nodes (1-based, as in Zhou & Li 2012 Fig. 3 for the platform).
+    tags : dict
+        Free per-element labels (e.g. ``{"beam": array, "segment": array}``) for drawing.
+    """
+
+    nodes: FloatArray
+    elements: IntArray
+    reference: FloatArray
+    props: ElementProperties
+    rigid: Mapping[int, tuple[int, ...]] = field(default_factory=dict)
+    clamped: tuple[int, ...] = ()
+    node_ids: tuple[int, ...] = ()
+    tags: Mapping[str, NDArray[np.int64]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        nodes = np.asarray(self.nodes, dtype=float)
+        if nodes.ndim != 2 or nodes.shape[1] != 3:
+            raise InputError(f"nodes must have shape (nn, 3), got {nodes.shape}")
+        elements = np.asarray(self.elements, dtype=np.int64).reshape(-1, 2)
+        nn = nodes.shape[0]
+        if elements.size and (elements.min() < 0 or elements.max() >= nn):
+            raise InputError(f"elements must refer to nodes 0..{nn - 1}")
+        ref = np.asarray(self.reference, dtype=float).reshape(-1, 3)
+        if ref.shape[0] != elements.shape[0] or self.props.n_elements != elements.shape[0]:
+            raise InputError("reference and props must have one row per element")
+        slaves = [s for ss in self.rigid.values() for s in ss]
+        if len(set(slaves)) != len(slaves) or set(slaves) & set(self.rigid):
+            raise InputError("a node may be the slave of one rigid body only, not a master")
+        if set(slaves) & set(self.clamped) or set(self.rigid) & set(self.clamped):
+            raise InputError("rigidly linked nodes cannot also be clamped")
+        ids = tuple(int(i) for i in self.node_ids) or tuple(range(1, nn + 1))
+        if len(ids) != nn:
+            raise InputError(f"node_ids must hold {nn} labels, got {len(ids)}")
+        object.__setattr__(self, "nodes", nodes)
+        object.__setattr__(self, "elements", elements)
+        object.__setattr__(self, "reference", ref)
+        object.__setattr__(self, "rigid", {int(k): tuple(map(int, v)) for k, v in
+                                           self.rigid.items()})
+        object.__setattr__(self, "clamped", tuple(int(c) for c in self.clamped))
+        object.__setattr__(self, "node_ids", ids)
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes."""
+        return int(self.nodes.shape[0])
+
+    @property
+    def n_elements(self) -> int:
+        """Number of beam elements."""
+        return int(self.elements.shape[0])
+
+    def dof_labels(self) -> tuple[str, ...]:
+        """Names of all ``6 nn`` nodal dofs: ``"n7_uz"`` (node label, then dof)."""
+        return tuple(f"n{i}_{d}" for i in self.node_ids for d in DOF_NAMES)
+
+    def lengths(self) -> FloatArray:
+        """Element lengths [m]."""
+        d = self.nodes[self.elements[:, 1]] - self.nodes[self.elements[:, 0]]
+        return np.asarray(np.linalg.norm(d, axis=1))
+
+    def total_beam_mass(self) -> float:
+        """Mass of all beam elements ``sum rho A L`` [kg]."""
+        return float(np.sum(self.props.rhoA * self.lengths()))
+
+    # ------------------------------------------------------------------ builders
+    def rotated(self, rotation: ArrayLike, *, about: ArrayLike = (0.0, 0.0, 0.0)) -> FrameMesh:
+        """A copy rotated rigidly by the 3x3 matrix ``rotation`` about the point ``about``."""
+        R = np.asarray(rotation, dtype=float)
+        if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-12):
+            raise InputError("rotation must be a 3x3 orthogonal matrix")
+        c = np.asarray(about, dtype=float)
+        return replace(self, nodes=(self.nodes - c) @ R.T + c, reference=self.reference @ R.T)
+
+    def with_constraints(
+        self,
+        *,
+        rigid: Mapping[int, Sequence[int]] | None = None,
+        clamped: Sequence[int] | None = None,
+    ) -> FrameMesh:
+        """A copy with the rigid links and/or the clamped nodes replaced."""
+        return replace(
+            self,
+            rigid=self.rigid if rigid is None else {k: tuple(v) for k, v in rigid.items()},
+            clamped=self.clamped if clamped is None else tuple(clamped),
+        )
+
+    def translated(self, offset: ArrayLike) -> FrameMesh:
+        """A copy translated by ``offset`` [m]."""
+        return replace(self, nodes=self.nodes + np.asarray(offset, dtype=float))
