@@ -1,0 +1,198 @@
+"""Wheel on the folded-beam platform: the finite element :class:`SecondOrderSystem`.
+
+Zhou & Li (2012) Eqs. (24)-(25) without the piezo terms::
+
+    M d'' + (Cs + Omega G1) d' + K d = Ds Fs(t),   Cs = aa M + bb K   (Rayleigh)
+
+Node 1 (mesh index 0) is the wheel CoM, ``h_AF`` above A on the axis; the rigid wheel
+(mass, three inertias) sits on it and the plate-edge nodes are rigid slaves of it (the
+paper's rigid links A-D). The base nodes are clamped; the outputs are the force and moment
+transmitted to the base, resolved at O (``h_AO`` below A), from the base-node reactions
+as ``r x F`` (Eq. 8), including the inertial and damping parts of the reactions.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.errors import InputError, check_finite, check_positive
+from wheeliso.fe.assembly import assemble, check_constrained, constrain
+from wheeliso.fe.platform import FoldedBeamPlatform
+from wheeliso.models.system import SecondOrderSystem
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["WheelLike", "wheel_on_platform", "INPUTS", "OUTPUTS"]
+
+#: Inputs: forces [N] and torques [N m] on the wheel CoM (node 1), global axes.
+INPUTS = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
+#: Outputs: force [N] and moment [N m] transmitted to the base, about O.
+OUTPUTS = ("Fx_out", "Fy_out", "Fz_out", "Mx_out", "My_out", "Mz_out")
+
+
+class WheelLike(Protocol):
+    """What :func:`wheel_on_platform` needs of a wheel (duck-typed)."""
+
+    @property
+    def mass(self) -> float: ...  # total mass (flywheel + base) [kg]
+
+    @property
+    def inertia(self) -> ArrayLike: ...  # (Ix, Iy, Iz) of the assembly about its CoM
+
+    @property
+    def spin_inertia(self) -> float: ...  # Ifz of the spinning flywheel [kg m^2]
+
+
+def _skew(r: FloatArray) -> FloatArray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def _wheel_properties(wheel: WheelLike) -> tuple[float, FloatArray, float]:
+    try:
+        mass, inertia, ifz = wheel.mass, wheel.inertia, wheel.spin_inertia
+    except AttributeError as exc:
+        raise InputError(
+            f"wheel must have attributes mass, inertia (3,) and spin_inertia: {exc}"
+        ) from None
+    m = check_positive("wheel mass [kg]", mass)
+    inertia_arr = np.asarray(inertia, dtype=float).reshape(-1)
+    if inertia_arr.shape != (3,):
+        raise InputError(f"wheel inertia must hold 3 values (Ix, Iy, Iz), got {inertia!r}")
+    for ax, v in zip("xyz", inertia_arr, strict=True):
+        check_positive(f"wheel inertia I{ax} [kg m^2]", v)
+    return m, inertia_arr, check_positive("wheel spin_inertia [kg m^2]", ifz, allow_zero=True)
+
+
+def _base_resultant_map(nodes: FloatArray, clamped: tuple[int, ...], h_AO: float) -> FloatArray:
+    """6 x (6 nb) map from base-node forces/moments to the resultant about O (Eq. 8)."""
+    origin = np.array([0.0, 0.0, -h_AO])  # O
+    P = np.zeros((6, 6 * len(clamped)))
+    for j, node in enumerate(sorted(clamped)):
+        c = 6 * j
+        P[0:3, c:c + 3] = np.eye(3)
+        P[3:6, c:c + 3] = _skew(nodes[node] - origin)  # r x F
+        P[3:6, c + 3:c + 6] = np.eye(3)
+    return P
+
+
+def wheel_on_platform(
+    platform: FoldedBeamPlatform,
+    wheel: WheelLike,
+    *,
+    h_AF: float = 0.02,
+    h_AO: float = 0.055,
+    rayleigh: tuple[float, float] = (1e-4, 1e-4),
+    include_beam_mass: bool = True,
+    name: str | None = None,
+) -> SecondOrderSystem:
+    """Finite element model of a rigid wheel on the folded-beam platform.
+
+    Parameters
+    ----------
+    platform : FoldedBeamPlatform
+        The platform (geometry, section, material, layout, mesh density).
+    wheel : WheelLike
+        ``mass`` [kg], ``inertia`` (Ix, Iy, Iz about the CoM) [kg m^2], ``spin_inertia``
+        (Ifz of the flywheel) [kg m^2]; the wheel spins about +z.
+    h_AF : float
+        Height of the wheel CoM (node 1) above A [m] (paper 0.02).
+    h_AO : float
+        Height of A above O, the centre of the mounting plane [m] (paper 0.055).
+    rayleigh : (aa, bb)
+        Rayleigh damping ``C = aa M + bb K`` [1/s, s] (paper 1e-4, 1e-4, section 4.3).
+    include_beam_mass : bool
+        With ``False`` the beams are massless; the internal dofs are then condensed
+        statically (exactly) onto node 1's six dofs, giving the FE counterpart of the
+        effective-stiffness model.
+
+    Returns
+    -------
+    SecondOrderSystem
+        dofs ``"n<label>_<ux|uy|uz|rx|ry|rz>"`` (node 1 first: ``rotor_dofs`` = 0..5);
+        inputs :data:`INPUTS`; outputs :data:`OUTPUTS` (``y = Cd q + Cv q' + Ca q''``);
+        ``G1[alpha, beta] = +Ifz``, ``G1[beta, alpha] = -Ifz`` at node 1.
+        ``meta``: ``"nodes"`` (nn, 3) [m], ``"elements"`` (ne, 2) 0-based node indices,
+        ``"node_ids"``, ``"element_tags"``, ``"expansion"`` (6 nn, n): all nodal dofs
+        ``u = expansion @ q`` (zero at the clamps), ``"h_AF"``, ``"h_AO"``, ``"platform"``.
+
+    Notes
+    -----
+    Static check of the sign convention: a force ``+Fx`` at the CoM gives
+    ``Fx_out = +Fx`` and ``My_out = +(h_AF + h_AO) Fx``.
+    """
+    h_AF = check_finite("h_AF [m]", h_AF)
+    h_AO = check_positive("h_AO [m]", h_AO)
+    aa = check_positive("rayleigh aa [1/s]", rayleigh[0], allow_zero=True)
+    bb = check_positive("rayleigh bb [s]", rayleigh[1], allow_zero=True)
+    mass, inertia, ifz = _wheel_properties(wheel)
+    z_low = float(platform.corner_points()[..., 2].min())
+    if z_low <= -h_AO:
+        raise InputError(
+            f"h_AO [m] = {h_AO:g} puts the base plane at or above the lowest point of the "
+            f"folds (z = {z_low:g} m below A); h_AO must exceed {-z_low:g}"
+        )
+
+    mesh = platform.mesh(master_height=h_AF)
+    K, M = assemble(mesh)
+    if not include_beam_mass:
+        M = M * 0.0
+    cf = constrain(mesh)
+    T = cf.T
+    Kq = (T.T @ K @ T).toarray()
+    Mq = (T.T @ M @ T).toarray()
+    Kq, Mq = 0.5 * (Kq + Kq.T), 0.5 * (Mq + Mq.T)
+    check_constrained(Kq, cf.dofs)
+    n = Kq.shape[0]
+    rotor = cf.node_slice(0)
+    Mq[rotor, rotor] += np.diag([mass, mass, mass, *inertia])
+    G1 = np.zeros((n, n))
+    G1[rotor.start + 3, rotor.start + 4] = ifz  # Zhou & Li (2012) Eq. (7): G[3,4] = Omega Ifz
+    G1[rotor.start + 4, rotor.start + 3] = -ifz
+    B = np.zeros((n, 6))
+    B[rotor, :] = np.eye(6)
+
+    # Reactions of the clamps on the structure: r_b = K_bq q + C_bq q' + M_bq q'';
+    # the base receives -r_b, resolved about O.
+    Kb = (K[cf.clamped_dofs, :] @ T).toarray()
+    Mb = (M[cf.clamped_dofs, :] @ T).toarray()
+    P = _base_resultant_map(mesh.nodes, mesh.clamped, h_AO)
+    Cd, Ca = -P @ Kb, -P @ Mb
+    Cv = aa * Ca + bb * Cd
+
+    expansion = T.toarray()
+    dofs = cf.dofs
+    if not include_beam_mass:
+        # Exact static condensation of the massless dofs onto node 1.
+        keep = np.arange(rotor.start, rotor.stop)
+        drop = np.setdiff1d(np.arange(n), keep)
+        R = np.zeros((n, 6))
+        R[keep, :] = np.eye(6)
+        R[drop, :] = -np.linalg.solve(Kq[np.ix_(drop, drop)], Kq[np.ix_(drop, keep)])
+        Kq, Mq, G1, B = R.T @ Kq @ R, R.T @ Mq @ R, R.T @ G1 @ R, R.T @ B
+        Kq = 0.5 * (Kq + Kq.T)
+        Cd, Ca, expansion = Cd @ R, Ca @ R, expansion @ R
+        Cv = aa * Ca + bb * Cd
+        dofs = tuple(dofs[i] for i in keep)
+        rotor = slice(0, 6)
+
+    C = aa * Mq + bb * Kq
+    meta: dict[str, object] = {
+        "nodes": mesh.nodes.copy(),
+        "elements": mesh.elements.copy(),
+        "node_ids": mesh.node_ids,
+        "element_tags": dict(mesh.tags),
+        "expansion": expansion,
+        "h_AF": h_AF,
+        "h_AO": h_AO,
+        "platform": platform,
+        "include_beam_mass": include_beam_mass,
+    }
+    return SecondOrderSystem.build(
+        M=Mq, C=C, K=Kq, G1=G1, dofs=dofs, B=B, inputs=INPUTS, Cd=Cd, Cv=Cv, Ca=Ca,
+        outputs=OUTPUTS, rotor_dofs=list(range(rotor.start, rotor.stop)),
+        name=name or f"wheel on folded-beam platform (FE, layout {platform.layout!r})",
+        meta=meta,
+    )
