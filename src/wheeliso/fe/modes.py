@@ -1,0 +1,82 @@
+"""Mode shapes at every node, for drawing in 3-D (compute only; no plotting here)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from wheeliso.errors import InputError
+from wheeliso.models.system import SecondOrderSystem
+
+__all__ = ["NodalModes", "nodal_mode_shapes"]
+
+
+@dataclass(frozen=True, eq=False)
+class NodalModes:
+    """Modes of a FE system expanded to all nodes.
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray, shape (n_modes,)
+        Damped natural frequencies ``Im(lambda)/2 pi`` (undamped ``omega/2 pi`` at rest).
+    eigenvalues : ndarray of complex, shape (n_modes,)
+        ``lambda`` [rad/s] (purely imaginary for the undamped case).
+    shapes : ndarray, shape (n_modes, nn, 6)
+        Nodal displacements ``ux, uy, uz, rx, ry, rz`` of each mode (complex if rotating),
+        normalised to a largest translation of 1; clamped nodes are zero.
+    nodes : ndarray, shape (nn, 3)
+        Undeformed node coordinates [m].
+    elements : ndarray of int, shape (ne, 2)
+        Element connectivity (0-based node indices).
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    eigenvalues: NDArray[np.complex128]
+    shapes: NDArray[np.complex128]
+    nodes: NDArray[np.float64]
+    elements: NDArray[np.int64]
+
+
+def nodal_mode_shapes(
+    system: SecondOrderSystem, *, n_modes: int = 7, speed: float = 0.0, damped: bool = False
+) -> NodalModes:
+    """The ``n_modes`` lowest modes of a FE system at spin ``speed`` [rad/s], at all nodes.
+
+    Works for :func:`wheeliso.fe.model.wheel_on_platform` systems and their
+    :func:`wheeliso.models.reduction.modal_reduction` (needs ``meta["expansion"]``,
+    ``meta["nodes"]``, ``meta["elements"]``). With ``speed == 0`` and ``damped=False``
+    the real undamped modes are returned; otherwise the complex modes of
+    ``M q'' + (C + Omega G1) q' + K q = 0`` (``C`` included only if ``damped``).
+    """
+    for key in ("expansion", "nodes", "elements"):
+        if key not in system.meta:
+            raise InputError(f"system.meta has no {key!r}: not a finite element system")
+    X = np.asarray(system.meta["expansion"])
+    nodes = np.asarray(system.meta["nodes"], dtype=float)
+    n = system.n_dofs
+    if not 1 <= n_modes <= n:
+        raise InputError(f"n_modes must be in [1, {n}], got {n_modes!r}")
+    if speed == 0.0 and not damped:
+        w2, phi = sla.eigh(system.K, system.M, subset_by_index=(0, n_modes - 1))
+        lam = 1j * np.sqrt(np.abs(w2))
+        vecs = phi.astype(complex)
+    else:
+        D = speed * system.G1 + (system.C if damped else 0.0 * system.C)
+        A = np.block([[np.zeros((n, n)), np.eye(n)],
+                      [-np.linalg.solve(system.M, system.K), -np.linalg.solve(system.M, D)]])
+        lam_all, v_all = np.linalg.eig(A)
+        pos = np.flatnonzero(lam_all.imag > 1e-9)
+        order = pos[np.argsort(lam_all.imag[pos])][:n_modes]
+        lam, vecs = lam_all[order], v_all[:n, order]
+    u = (X @ vecs).T.reshape(len(lam), nodes.shape[0], 6)
+    for i in range(len(lam)):
+        tr = u[i, :, :3]
+        j = np.unravel_index(np.argmax(np.abs(tr)), tr.shape)
+        u[i] /= tr[j] if abs(tr[j]) > 0 else 1.0
+    return NodalModes(
+        frequencies_hz=lam.imag / (2 * np.pi), eigenvalues=lam, shapes=u, nodes=nodes,
+        elements=np.asarray(system.meta["elements"], dtype=np.int64),
+    )

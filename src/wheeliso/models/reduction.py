@@ -1,0 +1,193 @@
+"""Modal reduction of a :class:`SecondOrderSystem` and the choice of its size.
+
+The basis is the ``n_modes`` lowest undamped, non-rotating modes, mass-normalised
+(``Phi^T M Phi = I``); every matrix and map is projected (``q = Phi eta``). Gyroscopic
+coupling and damping are carried in the projected ``G1`` and ``C``, so the reduced model's
+complex (gyroscopic) eigenvalues converge to the full model's as modes are added; use
+:func:`modal_convergence` / :func:`choose_n_modes` to pick the size for a stated tolerance.
+A 1000-speed Campbell diagram of the FE platform runs on such a basis in well under 1 s.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse.linalg as spla
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.errors import InputError
+from wheeliso.models.system import SecondOrderSystem
+
+FloatArray = NDArray[np.float64]
+
+__all__ = [
+    "modal_reduction",
+    "damped_frequencies",
+    "ModalConvergence",
+    "modal_convergence",
+    "choose_n_modes",
+]
+
+
+def _undamped_modes(system: SecondOrderSystem) -> tuple[FloatArray, FloatArray]:
+    try:
+        w2, phi = sla.eigh(system.K, system.M)
+    except np.linalg.LinAlgError:
+        raise InputError(
+            f"{system.name}: M must be positive definite for a modal basis (massless "
+            "dofs? condense them first)"
+        ) from None
+    return w2, phi
+
+
+def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSystem:
+    """Project ``system`` onto its ``n_modes`` lowest undamped modes at rest.
+
+    Parameters
+    ----------
+    system : SecondOrderSystem
+        Full model; ``M`` positive definite.
+    n_modes : int
+        Number of retained modes, ``1 <= n_modes <= n_dofs``.
+
+    Returns
+    -------
+    SecondOrderSystem
+        dofs ``"q1" .. "qN"``; ``M = I``, ``K = diag(omega^2)``, ``C``, ``G1``, ``B``,
+        ``Cd``, ``Cv``, ``Ca`` and ``rotor_map`` projected. ``meta`` keeps the parent's
+        entries plus ``"basis"`` (n, N) mass-normalised ``Phi``, ``"parent_dofs"``,
+        ``"modal_frequencies_hz"`` and, if the parent had one, ``"expansion"`` updated to
+        ``expansion @ Phi`` (nodal displacements from modal coordinates).
+    """
+    n = system.n_dofs
+    if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or not (
+        1 <= n_modes <= n
+    ):
+        raise InputError(f"n_modes must be an integer in [1, {n}], got {n_modes!r}")
+    w2, phi_all = _undamped_modes(system)
+    phi = phi_all[:, : int(n_modes)]
+    K = phi.T @ system.K @ phi
+    G1 = phi.T @ system.G1 @ phi
+    rmap = None if system.rotor_map is None else system.rotor_map @ phi
+    meta = dict(system.meta)
+    meta.update(
+        basis=phi,
+        parent_dofs=system.dofs,
+        modal_frequencies_hz=np.sqrt(np.abs(w2[: int(n_modes)])) / (2 * np.pi),
+    )
+    if "expansion" in system.meta:
+        meta["expansion"] = np.asarray(system.meta["expansion"]) @ phi
+    return SecondOrderSystem.build(
+        M=np.eye(int(n_modes)),
+        K=0.5 * (K + K.T),
+        C=phi.T @ system.C @ phi,
+        G1=0.5 * (G1 - G1.T),
+        dofs=[f"q{i + 1}" for i in range(int(n_modes))],
+        B=phi.T @ system.B,
+        inputs=system.inputs,
+        Cd=system.Cd @ phi,
+        Cv=system.Cv @ phi,
+        Ca=system.Ca @ phi,
+        outputs=system.outputs,
+        rotor_map=rmap,
+        name=f"{system.name} [{int(n_modes)} modes]",
+        meta=meta,
+    )
+
+
+def damped_frequencies(system: SecondOrderSystem, speed: float, n: int) -> FloatArray:
+    """The ``n`` lowest damped natural frequencies ``Im(lambda) / 2 pi`` [Hz] at ``speed``.
+
+    Complex eigenvalues of ``M q'' + (C + Omega G1) q' + K q = 0`` (first-order form);
+    only eigenvalues with positive imaginary part count. Large systems use shift-invert
+    about 0 (ARPACK); small ones a dense solver.
+    """
+    k = system.n_dofs
+    Minv = np.linalg.inv(system.M) if k <= 60 else None
+    if Minv is not None:
+        A = np.block([[np.zeros((k, k)), np.eye(k)],
+                      [-Minv @ system.K, -Minv @ (system.C + speed * system.G1)]])
+        lam = np.linalg.eigvals(A)
+    else:
+        A = np.block([[np.zeros((k, k)), np.eye(k)],
+                      [-np.linalg.solve(system.M, system.K),
+                       -np.linalg.solve(system.M, system.C + speed * system.G1)]])
+        n_ev = min(2 * k - 2, 2 * n + 8)
+        lam = spla.eigs(A, k=n_ev, sigma=0.0, which="LM", return_eigenvectors=False)
+    f = np.sort(lam.imag[lam.imag > 1e-9]) / (2 * np.pi)
+    if f.size < n:
+        raise InputError(f"{system.name}: only {f.size} oscillatory modes, {n} requested")
+    return np.asarray(f[:n])
+
+
+@dataclass(frozen=True, eq=False)
+class ModalConvergence:
+    """Relative error of reduced-model frequencies against the full model.
+
+    Attributes
+    ----------
+    n_modes : tuple of int
+        Basis sizes tried.
+    speeds : ndarray
+        Spin speeds [rad/s].
+    reference_hz : ndarray, shape (len(speeds), n_compare)
+        Full-model damped frequencies [Hz].
+    errors : ndarray, shape (len(n_modes), len(speeds))
+        Largest relative error over the ``n_compare`` lowest frequencies.
+    """
+
+    n_modes: tuple[int, ...]
+    speeds: FloatArray
+    reference_hz: FloatArray
+    errors: FloatArray
+
+    def max_error(self) -> FloatArray:
+        """Worst relative error over the speeds, one per basis size."""
+        return np.asarray(self.errors.max(axis=1))
+
+
+def modal_convergence(
+    system: SecondOrderSystem,
+    n_modes: Sequence[int],
+    speeds: ArrayLike,
+    *,
+    n_compare: int = 6,
+) -> ModalConvergence:
+    """Errors of :func:`modal_reduction` frequencies vs the full gyroscopic solution."""
+    sp = np.atleast_1d(np.asarray(speeds, dtype=float))
+    ref = np.array([damped_frequencies(system, s, n_compare) for s in sp])
+    err = np.empty((len(n_modes), sp.size))
+    for i, nm in enumerate(n_modes):
+        red = modal_reduction(system, int(nm))
+        for j, s in enumerate(sp):
+            f = damped_frequencies(red, s, n_compare)
+            err[i, j] = np.max(np.abs(f - ref[j]) / ref[j])
+    return ModalConvergence(tuple(int(m) for m in n_modes), sp, ref, err)
+
+
+def choose_n_modes(
+    system: SecondOrderSystem,
+    *,
+    tol: float,
+    speeds: ArrayLike,
+    n_compare: int = 6,
+    candidates: Sequence[int] = (6, 8, 10, 12, 16, 20, 30, 40),
+) -> int:
+    """Smallest basis size in ``candidates`` whose frequency error is ``<= tol`` at all
+    ``speeds`` (relative, over the ``n_compare`` lowest damped frequencies)."""
+    if not tol > 0:
+        raise InputError(f"tol must be > 0, got {tol!r}")
+    usable = [c for c in candidates if n_compare <= c <= system.n_dofs]
+    if not usable:
+        raise InputError(f"no candidate size in {list(candidates)} fits {system.n_dofs} dofs")
+    conv = modal_convergence(system, usable, speeds, n_compare=n_compare)
+    ok = np.flatnonzero(conv.max_error() <= tol)
+    if ok.size == 0:
+        raise InputError(
+            f"tol = {tol:g} not reached with up to {usable[-1]} modes "
+            f"(error {conv.max_error()[-1]:.3g}); allow more candidates"
+        )
+    return usable[int(ok[0])]
