@@ -37,7 +37,10 @@ def test_steel_default() -> None:
 
 @pytest.mark.parametrize(
     ("kwargs", "word"),
-    [({"width": 0.0, "thickness": 1e-3}, "width"), ({"width": 1e-2, "thickness": -1}, "thickness")],
+    [
+        ({"width": 0.0, "thickness": 1e-3}, "width"),
+        ({"width": 1e-2, "thickness": -1}, "thickness"),
+    ],
 )
 def test_section_rejects_bad_sides(kwargs: dict[str, float], word: str) -> None:
     with pytest.raises(InputError, match=word):
