@@ -126,12 +126,23 @@ def check_constrained(K: FloatArray, dofs: tuple[str, ...]) -> None:
     A failed Cholesky factorisation means a mechanism: the structure (or part of it) is
     not held by the clamps, so statics and the effective stiffness are undefined.
     """
-    w, v = np.linalg.eigh(K)
+    d = np.diag(K).copy()
+    if d.size and np.any(d <= 0.0):
+        worst = dofs[int(np.argmin(d))]
+        raise InputError(
+            f"structure is not fully constrained: dof {worst!r} has no stiffness; clamp the "
+            "base nodes and link every free part"
+        )
+    # Jacobi scaling keeps the test independent of the spread of element stiffnesses
+    # (axial EA/L vs bending EI/L^3): a mechanism then shows as an eigenvalue of order
+    # machine epsilon, genuine ones stay many orders above it.
+    s = 1.0 / np.sqrt(d)
+    w, v = np.linalg.eigh(K * np.outer(s, s))
     if w.size == 0 or w[0] <= 1e-12 * max(abs(w[-1]), 1e-300):
         worst = dofs[int(np.argmax(np.abs(v[:, 0])))] if len(dofs) else "?"
         smallest = w[0] if w.size else float("nan")
         raise InputError(
-            "structure is not fully constrained (stiffness matrix singular, smallest "
+            "structure is not fully constrained (stiffness matrix singular, smallest scaled "
             f"eigenvalue {smallest:.3g}); a mechanism involves dof {worst!r}; clamp the "
             "base nodes and link every free part"
         )

@@ -5,10 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from wheeliso.errors import InputError
+from wheeliso.models.reduction import undamped_modes
 from wheeliso.models.system import SecondOrderSystem
 
 __all__ = ["NodalModes", "nodal_mode_shapes"]
@@ -60,8 +60,8 @@ def nodal_mode_shapes(
     if not 1 <= n_modes <= n:
         raise InputError(f"n_modes must be in [1, {n}], got {n_modes!r}")
     if speed == 0.0 and not damped:
-        w2, phi = sla.eigh(system.K, system.M, subset_by_index=(0, n_modes - 1))
-        lam = 1j * np.sqrt(np.abs(w2))
+        w2, phi = undamped_modes(system, n_modes)
+        lam = 1j * np.sqrt(w2)
         vecs = phi.astype(complex)
     else:
         D = speed * system.G1 + (system.C if damped else 0.0 * system.C)

@@ -24,6 +24,7 @@ from wheeliso.models.system import SecondOrderSystem
 FloatArray = NDArray[np.float64]
 
 __all__ = [
+    "undamped_modes",
     "modal_reduction",
     "damped_frequencies",
     "ModalConvergence",
@@ -32,15 +33,29 @@ __all__ = [
 ]
 
 
-def _undamped_modes(system: SecondOrderSystem) -> tuple[FloatArray, FloatArray]:
+def undamped_modes(system: SecondOrderSystem, n_modes: int) -> tuple[FloatArray, FloatArray]:
+    """The ``n_modes`` lowest undamped modes at rest: ``omega^2`` and mass-normalised ``Phi``.
+
+    Solved as ``M phi = mu K phi`` with ``mu = 1 / omega^2`` (largest ``mu`` first): the
+    lowest frequencies then keep full relative accuracy even when fine meshes put the
+    highest element frequencies 10 orders of magnitude above them (a direct
+    ``K phi = omega^2 M phi`` loses them to round-off).
+    """
+    n = system.n_dofs
     try:
-        w2, phi = sla.eigh(system.K, system.M)
+        mu, phi = sla.eigh(system.M, system.K, subset_by_index=(n - n_modes, n - 1))
     except np.linalg.LinAlgError:
         raise InputError(
-            f"{system.name}: M must be positive definite for a modal basis (massless "
-            "dofs? condense them first)"
+            f"{system.name}: K must be positive definite for a modal basis (unconstrained?)"
         ) from None
-    return w2, phi
+    mu, phi = mu[::-1], phi[:, ::-1]
+    if np.any(mu <= 0):
+        raise InputError(
+            f"{system.name}: fewer than {n_modes} modes carry mass (massless dofs? condense "
+            "them first)"
+        )
+    mass = np.einsum("ij,ik,kj->j", phi, system.M, phi)
+    return 1.0 / mu, phi / np.sqrt(mass)
 
 
 def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSystem:
@@ -67,8 +82,7 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
         1 <= n_modes <= n
     ):
         raise InputError(f"n_modes must be an integer in [1, {n}], got {n_modes!r}")
-    w2, phi_all = _undamped_modes(system)
-    phi = phi_all[:, : int(n_modes)]
+    w2, phi = undamped_modes(system, int(n_modes))
     K = phi.T @ system.K @ phi
     G1 = phi.T @ system.G1 @ phi
     rmap = None if system.rotor_map is None else system.rotor_map @ phi
@@ -76,7 +90,7 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
     meta.update(
         basis=phi,
         parent_dofs=system.dofs,
-        modal_frequencies_hz=np.sqrt(np.abs(w2[: int(n_modes)])) / (2 * np.pi),
+        modal_frequencies_hz=np.sqrt(w2) / (2 * np.pi),
     )
     if "expansion" in system.meta:
         meta["expansion"] = np.asarray(system.meta["expansion"]) @ phi
