@@ -1,0 +1,142 @@
+"""The FE wheel-on-platform system: conventions, outputs at O, reduction."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from wheeliso.errors import InputError
+from wheeliso.fe import FoldedBeamPlatform
+from wheeliso.fe.assembly import assemble
+from wheeliso.fe.model import INPUTS, OUTPUTS, wheel_on_platform
+from wheeliso.fe.modes import nodal_mode_shapes
+from wheeliso.models.reduction import (
+    choose_n_modes,
+    damped_frequencies,
+    modal_convergence,
+    modal_reduction,
+)
+
+H_AF, H_AO = 0.02, 0.055  # Zhou & Li (2012) Table 1
+COARSE = FoldedBeamPlatform(elements_per_segment=2)
+
+
+@pytest.fixture
+def fe_sys(wheel: object):  # type: ignore[no-untyped-def]
+    return wheel_on_platform(COARSE, wheel)  # type: ignore[arg-type]
+
+
+def _static_outputs(system, u: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
+    return system.Cd @ np.linalg.solve(system.K, system.B @ u)
+
+
+def test_labels_and_rotor_dofs(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    assert fe_sys.inputs == INPUTS and fe_sys.outputs == OUTPUTS
+    assert fe_sys.dofs[:6] == ("n1_ux", "n1_uy", "n1_uz", "n1_rx", "n1_ry", "n1_rz")
+    assert np.array_equal(fe_sys.rotor_map, np.eye(6, fe_sys.n_dofs))
+    assert fe_sys.meta["nodes"].shape == (1 + 4 * 11, 3)
+    assert fe_sys.meta["expansion"].shape == (6 * (1 + 4 * 11), fe_sys.n_dofs)
+    assert fe_sys.meta["nodes"][0] == pytest.approx([0.0, 0.0, H_AF])  # node 1: the CoM
+
+
+def test_static_force_sign_convention(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    h = H_AF + H_AO
+    # Statics: the load at the CoM goes through to O. +Fx: Fx_out = Fx, My_out = +h Fx
+    # (the reduced model's convention, Zhou & Li 2012 Eq. 8 read as r x F)
+    y = _static_outputs(fe_sys, np.array([1.0, 0, 0, 0, 0, 0]))
+    assert y == pytest.approx([1, 0, 0, 0, h, 0], abs=1e-9)
+    y = _static_outputs(fe_sys, np.array([0, 1.0, 0, 0, 0, 0]))
+    assert y == pytest.approx([0, 1, 0, -h, 0, 0], abs=1e-9)
+    y = _static_outputs(fe_sys, np.array([0, 0, 1.0, 0, 0, 0]))
+    assert y == pytest.approx([0, 0, 1, 0, 0, 0], abs=1e-9)
+    y = _static_outputs(fe_sys, np.array([0, 0, 0, 0.3, -0.2, 0.1]))
+    assert y == pytest.approx([0, 0, 0, 0.3, -0.2, 0.1], abs=1e-9)
+
+
+def test_gyroscopic_matrix(fe_sys, wheel) -> None:  # type: ignore[no-untyped-def]
+    G1 = fe_sys.G1
+    assert np.allclose(G1, -G1.T)
+    a, b = fe_sys.dof_index("n1_rx"), fe_sys.dof_index("n1_ry")
+    # It a'' + Ifz W b' = Tx: G1[alpha, beta] = +Ifz (Zhou & Li 2012 Eq. 7 appendix)
+    assert G1[a, b] == wheel.spin_inertia and G1[b, a] == -wheel.spin_inertia
+    assert np.count_nonzero(G1) == 2
+
+
+def test_rayleigh_damping(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    # Zhou & Li (2012) section 4.3: Cs = aa M + bb K, aa = bb = 1e-4
+    assert fe_sys.C == pytest.approx(1e-4 * fe_sys.M + 1e-4 * fe_sys.K)
+
+
+def test_dynamic_force_balance_includes_beam_inertia(wheel) -> None:  # type: ignore[no-untyped-def]
+    # Newton for the whole structure: Fx_out = Fx - d^2/dt^2 (x-momentum); harmonic at w:
+    # Fx_out = Fx + w^2 (m x1 + sum over nodes of (M_beam u)_x)
+    sys_ = wheel_on_platform(COARSE, wheel, rayleigh=(0.0, 0.0))
+    K, M = assemble(COARSE.mesh(master_height=H_AF))
+    X = sys_.meta["expansion"]
+    tau = np.zeros(X.shape[0])
+    tau[0::6] = 1.0
+    for w in (2 * np.pi * 5.0, 2 * np.pi * 200.0):
+        q = np.linalg.solve(sys_.K - w**2 * sys_.M, sys_.B[:, 0])
+        y = (sys_.Cd - w**2 * sys_.Ca) @ q
+        momentum = wheel.mass * q[0] + tau @ (M @ (X @ q))
+        assert y[0] == pytest.approx(1.0 + w**2 * momentum, rel=1e-9)
+
+
+def _harmonic_outputs(system, w: float, speed: float) -> np.ndarray:  # type: ignore[no-untyped-def]
+    D = system.K - w**2 * system.M + 1j * w * (system.C + speed * system.G1)
+    q = np.linalg.solve(D, system.B)
+    return (system.Cd + 1j * w * system.Cv - w**2 * system.Ca) @ q
+
+
+def test_reduced_outputs_at_O_match_full(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    red = modal_reduction(fe_sys, 20)
+    speed = 3000 * np.pi / 30
+    for f_hz in (3.0, 8.0, 50.0):
+        w = 2 * np.pi * f_hz
+        full = _harmonic_outputs(fe_sys, w, speed)
+        approx = _harmonic_outputs(red, w, speed)
+        scale = np.abs(full).max(axis=1, keepdims=True)
+        # below the 7th mode (328 Hz) 20 modes reproduce the transmitted loads to 0.5 %
+        # (the truncated modes' static contribution to Cd/Ca is what remains)
+        assert np.abs(approx - full).max() / scale.max() < 5e-3
+
+
+def test_modal_reduction_converges(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    speeds = np.array([0.0, 6000 * np.pi / 30])
+    conv = modal_convergence(fe_sys, [6, 10, 20], speeds)
+    err = conv.max_error()
+    assert err[-1] < 1e-5 and err[0] < 1e-3  # numbers from this code, see docs/fe.md
+    assert np.all(np.diff(err) <= 1e-12)
+    assert choose_n_modes(fe_sys, tol=1e-3, speeds=speeds) <= 10
+    red = modal_reduction(fe_sys, 12)
+    assert red.dofs[0] == "q1" and red.meta["basis"].shape == (fe_sys.n_dofs, 12)
+    assert np.allclose(red.M, np.eye(12))
+
+
+def test_campbell_on_reduced_basis_is_fast(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    red = modal_reduction(fe_sys, 12)
+    speeds = np.linspace(0.0, 6000 * np.pi / 30, 1000)
+    t0 = time.perf_counter()
+    for s in speeds:
+        damped_frequencies(red, s, 6)
+    assert time.perf_counter() - t0 < 1.0  # issue 3 requirement: 1000 speeds < 1 s
+
+
+def test_nodal_mode_shapes(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    modes = nodal_mode_shapes(fe_sys, n_modes=7)
+    assert modes.shapes.shape == (7, fe_sys.meta["nodes"].shape[0], 6)
+    base = [i for i, nid in enumerate(fe_sys.meta["node_ids"]) if nid >= 42]  # last station
+    assert np.allclose(modes.shapes[:, base], 0.0)
+    red = nodal_mode_shapes(modal_reduction(fe_sys, 12), n_modes=7, speed=100.0)
+    assert red.frequencies_hz[0] > 0 and red.shapes.dtype == complex
+
+
+def test_input_errors(wheel) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(InputError, match="h_AO"):
+        wheel_on_platform(COARSE, wheel, h_AO=0.04)  # fold reaches 0.05 below A
+    with pytest.raises(InputError, match="wheel"):
+        wheel_on_platform(COARSE, object())  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="n_modes"):
+        modal_reduction(wheel_on_platform(COARSE, wheel), 0)
