@@ -13,7 +13,7 @@ import pytest
 
 from wheeliso.fe import LAYOUTS, FoldedBeamPlatform, effective_stiffness
 from wheeliso.fe.model import wheel_on_platform
-from wheeliso.fe.stiffness import KS_LABELS, support_transfer
+from wheeliso.fe.stiffness import support_transfer
 from wheeliso.models.reduction import undamped_modes
 
 # Zhou & Li (2012) section 3.3.1: Ks = 1e4 diag(4.2816, 4.2816, 4.6056, 0.0112, 0.0112,
