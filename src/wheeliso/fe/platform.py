@@ -144,7 +144,7 @@ class FoldedBeamPlatform:
         unknown = set(lengths) - allowed
         if unknown:
             raise InputError(f"unknown length(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
-        return replace(self, **lengths)
+        return replace(self, **lengths)  # type: ignore[arg-type]  # all lengths are float
 
     def with_beam_thickness(self, thickness: float) -> FoldedBeamPlatform:
         """A copy with strip thickness ``tb`` [m]."""
@@ -290,13 +290,13 @@ class FoldedBeamPlatform:
 def _segment_distance(p1: FloatArray, q1: FloatArray, p2: FloatArray, q2: FloatArray) -> float:
     """Minimum distance between segments [p1, q1] and [p2, q2] (Ericson 2005, 5.1.9)."""
     d1, d2, r = q1 - p1, q2 - p2, p1 - p2
-    a, e, f = d1 @ d1, d2 @ d2, d2 @ r
-    c, b = d1 @ r, d1 @ d2
+    a, e, f = float(d1 @ d1), float(d2 @ d2), float(d2 @ r)
+    c, b = float(d1 @ r), float(d1 @ d2)
     denom = a * e - b * b
-    s = np.clip((b * f - c * e) / denom, 0.0, 1.0) if denom > 1e-20 * a * e else 0.0
+    s = min(max((b * f - c * e) / denom, 0.0), 1.0) if denom > 1e-20 * a * e else 0.0
     t = (b * s + f) / e
     if t < 0.0:
-        t, s = 0.0, np.clip(-c / a, 0.0, 1.0)
+        t, s = 0.0, min(max(-c / a, 0.0), 1.0)
     elif t > 1.0:
-        t, s = 1.0, np.clip((b - c) / a, 0.0, 1.0)
+        t, s = 1.0, min(max((b - c) / a, 0.0), 1.0)
     return float(np.linalg.norm(p1 + d1 * s - (p2 + d2 * t)))
