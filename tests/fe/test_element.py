@@ -109,3 +109,23 @@ def test_reference_vector_parallel_to_axis_is_rejected() -> None:
     m = cantilever(1, reference=(1.0, 0.0, 0.0))
     with pytest.raises(InputError, match="reference vector"):
         assemble(m)
+
+
+def test_timoshenko_cantilever_adds_shear_flexibility() -> None:
+    # Timoshenko cantilever, tip force: w = PL^3/(3 EI) + PL/(kappa G A), rotation
+    # unchanged PL^2/(2 EI) (Timoshenko & Gere, Mechanics of Materials, section 9.11)
+    short = 0.02  # L/b = 2: shear matters for bending across the width
+    kappa = 5.0 / 6.0
+    n = 2
+    nodes = np.outer(np.linspace(0.0, short, n + 1), [1.0, 0.0, 0.0])
+    props = ElementProperties.uniform(SEC, STEEL, n, shear_coefficient=kappa)
+    m = FrameMesh(nodes=nodes, elements=np.column_stack([np.arange(n), np.arange(1, n + 1)]),
+                  reference=np.tile([0.0, 1.0, 0.0], (n, 1)), props=props, clamped=(0,))
+    P = 1.0
+    u = tip_response(m, np.array([0, P, 0, 0, 0, 0]))
+    assert u[1] == pytest.approx(
+        P * short**3 / (3 * EIz) + P * short / (kappa * G * SEC.area), rel=1e-10)
+    assert u[5] == pytest.approx(P * short**2 / (2 * EIz), rel=1e-10)
+    u = tip_response(m, np.array([0, 0, P, 0, 0, 0]))
+    assert u[2] == pytest.approx(
+        P * short**3 / (3 * EIy) + P * short / (kappa * G * SEC.area), rel=1e-10)

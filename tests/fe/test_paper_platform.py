@@ -179,3 +179,11 @@ def test_forward_whirl_critical_speed_near_650_rpm(wheel: object) -> None:
     print(f"\nforward-whirl critical speed {peak:.1f} rpm (paper 650)")
     # 2 %: the paper reads it off a Campbell diagram (Fig. 6), 2-3 significant digits
     assert peak == pytest.approx(650.0, rel=0.02)
+
+
+def test_shear_deformation_changes_Ks_by_less_than_a_quarter_percent() -> None:
+    # Justifies Euler-Bernoulli (the paper's element, section 4.1) for the default layout:
+    # Timoshenko (kappa = 5/6) softens every Ks term by < 0.25 % (numbers from this code)
+    eb = effective_stiffness(FoldedBeamPlatform(elements_per_segment=1))
+    ti = effective_stiffness(FoldedBeamPlatform(elements_per_segment=1, shear_deformation=True))
+    assert np.all(ti.Ks < eb.Ks) and np.all(eb.Ks / ti.Ks - 1 < 2.5e-3)

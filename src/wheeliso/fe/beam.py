@@ -7,8 +7,12 @@ Nodal dofs, in this order for each of the two nodes::
 Axial bar, Saint-Venant torsion and two cubic-Hermite bending planes, uncoupled in the
 element's principal axes (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968,
 section 5.6; the same element as Zhou & Li 2012, section 4.2.2). Shear deformation is
-neglected (Euler-Bernoulli): for the platform strips the slenderness L/t >= 13 per element
-at the default mesh, and shear flexibility is below 0.2 % of bending flexibility.
+neglected by default (Euler-Bernoulli). Optionally (``ElementProperties`` with shear
+rigidities ``GAy``, ``GAz``) the stiffness takes the Timoshenko correction
+``phi = 12 EI / (kappa G A L^2)`` per bending plane (Przemieniecki 1968, Eq. 5.116); the
+mass stays the Euler-Bernoulli consistent mass. For the platform strips shear matters only
+for bending across the 10 mm width of the short segments (L/b = 2 to 5), which the soft
+fold mechanism barely uses; see ``docs/fe.md`` for its effect on Ks.
 
 The consistent mass matrix includes the torsional rotary inertia ``rho Ip L / 3``
 (``Ip = Iy + Iz``) but not the rotary inertia of the cross-sections in bending (also an
@@ -56,6 +60,9 @@ class ElementProperties:
         Axial [N], bending about local y and z [N m^2] and torsional [N m^2] rigidities.
     rhoA, rhoIp : ndarray
         Mass per length [kg/m] and polar rotary inertia per length [kg m].
+    GAy, GAz : ndarray or None
+        Shear rigidities ``kappa G A`` [N] for shear along local y and z; ``None``:
+        Euler-Bernoulli (no shear deformation).
     """
 
     EA: FloatArray
@@ -64,13 +71,26 @@ class ElementProperties:
     GJ: FloatArray
     rhoA: FloatArray
     rhoIp: FloatArray
+    GAy: FloatArray | None = None
+    GAz: FloatArray | None = None
 
     @classmethod
     def uniform(
-        cls, section: RectangularSection, material: Material, n_elements: int
+        cls,
+        section: RectangularSection,
+        material: Material,
+        n_elements: int,
+        *,
+        shear_coefficient: float | None = None,
     ) -> ElementProperties:
-        """The same section and material for ``n_elements`` elements."""
+        """The same section and material for ``n_elements`` elements.
+
+        ``shear_coefficient`` ``kappa`` (5/6 for a rectangle) switches on the Timoshenko
+        correction; ``None`` keeps Euler-Bernoulli.
+        """
         one = np.ones(int(n_elements))
+        shear = None if shear_coefficient is None else (
+            one * float(shear_coefficient) * material.G * section.area)
         return cls(
             EA=one * material.E * section.area,
             EIy=one * material.E * section.Iy,
@@ -78,6 +98,8 @@ class ElementProperties:
             GJ=one * material.G * section.J,
             rhoA=one * material.density * section.area,
             rhoIp=one * material.density * section.polar,
+            GAy=shear,
+            GAz=shear,
         )
 
     @property
@@ -91,18 +113,27 @@ class ElementProperties:
         return ElementProperties(
             self.EA[idx], self.EIy[idx], self.EIz[idx], self.GJ[idx], self.rhoA[idx],
             self.rhoIp[idx],
+            None if self.GAy is None else self.GAy[idx],
+            None if self.GAz is None else self.GAz[idx],
         )
 
 
-def _hermite_stiffness(EI: FloatArray, L: FloatArray) -> FloatArray:
-    """Bending stiffness of the x-y plane, dofs (v1, rz1, v2, rz2), shape (ne, 4, 4)."""
+def _hermite_stiffness(
+    EI: FloatArray, L: FloatArray, GA: FloatArray | None = None
+) -> FloatArray:
+    """Bending stiffness of the x-y plane, dofs (v1, rz1, v2, rz2), shape (ne, 4, 4).
+
+    With shear rigidity ``GA`` the Timoshenko form with ``phi = 12 EI / (GA L^2)``.
+    """
+    phi = np.zeros_like(L) if GA is None else 12.0 * EI / (GA * L * L)
     k = np.empty((L.size, 4, 4))
     L2 = L * L
-    k[:, 0] = np.stack([12 + 0 * L, 6 * L, -12 + 0 * L, 6 * L], axis=1)
-    k[:, 1] = np.stack([6 * L, 4 * L2, -6 * L, 2 * L2], axis=1)
-    k[:, 2] = np.stack([-12 + 0 * L, -6 * L, 12 + 0 * L, -6 * L], axis=1)
-    k[:, 3] = np.stack([6 * L, 2 * L2, -6 * L, 4 * L2], axis=1)
-    return k * (EI / L**3)[:, None, None]
+    z = 0 * L
+    k[:, 0] = np.stack([12 + z, 6 * L, -12 + z, 6 * L], axis=1)
+    k[:, 1] = np.stack([6 * L, (4 + phi) * L2, -6 * L, (2 - phi) * L2], axis=1)
+    k[:, 2] = np.stack([-12 + z, -6 * L, 12 + z, -6 * L], axis=1)
+    k[:, 3] = np.stack([6 * L, (2 - phi) * L2, -6 * L, (4 + phi) * L2], axis=1)
+    return k * (EI / (L**3 * (1 + phi)))[:, None, None]
 
 
 def _hermite_mass(rhoA: FloatArray, L: FloatArray) -> FloatArray:
@@ -126,16 +157,18 @@ def _put_pair(out: FloatArray, i: int, j: int, block: FloatArray) -> None:
 def local_stiffness(props: ElementProperties, L: ArrayLike) -> FloatArray:
     """Local stiffness matrices ``k_e`` [N/m, N, N m], shape ``(ne, 12, 12)``.
 
-    Axial ``EA/L``, torsion ``GJ/L`` and the two Hermite bending planes.
+    Axial ``EA/L``, torsion ``GJ/L`` and the two Hermite bending planes (Timoshenko
+    corrected when ``props`` has shear rigidities).
     """
     Lv = np.asarray(L, dtype=float)
     k = np.zeros((Lv.size, 12, 12))
     bar = np.array([[1.0, -1.0], [-1.0, 1.0]])
     _put_pair(k, 0, 6, bar[None] * (props.EA / Lv)[:, None, None])
     _put_pair(k, 3, 9, bar[None] * (props.GJ / Lv)[:, None, None])
-    k[:, _XY[:, None], _XY[None, :]] += _hermite_stiffness(props.EIz, Lv)
+    # x-y plane: deflection along y (shear along y, GAy); x-z plane: along z (GAz)
+    k[:, _XY[:, None], _XY[None, :]] += _hermite_stiffness(props.EIz, Lv, props.GAy)
     flip = np.outer(_FLIP, _FLIP)
-    k[:, _XZ[:, None], _XZ[None, :]] += _hermite_stiffness(props.EIy, Lv) * flip
+    k[:, _XZ[:, None], _XZ[None, :]] += _hermite_stiffness(props.EIy, Lv, props.GAz) * flip
     return k
 
 

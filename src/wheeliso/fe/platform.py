@@ -101,6 +101,9 @@ class FoldedBeamPlatform:
         Key of :data:`LAYOUTS` (default ``"paper"``).
     elements_per_segment : int
         Beam elements per segment (default 4).
+    shear_deformation : bool
+        Timoshenko correction of the element stiffness with ``kappa = 5/6`` (default
+        ``False``: Euler-Bernoulli, as the paper, section 4.1).
     """
 
     n_beams: int = 4
@@ -115,6 +118,7 @@ class FoldedBeamPlatform:
     material: Material = STEEL
     layout: str = "paper"
     elements_per_segment: int = 4
+    shear_deformation: bool = False
 
     def __post_init__(self) -> None:
         for name in ("lh1", "lv1", "lh2", "lv2", "lh3", "lh4", "width", "thickness"):
@@ -275,7 +279,10 @@ class FoldedBeamPlatform:
             nodes[1 + (n_st - 1) * nb + k] = corners[k, 5]
         plate = tuple(1 + k for k in range(nb))
         base = tuple(1 + (n_st - 1) * nb + k for k in range(nb))
-        props = ElementProperties.uniform(self.section, self.material, len(elems))
+        props = ElementProperties.uniform(
+            self.section, self.material, len(elems),
+            shear_coefficient=5.0 / 6.0 if self.shear_deformation else None,
+        )
         return FrameMesh(
             nodes=nodes,
             elements=np.array(elems, dtype=np.int64),
