@@ -1,11 +1,18 @@
-"""Finite element model of the folded-beam platform (3-D Euler-Bernoulli frames)."""
+"""Finite element model of the folded-beam platform (3-D Euler-Bernoulli frames).
+
+Pipeline: material and section -> beam element -> mesh (``FoldedBeamPlatform.mesh``) ->
+assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-platform
+:class:`~wheeliso.models.system.SecondOrderSystem` -> nodal mode shapes for drawing.
+"""
 
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.material import STEEL, Material
 from wheeliso.fe.mesh import FrameMesh
+from wheeliso.fe.model import INPUTS, OUTPUTS, WheelLike, wheel_on_platform
+from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
 from wheeliso.fe.platform import LAYOUTS, FoldedBeamPlatform, Layout
 from wheeliso.fe.section import RectangularSection
-from wheeliso.fe.stiffness import EffectiveStiffness, effective_stiffness
+from wheeliso.fe.stiffness import KS_LABELS, EffectiveStiffness, effective_stiffness
 
 __all__ = [
     "Material",
@@ -18,4 +25,11 @@ __all__ = [
     "LAYOUTS",
     "EffectiveStiffness",
     "effective_stiffness",
+    "KS_LABELS",
+    "WheelLike",
+    "wheel_on_platform",
+    "INPUTS",
+    "OUTPUTS",
+    "NodalModes",
+    "nodal_mode_shapes",
 ]

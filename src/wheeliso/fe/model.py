@@ -125,6 +125,8 @@ def wheel_on_platform(
     """
     h_AF = check_finite("h_AF [m]", h_AF)
     h_AO = check_positive("h_AO [m]", h_AO)
+    if not isinstance(rayleigh, tuple | list) or len(rayleigh) != 2:
+        raise InputError(f"rayleigh must be a pair (aa, bb) of numbers >= 0, got {rayleigh!r}")
     aa = check_positive("rayleigh aa [1/s]", rayleigh[0], allow_zero=True)
     bb = check_positive("rayleigh bb [s]", rayleigh[1], allow_zero=True)
     mass, inertia, ifz = _wheel_properties(wheel)

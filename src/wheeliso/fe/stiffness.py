@@ -25,7 +25,14 @@ from wheeliso.fe.platform import FoldedBeamPlatform
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["EffectiveStiffness", "effective_stiffness", "support_transfer", "KS_LABELS"]
+__all__ = [
+    "EffectiveStiffness",
+    "effective_stiffness",
+    "compliance_at_master",
+    "support_transfer",
+    "KS_LABELS",
+    "KA_LABELS",
+]
 
 #: Labels of the diagonal of ``Ks`` (Zhou & Li 2012 notation).
 KS_LABELS = ("kx", "ky", "kz", "ka", "kb", "kg")
@@ -71,6 +78,9 @@ class EffectiveStiffness:
     h_AS_xz: float
     h_AS_yz: float
     residual: float
+
+    labels = KA_LABELS  # rows/columns of K_A
+    ks_labels = KS_LABELS  # entries of Ks
 
     def as_dict(self) -> dict[str, float]:
         """``{"kx": ..., "kg": ..., "h_AS": ..., "residual": ...}``."""
