@@ -109,3 +109,11 @@ def test_builders_return_new_objects() -> None:
     assert (q.thickness, q.lh2, q.layout) == (0.002, 0.025, "strip_turned")
     with pytest.raises(InputError, match="unknown length"):
         p.with_lengths(lh9=0.1)
+
+
+def test_width_orientation_override_equals_turned_layout() -> None:
+    turned = effective_stiffness(COARSE.with_layout("strip_turned"))
+    override = effective_stiffness(COARSE.with_width_orientation("fold_plane"))
+    assert override.Ks == pytest.approx(turned.Ks, rel=1e-12)
+    with pytest.raises(InputError, match="width_orientation"):
+        COARSE.with_width_orientation("diagonal")

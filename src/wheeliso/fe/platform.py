@@ -101,6 +101,9 @@ class FoldedBeamPlatform:
         Key of :data:`LAYOUTS` (default ``"paper"``).
     elements_per_segment : int
         Beam elements per segment (default 4).
+    width_orientation : str or None
+        Override of the layout's width rule: ``"flat"`` or ``"fold_plane"`` (see
+        :class:`Layout`); ``None`` keeps the layout's own.
     shear_deformation : bool
         Timoshenko correction of the element stiffness with ``kappa = 5/6`` (default
         ``False``: Euler-Bernoulli, as the paper, section 4.1).
@@ -118,6 +121,7 @@ class FoldedBeamPlatform:
     material: Material = STEEL
     layout: str = "paper"
     elements_per_segment: int = 4
+    width_orientation: str | None = None
     shear_deformation: bool = False
 
     def __post_init__(self) -> None:
@@ -131,6 +135,11 @@ class FoldedBeamPlatform:
         if self.layout not in LAYOUTS:
             raise InputError(
                 f"layout must be one of {sorted(LAYOUTS)}, got {self.layout!r}"
+            )
+        if self.width_orientation not in (None, "flat", "fold_plane"):
+            raise InputError(
+                "width_orientation must be None, 'flat' or 'fold_plane', got "
+                f"{self.width_orientation!r}"
             )
         if self.thickness > self.width:
             raise InputError(
@@ -162,6 +171,10 @@ class FoldedBeamPlatform:
         """A copy with another named layout (a key of :data:`LAYOUTS`)."""
         return replace(self, layout=layout)
 
+    def with_width_orientation(self, orientation: str | None) -> FoldedBeamPlatform:
+        """A copy with the strip's width ``"flat"``, ``"fold_plane"`` or as the layout."""
+        return replace(self, width_orientation=orientation)
+
     def with_material(self, material: Material) -> FoldedBeamPlatform:
         """A copy with another beam material."""
         return replace(self, material=material)
@@ -179,6 +192,11 @@ class FoldedBeamPlatform:
     def section(self) -> RectangularSection:
         """The strip's cross-section."""
         return RectangularSection(self.width, self.thickness)
+
+    @property
+    def width_rule(self) -> str:
+        """``"flat"`` or ``"fold_plane"``: the override, else the layout's rule."""
+        return self.width_orientation or LAYOUTS[self.layout].width
 
     @property
     def plate_radius(self) -> float:
@@ -211,7 +229,7 @@ class FoldedBeamPlatform:
         et = np.array([-np.sin(azimuth), np.cos(azimuth), 0.0])
         ez = np.array([0.0, 0.0, 1.0])
         vertical = abs(axis[2]) > 0.5
-        if LAYOUTS[self.layout].width == "flat":
+        if self.width_rule == "flat":
             if vertical:
                 return et
             return np.cross(ez, axis)  # horizontal, perpendicular to the axis
