@@ -140,3 +140,11 @@ def test_input_errors(wheel) -> None:  # type: ignore[no-untyped-def]
         wheel_on_platform(COARSE, object())  # type: ignore[arg-type]
     with pytest.raises(InputError, match="n_modes"):
         modal_reduction(wheel_on_platform(COARSE, wheel), 0)
+
+
+def test_regression_overdamped_gyroscopic_modes_are_not_frequencies(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    # Bug pinned: with 40 modes, Rayleigh-overdamped high modes (omega > 2/bb) coupled by
+    # the gyroscope got tiny imaginary parts and were reported as the lowest frequencies
+    # (error 100 %). Frequencies must converge further as modes are added.
+    conv = modal_convergence(fe_sys, [20, 40], [6000 * np.pi / 30])
+    assert conv.errors[1, 0] < 1e-6 and conv.errors[1, 0] < conv.errors[0, 0]

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.errors import InputError
-from wheeliso.models.reduction import undamped_modes
+from wheeliso.models.reduction import oscillatory, undamped_modes
 from wheeliso.models.system import SecondOrderSystem
 
 __all__ = ["NodalModes", "nodal_mode_shapes"]
@@ -68,7 +68,7 @@ def nodal_mode_shapes(
         A = np.block([[np.zeros((n, n)), np.eye(n)],
                       [-np.linalg.solve(system.M, system.K), -np.linalg.solve(system.M, D)]])
         lam_all, v_all = np.linalg.eig(A)
-        pos = np.flatnonzero(lam_all.imag > 1e-9)
+        pos = np.flatnonzero(oscillatory(lam_all))
         order = pos[np.argsort(lam_all.imag[pos])][:n_modes]
         lam, vecs = lam_all[order], v_all[:n, order]
     u = (X @ vecs).T.reshape(len(lam), nodes.shape[0], 6)

@@ -26,6 +26,7 @@ FloatArray = NDArray[np.float64]
 __all__ = [
     "undamped_modes",
     "modal_reduction",
+    "oscillatory",
     "damped_frequencies",
     "ModalConvergence",
     "modal_convergence",
@@ -112,11 +113,24 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
     )
 
 
+def oscillatory(lam: NDArray[np.complex128], *, max_damping_ratio: float = 0.999) -> NDArray[
+    np.bool_
+]:
+    """Mask of the eigenvalues that are oscillatory modes: ``Im > 0`` and damping ratio
+    ``-Re / |lambda| < max_damping_ratio`` (Zhou & Li 2012 Eq. 29).
+
+    Rayleigh damping makes the high modes overdamped (``omega > 2 / bb``); the gyroscopic
+    coupling then gives them tiny imaginary parts, which must not count as frequencies.
+    """
+    mag = np.abs(lam)
+    return np.asarray((lam.imag > 0) & (-lam.real < max_damping_ratio * mag))
+
+
 def damped_frequencies(system: SecondOrderSystem, speed: float, n: int) -> FloatArray:
     """The ``n`` lowest damped natural frequencies ``Im(lambda) / 2 pi`` [Hz] at ``speed``.
 
     Complex eigenvalues of ``M q'' + (C + Omega G1) q' + K q = 0`` (first-order form);
-    only eigenvalues with positive imaginary part count. Large systems use shift-invert
+    only oscillatory ones count (see :func:`oscillatory`). Large systems use shift-invert
     about 0 (ARPACK); small ones a dense solver.
     """
     k = system.n_dofs
@@ -131,7 +145,7 @@ def damped_frequencies(system: SecondOrderSystem, speed: float, n: int) -> Float
                        -np.linalg.solve(system.M, system.C + speed * system.G1)]])
         n_ev = min(2 * k - 2, 2 * n + 8)
         lam = spla.eigs(A, k=n_ev, sigma=0.0, which="LM", return_eigenvectors=False)
-    f = np.sort(lam.imag[lam.imag > 1e-9]) / (2 * np.pi)
+    f = np.sort(lam.imag[oscillatory(lam)]) / (2 * np.pi)
     if f.size < n:
         raise InputError(f"{system.name}: only {f.size} oscillatory modes, {n} requested")
     return np.asarray(f[:n])
