@@ -84,6 +84,12 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
     ):
         raise InputError(f"n_modes must be an integer in [1, {n}], got {n_modes!r}")
     w2, phi = undamped_modes(system, int(n_modes))
+    return _project(system, w2, phi)
+
+
+def _project(system: SecondOrderSystem, w2: FloatArray, phi: FloatArray) -> SecondOrderSystem:
+    """The system in the modal coordinates of the mass-normalised basis ``phi``."""
+    n_modes = phi.shape[1]
     K = phi.T @ system.K @ phi
     G1 = phi.T @ system.G1 @ phi
     rmap = None if system.rotor_map is None else system.rotor_map @ phi
@@ -96,11 +102,11 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
     if "expansion" in system.meta:
         meta["expansion"] = np.asarray(system.meta["expansion"]) @ phi
     return SecondOrderSystem.build(
-        M=np.eye(int(n_modes)),
+        M=np.eye(n_modes),
         K=0.5 * (K + K.T),
         C=phi.T @ system.C @ phi,
         G1=0.5 * (G1 - G1.T),
-        dofs=[f"q{i + 1}" for i in range(int(n_modes))],
+        dofs=[f"q{i + 1}" for i in range(n_modes)],
         B=phi.T @ system.B,
         inputs=system.inputs,
         Cd=system.Cd @ phi,
@@ -108,7 +114,7 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
         Ca=system.Ca @ phi,
         outputs=system.outputs,
         rotor_map=rmap,
-        name=f"{system.name} [{int(n_modes)} modes]",
+        name=f"{system.name} [{n_modes} modes]",
         meta=meta,
     )
 
@@ -187,9 +193,13 @@ def modal_convergence(
     """Errors of :func:`modal_reduction` frequencies vs the full gyroscopic solution."""
     sp = np.atleast_1d(np.asarray(speeds, dtype=float))
     ref = np.array([damped_frequencies(system, s, n_compare) for s in sp])
-    err = np.empty((len(n_modes), sp.size))
-    for i, nm in enumerate(n_modes):
-        red = modal_reduction(system, int(nm))
+    sizes = [int(m) for m in n_modes]
+    if not sizes or min(sizes) < 1 or max(sizes) > system.n_dofs:
+        raise InputError(f"n_modes must be sizes in [1, {system.n_dofs}], got {list(n_modes)}")
+    w2, phi = undamped_modes(system, max(sizes))  # one eigen-solution for every size
+    err = np.empty((len(sizes), sp.size))
+    for i, nm in enumerate(sizes):
+        red = _project(system, w2[:nm], phi[:, :nm])
         for j, s in enumerate(sp):
             f = damped_frequencies(red, s, n_compare)
             err[i, j] = np.max(np.abs(f - ref[j]) / ref[j])
