@@ -1,8 +1,33 @@
-"""Active control of the platform: piezo sensing/actuation, velocity feedback, state space,
-controllability and exact LTI time responses (Zhou & Li 2012, section 4)."""
+"""Active control of the platform (Zhou & Li 2012, section 4).
+
+Piezo materials and the piezo-laminated beam element (Eqs. 9-23), velocity feedback of
+collocated sensor/actuator pairs on a :class:`~wheeliso.models.system.SecondOrderSystem`
+with a named ``python-control`` state space (Eqs. 24-29), controllability of the first
+modes (Eqs. 30-33) and exact LTI time responses.
+"""
 
 from __future__ import annotations
 
+from wheeliso.control.closed_loop import (
+    FeedbackLoops,
+    ModalDamping,
+    StabilityResult,
+    check_stability,
+    closed_loop,
+    closed_loop_state_space,
+    damping_ratios,
+    gain_matrix,
+    loop_from_element,
+    with_rayleigh_damping,
+)
+from wheeliso.control.controllability import (
+    ControllabilityReport,
+    ModalModel,
+    ModeControllability,
+    controllability,
+    controllability_rank,
+    modal_model,
+)
 from wheeliso.control.materials import (
     DEFAULT_MATERIAL,
     PVDF,
@@ -13,28 +38,40 @@ from wheeliso.control.materials import (
     get_material,
 )
 from wheeliso.control.piezo_beam import (
+    ELEMENT_DOFS,
+    InPlaneMatrices,
     LaminatedSection,
     PiezoBeamElement,
     PiezoLayer,
     bimorph_section,
     embed_in_frame,
+    frame_dofs,
     in_plane_matrices,
     intelligent_section,
 )
+from wheeliso.control.time_response import (
+    TimeResponse,
+    discretise,
+    harmonic_steady_state,
+    input_array,
+    lti_response,
+)
 
 __all__ = [
-    "DEFAULT_MATERIAL",
-    "PVDF",
-    "PZT_5A",
-    "PZT_5H",
-    "ZHOU_LI_2012",
-    "PiezoMaterial",
+    # materials
+    "DEFAULT_MATERIAL", "PVDF", "PZT_5A", "PZT_5H", "ZHOU_LI_2012", "PiezoMaterial",
     "get_material",
-    "LaminatedSection",
-    "PiezoBeamElement",
-    "PiezoLayer",
-    "bimorph_section",
-    "embed_in_frame",
-    "in_plane_matrices",
+    # element
+    "ELEMENT_DOFS", "InPlaneMatrices", "LaminatedSection", "PiezoBeamElement", "PiezoLayer",
+    "bimorph_section", "embed_in_frame", "frame_dofs", "in_plane_matrices",
     "intelligent_section",
+    # closed loop
+    "FeedbackLoops", "ModalDamping", "StabilityResult", "check_stability", "closed_loop",
+    "closed_loop_state_space", "damping_ratios", "gain_matrix", "loop_from_element",
+    "with_rayleigh_damping",
+    # controllability
+    "ControllabilityReport", "ModalModel", "ModeControllability", "controllability",
+    "controllability_rank", "modal_model",
+    # time response
+    "TimeResponse", "discretise", "harmonic_steady_state", "input_array", "lti_response",
 ]
