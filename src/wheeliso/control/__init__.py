@@ -49,6 +49,7 @@ from wheeliso.control.piezo_beam import (
     in_plane_matrices,
     intelligent_section,
 )
+from wheeliso.control.platform import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
 from wheeliso.control.time_response import (
     TimeResponse,
     discretise,
@@ -72,6 +73,8 @@ __all__ = [
     # controllability
     "ControllabilityReport", "ModalModel", "ModeControllability", "controllability",
     "controllability_rank", "modal_model",
+    # platform
+    "VERTICAL_SEGMENTS", "PiezoPlatform", "piezo_platform",
     # time response
     "TimeResponse", "discretise", "harmonic_steady_state", "input_array", "lti_response",
 ]

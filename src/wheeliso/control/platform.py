@@ -1,0 +1,227 @@
+"""Piezo layers on the segments of the FE folded-beam platform (Zhou & Li 2012, section 4).
+
+Takes the :class:`~wheeliso.models.system.SecondOrderSystem` of
+:func:`wheeliso.fe.model.wheel_on_platform` (with beam mass) and bonds an actuator layer
+on the top face (+local z) and a sensor layer on the bottom face of every element of the
+chosen segments (default the two vertical beams of every folded beam, segments 2 and 4:
+the paper's elements I, J, 11, 12 and 17-20). Each segment carries one continuous
+electrode pair (the voltage is uniform along each beam, section 4.2), so it is one
+sensor/actuator pair of the feedback: loop names ``"b<k>_s<segment>"``.
+
+The frame element bends easily with deflection along its local z (thickness) axis, the
+``"xz"`` plane of :func:`~wheeliso.control.piezo_beam.embed_in_frame`. The layers add to
+the host element:
+
+* in-plane bending ``EI`` (laminate about its neutral axis), axial ``EA``, the other
+  bending ``EIz`` (``cp tp b^3 / 12`` per layer), torsion ``GJ`` (thin-strip formula
+  ``4 b Gp int z^2 dz`` per layer), mass ``rho A`` and polar inertia;
+* with ``electrodes="open"`` the condensed term ``k k^T / K_ff`` of each segment
+  electrode (Eq. 16; ``k`` = the electrode's coupling vector on ``q``).
+
+The rebuilt Rayleigh damping is ``aa M + bb K`` of the new matrices. The base reactions
+(outputs at O) are unchanged because no piezo element may touch a clamped node.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from wheeliso.control.closed_loop import FeedbackLoops
+from wheeliso.control.materials import DEFAULT_MATERIAL, PiezoMaterial
+from wheeliso.control.piezo_beam import (
+    LaminatedSection,
+    PiezoBeamElement,
+    frame_dofs,
+    intelligent_section,
+)
+from wheeliso.errors import InputError, check_positive
+from wheeliso.models.system import SecondOrderSystem
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["PiezoPlatform", "piezo_platform", "VERTICAL_SEGMENTS"]
+
+#: Segments 2 and 4 of every folded beam are the vertical beams lv1, lv2.
+VERTICAL_SEGMENTS = (2, 4)
+
+
+class PiezoPlatform:
+    """The platform with piezo layers: ``system`` (passive, stiffened) and ``loops``.
+
+    Attributes
+    ----------
+    system : SecondOrderSystem
+        The wheel on the laminated platform, open loop (``Gc = 0``).
+    loops : FeedbackLoops
+        One sensor/actuator pair per laminated segment, names ``"b<k>_s<segment>"``.
+    section : LaminatedSection
+        The laminate of the laminated segments.
+    """
+
+    def __init__(
+        self, system: SecondOrderSystem, loops: FeedbackLoops, section: LaminatedSection
+    ) -> None:
+        self.system = system
+        self.loops = loops
+        self.section = section
+
+
+def _layer_increments(sec: LaminatedSection) -> dict[str, float]:
+    """Section properties added by the layers (host excluded)."""
+    b = sec.width
+    zn = sec.neutral_axis
+    d_EI = sec.EI - sec.EI_host
+    d_EA = d_EIz = d_GJ = d_rhoA = d_rhoIp = 0.0
+    for lay, (lo, hi) in zip(sec.layers, sec.layer_bounds(), strict=True):
+        m, t = lay.material, hi - lo
+        d_EA += m.cp * b * t
+        d_EIz += m.cp * t * b**3 / 12.0
+        d_GJ += 4.0 * b * m.Gp * (hi**3 - lo**3) / 3.0
+        d_rhoA += m.density * b * t
+        d_rhoIp += m.density * (b * ((hi - zn) ** 3 - (lo - zn) ** 3) / 3.0 + t * b**3 / 12.0)
+    return dict(EA=d_EA, EIy=d_EI, EIz=d_EIz, GJ=d_GJ, rhoA=d_rhoA, rhoIp=d_rhoIp)
+
+
+def piezo_platform(
+    system: SecondOrderSystem,
+    *,
+    segments: Sequence[int] = VERTICAL_SEGMENTS,
+    beams: Sequence[int] | None = None,
+    sensor_thickness: float = 0.00025,
+    actuator_thickness: float = 0.00025,
+    material: PiezoMaterial = DEFAULT_MATERIAL,
+    Rf: float = 1.0e5,
+    electrodes: str = "open",
+    rayleigh: tuple[float, float] = (1e-4, 1e-4),
+) -> PiezoPlatform:
+    """Bond sensor/actuator layers on platform segments and build the feedback pairs.
+
+    Parameters
+    ----------
+    system : SecondOrderSystem
+        From :func:`wheeliso.fe.model.wheel_on_platform` with ``include_beam_mass=True``
+        (its ``meta`` holds the platform, nodes, element tags and the expansion).
+    segments : sequence of int
+        Segment numbers 1..5 of each folded beam to laminate (default 2, 4: vertical).
+    beams : sequence of int, optional
+        Folded beams 0..n_beams-1 to laminate (default all).
+    sensor_thickness, actuator_thickness : float
+        ``ts``, ``ta`` [m] (paper Table 1: 0.25 mm each).
+    material : PiezoMaterial
+        Default :data:`~wheeliso.control.materials.DEFAULT_MATERIAL`.
+    Rf : float
+        Current-amplifier constant [V/A = Ohm]; not given in the paper. Default 1e5, a
+        typical transimpedance resistor; ``C_c`` scales with ``Gc Rf``, so ``Rf`` only
+        rescales the gain axis (with 1e5 the knee of Fx_out vs Gc lies near the paper's
+        Gc ~ 200, Fig. 16).
+    electrodes : {"open", "short"}
+        Stiffness of the layers with open (``K*``, the paper's Eq. 16) or short electrodes.
+    rayleigh : (aa, bb)
+        Must equal the ``rayleigh`` the FE system was built with (paper 1e-4, 1e-4).
+    """
+    from wheeliso.fe.beam import (  # the fe package is optional for the rest of control
+        ElementProperties,
+        global_matrices,
+        local_mass,
+        local_stiffness,
+        rotation_matrices,
+    )
+    from wheeliso.fe.platform import FoldedBeamPlatform
+
+    meta = system.meta
+    for key in ("platform", "expansion", "element_tags", "h_AF"):
+        if key not in meta:
+            raise InputError(
+                f"system.meta lacks {key!r}: pass the system of "
+                "wheeliso.fe.model.wheel_on_platform(..., include_beam_mass=True)"
+            )
+    if not meta.get("include_beam_mass", True):
+        raise InputError("piezo_platform needs wheel_on_platform(..., include_beam_mass=True)")
+    if electrodes not in ("open", "short"):
+        raise InputError(f"electrodes must be 'open' or 'short', got {electrodes!r}")
+    check_positive("Rf", Rf)
+    aa = check_positive("rayleigh aa", rayleigh[0], allow_zero=True)
+    bb = check_positive("rayleigh bb", rayleigh[1], allow_zero=True)
+    platform = meta["platform"]
+    if not isinstance(platform, FoldedBeamPlatform):
+        raise InputError(f"system.meta['platform'] must be a FoldedBeamPlatform, got {platform!r}")
+    h_AF = meta["h_AF"]
+    if not isinstance(h_AF, int | float):
+        raise InputError(f"system.meta['h_AF'] must be a number, got {h_AF!r}")
+    mesh = platform.mesh(master_height=float(h_AF))
+    n_beams = platform.n_beams
+    seg_tag = np.asarray(mesh.tags["segment"])
+    beam_tag = np.asarray(mesh.tags["beam"])
+    beam_list = list(range(n_beams)) if beams is None else [int(b) for b in beams]
+    for s in segments:
+        if int(s) not in range(1, 6):
+            raise InputError(f"segment {s} does not exist; allowed: 1..5 (2, 4 are vertical)")
+    for b in beam_list:
+        if b not in range(n_beams):
+            raise InputError(f"beam {b} does not exist; allowed: 0..{n_beams - 1}")
+    if not segments or not beam_list:
+        raise InputError("segments and beams must each name at least one")
+
+    sec = intelligent_section(
+        width=platform.width, host_thickness=platform.thickness,
+        host_modulus=platform.material.E, host_density=platform.material.density,
+        sensor_thickness=sensor_thickness, actuator_thickness=actuator_thickness,
+        material=material,
+    )
+    inc = _layer_increments(sec)
+    X = np.asarray(meta["expansion"], dtype=float)  # u = X q
+    n = system.n_dofs
+    clamped = set(mesh.clamped)
+    idx, sgn = frame_dofs("xz")
+    dK = np.zeros((n, n))
+    dM = np.zeros((n, n))
+    S_rows, B_cols, names = [], [], []
+    for b in beam_list:
+        for s in segments:
+            elems = np.flatnonzero((beam_tag == b) & (seg_tag == int(s)))
+            if set(mesh.elements[elems].ravel()) & clamped:
+                raise InputError(
+                    f"segment {s} of beam {b} touches the clamped base; piezo layers there "
+                    "would change the base reactions (not supported)"
+                )
+            a, e = mesh.nodes[mesh.elements[elems, 0]], mesh.nodes[mesh.elements[elems, 1]]
+            L, R = rotation_matrices(a, e, mesh.reference[elems])
+            one = np.ones(elems.size)
+            props = ElementProperties(**{k: v * one for k, v in inc.items()})
+            dk = global_matrices(local_stiffness(props, L), R)
+            dm = global_matrices(local_mass(props, L), R)
+            k_a = np.zeros(n)
+            k_s = np.zeros(n)
+            kff_a = kff_s = 0.0
+            for j, el in enumerate(elems):
+                edofs = (6 * mesh.elements[el][:, None] + np.arange(6)).ravel()
+                Xe = X[edofs]  # (12, n)
+                dK += Xe.T @ dk[j] @ Xe
+                dM += Xe.T @ dm[j] @ Xe
+                T12 = np.kron(np.eye(4), R[j])
+                dmap = sgn[:, None] * (T12 @ Xe)[idx]  # (4, n): [w1, th1, w2, th2] of q
+                pe = PiezoBeamElement(sec, float(L[j]))
+                k_a += dmap.T @ pe.actuator_column("actuator")
+                k_s += dmap.T @ pe.coupling()[:, sec.layer_index("sensor")]
+                kff = np.diag(pe.dielectric())
+                kff_a += kff[sec.layer_index("actuator")]
+                kff_s += kff[sec.layer_index("sensor")]
+            if electrodes == "open":
+                dK += np.outer(k_a, k_a) / kff_a + np.outer(k_s, k_s) / kff_s
+            S_rows.append(Rf * k_s)
+            B_cols.append(k_a)
+            names.append(f"b{b}_s{int(s)}")
+    K = system.K + 0.5 * (dK + dK.T)
+    M = system.M + 0.5 * (dM + dM.T)
+    new_meta = dict(meta, piezo={
+        "section": sec, "segments": tuple(int(s) for s in segments), "beams": tuple(beam_list),
+        "Rf": float(Rf), "electrodes": electrodes, "material": material.name,
+    })
+    lam = replace(system, K=K, M=M, C=aa * M + bb * K,
+                  name=f"{system.name} + piezo ({material.name})", meta=new_meta)
+    loops = FeedbackLoops(np.array(S_rows), np.array(B_cols).T, tuple(names))
+    return PiezoPlatform(lam, loops, sec)

@@ -1,0 +1,116 @@
+"""The paper's intelligent platform: piezo layers on the vertical beams of the FE platform.
+
+Reference values: Zhou & Li (2012) section 4.3 (digest sections 8-9). d31, Rf and the
+permittivity are not given in the paper, so "after control" can only match in trend.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from wheeliso.control.closed_loop import FeedbackLoops, closed_loop, damping_ratios
+from wheeliso.control.controllability import controllability
+from wheeliso.control.platform import piezo_platform
+from wheeliso.control.time_response import harmonic_steady_state
+from wheeliso.errors import InputError
+from wheeliso.fe import FoldedBeamPlatform
+from wheeliso.fe.model import wheel_on_platform
+from wheeliso.models.reduction import modal_reduction
+
+RPM = 2 * np.pi / 60
+
+
+@dataclass(frozen=True)
+class _Wheel:
+    # Zhou & Li (2012) Table 1: mf + mb = 4 + 2 kg, Ifx + Ibx = 0.021 + 0.014,
+    # Ifz + Ibz = 0.040 + 0.020 kg m^2, spinning Ifz = 0.040 kg m^2.
+    mass: float = 6.0
+    inertia: tuple[float, float, float] = (0.035, 0.035, 0.060)
+    spin_inertia: float = 0.040
+
+
+@pytest.fixture(scope="module")
+def platforms():
+    fe = wheel_on_platform(FoldedBeamPlatform(elements_per_segment=2), _Wheel())
+    return fe, piezo_platform(fe)
+
+
+def _reduced(pp, n=24):
+    red = modal_reduction(pp.system, n)
+    phi = red.meta["basis"]
+    return red, FeedbackLoops(pp.loops.S_v @ phi, phi.T @ pp.loops.B_a, pp.loops.names)
+
+
+def test_eight_loops_and_layers_stiffen(platforms):
+    fe, pp = platforms
+    assert pp.loops.names == tuple(f"b{b}_s{s}" for b in range(4) for s in (2, 4))
+    f0 = modal_reduction(fe, 6).meta["modal_frequencies_hz"]
+    f1 = modal_reduction(pp.system, 6).meta["modal_frequencies_hz"]
+    # paper: the layers' stiffness raises the critical speed 650 -> 681 rpm (+4.8 %);
+    # every one of the six platform modes must rise
+    assert np.all(f1 > f0)
+    # the added stiffness/mass are symmetric
+    np.testing.assert_allclose(pp.system.K, pp.system.K.T, atol=1e-9 * abs(pp.system.K).max())
+
+
+def test_controllability_rank_10_of_12_axial_rotation(platforms):
+    # Zhou & Li (2012) Eq. (32): rank 10 < 12; the axial rotation mode is uncontrollable.
+    _, pp = platforms
+    rep = controllability(pp.system, 681 * RPM, n_modes=6, B_c=pp.loops.B_a)
+    assert (rep.rank, rep.n_states) == (10, 12)
+    assert len(rep.uncontrollable_modes) == 1 and rep.uncontrollable_modes[0].endswith("n1_rz)")
+
+
+def test_feedback_damps_five_modes_not_axial_rotation(platforms):
+    # Table 4: control adds damping to w1-w5; w6 (axial rotation) keeps z = 0.00316.
+    _, pp = platforms
+    red, loops = _reduced(pp)
+    before = damping_ratios(red, 681 * RPM)
+    after = damping_ratios(closed_loop(red, loops, 200.0), 681 * RPM)
+    # the six platform modes: oscillating, below 30 Hz (the next is a ~300 Hz local mode);
+    # strong feedback may heavily damp local modes (z > 0.5, wd shifted), which are left out
+    def six(md):
+        keep = (md.frequencies_hz > 0) & (md.frequencies_hz < 30) & (md.damping_ratios < 0.5)
+        assert keep.sum() == 6
+        return md.frequencies_hz[keep], md.damping_ratios[keep]
+
+    f0, z0 = six(before)
+    f1, z1 = six(after)
+    np.testing.assert_allclose(f1, f0, rtol=0.02)  # velocity feedback: frequencies ~kept
+    gain = z1 / z0
+    # the axial rotation mode (about 10 Hz) is the one unchanged
+    unchanged = np.flatnonzero(np.isclose(gain, 1.0, rtol=1e-6))
+    assert unchanged.size == 1
+    assert 9.5 < f0[unchanged[0]] < 10.5
+    assert np.sum(gain > 1.2) == 5
+
+
+def test_gain_study_trend_fig16(platforms):
+    # Fig. 16 / Fig. 11: the controlled steady Fx_out at the critical speed falls below a
+    # third of the uncontrolled one and flattens at high gain. Us = 1.8 g cm.
+    _, pp = platforms
+    red, loops = _reduced(pp)
+    W, Us = 681 * RPM, 1.8e-5
+    amp = []
+    for g in (0.0, 100.0, 200.0, 500.0):
+        Y = harmonic_steady_state(closed_loop(red, loops, g), W, W,
+                                  {"Fx": Us * W**2, "Fy": -1j * Us * W**2})
+        amp.append(abs(Y[red.output_index("Fx_out")]))
+    assert amp[2] < amp[0] / 3
+    assert (amp[2] - amp[3]) < 0.5 * (amp[1] - amp[2]) * 3  # flattening: slope decreases
+    assert amp[1] - amp[2] < amp[0] - amp[1]
+
+
+def test_bad_segments_and_beams(platforms):
+    fe, _ = platforms
+    with pytest.raises(InputError, match="segment 6 does not exist"):
+        piezo_platform(fe, segments=(2, 6))
+    with pytest.raises(InputError, match="beam 4 does not exist"):
+        piezo_platform(fe, beams=(4,))
+    with pytest.raises(InputError, match="touches the clamped base"):
+        piezo_platform(fe, segments=(5,))
+    with pytest.raises(InputError, match="thickness"):
+        piezo_platform(fe, sensor_thickness=-1e-4)
