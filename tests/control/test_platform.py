@@ -114,3 +114,14 @@ def test_bad_segments_and_beams(platforms):
         piezo_platform(fe, segments=(5,))
     with pytest.raises(InputError, match="thickness"):
         piezo_platform(fe, sensor_thickness=-1e-4)
+
+
+def test_rank_10_on_the_default_mesh_regression():
+    # Regression: the direct K u = w^2 M u eigensolver lost the axial rotation mode's
+    # orthogonality to the actuators on the 4-elements-per-segment mesh (modal input
+    # 2e-5 instead of ~1e-11), which gave rank 12; the inverse formulation keeps 10.
+    fe = wheel_on_platform(FoldedBeamPlatform(elements_per_segment=4), _Wheel())
+    pp = piezo_platform(fe)
+    rep = controllability(pp.system, 681 * RPM, n_modes=6, B_c=pp.loops.B_a)
+    assert rep.summary() == "rank 10 of 12; uncontrollable: mode 3 (10.16 Hz, n1_rz)"
+    assert rep.singular_values[9] > 1e8 * rep.singular_values[10]

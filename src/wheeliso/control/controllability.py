@@ -1,7 +1,8 @@
 """Controllability of the first modes of a (gyroscopic) system, Zhou & Li (2012) Eqs. 30-33.
 
 The modal model (Eq. 30) uses the undamped, non-rotating modes ``U`` (mass-normalised,
-``U^T M U = I``) of the first ``n_modes`` natural frequencies::
+``U^T M U = I``; ``K`` positive definite, i.e. a supported structure) of the first
+``n_modes`` natural frequencies::
 
     q = U eta,   eta'' + U^T (C + Omega G1) U eta' + U^T K U eta = U^T B_c u      (Eq. 30)
     A_m = [[0, I], [-K_m, -C_m]],  B_m = [[0], [U^T B_c]]                           (Eq. 31)
@@ -30,6 +31,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError, check_finite
+from wheeliso.models.reduction import undamped_modes
 from wheeliso.models.system import SecondOrderSystem
 
 FloatArray = NDArray[np.float64]
@@ -81,7 +83,9 @@ def modal_model(
     Bc = Bc.reshape(-1, 1) if Bc.ndim == 1 else Bc
     if Bc.shape[0] != n:
         raise InputError(f"B_c must have {n} rows, got shape {Bc.shape}")
-    w2, U = scipy.linalg.eigh(system.K, system.M, subset_by_index=[0, N - 1])
+    # Inverse formulation M u = (1/w^2) K u: keeps the lowest modes accurate when a fine
+    # FE mesh spreads the spectrum over many decades (see wheeliso.models.reduction).
+    w2, U = undamped_modes(system, N)
     freqs = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
     Km = U.T @ system.K @ U
     Cm = U.T @ (system.C + check_finite("speed", speed) * system.G1) @ U
