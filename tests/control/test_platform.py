@@ -125,3 +125,20 @@ def test_rank_10_on_the_default_mesh_regression():
     rep = controllability(pp.system, 681 * RPM, n_modes=6, B_c=pp.loops.B_a)
     assert rep.summary() == "rank 10 of 12; uncontrollable: mode 3 (10.16 Hz, n1_rz)"
     assert rep.singular_values[9] > 1e8 * rep.singular_values[10]
+
+
+def test_radial_impulse_excites_y_not_axial_fig14(platforms):
+    # Fig. 14: Fx = 1 N for 1 ms at node 1, 3000 rpm: the gyroscopic coupling carries the
+    # motion into y; the axial modes (w5, w6) stay unexcited (decoupled: Fz_out ~ 0).
+    from wheeliso.control.time_response import lti_response
+
+    _, pp = platforms
+    red, loops = _reduced(pp)
+    t = np.arange(0.0, 2.0, 2.5e-4)
+    pulse = (t < 1e-3 - 1e-4).astype(float)  # 4 zoh steps of 0.25 ms = 1 ms, exact
+    r0 = lti_response(closed_loop(red, loops, 0.0), t, 3000 * RPM, u={"Fx": pulse})
+    r1 = lti_response(closed_loop(red, loops, 200.0), t, 3000 * RPM, u={"Fx": pulse})
+    fx, fy, fz = (abs(r0.output(k)).max() for k in ("Fx_out", "Fy_out", "Fz_out"))
+    assert fy > 0.3 * fx and fz < 1e-9 * fx
+    late = t > 1.5  # control increases the decay rate
+    assert np.abs(r1.output("Fx_out")[late]).max() < np.abs(r0.output("Fx_out")[late]).max()
