@@ -25,7 +25,7 @@ The rebuilt Rayleigh damping is ``aa M + bb K`` of the new matrices. The base re
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,6 +49,7 @@ __all__ = ["PiezoPlatform", "piezo_platform", "VERTICAL_SEGMENTS"]
 VERTICAL_SEGMENTS = (2, 4)
 
 
+@dataclass(frozen=True, eq=False)
 class PiezoPlatform:
     """The platform with piezo layers: ``system`` (passive, stiffened) and ``loops``.
 
@@ -62,12 +63,9 @@ class PiezoPlatform:
         The laminate of the laminated segments.
     """
 
-    def __init__(
-        self, system: SecondOrderSystem, loops: FeedbackLoops, section: LaminatedSection
-    ) -> None:
-        self.system = system
-        self.loops = loops
-        self.section = section
+    system: SecondOrderSystem
+    loops: FeedbackLoops
+    section: LaminatedSection
 
 
 def _layer_increments(sec: LaminatedSection) -> dict[str, float]:
