@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import control
 import numpy as np
 import pytest
 
-import control
 from wheeliso.control.controllability import controllability, controllability_rank
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import control
 import numpy as np
 import pytest
 
-import control
 from wheeliso.control.time_response import harmonic_steady_state, lti_response
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem

@@ -23,10 +23,10 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-import control
 from wheeliso.control.piezo_beam import PiezoBeamElement
 from wheeliso.errors import InputError, check_finite
 from wheeliso.models.system import SecondOrderSystem
