@@ -15,7 +15,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from wheeliso.designs import CriteriaSettings, Design
+from wheeliso.designs import CriteriaSettings, Design, PlatformDesign
 from wheeliso.errors import InputError
 from wheeliso.models.support import ElasticSupport
 from wheeliso.units import deg, g_cm, g_cm2, rpm
@@ -28,8 +28,8 @@ __all__ = [
 
 SCHEMA_VERSION = 1
 
-_TOP = {"schema_version", "name", "compare_with_paper", "wheel", "support", "criteria",
-        "analysis"}
+_TOP = {"schema_version", "name", "compare_with_paper", "wheel", "support", "platform",
+        "criteria", "analysis"}
 _WHEEL = {
     "kind", "flywheel_mass_kg", "flywheel_inertia_kg_m2", "base_mass_kg",
     "base_inertia_kg_m2", "static_imbalance_g_cm", "static_imbalance_phase_deg",
@@ -38,6 +38,13 @@ _WHEEL = {
 _SUPPORT = {
     "stiffness_N_per_m", "rotational_stiffness_N_m_per_rad", "h_AS_m", "h_AF_m", "h_AO_m",
     "damping_beta_s", "damping_N_s_per_m", "rotational_damping_N_m_s_per_rad",
+}
+_PLATFORM_LENGTHS = ("lh1", "lv1", "lh2", "lv2", "lh3", "lh4")
+_PLATFORM = {
+    "layout", "n_beams", *(f"{n}_m" for n in _PLATFORM_LENGTHS), "strip_width_m",
+    "strip_thickness_m", "width_orientation", "youngs_modulus_Pa", "shear_modulus_Pa",
+    "density_kg_m3", "elements_per_segment", "shear_deformation", "include_beam_mass",
+    "h_AF_m", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s", "modal_basis_tolerance",
 }
 _CRITERIA = {"first_six_max_hz", "seventh_min_hz", "axial_rotation_min_hz"}
 _ANALYSIS = {"campbell_max_rpm", "n_speeds", "harmonic_orders"}
@@ -169,21 +176,16 @@ def parse_design(data: dict[str, Any]) -> tuple[Design, AnalysisSettings]:
         speed_range=(rpm(r1), rpm(r2)), kind=kind,
     )
 
-    s = _table(data, "support", True)
-    _check_keys(s, _SUPPORT, "support.")
-    k = (_vector(s, "stiffness_N_per_m", "support", 3)
-         + _vector(s, "rotational_stiffness_N_m_per_rad", "support", 3))
-    heights = {h: _number(s, f"{h}_m", "support") for h in ("h_AS", "h_AF", "h_AO")}
-    explicit = {"damping_N_s_per_m", "rotational_damping_N_m_s_per_rad"} & set(s)
-    if explicit and "damping_beta_s" in s:
-        raise InputError("give either support.damping_beta_s or explicit damping, not both")
-    if explicit:
-        c = (_vector(s, "damping_N_s_per_m", "support", 3)
-             + _vector(s, "rotational_damping_N_m_s_per_rad", "support", 3))
-        support = _build("support", ElasticSupport, k, c, **heights)
+    platform = None
+    if "platform" in data:
+        if "support" in data:
+            raise InputError(
+                "give either [support] (Ks at S) or [platform] (geometry, FE model), not both"
+            )
+        platform = _platform(_table(data, "platform", True))
+        support = _build("platform", platform.equivalent_support)
     else:
-        beta = _number(s, "damping_beta_s", "support", 1e-4)
-        support = _build("support", ElasticSupport.proportional, k, beta=beta, **heights)
+        support = _support(_table(data, "support", True))
 
     c_tab = _table(data, "criteria", False)
     _check_keys(c_tab, _CRITERIA, "criteria.")
@@ -197,7 +199,79 @@ def parse_design(data: dict[str, Any]) -> tuple[Design, AnalysisSettings]:
     _check_keys(a_tab, _ANALYSIS, "analysis.")
     settings = _analysis(a_tab)
     return Design(name=name, wheel=wheel, support=support, criteria=crit,
-                  compare_with_paper=compare), settings
+                  compare_with_paper=compare, platform=platform), settings
+
+
+def _support(s: dict[str, Any]) -> ElasticSupport:
+    _check_keys(s, _SUPPORT, "support.")
+    k = (_vector(s, "stiffness_N_per_m", "support", 3)
+         + _vector(s, "rotational_stiffness_N_m_per_rad", "support", 3))
+    heights = {h: _number(s, f"{h}_m", "support") for h in ("h_AS", "h_AF", "h_AO")}
+    explicit = {"damping_N_s_per_m", "rotational_damping_N_m_s_per_rad"} & set(s)
+    if explicit and "damping_beta_s" in s:
+        raise InputError("give either support.damping_beta_s or explicit damping, not both")
+    if explicit:
+        c = (_vector(s, "damping_N_s_per_m", "support", 3)
+             + _vector(s, "rotational_damping_N_m_s_per_rad", "support", 3))
+        return _build("support", ElasticSupport, k, c, **heights)
+    beta = _number(s, "damping_beta_s", "support", 1e-4)
+    return _build(
+        "support", ElasticSupport.proportional, k, beta=beta, **heights)
+
+
+def _choice(table: dict[str, Any], key: str, where: str, allowed: tuple[str, ...],
+            default: str | None) -> str | None:
+    v = table.get(key, default)
+    if v is not None and v not in allowed:
+        raise InputError(f"{where}.{key} must be one of {', '.join(allowed)}, got {v!r}")
+    return v
+
+
+def _flag(table: dict[str, Any], key: str, where: str, default: bool) -> bool:
+    v = table.get(key, default)
+    if not isinstance(v, bool):
+        raise InputError(f"{where}.{key} must be true or false, got {v!r}")
+    return v
+
+
+def _whole(table: dict[str, Any], key: str, where: str, default: int) -> int:
+    v = table.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+        raise InputError(f"{where}.{key} must be a whole number >= 1, got {v!r}")
+    return v
+
+
+def _platform(p: dict[str, Any]) -> PlatformDesign:
+    from wheeliso.fe.material import STEEL, Material
+    from wheeliso.fe.platform import LAYOUTS, FoldedBeamPlatform
+
+    _check_keys(p, _PLATFORM, "platform.")
+    where = "platform"
+    lengths = {n: _number(p, f"{n}_m", where, getattr(FoldedBeamPlatform, n))
+               for n in _PLATFORM_LENGTHS}
+    material = _build(where, Material,
+                      _number(p, "youngs_modulus_Pa", where, STEEL.E),
+                      _number(p, "shear_modulus_Pa", where, STEEL.G),
+                      _number(p, "density_kg_m3", where, STEEL.density), name="beam")
+    geometry = _build(
+        where, FoldedBeamPlatform,
+        n_beams=_whole(p, "n_beams", where, 4), **lengths,
+        width=_number(p, "strip_width_m", where, FoldedBeamPlatform.width),
+        thickness=_number(p, "strip_thickness_m", where, FoldedBeamPlatform.thickness),
+        material=material,
+        layout=_choice(p, "layout", where, tuple(LAYOUTS), "paper"),
+        elements_per_segment=_whole(p, "elements_per_segment", where, 4),
+        width_orientation=_choice(p, "width_orientation", where, ("flat", "fold_plane"), None),
+        shear_deformation=_flag(p, "shear_deformation", where, False),
+    )
+    return _build(
+        where, PlatformDesign, geometry,
+        h_AF=_number(p, "h_AF_m", where, 0.02), h_AO=_number(p, "h_AO_m", where, 0.055),
+        rayleigh=(_number(p, "rayleigh_alpha_per_s", where, 1e-4),
+                  _number(p, "rayleigh_beta_s", where, 1e-4)),
+        include_beam_mass=_flag(p, "include_beam_mass", where, True),
+        modal_tolerance=_number(p, "modal_basis_tolerance", where, 1e-4),
+    )
 
 
 def _optional_positive(table: dict[str, Any], key: str, where: str) -> float | None:
