@@ -9,7 +9,7 @@ checks the design criteria. Drawing and writing live in :mod:`wheeliso.plot` and
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -20,19 +20,64 @@ from wheeliso.analysis.response import HarmonicResponse, imbalance_response
 from wheeliso.design.criteria import Criterion, check_criteria
 from wheeliso.designs import Design
 from wheeliso.disturbance import ImbalanceCase
+from wheeliso.fe.model import wheel_on_platform
+from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
+from wheeliso.fe.stiffness import EffectiveStiffness
 from wheeliso.io.config import AnalysisSettings
 from wheeliso.models.reduced import reduced_model
+from wheeliso.models.reduction import ModalConvergence, modal_reduction, select_basis
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import rpm
 
-__all__ = ["DesignAnalysis", "analyze_design", "speed_grid", "IMBALANCE_CASES"]
+__all__ = ["DesignAnalysis", "PlatformAnalysis", "analyze_design", "speed_grid",
+           "IMBALANCE_CASES"]
 
 IMBALANCE_CASES: tuple[ImbalanceCase, ...] = ("static", "dynamic", "combined")
 
 
+#: Basis sizes tried for the FE model's modal reduction.
+BASIS_CANDIDATES = (8, 10, 12, 16, 20, 24, 30, 40)
+#: Frequencies compared in the basis convergence check: the six system modes and the
+#: seventh (local) mode of the design criteria.
+BASIS_COMPARE = 7
+
+
+@dataclass(frozen=True)
+class PlatformAnalysis:
+    """The FE platform's own results, beside the reduced model derived from it.
+
+    Attributes
+    ----------
+    effective : EffectiveStiffness
+        ``K_A``, ``Ks``, ``h_AS`` and the residual of the diagonal fit (Eq. 6).
+    n_dofs_full : int
+        Size of the full FE model.
+    n_modes : int
+        Size of the modal basis used for the sweeps.
+    convergence : ModalConvergence
+        Errors of the candidate bases against the full eigen-solution at a few speeds;
+        the chosen one is the first within the design's tolerance.
+    reduced : DesignAnalysis
+        The passive analysis of the 6-DOF model built from ``Ks`` and ``h_AS``.
+    modes : NodalModes
+        The lowest modes at rest at every node, for drawing.
+    """
+
+    effective: EffectiveStiffness
+    n_dofs_full: int
+    n_modes: int
+    convergence: ModalConvergence
+    reduced: DesignAnalysis
+    modes: NodalModes
+
+
 @dataclass(frozen=True)
 class DesignAnalysis:
-    """Everything ``wheeliso analyze`` reports for one design."""
+    """Everything ``wheeliso analyze`` reports for one design.
+
+    For a design given by its platform geometry, the analyses run on the FE model's modal
+    basis and ``platform`` holds the FE-specific results.
+    """
 
     design: Design
     settings: AnalysisSettings
@@ -44,6 +89,7 @@ class DesignAnalysis:
     critical_no_gyro: list[CriticalSpeed]
     responses: dict[ImbalanceCase, HarmonicResponse]
     criteria: list[Criterion]
+    platform: PlatformAnalysis | None = None
 
     @property
     def speed_range(self) -> tuple[float, float]:
@@ -84,8 +130,10 @@ def analyze_design(
         Called with the number of speeds done after each batch.
     """
     settings = settings or AnalysisSettings()
-    sys = system if system is not None else reduced_model(design.wheel, design.support)
     speeds = speed_grid(design, settings)
+    if system is None and design.platform is not None:
+        return _analyze_platform(design, settings, speeds, progress)
+    sys = system if system is not None else reduced_model(design.wheel, design.support)
     diagram = campbell(sys, speeds, progress=progress)
     plain = sys.without_gyroscopics()
     diagram0 = campbell(plain, speeds, progress=progress)
@@ -106,3 +154,30 @@ def analyze_design(
         campbell_no_gyro=diagram0, critical=crit, critical_no_gyro=crit0,
         responses=responses, criteria=criteria,
     )
+
+
+def _analyze_platform(
+    design: Design,
+    settings: AnalysisSettings,
+    speeds: np.ndarray,
+    progress: Callable[[int], None] | None,
+) -> DesignAnalysis:
+    """FE model -> modal basis chosen by its convergence check -> the passive analysis."""
+    pd = design.platform
+    assert pd is not None
+    full = wheel_on_platform(pd.platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
+                             rayleigh=pd.rayleigh, include_beam_mass=pd.include_beam_mass)
+    check = np.array([0.0, speeds[speeds.size // 2], speeds[-1]])
+    n_compare = min(BASIS_COMPARE, full.n_dofs)
+    n_modes, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
+                                 n_compare=n_compare, candidates=BASIS_CANDIDATES)
+    basis = modal_reduction(full, n_modes)
+    fe = analyze_design(design, settings, system=basis, progress=progress)
+    reduced = analyze_design(design, settings,
+                             system=reduced_model(design.wheel, design.support))
+    extra = PlatformAnalysis(
+        effective=pd.effective_stiffness(), n_dofs_full=full.n_dofs, n_modes=n_modes,
+        convergence=conv, reduced=reduced,
+        modes=nodal_mode_shapes(full, n_modes=min(7, full.n_dofs)),
+    )
+    return replace(fe, platform=extra)

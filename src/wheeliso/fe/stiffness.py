@@ -22,6 +22,7 @@ from wheeliso.errors import InputError
 from wheeliso.fe.assembly import assemble, check_constrained, constrain
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.fe.platform import FoldedBeamPlatform
+from wheeliso.models.support import displacement_transfer
 
 FloatArray = NDArray[np.float64]
 
@@ -40,16 +41,9 @@ KS_LABELS = ("kx", "ky", "kz", "ka", "kb", "kg")
 KA_LABELS = ("x", "y", "z", "alpha", "beta", "gamma")
 
 
-def support_transfer(h: float) -> FloatArray:
-    """Displacement transfer from a point to the point ``h`` below it (small angles).
-
-    ``u_S = u_A + theta x (0, 0, -h)``: ``T[0, 4] = -h``, ``T[1, 3] = +h``
-    (Zhou & Li 2012 appendix, ``Tsx1`` with ``h1``).
-    """
-    T = np.eye(6)
-    T[0, 4] = -h
-    T[1, 3] = h
-    return T
+#: The small-angle displacement transfer to a point ``h`` below (one definition, shared
+#: with the reduced model: Zhou & Li 2012 appendix, ``Tsx1``).
+support_transfer = displacement_transfer
 
 
 @dataclass(frozen=True, eq=False)

@@ -216,6 +216,19 @@ def choose_n_modes(
 ) -> int:
     """Smallest basis size in ``candidates`` whose frequency error is ``<= tol`` at all
     ``speeds`` (relative, over the ``n_compare`` lowest damped frequencies)."""
+    return select_basis(system, tol=tol, speeds=speeds, n_compare=n_compare,
+                        candidates=candidates)[0]
+
+
+def select_basis(
+    system: SecondOrderSystem,
+    *,
+    tol: float,
+    speeds: ArrayLike,
+    n_compare: int = 6,
+    candidates: Sequence[int] = (6, 8, 10, 12, 16, 20, 30, 40),
+) -> tuple[int, ModalConvergence]:
+    """:func:`choose_n_modes` and the convergence check it was chosen by."""
     if not tol > 0:
         raise InputError(f"tol must be > 0, got {tol!r}")
     usable = [c for c in candidates if n_compare <= c <= system.n_dofs]
@@ -228,4 +241,4 @@ def choose_n_modes(
             f"tol = {tol:g} not reached with up to {usable[-1]} modes "
             f"(error {conv.max_error()[-1]:.3g}); allow more candidates"
         )
-    return usable[int(ok[0])]
+    return usable[int(ok[0])], conv
