@@ -119,16 +119,69 @@ def summary_dict(analysis: DesignAnalysis) -> dict[str, Any]:
         "peak_transmission_in_speed_range": peak_table(analysis, in_range=True),
         "peak_transmission_over_sweep": peak_table(analysis, in_range=False),
     }
+    if analysis.platform is not None:
+        out["platform"] = _platform_dict(analysis)
     if d.compare_with_paper:
-        from wheeliso.papers.zhou_li_2012 import comparison
+        from wheeliso.papers.zhou_li_2012 import comparison, platform_comparison
 
+        rows = comparison(analysis) if analysis.platform is None else (
+            platform_comparison(analysis) + comparison(analysis.platform.reduced))
         out["paper_comparison"] = [
             {"quantity": r.quantity, "unit": r.unit, "paper": _num(r.paper),
              "wheeliso": _num(r.wheeliso), "difference": _num(r.difference),
              "note": r.note}
-            for r in comparison(analysis)
+            for r in rows
         ]
     return out
+
+
+_KS_KEYS = ("kx_N_per_m", "ky_N_per_m", "kz_N_per_m", "ka_N_m_per_rad", "kb_N_m_per_rad",
+            "kg_N_m_per_rad")
+
+
+def _excited_rpm(crit: list[CriticalSpeed]) -> list[float | None]:
+    return [_num(float(to_rpm(c.speed))) for c in crit if c.excited_by_imbalance]
+
+
+def _platform_dict(analysis: DesignAnalysis) -> dict[str, Any]:
+    pa = analysis.platform
+    assert pa is not None and analysis.design.platform is not None
+    pd = analysis.design.platform
+    geo = pd.platform
+    eff = pa.effective
+    conv = pa.convergence
+    red = pa.reduced
+    return {
+        "layout": geo.layout,
+        "n_beams": geo.n_beams,
+        "elements_per_segment": geo.elements_per_segment,
+        "beam_mass_kg": _num(geo.mesh().total_beam_mass()),
+        "full_model_dofs": pa.n_dofs_full,
+        "modal_basis": {
+            "n_modes": pa.n_modes,
+            "tolerance": _num(pd.modal_tolerance),
+            "checked_at_speed_rpm": [_num(float(to_rpm(w))) for w in conv.speeds],
+            "candidates": list(conv.n_modes),
+            "max_relative_error_of_7_lowest_frequencies": [_num(e) for e in conv.max_error()],
+        },
+        "K_A": {
+            "matrix": [[_num(v) for v in row] for row in eff.K_A],
+            "dofs": ["x", "y", "z", "alpha", "beta", "gamma"],
+            "units": "N/m (translation-translation), N/rad and N m/m (coupling), "
+                     "N m/rad (rotation-rotation)",
+        },
+        "Ks": {k: _num(v) for k, v in zip(_KS_KEYS, eff.Ks, strict=True)},
+        "h_AS_m": _num(eff.h_AS),
+        "diagonal_fit_residual": _num(eff.residual),
+        "fe_natural_frequencies_undamped_hz": [_num(f) for f in pa.modes.frequencies_hz],
+        "reduced_natural_frequencies_hz": [_num(f) for f in red.at_rest.frequencies_hz],
+        "critical_speeds_rpm": {
+            "fe": _excited_rpm(analysis.critical),
+            "reduced": _excited_rpm(red.critical),
+            "fe_without_gyroscopic": _excited_rpm(analysis.critical_no_gyro),
+            "reduced_without_gyroscopic": _excited_rpm(red.critical_no_gyro),
+        },
+    }
 
 
 def _fmt(x: Any, fmt: str = ".4g") -> str:
@@ -194,6 +247,8 @@ def summary_markdown(summary: dict[str, Any]) -> str:
                      if n in row and row[n]["amplitude"] else "0" for n in names]
             lines.append(f"| {case} | " + " | ".join(cells) + " |")
         lines.append("")
+    if "platform" in s:
+        lines += _platform_markdown(s["platform"])
     if "paper_comparison" in s:
         lines += ["## Beside the paper (Zhou & Li 2012)", "",
                   "Reproduced from the paper's stated inputs; nothing is tuned to a printed "
@@ -207,3 +262,45 @@ def summary_markdown(summary: dict[str, Any]) -> str:
                          f"{r['note']} |")
         lines.append("")
     return "\n".join(lines) + "\n"
+
+
+def _platform_markdown(p: dict[str, Any]) -> list[str]:
+    names = ("x", "y", "z", "alpha", "beta", "gamma")
+    basis = p["modal_basis"]
+    lines = [
+        "## Platform: finite element model", "",
+        f"Layout `{p['layout']}`, {p['n_beams']} folded beams, {p['elements_per_segment']} "
+        f"elements per segment, beam mass {p['beam_mass_kg']:.4g} kg, "
+        f"{p['full_model_dofs']} dofs. Sweeps on a modal basis of {basis['n_modes']} modes: "
+        f"the smallest of {basis['candidates']} whose seven lowest damped frequencies are "
+        f"within {basis['tolerance']:g} (relative) of the full model at "
+        f"{_fmt(basis['checked_at_speed_rpm'], '.0f')} rpm (errors "
+        f"{_fmt(basis['max_relative_error_of_7_lowest_frequencies'], '.2g')}).", "",
+        "**Effective stiffness at A** (unit loads on the rigid plate, base clamped; Eq. 6)", "",
+        "| K_A | " + " | ".join(names) + " |", "|---" * 7 + "|",
+    ]
+    for name, row in zip(names, p["K_A"]["matrix"], strict=True):
+        lines.append(f"| {name} | " + " | ".join(f"{v:.6g}" for v in row) + " |")
+    ks = p["Ks"]
+    lines += ["", f"Units: {p['K_A']['units']}.", "",
+              "**Equivalent decoupled support at S**", "",
+              "| " + " | ".join(k.split("_")[0] for k in ks) + " | h_AS [m] | residual |",
+              "|---" * (len(ks) + 2) + "|",
+              "| " + " | ".join(f"{v:.6g}" for v in ks.values())
+              + f" | {p['h_AS_m']:.5g} | {p['diagonal_fit_residual']:.2g} |", "",
+              "Units: kx, ky, kz in N/m; ka, kb, kg in N m/rad. Residual: the part of K_A a "
+              "diagonal support at S cannot represent (relative, scaled norm).", "",
+              "**Natural frequencies at rest [Hz]: FE model vs reduced model from Ks**", "",
+              "| mode | FE (undamped) | reduced (damped) |", "|---|---|---|"]
+    fe, rd = p["fe_natural_frequencies_undamped_hz"], p["reduced_natural_frequencies_hz"]
+    for i in range(max(len(fe), len(rd))):
+        a = f"{fe[i]:.3f}" if i < len(fe) else "-"
+        b = f"{rd[i]:.3f}" if i < len(rd) else "-"
+        lines.append(f"| {i + 1} | {a} | {b} |")
+    c = p["critical_speeds_rpm"]
+    lines += ["", "**Imbalance-excited critical speeds [rpm]**", "",
+              "| | with gyroscopic | without |", "|---|---|---|",
+              f"| FE model | {_fmt(c['fe'], '.1f')} | {_fmt(c['fe_without_gyroscopic'], '.1f')} |",
+              f"| reduced model | {_fmt(c['reduced'], '.1f')} | "
+              f"{_fmt(c['reduced_without_gyroscopic'], '.1f')} |", ""]
+    return lines

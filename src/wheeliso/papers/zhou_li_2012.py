@@ -21,12 +21,17 @@ from wheeliso.models.reduced import reduced_model
 from wheeliso.pipeline import DesignAnalysis
 from wheeliso.units import rpm, to_rpm
 
-__all__ = ["PaperRow", "comparison", "TABLE3_MATH_MODEL_HZ", "TABLE3_FEM_HZ"]
+__all__ = ["PaperRow", "comparison", "platform_comparison", "TABLE3_MATH_MODEL_HZ",
+           "TABLE3_FEM_HZ", "KS_PAPER", "H_AS_PAPER_M"]
 
 #: Table 3, "mathematical model" row [Hz] (radial values inconsistent, digest section 7).
 TABLE3_MATH_MODEL_HZ = (8.74, 8.74, 9.37, 13.94, 14.49, 14.49)
 #: Table 3, "FEM" row [Hz].
 TABLE3_FEM_HZ = (8.72, 8.72, 9.36, 13.80, 14.39, 14.39, 330.23)
+#: Section 3.3.1: the diagonal stiffness at S, (kx, ky, kz [N/m], ka, kb, kg [N m/rad]).
+KS_PAPER = (42816.0, 42816.0, 46056.0, 112.0, 112.0, 208.0)
+#: Section 3.3.1: distance from A down to S [m].
+H_AS_PAPER_M = 0.0223
 #: Section 3.3.2: forward-whirl critical speed read off Fig. 6 [rpm].
 CRITICAL_GYRO_RPM = 650.0
 #: Section 3.3.3: critical speeds without the gyroscopic term [rpm].
@@ -121,4 +126,31 @@ def comparison(analysis: DesignAnalysis) -> list[PaperRow]:
     rows.append(PaperRow("second critical speed, Ifz/(Ifx+Ibx) = 0.98", "rpm",
                          RATIO_098_CRITICAL_RPM, high[0] if high else None,
                          "only Ifz changed"))
+    return rows
+
+
+def platform_comparison(analysis: DesignAnalysis) -> list[PaperRow]:
+    """The paper's FE-platform values (Ks, hAS, Table 3 FEM column) beside ours.
+
+    Empty for a design without a platform geometry.
+    """
+    pa = analysis.platform
+    if pa is None:
+        return []
+    rows = []
+    units = ("N/m", "N/m", "N/m", "N m/rad", "N m/rad", "N m/rad")
+    for label, unit, p, ours in zip(("kx", "ky", "kz", "ka", "kb", "kg"), units, KS_PAPER,
+                                    pa.effective.Ks, strict=True):
+        rows.append(PaperRow(f"Ks {label} (effective stiffness at S)", unit, p, float(ours)))
+    rows.append(PaperRow("h_AS", "m", H_AS_PAPER_M, float(pa.effective.h_AS)))
+    f = pa.modes.frequencies_hz
+    for i, p in enumerate(TABLE3_FEM_HZ):
+        note = "undamped, at rest"
+        if i in (0, 1, 4, 5):
+            note += "; radial: paper behaves as if h_AF ~ 0 (docs/fe.md)"
+        rows.append(PaperRow(f"Table 3 mode {i + 1} (FEM)", "Hz", p,
+                             float(f[i]) if i < f.size else None, note))
+    gyro = _excited(analysis.critical)
+    rows.append(PaperRow("critical speed, forward whirl (FE model)", "rpm", CRITICAL_GYRO_RPM,
+                         _nearest(gyro, CRITICAL_GYRO_RPM), "paper read it off Fig. 6"))
     return rows
