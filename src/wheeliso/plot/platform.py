@@ -1,0 +1,377 @@
+"""3-D drawings of the finite element platform: the undeformed frame and its mode shapes.
+
+Both functions draw from the data a FE system or a :class:`~wheeliso.fe.modes.NodalModes`
+carries (nodes, elements and a displacement basis); nothing is recomputed here. The
+constraints are read off that basis rather than off the mesh builder, so full models,
+modal reductions and mode sets are drawn alike:
+
+- a *clamped* node has zero displacement in every basis vector;
+- the *master* (the wheel CoM, node 1) is the one node that is in no beam element;
+- a *rigid slave* of the master (a plate node) moves exactly as a rigid body with it,
+  ``u_s = u_m + theta_m x (x_s - x_m)``, ``theta_s = theta_m``, in every basis vector.
+
+Coordinates are drawn in mm; A is the origin (the plate centre) and O lies ``h_AO``
+below it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from wheeliso.errors import InputError, check_positive
+from wheeliso.fe.modes import NodalModes
+
+if TYPE_CHECKING:
+    from wheeliso.models.system import SecondOrderSystem
+
+__all__ = ["plot_platform", "plot_mode_shapes"]
+
+FloatArray = NDArray[np.float64]
+
+MM = 1e3  # drawing unit: mm per m
+#: Colour, legend label per element class.
+BEAM_STYLE = {"horizontal": ("tab:blue", "horizontal beam"),
+              "vertical": ("tab:orange", "vertical beam")}
+LINK_COLOUR = "dimgray"
+WHEEL_COLOUR = "black"
+CLAMP_COLOUR = "tab:red"
+DEFORMED_COLOUR = "tab:red"
+UNDEFORMED_COLOUR = "0.62"
+#: Largest drawn displacement of a mode, as a fraction of the platform size.
+MODE_SCALE_FRACTION = 0.15
+_RIGID_TOL = 1e-9  # relative: slaves of the rigid plate move rigidly to round-off
+
+
+@dataclass(frozen=True, eq=False)
+class _Frame:
+    """What is drawn: geometry [m] and the constraints found in the basis."""
+
+    nodes: FloatArray  # (nn, 3)
+    elements: NDArray[np.int64]  # (ne, 2)
+    master: int | None
+    slaves: tuple[int, ...]
+    clamped: tuple[int, ...]
+    h_AO: float | None
+
+    def vertical(self) -> NDArray[np.bool_]:
+        """Per element: ``True`` if its axis is closer to z than to the horizontal plane."""
+        d = self.nodes[self.elements[:, 1]] - self.nodes[self.elements[:, 0]]
+        return np.asarray(np.abs(d[:, 2]) > np.hypot(d[:, 0], d[:, 1]))
+
+    def wheel_radius(self) -> float:
+        """Radius of the drawn wheel outline [m]: the plate radius (slaves' distance to z)."""
+        if not self.slaves:
+            return 0.0
+        return float(np.max(np.hypot(*self.nodes[list(self.slaves), :2].T)))
+
+    def size(self) -> float:
+        """Largest extent of the node cloud [m] (the platform size)."""
+        return float(np.max(np.ptp(self.nodes, axis=0)))
+
+
+def _frame(nodes: Any, elements: Any, basis: Any, h_AO: float | None) -> _Frame:
+    """Find master, rigid slaves and clamps from ``basis`` (n_vectors, nn, 6)."""
+    X = np.asarray(nodes, dtype=float)
+    E = np.asarray(elements, dtype=np.int64).reshape(-1, 2)
+    U = np.asarray(basis)
+    nn = X.shape[0]
+    if U.ndim != 3 or U.shape[1:] != (nn, 6):
+        raise InputError(f"displacement basis must have shape (n, {nn}, 6), got {U.shape}")
+    clamped = tuple(int(i) for i in np.flatnonzero(np.all(U == 0, axis=(0, 2))))
+    isolated = np.setdiff1d(np.arange(nn), E.reshape(-1))
+    master = int(isolated[0]) if isolated.size == 1 else None
+    slaves: tuple[int, ...] = ()
+    if master is not None:
+        um, tm = U[:, master, :3], U[:, master, 3:]
+        r = X - X[master]  # (nn, 3)
+        rigid_u = um[:, None, :] + np.cross(tm[:, None, :], r[None, :, :])
+        err = np.abs(U[:, :, :3] - rigid_u).max(axis=(0, 2)) + np.abs(
+            U[:, :, 3:] - tm[:, None, :]).max(axis=(0, 2))
+        ref = max(float(np.abs(U).max()), 1e-300)
+        cand = np.flatnonzero(err <= _RIGID_TOL * ref)
+        slaves = tuple(int(i) for i in cand if i != master and i not in clamped)
+    return _Frame(X, E, master, slaves, clamped, h_AO)
+
+
+def _frame_of(obj: Any, h_AO: float | None) -> _Frame:
+    if isinstance(obj, NodalModes):
+        return _frame(obj.nodes, obj.elements, obj.shapes, h_AO)
+    meta = getattr(obj, "meta", None)
+    if not isinstance(meta, dict) or not all(k in meta for k in ("nodes", "elements",
+                                                                  "expansion")):
+        raise InputError(
+            "expected a finite element SecondOrderSystem (meta with 'nodes', 'elements', "
+            f"'expansion') or a NodalModes, got {type(obj).__name__}"
+        )
+    X = np.asarray(meta["nodes"], dtype=float)
+    T = np.asarray(meta["expansion"])
+    basis = T.T.reshape(T.shape[1], X.shape[0], 6)
+    h = h_AO if h_AO is not None else meta.get("h_AO")
+    return _frame(X, meta["elements"], basis, None if h is None else float(h))
+
+
+def _new_3d_axes(ax: Any, figsize: tuple[float, float]) -> Any:
+    """``ax`` if it is a 3-D axes, else a fresh one on a new figure (no pyplot state)."""
+    if ax is not None:
+        if getattr(ax, "name", None) != "3d":
+            raise InputError("ax must be a 3-D axes (add_subplot(projection='3d'))")
+        return ax
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig.add_subplot(projection="3d")
+
+
+def _circle(centre: FloatArray, radius: float, n: int = 73) -> FloatArray:
+    """Points (n, 3) of a horizontal circle plus one spoke to +x, so spin shows."""
+    t = np.linspace(0.0, 2 * np.pi, n)
+    ring = centre + radius * np.column_stack([np.cos(t), np.sin(t), np.zeros_like(t)])
+    return np.vstack([ring, centre[None, :]])  # ring ends at +x, then back to the centre
+
+
+def _displaced(frame: _Frame, u: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Deformed nodes and wheel outline for nodal displacements ``u`` (nn, 6), scaled."""
+    nodes = frame.nodes + u[:, :3]
+    ring = _circle(frame.nodes[frame.master], frame.wheel_radius()) if (
+        frame.master is not None) else np.zeros((0, 3))
+    if frame.master is not None:
+        m = frame.master
+        ring = ring + u[m, :3] + np.cross(u[m, 3:], ring - frame.nodes[m])  # rigid wheel
+    return nodes, ring
+
+
+def _draw_frame(ax: Any, frame: _Frame, nodes: FloatArray, ring: FloatArray, *,
+                colours: Sequence[str] | None, linewidth: float, legend: bool,
+                gid_prefix: str = "") -> None:
+    """Beams, rigid links and wheel outline of one configuration (``nodes`` [m])."""
+    P = nodes * MM
+    vertical = frame.vertical()
+    seen: set[str] = set()
+    for e, (a, b) in enumerate(frame.elements):
+        kind = "vertical" if vertical[e] else "horizontal"
+        colour, text = BEAM_STYLE[kind]
+        if colours is not None:
+            colour = colours[e]
+        (line,) = ax.plot(*P[[a, b]].T, color=colour, linewidth=linewidth,
+                          solid_capstyle="round",
+                          label=text if legend and kind not in seen else None)
+        line.set_gid(gid_prefix + "beam")
+        seen.add(kind)
+    if frame.master is None:
+        return
+    for i, s in enumerate(frame.slaves):
+        (line,) = ax.plot(*P[[frame.master, s]].T, color=LINK_COLOUR if colours is None
+                          else colours[0], linestyle="--", linewidth=0.9 * linewidth,
+                          label="rigid link" if legend and i == 0 else None)
+        line.set_gid(gid_prefix + "link")
+    if ring.size:
+        (line,) = ax.plot(*(ring * MM).T, color=WHEEL_COLOUR if colours is None
+                          else colours[0], linewidth=0.8 * linewidth, alpha=0.7,
+                          label="wheel outline" if legend else None)
+        line.set_gid(gid_prefix + "wheel")
+
+
+def _set_box(ax: Any, points: FloatArray, *, zoom: float = 1.0) -> None:
+    """Limits around ``points`` [mm] with a small margin, and equal aspect."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    span = float(np.max(hi - lo))
+    pad = 0.04 * span
+    extent = np.maximum(hi - lo, 0.05 * span) + 2 * pad  # never a zero-thickness axis
+    mid = 0.5 * (lo + hi)
+    ax.set_xlim(mid[0] - extent[0] / 2, mid[0] + extent[0] / 2)
+    ax.set_ylim(mid[1] - extent[1] / 2, mid[1] + extent[1] / 2)
+    ax.set_zlim(mid[2] - extent[2] / 2, mid[2] + extent[2] / 2)
+    ax.set_box_aspect(tuple(float(v) for v in extent), zoom=zoom)
+
+
+def _clamps(ax: Any, frame: _Frame, *, legend: bool, size: float = 30.0) -> None:
+    if frame.clamped:
+        c = frame.nodes[list(frame.clamped)] * MM
+        ax.scatter(*c.T, marker="s", s=size, color=CLAMP_COLOUR, depthshade=False,
+                   label="clamped base node" if legend else None, zorder=5)
+
+
+def plot_platform(
+    system_or_modes: SecondOrderSystem | NodalModes,
+    ax: Any = None,
+    *,
+    title: str | None = None,
+    h_AO: float | None = None,
+    legend: bool = True,
+) -> Any:
+    """Draw the undeformed folded-beam platform with the wheel in 3-D.
+
+    Beam elements are lines coloured by direction (horizontal / vertical segments), the
+    rigid links from the wheel CoM (node 1) to the plate nodes are dashed, the wheel CoM
+    is a marker with a wheel outline (a circle of the plate radius at the CoM height,
+    with one spoke), clamped base nodes are red squares, and the points A (plate centre,
+    the origin) and O (centre of the mounting plane) are marked and labelled. Axes are
+    in mm with equal aspect.
+
+    Parameters
+    ----------
+    system_or_modes : SecondOrderSystem or NodalModes
+        A FE system of :func:`wheeliso.fe.model.wheel_on_platform` (or its
+        :func:`~wheeliso.models.reduction.modal_reduction`), or the result of
+        :func:`wheeliso.fe.modes.nodal_mode_shapes`.
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        A 3-D axes to draw on; a new figure is made when ``None``.
+    title : str, optional
+        Axes title (default: the number of nodes and elements).
+    h_AO : float, optional
+        Height of A above O [m]; default the system's ``meta["h_AO"]``. A
+        :class:`NodalModes` does not carry it: without ``h_AO`` O is not drawn.
+    legend : bool
+        Draw a legend (default ``True``).
+
+    Returns
+    -------
+    Axes3D
+        The axes drawn on. Beam lines have gid ``"beam"``, links ``"link"``, the wheel
+        outline ``"wheel"``.
+
+    Raises
+    ------
+    InputError
+        ``system_or_modes`` carries no FE geometry, ``ax`` is not 3-D, or ``h_AO <= 0``.
+    """
+    if h_AO is not None:
+        h_AO = check_positive("h_AO [m]", h_AO)
+    frame = _frame_of(system_or_modes, h_AO)
+    ax = _new_3d_axes(ax, (7.0, 5.5))
+    nodes, ring = _displaced(frame, np.zeros((frame.nodes.shape[0], 6)))
+    _draw_frame(ax, frame, nodes, ring, colours=None, linewidth=2.0, legend=legend)
+    drawn = [nodes * MM, ring * MM]
+    if frame.master is not None:
+        ax.scatter(*(nodes[frame.master] * MM), marker="o", s=60, color=WHEEL_COLOUR,
+                   depthshade=False, label="wheel CoM (node 1)" if legend else None)
+    _clamps(ax, frame, legend=legend)
+    points = {"A": np.zeros(3)}
+    if frame.h_AO is not None:
+        points["O"] = np.array([0.0, 0.0, -frame.h_AO])
+    for name, p in points.items():
+        q = p * MM
+        ax.scatter(*q, marker="x", s=45, color="black", depthshade=False)
+        ax.text(q[0], q[1], q[2], f"  {name}", fontsize=10, fontweight="bold")
+        drawn.append(q[None, :])
+    if "O" in points:
+        ax.plot(*(np.array([points["A"], points["O"]]) * MM).T, color="black",
+                linestyle=":", linewidth=0.8)
+    _set_box(ax, np.vstack(drawn))
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_zlabel("z [mm]")
+    ax.set_title(title or f"FE platform: {frame.nodes.shape[0]} nodes, "
+                 f"{frame.elements.shape[0]} beam elements")
+    if legend:
+        ax.legend(fontsize=8, loc="upper left")
+    return ax
+
+
+def mode_scale(modes: NodalModes, index: int) -> float:
+    """Drawing scale [m per unit shape] of mode ``index``: its largest translation becomes
+    :data:`MODE_SCALE_FRACTION` of the platform size (the node cloud's largest extent)."""
+    u = np.real(modes.shapes[index, :, :3])
+    peak = float(np.max(np.linalg.norm(u, axis=1)))
+    size = float(np.max(np.ptp(np.asarray(modes.nodes, dtype=float), axis=0)))
+    return MODE_SCALE_FRACTION * size / peak if peak > 0 else 0.0
+
+
+def deformed_nodes(modes: NodalModes, index: int, scale: float) -> FloatArray:
+    """Node coordinates [m] of mode ``index`` drawn at ``scale``: ``nodes + scale Re(u)``.
+
+    For a complex (rotating) mode this is the shape at phase zero.
+    """
+    return np.asarray(modes.nodes, dtype=float) + scale * np.real(modes.shapes[index, :, :3])
+
+
+def plot_mode_shapes(
+    modes: NodalModes,
+    fig: Any = None,
+    *,
+    n_modes: int = 7,
+    scale: float | None = None,
+    types: Sequence[str] | None = None,
+    ncols: int = 4,
+) -> Any:
+    """Grid of 3-D views, one per mode: undeformed (light grey) and deformed shape.
+
+    The deformed shape moves every node by ``scale * Re(shapes[i, :, :3])``, the wheel
+    outline as the rigid body at node 1; nodes are joined by straight lines (no
+    interpolation inside an element, so use a few elements per segment).
+
+    Parameters
+    ----------
+    modes : NodalModes
+        From :func:`wheeliso.fe.modes.nodal_mode_shapes`.
+    fig : matplotlib.figure.Figure, optional
+        An empty figure to draw on; a new one is made when ``None``.
+    n_modes : int
+        Number of modes drawn, the lowest first; ``1 <= n_modes <= len(modes)``.
+    scale : float, optional
+        Displacement scale [m per unit of shape], the same for every mode; default per
+        mode, so that its largest translation is 15 % of the platform size.
+    types : sequence of str, optional
+        One label per mode drawn (e.g. ``"forward"``, ``"axial"``), added to the titles.
+    ncols : int
+        Columns of the grid (default 4).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One 3-D axes per mode, titled ``"mode i: f Hz"`` (2 decimals) and the type; tick
+        labels are hidden (the same mm box as :func:`plot_platform`).
+
+    Raises
+    ------
+    InputError
+        ``modes`` is not a NodalModes, ``n_modes`` or ``ncols`` out of range, ``scale``
+        not positive, or ``types`` of the wrong length.
+    """
+    if not isinstance(modes, NodalModes):
+        raise InputError(f"modes must be a NodalModes, got {type(modes).__name__}")
+    available = int(modes.shapes.shape[0])
+    if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or not (
+            1 <= n_modes <= available):
+        raise InputError(f"n_modes must be an integer in [1, {available}], got {n_modes!r}")
+    if isinstance(ncols, bool) or not isinstance(ncols, int | np.integer) or ncols < 1:
+        raise InputError(f"ncols must be an integer >= 1, got {ncols!r}")
+    if scale is not None:
+        scale = check_positive("scale [m]", scale)
+    if types is not None:
+        types = [str(t) for t in types]
+        if len(types) != n_modes:
+            raise InputError(f"types must hold {n_modes} labels, got {len(types)}")
+    frame = _frame(modes.nodes, modes.elements, modes.shapes, None)
+    cols = min(int(ncols), n_modes)
+    rows = -(-n_modes // cols)
+    if fig is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(3.3 * cols, 3.3 * rows), layout="constrained")
+    rest, rest_ring = _displaced(frame, np.zeros((frame.nodes.shape[0], 6)))
+    for i in range(n_modes):
+        ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
+        s = mode_scale(modes, i) if scale is None else scale
+        u = s * np.real(modes.shapes[i])
+        nodes, ring = _displaced(frame, u)
+        grey = [UNDEFORMED_COLOUR] * frame.elements.shape[0]
+        _draw_frame(ax, frame, rest, rest_ring, colours=grey, linewidth=1.0, legend=False,
+                    gid_prefix="undeformed-")
+        red = [DEFORMED_COLOUR] * frame.elements.shape[0]
+        _draw_frame(ax, frame, nodes, ring, colours=red, linewidth=1.6, legend=False)
+        _clamps(ax, frame, legend=False, size=12.0)
+        _set_box(ax, np.vstack([rest * MM, rest_ring * MM, nodes * MM, ring * MM]), zoom=1.2)
+        text = f"mode {i + 1}: {modes.frequencies_hz[i]:.2f} Hz"
+        if types is not None:
+            text += f"\n{types[i]}"
+        ax.set_title(text, fontsize=9)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # shapes, not coordinates, matter here
+            axis.set_ticklabels([])
+            axis.set_tick_params(length=0)
+    return fig
