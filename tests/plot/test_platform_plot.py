@@ -1,0 +1,207 @@
+"""3-D drawings of the FE platform (wheeliso.plot.platform).
+
+The references are the model's own data: node coordinates, connectivity, tags and
+constraints of ``FoldedBeamPlatform.mesh`` and the modes of ``nodal_mode_shapes``; the
+drawing must reproduce them exactly (to round-off) in mm.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from wheeliso.designs import zhou_li_2012
+from wheeliso.errors import InputError
+from wheeliso.fe.model import wheel_on_platform
+from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
+from wheeliso.fe.platform import FoldedBeamPlatform
+from wheeliso.models.reduction import modal_reduction
+from wheeliso.models.system import SecondOrderSystem
+from wheeliso.plot.platform import (
+    BEAM_STYLE,
+    MODE_SCALE_FRACTION,
+    _frame_of,
+    plot_mode_shapes,
+    plot_platform,
+)
+
+PLATFORM = FoldedBeamPlatform(elements_per_segment=2)  # paper layout, coarse for speed
+
+
+@pytest.fixture(scope="module")
+def system() -> SecondOrderSystem:
+    return wheel_on_platform(PLATFORM, zhou_li_2012().wheel)
+
+
+@pytest.fixture(scope="module")
+def modes(system: SecondOrderSystem) -> NodalModes:
+    return nodal_mode_shapes(system, n_modes=7)
+
+
+def _lines(ax, gid: str) -> list:
+    return [ln for ln in ax.get_lines() if ln.get_gid() == gid]
+
+
+def _xyz(line) -> np.ndarray:
+    return np.column_stack(line.get_data_3d())
+
+
+def test_one_line_per_element_and_per_rigid_link(system: SecondOrderSystem) -> None:
+    ax = plot_platform(system)
+    mesh = PLATFORM.mesh(master_height=system.meta["h_AF"])
+    assert len(_lines(ax, "beam")) == mesh.n_elements == 40  # 4 beams x 5 segments x 2
+    assert len(_lines(ax, "link")) == len(mesh.rigid[0]) == 4  # wheel CoM -> plate nodes
+    assert len(_lines(ax, "wheel")) == 1
+
+
+def test_beam_lines_join_the_element_nodes_in_mm(system: SecondOrderSystem) -> None:
+    ax = plot_platform(system)
+    nodes, elements = system.meta["nodes"], system.meta["elements"]
+    for line, (a, b) in zip(_lines(ax, "beam"), elements, strict=True):
+        np.testing.assert_allclose(_xyz(line), 1e3 * nodes[[a, b]], atol=1e-9)
+
+
+def test_vertical_colour_matches_segment_tags(system: SecondOrderSystem) -> None:
+    # FoldedBeamPlatform.mesh docstring: segments 2 and 4 are the vertical ones
+    ax = plot_platform(system)
+    vertical_tag = np.isin(system.meta["element_tags"]["segment"], (2, 4))
+    drawn = [ln.get_color() == BEAM_STYLE["vertical"][0] for ln in _lines(ax, "beam")]
+    assert np.array_equal(drawn, vertical_tag)
+    assert 0 < vertical_tag.sum() < vertical_tag.size
+
+
+def test_links_go_from_the_wheel_com_to_the_plate_nodes(system: SecondOrderSystem) -> None:
+    ax = plot_platform(system)
+    nodes = system.meta["nodes"]
+    plate = PLATFORM.mesh().rigid[0]
+    ends = sorted(tuple(np.round(_xyz(ln)[1], 9)) for ln in _lines(ax, "link"))
+    assert ends == sorted(tuple(np.round(1e3 * nodes[i], 9)) for i in plate)
+    for ln in _lines(ax, "link"):
+        np.testing.assert_allclose(_xyz(ln)[0], [0.0, 0.0, 1e3 * system.meta["h_AF"]])
+        assert ln.get_linestyle() == "--"
+
+
+@pytest.mark.parametrize("kind", ["full", "reduced", "modes"])
+def test_constraints_found_in_the_basis_are_the_mesh_constraints(
+    system: SecondOrderSystem, modes: NodalModes, kind: str
+) -> None:
+    obj = {"full": system, "reduced": modal_reduction(system, 8), "modes": modes}[kind]
+    frame = _frame_of(obj, None)
+    mesh = PLATFORM.mesh()
+    assert frame.master == 0
+    assert frame.slaves == mesh.rigid[0]
+    assert frame.clamped == mesh.clamped
+
+
+def test_limits_contain_every_node_and_o_with_equal_aspect(system: SecondOrderSystem) -> None:
+    ax = plot_platform(system)
+    pts = 1e3 * np.vstack([system.meta["nodes"], [0.0, 0.0, -system.meta["h_AO"]]])
+    limits = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+    assert np.all(pts.min(axis=0) >= limits[:, 0])
+    assert np.all(pts.max(axis=0) <= limits[:, 1])
+    # equal aspect: the box sides are proportional to the data ranges
+    box = np.asarray(ax.get_box_aspect())
+    span = limits[:, 1] - limits[:, 0]
+    np.testing.assert_allclose(box / box[0], span / span[0], rtol=1e-9)
+    assert ax.get_zlabel() == "z [mm]"
+
+
+def test_points_a_and_o_labelled(system: SecondOrderSystem, modes: NodalModes) -> None:
+    labels = {t.get_text().strip() for t in plot_platform(system).texts}
+    assert labels == {"A", "O"}
+    # NodalModes do not carry h_AO: O only when given
+    assert {t.get_text().strip() for t in plot_platform(modes).texts} == {"A"}
+    ax = plot_platform(modes, h_AO=0.055)
+    assert {t.get_text().strip() for t in ax.texts} == {"A", "O"}
+    assert ax.get_zlim()[0] <= -55.0
+
+
+def test_draws_on_a_given_3d_axes_and_saves(system: SecondOrderSystem, tmp_path: Path) -> None:
+    fig = Figure()
+    ax = fig.add_subplot(projection="3d")
+    assert plot_platform(system, ax, title="paper platform") is ax
+    assert ax.get_title() == "paper platform"
+    fig.savefig(tmp_path / "platform.png")
+    assert (tmp_path / "platform.png").stat().st_size > 0
+
+
+def test_plot_platform_rejects_bad_input(system: SecondOrderSystem) -> None:
+    with pytest.raises(TypeError):
+        plot_platform(system, colour="red")  # type: ignore[call-arg]
+    with pytest.raises(InputError, match="3-D axes"):
+        plot_platform(system, Figure().add_subplot())
+    with pytest.raises(InputError, match="finite element"):
+        plot_platform(np.zeros((3, 3)))  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="h_AO"):
+        plot_platform(system, h_AO=-1.0)
+
+
+def test_one_axes_per_mode_titled_with_its_frequency(modes: NodalModes) -> None:
+    types = ["radial", "radial", "torsional", "axial", "rocking", "rocking", "local"]
+    fig = plot_mode_shapes(modes, types=types)
+    assert len(fig.axes) == 7
+    for i, ax in enumerate(fig.axes):
+        title = ax.get_title()
+        assert f"mode {i + 1}" in title
+        assert f"{modes.frequencies_hz[i]:.2f} Hz" in title
+        assert types[i] in title
+    assert len(plot_mode_shapes(modes, n_modes=3).axes) == 3
+
+
+def test_deformed_nodes_are_nodes_plus_scale_times_shape(modes: NodalModes) -> None:
+    scale = 0.004  # m per unit shape
+    fig = plot_mode_shapes(modes, n_modes=4, scale=scale)
+    i = 3  # axial mode: node 0 (wheel CoM) and the plate move
+    ax = fig.axes[i]
+    expected = 1e3 * (modes.nodes + scale * modes.shapes[i, :, :3].real)
+    for line, (a, b) in zip(_lines(ax, "beam"), modes.elements, strict=True):
+        np.testing.assert_allclose(_xyz(line), expected[[a, b]], atol=1e-9)
+    for line, (a, b) in zip(_lines(ax, "undeformed-beam"), modes.elements, strict=True):
+        np.testing.assert_allclose(_xyz(line), 1e3 * modes.nodes[[a, b]], atol=1e-9)
+    # the links start at the displaced wheel CoM
+    link = _lines(ax, "link")[0]
+    np.testing.assert_allclose(_xyz(link)[0], expected[0], atol=1e-9)
+
+
+def test_default_scale_makes_the_peak_15_percent_of_the_platform(modes: NodalModes) -> None:
+    fig = plot_mode_shapes(modes, n_modes=7)
+    size = 1e3 * np.max(np.ptp(modes.nodes, axis=0))  # 190 mm: clamp to clamp
+    assert size == pytest.approx(190.0)
+    for i, ax in enumerate(fig.axes):
+        # every node is an end of a beam or of a link (the wheel CoM is in no beam)
+        moved = np.vstack([_xyz(ln) for g in ("beam", "link") for ln in _lines(ax, g)])
+        rest = np.vstack([_xyz(ln) for g in ("beam", "link")
+                          for ln in _lines(ax, "undeformed-" + g)])
+        peak = np.max(np.linalg.norm(moved - rest, axis=1))
+        assert peak == pytest.approx(MODE_SCALE_FRACTION * size, rel=1e-9), i
+
+
+def test_complex_modes_are_drawn_at_phase_zero(system: SecondOrderSystem, tmp_path: Path
+                                               ) -> None:
+    spinning = nodal_mode_shapes(modal_reduction(system, 10), n_modes=2, speed=300.0)
+    assert np.iscomplexobj(spinning.shapes) and np.abs(spinning.shapes.imag).max() > 0
+    fig = plot_mode_shapes(spinning, n_modes=2, scale=0.01)
+    (a, b) = spinning.elements[5]
+    expected = 1e3 * (spinning.nodes + 0.01 * spinning.shapes[1, :, :3].real)[[a, b]]
+    np.testing.assert_allclose(_xyz(_lines(fig.axes[1], "beam")[5]), expected, atol=1e-9)
+    fig.savefig(tmp_path / "modes.png")
+    assert (tmp_path / "modes.png").stat().st_size > 0
+
+
+def test_plot_mode_shapes_rejects_bad_input(modes: NodalModes, system: SecondOrderSystem
+                                            ) -> None:
+    with pytest.raises(TypeError):
+        plot_mode_shapes(modes, colour="red")  # type: ignore[call-arg]
+    with pytest.raises(InputError, match="n_modes"):
+        plot_mode_shapes(modes, n_modes=8)  # only 7 computed
+    with pytest.raises(InputError, match="n_modes"):
+        plot_mode_shapes(modes, n_modes=0)
+    with pytest.raises(InputError, match="types"):
+        plot_mode_shapes(modes, n_modes=2, types=["radial"])
+    with pytest.raises(InputError, match="scale"):
+        plot_mode_shapes(modes, scale=0.0)
+    with pytest.raises(InputError, match="NodalModes"):
+        plot_mode_shapes(system)  # type: ignore[arg-type]
