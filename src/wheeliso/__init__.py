@@ -5,12 +5,15 @@ The public API, in pipeline order (SI units inside; convert at the edges with
 
 - the wheel and its disturbance: :class:`Wheel`, :class:`RigidBody`,
   :func:`imbalance_force`, :func:`imbalance_phasor`;
-- the support and the models: :class:`ElasticSupport`, :func:`reduced_model`, all
-  producing the spine :class:`SecondOrderSystem`;
+- the support and the models: :class:`ElasticSupport`, :func:`reduced_model`, the finite
+  element platform :class:`FoldedBeamPlatform` with :func:`wheel_on_platform` and
+  :func:`effective_stiffness`, :func:`modal_reduction`; all produce the spine
+  :class:`SecondOrderSystem`;
 - analyses of any such system: :func:`modal`, :func:`campbell`,
   :func:`critical_speeds`, :func:`imbalance_response`, :func:`harmonic_response`;
-- design: :class:`Design`, :func:`zhou_li_2012`, :func:`check_criteria`,
-  :func:`analyze_design`, :func:`load_design`.
+- design: :class:`Design`, :class:`PlatformDesign`, :func:`zhou_li_2012`,
+  :func:`zhou_li_2012_platform`, :func:`check_criteria`, :func:`analyze_design`,
+  :func:`load_design`.
 
 Importing wheeliso changes no global state (matplotlib is imported only to draw).
 """
@@ -22,11 +25,19 @@ from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
 from wheeliso.analysis.modal import ModalResult, modal
 from wheeliso.analysis.response import HarmonicResponse, harmonic_response, imbalance_response
 from wheeliso.design.criteria import Criterion, check_criteria
-from wheeliso.designs import CriteriaSettings, Design, zhou_li_2012
+from wheeliso.designs import (
+    CriteriaSettings,
+    Design,
+    PlatformDesign,
+    zhou_li_2012,
+    zhou_li_2012_platform,
+)
 from wheeliso.disturbance import imbalance_force, imbalance_phasor
 from wheeliso.errors import InputError
+from wheeliso.fe import FoldedBeamPlatform, effective_stiffness, wheel_on_platform
 from wheeliso.io.config import AnalysisSettings, load_design
 from wheeliso.models.reduced import reduced_model
+from wheeliso.models.reduction import modal_reduction
 from wheeliso.models.support import ElasticSupport
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import DesignAnalysis, analyze_design
@@ -36,9 +47,10 @@ from wheeliso.wheel import RigidBody, Wheel
 __all__ = [
     "__version__",
     "AnalysisSettings", "CampbellResult", "CriteriaSettings", "Criterion", "CriticalSpeed",
-    "Design", "DesignAnalysis", "ElasticSupport", "HarmonicResponse", "InputError",
-    "ModalResult", "RigidBody", "SecondOrderSystem", "Wheel",
-    "analyze_design", "campbell", "check_criteria", "critical_speeds", "g_cm", "g_cm2",
-    "harmonic_response", "hz", "imbalance_force", "imbalance_phasor", "imbalance_response",
-    "load_design", "modal", "reduced_model", "rpm", "to_hz", "to_rpm", "zhou_li_2012",
+    "Design", "DesignAnalysis", "ElasticSupport", "FoldedBeamPlatform", "HarmonicResponse",
+    "InputError", "ModalResult", "PlatformDesign", "RigidBody", "SecondOrderSystem", "Wheel",
+    "analyze_design", "campbell", "check_criteria", "critical_speeds", "effective_stiffness",
+    "g_cm", "g_cm2", "harmonic_response", "hz", "imbalance_force", "imbalance_phasor",
+    "imbalance_response", "load_design", "modal", "modal_reduction", "reduced_model", "rpm",
+    "to_hz", "to_rpm", "wheel_on_platform", "zhou_li_2012", "zhou_li_2012_platform",
 ]

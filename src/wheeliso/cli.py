@@ -14,14 +14,10 @@ import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any
 
 from wheeliso import __version__
 from wheeliso.errors import InputError
-
-if TYPE_CHECKING:
-    from wheeliso.disturbance import ImbalanceCase
-    from wheeliso.pipeline import DesignAnalysis
 
 __all__ = ["main"]
 
@@ -72,6 +68,7 @@ def _init_config(path: Path, *, force: bool) -> int:
 
 def _analyze(args: argparse.Namespace) -> int:
     from wheeliso.io.config import load_default, load_design
+    from wheeliso.io.report import write_report
     from wheeliso.pipeline import analyze_design, sweep_size
 
     design, settings = load_default() if args.config is None else load_design(args.config)
@@ -94,7 +91,8 @@ def _analyze(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".wheeliso-", dir=out.parent))
     try:
-        summary = _write_all(analysis, staging, log=args.log)
+        written = write_report(analysis, staging, log=args.log)
+        summary = json.loads((staging / "summary.json").read_text(encoding="utf-8"))
         out.mkdir(exist_ok=True)
         for f in sorted(staging.iterdir()):
             f.replace(out / f.name)
@@ -102,58 +100,8 @@ def _analyze(args: argparse.Namespace) -> int:
         shutil.rmtree(staging, ignore_errors=True)
     if not args.quiet:
         print(_table(summary))
-    print(f"wrote {out}/: summary.md, summary.json, campbell.png/.svg, "
-          "transmission_static.png/.svg, transmission_dynamic.png/.svg")
+    print(f"wrote {out}/: {', '.join(written)}")
     return 0
-
-
-def _write_all(analysis: DesignAnalysis, folder: Path, *, log: bool) -> dict[str, Any]:
-    import numpy as np
-    from matplotlib.figure import Figure
-
-    from wheeliso.io.summary import summary_dict, summary_markdown
-    from wheeliso.plot import plot_campbell, plot_transmission
-    from wheeliso.units import to_g_cm, to_g_cm2
-
-    summary = summary_dict(analysis)
-    (folder / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
-                                         encoding="utf-8")
-    (folder / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
-
-    fig = Figure(figsize=(13.0, 5.5), layout="constrained")
-    ax_full, ax_zoom = fig.subplots(1, 2)
-    common: dict[str, Any] = dict(critical=analysis.critical, speed_range=analysis.speed_range,
-                                  orders=analysis.settings.harmonic_orders)
-    plot_campbell(analysis.campbell, ax_full, title="full view", **common)
-    f0 = float(analysis.at_rest.frequencies_hz.max())
-    w_zoom = 2.0 * np.pi * 1.6 * f0  # where the omega = Omega line leaves the view
-    plot_campbell(analysis.campbell, ax_zoom, title="local view", speed_max=min(
-        w_zoom, float(analysis.campbell.speeds[-1])), frequency_max_hz=1.6 * f0, **common)
-    fig.suptitle(f"Campbell diagram: {analysis.design.name} ({analysis.system.name})")
-    _save(fig, folder / "campbell")
-
-    wheel = analysis.design.wheel
-    us, ud = to_g_cm(wheel.static_imbalance), to_g_cm2(wheel.dynamic_imbalance)
-    cases: tuple[tuple[ImbalanceCase, str], ...] = (
-        ("static", f"static imbalance Us = {us:g} g cm"),
-        ("dynamic", f"dynamic imbalance Ud = {ud:g} g cm^2"))
-    for case, what in cases:
-        fig = Figure(figsize=(11.0, 4.5), layout="constrained")
-        ax_f, ax_m = fig.subplots(1, 2)
-        resp = analysis.responses[case]
-        quantities: tuple[tuple[Any, Literal["force", "moment"]], ...] = (
-            (ax_f, "force"), (ax_m, "moment"))
-        for ax, q in quantities:
-            plot_transmission(resp, ax, quantity=q, log=log, speed_range=analysis.speed_range,
-                              title=f"{q}: input at the wheel, output at O")
-        fig.suptitle(f"Transmitted to the spacecraft, {what} ({analysis.design.name})")
-        _save(fig, folder / f"transmission_{case}")
-    return summary
-
-
-def _save(fig: Any, stem: Path) -> None:
-    fig.savefig(stem.with_suffix(".png"), dpi=130)
-    fig.savefig(stem.with_suffix(".svg"))
 
 
 def _table(summary: dict[str, Any]) -> str:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -60,6 +61,44 @@ def plot_transmission(
     ax.set_xlim(float(x[0]), float(x[-1]))
     ax.set_xlabel("spin speed [rpm]")
     ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title)
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_transmission_comparison(
+    responses: Mapping[str, HarmonicResponse],
+    ax: Any = None,
+    *,
+    output: str = "Fx_out",
+    log: bool = False,
+    speed_range: tuple[float, float] | None = None,
+    title: str | None = None,
+) -> Any:
+    """One output's amplitude versus speed [rpm] for several models (e.g. FE vs reduced).
+
+    ``responses`` maps a legend label to a response; the first is drawn solid, the others
+    dashed/dotted. The unit (N or N m) follows from the output name.
+    """
+    ax = new_axes(ax)
+    styles = ("-", "--", ":", "-.")
+    colours = ("tab:red", "black", "tab:blue", "tab:green")
+    for i, (label, resp) in enumerate(responses.items()):
+        y = resp.amplitude(output)
+        if log:
+            y = np.where(y > 0, y, np.nan)
+        ax.plot(np.asarray(to_rpm(resp.speeds)), y, linestyle=styles[i % 4],
+                color=colours[i % 4], linewidth=1.5, label=label)
+    if speed_range is not None:
+        lo, hi = (float(to_rpm(v)) for v in speed_range)
+        ax.axvspan(lo, hi, color="tab:orange", alpha=0.12, label="working speed range")
+    if log:
+        ax.set_yscale("log")
+    unit = "N m" if output.startswith("M") else "N"
+    ax.set_xlabel("spin speed [rpm]")
+    ax.set_ylabel(f"{output} amplitude [{unit}]")
     if title:
         ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both")

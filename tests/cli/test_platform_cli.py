@@ -1,0 +1,101 @@
+"""`wheeliso analyze` on a design given by its platform geometry (FE model)."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from wheeliso import InputError
+from wheeliso.cli import main
+from wheeliso.io.config import parse_design
+from wheeliso.papers.zhou_li_2012 import H_AS_PAPER_M, KS_PAPER, TABLE3_FEM_HZ
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "zhou_li_2012_platform.toml"
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("fe") / "out"
+    assert main(["analyze", str(EXAMPLE), "--out", str(out), "--quiet"]) == 0
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_platform_outputs_are_written(run):
+    out, _ = run
+    names = {p.name for p in out.iterdir()}
+    for stem in ("platform_3d", "mode_shapes", "transmission_fe_vs_reduced", "campbell"):
+        assert {f"{stem}.png", f"{stem}.svg"} <= names
+
+
+def test_summary_holds_the_effective_stiffness_beside_the_paper(run):
+    _, s = run
+    p = s["platform"]
+    ks = list(p["Ks"].values())
+    # paper section 3.3.1 prints Ks to 5 digits; the digest's reading of the layout
+    # reproduces every term within 0.5 % (docs/fe.md): 1 % allows for the reading
+    assert ks == pytest.approx(list(KS_PAPER), rel=0.01)
+    assert p["h_AS_m"] == pytest.approx(H_AS_PAPER_M, rel=0.01)
+    K_A = p["K_A"]["matrix"]
+    # Eq. (6) structure: K_A[0][4] = -h_AS kx, K_A[4][4] = kb + h_AS^2 kx
+    assert K_A[0][4] == pytest.approx(-p["h_AS_m"] * ks[0], rel=1e-6)
+    assert K_A[4][4] == pytest.approx(ks[4] + p["h_AS_m"] ** 2 * ks[0], rel=1e-6)
+    assert p["diagonal_fit_residual"] < 1e-8
+
+
+def test_summary_holds_fe_and_reduced_frequencies_and_critical_speeds(run):
+    _, s = run
+    p = s["platform"]
+    fe = p["fe_natural_frequencies_undamped_hz"]
+    assert len(fe) == 7
+    # Table 3 FEM: torsion 9.36, axial 13.80, local 330.23 Hz; beam density assumed
+    # (7850 kg/m^3), so 1 % on these three (docs/fe.md discusses the radial pairs)
+    assert fe[2] == pytest.approx(TABLE3_FEM_HZ[2], rel=0.01)
+    assert fe[3] == pytest.approx(TABLE3_FEM_HZ[3], rel=0.01)
+    assert fe[6] == pytest.approx(TABLE3_FEM_HZ[6], rel=0.01)
+    # FE and reduced models agree (paper section 3.3.1: "compare well"), within the
+    # beam-mass effect of < 0.5 %
+    assert fe[:6] == pytest.approx(p["reduced_natural_frequencies_hz"], rel=5e-3)
+    crit = p["critical_speeds_rpm"]
+    assert crit["fe"] == pytest.approx(crit["reduced"], rel=5e-3)
+    assert crit["fe"][0] == pytest.approx(650.0, abs=15.0)  # paper Fig. 6, read off a plot
+    basis = p["modal_basis"]
+    chosen = basis["candidates"].index(basis["n_modes"])
+    assert basis["max_relative_error_of_7_lowest_frequencies"][chosen] <= basis["tolerance"]
+    verdict = {c["key"]: c["verdict"] for c in s["criteria"]}
+    assert verdict["seventh_above_max_speed"] == "pass"  # 328 Hz > 6000 rpm / 60 = 100 Hz
+
+
+def _example() -> dict:
+    return tomllib.loads(EXAMPLE.read_text())
+
+
+def test_support_and_platform_together_is_an_error():
+    data = _example()
+    data["support"] = {"h_AS_m": 0.02}
+    with pytest.raises(InputError, match=r"either \[support\] .* or \[platform\]"):
+        parse_design(data)
+
+
+@pytest.mark.parametrize(("key", "value", "message"), [
+    ("lv1_m", -0.05, r"lv1 \[m\] must be finite and > 0, got -0.05"),
+    ("strip_thickness_m", 0.02, r"thickness"),
+    ("layout", "zigzag", r"platform.layout must be one of paper"),
+    ("elements_per_segment", 0, r"platform.elements_per_segment must be a whole number"),
+])
+def test_geometry_errors_name_the_parameter(key, value, message):
+    data = _example()
+    data["platform"][key] = value
+    with pytest.raises(InputError, match=message):
+        parse_design(data)
+
+
+def test_cli_geometry_error_exits_2(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(EXAMPLE.read_text().replace("lh2_m = 0.030", "lh2_m = 0.0"))
+    assert main(["analyze", str(bad), "--out", str(tmp_path / "o")]) == 2
+    assert "lh2 [m] must be finite and > 0" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
