@@ -35,7 +35,8 @@ def test_paper_rule_thresholds(paper_design):
 def test_critical_speed_inside_the_range_fails(paper_design):
     # an RWA over [-3600, 3600] rpm passes through the 644 rpm forward critical speed
     wheel = replace(paper_design.wheel, kind="RWA", speed_range=(rpm(-3600.0), rpm(3600.0)))
-    c = _by_key(analyze_design(replace(paper_design, wheel=wheel), FAST))
+    design = replace(paper_design, wheel=wheel, criteria=CriteriaSettings())
+    c = _by_key(analyze_design(design, FAST))
     crit = c["no_critical_speed_in_range"]
     assert crit.verdict == "fail"
     assert crit.value == pytest.approx(644.09, abs=0.01)
