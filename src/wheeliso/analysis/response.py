@@ -110,9 +110,10 @@ def harmonic_response(
     forcing: ArrayLike,
     *,
     order: float = 1.0,
+    frequencies: ArrayLike | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> HarmonicResponse:
-    """Steady response to ``u = Re(F e^{i order W t})`` at each spin speed ``W``.
+    """Steady response to ``u = Re(F e^{i w t})`` at each spin speed ``W``.
 
     Parameters
     ----------
@@ -122,7 +123,10 @@ def harmonic_response(
     forcing : array_like of complex, shape (N, m)
         Input phasors ``F`` per speed, in the order of ``system.inputs``.
     order : float
-        Excitation frequency over spin speed (1 for imbalance).
+        Excitation frequency over spin speed, ``w = order * W`` (1 for imbalance).
+    frequencies : array_like, shape (N,), optional
+        Excitation angular frequencies ``w`` [rad/s] given directly (then ``order`` is
+        ignored), e.g. a non-synchronous load at a fixed spin speed.
     progress : callable, optional
         Called with the number of speeds done after each batch.
     """
@@ -133,7 +137,12 @@ def harmonic_response(
             f"forcing must have shape ({w.size}, {system.n_inputs}) for {w.size} speeds and "
             f"inputs {system.inputs}, got {F.shape}"
         )
-    om = float(order) * w
+    if frequencies is None:
+        om = float(order) * w
+    else:
+        om = np.atleast_1d(np.asarray(frequencies, dtype=float))
+        if om.shape != w.shape:
+            raise InputError(f"frequencies must have shape {w.shape}, got {om.shape}")
     n = system.n_dofs
     X = np.empty((w.size, n), dtype=complex)
     for start in range(0, w.size, CHUNK):

@@ -25,6 +25,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.analysis.response import harmonic_response
 from wheeliso.errors import InputError, check_finite
 from wheeliso.models.system import SecondOrderSystem
 
@@ -170,6 +171,6 @@ def harmonic_steady_state(
         Uc = np.asarray(amplitudes, dtype=complex).reshape(-1)
         if Uc.size != system.n_inputs:
             raise InputError(f"amplitudes must hold {system.n_inputs} values, got {Uc.size}")
-    Z = system.K - w**2 * system.M + 1j * w * (system.C + check_finite("speed", speed) * system.G1)
-    Q = np.linalg.solve(Z, system.B @ Uc)
-    return np.asarray((system.Cd + 1j * w * system.Cv - w**2 * system.Ca) @ Q, dtype=complex)
+    resp = harmonic_response(system, [check_finite("speed", speed)], Uc[None, :],
+                             frequencies=[w])
+    return resp.outputs[0]
