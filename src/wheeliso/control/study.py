@@ -169,7 +169,7 @@ class ActiveControlSettings:
     def __post_init__(self) -> None:
         check_finite("gain", self.gain)
         check_positive("Rf", self.Rf)
-        self.piezo_material  # unknown names raise, naming the preset list
+        get_material(self.material)  # an unknown name raises, listing the presets
         check_positive("sensor_thickness", self.sensor_thickness)
         check_positive("actuator_thickness", self.actuator_thickness)
         if not self.segments:
@@ -525,7 +525,7 @@ def _spectra(t: FloatArray, signals: Mapping[str, FloatArray],
              names: Sequence[str]) -> tuple[FloatArray, dict[str, FloatArray]]:
     """Single-sided amplitude spectra ``2 |FFT| / N`` (DC and Nyquist not doubled)."""
     N = t.size
-    freq = np.fft.rfftfreq(N, d=float(t[1] - t[0]))
+    freq = np.asarray(np.fft.rfftfreq(N, d=float(t[1] - t[0])), dtype=float)
     out = {}
     for nm in names:
         a = 2.0 * np.abs(np.fft.rfft(signals[nm])) / N
@@ -537,7 +537,7 @@ def _spectra(t: FloatArray, signals: Mapping[str, FloatArray],
 
 
 def _grid(duration: float, dt: float) -> FloatArray:
-    return np.arange(int(round(duration / dt)) + 1) * dt
+    return np.asarray(np.arange(int(round(duration / dt)) + 1) * dt, dtype=float)
 
 
 def _stability(system: SecondOrderSystem, loops: FeedbackLoops, gains: ArrayLike,

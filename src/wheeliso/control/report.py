@@ -1,0 +1,212 @@
+"""Summary of the active-control study: plain-JSON dict and a Markdown section.
+
+:func:`control_summary` turns an :class:`~wheeliso.control.study.ActiveControlResult`
+into plain Python types (``dict``, ``list``, ``str``, ``float``, ``int``, ``bool``;
+complex numbers as ``{"real": .., "imag": ..}``; units in the keys: ``_rpm``, ``_hz``,
+``_N``, ``_Nm``, ``_V``, ``_s``); :func:`control_markdown` renders that dict (so it works
+on a re-loaded ``summary.json`` too) with the paper's values beside ours.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from wheeliso.control.study import TRANSMITTED, ActiveControlResult
+from wheeliso.units import to_rpm
+
+__all__ = ["control_summary", "control_markdown", "PAPER_TABLE4", "PAPER"]
+
+#: Zhou & Li (2012) Table 4 at 681 rpm (digest section 9): mode, type, eigenvalue
+#: before control (real, imag) [Hz], damping ratio before, after.
+PAPER_TABLE4: dict[str, tuple[str, float, float, float, float]] = {
+    "w1": ("backward whirl", -0.01053, 4.73353, 0.00223, 0.09558),
+    "w2": ("forward whirl", -0.03196, 11.26559, 0.00284, 0.02934),
+    "w3": ("backward whirl", -0.07831, 15.40333, 0.00508, 0.01099),
+    "w4": ("forward whirl", -0.09754, 21.81197, 0.00447, 0.02764),
+    "w5": ("axial translation", -0.068670, 14.786481, 0.00465, 0.12093),
+    "w6": ("axial rotation", -0.031682, 10.04091, 0.00316, 0.00316),
+}
+
+#: Other printed values of section 4.3 (digest sections 8-9).
+PAPER: dict[str, Any] = {
+    "critical_speed_without_piezo_rpm": 650.0,
+    "critical_speed_with_piezo_rpm": 681.0,
+    "controllability_rank": 10,
+    "controllability_size": 12,
+    "uncontrollable": "axial rotation",
+    "gain_study_Fx_out_N": "about 5.5 at Gc = 0 falling towards about 1.5, flat above Gc ~ 200",
+    "gain_study_Va_max_V": "up to about 60",
+}
+
+_TYPE_NAMES = {
+    "forward": "forward whirl", "backward": "backward whirl", "radial": "radial",
+    "axial": "axial translation", "torsional": "axial rotation", "local": "local",
+}
+
+
+def _unit(name: str) -> str:
+    if name.startswith(("Fx", "Fy", "Fz")):
+        return f"{name}_N"
+    if name.startswith(("Mx", "My", "Mz")):
+        return f"{name}_Nm"
+    return f"{name}_V"
+
+
+def _complex(z: complex) -> dict[str, float]:
+    return {"real": float(z.real), "imag": float(z.imag)}
+
+
+def _amplitudes(values: dict[str, float], va_names: list[str]) -> dict[str, float]:
+    out = {_unit(k): float(values[k]) for k in TRANSMITTED}
+    out["Va_max_V"] = float(max(values[v] for v in va_names))
+    out["Vs_max_V"] = float(max(values["Vs" + v[2:]] for v in va_names))
+    return out
+
+
+def control_summary(result: ActiveControlResult) -> dict[str, Any]:
+    """The study as plain JSON types (see the module docstring for the conventions)."""
+    s = result.settings
+    names = list(result.loop_names)
+    va = [f"Va_{m}" for m in names]
+    rep = result.controllability
+    steady = {}
+    for case, amp in result.steady.items():
+        steady[f"{case}_imbalance"] = {
+            "without_control": _amplitudes(amp.open_loop, va),
+            "with_control": _amplitudes(amp.closed_loop, va),
+            "Fx_out_ratio": float(amp.ratio("Fx_out")),
+        }
+    impulses = {}
+    for key in ("impulse_x", "impulse_z"):
+        r = result.responses[key]
+        impulses[key] = {
+            "description": r.description,
+            "without_control": {f"peak_{f}_N": float(np.abs(r.open_loop[f]).max())
+                                for f in ("Fx_out", "Fy_out", "Fz_out")},
+            "with_control": {f"peak_{f}_N": float(np.abs(r.closed_loop[f]).max())
+                             for f in ("Fx_out", "Fy_out", "Fz_out")},
+        }
+    gs = result.gain_study
+    return {
+        "evaluation_speed_rpm": float(to_rpm(result.speed)),
+        "evaluation_speed_is_critical": s.speed is None,
+        "gain": float(s.gain),
+        "Rf_ohm": float(s.Rf),
+        "material": s.piezo_material.name,
+        "loops": s.loops,
+        "loop_names": names,
+        "critical_speed_without_piezo_rpm": float(to_rpm(result.critical_passive.speed)),
+        "critical_speed_with_piezo_rpm": float(to_rpm(result.critical_piezo.speed)),
+        "damping_table": [
+            {
+                "mode": row.label,
+                "type": _TYPE_NAMES.get(row.mode_type, row.mode_type),
+                "eigenvalue_before_hz": _complex(row.eigenvalue_before_hz),
+                "eigenvalue_after_hz": _complex(row.eigenvalue_after_hz),
+                "damping_ratio_before": float(row.damping_before),
+                "damping_ratio_after": float(row.damping_after),
+            }
+            for row in result.damping
+        ],
+        "controllability": {
+            "rank": int(rep.rank),
+            "size": int(rep.n_states),
+            "uncontrollable": list(rep.uncontrollable_modes),
+            "summary": rep.summary(),
+        },
+        "steady_amplitudes": steady,
+        "axial_frequency_hz": float(result.axial_frequency_hz),
+        "impulses": impulses,
+        "gain_study": {
+            "gains": [float(g) for g in gs.gains],
+            "Fx_out_N": [float(v) for v in gs.Fx_out],
+            "Va_max_V": [float(v) for v in gs.max_actuator_voltage],
+        },
+        "model": {
+            "full_dofs": int(result.platform.system.n_dofs),
+            "basis_dofs": int(result.modal_system.n_dofs),
+            "n_modes": int(s.n_modes),
+            "state_space_states": int(result.state_space.nstates),
+        },
+        "timings_s": {k: float(v) for k, v in result.timings.items()},
+        "paper": dict(PAPER),
+    }
+
+
+def _eig(z: dict[str, float], digits: int = 4) -> str:
+    sign = "+" if z["imag"] >= 0 else "-"
+    return f"{z['real']:.{digits}f} {sign} {abs(z['imag']):.{digits}f}i"
+
+
+def control_markdown(summary: dict[str, Any]) -> str:
+    """A ``## Active control`` Markdown section from :func:`control_summary`'s dict."""
+    w = summary["evaluation_speed_rpm"]
+    where = ("our critical speed with the piezo layers" if summary["evaluation_speed_is_critical"]
+             else "the chosen speed")
+    lines = [
+        "## Active control",
+        "",
+        f"Piezo sensor/actuator pairs on {len(summary['loop_names'])} vertical beams "
+        f"({summary['loops']} loops), material {summary['material']}, "
+        f"Rf = {summary['Rf_ohm']:.3g} Ohm, Gc = {summary['gain']:g}; "
+        f"evaluated at {w:.1f} rpm ({where}; paper 681 rpm).",
+        "",
+        f"Critical speed (forward whirl, imbalance-excited) without / with the piezo layers: "
+        f"{summary['critical_speed_without_piezo_rpm']:.1f} / "
+        f"{summary['critical_speed_with_piezo_rpm']:.1f} rpm (paper 650 / 681 rpm).",
+        "",
+        f"Table 4: eigenvalues `s/2pi + i wd/2pi` [Hz] and damping ratios before / after "
+        f"control at {w:.1f} rpm, paper (681 rpm) beside.",
+        "",
+        "| mode | type | eigenvalue before | eigenvalue after | z before | z after "
+        "| paper eigenvalue before | paper z before | paper z after |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in summary["damping_table"]:
+        p = PAPER_TABLE4.get(row["mode"])
+        paper = (f"{p[1]:.5f} + {p[2]:.5f}i | {p[3]:.5f} | {p[4]:.5f}" if p
+                 else "- | - | -")
+        lines.append(
+            f"| {row['mode']} | {row['type']} | {_eig(row['eigenvalue_before_hz'])} | "
+            f"{_eig(row['eigenvalue_after_hz'])} | {row['damping_ratio_before']:.5f} | "
+            f"{row['damping_ratio_after']:.5f} | {paper} |"
+        )
+    c = summary["controllability"]
+    bad = ", ".join(c["uncontrollable"]) if c["uncontrollable"] else "none"
+    lines += [
+        "",
+        "d31 and Rf are not given in the paper, so the \"after control\" column can only "
+        "match in trend: every mode but the axial rotation gains damping, and the axial "
+        "rotation keeps its damping.",
+        "",
+        f"Controllability of the first six modes (Eq. 32): rank {c['rank']} of {c['size']}; "
+        f"uncontrollable: {bad} (paper: rank 10 of 12, the axial rotation).",
+        "",
+        f"Steady amplitudes at {w:.1f} rpm without / with control:",
+        "",
+        "| disturbance | Fx_out [N] | Fy_out [N] | Mx_out [N m] | My_out [N m] "
+        "| max actuator voltage [V] | Fx_out ratio |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for case, amp in summary["steady_amplitudes"].items():
+        a, b = amp["without_control"], amp["with_control"]
+        lines.append(
+            f"| {case.replace('_', ' ')} | {a['Fx_out_N']:.4g} / {b['Fx_out_N']:.4g} | "
+            f"{a['Fy_out_N']:.4g} / {b['Fy_out_N']:.4g} | {a['Mx_out_Nm']:.4g} / "
+            f"{b['Mx_out_Nm']:.4g} | {a['My_out_Nm']:.4g} / {b['My_out_Nm']:.4g} | "
+            f"{b['Va_max_V']:.3g} | {amp['Fx_out_ratio']:.3f} |"
+        )
+    gs = summary["gain_study"]
+    g, fx, v = gs["gains"], gs["Fx_out_N"], gs["Va_max_V"]
+    picks = [i for i, gi in enumerate(g) if gi in (0.0, 100.0, 200.0, 500.0)] or [0, len(g) - 1]
+    lines += [
+        "",
+        "Gain study (Fig. 16, static imbalance): "
+        + ", ".join(f"Gc = {g[i]:g}: Fx_out {fx[i]:.3g} N, Va {v[i]:.3g} V" for i in picks)
+        + " (paper: about 5.5 N falling towards 1.5 N, flat above about 200; up to about "
+        "60 V).",
+        "",
+    ]
+    return "\n".join(lines)
