@@ -1,0 +1,189 @@
+"""Figures of the active-control study (Zhou & Li 2012, Figs. 11-16).
+
+Each function takes an :class:`~wheeliso.control.study.ActiveControlResult` and an
+optional ``fig`` (a :class:`matplotlib.figure.Figure`; a new one is made when ``None``),
+draws on it and returns it. No pyplot, no global state; matplotlib is imported only here.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from wheeliso.units import to_rpm
+
+if TYPE_CHECKING:
+    from wheeliso.control.study import ActiveControlResult, ControlledResponse
+
+__all__ = ["plot_time_responses", "plot_impulse", "plot_gain_study", "SIGNAL_AXES"]
+
+#: signal -> (axis label, scale from SI to the plotted unit).
+SIGNAL_AXES: dict[str, tuple[str, float]] = {
+    "x": ("x of node 1 [um]", 1e6),
+    "y": ("y of node 1 [um]", 1e6),
+    "z": ("z of node 1 [um]", 1e6),
+    "alpha": ("alpha of node 1 [mrad]", 1e3),
+    "beta": ("beta of node 1 [mrad]", 1e3),
+    "gamma": ("gamma of node 1 [mrad]", 1e3),
+    "Fx_out": ("Fx_out at O [N]", 1.0),
+    "Fy_out": ("Fy_out at O [N]", 1.0),
+    "Fz_out": ("Fz_out at O [N]", 1.0),
+    "Mx_out": ("Mx_out at O [N m]", 1.0),
+    "My_out": ("My_out at O [N m]", 1.0),
+    "Mz_out": ("Mz_out at O [N m]", 1.0),
+}
+
+#: Panels per time-response case (Figs. 11-13).
+_CASE_SIGNALS = {
+    "static": ("x", "alpha", "Fx_out", "Mx_out"),
+    "dynamic": ("x", "alpha", "Fx_out", "Mx_out"),
+    "axial_harmonic": ("z", "Fz_out"),
+}
+
+_OPEN = {"color": "tab:gray", "linewidth": 0.8, "label": "without control"}
+_CLOSED = {"color": "tab:red", "linewidth": 0.9, "label": "with control"}
+
+
+def _figure(fig: Any, size: tuple[float, float]) -> Any:
+    if fig is not None:
+        return fig
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size, layout="constrained")
+
+
+def _label(name: str) -> tuple[str, float]:
+    if name in SIGNAL_AXES:
+        return SIGNAL_AXES[name]
+    return (f"{name} [V]", 1.0) if name.startswith(("Va_", "Vs_")) else (name, 1.0)
+
+
+def _distinct_columns(values: Any, rtol: float = 1e-6) -> list[list[int]]:
+    """Group the columns of ``values`` that coincide (symmetric beams give equal
+    voltages); one line per group keeps the figure readable."""
+    groups: list[list[int]] = []
+    scale = max(float(np.abs(values).max()), 1e-300)
+    for k in range(values.shape[1]):
+        for grp in groups:
+            if np.abs(values[:, k] - values[:, grp[0]]).max() <= rtol * scale:
+                grp.append(k)
+                break
+        else:
+            groups.append([k])
+    return groups
+
+
+def _gain_text(result: ActiveControlResult) -> str:
+    s = result.settings
+    return f"Gc = {s.gain:g}, Rf = {s.Rf:.3g} Ohm"
+
+
+def plot_time_responses(
+    result: ActiveControlResult,
+    *,
+    case: str = "static",
+    signals: tuple[str, ...] | None = None,
+    fig: Any = None,
+) -> Any:
+    """Time responses without and with control (Figs. 11-13), one panel per signal.
+
+    ``case``: ``"static"`` (Fig. 11), ``"dynamic"`` (Fig. 12) or ``"axial_harmonic"``
+    (Fig. 13); ``signals`` overrides the panels (default: x, alpha, Fx_out, Mx_out for
+    the imbalances; z, Fz_out for the axial force). Returns the figure.
+    """
+    if case not in _CASE_SIGNALS:
+        raise ValueError(f"case must be one of {', '.join(_CASE_SIGNALS)}, got {case!r}")
+    resp = result.responses[case]
+    names = _CASE_SIGNALS[case] if signals is None else signals
+    fig = _figure(fig, (9.0, 2.2 * len(names) + 0.6))
+    axes = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, name in zip(axes, names, strict=True):
+        label, scale = _label(name)
+        ax.plot(resp.t, scale * resp.signal(name, controlled=False), **_OPEN)
+        ax.plot(resp.t, scale * resp.signal(name, controlled=True), **_CLOSED)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8, loc="upper right")
+    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlim(float(resp.t[0]), float(resp.t[-1]))
+    fig.suptitle(f"{resp.description}; {_gain_text(result)}", fontsize=10)
+    return fig
+
+
+def plot_impulse(
+    result: ActiveControlResult,
+    *,
+    axis: str = "x",
+    frequency_max_hz: float = 50.0,
+    fig: Any = None,
+) -> Any:
+    """Impulse response at node 1 (Figs. 14-15): forces at O over time (top row) and
+    their amplitude spectra on a log scale (bottom row), without and with control.
+
+    ``axis``: ``"x"`` (radial impulse, Fig. 14) or ``"z"`` (axial, Fig. 15). Returns the
+    figure.
+    """
+    key = f"impulse_{axis}"
+    if key not in result.responses:
+        raise ValueError(f"axis must be 'x' or 'z', got {axis!r}")
+    resp: ControlledResponse = result.responses[key]
+    names = ("Fx_out", "Fy_out", "Fz_out")
+    fig = _figure(fig, (12.0, 6.0))
+    axes = fig.subplots(2, 3, squeeze=False)
+    f = resp.frequencies_hz
+    assert f is not None  # impulse responses always carry spectra
+    band = f <= frequency_max_hz
+    floor = 1e-18  # log axis: exact zeros drawn at the floor
+    peak = max(float(np.abs(resp.open_loop[n]).max()) for n in names)
+    for j, name in enumerate(names):
+        top, bottom = axes[0, j], axes[1, j]
+        top.plot(resp.t, resp.signal(name, controlled=False), **_OPEN)
+        top.plot(resp.t, resp.signal(name, controlled=True), **_CLOSED)
+        top.set_xlabel("time [s]")
+        top.set_ylabel(f"{name} at O [N]")
+        top.set_xlim(float(resp.t[0]), float(resp.t[-1]))
+        top.grid(True, alpha=0.3)
+        if float(np.abs(resp.open_loop[name]).max()) < 1e-9 * peak:
+            top.text(0.5, 0.92, "~ 0 (round-off: not excited)", transform=top.transAxes,
+                     ha="center", fontsize=8, color="tab:blue")
+        bottom.semilogy(f[band], np.maximum(resp.spectra_open[name][band], floor), **_OPEN)
+        bottom.semilogy(f[band], np.maximum(resp.spectra_closed[name][band], floor), **_CLOSED)
+        bottom.set_xlabel("frequency [Hz]")
+        bottom.set_ylabel(f"{name} amplitude [N]")
+        bottom.set_xlim(0.0, frequency_max_hz)
+        bottom.grid(True, alpha=0.3, which="both")
+    axes[0, 0].legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"{resp.description}; {_gain_text(result)}", fontsize=10)
+    return fig
+
+
+def plot_gain_study(result: ActiveControlResult, *, fig: Any = None) -> Any:
+    """Fig. 16: steady Fx_out amplitude (left) and actuator voltage amplitudes (right,
+    one line per group of loops with equal voltages) versus the gain Gc, static
+    imbalance at the evaluation speed. The chosen gain is marked. Returns the figure."""
+    gs = result.gain_study
+    fig = _figure(fig, (10.0, 4.0))
+    ax_f, ax_v = fig.subplots(1, 2, squeeze=True)
+    ax_f.plot(gs.gains, gs.Fx_out, color="tab:red", marker="o", markersize=3,
+              label="Fx_out (static imbalance)")
+    ax_f.set_ylabel("steady Fx_out amplitude [N]")
+    ax_f.set_ylim(bottom=0.0)
+    styles = ("-", "--", ":", "-.")
+    for k, members in enumerate(_distinct_columns(gs.actuator_voltages)):
+        ax_v.plot(gs.gains, gs.actuator_voltages[:, members[0]],
+                  linestyle=styles[k % len(styles)], linewidth=1.4,
+                  label="Va: " + ", ".join(gs.loop_names[m] for m in members))
+    ax_v.set_ylabel("actuator voltage amplitude [V]")
+    ax_v.set_ylim(bottom=0.0)
+    for ax in (ax_f, ax_v):
+        ax.axvline(result.settings.gain, color="black", linewidth=0.8, linestyle=":",
+                   label=f"chosen Gc = {result.settings.gain:g}")
+        ax.set_xlabel("signal gain Gc [-]")
+        ax.set_xlim(float(gs.gains[0]), float(gs.gains[-1]))
+        ax.grid(True, alpha=0.3)
+    ax_f.legend(fontsize=8)
+    ax_v.legend(fontsize=7)
+    fig.suptitle(f"Gain study at {to_rpm(gs.speed):.0f} rpm (Fig. 16), "
+                 f"Rf = {result.settings.Rf:.3g} Ohm", fontsize=10)
+    return fig
