@@ -421,12 +421,18 @@ def _forward_critical(system: SecondOrderSystem, settings: ActiveControlSettings
 
 
 def _check_rayleigh(system: SecondOrderSystem, rayleigh: tuple[float, float]) -> None:
+    """``C = aa M + bb K`` checked on the six lowest modes, where the modal damping is
+    ``aa + bb w^2`` (a check on the matrix entries would not see ``aa``: ``bb K``
+    dominates them)."""
     aa, bb = (float(v) for v in rayleigh)
-    ref = aa * system.M + bb * system.K
-    if np.abs(system.C - ref).max() > 1e-6 * max(np.abs(ref).max(), 1e-300):
+    w2, phi = undamped_modes(system, min(6, system.n_dofs))
+    got = np.einsum("ij,ik,kj->j", phi, system.C, phi)
+    want = aa + bb * w2
+    if np.any(np.abs(got - want) > 1e-6 * np.abs(want) + 1e-300):
         raise InputError(
-            f"rayleigh = {rayleigh} does not match the FE system's damping C; pass the "
-            "(aa, bb) the system was built with (wheel_on_platform(..., rayleigh=...))"
+            f"rayleigh = {tuple(rayleigh)} does not match the FE system's damping C "
+            f"(modal damping {got[0]:.6g} vs aa + bb w^2 = {want[0]:.6g} 1/s in mode 1); "
+            "pass the (aa, bb) the system was built with (wheel_on_platform(rayleigh=...))"
         )
 
 
