@@ -1,0 +1,74 @@
+"""Figures of the active-control study: panels, lines, labels, no pyplot state."""
+
+from __future__ import annotations
+
+import pytest
+
+from wheeliso.control.study import ActiveControlSettings, active_control_study
+from wheeliso.designs import zhou_li_2012
+from wheeliso.fe import FoldedBeamPlatform
+from wheeliso.fe.model import wheel_on_platform
+from wheeliso.plot.control import plot_gain_study, plot_impulse, plot_time_responses
+
+pytest.importorskip("matplotlib")
+
+
+@pytest.fixture(scope="module")
+def result():
+    w = zhou_li_2012().wheel
+    fe = wheel_on_platform(FoldedBeamPlatform(elements_per_segment=1), w)
+    s = ActiveControlSettings(n_modes=8, imbalance_duration=1.0, harmonic_duration=1.0,
+                              impulse_duration=0.5, gains=(0.0, 100.0, 200.0, 300.0))
+    return active_control_study(fe, w, s)
+
+
+def _labelled(ax):
+    return "[" in ax.get_xlabel() and "[" in ax.get_ylabel()
+
+
+@pytest.mark.parametrize(("case", "panels"), [("static", 4), ("dynamic", 4),
+                                              ("axial_harmonic", 2)])
+def test_time_responses_two_lines_per_panel(result, case, panels):
+    fig = plot_time_responses(result, case=case)
+    axes = fig.get_axes()
+    assert len(axes) == panels
+    for ax in axes:
+        assert len(ax.get_lines()) == 2  # without and with control
+        assert "[" in ax.get_ylabel()
+    assert axes[-1].get_xlabel() == "time [s]"
+    labels = [t.get_text() for t in axes[0].get_legend().get_texts()]
+    assert labels == ["without control", "with control"]
+
+
+def test_impulse_time_and_log_spectrum(result):
+    for axis in ("x", "z"):
+        fig = plot_impulse(result, axis=axis)
+        axes = fig.get_axes()
+        assert len(axes) == 6  # Fx_out, Fy_out, Fz_out: time (top), spectrum (bottom)
+        for ax in axes:
+            assert len(ax.get_lines()) == 2
+            assert _labelled(ax)
+        assert all(ax.get_yscale() == "log" for ax in axes[3:])
+        assert axes[3].get_xlabel() == "frequency [Hz]"
+
+
+def test_gain_study_two_panels(result):
+    fig = plot_gain_study(result)
+    left, right = fig.get_axes()
+    # left: Fx_out and the chosen-gain marker; right: one line per group of equal
+    # voltages (segments 2 and 4 of the four symmetric beams) and the marker
+    assert len(left.get_lines()) == 2
+    assert len(right.get_lines()) == 3
+    assert _labelled(left) and _labelled(right)
+    assert left.get_xlabel() == "signal gain Gc [-]"
+
+
+def test_given_figure_is_used_and_bad_options_raise(result):
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    assert plot_gain_study(result, fig=fig) is fig
+    with pytest.raises(ValueError, match="case"):
+        plot_time_responses(result, case="sideways")
+    with pytest.raises(ValueError, match="axis"):
+        plot_impulse(result, axis="y")
