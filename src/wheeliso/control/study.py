@@ -14,9 +14,10 @@ Which model each number comes from:
   and main's mode types, before and after control), the controllability of the first six
   modes (Eq. 32), the stability check of the chosen gain, the harmonic steady amplitudes
   and the gain study (one complex solve per gain);
-* **modal basis** of ``n_modes`` undamped modes with the loops projected
-  (:func:`project_loops`): the time responses and the exported ``python-control``
-  state space (a few dozen states instead of ~1000).
+* **Ritz basis** of ``n_modes`` undamped modes plus the static actuator and input shapes
+  (:func:`control_basis`, loops projected by :func:`project_loops`): the time responses
+  and the exported ``python-control`` state space (66 states instead of ~900 on the
+  paper's platform).
 
 Time responses are exact at the samples (no truncation error in time):
 
@@ -118,9 +119,11 @@ class ActiveControlSettings:
         Evaluation speed [rad/s]; ``None``: the piezo platform's own forward-whirl
         critical speed (the paper's 681 rpm).
     n_modes : int
-        Size of the modal basis of the time responses, the state space and the Campbell
-        search (24: all six platform modes plus the lowest local modes; the damped
-        eigenvalues of the six agree with the full model to < 1e-6).
+        Modes of the Ritz basis of the time responses and the state space (plus the
+        static actuator and input shapes, :func:`control_basis`) and of the modal
+        reduction searched for critical speeds (24: the six platform modes and the
+        lowest local ones; the six damped eigenvalues agree with the full model to
+        < 1e-6).
     imbalance_duration, harmonic_duration : float
         Length of the imbalance (Figs. 11-12) and axial-force (Fig. 13) records [s].
     harmonic_amplitude : float
@@ -331,8 +334,8 @@ class ActiveControlResult:
     gain_study : GainStudy
         Fig. 16.
     state_space : control.StateSpace
-        Closed loop at ``speed`` on the modal basis, named inputs ``Fx..Tz`` and outputs
-        ``Fx_out..Mz_out, Vs_*, Va_*``.
+        Closed loop at ``speed`` on the Ritz basis (:func:`control_basis`), named
+        inputs ``Fx..Tz`` and outputs ``Fx_out..Mz_out, Vs_*, Va_*``.
     axial_frequency_hz : float
         ``w5`` of Fig. 13 (axial translation, before control, at ``speed``).
     timings : dict of float
@@ -640,7 +643,7 @@ def active_control_study(
                               name=f"steady {v} ({case.case} imbalance, gain {s.gain:g})")
     lap("steady_and_gain_study")
 
-    # time responses on the modal basis
+    # time responses on the Ritz basis (modes + static shapes)
     red, red_loops = control_basis(system, loops, s.n_modes)
     _stability(red, red_loops, gains, W, groups, "gains")
     red_open = closed_loop(red, red_loops, 0.0, groups=groups)
