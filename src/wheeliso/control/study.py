@@ -60,10 +60,10 @@ from wheeliso.control.platform import VERTICAL_SEGMENTS, PiezoPlatform, piezo_pl
 from wheeliso.control.time_response import harmonic_steady_state, lti_response
 from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError, check_finite, check_positive
-from wheeliso.models.reduction import (  # _project: the projection of modal_reduction
-    _project,
+from wheeliso.models.reduction import (
     modal_reduction,
     oscillatory,
+    project_onto_basis,
     undamped_modes,
 )
 from wheeliso.models.system import ROTOR_DOF_NAMES, SecondOrderSystem
@@ -402,7 +402,7 @@ def control_basis(
     Q = Q[:, keep]
     w2, v = scipy.linalg.eigh(Q.T @ system.K @ Q, Q.T @ system.M @ Q)
     basis = Q @ v  # v^T (Q^T M Q) v = I
-    red = _project(system, w2, basis)
+    red = project_onto_basis(system, w2, basis)
     red = replace(red, name=f"{system.name} [{n_modes} modes + {basis.shape[1] - n_modes} "
                   "static shapes]")
     return red, project_loops(loops, basis)

@@ -84,11 +84,18 @@ def modal_reduction(system: SecondOrderSystem, n_modes: int) -> SecondOrderSyste
     ):
         raise InputError(f"n_modes must be an integer in [1, {n}], got {n_modes!r}")
     w2, phi = undamped_modes(system, int(n_modes))
-    return _project(system, w2, phi)
+    return project_onto_basis(system, w2, phi)
 
 
-def _project(system: SecondOrderSystem, w2: FloatArray, phi: FloatArray) -> SecondOrderSystem:
-    """The system in the modal coordinates of the mass-normalised basis ``phi``."""
+def project_onto_basis(
+    system: SecondOrderSystem, w2: FloatArray, phi: FloatArray
+) -> SecondOrderSystem:
+    """The system in the coordinates of the basis ``phi``: ``q = phi p``.
+
+    ``w2`` are the basis vectors' ``omega^2`` (kept in ``meta`` as modal frequencies);
+    ``phi`` need not hold modes only (:func:`wheeliso.control.study.control_basis` adds
+    static shapes).
+    """
     n_modes = phi.shape[1]
     K = phi.T @ system.K @ phi
     G1 = phi.T @ system.G1 @ phi
@@ -199,7 +206,7 @@ def modal_convergence(
     w2, phi = undamped_modes(system, max(sizes))  # one eigen-solution for every size
     err = np.empty((len(sizes), sp.size))
     for i, nm in enumerate(sizes):
-        red = _project(system, w2[:nm], phi[:, :nm])
+        red = project_onto_basis(system, w2[:nm], phi[:, :nm])
         for j, s in enumerate(sp):
             f = damped_frequencies(red, s, n_compare)
             err[i, j] = np.max(np.abs(f - ref[j]) / ref[j])
