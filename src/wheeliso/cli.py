@@ -36,6 +36,9 @@ def _parser() -> argparse.ArgumentParser:
                    "Zhou & Li (2012) design")
     a.add_argument("--out", default="wheeliso-out", help="output folder (default: %(default)s)")
     a.add_argument("--log", action="store_true", help="logarithmic amplitude axes")
+    a.add_argument("--speed", type=float, metavar="RPM",
+                   help="spin speed of interest [rpm]: modes there, and the active-control "
+                   "study evaluated there (default: the controlled critical speed)")
     a.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     i = sub.add_parser("init-config", help="write the default design file as a template")
     i.add_argument("path", nargs="?", default="wheeliso.toml",
@@ -83,7 +86,9 @@ def _analyze(args: argparse.Namespace) -> int:
         bar = tqdm(total=sweep_size(settings), desc="speed sweeps", unit="speed",
                    file=sys.stderr, leave=False)
     try:
-        analysis = analyze_design(design, settings, progress=bar.update if bar else None)
+        speed = None if args.speed is None else _speed(args.speed)
+        analysis = analyze_design(design, settings, progress=bar.update if bar else None,
+                                  speed=speed)
     finally:
         if bar is not None:
             bar.close()
@@ -104,6 +109,13 @@ def _analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _speed(value_rpm: float) -> float:
+    from wheeliso.errors import check_finite
+    from wheeliso.units import rpm
+
+    return rpm(check_finite("--speed [rpm]", value_rpm))
+
+
 def _table(summary: dict[str, Any]) -> str:
     rows = ["", f"{summary['design']} ({summary['model']})", "",
             "natural frequencies at rest [Hz]: " + ", ".join(
@@ -115,6 +127,14 @@ def _table(summary: dict[str, Any]) -> str:
         rows.append(f"{title} [rpm]: " + (", ".join(
             f"{c['speed_rpm']:.1f}" + (f" (k={c['order']})" if c["order"] != 1 else "")
             for c in crit) or "none in sweep"))
+    ac = summary.get("active_control")
+    if ac is not None:
+        st = ac["steady_amplitudes"]["static_imbalance"]
+        rows.append(
+            f"active control at {ac['evaluation_speed_rpm']:.1f} rpm (Gc = {ac['gain']:g}): "
+            f"steady Fx_out {st['without_control']['Fx_out_N']:.3g} N -> "
+            f"{st['with_control']['Fx_out_N']:.3g} N (static imbalance); controllability "
+            f"rank {ac['controllability']['rank']} of {ac['controllability']['size']}")
     rows.append("")
     rows.append(f"{'criterion':<68} {'value':>10} {'limit':>14} {'verdict':>7}")
     for c in summary["criteria"]:

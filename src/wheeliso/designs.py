@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from wheeliso.errors import InputError, check_positive
 from wheeliso.fe.platform import FoldedBeamPlatform
@@ -10,6 +11,9 @@ from wheeliso.fe.stiffness import EffectiveStiffness, effective_stiffness
 from wheeliso.models.support import ElasticSupport
 from wheeliso.units import g_cm, g_cm2, rpm
 from wheeliso.wheel import RigidBody, Wheel
+
+if TYPE_CHECKING:  # python-control is imported only when a control study runs
+    from wheeliso.control.study import ActiveControlSettings
 
 __all__ = ["Design", "CriteriaSettings", "PlatformDesign", "zhou_li_2012", "zhou_li_2012_platform"]
 
@@ -97,7 +101,8 @@ class Design:
     """A wheel on its elastic support, with the criteria it must meet.
 
     When ``platform`` is given the support is its equivalent support (effective
-    stiffness method) and the analysis runs on the finite element model.
+    stiffness method) and the analysis runs on the finite element model. ``control``
+    (which needs ``platform``) adds the piezoelectric active-control study.
     """
 
     name: str
@@ -106,6 +111,12 @@ class Design:
     criteria: CriteriaSettings = field(default_factory=CriteriaSettings)
     compare_with_paper: bool = False
     platform: PlatformDesign | None = None
+    control: ActiveControlSettings | None = None
+
+    def __post_init__(self) -> None:
+        if self.control is not None and self.platform is None:
+            raise InputError("an active-control study needs a platform given by its "
+                             "geometry ([platform]), not only Ks ([support])")
 
 
 def zhou_li_2012() -> Design:

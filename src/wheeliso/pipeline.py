@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +29,9 @@ from wheeliso.models.reduced import reduced_model
 from wheeliso.models.reduction import ModalConvergence, modal_reduction, select_basis
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import rpm
+
+if TYPE_CHECKING:
+    from wheeliso.control.study import ActiveControlResult
 
 __all__ = ["DesignAnalysis", "PlatformAnalysis", "analyze_design", "speed_grid",
            "IMBALANCE_CASES"]
@@ -61,6 +65,8 @@ class PlatformAnalysis:
         The passive analysis of the 6-DOF model built from ``Ks`` and ``h_AS``.
     modes : NodalModes
         The lowest modes at rest at every node, for drawing.
+    fe_system : SecondOrderSystem
+        The full FE model (the sweeps use its modal basis).
     """
 
     effective: EffectiveStiffness
@@ -69,6 +75,7 @@ class PlatformAnalysis:
     convergence: ModalConvergence
     reduced: DesignAnalysis
     modes: NodalModes
+    fe_system: SecondOrderSystem
 
 
 @dataclass(frozen=True)
@@ -90,6 +97,8 @@ class DesignAnalysis:
     responses: dict[ImbalanceCase, HarmonicResponse]
     criteria: list[Criterion]
     platform: PlatformAnalysis | None = None
+    at_speed: ModalResult | None = None
+    control: ActiveControlResult | None = None
 
     @property
     def speed_range(self) -> tuple[float, float]:
@@ -115,6 +124,7 @@ def analyze_design(
     *,
     system: SecondOrderSystem | None = None,
     progress: Callable[[int], None] | None = None,
+    speed: float | None = None,
 ) -> DesignAnalysis:
     """Run the full passive analysis of ``design``.
 
@@ -128,11 +138,15 @@ def analyze_design(
         Model to analyse; defaults to the reduced 6-DOF model of the design.
     progress : callable, optional
         Called with the number of speeds done after each batch.
+    speed : float, optional
+        A spin speed of interest [rad/s]: the modes there are reported, and the
+        active-control study (if the design has one) is evaluated there instead of at
+        the controlled platform's critical speed.
     """
     settings = settings or AnalysisSettings()
     speeds = speed_grid(design, settings)
     if system is None and design.platform is not None:
-        return _analyze_platform(design, settings, speeds, progress)
+        return _analyze_platform(design, settings, speeds, progress, speed)
     sys = system if system is not None else reduced_model(design.wheel, design.support)
     diagram = campbell(sys, speeds, progress=progress)
     plain = sys.without_gyroscopics()
@@ -153,6 +167,7 @@ def analyze_design(
         design=design, settings=settings, system=sys, at_rest=at_rest, campbell=diagram,
         campbell_no_gyro=diagram0, critical=crit, critical_no_gyro=crit0,
         responses=responses, criteria=criteria,
+        at_speed=None if speed is None else modal(sys, speed),
     )
 
 
@@ -161,8 +176,10 @@ def _analyze_platform(
     settings: AnalysisSettings,
     speeds: np.ndarray,
     progress: Callable[[int], None] | None,
+    speed: float | None,
 ) -> DesignAnalysis:
-    """FE model -> modal basis chosen by its convergence check -> the passive analysis."""
+    """FE model -> modal basis chosen by its convergence check -> the passive analysis,
+    then the active-control study if the design has one."""
     pd = design.platform
     assert pd is not None
     full = wheel_on_platform(pd.platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
@@ -172,12 +189,18 @@ def _analyze_platform(
     n_modes, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
                                  n_compare=n_compare, candidates=BASIS_CANDIDATES)
     basis = modal_reduction(full, n_modes)
-    fe = analyze_design(design, settings, system=basis, progress=progress)
+    fe = analyze_design(design, settings, system=basis, progress=progress, speed=speed)
     reduced = analyze_design(design, settings,
                              system=reduced_model(design.wheel, design.support))
     extra = PlatformAnalysis(
         effective=pd.effective_stiffness(), n_dofs_full=full.n_dofs, n_modes=n_modes,
         convergence=conv, reduced=reduced,
-        modes=nodal_mode_shapes(full, n_modes=min(7, full.n_dofs)),
+        modes=nodal_mode_shapes(full, n_modes=min(7, full.n_dofs)), fe_system=full,
     )
-    return replace(fe, platform=extra)
+    control = None
+    if design.control is not None:
+        from wheeliso.control.study import active_control_study
+
+        cs = design.control if speed is None else replace(design.control, speed=speed)
+        control = active_control_study(full, design.wheel, cs)
+    return replace(fe, platform=extra, control=control)

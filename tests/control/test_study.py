@@ -226,7 +226,7 @@ def test_summary_plain_numbers_and_markdown(result):
     assert d["controllability"]["rank"] == 10 and d["controllability"]["size"] == 12
     st = d["steady_amplitudes"]["static_imbalance"]
     assert st["with_control"]["Fx_out_N"] < st["without_control"]["Fx_out_N"] / 3
-    assert "Mx_out_Nm" in st["with_control"]
+    assert "Mx_out_N_m" in st["with_control"]
     assert d["critical_speed_with_piezo_rpm"] > d["critical_speed_without_piezo_rpm"]
     row = d["damping_table"][0]
     assert set(row["eigenvalue_before_hz"]) == {"real", "imag"}

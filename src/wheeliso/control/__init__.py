@@ -50,6 +50,13 @@ from wheeliso.control.piezo_beam import (
     intelligent_section,
 )
 from wheeliso.control.platform import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
+from wheeliso.control.study import (
+    ActiveControlResult,
+    ActiveControlSettings,
+    active_control_study,
+    control_basis,
+    project_loops,
+)
 from wheeliso.control.time_response import (
     TimeResponse,
     discretise,
@@ -59,6 +66,8 @@ from wheeliso.control.time_response import (
 )
 
 __all__ = [
+    "ActiveControlResult", "ActiveControlSettings", "active_control_study", "control_basis",
+    "project_loops",
     # materials
     "DEFAULT_MATERIAL", "PVDF", "PZT_5A", "PZT_5H", "ZHOU_LI_2012", "PiezoMaterial",
     "get_material",

@@ -3,7 +3,7 @@
 :func:`control_summary` turns an :class:`~wheeliso.control.study.ActiveControlResult`
 into plain Python types (``dict``, ``list``, ``str``, ``float``, ``int``, ``bool``;
 complex numbers as ``{"real": .., "imag": ..}``; units in the keys: ``_rpm``, ``_hz``,
-``_N``, ``_Nm``, ``_V``, ``_s``); :func:`control_markdown` renders that dict (so it works
+``_N``, ``_N_m``, ``_V``, ``_s``); :func:`control_markdown` renders that dict (so it works
 on a re-loaded ``summary.json`` too) with the paper's values beside ours.
 """
 
@@ -50,7 +50,7 @@ def _unit(name: str) -> str:
     if name.startswith(("Fx", "Fy", "Fz")):
         return f"{name}_N"
     if name.startswith(("Mx", "My", "Mz")):
-        return f"{name}_Nm"
+        return f"{name}_N_m"
     return f"{name}_V"
 
 
@@ -194,8 +194,8 @@ def control_markdown(summary: dict[str, Any]) -> str:
         a, b = amp["without_control"], amp["with_control"]
         lines.append(
             f"| {case.replace('_', ' ')} | {a['Fx_out_N']:.4g} / {b['Fx_out_N']:.4g} | "
-            f"{a['Fy_out_N']:.4g} / {b['Fy_out_N']:.4g} | {a['Mx_out_Nm']:.4g} / "
-            f"{b['Mx_out_Nm']:.4g} | {a['My_out_Nm']:.4g} / {b['My_out_Nm']:.4g} | "
+            f"{a['Fy_out_N']:.4g} / {b['Fy_out_N']:.4g} | {a['Mx_out_N_m']:.4g} / "
+            f"{b['Mx_out_N_m']:.4g} | {a['My_out_N_m']:.4g} / {b['My_out_N_m']:.4g} | "
             f"{b['Va_max_V']:.3g} | {amp['Fx_out_ratio']:.3f} |"
         )
     gs = summary["gain_study"]

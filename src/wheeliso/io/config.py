@@ -18,7 +18,7 @@ from typing import Any
 from wheeliso.designs import CriteriaSettings, Design, PlatformDesign
 from wheeliso.errors import InputError
 from wheeliso.models.support import ElasticSupport
-from wheeliso.units import deg, g_cm, g_cm2, rpm
+from wheeliso.units import deg, g_cm, g_cm2, rpm, to_rpm
 from wheeliso.wheel import RigidBody, Wheel
 
 __all__ = [
@@ -29,7 +29,7 @@ __all__ = [
 SCHEMA_VERSION = 1
 
 _TOP = {"schema_version", "name", "compare_with_paper", "wheel", "support", "platform",
-        "criteria", "analysis"}
+        "control", "criteria", "analysis"}
 _WHEEL = {
     "kind", "flywheel_mass_kg", "flywheel_inertia_kg_m2", "base_mass_kg",
     "base_inertia_kg_m2", "static_imbalance_g_cm", "static_imbalance_phase_deg",
@@ -45,6 +45,13 @@ _PLATFORM = {
     "strip_thickness_m", "width_orientation", "youngs_modulus_Pa", "shear_modulus_Pa",
     "density_kg_m3", "elements_per_segment", "shear_deformation", "include_beam_mass",
     "h_AF_m", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s", "modal_basis_tolerance",
+}
+_CONTROL = {
+    "gain", "amplifier_constant_ohm", "material", "sensor_thickness_m",
+    "actuator_thickness_m", "laminated_segments", "loops", "speed_rpm", "n_modes",
+    "gain_study_max", "gain_study_points", "imbalance_duration_s", "harmonic_duration_s",
+    "harmonic_amplitude_N", "impulse_speed_rpm", "impulse_amplitude_N", "impulse_width_s",
+    "impulse_duration_s",
 }
 _CRITERIA = {"first_six_max_hz", "seventh_min_hz", "axial_rotation_min_hz"}
 _ANALYSIS = {"campbell_max_rpm", "n_speeds", "harmonic_orders"}
@@ -198,8 +205,14 @@ def parse_design(data: dict[str, Any]) -> tuple[Design, AnalysisSettings]:
     a_tab = _table(data, "analysis", False)
     _check_keys(a_tab, _ANALYSIS, "analysis.")
     settings = _analysis(a_tab)
+    control = None
+    if "control" in data:
+        if platform is None:
+            raise InputError("[control] needs a [platform] section: the piezo layers sit on "
+                             "the FE platform's beams")
+        control = _control(_table(data, "control", True), platform)
     return Design(name=name, wheel=wheel, support=support, criteria=crit,
-                  compare_with_paper=compare, platform=platform), settings
+                  compare_with_paper=compare, platform=platform, control=control), settings
 
 
 def _support(s: dict[str, Any]) -> ElasticSupport:
@@ -299,3 +312,55 @@ def _analysis(a: dict[str, Any]) -> AnalysisSettings:
             f"analysis.harmonic_orders must be a list of whole numbers >= 1, got {orders!r}"
         )
     return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=tuple(orders))
+
+
+def _control(c: dict[str, Any], platform: PlatformDesign) -> Any:
+    import numpy as np
+
+    from wheeliso.control.study import ActiveControlSettings
+
+    _check_keys(c, _CONTROL, "control.")
+    where = "control"
+    defaults = ActiveControlSettings()
+    segments = c.get("laminated_segments", list(defaults.segments))
+    if (not isinstance(segments, list) or not segments
+            or any(isinstance(k, bool) or not isinstance(k, int) for k in segments)):
+        raise InputError(f"control.laminated_segments must be a list of segment numbers "
+                         f"(1-5; the vertical beams are 2 and 4), got {segments!r}")
+    speed = c.get("speed_rpm")
+    if speed is not None:
+        speed = rpm(_number(c, "speed_rpm", where))
+    gmax = _number(c, "gain_study_max", where, float(defaults.gains[-1]))
+    if gmax <= 0:
+        raise InputError(f"control.gain_study_max must be > 0, got {gmax!r}")
+    npts = _whole(c, "gain_study_points", where, len(defaults.gains))
+    if npts < 2:
+        raise InputError(f"control.gain_study_points must be >= 2, got {npts!r}")
+    material = c.get("material", defaults.material)
+    if not isinstance(material, str):
+        raise InputError(f"control.material must be a preset name, got {material!r}")
+    return _build(
+        where, ActiveControlSettings,
+        gain=_number(c, "gain", where, defaults.gain),
+        Rf=_number(c, "amplifier_constant_ohm", where, defaults.Rf),
+        material=material,
+        sensor_thickness=_number(c, "sensor_thickness_m", where, defaults.sensor_thickness),
+        actuator_thickness=_number(c, "actuator_thickness_m", where,
+                                   defaults.actuator_thickness),
+        segments=tuple(segments),
+        loops=_choice(c, "loops", where, ("independent", "common"), defaults.loops),
+        rayleigh=platform.rayleigh,
+        speed=speed,
+        n_modes=_whole(c, "n_modes", where, defaults.n_modes),
+        imbalance_duration=_number(c, "imbalance_duration_s", where,
+                                   defaults.imbalance_duration),
+        harmonic_duration=_number(c, "harmonic_duration_s", where, defaults.harmonic_duration),
+        harmonic_amplitude=_number(c, "harmonic_amplitude_N", where,
+                                   defaults.harmonic_amplitude),
+        impulse_speed=rpm(_number(c, "impulse_speed_rpm", where,
+                                  float(to_rpm(defaults.impulse_speed)))),
+        impulse_amplitude=_number(c, "impulse_amplitude_N", where, defaults.impulse_amplitude),
+        impulse_width=_number(c, "impulse_width_s", where, defaults.impulse_width),
+        impulse_duration=_number(c, "impulse_duration_s", where, defaults.impulse_duration),
+        gains=tuple(float(g) for g in np.linspace(0.0, gmax, npts)),
+    )

@@ -49,6 +49,23 @@ def write_report(analysis: DesignAnalysis, folder: Path, *, log: bool = False) -
 
     if analysis.platform is not None:
         written += _platform_figures(analysis, folder, cases, log=log)
+    if analysis.control is not None:
+        written += _control_figures(analysis, folder)
+    return written
+
+
+def _control_figures(analysis: DesignAnalysis, folder: Path) -> list[str]:
+    """The paper's Figs. 11-16: controlled vs uncontrolled responses and the gain study."""
+    from wheeliso.plot.control import plot_gain_study, plot_impulse, plot_time_responses
+
+    res = analysis.control
+    assert res is not None
+    written: list[str] = []
+    for case in ("static", "dynamic", "axial_harmonic"):
+        written += _save(plot_time_responses(res, case=case), folder / f"control_{case}")
+    for axis in ("x", "z"):
+        written += _save(plot_impulse(res, axis=axis), folder / f"control_impulse_{axis}")
+    written += _save(plot_gain_study(res), folder / "control_gain_study")
     return written
 
 

@@ -119,8 +119,21 @@ def summary_dict(analysis: DesignAnalysis) -> dict[str, Any]:
         "peak_transmission_in_speed_range": peak_table(analysis, in_range=True),
         "peak_transmission_over_sweep": peak_table(analysis, in_range=False),
     }
+    if analysis.at_speed is not None:
+        m = analysis.at_speed
+        out["modes_at_speed"] = {
+            "speed_rpm": _num(float(to_rpm(m.speed))),
+            "modes": [{"mode": i + 1, "frequency_hz": _num(f), "mode_type": t,
+                       "damping_ratio": _num(z)}
+                      for i, (f, t, z) in enumerate(zip(m.frequencies_hz, m.types,
+                                                        m.damping_ratios, strict=True))],
+        }
     if analysis.platform is not None:
         out["platform"] = _platform_dict(analysis)
+    if analysis.control is not None:
+        from wheeliso.control.report import control_summary
+
+        out["active_control"] = control_summary(analysis.control)
     if d.compare_with_paper:
         from wheeliso.papers.zhou_li_2012 import comparison, platform_comparison
 
@@ -216,6 +229,14 @@ def summary_markdown(summary: dict[str, Any]) -> str:
         lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | "
                      f"{_DISPLAY.get(m['mode_type'], m['mode_type'])} | "
                      f"{m['damping_ratio']:.5f} |")
+    if "modes_at_speed" in s:
+        ms = s["modes_at_speed"]
+        lines += ["", f"## Modes at {ms['speed_rpm']:g} rpm (passive model)", "",
+                  "| mode | frequency [Hz] | type | damping ratio |", "|---|---|---|---|"]
+        for m in ms["modes"]:
+            lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | "
+                         f"{_DISPLAY.get(m['mode_type'], m['mode_type'])} | "
+                         f"{m['damping_ratio']:.5f} |")
     lines += ["", "## Critical speeds (crossings with omega = k Omega)", ""]
     for key, title in (("with_gyroscopic", "With gyroscopic coupling"),
                        ("without_gyroscopic", "Without gyroscopic coupling (G = 0)")):
@@ -249,6 +270,10 @@ def summary_markdown(summary: dict[str, Any]) -> str:
         lines.append("")
     if "platform" in s:
         lines += _platform_markdown(s["platform"])
+    if "active_control" in s:
+        from wheeliso.control.report import control_markdown
+
+        lines += [control_markdown(s["active_control"]).rstrip("\n"), ""]
     if "paper_comparison" in s:
         lines += ["## Beside the paper (Zhou & Li 2012)", "",
                   "Reproduced from the paper's stated inputs; nothing is tuned to a printed "

@@ -1,0 +1,113 @@
+"""`wheeliso analyze` on the intelligent platform: the active-control section."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from wheeliso import InputError
+from wheeliso.cli import main
+from wheeliso.io.config import parse_design
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "zhou_li_2012_intelligent.toml"
+
+
+def _fast_example() -> str:
+    # the shipped example with shorter records, so that this test stays quick; the
+    # physics (model, gains, speeds) is the example's
+    text = EXAMPLE.read_text()
+    for key, value in (("imbalance_duration_s", "8.0"), ("harmonic_duration_s", "4.0"),
+                       ("impulse_duration_s", "2.0"), ("gain_study_points", "6"),
+                       ("n_speeds", "201")):
+        lines = [ln for ln in text.splitlines() if ln.startswith(f"{key} =")]
+        assert len(lines) == 1, key
+        text = text.replace(lines[0], f"{key} = {value}")
+    return text
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("ctl")
+    cfg = tmp / "intelligent.toml"
+    cfg.write_text(_fast_example())
+    out = tmp / "out"
+    assert main(["analyze", str(cfg), "--out", str(out), "--quiet", "--speed", "681"]) == 0
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_control_figures_are_written(run):
+    out, _ = run
+    names = {p.name for p in out.iterdir()}
+    for stem in ("control_static", "control_dynamic", "control_axial_harmonic",
+                 "control_impulse_x", "control_impulse_z", "control_gain_study"):
+        assert {f"{stem}.png", f"{stem}.svg"} <= names
+
+
+def test_summary_holds_table4_and_controllability(run):
+    _, s = run
+    ac = s["active_control"]
+    assert ac["evaluation_speed_rpm"] == pytest.approx(681.0)  # --speed, the paper's 681 rpm
+    assert s["modes_at_speed"]["speed_rpm"] == pytest.approx(681.0)
+    rows = ac["damping_table"]
+    assert len(rows) == 6
+    for r in rows:
+        for key in ("eigenvalue_before_hz", "eigenvalue_after_hz"):
+            assert isinstance(r[key]["real"], float) and isinstance(r[key]["imag"], float)
+    axial_rot = [r for r in rows if r["type"] == "axial rotation"]
+    assert len(axial_rot) == 1
+    # Table 4: the axial rotation is not controllable, its damping is unchanged
+    row = axial_rot[0]
+    assert row["damping_ratio_after"] == pytest.approx(row["damping_ratio_before"], rel=1e-5)
+    assert ac["controllability"]["rank"] == 10 and ac["controllability"]["size"] == 12
+    # critical speed rises with the piezo layers' stiffness (paper 650 -> 681 rpm)
+    assert ac["critical_speed_with_piezo_rpm"] > ac["critical_speed_without_piezo_rpm"]
+
+
+def test_controlled_amplitude_below_a_third(run):
+    _, s = run
+    st = s["active_control"]["steady_amplitudes"]["static_imbalance"]
+    # paper Fig. 11: the controlled steady amplitude is below one third of the uncontrolled
+    assert st["with_control"]["Fx_out_N"] < st["without_control"]["Fx_out_N"] / 3
+
+
+def test_control_needs_a_platform():
+    data = tomllib.loads(EXAMPLE.read_text())
+    data.pop("platform")
+    data["support"] = tomllib.loads((ROOT / "examples" / "zhou_li_2012.toml").read_text())[
+        "support"]
+    with pytest.raises(InputError, match=r"\[control\] needs a \[platform\]"):
+        parse_design(data)
+
+
+@pytest.mark.parametrize(("key", "value", "message"), [
+    ("sensor_thickness_m", -2.5e-4, r"sensor"),
+    ("loops", "star", r"control.loops must be one of independent, common"),
+    ("material", "unobtainium", r"unknown piezo material 'unobtainium'"),
+    ("laminated_segments", [9], r"segment"),
+])
+def test_control_config_errors_name_the_parameter(key, value, message):
+    data = tomllib.loads(EXAMPLE.read_text())
+    data["control"][key] = value
+    with pytest.raises(InputError, match=message):
+        design, _ = parse_design(data)
+        # segment numbers are checked against the platform when the layers are laid
+        from wheeliso.control.platform import piezo_platform
+        from wheeliso.fe import wheel_on_platform
+
+        assert design.platform is not None and design.control is not None
+        fe = wheel_on_platform(design.platform.platform.with_elements_per_segment(1),
+                               design.wheel)
+        piezo_platform(fe, segments=design.control.segments)
+
+
+def test_destabilising_gain_exits_2_naming_the_gain(tmp_path, capsys):
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text(_fast_example().replace("gain = 200.0", "gain = -300.0"))
+    assert main(["analyze", str(cfg), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "gain" in err and "-300" in err
+    assert not (tmp_path / "o").exists()
