@@ -36,3 +36,16 @@ def test_negative_speeds_mirror_positive_ones(paper_system):
     f = diag.frequencies_hz
     np.testing.assert_allclose(np.sort(f[0]), np.sort(f[-1]), rtol=1e-10)
     assert sorted(diag.types[0]) == sorted(diag.types[-1])
+
+
+def test_modal_drops_overdamped_modes():
+    # Rayleigh C = bb K on two uncoupled dofs: zeta_i = bb w_i / 2 (closed form) gives
+    # 0.005 for w = 1 rad/s and 5 (overdamped, no frequency) for w = 1000 rad/s
+    from wheeliso import SecondOrderSystem, modal
+
+    K = np.diag([1.0, 1.0e6])
+    sys = SecondOrderSystem.build(M=np.eye(2), K=K, C=0.01 * K, dofs=("a", "b"))
+    res = modal(sys, 0.0)
+    assert res.eigenvalues.size == 1
+    assert abs(res.damping_ratios[0] - 0.005) < 1e-12
+    assert abs(res.frequencies_hz[0] - np.sqrt(1 - 0.005**2) / (2 * np.pi)) < 1e-12

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.models.reduction import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
 __all__ = ["ModalResult", "modal", "MODE_TYPES", "LOCAL_SHARE", "WHIRL_THRESHOLD"]
@@ -167,6 +168,8 @@ def classify(
 def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
     """Complex modes of ``system`` at spin speed ``speed`` [rad/s].
 
+    Only oscillatory modes are kept (see :func:`oscillatory`), sorted by frequency.
+
     Examples
     --------
     >>> from wheeliso.designs import zhou_li_2012
@@ -177,8 +180,10 @@ def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
     [7.49, 7.49, 9.37, 13.94, 16.16, 16.16]
     """
     lam, vec = modes_stack(system, [speed])
-    types = classify(system, [speed], vec)[0]
+    keep = np.flatnonzero(oscillatory(lam[0]))  # overdamped pairs are not vibration modes
+    types = classify(system, [speed], vec[:, :, keep])[0]
     return ModalResult(
-        speed=float(speed), eigenvalues=lam[0], shapes=vec[0],
+        speed=float(speed), eigenvalues=lam[0, keep], shapes=vec[0][:, keep],
         types=tuple(str(t) for t in types), dofs=system.dofs,
     )
+
