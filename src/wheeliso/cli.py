@@ -12,6 +12,7 @@ import json
 import shutil
 import sys
 import tempfile
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -50,13 +51,21 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wheeliso`` command; returns the exit status."""
     args = _parser().parse_args(argv)
-    try:
-        if args.command == "init-config":
-            return _init_config(Path(args.path), force=args.force)
-        return _analyze(args)
-    except InputError as exc:
-        print(f"wheeliso: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        try:
+            if args.command == "init-config":
+                return _init_config(Path(args.path), force=args.force)
+            return _analyze(args)
+        except InputError as exc:
+            print(f"wheeliso: error: {exc}", file=sys.stderr)
+            return EXIT_INPUT
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str,
+                  lineno: int, file: Any = None, line: str | None = None) -> None:
+    """Warnings as one line on stderr, without the source line."""
+    print(f"wheeliso: warning: {message}", file=sys.stderr)
 
 
 def _init_config(path: Path, *, force: bool) -> int:
@@ -71,13 +80,18 @@ def _init_config(path: Path, *, force: bool) -> int:
 
 def _analyze(args: argparse.Namespace) -> int:
     from wheeliso.io.config import load_default, load_design
-    from wheeliso.io.report import write_report
+    from wheeliso.io.report import stale_outputs, write_report
     from wheeliso.pipeline import analyze_design, sweep_size
 
     design, settings = load_default() if args.config is None else load_design(args.config)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError(f"--out {str(out)!r} exists and is not a folder")
+    try:  # fail before the analysis if the results cannot be written
+        out.parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=".wheeliso-", dir=out.parent))
+    except OSError as exc:
+        raise InputError(f"--out {str(out)!r}: cannot write there ({exc.strerror})") from None
 
     bar = None
     if not args.quiet:
@@ -86,21 +100,23 @@ def _analyze(args: argparse.Namespace) -> int:
         bar = tqdm(total=sweep_size(settings), desc="speed sweeps", unit="speed",
                    file=sys.stderr, leave=False)
     try:
-        speed = None if args.speed is None else _speed(args.speed)
-        analysis = analyze_design(design, settings, progress=bar.update if bar else None,
-                                  speed=speed)
-    finally:
-        if bar is not None:
-            bar.close()
-
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=".wheeliso-", dir=out.parent))
-    try:
+        try:
+            speed = None if args.speed is None else _speed(args.speed)
+            analysis = analyze_design(design, settings, progress=bar.update if bar else None,
+                                      speed=speed)
+        finally:
+            if bar is not None:
+                bar.close()
         written = write_report(analysis, staging, log=args.log)
         summary = json.loads((staging / "summary.json").read_text(encoding="utf-8"))
         out.mkdir(exist_ok=True)
         for f in sorted(staging.iterdir()):
             f.replace(out / f.name)
+        # outputs of an earlier run that this one did not write would mix two analyses
+        for stale in stale_outputs(out, written):
+            stale.unlink()
+    except OSError as exc:
+        raise InputError(f"--out {str(out)!r}: cannot write there ({exc.strerror})") from None
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     if not args.quiet:
@@ -118,9 +134,9 @@ def _speed(value_rpm: float) -> float:
 
 def _table(summary: dict[str, Any]) -> str:
     rows = ["", f"{summary['design']} ({summary['model']})", "",
-            "natural frequencies at rest [Hz]: " + ", ".join(
+            "natural frequencies at rest [Hz, damped]: " + ", ".join(
                 f"{m['frequency_hz']:.2f} ({m['mode_type']})"
-                for m in summary["natural_frequencies_at_rest"])]
+                for m in summary["natural_frequencies_at_rest"][:7])]
     for key, title in (("with_gyroscopic", "critical speeds"),
                        ("without_gyroscopic", "critical speeds without gyroscopic term")):
         crit = [c for c in summary["critical_speeds"][key] if c["excited_by_imbalance"]]

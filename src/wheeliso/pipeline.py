@@ -21,6 +21,7 @@ from wheeliso.analysis.response import HarmonicResponse, imbalance_response
 from wheeliso.design.criteria import Criterion, check_criteria
 from wheeliso.designs import Design
 from wheeliso.disturbance import ImbalanceCase
+from wheeliso.errors import InputError
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
 from wheeliso.fe.stiffness import EffectiveStiffness
@@ -28,7 +29,7 @@ from wheeliso.io.config import AnalysisSettings
 from wheeliso.models.reduced import reduced_model
 from wheeliso.models.reduction import ModalConvergence, modal_reduction, select_basis
 from wheeliso.models.system import SecondOrderSystem
-from wheeliso.units import rpm
+from wheeliso.units import rpm, to_rpm
 
 if TYPE_CHECKING:
     from wheeliso.control.study import ActiveControlResult
@@ -110,6 +111,12 @@ def speed_grid(design: Design, settings: AnalysisSettings) -> np.ndarray:
     """Sweep speeds [rad/s]: ``n_speeds`` points from 0 to the sweep top."""
     top_rpm = settings.campbell_max_rpm
     top = rpm(top_rpm) if top_rpm is not None else 1.1 * design.wheel.max_abs_speed
+    if top < design.wheel.max_abs_speed * (1.0 - 1e-12):
+        raise InputError(
+            f"analysis.campbell_max_rpm = {top_rpm:g} does not reach the top of the working "
+            f"speed range ({to_rpm(design.wheel.max_abs_speed):g} rpm): the criteria and peak "
+            "amplitudes need the whole range"
+        )
     return np.linspace(0.0, float(top), settings.n_speeds)
 
 
@@ -185,7 +192,10 @@ def _analyze_platform(
     full = wheel_on_platform(pd.platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
                              rayleigh=pd.rayleigh, include_beam_mass=pd.include_beam_mass)
     check = np.array([0.0, speeds[speeds.size // 2], speeds[-1]])
-    n_compare = min(BASIS_COMPARE, full.n_dofs)
+    # compare the seven lowest frequencies, or fewer if strong damping leaves fewer
+    # vibration modes (counted on the largest candidate basis)
+    probe = modal(modal_reduction(full, min(BASIS_CANDIDATES[-1], full.n_dofs)), 0.0)
+    n_compare = min(BASIS_COMPARE, probe.eigenvalues.size)
     n_modes, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
                                  n_compare=n_compare, candidates=BASIS_CANDIDATES)
     basis = modal_reduction(full, n_modes)

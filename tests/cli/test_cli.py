@@ -112,3 +112,21 @@ def test_readme_quick_start_and_ci_run_the_same_test_command():
     assert len(commands) == 2, commands
     assert commands[1] == ci_cmd[0]
     assert "wheeliso analyze" in commands[0]
+
+
+def test_rerun_clears_outputs_of_an_earlier_run(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "control_static.png").write_bytes(b"old")  # as if an earlier run had control
+    (out / "my_notes.txt").write_text("keep")  # not a wheeliso output
+    assert main(["analyze", "--out", str(out), "--quiet"]) == 0
+    assert not (out / "control_static.png").exists()
+    assert (out / "my_notes.txt").read_text() == "keep"
+    assert (out / "summary.json").exists()
+
+
+def test_unwritable_output_folder_exits_2(tmp_path, capsys):
+    blocker = tmp_path / "file.txt"
+    blocker.write_text("x")
+    assert main(["analyze", "--out", str(blocker / "sub" / "out"), "--quiet"]) == 2
+    assert "cannot write there" in capsys.readouterr().err

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -107,7 +105,8 @@ def test_modal_reduction_converges(fe_sys) -> None:  # type: ignore[no-untyped-d
     speeds = np.array([0.0, 6000 * np.pi / 30])
     conv = modal_convergence(fe_sys, [6, 10, 20], speeds)
     err = conv.max_error()
-    assert err[-1] < 1e-5 and err[0] < 1e-3  # numbers from this code, see docs/fe.md
+    # the accuracy claimed in docs/fe.md for 6 and 20 modes; errors fall with basis size
+    assert err[-1] < 1e-5 and err[0] < 1e-3
     assert np.all(np.diff(err) <= 1e-12)
     assert choose_n_modes(fe_sys, tol=1e-3, speeds=speeds) <= 10
     red = modal_reduction(fe_sys, 12)
@@ -115,16 +114,19 @@ def test_modal_reduction_converges(fe_sys) -> None:  # type: ignore[no-untyped-d
     assert np.allclose(red.M, np.eye(12))
 
 
-def test_campbell_on_reduced_basis_is_fast(fe_sys) -> None:  # type: ignore[no-untyped-def]
+def test_campbell_on_reduced_basis_matches_full_model(fe_sys) -> None:  # type: ignore[no-untyped-def]
+    # the tracked Campbell diagram of a 12-mode basis against the full model's own
+    # eigenvalues (independent dense/ARPACK solve) at a few speeds; its speed is measured
+    # by benchmarks/bench_fe.py, not here
+    from wheeliso.analysis.campbell import campbell
+
     red = modal_reduction(fe_sys, 12)
-    speeds = np.linspace(0.0, 6000 * np.pi / 30, 1000)
-    best = np.inf
-    for _ in range(2):  # CPU time, best of two: other jobs on the machine do not count
-        t0 = time.process_time()
-        for s in speeds:
-            damped_frequencies(red, s, 6)
-        best = min(best, time.process_time() - t0)
-    assert best < 1.0  # issue 3 requirement: a 1000-speed Campbell diagram in < 1 s
+    speeds = np.linspace(0.0, 6000 * np.pi / 30, 201)
+    diag = campbell(red, speeds)
+    for i in (0, 100, 200):
+        full = damped_frequencies(fe_sys, speeds[i], 6)
+        got = np.sort(diag.frequencies_hz[i])[:6]
+        np.testing.assert_allclose(got, full, rtol=1e-4)
 
 
 def test_nodal_mode_shapes(fe_sys) -> None:  # type: ignore[no-untyped-def]

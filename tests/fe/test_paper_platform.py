@@ -93,8 +93,17 @@ def test_table3_fem_column(wheel: object) -> None:
     assert f[6] == pytest.approx(330.23, rel=0.015)
     # Radial pairs: from the stated inputs (hAF = 0.02) we get 7.49 / 16.13 Hz, not
     # 8.72 / 14.39; the paper's pairs behave as if hAF ~ 0 (digest section 7, docs/fe.md).
-    # Pin our values (regression, from this code) and the direction of the gap.
-    assert f[[0, 1, 4, 5]] == pytest.approx([7.492, 7.492, 16.126, 16.126], rel=1e-3)
+    # Independent check: the radial pairs of Eq. (7) from this platform's own Ks and
+    # h1 = hAS + hAF, roots of m It w^4 - (m (kb + kx h1^2) + It kx) w^2 + kx kb = 0; the
+    # FE model's 80 g of beam mass lowers them by < 0.5 % (docs/fe.md)
+    eff = effective_stiffness(FoldedBeamPlatform())
+    kx, kb, h1 = eff.Ks[0], eff.Ks[4], eff.h_AS + 0.02
+    m, It = 6.0, 0.035
+    bq = m * (kb + kx * h1**2) + It * kx
+    disc = np.sqrt(bq**2 - 4 * m * It * kx * kb)
+    closed = np.sqrt(np.array([bq - disc, bq + disc]) / (2 * m * It)) / (2 * np.pi)
+    assert f[[0, 4]] == pytest.approx(closed, rel=5e-3)
+    assert f[0] == pytest.approx(f[1], rel=1e-9) and f[4] == pytest.approx(f[5], rel=1e-9)
     assert abs(f0[0] - 8.72) < abs(f[0] - 8.72) and abs(f0[4] - 14.39) < abs(f[4] - 14.39)
 
 

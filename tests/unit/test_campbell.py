@@ -49,3 +49,19 @@ def test_modal_drops_overdamped_modes():
     assert res.eigenvalues.size == 1
     assert abs(res.damping_ratios[0] - 0.005) < 1e-12
     assert abs(res.frequencies_hz[0] - np.sqrt(1 - 0.005**2) / (2 * np.pi)) < 1e-12
+
+
+def test_overdamped_modes_are_not_branches():
+    # one heavily damped dof (zeta = 5, closed form bb w / 2) beside a rotor pair: the
+    # Campbell diagram keeps only the vibrating branches, and no crossing appears at 0 rpm
+    from wheeliso import SecondOrderSystem, critical_speeds
+
+    K = np.diag([100.0, 100.0, 1.0e6])
+    C = np.diag([0.0, 0.0, 0.01 * 1.0e6])
+    G1 = np.zeros((3, 3))
+    G1[0, 1], G1[1, 0] = 0.5, -0.5
+    sys = SecondOrderSystem.build(M=np.eye(3), K=K, C=C, G1=G1, dofs=("a", "b", "c"))
+    diag = campbell(sys, rpm(np.linspace(0.0, 3000.0, 101)))
+    assert diag.n_branches == 2
+    assert np.all(diag.frequencies_hz > 0)
+    assert all(c.speed > 0 for c in critical_speeds(sys, diag))

@@ -81,3 +81,30 @@ def test_rwa_range_through_zero_is_accepted():
     data["wheel"]["speed_range_rpm"] = [-3600.0, 3600.0]
     design, _ = parse_design(data)
     assert design.wheel.abs_speed_range == (0.0, pytest.approx(rpm(3600.0)))
+
+
+def test_sweep_must_cover_the_working_range(paper_design):
+    from wheeliso import analyze_design
+    from wheeliso.io.config import AnalysisSettings
+
+    with pytest.raises(InputError, match=r"campbell_max_rpm = 100 does not reach .* \(6000 rpm\)"):
+        analyze_design(paper_design, AnalysisSettings(campbell_max_rpm=100.0))
+
+
+def test_sweep_size_is_bounded():
+    data = _template()
+    data["analysis"]["n_speeds"] = 100_000_000
+    with pytest.raises(InputError, match=r"analysis.n_speeds must be a whole number in "
+                                         r"\[10, 20000\]"):
+        parse_design(data)
+
+
+def test_range_error_is_reported_in_the_keys_unit():
+    data = _template()
+    data["wheel"]["speed_range_rpm"] = [6000.0, 3600.0]
+    with pytest.raises(InputError, match=r"got \[6000, 3600\] rpm"):
+        parse_design(data)
+    data = _template()
+    data["wheel"]["static_imbalance_g_cm"] = -1.8
+    with pytest.raises(InputError, match=r"wheel.static_imbalance_g_cm must be >= 0, got -1.8"):
+        parse_design(data)

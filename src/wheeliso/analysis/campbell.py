@@ -154,11 +154,18 @@ def campbell(
     n = system.n_dofs
     lam = np.empty((w.size, n), dtype=complex)
     vec = np.empty((w.size, n, n), dtype=complex)
+    count = np.empty(w.size, dtype=np.intp)
     for start in range(0, w.size, CHUNK):
         stop = min(start + CHUNK, w.size)
-        lam[start:stop], vec[start:stop] = modes_stack(system, w[start:stop])
+        lam[start:stop], vec[start:stop], count[start:stop] = modes_stack(
+            system, w[start:stop])
         if progress is not None:
             progress(stop - start)
+    # branches: the modes that vibrate at every speed (overdamped ones have no frequency)
+    n_keep = int(count.min())
+    if n_keep == 0:
+        raise InputError(f"{system.name}: no oscillatory mode at some speed (all overdamped)")
+    lam, vec = lam[:, :n_keep], vec[:, :, :n_keep]
     U = energy_factor(system)
     perm = _track(U, lam, vec)
     lam = np.take_along_axis(lam, perm, axis=1)
@@ -170,7 +177,7 @@ def campbell(
     lam, vec = lam[:, order], vec[:, :, order]
     types = classify(system, w, vec)
     labels = []
-    for b in range(n):
+    for b in range(n_keep):
         col = types[:, b][w != 0.0] if np.any(w != 0.0) else types[:, b]
         labels.append(Counter(col.tolist()).most_common(1)[0][0])
     return CampbellResult(

@@ -10,6 +10,7 @@ reported too, flagged as not excited by imbalance in an axisymmetric system.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +46,10 @@ class CriticalSpeed:
         Type of the branch at the crossing (``forward``, ``backward``, ...).
     order : int
         Harmonic order ``k`` of the excitation.
+    refined : bool
+        ``True`` when Brent's method converged to :data:`XTOL`; ``False`` when the branch
+        could not be followed inside the bracket and the speed is the linear
+        interpolation on the grid (accurate to the grid spacing only; a warning says so).
     """
 
     speed: float
@@ -52,6 +57,7 @@ class CriticalSpeed:
     branch: int
     mode_type: str
     order: int
+    refined: bool = True
 
     @property
     def excited_by_imbalance(self) -> bool:
@@ -62,8 +68,9 @@ class CriticalSpeed:
 def _branch_frequency(
     system: SecondOrderSystem, U: np.ndarray, ref: np.ndarray, speed: float
 ) -> float:
-    lam, vec = modes_stack(system, [speed])
-    mac = mac_matrix(U, ref[:, None], vec[0])[0]
+    lam, vec, count = modes_stack(system, [speed])
+    k = int(count[0])
+    mac = mac_matrix(U, ref[:, None], vec[0][:, :k])[0]
     return float(abs(lam[0, int(np.argmax(mac))].imag))
 
 
@@ -112,9 +119,16 @@ def critical_speeds(
 
                 try:
                     root = float(brentq(resid, lo, hi, xtol=XTOL))
+                    refined = True
                 except ValueError:  # tracking jumped inside the bracket: keep grid estimate
                     root = float(lo - gb[i] * (hi - lo) / (gb[i + 1] - gb[i]))
-                found.append(_make(root, k, b, str(diagram.types[i, b])))
+                    refined = False
+                    warnings.warn(
+                        f"critical speed near {root * 30 / np.pi:.1f} rpm (branch {b}, k = {k})"
+                        " could not be refined: grid interpolation used; refine the speed grid",
+                        stacklevel=2,
+                    )
+                found.append(_make(root, k, b, str(diagram.types[i, b]), refined))
             for i in exact:
                 found.append(_make(float(w[i]), k, b, str(diagram.types[i, b])))
     found.sort(key=lambda c: (c.speed, c.order))
@@ -128,8 +142,9 @@ def critical_speeds(
     return merged
 
 
-def _make(speed: float, order: int, branch: int, mode_type: str) -> CriticalSpeed:
+def _make(speed: float, order: int, branch: int, mode_type: str,
+          refined: bool = True) -> CriticalSpeed:
     return CriticalSpeed(
         speed=speed, frequency_hz=order * abs(speed) / (2 * np.pi), branch=branch,
-        mode_type=mode_type, order=order,
+        mode_type=mode_type, order=order, refined=refined,
     )

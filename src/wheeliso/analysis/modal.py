@@ -106,27 +106,28 @@ def energy_factor(system: SecondOrderSystem) -> FloatArray:
 
 def modes_stack(
     system: SecondOrderSystem, speeds: ArrayLike
-) -> tuple[ComplexArray, ComplexArray]:
-    """Eigenvalues ``(N, n)`` and displacement eigenvectors ``(N, n_dofs, n)`` per speed.
+) -> tuple[ComplexArray, ComplexArray, NDArray[np.intp]]:
+    """Eigenvalues ``(N, n)``, displacement eigenvectors ``(N, n_dofs, n)`` and the
+    number of oscillatory modes ``(N,)`` per speed, ``n = n_dofs``.
 
-    Keeps the ``n = n_dofs`` eigenvalues with the largest imaginary parts (the
-    upper half of each conjugate pair for an underdamped system), sorted by
-    frequency, with eigenvectors normalised to unit kinetic-energy norm
-    ``v^H M v = 1``.
+    The oscillatory modes (upper half of each conjugate pair, damping ratio < 0.999, see
+    :func:`~wheeliso.models.reduction.oscillatory`) come first, sorted by frequency; the
+    remaining columns (overdamped, real eigenvalues) follow and are no vibration modes.
+    Eigenvectors have unit kinetic-energy norm ``v^H M v = 1``.
     """
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     n = system.n_dofs
     lam, vec = np.linalg.eig(_state_stack(system, w))
-    order = np.argsort(-lam.imag, axis=1)[:, :n]
+    osc = oscillatory(lam)
+    key = np.where(osc, lam.imag, np.inf)
+    order = np.argsort(key, axis=1, kind="stable")[:, :n]
     lam = np.take_along_axis(lam, order, axis=1)
     vec = np.take_along_axis(vec[:, :n, :], order[:, None, :], axis=2)
-    by_freq = np.argsort(np.abs(lam.imag), axis=1, kind="stable")
-    lam = np.take_along_axis(lam, by_freq, axis=1)
-    vec = np.take_along_axis(vec, by_freq[:, None, :], axis=2)
+    count = np.minimum(osc.sum(axis=1), n)
     U = energy_factor(system)
     norms = np.linalg.norm(np.einsum("ij,sjk->sik", U, vec), axis=1)
     vec = vec / np.where(norms > 0, norms, 1.0)[:, None, :]
-    return lam.astype(complex), vec.astype(complex)
+    return lam.astype(complex), vec.astype(complex), count
 
 
 def classify(
@@ -151,8 +152,10 @@ def classify(
     axial, torsion = e[:, 2], e[:, 5]
     share = radial + axial + torsion
     # orbit sense: translation (x, y) and axis-tip (beta, -alpha) both turning about +z
-    x, y, a, b = r[:, 0], r[:, 1], r[:, 3], r[:, 4]
-    sense = wts[0] * np.imag(x * np.conj(y)) + wts[3] * np.imag(b * np.conj(-a))
+    # in energy-scaled coordinates (sqrt(w) r), so anisotropic weights are honoured
+    s = np.sqrt(wts)[None, :, None] * r
+    x, y, a, b = s[:, 0], s[:, 1], s[:, 3], s[:, 4]
+    sense = np.imag(x * np.conj(y)) + np.imag(b * np.conj(-a))
     sense = 2.0 * sense / np.where(radial > 0, radial, 1.0)  # in [-1, 1]
     spinning = (w != 0.0)[:, None] & bool(np.any(system.G1))
     direction = np.sign(w)[:, None] * sense
@@ -179,11 +182,11 @@ def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
     >>> [round(float(f), 2) for f in res.frequencies_hz]
     [7.49, 7.49, 9.37, 13.94, 16.16, 16.16]
     """
-    lam, vec = modes_stack(system, [speed])
-    keep = np.flatnonzero(oscillatory(lam[0]))  # overdamped pairs are not vibration modes
-    types = classify(system, [speed], vec[:, :, keep])[0]
+    lam, vec, count = modes_stack(system, [speed])
+    k = int(count[0])  # overdamped pairs are not vibration modes
+    types = classify(system, [speed], vec[:, :, :k])[0]
     return ModalResult(
-        speed=float(speed), eigenvalues=lam[0, keep], shapes=vec[0][:, keep],
+        speed=float(speed), eigenvalues=lam[0, :k], shapes=vec[0][:, :k],
         types=tuple(str(t) for t in types), dofs=system.dofs,
     )
 

@@ -104,6 +104,13 @@ def check_criteria(
             threshold=float(limit7), value=f7, margin=f7 - float(limit7), unit="Hz",
             verdict=_verdict(f7 - float(limit7)),
         ))
+    elif at_rest.shapes.shape[0] > f.size:
+        out.append(Criterion(
+            key="seventh_above_max_speed",
+            description="seventh frequency above highest excitation R2/60",
+            threshold=float(limit7), value=None, margin=None, unit="Hz", verdict="pass",
+            note="the seventh and higher modes are overdamped: no resonance to excite",
+        ))
     else:
         out.append(Criterion(
             key="seventh_above_max_speed",

@@ -27,6 +27,8 @@ __all__ = [
 ]
 
 SCHEMA_VERSION = 1
+#: Most speeds in a sweep (the tracked Campbell diagram holds every eigenvector).
+MAX_SPEEDS = 20000
 
 _TOP = {"schema_version", "name", "compare_with_paper", "wheel", "support", "platform",
         "control", "criteria", "analysis"}
@@ -174,6 +176,12 @@ def parse_design(data: dict[str, Any]) -> tuple[Design, AnalysisSettings]:
     base = _build("wheel", RigidBody, _number(w, "base_mass_kg", "wheel"),
                   _vector(w, "base_inertia_kg_m2", "wheel", 3), name="base")
     r1, r2 = _vector(w, "speed_range_rpm", "wheel", 2)
+    if not r1 < r2:
+        raise InputError(f"wheel.speed_range_rpm must be [R1, R2] with R1 < R2, got "
+                         f"[{r1:g}, {r2:g}] rpm")
+    for key in ("static_imbalance_g_cm", "dynamic_imbalance_g_cm2"):
+        if _number(w, key, "wheel", 0.0) < 0:
+            raise InputError(f"wheel.{key} must be >= 0, got {w[key]!r}")
     wheel = _build(
         "wheel", Wheel, flywheel, base,
         static_imbalance=g_cm(_number(w, "static_imbalance_g_cm", "wheel", 0.0)),
@@ -303,8 +311,9 @@ def _analysis(a: dict[str, Any]) -> AnalysisSettings:
         if top <= 0:
             raise InputError(f"analysis.campbell_max_rpm must be > 0, got {top!r}")
     n = a.get("n_speeds", 1201)
-    if isinstance(n, bool) or not isinstance(n, int) or n < 10:
-        raise InputError(f"analysis.n_speeds must be a whole number >= 10, got {n!r}")
+    if isinstance(n, bool) or not isinstance(n, int) or not 10 <= n <= MAX_SPEEDS:
+        raise InputError(
+            f"analysis.n_speeds must be a whole number in [10, {MAX_SPEEDS}], got {n!r}")
     orders = a.get("harmonic_orders", [1])
     if (not isinstance(orders, list) or not orders
             or any(isinstance(k, bool) or not isinstance(k, int) or k < 1 for k in orders)):
@@ -324,9 +333,10 @@ def _control(c: dict[str, Any], platform: PlatformDesign) -> Any:
     defaults = ActiveControlSettings()
     segments = c.get("laminated_segments", list(defaults.segments))
     if (not isinstance(segments, list) or not segments
-            or any(isinstance(k, bool) or not isinstance(k, int) for k in segments)):
+            or any(isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= 5
+                   for k in segments)):
         raise InputError(f"control.laminated_segments must be a list of segment numbers "
-                         f"(1-5; the vertical beams are 2 and 4), got {segments!r}")
+                         f"1-5 of each fold (the vertical beams are 2 and 4), got {segments!r}")
     speed = c.get("speed_rpm")
     if speed is not None:
         speed = rpm(_number(c, "speed_rpm", where))

@@ -15,7 +15,19 @@ if TYPE_CHECKING:
     from wheeliso.disturbance import ImbalanceCase
     from wheeliso.pipeline import DesignAnalysis
 
-__all__ = ["write_report"]
+__all__ = ["write_report", "stale_outputs", "OUTPUT_PATTERNS"]
+
+#: File names a report may write (globs); used to clear outputs of an earlier run.
+OUTPUT_PATTERNS = ("summary.json", "summary.md", "campbell.*", "transmission_*.*",
+                   "platform_3d.*", "mode_shapes.*", "control_*.*")
+
+
+def stale_outputs(folder: Path, written: list[str]) -> list[Path]:
+    """Report files in ``folder`` that an earlier run wrote and this one did not."""
+    keep = set(written)
+    found = {p for pattern in OUTPUT_PATTERNS for p in folder.glob(pattern)}
+    return sorted(p for p in found if p.is_file() and p.name not in keep
+                  and p.suffix in (".json", ".md", ".png", ".svg"))
 
 
 def write_report(analysis: DesignAnalysis, folder: Path, *, log: bool = False) -> list[str]:
@@ -120,7 +132,9 @@ def _platform_figures(analysis: DesignAnalysis, folder: Path,
     written += _save(fig, folder / "platform_3d")
 
     fig = Figure(figsize=(15.0, 8.0), layout="constrained")
-    types = list(analysis.at_rest.types)[: pa.modes.frequencies_hz.size]
+    n_shapes = pa.modes.frequencies_hz.size
+    # labels of the damped modes; undamped shapes beyond them (overdamped when damped)
+    types = (list(analysis.at_rest.types) + ["overdamped when damped"] * n_shapes)[:n_shapes]
     plot_mode_shapes(pa.modes, fig, n_modes=pa.modes.frequencies_hz.size, types=types)
     fig.suptitle("Mode shapes at rest (FE model, undamped)")
     written += _save(fig, folder / "mode_shapes")

@@ -34,6 +34,7 @@ def _critical(c: CriticalSpeed) -> dict[str, Any]:
         "mode_type": c.mode_type,
         "order": c.order,
         "excited_by_imbalance": c.excited_by_imbalance,
+        "refined_by_root_finding": c.refined,
     }
 
 

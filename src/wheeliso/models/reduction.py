@@ -126,17 +126,16 @@ def project_onto_basis(
     )
 
 
-def oscillatory(lam: NDArray[np.complex128], *, max_damping_ratio: float = 0.999) -> NDArray[
-    np.bool_
-]:
+def oscillatory(lam: ArrayLike, *, max_damping_ratio: float = 0.999) -> NDArray[np.bool_]:
     """Mask of the eigenvalues that are oscillatory modes: ``Im > 0`` and damping ratio
     ``-Re / |lambda| < max_damping_ratio`` (Zhou & Li 2012 Eq. 29).
 
     Rayleigh damping makes the high modes overdamped (``omega > 2 / bb``); the gyroscopic
     coupling then gives them tiny imaginary parts, which must not count as frequencies.
     """
-    mag = np.abs(lam)
-    return np.asarray((lam.imag > 0) & (-lam.real < max_damping_ratio * mag))
+    z = np.asarray(lam, dtype=complex)
+    mag = np.abs(z)
+    return np.asarray((z.imag > 0) & (-z.real < max_damping_ratio * mag))
 
 
 def damped_frequencies(system: SecondOrderSystem, speed: float, n: int) -> FloatArray:
@@ -144,20 +143,22 @@ def damped_frequencies(system: SecondOrderSystem, speed: float, n: int) -> Float
 
     Complex eigenvalues of ``M q'' + (C + Omega G1) q' + K q = 0`` (first-order form);
     only oscillatory ones count (see :func:`oscillatory`). Large systems use shift-invert
-    about 0 (ARPACK); small ones a dense solver.
+    about 0 (ARPACK); small ones, and large ones where ARPACK does not converge or finds
+    too few oscillatory modes (strong damping), a dense solver.
     """
     k = system.n_dofs
-    Minv = np.linalg.inv(system.M) if k <= 60 else None
-    if Minv is not None:
-        A = np.block([[np.zeros((k, k)), np.eye(k)],
-                      [-Minv @ system.K, -Minv @ (system.C + speed * system.G1)]])
-        lam = np.linalg.eigvals(A)
-    else:
-        A = np.block([[np.zeros((k, k)), np.eye(k)],
-                      [-np.linalg.solve(system.M, system.K),
-                       -np.linalg.solve(system.M, system.C + speed * system.G1)]])
+    A = system.state_matrices(speed)[0]
+    lam = None
+    if k > 60:
         n_ev = min(2 * k - 2, 2 * n + 8)
-        lam = spla.eigs(A, k=n_ev, sigma=0.0, which="LM", return_eigenvectors=False)
+        try:
+            lam = spla.eigs(A, k=n_ev, sigma=0.0, which="LM", return_eigenvectors=False)
+        except spla.ArpackNoConvergence:
+            lam = None
+        if lam is not None and np.count_nonzero(oscillatory(lam)) < n:
+            lam = None
+    if lam is None:
+        lam = np.linalg.eigvals(A)
     f = np.sort(lam.imag[oscillatory(lam)]) / (2 * np.pi)
     if f.size < n:
         raise InputError(f"{system.name}: only {f.size} oscillatory modes, {n} requested")
