@@ -99,3 +99,24 @@ def test_cli_geometry_error_exits_2(tmp_path, capsys):
     assert main(["analyze", str(bad), "--out", str(tmp_path / "o")]) == 2
     assert "lh2 [m] must be finite and > 0" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_layout_and_mesh_studies_are_reported(run):
+    _, s = run
+    st = s["paper_platform_studies"]
+    rows = {r["layout"]: r for r in st["layouts"]}
+    assert set(rows) == {"paper", "plate_lh1", "last_tangential", "strip_turned"}
+    # the default reading reproduces every printed term within 1 % (5-digit print,
+    # docs/fe.md); every other reading misses at least one term by more than 3 %
+    assert max(abs(d) for d in rows["paper"]["relative_difference"]) < 0.01
+    for name in ("plate_lh1", "last_tangential", "strip_turned"):
+        assert max(abs(d) for d in rows[name]["relative_difference"]) > 0.03
+    mesh = [r for r in st["mesh_and_beam_mass"] if r["beam_mass"]]
+    # Hermite beams: system modes converge quickly; 4 vs 8 elements per segment agree
+    f4 = next(r["frequencies_hz"] for r in mesh if r["elements_per_segment"] == 4)
+    f8 = next(r["frequencies_hz"] for r in mesh if r["elements_per_segment"] == 8)
+    assert f4 == pytest.approx(f8, rel=1e-5)
+    massless = next(r for r in st["mesh_and_beam_mass"] if not r["beam_mass"])
+    # beam mass lowers the system modes ("slightly higher" without it, paper s. 3.3.1)
+    assert all(a > b for a, b in zip(massless["frequencies_hz"], f4[:6], strict=True))
+    assert "## Fold layouts" in (run[0] / "summary.md").read_text()

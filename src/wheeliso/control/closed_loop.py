@@ -27,6 +27,7 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.analysis.modal import damping_ratio
 from wheeliso.control.piezo_beam import PiezoBeamElement
 from wheeliso.errors import InputError, check_finite
 from wheeliso.models.system import SecondOrderSystem
@@ -256,8 +257,7 @@ def damping_ratios(system: SecondOrderSystem, speed: float) -> ModalDamping:
     real = lam[np.abs(lam.imag) <= 1e-12 * scale].real + 0j
     lam = np.concatenate([keep, real])
     lam = lam[np.lexsort((lam.real, lam.imag))]
-    mag = np.abs(lam)
-    z = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 0.0)
+    z = damping_ratio(lam)
     return ModalDamping(
         eigenvalues=np.asarray(lam, dtype=complex), damping_ratios=z, speed=float(speed)
     )

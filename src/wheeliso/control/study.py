@@ -440,11 +440,11 @@ def _check_rayleigh(system: SecondOrderSystem, rayleigh: tuple[float, float]) ->
 
 
 def _six_modes(result: ModalResult) -> NDArray[np.intp]:
-    """Indices of the six lowest oscillatory modes (overdamped Rayleigh modes skipped)."""
-    idx = np.flatnonzero(oscillatory(result.eigenvalues))
-    if idx.size < 6:
-        raise InputError(f"only {idx.size} oscillatory modes; the damping table needs 6")
-    return idx[:6]
+    """Indices of the six lowest modes (``modal`` keeps oscillatory modes only)."""
+    if result.eigenvalues.size < 6:
+        raise InputError(f"only {result.eigenvalues.size} oscillatory modes; the damping "
+                         "table needs 6")
+    return np.arange(6)
 
 
 def _damping_table(system: SecondOrderSystem, closed: SecondOrderSystem,

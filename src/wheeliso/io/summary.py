@@ -27,6 +27,14 @@ def _num(x: float | None, digits: int = 10) -> float | None:
     return float(f"{float(x):.{digits}g}")
 
 
+def _plain(v: Any) -> Any:
+    if isinstance(v, list):
+        return [_plain(x) for x in v]
+    if isinstance(v, bool | str | int) or v is None:
+        return v
+    return _num(float(v))
+
+
 def _critical(c: CriticalSpeed) -> dict[str, Any]:
     return {
         "speed_rpm": _num(float(to_rpm(c.speed))),
@@ -140,6 +148,14 @@ def summary_dict(analysis: DesignAnalysis) -> dict[str, Any]:
 
         rows = comparison(analysis) if analysis.platform is None else (
             platform_comparison(analysis) + comparison(analysis.platform.reduced))
+        if analysis.platform is not None:
+            from wheeliso.papers.zhou_li_2012 import layout_study, mesh_study
+
+            out["paper_platform_studies"] = {
+                "layouts": [{k: _plain(v) for k, v in r.items()} for r in layout_study(d)],
+                "mesh_and_beam_mass": [{k: _plain(v) for k, v in r.items()}
+                                       for r in mesh_study(d)],
+            }
         out["paper_comparison"] = [
             {"quantity": r.quantity, "unit": r.unit, "paper": _num(r.paper),
              "wheeliso": _num(r.wheeliso), "difference": _num(r.difference),
@@ -275,6 +291,8 @@ def summary_markdown(summary: dict[str, Any]) -> str:
         from wheeliso.control.report import control_markdown
 
         lines += [control_markdown(s["active_control"]).rstrip("\n"), ""]
+    if "paper_platform_studies" in s:
+        lines += _studies_markdown(s["paper_platform_studies"])
     if "paper_comparison" in s:
         lines += ["## Beside the paper (Zhou & Li 2012)", "",
                   "Reproduced from the paper's stated inputs; nothing is tuned to a printed "
@@ -329,4 +347,27 @@ def _platform_markdown(p: dict[str, Any]) -> list[str]:
               f"| FE model | {_fmt(c['fe'], '.1f')} | {_fmt(c['fe_without_gyroscopic'], '.1f')} |",
               f"| reduced model | {_fmt(c['reduced'], '.1f')} | "
               f"{_fmt(c['reduced_without_gyroscopic'], '.1f')} |", ""]
+    return lines
+
+
+def _studies_markdown(st: dict[str, Any]) -> list[str]:
+    lines = ["## Fold layouts beside the paper's Ks and h_AS", "",
+             "Each reading of the paper's partly open fold layout (docs/fe.md), computed "
+             "from the same stated inputs; relative differences to the paper in brackets.", "",
+             "| layout | kx = ky [N/m] | kz [N/m] | ka = kb [N m/rad] | kg [N m/rad] | "
+             "h_AS [m] | residual |", "|---|---|---|---|---|---|---|"]
+    for r in st["layouts"]:
+        ks, d = r["Ks"], r["relative_difference"]
+        cells = [f"{ks[i]:.6g} ({d[i]:+.1%})" for i in (0, 2, 3, 5)]
+        lines.append(f"| {r['layout']} | " + " | ".join(cells)
+                     + f" | {r['h_AS_m']:.4g} ({d[6]:+.1%}) | {r['residual']:.2g} |")
+    lines += ["", "## Table 3 (FEM column) vs mesh density and beam mass", "",
+              "Undamped natural frequencies at rest [Hz]; paper: 8.72, 8.72, 9.36, 13.80, "
+              "14.39, 14.39, 330.23.", "",
+              "| elements per segment | beam mass | modes 1-7 [Hz] |", "|---|---|---|"]
+    for r in st["mesh_and_beam_mass"]:
+        f = ", ".join(f"{v:.3f}" for v in r["frequencies_hz"])
+        lines.append(f"| {r['elements_per_segment']} | {'yes' if r['beam_mass'] else 'no'} "
+                     f"| {f} |")
+    lines.append("")
     return lines

@@ -17,11 +17,13 @@ import numpy as np
 
 from wheeliso.analysis.campbell import campbell
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.designs import Design
 from wheeliso.models.reduced import reduced_model
 from wheeliso.pipeline import DesignAnalysis
 from wheeliso.units import rpm, to_rpm
 
-__all__ = ["PaperRow", "comparison", "platform_comparison", "TABLE3_MATH_MODEL_HZ",
+__all__ = ["PaperRow", "comparison", "platform_comparison", "layout_study", "mesh_study",
+           "TABLE3_MATH_MODEL_HZ",
            "TABLE3_FEM_HZ", "KS_PAPER", "H_AS_PAPER_M"]
 
 #: Table 3, "mathematical model" row [Hz] (radial values inconsistent, digest section 7).
@@ -153,4 +155,49 @@ def platform_comparison(analysis: DesignAnalysis) -> list[PaperRow]:
     gyro = _excited(analysis.critical)
     rows.append(PaperRow("critical speed, forward whirl (FE model)", "rpm", CRITICAL_GYRO_RPM,
                          _nearest(gyro, CRITICAL_GYRO_RPM), "paper read it off Fig. 6"))
+    return rows
+
+
+def layout_study(design: Design) -> list[dict[str, object]]:
+    """Ks and h_AS of every fold layout of ``design.platform`` beside the paper's.
+
+    The paper's text leaves the layout partly open (digest section 4); each reading is
+    computed from the same stated inputs, nothing tuned (docs/fe.md sketches them).
+    """
+    from wheeliso.fe.platform import LAYOUTS
+    from wheeliso.fe.stiffness import effective_stiffness
+
+    assert design.platform is not None
+    rows: list[dict[str, object]] = []
+    for name in LAYOUTS:
+        eff = effective_stiffness(design.platform.platform.with_layout(name))
+        ours = [float(k) for k in eff.Ks] + [float(eff.h_AS)]
+        paper = list(KS_PAPER) + [H_AS_PAPER_M]
+        rows.append({
+            "layout": name,
+            "Ks": ours[:6],
+            "h_AS_m": ours[6],
+            "residual": float(eff.residual),
+            "relative_difference": [(o - p) / p for o, p in zip(ours, paper, strict=True)],
+        })
+    return rows
+
+
+def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8)
+               ) -> list[dict[str, object]]:
+    """Undamped frequencies at rest (Table 3 FEM column) vs mesh density and beam mass."""
+    from wheeliso.fe.model import wheel_on_platform
+    from wheeliso.models.reduction import undamped_modes
+
+    pd = design.platform
+    assert pd is not None
+    rows: list[dict[str, object]] = []
+    cases = [(n, True) for n in refinements] + [(pd.platform.elements_per_segment, False)]
+    for n, mass in cases:
+        fe = wheel_on_platform(pd.platform.with_elements_per_segment(n), design.wheel,
+                               h_AF=pd.h_AF, h_AO=pd.h_AO, rayleigh=pd.rayleigh,
+                               include_beam_mass=mass)
+        w2, _ = undamped_modes(fe, min(7, fe.n_dofs))
+        rows.append({"elements_per_segment": n, "beam_mass": mass,
+                     "frequencies_hz": [float(f) for f in np.sqrt(w2) / (2 * np.pi)]})
     return rows
