@@ -9,6 +9,7 @@ import numpy as np
 
 from wheeliso import __version__
 from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.analysis.modal import ModalResult
 from wheeliso.pipeline import DesignAnalysis
 from wheeliso.units import to_g_cm, to_g_cm2, to_rpm
 
@@ -33,6 +34,23 @@ def _plain(v: Any) -> Any:
     if isinstance(v, bool | str | int) or v is None:
         return v
     return _num(float(v))
+
+
+def _modes(res: ModalResult) -> list[dict[str, Any]]:
+    return [
+        {"mode": i + 1, "frequency_hz": _num(f), "mode_type": t, "damping_ratio": _num(z)}
+        for i, (f, t, z) in enumerate(zip(res.frequencies_hz, res.types, res.damping_ratios,
+                                          strict=True))
+    ]
+
+
+def _modes_table(modes: list[dict[str, Any]]) -> list[str]:
+    lines = ["| mode | frequency [Hz] | type | damping ratio |", "|---|---|---|---|"]
+    for m in modes:
+        lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | "
+                     f"{_DISPLAY.get(m['mode_type'], m['mode_type'])} | "
+                     f"{m['damping_ratio']:.5f} |")
+    return lines
 
 
 def _critical(c: CriticalSpeed) -> dict[str, Any]:
@@ -81,12 +99,7 @@ def summary_dict(analysis: DesignAnalysis) -> dict[str, Any]:
     d = analysis.design
     w = d.wheel
     lo, hi = (float(to_rpm(v)) for v in analysis.speed_range)
-    res = analysis.at_rest
-    modes = [
-        {"mode": i + 1, "frequency_hz": _num(f), "mode_type": t, "damping_ratio": _num(z)}
-        for i, (f, t, z) in enumerate(zip(res.frequencies_hz, res.types, res.damping_ratios,
-                                          strict=True))
-    ]
+    modes = _modes(analysis.at_rest)
     criteria = []
     for c in analysis.criteria:
         thr: Any = list(c.threshold) if isinstance(c.threshold, tuple) else c.threshold
@@ -130,13 +143,8 @@ def summary_dict(analysis: DesignAnalysis) -> dict[str, Any]:
     }
     if analysis.at_speed is not None:
         m = analysis.at_speed
-        out["modes_at_speed"] = {
-            "speed_rpm": _num(float(to_rpm(m.speed))),
-            "modes": [{"mode": i + 1, "frequency_hz": _num(f), "mode_type": t,
-                       "damping_ratio": _num(z)}
-                      for i, (f, t, z) in enumerate(zip(m.frequencies_hz, m.types,
-                                                        m.damping_ratios, strict=True))],
-        }
+        out["modes_at_speed"] = {"speed_rpm": _num(float(to_rpm(m.speed))),
+                                 "modes": _modes(m)}
     if analysis.platform is not None:
         out["platform"] = _platform_dict(analysis)
     if analysis.control is not None:
@@ -237,23 +245,14 @@ def summary_markdown(summary: dict[str, Any]) -> str:
         f"Sweeps: {s['sweep_rpm']['n_speeds']} speeds from {s['sweep_rpm']['start']:g} "
         f"to {s['sweep_rpm']['stop']:g} rpm.",
         "",
-        "## Natural frequencies at rest",
+        "## Natural frequencies at rest (damped)",
         "",
-        "| mode | frequency [Hz] | type | damping ratio |",
-        "|---|---|---|---|",
+        *_modes_table(s["natural_frequencies_at_rest"]),
     ]
-    for m in s["natural_frequencies_at_rest"]:
-        lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | "
-                     f"{_DISPLAY.get(m['mode_type'], m['mode_type'])} | "
-                     f"{m['damping_ratio']:.5f} |")
     if "modes_at_speed" in s:
         ms = s["modes_at_speed"]
         lines += ["", f"## Modes at {ms['speed_rpm']:g} rpm (passive model)", "",
-                  "| mode | frequency [Hz] | type | damping ratio |", "|---|---|---|---|"]
-        for m in ms["modes"]:
-            lines.append(f"| {m['mode']} | {m['frequency_hz']:.3f} | "
-                         f"{_DISPLAY.get(m['mode_type'], m['mode_type'])} | "
-                         f"{m['damping_ratio']:.5f} |")
+                  *_modes_table(ms["modes"])]
     lines += ["", "## Critical speeds (crossings with omega = k Omega)", ""]
     for key, title in (("with_gyroscopic", "With gyroscopic coupling"),
                        ("without_gyroscopic", "Without gyroscopic coupling (G = 0)")):
