@@ -280,3 +280,22 @@ def test_chosen_speed_is_used(fe):
     r = active_control_study(fe, zhou_li_2012().wheel, s)
     assert to_rpm(r.speed) == pytest.approx(600.0)
     assert control_summary(r)["evaluation_speed_is_critical"] is False
+
+
+def test_layers_on_chosen_beams_only():
+    # "piezo layers as a property of any beam segment": laminate only the two folds on
+    # the x axis (beams 0 and 2). Their vertical strips bend in the x-z plane, so the
+    # radial modes moving in y (translation y, rotation alpha) and the axial rotation are
+    # not reached: PBH names exactly those three, rank 6 of 12 (vs 10 with all folds)
+    from wheeliso.control.controllability import controllability
+    from wheeliso.control.platform import piezo_platform
+    from wheeliso.designs import zhou_li_2012
+    from wheeliso.fe import FoldedBeamPlatform, wheel_on_platform
+
+    fe = wheel_on_platform(FoldedBeamPlatform(elements_per_segment=1), zhou_li_2012().wheel)
+    pp = piezo_platform(fe, beams=(0, 2))
+    assert len(pp.loops.names) == 4  # two folds x two vertical segments
+    rep = controllability(pp.system, 0.0, n_modes=6, B_c=pp.loops.B_a)
+    assert rep.rank == 6 and rep.n_states == 12
+    dominant = sorted(m.split(", ")[1].rstrip(")") for m in rep.uncontrollable_modes)
+    assert dominant == ["n1_rx", "n1_rz", "n1_uy"]

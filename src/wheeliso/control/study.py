@@ -110,7 +110,9 @@ class ActiveControlSettings:
     sensor_thickness, actuator_thickness : float
         Layer thicknesses ``ts``, ``ta`` [m] (paper Table 1: 0.25 mm).
     segments : tuple of int
-        Laminated segments of every folded beam (2, 4: the vertical beams).
+        Laminated segments of every laminated folded beam (2, 4: the vertical beams).
+    beams : tuple of int or None
+        Folded beams ``0 .. n_beams - 1`` that carry layers; ``None``: all (the paper).
     loops : {"independent", "common"}
         One loop per laminated segment, or one common loop over all of them.
     rayleigh : (aa, bb)
@@ -152,6 +154,7 @@ class ActiveControlSettings:
     sensor_thickness: float = 2.5e-4
     actuator_thickness: float = 2.5e-4
     segments: tuple[int, ...] = VERTICAL_SEGMENTS
+    beams: tuple[int, ...] | None = None
     loops: str = "independent"
     rayleigh: tuple[float, float] = (1e-4, 1e-4)
     speed: float | None = None
@@ -601,7 +604,7 @@ def active_control_study(
     if s.n_modes > fe_system.n_dofs:
         raise InputError(f"n_modes = {s.n_modes} exceeds the {fe_system.n_dofs} dofs")
     pp = piezo_platform(
-        fe_system, segments=s.segments, sensor_thickness=s.sensor_thickness,
+        fe_system, segments=s.segments, beams=s.beams, sensor_thickness=s.sensor_thickness,
         actuator_thickness=s.actuator_thickness, material=s.piezo_material, Rf=s.Rf,
         rayleigh=s.rayleigh,
     )

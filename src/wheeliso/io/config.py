@@ -50,7 +50,8 @@ _PLATFORM = {
 }
 _CONTROL = {
     "gain", "amplifier_constant_ohm", "material", "sensor_thickness_m",
-    "actuator_thickness_m", "laminated_segments", "loops", "speed_rpm", "n_modes",
+    "actuator_thickness_m", "laminated_segments", "laminated_beams", "loops", "speed_rpm",
+    "n_modes",
     "gain_study_max", "gain_study_points", "imbalance_duration_s", "harmonic_duration_s",
     "harmonic_amplitude_N", "impulse_speed_rpm", "impulse_amplitude_N", "impulse_width_s",
     "impulse_duration_s",
@@ -337,6 +338,14 @@ def _control(c: dict[str, Any], platform: PlatformDesign) -> Any:
                    for k in segments)):
         raise InputError(f"control.laminated_segments must be a list of segment numbers "
                          f"1-5 of each fold (the vertical beams are 2 and 4), got {segments!r}")
+    beams = c.get("laminated_beams")
+    n_beams = platform.platform.n_beams
+    if beams is not None and (
+            not isinstance(beams, list) or not beams
+            or any(isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < n_beams
+                   for k in beams)):
+        raise InputError(f"control.laminated_beams must be a list of folded-beam indices "
+                         f"0-{n_beams - 1}, got {beams!r}")
     speed = c.get("speed_rpm")
     if speed is not None:
         speed = rpm(_number(c, "speed_rpm", where))
@@ -358,6 +367,7 @@ def _control(c: dict[str, Any], platform: PlatformDesign) -> Any:
         actuator_thickness=_number(c, "actuator_thickness_m", where,
                                    defaults.actuator_thickness),
         segments=tuple(segments),
+        beams=None if beams is None else tuple(beams),
         loops=_choice(c, "loops", where, ("independent", "common"), defaults.loops),
         rayleigh=platform.rayleigh,
         speed=speed,
