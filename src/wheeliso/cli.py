@@ -8,7 +8,6 @@ folder first and moved into place only when everything succeeded.
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import sys
 import tempfile
@@ -107,8 +106,7 @@ def _analyze(args: argparse.Namespace) -> int:
         finally:
             if bar is not None:
                 bar.close()
-        written = write_report(analysis, staging, log=args.log)
-        summary = json.loads((staging / "summary.json").read_text(encoding="utf-8"))
+        written, summary = write_report(analysis, staging, log=args.log)
         out.mkdir(exist_ok=True)
         for f in sorted(staging.iterdir()):
             f.replace(out / f.name)

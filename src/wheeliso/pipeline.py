@@ -162,7 +162,7 @@ def analyze_design(
     crit = critical_speeds(sys, diagram, orders=orders)
     crit0 = critical_speeds(plain, diagram0, orders=orders)
     # resolve resonance peaks: add the imbalance-excited critical speeds to the grid
-    peaks = [c.speed for c in crit if c.excited_by_imbalance and c.order == 1]
+    peaks = [c.speed for c in crit if c.excited_by_imbalance]
     resp_speeds = np.union1d(speeds, np.asarray(peaks, dtype=float))
     responses = {
         case: imbalance_response(sys, design.wheel, resp_speeds, case=case, progress=progress)

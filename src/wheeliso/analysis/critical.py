@@ -11,6 +11,7 @@ reported too, flagged as not excited by imbalance in an axisymmetric system.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,8 +21,9 @@ from wheeliso.analysis.campbell import CampbellResult, mac_matrix
 from wheeliso.analysis.modal import energy_factor, modes_stack
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import to_rpm
 
-__all__ = ["CriticalSpeed", "critical_speeds", "IMBALANCE_EXCITED"]
+__all__ = ["CriticalSpeed", "critical_speeds", "imbalance_critical_rpm", "IMBALANCE_EXCITED"]
 
 #: Branch types whose crossing with omega = Omega is excited by a rotating imbalance.
 IMBALANCE_EXCITED = ("forward", "radial")
@@ -62,7 +64,7 @@ class CriticalSpeed:
     @property
     def excited_by_imbalance(self) -> bool:
         """True for forward-whirl (or non-gyroscopic radial) crossings at order 1."""
-        return self.mode_type in IMBALANCE_EXCITED
+        return self.order == 1 and self.mode_type in IMBALANCE_EXCITED
 
 
 def _branch_frequency(
@@ -140,6 +142,11 @@ def critical_speeds(
             continue
         merged.append(c)
     return merged
+
+
+def imbalance_critical_rpm(criticals: Sequence[CriticalSpeed]) -> list[float]:
+    """``|speed|`` [rpm] of the imbalance-excited critical speeds, in order."""
+    return [abs(float(to_rpm(c.speed))) for c in criticals if c.excited_by_imbalance]
 
 
 def _make(speed: float, order: int, branch: int, mode_type: str,

@@ -88,15 +88,12 @@ def damping_ratio(eigenvalues: ArrayLike) -> FloatArray:
 
 
 def _state_stack(system: SecondOrderSystem, speeds: FloatArray) -> FloatArray:
+    """``A(W)`` of the spine's first-order form for every speed: ``A(0) + W dA``."""
     n = system.n_dofs
-    Minv_K = np.linalg.solve(system.M, system.K)
-    Minv_C = np.linalg.solve(system.M, system.C)
-    Minv_G = np.linalg.solve(system.M, system.G1)
-    A = np.zeros((speeds.size, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -Minv_K
-    A[:, n:, n:] = -Minv_C[None] - speeds[:, None, None] * Minv_G[None]
-    return A
+    A0 = system.state_matrices(0.0)[0]
+    dA = np.zeros_like(A0)
+    dA[n:, n:] = -np.linalg.solve(system.M, system.G1)
+    return A0[None] + speeds[:, None, None] * dA[None]
 
 
 def energy_factor(system: SecondOrderSystem) -> FloatArray:

@@ -23,7 +23,7 @@ from typing import Literal
 
 import numpy as np
 
-from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.modal import ModalResult
 from wheeliso.designs import CriteriaSettings
 from wheeliso.units import to_rpm
@@ -137,8 +137,7 @@ def check_criteria(
             note="no torsional mode identified",
         ))
 
-    excited = [c for c in criticals if c.excited_by_imbalance and c.order == 1]
-    speeds = [abs(float(to_rpm(c.speed))) for c in excited]
+    speeds = imbalance_critical_rpm(criticals)
     inside = [s for s in speeds if lo <= s <= hi]
     margin: float | None
     if inside:

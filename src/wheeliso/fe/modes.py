@@ -64,9 +64,8 @@ def nodal_mode_shapes(
         lam = 1j * np.sqrt(w2)
         vecs = phi.astype(complex)
     else:
-        D = speed * system.G1 + (system.C if damped else 0.0 * system.C)
-        A = np.block([[np.zeros((n, n)), np.eye(n)],
-                      [-np.linalg.solve(system.M, system.K), -np.linalg.solve(system.M, D)]])
+        base = system if damped else system.with_damping(np.zeros_like(system.C))
+        A = base.state_matrices(speed)[0]
         lam_all, v_all = np.linalg.eig(A)
         pos = np.flatnonzero(oscillatory(lam_all))
         order = pos[np.argsort(lam_all.imag[pos])][:n_modes]

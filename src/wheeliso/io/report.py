@@ -30,10 +30,13 @@ def stale_outputs(folder: Path, written: list[str]) -> list[Path]:
                   and p.suffix in (".json", ".md", ".png", ".svg"))
 
 
-def write_report(analysis: DesignAnalysis, folder: Path, *, log: bool = False) -> list[str]:
+def write_report(
+    analysis: DesignAnalysis, folder: Path, *, log: bool = False
+) -> tuple[list[str], dict[str, Any]]:
     """Write ``summary.json``, ``summary.md`` and the figures (PNG and SVG) into ``folder``.
 
-    Returns the names of the files written, in writing order.
+    Returns the names of the files written, in writing order, and the summary written to
+    ``summary.json``.
     """
     from matplotlib.figure import Figure
 
@@ -63,7 +66,7 @@ def write_report(analysis: DesignAnalysis, folder: Path, *, log: bool = False) -
         written += _platform_figures(analysis, folder, cases, log=log)
     if analysis.control is not None:
         written += _control_figures(analysis, folder)
-    return written
+    return written, summary
 
 
 def _control_figures(analysis: DesignAnalysis, folder: Path) -> list[str]:

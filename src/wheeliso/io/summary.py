@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from wheeliso import __version__
-from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.modal import ModalResult
 from wheeliso.pipeline import DesignAnalysis
 from wheeliso.units import to_g_cm, to_g_cm2, to_rpm
@@ -178,7 +178,7 @@ _KS_KEYS = ("kx_N_per_m", "ky_N_per_m", "kz_N_per_m", "ka_N_m_per_rad", "kb_N_m_
 
 
 def _excited_rpm(crit: list[CriticalSpeed]) -> list[float | None]:
-    return [_num(float(to_rpm(c.speed))) for c in crit if c.excited_by_imbalance]
+    return [_num(v) for v in imbalance_critical_rpm(crit)]
 
 
 def _platform_dict(analysis: DesignAnalysis) -> dict[str, Any]:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wheeliso.analysis.campbell import campbell
-from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.analysis.critical import critical_speeds, imbalance_critical_rpm
 from wheeliso.designs import Design
 from wheeliso.models.reduced import reduced_model
 from wheeliso.pipeline import DesignAnalysis
@@ -68,10 +68,6 @@ class PaperRow:
         return None if self.wheeliso is None else (self.wheeliso - self.paper) / self.paper
 
 
-def _excited(crit: list[CriticalSpeed]) -> list[float]:
-    return [abs(float(to_rpm(c.speed))) for c in crit if c.excited_by_imbalance and c.order == 1]
-
-
 def _nearest(values: list[float], target: float) -> float | None:
     return min(values, key=lambda v: abs(v - target)) if values else None
 
@@ -85,7 +81,7 @@ def ratio_098_critical_speeds(analysis: DesignAnalysis) -> list[float]:
     alt = wheel.with_spin_inertia(0.98 * float(wheel.inertia[0]))
     sys = reduced_model(alt, analysis.design.support)
     speeds = rpm(np.linspace(0.0, 8000.0, 1601))
-    return _excited(critical_speeds(sys, campbell(sys, speeds)))
+    return imbalance_critical_rpm(critical_speeds(sys, campbell(sys, speeds)))
 
 
 def comparison(analysis: DesignAnalysis) -> list[PaperRow]:
@@ -106,10 +102,10 @@ def comparison(analysis: DesignAnalysis) -> list[PaperRow]:
                          axial[0] if axial else None))
     rows.append(PaperRow("axial rotation w6", "Hz", AXIAL_ROTATION_HZ,
                          tors[0] if tors else None, "Table 3 prints 9.37"))
-    gyro = _excited(analysis.critical)
+    gyro = imbalance_critical_rpm(analysis.critical)
     rows.append(PaperRow("critical speed, forward whirl w2", "rpm", CRITICAL_GYRO_RPM,
                          _nearest(gyro, CRITICAL_GYRO_RPM), "paper read it off Fig. 6"))
-    plain = _excited(analysis.critical_no_gyro)
+    plain = imbalance_critical_rpm(analysis.critical_no_gyro)
     for p in CRITICAL_NO_GYRO_RPM:
         rows.append(PaperRow("critical speed without gyroscopic term", "rpm", p,
                              _nearest(plain, p)))
@@ -152,7 +148,7 @@ def platform_comparison(analysis: DesignAnalysis) -> list[PaperRow]:
             note += "; radial: paper behaves as if h_AF ~ 0 (docs/fe.md)"
         rows.append(PaperRow(f"Table 3 mode {i + 1} (FEM)", "Hz", p,
                              float(f[i]) if i < f.size else None, note))
-    gyro = _excited(analysis.critical)
+    gyro = imbalance_critical_rpm(analysis.critical)
     rows.append(PaperRow("critical speed, forward whirl (FE model)", "rpm", CRITICAL_GYRO_RPM,
                          _nearest(gyro, CRITICAL_GYRO_RPM), "paper read it off Fig. 6"))
     return rows
