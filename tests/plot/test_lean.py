@@ -7,6 +7,7 @@ mantissas written out by hand)."""
 from __future__ import annotations
 
 import math
+import re
 from io import BytesIO
 
 import numpy as np
@@ -14,6 +15,7 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.image import imread
 
+import wheeliso.plot.lean as lean_module
 from wheeliso.io.figure_files import svg_bytes
 from wheeliso.plot.lean import DENSE_DECADES, lean_figure
 
@@ -58,9 +60,10 @@ def test_same_ticks_in_view_same_pixels_and_fewer_tick_objects():
             for minor in (False, True):
                 assert list(ln.get_ticklocs(minor=minor)) == _in_view(
                     d, d.get_ticklocs(minor=minor))
-    # a Tick object only for each location drawn (matplotlib made one a decade beyond)
+    # matplotlib made a Tick object a location, a decade beyond the view too; lean
+    # drawing keeps only the one holding the group's style (lean_ticks)
     y_d, y_l = default.axes[0].yaxis, lean.axes[0].yaxis
-    assert len(y_l.minorTicks) == len(y_l.get_ticklocs(minor=True)) < len(y_d.minorTicks)
+    assert len(y_l.minorTicks) == 1 < len(y_l.get_ticklocs(minor=True)) < len(y_d.minorTicks)
 
 
 @pytest.mark.parametrize("decades", [DENSE_DECADES + 1.0, 6.0])
@@ -128,3 +131,89 @@ def test_best_legend_searched_once_and_placed_where_matplotlib_places_it():
     assert n_lean == 1 < n_default  # matplotlib searches at every drawing
     a, b = default.get_window_extent(), lean_legend.get_window_extent()
     assert b.bounds == pytest.approx(a.bounds, abs=0.5)  # the same corner, same pixels
+
+
+def _every_kind_of_axis() -> Figure:
+    """Axes whose ticks, tick labels, grid and axis labels take each path of the lean
+    tick drawing: offset texts on both axes, minor grid dashed, ticks and labels on top
+    and right (inward, rotated), a colour bar, category labels with big red inout ticks,
+    a twin log axis, a coloured grid, minor ticks of their own length and colour, an
+    axis label below long tick marks without tick labels."""
+    fig = Figure(figsize=(9.0, 7.0))
+    axs = fig.subplots(2, 3)
+    a = axs[0, 0]
+    a.plot([1.0, 2.0], [1e-7, 3e-7])
+    a.plot([1e5 + 1.0, 1e5 + 3.0], [2e-7, 1e-7])
+    a.grid(True, which="both", ls="--")
+    a.minorticks_on()
+    a.set_xlabel("offset x")
+    b = axs[0, 1]
+    b.semilogy([1.0, 2.0, 3.0], [1e-3, 1e2, 5.0])
+    b.tick_params(top=True, labeltop=True, direction="in", which="both", labelrotation=30)
+    b.yaxis.tick_right()
+    b.yaxis.set_label_position("right")
+    b.set_ylabel("right label")
+    b.xaxis.set_label_position("top")
+    b.set_xlabel("top label")
+    c = axs[0, 2]
+    fig.colorbar(c.imshow(np.arange(12.0).reshape(3, 4)), ax=c, label="colour bar")
+    d = axs[1, 0]
+    d.bar(["a", "bb", "ccc"], [1.0, 3.0, 2.0])
+    d.tick_params(axis="x", direction="inout", length=8, width=2, colors="r", labelsize=14)
+    d.set_ylabel("bars")
+    e = axs[1, 1]
+    e.plot([0.0, 1.0], [0.0, 1.0])
+    twin = e.twinx()
+    twin.plot([0.0, 1.0], [5.0, 1e3], "r")
+    twin.set_yscale("log")
+    twin.set_ylabel("twin")
+    e.set_xlabel("x")
+    e.grid(True, color="g", alpha=0.3, lw=2)
+    f = axs[1, 2]
+    f.loglog([1.0, 1e6], [1.0, 1e-9])
+    f.grid(True, which="both")
+    f.tick_params(which="minor", length=5, color="b")
+    f.tick_params(axis="x", which="both", labelbottom=False, length=9)
+    f.set_xlabel("many decades, below the tick marks")  # no tick labels to clear
+    return fig
+
+
+def test_lean_ticks_draw_the_pixels_matplotlib_draws(monkeypatch):
+    """Every tick mark, tick label, grid line, axis label and offset text where
+    matplotlib's own Tick objects put them (the reference: the same figure made lean
+    except for the ticks)."""
+    reference, lean = _every_kind_of_axis(), _every_kind_of_axis()
+    with monkeypatch.context() as m:
+        m.setattr(lean_module, "lean_ticks", lambda axis: None)
+        lean_figure(reference)
+    lean_figure(lean)
+    assert all(hasattr(ax.xaxis, "_wheeliso_painter") for ax in lean.axes)
+    assert not any(hasattr(ax.xaxis, "_wheeliso_painter") for ax in reference.axes)
+    assert np.array_equal(_pixels(reference), _pixels(lean))
+    for ax in lean.axes:  # one Tick a group (its style), not one a location
+        assert len(ax.xaxis.majorTicks) == 1 and len(ax.yaxis.majorTicks) == 1
+    texts = [sorted(t.strip() for t in re.findall(r">([^<>]*)</text>",
+                                                  svg_bytes(fig, "f").decode()))
+             for fig in (reference, lean)]
+    assert texts[0] == texts[1] and "offset x" in texts[1]
+
+
+def test_aligned_labels_keep_matplotlibs_tick_drawing():
+    fig = Figure(figsize=(4.0, 5.0))
+    top, bottom = fig.subplots(2, 1)
+    top.plot([0.0, 1.0], [0.0, 1000.0])
+    bottom.plot([0.0, 1.0], [0.0, 1.0])
+    fig.align_ylabels(fig.axes)  # one column's y labels placed from both axes' ticks
+    lean_figure(fig)
+    assert not any(hasattr(ax.yaxis, "_wheeliso_painter") for ax in fig.axes)
+    assert all(hasattr(ax.xaxis, "_wheeliso_painter") for ax in fig.axes)
+
+
+def test_lean_ticks_alone_draw_only_the_ticks_in_view(monkeypatch):
+    """Without lean_figure's in-view locators the log locators return a decade beyond
+    the view each way: the painter draws only those matplotlib draws."""
+    reference, lean = _log_figure(2.0), _log_figure(2.0)
+    for ax in lean.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            lean_module.lean_ticks(axis)
+    assert np.array_equal(_pixels(reference), _pixels(lean))

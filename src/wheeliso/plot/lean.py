@@ -16,6 +16,14 @@ Most of the report's drawing time went to matplotlib's tick machinery, not to th
 - **Legend placement.** A legend at ``loc="best"`` searches the data for the emptiest
   corner each time it is drawn or measured (four searches for a PNG and an SVG); the
   first search's place, as a fraction of the axes, serves the later ones.
+- **A Tick object per location.** matplotlib makes a ``Tick`` (three lines, two texts,
+  each styled property by property) for every tick location, then draws them one by
+  one, and measures the spine and the tick labels again to place the axis label.
+  :func:`lean_ticks` draws an axis' grid lines as one line a group (major, minor), its
+  tick marks as one line of markers and its labels as texts kept between drawings, all
+  styled as the group's first ``Tick`` (which holds the ``tick_params`` and ``grid``
+  settings), and places the axis label and offset text by matplotlib's rules from
+  those labels: the same pixels, with a third of the drawing time of a log-log grid.
 - **Title placement.** Before drawing, matplotlib measures every tick label of an axes to
   lift its title above them, needed only where something sits above the axes: ticks on
   top, a twin or child axes (e.g. a secondary x axis), an offset text (``1e-5``) of the
@@ -26,12 +34,14 @@ Most of the report's drawing time went to matplotlib's tick machinery, not to th
 from __future__ import annotations
 
 import math
+from types import MethodType
 from typing import Any
 
 import numpy as np
+from matplotlib.artist import allow_rasterization
 from matplotlib.ticker import Locator, LogLocator
 
-__all__ = ["DENSE_DECADES", "SPARSE_SUBS", "InViewLocator", "lean_figure"]
+__all__ = ["DENSE_DECADES", "SPARSE_SUBS", "InViewLocator", "lean_figure", "lean_ticks"]
 
 #: Log axes spanning more decades than this get :data:`SPARSE_SUBS` minor ticks.
 DENSE_DECADES = 3.0
@@ -156,8 +166,207 @@ def lean_figure(fig: Any) -> None:
             continue
         for axis in (ax.xaxis, ax.yaxis):
             _lean_axis(axis)
+            lean_ticks(axis)
         if ax.get_legend() is not None:
             _remember_best(ax.get_legend())
         if _fixed_title(ax):
             # what ``set_title(..., y=1.0)`` sets, without resetting the title's font
             ax._autotitlepos = False
+
+
+class _TickPainter:
+    """Draws one 2-D axis' ticks, tick labels and grid lines without a ``Tick`` object per
+    location (:func:`lean_ticks`): each group's (major, minor) grid lines are one line,
+    its tick marks one line of markers, styled as the group's first ``Tick`` (which
+    holds the ``tick_params`` and ``grid`` settings), and a label is a ``Text`` copied
+    from that tick's label, kept between drawings. The axis label and the offset text are
+    placed from these labels' extents as ``Axis.draw`` places them from its ticks'."""
+
+    def __init__(self, axis: Any) -> None:
+        self.axis = axis
+        self.lines: dict[tuple[bool, str], Any] = {}
+        self.texts: dict[tuple[bool, str], list[Any]] = {}
+
+    def _group(self, major: bool) -> tuple[Any, Any] | None:
+        """(locations in view, labels) of one group, or ``None`` when it draws nothing."""
+        from matplotlib.ticker import NullLocator
+
+        axis = self.axis
+        kw = axis._major_tick_kw if major else axis._minor_tick_kw
+        locator = axis.get_major_locator() if major else axis.get_minor_locator()
+        if not axis._tick_group_visible(kw) or isinstance(locator, NullLocator):
+            return None
+        locs = np.asarray(axis.get_majorticklocs() if major else axis.get_minorticklocs(),
+                          dtype=float)
+        formatter = axis.major.formatter if major else axis.minor.formatter
+        labels = formatter.format_ticks(locs)
+        lo, hi = sorted(axis.get_view_interval())
+        t_lo, t_hi = sorted(axis.get_transform().transform([lo, hi]))
+        tol = (t_hi - t_lo) * 1e-10  # matplotlib's _interval_contains_close
+        with np.errstate(invalid="ignore"):
+            t = axis.get_transform().transform(locs)
+            keep = (t >= t_lo - tol) & (t <= t_hi + tol)
+        return locs[keep], [s for s, k in zip(labels, keep, strict=True) if k]
+
+    def _line(self, key: tuple[bool, str], proto: Any, x: Any, y: Any) -> Any:
+        from matplotlib.lines import Line2D
+
+        line = self.lines.get(key)
+        if line is None:
+            line = self.lines[key] = Line2D([], [])
+            line.set_figure(proto.get_figure(root=False))  # no axes, as a Tick's lines
+        line.update_from(proto)
+        line.set_data(x, y)
+        return line
+
+    def _labels(self, key: tuple[bool, str], proto: Any, locs: Any, labels: list[str],
+                renderer: Any) -> list[Any]:
+        """Draw the non-empty labels at ``locs``; return every label's extent (an empty
+        label's is its anchor point, as ``Text.get_window_extent`` gives it)."""
+        from matplotlib.text import Text
+        from matplotlib.transforms import Bbox
+
+        pool = self.texts.setdefault(key, [])
+        boxes: list[Any] = []
+        along_x = self.axis.axis_name == "x"
+        x0, y0 = proto.get_position()
+        transform = proto.get_transform()
+        used = 0
+        for loc, text in zip(locs, labels, strict=True):
+            xy = (loc, y0) if along_x else (x0, loc)
+            if not text:
+                px, py = transform.transform(xy)
+                boxes.append(Bbox.from_bounds(px, py, 0.0, 0.0))
+                continue
+            if used == len(pool):
+                pool.append(Text())
+                pool[-1].set_figure(proto.get_figure(root=False))
+            label = pool[used]
+            used += 1
+            label.update_from(proto)
+            label.set_position(xy)
+            label.set_text(text)
+            label.draw(renderer)
+            if label.get_in_layout():
+                boxes.append(label.get_window_extent(renderer))
+        return boxes
+
+    def draw(self, renderer: Any) -> None:
+        axis = self.axis
+        if not axis.get_visible():
+            return
+        renderer.open_group("matplotlib.axis", gid=axis.get_gid())
+        along_x = axis.axis_name == "x"
+        boxes: dict[int, list[Any]] = {1: [], 2: []}
+        drawn: list[Any] = []  # a prototype tick of each group with a location in view
+        for major in (True, False):
+            group = self._group(major)
+            if group is None:
+                continue
+            locs, labels = group
+            proto = (axis.majorTicks if major else axis.minorTicks)[0]
+            if locs.size:
+                drawn.append(proto)
+            for name in ("gridline", "tick1line", "tick2line"):
+                part = getattr(proto, name)
+                if not part.get_visible() or locs.size == 0:
+                    continue
+                if name == "gridline":  # one segment a location, NaN between
+                    across = np.tile([0.0, 1.0, np.nan], locs.size)
+                    along = np.repeat(locs, 3)
+                else:
+                    across = np.full(locs.size, float(
+                        (part.get_ydata() if along_x else part.get_xdata())[0]))
+                    along = locs
+                self._line((major, name), part, *((along, across) if along_x
+                                                  else (across, along))).draw(renderer)
+            for side in (1, 2):
+                proto_label = getattr(proto, f"label{side}")
+                if proto_label.get_visible():
+                    boxes[side] += self._labels((major, f"label{side}"), proto_label,
+                                                locs, labels, renderer)
+        if axis._autolabelpos:
+            self._place_label(boxes, drawn, renderer)
+        axis.label.draw(renderer)
+        axis._update_offset_text_position(boxes[1], boxes[2])
+        axis.offsetText.set_text(axis.major.formatter.get_offset())
+        axis.offsetText.draw(renderer)
+        renderer.close_group("matplotlib.axis")
+        axis.stale = False
+
+    def _place_label(self, boxes: dict[int, list[Any]], drawn: list[Any],
+                     renderer: Any) -> None:
+        """Where ``XAxis/YAxis._update_label_position`` puts the axis label: ``labelpad``
+        points beyond the tick labels (and the spine) on the label's side."""
+        from matplotlib.transforms import Bbox
+
+        axis, ax = self.axis, self.axis.axes
+        pad = axis.labelpad * axis.get_figure(root=True).dpi / 72
+        x, y = axis.label.get_position()
+        side = axis.label_position
+        first = side in ("bottom", "left")
+        spine = (_spine_extent(ax.spines[side], drawn, renderer) if side in ax.spines
+                 else ax.get_window_extent())
+        bbox = Bbox.union([*boxes[1 if first else 2], spine])
+        if side == "bottom":
+            axis.label.set_position((x, bbox.y0 - pad))
+        elif side == "top":
+            axis.label.set_position((x, bbox.y1 + pad))
+        elif side == "left":
+            axis.label.set_position((bbox.x0 - pad, y))
+        else:
+            axis.label.set_position((bbox.x1 + pad, y))
+
+
+def _spine_extent(spine: Any, drawn: list[Any], renderer: Any) -> Any:
+    """``Spine.get_window_extent`` (the spine and its tick marks) from the prototype
+    ticks of the groups drawn, without the ``Tick`` per location it would make."""
+    from matplotlib.patches import Patch
+    from matplotlib.transforms import Bbox
+
+    spine._adjust_location()
+    bb = Patch.get_window_extent(spine, renderer)
+    if spine.axis is None or not spine.axis.get_visible():
+        return bb
+    boxes = [bb]
+    dpi = spine.get_figure(root=True).dpi
+    for tick in drawn:
+        bb0 = bb.frozen()
+        share_out = {"out": 1.0, "in": 0.0}.get(tick._tickdir, 0.5)
+        padout = share_out * tick._size / 72 * dpi
+        padin = (1.0 - share_out) * tick._size / 72 * dpi
+        kind = spine.spine_type
+        if tick.tick1line.get_visible():
+            if kind == "left":
+                bb0.x0, bb0.x1 = bb0.x0 - padout, bb0.x1 + padin
+            elif kind == "bottom":
+                bb0.y0, bb0.y1 = bb0.y0 - padout, bb0.y1 + padin
+        if tick.tick2line.get_visible():
+            if kind == "right":
+                bb0.x1, bb0.x0 = bb0.x1 + padout, bb0.x0 - padin
+            elif kind == "top":  # as matplotlib 3.11 has it (padout, not padin, below)
+                bb0.y1, bb0.y0 = bb0.y1 + padout, bb0.y0 - padout
+        boxes.append(bb0)
+    return Bbox.union(boxes)
+
+
+def _aligned(axis: Any) -> bool:
+    """Whether ``axis``' label is aligned with other axes' (``Figure.align_labels``)."""
+    groups = axis.get_figure(root=False)._align_label_groups
+    grouper = groups.get(axis._get_axis_name())
+    return grouper is not None and len(grouper.get_siblings(axis.axes)) > 1
+
+
+def lean_ticks(axis: Any) -> None:
+    """Draw ``axis`` with :class:`_TickPainter` instead of a ``Tick`` per location (the
+    same marks, labels and grid lines). An axis whose label is aligned with other axes'
+    keeps matplotlib's drawing."""
+    if _aligned(axis) or hasattr(axis, "_wheeliso_painter"):
+        return
+    axis._wheeliso_painter = _TickPainter(axis)
+    axis.draw = MethodType(_painted_draw, axis)
+
+
+@allow_rasterization  # as Axis.draw: ends a rasterized artist's raster (vector formats)
+def _painted_draw(axis: Any, renderer: Any) -> None:
+    axis._wheeliso_painter.draw(renderer)
