@@ -43,8 +43,10 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "peak (the reduced model interpolated onto the FE model's speeds)."),
     "waterfall": (
         "Waterfall of the harmonic table: each harmonic's steady amplitude at O, at its "
-        "frequency h Omega, against spin speed, in log colour; the natural-frequency "
-        "branches of the Campbell diagram overlaid."),
+        "frequency h Omega, against spin speed, in log colour (where the speeds are "
+        "denser than the markers, each marker is the largest amplitude of the speeds it "
+        "covers; waterfall.csv holds every speed); the natural-frequency branches of the "
+        "Campbell diagram overlaid."),
     "spectra": (
         "Spectra at O: the one-sided PSD of each force and moment and its cumulative RMS "
         "against frequency, on the isolator and hard-mounted (rigid base at O). A harmonic "

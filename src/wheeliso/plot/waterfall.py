@@ -14,7 +14,31 @@ if TYPE_CHECKING:
     from wheeliso.analysis.campbell import CampbellResult
     from wheeliso.analysis.response import DisturbanceResponse
 
-__all__ = ["plot_waterfall"]
+__all__ = ["MARKER_PT", "MARKER_STEP_PT", "peak_per_bin", "plot_waterfall"]
+
+#: Width of a waterfall marker [pt].
+MARKER_PT = 4.0
+#: Width of a speed bin along the axes [pt]: a quarter of a marker, so that two bins' peaks
+#: (at most two bins apart) overlap into a band.
+MARKER_STEP_PT = 1.0
+
+
+def peak_per_bin(speeds: Any, amplitudes: Any, n_bins: int) -> Any:
+    """Column indices, per row of ``amplitudes`` (harmonics x speeds), of the largest
+    amplitude in each of ``n_bins`` equal stretches of ``speeds`` (ascending): shape
+    (harmonics, bins with a speed). With no more speeds than bins, every index.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    amplitudes = np.asarray(amplitudes, dtype=float)
+    n = speeds.size
+    if n <= n_bins:
+        return np.broadcast_to(np.arange(n), amplitudes.shape).copy()
+    edges = np.linspace(speeds[0], speeds[-1], n_bins + 1)
+    which = np.clip(np.searchsorted(edges, speeds, side="right") - 1, 0, n_bins - 1)
+    starts = np.flatnonzero(np.r_[True, np.diff(which) != 0])  # first speed of each bin
+    stops = np.r_[starts[1:], n]
+    return np.stack([lo + np.argmax(amplitudes[:, lo:hi], axis=1)
+                     for lo, hi in zip(starts, stops, strict=True)], axis=1)
 
 
 def plot_waterfall(
@@ -30,6 +54,11 @@ def plot_waterfall(
     left out. ``campbell`` overlays its natural-frequency branches (grey lines), so the
     crossings where a harmonic meets a mode show as bright spots on a line.
 
+    Where the speeds are denser than the markers (:data:`MARKER_PT` wide, a marker every
+    :data:`MARKER_STEP_PT` along the speed axis of ``ax``), each harmonic keeps, in each
+    such stretch of speeds, its point of largest amplitude (:func:`peak_per_bin`): the
+    same bands and every peak, with a fraction of the markers to draw.
+
     Returns
     -------
     matplotlib.axes.Axes
@@ -40,9 +69,15 @@ def plot_waterfall(
     rpm = np.abs(to_rpm(response.speeds))
     amp = np.max([response.amplitudes(name) for name in outputs], axis=0)  # (n_h, N)
     freq = np.array([h * rpm / 60.0 for h in response.orders])  # |h| |W| / (2 pi) in Hz
-    x = np.broadcast_to(rpm, amp.shape).ravel()
-    f, a = freq.ravel(), amp.ravel()
+    order = np.argsort(rpm, kind="stable")  # ascending (|speed| of a two-sided sweep)
+    rpm, amp, freq = rpm[order], amp[:, order], freq[:, order]
+    width_pt = ax.get_position().width * ax.figure.get_figwidth() * 72.0
+    pick = peak_per_bin(rpm, amp, max(1, int(width_pt / MARKER_STEP_PT)))
+    x = np.take_along_axis(np.broadcast_to(rpm, amp.shape), pick, axis=1).ravel()
+    f = np.take_along_axis(freq, pick, axis=1).ravel()
+    a = np.take_along_axis(amp, pick, axis=1).ravel()
     keep = a > 0
+    positive = amp[amp > 0]  # the colour scale of every point, drawn or not
     if campbell is not None:
         c_rpm = np.abs(to_rpm(campbell.speeds))
         for b in range(campbell.frequencies_hz.shape[1]):
@@ -53,9 +88,10 @@ def plot_waterfall(
         # thousands of markers: rasterized in vector formats (SVG, PDF), which would
         # otherwise hold one path each (most of the report's drawing time); no edge
         # stroke (a marker 4 pt wide either way: half the drawing time)
-        sc = ax.scatter(x[keep], f[keep], c=a[keep], s=16, linewidths=0, cmap="viridis",
-                        norm=LogNorm(vmin=max(a[keep].min(), a[keep].max() * 1e-6),
-                                     vmax=a[keep].max()), rasterized=True)
+        sc = ax.scatter(x[keep], f[keep], c=a[keep], s=MARKER_PT ** 2, linewidths=0,
+                        cmap="viridis",
+                        norm=LogNorm(vmin=max(positive.min(), positive.max() * 1e-6),
+                                     vmax=positive.max()), rasterized=True)
         ax.figure.colorbar(sc, ax=ax, label=f"largest of {', '.join(outputs)} [{unit}]")
     ax.set_xlabel("wheel speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
