@@ -275,15 +275,10 @@ def test_view_keeps_every_beam_off_the_line_of_sight(system: SecondOrderSystem) 
     assert plot_platform(_three_legs(), turned).azim == 15.0
 
 
-def test_mode_views_hide_tick_labels_and_keep_a_sparse_grid(modes: NodalModes) -> None:
-    from wheeliso.plot.fe_drawings import MODE_GRID_BINS
-
+def test_mode_views_have_no_ticks_nor_grid(modes: NodalModes) -> None:
     fig = plot_mode_shapes(modes, n_modes=1)
     fig.draw_without_rendering()
     ax = fig.axes[0]
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        assert [t.get_text() for t in axis.get_ticklabels()] == [""] * len(
-            axis.get_ticklabels())  # shapes, not coordinates
-        lo, hi = sorted(axis.get_view_interval())
-        inside = [x for x in axis.get_ticklocs() if lo <= x <= hi]
-        assert 2 <= len(inside) <= MODE_GRID_BINS + 1  # a grid, sparse
+    for axis, name in ((ax.xaxis, "x"), (ax.yaxis, "y"), (ax.zaxis, "z")):
+        assert len(axis.get_ticklocs()) == 0  # shapes, not coordinates: no tick, no grid
+        assert axis.get_label_text() == name

@@ -44,8 +44,6 @@ UNDEFORMED_COLOUR = "0.62"
 VIEW_AZIMUTH_DEG = -60.0
 #: Largest drawn displacement of a mode, as a fraction of the platform size.
 MODE_SCALE_FRACTION = 0.15
-#: Grid intervals per axis of a mode-shape view (at most; its ticks carry no labels).
-MODE_GRID_BINS = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -353,8 +351,9 @@ def plot_mode_shapes(
     Returns
     -------
     matplotlib.figure.Figure
-        One 3-D axes per mode, titled ``"mode i: f Hz"`` (2 decimals) and the type; tick
-        labels are hidden (the same mm box as :func:`plot_platform`), the axes named x, y, z.
+        One 3-D axes per mode, titled ``"mode i: f Hz"`` (2 decimals) and the type; no
+        ticks nor grid lines (the shape against the grey frame at rest, in the same mm box
+        as :func:`plot_platform`), the axes named x, y, z.
 
     Raises
     ------
@@ -376,7 +375,7 @@ def plot_mode_shapes(
         types = [str(t) for t in types]
         if len(types) != n_modes:
             raise InputError(f"types must hold {n_modes} labels, got {len(types)}")
-    from matplotlib.ticker import MaxNLocator, NullFormatter
+    from matplotlib.ticker import NullLocator
 
     frame = _frame(modes.mesh, None)
     cols = min(int(ncols), n_modes)
@@ -406,11 +405,9 @@ def plot_mode_shapes(
             text += f"\n{mode_type_name(types[i])}"
         ax.set_title(text, fontsize=9)
         for axis, name in ((ax.xaxis, "x"), (ax.yaxis, "y"), (ax.zaxis, "z")):
-            # shapes, not coordinates, matter here; a NullFormatter makes no ticks now
-            # (set_ticklabels([]) made every tick of the default limits, unused)
-            axis.set_major_formatter(NullFormatter())
-            axis.set_major_locator(MaxNLocator(MODE_GRID_BINS))  # a sparser grid, cheaper
-            axis.set_tick_params(length=0)
+            # shapes, not coordinates, matter here: no ticks, and no grid lines beside
+            # the grey frame at rest (a Tick object each: most of the drawing time)
+            axis.set_major_locator(NullLocator())
             axis.set_label_text(name, fontsize=8)
             axis.labelpad = -12
     return fig
