@@ -174,6 +174,10 @@ def lean_figure(fig: Any) -> None:
             ax._autotitlepos = False
 
 
+#: The parts of a ``Tick``, in matplotlib's drawing order.
+_PARTS = ("gridline", "tick1line", "tick2line", "label1", "label2")
+
+
 class _TickPainter:
     """Draws one 2-D axis' ticks, tick labels and grid lines without a ``Tick`` object per
     location (:func:`lean_ticks`): each group's (major, minor) grid lines are one line,
@@ -192,9 +196,9 @@ class _TickPainter:
         from matplotlib.ticker import NullLocator
 
         axis = self.axis
-        kw = axis._major_tick_kw if major else axis._minor_tick_kw
         locator = axis.get_major_locator() if major else axis.get_minor_locator()
-        if not axis._tick_group_visible(kw) or isinstance(locator, NullLocator):
+        if isinstance(locator, NullLocator) or not any(
+                getattr(self._proto(major), part).get_visible() for part in _PARTS):
             return None
         locs = np.asarray(axis.get_majorticklocs() if major else axis.get_minorticklocs(),
                           dtype=float)
@@ -208,13 +212,17 @@ class _TickPainter:
             keep = (t >= t_lo - tol) & (t <= t_hi + tol)
         return locs[keep], [s for s, k in zip(labels, keep, strict=True) if k]
 
+    def _proto(self, major: bool) -> Any:
+        """The group's first ``Tick``: it holds the group's ``tick_params``/``grid``."""
+        return (self.axis.majorTicks if major else self.axis.minorTicks)[0]
+
     def _line(self, key: tuple[bool, str], proto: Any, x: Any, y: Any) -> Any:
         from matplotlib.lines import Line2D
 
         line = self.lines.get(key)
         if line is None:
             line = self.lines[key] = Line2D([], [])
-            line.set_figure(proto.get_figure(root=False))  # no axes, as a Tick's lines
+            line.set_figure(proto.figure)  # no axes, as a Tick's lines
         line.update_from(proto)
         line.set_data(x, y)
         return line
@@ -240,7 +248,7 @@ class _TickPainter:
                 continue
             if used == len(pool):
                 pool.append(Text())
-                pool[-1].set_figure(proto.get_figure(root=False))
+                pool[-1].set_figure(proto.figure)
             label = pool[used]
             used += 1
             label.update_from(proto)
@@ -264,7 +272,7 @@ class _TickPainter:
             if group is None:
                 continue
             locs, labels = group
-            proto = (axis.majorTicks if major else axis.minorTicks)[0]
+            proto = self._proto(major)
             if locs.size:
                 drawn.append(proto)
             for name in ("gridline", "tick1line", "tick2line"):
@@ -301,7 +309,7 @@ class _TickPainter:
         from matplotlib.transforms import Bbox
 
         axis, ax = self.axis, self.axis.axes
-        pad = axis.labelpad * axis.get_figure(root=True).dpi / 72
+        pad = axis.labelpad * axis.figure.dpi / 72
         x, y = axis.label.get_position()
         side = axis.label_position
         first = side in ("bottom", "left")
@@ -329,7 +337,7 @@ def _spine_extent(spine: Any, drawn: list[Any], renderer: Any) -> Any:
     if spine.axis is None or not spine.axis.get_visible():
         return bb
     boxes = [bb]
-    dpi = spine.get_figure(root=True).dpi
+    dpi = spine.figure.dpi
     for tick in drawn:
         bb0 = bb.frozen()
         share_out = {"out": 1.0, "in": 0.0}.get(tick._tickdir, 0.5)
@@ -352,7 +360,7 @@ def _spine_extent(spine: Any, drawn: list[Any], renderer: Any) -> Any:
 
 def _aligned(axis: Any) -> bool:
     """Whether ``axis``' label is aligned with other axes' (``Figure.align_labels``)."""
-    groups = axis.get_figure(root=False)._align_label_groups
+    groups = axis.figure._align_label_groups
     grouper = groups.get(axis._get_axis_name())
     return grouper is not None and len(grouper.get_siblings(axis.axes)) > 1
 
