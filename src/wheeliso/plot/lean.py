@@ -24,6 +24,11 @@ Most of the report's drawing time went to matplotlib's tick machinery, not to th
   styled as the group's first ``Tick`` (which holds the ``tick_params`` and ``grid``
   settings), and places the axis label and offset text by matplotlib's rules from
   those labels: the same pixels, with a third of the drawing time of a log-log grid.
+  It reads matplotlib's own rules from a few private attributes (``Axis._autolabelpos``,
+  ``Axis._update_offset_text_position``, ``Figure._align_label_groups``,
+  ``Spine._adjust_location``, ``Tick._size``, ``Tick._tickdir``), all present from
+  matplotlib 3.8 to 3.11; tests/plot/test_lean.py compares its pixels with matplotlib's
+  on every kind of axis, so a change there fails a test, not a figure.
 - **Title placement.** Before drawing, matplotlib measures every tick label of an axes to
   lift its title above them, needed only where something sits above the axes: ticks on
   top, a twin or child axes (e.g. a secondary x axis), an offset text (``1e-5``) of the
