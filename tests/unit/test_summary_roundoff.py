@@ -60,3 +60,42 @@ def test_harmonic_peak_roundoff_is_shown_as_zero(tmp_path):
     assert row.split(" | ")[3] == "0\\*" and ROUNDOFF_NOTE in table
     cause = next(ln for ln in table.splitlines() if ln.startswith("| caused by"))
     assert cause.split(" | ")[3] == "-" and cause.split(" | ")[1] == "2"
+
+
+def _paper_row(md: str, quantity: str) -> list[str]:
+    return next(ln for ln in md.splitlines() if ln.startswith(f"| {quantity} |")).split(" | ")
+
+
+def test_paper_difference_at_round_off_is_shown_as_zero_with_a_note(summary):
+    """80 Hz against 80 + 1.42e-14 Hz (the two-body example's Table 2 row) is the same
+    value: 1.8e-16 of it, below ROUNDOFF_RTOL = 1e-9; 19.3 rpm beside 4600 rpm is not."""
+    from wheeliso.io.summary import DIFFERENCE_ROUNDOFF_NOTE
+
+    s = copy.deepcopy(summary)
+    rows = s["reference"]["rows"]
+    base = dict(rows[0], unit="Hz", note="")
+    rows += [dict(base, quantity="same", paper=80.0, wheeliso=80.0 + 1.42e-14,
+                  difference=1.42e-14),
+             dict(base, quantity="real", paper=4600.0, wheeliso=4619.3, difference=19.3),
+             dict(base, quantity="small but real", paper=80.0, wheeliso=80.0 + 1e-6,
+                  difference=1e-6)]
+    md = summary_markdown(s)
+    assert _paper_row(md, "same")[3] == "0\\* Hz"
+    assert _paper_row(md, "real")[3] == "+19.3 Hz"
+    assert _paper_row(md, "small but real")[3] == "+1e-06 Hz"
+    assert DIFFERENCE_ROUNDOFF_NOTE in md
+    rows[:] = rows[-2:]
+    assert DIFFERENCE_ROUNDOFF_NOTE not in summary_markdown(s)  # only where a 0* is shown
+
+
+def test_the_default_designs_table_2_rows_show_round_off_as_zero(summary):
+    """The default design's two-body rows (Table 2, on a rigid mount) equal the paper's
+    80/120 Hz up to round-off (the bearing is fitted to them), which was printed as
+    +1.42e-14 Hz; the computed value stays in summary.json."""
+    md = summary_markdown(summary)
+    for quantity, hz in (("Table 2 radial translation on a rigid mount (two-body wheel)", 80.0),
+                         ("Table 2 rocking on a rigid mount (two-body wheel)", 120.0)):
+        r = next(r for r in summary["reference"]["rows"] if r["quantity"] == quantity)
+        assert abs(r["difference"]) < 1e-9 * hz  # round-off (exact 0 on some machines)
+        assert _paper_row(md, quantity)[3] == ("+0 Hz" if r["difference"] == 0.0
+                                               else "0\\* Hz")

@@ -487,10 +487,29 @@ def _reference_markdown(ref: dict[str, Any]) -> list[str]:
     for r in ref["rows"]:
         u = r["unit"] if r["unit"] != "-" else ""
         lines.append(f"| {r['quantity']} | {_fmt(r['paper'])} {u} | "
-                     f"{_fmt(r['wheeliso'])} {u} | {_fmt(r['difference'], '+.3g')} {u} | "
+                     f"{_fmt(r['wheeliso'])} {u} | {_difference(r)} {u} | "
                      f"{r['note']} |")
+    if any(_difference(r) == "0\\*" for r in ref["rows"]):
+        lines += ["", DIFFERENCE_ROUNDOFF_NOTE]
     lines.append("")
     return lines
+
+
+#: The paper table's note for a difference shown as ``0*``.
+DIFFERENCE_ROUNDOFF_NOTE = (
+    "0\\*: wheeliso's value equals the paper's to 1e-9 of it; the rest is round-off "
+    "(summary.json keeps the computed difference).")
+
+
+def _difference(row: dict[str, Any]) -> str:
+    """A paper row's ``wheeliso - paper`` to 3 digits, or ``0\\*`` (Markdown for ``0*``)
+    when it is round-off: within :data:`ROUNDOFF_RTOL` of the larger value (e.g. 1.4e-14
+    Hz beside 80 Hz)."""
+    d, values = row["difference"], (row["paper"], row["wheeliso"])
+    if d is not None and d != 0.0 and None not in values and abs(d) <= ROUNDOFF_RTOL * max(
+            abs(v) for v in values):
+        return "0\\*"
+    return _fmt(d, "+.3g")
 
 
 def _harmonic_peaks(p: HarmonicPeaks) -> dict[str, Any]:
