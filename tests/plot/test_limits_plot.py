@@ -40,3 +40,11 @@ def test_top_axis_labels_only_speeds_the_run_had_at_their_times():
     assert inverse(np.array([600.0]))[0] == pytest.approx(2.0 * (600.0 - 614.6) / 145.4)
     np.testing.assert_allclose(inverse(np.array([687.3])), [2.0 * (687.3 - 614.6) / 145.4])
     np.testing.assert_allclose(forward(np.array([1.0, 2.5])), [687.3, 760.0 + 145.4 / 4])
+
+
+def test_the_panels_name_the_output_and_the_loop_in_plain_words():
+    fig = plot_clipped(_run_up(614.6, 760.0))
+    assert fig.axes[0].get_ylabel() == "force Fx at O [N]"
+    panel = fig.axes[1]
+    assert panel.get_ylabel() == "actuator voltage Va [V]"
+    assert panel.get_legend().get_title().get_text() == "fold 1, first vertical beam lv1"

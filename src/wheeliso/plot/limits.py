@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.plot.control import SIGNAL_AXES, loop_label
 from wheeliso.plot.style import fixed_figure, fixed_suptitle
 from wheeliso.units import to_rpm
 
@@ -40,14 +41,17 @@ def plot_voltage_demand(demand: VoltageDemand, *, ax: Any = None) -> Any:
 
 def plot_clipped(sim: ClippedSimulation, *, output: str = "Fx_out", fig: Any = None) -> Any:
     """Two panels over time: ``output`` clipped vs linear; the loop with the largest
-    commanded voltage, applied vs linear, with the limit; the speed on the top axis."""
+    commanded voltage (named in plain words, :func:`~wheeliso.plot.control.loop_label`),
+    applied vs linear, with the limit; the speed on the top axis."""
     if fig is None:
         fig = fixed_figure((7.2, 6.0), top=1.3, hspace=0.15)
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
     t = sim.times
     ax1.plot(t, sim.output(output, clipped=False), color="C0", lw=0.8, label="linear")
     ax1.plot(t, sim.output(output), color="C1", lw=0.8, label="clipped")
-    ax1.set_ylabel(f"{output} [{'N m' if output.startswith('M') else 'N'}]")
+    label, scale = SIGNAL_AXES.get(output, (None, 1.0))  # plain words for outputs at O
+    ax1.set_ylabel(label if label and scale == 1.0
+                   else f"{output} [{'N m' if output.startswith('M') else 'N'}]")
     ax1.legend(loc="upper left")
     j = int(np.argmax(np.abs(sim.va_linear).max(axis=0)))
     ax2.plot(t, sim.va_linear[:, j], color="C0", lw=0.8, label="linear")
@@ -55,9 +59,9 @@ def plot_clipped(sim: ClippedSimulation, *, output: str = "Fx_out", fig: Any = N
     for s in (1, -1):
         ax2.axhline(s * sim.limit, color="C3", ls="--", lw=1.0,
                     label=f"limit +-{sim.limit:.4g} V" if s == 1 else None)
-    ax2.set_ylabel(f"Va_{sim.loop_names[j]} [V]")
+    ax2.set_ylabel("actuator voltage Va [V]")
     ax2.set_xlabel("time [s]")
-    ax2.legend(loc="upper left")
+    ax2.legend(loc="upper left", title=loop_label(sim.loop_names[j]), title_fontsize="small")
     for ax in (ax1, ax2):
         ax.grid(True, alpha=0.3)
     ax2.set_xlim(t[0], t[-1])  # no margin: the top axis maps times inside the run only
