@@ -178,11 +178,50 @@ def _every_kind_of_axis() -> Figure:
     return fig
 
 
-def test_lean_ticks_draw_the_pixels_matplotlib_draws(monkeypatch):
+def _other_scales() -> Figure:
+    """Dates with a concise formatter (its offset text), symlog and logit scales, an
+    inverted axis of equal aspect with its ticks on top, padded and red-gridded."""
+    import datetime
+
+    from matplotlib import dates
+
+    fig = Figure(figsize=(9.0, 6.0))
+    axs = fig.subplots(2, 2)
+    a = axs[0, 0]
+    a.plot([datetime.datetime(2026, 1, 1) + datetime.timedelta(hours=6 * i)
+            for i in range(40)], np.arange(40.0))
+    locator = dates.AutoDateLocator()
+    a.xaxis.set_major_locator(locator)
+    a.xaxis.set_major_formatter(dates.ConciseDateFormatter(locator))
+    b = axs[0, 1]
+    b.plot(np.linspace(-100.0, 100.0, 50), np.linspace(-100.0, 100.0, 50))
+    b.set_xscale("symlog")
+    b.set_yscale("symlog")
+    b.grid(True, which="both")
+    c = axs[1, 0]
+    c.plot([1e-3, 1.0], [0.01, 0.99])
+    c.set_yscale("logit")
+    c.set_xscale("log")
+    c.minorticks_on()
+    d = axs[1, 1]
+    d.plot([0.0, 1.0], [0.0, 1.0])
+    d.invert_yaxis()
+    d.xaxis.tick_top()
+    d.xaxis.set_label_position("top")
+    d.set_xlabel("on top")
+    d.set_aspect("equal")
+    d.tick_params(labelsize=6, pad=10, grid_color="r", grid_alpha=0.5)
+    d.grid(True)
+    return fig
+
+
+@pytest.mark.parametrize("make", [_every_kind_of_axis, _other_scales],
+                         ids=["every-kind-of-axis", "other-scales"])
+def test_lean_ticks_draw_the_pixels_matplotlib_draws(monkeypatch, make):
     """Every tick mark, tick label, grid line, axis label and offset text where
     matplotlib's own Tick objects put them (the reference: the same figure made lean
     except for the ticks)."""
-    reference, lean = _every_kind_of_axis(), _every_kind_of_axis()
+    reference, lean = make(), make()
     with monkeypatch.context() as m:
         m.setattr(lean_module, "lean_ticks", lambda axis: None)
         lean_figure(reference)
@@ -195,7 +234,7 @@ def test_lean_ticks_draw_the_pixels_matplotlib_draws(monkeypatch):
     texts = [sorted(t.strip() for t in re.findall(r">([^<>]*)</text>",
                                                   svg_bytes(fig, "f").decode()))
              for fig in (reference, lean)]
-    assert texts[0] == texts[1] and "offset x" in texts[1]
+    assert texts[0] == texts[1] and len(texts[1]) > 20
 
 
 def test_aligned_labels_keep_matplotlibs_tick_drawing():
