@@ -9,7 +9,9 @@ machine changes the wall time but hardly the CPU time) and their ratio. An examp
 run without figures takes longer than ``--skip-above`` (default 120 s) CPU is skipped.
 ``--repeat N`` runs each pair N times and keeps the smallest CPU time of each (on a
 shared machine the load inflates CPU time too, by cache and core sharing; the minimum is
-the steadiest estimate). ``--only STEM ...`` runs only those examples.
+the steadiest estimate). ``--only STEM ...`` runs only those examples. ``--per-figure``
+also prints, for each example, the CPU of each figure's build, PNG and SVG
+(``benchmarks/figure_times.py``, one more run in a fresh process).
 Target: ratio <= 2 (drawing every figure costs no more CPU than computing the results).
 One BLAS thread. Not part of the test suite.
 """
@@ -39,11 +41,22 @@ def cpu_seconds(args: list[str]) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def _per_figure(cfg: Path) -> None:
+    """Each figure's build, PNG and SVG CPU for ``cfg``, indented under its ratio."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+               PYTHONPATH=str(ROOT / "src"))
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "figure_times.py"),
+                          str(cfg)], check=True, env=env, capture_output=True, text=True)
+    for line in out.stdout.splitlines():
+        print(f"    {line}")
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--skip-above", type=float, default=120.0, metavar="SECONDS")
     p.add_argument("--repeat", type=int, default=1, metavar="N")
     p.add_argument("--only", nargs="+", metavar="STEM")
+    p.add_argument("--per-figure", action="store_true")
     args = p.parse_args()
     print(f"{'example':34s} {'figures [s]':>12s} {'no figures [s]':>15s} {'ratio':>6s}")
     worst = 0.0
@@ -66,6 +79,8 @@ def main() -> int:
             continue
         worst = max(worst, full / bare)
         print(f"{cfg.stem:34s} {full:12.1f} {bare:15.1f} {full / bare:6.2f}", flush=True)
+        if args.per_figure:
+            _per_figure(cfg)
     print(f"largest ratio {worst:.2f} (target <= {TARGET_RATIO:g})")
     return 0
 
