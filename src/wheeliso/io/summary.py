@@ -484,12 +484,13 @@ def _reference_markdown(ref: dict[str, Any]) -> list[str]:
         lines.append("")
     lines += [f"## Beside the paper: {ref['title']}", "", ref["note"], "",
               "| quantity | paper | wheeliso | difference | note |", "|---|---|---|---|---|"]
-    for r in ref["rows"]:
+    differences = [_difference(r) for r in ref["rows"]]
+    for r, difference in zip(ref["rows"], differences, strict=True):
         u = r["unit"] if r["unit"] != "-" else ""
         lines.append(f"| {r['quantity']} | {_fmt(r['paper'])} {u} | "
-                     f"{_fmt(r['wheeliso'])} {u} | {_difference(r)} {u} | "
+                     f"{_fmt(r['wheeliso'])} {u} | {difference} {u} | "
                      f"{r['note']} |")
-    if any(_difference(r) == "0\\*" for r in ref["rows"]):
+    if "0\\*" in differences:
         lines += ["", DIFFERENCE_ROUNDOFF_NOTE]
     lines.append("")
     return lines
@@ -506,8 +507,7 @@ def _difference(row: dict[str, Any]) -> str:
     when it is round-off: within :data:`ROUNDOFF_RTOL` of the larger value (e.g. 1.4e-14
     Hz beside 80 Hz)."""
     d, values = row["difference"], (row["paper"], row["wheeliso"])
-    if d is not None and d != 0.0 and None not in values and abs(d) <= ROUNDOFF_RTOL * max(
-            abs(v) for v in values):
+    if d and None not in values and _is_roundoff(d, max(abs(v) for v in values)):
         return "0\\*"
     return _fmt(d, "+.3g")
 
