@@ -67,7 +67,8 @@ from wheeliso.wheel import Wheel
 FloatArray = NDArray[np.float64]
 
 __all__ = ["Placement", "PlacementRow", "PlacementRanking", "default_placements",
-           "patch_placements", "builtin_placements", "placement_candidates", "modal_hankel",
+           "patch_placements", "builtin_placements", "placement_candidates",
+           "check_own_names", "modal_hankel",
            "rank_placements", "MAX_PLACEMENTS", "MAX_PATCHES_PER_SEGMENT"]
 
 #: Most candidate placements of one ranking (each builds a laminated FE platform).
@@ -170,12 +171,18 @@ def placement_candidates(n_beams: int, elements_per_segment: int,
     n = settings.placement_patches
     check_patch_count(n, elements_per_segment)
     out = builtin_placements(n_beams, settings.segments, settings.beams, n)
-    taken = {p.name for p in out}
-    for p in settings.placement_candidates:
-        if p.name in taken:
-            raise InputError(f"control.placement_candidates: name {p.name!r} is taken by a "
-                             "built-in candidate; choose another")
+    check_own_names(out, settings.placement_candidates)
     return out + tuple(settings.placement_candidates)
+
+
+def check_own_names(built: Sequence[Placement], own: Sequence[Placement]) -> None:
+    """Refuse a design's candidate (``control.placement_candidates[i]``) named as one of
+    the ``built`` candidates (:func:`builtin_placements`)."""
+    taken = {p.name for p in built}
+    for i, p in enumerate(own):
+        if p.name in taken:
+            raise InputError(f"control.placement_candidates[{i}].name = {p.name!r} is taken "
+                             "by a built-in candidate; choose another")
 
 
 @dataclass(frozen=True, eq=False)

@@ -123,14 +123,14 @@ def _check_count(n_beams: int, laminated: tuple[Sequence[int], Sequence[int] | N
                  n: int, own: tuple[Placement, ...]) -> None:
     """All candidates together within ``MAX_PLACEMENTS``, the design's names not taken
     (the ranking checks both again)."""
-    from wheeliso.control.placement import MAX_PLACEMENTS, builtin_placements
+    from wheeliso.control.placement import (
+        MAX_PLACEMENTS,
+        builtin_placements,
+        check_own_names,
+    )
 
     built = builtin_placements(n_beams, *laminated, n)
-    taken = {p.name for p in built}
-    for i, p in enumerate(own):
-        if p.name in taken:
-            raise InputError(f"control.placement_candidates[{i}].name = {p.name!r} is taken "
-                             "by a built-in candidate; choose another")
+    check_own_names(built, own)
     total = len(built) + len(own)
     if total > MAX_PLACEMENTS:
         raise InputError(f"{total} candidate placements (the defaults, "
