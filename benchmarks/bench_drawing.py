@@ -11,7 +11,10 @@ run without figures takes longer than ``--skip-above`` (default 120 s) CPU is sk
 shared machine the load inflates CPU time too, by cache and core sharing; the minimum is
 the steadiest estimate). ``--only STEM ...`` runs only those examples. ``--per-figure``
 also prints, for each example, the CPU of each figure's build, PNG and SVG
-(``benchmarks/figure_times.py``, one more run in a fresh process).
+(``benchmarks/figure_times.py``, one more run in a fresh process). ``--floor`` also
+prints the floor under the ratio: the CPU of importing matplotlib and of drawing each
+figure's axes with nothing on them (``benchmarks/drawing_floor.py``, one more run), and
+the smallest ratio it allows, (no figures + floor) / no figures.
 Target: ratio <= 2 (drawing every figure costs no more CPU than computing the results).
 One BLAS thread. Not part of the test suite.
 """
@@ -41,14 +44,30 @@ def cpu_seconds(args: list[str]) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def _per_figure(cfg: Path) -> None:
-    """Each figure's build, PNG and SVG CPU for ``cfg``, indented under its ratio."""
+def _script(name: str, cfg: Path) -> list[str]:
+    """The lines ``benchmarks/<name> cfg`` prints, run in a fresh process."""
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
                PYTHONPATH=str(ROOT / "src"))
-    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "figure_times.py"),
-                          str(cfg)], check=True, env=env, capture_output=True, text=True)
-    for line in out.stdout.splitlines():
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / name), str(cfg)],
+                         check=True, env=env, capture_output=True, text=True)
+    return out.stdout.splitlines()
+
+
+def _per_figure(cfg: Path) -> None:
+    """Each figure's build, PNG and SVG CPU for ``cfg``, indented under its ratio."""
+    for line in _script("figure_times.py", cfg):
         print(f"    {line}")
+
+
+def _floor(cfg: Path, bare: float) -> float:
+    """Print the floor of drawing ``cfg``'s figures; return the smallest ratio it allows."""
+    lines = _script("drawing_floor.py", cfg)
+    floor = float(lines[-1].split("floor ")[1].split(" s")[0])
+    for line in lines:
+        print(f"    {line}")
+    print(f"    smallest ratio the floor allows: ({bare:.1f} + {floor:.1f}) / {bare:.1f}"
+          f" = {(bare + floor) / bare:.2f}")
+    return (bare + floor) / bare
 
 
 def main() -> int:
@@ -57,6 +76,7 @@ def main() -> int:
     p.add_argument("--repeat", type=int, default=1, metavar="N")
     p.add_argument("--only", nargs="+", metavar="STEM")
     p.add_argument("--per-figure", action="store_true")
+    p.add_argument("--floor", action="store_true")
     args = p.parse_args()
     print(f"{'example':34s} {'figures [s]':>12s} {'no figures [s]':>15s} {'ratio':>6s}")
     worst = 0.0
@@ -81,6 +101,8 @@ def main() -> int:
         print(f"{cfg.stem:34s} {full:12.1f} {bare:15.1f} {full / bare:6.2f}", flush=True)
         if args.per_figure:
             _per_figure(cfg)
+        if args.floor:
+            _floor(cfg, bare)
     print(f"largest ratio {worst:.2f} (target <= {TARGET_RATIO:g})")
     return 0
 
