@@ -87,7 +87,15 @@ def test_the_default_report_answers_the_question(paper_analysis):
     a = paper_analysis  # analyze_design(zhou_li_2012()), shared (tests/conftest.py)
     assert a.reference is not None
     table = next(t for t in a.reference.tables if t.key == "table2_wheel_modes")
-    assert "Still passing every criterion: no" in table.note
+    assert "the design still passes every criterion: no" in table.note
+    crit = next(r for r in table.records if str(r["case"]).startswith("criterion: no imb"))
+    # the verdict names the speed inside Table 1's 3600-6000 rpm range (the wheel's rocking
+    # forward whirl, ~4956 rpm) apart from every excited one (the platform's 1F, ~639 rpm)
+    inside, every = str(crit["note"]).split(" rpm (every imbalance-excited critical speed: ")
+    assert inside.startswith("fail: in the working range 3600-6000 rpm: ")
+    (v,) = [float(x) for x in inside.split(": ")[-1].split(", ")]
+    assert 3600.0 < v < 6000.0
+    assert any(float(x) < 3600.0 for x in every.removesuffix(" rpm)").split(", "))
     md = summary_markdown(summary_dict(a))
     assert "## Zhou & Li (2012) MWA with its Table 2 wheel modes (two-body wheel)" in md
     rows = {r.quantity: r for r in a.reference.rows}

@@ -2,19 +2,49 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 if TYPE_CHECKING:  # the pipeline calls these; papers sit below it
     from wheeliso.models.support import ElasticSupport
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
 
-__all__ = ["PaperRow", "StudyTable", "PaperComparison", "Reference", "Cell"]
+__all__ = ["PaperRow", "StudyTable", "PaperComparison", "Reference", "Cell",
+           "input_differences"]
 
 #: A table cell: plain JSON-like values only (numbers in the table's stated units).
 Cell = str | int | float | bool | None | tuple[float, ...]
+
+
+def input_differences(ours: Any, paper: Any, path: str, *,
+                      ignore: frozenset[str] = frozenset(), rtol: float = 1e-9
+                      ) -> list[tuple[str, Any, Any]]:
+    """``(dotted field, ours, paper)`` for each input where ``ours`` differs from
+    ``paper``: fields of frozen dataclasses compared one by one (recursively), numbers and
+    arrays to ``rtol``, anything else by ``==``. Fields named in ``ignore`` (at any depth)
+    are skipped; two dataclasses of different types are one difference (their types)."""
+    if dataclasses.is_dataclass(ours) and dataclasses.is_dataclass(paper):
+        if type(ours) is not type(paper):
+            return [(path, type(ours).__name__, type(paper).__name__)]
+        out: list[tuple[str, Any, Any]] = []
+        for f in dataclasses.fields(ours):
+            if f.name not in ignore:
+                out += input_differences(getattr(ours, f.name), getattr(paper, f.name),
+                                         f"{path}.{f.name}", ignore=ignore, rtol=rtol)
+        return out
+    if ours is None or paper is None or isinstance(ours, str) or isinstance(paper, str):
+        return [] if ours == paper else [(path, ours, paper)]
+    try:
+        a, b = np.asarray(ours, dtype=float), np.asarray(paper, dtype=float)
+    except (TypeError, ValueError):
+        return [] if ours == paper else [(path, ours, paper)]
+    same = a.shape == b.shape and bool(np.allclose(a, b, rtol=rtol, atol=0.0))
+    return [] if same else [(path, ours, paper)]
 
 
 @dataclass(frozen=True)

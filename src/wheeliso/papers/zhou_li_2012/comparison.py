@@ -8,6 +8,7 @@ reproduces from the stated inputs and shows each paper value beside its own.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -15,24 +16,77 @@ import numpy as np
 from wheeliso.analysis.critical import imbalance_critical_rpm
 from wheeliso.analysis.modal import mode_type_name
 from wheeliso.analysis.wheel_modes import ModeList
-from wheeliso.papers.types import Cell, PaperComparison, PaperRow, StudyTable
+from wheeliso.papers.types import (Cell, PaperComparison, PaperRow, StudyTable,
+                                   input_differences)
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
-from wheeliso.papers.zhou_li_2012.designs import REFERENCE
+from wheeliso.papers.zhou_li_2012.designs import (REFERENCE, paper_wheel, zhou_li_2012,
+                                                  zhou_li_2012_platform)
 from wheeliso.papers.zhou_li_2012.studies import Table2Study, ZhouLi2012Studies
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
     from wheeliso.control.study import ActiveControlResult
     from wheeliso.pipeline import DesignAnalysis
+    from wheeliso.spec import Design
 
-__all__ = ["TITLE", "compare", "comparison", "platform_comparison", "control_comparison"]
+__all__ = ["TITLE", "compare", "comparison", "platform_comparison", "control_comparison",
+           "design_differences", "differences_note"]
 
 TITLE = "Zhou & Li (2012)"
 NOTE = ("Reproduced from the paper's stated inputs; nothing is tuned to a printed number. "
         "The paper's Table 3 radial values do not follow from its own Ks, hAS and hAF (see "
         "docs/zhou_li_2012.md).")
 _RADIAL = (0, 1, 4, 5)
+#: Inputs the printed values do not depend on, or that the paper's own variants change:
+#: names, the speed range and kind (section 4 runs the wheel as an RWA), the wheel's
+#: bearing (noted on its own), the mesh and the modal-basis tolerance.
+_NOT_INPUTS = frozenset({"name", "speed_range", "kind", "bearing", "elements_per_segment",
+                         "modal_tolerance"})
+#: How many differing inputs the note names before "and N more".
+_NAMED_DIFFERENCES = 4
+
+
+def design_differences(design: Design) -> list[tuple[str, object, object]]:
+    """``(input, this design's, the paper's)`` for each input of ``design`` that differs
+    from the paper's design it builds on: the wheel, and the support at S (a design by
+    ``Ks``) or the platform (a design by geometry); a platform read from a mesh file is
+    not compared (its geometry is not the paper's parameters)."""
+    out = input_differences(design.wheel, paper_wheel(), "wheel", ignore=_NOT_INPUTS)
+    if design.platform is None:
+        paper_support = zhou_li_2012().support
+        out += input_differences(design.support, paper_support, "support",
+                                 ignore=_NOT_INPUTS)
+    else:
+        paper_platform = zhou_li_2012_platform().platform
+        assert paper_platform is not None
+        ours = design.platform
+        if type(ours.platform) is type(paper_platform.platform):
+            out += input_differences(ours, paper_platform, "platform", ignore=_NOT_INPUTS)
+        else:
+            out += input_differences(replace(ours, platform=paper_platform.platform),
+                                     paper_platform, "platform", ignore=_NOT_INPUTS)
+    return out
+
+
+def _value_text(x: object) -> str:
+    if isinstance(x, str):
+        return x
+    a = np.asarray(x, dtype=float)
+    return f"{float(a):.6g}" if a.ndim == 0 else "[" + ", ".join(f"{v:.6g}" for v in
+                                                              a.ravel()) + "]"
+
+
+def differences_note(differences: list[tuple[str, object, object]]) -> str:
+    """The note that replaces "Reproduced from the paper's stated inputs" when the design
+    is not the paper's: which inputs differ (SI units), the first few by value."""
+    named = "; ".join(f"{k} = {_value_text(a)} (paper {_value_text(b)})"
+                      for k, a, b in differences[:_NAMED_DIFFERENCES])
+    more = len(differences) - _NAMED_DIFFERENCES
+    return ("Not a reproduction: this design's inputs differ from the paper's (" + named
+            + (f"; and {more} more" if more > 0 else "") + ", SI units). The paper's "
+            "printed values are those of its own design, shown for reference; a difference "
+            "below is the effect of the changes, not an error.")
 
 
 def _nearest(values: list[float], target: float) -> float | None:
@@ -64,7 +118,7 @@ def comparison(analysis: DesignAnalysis, studies: ZhouLi2012Studies | None = Non
     ours = _by_type(list(analysis.at_rest.frequencies_hz), list(analysis.at_rest.types),
                     p.TABLE3_MODE_TYPES[:len(p.TABLE3_MATH_MODEL_HZ)])
     for i, (v, f) in enumerate(zip(p.TABLE3_MATH_MODEL_HZ, ours, strict=True)):
-        note = ("radial: paper value inconsistent with its Ks, hAS, hAF (digest s. 7)"
+        note = ("radial: paper value inconsistent with its Ks, hAS, hAF (docs/zhou_li_2012.md)"
                 if i in _RADIAL else "")
         if f is None:
             note = _join(note, f"wheeliso has no vibrating {p.TABLE3_MODE_TYPES[i]} mode "
@@ -110,7 +164,8 @@ def _table2_rows(t: Table2Study) -> list[PaperRow]:
 
 
 def _modes_cell(modes: ModeList) -> str:
-    return ", ".join(mode_type_name(m) for m in modes.types)
+    """The mode names of ``modes`` in order, "; " apart (a name may hold a comma)."""
+    return "; ".join(mode_type_name(m) for m in modes.types)
 
 
 def _table2_table(t: Table2Study) -> StudyTable:
@@ -142,8 +197,11 @@ def _table2_table(t: Table2Study) -> StudyTable:
         {"case": "criterion: no imbalance-excited critical speed in the working range",
          "modes": inside,
          "frequencies_hz": tuple(c.frequency_hz for c in wm.critical_in_range),
-         "note": f"{crit.verdict}: imbalance-excited critical speeds "
-                 + ", ".join(f"{v:.1f}" for v in t.critical_rpm) + " rpm"},
+         "note": f"{crit.verdict}: in the working range {_range_text(crit.threshold)}: "
+                 + (", ".join(f"{to_rpm(abs(c.speed)):.1f}" for c in wm.critical_in_range)
+                    or "none")
+                 + " rpm (every imbalance-excited critical speed: "
+                 + (", ".join(f"{v:.1f}" for v in t.critical_rpm) or "none") + " rpm)"},
     )
     return StudyTable(
         key="table2_wheel_modes",
@@ -151,12 +209,18 @@ def _table2_table(t: Table2Study) -> StudyTable:
         note=("The paper's models treat the wheel as rigid; its Table 2 gives the wheel's own "
               "modes on a rigid mount. Here the flywheel sits on a bearing fitted to them "
               "(docs/wheel.md; damping ratio 2 %, assumed), in the reduced model on this "
-              "design's support. Still passing every criterion: "
-              f"{'yes' if all(c.verdict != 'fail' for c in t.criteria) else 'no'}."),
+              "design's support. With the wheel's own modes, the design still passes every "
+              f"criterion: {'yes' if all(c.verdict != 'fail' for c in t.criteria) else 'no'}"
+              " (the rows below; the design's criteria above treat the wheel as rigid)."),
         columns=(("case", "case"), ("modes", "modes"), ("frequencies_hz", "frequencies [Hz]"),
                  ("note", "note")),
         records=records,
     )
+
+
+def _range_text(x: float | tuple[float, float]) -> str:
+    """A speed range [rpm] as ``3600-6000 rpm`` (a single value as ``3600 rpm``)."""
+    return f"{x:g} rpm" if isinstance(x, float | int) else f"{x[0]:g}-{x[1]:g} rpm"
 
 
 def _num_text(x: float | tuple[float, float]) -> str:
@@ -361,7 +425,8 @@ def compare(analysis: DesignAnalysis, studies: ZhouLi2012Studies) -> PaperCompar
         rows = platform_comparison(analysis) + comparison(analysis.platform.reduced, studies)
     if analysis.control is not None:  # studies.control: computed by the pipeline
         rows += control_comparison(analysis.control, studies.control)
-    note = NOTE
+    differences = design_differences(analysis.design)
+    note = differences_note(differences) if differences else NOTE
     if analysis.design.wheel.bearing is not None:
         note += (" This design's wheel is a two-body wheel (its flywheel on a bearing, "
                  "docs/wheel.md) where the paper's is rigid: the passive rows (branch slope, "
