@@ -12,6 +12,7 @@ from wheeliso.fe.model import wheel_on_platform
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012
 from wheeliso.plot.control import (
     ENVELOPE_CYCLES,
+    ENVELOPE_DECADES,
     SIGNAL_AXES,
     _loops_label,
     loop_label,
@@ -149,8 +150,10 @@ def test_zero_by_symmetry_is_the_round_off_rule_on_the_data(result):
 
 
 def test_long_record_is_drawn_as_its_envelope():
-    """More than ENVELOPE_CYCLES cycles: a band between the envelopes, and the steady
-    amplitudes (largest |y| over the last tenth) written in the panel."""
+    """More than ENVELOPE_CYCLES cycles: the envelope of |y| of each loop on a log axis
+    reaching ENVELOPE_DECADES below the smaller steady amplitude (so a controlled 2.5 %
+    of the uncontrolled amplitude is a line of its own, not a line at zero), and the
+    steady amplitudes (largest |y| over the last tenth) written in the panel."""
     t = np.linspace(0.0, 30.0, 30001)
     osc = np.sin(2 * np.pi * 11.0 * t)  # 330 cycles
     assert 330 > ENVELOPE_CYCLES
@@ -159,9 +162,13 @@ def test_long_record_is_drawn_as_its_envelope():
                              closed_loop={"Fx_out": 0.05 * osc})
     ax = plot_response(rec, signals=("Fx_out",)).get_axes()[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels == ["without control (envelope)", "with control (envelope)"]
-    upper = ax.get_lines()[0].get_ydata()  # the open loop's upper envelope
-    assert np.allclose(upper, 2.0, rtol=1e-3)  # two cycles a span: a crest in each
+    assert labels == ["without control (envelope of |y|)", "with control (envelope of |y|)"]
+    opened, closed = (line.get_ydata() for line in ax.get_lines())
+    assert np.allclose(opened, 2.0, rtol=1e-3)  # two cycles a span: a crest in each
+    assert np.allclose(closed, 0.05, rtol=1e-3)
+    assert ax.get_yscale() == "log"
+    assert ax.get_ylim() == pytest.approx((0.05 * 10.0 ** -ENVELOPE_DECADES, 4.0), rel=1e-3)
+    assert ax.get_ylabel().startswith("|") and ax.get_ylabel().endswith("| [N]")
     text = " ".join(t.get_text() for t in ax.texts)
     assert "without control: 2, with control: 0.05 N" in text
 

@@ -52,3 +52,26 @@ def test_branches_carry_short_names(diagram):
     ax = plot_campbell(diagram, legend=None)
     names = {t.get_text() for t in ax.texts}
     assert {"1F", "1B"} <= names
+
+
+def test_order_labels_never_overlap_and_the_legend_lists_every_order(diagram):
+    """A harmonic table's orders crowd the top edge (Ithaco-like, 2 to 9): the labels
+    drawn, measured by the renderer (not by the code's own estimate), do not overlap;
+    the lowest order above 1 is labelled; the legend names every order."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    orders = (1, 2, 3, 3.88, 4.43, 5.4, 6.39, 7, 8, 9)
+    ax = plot_campbell(diagram, orders=orders, legend=None, speed_max=rpm(1500.0),
+                       frequency_max_hz=30.0)
+    FigureCanvasAgg(ax.figure).draw()
+    renderer = ax.figure.canvas.get_renderer()
+    drawn = [t for t in ax.texts if t.get_text() in {f"{k:g}" for k in orders}]
+    boxes = [t.get_window_extent(renderer) for t in drawn]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert not a.overlaps(b), [t.get_text() for t in drawn]
+    labelled = {t.get_text() for t in drawn}
+    assert "2" in labelled and len(labelled) < len(orders)  # some left out: crowded
+    (entry,) = [lab for lab in _legend(ax) if lab.startswith("\u03c9 = k \u03a9")]
+    assert entry == ("\u03c9 = k \u03a9, k = 2, 3, 3.88, 4.43,\n    5.4, 6.39, 7, 8,"
+                     "\n    ... (9 orders)")

@@ -14,11 +14,14 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "Campbell diagram: the damped natural frequencies against spin speed, full view and "
         "a local view of the low speeds. Branches are tracked from speed to speed by "
         "eigenvector similarity (MAC) and styled by their whirl direction or mode type; the "
-        "lines omega = k Omega are the excitation orders; critical speeds (crossings, "
+        "lines omega = k Omega are the excitation orders (each labelled with its k where it "
+        "leaves the view, where there is room; the legend lists every k); critical speeds "
+        "(crossings, "
         "refined by Brent's method to 1e-6 rad/s) are marked filled where a disturbance of "
         "the design excites them. The working speed range is shaded. Branches carry short "
-        "names (1F, 1B: first forward and backward whirl; axial; rotation); each view's "
-        "legend lists what it shows."),
+        "names (1F, 1B: first forward and backward whirl; axial; rotation). One legend "
+        "beside both views lists what at least one of them shows (e.g. the working range, "
+        "shaded in the full view, may lie beyond the local one)."),
     "transmission_static": (
         "Steady force and moment transmitted to the spacecraft at O against spin speed, for "
         "the static imbalance Us alone: the complex amplitudes of the linear model solved at "
@@ -62,16 +65,18 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "h integral(Omega dt), with the imbalance's tangential load; the run's peak is "
         "marked, the critical speeds dotted."),
     "control_static": (
-        "Force at O without and with velocity feedback, static imbalance at the evaluation "
-        "speed: exact LTI time responses of the open and closed loop from rest. A record "
-        "of many cycles is drawn as its envelope (minimum and maximum over spans of about "
-        "two cycles), with the steady amplitudes (largest over the last tenth) written in "
-        "the panel."),
+        "Displacement x and tilt alpha of the wheel centre of mass, force Fx and moment Mx "
+        "at O, without and with velocity feedback, for the static imbalance at the "
+        "evaluation speed: exact LTI time responses of the open and closed loop from rest. "
+        "A record of many cycles is drawn as its amplitude envelope (the largest |y| over "
+        "spans of about two cycles) on a logarithmic axis, so the controlled amplitude "
+        "reads beside the uncontrolled one; the steady amplitudes (largest |y| over the "
+        "last tenth) are written in each panel."),
     "control_dynamic": (
-        "The same for the dynamic imbalance: moment at O without and with control."),
+        "The same four signals without and with control for the dynamic imbalance."),
     "control_axial_harmonic": (
-        "Axial force at O without and with control for the axial harmonic load of the "
-        "paper's study."),
+        "Axial displacement z of the wheel centre of mass and axial force Fz at O, without "
+        "and with control, for the axial harmonic load of the paper's study."),
     "control_impulse_x": (
         "Impulse response of the force at O to a lateral impulse at the wheel, without and "
         "with control."),
@@ -79,8 +84,10 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "Impulse response of the axial force at O to an axial impulse at the wheel, without "
         "and with control."),
     "control_gain_study": (
-        "Steady amplitude at O and the damping ratios of the controlled modes against the "
-        "feedback gain, at the evaluation speed."),
+        "Against the feedback gain Gc, at the evaluation speed, for the static imbalance: "
+        "the steady amplitude of the force Fx at O (left) and of each actuator voltage, one "
+        "line per group of loops with equal voltages (right); closed-loop complex steady "
+        "states. The chosen gain is marked."),
     "actuator_voltage": (
         "Steady actuator voltage against spin speed: for every speed of the working range "
         "(and the evaluation speed), the closed loop's complex amplitude of each loop's "

@@ -32,8 +32,9 @@ def plot_campbell(
     Branches are styled by whirl direction / mode type; the lines ``omega = k Omega``
     are drawn for ``orders`` (whole or fractional): ``k = 1`` in black, the others thin
     and grey, each labelled with its ``k`` where it leaves the view (labels that would
-    overlap a neighbour's are left out). Critical speeds are marked (filled: excited by
-    a disturbance, ``CriticalSpeed.excitations``, or by imbalance when never marked;
+    overlap a neighbour's are left out; the legend lists every ``k``). Critical speeds
+    are marked (filled: excited by a disturbance, ``CriticalSpeed.excitations``, or by
+    imbalance when never marked;
     open: not) and the working range ``speed_range`` [rad/s] of |Omega| is shaded.
     Excited ones are annotated with their speed, those on ``k = 1`` first, unless the
     text would overlap an earlier one. ``speed_max`` [rad/s] and ``frequency_max_hz``
@@ -157,17 +158,33 @@ def _annotate_critical(ax: Any, excited: Sequence[CriticalSpeed], xlim: tuple[fl
                     xytext=(6, -12), fontsize=8)
 
 
-#: Smallest gap between two order labels along one edge of the view (axes fraction).
-_LABEL_GAP = 0.035
+#: Font size of the order labels [pt], and the smallest gap between two of them [pt].
+_LABEL_PT, _LABEL_GAP_PT = 7.0, 4.0
+#: Orders the legend entry of the lines omega = k Omega lists by value, at most.
+_LISTED_ORDERS = 8
+
+
+def _order_text(orders: list[float]) -> str:
+    """The legend entry of the grey order lines: ``k = 2, 3, 3.88, ...`` (four a line,
+    narrow enough for the legend beside the views)."""
+    shown = [f"{k:g}" for k in orders[:_LISTED_ORDERS]]
+    if len(orders) > _LISTED_ORDERS:
+        shown.append(f"... ({len(orders)} orders)")
+    lines = [", ".join(shown[i:i + 4]) for i in range(0, len(shown), 4)]
+    return "\u03c9 = k \u03a9, k = " + ",\n    ".join(lines)
 
 
 def _order_lines(ax: Any, x: np.ndarray, orders: Sequence[float], x_max: float,
                  f_max: float) -> None:
     """The lines ``omega = k Omega`` [Hz over rpm], each labelled with ``k`` at the edge
-    of the view ``[x[0], x_max] x [0, f_max]`` where it leaves it."""
+    of the view ``[x[0], x_max] x [0, f_max]`` where it leaves it, unless the label would
+    overlap a neighbour's (the legend lists every ``k``). Labels are measured in points
+    from their characters (about 0.64 em each, a digit in DejaVu Sans) and the axes'
+    size in the figure; the lowest orders are placed first."""
     x0 = float(x[0])
     span = max(x_max - x0, 1e-300)
-    grey_label: str | None = "\u03c9 = k \u03a9 (k at the line's end)"  # plain text
+    others = sorted(float(v) for v in orders if float(v) != 1.0)
+    grey_label: str | None = _order_text(others) if others else None
     labels: list[tuple[str, float, tuple[float, float], float]] = []
     for k in sorted(float(v) for v in orders):
         if k == 1.0:
@@ -181,12 +198,25 @@ def _order_lines(ax: Any, x: np.ndarray, orders: Sequence[float], x_max: float,
             labels.append(("top", (x_top - x0) / span, (x_top, f_max), k))
         else:
             labels.append(("right", k * x_max / 60.0 / f_max, (x_max, k * x_max / 60.0), k))
-    for edge in ("top", "right"):
-        kept = -1.0
-        for _, pos, xy, k in sorted(lab for lab in labels if lab[0] == edge):
-            if pos < 0.0 or pos - kept < _LABEL_GAP:
-                continue  # outside the view, or on a neighbour's label
-            kept = pos
-            ax.annotate(f"{k:g}", xy, ha="right", va="top" if edge == "top" else "bottom",
-                        fontsize=7, color="0.3", textcoords="offset points",
-                        xytext=(-2, -1) if edge == "top" else (-2, 1))
+    box = ax.get_position()
+    width_pt, height_pt = (72.0 * box.width * ax.figure.get_figwidth(),
+                           72.0 * box.height * ax.figure.get_figheight())
+    # top edge: right-aligned labels side by side, from the right (lowest k) leftwards
+    left = np.inf
+    for _, pos, xy, k in sorted((lab for lab in labels if lab[0] == "top"),
+                                key=lambda lab: -lab[1]):
+        right_pt = pos * width_pt - 2.0
+        if pos < 0.0 or right_pt > left - _LABEL_GAP_PT:
+            continue  # outside the view, or on a neighbour's label
+        left = right_pt - 0.64 * _LABEL_PT * len(f"{k:g}")
+        ax.annotate(f"{k:g}", xy, ha="right", va="top", fontsize=_LABEL_PT, color="0.3",
+                    textcoords="offset points", xytext=(-2, -1))
+    # right edge: labels stacked upwards from the lowest
+    top = -np.inf
+    for _, pos, xy, k in sorted(lab for lab in labels if lab[0] == "right"):
+        bottom_pt = pos * height_pt + 1.0
+        if pos < 0.0 or bottom_pt < top + _LABEL_GAP_PT:
+            continue
+        top = bottom_pt + _LABEL_PT
+        ax.annotate(f"{k:g}", xy, ha="right", va="bottom", fontsize=_LABEL_PT,
+                    color="0.3", textcoords="offset points", xytext=(-2, 1))

@@ -53,6 +53,9 @@ _KINDS = {"force": ("Fx_out", "Fy_out", "Fz_out"), "moment": ("Mx_out", "My_out"
 _SEGMENT_NAMES = {1: "inner horizontal beam lh1", 2: "first vertical beam lv1",
                   3: "middle horizontal beam lh2", 4: "second vertical beam lv2",
                   5: "outer horizontal beam lh3"}
+#: Decades shown below the smaller steady amplitude on an envelope's log axis (the
+#: record's start from rest, below that, leaves the view at the bottom).
+ENVELOPE_DECADES = 1.0
 #: A record is drawn as its envelope when it holds more cycles than this.
 ENVELOPE_CYCLES = 60
 
@@ -321,8 +324,11 @@ def _impulse_panels(resp: ControlledResponse, frequency_max_hz: float, title: st
 
 def _open_closed_band(ax: Any, resp: ControlledResponse, name: str, scale: float) -> None:
     """Without and with control; a long record (more than :data:`ENVELOPE_CYCLES`
-    cycles, a solid band on screen) as its envelope, filled, with the steady amplitude of
-    each (the largest over the last tenth of the record) written in the panel."""
+    cycles, a solid band on screen) as its amplitude envelope, the largest ``|y|`` over
+    spans of about two cycles, on a logarithmic axis (so a controlled amplitude of a few
+    per cent of the uncontrolled one still reads), from :data:`ENVELOPE_DECADES` below
+    the smaller steady amplitude; the steady amplitude of each (the largest ``|y|`` over
+    the last tenth of the record) is written in the panel."""
     y_open = scale * resp.signal(name, controlled=False)
     cycles = _cycles(resp.t, y_open)
     if cycles <= ENVELOPE_CYCLES:
@@ -330,18 +336,25 @@ def _open_closed_band(ax: Any, resp: ControlledResponse, name: str, scale: float
         ax.plot(resp.t, scale * resp.signal(name, controlled=True), **_CLOSED)
         return
     tail = resp.t >= resp.t[0] + 0.9 * (resp.t[-1] - resp.t[0])
-    text = []
+    text, steady, top = [], [], 0.0
     for style, controlled in ((_OPEN, False), (_CLOSED, True)):
         y = scale * resp.signal(name, controlled=controlled)
-        tc, lo, hi = _envelope(resp.t, y, max(cycles, _cycles(resp.t, y)))
-        ax.fill_between(tc, lo, hi, color=style["color"], alpha=0.35, linewidth=0)
-        ax.plot(tc, hi, color=style["color"], linewidth=1.0,
-                label=f"{style['label']} (envelope)")
-        ax.plot(tc, lo, color=style["color"], linewidth=1.0)
-        text.append(f"{style['label']}: {float(np.max(np.abs(y[tail]))):.3g}")
-    unit = _label(name)[0].rsplit("[", 1)[-1].rstrip("]")
-    ax.text(0.01, 0.04, "steady amplitude " + ", ".join(text) + f" {unit}",
-            transform=ax.transAxes, fontsize=8,
+        tc, _, hi = _envelope(resp.t, np.abs(y), max(cycles, _cycles(resp.t, y)))
+        ax.plot(tc, np.where(hi > 0.0, hi, np.nan), color=style["color"], linewidth=1.4,
+                label=f"{style['label']} (envelope of |y|)")
+        amplitude = float(np.max(np.abs(y[tail])))
+        steady.append(amplitude)
+        top = max(top, float(np.max(hi)))
+        text.append(f"{style['label']}: {amplitude:.3g}")
+    ax.set_yscale("log")
+    low = min(v for v in steady if v > 0.0) if any(v > 0.0 for v in steady) else top
+    if top > 0.0:
+        ax.set_ylim(low * 10.0 ** -ENVELOPE_DECADES, 2.0 * top)
+    label = _label(name)[0]
+    unit = label.rsplit("[", 1)[-1].rstrip("]")
+    ax.set_ylabel(f"|{label.rsplit(' [', 1)[0]}| [{unit}]")
+    ax.text(0.99, 0.04, "steady amplitude " + ", ".join(text) + f" {unit}",
+            transform=ax.transAxes, fontsize=8, ha="right",
             bbox={"facecolor": "white", "alpha": 0.8, "linewidth": 0})
 
 

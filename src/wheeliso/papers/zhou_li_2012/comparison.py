@@ -16,12 +16,15 @@ import numpy as np
 from wheeliso.analysis.critical import imbalance_critical_rpm
 from wheeliso.analysis.modal import mode_type_name
 from wheeliso.analysis.wheel_modes import ModeList
-from wheeliso.papers.types import (Cell, PaperComparison, PaperRow, StudyTable,
-                                   input_differences)
+from wheeliso.papers.types import Cell, PaperComparison, PaperRow, StudyTable, input_differences
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
-from wheeliso.papers.zhou_li_2012.designs import (REFERENCE, paper_wheel, zhou_li_2012,
-                                                  zhou_li_2012_platform)
+from wheeliso.papers.zhou_li_2012.designs import (
+    REFERENCE,
+    paper_wheel,
+    zhou_li_2012,
+    zhou_li_2012_platform,
+)
 from wheeliso.papers.zhou_li_2012.studies import Table2Study, ZhouLi2012Studies
 from wheeliso.units import to_rpm
 
