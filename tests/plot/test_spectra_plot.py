@@ -51,8 +51,8 @@ def test_lines_are_the_spectra_and_zero_outputs_are_left_out(spectra):
     ax_psd, ax_cum = static.plot(quantity="force")
     labels = [ln.get_label() for ln in ax_psd.lines]
     # an imbalance has no axial force on either mount: Fz_out is not drawn
-    assert labels == ["Fx_out, on the isolator", "Fy_out, on the isolator",
-                      "Fx_out, hard-mounted", "Fy_out, hard-mounted"]
+    assert labels == ["Fx, on the isolator", "Fy, on the isolator",
+                      "Fx, hard-mounted", "Fy, hard-mounted"]
     for line, cum, (mount, name) in zip(ax_psd.lines, ax_cum.lines,
                                         [("isolator", "Fx_out"), ("isolator", "Fy_out"),
                                          ("hard_mounted", "Fx_out"),
@@ -69,5 +69,5 @@ def test_lines_are_the_spectra_and_zero_outputs_are_left_out(spectra):
     # the broadband Fz only: one force component per mount, no moment about z
     bb = spectra.entry("broadband", "broadband")
     ax_psd, _ = bb.plot(quantity="force")
-    assert [ln.get_label() for ln in ax_psd.lines] == ["Fz_out, on the isolator",
-                                                      "Fz_out, hard-mounted"]
+    assert [ln.get_label() for ln in ax_psd.lines] == ["Fz, on the isolator",
+                                                      "Fz, hard-mounted"]

@@ -32,8 +32,9 @@ def test_axial_force_of_a_radial_imbalance_is_zero_by_symmetry(static):
         "Fz_out"]
     assert zero_by_symmetry(static, ["Fx_out", "Fz_out"], 0.0) == []  # rule off
     ax = plot_transmission(static, quantity="force", log=True, zero_rtol=ROUNDOFF_RTOL)
-    assert "Fz_out at O" not in ax.get_legend_handles_labels()[1]
-    assert any("Fz_out at O: zero by symmetry" in t.get_text() for t in ax.texts)
+    assert "force Fz at O" not in ax.get_legend_handles_labels()[1]
+    assert "force Fx at O" in ax.get_legend_handles_labels()[1]
+    assert any("force Fz at O: zero by symmetry" in t.get_text() for t in ax.texts)
 
 
 def test_log_axis_spans_the_stated_decades(static):
@@ -43,11 +44,21 @@ def test_log_axis_spans_the_stated_decades(static):
     assert np.isclose(np.log10(hi / lo), LOG_DECADES + np.log10(2.0))
 
 
-def test_difference_panel_is_zero_for_equal_models_and_scaled_by_the_peak(static):
-    """Identical responses differ by nothing (no line point above zero); a response
-    against itself scaled by 1.1 differs by 10 % of the reference peak at the peak."""
-    ax = plot_transmission_difference({"same": (static, static)}, log=False)
-    assert np.allclose(ax.get_lines()[0].get_ydata(), 0.0)
-    scaled = type(static)(**{**static.__dict__, "outputs": 1.1 * static.outputs})
-    ax = plot_transmission_difference({"scaled": (static, scaled)}, log=False)
-    assert np.isclose(np.nanmax(ax.get_lines()[0].get_ydata()), 10.0)
+def _ratio_line(ax):
+    return next(ln for ln in ax.get_lines() if ln.get_label() != "_child0")
+
+
+def test_difference_panel_is_the_signed_local_ratio_in_db(static):
+    """Identical responses: 0 dB at every speed where the amplitude is not zero (at rest
+    it is: left out). A response scaled by 0.92 (an 8 % under-prediction) reads
+    20 log10(0.92) = -0.724 dB at every speed, not a fraction of the peak; by 1.1,
+    +0.828 dB."""
+    ax = plot_transmission_difference({"same": (static, static)})
+    y = _ratio_line(ax).get_ydata()
+    assert np.isnan(y[0]) and np.allclose(y[1:], 0.0)  # 0 rpm: zero amplitude
+    assert ax.get_yscale() == "linear"
+    for factor, db in ((0.92, -0.7242), (1.1, 0.8279)):
+        scaled = type(static)(**{**static.__dict__, "outputs": factor * static.outputs})
+        ax = plot_transmission_difference({"scaled": (static, scaled)})
+        assert np.allclose(_ratio_line(ax).get_ydata()[1:], db, atol=1e-4)
+    assert ax.get_ylabel() == "amplitude ratio of force Fx at O [dB]"

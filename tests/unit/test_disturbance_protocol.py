@@ -132,5 +132,5 @@ def test_plot_delegates_and_returns_the_axes(paper_design, paper_system):
     ax = resp.plot()
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
     # the drawn Fx_out is the response's amplitude against speed in rpm
-    np.testing.assert_allclose(lines["Fx_out at O"].get_ydata(), resp.amplitude("Fx_out"))
-    np.testing.assert_allclose(lines["Fx_out at O"].get_xdata(), np.linspace(100.0, 6000.0, 20))
+    np.testing.assert_allclose(lines["force Fx at O"].get_ydata(), resp.amplitude("Fx_out"))
+    np.testing.assert_allclose(lines["force Fx at O"].get_xdata(), np.linspace(100.0, 6000.0, 20))

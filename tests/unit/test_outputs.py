@@ -44,7 +44,7 @@ def test_table_holds_eq8_in_order_with_si_units() -> None:
     assert OUTPUT_NAMES == tuple(e[0] for e in EXPECTED)
     # the public re-export is the table's names, not a list of its own
     assert PUBLIC_OUTPUT_NAMES is OUTPUT_NAMES
-    assert [c.label for c in TRANSMITTED_OUTPUTS][3] == "Mx_out at O [N m]"
+    assert [c.label for c in TRANSMITTED_OUTPUTS][3] == "moment Mx at O [N m]"
 
 
 def test_channels_are_frozen() -> None:
@@ -99,15 +99,15 @@ def test_comparison_plot_labels_units_from_the_table(
     resp = imbalance_response(paper_system, paper_design.wheel, rpm(np.array([1000.0, 2000.0])),
                               case="dynamic")
     ax = plot_transmission_comparison({"reduced": resp}, output="My_out")
-    assert ax.get_ylabel() == "My_out amplitude [N m]"
+    assert ax.get_ylabel() == "amplitude of moment My at O [N m]"
     ax = plot_transmission_comparison({"reduced": resp}, output="Fz_out")
-    assert ax.get_ylabel() == "Fz_out amplitude [N]"
+    assert ax.get_ylabel() == "amplitude of force Fz at O [N]"
     ax = plot_transmission(resp, quantity="moment")
     assert ax.get_ylabel() == "moment amplitude [N m]"
     labels = [ln.get_label() for ln in ax.get_lines()]
     # Mz_out is not drawn: the imbalance has no torque about the spin axis (Eqs. 1-5) and
     # the torsion gamma is decoupled in Eq. (7), so its amplitude is zero
-    assert labels == ["input Tx (at wheel CoM)", "Mx_out at O", "My_out at O"]
+    assert labels == ["input Tx (at wheel CoM)", "moment Mx at O", "moment My at O"]
 
 
 def test_mode_type_names_cover_every_type_once() -> None:

@@ -42,8 +42,11 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "Force and moment at O from the FE model (its modal basis) beside the reduced 6-DOF "
         "model built from the platform's equivalent support (Ks and h_AS from the effective "
         "stiffness at A), for the static and the dynamic imbalance, on logarithmic axes; "
-        "the bottom row is the difference of their amplitudes, in % of the FE model's "
-        "peak (the reduced model interpolated onto the FE model's speeds)."),
+        "the bottom row is the ratio of their amplitudes, reduced over FE, in dB at each "
+        "speed (signed: below 0 dB the reduced model under-predicts; the reduced model "
+        "interpolated onto the FE model's speeds). With piezo layers the FE model carries "
+        "them while Ks is the bare platform's (the paper's section 3.3), so the two differ "
+        "by the layers' stiffness too, as the legend says."),
     "waterfall": (
         "Waterfall of the harmonic table: each harmonic's steady amplitude at O, at its "
         "frequency h Omega, against spin speed, in log colour (where the speeds are "

@@ -19,6 +19,7 @@ from wheeliso.io.netcdf import NETCDF_FILE
 from wheeliso.io.run_up_report import run_up_figure, write_run_up_csv
 from wheeliso.io.spectra_report import spectra_figure, write_spectra_csv
 from wheeliso.io.summary import ROUNDOFF_RTOL, summary_dict, summary_markdown
+from wheeliso.models.outputs import output_channel
 from wheeliso.units import to_g_cm, to_g_cm2, to_rpm
 
 if TYPE_CHECKING:
@@ -327,8 +328,7 @@ def _transmission(analysis: DesignAnalysis, fig: Any, case: ImbalanceCase, *,
         (ax_f, "force"), (ax_m, "moment"))
     for ax, q in quantities:
         plot_transmission(analysis.responses[case], ax, quantity=q, log=log,
-                          speed_range=analysis.speed_range, zero_rtol=ROUNDOFF_RTOL,
-                          title=f"{q}: input at the wheel, output at O")
+                          speed_range=analysis.speed_range, zero_rtol=ROUNDOFF_RTOL)
 
 
 def _platform_figures(analysis: DesignAnalysis, folder: Path,
@@ -344,8 +344,9 @@ def _platform_figures(analysis: DesignAnalysis, folder: Path,
     fig = fixed_figure((7.5, 6.5), left=0.1, right=0.1, bottom=0.1, top=0.4)
     ax = fig.add_subplot(projection="3d")
     plot_platform(pa.modes, ax, h_AO=analysis.design.platform.h_AO if
-                  analysis.design.platform else None,
-                  title=f"{analysis.design.name}: platform and wheel")
+                  analysis.design.platform else None)
+    # a long design name wraps above the view instead of running off the figure
+    fixed_suptitle(fig, f"{analysis.design.name}: platform and wheel", 75)
     written += _save(fig, folder / "platform_3d", out)
 
     fig = fixed_figure((15.0, 8.0), left=0.5, right=0.3, bottom=0.1, top=0.7, wspace=0.25,
@@ -363,20 +364,24 @@ def _platform_figures(analysis: DesignAnalysis, folder: Path,
 
     fig = fixed_figure((11.0, 11.0), left=0.95, top=0.8, hspace=0.5)
     axes = fig.subplots(3, 2)
-    outputs = ("Fx_out", "Mx_out")
+    outputs = [output_channel(n) for n in ("Fx_out", "Mx_out")]
+    # with piezo layers the FE model is the laminated platform, while Ks (and so the
+    # reduced model) is the bare platform's, as the paper's section 3.3 has it: say so
+    fe_name, reduced_name = (("FE model", "reduced model (Ks at S)") if pa.bare is None else
+                             ("FE model (with its piezo layers)",
+                              "reduced model (Ks at S of the bare platform)"))
     for row, (case, what) in enumerate(cases):
-        pair = {"FE model": analysis.responses[case],
-                "reduced model (Ks at S)": pa.reduced.responses[case]}
-        for col, output in enumerate(outputs):
-            plot_transmission_comparison(pair, axes[row, col], output=output, log=log,
+        pair = {fe_name: analysis.responses[case], reduced_name: pa.reduced.responses[case]}
+        for col, c in enumerate(outputs):
+            plot_transmission_comparison(pair, axes[row, col], output=c.name, log=log,
                                          speed_range=analysis.speed_range,
-                                         title=f"{output}, {what}")
+                                         title=f"{c.words}, {what}")
     diffs = {f"{case} imbalance": (analysis.responses[case], pa.reduced.responses[case])
              for case, _ in cases}
-    for col, output in enumerate(outputs):
-        plot_transmission_difference(diffs, axes[2, col], output=output, log=True,
+    for col, c in enumerate(outputs):
+        plot_transmission_difference(diffs, axes[2, col], output=c.name,
                                      speed_range=analysis.speed_range,
-                                     title=f"{output}: reduced model minus FE model")
+                                     title=f"{c.symbol} at O: reduced model / FE model")
     fixed_suptitle(fig, "FE model vs reduced model from its equivalent support (Ks at S)")
     written += _save(fig, folder / "transmission_fe_vs_reduced", out)
     return written

@@ -69,9 +69,19 @@ class OutputChannel:
         return f"{self.name}_{self.key_unit}"
 
     @property
+    def symbol(self) -> str:
+        """The component as engineers write it: ``"Fx"``, ``"Mz"``."""
+        return f"{'F' if self.quantity == 'force' else 'M'}{self.axis}"
+
+    @property
+    def words(self) -> str:
+        """Plain words for legends and titles: ``"force Fx at O"``, ``"moment Mz at O"``."""
+        return f"{self.quantity} {self.symbol} at O"
+
+    @property
     def label(self) -> str:
-        """Axis label: ``"Fx_out at O [N]"``."""
-        return f"{self.name} at O [{self.unit}]"
+        """Axis label: ``"force Fx at O [N]"``."""
+        return f"{self.words} [{self.unit}]"
 
 
 def _force(axis: str) -> OutputChannel:

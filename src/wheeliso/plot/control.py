@@ -398,8 +398,8 @@ def plot_gain_curves(study: GainStudy, *, fig: Any = None) -> Any:
     fig = _figure(fig, (10.0, 4.0))
     ax_f, ax_v = fig.subplots(1, 2, squeeze=True)
     ax_f.plot(gs.gains, gs.Fx_out, color="tab:red", marker="o", markersize=3,
-              label="Fx_out (static imbalance)")
-    ax_f.set_ylabel("steady Fx_out amplitude [N]")
+              label="force Fx at O (static imbalance)")
+    ax_f.set_ylabel("steady amplitude of force Fx at O [N]")
     ax_f.set_ylim(bottom=0.0)
     styles = ("-", "--", ":", "-.")
     for k, members in enumerate(_distinct_columns(gs.actuator_voltages)):

@@ -40,7 +40,7 @@ def plot_law_forces(cmp: LawComparison, *, fig: Any = None, log: bool = True) ->
         ax.plot(rpm, r.Fx_out_N, lw=1.4, label=f"{r.name}: peak {r.peak_Fx_out_N:.3g} N")
     ax.axvline(to_rpm(cmp.critical_speed), color="0.4", lw=0.8, ls=":")
     ax.set_xlabel("spin speed [rpm]")
-    ax.set_ylabel("steady |Fx_out| at O [N]")
+    ax.set_ylabel("steady amplitude of force Fx at O [N]")
     if log:
         ax.set_yscale("log")
     ax.grid(True, which="both", alpha=0.3)

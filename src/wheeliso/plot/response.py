@@ -33,7 +33,7 @@ def _series(quantity: str) -> tuple[list[tuple[str, str, str, str]], str]:
         if c.quantity != quantity:
             continue
         colour, style = _AXIS_STYLE[quantity][c.axis]
-        series.append((c.name, f"{c.name} at O", colour, style))
+        series.append((c.name, c.words, colour, style))
         unit = c.unit
     return series, f"{quantity} amplitude [{unit}]"
 
@@ -50,7 +50,8 @@ def plot_transmission(
 ) -> Any:
     """Input and transmitted amplitudes at O versus spin speed [rpm].
 
-    ``quantity`` selects forces [N] or moments [N m]; ``log`` draws a logarithmic
+    ``quantity`` selects forces [N] or moments [N m]; ``title`` defaults to one that says
+    whether the load has an input of that quantity at the wheel; ``log`` draws a logarithmic
     amplitude axis (zero amplitudes are left out); ``speed_range`` [rad/s] is shaded.
     An output whose largest amplitude is at most ``zero_rtol`` times the largest output of
     the panel is zero by symmetry (round-off): it is named in the panel, not drawn.
@@ -61,17 +62,23 @@ def plot_transmission(
     x = np.asarray(to_rpm(response.speeds))
     series, ylabel = _series(quantity)
     zero = zero_by_symmetry(response, [s[0] for s in series[1:]], zero_rtol)
+    drawn = []
     for name, label, colour, style in series:
         y = response.amplitude(name)
         if not np.any(y > 0) or name in zero:
             continue
+        drawn.append(name)
         if log:
             y = np.where(y > 0, y, np.nan)
         ax.plot(x, y, color=colour, linestyle=style, linewidth=1.5, label=label)
+    if title is None:  # say where the input is, or that there is none of this quantity
+        title = (f"{quantity}: input at the wheel, output at O" if series[0][0] in drawn
+                 else f"{quantity} at O (no {quantity} input at the wheel)")
     _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
                        xlim=(float(x[0]), float(x[-1])))
     if zero:
-        ax.text(0.02, 0.03, f"{', '.join(zero)} at O: zero by symmetry (not drawn)",
+        words = f"{quantity} " + ", ".join(output_channel(n).symbol for n in zero)
+        ax.text(0.02, 0.03, f"{words} at O: zero by symmetry (not drawn)",
                 transform=ax.transAxes, fontsize=8, color="0.3")
     return ax
 
@@ -146,9 +153,9 @@ def plot_transmission_comparison(
             y = np.where(y > 0, y, np.nan)
         ax.plot(np.asarray(to_rpm(resp.speeds)), y, linestyle=styles[i % 4],
                 color=colours[i % 4], linewidth=1.5, label=label)
-    unit = f" [{output_channel(output).unit}]" if output in OUTPUT_NAMES else ""
-    _finish_speed_axes(ax, speed_range=speed_range, log=log,
-                       ylabel=f"{output} amplitude{unit}", title=title)
+    ylabel = (f"amplitude of {output_channel(output).label}" if output in OUTPUT_NAMES
+              else f"{output} amplitude")
+    _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title)
     return ax
 
 
@@ -158,13 +165,13 @@ def plot_transmission_difference(
     ax: Any = None,
     *,
     output: str = "Fx_out",
-    log: bool = True,
     speed_range: tuple[float, float] | None = None,
     title: str | None = None,
 ) -> Any:
-    """The difference of amplitudes ``| |Y_other| - |Y_ref| |`` of one output against
-    speed [rpm], as a percentage of the reference's peak ``max |Y_ref|`` (the difference
-    of the curves a comparison panel draws).
+    """The amplitude ratio ``20 log10(|Y_other| / |Y_ref|)`` [dB] of one output against
+    speed [rpm], on a linear axis: signed (below 0 dB the other model under-predicts) and
+    local (a -8 % error away from the peak reads as -0.72 dB, not as a fraction of the
+    peak); 0 dB is drawn. Speeds where either amplitude is zero are left out.
 
     Each entry of ``responses`` maps a legend label to a pair ``(reference, other)`` of
     responses (e.g. FE model and reduced model of one load case); ``other`` is
@@ -172,17 +179,17 @@ def plot_transmission_difference(
     """
     ax = new_axes(ax)
     colours = ("tab:red", "tab:blue", "tab:green", "black")
+    ax.axhline(0.0, color="black", linewidth=0.8)
     for i, (label, pair) in enumerate(responses.items()):
         ref, other = pair
         a = ref.amplitude(output)
         b = np.interp(ref.speeds, other.speeds, other.amplitude(output))
-        peak = float(np.max(a))
-        d = 100.0 * np.abs(b - a) / peak if peak > 0 else np.zeros_like(a)
-        if log:
-            d = np.where(d > 0, d, np.nan)
-        ax.plot(np.asarray(to_rpm(ref.speeds)), d, color=colours[i % 4], linewidth=1.2,
+        ok = (a > 0) & (b > 0)
+        db = np.full(a.shape, np.nan)
+        db[ok] = 20.0 * np.log10(b[ok] / a[ok])
+        ax.plot(np.asarray(to_rpm(ref.speeds)), db, color=colours[i % 4], linewidth=1.2,
                 label=label)
-    _finish_speed_axes(ax, speed_range=speed_range, log=log,
-                       ylabel=f"{output} amplitude difference\n[% of reference peak]",
-                       title=title)
+    name = output_channel(output).words if output in OUTPUT_NAMES else output
+    _finish_speed_axes(ax, speed_range=speed_range, log=False,
+                       ylabel=f"amplitude ratio of {name} [dB]", title=title)
     return ax

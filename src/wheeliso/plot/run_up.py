@@ -17,9 +17,9 @@ if TYPE_CHECKING:
 #: Channels drawn per quantity: (channel, legend label, colour); radial resultants first.
 _SERIES = {
     "force": (("F_radial_out", "radial force at O, sqrt(Fx^2 + Fy^2)", "tab:red"),
-              ("Fz_out", "axial force Fz_out at O", "tab:green")),
+              ("Fz_out", "axial force Fz at O", "tab:green")),
     "moment": (("M_radial_out", "radial moment at O, sqrt(Mx^2 + My^2)", "tab:blue"),
-               ("Mz_out", "axial moment Mz_out at O", "tab:purple")),
+               ("Mz_out", "axial moment Mz at O", "tab:purple")),
 }
 _UNIT = {"force": "N", "moment": "N m"}
 #: A channel below this fraction of the largest of its quantity is round-off (e.g. the

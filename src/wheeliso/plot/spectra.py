@@ -67,7 +67,8 @@ def plot_spectrum_comparison(
             lw, alpha = _WIDTHS[axis]
             kw: dict[str, Any] = {"color": _COLOURS[axis], "ls": style, "lw": lw,
                                   "alpha": alpha}
-            ax_psd.plot(f, np.where(psd > 0, psd, np.nan), label=f"{name}, {label}", **kw)
+            ax_psd.plot(f, np.where(psd > 0, psd, np.nan),
+                        label=f"{output_channel(name).symbol}, {label}", **kw)
             ax_cum.plot(f, np.where(cum > 0, cum, np.nan), **kw)
             drawn.add(name)
     for ax, ylabel in ((ax_psd, f"PSD [{psd_unit}]"), (ax_cum, f"cumulative RMS [{unit}]")):

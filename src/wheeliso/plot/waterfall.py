@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
 from wheeliso.plot.style import new_axes
 from wheeliso.units import to_rpm
 
@@ -39,6 +40,16 @@ def peak_per_bin(speeds: Any, amplitudes: Any, n_bins: int) -> Any:
     stops = np.r_[starts[1:], n]
     return np.stack([lo + np.argmax(amplitudes[:, lo:hi], axis=1)
                      for lo, hi in zip(starts, stops, strict=True)], axis=1)
+
+
+def _words(outputs: Sequence[str]) -> str:
+    """``force Fx, Fy, Fz at O`` for outputs at O of one quantity; else their names."""
+    if not outputs or any(n not in OUTPUT_NAMES for n in outputs):
+        return ", ".join(outputs)
+    chans = [output_channel(n) for n in outputs]
+    if len({c.quantity for c in chans}) > 1:
+        return ", ".join(c.words for c in chans)
+    return f"{chans[0].quantity} {', '.join(c.symbol for c in chans)} at O"
 
 
 def plot_waterfall(
@@ -92,8 +103,8 @@ def plot_waterfall(
                         cmap="viridis",
                         norm=LogNorm(vmin=max(positive.min(), positive.max() * 1e-6),
                                      vmax=positive.max()), rasterized=True)
-        ax.figure.colorbar(sc, ax=ax, label=f"largest of {', '.join(outputs)} [{unit}]")
-    ax.set_xlabel("wheel speed [rpm]")
+        ax.figure.colorbar(sc, ax=ax, label=f"largest of {_words(outputs)} [{unit}]")
+    ax.set_xlabel("spin speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
     ax.set_xlim(0.0, float(rpm.max()) if rpm.size else None)
     if campbell is not None:
