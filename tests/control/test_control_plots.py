@@ -13,6 +13,7 @@ from wheeliso.papers.zhou_li_2012 import zhou_li_2012
 from wheeliso.plot.control import (
     ENVELOPE_CYCLES,
     ENVELOPE_DECADES,
+    MAX_VOLTAGE_LINES,
     SIGNAL_AXES,
     _loops_label,
     loop_label,
@@ -54,31 +55,60 @@ def test_time_responses_two_lines_per_panel(result, case, panels):
 
 
 def test_impulse_time_and_log_spectrum(result):
-    for axis in ("x", "z"):
+    """Fig. 14-15 panels: each force at O over time and its log spectrum, the wheel
+    CoM's displacements and the actuator voltages; a channel zero by symmetry gets no
+    panel and is named in the title. On the axisymmetric platform the axial motion is
+    decoupled from the lateral one (the gyroscopic terms couple the tilts only): an
+    axial impulse leaves Fx, Fy, x, y at round-off and a lateral one Fz, z."""
+    expected = {"x": (["Fx_out", "Fy_out"], ["x", "y"], ["Fz_out", "z"]),
+                "z": (["Fz_out"], ["z"], ["Fx_out", "Fy_out", "x", "y"])}
+    for axis, (forces, moves, zero) in expected.items():
+        resp = result.responses[f"impulse_{axis}"]
+        assert zero_by_symmetry(resp, ("Fx_out", "Fy_out", "Fz_out")) + \
+            zero_by_symmetry(resp, ("x", "y", "z")) == zero
         fig = plot_impulse(result, axis=axis)
         axes = fig.get_axes()
-        # Fx_out, Fy_out, Fz_out: time (top), spectrum (middle); node-1 x, y and the
-        # actuator voltages (bottom), as the paper's Fig. 14 panels
-        assert len(axes) == 9
-        zero = zero_by_symmetry(result.responses[f"impulse_{axis}"],
-                                ("Fx_out", "Fy_out", "Fz_out"))
-        zero += zero_by_symmetry(result.responses[f"impulse_{axis}"], ("x", "y"))
-        for j, ax in enumerate(axes[:8]):
+        assert len(axes) == 2 * len(forces) + len(moves) + 1
+        labels = [ax.get_ylabel() for ax in axes]
+        want = [lab for n in forces for lab in (SIGNAL_AXES[n][0],
+                SIGNAL_AXES[n][0].replace(" [N]", " amplitude [N]"))]
+        want += [SIGNAL_AXES[n][0] for n in moves] + ["actuator voltage with control [V]"]
+        assert labels == want
+        for ax in axes[:-1]:
             assert _labelled(ax)
-            if ("Fx_out", "Fy_out", "Fz_out", "Fx_out", "Fy_out", "Fz_out", "x", "y")[j] in zero:
-                # a channel zero by symmetry is named, not drawn
-                assert not ax.get_lines()
-                assert any("zero by symmetry" in t.get_text() for t in ax.texts)
-            else:
-                assert len(ax.get_lines()) == 2
-        assert all(ax.get_yscale() == "log" for ax in axes[3:6]
-                   if ax.get_lines())
-        assert axes[3].get_xlabel() == "frequency [Hz]"
+            assert len(ax.get_lines()) == 2  # without and with control
+        spectra = axes[1:2 * len(forces):2]
+        assert all(ax.get_yscale() == "log" for ax in spectra)
+        assert spectra[0].get_xlabel() == "frequency [Hz]"
         # the spectrum runs to 100 Hz: w4 (~55 Hz at 3000 rpm) is in view
-        assert axes[3].get_xlim()[1] == 100.0
-        assert axes[6].get_ylabel() == SIGNAL_AXES["x"][0]
-        assert axes[8].get_ylabel() == "actuator voltage with control [V]"
-        assert len(axes[8].get_lines()) >= 1
+        assert spectra[0].get_xlim()[1] == 100.0
+        title = fig._suptitle.get_text()
+        assert "zero by symmetry (round-off, not drawn): " in title
+        for n in zero:
+            assert SIGNAL_AXES[n][0].rsplit(" [", 1)[0] in title
+        assert len(axes[-1].get_lines()) >= 1
+
+
+def test_many_distinct_voltages_are_the_largest_loop_in_the_band_of_all():
+    """More than MAX_VOLTAGE_LINES distinct loops: one trace (the loop with the largest
+    |Va|) inside the band of the largest |Va| of all loops, not a line per loop."""
+    t = np.linspace(0.0, 1.0, 201)
+    va = {f"Va_b{k}_s2": (k + 1) * np.sin(2 * np.pi * 5 * t + k) for k in range(4)}
+    va |= {f"Va_b{k}_s4": 0.5 * np.cos(2 * np.pi * 5 * t + k) for k in range(4)}
+    assert len(va) > MAX_VOLTAGE_LINES
+    rec = ControlledResponse(name="impulse_x", description="test", t=t, speed=0.0,
+                             input={}, open_loop={"Fx_out": np.sin(t), "x": np.sin(t)},
+                             closed_loop={"Fx_out": np.sin(t), "x": np.sin(t), **va},
+                             frequencies_hz=np.linspace(0.0, 100.0, 11),
+                             spectra_open={"Fx_out": np.ones(11)},
+                             spectra_closed={"Fx_out": np.ones(11)})
+    ax = plot_response(rec).get_axes()[-1]
+    (line,) = ax.get_lines()
+    assert np.allclose(line.get_ydata(), va["Va_b3_s2"])  # amplitude 4: the largest
+    assert line.get_label() == "largest loop: fold 4, first vertical beam lv1"
+    (band,) = ax.collections
+    top = band.get_paths()[0].vertices[:, 1].max()
+    assert top == pytest.approx(max(float(np.max(np.abs(v))) for v in va.values()))
 
 
 def test_gain_study_two_panels(result):
@@ -110,7 +140,8 @@ def test_result_types_plot_by_delegating(result):
     static = result.responses["static"]
     fig = static.plot()
     assert len(fig.get_axes()) == 4  # the static-imbalance panels of Fig. 11
-    assert len(result.responses["impulse_z"].plot().get_axes()) == 9  # time, spectra, node 1
+    # Fz over time and its spectrum, z, the voltages (Fx, Fy, x, y zero by symmetry)
+    assert len(result.responses["impulse_z"].plot().get_axes()) == 4
     gs_fig = Figure()
     assert result.gain_study.plot(fig=gs_fig) is gs_fig
     assert result.plot("gain_study").get_axes()[0].get_xlabel() == "signal gain Gc [-]"

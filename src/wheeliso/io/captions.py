@@ -81,11 +81,14 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "Axial displacement z of the wheel centre of mass and axial force Fz at O, without "
         "and with control, for the axial harmonic load of the paper's study."),
     "control_impulse_x": (
-        "Impulse response of the force at O to a lateral impulse at the wheel, without and "
-        "with control."),
+        "Response to a lateral impulse at the wheel, without and with control: each force "
+        "at O over time and its amplitude spectrum (log), the wheel centre of mass's "
+        "displacements and the actuator voltages with control (more than four distinct "
+        "loops: the largest loop's trace inside the band of the largest |Va| of all). A "
+        "channel zero by symmetry gets no panel; the title names it."),
     "control_impulse_z": (
-        "Impulse response of the axial force at O to an axial impulse at the wheel, without "
-        "and with control."),
+        "The same for an axial impulse at the wheel (the axial motion is decoupled from the "
+        "lateral one, so only the axial channels have panels)."),
     "control_gain_study": (
         "Against the feedback gain Gc, at the evaluation speed, for the static imbalance: "
         "the steady amplitude of the force Fx at O (left) and of each actuator voltage, one "

@@ -53,6 +53,9 @@ _KINDS = {"force": ("Fx_out", "Fy_out", "Fz_out"), "moment": ("Mx_out", "My_out"
 _SEGMENT_NAMES = {1: "inner horizontal beam lh1", 2: "first vertical beam lv1",
                   3: "middle horizontal beam lh2", 4: "second vertical beam lv2",
                   5: "outer horizontal beam lh3"}
+#: Voltage traces drawn one by one at most; more are drawn as the largest loop's trace
+#: inside the band of the largest |Va| of all loops.
+MAX_VOLTAGE_LINES = 4
 #: Decades shown below the smaller steady amplitude on an envelope's log axis (the
 #: record's start from rest, below that, leaves the view at the bottom).
 ENVELOPE_DECADES = 1.0
@@ -263,8 +266,9 @@ def plot_impulse(
 ) -> Any:
     """Impulse response at node 1 (Figs. 14-15): forces at O over time (top row), their
     amplitude spectra on a log scale up to ``frequency_max_hz`` (middle row), and the
-    node-1 displacements x, y and the actuator voltages (bottom row), without and with
-    control.
+    node-1 displacements x, y, z and the actuator voltages (bottom row), without and with
+    control. A channel zero by symmetry (e.g. Fx, Fy of an axial impulse) gets no panel;
+    the title names it.
 
     ``axis``: ``"x"`` (radial impulse, Fig. 14) or ``"z"`` (axial, Fig. 15). Returns the
     figure.
@@ -279,45 +283,45 @@ def plot_impulse(
 
 def _impulse_panels(resp: ControlledResponse, frequency_max_hz: float, title: str,
                     fig: Any) -> Any:
-    names = _AT_O[:3]
-    fig = _figure(fig, (12.0, 8.5))
-    axes = fig.subplots(3, 3, squeeze=False)
+    """Forces at O over time (top row) and their amplitude spectra (middle row), the
+    wheel CoM's displacements and the actuator voltages (bottom row); a channel zero by
+    symmetry (:func:`zero_by_symmetry`) gets no panel, and the figure names it."""
     f = resp.frequencies_hz
     assert f is not None  # impulse responses always carry spectra
+    forces_all = tuple(n for n in _AT_O[:3] if n in resp.open_loop)
+    moves_all = tuple(n for n in ("x", "y", "z") if n in resp.open_loop)
+    zero = zero_by_symmetry(resp, forces_all) + zero_by_symmetry(resp, moves_all)
+    forces = [n for n in forces_all if n not in zero] or list(forces_all[:1])
+    moves = [n for n in moves_all if n not in zero]
+    bottom = len(moves) + 1  # the voltages last
+    fig = _figure(fig, (4.0 * max(len(forces), bottom), 8.5))
+    grid = fig.add_gridspec(3, 1, hspace=0.45)
     band = f <= frequency_max_hz
     floor = 1e-18  # log axis: exact zeros drawn at the floor
-    zero = zero_by_symmetry(resp, names)
-    for j, name in enumerate(names):
-        top, mid = axes[0, j], axes[1, j]
+    upper = grid[0:2, :].subgridspec(2, len(forces), wspace=0.3, hspace=0.45)
+    lower = grid[2, :].subgridspec(1, bottom, wspace=0.35)
+    tops = []
+    for j, name in enumerate(forces):
+        top, mid = fig.add_subplot(upper[0, j]), fig.add_subplot(upper[1, j])
         top.set_ylabel(_label(name)[0])
         mid.set_ylabel(f"{_label(name)[0].rsplit(' [', 1)[0]} amplitude [N]")
-        if name in zero:
-            for ax in (top, mid):
-                _zero_note(ax, name)
-            top.set_xlabel("time [s]")
-            top.set_xlim(float(resp.t[0]), float(resp.t[-1]))
-            mid.set_xlabel("frequency [Hz]")
-            mid.set_xlim(0.0, frequency_max_hz)
-            continue
         _open_closed(top, resp, name, 1.0)
         mid.semilogy(f[band], np.maximum(resp.spectra_open[name][band], floor), **_OPEN)
         mid.semilogy(f[band], np.maximum(resp.spectra_closed[name][band], floor), **_CLOSED)
         mid.set_xlabel("frequency [Hz]")
         mid.set_xlim(0.0, frequency_max_hz)
         mid.grid(True, alpha=0.3, which="both")
-    zero_xy = zero_by_symmetry(resp, ("x", "y"))
-    for j, name in enumerate(("x", "y")):
+        tops.append(top)
+    for j, name in enumerate(moves):
+        ax = fig.add_subplot(lower[0, j])
         label, scale = _label(name)
-        axes[2, j].set_ylabel(label)
-        if name in zero_xy:
-            _zero_note(axes[2, j], name)
-            axes[2, j].set_xlabel("time [s]")
-            axes[2, j].set_xlim(float(resp.t[0]), float(resp.t[-1]))
-            continue
-        _open_closed(axes[2, j], resp, name, scale)
-    _actuator_voltages(axes[2, 2], resp)
-    drawn = [ax for ax in axes[0] if ax.get_lines()] or [axes[2, 0]]
-    drawn[0].legend(fontsize=8, loc="upper right")
+        ax.set_ylabel(label)
+        _open_closed(ax, resp, name, scale)
+    _actuator_voltages(fig.add_subplot(lower[0, bottom - 1]), resp)
+    tops[0].legend(fontsize=8, loc="upper right")
+    if zero:
+        words = "; ".join(_label(n)[0].rsplit(" [", 1)[0] for n in zero)
+        title += f"\nzero by symmetry (round-off, not drawn): {words}"
     fig.suptitle(title, fontsize=10)
     return fig
 
@@ -374,9 +378,18 @@ def _actuator_voltages(ax: Any, resp: ControlledResponse) -> None:
         ax.text(0.5, 0.5, "no actuators", transform=ax.transAxes, ha="center")
         return
     V = np.column_stack([resp.closed_loop[n] for n in va])
-    for grp in _distinct_columns(V):
-        ax.plot(resp.t, V[:, grp[0]], linewidth=0.8,
-                label=_loops_label([va[k][3:] for k in grp]))
+    groups = _distinct_columns(V)
+    if len(groups) > MAX_VOLTAGE_LINES:  # too many to tell apart: the largest and a bound
+        big = int(np.argmax(np.max(np.abs(V), axis=0)))
+        bound = np.max(np.abs(V), axis=1)
+        ax.fill_between(resp.t, -bound, bound, color="0.85", linewidth=0,
+                        label=f"largest |Va| of the {len(va)} loops")
+        ax.plot(resp.t, V[:, big], color="tab:purple", linewidth=0.8,
+                label=f"largest loop: {loop_label(va[big][3:])}")
+    else:
+        for grp in groups:
+            ax.plot(resp.t, V[:, grp[0]], linewidth=0.8,
+                    label=_loops_label([va[k][3:] for k in grp]))
     ax.set_xlabel("time [s]")
     ax.set_ylabel("actuator voltage with control [V]")
     ax.set_xlim(float(resp.t[0]), float(resp.t[-1]))
