@@ -50,9 +50,10 @@ def test_lines_are_the_spectra_and_zero_outputs_are_left_out(spectra):
     static = spectra.entry("speed_averaged", "static")
     ax_psd, ax_cum = static.plot(quantity="force")
     labels = [ln.get_label() for ln in ax_psd.lines]
-    # an imbalance has no axial force on either mount: Fz_out is not drawn
+    # an imbalance has no axial force on either mount: Fz_out is not drawn, but named
     assert labels == ["Fx, on the isolator", "Fy, on the isolator",
                       "Fx, hard-mounted", "Fy, hard-mounted"]
+    assert [t.get_text() for t in ax_psd.texts] == ["zero, not drawn: Fz on both mounts"]
     for line, cum, (mount, name) in zip(ax_psd.lines, ax_cum.lines,
                                         [("isolator", "Fx_out"), ("isolator", "Fy_out"),
                                          ("hard_mounted", "Fx_out"),
@@ -71,3 +72,19 @@ def test_lines_are_the_spectra_and_zero_outputs_are_left_out(spectra):
     ax_psd, _ = bb.plot(quantity="force")
     assert [ln.get_label() for ln in ax_psd.lines] == ["Fz, on the isolator",
                                                       "Fz, hard-mounted"]
+
+
+def test_a_couple_transmits_no_force_hard_mounted_and_the_panel_says_so():
+    """The dynamic imbalance is a rotating couple: on a rigid base at O it transmits a
+    moment and no force, while on the isolator the wheel's rocking gives a force too."""
+    d = zhou_li_2012()
+    assert d.support is not None
+    dyn = design_spectra(reduced_model(d.wheel, d.support), d.wheel,
+                         (Imbalance("dynamic"),), SpectrumSettings(n_frequencies=100),
+                         com_height=d.support.h_AF + d.support.h_AO)
+    dynamic = dyn.entry("speed_averaged", "dynamic")
+    ax_psd, _ = dynamic.plot(quantity="force")
+    assert [ln.get_label() for ln in ax_psd.lines] == ["Fx, on the isolator",
+                                                      "Fy, on the isolator"]
+    assert [t.get_text() for t in ax_psd.texts] == [
+        "zero, not drawn: Fz on both mounts; Fx, Fy hard-mounted"]

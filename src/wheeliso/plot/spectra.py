@@ -45,8 +45,9 @@ def plot_spectrum_comparison(
     """PSD (first axes) and cumulative RMS (second) of the ``quantity`` outputs at O.
 
     Colours are the axes x, y, z (x drawn wide and pale, so a y on top of it shows);
-    solid lines the wheel on its isolator, dashed the wheel hard-mounted. Outputs that
-    are zero on both mounts (e.g. ``Fz_out`` of an imbalance) are left out; both axes
+    solid lines the wheel on its isolator, dashed the wheel hard-mounted. An output zero
+    on a mount (e.g. ``Fz_out`` of an imbalance on both, the force of a dynamic
+    imbalance hard-mounted: a couple) is left out and named in the panel; both axes
     are logarithmic. ``axes``: a pair, or ``None`` for a new
     figure. Returns the pair.
     """
@@ -60,9 +61,11 @@ def plot_spectrum_comparison(
     top = max([float(np.max(c[2])) for cs in curves.values() for c in cs] + [0.0])
     f = entry.isolator.frequencies_hz
     drawn = set()
+    zero: dict[str, list[str]] = {}  # channel symbol -> the mounts it is zero on
     for mount, style, label in _MOUNTS:
         for name, axis, psd, cum in curves[mount]:
             if top <= 0.0 or float(np.max(psd)) <= 1e-20 * top:
+                zero.setdefault(output_channel(name).symbol, []).append(label)
                 continue
             lw, alpha = _WIDTHS[axis]
             kw: dict[str, Any] = {"color": _COLOURS[axis], "ls": style, "lw": lw,
@@ -91,7 +94,21 @@ def plot_spectrum_comparison(
         ax_cum.set_title(f"cumulative RMS of the {quantity}", fontsize="medium")
     if legend and drawn:
         ax_psd.legend(fontsize="x-small", loc="best")
+    if drawn and zero:  # named, not silently left out
+        ax_psd.text(0.02, 0.03, "zero, not drawn: " + _zero_text(zero), fontsize=7,
+                    color="0.3", transform=ax_psd.transAxes)
     return axes
+
+
+def _zero_text(zero: dict[str, list[str]]) -> str:
+    """``Fz on both mounts; Fx, Fy hard-mounted``: the channels of one panel left out,
+    grouped by the mounts they are zero on."""
+    by_mounts: dict[str, list[str]] = {}
+    everywhere = len(_MOUNTS)
+    for symbol, mounts in zero.items():
+        key = "on both mounts" if len(mounts) == everywhere else ", ".join(mounts)
+        by_mounts.setdefault(key, []).append(symbol)
+    return "; ".join(f"{', '.join(symbols)} {key}" for key, symbols in by_mounts.items())
 
 
 def plot_spectra(spectra: Spectra, fig: Any = None) -> Any:
