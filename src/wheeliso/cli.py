@@ -29,15 +29,20 @@ EXIT_CRITERIA = 1
 EXIT_INPUT = 2
 EXIT_INTERNAL = 3
 
-_EXIT_TEXT = """exit status:
-  0    success (criteria verdicts do not change it unless --strict)
-  1    --strict and at least one design criterion fails
+_EXIT_COMMON = """\
   2    bad input: design file, option or output folder; one line on stderr names it,
        and nothing is written
   3    internal error (a bug: please report it; -v prints the traceback)
   130  interrupted (SIGINT, Ctrl-C): no partial output
   143  terminated (SIGTERM): no partial output
 """
+#: The exit statuses of ``wheeliso`` and ``analyze`` (the only command with --strict).
+_EXIT_TEXT = """exit status:
+  0    success (criteria verdicts do not change it unless --strict)
+  1    analyze --strict and at least one design criterion fails
+""" + _EXIT_COMMON
+#: The exit statuses of the other commands.
+_EXIT_PLAIN = "exit status:\n  0    success\n" + _EXIT_COMMON
 
 log = logging.getLogger("wheeliso")
 
@@ -91,7 +96,7 @@ def _parser() -> argparse.ArgumentParser:
                    "force and moment as one labelled dataset (needs wheeliso[netcdf])")
     a.add_argument("--strict", action="store_true",
                    help="exit with status 1 when any design criterion fails")
-    i = sub.add_parser("init-config", parents=[common], epilog=_EXIT_TEXT,
+    i = sub.add_parser("init-config", parents=[common], epilog=_EXIT_PLAIN,
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        help="write the default design file as a template")
     i.add_argument("path", nargs="?", default="wheeliso.toml",
@@ -103,7 +108,7 @@ def _parser() -> argparse.ArgumentParser:
     which.add_argument("--from", dest="source", metavar="DESIGN",
                        help="write this design file as resolved (every default filled in, a "
                        "harmonic table's rows inline) instead of a commented template")
-    e = sub.add_parser("export", parents=[common], epilog=_EXIT_TEXT,
+    e = sub.add_parser("export", parents=[common], epilog=_EXIT_PLAIN,
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        help="write a design's model for other tools (MATLAB .mat, Nastran "
                        ".bdf)")
@@ -119,7 +124,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="Nastran bulk data deck to write (SOL 103 modes of a [platform] "
                    "design: GRID, CBAR, PBAR, MAT1, RBE2, CONM2, SPC1, EIGRL)")
     _study_parser(sub, common)
-    r = sub.add_parser("presets", epilog=_EXIT_TEXT,
+    r = sub.add_parser("presets", epilog=_EXIT_PLAIN,
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        help="list the wheel presets (wheel.preset) with their sources")
     r.add_argument("name", nargs="?", help="show this preset in full, its source block "
@@ -387,17 +392,34 @@ def _speed(value_rpm: float, design: Any) -> float:
     return rpm(x)
 
 
+#: Width of the criterion column of the printed table; a longer description wraps.
+_CRITERION_WIDTH = 68
+
+
+def _criterion_lines(text: str) -> list[str]:
+    """``text`` in lines of at most :data:`_CRITERION_WIDTH` characters (words kept)."""
+    import textwrap
+
+    return textwrap.wrap(text, _CRITERION_WIDTH) or [""]
+
+
 def _table(summary: dict[str, Any]) -> str:
+    from wheeliso.analysis.modal import mode_type_name
+
     rows = ["", f"{summary['design']} ({summary['model']})", "",
             "natural frequencies at rest [Hz, damped]: " + ", ".join(
-                f"{m['frequency_hz']:.2f} ({m['mode_type']})"
+                f"{m['frequency_hz']:.2f} ({mode_type_name(m['mode_type'])})"
                 for m in summary["natural_frequencies_at_rest"][:7])]
     for key, title in (("with_gyroscopic", "critical speeds"),
                        ("without_gyroscopic", "critical speeds without gyroscopic term")):
-        crit = [c for c in summary["critical_speeds"][key] if c["excited_by_imbalance"]]
-        rows.append(f"{title} [rpm]: " + (", ".join(
+        every = summary["critical_speeds"][key]
+        crit = [c for c in every if c["excited_by_imbalance"]]
+        others = len(every) - len(crit)
+        rest = (f"; {others} more crossing{'s' if others > 1 else ''}, not excited by it "
+                "(summary.md)") if others else ""
+        rows.append(f"{title}, excited by the imbalance [rpm]: " + (", ".join(
             f"{c['speed_rpm']:.1f}" + (f" (k={c['order']:g})" if c["order"] != 1 else "")
-            for c in crit) or "none in sweep"))
+            for c in crit) or "none in the sweep") + rest)
     ac = summary.get("active_control")
     if ac is not None:
         st = ac["steady_amplitudes"]["static_imbalance"]
@@ -407,18 +429,23 @@ def _table(summary: dict[str, Any]) -> str:
             f"{st['with_control']['Fx_out_N']:.3g} N (static imbalance); controllability "
             f"rank {ac['controllability']['rank']} of {ac['controllability']['size']}")
     rows.append("")
-    rows.append(f"{'criterion':<68} {'value':>10} {'limit':>14} {'verdict':>7}")
+    w = _CRITERION_WIDTH
+    rows.append(f"{'criterion':<{w}} {'value':>10} {'limit':>14} {'verdict':>7}")
     for c in summary["criteria"]:
         thr = c["threshold"]
         limit = f"{thr[0]:g}-{thr[1]:g}" if isinstance(thr, list) else f"{thr:.4g}"
         value = "-" if c["value"] is None else f"{c['value']:.4g}"
-        rows.append(f"{c['description'][:68]:<68} {value:>10} {limit + ' ' + c['unit']:>14} "
+        first, *more = _criterion_lines(c["description"])
+        rows.append(f"{first:<{w}} {value:>10} {limit + ' ' + c['unit']:>14} "
                     f"{c['verdict']:>7}")
+        rows += [f"  {line}" for line in more]
+        if c["value"] is None and c.get("note"):  # why there is no value
+            rows += [f"  ({line})" for line in _criterion_lines(c["note"])]
     return "\n".join(rows) + "\n"
 
 
 def _study_parser(sub: Any, common: argparse.ArgumentParser) -> None:
-    s = sub.add_parser("study", parents=[common], epilog=_EXIT_TEXT,
+    s = sub.add_parser("study", parents=[common], epilog=_EXIT_PLAIN,
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        help="run a design study (grid, sample, tolerance, optimise) from a "
                        "study file, in parallel on Dask; an interrupted study resumes")

@@ -16,11 +16,13 @@ import contextlib
 import io
 import json
 import re
+import textwrap
 
 import numpy as np
 import pytest
 
 from wheeliso import zhou_li_2012
+from wheeliso.analysis.modal import mode_type_name
 from wheeliso.cli import main
 
 
@@ -72,14 +74,16 @@ def _line(text: str, prefix: str) -> str:
 
 def test_printed_frequencies_are_summary_json_and_closed_form(loud):
     text, summary = loud
-    printed = re.findall(r"(\d+\.\d\d) \((\w+)\)",
+    printed = re.findall(r"(\d+\.\d\d) \(([^)]+)\)",
                          _line(text, "natural frequencies at rest [Hz, damped]: "))
     stored = summary["natural_frequencies_at_rest"][:7]
-    assert [t for _, t in printed] == [m["mode_type"] for m in stored]
+    # the mode types in the plain words of summary.md, not the internal names
+    assert [t for _, t in printed] == [mode_type_name(m["mode_type"]) for m in stored]
     for (value, _), m in zip(printed, stored, strict=True):
         assert float(value) == pytest.approx(m["frequency_hz"], abs=0.005 + 1e-12)
     modes, _, _ = _closed_forms()
-    assert [t for _, t in printed] == [t for _, t in modes]
+    assert [t for _, t in printed] == [mode_type_name(t) for _, t in modes]
+    assert "axial rotation" in {t for _, t in printed}  # not "torsional"
     for (value, _), (f, _) in zip(printed, modes, strict=True):
         assert abs(float(value) - f) <= 0.005 + 1e-5 * f  # rounding + damping shift
 
@@ -88,12 +92,18 @@ def test_printed_critical_speeds_are_summary_json_and_closed_form(loud):
     text, summary = loud
     _, forward, plain = _closed_forms()
     for prefix, key, expected in (
-        ("critical speeds [rpm]: ", "with_gyroscopic", [forward]),
-        ("critical speeds without gyroscopic term [rpm]: ", "without_gyroscopic", plain),
+        ("critical speeds, excited by the imbalance [rpm]: ", "with_gyroscopic", [forward]),
+        ("critical speeds without gyroscopic term, excited by the imbalance [rpm]: ",
+         "without_gyroscopic", plain),
     ):
-        printed = [float(v) for v in re.findall(r"\d+\.\d", _line(text, prefix))]
-        stored = [c["speed_rpm"] for c in summary["critical_speeds"][key]
-                  if c["excited_by_imbalance"]]
+        line = _line(text, prefix)
+        speeds, _, rest = line.partition(";")
+        printed = [float(v) for v in re.findall(r"\d+\.\d", speeds)]
+        every = summary["critical_speeds"][key]
+        stored = [c["speed_rpm"] for c in every if c["excited_by_imbalance"]]
+        # the crossings not excited are counted, not hidden
+        others = len(every) - len(stored)
+        assert others > 0 and rest.startswith(f" {others} more crossings, not excited")
         assert len(printed) == len(stored) == len(expected), prefix
         # printed with one decimal; the damped model moves the roots by < 0.01 rpm
         np.testing.assert_allclose(printed, stored, rtol=0, atol=0.05 + 1e-9)
@@ -106,9 +116,14 @@ def test_printed_criteria_rows_are_summary_json(loud):
     header = [i for i, ln in enumerate(lines) if ln.split()[:1] == ["criterion"]]
     assert len(header) == 1
     for c in summary["criteria"]:
-        row = [ln for ln in lines if ln.startswith(c["description"][:68])]
-        assert len(row) == 1, c["key"]
-        cells = row[0][68:].split()
+        first = textwrap.wrap(c["description"], 68)[0]
+        (i,) = [i for i, ln in enumerate(lines) if ln.startswith(first)]
+        cells = lines[i][68:].split()
+        # the description in full: its first line here, the rest on indented lines
+        following = [ln[2:] for ln in lines[i + 1:i + 4] if ln.startswith("  ")]
+        assert c["description"] in " ".join([first, *following]), c["key"]
+        if c["value"] is None and c["note"]:  # why there is no value: in the table too
+            assert f"({c['note']})" in " ".join(following)
         assert cells[-1] == c["verdict"]
         if c["value"] is None:
             assert cells[0] == "-"
