@@ -108,5 +108,37 @@ def test_candidates_are_bounded_and_checked():
 
 
 def test_ranking_plot_delegates(ranking):
+    """A bar per score; a score that is round-off of zero (a placement missing a mode
+    by symmetry) is a "0" at the foot of the axis instead, and the axis spans one decade
+    below the smallest other score."""
+    from wheeliso.plot.limits import PLACEMENT_DECADES, PLACEMENT_ZERO_RTOL
+
     ax = ranking.plot()
-    assert len(ax.patches) == len(ranking.rows)
+    scores = np.array([r.score for r in ranking.rows])
+    zero = scores <= PLACEMENT_ZERO_RTOL * scores.max()
+    assert len(ax.patches) == int(np.sum(~zero))
+    assert sorted(p.get_height() for p in ax.patches) == sorted(scores[~zero])
+    assert [t.get_text() for t in ax.texts] == ["0"] * int(np.sum(zero))
+    assert ax.get_ylim()[0] == pytest.approx(scores[~zero].min()
+                                             * 10.0 ** -PLACEMENT_DECADES)
+
+
+def test_ranking_plot_shows_a_zero_by_symmetry_as_zero(ranking):
+    """The one-beam placements miss a whirl pair by symmetry (their score ~1e-25, the
+    figure the reviewer saw): drawn as "0", not as a bar 25 decades down."""
+    from dataclasses import replace
+
+    from wheeliso.plot.limits import PLACEMENT_ZERO_RTOL
+
+    rows = list(ranking.rows)
+    good = rows[0]
+    # a row whose modal measure is round-off of zero: weakest Hankel value 1e-25
+    nil = replace(good, name="one beam", hankel=np.full_like(good.hankel, 1e-25),
+                  missed=good.modes[:1])
+    assert nil.score <= PLACEMENT_ZERO_RTOL * good.score
+    ax = replace(ranking, rows=(good, nil)).plot()
+    assert len(ax.patches) == 1 and ax.patches[0].get_height() == good.score
+    (mark,) = ax.texts
+    assert mark.get_text() == "0" and mark.xy[0] == 1.0
+    assert ax.get_ylim()[0] == pytest.approx(good.score / 10.0)
+    assert "0: zero by symmetry" in ax.get_title()

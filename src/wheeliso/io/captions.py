@@ -115,7 +115,8 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "modes that matter (below 1.2 x the top excitation frequency and loaded by the "
         "disturbances); red: a placement that misses one of them (PBH at rest, at the "
         "evaluation speed and at the top speed, or a zero by symmetry). Logarithmic "
-        "axis."),
+        "axis from a decade below the smallest score; a score that is round-off of zero "
+        "(at most 1e-9 of the best: a mode missed by symmetry) is marked 0 at its foot."),
     "control_laws_force": (
         "Steady force Fx at O against spin speed for every compared control law, beside "
         "the platform with its piezo layers in open loop and the passive platform without "

@@ -80,18 +80,39 @@ def plot_clipped(sim: ClippedSimulation, *, output: str = "Fx_out", fig: Any = N
     return fig
 
 
+#: A score at most this times the best is round-off of a zero (a placement that misses
+#: a mode by symmetry): drawn as "0" at the foot of the axis, not as a bar.
+PLACEMENT_ZERO_RTOL = 1e-9
+#: Decades the log axis of the scores shows below the smallest score that is not zero.
+PLACEMENT_DECADES = 1.0
+
+
 def plot_placements(ranking: PlacementRanking, *, ax: Any = None) -> Any:
-    """Score of every candidate placement (bars, best first), missed modes hatched."""
+    """Score of every candidate placement (bars, best first; red: misses a mode that
+    matters). A score that is round-off of zero (at most :data:`PLACEMENT_ZERO_RTOL` of
+    the best) has no bar: a red "0" marks it at the foot of the log axis, which spans
+    :data:`PLACEMENT_DECADES` below the smallest other score instead of 25 decades."""
     if ax is None:
         ax = fixed_figure((7.2, 4.4), bottom=1.6).add_subplot(1, 1, 1)
     rows = ranking.rows
     x = np.arange(len(rows))
-    scores = [r.score for r in rows]
+    scores = np.array([r.score for r in rows], dtype=float)
+    best = float(np.max(scores)) if scores.size else 0.0
+    zero = scores <= PLACEMENT_ZERO_RTOL * best
     colors = ["C3" if r.missed else "C0" for r in rows]
-    ax.bar(x, scores, color=colors)
+    ax.bar(x[~zero], scores[~zero], color=[c for c, z in zip(colors, zero, strict=True)
+                                           if not z])
     ax.set_xticks(x, [r.name for r in rows], rotation=60, ha="right", fontsize=7)
     ax.set_yscale("log")
+    if np.any(~zero) and best > 0.0:
+        floor = float(np.min(scores[~zero])) * 10.0 ** -PLACEMENT_DECADES
+        ax.set_ylim(floor, 2.0 * best)
+        for i in x[zero]:
+            ax.annotate("0", (float(i), floor), xytext=(0, 3), textcoords="offset points",
+                        ha="center", va="bottom", color=colors[i], fontsize=9,
+                        fontweight="bold")
     ax.set_ylabel("score: weakest modal Hankel SV [-]")
-    ax.set_title("layer placements (red: misses a mode that matters)")
+    title = "layer placements (red: misses a mode that matters"
+    ax.set_title(title + ("; 0: zero by symmetry)" if np.any(zero) else ")"))
     ax.grid(True, axis="y", alpha=0.3)
     return ax
