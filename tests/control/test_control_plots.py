@@ -120,6 +120,10 @@ def test_gain_study_two_panels(result):
     assert len(right.get_lines()) == 3
     assert _labelled(left) and _labelled(right)
     assert left.get_xlabel() == "signal gain Gc [-]"
+    # with the actuators' limit: one more line on the voltages, flat at the limit
+    _, right = plot_gain_study(result, voltage_limit=30.0).get_axes()
+    (limit,) = [ln for ln in right.get_lines() if ln.get_label() == "voltage limit 30 V"]
+    assert np.allclose(limit.get_ydata(), 30.0) and len(right.get_lines()) == 4
 
 
 def test_given_figure_is_used_and_bad_options_raise(result):

@@ -147,7 +147,15 @@ def test_plots_delegate(plant):
     red, loops = plant
     law = VelocityFeedback(200.0)
     d = voltage_demand(red, loops, law, WHEEL, IMB, np.linspace(rpm(600), rpm(800), 5), 125.0)
-    assert d.plot() is not None
+    ax = d.plot()
+    (line, _) = ax.get_lines()
+    np.testing.assert_allclose(line.get_ydata(), d.voltages.max(axis=1))
+    # the title says the verdict in words and numbers, from the demand's own peak
+    verdict = ("within the limit" if d.peak <= 125.0 else "over the limit")
+    assert verdict in ax.get_title() and f"peak {d.peak:.3g} V" in ax.get_title()
+    assert f"(limit / peak {125.0 / d.peak:.3g})" in ax.get_title()
+    low = voltage_demand(red, loops, law, WHEEL, IMB, [rpm(683.0)], 0.5 * d.peak)
+    assert "> limit" in low.plot().get_title()
     sim = clipped_run_up(red, loops, law, WHEEL, IMB, RAMP, 0.3 * d.peak)
     fig = sim.plot()
     assert len(fig.axes) >= 2

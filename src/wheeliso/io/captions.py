@@ -95,7 +95,8 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "Against the feedback gain Gc, at the evaluation speed, for the static imbalance: "
         "the steady amplitude of the force Fx at O (left) and of each actuator voltage, one "
         "line per group of loops with equal voltages (right); closed-loop complex steady "
-        "states. The chosen gain is marked."),
+        "states. The chosen gain is marked, and the actuators' voltage limit dashed "
+        "(voltage_limit_V, or the material's derated default)."),
     "actuator_voltage": (
         "Steady actuator voltage against spin speed: for every speed of the working range "
         "(and the evaluation speed), the closed loop's complex amplitude of each loop's "

@@ -278,7 +278,9 @@ def _control_figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter) 
     for axis in ("x", "z"):
         written += _save(plot_impulse(res, axis=axis), folder / f"control_impulse_{axis}",
                          out)
-    written += _save(plot_gain_study(res), folder / "control_gain_study", out)
+    limits = analysis.actuator_limits  # always there with [control]
+    written += _save(plot_gain_study(res, voltage_limit=None if limits is None else
+                                     limits.demand.limit), folder / "control_gain_study", out)
     return written
 
 

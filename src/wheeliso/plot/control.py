@@ -397,14 +397,17 @@ def _actuator_voltages(ax: Any, resp: ControlledResponse) -> None:
     ax.legend(fontsize=6, loc="upper right")
 
 
-def plot_gain_study(result: ActiveControlResult, *, fig: Any = None) -> Any:
+def plot_gain_study(result: ActiveControlResult, *, fig: Any = None,
+                    voltage_limit: float | None = None) -> Any:
     """Fig. 16: steady Fx_out amplitude (left) and actuator voltage amplitudes (right,
     one line per group of loops with equal voltages) versus the gain Gc, static
-    imbalance at the evaluation speed. The chosen gain is marked. Returns the figure."""
-    return plot_gain_curves(result.gain_study, fig=fig)
+    imbalance at the evaluation speed. The chosen gain is marked, and ``voltage_limit``
+    [V] (the actuators' limit, where one is stated) dashed. Returns the figure."""
+    return plot_gain_curves(result.gain_study, fig=fig, voltage_limit=voltage_limit)
 
 
-def plot_gain_curves(study: GainStudy, *, fig: Any = None) -> Any:
+def plot_gain_curves(study: GainStudy, *, fig: Any = None,
+                     voltage_limit: float | None = None) -> Any:
     """A :class:`~wheeliso.control.results.GainStudy`: Fx_out (left) and the actuator
     voltages (right) versus the gain, ``study.chosen_gain`` marked. Returns the figure."""
     gs = study
@@ -420,6 +423,9 @@ def plot_gain_curves(study: GainStudy, *, fig: Any = None) -> Any:
                   linestyle=styles[k % len(styles)], linewidth=1.4,
                   label=_loops_label([gs.loop_names[m] for m in members]))
     ax_v.set_ylabel("actuator voltage amplitude [V]")
+    if voltage_limit is not None:
+        ax_v.axhline(voltage_limit, color="tab:red", linestyle="--", linewidth=1.0,
+                     label=f"voltage limit {voltage_limit:.4g} V")
     ax_v.set_ylim(bottom=0.0)
     for ax in (ax_f, ax_v):
         if gs.chosen_gain is not None:

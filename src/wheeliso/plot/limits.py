@@ -29,14 +29,25 @@ def plot_voltage_demand(demand: VoltageDemand, *, ax: Any = None) -> Any:
     if ax is None:
         ax = fixed_figure((6.4, 4.0)).add_subplot(1, 1, 1)
     rpm = to_rpm(demand.speeds)
-    ax.plot(rpm, demand.voltages.max(axis=1), color="C0", label="largest loop")
+    ax.plot(rpm, demand.voltages.max(axis=1), color="C0",
+            label=f"largest of the {len(demand.loop_names)} loops")
     ax.axhline(demand.limit, color="C3", ls="--", label=f"limit {demand.limit:.4g} V")
     ax.set_xlabel("spin speed [rpm]")
     ax.set_ylabel("steady actuator voltage |Va| [V]")
-    ax.set_title(f"{demand.law}: margin {demand.margin:.3g}")
+    ax.set_title(f"{demand.law}:\n{_verdict(demand)}", fontsize="medium")
     ax.legend(loc="best")
     ax.grid(True, alpha=0.3)
     return ax
+
+
+def _verdict(demand: VoltageDemand) -> str:
+    """``peak 52.4 V at 690 rpm > limit 30 V (limit / peak 0.572)``, or within it."""
+    if demand.peak <= 0.0:
+        return f"no voltage needed (limit {demand.limit:.4g} V)"
+    sign, word = (">", "over") if not demand.within_limit else ("<=", "within")
+    return (f"peak {demand.peak:.3g} V at {abs(float(to_rpm(demand.peak_speed))):.0f} rpm "
+            f"{sign} limit {demand.limit:.4g} V: {word} the limit "
+            f"(limit / peak {demand.margin:.3g})")
 
 
 def plot_clipped(sim: ClippedSimulation, *, output: str = "Fx_out", fig: Any = None) -> Any:
