@@ -126,6 +126,12 @@ def test_gain_study_two_panels(result):
     assert np.allclose(limit.get_ydata(), 30.0) and len(right.get_lines()) == 4
 
 
+def test_a_note_is_the_second_title_line(result):
+    for fig in (plot_time_responses(result, case="static", note="linear: limit not applied"),
+                plot_impulse(result, axis="z", note="linear: limit not applied")):
+        assert fig._suptitle.get_text().split("\n")[1] == "linear: limit not applied"
+
+
 def test_given_figure_is_used_and_bad_options_raise(result):
     from matplotlib.figure import Figure
 

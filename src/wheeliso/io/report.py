@@ -273,12 +273,18 @@ def _control_figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter) 
     res = analysis.control
     assert res is not None
     written: list[str] = []
-    for case in ("static", "dynamic", "axial_harmonic"):
-        written += _save(plot_time_responses(res, case=case), folder / f"control_{case}", out)
-    for axis in ("x", "z"):
-        written += _save(plot_impulse(res, axis=axis), folder / f"control_impulse_{axis}",
-                         out)
     limits = analysis.actuator_limits  # always there with [control]
+    note = None  # linear responses: say so where the steady demand is over the limit
+    if limits is not None and not limits.demand.within_limit:
+        note = (f"linear: the actuators' {limits.demand.limit:.4g} V limit is not applied "
+                f"(steady demand up to {limits.demand.peak:.3g} V"
+                + ("; clipped: clipped_run_up.png)" if limits.clipped is not None else ")"))
+    for case in ("static", "dynamic", "axial_harmonic"):
+        written += _save(plot_time_responses(res, case=case, note=note),
+                         folder / f"control_{case}", out)
+    for axis in ("x", "z"):
+        written += _save(plot_impulse(res, axis=axis, note=note),
+                         folder / f"control_impulse_{axis}", out)
     written += _save(plot_gain_study(res, voltage_limit=None if limits is None else
                                      limits.demand.limit), folder / "control_gain_study", out)
     return written

@@ -205,18 +205,21 @@ def plot_time_responses(
     case: str = "static",
     signals: tuple[str, ...] | None = None,
     fig: Any = None,
+    note: str | None = None,
 ) -> Any:
     """Time responses without and with control (Figs. 11-13), one panel per signal.
 
     ``case``: ``"static"`` (Fig. 11), ``"dynamic"`` (Fig. 12) or ``"axial_harmonic"``
     (Fig. 13); ``signals`` overrides the panels (default: x, alpha, Fx_out, Mx_out for
-    the imbalances; z, Fz_out for the axial force). Returns the figure.
+    the imbalances; z, Fz_out for the axial force); ``note`` is a second title line
+    (e.g. that the actuators' limit is not applied). Returns the figure.
     """
     if case not in _CASE_SIGNALS:
         raise ValueError(f"case must be one of {', '.join(_CASE_SIGNALS)}, got {case!r}")
     resp = result.responses[case]
+    title = f"{resp.description}; {_gain_text(result)}"
     return _time_panels(resp, _CASE_SIGNALS[case] if signals is None else signals,
-                        f"{resp.description}; {_gain_text(result)}", fig)
+                        title if note is None else f"{title}\n{note}", fig)
 
 
 def plot_response(
@@ -263,6 +266,7 @@ def plot_impulse(
     axis: str = "x",
     frequency_max_hz: float = IMPULSE_SPECTRUM_MAX_HZ,
     fig: Any = None,
+    note: str | None = None,
 ) -> Any:
     """Impulse response at node 1 (Figs. 14-15): forces at O over time (top row), their
     amplitude spectra on a log scale up to ``frequency_max_hz`` (middle row), and the
@@ -277,8 +281,9 @@ def plot_impulse(
     if key not in result.responses:
         raise ValueError(f"axis must be 'x' or 'z', got {axis!r}")
     resp: ControlledResponse = result.responses[key]
-    return _impulse_panels(resp, frequency_max_hz, f"{resp.description}; "
-                           f"{_gain_text(result)}", fig)
+    title = f"{resp.description}; {_gain_text(result)}"
+    return _impulse_panels(resp, frequency_max_hz,
+                           title if note is None else f"{title}\n{note}", fig)
 
 
 def _impulse_panels(resp: ControlledResponse, frequency_max_hz: float, title: str,
