@@ -60,3 +60,19 @@ def test_waterfall_keeps_every_peak_and_the_colour_scale(n):
     assert colour[second].max() == pytest.approx(1e-2)
     norm = scatter.norm  # the colour scale of all the points, not only of those drawn
     assert (norm.vmin, norm.vmax) == pytest.approx((max(1e-4, 2.0 * 1e-6), 2.0))
+
+
+def test_with_a_campbell_diagram_the_frequency_axis_is_log_from_half_the_lowest_mode():
+    """Branches at 3 Hz falling to 1.5 Hz and at 10 Hz: the axis runs from
+    WATERFALL_FLOOR x 1.5 Hz (the lowest natural frequency anywhere) to 1.2 x the top
+    harmonic frequency (order 2 at 6000 rpm: 200 Hz), logarithmic."""
+    from wheeliso.plot.waterfall import WATERFALL_FLOOR
+
+    resp, _ = _response(40)
+    speeds = resp.speeds
+    branches = np.column_stack([np.linspace(3.0, 1.5, speeds.size), np.full(speeds.size, 10.0)])
+    diagram = SimpleNamespace(speeds=speeds, frequencies_hz=branches)
+    ax = plot_waterfall(resp, Figure().add_subplot(), campbell=diagram)
+    assert ax.get_yscale() == "log"
+    assert ax.get_ylim() == pytest.approx((WATERFALL_FLOOR * 1.5, 1.2 * 200.0))
+    assert ax.get_xlabel() == "spin speed [rpm]"

@@ -52,7 +52,8 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "frequency h Omega, against spin speed, in log colour (where the speeds are "
         "denser than the markers, each marker is the largest amplitude of the speeds it "
         "covers; waterfall.csv holds every speed); the natural-frequency branches of the "
-        "Campbell diagram overlaid."),
+        "Campbell diagram overlaid, on a logarithmic frequency axis (from half the lowest "
+        "natural frequency) so the low crossings get room."),
     "spectra": (
         "Spectra at O: the one-sided PSD of each force and moment and its cumulative RMS "
         "against frequency, on the isolator and hard-mounted (rigid base at O). A harmonic "

@@ -42,6 +42,12 @@ def peak_per_bin(speeds: Any, amplitudes: Any, n_bins: int) -> Any:
                      for lo, hi in zip(starts, stops, strict=True)], axis=1)
 
 
+#: With a Campbell diagram overlaid, the frequency axis is logarithmic from this fraction
+#: of the lowest natural frequency: the crossings, below 20 Hz on a stiff wheel's
+#: hundreds of Hz, get as much room as the high harmonics.
+WATERFALL_FLOOR = 0.5
+
+
 def _words(outputs: Sequence[str]) -> str:
     """``force Fx, Fy, Fz at O`` for outputs at O of one quantity; else their names."""
     if not outputs or any(n not in OUTPUT_NAMES for n in outputs):
@@ -63,7 +69,9 @@ def plot_waterfall(
     The colour of a point is the largest peak amplitude of ``outputs`` (e.g. the three
     force components at O) of that harmonic at that speed; points of zero amplitude are
     left out. ``campbell`` overlays its natural-frequency branches (grey lines), so the
-    crossings where a harmonic meets a mode show as bright spots on a line.
+    crossings where a harmonic meets a mode show as bright spots on a line; the
+    frequency axis is then logarithmic from :data:`WATERFALL_FLOOR` of the lowest
+    natural frequency.
 
     Where the speeds are denser than the markers (:data:`MARKER_PT` wide, a marker every
     :data:`MARKER_STEP_PT` along the speed axis of ``ax``), each harmonic keeps, in each
@@ -94,7 +102,12 @@ def plot_waterfall(
         for b in range(campbell.frequencies_hz.shape[1]):
             ax.plot(c_rpm, campbell.frequencies_hz[:, b], color="0.6", lw=0.8,
                     label="natural frequencies" if b == 0 else None)
-        ax.set_ylim(0.0, 1.05 * float(freq.max()) if freq.size else None)
+        lowest = campbell.frequencies_hz[campbell.frequencies_hz > 0]
+        if lowest.size and freq.size:  # log: the low crossings get room, bands part
+            ax.set_yscale("log")
+            ax.set_ylim(WATERFALL_FLOOR * float(lowest.min()), 1.2 * float(freq.max()))
+        else:
+            ax.set_ylim(0.0, 1.05 * float(freq.max()) if freq.size else None)
     if np.any(keep):
         # thousands of markers: rasterized in vector formats (SVG, PDF), which would
         # otherwise hold one path each (most of the report's drawing time); no edge
