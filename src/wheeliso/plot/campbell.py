@@ -83,6 +83,11 @@ def plot_campbell(
     return ax
 
 
+#: A label whose point is above this fraction of the view's height is kept off the top
+#: edge (a branch leaving through the top: right of its exit; an order line's end at the
+#: top-right corner: just outside the frame).
+_TOP_BAND = 0.93
+
 #: Short names of the branches by mode type, numbered by type ("1F", "2B"; "axial").
 _SHORT = {"forward": "F", "backward": "B", "radial": "R", "axial": "axial",
           "torsional": "rotation", "local": "local"}
@@ -120,9 +125,13 @@ def _branch_labels(ax: Any, x: np.ndarray, f: np.ndarray, labels: Sequence[str],
             u, v = (x[j] - x[0]) / span, f[j, b] / f_max
             if not any(abs(u - a) < 0.06 and abs(v - c) < 0.035 for a, c in kept):
                 kept.append((u, v))
-                ax.annotate(short, (float(x[j]), float(f[j, b])), ha="right", va="bottom",
+                # leaving through the top: right of the exit, below the frame's edge
+                # (the rising branch is left of it); else above the branch, left of it
+                top = v > _TOP_BAND and frac == 1.0 and f[j, b] >= 0.99 * f_max
+                ax.annotate(short, (float(x[j]), float(f[j, b])),
+                            ha="left" if top else "right", va="top" if top else "bottom",
                             fontsize=7, color=MODE_STYLE.get(labels[b], ("black",))[0],
-                            textcoords="offset points", xytext=(-3, 2))
+                            textcoords="offset points", xytext=(3, -2) if top else (-3, 2))
                 break
 
 
@@ -194,8 +203,10 @@ def _order_lines(ax: Any, x: np.ndarray, orders: Sequence[float], x_max: float,
             ax.plot(x, k * np.abs(x) / 60.0, color="0.6", linewidth=0.6, label=grey_label)
             grey_label = None
         x_top = 60.0 * f_max / k  # where the line meets the top of the view
-        if x_top <= x_max:
+        if x_top <= x_max and (x_top - x0) / span < _TOP_BAND:
             labels.append(("top", (x_top - x0) / span, (x_top, f_max), k))
+        elif x_top <= x_max:  # through the top-right corner: labelled as at the right edge
+            labels.append(("right", 1.0, (x_top, f_max), k))
         else:
             labels.append(("right", k * x_max / 60.0 / f_max, (x_max, k * x_max / 60.0), k))
     box = ax.get_position()
@@ -218,5 +229,8 @@ def _order_lines(ax: Any, x: np.ndarray, orders: Sequence[float], x_max: float,
         if pos < 0.0 or bottom_pt < top + _LABEL_GAP_PT:
             continue
         top = bottom_pt + _LABEL_PT
-        ax.annotate(f"{k:g}", xy, ha="right", va="bottom", fontsize=_LABEL_PT,
-                    color="0.3", textcoords="offset points", xytext=(-2, 1))
+        high = pos > _TOP_BAND  # the top corner: just outside the frame, right of it
+        ax.annotate(f"{k:g}", xy, ha="left" if high else "right",
+                    va="top" if high else "bottom", fontsize=_LABEL_PT, color="0.3",
+                    textcoords="offset points", xytext=(2, 0) if high else (-2, 1),
+                    annotation_clip=False)
