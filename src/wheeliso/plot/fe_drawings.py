@@ -399,7 +399,7 @@ def plot_mode_shapes(
         red = [DEFORMED_COLOUR] * frame.elements.shape[0]
         _draw_frame(ax, frame, nodes, ring, colours=red, linewidth=1.6, legend=False)
         _clamps(ax, frame, legend=False, size=12.0)
-        _set_box(ax, np.vstack([rest * MM, rest_ring * MM, nodes * MM, ring * MM]), zoom=1.2)
+        _set_box(ax, np.vstack([rest * MM, rest_ring * MM, nodes * MM, ring * MM]), zoom=1.0)
         text = f"mode {i + 1}: {modes.frequencies_hz[i]:.2f} Hz"
         if types is not None:
             text += f"\n{mode_type_name(types[i])}"
