@@ -13,8 +13,9 @@ the steadiest estimate). ``--only STEM ...`` runs only those examples. ``--per-f
 also prints, for each example, the CPU of each figure's build, PNG and SVG
 (``benchmarks/figure_times.py``, one more run in a fresh process). ``--floor`` also
 prints the floor under the ratio: the CPU of importing matplotlib and of drawing each
-figure's axes with nothing on them (``benchmarks/drawing_floor.py``, one more run), and
-the smallest ratio it allows, (no figures + floor) / no figures.
+figure's axes with nothing on them (``benchmarks/drawing_floor.py``, the smallest of
+``--repeat`` more runs), and the smallest ratio it allows, (no figures + floor) / no
+figures.
 Target: ratio <= 2 (drawing every figure costs no more CPU than computing the results).
 One BLAS thread. Not part of the test suite.
 """
@@ -59,9 +60,12 @@ def _per_figure(cfg: Path) -> None:
         print(f"    {line}")
 
 
-def _floor(cfg: Path, bare: float) -> float:
-    """Print the floor of drawing ``cfg``'s figures; return the smallest ratio it allows."""
-    lines = _script("drawing_floor.py", cfg)
+def _floor(cfg: Path, bare: float, repeat: int) -> float:
+    """Print the floor of drawing ``cfg``'s figures (the run of ``repeat`` with the
+    smallest floor, as ``bare`` is the smallest of its runs); return the smallest ratio
+    it allows."""
+    runs = [_script("drawing_floor.py", cfg) for _ in range(max(1, repeat))]
+    lines = min(runs, key=lambda r: float(r[-1].split("floor ")[1].split(" s")[0]))
     floor = float(lines[-1].split("floor ")[1].split(" s")[0])
     for line in lines:
         print(f"    {line}")
@@ -102,7 +106,7 @@ def main() -> int:
         if args.per_figure:
             _per_figure(cfg)
         if args.floor:
-            _floor(cfg, bare)
+            _floor(cfg, bare, args.repeat)
     print(f"largest ratio {worst:.2f} (target <= {TARGET_RATIO:g})")
     return 0
 

@@ -228,7 +228,8 @@ def _impulse_responses(red: SecondOrderSystem, red_loops: FeedbackLoops, law: Co
         out[key] = ControlledResponse(
             name=key,
             description=(f"F{axis} = {s.impulse_amplitude:g} N for "
-                         f"{s.impulse_width * 1e3:g} ms at node 1, {to_rpm(Wi):.0f} rpm"),
+                         f"{s.impulse_width * 1e3:g} ms at the wheel centre of mass, "
+                         f"{to_rpm(Wi):.0f} rpm"),
             t=ti, speed=Wi, input=u, open_loop=ol, closed_loop=cl,
             frequencies_hz=freq, spectra_open=sp_o, spectra_closed=sp_c,
         )

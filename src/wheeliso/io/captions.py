@@ -32,8 +32,10 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "The same for the dynamic imbalance Ud alone: moment input at the wheel, force and "
         "moment at O."),
     "platform_3d": (
-        "The finite element mesh of the platform: beam elements of the folds, the rigid "
-        "plate links to the wheel centre of mass, the clamped base nodes and the point O."),
+        "The finite element mesh of the platform: the beam elements of the folds "
+        "(horizontal and vertical beams), the rigid links from the wheel centre of mass to "
+        "the plate nodes, the wheel's outline, the clamped base nodes, the plate centre A "
+        "and the point O of the mounting plane below it."),
     "mode_shapes": (
         "The lowest undamped mode shapes of the FE model at rest, drawn from the nodal "
         "displacements of each mode over the undeformed mesh (grey), exaggerated: each "

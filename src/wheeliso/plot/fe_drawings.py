@@ -274,7 +274,7 @@ def plot_platform(
     _draw_frame(ax, frame, nodes, ring, colours=None, linewidth=2.0, legend=legend)
     drawn = [nodes * MM, ring * MM]
     ax.scatter(*(nodes[frame.master] * MM), marker="o", s=60, color=WHEEL_COLOUR,
-               depthshade=False, label="wheel CoM (node 1)" if legend else None)
+               depthshade=False, label="wheel centre of mass" if legend else None)
     _clamps(ax, frame, legend=legend)
     points = {"A": np.zeros(3)}
     if frame.h_AO is not None:
