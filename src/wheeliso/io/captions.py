@@ -87,7 +87,9 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "and with control, for the axial harmonic load of the paper's study."),
     "control_impulse_x": (
         "Response to a lateral impulse at the wheel, without and with control: each force "
-        "at O over time and its amplitude spectrum (log), the wheel centre of mass's "
+        "at O over time and its single-sided amplitude spectrum 2|FFT|/N of the record [N] "
+        "(log; it scales with the record's length, so compare the two loops, not runs of "
+        "different lengths), the wheel centre of mass's "
         "displacements and the actuator voltages with control (more than four distinct "
         "loops: the largest loop's trace inside the band of the largest |Va| of all). A "
         "channel zero by symmetry gets no panel; the title names it."),
