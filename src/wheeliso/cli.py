@@ -130,13 +130,35 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("name", nargs="?", help="show this preset in full, its source block "
                    "included")
     r.set_defaults(verbose=False, quiet=False)  # it prints, writes nothing
+    p.wheeliso_commands = sub.choices  # type: ignore[attr-defined]  # for _unrecognized
     return p
+
+
+def _unrecognized(parser: argparse.ArgumentParser, command: str,
+                  unknown: list[str]) -> None:
+    """Exit 2 naming the arguments ``command`` does not take, with the nearest option it
+    does take for each misspelt one (``--output``: did you mean ``--out``?)."""
+    import difflib
+
+    sub = parser.wheeliso_commands[command]  # type: ignore[attr-defined]
+    options = [o for action in sub._actions for o in action.option_strings
+               if o.startswith("--")]
+    hints = []
+    for arg in unknown:
+        close = difflib.get_close_matches(arg.split("=", 1)[0], options, n=1, cutoff=0.75)
+        if arg.startswith("--") and close:
+            hints.append(f"{arg}: did you mean {close[0]}?")
+    sub.error(f"unrecognized argument{'s' if len(unknown) > 1 else ''}: "
+              f"{' '.join(unknown)}" + (f" ({'; '.join(hints)})" if hints else ""))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wheeliso`` command; returns the exit status."""
     args_list = list(sys.argv[1:] if argv is None else argv)
-    args = _parser().parse_args(args_list)
+    parser = _parser()
+    args, unknown = parser.parse_known_args(args_list)
+    if unknown:
+        _unrecognized(parser, args.command, unknown)
     with _logging(args), _signals(), warnings.catch_warnings():
         warnings.showwarning = _show_warning
         try:
