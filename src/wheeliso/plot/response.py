@@ -178,7 +178,7 @@ def plot_transmission_difference(
     interpolated linearly onto the reference's speeds where their grids differ.
     """
     ax = new_axes(ax)
-    colours = ("tab:red", "tab:blue", "tab:green", "black")
+    colours = ("tab:purple", "tab:green", "tab:blue", "black")  # red: the FE model above it
     ax.axhline(0.0, color="black", linewidth=0.8)
     for i, (label, pair) in enumerate(responses.items()):
         ref, other = pair
