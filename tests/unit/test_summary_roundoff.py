@@ -97,5 +97,18 @@ def test_the_default_designs_table_2_rows_show_round_off_as_zero(summary):
                          ("Table 2 rocking on a rigid mount (two-body wheel)", 120.0)):
         r = next(r for r in summary["reference"]["rows"] if r["quantity"] == quantity)
         assert abs(r["difference"]) < 1e-9 * hz  # round-off (exact 0 on some machines)
-        assert _paper_row(md, quantity)[3] == ("+0 Hz" if r["difference"] == 0.0
+        assert _paper_row(md, quantity)[3] == ("0 Hz" if r["difference"] == 0.0
                                                else "0\\* Hz")
+    # an exact zero is "0", not "+0" (the axial row is exact here)
+    axial = "Table 2 axial translation on a rigid mount (two-body wheel)"
+    r = next(r for r in summary["reference"]["rows"] if r["quantity"] == axial)
+    if r["difference"] == 0.0:
+        assert _paper_row(md, axial)[3] == "0 Hz"
+
+
+def test_an_exact_zero_difference_is_zero_without_sign_or_star():
+    from wheeliso.io.summary import _difference
+
+    assert _difference({"difference": 0.0, "paper": 200.0, "wheeliso": 200.0}) == "0"
+    assert _difference({"difference": 1.4e-14, "paper": 80.0, "wheeliso": 80.0}) == "0\\*"
+    assert _difference({"difference": 0.25, "paper": 80.0, "wheeliso": 80.25}) == "+0.25"

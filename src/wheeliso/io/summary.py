@@ -503,10 +503,12 @@ DIFFERENCE_ROUNDOFF_NOTE = (
 
 
 def _difference(row: dict[str, Any]) -> str:
-    """A paper row's ``wheeliso - paper`` to 3 digits, or ``0\\*`` (Markdown for ``0*``)
-    when it is round-off: within :data:`ROUNDOFF_RTOL` of the larger value (e.g. 1.4e-14
-    Hz beside 80 Hz)."""
+    """A paper row's ``wheeliso - paper`` to 3 digits, ``0`` when they are equal, or
+    ``0\\*`` (Markdown for ``0*``) when it is round-off: within :data:`ROUNDOFF_RTOL`
+    of the larger value (e.g. 1.4e-14 Hz beside 80 Hz)."""
     d, values = row["difference"], (row["paper"], row["wheeliso"])
+    if d == 0:
+        return "0"  # equal to the last digit, not "+0"
     if d and None not in values and _is_roundoff(d, max(abs(v) for v in values)):
         return "0\\*"
     return _fmt(d, "+.3g")
