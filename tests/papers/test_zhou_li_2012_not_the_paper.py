@@ -100,3 +100,12 @@ def test_the_note_names_four_inputs_and_counts_the_rest() -> None:
     note = differences_note(diffs)
     assert "wheel.q3 = 3 (paper 0.5); and 2 more, SI units)" in note
     assert "wheel.q4" not in note
+
+
+def test_the_note_prints_inputs_that_are_not_numbers() -> None:
+    from wheeliso.papers.zhou_li_2012.comparison import differences_note
+
+    note = differences_note([("platform.platform.width_orientation", "radial", None),
+                             ("platform.platform", "MeshPlatform", "FoldedBeamPlatform")])
+    assert "width_orientation = radial (paper none)" in note
+    assert "platform.platform = MeshPlatform (paper FoldedBeamPlatform)" in note

@@ -73,9 +73,13 @@ def design_differences(design: Design) -> list[tuple[str, object, object]]:
 
 
 def _value_text(x: object) -> str:
-    if isinstance(x, str):
-        return x
-    a = np.asarray(x, dtype=float)
+    """A differing input as the note prints it: numbers to 6 digits, else as text."""
+    if x is None or isinstance(x, str):
+        return "none" if x is None else x
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        return str(x)
     return f"{float(a):.6g}" if a.ndim == 0 else "[" + ", ".join(f"{v:.6g}" for v in
                                                               a.ravel()) + "]"
 
