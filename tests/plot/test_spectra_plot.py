@@ -53,7 +53,7 @@ def test_lines_are_the_spectra_and_zero_outputs_are_left_out(spectra):
     # an imbalance has no axial force on either mount: Fz_out is not drawn, but named
     assert labels == ["Fx, on the isolator", "Fy, on the isolator",
                       "Fx, hard-mounted", "Fy, hard-mounted"]
-    assert [t.get_text() for t in ax_psd.texts] == ["zero, not drawn: Fz on both mounts"]
+    assert ax_psd.get_legend().get_title().get_text() == "zero, not drawn: Fz on both mounts"
     for line, cum, (mount, name) in zip(ax_psd.lines, ax_cum.lines,
                                         [("isolator", "Fx_out"), ("isolator", "Fy_out"),
                                          ("hard_mounted", "Fx_out"),
@@ -86,5 +86,8 @@ def test_a_couple_transmits_no_force_hard_mounted_and_the_panel_says_so():
     ax_psd, _ = dynamic.plot(quantity="force")
     assert [ln.get_label() for ln in ax_psd.lines] == ["Fx, on the isolator",
                                                       "Fy, on the isolator"]
+    assert ax_psd.get_legend().get_title().get_text() == (
+        "zero, not drawn: Fz on both mounts; Fx, Fy hard-mounted")
+    ax_psd, _ = dynamic.plot(quantity="force", legend=False)  # no legend: in the panel
     assert [t.get_text() for t in ax_psd.texts] == [
         "zero, not drawn: Fz on both mounts; Fx, Fy hard-mounted"]

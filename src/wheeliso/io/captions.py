@@ -63,7 +63,7 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "spread over the frequencies its speeds visit, on a speed grid refined at the "
         "crossings); a broadband load PSD goes through |H|^2 of the model at its speed. An "
         "output zero on a mount (e.g. the force of a dynamic imbalance, a couple, "
-        "hard-mounted) is named in its panel, not drawn."),
+        "hard-mounted) is named in its panel's legend, not drawn."),
     "run_up": (
         "Run-up (or run-down) transient: the envelope at O, the largest |y| in each "
         "revolution of the wheel, against spin speed (solid), beside the steady amplitude at "

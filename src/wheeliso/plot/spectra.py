@@ -47,7 +47,8 @@ def plot_spectrum_comparison(
     Colours are the axes x, y, z (x drawn wide and pale, so a y on top of it shows);
     solid lines the wheel on its isolator, dashed the wheel hard-mounted. An output zero
     on a mount (e.g. ``Fz_out`` of an imbalance on both, the force of a dynamic
-    imbalance hard-mounted: a couple) is left out and named in the panel; both axes
+    imbalance hard-mounted: a couple) is left out and named in the legend's title (in
+    the panel without a legend); both axes
     are logarithmic. ``axes``: a pair, or ``None`` for a new
     figure. Returns the pair.
     """
@@ -92,11 +93,11 @@ def plot_spectrum_comparison(
     if title:
         ax_psd.set_title(f"{quantity} at O: {_title(entry)}", fontsize="medium")
         ax_cum.set_title(f"cumulative RMS of the {quantity}", fontsize="medium")
-    if legend and drawn:
-        ax_psd.legend(fontsize="x-small", loc="best")
-    if drawn and zero:  # named, not silently left out
-        ax_psd.text(0.02, 0.03, "zero, not drawn: " + _zero_text(zero), fontsize=7,
-                    color="0.3", transform=ax_psd.transAxes)
+    note = ("zero, not drawn: " + _zero_text(zero)) if drawn and zero else None
+    if legend and drawn:  # a channel left out is named in the legend's title
+        ax_psd.legend(fontsize="x-small", loc="best", title=note, title_fontsize="x-small")
+    elif note:
+        ax_psd.text(0.02, 0.03, note, fontsize=7, color="0.3", transform=ax_psd.transAxes)
     return axes
 
 
