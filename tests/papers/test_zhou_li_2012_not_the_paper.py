@@ -57,6 +57,8 @@ def test_input_differences_walks_fields_and_compares_numbers_to_rtol() -> None:
 def test_every_shipped_paper_example_but_the_optimised_one_is_the_papers_design() -> None:
     for path in sorted(EXAMPLES.glob("zhou_li_2012*.toml")):
         design, _ = load_design(path)
+        if design.reference is None:  # the BDF example cannot name the paper
+            continue
         found = {k for k, _, _ in design_differences(design)}
         if path.stem == "zhou_li_2012_optimised":  # its platform is the optimiser's
             assert found == {"platform.platform.lh1", "platform.platform.lh4",
@@ -109,3 +111,35 @@ def test_the_note_prints_inputs_that_are_not_numbers() -> None:
                              ("platform.platform", "MeshPlatform", "FoldedBeamPlatform")])
     assert "width_orientation = radial (paper none)" in note
     assert "platform.platform = MeshPlatform (paper FoldedBeamPlatform)" in note
+
+
+def test_control_inputs_of_section_4_are_compared_and_evaluation_settings_are_not() -> None:
+    """The intelligent example's [control] is the paper's section 4; a lower gain or
+    thicker actuators change the printed rows (critical speed with layers, Table 4), a
+    longer record or another evaluation speed do not."""
+    design, _ = load_design(EXAMPLES / "zhou_li_2012_intelligent.toml")
+    assert design.control is not None and design_differences(design) == []
+    ctl = replace(design.control, gain=50.0, actuator_thickness=1e-3)
+    found = {k: (a, b) for k, a, b in design_differences(replace(design, control=ctl))}
+    assert found == {"control.gain": (50.0, 200.0),
+                     "control.actuator_thickness": (1e-3, 2.5e-4)}
+    ctl = replace(design.control, imbalance_duration=5.0, n_modes=12)
+    assert design_differences(replace(design, control=ctl)) == []
+
+
+def test_a_platform_from_a_mesh_is_one_difference_its_type() -> None:
+    """A mesh platform cannot name the paper (the design file refuses it); were one
+    compared, its geometry would be one difference, not silently the paper's."""
+    design, _ = load_design(EXAMPLES / "zhou_li_2012_from_bdf.toml")
+    assert design.reference is None
+    assert design_differences(design) == [("platform.platform", "MeshPlatform",
+                                           "FoldedBeamPlatform")]
+
+
+def test_the_note_prints_arrays_and_flags_as_a_reader_would() -> None:
+    from wheeliso.papers.zhou_li_2012.comparison import differences_note
+
+    note = differences_note([("support.stiffness", (8e4, 8e4, 9e4), (1.0, 2.0, 3.0)),
+                             ("platform.include_beam_mass", False, True)])
+    assert "support.stiffness = [80000, 80000, 90000] (paper [1, 2, 3])" in note
+    assert "platform.include_beam_mass = false (paper true)" in note

@@ -8,7 +8,6 @@ reproduces from the stated inputs and shows each paper value beside its own.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -50,11 +49,20 @@ _NOT_INPUTS = frozenset({"name", "speed_range", "kind", "bearing", "elements_per
 _NAMED_DIFFERENCES = 4
 
 
+#: The ``[control]`` inputs of the paper's section 4 (the defaults of
+#: :class:`~wheeliso.control.settings.ActiveControlSettings`), compared when a design has
+#: ``[control]``; the others set the evaluation (speeds, durations, sweeps, numerics).
+_CONTROL_INPUTS = ("gain", "Rf", "material", "sensor_thickness", "actuator_thickness",
+                   "segments", "beams", "loops", "rayleigh", "harmonic_amplitude",
+                   "impulse_speed", "impulse_amplitude", "impulse_width")
 def design_differences(design: Design) -> list[tuple[str, object, object]]:
     """``(input, this design's, the paper's)`` for each input of ``design`` that differs
-    from the paper's design it builds on: the wheel, and the support at S (a design by
-    ``Ks``) or the platform (a design by geometry); a platform read from a mesh file is
-    not compared (its geometry is not the paper's parameters)."""
+    from the paper's design it builds on: the wheel, the support at S (a design by
+    ``Ks``) or the platform (a design by geometry), and the ``[control]`` inputs of
+    section 4 (:data:`_CONTROL_INPUTS`). (A platform read from a mesh cannot name the
+    paper: the design file refuses ``reference`` with ``[platform] bdf``.)"""
+    from wheeliso.control.settings import ActiveControlSettings
+
     out = input_differences(design.wheel, paper_wheel(), "wheel", ignore=_NOT_INPUTS)
     if design.platform is None:
         paper_support = zhou_li_2012().support
@@ -63,19 +71,20 @@ def design_differences(design: Design) -> list[tuple[str, object, object]]:
     else:
         paper_platform = zhou_li_2012_platform().platform
         assert paper_platform is not None
-        ours = design.platform
-        if type(ours.platform) is type(paper_platform.platform):
-            out += input_differences(ours, paper_platform, "platform", ignore=_NOT_INPUTS)
-        else:
-            out += input_differences(replace(ours, platform=paper_platform.platform),
-                                     paper_platform, "platform", ignore=_NOT_INPUTS)
+        out += input_differences(design.platform, paper_platform, "platform",
+                                 ignore=_NOT_INPUTS)
+    if design.control is not None:
+        paper_control = ActiveControlSettings()
+        for name in _CONTROL_INPUTS:
+            out += input_differences(getattr(design.control, name),
+                                     getattr(paper_control, name), f"control.{name}")
     return out
 
 
 def _value_text(x: object) -> str:
     """A differing input as the note prints it: numbers to 6 digits, else as text."""
-    if x is None or isinstance(x, str):
-        return "none" if x is None else x
+    if x is None or isinstance(x, str | bool):
+        return "none" if x is None else str(x).lower() if isinstance(x, bool) else x
     try:
         a = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
@@ -205,7 +214,7 @@ def _table2_table(t: Table2Study) -> StudyTable:
          "modes": inside,
          "frequencies_hz": tuple(c.frequency_hz for c in wm.critical_in_range),
          "note": f"{crit.verdict}: in the working range {_range_text(crit.threshold)}: "
-                 + (", ".join(f"{to_rpm(abs(c.speed)):.1f}" for c in wm.critical_in_range)
+                 + (", ".join(f"{v:.1f}" for v in _inside(t.critical_rpm, crit.threshold))
                     or "none")
                  + " rpm (every imbalance-excited critical speed: "
                  + (", ".join(f"{v:.1f}" for v in t.critical_rpm) or "none") + " rpm)"},
@@ -223,6 +232,15 @@ def _table2_table(t: Table2Study) -> StudyTable:
                  ("note", "note")),
         records=records,
     )
+
+
+def _inside(speeds_rpm: tuple[float, ...], threshold: float | tuple[float, float]
+            ) -> list[float]:
+    """The speeds [rpm] inside the criterion's range (its threshold, [rpm])."""
+    if isinstance(threshold, float | int):
+        return [v for v in speeds_rpm if abs(v) <= threshold]
+    lo, hi = threshold
+    return [v for v in speeds_rpm if lo <= abs(v) <= hi]
 
 
 def _range_text(x: float | tuple[float, float]) -> str:
