@@ -75,3 +75,21 @@ def test_order_labels_never_overlap_and_the_legend_lists_every_order(diagram):
     (entry,) = [lab for lab in _legend(ax) if lab.startswith("\u03c9 = k \u03a9")]
     assert entry == ("\u03c9 = k \u03a9, k = 2, 3, 3.88, 4.43,\n    5.4, 6.39, 7, 8,"
                      "\n    ... (9 orders)")
+
+
+def test_at_the_top_right_corner_the_lowest_orders_are_labelled_first(diagram):
+    """Orders 1.21, 1.25, 1.28 all leave a 0-1500 rpm x 0-30 Hz view through its top-right
+    corner with 1 (1500 rpm is 25 Hz on omega = Omega): only some fit; the lowest are
+    kept (the docstring's rule), and each corner label sits outside the frame."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    ax = plot_campbell(diagram, orders=(1, 1.21, 1.25, 1.28), legend=None,
+                       speed_max=rpm(1500.0), frequency_max_hz=30.0)
+    FigureCanvasAgg(ax.figure).draw()
+    shown = [t for t in ax.texts if t.get_text() in {"1", "1.21", "1.25", "1.28"}]
+    names = [t.get_text() for t in shown]
+    assert names[:2] == ["1", "1.21"] and "1.28" not in names
+    box = ax.get_window_extent()
+    for t in shown:  # outside the frame when high, beside the right edge
+        extent = t.get_window_extent(ax.figure.canvas.get_renderer())
+        assert extent.x0 >= box.x1 - 1.0 or extent.y1 <= box.y1

@@ -62,3 +62,35 @@ def test_difference_panel_is_the_signed_local_ratio_in_db(static):
         ax = plot_transmission_difference({"scaled": (static, scaled)})
         assert np.allclose(_ratio_line(ax).get_ydata()[1:], db, atol=1e-4)
     assert ax.get_ylabel() == "amplitude ratio of force Fx at O [dB]"
+
+
+def test_the_default_title_says_whether_the_load_has_an_input_of_its_quantity(
+        paper_system, paper_design):
+    """Any loaded input component counts, not only the x one drawn: an axial force
+    (Fz only) is a force input; the static imbalance has a force input and no moment
+    input (a rotating force at the wheel CoM)."""
+    from dataclasses import dataclass
+
+    from wheeliso import Harmonic, disturbance_response
+
+    @dataclass(frozen=True)
+    class Axial:
+        name: str = "axial"
+        description: str = "axial force"
+
+        def harmonics(self, wheel, speeds):
+            n = np.atleast_1d(np.asarray(speeds)).size
+            return (Harmonic(2.0, {"Fz": np.ones(n, complex)}),)
+
+    axial = disturbance_response(paper_system, paper_design.wheel, Axial(),
+                                 rpm(np.linspace(100.0, 6000.0, 20)))
+    assert plot_transmission(axial, quantity="force").get_title() == (
+        "force: input at the wheel, output at O")
+    assert plot_transmission(axial, quantity="moment").get_title() == (
+        "moment at O (no moment input at the wheel)")
+    static = imbalance_response(paper_system, paper_design.wheel,
+                                rpm(np.linspace(100.0, 6000.0, 20)), case="static")
+    assert plot_transmission(static, quantity="force").get_title() == (
+        "force: input at the wheel, output at O")
+    assert plot_transmission(static, quantity="moment").get_title() == (
+        "moment at O (no moment input at the wheel)")

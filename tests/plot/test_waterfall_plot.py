@@ -76,3 +76,26 @@ def test_with_a_campbell_diagram_the_frequency_axis_is_log_from_half_the_lowest_
     assert ax.get_yscale() == "log"
     assert ax.get_ylim() == pytest.approx((WATERFALL_FLOOR * 1.5, 1.2 * 200.0))
     assert ax.get_xlabel() == "spin speed [rpm]"
+
+
+def test_harmonics_below_the_modes_keep_a_linear_axis_that_shows_them():
+    """A sweep to 600 rpm (order 2: 20 Hz at most) under a 100 Hz mode: a log axis from
+    50 Hz would be upside down, with every point out of view; the axis stays linear and
+    reaches both the harmonics and the mode."""
+    resp, _ = _response(40)
+    slow = SimpleNamespace(speeds=resp.speeds / 10.0, orders=resp.orders,
+                           amplitudes=resp.amplitudes)
+    diagram = SimpleNamespace(speeds=slow.speeds, frequencies_hz=np.full((40, 1), 100.0))
+    ax = plot_waterfall(slow, Figure().add_subplot(), campbell=diagram)
+    assert ax.get_yscale() == "linear"
+    assert ax.get_ylim() == pytest.approx((0.0, 105.0))
+    assert ax.collections[0].get_offsets()[:, 1].max() == pytest.approx(20.0)
+
+
+def test_a_negative_order_is_drawn_at_its_positive_frequency():
+    """A backward harmonic (order -2) turns against the spin: its frequency is |h| W."""
+    resp, _ = _response(40)
+    back = SimpleNamespace(speeds=resp.speeds, orders=(1, -2), amplitudes=resp.amplitudes)
+    ax = plot_waterfall(back, Figure().add_subplot())
+    f = ax.collections[0].get_offsets()[:, 1]
+    assert f.min() >= 0.0 and f.max() == pytest.approx(2 * 6000.0 / 60.0)

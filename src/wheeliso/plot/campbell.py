@@ -224,7 +224,8 @@ def _order_lines(ax: Any, x: np.ndarray, orders: Sequence[float], x_max: float,
                     textcoords="offset points", xytext=(-2, -1))
     # right edge: labels stacked upwards from the lowest
     top = -np.inf
-    for _, pos, xy, k in sorted(lab for lab in labels if lab[0] == "right"):
+    for _, pos, xy, k in sorted((lab for lab in labels if lab[0] == "right"),
+                                key=lambda lab: (lab[1], lab[3])):  # lowest k first
         bottom_pt = pos * height_pt + 1.0
         if pos < 0.0 or bottom_pt < top + _LABEL_GAP_PT:
             continue

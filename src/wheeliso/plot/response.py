@@ -16,6 +16,9 @@ if TYPE_CHECKING:
 
 #: Input drawn beside the outputs, and the outputs' (colour, line style) by axis.
 _INPUT = {"force": ("Fx", "input Fx (at wheel CoM)"), "moment": ("Tx", "input Tx (at wheel CoM)")}
+#: Every input component of each quantity at the wheel (the title asks whether any is
+#: loaded; the input curve drawn is the x component's).
+_INPUTS_OF = {"force": ("Fx", "Fy", "Fz"), "moment": ("Tx", "Ty", "Tz")}
 _AXIS_STYLE = {
     "force": {"x": ("tab:red", "-"), "y": ("tab:orange", ":"), "z": ("tab:green", "-.")},
     "moment": {"x": ("tab:blue", "-"), "y": ("tab:cyan", ":"), "z": ("tab:purple", "-.")},
@@ -72,7 +75,8 @@ def plot_transmission(
             y = np.where(y > 0, y, np.nan)
         ax.plot(x, y, color=colour, linestyle=style, linewidth=1.5, label=label)
     if title is None:  # say where the input is, or that there is none of this quantity
-        title = (f"{quantity}: input at the wheel, output at O" if series[0][0] in drawn
+        loaded = any(np.any(response.amplitude(n) > 0) for n in _INPUTS_OF[quantity])
+        title = (f"{quantity}: input at the wheel, output at O" if loaded
                  else f"{quantity} at O (no {quantity} input at the wheel)")
     _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
                        xlim=(float(x[0]), float(x[-1])))
@@ -101,7 +105,8 @@ def _finish_speed_axes(ax: Any, *, speed_range: tuple[float, float] | None, log:
     if title:
         ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:  # a panel with nothing to name has no legend
+        ax.legend(fontsize=8)
 
 
 #: A logarithmic amplitude axis spans this many decades below the largest curve drawn.

@@ -71,7 +71,7 @@ def plot_waterfall(
     left out. ``campbell`` overlays its natural-frequency branches (grey lines), so the
     crossings where a harmonic meets a mode show as bright spots on a line; the
     frequency axis is then logarithmic from :data:`WATERFALL_FLOOR` of the lowest
-    natural frequency.
+    natural frequency (linear where the harmonics stay below twice that floor).
 
     Where the speeds are denser than the markers (:data:`MARKER_PT` wide, a marker every
     :data:`MARKER_STEP_PT` along the speed axis of ``ax``), each harmonic keeps, in each
@@ -87,7 +87,7 @@ def plot_waterfall(
     ax = new_axes(ax)
     rpm = np.abs(to_rpm(response.speeds))
     amp = np.max([response.amplitudes(name) for name in outputs], axis=0)  # (n_h, N)
-    freq = np.array([h * rpm / 60.0 for h in response.orders])  # |h| |W| / (2 pi) in Hz
+    freq = np.array([abs(h) * rpm / 60.0 for h in response.orders])  # |h| |W| / 2 pi [Hz]
     order = np.argsort(rpm, kind="stable")  # ascending (|speed| of a two-sided sweep)
     rpm, amp, freq = rpm[order], amp[:, order], freq[:, order]
     width_pt = ax.get_position().width * ax.figure.get_figwidth() * 72.0
@@ -103,11 +103,14 @@ def plot_waterfall(
             ax.plot(c_rpm, campbell.frequencies_hz[:, b], color="0.6", lw=0.8,
                     label="natural frequencies" if b == 0 else None)
         lowest = campbell.frequencies_hz[campbell.frequencies_hz > 0]
-        if lowest.size and freq.size:  # log: the low crossings get room, bands part
+        top = float(freq.max()) if freq.size else 0.0
+        bottom = WATERFALL_FLOOR * float(lowest.min()) if lowest.size else 0.0
+        if 0.0 < bottom < 0.5 * top:  # log: the low crossings get room, bands part
             ax.set_yscale("log")
-            ax.set_ylim(WATERFALL_FLOOR * float(lowest.min()), 1.2 * float(freq.max()))
-        else:
-            ax.set_ylim(0.0, 1.05 * float(freq.max()) if freq.size else None)
+            ax.set_ylim(bottom, 1.2 * top)
+        else:  # the harmonics stay below the modes (or no mode): a linear axis
+            ax.set_ylim(0.0, 1.05 * max(top, float(campbell.frequencies_hz.max()))
+                        if top > 0 else None)
     if np.any(keep):
         # thousands of markers: rasterized in vector formats (SVG, PDF), which would
         # otherwise hold one path each (most of the report's drawing time); no edge
