@@ -82,7 +82,7 @@ def test_impulse_time_and_log_spectrum(result):
         assert spectra[0].get_xlabel() == "frequency [Hz]"
         # the spectrum runs to 100 Hz: w4 (~55 Hz at 3000 rpm) is in view
         assert spectra[0].get_xlim()[1] == 100.0
-        title = fig._suptitle.get_text()
+        title = fig._suptitle.get_text().replace("\n", " ")  # wrapped to the width
         assert "zero by symmetry (round-off, not drawn): " in title
         for n in zero:
             assert SIGNAL_AXES[n][0].rsplit(" [", 1)[0] in title
@@ -129,7 +129,10 @@ def test_gain_study_two_panels(result):
 def test_a_note_is_the_second_title_line(result):
     for fig in (plot_time_responses(result, case="static", note="linear: limit not applied"),
                 plot_impulse(result, axis="z", note="linear: limit not applied")):
-        assert fig._suptitle.get_text().split("\n")[1] == "linear: limit not applied"
+        lines = fig._suptitle.get_text().split("\n")
+        assert "linear: limit not applied" in lines  # a line of its own
+        # wrapped to the figure's width (11 characters an inch), never cut
+        assert max(len(line) for line in lines) <= max(40, int(11 * fig.get_figwidth()))
 
 
 def test_given_figure_is_used_and_bad_options_raise(result):

@@ -55,12 +55,19 @@ def test_difference_panel_is_the_signed_local_ratio_in_db(static):
     +0.828 dB."""
     ax = plot_transmission_difference({"same": (static, static)})
     y = _ratio_line(ax).get_ydata()
-    assert np.isnan(y[0]) and np.allclose(y[1:], 0.0)  # 0 rpm: zero amplitude
+    # left out: 0 rpm (zero amplitude) and the speeds where the amplitude is below the
+    # log panels' floor, LOG_DECADES under its peak (round-off-sized near rest)
+    a = static.amplitude("Fx_out")
+    kept = a >= 10.0 ** -LOG_DECADES * a.max()
+    assert not kept[0] and kept[1:].any() and not kept.all()
+    assert np.array_equal(np.isnan(y), ~kept) and np.allclose(y[kept], 0.0)
     assert ax.get_yscale() == "linear"
     for factor, db in ((0.92, -0.7242), (1.1, 0.8279)):
         scaled = type(static)(**{**static.__dict__, "outputs": factor * static.outputs})
         ax = plot_transmission_difference({"scaled": (static, scaled)})
-        assert np.allclose(_ratio_line(ax).get_ydata()[1:], db, atol=1e-4)
+        y = _ratio_line(ax).get_ydata()
+        assert np.allclose(y[np.isfinite(y)], db, atol=1e-4)
+        assert np.isfinite(y).sum() >= kept.sum()
     assert ax.get_ylabel() == "amplitude ratio of force Fx at O [dB]"
 
 

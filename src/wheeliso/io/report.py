@@ -266,6 +266,28 @@ def _waterfall_figure(analysis: DesignAnalysis, resp: DisturbanceResponse,
     return _save(fig, folder / "waterfall", out)
 
 
+def _limit_note(analysis: DesignAnalysis, case: str) -> str | None:
+    """The second title line of the control figure of record ``case`` when its own steady
+    actuator voltage (the largest ``|Va|`` of any loop over the record's last tenth) is
+    over the actuators' limit: the figure is linear, the limit not applied (the clipped
+    run-up shows a limited one, where asked); ``None`` within the limit or without
+    ``[control]``."""
+    limits, res = analysis.actuator_limits, analysis.control
+    if limits is None or res is None:
+        return None
+    resp = res.responses[case]
+    tail = resp.t >= resp.t[0] + 0.9 * (resp.t[-1] - resp.t[0])
+    va = [np.abs(np.asarray(v)[tail]) for n, v in resp.closed_loop.items()
+          if n.startswith("Va_")]
+    peak = max((float(v.max()) for v in va), default=0.0)
+    if peak <= limits.demand.limit:
+        return None
+    return (f"linear: the actuators' {limits.demand.limit:.4g} V limit is not applied "
+            f"(steady |Va| here {peak:.4g} V"
+            + ("; the clipped run: figure clipped_run_up)" if limits.clipped is not None
+               else ")"))
+
+
 def _control_figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter) -> list[str]:
     """Controlled vs uncontrolled responses, impulse responses and the gain study."""
     from wheeliso.plot.control import plot_gain_study, plot_impulse, plot_time_responses
@@ -273,18 +295,14 @@ def _control_figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter) 
     res = analysis.control
     assert res is not None
     written: list[str] = []
-    limits = analysis.actuator_limits  # always there with [control]
-    note = None  # linear responses: say so where the steady demand is over the limit
-    if limits is not None and not limits.demand.within_limit:
-        note = (f"linear: the actuators' {limits.demand.limit:.4g} V limit is not applied "
-                f"(steady demand up to {limits.demand.peak:.3g} V"
-                + ("; clipped: clipped_run_up.png)" if limits.clipped is not None else ")"))
     for case in ("static", "dynamic", "axial_harmonic"):
-        written += _save(plot_time_responses(res, case=case, note=note),
+        written += _save(plot_time_responses(res, case=case,
+                                             note=_limit_note(analysis, case)),
                          folder / f"control_{case}", out)
     for axis in ("x", "z"):
-        written += _save(plot_impulse(res, axis=axis, note=note),
-                         folder / f"control_impulse_{axis}", out)
+        written += _save(plot_impulse(res, axis=axis), folder / f"control_impulse_{axis}",
+                         out)
+    limits = analysis.actuator_limits  # always there with [control]
     written += _save(plot_gain_study(res, voltage_limit=None if limits is None else
                                      limits.demand.limit), folder / "control_gain_study", out)
     return written

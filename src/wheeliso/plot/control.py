@@ -87,6 +87,16 @@ def _figure(fig: Any, size: tuple[float, float]) -> Any:
     return fixed_figure(size)
 
 
+def _suptitle(fig: Any, title: str) -> None:
+    """``title`` over ``fig``, each line wrapped to the figure's width (about 11
+    characters an inch at 10 pt), so a long load description is never cut."""
+    import textwrap
+
+    width = max(40, int(11 * fig.get_figwidth()))
+    fig.suptitle("\n".join(textwrap.fill(line, width) for line in title.split("\n")),
+                 fontsize=10)
+
+
 def _label(name: str) -> tuple[str, float]:
     if name in SIGNAL_AXES:
         return SIGNAL_AXES[name]
@@ -253,10 +263,13 @@ def _time_panels(resp: ControlledResponse, names: tuple[str, ...], title: str,
             _zero_note(ax, name)
             continue
         _open_closed_band(ax, resp, name, scale)
-    axes[0].legend(fontsize=8, loc="upper right")
+    # on an envelope's log axis the uncontrolled line runs along the top: the legend
+    # goes between the two lines
+    logs = axes[0].get_yscale() == "log"
+    axes[0].legend(fontsize=8, loc="center right" if logs else "upper right")
     axes[-1].set_xlabel("time [s]")
     axes[-1].set_xlim(float(resp.t[0]), float(resp.t[-1]))
-    fig.suptitle(title, fontsize=10)
+    _suptitle(fig, title)
     return fig
 
 
@@ -327,7 +340,7 @@ def _impulse_panels(resp: ControlledResponse, frequency_max_hz: float, title: st
     if zero:
         words = "; ".join(_label(n)[0].rsplit(" [", 1)[0] for n in zero)
         title += f"\nzero by symmetry (round-off, not drawn): {words}"
-    fig.suptitle(title, fontsize=10)
+    _suptitle(fig, title)
     return fig
 
 

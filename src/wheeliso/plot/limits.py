@@ -114,6 +114,7 @@ def plot_placements(ranking: PlacementRanking, *, ax: Any = None) -> Any:
     ax.bar(x[~zero], scores[~zero], color=[c for c, z in zip(colors, zero, strict=True)
                                            if not z])
     ax.set_xticks(x, [r.name for r in rows], rotation=60, ha="right", fontsize=7)
+    ax.set_xlim(-0.6, len(rows) - 0.4)  # a "0" mark at the end stays inside the frame
     ax.set_yscale("log")
     if np.any(~zero) and best > 0.0:
         floor = float(np.min(scores[~zero])) * 10.0 ** -PLACEMENT_DECADES

@@ -176,7 +176,9 @@ def plot_transmission_difference(
     """The amplitude ratio ``20 log10(|Y_other| / |Y_ref|)`` [dB] of one output against
     speed [rpm], on a linear axis: signed (below 0 dB the other model under-predicts) and
     local (a -8 % error away from the peak reads as -0.72 dB, not as a fraction of the
-    peak); 0 dB is drawn. Speeds where either amplitude is zero are left out.
+    peak); 0 dB is drawn. Speeds where either amplitude is zero, or both are below
+    :data:`LOG_DECADES` under the peak (round-off-sized, e.g. near rest), are left
+    out.
 
     Each entry of ``responses`` maps a legend label to a pair ``(reference, other)`` of
     responses (e.g. FE model and reduced model of one load case); ``other`` is
@@ -189,7 +191,10 @@ def plot_transmission_difference(
         ref, other = pair
         a = ref.amplitude(output)
         b = np.interp(ref.speeds, other.speeds, other.amplitude(output))
-        ok = (a > 0) & (b > 0)
+        # where both are below the log panels' floor (LOG_DECADES under the peak) the
+        # ratio is one of round-off-sized numbers (e.g. near rest): left out
+        floor = 10.0 ** -LOG_DECADES * max(float(np.max(a)), float(np.max(b)))
+        ok = (a > 0) & (b > 0) & (np.maximum(a, b) >= floor)
         db = np.full(a.shape, np.nan)
         db[ok] = 20.0 * np.log10(b[ok] / a[ok])
         ax.plot(np.asarray(to_rpm(ref.speeds)), db, color=colours[i % 4], linewidth=1.2,
