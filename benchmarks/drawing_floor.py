@@ -31,13 +31,16 @@ from typing import Any
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-_IMPORT = ("import time; t = time.process_time(); "
+# numpy and scipy first: the run without figures imports them too, so only what drawing
+# adds is timed
+_IMPORT = ("import numpy, scipy.linalg, time; t = time.process_time(); "
            "import matplotlib.figure, matplotlib.backends.backend_agg, mpl_toolkits.mplot3d; "
            "print(time.process_time() - t)")
 
 
 def import_seconds() -> float:
-    """CPU [s] of importing matplotlib's figure, Agg backend and 3-D toolkit, fresh."""
+    """CPU [s] of importing matplotlib's figure, Agg backend and 3-D toolkit in a fresh
+    process where numpy and scipy are imported already."""
     out = subprocess.run([sys.executable, "-c", _IMPORT], check=True, capture_output=True,
                          text=True)
     return float(out.stdout)

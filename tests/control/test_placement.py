@@ -115,7 +115,8 @@ def test_ranking_plot_delegates(ranking):
 
     ax = ranking.plot()
     scores = np.array([r.score for r in ranking.rows])
-    zero = scores <= PLACEMENT_ZERO_RTOL * scores.max()
+    zero = np.array([bool(r.missed) for r in ranking.rows]) & (
+        scores <= PLACEMENT_ZERO_RTOL * scores.max())
     assert len(ax.patches) == int(np.sum(~zero))
     assert sorted(p.get_height() for p in ax.patches) == sorted(scores[~zero])
     assert [t.get_text() for t in ax.texts] == ["0"] * int(np.sum(zero))
@@ -140,5 +141,11 @@ def test_ranking_plot_shows_a_zero_by_symmetry_as_zero(ranking):
     assert len(ax.patches) == 1 and ax.patches[0].get_height() == good.score
     (mark,) = ax.texts
     assert mark.get_text() == "0" and mark.xy[0] == 1.0
+    assert mark.get_color() == "C3"  # red: it misses a mode that matters
     assert ax.get_ylim()[0] == pytest.approx(good.score / 10.0)
+    assert ax.get_xlim()[1] > 1.0  # the mark inside the frame
     assert "0: zero by symmetry" in ax.get_title()
+    # a tiny score that misses nothing is a real (bad) score: it keeps its bar
+    tiny = replace(nil, missed=())
+    ax = replace(ranking, rows=(good, tiny)).plot()
+    assert len(ax.patches) == 2 and not ax.texts

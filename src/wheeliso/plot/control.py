@@ -308,8 +308,14 @@ def _impulse_panels(resp: ControlledResponse, frequency_max_hz: float, title: st
     assert f is not None  # impulse responses always carry spectra
     forces_all = tuple(n for n in _AT_O[:3] if n in resp.open_loop)
     moves_all = tuple(n for n in ("x", "y", "z") if n in resp.open_loop)
+    if not forces_all:
+        raise ValueError(f"impulse record {resp.name!r} holds no force at O "
+                         f"(signals: {', '.join(resp.open_loop)})")
     zero = zero_by_symmetry(resp, forces_all) + zero_by_symmetry(resp, moves_all)
-    forces = [n for n in forces_all if n not in zero] or list(forces_all[:1])
+    forces = [n for n in forces_all if n not in zero]
+    if not forces:  # every force at round-off: draw the first, and do not call it zero
+        forces = [forces_all[0]]
+        zero = [n for n in zero if n != forces_all[0]]
     moves = [n for n in moves_all if n not in zero]
     bottom = len(moves) + 1  # the voltages last
     fig = _figure(fig, (4.0 * max(len(forces), bottom), 8.5))

@@ -41,11 +41,12 @@ def plot_voltage_demand(demand: VoltageDemand, *, ax: Any = None) -> Any:
 
 
 def _verdict(demand: VoltageDemand) -> str:
-    """``peak 52.4 V at 690 rpm > limit 30 V (limit / peak 0.572)``, or within it."""
+    """``peak 52.4 V at 690 rpm > limit 30 V (limit / peak 0.572)``, or within it
+    (the peak to 4 digits, so 30.04 V does not read as 30 V over a 30 V limit)."""
     if demand.peak <= 0.0:
         return f"no voltage needed (limit {demand.limit:.4g} V)"
     sign, word = (">", "over") if not demand.within_limit else ("<=", "within")
-    return (f"peak {demand.peak:.3g} V at {abs(float(to_rpm(demand.peak_speed))):.0f} rpm "
+    return (f"peak {demand.peak:.4g} V at {abs(float(to_rpm(demand.peak_speed))):.0f} rpm "
             f"{sign} limit {demand.limit:.4g} V: {word} the limit "
             f"(limit / peak {demand.margin:.3g})")
 
@@ -100,23 +101,29 @@ PLACEMENT_DECADES = 1.0
 
 def plot_placements(ranking: PlacementRanking, *, ax: Any = None) -> Any:
     """Score of every candidate placement (bars, best first; red: misses a mode that
-    matters). A score that is round-off of zero (at most :data:`PLACEMENT_ZERO_RTOL` of
-    the best) has no bar: a red "0" marks it at the foot of the log axis, which spans
-    :data:`PLACEMENT_DECADES` below the smallest other score instead of 25 decades."""
+    matters). A placement that misses a mode and scores round-off of zero (at most
+    :data:`PLACEMENT_ZERO_RTOL` of the best) has no bar: a red "0" marks it at the
+    foot of the log axis, which spans :data:`PLACEMENT_DECADES` below the smallest other
+    score instead of 25 decades."""
     if ax is None:
         ax = fixed_figure((7.2, 4.4), bottom=1.6).add_subplot(1, 1, 1)
     rows = ranking.rows
     x = np.arange(len(rows))
     scores = np.array([r.score for r in rows], dtype=float)
     best = float(np.max(scores)) if scores.size else 0.0
-    zero = scores <= PLACEMENT_ZERO_RTOL * best
+    # zero: a placement that misses a mode that matters (the ranking's own flag) and
+    # scores round-off beside the best; a small score without a miss keeps its bar
+    zero = np.array([bool(r.missed) for r in rows], dtype=bool) & (
+        scores <= PLACEMENT_ZERO_RTOL * best)
     colors = ["C3" if r.missed else "C0" for r in rows]
     ax.bar(x[~zero], scores[~zero], color=[c for c, z in zip(colors, zero, strict=True)
                                            if not z])
     ax.set_xticks(x, [r.name for r in rows], rotation=60, ha="right", fontsize=7)
     ax.set_xlim(-0.6, len(rows) - 0.4)  # a "0" mark at the end stays inside the frame
     ax.set_yscale("log")
-    if np.any(~zero) and best > 0.0:
+    if best <= 0.0:
+        ax.text(0.5, 0.5, "every score is zero", transform=ax.transAxes, ha="center")
+    elif np.any(~zero):
         floor = float(np.min(scores[~zero])) * 10.0 ** -PLACEMENT_DECADES
         ax.set_ylim(floor, 2.0 * best)
         for i in x[zero]:
@@ -125,6 +132,7 @@ def plot_placements(ranking: PlacementRanking, *, ax: Any = None) -> Any:
                         fontweight="bold")
     ax.set_ylabel("score: weakest modal Hankel SV [-]")
     title = "layer placements (red: misses a mode that matters"
-    ax.set_title(title + ("; 0: zero by symmetry)" if np.any(zero) else ")"))
+    ax.set_title(title + ("; 0: zero by symmetry)" if np.any(zero) and best > 0.0
+                          else ")"))
     ax.grid(True, axis="y", alpha=0.3)
     return ax
