@@ -34,7 +34,8 @@ def test_axial_force_of_a_radial_imbalance_is_zero_by_symmetry(static):
     ax = plot_transmission(static, quantity="force", log=True, zero_rtol=ROUNDOFF_RTOL)
     assert "force Fz at O" not in ax.get_legend_handles_labels()[1]
     assert "force Fx at O" in ax.get_legend_handles_labels()[1]
-    assert any("force Fz at O: zero by symmetry" in t.get_text() for t in ax.texts)
+    assert ax.get_legend().get_title().get_text() == (
+        "force Fz at O: zero by symmetry (not drawn)")
 
 
 def test_log_axis_spans_the_stated_decades(static):

@@ -28,7 +28,8 @@ FIGURE_CAPTIONS: dict[str, str] = {
         "the static imbalance Us alone: the complex amplitudes of the linear model solved at "
         "each speed, beside the input force at the wheel. Logarithmic amplitude axes, four "
         "decades below the peak; an output below 1e-9 of the largest of its panel is "
-        "round-off of a channel zero by symmetry and is named, not drawn."),
+        "round-off of a channel zero by symmetry and is named in the legend's title, not "
+        "drawn."),
     "transmission_dynamic": (
         "The same for the dynamic imbalance Ud alone: moment input at the wheel, force and "
         "moment at O."),

@@ -57,7 +57,8 @@ def plot_transmission(
     whether the load has an input of that quantity at the wheel; ``log`` draws a logarithmic
     amplitude axis (zero amplitudes are left out); ``speed_range`` [rad/s] is shaded.
     An output whose largest amplitude is at most ``zero_rtol`` times the largest output of
-    the panel is zero by symmetry (round-off): it is named in the panel, not drawn.
+    the panel is zero by symmetry (round-off): it is named in the legend's title, not
+    drawn.
     """
     if quantity not in _INPUT:
         raise ValueError(f"quantity must be 'force' or 'moment', got {quantity!r}")
@@ -78,18 +79,19 @@ def plot_transmission(
         loaded = any(np.any(response.amplitude(n) > 0) for n in _INPUTS_OF[quantity])
         title = (f"{quantity}: input at the wheel, output at O" if loaded
                  else f"{quantity} at O (no {quantity} input at the wheel)")
-    _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
-                       xlim=(float(x[0]), float(x[-1])))
-    if zero:
+    note = None
+    if zero:  # named in the legend's title, which the legend places off the curves
         words = f"{quantity} " + ", ".join(output_channel(n).symbol for n in zero)
-        ax.text(0.02, 0.03, f"{words} at O: zero by symmetry (not drawn)",
-                transform=ax.transAxes, fontsize=8, color="0.3")
+        note = f"{words} at O: zero by symmetry (not drawn)"
+    _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
+                       xlim=(float(x[0]), float(x[-1])), legend_title=note)
     return ax
 
 
 def _finish_speed_axes(ax: Any, *, speed_range: tuple[float, float] | None, log: bool,
                        ylabel: str, title: str | None,
-                       xlim: tuple[float, float] | None = None) -> None:
+                       xlim: tuple[float, float] | None = None,
+                       legend_title: str | None = None) -> None:
     """What every amplitude-against-speed panel gets after its curves: the working range
     shaded, the log axis with its floor, labels, title, grid and legend."""
     if speed_range is not None:
@@ -106,7 +108,9 @@ def _finish_speed_axes(ax: Any, *, speed_range: tuple[float, float] | None, log:
         ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both")
     if ax.get_legend_handles_labels()[0]:  # a panel with nothing to name has no legend
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, title=legend_title, title_fontsize=7)
+    elif legend_title:
+        ax.text(0.02, 0.03, legend_title, transform=ax.transAxes, fontsize=8, color="0.3")
 
 
 #: A logarithmic amplitude axis spans this many decades below the largest curve drawn.
