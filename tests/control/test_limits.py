@@ -25,7 +25,7 @@ from wheeliso.disturbance import Imbalance, SpeedProfile, imbalance_phasor
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform
-from wheeliso.units import rpm
+from wheeliso.units import rpm, to_rpm
 
 WHEEL = zhou_li_2012().wheel
 IMB = [Imbalance("combined")]
@@ -152,7 +152,8 @@ def test_plots_delegate(plant):
     np.testing.assert_allclose(line.get_ydata(), d.voltages.max(axis=1))
     # the title says the verdict in words and numbers, from the demand's own peak
     verdict = ("within the limit" if d.peak <= 125.0 else "over the limit")
-    assert verdict in ax.get_title() and f"peak {d.peak:.3g} V" in ax.get_title()
+    assert verdict in ax.get_title() and f"peak {d.peak:.4g} V" in ax.get_title()
+    assert f"at {abs(float(to_rpm(d.peak_speed))):.0f} rpm" in ax.get_title()
     assert f"(limit / peak {125.0 / d.peak:.3g})" in ax.get_title()
     low = voltage_demand(red, loops, law, WHEEL, IMB, [rpm(683.0)], 0.5 * d.peak)
     assert "> limit" in low.plot().get_title()
