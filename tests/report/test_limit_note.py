@@ -7,6 +7,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from wheeliso.control.results import ControlledResponse
 from wheeliso.io.report import _limit_note
 
 T = np.linspace(0.0, 10.0, 1001)
@@ -17,8 +18,10 @@ def _analysis(amplitude: float, *, clipped: bool = True, limit: float = 30.0):
     5 V); the start, above the limit, is a transient outside the last tenth."""
     va = amplitude * np.sin(2 * np.pi * 3.0 * T)
     va[:100] = 99.0  # a start-up spike: not the steady voltage
-    record = SimpleNamespace(t=T, closed_loop={"Va_b0_s2": va, "Va_b0_s4": 5.0 * np.cos(T),
-                                               "Fx_out": 1e3 * np.ones_like(T)})
+    record = ControlledResponse(
+        name="static", description="test", t=T, speed=0.0, input={}, open_loop={},
+        closed_loop={"Va_b0_s2": va, "Va_b0_s4": 5.0 * np.cos(T),
+                     "Fx_out": 1e3 * np.ones_like(T)})
     return SimpleNamespace(control=SimpleNamespace(responses={"static": record}),
                            actuator_limits=SimpleNamespace(
                                demand=SimpleNamespace(limit=limit),

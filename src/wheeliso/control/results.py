@@ -112,6 +112,12 @@ class ControlledResponse:
             raise InputError(f"unknown signal {name!r}; available: {', '.join(src)}")
         return src[name]
 
+    def steady_amplitude(self, name: str, *, controlled: bool) -> float:
+        """The steady amplitude of signal ``name``: its largest ``|y|`` over the last
+        tenth of the record (what the figures write beside a long record)."""
+        tail = self.t >= self.t[0] + 0.9 * (self.t[-1] - self.t[0])
+        return float(np.max(np.abs(self.signal(name, controlled=controlled)[tail])))
+
     def plot(self, *, signals: tuple[str, ...] | None = None, fig: Any = None) -> Any:
         """Without and with control over time (impulses: and their spectra); returns the
         figure (:func:`~wheeliso.plot.control.plot_response`)."""

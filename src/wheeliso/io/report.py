@@ -276,10 +276,8 @@ def _limit_note(analysis: DesignAnalysis, case: str) -> str | None:
     if limits is None or res is None:
         return None
     resp = res.responses[case]
-    tail = resp.t >= resp.t[0] + 0.9 * (resp.t[-1] - resp.t[0])
-    va = [np.abs(np.asarray(v)[tail]) for n, v in resp.closed_loop.items()
-          if n.startswith("Va_")]
-    peak = max((float(v.max()) for v in va), default=0.0)
+    peak = max((resp.steady_amplitude(n, controlled=True) for n in resp.closed_loop
+                if n.startswith("Va_")), default=0.0)
     if peak <= limits.demand.limit:
         return None
     return (f"linear: the actuators' {limits.demand.limit:.4g} V limit is not applied "

@@ -363,14 +363,13 @@ def _open_closed_band(ax: Any, resp: ControlledResponse, name: str, scale: float
         ax.plot(resp.t, y_open, **_OPEN)
         ax.plot(resp.t, scale * resp.signal(name, controlled=True), **_CLOSED)
         return
-    tail = resp.t >= resp.t[0] + 0.9 * (resp.t[-1] - resp.t[0])
     text, steady, top = [], [], 0.0
     for style, controlled in ((_OPEN, False), (_CLOSED, True)):
         y = scale * resp.signal(name, controlled=controlled)
         tc, _, hi = _envelope(resp.t, np.abs(y), max(cycles, _cycles(resp.t, y)))
         ax.plot(tc, np.where(hi > 0.0, hi, np.nan), color=style["color"], linewidth=1.4,
                 label=f"{style['label']} (envelope of |y|)")
-        amplitude = float(np.max(np.abs(y[tail])))
+        amplitude = scale * resp.steady_amplitude(name, controlled=controlled)
         steady.append(amplitude)
         top = max(top, float(np.max(hi)))
         text.append(f"{style['label']}: {amplitude:.3g}")
