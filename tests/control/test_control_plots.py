@@ -127,12 +127,14 @@ def test_gain_study_two_panels(result):
 
 
 def test_a_note_is_the_second_title_line(result):
-    for fig in (plot_time_responses(result, case="static", note="linear: limit not applied"),
-                plot_impulse(result, axis="z", note="linear: limit not applied")):
-        lines = fig._suptitle.get_text().split("\n")
-        assert "linear: limit not applied" in lines  # a line of its own
-        # wrapped to the figure's width (11 characters an inch), never cut
-        assert max(len(line) for line in lines) <= max(40, int(11 * fig.get_figwidth()))
+    fig = plot_time_responses(result, case="static", note="linear: limit not applied")
+    lines = fig._suptitle.get_text().split("\n")
+    assert "linear: limit not applied" in lines  # a line of its own
+    # wrapped to the figure's width (11 characters an inch), never cut
+    assert max(len(line) for line in lines) <= max(40, int(11 * fig.get_figwidth()))
+    fig = plot_impulse(result, axis="z")  # the impulse titles wrap too
+    lines = fig._suptitle.get_text().split("\n")
+    assert max(len(line) for line in lines) <= max(40, int(11 * fig.get_figwidth()))
 
 
 def test_given_figure_is_used_and_bad_options_raise(result):

@@ -58,6 +58,7 @@ def test_waterfall_keeps_every_peak_and_the_colour_scale(n):
     # the second order's points lie on f = 2 rpm / 60, its largest kept at the top speed
     second = np.isclose(xy[:, 1], 2.0 * xy[:, 0] / 60.0) & (xy[:, 0] > 0)
     assert colour[second].max() == pytest.approx(1e-2)
+    assert fig.axes[-1].get_ylabel() == "largest of force Fx, Fy, Fz at O [N]"  # colour bar
     norm = scatter.norm  # the colour scale of all the points, not only of those drawn
     assert (norm.vmin, norm.vmax) == pytest.approx((max(1e-4, 2.0 * 1e-6), 2.0))
 

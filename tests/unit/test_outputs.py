@@ -120,3 +120,12 @@ def test_mode_type_names_cover_every_type_once() -> None:
 
     for t in MODE_TYPES:
         assert MODE_STYLE[t][2].startswith(MODE_TYPE_NAMES[t])
+
+
+def test_several_outputs_in_plain_words():
+    from wheeliso.models.outputs import outputs_words
+
+    assert outputs_words(["Fx_out", "Fy_out", "Fz_out"]) == "force Fx, Fy, Fz at O"
+    assert outputs_words(["Mz_out"]) == "moment Mz at O"
+    assert outputs_words(["Fx_out", "Mx_out"]) == "force Fx at O, moment Mx at O"
+    assert outputs_words(["Va_b0_s2"]) == "Va_b0_s2"  # not an output at O: as given

@@ -14,13 +14,14 @@ maps ``Cd``, ``Cv``, ``Ca`` in :mod:`wheeliso.models.six_dof` and/or
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
 from wheeliso.errors import InputError
 
 __all__ = ["OutputChannel", "TRANSMITTED_OUTPUTS", "OUTPUT_NAMES", "output_channel",
-           "output_unit"]
+           "outputs_words", "output_unit"]
 
 Quantity = Literal["force", "moment"]
 
@@ -114,6 +115,17 @@ def output_channel(name: str) -> OutputChannel:
         raise InputError(
             f"unknown output at O {name!r}; known: {', '.join(OUTPUT_NAMES)}"
         ) from None
+
+
+def outputs_words(names: Sequence[str]) -> str:
+    """Several outputs at O in plain words: ``"force Fx, Fy at O"`` for one quantity,
+    ``"force Fx at O, moment Mx at O"`` for both (names not in the table as given)."""
+    if not names or any(n not in _BY_NAME for n in names):
+        return ", ".join(names)
+    chans = [_BY_NAME[n] for n in names]
+    if len({c.quantity for c in chans}) > 1:
+        return ", ".join(c.words for c in chans)
+    return f"{chans[0].quantity} {', '.join(c.symbol for c in chans)} at O"
 
 
 def output_unit(name: str) -> str:

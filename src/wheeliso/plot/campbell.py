@@ -32,7 +32,7 @@ def plot_campbell(
     Branches are styled by whirl direction / mode type; the lines ``omega = k Omega``
     are drawn for ``orders`` (whole or fractional): ``k = 1`` in black, the others thin
     and grey, each labelled with its ``k`` where it leaves the view (labels that would
-    overlap a neighbour's are left out; the legend lists every ``k``). Critical speeds
+    overlap a neighbour's are left out; the legend lists the orders). Critical speeds
     are marked (filled: excited by a disturbance, ``CriticalSpeed.excitations``, or by
     imbalance when never marked;
     open: not) and the working range ``speed_range`` [rad/s] of |Omega| is shaded.
@@ -187,7 +187,7 @@ def _order_lines(ax: Any, x: np.ndarray, orders: Sequence[float], x_max: float,
                  f_max: float) -> None:
     """The lines ``omega = k Omega`` [Hz over rpm], each labelled with ``k`` at the edge
     of the view ``[x[0], x_max] x [0, f_max]`` where it leaves it, unless the label would
-    overlap a neighbour's (the legend lists every ``k``). Labels are measured in points
+    overlap a neighbour's (the legend lists the orders). Labels are measured in points
     from their characters (about 0.64 em each, a digit in DejaVu Sans) and the axes'
     size in the figure; the lowest orders are placed first."""
     x0 = float(x[0])

@@ -279,7 +279,6 @@ def plot_impulse(
     axis: str = "x",
     frequency_max_hz: float = IMPULSE_SPECTRUM_MAX_HZ,
     fig: Any = None,
-    note: str | None = None,
 ) -> Any:
     """Impulse response at node 1 (Figs. 14-15): forces at O over time (top row), their
     amplitude spectra on a log scale up to ``frequency_max_hz`` (middle row), and the
@@ -294,9 +293,8 @@ def plot_impulse(
     if key not in result.responses:
         raise ValueError(f"axis must be 'x' or 'z', got {axis!r}")
     resp: ControlledResponse = result.responses[key]
-    title = f"{resp.description}; {_gain_text(result)}"
-    return _impulse_panels(resp, frequency_max_hz,
-                           title if note is None else f"{title}\n{note}", fig)
+    return _impulse_panels(resp, frequency_max_hz, f"{resp.description}; "
+                           f"{_gain_text(result)}", fig)
 
 
 def _impulse_panels(resp: ControlledResponse, frequency_max_hz: float, title: str,

@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
-from wheeliso.plot.style import new_axes
+from wheeliso.models.outputs import OUTPUT_NAMES, output_channel, outputs_words
+from wheeliso.plot.style import legend_with_note, new_axes
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
@@ -66,12 +66,10 @@ def plot_transmission(
     x = np.asarray(to_rpm(response.speeds))
     series, ylabel = _series(quantity)
     zero = zero_by_symmetry(response, [s[0] for s in series[1:]], zero_rtol)
-    drawn = []
     for name, label, colour, style in series:
         y = response.amplitude(name)
         if not np.any(y > 0) or name in zero:
             continue
-        drawn.append(name)
         if log:
             y = np.where(y > 0, y, np.nan)
         ax.plot(x, y, color=colour, linestyle=style, linewidth=1.5, label=label)
@@ -81,8 +79,7 @@ def plot_transmission(
                  else f"{quantity} at O (no {quantity} input at the wheel)")
     note = None
     if zero:  # named in the legend's title, which the legend places off the curves
-        words = f"{quantity} " + ", ".join(output_channel(n).symbol for n in zero)
-        note = f"{words} at O: zero by symmetry (not drawn)"
+        note = f"{outputs_words(zero)}: zero by symmetry (not drawn)"
     _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
                        xlim=(float(x[0]), float(x[-1])), legend_title=note)
     return ax
@@ -107,10 +104,7 @@ def _finish_speed_axes(ax: Any, *, speed_range: tuple[float, float] | None, log:
     if title:
         ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both")
-    if ax.get_legend_handles_labels()[0]:  # a panel with nothing to name has no legend
-        ax.legend(fontsize=8, title=legend_title, title_fontsize=7)
-    elif legend_title:
-        ax.text(0.02, 0.03, legend_title, transform=ax.transAxes, fontsize=8, color="0.3")
+    legend_with_note(ax, legend_title)  # a panel with nothing to name has no legend
 
 
 #: A logarithmic amplitude axis spans this many decades below the largest curve drawn.

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wheeliso.models.outputs import output_channel
+from wheeliso.plot.style import legend_with_note
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
@@ -94,10 +95,9 @@ def plot_spectrum_comparison(
         ax_psd.set_title(f"{quantity} at O: {_title(entry)}", fontsize="medium")
         ax_cum.set_title(f"cumulative RMS of the {quantity}", fontsize="medium")
     note = ("zero, not drawn: " + _zero_text(zero)) if drawn and zero else None
-    if legend and drawn:  # a channel left out is named in the legend's title
-        ax_psd.legend(fontsize="x-small", loc="best", title=note, title_fontsize="x-small")
-    elif note:
-        ax_psd.text(0.02, 0.03, note, fontsize=7, color="0.3", transform=ax_psd.transAxes)
+    # a channel left out is named in the legend's title
+    legend_with_note(ax_psd, note, legend=legend, fontsize="x-small",
+                     title_fontsize="x-small", note_fontsize=7)
     return axes
 
 

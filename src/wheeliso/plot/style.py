@@ -77,6 +77,19 @@ _SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u207
                              "\u2076\u2077\u2078\u2079")
 
 
+def legend_with_note(ax: Any, note: str | None, *, legend: bool = True,
+                     fontsize: Any = 8, title_fontsize: Any = 7,
+                     note_fontsize: Any = 8) -> None:
+    """The legend of ``ax`` with ``note`` (e.g. the channels left out) as its title, so
+    the legend's placement keeps it off the curves; with no legend (``legend`` false or
+    nothing labelled), ``note`` as grey text in the lower-left corner instead."""
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=fontsize, loc="best", title=note, title_fontsize=title_fontsize)
+    elif note:
+        ax.text(0.02, 0.03, note, transform=ax.transAxes, fontsize=note_fontsize,
+                color="0.3")
+
+
 def power_label(x: float, base: float = 10.0) -> str:
     """``1e-3`` -> ``"10⁻³"``, ``3e-4`` -> ``"3×10⁻⁴"``: a positive number as a power of
     ``base`` in plain text (Unicode superscripts), the label of a log-axis tick."""

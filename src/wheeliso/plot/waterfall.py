@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
+from wheeliso.models.outputs import outputs_words
 from wheeliso.plot.style import new_axes
 from wheeliso.units import to_rpm
 
@@ -46,16 +46,6 @@ def peak_per_bin(speeds: Any, amplitudes: Any, n_bins: int) -> Any:
 #: of the lowest natural frequency: the crossings, below 20 Hz on a stiff wheel's
 #: hundreds of Hz, get as much room as the high harmonics.
 WATERFALL_FLOOR = 0.5
-
-
-def _words(outputs: Sequence[str]) -> str:
-    """``force Fx, Fy, Fz at O`` for outputs at O of one quantity; else their names."""
-    if not outputs or any(n not in OUTPUT_NAMES for n in outputs):
-        return ", ".join(outputs)
-    chans = [output_channel(n) for n in outputs]
-    if len({c.quantity for c in chans}) > 1:
-        return ", ".join(c.words for c in chans)
-    return f"{chans[0].quantity} {', '.join(c.symbol for c in chans)} at O"
 
 
 def plot_waterfall(
@@ -119,7 +109,7 @@ def plot_waterfall(
                         cmap="viridis",
                         norm=LogNorm(vmin=max(positive.min(), positive.max() * 1e-6),
                                      vmax=positive.max()), rasterized=True)
-        ax.figure.colorbar(sc, ax=ax, label=f"largest of {_words(outputs)} [{unit}]")
+        ax.figure.colorbar(sc, ax=ax, label=f"largest of {outputs_words(outputs)} [{unit}]")
     ax.set_xlabel("spin speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
     ax.set_xlim(0.0, float(rpm.max()) if rpm.size else None)
