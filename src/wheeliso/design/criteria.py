@@ -123,7 +123,7 @@ def check_criteria(
         ))
 
     speeds = imbalance_critical_rpm(criticals)
-    inside = [s for s in speeds if lo <= s <= hi]
+    inside = speeds_in_range(speeds, (lo, hi))
     margin: float | None
     if inside:
         worst = min(inside, key=lambda s: -min(s - lo, hi - s))
@@ -144,6 +144,14 @@ def check_criteria(
         "distance to the nearer range end",
     ))
     return out
+
+
+def speeds_in_range(speeds_rpm: Sequence[float], speed_range: tuple[float, float]
+                    ) -> list[float]:
+    """The speeds [rpm] of ``speeds_rpm`` inside ``speed_range`` [rpm], ends included:
+    the critical speeds the criterion ``no_critical_speed_in_range`` counts."""
+    lo, hi = speed_range
+    return [s for s in speeds_rpm if lo <= s <= hi]
 
 
 _SEVENTH = "seventh frequency above highest excitation R2/60"

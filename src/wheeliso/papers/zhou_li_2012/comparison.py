@@ -15,6 +15,7 @@ import numpy as np
 from wheeliso.analysis.critical import imbalance_critical_rpm
 from wheeliso.analysis.modal import mode_type_name
 from wheeliso.analysis.wheel_modes import ModeList
+from wheeliso.design.criteria import speeds_in_range
 from wheeliso.papers.types import Cell, PaperComparison, PaperRow, StudyTable, input_differences
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
@@ -190,6 +191,8 @@ def _table2_table(t: Table2Study) -> StudyTable:
     top = f"{to_rpm(wm.top_speed):.0f} rpm"
     seventh, crit = t.criterion("seventh_above_max_speed"), t.criterion(
         "no_critical_speed_in_range")
+    band = crit.threshold  # the criterion's speed range [rpm]
+    assert isinstance(band, tuple), band
     inside = ", ".join(f"{mode_type_name(c.mode_type)} at {to_rpm(abs(c.speed)):.1f} rpm "
                        f"({c.frequency_hz:.2f} Hz)" for c in wm.critical_in_range) or "none"
     records: tuple[dict[str, Cell], ...] = (
@@ -214,7 +217,7 @@ def _table2_table(t: Table2Study) -> StudyTable:
          "modes": inside,
          "frequencies_hz": tuple(c.frequency_hz for c in wm.critical_in_range),
          "note": f"{crit.verdict}: in the working range {_range_text(crit.threshold)}: "
-                 + (", ".join(f"{v:.1f}" for v in _inside(t.critical_rpm, crit.threshold))
+                 + (", ".join(f"{v:.1f}" for v in speeds_in_range(t.critical_rpm, band))
                     or "none")
                  + " rpm (every imbalance-excited critical speed: "
                  + (", ".join(f"{v:.1f}" for v in t.critical_rpm) or "none") + " rpm)"},
@@ -232,15 +235,6 @@ def _table2_table(t: Table2Study) -> StudyTable:
                  ("note", "note")),
         records=records,
     )
-
-
-def _inside(speeds_rpm: tuple[float, ...], threshold: float | tuple[float, float]
-            ) -> list[float]:
-    """The speeds [rpm] inside the criterion's range (its threshold, [rpm])."""
-    if isinstance(threshold, float | int):
-        return [v for v in speeds_rpm if abs(v) <= threshold]
-    lo, hi = threshold
-    return [v for v in speeds_rpm if lo <= abs(v) <= hi]
 
 
 def _range_text(x: float | tuple[float, float]) -> str:
