@@ -64,9 +64,12 @@ def _floor(cfg: Path, bare: float, repeat: int) -> float:
     """Print the floor of drawing ``cfg``'s figures (the run of ``repeat`` with the
     smallest floor, as ``bare`` is the smallest of its runs); return the smallest ratio
     it allows."""
-    runs = [_script("drawing_floor.py", cfg) for _ in range(max(1, repeat))]
-    lines = min(runs, key=lambda r: float(r[-1].split("floor ")[1].split(" s")[0]))
-    floor = float(lines[-1].split("floor ")[1].split(" s")[0])
+    def floor_of(lines: list[str]) -> float:  # "... floor 1.517 s CPU", the last line
+        return float(lines[-1].split("floor ")[1].split(" s")[0])
+
+    lines = min((_script("drawing_floor.py", cfg) for _ in range(max(1, repeat))),
+                key=floor_of)
+    floor = floor_of(lines)
     for line in lines:
         print(f"    {line}")
     print(f"    smallest ratio the floor allows: ({bare:.1f} + {floor:.1f}) / {bare:.1f}"
