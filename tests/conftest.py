@@ -166,3 +166,19 @@ def paper_control_study(paper_control_fe: SecondOrderSystem) -> ActiveControlRes
     fast = ActiveControlSettings(n_modes=12, imbalance_duration=8.0, harmonic_duration=4.0,
                                  impulse_duration=2.0)
     return active_control_study(paper_control_fe, zhou_li_2012().wheel, fast)
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--full", action="store_true", default=False,
+        help="run the whole suite, the tests marked slow included (the README's Quick start "
+             "and .ci/run do); without it those are deselected, for a fast developer run")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if config.getoption("--full"):
+        return
+    slow = [item for item in items if item.get_closest_marker("slow") is not None]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [item for item in items if item.get_closest_marker("slow") is None]

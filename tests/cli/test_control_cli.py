@@ -39,6 +39,7 @@ def run(tmp_path_factory):
     return out, json.loads((out / "summary.json").read_text())
 
 
+@pytest.mark.slow
 def test_control_figures_are_written(run):
     out, _ = run
     names = {p.name for p in out.iterdir()}
@@ -47,6 +48,7 @@ def test_control_figures_are_written(run):
         assert f"{stem}.png" in names and f"{stem}.svg" not in names  # PNG only by default
 
 
+@pytest.mark.slow
 def test_summary_holds_table4_and_controllability(run):
     _, s = run
     ac = s["active_control"]
@@ -67,6 +69,7 @@ def test_summary_holds_table4_and_controllability(run):
     assert ac["critical_speed_with_piezo_rpm"] > ac["critical_speed_without_piezo_rpm"]
 
 
+@pytest.mark.slow
 def test_headline_analysis_is_the_laminated_platform(run):
     out, s = run
     ac = s["active_control"]
@@ -99,6 +102,7 @@ def test_headline_analysis_is_the_laminated_platform(run):
     assert "bare platform" in md and "with piezo layers (analysed)" in md
 
 
+@pytest.mark.slow
 def test_controlled_amplitude_below_a_third(run):
     _, s = run
     st = s["active_control"]["steady_amplitudes"]["static_imbalance"]
@@ -145,6 +149,7 @@ def test_destabilising_gain_exits_2_naming_the_gain(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_control_csvs_hold_the_histories_and_the_gain_study(run):
     import csv
 

@@ -25,6 +25,8 @@ from wheeliso.control.compare import CSV_COLUMNS
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_control_laws.toml"
 
+pytestmark = pytest.mark.slow  # minutes of solves: runs with --full
+
 
 def _fast_example() -> str:
     # the shipped example on a coarser mesh (the control numbers are mesh-independent to

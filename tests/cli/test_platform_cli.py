@@ -24,6 +24,7 @@ def run(tmp_path_factory):
     return out, json.loads((out / "summary.json").read_text())
 
 
+@pytest.mark.slow
 def test_platform_outputs_are_written(run):
     out, _ = run
     names = {p.name for p in out.iterdir()}
@@ -31,6 +32,7 @@ def test_platform_outputs_are_written(run):
         assert f"{stem}.png" in names and f"{stem}.svg" not in names  # PNG only by default
 
 
+@pytest.mark.slow
 def test_summary_holds_the_effective_stiffness_beside_the_paper(run):
     _, s = run
     p = s["platform"]
@@ -46,6 +48,7 @@ def test_summary_holds_the_effective_stiffness_beside_the_paper(run):
     assert p["diagonal_fit_residual"] < 1e-8
 
 
+@pytest.mark.slow
 def test_summary_holds_fe_and_reduced_frequencies_and_critical_speeds(run):
     _, s = run
     p = s["platform"]
@@ -101,6 +104,7 @@ def test_cli_geometry_error_exits_2(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_layout_and_mesh_studies_are_reported(run):
     _, s = run
     st = {k: t["records"] for k, t in s["reference"]["studies"].items()}
@@ -122,6 +126,7 @@ def test_layout_and_mesh_studies_are_reported(run):
     assert "## Fold layouts" in (run[0] / "summary.md").read_text()
 
 
+@pytest.mark.slow
 def test_platform_csvs_hold_the_mesh_and_the_modes_drawn(run):
     import csv
 

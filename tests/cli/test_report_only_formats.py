@@ -9,6 +9,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+import pytest
 import scipy.linalg
 import scipy.sparse.linalg
 
@@ -61,6 +62,7 @@ def _trap(monkeypatch, calls: list[str]) -> None:
                     monkeypatch.setattr(mod, name, wrap(value, f"{modname}.{name}"))
 
 
+@pytest.mark.slow
 def test_writing_the_report_calls_no_solver(tmp_path, monkeypatch):
     design, settings = parse_design(_small_intelligent())
     analysis = analyze_design(design, settings)

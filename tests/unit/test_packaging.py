@@ -52,3 +52,31 @@ def test_project_urls_cite_the_paper_that_citation_cff_cites():
     cff = (ROOT / "CITATION.cff").read_text(encoding="utf-8")
     (doi,) = re.findall(r"^\s*doi:\s*(\S+)$", cff, flags=re.M)
     assert meta["urls"]["Reference paper (Zhou & Li 2012)"] == f"https://doi.org/{doi}"
+
+
+def _test_extra() -> dict[str, str]:
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    reqs = meta["optional-dependencies"]["test"]
+    return {re.split(r"[\[<>=!~ ]", r, maxsplit=1)[0].lower(): r for r in reqs}
+
+
+def test_development_tools_are_pinned_and_libraries_bounded():
+    """A fresh machine installs the same lint, type-check and test tools as CI (a new mypy
+    release once failed the README's test command on a user's first run, issue 23)."""
+    extra = _test_extra()
+    for tool in ("pytest", "pytest-xdist", "ruff", "mypy", "hypothesis", "import-linter"):
+        assert re.fullmatch(rf"{tool}==\d+(\.\d+)+", extra[tool]), extra.get(tool)
+    for req in extra.values():
+        assert "==" in req or "<" in req, f"{req!r} has no upper bound"
+
+
+def test_ci_runs_the_test_command_in_a_fresh_venv():
+    """.ci/run makes a new virtual environment each run and activates it before the
+    README's test command, so a missing install step fails CI (not a user)."""
+    lines = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text().splitlines()
+             if ln.strip() and not ln.lstrip().startswith("#")]
+    make = next(i for i, ln in enumerate(lines) if re.match(r'python -m venv "\$CI_VENV"$', ln))
+    enter = lines.index('source "$CI_VENV/bin/activate"')
+    run = next(i for i, ln in enumerate(lines) if "pytest" in ln)
+    assert make < enter < run
+    assert any(re.match(r'CI_VENV="\$\(mktemp -d ', ln) for ln in lines[:make])

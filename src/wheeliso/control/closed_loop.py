@@ -54,6 +54,7 @@ if TYPE_CHECKING:  # python-control (and scipy.signal) load only when used
     import control
 
 FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
 Groups = str | Sequence[Sequence[int]]
 
 __all__ = [
@@ -162,16 +163,14 @@ def damping_ratios(system: SecondOrderSystem, speed: float) -> ModalDamping:
     are kept with ``wd = 0``. A zero eigenvalue gets ``z = 0``.
     """
     A = system.state_matrices(check_finite("speed", speed))[0]
-    lam = np.linalg.eigvals(A)
-    scale = max(np.abs(lam).max(), 1e-300)
-    keep = lam[lam.imag > 1e-12 * scale]
-    real = lam[np.abs(lam.imag) <= 1e-12 * scale].real + 0j
-    lam = np.concatenate([keep, real])
-    lam = lam[np.lexsort((lam.real, lam.imag))]
+    eig: ComplexArray = np.linalg.eigvals(A).astype(np.complex128)
+    scale = max(np.abs(eig).max(), 1e-300)
+    keep = eig[eig.imag > 1e-12 * scale]
+    real = (eig[np.abs(eig.imag) <= 1e-12 * scale].real + 0j).astype(np.complex128)
+    both: ComplexArray = np.concatenate([keep, real])
+    lam: ComplexArray = both[np.lexsort((both.real, both.imag))]
     z = damping_ratio(lam)
-    return ModalDamping(
-        eigenvalues=np.asarray(lam, dtype=complex), damping_ratios=z, speed=float(speed)
-    )
+    return ModalDamping(eigenvalues=lam, damping_ratios=z, speed=float(speed))
 
 
 @dataclass(frozen=True, eq=False)
