@@ -18,15 +18,43 @@ from wheeliso.units import to_rpm
 if TYPE_CHECKING:
     from wheeliso.control.compare import LawComparison
 
-__all__ = ["plot_law_forces", "plot_law_campbell", "CAMPBELL_MAX_HZ"]
+__all__ = ["plot_law_forces", "plot_law_campbell", "coinciding", "CAMPBELL_MAX_HZ",
+           "COINCIDE_RTOL"]
+
+#: Two curves closer than this fraction of the earlier one's peak at every speed are one
+#: line on the page (a 1.4 pt line on a 5-inch log axis spans about 1e-2 of a decade).
+COINCIDE_RTOL = 1e-3
 
 #: Upper frequency of the closed-loop Campbell panels [Hz] (the platform modes and the
 #: controllers' own poles near them; the Ritz basis' local modes sit far above).
 CAMPBELL_MAX_HZ = 40.0
 
 
+def coinciding(curves: list[np.ndarray], rtol: float = COINCIDE_RTOL
+               ) -> list[tuple[int, float] | None]:
+    """For each curve, the first earlier curve it coincides with (largest difference at
+    most ``rtol`` of that curve's peak) and the largest difference as a fraction of that
+    peak; ``None`` if it coincides with none."""
+    out: list[tuple[int, float] | None] = []
+    for i, c in enumerate(curves):
+        hit: tuple[int, float] | None = None
+        for j in range(i):
+            peak = float(np.max(np.abs(curves[j]))) if curves[j].size else 0.0
+            if peak > 0 and c.shape == curves[j].shape:
+                apart = float(np.max(np.abs(c - curves[j]))) / peak
+                if apart <= rtol:
+                    hit = (j, apart)
+                    break
+        out.append(hit)
+    return out
+
+
 def plot_law_forces(cmp: LawComparison, *, fig: Any = None, log: bool = True) -> Any:
-    """``|Fx_out|`` [N] against speed [rpm] per law, uncontrolled and passive beside."""
+    """``|Fx_out|`` [N] against speed [rpm] per law, uncontrolled and passive beside.
+
+    A law whose curve coincides with an earlier one's (:func:`coinciding`: LQG and H2 on
+    the paper's platform are 1e-5 of the peak apart) is drawn dashed on top of it and its
+    legend entry says so, so neither hides the other."""
     from wheeliso.plot.style import fixed_figure, fixed_suptitle
 
     fig = fig if fig is not None else fixed_figure((9.0, 5.0), right=2.4, top=0.8)
@@ -36,8 +64,18 @@ def plot_law_forces(cmp: LawComparison, *, fig: Any = None, log: bool = True) ->
         ax.plot(rpm, cmp.passive_Fx_out_N, color="0.6", lw=1.2, label="passive (no layers)")
     ax.plot(rpm, cmp.uncontrolled_Fx_out_N, color="k", lw=1.2, ls="--",
             label="uncontrolled (layers, open loop)")
-    for r in cmp.laws:
-        ax.plot(rpm, r.Fx_out_N, lw=1.4, label=f"{r.name}: peak {r.peak_Fx_out_N:.3g} N")
+    curves = [np.asarray(r.Fx_out_N, dtype=float) for r in cmp.laws]
+    on = coinciding(curves)
+    for i, r in enumerate(cmp.laws):
+        label = f"{r.name}: peak {r.peak_Fx_out_N:.3g} N"
+        hit = on[i]
+        if hit is None:
+            ax.plot(rpm, curves[i], lw=1.4, label=label)
+            continue
+        j, apart = hit
+        # drawn dashed and wider on top of the law it coincides with, so both show
+        ax.plot(rpm, curves[i], lw=2.6, ls=(0, (2.0, 2.5)), alpha=0.9,
+                label=f"{label}\n(on {cmp.laws[j].name}: apart by\n{apart:.0e} of its peak)")
     ax.axvline(to_rpm(cmp.critical_speed), color="0.4", lw=0.8, ls=":")
     ax.set_xlabel("spin speed [rpm]")
     ax.set_ylabel("steady amplitude of force Fx at O [N]")
