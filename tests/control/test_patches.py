@@ -114,7 +114,8 @@ def _cantilever_section():
     """The paper's intelligent section (steel strip, a piezo layer on each face) of the
     cantilever, as the closed form's ``M`` and ``EI`` below assume."""
     return intelligent_section(width=W, host_thickness=TB, host_modulus=E_STEEL,
-                               host_density=7850.0, sensor_thickness=TP,
+                               host_density=7850.0, host_shear_modulus=8e10,
+                               sensor_thickness=TP,
                                actuator_thickness=TP, material=ZHOU_LI_2012)
 
 

@@ -48,6 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.control.materials import DEFAULT_MATERIAL, PiezoMaterial
 from wheeliso.errors import InputError, check_positive
+from wheeliso.fe.section import RectangularSection
 
 FloatArray = NDArray[np.float64]
 
@@ -118,7 +119,8 @@ class LaminatedSection:
         Host ``E`` [Pa] and density [kg/m^3]; ignored when ``host_thickness == 0``.
     layers : tuple of PiezoLayer
     host_shear_modulus : float, optional
-        Host ``G`` [Pa], carried for the 3-D frame's torsion only.
+        Host ``G`` [Pa]; needed only for the torsion of the laminate (:attr:`GJ`), used
+        by the 3-D frame.
     """
 
     width: float
@@ -137,6 +139,8 @@ class LaminatedSection:
         elif not self.layers:
             raise InputError("host_thickness = 0 needs at least one piezo layer")
         object.__setattr__(self, "layers", tuple(self.layers))
+        if self.host_shear_modulus is not None:
+            check_positive("host_shear_modulus", self.host_shear_modulus)
         names = [layer.name for layer in self.layers]
         if len(set(names)) != len(names):
             raise InputError(f"piezo layer names must be unique, got {names}")
@@ -220,6 +224,61 @@ class LaminatedSection:
     def total_thickness(self) -> float:
         """Host plus layers [m]."""
         return self.host_thickness + sum(layer.thickness for layer in self.layers)
+
+    # ---------------------------------------------------------------- torsion
+    def _shear_plies(self) -> list[tuple[float, float, float]]:
+        """``(z_low, z_high, shear modulus)`` of host and layers."""
+        h = 0.5 * self.host_thickness
+        plies = []
+        if h > 0:
+            if self.host_shear_modulus is None:
+                raise InputError("host_shear_modulus is needed for the torsion (GJ) of a "
+                                 "laminate with a host; give the host's G [Pa]")
+            plies.append((-h, h, self.host_shear_modulus))
+        for layer, (lo, hi) in zip(self.layers, self.layer_bounds(), strict=True):
+            plies.append((lo, hi, layer.material.Gp))
+        return plies
+
+    @property
+    def shear_centre_height(self) -> float:
+        """Shear-modulus-weighted centroid from the host mid-plane [m]: the height about
+        which the plies twist (0 when symmetric; docs/control.md, "Torsion")."""
+        plies = self._shear_plies()
+        num = sum(G * (hi**2 - lo**2) / 2.0 for lo, hi, G in plies)
+        return num / sum(G * (hi - lo) for lo, hi, G in plies)
+
+    def _torsion_term(self, z: float) -> float:
+        """``F(z) = sign(z) J_rect(b, 2 |z|) / 2`` [m^4]: half the corrected rectangle
+        torsion constant of the strip of thickness ``2 |z|`` (odd in ``z``)."""
+        if z == 0.0:
+            return 0.0
+        return float(np.sign(z)) * RectangularSection(self.width, 2.0 * abs(z)).J / 2.0
+
+    @property
+    def GJ(self) -> float:
+        """Saint-Venant torsional stiffness of host and layers [N m^2].
+
+        One formula for every ply: ``GJ = sum_i G_i (F(hi_i - zG) - F(lo_i - zG))``
+        with :meth:`_torsion_term` ``F`` and ``zG`` the :attr:`shear_centre_height`;
+        for one material it telescopes to ``G J`` of the steel strip's corrected
+        rectangle formula (:attr:`wheeliso.fe.section.RectangularSection.J`) of the
+        whole thickness (derivation: docs/control.md, "Torsion of the laminate").
+        """
+        zg = self.shear_centre_height
+        return sum(G * (self._torsion_term(hi - zg) - self._torsion_term(lo - zg))
+                   for lo, hi, G in self._shear_plies())
+
+    @property
+    def GJ_host(self) -> float:
+        """Torsional stiffness of the host alone [N m^2], as the FE strip has it:
+        ``G J_rect(b, tb)`` (0 without a host)."""
+        if self.host_thickness == 0.0:
+            return 0.0
+        if self.host_shear_modulus is None:
+            raise InputError("host_shear_modulus is needed for the torsion (GJ) of a "
+                             "laminate with a host; give the host's G [Pa]")
+        return self.host_shear_modulus * RectangularSection(self.width,
+                                                            self.host_thickness).J
 
 
 def intelligent_section(

@@ -13,8 +13,10 @@ The frame element bends easily with deflection along its local z (thickness) axi
 the host element:
 
 * in-plane bending ``EI`` (laminate about its neutral axis), axial ``EA``, the other
-  bending ``EIz`` (``cp tp b^3 / 12`` per layer), torsion ``GJ`` (thin-strip formula
-  ``4 b Gp int z^2 dz`` per layer), mass ``rho A`` and polar inertia;
+  bending ``EIz`` (``cp tp b^3 / 12`` per layer), torsion ``GJ`` (the laminate's
+  :attr:`~wheeliso.control.piezo_beam.LaminatedSection.GJ`, the corrected rectangle
+  formula of the host strip applied to every ply, minus the host's own), mass ``rho A``
+  and polar inertia;
 * with ``electrodes="open"`` the condensed term ``k k^T / K_ff`` of each segment
   electrode (Eq. 16; ``k`` = the electrode's coupling vector on ``q``).
 
@@ -71,12 +73,12 @@ def _layer_increments(sec: LaminatedSection) -> dict[str, float]:
     b = sec.width
     zn = sec.neutral_axis
     d_EI = sec.EI - sec.EI_host
-    d_EA = d_EIz = d_GJ = d_rhoA = d_rhoIp = 0.0
+    d_GJ = sec.GJ - sec.GJ_host
+    d_EA = d_EIz = d_rhoA = d_rhoIp = 0.0
     for lay, (lo, hi) in zip(sec.layers, sec.layer_bounds(), strict=True):
         m, t = lay.material, hi - lo
         d_EA += m.cp * b * t
         d_EIz += m.cp * t * b**3 / 12.0
-        d_GJ += 4.0 * b * m.Gp * (hi**3 - lo**3) / 3.0
         d_rhoA += m.density * b * t
         d_rhoIp += m.density * (b * ((hi - zn) ** 3 - (lo - zn) ** 3) / 3.0 + t * b**3 / 12.0)
     return dict(EA=d_EA, EIy=d_EI, EIz=d_EIz, GJ=d_GJ, rhoA=d_rhoA, rhoIp=d_rhoIp)
@@ -243,8 +245,8 @@ def piezo_platform(
     sec = intelligent_section(
         width=platform.width, host_thickness=platform.thickness,
         host_modulus=platform.material.E, host_density=platform.material.density,
-        sensor_thickness=sensor_thickness, actuator_thickness=actuator_thickness,
-        material=material,
+        host_shear_modulus=platform.material.G, sensor_thickness=sensor_thickness,
+        actuator_thickness=actuator_thickness, material=material,
     )
     inc = _layer_increments(sec)
     X = sp.csr_array(fe.expansion)  # u = X q (sparse on a full FE system)
