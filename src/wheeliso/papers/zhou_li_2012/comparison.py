@@ -18,7 +18,14 @@ from wheeliso.analysis.wheel_modes import ModeList
 from wheeliso.design.criteria import speeds_in_range
 from wheeliso.papers.types import Cell, PaperComparison, PaperRow, StudyTable, input_differences
 from wheeliso.papers.zhou_li_2012 import printed as p
-from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
+from wheeliso.papers.zhou_li_2012.control_fit import (
+    FITTED_GAIN,
+    FITTED_RF_OHM,
+    ZhouLi2012Control,
+    fitted_product,
+    fitted_settings,
+    is_fitted_preset,
+)
 from wheeliso.papers.zhou_li_2012.designs import (
     REFERENCE,
     paper_wheel,
@@ -50,20 +57,24 @@ _NOT_INPUTS = frozenset({"name", "speed_range", "kind", "bearing", "elements_per
 _NAMED_DIFFERENCES = 4
 
 
-#: The ``[control]`` inputs of the paper's section 4 (the defaults of
-#: :class:`~wheeliso.control.settings.ActiveControlSettings`), compared when a design has
-#: ``[control]``; the others set the evaluation (speeds, durations, sweeps, numerics).
+#: The ``[control]`` inputs of the paper's section 4 (those of the paper preset,
+#: :func:`~wheeliso.papers.zhou_li_2012.control_fit.fitted_settings`), compared when a
+#: design has ``[control]``; the others set the evaluation (speeds, durations, sweeps,
+#: numerics).
 _CONTROL_INPUTS = ("gain", "Rf", "material", "sensor_thickness", "actuator_thickness",
                    "segments", "beams", "loops", "rayleigh", "harmonic_amplitude",
                    "impulse_speed", "impulse_amplitude", "impulse_width")
+#: Inputs whose reference value is not printed by the paper: how the note names it.
+_REFERENCE_WORDS = {"control.Rf": "the paper preset, a fit to Table 4:"}
+
+
 def design_differences(design: Design) -> list[tuple[str, object, object]]:
     """``(input, this design's, the paper's)`` for each input of ``design`` that differs
     from the paper's design it builds on: the wheel, the support at S (a design by
     ``Ks``) or the platform (a design by geometry), and the ``[control]`` inputs of
-    section 4 (:data:`_CONTROL_INPUTS`). (A platform read from a mesh cannot name the
-    paper: the design file refuses ``reference`` with ``[platform] bdf``.)"""
-    from wheeliso.control.settings import ActiveControlSettings
-
+    section 4 (:data:`_CONTROL_INPUTS`, against the paper preset: ``Rf`` is the Table 4
+    fit). (A platform read from a mesh cannot name the paper: the design file refuses
+    ``reference`` with ``[platform] bdf``.)"""
     out = input_differences(design.wheel, paper_wheel(), "wheel", ignore=_NOT_INPUTS)
     if design.platform is None:
         paper_support = zhou_li_2012().support
@@ -75,7 +86,7 @@ def design_differences(design: Design) -> list[tuple[str, object, object]]:
         out += input_differences(design.platform, paper_platform, "platform",
                                  ignore=_NOT_INPUTS)
     if design.control is not None:
-        paper_control = ActiveControlSettings()
+        paper_control = fitted_settings()
         for name in _CONTROL_INPUTS:
             out += input_differences(getattr(design.control, name),
                                      getattr(paper_control, name), f"control.{name}")
@@ -97,8 +108,8 @@ def _value_text(x: object) -> str:
 def differences_note(differences: list[tuple[str, object, object]]) -> str:
     """The note that replaces "Reproduced from the paper's stated inputs" when the design
     is not the paper's: which inputs differ (SI units), the first few by value."""
-    named = "; ".join(f"{k} = {_value_text(a)} (paper {_value_text(b)})"
-                      for k, a, b in differences[:_NAMED_DIFFERENCES])
+    named = "; ".join(f"{k} = {_value_text(a)} ({_REFERENCE_WORDS.get(k, 'paper')} "
+                      f"{_value_text(b)})" for k, a, b in differences[:_NAMED_DIFFERENCES])
     more = len(differences) - _NAMED_DIFFERENCES
     return ("Not a reproduction: this design's inputs differ from the paper's (" + named
             + (f"; and {more} more" if more > 0 else "") + ", SI units). The paper's "
@@ -328,6 +339,8 @@ def control_comparison(result: ActiveControlResult,
                          f"{p.CONTROLLABILITY_SIZE})", "-", p.CONTROLLABILITY_RANK,
                          float(rep.rank), f"of {rep.n_states}; uncontrollable: {bad} "
                          f"(paper: {p.UNCONTROLLABLE_MODE})"))
+    after = _after_control_note(result)
+    assumed = None if studies is None else studies.assumed
     for row in result.damping:
         printed = p.TABLE4.get(row.label)
         if printed is None:
@@ -339,8 +352,14 @@ def control_comparison(result: ActiveControlResult,
             PaperRow(f"Table 4 {row.label} damping ratio before control", "-", z0,
                      float(row.damping_before), at),
             PaperRow(f"Table 4 {row.label} damping ratio after control", "-", z1,
-                     float(row.damping_after), "trend only: d31 and Rf not given"),
+                     float(row.damping_after), after),
         ]
+        if assumed is not None and row.label in assumed.damping_after:
+            rows.append(PaperRow(
+                f"Table 4 {row.label} damping ratio after control, assumed Rf = "
+                f"{assumed.Rf:.3g} Ohm", "-", z1, float(assumed.damping_after[row.label]),
+                f"Gc = {assumed.gain:g}, Gc Rf d31^2 = {assumed.product:.3g} Ohm m^2/V^2: "
+                "the assumed amplifier, trend only"))
     if "static" in result.steady:
         rows.append(PaperRow("steady Fx_out controlled / uncontrolled, static imbalance",
                              "-", p.STEADY_RATIO_BELOW,
@@ -360,6 +379,18 @@ def control_comparison(result: ActiveControlResult,
     if studies is not None:
         rows += _detuned_rows(result, studies) + _fit_rows(studies)
     return rows
+
+
+def _after_control_note(result: ActiveControlResult) -> str:
+    """What the "after control" rows of the study are: the fitted preset or not."""
+    s, g = result.settings, float(result.law.gain)
+    if is_fitted_preset(s, g):
+        return (f"the paper preset: fitted Gc Rf d31^2 = {fitted_product():.3g} Ohm m^2/V^2 "
+                f"(Gc = {FITTED_GAIN:g}, Rf = {FITTED_RF_OHM:.4g} Ohm with PZT-5A's d31), a "
+                "fit to w1-w5, not a paper value; the paper gives neither d31 nor Rf")
+    return (f"Gc = {g:g}, Rf = {s.Rf:.4g} Ohm, Gc Rf d31^2 = "
+            f"{g * s.Rf * s.piezo_material.d31**2:.3g} Ohm m^2/V^2, not the fitted preset "
+            f"({fitted_product():.3g}): trend only")
 
 
 def _detuned_rows(result: ActiveControlResult, studies: ZhouLi2012Control) -> list[PaperRow]:

@@ -12,10 +12,14 @@ import sys
 from pathlib import Path
 
 from wheeliso.control.results import ActiveControlResult
-from wheeliso.control.settings import ActiveControlSettings
 from wheeliso.errors import InputError
 from wheeliso.papers.zhou_li_2012 import printed as p
-from wheeliso.papers.zhou_li_2012.control_fit import Table4Fit, damping_after, fit_table4
+from wheeliso.papers.zhou_li_2012.control_fit import (
+    Table4Fit,
+    assumed_rf_case,
+    fit_table4,
+    fitted_settings,
+)
 from wheeliso.papers.zhou_li_2012.designs import paper_wheel
 from wheeliso.units import to_rpm
 
@@ -26,11 +30,11 @@ BEGIN = "<!-- table4:begin (generated: python -m wheeliso.papers.zhou_li_2012.ta
 END = "<!-- table4:end -->"
 
 #: Mesh of the table's platform (the six damped eigenvalues agree with 4 elements per
-#: segment to < 1e-6 relative) and short records: Table 4 needs no time response.
+#: segment to < 1e-6 relative) and short records: Table 4 needs no time response. The
+#: loop is the paper preset (the fitted Gc Rf d31^2).
 ELEMENTS_PER_SEGMENT = 2
-TABLE_SETTINGS = ActiveControlSettings(n_modes=12, imbalance_duration=2.0,
-                                       harmonic_duration=2.0, impulse_duration=1.0,
-                                       gains=(0.0, 200.0))
+TABLE_SETTINGS = fitted_settings(n_modes=12, imbalance_duration=2.0, harmonic_duration=2.0,
+                                 impulse_duration=1.0, gains=(0.0, 200.0))
 
 
 def table4_study() -> ActiveControlResult:
@@ -46,20 +50,24 @@ def table4_study() -> ActiveControlResult:
 
 
 def table4_markdown(result: ActiveControlResult, fit: Table4Fit) -> str:
-    """Table 4 before / after control (study gain and fitted gain) beside the paper's."""
+    """Table 4 before / after control (the study's loop, the paper preset, and the
+    assumed ``Rf``) beside the paper's, with the refit in the caption."""
     s = result.settings
-    fitted = damping_after(result, fit.gain)
+    assumed = assumed_rf_case(result)
     lines = [
         f"Table 4 at {to_rpm(result.speed):.1f} rpm (our critical speed; paper "
         f"{p.TABLE4_SPEED_RPM:g} rpm), eigenvalues `s/2pi + i wd/2pi` [Hz]; after control "
-        f"with Gc = {result.law.gain:g}, Rf = {s.Rf:.3g} Ohm, d31 = {s.piezo_material.d31:.3g}"
-        f" m/V, and with the fitted Gc Rf d31^2 = {fit.product:.4g} Ohm m^2/V^2 (least "
-        f"squares on w1-w5, rms {fit.rms:.2g}; Rf = {fit.rf_at_default_gain:.4g} Ohm at "
-        "Gc = 200). Full FE model (the fit on its Ritz basis), 'paper' layout, "
+        f"with the paper preset Gc = {result.law.gain:g}, Rf = {s.Rf:.4g} Ohm, d31 = "
+        f"{s.piezo_material.d31:.3g} m/V (Gc Rf d31^2 = "
+        f"{result.law.gain * s.Rf * s.piezo_material.d31**2:.4g} Ohm m^2/V^2, a fit), and "
+        f"with the assumed Rf = {assumed.Rf:.3g} Ohm. Refit on this study: Gc Rf d31^2 = "
+        f"{fit.product:.4g} Ohm m^2/V^2 (least squares on w1-w5, rms {fit.rms:.2g}, "
+        f"+-{100 * fit.relative_std:.1f} %; Rf = {fit.rf_at_default_gain:.4g} Ohm at "
+        "Gc = 200). Full FE model (the assumed case on its Ritz basis), 'paper' layout, "
         f"{ELEMENTS_PER_SEGMENT} elements per segment, n_modes = {s.n_modes}.",
         "",
-        "| mode | wheeliso before | z before | z after | z after (fit) | paper before "
-        "| paper z before / after |",
+        "| mode | wheeliso before | z before | z after (fitted preset) "
+        f"| z after (Rf = {assumed.Rf:.3g}) | paper before | paper z before / after |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in result.damping:
@@ -67,7 +75,7 @@ def table4_markdown(result: ActiveControlResult, fit: Table4Fit) -> str:
         ev = r.eigenvalue_before_hz
         lines.append(f"| {r.label} {kind} | {ev.real:.4f} + {ev.imag:.3f}i | "
                      f"{r.damping_before:.4f} | {r.damping_after:.4f} | "
-                     f"{fitted[r.label]:.4f} | {re_} + {im_}i | {z0} / {z1} |")
+                     f"{assumed.damping_after[r.label]:.4f} | {re_} + {im_}i | {z0} / {z1} |")
     return "\n".join(lines) + "\n"
 
 
