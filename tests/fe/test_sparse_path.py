@@ -2,8 +2,10 @@
 
 Golden numbers: ``tests/fe/data/fe_golden.json``, written by
 ``PYTHONPATH=src python tests/fe/data/make_fe_golden.py`` at commit 6556bb1 (the dense
-path: dense ``eigh``, dense ``solve``, dense 2n x 2n damped eigenvalues). Independent dense
-computations are written out here where a test needs one.
+path: dense ``eigh``, dense ``solve``, dense 2n x 2n damped eigenvalues); its
+``piezo_open_hz`` rewritten on the dense path after the laminate's torsion changed
+(``make_fe_golden.py piezo``, issue 22). Independent dense computations are written out
+here where a test needs one.
 """
 
 from __future__ import annotations

@@ -277,8 +277,8 @@ def piezo_platform(
     dM = _projected(X, rows, vals_m)
     K = system.K + 0.5 * (dK + dK.T)
     M = system.M + 0.5 * (dM + dM.T)
-    if not system.is_sparse:
-        K, M = K.toarray(), M.toarray()
+    if not system.is_sparse:  # dense + sparse may give either kind: dense arrays out
+        K, M = (np.asarray(A.toarray() if sp.issparse(A) else A) for A in (K, M))
     lam = replace(system, K=K, M=M, C=aa * M + bb * K,
                   name=f"{system.name} + piezo ({material.name})")
     loops = FeedbackLoops(np.array(S_rows), np.array(B_cols).T, tuple(names))

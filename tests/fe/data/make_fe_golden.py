@@ -6,11 +6,18 @@ The stored file was written by this script at commit 6556bb1, the last commit of
 FE path (dense ``eigh`` modes, dense ``solve`` for K_A, dense 2n x 2n damped eigenvalues).
 ``tests/fe/test_sparse_path.py`` checks that the sparse path reproduces every number to
 1e-9 relative; regenerating on a later commit must give the same numbers within that.
+
+``piezo_open_hz`` only was rewritten after the laminate's torsion changed (issue 22,
+section 2: the layers' GJ from the corrected rectangle formula) by
+``PYTHONPATH=src python tests/fe/data/make_fe_golden.py piezo``: the laminated platform
+built on the dense system and its modes from the dense branch of ``undamped_modes``, so it
+stays a dense-path number beside the sparse path's.
 """
 
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -56,6 +63,26 @@ def golden() -> dict[str, object]:
     }
 
 
+def piezo_open_hz_dense() -> list[float]:
+    """The 20 lowest undamped frequencies [Hz] of the laminated platform (open
+    electrodes), built on the dense FE system and solved on the dense path."""
+    design = zhou_li_2012_platform()
+    pd = design.platform
+    assert pd is not None
+    full = wheel_on_platform(pd.platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
+                             rayleigh=pd.rayleigh).dense()
+    piezo = piezo_platform(full, rayleigh=pd.rayleigh).system
+    assert not piezo.is_sparse
+    w2, _ = undamped_modes(piezo, 20)
+    return (np.sqrt(w2) / (2 * np.pi)).tolist()
+
+
 if __name__ == "__main__":
+    if sys.argv[1:] == ["piezo"]:  # rewrite piezo_open_hz only (module docstring)
+        data = json.loads(OUT.read_text())
+        data["piezo_open_hz"] = piezo_open_hz_dense()
+        OUT.write_text(json.dumps(data, indent=1) + "\n")
+        print(f"rewrote piezo_open_hz in {OUT}")
+        raise SystemExit(0)
     OUT.write_text(json.dumps(golden(), indent=1) + "\n")
     print(f"wrote {OUT}")
