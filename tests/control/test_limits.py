@@ -29,7 +29,7 @@ from wheeliso.units import rpm, to_rpm
 
 WHEEL = zhou_li_2012().wheel
 IMB = [Imbalance("combined")]
-#: a short run through the laminated platform's critical speed (683 rpm at 2 elements per
+#: a short run through the laminated platform's critical speed (681 rpm at 2 elements per
 #: segment, tests/control/test_study.py)
 RAMP = SpeedProfile.ramp(rpm(660.0), rpm(700.0), 0.4)
 

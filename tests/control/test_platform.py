@@ -125,7 +125,7 @@ def test_rank_10_on_the_default_mesh_regression():
     fe = wheel_on_platform(FoldedBeamPlatform(elements_per_segment=4), _Wheel())
     pp = piezo_platform(fe)
     rep = controllability(pp.system, 681 * RPM, n_modes=6, B_c=pp.loops.B_a)
-    assert rep.summary() == ("rank 10 of 12; uncontrollable: mode 3 (10.16 Hz, plate centre, "
+    assert rep.summary() == ("rank 10 of 12; uncontrollable: mode 3 (10.05 Hz, plate centre, "
                             "rotation about z)")
     assert rep.singular_values[9] > 1e8 * rep.singular_values[10]
 

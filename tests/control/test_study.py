@@ -53,7 +53,7 @@ def result(paper_control_study):
 
 def test_critical_speed_rises_with_the_piezo_layers(result):
     # Zhou & Li (2012) section 4.3: 650 rpm without, 681 rpm with the layers (+4.8 %).
-    # wheeliso: 642.1 / 682.8 rpm (+6.3 %); both within 2 % of the paper's.
+    # wheeliso: 642.1 / 681.1 rpm (+6.1 %); both within 2 % of the paper's.
     n0, n1 = to_rpm(result.critical_passive.speed), to_rpm(result.critical_piezo.speed)
     assert n1 > n0
     assert 0.02 < n1 / n0 - 1 < 0.10
@@ -85,7 +85,7 @@ PAPER = {
 def test_table4_before_control_matches_the_paper(result):
     # Same Rayleigh aa = bb = 1e-4 as the paper, so z = aa/(2w) + bb w/2 follows the
     # frequency; our frequencies are 0.8-1.9 % above the paper's (stiffer FE folds), so
-    # 3 % bounds both columns. Evaluated at our critical speed 682.8 rpm (paper 681).
+    # 3 % bounds both columns. Evaluated at our critical speed 681.1 rpm (paper 681).
     rows = {r.label: r for r in result.damping}
     assert sorted(rows) == sorted(PAPER)
     for label, (kind, f_hz, z0, _) in PAPER.items():
@@ -132,7 +132,7 @@ def test_table_agrees_with_damping_ratios_of_the_closed_loop(result):
 
 def test_controlled_steady_amplitude_below_a_third_fig11(result):
     # Fig. 11: with control the steady amplitude at the critical speed is below one third
-    # of the uncontrolled one (wheeliso: 1.345 / 13.70 N = 0.098).
+    # of the uncontrolled one (wheeliso: 1.344 / 13.66 N = 0.098).
     st = result.steady["static"]
     assert st.closed_loop["Fx_out"] < st.open_loop["Fx_out"] / 3
     assert st.closed_loop["Mx_out"] < st.open_loop["Mx_out"] / 3
@@ -160,7 +160,7 @@ def test_harmonic_response_is_exact(result):
 
 def test_ritz_basis_reproduces_the_full_closed_loop(result):
     # control_basis: modes + K^-1 B_a + K^-1 B; a pure 12-mode basis misses ~18 % of the
-    # controlled amplitude (1.11 vs 1.345 N, docs/control.md).
+    # controlled amplitude (1.11 vs 1.34 N, docs/control.md).
     from wheeliso.control.time_response import harmonic_steady_state
 
     pp, W = result.platform, result.speed

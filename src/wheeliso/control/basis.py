@@ -41,11 +41,11 @@ def control_basis(
 
     Why not modes alone: the piezo pairs act on beam curvature, which the low modes carry
     only in part; on a pure modal basis the controlled steady ``Fx_out`` of the paper's
-    platform at the critical speed (Gc = 200, 4 elements per segment) converges slowly
-    and not monotonically (1.11 / 1.26 / 1.42 / 1.60 N with 12 / 24 / 40 / 200 modes,
-    1.345 N full). With the static shapes added (residual flexibility, the usual
-    mode-acceleration correction) it is 1.344892 / 1.344905 N with 12 / 24 modes against
-    1.344905 N for the full model. The basis is mass-orthonormalised and diagonalises
+    platform at the critical speed (Gc = 200, Rf = 1e5 Ohm, 4 elements per segment)
+    converges slowly and not monotonically (1.11 / 1.20 / 1.42 / 1.60 N with 12 / 24 / 40 /
+    200 modes, 1.3435 N full). With the static shapes added (residual flexibility, the
+    usual mode-acceleration correction) it is 1.34352 / 1.34359 N with 12 / 24 modes
+    against 1.34353 N for the full model. The basis is mass-orthonormalised and diagonalises
     ``K`` within its span (dofs ``q1..qN``, ``basis``, ``rotor_map`` projected).
     """
     if not 1 <= n_modes <= system.n_dofs:
