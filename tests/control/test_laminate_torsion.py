@@ -73,18 +73,22 @@ def test_one_material_laminate_is_the_rectangle_of_its_whole_thickness(b, t_top,
 
 
 def test_thin_laminate_of_three_materials_is_the_thin_strip_closed_form():
-    # b / T = 1000: the edge terms are O(T / b) = 1e-3 of GJ; closed form of the thin
-    # laminated strip about its shear-weighted centroid zG (docs/control.md)
-    b, tb, ta, ts, Gh, Ga, Gs = 2.0, 1.5e-3, 0.1e-3, 0.4e-3, 8e10, 2.6e10, 1.0e10
+    # b / T = 1e4: the edge terms are about 0.63 T / b = 6e-5 of GJ; closed form of the
+    # thin laminated strip about its shear-weighted centroid zG (docs/control.md). The
+    # stack is lopsided so that measuring z from the host mid-plane instead of zG would
+    # be 2.8e-3 off, well outside the tolerance
+    b, tb, ta, ts, Gh, Ga, Gs = 25.0, 1.5e-3, 0.1e-3, 0.9e-3, 8e10, 2.6e10, 5e9
     sec = _section(b, tb, ta, ts, Gh, _like(Ga, "a"), _like(Gs, "s"))
     plies = [(-tb / 2, tb / 2, Gh), (tb / 2, tb / 2 + ta, Ga), (-tb / 2 - ts, -tb / 2, Gs)]
     zg = sum(G * (hi**2 - lo**2) / 2 for lo, hi, G in plies) / sum(
         G * (hi - lo) for lo, hi, G in plies)
-    assert zg < 0  # the thicker, softer sensor pulls it down less than its thickness
+    assert zg < 0  # the thick sensor side weighs more despite its lower G
     assert sec.shear_centre_height == pytest.approx(zg, rel=1e-12)
     thin = sum(4 * b * G * ((hi - zg) ** 3 - (lo - zg) ** 3) / 3 for lo, hi, G in plies)
-    assert sec.GJ == pytest.approx(thin, rel=1e-3)
+    assert sec.GJ == pytest.approx(thin, rel=2e-4)
     assert sec.GJ < thin  # the edge correction only takes away
+    about_mid_plane = sum(4 * b * G * (hi**3 - lo**3) / 3 for lo, hi, G in plies)
+    assert abs(about_mid_plane / thin - 1) > 10 * 2e-4
 
 
 def test_layers_with_the_strips_properties_give_the_strips_element():
