@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
-__all__ = ["InputError", "check_positive", "check_finite"]
+__all__ = ["InputError", "MAX_QUOTED", "check_positive", "check_finite", "excerpt", "quoted"]
+
+#: Most characters of a user's value, key or file text an error message quotes: enough to
+#: recognise a key or a cell, too few to carry a file's content into a log.
+MAX_QUOTED = 40
 
 
 class InputError(ValueError):
@@ -34,3 +38,44 @@ def check_finite(name: str, value: float) -> float:
     if v != v or v in (float("inf"), float("-inf")):
         raise InputError(f"{name} must be finite, got {value!r}")
     return v
+
+
+def _cut(text: str, limit: int, quote: str) -> tuple[str, str]:
+    """At most ``limit`` characters of ``text`` escaped (see :func:`excerpt`) and the
+    note that says it was cut (or ``""``)."""
+    out: list[str] = []
+    used = 0
+    for ch in text:
+        if ch == "\\" or ch == quote:
+            piece = "\\" + ch
+        elif ch.isprintable():
+            piece = ch
+        else:
+            piece = ch.encode("unicode_escape").decode("ascii")
+        if used + len(piece) > limit:
+            return "".join(out), f"... ({len(text)} characters)"
+        out.append(piece)
+        used += len(piece)
+    return "".join(out), ""
+
+
+def excerpt(text: str, limit: int = MAX_QUOTED) -> str:
+    """At most ``limit`` printable characters of ``text``: every character that is not
+    printable (a newline, NUL, a bidirectional override, a zero-width space) escaped as
+    Python writes it (``\\n``, ``\\x00``, ``\\u202e``), and ``...`` with the full
+    length when cut."""
+    return "".join(_cut(text, limit, ""))
+
+
+def quoted(value: object, limit: int = MAX_QUOTED) -> str:
+    """``value`` as an error message quotes it: a string in single quotes, any other
+    value as its ``repr``, cut to ``limit`` characters by :func:`excerpt`. Every message
+    that quotes a user's value or key goes through this."""
+    if isinstance(value, str):
+        body, more = _cut(value, limit, "'")
+        return f"'{body}'{more}"
+    try:
+        text = repr(value)
+    except ValueError:  # an int past Python's 4300-digit str() limit
+        return "an integer of more than 4300 digits"
+    return excerpt(text, limit)

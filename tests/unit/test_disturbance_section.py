@@ -48,8 +48,8 @@ def test_no_section_keeps_the_imbalances():
 
 @pytest.mark.parametrize(("extra", "match"), [
     ('[disturbance]\nharmonic_csv = "t.csv"\n', r"unknown key 'disturbance.harmonic_csv'"),
-    ('[disturbance]\nharmonics_csv = "missing.csv"\n', r"harmonics_csv = 'missing.csv': no "
-                                                       r"such file"),
+    ('[disturbance]\nharmonics_csv = "missing.csv"\n', r"harmonics_csv: harmonic table "
+                                                       r"'.*missing.csv' does not exist"),
     ('[disturbance]\nharmonics_csv = 3\n', r"harmonics_csv must be the name of a CSV file"),
     ('[disturbance]\nharmonics_csv = "table.csv"\n[[disturbance.harmonics]]\nharmonic = 1\n',
      r"not both"),

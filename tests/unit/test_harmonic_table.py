@@ -123,7 +123,7 @@ def test_bad_inline_rows():
 
 
 def test_missing_file_is_an_input_error(tmp_path):
-    with pytest.raises(InputError, match="cannot be read"):
+    with pytest.raises(InputError, match="nope.csv. does not exist"):
         read_harmonic_table(tmp_path / "nope.csv")
 
 

@@ -103,7 +103,8 @@ def test_which_disturbances_drive_the_run():
      r"times must increase strictly, but point 3 \(1 s\) does not come after point 2"),
     ("[run_up]\nprofile_time_s = 3\nprofile_speed_rpm = [0, 10]\n",
      r"run_up.profile_time_s must be a list of 2 to 10000 numbers"),
-    ('[run_up]\nprofile_csv = "missing.csv"\n', r"profile_csv = 'missing.csv': no such file"),
+    ('[run_up]\nprofile_csv = "missing.csv"\n',
+     r"profile_csv: speed profile '.*missing.csv' does not exist"),
 ])
 def test_bad_sections_name_the_key(tmp_path, extra, match):
     p = _design_file(tmp_path, extra)

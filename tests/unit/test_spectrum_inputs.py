@@ -137,7 +137,7 @@ ROWS = ("[[disturbance.broadband_psd]]\nfrequency_hz = 1.0\nFx_N2_per_Hz = 1e-6\
      r"broadband_speed_rpm = 7000 rpm must lie within wheel.speed_range_rpm"),
     ("[disturbance]\nbroadband_speed_rpm = -4000\n" + ROWS, r"an MWA spins in one direction"),
     ('[disturbance]\nbroadband_psd_csv = "nothere.csv"\n',
-     r"broadband_psd_csv = 'nothere.csv': no such file"),
+     r"broadband_psd_csv: broadband PSD '.*nothere.csv' does not exist"),
     ('[disturbance]\nbroadband_psd_csv = "p.csv"\n' + ROWS, r"either .*broadband_psd_csv"),
     ("[[disturbance.broadband_psd]]\nfrequency_hz = 1.0\nFx_N2_per_Hz = -1.0\n"
      "[[disturbance.broadband_psd]]\nfrequency_hz = 10.0\nFx_N2_per_Hz = 1e-6\n",

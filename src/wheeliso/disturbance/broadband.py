@@ -35,15 +35,17 @@ from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.disturbance.base import INPUT_NAMES
 from wheeliso.disturbance.csv_rows import number_cell, table_rows
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
+from wheeliso.reading import BROADBAND_PSD
 
 __all__ = ["BROADBAND_COLUMNS", "MAX_PSD_ROWS", "BroadbandPSD", "psd_column",
            "read_broadband_psd"]
 
 #: At most this many rows in one PSD table (a measured PSD has a few thousand lines).
 MAX_PSD_ROWS = 100_000
-#: A CSV table of at most ``MAX_PSD_ROWS`` rows of seven numbers is below this size.
-MAX_PSD_BYTES = 20_000_000
+#: A CSV table of at most ``MAX_PSD_ROWS`` rows of seven numbers is below this size
+#: (wheeliso.reading.BROADBAND_PSD states why).
+MAX_PSD_BYTES = BROADBAND_PSD.max_bytes
 
 
 def psd_column(component: str) -> str:
@@ -146,12 +148,12 @@ def _check_columns(cols: Sequence[str], where: str) -> list[str]:
     seen: set[str] = set()
     for col in cols:
         if col in seen:
-            raise InputError(f"{where}column {col!r} appears twice")
+            raise InputError(f"{where}column {quoted(col)} appears twice")
         seen.add(col)
         if col not in BROADBAND_COLUMNS:
             close = difflib.get_close_matches(col, BROADBAND_COLUMNS, n=1, cutoff=0.5)
             hint = f"; did you mean {close[0]!r}? (units are part of the name)" if close else ""
-            raise InputError(f"{where}unknown column {col!r}{hint} (allowed: "
+            raise InputError(f"{where}unknown column {quoted(col)}{hint} (allowed: "
                              f"{', '.join(BROADBAND_COLUMNS)})")
     if "frequency_hz" not in seen:
         raise InputError(f"{where}missing column 'frequency_hz'")
@@ -183,7 +185,7 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
         f = number_cell(row["frequency_hz"], "frequency_hz", r, where)
         if f <= 0.0:
             raise InputError(f"{where}row {r}, column 'frequency_hz': must be > 0 Hz (the "
-                             f"PSD is interpolated log-log), got {row['frequency_hz']!r}")
+                             f"PSD is interpolated log-log), got {quoted(row['frequency_hz'])}")
         if freqs and f <= freqs[-1]:
             raise InputError(f"{where}row {r}, column 'frequency_hz': frequencies must be "
                              f"strictly increasing, got {f:g} after {freqs[-1]:g} Hz")
@@ -192,7 +194,7 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
             s = number_cell(row[c], c, r, where)
             if s < 0.0:
                 raise InputError(f"{where}row {r}, column {c!r}: a PSD is >= 0, got "
-                                 f"{row[c]!r}")
+                                 f"{quoted(row[c])}")
             vals[c].append(s)
     return BroadbandPSD(frequencies_hz=tuple(freqs), components=tuple(_COMPONENT[c]
                         for c in comps), psd=tuple(tuple(vals[c]) for c in comps),
@@ -219,5 +221,5 @@ def read_broadband_psd(
         column, a non-numeric, NaN or infinite cell, a frequency <= 0 or not above the
         previous one, a negative PSD, fewer than two or more than :data:`MAX_PSD_ROWS` rows.
     """
-    cols, rows, where, desc = table_rows(source, "broadband PSD", MAX_PSD_BYTES, description)
+    cols, rows, where, desc = table_rows(source, BROADBAND_PSD, description, BROADBAND_COLUMNS)
     return _from_rows(cols, rows, where, desc)

@@ -7,65 +7,76 @@ from __future__ import annotations
 import csv
 import io
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, excerpt, quoted
+from wheeliso.reading import MAX_QUOTED_PATH, InputKind, label, read_input
 
-__all__ = ["number_cell", "read_csv_rows", "table_rows"]
+__all__ = ["known_header", "number_cell", "read_csv_rows", "table_rows"]
 
 
-def read_csv_rows(p: Path, what: str, max_bytes: int
+def read_csv_rows(p: Path, kind: InputKind, columns: Sequence[str]
                   ) -> tuple[list[str], list[Mapping[str, Any]]]:
-    """The header and the rows of the CSV file ``p`` (``what``: "harmonic table", ...);
-    blank lines are skipped, a file over ``max_bytes`` is refused."""
+    """The header and the rows of the CSV file ``p`` of ``kind`` (read by
+    :func:`wheeliso.reading.read_input`: a regular UTF-8 file within the kind's size
+    bound); blank lines are skipped. A header naming none of ``columns`` (the kind's
+    columns) is refused without quoting it: the file is not a table of this kind."""
+    f = read_input(p, kind)
+    name = label(p, kind)
     try:
-        size = p.stat().st_size
-        if size > max_bytes:
-            raise InputError(f"{what} {str(p)!r} has {size} bytes; at most {max_bytes}")
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{what} {str(p)!r}: not UTF-8 text (byte {exc.start})") from None
-    except OSError as exc:
-        raise InputError(f"{what} {str(p)!r} cannot be read ({exc.strerror})") from None
-    lines = [row for row in csv.reader(io.StringIO(text)) if any(c.strip() for c in row)]
+        lines = [row for row in csv.reader(io.StringIO(f.text)) if any(c.strip() for c in row)]
+    except csv.Error as exc:
+        raise InputError(f"{name}: not a CSV table ({exc})") from None
     if not lines:
-        raise InputError(f"{what} {str(p)!r} is empty (no header, no rows)")
+        raise InputError(f"{name} is empty (no header, no rows)")
     cols = [c.strip() for c in lines[0]]
+    known_header(cols, columns, name, kind.name)
     rows: list[Mapping[str, Any]] = []
     for r, cells in enumerate(lines[1:], start=1):
         if len(cells) != len(cols):
-            raise InputError(f"{what} {str(p)!r}: row {r} has {len(cells)} cells, "
+            raise InputError(f"{name}: row {r} has {len(cells)} cells, "
                              f"the header has {len(cols)}")
         rows.append(dict(zip(cols, (c.strip() for c in cells), strict=True)))
     return cols, rows
 
 
+def known_header(cols: Sequence[str], columns: Sequence[str], name: str, what: str) -> None:
+    """Refuse a header naming none of ``columns``: the file is something else (a
+    password file, a log), and its first line is not quoted."""
+    if not any(c in columns for c in cols):
+        raise InputError(f"{name}: its first line names none of the columns of a {what} "
+                         f"({', '.join(columns)}), so it is not a {what} (its text is not "
+                         "quoted)")
+
+
 def number_cell(value: Any, col: str, row: int, where: str) -> float:
     """The finite number in row ``row``, column ``col`` (``where`` prefixes the error)."""
-    at = f"{where}row {row}, column {col!r}"
+    at = f"{where}row {row}, column {quoted(col)}"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise InputError(f"{at}: expected a number, got {value!r}")
+        raise InputError(f"{at}: expected a number, got {quoted(value)}")
     try:
         x = float(value)
-    except ValueError:
-        raise InputError(f"{at}: expected a number, got {value!r}") from None
+    except (ValueError, OverflowError):
+        raise InputError(f"{at}: expected a number, got {quoted(value)}") from None
     if not math.isfinite(x):
-        raise InputError(f"{at}: must be finite, got {value!r}")
+        raise InputError(f"{at}: must be finite, got {quoted(value)}")
     return x
 
 
-def table_rows(source: str | Path | Iterable[Mapping[str, Any]], what: str, max_bytes: int,
-               description: str | None
+def table_rows(source: str | Path | Iterable[Mapping[str, Any]], kind: InputKind,
+               description: str | None, columns: Sequence[str]
                ) -> tuple[list[str], list[Mapping[str, Any]], str, str]:
     """Columns, rows, error prefix and description of a table given as a CSV path or as
-    rows (``{column: value}`` mappings, as a design file's inline rows)."""
+    rows (``{column: value}`` mappings, as a design file's inline rows); ``columns``: the
+    columns a table of ``kind`` may have."""
+    what = kind.name
     if isinstance(source, (str, Path)):
         p = Path(source)
-        cols, rows = read_csv_rows(p, what, max_bytes)
+        cols, rows = read_csv_rows(p, kind, columns)
         desc = f"{what} {p.name}" if description is None else description
-        return cols, rows, f"{what} {p.name}: ", desc
+        return cols, rows, f"{what} {excerpt(p.name, MAX_QUOTED_PATH)}: ", desc
     rows = list(source)
     if not all(isinstance(r, Mapping) for r in rows):
         raise InputError(f"{what} rows must be tables (column = value)")

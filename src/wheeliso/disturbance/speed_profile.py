@@ -23,7 +23,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from wheeliso.errors import InputError
+from wheeliso.disturbance.csv_rows import known_header
+from wheeliso.errors import InputError, excerpt, quoted
+from wheeliso.reading import MAX_QUOTED_PATH, SPEED_PROFILE, read_input
 from wheeliso.units import rpm
 
 __all__ = ["MAX_PROFILE_ROWS", "PROFILE_COLUMNS", "SpeedProfile", "read_speed_profile"]
@@ -33,8 +35,9 @@ FloatArray = NDArray[np.float64]
 #: At most this many points in one profile (a run-up is a few segments; a measured speed
 #: record of an hour at 1 Hz has 3600).
 MAX_PROFILE_ROWS = 10_000
-#: A CSV profile of at most ``MAX_PROFILE_ROWS`` rows is far below this size.
-MAX_PROFILE_BYTES = 1_000_000
+#: A CSV profile of at most ``MAX_PROFILE_ROWS`` rows is far below this size
+#: (wheeliso.reading.SPEED_PROFILE states why).
+MAX_PROFILE_BYTES = SPEED_PROFILE.max_bytes
 #: The columns of a profile CSV.
 PROFILE_COLUMNS = ("time_s", "speed_rpm")
 
@@ -152,33 +155,21 @@ class SpeedProfile:
 def _number(cell: str, col: str, row: int, where: str) -> float:
     try:
         x = float(cell)
-    except ValueError:
+    except (ValueError, OverflowError):
         raise InputError(f"{where}row {row}, column {col!r}: expected a number, got "
-                         f"{cell!r}") from None
+                         f"{quoted(cell)}") from None
     if not math.isfinite(x):
-        raise InputError(f"{where}row {row}, column {col!r}: must be finite, got {cell!r}")
+        raise InputError(f"{where}row {row}, column {col!r}: must be finite, got "
+                         f"{quoted(cell)}")
     return x
-
-
-def _read_text(p: Path) -> str:
-    try:
-        size = p.stat().st_size
-        if size > MAX_PROFILE_BYTES:
-            raise InputError(f"speed profile {str(p)!r} has {size} bytes; at most "
-                             f"{MAX_PROFILE_BYTES} (MAX_PROFILE_BYTES)")
-        return p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"speed profile {str(p)!r}: not UTF-8 text (byte {exc.start})"
-                         ) from None
-    except OSError as exc:
-        raise InputError(f"speed profile {str(p)!r} cannot be read ({exc.strerror})") from None
 
 
 def _rows(lines: Sequence[Sequence[str]], where: str) -> tuple[list[float], list[float]]:
     cols = [c.strip() for c in lines[0]]
+    known_header(cols, PROFILE_COLUMNS, where.removesuffix(": "), "speed profile")
     if sorted(cols) != sorted(PROFILE_COLUMNS) or len(cols) != len(set(cols)):
         raise InputError(f"{where}the columns must be {', '.join(PROFILE_COLUMNS)} (times in "
-                         f"s, speeds in rpm), got {', '.join(cols) or 'none'}")
+                         f"s, speeds in rpm), got {quoted(', '.join(cols), 80)}")
     if len(lines) - 1 > MAX_PROFILE_ROWS:
         raise InputError(f"{where}{len(lines) - 1} rows; at most {MAX_PROFILE_ROWS} "
                          f"(MAX_PROFILE_ROWS)")
@@ -219,9 +210,12 @@ def read_speed_profile(path: str | Path) -> tuple[SpeedProfile, tuple[float, ...
         rows, more than :data:`MAX_PROFILE_ROWS`.
     """
     p = Path(path)
-    where = f"speed profile {p.name}: "
-    lines = [row for row in csv.reader(io.StringIO(_read_text(p)))
-             if any(cell.strip() for cell in row)]
+    where = f"speed profile {excerpt(p.name, MAX_QUOTED_PATH)}: "
+    text = read_input(p, SPEED_PROFILE).text  # a regular UTF-8 file within its bound
+    try:
+        lines = [row for row in csv.reader(io.StringIO(text)) if any(c.strip() for c in row)]
+    except csv.Error as exc:
+        raise InputError(f"{where}not a CSV table ({exc})") from None
     if not lines:
         raise InputError(f"{where}the file is empty (no header, no rows)")
     times, speeds = _rows(lines, where)

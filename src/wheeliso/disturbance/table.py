@@ -40,15 +40,17 @@ from numpy.typing import ArrayLike
 
 from wheeliso.disturbance.base import Harmonic
 from wheeliso.disturbance.csv_rows import number_cell, table_rows
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
+from wheeliso.reading import HARMONIC_TABLE
 from wheeliso.wheel import Wheel
 
 __all__ = ["HARMONIC_COLUMNS", "MAX_HARMONICS", "HarmonicTable", "read_harmonic_table"]
 
 #: At most this many rows (harmonics) in one table; Masterson's tables have about ten.
 MAX_HARMONICS = 1000
-#: A CSV table of at most ``MAX_HARMONICS`` rows is far below this size.
-MAX_TABLE_BYTES = 1_000_000
+#: A CSV table of at most ``MAX_HARMONICS`` rows is far below this size
+#: (wheeliso.reading.HARMONIC_TABLE states why).
+MAX_TABLE_BYTES = HARMONIC_TABLE.max_bytes
 #: Phases are given within one turn either way.
 MAX_PHASE_DEG = 360.0
 
@@ -162,13 +164,13 @@ def _column_error(col: str, where: str) -> InputError:
     for q, units in QUANTITIES.items():
         if col == q or col.startswith(q + "_"):
             given = col[len(q):].lstrip("_")
-            what = "has no unit" if not given else f"has an unknown unit {given!r}"
+            what = "has no unit" if not given else f"has an unknown unit {quoted(given)}"
             return InputError(
-                f"{where}column {col!r} {what}; write it as one of "
+                f"{where}column {quoted(col)} {what}; write it as one of "
                 f"{', '.join(f'{q}_{u}' for u in units)} (or {q}_phase_deg)")
     close = difflib.get_close_matches(col, HARMONIC_COLUMNS, n=1, cutoff=0.5)
     hint = f"; did you mean {close[0]!r}?" if close else ""
-    return InputError(f"{where}unknown column {col!r}{hint} (allowed: "
+    return InputError(f"{where}unknown column {quoted(col)}{hint} (allowed: "
                       f"{', '.join(HARMONIC_COLUMNS)})")
 
 
@@ -178,7 +180,7 @@ def _columns(cols: Sequence[str], where: str) -> dict[str, tuple[str, float]]:
     amp: dict[str, tuple[str, float]] = {}
     for col in cols:
         if col in seen:
-            raise InputError(f"{where}column {col!r} appears twice")
+            raise InputError(f"{where}column {quoted(col)} appears twice")
         seen.add(col)
         if col not in HARMONIC_COLUMNS:
             raise _column_error(col, where)
@@ -186,7 +188,7 @@ def _columns(cols: Sequence[str], where: str) -> dict[str, tuple[str, float]]:
             for u, factor in units.items():
                 if col == f"{q}_{u}":
                     if q in amp:
-                        raise InputError(f"{where}columns {amp[q][0]!r} and {col!r} give "
+                        raise InputError(f"{where}columns {amp[q][0]!r} and {quoted(col)} give "
                                          f"{q} twice (in two units); keep one")
                     amp[q] = (col, factor)
     if "harmonic" not in seen:
@@ -218,7 +220,7 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
         h = number_cell(row["harmonic"], "harmonic", r, where)
         if h == 0.0:
             raise InputError(f"{where}row {r}: harmonic must be non-zero (a steady load "
-                             f"is no vibration), got {row['harmonic']!r}")
+                             f"is no vibration), got {quoted(row['harmonic'])}")
         if h in seen:
             raise InputError(f"{where}row {r}: harmonic {h:g} already given in row {seen[h]}")
         seen[h] = r
@@ -230,7 +232,7 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
                 c = number_cell(row[col], col, r, where)
                 if c < 0.0:
                     raise InputError(f"{where}row {r}, column {col!r}: must be >= 0 (a sign "
-                                     f"is a phase of 180 deg), got {row[col]!r}")
+                                     f"is a phase of 180 deg), got {quoted(row[col])}")
                 c *= factor
             phase = 0.0
             if f"{q}_phase_deg" in cols:
@@ -277,8 +279,8 @@ def read_harmonic_table(
         one quantity, a non-numeric, NaN or infinite cell, a duplicate or zero harmonic,
         an empty table, more than :data:`MAX_HARMONICS` rows.
     """
-    cols, rows, where, desc = table_rows(source, "harmonic table", MAX_TABLE_BYTES,
-                                         description)
+    cols, rows, where, desc = table_rows(source, HARMONIC_TABLE, description,
+                                         HARMONIC_COLUMNS)
     if not rows and not isinstance(source, (str, Path)):
         raise InputError(f"{where}the table has no rows (no harmonics)")
     return _from_rows(cols, rows, where, name, desc)

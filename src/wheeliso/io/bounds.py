@@ -7,6 +7,8 @@ reasons. Messages give the key, the value in the key's unit and the allowed rang
 
 from __future__ import annotations
 
+from wheeliso.reading import DESIGN_FILE
+
 #: Most speeds in a sweep (the tracked Campbell diagram holds every eigenvector).
 MAX_SPEEDS = 20000
 #: Largest |speed| [rpm] of a working range, a sweep top, a control or impulse speed and
@@ -93,8 +95,8 @@ MAX_HARMONIC_ORDERS = 10
 MAX_HARMONIC_ORDER = 20
 #: Longest design name [characters] (a report title).
 MAX_NAME_LENGTH = 200
-#: Largest design file [bytes]: a design file is a few kB.
-MAX_FILE_BYTES = 1_000_000
+#: Largest design file and study file [bytes] (wheeliso.reading.DESIGN_FILE states why).
+MAX_FILE_BYTES = DESIGN_FILE.max_bytes
 #: Largest rigid-mount frequency [Hz] of a two-body wheel's bearing ([wheel.bearing]),
 #: given or implied by a stiffness: 10 kHz, above any wheel's own structural modes
 #: (tens to hundreds of Hz); a stiffer bearing is the rigid wheel (omit the table), and

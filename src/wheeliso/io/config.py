@@ -8,10 +8,7 @@ Run ``wheeliso init-config`` for a commented template.
 
 from __future__ import annotations
 
-import errno
 import math
-import os
-import stat
 import tomllib
 import warnings
 from importlib import resources
@@ -25,7 +22,6 @@ from wheeliso.io.bearing_section import parse_bearing
 from wheeliso.io.bounds import (
     MAX_DAMPING,
     MAX_DAMPING_BETA_S,
-    MAX_FILE_BYTES,
     MAX_INERTIA_KG_M2,
     MAX_MASS_KG,
     MAX_NAME_LENGTH,
@@ -51,6 +47,7 @@ from wheeliso.io.values import (
 )
 from wheeliso.models.support import ElasticSupport
 from wheeliso.papers import LEGACY_REFERENCE, REFERENCES
+from wheeliso.reading import DESIGN_FILE, read_toml
 from wheeliso.spec import CriteriaSettings, Design
 from wheeliso.units import deg, g_cm, g_cm2, rpm
 from wheeliso.wheel import RigidBody, Wheel
@@ -121,51 +118,9 @@ def load_design(path: str | Path) -> tuple[Design, AnalysisSettings]:
 
 
 def _read_toml(p: Path) -> dict[str, Any]:
-    """The design file's TOML, or an InputError saying plainly why it cannot be read."""
-    if p.is_symlink():
-        try:
-            p.resolve(strict=True)
-        except RuntimeError:
-            raise InputError(f"design file {str(p)!r} is a symbolic link loop") from None
-        except OSError:
-            if not p.exists():
-                raise InputError(
-                    f"design file {str(p)!r} is a symbolic link to a missing file "
-                    f"({os.readlink(p)!r})") from None
-    try:
-        st = p.stat()
-    except OSError as exc:
-        if exc.errno == errno.ELOOP:
-            raise InputError(f"design file {str(p)!r} is a symbolic link loop") from None
-        if exc.errno == errno.EACCES:
-            raise InputError(f"design file {str(p)!r}: permission denied") from None
-        raise InputError(f"design file {str(p)!r} does not exist") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise InputError(f"design file {str(p)!r} is a folder, not a design file")
-    if not stat.S_ISREG(st.st_mode):
-        raise InputError(f"design file {str(p)!r} is not a regular file")
-    if st.st_size > MAX_FILE_BYTES:
-        raise InputError(f"design file {str(p)!r} has {st.st_size} bytes; a design file "
-                         f"is a few kB (at most {MAX_FILE_BYTES})")
-    try:
-        raw = p.read_bytes()
-    except PermissionError:
-        raise InputError(f"design file {str(p)!r} is not readable (permission denied)"
-                         ) from None
-    except OSError as exc:
-        raise InputError(f"design file {str(p)!r} cannot be read ({exc.strerror})") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{p}: not UTF-8 text (byte {exc.start}); a design file must be "
-                         "UTF-8 TOML") from None
-    if "\x00" in text:
-        raise InputError(f"{p}: holds NUL characters; a design file must be UTF-8 TOML "
-                         "(UTF-16 is not read)")
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML: {exc}") from None
+    """The design file's TOML (wheeliso.reading: a regular file within its bounds), or an
+    InputError saying plainly why it cannot be read."""
+    return read_toml(p, DESIGN_FILE)[0]
 
 
 def parse_design(data: dict[str, Any], *, folder: Path | None = None

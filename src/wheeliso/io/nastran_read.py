@@ -21,11 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.io.bounds import MAX_FE_ELEMENTS
+from wheeliso.reading import MAX_QUOTED_PATH, NASTRAN_DECK, read_input
 
 __all__ = ["DeckWheel", "read_platform", "parse_cards", "SUPPORTED_CARDS"]
 
@@ -45,9 +46,27 @@ class DeckWheel:
     inertia: tuple[float, float, float]
 
 
+def _looks_like_a_deck(lines: list[str]) -> bool:
+    """Whether a line starts with ``BEGIN BULK`` or a card wheeliso reads (free or fixed
+    field): only then may an error quote a line of the file."""
+    for raw in lines:
+        line = raw.split("$", 1)[0].strip().upper()
+        head = re.split(r"[,\s]", line, maxsplit=1)[0].rstrip("*")
+        if line.startswith("BEGIN BULK") or head in SUPPORTED_CARDS + _NO_MODEL_DATA:
+            return True
+    return False
+
+
 def parse_cards(text: str) -> list[Card]:
-    """The bulk data cards of a free-field deck: ``(NAME, fields, line)``."""
+    """The bulk data cards of a free-field deck: ``(NAME, fields, line)``.
+
+    A text none of whose lines starts with ``BEGIN BULK`` or a card wheeliso reads is
+    refused without quoting any of it (it is some other file)."""
     lines = text.splitlines()
+    if not _looks_like_a_deck(lines):
+        raise InputError("no line starts with BEGIN BULK or a bulk data card wheeliso reads "
+                         f"({', '.join(SUPPORTED_CARDS)}), so it is not a Nastran deck (its "
+                         "text is not quoted)")
     start = next((i + 1 for i, ln in enumerate(lines)
                   if ln.strip().upper().startswith("BEGIN BULK")), 0)
     cards: list[Card] = []
@@ -56,7 +75,7 @@ def parse_cards(text: str) -> list[Card]:
         if not line.strip():
             continue
         if "," not in line and line.strip().upper() != "ENDDATA":
-            raise InputError(f"bdf line {no}: {line.strip()[:40]!r} is not free field "
+            raise InputError(f"bdf line {no}: {quoted(line.strip())} is not free field "
                              "(comma separated); only free-field decks are read")
         fields = [f.strip() for f in line.split(",")]
         head = fields[0].upper()
@@ -87,7 +106,7 @@ def _real(card: Card, i: int, default: float | None = None) -> float:
     try:
         return float(f"{m.group(1)}e{m.group(2)}" if m and "E" not in text else text)
     except ValueError:
-        raise InputError(f"bdf line {no}: {name} field {i + 2} = {f[i]!r} is not a "
+        raise InputError(f"bdf line {no}: {name} field {i + 2} = {quoted(f[i])} is not a "
                          "number") from None
 
 
@@ -99,7 +118,7 @@ def _int(card: Card, i: int, default: int | None = None) -> int:
     try:
         return int(text)
     except ValueError:
-        raise InputError(f"bdf line {no}: {name} field {i + 2} = {text!r} must be an "
+        raise InputError(f"bdf line {no}: {name} field {i + 2} = {quoted(text)} must be an "
                          "integer") from None
 
 
@@ -108,8 +127,8 @@ def _blank_or(card: Card, idx: range | list[int], allowed: tuple[str, ...] = (""
     """A problem text if a field in ``idx`` holds something else than ``allowed``."""
     name, f, no = card
     bad = [i for i in idx if i < len(f) and f[i].upper() not in allowed]
-    return None if not bad else (f"{name} (line {no}) field {bad[0] + 2} = {f[bad[0]]!r} "
-                                 "is not supported")
+    return None if not bad else (f"{name} (line {no}) field {bad[0] + 2} = "
+                                 f"{quoted(f[bad[0]])} is not supported")
 
 
 def _roark_J(a: float, c: float) -> float:
@@ -211,21 +230,47 @@ def _props(sections: dict[int, tuple[int, dict[str, float | None]]],
                              a[:, 6] if shear else None, a[:, 7] if shear else None)
 
 
+#: The id spaces of a deck whose ids must be unique: (what, the cards sharing it). Every
+#: element (beams, the RBE2, the CONM2) has an element id of its own in Nastran.
+_ID_SPACES = (("grid", ("GRID",)), ("element", ("CBAR", "CBEAM", "RBE2", "CONM2")),
+              ("property", ("PBAR", "PBEAM", "PBEAML")), ("material", ("MAT1",)))
+
+
+def _unique(cards: list[Card], what: str, where: str) -> None:
+    """Refuse two cards defining one id (field 2) of the id space ``what``: the deck's
+    meaning would depend on which one a reader keeps."""
+    seen: dict[int, Card] = {}
+    for c in sorted(cards, key=lambda c: c[2]):
+        i = _int(c, 0)
+        if i in seen:
+            first = seen[i]
+            raise InputError(f"{where}: {what} id {i} is defined twice, by {first[0]} on line "
+                             f"{first[2]} and by {c[0]} on line {c[2]}; ids must be unique")
+        seen[i] = c
+
+
+def _names(names: list[str]) -> str:
+    """Card names for a message: each cut short, at most ten of them."""
+    shown = ", ".join(excerpt(n, 16) for n in names[:10])
+    return shown + (f" and {len(names) - 10} more" if len(names) > 10 else "")
+
+
 def read_platform(path: Path | str) -> tuple[MeshPlatform, DeckWheel | None]:
     """The platform of a deck and the CONM2 at its wheel node (``None`` without one)."""
     p = Path(path)
-    where = f"[platform] bdf = {str(p)!r}"
+    where = f"[platform] bdf = {quoted(str(p), MAX_QUOTED_PATH)}"
+    text = read_input(p, NASTRAN_DECK).text  # a regular UTF-8 file within its bound
     try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise InputError(f"{where}: cannot read the deck ({exc.strerror})") from None
-    cards = parse_cards(text)
+        cards = parse_cards(text)
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
     unsupported = sorted({c[0] for c in cards} - set(SUPPORTED_CARDS) - set(_NO_MODEL_DATA))
-    problems = [f"{where}: unsupported card(s) {', '.join(unsupported)}"] if unsupported \
-        else []
+    problems = [f"{where}: unsupported card(s) {_names(unsupported)}"] if unsupported else []
     by: dict[str, list[Card]] = {}
     for c in cards:
         by.setdefault(c[0], []).append(c)
+    for what, names in _ID_SPACES:
+        _unique([c for n in names for c in by.get(n, [])], what, where)
     grids: dict[int, tuple[float, float, float]] = {}
     for c in by.get("GRID", []):
         bad = _blank_or(c, [1, 5, 6])

@@ -13,11 +13,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.io.bounds import (
     MAX_LENGTH_M,
     MAX_SPEED_RPM,
 )
+from wheeliso.reading import MAX_QUOTED_PATH
 
 __all__ = [
     "check_keys",
@@ -44,7 +45,8 @@ def check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
             close = difflib.get_close_matches(key, sorted(allowed), n=1, cutoff=0.5)
             hint = f"; did you mean {close[0]!r}? (units are part of the key)" if close else ""
             raise InputError(
-                f"unknown key '{where}{key}'{hint}; allowed keys: {', '.join(sorted(allowed))}"
+                f"unknown key {quoted(where + key)}{hint}; allowed keys: "
+                f"{', '.join(sorted(allowed))}"
             )
 
 
@@ -68,8 +70,8 @@ def kind_of(v: Any) -> str:
     if isinstance(v, list):
         return "a list"
     if isinstance(v, str):
-        return f"the string {v!r}"
-    return repr(v)
+        return f"the string {quoted(v)}"
+    return quoted(v)
 
 
 def as_float(v: Any, name: str) -> float:
@@ -82,7 +84,7 @@ def as_float(v: Any, name: str) -> float:
         raise InputError(f"{name} must be a finite number, got a {len(str(abs(v)))}-digit "
                          "integer") from None
     if not math.isfinite(x):
-        raise InputError(f"{name} must be a finite number, got {v!r}")
+        raise InputError(f"{name} must be a finite number, got {quoted(v)}")
     return x
 
 
@@ -130,13 +132,13 @@ def read_vector(table: dict[str, Any], key: str, where: str, n: int, *,
         raise InputError(f"missing key {full}")
     v = table[key]
     if not isinstance(v, list) or len(v) != n:
-        got = f"a list of {len(v)}: {v!r}" if isinstance(v, list) else kind_of(v)
+        got = f"a list of {len(v)}: {quoted(v)}" if isinstance(v, list) else kind_of(v)
         raise InputError(f"{full} must be a list of {n} numbers, got {got}")
     out = []
     for i, x in enumerate(v):
         label = f"{full}[{i}]" + (f" ({names[i]})" if names else "")
         if isinstance(x, bool) or not isinstance(x, int | float):
-            raise InputError(f"{full} must be a list of {n} numbers, got {v!r}")
+            raise InputError(f"{full} must be a list of {n} numbers, got {quoted(v)}")
         out.append(check_range(as_float(x, label), label, lo, hi, lo_open=lo_open, unit=unit,
                              why=why))
     return tuple(out)
@@ -161,9 +163,9 @@ def read_ints(table: dict[str, Any], key: str, where: str, default: list[int], l
                   for k in v))
     if bad:
         raise InputError(f"{where}.{key} must be a non-empty list of {what}, each "
-                         f"{lo}-{hi}, got {v!r}")
+                         f"{lo}-{hi}, got {quoted(v)}")
     if len(set(v)) != len(v):
-        raise InputError(f"{where}.{key} must not repeat a value, got {v!r}")
+        raise InputError(f"{where}.{key} must not repeat a value, got {quoted(v)}")
     if max_len is not None and len(v) > max_len:
         raise InputError(f"{where}.{key} may hold at most {max_len} values, got {len(v)}")
     return tuple(v)
@@ -220,9 +222,9 @@ def read_orders(table: dict[str, Any], key: str, where: str, default: list[float
                   or not math.isfinite(k) or not 0 < k <= hi for k in v))
     if bad:
         raise InputError(f"{where}.{key} must be a non-empty list of numbers (whole or "
-                         f"fractional), each > 0 and <= {hi:g}, got {v!r}")
+                         f"fractional), each > 0 and <= {hi:g}, got {quoted(v)}")
     if len(set(v)) != len(v):
-        raise InputError(f"{where}.{key} must not repeat a value, got {v!r}")
+        raise InputError(f"{where}.{key} must not repeat a value, got {quoted(v)}")
     if len(v) > max_len:
         raise InputError(f"{where}.{key} may hold at most {max_len} values, got {len(v)}")
     return tuple(v)
@@ -230,19 +232,18 @@ def read_orders(table: dict[str, Any], key: str, where: str, default: list[float
 
 def design_relative_file(value: Any, key: str, folder: Path | None,
                          what: str = "a CSV file") -> Path:
-    """The existing file a design-file key names (``key`` as the user wrote it, e.g.
+    """The file a design-file key names (``key`` as the user wrote it, e.g.
     ``disturbance.harmonics_csv``): relative names are read against the design file's
-    ``folder`` (``None`` when the design was not read from a file)."""
+    ``folder`` (``None`` when the design was not read from a file). Whether it is a
+    readable regular file is said by its reader (:func:`wheeliso.reading.read_input`)."""
     if not isinstance(value, str) or not value.strip():
         raise InputError(f"{key} must be the name of {what}, got {kind_of(value)}")
     path = Path(value)
     if not path.is_absolute():
         if folder is None:
-            raise InputError(f"{key} = {value!r} is relative, but the design was not read "
-                             "from a file; give an absolute path")
+            raise InputError(f"{key} = {quoted(value, MAX_QUOTED_PATH)} is relative, but the "
+                             "design was not read from a file; give an absolute path")
         path = folder / path
-    if not path.is_file():
-        raise InputError(f"{key} = {value!r}: no such file {str(path)!r}")
     return path
 
 

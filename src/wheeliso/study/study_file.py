@@ -27,16 +27,15 @@ from __future__ import annotations
 import difflib
 import hashlib
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from wheeliso.errors import InputError
-from wheeliso.io.bounds import MAX_FILE_BYTES
 from wheeliso.io.config import load_design
 from wheeliso.io.values import as_float, check_keys, kind_of, read_whole
+from wheeliso.reading import DESIGN_FILE, STUDY_FILE, read_toml
 from wheeliso.study.design_points import document_value, parse_point
 from wheeliso.study.seam import DISTRIBUTIONS, Parameter
 
@@ -78,11 +77,8 @@ class StudyFile:
 def load_study(path: str | Path) -> StudyFile:
     """Read and check a study file; errors name the file and the key."""
     p = Path(path)
-    raw = _read_bytes(p, "study file")
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(f"{p}: not valid UTF-8 TOML: {exc}") from None
+    data, read = read_toml(p, STUDY_FILE)  # wheeliso.reading: kind, size, encoding, depth
+    raw = read.raw
     try:
         return parse_study(data, p, raw)
     except InputError as exc:
@@ -123,27 +119,18 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
         retries=read_whole(s, "retries", "study", 2, lo=0, hi=MAX_RETRIES, why="MAX_RETRIES"))
 
 
-def _read_bytes(p: Path, what: str) -> bytes:
-    if not p.is_file():
-        raise InputError(f"{what} {str(p)!r} does not exist or is not a file")
-    if p.stat().st_size > MAX_FILE_BYTES:
-        raise InputError(f"{what} {str(p)!r} has {p.stat().st_size} bytes; at most "
-                         f"{MAX_FILE_BYTES} (MAX_FILE_BYTES)")
-    try:
-        return p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{what} {str(p)!r} cannot be read ({exc.strerror})") from None
-
-
 def _base_design(s: Mapping[str, Any], path: Path) -> tuple[Path, dict[str, Any], bytes]:
     name = s.get("design")
     if not isinstance(name, str) or not name:
         raise InputError("study.design must name the base design file (relative to the "
                          f"study file), got {kind_of(name) if 'design' in s else 'nothing'}")
     design_path = (path.parent / name) if not Path(name).is_absolute() else Path(name)
-    raw = _read_bytes(design_path, "study.design: design file")
+    try:
+        document, read = read_toml(design_path, DESIGN_FILE)
+    except InputError as exc:
+        raise InputError(f"study.design: {exc}") from None
     load_design(design_path)  # every check of a design file, parse only
-    return design_path, tomllib.loads(raw.decode("utf-8")), raw
+    return design_path, document, read.raw
 
 
 def _parameters(s: Mapping[str, Any], document: Mapping[str, Any],

@@ -1,0 +1,320 @@
+"""Reading a user's input file: the one reader of every design, study, CSV and deck file.
+
+Every file a user names (the design file, a study file, a harmonic table, a broadband PSD,
+a speed profile, a Nastran deck) is read by :func:`read_input`, which
+
+* reads regular files only: a folder, a FIFO, a device, a socket, a symbolic link loop or
+  a missing file is refused by name, and nothing is opened that could block (the file is
+  opened non-blocking and checked again once open, so a FIFO swapped in cannot hang);
+* reads at most the size bound of the file's kind (:data:`INPUT_KINDS`): a larger file is
+  refused from its size, and a file that reports no size (``/proc``) is read only up to
+  its bound plus one byte;
+* decodes UTF-8, a byte-order mark accepted, and names the encoding when the bytes are not
+  UTF-8 (or hold NUL characters: UTF-16).
+
+:func:`read_toml` adds the bounds of a TOML document, checked before the parser sees it:
+arrays and inline tables nest at most :data:`MAX_TOML_DEPTH` deep and no string, key or
+bare word is longer than :data:`MAX_TOML_STRING` characters.
+
+Errors are one line naming the file and its kind; they never quote the file's content.
+docs/input.md ("What wheeliso refuses, and why") is generated from the data here
+(``python docs/make_refusals.py``).
+
+Symbolic links are followed: the user names an input file, and a link to it is the user's
+own; the target is checked as the file itself (a link to a FIFO is a FIFO).
+"""
+
+from __future__ import annotations
+
+import errno
+import hashlib
+import os
+import re
+import stat
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from wheeliso.errors import InputError, excerpt, quoted
+
+__all__ = [
+    "BROADBAND_PSD", "DESIGN_FILE", "HARMONIC_TABLE", "INPUT_KINDS", "MAX_QUOTED_PATH",
+    "MAX_TOML_DEPTH", "MAX_TOML_STRING", "NASTRAN_DECK", "SPEED_PROFILE", "STUDY_FILE",
+    "InputFile", "InputKind", "check_toml_text", "label", "read_input", "read_toml",
+]
+
+
+@dataclass(frozen=True)
+class InputKind:
+    """A kind of input file: its name in messages, format, size bound and the reason."""
+
+    name: str
+    format: str
+    max_bytes: int
+    constant: str
+    reason: str
+
+
+DESIGN_FILE = InputKind(
+    "design file", "TOML", 1_000_000, "MAX_FILE_BYTES",
+    "a design file is a few kB (the largest shipped one is 6 kB); a harmonic table or PSD "
+    "given inline has its own row bound")
+STUDY_FILE = InputKind(
+    "study file", "TOML", 1_000_000, "MAX_FILE_BYTES",
+    "a study file is a [study] table and its parameters, under 1 kB for the shipped ones")
+HARMONIC_TABLE = InputKind(
+    "harmonic table", "CSV", 1_000_000, "MAX_TABLE_BYTES",
+    "1000 rows (MAX_HARMONICS) of seven numbers take under 200 kB")
+BROADBAND_PSD = InputKind(
+    "broadband PSD", "CSV", 20_000_000, "MAX_PSD_BYTES",
+    "100 000 rows (MAX_PSD_ROWS) of seven numbers take under 20 MB")
+SPEED_PROFILE = InputKind(
+    "speed profile", "CSV", 1_000_000, "MAX_PROFILE_BYTES",
+    "10 000 rows (MAX_PROFILE_ROWS) of two numbers take under 500 kB")
+NASTRAN_DECK = InputKind(
+    "Nastran deck", "Nastran bulk data", 10_000_000, "MAX_DECK_BYTES",
+    "a deck at MAX_FE_ELEMENTS = 2560 beam elements (their GRIDs, CBARs and properties) "
+    "takes about 0.5 MB in free field; 20x leaves room for comments, while the deck of a "
+    "whole spacecraft is refused before it is read")
+#: Every kind of input file, in the order docs/input.md lists them.
+INPUT_KINDS: tuple[InputKind, ...] = (DESIGN_FILE, STUDY_FILE, HARMONIC_TABLE, BROADBAND_PSD,
+                                      SPEED_PROFILE, NASTRAN_DECK)
+
+#: Deepest nesting of arrays and inline tables (and of tables, counting dotted keys) in a
+#: design or study file: the deepest key wheeliso reads ([[platform.beam]] fold segments)
+#: nests 5 levels, and Python's TOML parser recurses once per level (50 000 levels end in
+#: a RecursionError).
+MAX_TOML_DEPTH = 20
+#: Longest string, key or bare word [characters] of a design or study file: the longest
+#: path Linux accepts (PATH_MAX); names are at most 200 characters, and a longer integer
+#: than 4300 digits is refused by Python's int() itself.
+MAX_TOML_STRING = 4096
+#: Most characters of a path quoted in an error message.
+MAX_QUOTED_PATH = 200
+
+_CHUNK = 1 << 16
+
+
+@dataclass(frozen=True)
+class InputFile:
+    """The bytes of an input file, as read once, and their text."""
+
+    path: Path
+    raw: bytes
+    text: str
+
+    @property
+    def sha256(self) -> str:
+        """The SHA-256 of the bytes read (the provenance's design-file hash)."""
+        return hashlib.sha256(self.raw).hexdigest()
+
+
+def label(path: str | Path, kind: InputKind) -> str:
+    """``design file '/path/x.toml'``: how messages name an input file."""
+    return f"{kind.name} {quoted(str(path), MAX_QUOTED_PATH)}"
+
+
+def _not_regular(mode: int) -> str | None:
+    """What a file of ``mode`` is, when it is not a regular file."""
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def _os_error(exc: OSError, p: Path, name: str) -> InputError:
+    """The one-line message of an OSError met while opening ``p``."""
+    if exc.errno == errno.ELOOP:
+        return InputError(f"{name} is a symbolic link loop")
+    if exc.errno == errno.ENOENT:
+        if p.is_symlink():
+            try:
+                target = os.readlink(p)
+            except OSError:  # pragma: no cover - removed meanwhile
+                target = "?"
+            return InputError(f"{name} is a symbolic link to a missing file "
+                              f"({quoted(target, MAX_QUOTED_PATH)})")
+        return InputError(f"{name} does not exist")
+    if exc.errno == errno.ENOTDIR:
+        return InputError(f"{name} does not exist (a part of its path is a file, not a "
+                          "folder)")
+    if exc.errno in (errno.EACCES, errno.EPERM):
+        return InputError(f"{name} is not readable: permission denied")
+    if exc.errno == errno.ENAMETOOLONG:
+        return InputError(f"{name}: the path is too long for the file system")
+    if exc.errno == errno.ENXIO:  # a socket, or a device without its driver
+        return InputError(f"{name} is not a regular file (a socket or a device)")
+    return InputError(f"{name} cannot be read ({exc.strerror})")
+
+
+def _refuse_kind(what: str, name: str, kind: InputKind) -> InputError:
+    if what == "a folder":
+        return InputError(f"{name} is a folder, not a {kind.name}")
+    return InputError(f"{name} is {what}, not a {kind.name}: wheeliso reads regular files "
+                      "only")
+
+
+def _too_big(name: str, size: str, kind: InputKind) -> InputError:
+    return InputError(f"{name} has {size} bytes; a {kind.name} has at most "
+                      f"{kind.max_bytes} ({kind.constant})")
+
+
+def _read_bytes(p: Path, kind: InputKind, name: str) -> bytes:
+    """The bytes of the regular file ``p``, at most ``kind.max_bytes`` of them."""
+    try:
+        st = os.stat(p)  # classify first: a device or FIFO is never opened
+    except (OSError, ValueError) as exc:
+        if isinstance(exc, ValueError):  # a NUL in the path
+            raise InputError(f"{name}: a path cannot hold NUL characters") from None
+        raise _os_error(exc, p, name) from None
+    what = _not_regular(st.st_mode)
+    if what:
+        raise _refuse_kind(what, name, kind)
+    if st.st_size > kind.max_bytes:
+        raise _too_big(name, str(st.st_size), kind)
+    flags = (os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
+             | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_BINARY", 0))
+    try:
+        fd = os.open(p, flags)
+    except OSError as exc:
+        raise _os_error(exc, p, name) from None
+    try:
+        st = os.fstat(fd)  # what was opened: the path may have changed since the stat
+        what = _not_regular(st.st_mode)
+        if what:
+            raise _refuse_kind(what, name, kind)
+        if st.st_size > kind.max_bytes:
+            raise _too_big(name, str(st.st_size), kind)
+        chunks: list[bytes] = []
+        total = 0
+        while total <= kind.max_bytes:
+            try:
+                chunk = os.read(fd, min(_CHUNK, kind.max_bytes + 1 - total))
+            except OSError as exc:
+                raise InputError(f"{name} cannot be read ({exc.strerror})") from None
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+        if total > kind.max_bytes:
+            raise _too_big(name, f"more than {kind.max_bytes}", kind)
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
+
+
+def read_input(path: str | Path, kind: InputKind) -> InputFile:
+    """Read the input file ``path`` of ``kind`` (module docstring): its bytes and text.
+
+    Raises
+    ------
+    InputError
+        One line naming the file and its kind: not a regular file (which kind it is),
+        missing, unreadable, larger than ``kind.max_bytes``, not UTF-8, holding NULs.
+    """
+    p = Path(path)
+    name = label(p, kind)
+    raw = _read_bytes(p, kind, name)
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{name}: not UTF-8 text (byte {exc.start}); a {kind.name} must be "
+                         f"UTF-8 {kind.format}") from None
+    if "\x00" in text:
+        raise InputError(f"{name} holds NUL characters, so it is not text; a {kind.name} "
+                         f"must be UTF-8 {kind.format} (UTF-16 is not read)")
+    return InputFile(path=p, raw=raw, text=text)
+
+
+# ------------------------------------------------------------------------------- TOML
+_TOKEN = re.compile(r"""#[^\n]*|\"\"\"|'''|"|'|[\[\]{}]|[^\s\[\]{}=,#"']+""")
+_STRING_END = {
+    '"""': re.compile(r'(?:[^"\\]|\\.|"(?!""))*"""("{0,2})', re.DOTALL),
+    "'''": re.compile(r"(?:[^']|'(?!''))*'''('{0,2})"),
+    '"': re.compile(r'(?:[^"\\\n]|\\.)*"'),
+    "'": re.compile(r"[^'\n]*'"),
+}
+
+
+def check_toml_text(text: str, name: str) -> None:
+    """Refuse a TOML text nesting arrays or inline tables more than
+    :data:`MAX_TOML_DEPTH` deep, or holding a string, key or bare word longer than
+    :data:`MAX_TOML_STRING` characters, before the parser reads it (which recurses per
+    level). A text this scan cannot follow (an unterminated string) is left to the parser,
+    which reports it."""
+    depth = 0
+    i = 0
+    while True:
+        m = _TOKEN.search(text, i)
+        if m is None:
+            return
+        tok, i = m.group(), m.end()
+        if tok[0] == "#":
+            continue
+        if tok in _STRING_END:
+            end = _STRING_END[tok].match(text, i)
+            if end is None:
+                return  # unterminated: the parser says where
+            length = end.end() - i - len(tok)
+            i = end.end()
+        elif tok in "[{":
+            depth += 1
+            if depth > MAX_TOML_DEPTH:
+                line = text.count("\n", 0, m.start()) + 1
+                raise InputError(f"{name}: arrays and inline tables nest more than "
+                                 f"{MAX_TOML_DEPTH} levels deep at line {line} "
+                                 f"(MAX_TOML_DEPTH; a design file nests at most 5)")
+            continue
+        elif tok in "]}":
+            depth = max(depth - 1, 0)
+            continue
+        else:
+            length = len(tok)
+        if length > MAX_TOML_STRING:
+            line = text.count("\n", 0, m.start()) + 1
+            raise InputError(f"{name}: line {line} holds a string, key or value of {length} "
+                             f"characters; at most {MAX_TOML_STRING} (MAX_TOML_STRING)")
+
+
+def _depth(data: dict[str, Any]) -> int:
+    """The nesting depth of a parsed document (tables and arrays), without recursion."""
+    deepest = 0
+    stack: list[tuple[Any, int]] = [(data, 1)]
+    while stack:
+        node, d = stack.pop()
+        deepest = max(deepest, d)
+        if d > MAX_TOML_DEPTH:
+            return d
+        children = node.values() if isinstance(node, dict) else node
+        stack.extend((c, d + 1) for c in children if isinstance(c, dict | list))
+    return deepest
+
+
+def read_toml(path: str | Path, kind: InputKind) -> tuple[dict[str, Any], InputFile]:
+    """The TOML document of the input file ``path`` and the file as read
+    (:func:`read_input`, :func:`check_toml_text`, then the parser; its depth, dotted keys
+    counted, is checked again)."""
+    f = read_input(path, kind)
+    name = label(f.path, kind)
+    check_toml_text(f.text, name)
+    try:
+        data = tomllib.loads(f.text)
+    except RecursionError:  # pragma: no cover - check_toml_text bounds the nesting
+        raise InputError(f"{name}: nests too deep (MAX_TOML_DEPTH = {MAX_TOML_DEPTH})"
+                         ) from None
+    except ValueError as exc:  # TOMLDecodeError, or int() past 4300 digits
+        raise InputError(f"{name}: not valid TOML: {excerpt(str(exc), 160)}") from None
+    if _depth(data) > MAX_TOML_DEPTH:
+        raise InputError(f"{name}: tables and keys nest more than {MAX_TOML_DEPTH} levels "
+                         "deep (MAX_TOML_DEPTH; a design file nests at most 5)")
+    return data, f
