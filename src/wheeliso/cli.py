@@ -297,11 +297,10 @@ def _export(args: argparse.Namespace, argv: list[str]) -> int:
 def _export_bdf(design: Any, config: Path, path: Path, args: argparse.Namespace,
                 argv: list[str]) -> None:
     """``export --bdf``: the Nastran deck of a ``[platform]`` design (io.nastran)."""
-    import hashlib
-
     from wheeliso.io.nastran import bdf_text
+    from wheeliso.reading import DESIGN_FILE, read_input
 
-    digest = hashlib.sha256(config.read_bytes()).hexdigest()
+    digest = read_input(config, DESIGN_FILE).sha256
     text = bdf_text(design, design_sha256=digest, source=config.name)
     _write_one(path, lambda p: p.write_text(text, encoding="ascii"), force=args.force,
                argv=argv, command="export")

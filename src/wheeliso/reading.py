@@ -237,53 +237,71 @@ def read_input(path: str | Path, kind: InputKind) -> InputFile:
 
 
 # ------------------------------------------------------------------------------- TOML
-_TOKEN = re.compile(r"""#[^\n]*|\"\"\"|'''|"|'|[\[\]{}]|[^\s\[\]{}=,#"']+""")
+_TOKEN = re.compile(r"""#[^\n]*|\"\"\"|'''|"|'|[\[\]{}=,\n]|[^\s\[\]{}=,#"']+""")
 _STRING_END = {
     '"""': re.compile(r'(?:[^"\\]|\\.|"(?!""))*"""("{0,2})', re.DOTALL),
     "'''": re.compile(r"(?:[^']|'(?!''))*'''('{0,2})"),
     '"': re.compile(r'(?:[^"\\\n]|\\.)*"'),
     "'": re.compile(r"[^'\n]*'"),
 }
+_DEEP = "(MAX_TOML_DEPTH; a design file nests at most 5)"
 
 
 def check_toml_text(text: str, name: str) -> None:
     """Refuse a TOML text nesting arrays or inline tables more than
-    :data:`MAX_TOML_DEPTH` deep, or holding a string, key or bare word longer than
-    :data:`MAX_TOML_STRING` characters, before the parser reads it (which recurses per
-    level). A text this scan cannot follow (an unterminated string) is left to the parser,
-    which reports it."""
-    depth = 0
+    :data:`MAX_TOML_DEPTH` deep, a dotted key of more than :data:`MAX_TOML_DEPTH` parts,
+    or a string, key or bare word longer than :data:`MAX_TOML_STRING` characters, before
+    the parser reads it (it recurses per level and slows down with the parts of a key).
+    A text this scan cannot follow (an unterminated string) is left to the parser, which
+    reports it."""
+    open_: list[str] = []  # "h" (a table header), "[" (an array), "{" (an inline table)
+    key = True  # at a key: a statement's start, in a header, after { or , in { }
+    parts = 1
     i = 0
-    while True:
-        m = _TOKEN.search(text, i)
-        if m is None:
-            return
+    while (m := _TOKEN.search(text, i)) is not None:
         tok, i = m.group(), m.end()
-        if tok[0] == "#":
-            continue
-        if tok in _STRING_END:
+        length = 0
+        if tok == "\n":
+            if not open_:
+                key, parts = True, 1
+        elif tok[0] == "#":
+            pass
+        elif tok in _STRING_END:
             end = _STRING_END[tok].match(text, i)
             if end is None:
                 return  # unterminated: the parser says where
-            length = end.end() - i - len(tok)
-            i = end.end()
-        elif tok in "[{":
-            depth += 1
-            if depth > MAX_TOML_DEPTH:
-                line = text.count("\n", 0, m.start()) + 1
+            length, i = end.end() - i - len(tok), end.end()
+        elif tok in ("[", "{"):
+            header = tok == "[" and key and (not open_ or open_[-1] == "h")
+            open_.append("h" if header else tok)
+            if len(open_) > MAX_TOML_DEPTH:
                 raise InputError(f"{name}: arrays and inline tables nest more than "
-                                 f"{MAX_TOML_DEPTH} levels deep at line {line} "
-                                 f"(MAX_TOML_DEPTH; a design file nests at most 5)")
-            continue
-        elif tok in "]}":
-            depth = max(depth - 1, 0)
-            continue
+                                 f"{MAX_TOML_DEPTH} levels deep at line {_line(text, m)} "
+                                 f"{_DEEP}")
+            if not header:
+                key, parts = tok == "{", 1
+        elif tok in ("]", "}"):
+            if open_:
+                open_.pop()
+            key = False
+        elif tok in ("=", ","):
+            key, parts = tok == "," and bool(open_) and open_[-1] == "{", 1
         else:
             length = len(tok)
+            if key:
+                parts += tok.count(".")
+                if parts > MAX_TOML_DEPTH:
+                    raise InputError(f"{name}: a dotted key of more than {MAX_TOML_DEPTH} "
+                                     f"parts at line {_line(text, m)}: tables and keys nest "
+                                     f"more than {MAX_TOML_DEPTH} levels deep {_DEEP}")
         if length > MAX_TOML_STRING:
-            line = text.count("\n", 0, m.start()) + 1
-            raise InputError(f"{name}: line {line} holds a string, key or value of {length} "
-                             f"characters; at most {MAX_TOML_STRING} (MAX_TOML_STRING)")
+            raise InputError(f"{name}: line {_line(text, m)} holds a string, key or value of "
+                             f"{length} characters; at most {MAX_TOML_STRING} "
+                             "(MAX_TOML_STRING)")
+
+
+def _line(text: str, m: re.Match[str]) -> int:
+    return text.count("\n", 0, m.start()) + 1
 
 
 def _depth(data: dict[str, Any]) -> int:

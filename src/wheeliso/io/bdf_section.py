@@ -19,7 +19,7 @@ import numpy as np
 from wheeliso.errors import InputError
 from wheeliso.io.bounds import MAX_DAMPING_BETA_S, MAX_RAYLEIGH_ALPHA_PER_S, MIN_MODAL_TOLERANCE
 from wheeliso.io.nastran_read import read_platform
-from wheeliso.io.values import build, check_keys, read_flag, read_height, read_number
+from wheeliso.io.values import build, check_keys, kind_of, read_flag, read_height, read_number
 from wheeliso.spec import PlatformDesign
 from wheeliso.wheel import Wheel
 
@@ -41,7 +41,8 @@ def parse_bdf_platform(p: dict[str, Any], folder: Path | None,
     check_keys(p, BDF_KEYS, "platform.")
     name = p["bdf"]
     if not isinstance(name, str) or not name.strip():
-        raise InputError(f"platform.bdf must be the path of a Nastran deck, got {name!r}")
+        raise InputError(f"platform.bdf must be the path of a Nastran deck, got "
+                         f"{kind_of(name)}")
     path = Path(name) if Path(name).is_absolute() or folder is None else folder / name
     mesh, deck_wheel = read_platform(path)
     # as written in the design file (relative to it), and where it is

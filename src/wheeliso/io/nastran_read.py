@@ -6,7 +6,12 @@ and builds a :class:`~wheeliso.fe.mesh_platform.MeshPlatform`: the RBE2's indepe
 grid is the wheel node (the rigid master), its dependent grids the plate; the SPC/SPC1
 grids are clamped (all six dofs). Any other card, and any card field wheeliso's model
 cannot represent (offsets, a G0 orientation node, a coordinate system, partial SPC or RBE2
-components), is listed in one error: nothing is skipped silently.
+components), is listed in one error: nothing is skipped silently. An id defined twice (a
+GRID, an element, a property, a material) is an error naming both lines.
+
+The deck is read by :func:`wheeliso.reading.read_input` (a regular UTF-8 file of at most
+``NASTRAN_DECK.max_bytes``); a file none of whose lines starts with ``BEGIN BULK`` or a
+card read here is refused without quoting it.
 
 Free field only (commas); a continuation line starts with ``,``, ``+`` or ``*``; ``$``
 starts a comment. Reals may be written ``1.5e-3``, ``1.5D-3`` or ``1.5-3``. The executive
@@ -259,7 +264,10 @@ def read_platform(path: Path | str) -> tuple[MeshPlatform, DeckWheel | None]:
     """The platform of a deck and the CONM2 at its wheel node (``None`` without one)."""
     p = Path(path)
     where = f"[platform] bdf = {quoted(str(p), MAX_QUOTED_PATH)}"
-    text = read_input(p, NASTRAN_DECK).text  # a regular UTF-8 file within its bound
+    try:
+        text = read_input(p, NASTRAN_DECK).text  # a regular UTF-8 file within its bound
+    except InputError as exc:
+        raise InputError(f"platform.bdf: {exc}") from None
     try:
         cards = parse_cards(text)
     except InputError as exc:

@@ -23,6 +23,7 @@ from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.io.bearing_section import bearing_record
 from wheeliso.io.spectrum_section import spectrum_record
+from wheeliso.reading import DESIGN_FILE, read_input
 from wheeliso.spec import Design
 from wheeliso.units import to_deg, to_g_cm, to_g_cm2, to_rpm
 
@@ -260,7 +261,7 @@ def provenance(command: Sequence[str], design_file: Path | None, design: Design,
         digest = hashlib.sha256(template_text().encode("utf-8")).hexdigest()
     else:
         source = str(design_file)
-        digest = hashlib.sha256(Path(design_file).read_bytes()).hexdigest()
+        digest = read_input(design_file, DESIGN_FILE).sha256
     return {
         "wheeliso_version": __version__,
         "python_version": platform.python_version(),
