@@ -40,7 +40,7 @@ from wheeliso.errors import InputError, excerpt, quoted
 
 __all__ = [
     "BROADBAND_PSD", "DESIGN_FILE", "HARMONIC_TABLE", "INPUT_KINDS", "MAX_QUOTED_PATH",
-    "MAX_TOML_DEPTH", "MAX_TOML_STRING", "NASTRAN_DECK", "SPEED_PROFILE", "STUDY_FILE",
+    "MAX_TOML_DEPTH", "MAX_TOML_STRING", "NASTRAN_DECK", "REFUSALS", "SPEED_PROFILE", "STUDY_FILE",
     "InputFile", "InputKind", "check_toml_text", "label", "read_input", "read_toml",
 ]
 
@@ -58,11 +58,12 @@ class InputKind:
 
 DESIGN_FILE = InputKind(
     "design file", "TOML", 1_000_000, "MAX_FILE_BYTES",
-    "a design file is a few kB (the largest shipped one is 6 kB); a harmonic table or PSD "
-    "given inline has its own row bound")
+    "a design file is a few kB (the largest shipped one has 7 kB); a harmonic table or "
+    "PSD given inline has its own row bound")
 STUDY_FILE = InputKind(
     "study file", "TOML", 1_000_000, "MAX_FILE_BYTES",
-    "a study file is a [study] table and its parameters, under 1 kB for the shipped ones")
+    "a study file is a [study] table and its parameters: the shipped ones have under 3 kB, "
+    "comments included")
 HARMONIC_TABLE = InputKind(
     "harmonic table", "CSV", 1_000_000, "MAX_TABLE_BYTES",
     "1000 rows (MAX_HARMONICS) of seven numbers take under 200 kB")
@@ -74,17 +75,19 @@ SPEED_PROFILE = InputKind(
     "10 000 rows (MAX_PROFILE_ROWS) of two numbers take under 500 kB")
 NASTRAN_DECK = InputKind(
     "Nastran deck", "Nastran bulk data", 10_000_000, "MAX_DECK_BYTES",
-    "a deck at MAX_FE_ELEMENTS = 2560 beam elements (their GRIDs, CBARs and properties) "
-    "takes about 0.5 MB in free field; 20x leaves room for comments, while the deck of a "
-    "whole spacecraft is refused before it is read")
+    "a deck at MAX_FE_ELEMENTS = 2560 beam elements takes about 0.25 MB in free field "
+    "(the exported paper platform: 7 kB for 85 GRIDs and 80 CBARs); 40x leaves room for "
+    "comments, while the deck of a whole spacecraft is refused before it is read")
 #: Every kind of input file, in the order docs/input.md lists them.
 INPUT_KINDS: tuple[InputKind, ...] = (DESIGN_FILE, STUDY_FILE, HARMONIC_TABLE, BROADBAND_PSD,
                                       SPEED_PROFILE, NASTRAN_DECK)
 
 #: Deepest nesting of arrays and inline tables (and of tables, counting dotted keys) in a
-#: design or study file: the deepest key wheeliso reads ([[platform.beam]] fold segments)
-#: nests 5 levels, and Python's TOML parser recurses once per level (50 000 levels end in
-#: a RecursionError).
+#: design or study file: the deepest key wheeliso reads (a segment of a beam's own fold,
+#: ``[[platform.beam.fold.segment]]``) nests 7 levels, counting the document as one and
+#: each table and array as one more; Python's TOML parser recurses once per level (50 000
+#: levels end in a RecursionError) and takes time as the square of a dotted key's parts
+#: (a 50 000-part key: about 100 s).
 MAX_TOML_DEPTH = 20
 #: Longest string, key or bare word [characters] of a design or study file: the longest
 #: path Linux accepts (PATH_MAX); names are at most 200 characters, and a longer integer
@@ -92,6 +95,40 @@ MAX_TOML_DEPTH = 20
 MAX_TOML_STRING = 4096
 #: Most characters of a path quoted in an error message.
 MAX_QUOTED_PATH = 200
+
+#: What every input file is refused for, beside its kind's size bound: (what, the rule,
+#: why). docs/input.md ("What wheeliso refuses, and why") lists these rows.
+REFUSALS: tuple[tuple[str, str, str], ...] = (
+    ("anything but a regular file", "a folder, a FIFO (named pipe), a character or block "
+     "device, a socket, a symbolic link loop, a link to a missing file and a missing file "
+     "are each refused by name", "a FIFO blocks its reader forever and /dev/zero never "
+     "ends; the kind is checked before the file is opened and again once it is open "
+     "(non-blocking), so a file swapped in meanwhile cannot hang the run"),
+    ("a file over its kind's size bound", "refused from its size; a file that reports "
+     "none (/proc) is read only to the bound plus one byte", "memory stays bounded "
+     "whatever the file"),
+    ("text that is not UTF-8", "the error names the byte and the encoding expected; a "
+     "byte-order mark is accepted in every kind", "the files are text; a BOM is what "
+     "some editors write first"),
+    ("NUL characters", "refused (UTF-16 text holds them)", "no input is binary"),
+    ("TOML nested too deep", f"arrays, inline tables and the parts of a dotted key at "
+     f"most {MAX_TOML_DEPTH} levels (MAX_TOML_DEPTH), checked before parsing",
+     "the deepest key wheeliso reads ([[platform.beam.fold.segment]]) nests 7 levels, the "
+     "document counted as one; Python's TOML parser recurses per level (50 000 levels end "
+     "in a RecursionError) and takes time as the square of a dotted key's parts (a "
+     "50 000-part key: about 100 s)"),
+    ("long TOML strings, keys and words", f"at most {MAX_TOML_STRING} characters "
+     "(MAX_TOML_STRING), checked before parsing", "the longest path Linux accepts; names "
+     "are at most 200 characters"),
+    ("a file of another kind", "a CSV whose header names none of its kind's columns, a "
+     "deck none of whose lines starts with BEGIN BULK or a card wheeliso reads: refused "
+     "without quoting any of it", "a password file or a process environment given by "
+     "mistake must not reach a terminal or a log"),
+    ("an id defined twice in a deck", "a GRID, element (CBAR, CBEAM, RBE2, CONM2), "
+     "property (PBAR, PBEAM, PBEAML) or material (MAT1) id: the error names the id and "
+     "both lines", "which of the two a reader keeps is not defined: the model would "
+     "depend on the reader"),
+)
 
 _CHUNK = 1 << 16
 
@@ -244,7 +281,7 @@ _STRING_END = {
     '"': re.compile(r'(?:[^"\\\n]|\\.)*"'),
     "'": re.compile(r"[^'\n]*'"),
 }
-_DEEP = "(MAX_TOML_DEPTH; a design file nests at most 5)"
+_DEEP = "(MAX_TOML_DEPTH; the deepest design-file key nests 7)"
 
 
 def check_toml_text(text: str, name: str) -> None:
@@ -334,5 +371,5 @@ def read_toml(path: str | Path, kind: InputKind) -> tuple[dict[str, Any], InputF
         raise InputError(f"{name}: not valid TOML: {excerpt(str(exc), 160)}") from None
     if _depth(data) > MAX_TOML_DEPTH:
         raise InputError(f"{name}: tables and keys nest more than {MAX_TOML_DEPTH} levels "
-                         "deep (MAX_TOML_DEPTH; a design file nests at most 5)")
+                         f"deep {_DEEP}")
     return data, f

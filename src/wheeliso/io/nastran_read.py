@@ -33,11 +33,13 @@ from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.io.bounds import MAX_FE_ELEMENTS
 from wheeliso.reading import MAX_QUOTED_PATH, NASTRAN_DECK, read_input
 
-__all__ = ["DeckWheel", "read_platform", "parse_cards", "SUPPORTED_CARDS"]
+__all__ = ["DeckWheel", "MAX_DECK_BYTES", "read_platform", "parse_cards", "SUPPORTED_CARDS"]
 
 SUPPORTED_CARDS = ("GRID", "CBAR", "CBEAM", "PBAR", "PBEAM", "PBEAML", "MAT1", "RBE2",
                    "CONM2", "SPC", "SPC1")
 _NO_MODEL_DATA = ("PARAM", "EIGRL", "EIGR", "ENDDATA")
+#: Largest deck [bytes] (wheeliso.reading.NASTRAN_DECK states why).
+MAX_DECK_BYTES = NASTRAN_DECK.max_bytes
 _IMPLICIT_EXP = re.compile(r"^([+-]?[0-9.]+)([+-][0-9]+)$")
 
 Card = tuple[str, list[str], int]  # name, fields (after the name), line number
