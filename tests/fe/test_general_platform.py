@@ -4,6 +4,7 @@ geometry errors."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -120,23 +121,72 @@ def test_template_layouts_mesh_exactly_as_before(name: str) -> None:
     assert np.array_equal(K_old, effective_stiffness(template).K_A)
 
 
+EPS = float(np.finfo(float).eps)
+
+
+def _round_off(platform: object, wheel: object, n: int = 20) -> tuple[np.ndarray, float]:
+    """How far round-off alone may move the golden numbers: (per frequency, relative; for
+    K_A, Ks and h_AS, relative to the largest entry).
+
+    Frequencies: the first-order sensitivity of an eigenvalue of the symmetric-definite
+    pencil (K, M) to perturbations of relative size eps in K and M: from the Rayleigh
+    quotient omega^2 = phi'K phi / phi'M phi of a unit eigenvector phi,
+    ``d(omega^2)/omega^2 <= eps (||K|| / phi'K phi + ||M|| / phi'M phi)`` (Golub and Van
+    Loan, "Matrix Computations", 4th ed., section 8.7), and f ~ omega: half of it.
+    Summing the same element entries in another order is such a perturbation, and so is
+    LAPACK's backward error. Here 4e-10 to 9e-8 per mode; the differences seen are 1e-12
+    to 1.2e-11 (3.3e-8 Hz at 2817 Hz when the import order of the modules changed).
+
+    Stiffness: K_A, Ks and h_AS come from a static condensation, a solve with the
+    platform's stiffness, whose relative round-off is bounded by eps times its condition
+    number (3e8 to 9e8 here; seen: 7e-12)."""
+    sys = wheel_on_platform(platform, wheel, h_AF=0.02, h_AO=0.055)  # type: ignore[arg-type]
+    K, M = sys.K.toarray(), sys.M.toarray()
+    m = sys.n_dofs
+    _, phi = sla.eigh(M, K, subset_by_index=(m - n, m - 1))  # largest mu = lowest omega
+    phi = phi[:, ::-1] / np.linalg.norm(phi[:, ::-1], axis=0)
+    sensitivity = (np.linalg.norm(K, 2) / np.einsum("ij,ik,kj->j", phi, K, phi)
+                   + np.linalg.norm(M, 2) / np.einsum("ij,ik,kj->j", phi, M, phi))
+    return 0.5 * EPS * sensitivity, EPS * float(np.linalg.cond(K))
+
+
 @pytest.mark.parametrize("name", list(CASES))
 def test_template_layouts_give_the_golden_numbers(name: str, wheel) -> None:
     """Source: tests/fe/data/layout_golden.json, written by make_layout_golden.py at
     465ebe4 (main before the general geometry). Template and general description both
-    reproduce frequencies, K_A, Ks and h_AS. Tolerance 1e-11, not 0: main's assembly has
-    since summed the element entries in another order (fe/assembly.py, the cached
-    pattern), which alone moves K_A by up to 7e-12 and the frequencies by 3e-12 relative
-    (the same on main without this branch); the mesh itself is unchanged (test above)."""
+    reproduce frequencies, K_A, Ks and h_AS to the round-off the solvers allow
+    (:func:`_round_off`), not to one machine's digits: main's assembly has since summed the
+    element entries in another order (fe/assembly.py, the cached pattern), which alone
+    moves K_A by up to 7e-12 and the frequencies by 3e-12 relative, and the import order
+    of the modules moved a frequency by 1.2e-11; the mesh itself is unchanged (test above,
+    bit for bit)."""
     case = CASES[name]
     template = FoldedBeamPlatform(**case["kwargs"])
+    per_mode, stiffness = _round_off(template, wheel)
     for plat in (template, general_from_template(template)):
+        f = _low_frequencies(plat, wheel)
+        want = np.asarray(case["undamped_hz"])
+        assert np.all(np.abs(f - want) <= per_mode * want), np.abs(f / want - 1) / per_mode
         eff = effective_stiffness(plat)
-        for got, want in ((_low_frequencies(plat, wheel), case["undamped_hz"]),
-                          (eff.K_A, case["K_A"]), (eff.Ks, case["Ks"]),
+        for got, want in ((eff.K_A, case["K_A"]), (eff.Ks, case["Ks"]),
                           (eff.h_AS, case["h_AS"])):
             want = np.asarray(want)
-            assert np.max(np.abs(got - want)) <= 1e-11 * np.max(np.abs(want))
+            assert np.max(np.abs(got - want)) <= stiffness * np.max(np.abs(want))
+
+
+def test_the_round_off_bound_is_far_below_a_modelling_change(wheel) -> None:
+    """The bound is loose enough for round-off, tight enough to catch the model: E and G
+    1e-6 higher scale K by 1 + 1e-6, so every frequency by sqrt(1 + 1e-6) = 1 + 5e-7
+    (M unchanged), outside the bound of every mode."""
+    template = FoldedBeamPlatform(**CASES["paper"]["kwargs"])
+    per_mode, stiffness = _round_off(template, wheel)
+    assert per_mode.max() < 1e-7 and stiffness < 1e-6
+    m = template.material
+    stiffer = dataclasses.replace(template, material=dataclasses.replace(
+        m, E=m.E * (1 + 1e-6), G=m.G * (1 + 1e-6)))
+    moved = np.abs(_low_frequencies(stiffer, wheel) / CASES["paper"]["undamped_hz"] - 1)
+    np.testing.assert_allclose(moved, np.sqrt(1 + 1e-6) - 1, rtol=1e-3)
+    assert np.all(moved > per_mode)
 
 
 def test_preset_is_a_general_platform_with_the_paper_fold() -> None:

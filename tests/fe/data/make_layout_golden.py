@@ -6,10 +6,11 @@ Run from the repository root: ``PYTHONPATH=src python tests/fe/data/make_layout_
 The stored file was written by this script at commit 465ebe4 (main before the general
 platforms), when ``FoldedBeamPlatform.mesh`` built its own five-segment mesh. Since then
 the template is a named preset of :class:`wheeliso.fe.fold.GeneralPlatform`;
-``tests/fe/test_general_platform.py`` checks that every number is reproduced to 1e-12
-relative (K_A, Ks, h_AS: the template's path against the general one is exact, 0) and
-against these values to round-off (see the test). Frequencies come from a dense
-``scipy.linalg.eigh`` of the assembled M and K (independent of wheeliso's modal code).
+``tests/fe/test_general_platform.py`` checks that every number is reproduced (K_A, Ks,
+h_AS: the template's path against the general one is exact, 0) and against these values
+to the round-off the eigensolver and the condensation allow (its ``_round_off``).
+Frequencies come from a dense ``scipy.linalg.eigh`` of the assembled M and K (independent
+of wheeliso's modal code).
 
 To regenerate at the stored commit without touching a checkout:
 ``git archive 465ebe4 src | tar -x -C /tmp/base`` and
