@@ -186,8 +186,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_INTERNAL
 
 
+#: Longest error line [characters]: values in it are already quoted short
+#: (wheeliso.errors.quoted); this bounds whatever else a message holds.
+MAX_MESSAGE = 2000
+
+
 def _one_line(text: str) -> str:
-    return " ".join(text.split())
+    """``text`` as one printable line of at most :data:`MAX_MESSAGE` characters."""
+    text = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in " ".join(text.split()))
+    if len(text) > MAX_MESSAGE:
+        text = f"{text[:MAX_MESSAGE]}... (cut at {MAX_MESSAGE} of {len(text)} characters)"
+    return text
 
 
 class _Formatter(logging.Formatter):

@@ -21,11 +21,11 @@ def check_positive(name: str, value: float, *, allow_zero: bool = False) -> floa
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {value!r}") from None
+        raise InputError(f"{name} must be a number, got {quoted(value)}") from None
     bad = not (v >= 0.0 if allow_zero else v > 0.0) or v != v or v in (float("inf"),)
     if bad:
         allowed = ">= 0" if allow_zero else "> 0"
-        raise InputError(f"{name} must be finite and {allowed}, got {value!r}")
+        raise InputError(f"{name} must be finite and {allowed}, got {quoted(value)}")
     return v
 
 
@@ -34,9 +34,9 @@ def check_finite(name: str, value: float) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {value!r}") from None
+        raise InputError(f"{name} must be a number, got {quoted(value)}") from None
     if v != v or v in (float("inf"), float("-inf")):
-        raise InputError(f"{name} must be finite, got {value!r}")
+        raise InputError(f"{name} must be finite, got {quoted(value)}")
     return v
 
 

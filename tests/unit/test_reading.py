@@ -184,3 +184,14 @@ def test_quoted_is_short_printable_and_says_it_was_cut() -> None:
     assert len(quoted("\x00" * 100)) <= MAX_QUOTED + 30  # escapes count against the bound
     assert quoted(10**5000) == "an integer of more than 4300 digits"
     assert excerpt("root:x:0:0:root:/root:/bin/bash", 10) == "root:x:0:0... (31 characters)"
+
+
+def test_the_command_line_prints_one_bounded_printable_line() -> None:
+    """Whatever a message holds, stderr gets one line: whitespace runs (newlines) become a
+    space, other non-printables are escaped, and past MAX_MESSAGE it is cut."""
+    from wheeliso.cli import MAX_MESSAGE, _one_line
+
+    assert _one_line("a\n  b\x1b[2J\u202ec") == "a b\\x1b[2J\\u202ec"
+    long = _one_line("x" * 10_000)
+    assert long.startswith("x" * MAX_MESSAGE) and long.endswith(
+        f"... (cut at {MAX_MESSAGE} of 10000 characters)")

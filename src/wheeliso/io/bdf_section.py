@@ -16,10 +16,11 @@ from typing import Any
 
 import numpy as np
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.io.bounds import MAX_DAMPING_BETA_S, MAX_RAYLEIGH_ALPHA_PER_S, MIN_MODAL_TOLERANCE
 from wheeliso.io.nastran_read import read_platform
 from wheeliso.io.values import build, check_keys, kind_of, read_flag, read_height, read_number
+from wheeliso.reading import MAX_QUOTED_PATH
 from wheeliso.spec import PlatformDesign
 from wheeliso.wheel import Wheel
 
@@ -53,14 +54,15 @@ def parse_bdf_platform(p: dict[str, Any], folder: Path | None,
     with_mass = read_flag(p, "include_beam_mass", where, True)
     if with_mass and not np.any(mesh.frame.props.rhoA > 0.0):
         raise InputError(
-            f"platform.bdf = {name!r}: the deck's beams are massless (MAT1 RHO = 0, no NSM); "
-            "set platform.include_beam_mass = false (the internal dofs are then condensed)")
+            f"platform.bdf = {_shown(name)}: the deck's beams are massless (MAT1 RHO = 0, no "
+            "NSM); set platform.include_beam_mass = false (the internal dofs are then "
+            "condensed)")
     h_ao = read_height(p, "h_AO_m", where, 0.055, positive=True)
     depth = -float(mesh.corner_points()[..., 2].min())
     if h_ao < depth:
         raise InputError(
             f"platform.h_AO_m = {h_ao:g} m puts the mounting plane O above the lowest node "
-            f"of the deck {name!r} ({depth:g} m below A, its origin)")
+            f"of the deck {_shown(name)} ({depth:g} m below A, its origin)")
     alpha = read_number(p, "rayleigh_alpha_per_s", where, 1e-4, lo=0.0,
                         hi=MAX_RAYLEIGH_ALPHA_PER_S, unit="1/s",
                         why="zeta = aa / (2 omega) is 1 at 80 Hz")
@@ -75,6 +77,11 @@ def parse_bdf_platform(p: dict[str, Any], folder: Path | None,
                  include_beam_mass=with_mass)
 
 
+def _shown(name: str) -> str:
+    """The deck's name as messages quote it (a path: up to MAX_QUOTED_PATH characters)."""
+    return quoted(name, MAX_QUOTED_PATH)
+
+
 def _check_wheel(mass: float, inertia: tuple[float, float, float], wheel: Wheel,
                  name: str) -> None:
     """The deck's CONM2 and ``[wheel]`` describe one wheel (to 1e-6 relative)."""
@@ -82,7 +89,7 @@ def _check_wheel(mass: float, inertia: tuple[float, float, float], wheel: Wheel,
     got = np.array([mass, *inertia])
     if not np.allclose(got, want, rtol=1e-6, atol=0.0):
         raise InputError(
-            f"platform.bdf = {name!r}: its CONM2 at the wheel node (mass {mass:g} kg, "
+            f"platform.bdf = {_shown(name)}: its CONM2 at the wheel node (mass {mass:g} kg, "
             f"I = {', '.join(f'{v:g}' for v in inertia)} kg m^2) differs from [wheel] "
             f"(mass {wheel.mass:g} kg, I = {', '.join(f'{v:g}' for v in wheel.inertia)} "
             "kg m^2); make them agree or drop the CONM2")

@@ -13,7 +13,7 @@ import math
 from dataclasses import replace
 from typing import Any
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.fe.fold import DIRECTIONS, Beam, Fold, GeneralPlatform, Segment
 from wheeliso.fe.folded_beam import FoldedBeamPlatform
 from wheeliso.fe.material import MATERIALS, Material, material_preset
@@ -82,7 +82,7 @@ def _segment(t: Any, where: str) -> Segment:
         if len(d) != 2 or not all(isinstance(v, int | float) and not isinstance(v, bool)
                                   for v in d):
             raise InputError(f"{where}.direction must be two numbers [radial, vertical], got "
-                             f"{d!r}")
+                             f"{quoted(d)}")
         d = (float(d[0]), float(d[1]))
     elif d not in DIRECTIONS:
         raise InputError(f"{where}.direction must be one of {', '.join(DIRECTIONS)} or "

@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.io.values import check_keys, kind_of, read_whole
 
 if TYPE_CHECKING:
@@ -44,7 +44,7 @@ def _patch(v: Any, key: str) -> Patch:
           and all(not isinstance(x, bool) and isinstance(x, int) for x in v[:2])
           and all(not isinstance(x, bool) and isinstance(x, int | float) for x in v[2:]))
     if not ok:
-        raise InputError(f"{key} = {v!r}: give [beam, segment] or [beam, segment, start, "
+        raise InputError(f"{key} = {quoted(v)}: give [beam, segment] or [beam, segment, start, "
                          "end] (whole numbers, then fractions 0 <= start < end <= 1 of the "
                          "segment from its plate-side end)")
     if len(v) == 2:

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from wheeliso.design.settings import AnalysisSettings
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.io.bounds import (
     IMPULSE_STEP_S,
     MAX_AMPLIFIER_OHM,
@@ -228,7 +228,7 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
                   hi=MAX_GAIN_STUDY_POINTS, why="one full FE solve per point")
     material = c.get("material", defaults.material)
     if not isinstance(material, str) or material.lower() not in PRESETS:
-        raise InputError(f"control.material: unknown piezo material {material!r}; "
+        raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
                          f"available: {', '.join(PRESETS)}")
     template = platform.platform
     if not isinstance(template, FoldedBeamPlatform | GeneralPlatform):

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.io.values import kind_of
 from wheeliso.study.seam import (
     ERROR_COLUMN,
@@ -49,7 +49,7 @@ def check_metric(evaluate: PointEvaluator, n_parameters: int, metric: str, name:
     """
     columns = [str(c) for c in evaluate(np.empty((0, n_parameters))).columns]
     if metric not in columns:
-        raise InputError(f"{name} = {metric!r} is not a column of the study's table; "
+        raise InputError(f"{name} = {quoted(metric)} is not a column of the study's table; "
                          f"columns: {', '.join(columns)} (add the metric to study.metrics)")
 
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 
 __all__ = ["CRITERIA", "DEFAULT_METRICS", "METRICS", "Metric", "N_FREQUENCIES",
@@ -116,7 +116,7 @@ def check_metrics(metrics: Sequence[str] | None) -> tuple[str, ...]:
     chosen = set()
     for m in metrics:
         if m not in METRICS:
-            raise InputError(f"study.metrics: unknown metric {m!r}; known: "
+            raise InputError(f"study.metrics: unknown metric {quoted(m)}; known: "
                              f"{', '.join(METRICS)}")
         chosen.add(m)
     return tuple(m for m in METRICS if m in chosen)
