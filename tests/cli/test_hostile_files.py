@@ -365,3 +365,41 @@ def test_the_committed_deck_has_no_duplicate(tmp_path: Path) -> None:
 
     mesh, _ = read_platform(ROOT / "tests" / "fe" / "data" / "zhou_li_2012_platform.bdf")
     assert mesh.frame.n_elements == 80
+
+
+# ---------------------------------------------------------------- odd paths and cells
+@pytest.mark.parametrize(("value", "expect"), [
+    ("a\\u0000b.csv", "a path cannot hold NUL characters"),
+    ("x" * 300 + ".csv", "the path is too long for the file system"),
+    ("design.toml/table.csv", "does not exist (a part of its path is a file, not a folder)"),
+    ("/dev/urandom", "is a character device, not a harmonic table"),
+])
+def test_odd_paths_in_a_design_file_are_one_line(value: str, expect: str, tmp_path: Path,
+                                                 capsys) -> None:
+    text = DEFAULT + f'\n[disturbance]\nharmonics_csv = "{value}"\n'
+    line = run(["analyze", str(_design(tmp_path, text))], tmp_path, capsys)
+    assert "disturbance.harmonics_csv: harmonic table " in line and expect in line, line
+    assert len(line) < 600
+
+
+@pytest.mark.skipif(not Path("/proc/self/environ").exists(), reason="Linux /proc")
+@pytest.mark.parametrize("slot", ["harmonics_csv", "bdf"])
+def test_the_real_process_environment_is_not_echoed(slot: str, tmp_path: Path, capsys,
+                                                    monkeypatch) -> None:
+    """/proc/self/environ: a regular file of size 0 holding NUL-separated variables."""
+    monkeypatch.setenv("WHEELISO_TEST_SECRET", SECRET)
+    line = run(SLOTS[slot].setup(tmp_path, "/proc/self/environ"), tmp_path, capsys)
+    assert "holds NUL characters" in line and SECRET[:6] not in line, line
+
+
+def test_a_huge_csv_cell_is_one_short_line(tmp_path: Path, capsys) -> None:
+    """A 300 kB cell (past the csv module's field limit) in a table under its size bound."""
+    (tmp_path / "t.csv").write_text("harmonic,radial_force_kg_m\n1," + "9" * 300_000 + "\n",
+                                    encoding="utf-8")
+    line = run(SLOTS["harmonics_csv"].setup(tmp_path, "t.csv"), tmp_path, capsys)
+    assert "not a CSV table (field larger than field limit" in line and len(line) < 600
+    (tmp_path / "t.csv").write_text("harmonic,radial_force_kg_m\n1," + "9" * 100_000 + "x\n",
+                                    encoding="utf-8")
+    line = run(SLOTS["harmonics_csv"].setup(tmp_path, "t.csv"), tmp_path, capsys)
+    assert "expected a number, got '9999" in line and "(100001 characters)" in line
+    assert len(line) < 600
