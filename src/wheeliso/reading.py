@@ -166,7 +166,7 @@ def _not_regular(mode: int) -> str | None:
         return "a block device"
     if stat.S_ISSOCK(mode):
         return "a socket"
-    return "not a regular file"
+    return "a special file"
 
 
 def _os_error(exc: OSError, p: Path, name: str) -> InputError:

@@ -53,11 +53,15 @@ PSD = "frequency_hz,Fx_N2_per_Hz\n10,1e-6\n100,1e-6\n"
 PROFILE = "time_s,speed_rpm\n0,3600\n10,6000\n"
 
 
+class Hung(Exception):
+    """The alarm's exception: not an OSError, so no reader turns it into a message."""
+
+
 @contextmanager
 def alarm(seconds: int = 20) -> Iterator[None]:
     """Fail (with an exception the CLI reports as exit 3) instead of hanging."""
     def ring(signum: int, frame: object) -> None:
-        raise TimeoutError(f"the reader blocked for {seconds} s")
+        raise Hung(f"the reader blocked for {seconds} s")
     old = signal.signal(signal.SIGALRM, ring)
     signal.alarm(seconds)
     try:

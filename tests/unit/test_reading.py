@@ -195,3 +195,33 @@ def test_the_command_line_prints_one_bounded_printable_line() -> None:
     long = _one_line("x" * 10_000)
     assert long.startswith("x" * MAX_MESSAGE) and long.endswith(
         f"... (cut at {MAX_MESSAGE} of 10000 characters)")
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="POSIX FIFOs")
+def test_a_fifo_swapped_in_after_the_check_neither_hangs_nor_is_read(tmp_path: Path,
+                                                                      monkeypatch) -> None:
+    """The race the second check closes: the path's first stat says "regular file" (here
+    faked), a FIFO is what gets opened. Opened non-blocking, it is refused from its fstat;
+    a blocking open would wait for a writer forever (an alarm fails the test instead)."""
+    import signal
+
+    regular = _write(tmp_path / "regular.toml", DEFAULT)
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    real_stat = os.stat
+    monkeypatch.setattr(os, "stat", lambda p, *a, **k: real_stat(
+        regular if Path(p) == fifo else p, *a, **k))
+
+    class Hung(Exception):  # not an OSError: the reader must not turn it into a message
+        pass
+
+    def ring(signum: int, frame: object) -> None:
+        raise Hung("the reader blocked on a FIFO")
+    old = signal.signal(signal.SIGALRM, ring)
+    signal.alarm(10)
+    try:
+        with pytest.raises(InputError, match=r"is a FIFO \(named pipe\), not a design file"):
+            read_input(fifo, DESIGN_FILE)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
