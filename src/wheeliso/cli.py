@@ -186,8 +186,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_INTERNAL
 
 
+#: Longest error line [characters]: values in it are already quoted short
+#: (wheeliso.errors.quoted); this bounds whatever else a message holds.
+MAX_MESSAGE = 2000
+
+
 def _one_line(text: str) -> str:
-    return " ".join(text.split())
+    """``text`` as one printable line of at most :data:`MAX_MESSAGE` characters."""
+    text = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in " ".join(text.split()))
+    if len(text) > MAX_MESSAGE:
+        text = f"{text[:MAX_MESSAGE]}... (cut at {MAX_MESSAGE} of {len(text)} characters)"
+    return text
 
 
 class _Formatter(logging.Formatter):
@@ -297,11 +307,10 @@ def _export(args: argparse.Namespace, argv: list[str]) -> int:
 def _export_bdf(design: Any, config: Path, path: Path, args: argparse.Namespace,
                 argv: list[str]) -> None:
     """``export --bdf``: the Nastran deck of a ``[platform]`` design (io.nastran)."""
-    import hashlib
-
     from wheeliso.io.nastran import bdf_text
+    from wheeliso.reading import DESIGN_FILE, read_input
 
-    digest = hashlib.sha256(config.read_bytes()).hexdigest()
+    digest = read_input(config, DESIGN_FILE).sha256
     text = bdf_text(design, design_sha256=digest, source=config.name)
     _write_one(path, lambda p: p.write_text(text, encoding="ascii"), force=args.force,
                argv=argv, command="export")
