@@ -34,11 +34,14 @@ def modules() -> list[tuple[str, bool]]:
 
 
 def text() -> str:
+    # A module documents only what it defines (``:ignore-module-all:``): a name its
+    # ``__all__`` re-exports from another module (kept there for compatibility) is
+    # documented once, where it is defined, so every cross-reference has one target.
     parts = [HEAD]
     for name, package in modules():
-        option = ":no-members:" if package else ":members:"
+        options = ":no-members:" if package else ":members:\n   :ignore-module-all:"
         parts.append(f"\n## `{name}`\n\n```{{eval-rst}}\n.. automodule:: {name}\n"
-                     f"   {option}\n```\n")
+                     f"   {options}\n```\n")
     return "".join(parts)
 
 

@@ -35,7 +35,7 @@ class CriteriaSettings:
     ----------
     first_six_max_hz : float or None
         Upper limit for the first six natural frequencies [Hz]; ``None`` uses the
-        paper's rule ``sqrt(2)/120 * R1`` with ``R1`` the lowest working |speed| in rpm.
+        paper's rule ``sqrt(2)/120 * R1`` with ``R1`` the lowest working ``|speed|`` in rpm.
     seventh_min_hz : float or None
         Lower limit for the seventh natural frequency [Hz]; ``None`` uses ``R2/60``.
     axial_rotation_min_hz : float

@@ -50,7 +50,7 @@ class CampbellResult:
         Spin speeds [rad/s], increasing.
     eigenvalues : ndarray of complex, shape (N, n_branches)
         ``eigenvalues[i, b]`` is branch ``b`` at ``speeds[i]``.
-    shapes : ndarray of complex, shape (N, n_dofs, n_branches)
+    shapes : ndarray of complex, shape ``(N, n_dofs, n_branches)``
         Displacement eigenvectors, unit kinetic-energy norm, phase-aligned along
         each branch.
     types : ndarray of str, shape (N, n_branches)

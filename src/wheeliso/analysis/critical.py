@@ -76,7 +76,7 @@ class CriticalSpeed:
     speed : float
         Spin speed [rad/s] (signed, as on the Campbell grid).
     frequency_hz : float
-        Natural frequency of the branch there [Hz] (= order * |speed| / 2 pi).
+        Natural frequency of the branch there [Hz] (= ``order * |speed| / 2 pi``).
     branch : int
         Branch index in the Campbell result.
     mode_type : str

@@ -70,7 +70,7 @@ MODE_TYPE_NAMES: dict[str, str] = {
 }
 #: Below this share of kinetic energy at the rotor point a mode is "local".
 LOCAL_SHARE = 0.02
-#: A radial mode whose orbit is more than this circular (|a+|^2 - |a-|^2 over their sum)
+#: A radial mode whose orbit is more than this circular (``|a+|^2 - |a-|^2`` over their sum)
 #: gets a whirl sense; below it, the orbit is nearly a line and the mode is "radial".
 WHIRL_THRESHOLD = 0.05
 
@@ -86,9 +86,9 @@ class ModalResult:
     ----------
     speed : float
         Spin speed [rad/s].
-    eigenvalues : ndarray of complex, shape (n_modes,)
+    eigenvalues : ndarray of complex, shape ``(n_modes,)``
         ``lambda = s + i wd`` [rad/s], ``wd >= 0``.
-    shapes : ndarray of complex, shape (n_dofs, n_modes)
+    shapes : ndarray of complex, shape ``(n_dofs, n_modes)``
         Displacement part of the eigenvectors, unit kinetic-energy norm.
     types : tuple of str
         Mode type per mode, one of :data:`MODE_TYPES`.

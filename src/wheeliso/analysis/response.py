@@ -56,7 +56,7 @@ class HarmonicResponse:
         Spin speeds [rad/s].
     frequencies : ndarray, shape (N,)
         Excitation angular frequencies [rad/s].
-    inputs, outputs : ndarray of complex, shapes (N, m) and (N, p)
+    inputs, outputs : ndarray of complex, shapes ``(N, m)`` and ``(N, p)``
         Phasors of inputs and outputs (``y(t) = Re(Y e^{i w t})``).
     dofs : ndarray of complex, shape (N, n)
         Phasors of the generalised coordinates.

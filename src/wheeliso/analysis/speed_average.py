@@ -84,8 +84,8 @@ INITIAL_NODES = 201
 #: Most speeds of one branch: refining beyond them means the mean square diverges
 #: (an undamped resonance inside the speed range).
 MAX_SPEED_NODES = 50_000
-#: Most (speed, harmonic) pairs of one branch: the speeds allowed shrink for a table of
-#: many harmonics (|Y_h|^2 of 12 outputs is held for each pair), never below 4 starts.
+#: Most (speed, harmonic) pairs of one branch; the speeds allowed shrink for a table of
+#: many harmonics (``|Y_h|^2`` of 12 outputs is held for each pair), never below 4 starts.
 MAX_EVALUATIONS = 2_000_000
 #: Pairs solved per batch (each holds the dofs' phasors).
 CHUNK_EVALUATIONS = 200_000

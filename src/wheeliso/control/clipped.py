@@ -105,9 +105,9 @@ class ClippedSimulation:
         negative: it takes energy out).
     law, description, method : str
     rtol : float
-    atol : ndarray, shape (n_states,)
+    atol : ndarray, shape ``(n_states,)``
         Absolute tolerance of each state (the closed loop's units).
-    states_linear, states_clipped : ndarray, shape (n, n_states)
+    states_linear, states_clipped : ndarray, shape ``(n, n_states)``
         The closed loop's states of both runs (``[q, q']``, then the law's own).
     evaluations : int
         Right-hand-side evaluations of the clipped run.

@@ -14,7 +14,7 @@ class AnalysisSettings:
     Parameters
     ----------
     campbell_max_rpm : float or None
-        Top of the speed sweeps [rpm]; ``None``: 1.1 times the largest working |speed|.
+        Top of the speed sweeps [rpm]; ``None``: 1.1 times the largest working ``|speed|``.
     n_speeds : int
         Number of speeds in each sweep (>= 10).
     harmonic_orders : tuple of float

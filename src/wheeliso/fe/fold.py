@@ -138,9 +138,9 @@ class Beam:
 
 @dataclass(frozen=True)
 class GeneralPlatform:
-    """Rigid hub of radius ``hub_radius`` with folded beams at any angles.
+    """Rigid hub of radius ``hub_radius`` with folded beams at any angles (SI units).
 
-    Parameters (SI units)
+    Parameters
     ----------
     beams : tuple of Beam
         The beams (at least one), each with its azimuth, fold and root height.

@@ -90,7 +90,9 @@ _DIRECTIONS = ("out", "down", "up", "tangential")
 class FoldedBeamPlatform:
     """Folded-beam isolation platform; immutable, builders return new objects.
 
-    Parameters (SI units; defaults from Zhou & Li 2012 Table 1)
+    SI units; the defaults are Zhou & Li (2012) Table 1.
+
+    Parameters
     ----------
     n_beams : int
         Number of folded beams, equally spaced about z (default 4, orthogonal).

@@ -28,6 +28,9 @@ __all__ = ["MeshPlatform"]
 class MeshPlatform:
     """A beam-element platform from its mesh.
 
+    Two are equal when their meshes are (nodes, elements, reference vectors, properties,
+    rigid body, clamps and labels), wherever they were read from.
+
     Parameters
     ----------
     frame : FrameMesh
@@ -39,9 +42,6 @@ class MeshPlatform:
         The deck's absolute path (what a resolved design file records).
     layout : str
         Name shown where a fold layout's would be (default ``"bdf"``).
-
-    Two are equal when their meshes are (nodes, elements, reference vectors, properties,
-    rigid body, clamps and labels), wherever they were read from.
     """
 
     frame: FrameMesh

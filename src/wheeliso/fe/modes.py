@@ -21,11 +21,11 @@ class NodalModes:
 
     Attributes
     ----------
-    frequencies_hz : ndarray, shape (n_modes,)
+    frequencies_hz : ndarray, shape ``(n_modes,)``
         Damped natural frequencies ``Im(lambda)/2 pi`` (undamped ``omega/2 pi`` at rest).
-    eigenvalues : ndarray of complex, shape (n_modes,)
+    eigenvalues : ndarray of complex, shape ``(n_modes,)``
         ``lambda`` [rad/s] (purely imaginary for the undamped case).
-    shapes : ndarray, shape (n_modes, nn, 6)
+    shapes : ndarray, shape ``(n_modes, nn, 6)``
         Nodal displacements ``ux, uy, uz, rx, ry, rz`` of each mode (complex if rotating),
         normalised to a largest translation of 1; clamped nodes are zero.
     mesh : MeshData

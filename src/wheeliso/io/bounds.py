@@ -9,7 +9,7 @@ from __future__ import annotations
 
 #: Most speeds in a sweep (the tracked Campbell diagram holds every eigenvector).
 MAX_SPEEDS = 20000
-#: Largest |speed| [rpm] of a working range, a sweep top, a control or impulse speed and
+#: Largest ``|speed|`` [rpm] of a working range, a sweep top, a control or impulse speed and
 #: ``--speed``: spacecraft wheels run below about 10 000 rpm and the fastest
 #: energy-storage flywheels near 60 000 rpm; 1e5 rpm is above any built flywheel.
 MAX_SPEED_RPM = 100_000.0
@@ -70,7 +70,7 @@ MAX_CONTROL_MODES = 200
 #: Most points of the gain study: one complex solve of the full FE model each (the
 #: paper's Fig. 16 has 26); 1e7 points hang.
 MAX_GAIN_STUDY_POINTS = 1000
-#: Largest |gain| Gc [-] and amplifier constant Rf [Ohm]: 1000x the paper's knee (200)
+#: Largest ``|gain|`` Gc [-] and amplifier constant Rf [Ohm]: 1000x the paper's knee (200)
 #: and a 1 GOhm electrometer resistor; the active damping grows as Gc Rf.
 MAX_GAIN = 2.0e5
 MAX_AMPLIFIER_OHM = 1.0e9

@@ -1,18 +1,18 @@
 """The control laws of a design file: ``[control] law``, ``[control.<law>]`` and
 ``[[control.compare]]`` (parse only; the laws are designed in the pipeline).
 
-```toml
-[control]
-law = "velocity"            # the study's law: "velocity" (default) | "ppf" | "lqg" | "h2"
-[control.ppf]               # that law's own keys (see LAW_KEYS)
-gain = 0.05
+.. code-block:: toml
 
-[[control.compare]]         # every entry: law = "...", its keys, optional name
-law = "velocity"
-[[control.compare]]
-law = "lqg"
-voltage_weight_per_V2 = 1e-4
-```
+    [control]
+    law = "velocity"            # the study's law: "velocity" (default) | "ppf" | "lqg" | "h2"
+    [control.ppf]               # that law's own keys (see LAW_KEYS)
+    gain = 0.05
+
+    [[control.compare]]         # every entry: law = "...", its keys, optional name
+    law = "velocity"
+    [[control.compare]]
+    law = "lqg"
+    voltage_weight_per_V2 = 1e-4
 """
 
 from __future__ import annotations

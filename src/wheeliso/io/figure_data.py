@@ -5,29 +5,29 @@ carries). The tables hold the results the figures draw, on the same speeds, so t
 numbers equal the summary's at the marked points (the peak amplitudes are taken over the
 same response speeds). Nothing is computed here beyond choosing what to write.
 
-=============================  ==============================================================
-``campbell.csv``               ``speed_rpm, branch, label, mode_type, frequency_hz,
-                               damping_ratio``: every tracked branch at every sweep speed
-``transmission_<case>.csv``    ``speed_rpm`` and the amplitude of every input at the wheel
-                               CoM (``Fx_in_N`` ... ``Tz_in_N_m``) and output at O
-                               (``Fx_out_N`` ... ``Mz_out_N_m``)
-``transmission_fe_vs_reduced   ``speed_rpm, case, model`` and the outputs at O, for the FE
-.csv``                         model and the reduced model from its equivalent support
-``platform_3d.csv``            ``element, beam, segment`` and the end points ``x1_m`` ...
-                               ``z2_m`` of every beam element
-``mode_shapes.csv``            ``mode, frequency_hz, node`` with the node's position
-                               ``x_m, y_m, z_m`` and the mode's translations ``ux, uy, uz``
-                               (mode scaled to a largest translation of 1)
-``control_<case>.csv``         ``time_s``, the disturbance inputs (``Fx_in_N`` ...) and
-                               every signal without and with control
-                               (``Fx_out_N_open_loop``, ``Fx_out_N_closed_loop``, ...;
-                               ``x_m``, ``alpha_rad``, ``Vs_<loop>_V``, ``Va_<loop>_V``)
-``control_gain_study.csv``     ``gain``, ``Fx_out_N`` and each actuator's voltage
-                               amplitude ``Va_<loop>_V``
-``run_up.csv``                 ``time_s, speed_rpm`` and the outputs at O, instantaneous:
-                               the record the run-up figure's envelope is taken from
-                               (:mod:`wheeliso.io.run_up_report`)
-=============================  ==============================================================
+==================================  ==============================================================
+``campbell.csv``                    ``speed_rpm, branch, label, mode_type, frequency_hz,
+                                    damping_ratio``: every tracked branch at every sweep speed
+``transmission_<case>.csv``         ``speed_rpm`` and the amplitude of every input at the wheel
+                                    CoM (``Fx_in_N`` ... ``Tz_in_N_m``) and output at O
+                                    (``Fx_out_N`` ... ``Mz_out_N_m``)
+``transmission_fe_vs_reduced.csv``  ``speed_rpm, case, model`` and the outputs at O, for the FE
+                                    model and the reduced model from its equivalent support
+``platform_3d.csv``                 ``element, beam, segment`` and the end points ``x1_m`` ...
+                                    ``z2_m`` of every beam element
+``mode_shapes.csv``                 ``mode, frequency_hz, node`` with the node's position
+                                    ``x_m, y_m, z_m`` and the mode's translations ``ux, uy, uz``
+                                    (mode scaled to a largest translation of 1)
+``control_<case>.csv``              ``time_s``, the disturbance inputs (``Fx_in_N`` ...) and
+                                    every signal without and with control
+                                    (``Fx_out_N_open_loop``, ``Fx_out_N_closed_loop``, ...;
+                                    ``x_m``, ``alpha_rad``, ``Vs_<loop>_V``, ``Va_<loop>_V``)
+``control_gain_study.csv``          ``gain``, ``Fx_out_N`` and each actuator's voltage
+                                    amplitude ``Va_<loop>_V``
+``run_up.csv``                      ``time_s, speed_rpm`` and the outputs at O, instantaneous:
+                                    the record the run-up figure's envelope is taken from
+                                    (:mod:`wheeliso.io.run_up_report`)
+==================================  ==============================================================
 """
 
 from __future__ import annotations

@@ -4,21 +4,20 @@ Written with ``wheeliso analyze --netcdf`` (the optional extra ``wheeliso[netcdf
 brings xarray; the file is netCDF-3, written by scipy's writer, so no HDF5 library is
 needed). It holds the same numbers as the CSVs beside it (:mod:`wheeliso.io.figure_data`):
 
-============================================  ======================================
-variable (dimensions)                         unit
-============================================  ======================================
-``campbell_frequency (speed, branch)``        Hz
-``campbell_damping_ratio (speed, branch)``    1
-``force_amplitude (case, response_speed,      N (outputs ``Fx_out``, ``Fy_out``,
-force_output)``                               ``Fz_out`` at O)
-``moment_amplitude (case, response_speed,     N m (``Mx_out``, ``My_out``, ``Mz_out``)
-moment_output)``
-============================================  ======================================
+==========================  =========================================  ====
+variable                    dimensions                                 unit
+==========================  =========================================  ====
+``campbell_frequency``      ``(speed, branch)``                        Hz
+``campbell_damping_ratio``  ``(speed, branch)``                        1
+``force_amplitude``         ``(case, response_speed, force_output)``   N
+``moment_amplitude``        ``(case, response_speed, moment_output)``  N m
+==========================  =========================================  ====
 
 Coordinates: ``speed`` and ``response_speed`` [rpm], ``branch`` with its ``label``,
-``case`` (the imbalance cases: static, dynamic, combined). Every variable carries
-``units`` and ``long_name`` attributes; the dataset carries the design's name and the
-wheeliso version.
+``case`` (the imbalance cases: static, dynamic, combined), ``force_output``
+(``Fx_out``, ``Fy_out``, ``Fz_out`` at O) and ``moment_output`` (``Mx_out``, ``My_out``,
+``Mz_out``). Every variable carries ``units`` and ``long_name`` attributes; the dataset
+carries the design's name and the wheeliso version.
 
 Besides these, **every CSV the run writes** is in the dataset as it is, so the file holds
 the data of every figure: ``<stem>__<column>`` over the dimension ``<stem>_row`` (e.g.

@@ -1,15 +1,15 @@
 """The layer-placement keys of ``[control]`` beyond ``placement = true`` (parse only).
 
-```toml
-[control]
-placement = true
-placement_patches_per_segment = 2   # also rank candidates of 2 equal patches per segment
-placement_top = 3                   # how many of the best get their closed-loop damping
+.. code-block:: toml
 
-[[control.placement_candidates]]    # a placement of your own (any number, bounded)
-name = "root halves of segment 2"
-patches = [[0, 2, 0.0, 0.5], [1, 2, 0.0, 0.5], [2, 2], [3, 2]]  # [beam, segment(, start, end)]
-```
+    [control]
+    placement = true
+    placement_patches_per_segment = 2   # also rank candidates of 2 equal patches per segment
+    placement_top = 3                   # how many of the best get their closed-loop damping
+
+    [[control.placement_candidates]]    # a placement of your own (any number, bounded)
+    name = "root halves of segment 2"
+    patches = [[0, 2, 0.0, 0.5], [1, 2, 0.0, 0.5], [2, 2], [3, 2]]  # [beam, segment(, start, end)]
 
 A patch ``[beam, segment, start, end]`` covers the fractions ``start..end`` of the
 segment from its plate-side end (:mod:`wheeliso.control.patches`); ``[beam, segment]`` is

@@ -192,7 +192,7 @@ def read_flag(table: dict[str, Any], key: str, where: str, default: bool) -> boo
 
 
 def check_speed_rpm(x: float, name: str, kind: str) -> float:
-    """A spin speed [rpm]: |x| <= MAX_SPEED_RPM; an MWA spins one way (>= 0)."""
+    """A spin speed [rpm]: ``|x| <= MAX_SPEED_RPM``; an MWA spins one way (>= 0)."""
     check_range(abs(x), f"|{name}|", None, MAX_SPEED_RPM, lo_open=False, unit="rpm",
               why="above any built flywheel")
     if kind == "MWA" and x < 0:
@@ -203,7 +203,7 @@ def check_speed_rpm(x: float, name: str, kind: str) -> float:
 
 def read_height(table: dict[str, Any], key: str, where: str, default: float | None, *,
             positive: bool = False, signed: bool = False) -> float:
-    """A height on the spin axis [m]: |h| <= MAX_LENGTH_M; >= 0 or > 0 unless signed."""
+    """A height on the spin axis [m]: ``|h| <= MAX_LENGTH_M``; >= 0 or > 0 unless signed."""
     lo = -MAX_LENGTH_M if signed else 0.0
     return read_number(table, key, where, default, lo=lo, hi=MAX_LENGTH_M, lo_open=positive,
                    unit="m")

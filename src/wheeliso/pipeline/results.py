@@ -149,5 +149,5 @@ class DesignAnalysis:
 
     @property
     def speed_range(self) -> tuple[float, float]:
-        """Working range of |Omega| [rad/s]."""
+        """Working range of ``|Omega|`` [rad/s]."""
         return self.design.wheel.abs_speed_range

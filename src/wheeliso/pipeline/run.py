@@ -66,7 +66,7 @@ def analyze_design(
         Sweep settings; defaults to :class:`AnalysisSettings()`.
     system : SecondOrderSystem, optional
         Model to analyse; defaults to the reduced 6-DOF model of the design.
-    progress : Progress or callable, optional
+    progress : wheeliso.pipeline.stages.Progress or callable, optional
         Told of each stage and of the units done; a plain callable gets the units only.
         The units add up to :func:`run_size` exactly (without ``system``).
     speed : float, optional

@@ -35,7 +35,7 @@ def plot_campbell(
     overlap a neighbour's are left out; the legend lists the orders). Critical speeds
     are marked (filled: excited by a disturbance, ``CriticalSpeed.excitations``, or by
     imbalance when never marked;
-    open: not) and the working range ``speed_range`` [rad/s] of |Omega| is shaded.
+    open: not) and the working range ``speed_range`` [rad/s] of ``|Omega|`` is shaded.
     Excited ones are annotated with their speed, those on ``k = 1`` first, unless the
     text would overlap an earlier one. ``speed_max`` [rad/s] and ``frequency_max_hz``
     crop the view (default: the whole grid, and every branch's range). ``legend`` is the

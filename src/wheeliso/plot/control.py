@@ -54,7 +54,7 @@ _SEGMENT_NAMES = {1: "inner horizontal beam lh1", 2: "first vertical beam lv1",
                   3: "middle horizontal beam lh2", 4: "second vertical beam lv2",
                   5: "outer horizontal beam lh3"}
 #: Voltage traces drawn one by one at most; more are drawn as the largest loop's trace
-#: inside the band of the largest |Va| of all loops.
+#: inside the band of the largest ``|Va|`` of all loops.
 MAX_VOLTAGE_LINES = 4
 #: Decades shown below the smaller steady amplitude on an envelope's log axis (the
 #: record's start from rest, below that, leaves the view at the bottom).

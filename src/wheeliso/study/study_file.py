@@ -1,20 +1,20 @@
 """Study files: a ``[study]`` table over a base design file, read and checked, never run.
 
-```toml
-[study]
-kind = "tolerance"                      # grid | sample | tolerance | optimise
-design = "zhou_li_2012_platform.toml"   # the base design, relative to this file
-metrics = ["criteria", "peaks", "mass"] # wheeliso.study.metrics.METRICS (default: all)
-seed = 2012                             # recorded; drawn (and reported) when omitted
-chunk_size = 8                          # designs per task on the executor
+.. code-block:: toml
 
-[[study.parameters]]
-key = "platform.strip_thickness_m"      # a design-file key, in its unit
-tolerance = 5.0e-5                      # or tolerance_percent; lower/upper/n/values
+    [study]
+    kind = "tolerance"                      # grid | sample | tolerance | optimise
+    design = "zhou_li_2012_platform.toml"   # the base design, relative to this file
+    metrics = ["criteria", "peaks", "mass"] # wheeliso.study.metrics.METRICS (default: all)
+    seed = 2012                             # recorded; drawn (and reported) when omitted
+    chunk_size = 8                          # designs per task on the executor
 
-[study.tolerance]                       # the kind's own table
-samples = 400
-```
+    [[study.parameters]]
+    key = "platform.strip_thickness_m"      # a design-file key, in its unit
+    tolerance = 5.0e-5                      # or tolerance_percent; lower/upper/n/values
+
+    [study.tolerance]                       # the kind's own table
+    samples = 400
 
 A parameter's ``nominal`` is the base design's value of its key (a key the base design
 file does not hold needs ``nominal``). Values replace the key in the base design file's

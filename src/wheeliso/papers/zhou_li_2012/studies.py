@@ -119,8 +119,8 @@ class ZhouLi2012Studies:
 def ratio_098_wheels(wheel: Wheel) -> tuple[Wheel, Wheel]:
     """The two readings of section 3.3.3's wheel with ``Ifz / (Ifx + Ibx) = 0.98``.
 
-    (a) only the flywheel's polar inertia is lowered, ``Ifz = 0.98 (Ifx + Ibx)``;
-    (b) the flywheel's transverse inertias are raised, ``Ifx = Ify = Ifz / 0.98 - Ibx``,
+    Reading (a) lowers only the flywheel's polar inertia, ``Ifz = 0.98 (Ifx + Ibx)``;
+    reading (b) raises the flywheel's transverse inertias, ``Ifx = Ify = Ifz / 0.98 - Ibx``,
     with ``Ifz`` kept (the paper quotes the other ratio, 1.143, with ``Ifz = 0.040`` and
     the transverse inertias, so (b) is the more consistent reading).
     """
