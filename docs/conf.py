@@ -1,7 +1,8 @@
 """Sphinx configuration of the wheeliso documentation site.
 
-Build it with ``python -m pip install ".[docs]" && python -m sphinx -b html docs
-docs/_build/html`` (the README's Documentation section). The pages are the Markdown files
+Build it with ``python -m pip install ".[docs]" && python -m sphinx -W -b html docs
+docs/_build/html`` (the README's Documentation section); tests/unit/test_sphinx_build.py
+builds it with ``-W`` too, so the site has no warning. The pages are the Markdown files
 of this folder (MyST); the API reference is generated from the docstrings (autodoc, NumPy
 style via napoleon).
 """
@@ -26,4 +27,3 @@ napoleon_numpy_docstring = True
 napoleon_google_docstring = False
 myst_heading_anchors = 3
 html_theme = "alabaster"
-suppress_warnings = ["myst.xref_missing", "myst.header"]

@@ -64,7 +64,8 @@ def test_development_tools_are_pinned_and_libraries_bounded():
     """A fresh machine installs the same lint, type-check and test tools as CI (a new mypy
     release once failed the README's test command on a user's first run, issue 23)."""
     extra = _test_extra()
-    for tool in ("pytest", "pytest-xdist", "ruff", "mypy", "hypothesis", "import-linter"):
+    for tool in ("pytest", "pytest-xdist", "ruff", "mypy", "hypothesis", "import-linter",
+                 "sphinx", "myst-parser"):  # the last two: the docs build with -W in the suite
         assert re.fullmatch(rf"{tool}==\d+(\.\d+)+", extra[tool]), extra.get(tool)
     for req in extra.values():
         assert "==" in req or "<" in req, f"{req!r} has no upper bound"
