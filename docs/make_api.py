@@ -4,6 +4,8 @@ Run ``python docs/make_api.py`` after adding a module (a test checks that api.md
 every module).
 """
 
+import importlib
+import inspect
 import pkgutil
 import sys
 from pathlib import Path
@@ -33,17 +35,25 @@ def modules() -> list[tuple[str, bool]]:
                   if not m.name.endswith("__main__"))
 
 
+def reexported(name: str) -> list[str]:
+    """The names a module's ``__all__`` re-exports from another wheeliso module (kept
+    there for compatibility): they are documented once, where they are defined, so every
+    cross-reference to them has one target."""
+    module = importlib.import_module(name)
+    return sorted(n for n in getattr(module, "__all__", ())
+                  if (inspect.isclass(obj := getattr(module, n)) or inspect.isfunction(obj))
+                  and obj.__module__.startswith("wheeliso.") and obj.__module__ != name)
+
+
 def text() -> str:
-    # A module documents only what it defines (``:ignore-module-all:``): a name its
-    # ``__all__`` re-exports from another module (kept there for compatibility) is
-    # documented once, where it is defined, so every cross-reference has one target.
     parts = [HEAD]
     for name, package in modules():
-        options = ":no-members:" if package else ":members:\n   :ignore-module-all:"
+        options = ":no-members:" if package else ":members:"
+        if not package and (names := reexported(name)):
+            options += f"\n   :exclude-members: {', '.join(names)}"
         parts.append(f"\n## `{name}`\n\n```{{eval-rst}}\n.. automodule:: {name}\n"
                      f"   {options}\n```\n")
     return "".join(parts)
-
 
 if __name__ == "__main__":
     (Path(__file__).resolve().parent / "api.md").write_text(text(), encoding="utf-8")

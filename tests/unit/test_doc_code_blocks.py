@@ -4,11 +4,13 @@ the text shows (issue 23).
 Conventions (the markdown source is the test's input; these rules are all it reads):
 
 - **Blocks.** A fenced block whose info string is exactly ``python`` is run, each block
-  on its own, in a fresh namespace, as one test named ``<file>:<line of its fence>``.
+  on its own, in a fresh namespace, as one test named ``<file>:<line of its fence>``
+  (a fence indented in a list item counts; its indentation is removed from the code).
   Any other fence that names a Python dialect (``py``, ``python3``, ``pycon``, ...) fails
   the collection test, so no example escapes the suite by its spelling.
 - **Directives** are HTML comments (invisible on the rendered page, visible in the
-  source) on the non-blank lines directly above a block's fence:
+  source) on the lines directly above a block's fence, one per line, with no blank line
+  between them and the fence:
 
   - ``<!-- group: NAME -->``: the blocks of one file carrying the same NAME run in order
     in one shared namespace, as one test named after the first block and NAME. A block
@@ -27,7 +29,8 @@ Conventions (the markdown source is the test's input; these rules are all it rea
 - **Folders.** Each block runs with the current directory set to a fresh temporary
   folder holding a copy of ``examples/``, so ``examples/...`` paths resolve as they do
   from the repository root and anything a block writes lands in the temporary folder,
-  never in the repository. Figures are drawn with the Agg backend and closed afterwards.
+  never in the repository (the test also fails if a visible entry appears at the
+  repository's top level). Figures are drawn with the Agg backend and closed afterwards.
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ ROOT = Path(__file__).resolve().parents[2]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 PAGES = [p for p in PAGES if "_build" not in p.relative_to(ROOT).parts]
 
-_FENCE = re.compile(r"^(`{3,}|~{3,})\s*([^\s`]*)")
+_FENCE = re.compile(r"^( *)(`{3,}|~{3,})\s*([^\s`]*)")
 _DIRECTIVE = re.compile(r"^<!--\s*(group|test):\s*(.*?)\s*-->$")
 _REPLACE = re.compile(r'^replace\s+"(.*)"\s+with\s+"(.*)"$')
 
@@ -103,11 +106,13 @@ def parse(page: Path) -> list[Block]:
         if m is None:
             i += 1
             continue
-        fence, lang = m.groups()
+        indent, fence, lang = m.groups()  # a fence in a list item is indented: so is its code
         j = i + 1
-        while j < len(lines) and not re.fullmatch(rf"{fence[0]}{{{len(fence)},}}\s*", lines[j]):
+        while j < len(lines) and not re.fullmatch(rf" *{fence[0]}{{{len(fence)},}}\s*",
+                                                  lines[j]):
             j += 1
-        block = Block(page, i + 1, lang, "\n".join(lines[i + 1:j]) + "\n", j + 1)
+        code = "\n".join(ln.removeprefix(indent) for ln in lines[i + 1:j]) + "\n"
+        block = Block(page, i + 1, lang, code, j + 1)
         if lang == "python":
             _directives(lines, i, block)
         blocks.append(block)
@@ -154,12 +159,14 @@ def test_the_conventions_read_groups_replacements_and_output(tmp_path):
         "<!-- test: slow -->", '<!-- test: replace "x + 1" with "x + 2" -->',
         "<!-- group: g -->", "````python", "print(x + 1)", "````", "```text", "3", "```",
         "", "text between", "```python", "pass", "```", "", "prose", "```text", "no", "```",
+        "", "- a list item:", "", "  ```python", "  if True:", "      pass", "  ```",
     ]) + "\n", encoding="utf-8")
-    (one, g), (two, alone), (three, last) = [(i, b) for i, b in runs(page)]
+    (one, g), (two, alone), (three, last), (_, listed) = runs(page)
     assert [b.line for b in g] == [2, 17] and one.endswith("page.md:2[g]")
     assert g[1].slow and g[1].replacements == [("x + 1", "x + 2")] and g[1].output == "3\n"
     assert two.endswith("page.md:6") and alone[0].output == "2\n" and not alone[0].slow
     assert last[0].output is None  # prose between the blocks: not its output
+    assert listed[0].code == "if True:\n    pass\n"
 
 
 def _source(block: Block) -> str:
@@ -170,20 +177,24 @@ def _source(block: Block) -> str:
     return code
 
 
+def _visible(folder: Path) -> set[str]:
+    """The folder's entries but hidden ones (``.hypothesis``, ``.pytest_cache``: written
+    by the test tools of other workers while a block runs)."""
+    return {p.name for p in folder.iterdir() if not p.name.startswith(".")}
+
+
 def _same_lines(text: str) -> list[str]:
     return [s.rstrip() for s in text.strip("\n").splitlines()]
 
 
-@pytest.mark.parametrize("group", CASES)
-def test_code_block_runs_and_prints_what_the_text_shows(group: list[Block], tmp_path,
-                                                        monkeypatch):
+def run(group: list[Block]) -> None:
+    """Run a group's blocks in order in one namespace (a lone block: a group of one),
+    each with its replacements, and check each printed output the page shows."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    shutil.copytree(ROOT / "examples", tmp_path / "examples")
-    monkeypatch.chdir(tmp_path)
     namespace: dict = {"__name__": "__main__"}
     try:
         for block in group:
@@ -194,3 +205,33 @@ def test_code_block_runs_and_prints_what_the_text_shows(group: list[Block], tmp_
                 assert _same_lines(out.getvalue()) == _same_lines(block.output), block.name
     finally:
         plt.close("all")
+
+
+def test_a_group_shares_its_names_and_a_wrong_output_fails(tmp_path):
+    """The runner on a page written for this test: a group sees its earlier blocks' names
+    and its replacements, a lone block sees none, and printed text that differs from the
+    page's text block fails."""
+    page = tmp_path / "page.md"
+    page.write_text("\n".join([
+        "<!-- group: g -->", "```python", "x = 1", "```", "",
+        '<!-- test: replace "x + 1" with "x + 2" -->', "<!-- group: g -->", "```python",
+        "print(x + 1)", "```", "", "```text", "3", "```", "",
+        "```python", "print(x)", "```", "",
+        "```python", "print(1.0)", "```", "", "```text", "1.00", "```", "",
+    ]) + "\n", encoding="utf-8")
+    (_, group), (_, alone), (_, wrong) = runs(page)
+    run(group)
+    with pytest.raises(NameError):
+        run(alone)
+    with pytest.raises(AssertionError):
+        run(wrong)
+
+
+@pytest.mark.parametrize("group", CASES)
+def test_code_block_runs_and_prints_what_the_text_shows(group: list[Block], tmp_path,
+                                                        monkeypatch):
+    shutil.copytree(ROOT / "examples", tmp_path / "examples")
+    monkeypatch.chdir(tmp_path)
+    top = _visible(ROOT)  # a block writing outside its folder would add an entry here
+    run(group)
+    assert _visible(ROOT) == top
