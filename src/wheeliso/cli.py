@@ -393,9 +393,9 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     if not args.quiet:
         print(_table(summary))
         print(f"wrote {out}/: {', '.join(written)}")
-    failed = [c["key"] for c in summary["criteria"] if c["verdict"] == "fail"]
+    failed = [f"{f['key']} ({f['model']})" for f in summary["verdict"]["failures"]]
     if failed and args.strict:
-        log.error("--strict: design criteria fail: %s (see %s)", ", ".join(failed),
+        log.error("--strict: design criteria fail: %s (see %s)", "; ".join(failed),
                   out / "summary.md")
         return EXIT_CRITERIA
     return EXIT_OK
@@ -427,6 +427,7 @@ def _criterion_lines(text: str) -> list[str]:
 
 def _table(summary: dict[str, Any]) -> str:
     from wheeliso.analysis.modal import mode_type_name
+    from wheeliso.io.summary import verdict_lines
 
     rows = ["", f"{summary['design']} ({summary['model']})", "",
             "natural frequencies at rest [Hz, damped]: " + ", ".join(
@@ -450,19 +451,24 @@ def _table(summary: dict[str, Any]) -> str:
             f"steady Fx_out {st['without_control']['Fx_out_N']:.3g} N -> "
             f"{st['with_control']['Fx_out_N']:.3g} N (static imbalance); controllability "
             f"rank {ac['controllability']['rank']} of {ac['controllability']['size']}")
-    rows.append("")
     w = _CRITERION_WIDTH
-    rows.append(f"{'criterion':<{w}} {'value':>10} {'limit':>14} {'verdict':>7}")
-    for c in summary["criteria"]:
-        thr = c["threshold"]
-        limit = f"{thr[0]:g}-{thr[1]:g}" if isinstance(thr, list) else f"{thr:.4g}"
-        value = "-" if c["value"] is None else f"{c['value']:.4g}"
-        first, *more = _criterion_lines(c["description"])
-        rows.append(f"{first:<{w}} {value:>10} {limit + ' ' + c['unit']:>14} "
-                    f"{c['verdict']:>7}")
-        rows += [f"  {line}" for line in more]
-        if c["value"] is None and c.get("note"):  # why there is no value
-            rows += [f"  ({line})" for line in _criterion_lines(c["note"])]
+    for m in summary["verdict"]["models"]:
+        rows.append("")
+        counted = "" if m["counted"] else " (not counted: criteria.apply_to)"
+        head, *wrapped = _criterion_lines(f"criteria on the {m['model']}{counted}")
+        rows.append(f"{head:<{w}} {'value':>10} {'limit':>14} {'verdict':>7}")
+        rows += [f"  {line}" for line in wrapped]
+        for c in m["criteria"]:
+            thr = c["threshold"]
+            limit = f"{thr[0]:g}-{thr[1]:g}" if isinstance(thr, list) else f"{thr:.4g}"
+            value = "-" if c["value"] is None else f"{c['value']:.4g}"
+            first, *more = _criterion_lines(c["description"])
+            rows.append(f"{first:<{w}} {value:>10} {limit + ' ' + c['unit']:>14} "
+                        f"{c['verdict']:>7}")
+            rows += [f"  {line}" for line in more]
+            if c["value"] is None and c.get("note"):  # why there is no value
+                rows += [f"  ({line})" for line in _criterion_lines(c["note"])]
+    rows += ["", *verdict_lines(summary["verdict"])]
     return "\n".join(rows) + "\n"
 
 

@@ -24,7 +24,17 @@ from wheeliso.wheel import Wheel
 if TYPE_CHECKING:  # python-control is imported only when a control study runs
     from wheeliso.control.settings import ActiveControlSettings
 
-__all__ = ["Design", "CriteriaSettings", "PlatformDesign", "equivalent_support"]
+__all__ = ["CRITERIA_MODELS", "PLATFORM_MODELS", "WHEEL_MODELS", "Design", "CriteriaSettings",
+           "PlatformDesign", "equivalent_support"]
+
+
+#: The models a design's criteria are evaluated on, by the names ``criteria.apply_to``
+#: uses (docs/input.md): the platform's model, and the wheel's.
+PLATFORM_MODELS: dict[str, str] = {"fe_platform": "FE platform",
+                                   "reduced_model": "reduced model"}
+WHEEL_MODELS: dict[str, str] = {"rigid_wheel": "rigid wheel",
+                                "wheel_own_modes": "wheel with its own modes"}
+CRITERIA_MODELS: dict[str, str] = {**PLATFORM_MODELS, **WHEEL_MODELS}
 
 
 @dataclass(frozen=True)
@@ -41,11 +51,23 @@ class CriteriaSettings:
     axial_rotation_min_hz : float
         Lower limit for the axial rotation (torsional) frequency [Hz] so attitude
         control torques pass (paper: 8 Hz).
+    apply_to : tuple of str
+        The models whose criteria the design's verdict counts, names of
+        :data:`CRITERIA_MODELS` (a platform model, a wheel model, or both); empty (the
+        default): every model the run evaluated them on
+        (:func:`wheeliso.design.criteria.design_verdict`).
     """
 
     first_six_max_hz: float | None = None
     seventh_min_hz: float | None = None
     axial_rotation_min_hz: float = 8.0
+    apply_to: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        unknown = [m for m in self.apply_to if m not in CRITERIA_MODELS]
+        if unknown or len(set(self.apply_to)) != len(self.apply_to):
+            raise InputError(f"criteria.apply_to = {list(self.apply_to)!r}: each of "
+                             f"{', '.join(repr(k) for k in CRITERIA_MODELS)} at most once")
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,10 @@ For a working speed range ``[R1, R2]`` rpm:
 4. no imbalance-excited critical speed lies inside the working range of ``|Omega|``.
 
 Each criterion reports its threshold, the model's value, the margin (positive when
-met) and a verdict.
+met) and a verdict. A run evaluates them on each model it builds (the design's, the
+reduced model beside an FE platform, a paper's two-body wheel: :class:`ModelCriteria`);
+:func:`design_verdict` collects them into the design's one verdict, which fails where
+any criterion of a model that ``criteria.apply_to`` selects fails.
 """
 
 from __future__ import annotations
@@ -26,11 +29,13 @@ import numpy as np
 
 from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.modal import ModalResult, is_wheel_mode, mode_type_name
-from wheeliso.spec import CriteriaSettings
+from wheeliso.errors import InputError
+from wheeliso.spec import CRITERIA_MODELS, PLATFORM_MODELS, WHEEL_MODELS, CriteriaSettings
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
-__all__ = ["Criterion", "check_criteria"]
+__all__ = ["CRITERIA_MODELS", "PLATFORM_MODELS", "WHEEL_MODELS", "Criterion", "DesignVerdict",
+           "Failure", "ModelCriteria", "check_criteria", "design_verdict"]
 
 Verdict = Literal["pass", "fail", "n/a"]
 
@@ -51,6 +56,24 @@ class Criterion:
     unit: str
     verdict: Verdict
     note: str = ""
+
+    @property
+    def shortfall(self) -> str:
+        """What fails, in a few words with the numbers (``"critical speed 4956 rpm in
+        3600-6000 rpm"``); empty unless the verdict is ``"fail"``."""
+        if self.verdict != "fail" or self.value is None:
+            return ""
+        thr = self.threshold
+        if isinstance(thr, tuple):
+            return f"critical speed {self.value:.0f} rpm in {thr[0]:g}-{thr[1]:g} {self.unit}"
+        what, side = _SHORT[self.key]
+        return f"{what} {self.value:.4g} {self.unit} {side} {thr:.4g} {self.unit}"
+
+
+#: How :attr:`Criterion.shortfall` names each frequency criterion's value and failed side.
+_SHORT = {"first_six_below_limit": ("sixth frequency", "above"),
+          "seventh_above_max_speed": ("seventh frequency", "below"),
+          "axial_rotation_above_limit": ("axial rotation frequency", "below")}
 
 
 def _verdict(margin: float | None) -> Verdict:
@@ -191,3 +214,99 @@ def _seventh(at_rest: ModalResult, f: np.ndarray, limit7: float) -> Criterion:
         threshold=limit7, value=None, margin=None, unit="Hz", verdict="n/a",
         note=f"the model has only {f.size} modes; use the FE platform model",
     )
+
+
+@dataclass(frozen=True)
+class ModelCriteria:
+    """The criteria evaluated on one model of a design.
+
+    Attributes
+    ----------
+    platform_model : str
+        ``"fe_platform"`` or ``"reduced_model"`` (:data:`PLATFORM_MODELS`).
+    wheel_model : str
+        ``"rigid_wheel"`` or ``"wheel_own_modes"`` (:data:`WHEEL_MODELS`).
+    criteria : tuple of Criterion
+        The four criteria of :func:`check_criteria` on that model.
+    source : str
+        Where the model comes from when it is not the design's own (e.g. a paper's
+        study), for the reader; empty for the design's.
+    """
+
+    platform_model: str
+    wheel_model: str
+    criteria: tuple[Criterion, ...]
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        if self.platform_model not in PLATFORM_MODELS or self.wheel_model not in WHEEL_MODELS:
+            raise ValueError(f"unknown model {self.platform_model!r}, {self.wheel_model!r}")
+
+    @property
+    def model(self) -> str:
+        """The model in words: ``"reduced model, wheel with its own modes"``."""
+        words = f"{PLATFORM_MODELS[self.platform_model]}, {WHEEL_MODELS[self.wheel_model]}"
+        return f"{words} ({self.source})" if self.source else words
+
+    def selected(self, apply_to: Sequence[str]) -> bool:
+        """Whether ``criteria.apply_to = apply_to`` counts this model: its platform model
+        is named or no platform model is, and its wheel model is named or no wheel model
+        is (an empty ``apply_to``: every model)."""
+        platforms = [m for m in apply_to if m in PLATFORM_MODELS]
+        wheels = [m for m in apply_to if m in WHEEL_MODELS]
+        return ((not platforms or self.platform_model in platforms)
+                and (not wheels or self.wheel_model in wheels))
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A failed criterion and the model it failed on (:attr:`ModelCriteria.model`)."""
+
+    model: str
+    criterion: Criterion
+
+
+@dataclass(frozen=True)
+class DesignVerdict:
+    """The top-level verdict of a design: every criterion the run evaluated, on every model.
+
+    Attributes
+    ----------
+    models : tuple of ModelCriteria
+        Every model the run evaluated the criteria on, the headline model first.
+    counted : tuple of bool
+        Whether each of ``models`` counts for the verdict (``criteria.apply_to``).
+    apply_to : tuple of str
+        The design's ``criteria.apply_to`` (empty: every model evaluated counts).
+    failures : tuple of Failure
+        Every failed criterion of a counted model, in the order of ``models``.
+    passes : bool
+        No criterion of a counted model fails (``"n/a"`` does not fail).
+    """
+
+    models: tuple[ModelCriteria, ...]
+    counted: tuple[bool, ...]
+    apply_to: tuple[str, ...]
+    failures: tuple[Failure, ...]
+    passes: bool
+
+
+def design_verdict(models: Sequence[ModelCriteria], apply_to: Sequence[str] = ()
+                   ) -> DesignVerdict:
+    """The verdict over ``models`` that ``apply_to`` (``criteria.apply_to``) selects.
+
+    Raises
+    ------
+    InputError
+        When ``apply_to`` selects none of the models evaluated (the verdict would be
+        empty).
+    """
+    counted = tuple(m.selected(apply_to) for m in models)
+    if models and not any(counted):
+        raise InputError(
+            f"criteria.apply_to = {list(apply_to)!r} selects none of the models the run "
+            f"evaluated the criteria on ({'; '.join(m.model for m in models)})")
+    failures = tuple(Failure(m.model, c) for m, keep in zip(models, counted, strict=True)
+                     if keep for c in m.criteria if c.verdict == "fail")
+    return DesignVerdict(models=tuple(models), counted=counted, apply_to=tuple(apply_to),
+                         failures=failures, passes=not failures)

@@ -51,7 +51,7 @@ from wheeliso.io.values import (
 )
 from wheeliso.models.support import ElasticSupport
 from wheeliso.papers import LEGACY_REFERENCE, REFERENCES
-from wheeliso.spec import CriteriaSettings, Design
+from wheeliso.spec import CRITERIA_MODELS, CriteriaSettings, Design
 from wheeliso.units import deg, g_cm, g_cm2, rpm
 from wheeliso.wheel import RigidBody, Wheel
 
@@ -75,7 +75,7 @@ _SUPPORT = {
     "stiffness_N_per_m", "rotational_stiffness_N_m_per_rad", "h_AS_m", "h_AF_m", "h_AO_m",
     "damping_beta_s", "damping_N_s_per_m", "rotational_damping_N_m_s_per_rad",
 }
-_CRITERIA = {"first_six_max_hz", "seventh_min_hz", "axial_rotation_min_hz"}
+_CRITERIA = {"first_six_max_hz", "seventh_min_hz", "axial_rotation_min_hz", "apply_to"}
 _ANALYSIS = {"campbell_max_rpm", "n_speeds", "harmonic_orders"}
 
 
@@ -94,6 +94,17 @@ TEMPLATES: dict[str, tuple[str, str, str]] = {
               "a study file, not a design file: tolerance study of the platform template "
               "(run with wheeliso study; its base design is the platform template)"),
 }
+
+
+def _apply_to(table: dict[str, Any]) -> tuple[str, ...]:
+    """``criteria.apply_to``: distinct names of the models whose criteria the verdict
+    counts (default: every model the run evaluates them on)."""
+    v = table.get("apply_to", [])
+    if (not isinstance(v, list) or any(not isinstance(m, str) or m not in CRITERIA_MODELS
+                                       for m in v) or len(set(v)) != len(v)):
+        raise InputError(f"criteria.apply_to must be a list of distinct names out of "
+                         f"{', '.join(CRITERIA_MODELS)}, got {kind_of(v)}")
+    return tuple(v)
 
 
 def template_text(name: str = "passive") -> str:
@@ -224,6 +235,7 @@ def parse_design(data: dict[str, Any], *, folder: Path | None = None
                         if "seventh_min_hz" in c_tab else None),
         axial_rotation_min_hz=read_number(c_tab, "axial_rotation_min_hz", "criteria", 8.0,
                                       lo=0.0, unit="Hz"),
+        apply_to=_apply_to(c_tab),
     )
 
     a_tab = read_table(data, "analysis", False)

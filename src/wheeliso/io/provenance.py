@@ -90,6 +90,8 @@ def resolved_design(design: Design, settings: AnalysisSettings) -> dict[str, Any
         crit["first_six_max_hz"] = _f(cr.first_six_max_hz)
     if cr.seventh_min_hz is not None:
         crit["seventh_min_hz"] = _f(cr.seventh_min_hz)
+    if cr.apply_to:
+        crit["apply_to"] = list(cr.apply_to)
     out["criteria"] = crit
     ana: dict[str, Any] = {"n_speeds": settings.n_speeds,
                            "harmonic_orders": list(settings.harmonic_orders)}

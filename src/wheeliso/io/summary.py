@@ -11,6 +11,7 @@ from wheeliso._version import __version__
 from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.analysis.modal import ModalResult, mode_type_name
+from wheeliso.design.criteria import Criterion, DesignVerdict
 from wheeliso.io.fold_section import general_platform_markdown, general_platform_summary
 from wheeliso.io.spectra_summary import spectra_markdown, spectra_summary
 from wheeliso.io.wheel_modes_section import wheel_modes_markdown, wheel_modes_summary
@@ -19,7 +20,8 @@ from wheeliso.papers import PaperComparison
 from wheeliso.pipeline import DesignAnalysis
 from wheeliso.units import to_g_cm, to_g_cm2, to_rpm
 
-__all__ = ["SUMMARY_SCHEMA_VERSION", "summary_dict", "summary_markdown", "peak_table"]
+__all__ = ["SUMMARY_SCHEMA_VERSION", "summary_dict", "summary_markdown", "peak_table",
+           "verdict_lines"]
 
 _PEAK_OUTPUTS = tuple((c.name, c.key_unit) for c in TRANSMITTED_OUTPUTS)
 
@@ -111,15 +113,7 @@ def summary_dict(analysis: DesignAnalysis,
     w = d.wheel
     lo, hi = (float(to_rpm(v)) for v in analysis.speed_range)
     modes = _modes(analysis.at_rest)
-    criteria = []
-    for c in analysis.criteria:
-        thr: Any = list(c.threshold) if isinstance(c.threshold, tuple) else c.threshold
-        criteria.append({
-            "key": c.key, "description": c.description,
-            "threshold": [_num(t) for t in thr] if isinstance(thr, list) else _num(thr),
-            "value": _num(c.value), "margin": _num(c.margin), "unit": c.unit,
-            "verdict": c.verdict, "note": c.note,
-        })
+    criteria = [_criterion(c) for c in analysis.criteria]
     out: dict[str, Any] = {
         "wheeliso_version": __version__,
         "summary_schema_version": SUMMARY_SCHEMA_VERSION,
@@ -148,7 +142,9 @@ def summary_dict(analysis: DesignAnalysis,
             "without_gyroscopic": [_critical(c) for c in analysis.critical_no_gyro],
         },
         "criteria": criteria,
-        "all_criteria_pass": all(c.verdict != "fail" for c in analysis.criteria),
+        "criteria_model": analysis.verdict.models[0].model,
+        "verdict": _verdict(analysis.verdict),
+        "all_criteria_pass": analysis.verdict.passes,
         "peak_transmission_in_speed_range": peak_table(analysis, in_range=True),
         "peak_transmission_over_sweep": peak_table(analysis, in_range=False),
         "harmonic_peaks_in_speed_range": {
@@ -183,6 +179,44 @@ def summary_dict(analysis: DesignAnalysis,
     if analysis.spectra is not None:
         out["spectra"] = spectra_summary(analysis.spectra)
     return out
+
+
+def _criterion(c: Criterion) -> dict[str, Any]:
+    thr: Any = list(c.threshold) if isinstance(c.threshold, tuple) else c.threshold
+    return {
+        "key": c.key, "description": c.description,
+        "threshold": [_num(t) for t in thr] if isinstance(thr, list) else _num(thr),
+        "value": _num(c.value), "margin": _num(c.margin), "unit": c.unit,
+        "verdict": c.verdict, "note": c.note,
+    }
+
+
+def _verdict(v: DesignVerdict) -> dict[str, Any]:
+    """``summary.json``'s ``verdict``: every model the criteria were evaluated on, whether
+    it counts (``criteria.apply_to``), and every failed criterion of those that count."""
+    return {
+        "passes": v.passes,
+        "apply_to": list(v.apply_to),
+        "models": [{"model": m.model, "platform_model": m.platform_model,
+                    "wheel_model": m.wheel_model, "source": m.source, "counted": counted,
+                    "criteria": [_criterion(c) for c in m.criteria]}
+                   for m, counted in zip(v.models, v.counted, strict=True)],
+        "failures": [{"model": f.model, "key": f.criterion.key,
+                      "description": f.criterion.description,
+                      "shortfall": f.criterion.shortfall} for f in v.failures],
+    }
+
+
+def verdict_lines(verdict: dict[str, Any]) -> list[str]:
+    """The verdict of ``summary.json``'s ``verdict`` in words: ``"verdict: pass ..."``, or
+    one line per failed criterion naming its model and the numbers."""
+    if verdict["passes"]:
+        n = sum(1 for m in verdict["models"] if m["counted"])
+        return [f"verdict: pass (every criterion on {'the' if n == 1 else 'each of the'} "
+                f"{n} model{'s' if n > 1 else ''} evaluated"
+                + (", as criteria.apply_to selects" if verdict["apply_to"] else "") + ")"]
+    return [f"verdict: fail: {f['key']} on the {f['model']}: {f['shortfall']}"
+            for f in verdict["failures"]]
 
 
 def _reference_dict(ref: PaperComparison) -> dict[str, Any]:
@@ -310,6 +344,8 @@ def summary_markdown(summary: dict[str, Any]) -> str:
         f"Sweeps: {s['sweep_rpm']['n_speeds']} speeds from {s['sweep_rpm']['start']:g} "
         f"to {s['sweep_rpm']['stop']:g} rpm.",
         "",
+        *(x for line in verdict_lines(s["verdict"])
+          for x in (f"**{line[0].upper()}{line[1:]}**", "")),
         *_provenance_lines(s.get("provenance")),
         "## Natural frequencies at rest (damped)",
         "",
@@ -333,13 +369,20 @@ def summary_markdown(summary: dict[str, Any]) -> str:
                          f"{', '.join(c['excited_by']) or 'no'} |")
         lines.append("")
     lines += ["## Design criteria (Zhou & Li 2012, section 3.1)", "",
-              "| criterion | threshold | value | margin | verdict |", "|---|---|---|---|---|"]
-    for c in s["criteria"]:
-        u = c["unit"]
-        note = f" ({c['note']})" if c["note"] else ""
-        lines.append(f"| {c['description']}{note} | {_fmt(c['threshold'])} {u} | "
-                     f"{_fmt(c['value'])} {u} | {_fmt(c['margin'])} {u} | "
-                     f"**{c['verdict']}** |")
+              "Every criterion on every model the run evaluated them on; the verdict "
+              "counts " + ("the models `criteria.apply_to` selects" if s["verdict"]["apply_to"]
+                           else "them all") + ":", "",
+              "| model | criterion | threshold | value | margin | verdict |",
+              "|---|---|---|---|---|---|"]
+    for m in s["verdict"]["models"]:
+        model = m["model"] + ("" if m["counted"] else " (not counted: criteria.apply_to)")
+        for c in m["criteria"]:
+            u = c["unit"]
+            note = f" ({c['note']})" if c["note"] else ""
+            lines.append(f"| {model} | {c['description']}{note} | {_fmt(c['threshold'])} {u} | "
+                         f"{_fmt(c['value'])} {u} | {_fmt(c['margin'])} {u} | "
+                         f"**{c['verdict']}** |")
+    lines += [x for line in verdict_lines(s["verdict"]) for x in ("", line)]
     lines += ["", "## Peak transmitted force and moment at O", ""]
     for key, title in (("peak_transmission_in_speed_range", "inside the working speed range"),
                        ("peak_transmission_over_sweep", "over the whole sweep")):

@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.design.criteria import ModelCriteria
+
 if TYPE_CHECKING:  # the pipeline calls these; papers sit below it
     from wheeliso.models.support import ElasticSupport
     from wheeliso.pipeline import DesignAnalysis
@@ -101,6 +103,10 @@ class PaperComparison:
         The paper's studies (e.g. layouts, mesh) as tables.
     studies : object
         The typed results of the paper's studies (one frozen type per paper).
+    criteria : tuple of ModelCriteria
+        The design criteria the paper's studies evaluated on models other than the
+        design's (e.g. the wheel with its own modes): the design's verdict counts them
+        (:func:`wheeliso.design.criteria.design_verdict`).
     """
 
     reference: str
@@ -109,6 +115,7 @@ class PaperComparison:
     rows: tuple[PaperRow, ...]
     tables: tuple[StudyTable, ...] = ()
     studies: Any = field(default=None, compare=False)
+    criteria: tuple[ModelCriteria, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ from wheeliso.analysis.response import DisturbanceResponse
 from wheeliso.analysis.run_up import RunUpResult
 from wheeliso.analysis.spectra import Spectra
 from wheeliso.analysis.wheel_modes import WheelModes
-from wheeliso.design.criteria import Criterion
+from wheeliso.design.criteria import Criterion, DesignVerdict
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.fe.modes import NodalModes
 from wheeliso.fe.stiffness import EffectiveStiffness
@@ -122,6 +122,9 @@ class DesignAnalysis:
     on the isolator, at rest and at the top speed.
     ``control_laws`` (``[[control.compare]]``): the laws side by side over the sweep
     speeds (:func:`wheeliso.control.compare.compare_laws`).
+    ``criteria`` are those of ``system``; ``verdict`` is the design's top-level verdict
+    over every model the run evaluated them on (this system, the reduced model beside an
+    FE platform, a paper study's two-body wheel) that ``criteria.apply_to`` selects.
     """
 
     design: Design
@@ -134,6 +137,7 @@ class DesignAnalysis:
     critical_no_gyro: list[CriticalSpeed]
     responses: dict[str, DisturbanceResponse]
     criteria: list[Criterion]
+    verdict: DesignVerdict
     platform: PlatformAnalysis | None = None
     at_speed: ModalResult | None = None
     control: ActiveControlResult | None = None

@@ -8,6 +8,7 @@ reproduces from the stated inputs and shows each paper value beside its own.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -15,7 +16,7 @@ import numpy as np
 from wheeliso.analysis.critical import imbalance_critical_rpm
 from wheeliso.analysis.modal import mode_type_name
 from wheeliso.analysis.wheel_modes import ModeList
-from wheeliso.design.criteria import speeds_in_range
+from wheeliso.design.criteria import Criterion, ModelCriteria, speeds_in_range
 from wheeliso.papers.types import Cell, PaperComparison, PaperRow, StudyTable, input_differences
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
@@ -33,8 +34,9 @@ if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
 
-__all__ = ["TITLE", "compare", "comparison", "platform_comparison", "control_comparison",
-           "design_differences", "differences_note"]
+__all__ = ["TABLE2_SOURCE", "TITLE", "compare", "comparison", "platform_comparison",
+           "control_comparison", "design_differences", "differences_note", "table2_criteria",
+           "table2_sentence"]
 
 TITLE = "Zhou & Li (2012)"
 NOTE = ("Reproduced from the paper's stated inputs; nothing is tuned to a printed number. "
@@ -185,7 +187,25 @@ def _modes_cell(modes: ModeList) -> str:
     return "; ".join(mode_type_name(m) for m in modes.types)
 
 
-def _table2_table(t: Table2Study) -> StudyTable:
+def _verdict_words(criteria: Sequence[Criterion], model: str) -> str:
+    """``"passes with <model>"``, or ``"fails with <model>: <shortfall>; ..."`` naming
+    each failed criterion."""
+    failed = [c.shortfall for c in criteria if c.verdict == "fail"]
+    return f"passes with {model}" if not failed else f"fails with {model}: " + "; ".join(failed)
+
+
+def table2_sentence(t: Table2Study, rigid: Sequence[Criterion] | None) -> str:
+    """The Table 2 study's verdict beside the rigid wheel's on the same reduced model
+    (``rigid``; None when the design's own wheel has a bearing): "The design passes with a
+    rigid wheel; fails with the wheel's own modes: critical speed 4956 rpm in 3600-6000
+    rpm." """
+    own = _verdict_words(t.criteria, "the wheel's own modes")
+    if rigid is None:
+        return f"With the Table 2 bearing, the design {own}."
+    return f"The design {_verdict_words(rigid, 'a rigid wheel')}; {own}."
+
+
+def _table2_table(t: Table2Study, rigid: Sequence[Criterion] | None) -> StudyTable:
     """The Table 2 study: the wheel's own modes and the criteria of the two-body MWA."""
     wm = t.wheel_modes
     top = f"{to_rpm(wm.top_speed):.0f} rpm"
@@ -228,9 +248,9 @@ def _table2_table(t: Table2Study) -> StudyTable:
         note=("The paper's models treat the wheel as rigid; its Table 2 gives the wheel's own "
               "modes on a rigid mount. Here the flywheel sits on a bearing fitted to them "
               "(docs/wheel.md; damping ratio 2 %, assumed), in the reduced model on this "
-              "design's support. With the wheel's own modes, the design still passes every "
-              f"criterion: {'yes' if all(c.verdict != 'fail' for c in t.criteria) else 'no'}"
-              " (the rows below; the design's criteria above treat the wheel as rigid)."),
+              f"design's support. {table2_sentence(t, rigid)} The design's verdict counts "
+              "every model its criteria were evaluated on, this one too, unless "
+              "criteria.apply_to selects some (the rows below)."),
         columns=(("case", "case"), ("modes", "modes"), ("frequencies_hz", "frequencies [Hz]"),
                  ("note", "note")),
         records=records,
@@ -403,8 +423,9 @@ def _fit_rows(studies: ZhouLi2012Control) -> list[PaperRow]:
             for i, (k, q, z) in enumerate(zip(f.labels, f.paper, f.fitted, strict=True))]
 
 
-def _tables(studies: ZhouLi2012Studies) -> tuple[StudyTable, ...]:
-    extra = () if studies.table2 is None else (_table2_table(studies.table2),)
+def _tables(studies: ZhouLi2012Studies, rigid: Sequence[Criterion] | None
+            ) -> tuple[StudyTable, ...]:
+    extra = () if studies.table2 is None else (_table2_table(studies.table2, rigid),)
     if not studies.layouts and not studies.mesh:
         return extra
     layouts = StudyTable(
@@ -450,5 +471,24 @@ def compare(analysis: DesignAnalysis, studies: ZhouLi2012Studies) -> PaperCompar
         note += (" This design's wheel is a two-body wheel (its flywheel on a bearing, "
                  "docs/wheel.md) where the paper's is rigid: the passive rows (branch slope, "
                  "the 0.98 what-if, Table 3's seventh mode) differ by the wheel's own modes.")
+    rigid = None
+    if analysis.design.wheel.bearing is None:  # the rigid wheel on the same reduced model
+        rigid = (analysis.platform.reduced if analysis.platform is not None
+                 else analysis).criteria
     return PaperComparison(reference=REFERENCE, title=TITLE, note=note, rows=tuple(rows),
-                           tables=_tables(studies), studies=studies)
+                           tables=_tables(studies, rigid), studies=studies,
+                           criteria=table2_criteria(analysis.design, studies))
+
+
+#: Where the Table 2 study's model comes from, as the design's verdict names it.
+TABLE2_SOURCE = "Table 2 bearing, paper study"
+
+
+def table2_criteria(design: Design, studies: ZhouLi2012Studies) -> tuple[ModelCriteria, ...]:
+    """The Table 2 study's criteria (the reduced model, the wheel with its own modes) for
+    the design's verdict; none when the design's own wheel already has a bearing (its
+    analysis is then the wheel with its own modes)."""
+    if studies.table2 is None or design.wheel.bearing is not None:
+        return ()
+    return (ModelCriteria("reduced_model", "wheel_own_modes", studies.table2.criteria,
+                          source=TABLE2_SOURCE),)
