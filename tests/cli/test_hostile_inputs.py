@@ -336,8 +336,14 @@ for key, bad in (("wheel.flywheel_mass_kg", "4.0"), ("wheel.flywheel_mass_kg", T
                  ("analysis.n_speeds", True), ("analysis.harmonic_orders", 1),
                  ("analysis.harmonic_orders", {"k": 1}), ("analysis.harmonic_orders", ["1.5"]),
                  ("analysis.harmonic_orders", [True]),
-                 ("analysis.harmonic_orders", [[1]]), ("analysis.campbell_max_rpm", "max")):
+                 ("analysis.harmonic_orders", [[1]]), ("analysis.campbell_max_rpm", "max"),
+                 ("criteria.apply_to", "rigid_wheel"), ("criteria.apply_to", ["rigid"]),
+                 ("criteria.apply_to", ["rigid_wheel", "rigid_wheel"]),
+                 ("criteria.apply_to", [1]), ("criteria.apply_to", {"rigid_wheel": True})):
     cset("default", key, bad)
+# a model the run does not evaluate the criteria on: refused, naming the key, not an empty
+# verdict that passes
+cset("default", "criteria.apply_to", ["fe_platform"])
 for key, bad, expect in (("schema_version", True, "schema_version"),
                          ("schema_version", 1.0, "schema_version"),
                          ("schema_version", "1", "schema_version"),

@@ -113,33 +113,59 @@ def test_printed_critical_speeds_are_summary_json_and_closed_form(loud):
 def test_printed_criteria_rows_are_summary_json(loud):
     text, summary = loud
     lines = text.splitlines()
-    header = [i for i, ln in enumerate(lines) if ln.split()[:1] == ["criterion"]]
-    assert len(header) == 1
-    for c in summary["criteria"]:
-        first = textwrap.wrap(c["description"], 68)[0]
-        (i,) = [i for i, ln in enumerate(lines) if ln.startswith(first)]
-        cells = lines[i][68:].split()
-        # the description in full: its first line here, the rest on indented lines
-        following = [ln[2:] for ln in lines[i + 1:i + 4] if ln.startswith("  ")]
-        assert c["description"] in " ".join([first, *following]), c["key"]
-        if c["value"] is None and c["note"]:  # why there is no value: in the table too
-            assert f"({c['note']})" in " ".join(following)
-        assert cells[-1] == c["verdict"]
-        if c["value"] is None:
-            assert cells[0] == "-"
-        else:  # four significant digits
-            assert float(cells[0]) == pytest.approx(c["value"], rel=5e-4)
-        assert cells[-2] == c["unit"]
+    models = summary["verdict"]["models"]
+    # one block per model the criteria were evaluated on, headed by its model in words
+    header = [i for i, ln in enumerate(lines) if ln.startswith("criteria on the ")]
+    assert len(header) == len(models) == 2  # the rigid wheel and the Table 2 two-body wheel
+    assert [m["model"] for m in models][0] == summary["criteria_model"]
+    assert summary["verdict"]["models"][0]["criteria"] == summary["criteria"]
+    for start, m in zip(header, models, strict=True):
+        head = " ".join([lines[start][:68], *(ln[2:] for ln in lines[start + 1:start + 3]
+                                               if ln.startswith("  "))])
+        assert f"criteria on the {m['model']}" in " ".join(head.split())
+        block = lines[start:]
+        for c in m["criteria"]:
+            first = textwrap.wrap(c["description"], 68)[0]
+            i = next(i for i, ln in enumerate(block) if ln.startswith(first))
+            cells = block[i][68:].split()
+            # the description in full: its first line here, the rest on indented lines
+            following = [ln[2:] for ln in block[i + 1:i + 4] if ln.startswith("  ")]
+            assert c["description"] in " ".join([first, *following]), c["key"]
+            if c["value"] is None and c["note"]:  # why there is no value: in the table too
+                assert f"({c['note']})" in " ".join(following)
+            assert cells[-1] == c["verdict"]
+            if c["value"] is None:
+                assert cells[0] == "-"
+            else:  # four significant digits
+                assert float(cells[0]) == pytest.approx(c["value"], rel=5e-4)
+            assert cells[-2] == c["unit"]
 
 
 def test_quiet_prints_no_table(quiet, loud):
     text, summary = quiet
     loud_text, _ = loud
+    starts = ("natural frequencies", "critical speeds", "criteria on the", "verdict: ")
+    every = [c for m in summary["verdict"]["models"] for c in m["criteria"]]
     table = [ln for ln in loud_text.splitlines()
-             if ln.startswith(("natural frequencies", "critical speeds", "criterion"))
-             or any(ln.startswith(c["description"][:40]) for c in summary["criteria"])]
-    assert len(table) == 4 + len(summary["criteria"])  # the loud run has the table...
+             if ln.startswith(starts) or any(ln.startswith(c["description"][:40])
+                                             for c in every)]
+    n_verdict = len(summary["verdict"]["failures"]) or 1
+    # the loud run has the table...
+    assert len(table) == 3 + len(summary["verdict"]["models"]) + len(every) + n_verdict
     for ln in text.splitlines():  # ...the quiet one none of it
         assert ln not in table
-        assert not ln.startswith(("natural frequencies", "critical speeds", "criterion"))
+        assert not ln.startswith(starts)
     assert summary["critical_speeds"]["with_gyroscopic"]  # the analysis still ran
+
+
+def test_printed_verdict_names_the_failing_criterion_and_its_model(loud):
+    # the built-in design passes with its rigid wheel and fails with the wheel's own
+    # modes (the Table 2 study: tests/papers/test_zhou_li_2012_two_body.py checks the
+    # 4956 rpm against the two-body whirl determinant): one line says which and why
+    text, summary = loud
+    (line,) = [ln for ln in text.splitlines() if ln.startswith("verdict: ")]
+    assert line == ("verdict: fail: no_critical_speed_in_range on the reduced model, wheel "
+                    "with its own modes (Table 2 bearing, paper study): critical speed 4956 "
+                    "rpm in 3600-6000 rpm")
+    (f,) = summary["verdict"]["failures"]
+    assert f"{f['shortfall']}" in line and f["model"] in line

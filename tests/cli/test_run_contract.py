@@ -36,19 +36,46 @@ def _failing_design(tmp_path: Path) -> Path:
     return cfg
 
 
+def _rigid_wheel_only(tmp_path: Path, text: str | None = None) -> Path:
+    """The default design (or ``text``) with ``criteria.apply_to = ["rigid_wheel"]``: the
+    verdict leaves out the paper's Table 2 two-body wheel."""
+    text = template_text() if text is None else text
+    cfg = tmp_path / "rigid.toml"
+    cfg.write_text(text.replace("[criteria]\n", '[criteria]\napply_to = ["rigid_wheel"]\n'))
+    return cfg
+
+
 def test_strict_exits_1_when_a_criterion_fails(tmp_path, capsys):
     cfg = _failing_design(tmp_path)
     assert main(["analyze", str(cfg), "--out", str(tmp_path / "a"), "--quiet"]) == 0
     summary = json.loads((tmp_path / "a" / "summary.json").read_text())
     assert [c["key"] for c in summary["criteria"] if c["verdict"] == "fail"] == [
         "first_six_below_limit"]
+    # the verdict: every model's failures, the rigid wheel's first
+    assert [(f["key"], f["model"].split(",")[1].strip()) for f in
+            summary["verdict"]["failures"]] == [
+        ("first_six_below_limit", "rigid wheel"),
+        ("first_six_below_limit", "wheel with its own modes (Table 2 bearing"),
+        ("no_critical_speed_in_range", "wheel with its own modes (Table 2 bearing")]
+    assert summary["all_criteria_pass"] is False
     assert main(["analyze", str(cfg), "--out", str(tmp_path / "b"), "--quiet",
                  "--strict"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "--strict: design criteria fail: first_six_below_limit" in err[0]
+    assert len(err) == 1 and ("--strict: design criteria fail: first_six_below_limit "
+                              "(reduced model, rigid wheel); ") in err[0]
+    assert "no_critical_speed_in_range (reduced model, wheel with its own modes" in err[0]
     assert (tmp_path / "b" / "summary.md").exists()  # the report is complete all the same
-    # a passing design: --strict changes nothing
-    assert main(["analyze", "--out", str(tmp_path / "c"), "--quiet", "--strict"]) == 0
+    # the default design fails with the wheel's own modes (the paper's Table 2 study)...
+    assert main(["analyze", "--out", str(tmp_path / "c"), "--quiet", "--strict"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert "no_critical_speed_in_range (reduced model, wheel with its own modes" in err
+    # ...and passes with the rigid wheel alone: --strict then changes nothing
+    assert main(["analyze", str(_rigid_wheel_only(tmp_path)), "--out", str(tmp_path / "d"),
+                 "--quiet", "--strict"]) == 0
+    summary = json.loads((tmp_path / "d" / "summary.json").read_text())
+    assert summary["all_criteria_pass"] is True
+    assert [m["counted"] for m in summary["verdict"]["models"]] == [True, False]
+    assert summary["verdict"]["apply_to"] == ["rigid_wheel"]
 
 
 def test_every_exit_status_is_documented(capsys):

@@ -87,7 +87,9 @@ def test_the_default_report_answers_the_question(paper_analysis):
     a = paper_analysis  # analyze_design(zhou_li_2012()), shared (tests/conftest.py)
     assert a.reference is not None
     table = next(t for t in a.reference.tables if t.key == "table2_wheel_modes")
-    assert "the design still passes every criterion: no" in table.note
+    # both verdicts in the sentence, each with its model, the failed one with its numbers
+    assert ("The design passes with a rigid wheel; fails with the wheel's own modes: "
+            "critical speed 4956 rpm in 3600-6000 rpm.") in table.note
     crit = next(r for r in table.records if str(r["case"]).startswith("criterion: no imb"))
     # the verdict names the speed inside Table 1's 3600-6000 rpm range (the wheel's rocking
     # forward whirl, ~4956 rpm) apart from every excited one (the platform's 1F, ~639 rpm)
@@ -103,6 +105,57 @@ def test_the_default_report_answers_the_question(paper_analysis):
         pytest.approx(120.0, rel=1e-9)
     # the rigid wheel's own results do not change: no wheel mode in the headline analysis
     assert a.wheel_modes is None and a.system.n_dofs == 6
+
+
+def test_the_default_designs_top_verdict_fails_on_the_wheels_own_modes(
+        paper_analysis, forward_whirl_det):  # type: ignore[no-untyped-def]
+    # the top of the report: every criterion on every model the run evaluated, here the
+    # rigid wheel (the design's reduced model) and the Table 2 two-body wheel
+    v = paper_analysis.verdict
+    assert [(m.platform_model, m.wheel_model) for m in v.models] == [
+        ("reduced_model", "rigid_wheel"), ("reduced_model", "wheel_own_modes")]
+    assert v.counted == (True, True) and v.apply_to == ()
+    assert all(c.verdict != "fail" for c in v.models[0].criteria)  # the rigid wheel passes
+    assert not v.passes
+    (f,) = v.failures
+    assert f.model == "reduced model, wheel with its own modes (Table 2 bearing, paper study)"
+    assert f.criterion.key == "no_critical_speed_in_range"
+    # the number, independent of the criteria code: the root in 3600-6000 rpm of the
+    # undamped forward synchronous whirl determinant of the two-body model
+    # (tests/conftest.py), to the damping's O(zeta^2) shift (see above)
+    d = zhou_li_2012()
+    wheel = d.wheel.with_bearing(replace(paper_bearing(d.wheel.flywheel), radial_damping=0.0,
+                                         axial_damping=0.0, rocking_damping=0.0))
+    assert d.support is not None
+    root = float(to_rpm(brentq(forward_whirl_det, rpm(3600.0), rpm(6000.0),
+                               args=(wheel, d.support))))
+    assert f.criterion.value == pytest.approx(root, rel=1e-3)  # 4955.2 undamped, 4956.3
+    assert f.criterion.shortfall == "critical speed 4956 rpm in 3600-6000 rpm"
+    s = summary_dict(paper_analysis)
+    assert s["all_criteria_pass"] is False and s["verdict"]["passes"] is False
+    assert [x["key"] for x in s["verdict"]["failures"]] == ["no_critical_speed_in_range"]
+    md = summary_markdown(s)
+    top = md.split("## ", 1)[0]  # the overview, before the first section
+    assert ("**Verdict: fail: no_critical_speed_in_range on the reduced model, wheel with "
+            "its own modes (Table 2 bearing, paper study): critical speed 4956 rpm in "
+            "3600-6000 rpm**") in top
+
+
+def test_apply_to_selects_the_models_the_verdict_counts(paper_analysis):
+    # the same criteria, counted as criteria.apply_to says (docs/input.md): a platform
+    # model and a wheel model filter independently
+    from wheeliso.design.criteria import design_verdict
+    from wheeliso.errors import InputError
+
+    models = paper_analysis.verdict.models
+    assert design_verdict(models, ("rigid_wheel",)).passes
+    assert design_verdict(models, ("rigid_wheel",)).counted == (True, False)
+    assert not design_verdict(models, ("wheel_own_modes",)).passes
+    assert design_verdict(models, ("reduced_model",)).counted == (True, True)
+    assert design_verdict(models, ("reduced_model", "rigid_wheel")).counted == (True, False)
+    with pytest.raises(InputError, match=r"criteria.apply_to = \['fe_platform'\] selects "
+                       "none of the models"):
+        design_verdict(models, ("fe_platform",))
 
 
 def test_two_body_design_reports_the_wheels_own_modes():
