@@ -88,7 +88,7 @@ def _expected(a: DesignAnalysis) -> dict[str, float]:
         scale = top if isinstance(c.threshold, tuple) else c.threshold
         out[f"margin_{c.key}"] = math.nan if c.margin is None else c.margin / scale
         out[f"{c.key}_{unit}"] = math.nan if c.value is None else c.value
-    out["passes_all"] = float(all(c.verdict != "fail" for c in a.criteria))
+    out["passes_all"] = float(a.verdict.passes)  # every model: the FE's reduced model too
     return out
 
 
@@ -387,3 +387,19 @@ def test_excited_critical_speed_of_a_harmonic_table_is_the_pipelines_lowest(redu
     assert row0.values["excited_critical_speed_rpm"] == pytest.approx(
         ev.values["critical_speed_rpm"], abs=1e-4)
     assert "excited_critical_speed_rpm" not in ev.values  # not a default metric
+
+
+def test_passes_all_is_the_pipelines_verdict_over_every_model() -> None:
+    # the built-in design passes with its rigid wheel and fails with the paper's Table 2
+    # two-body wheel (4956 rpm in 3600-6000 rpm: tests/papers/test_zhou_li_2012_two_body.py);
+    # the batch counts both, as analyze_design's verdict does, and criteria.apply_to the same
+    d = zhou_li_2012()
+    a = analyze_design(d, SETTINGS)
+    assert not a.verdict.passes and all(c.verdict != "fail" for c in a.criteria)
+    rigid = replace(d, criteria=replace(d.criteria, apply_to=("rigid_wheel",)))
+    rows = evaluate([d, rigid, replace(d, reference=None)], ["criteria"], settings=SETTINGS)
+    assert [r.values["passes_all"] for r in rows] == [0.0, 1.0, 1.0]
+    # the margin columns stay the design's own model's
+    for r in rows:
+        assert r.values["margin_no_critical_speed_in_range"] == pytest.approx(
+            a.criteria[-1].margin / 6000.0, rel=1e-6)

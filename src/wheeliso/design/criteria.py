@@ -30,12 +30,14 @@ import numpy as np
 from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.modal import ModalResult, is_wheel_mode, mode_type_name
 from wheeliso.errors import InputError
+from wheeliso.models.system import SecondOrderSystem
 from wheeliso.spec import CRITERIA_MODELS, PLATFORM_MODELS, WHEEL_MODELS, CriteriaSettings
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
 __all__ = ["CRITERIA_MODELS", "PLATFORM_MODELS", "WHEEL_MODELS", "Criterion", "DesignVerdict",
-           "Failure", "ModelCriteria", "check_criteria", "design_verdict"]
+           "Failure", "ModelCriteria", "check_criteria", "design_verdict",
+           "model_criteria"]
 
 Verdict = Literal["pass", "fail", "n/a"]
 
@@ -289,6 +291,15 @@ class DesignVerdict:
     apply_to: tuple[str, ...]
     failures: tuple[Failure, ...]
     passes: bool
+
+
+def model_criteria(system: SecondOrderSystem, criteria: Sequence[Criterion], source: str = ""
+                   ) -> ModelCriteria:
+    """``criteria`` as evaluated on ``system``: an FE platform (or its modal basis) or the
+    reduced model; a rigid wheel, or a two-body wheel with its own modes."""
+    return ModelCriteria("fe_platform" if system.fe is not None else "reduced_model",
+                         "wheel_own_modes" if system.wheel_map is not None else "rigid_wheel",
+                         tuple(criteria), source=source)
 
 
 def design_verdict(models: Sequence[ModelCriteria], apply_to: Sequence[str] = ()

@@ -21,7 +21,8 @@ __all__ = ["LEGACY_REFERENCE", "REFERENCES", "WHEEL_PRESETS", "PaperComparison",
 REFERENCES: dict[str, Reference] = {
     _zhou_li_2012.REFERENCE: Reference(
         name=_zhou_li_2012.REFERENCE, title=_zhou_li_2012.TITLE,
-        studies=_zhou_li_2012.run_studies, compare=_zhou_li_2012.compare),
+        studies=_zhou_li_2012.run_studies, compare=_zhou_li_2012.compare,
+        verdict_wheels=_zhou_li_2012.verdict_wheels),
 }
 
 #: Every paper's wheels as design-file presets (``wheel.preset``; :mod:`wheeliso.io.presets`

@@ -15,6 +15,7 @@ if TYPE_CHECKING:  # the pipeline calls these; papers sit below it
     from wheeliso.models.support import ElasticSupport
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
+    from wheeliso.wheel import Wheel
 
 __all__ = ["PaperRow", "StudyTable", "PaperComparison", "Reference", "Cell",
            "input_differences"]
@@ -118,6 +119,10 @@ class PaperComparison:
     criteria: tuple[ModelCriteria, ...] = ()
 
 
+def _no_wheels(design: Design) -> tuple[tuple[str, Wheel], ...]:
+    return ()
+
+
 @dataclass(frozen=True)
 class Reference:
     """One reproduced paper: its studies and its comparison, as the pipeline runs them.
@@ -125,10 +130,15 @@ class Reference:
     ``studies(design, support, analysis)`` runs the paper's own studies (``support``: the
     design's, or the equivalent support of its platform; ``analysis``: the design's
     results, for studies that start from them); ``compare(analysis, studies)`` only
-    reads results and returns the :class:`PaperComparison`.
+    reads results and returns the :class:`PaperComparison`. ``verdict_wheels(design)``
+    names the wheels besides the design's (with their source) whose criteria, on the
+    reduced model on the design's support, the design's verdict counts: the pipeline
+    gets them from the studies (``PaperComparison.criteria``), a batch evaluation
+    (:mod:`wheeliso.study.evaluate`) evaluates them itself.
     """
 
     name: str
     title: str
     studies: Callable[[Design, ElasticSupport, DesignAnalysis], Any]
     compare: Callable[[DesignAnalysis, Any], PaperComparison]
+    verdict_wheels: Callable[[Design], tuple[tuple[str, Wheel], ...]] = _no_wheels

@@ -20,11 +20,10 @@ from wheeliso.analysis.spectra import design_spectra
 from wheeliso.analysis.speed_average import UndampedResonance
 from wheeliso.analysis.wheel_modes import wheel_mode_study
 from wheeliso.design.criteria import (
-    Criterion,
     DesignVerdict,
-    ModelCriteria,
     check_criteria,
     design_verdict,
+    model_criteria,
 )
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import (
@@ -171,7 +170,7 @@ def _analyze_system(
         design=design, settings=settings, system=sys, at_rest=at_rest, campbell=diagram,
         campbell_no_gyro=diagram0, critical=crit, critical_no_gyro=crit0,
         responses=responses, criteria=criteria,
-        verdict=design_verdict((_model_criteria(sys, criteria),)),
+        verdict=design_verdict((model_criteria(sys, criteria),)),
         at_speed=None if speed is None else modal(sys, speed),
         critical_orders=orders, harmonic_peaks=table_peaks, spectra=spectra,
         run_up=transient,
@@ -179,21 +178,13 @@ def _analyze_system(
     )
 
 
-def _model_criteria(system: SecondOrderSystem, criteria: list[Criterion]) -> ModelCriteria:
-    """``criteria`` as evaluated on ``system``: an FE platform (or its modal basis) or the
-    reduced model; a rigid wheel or a two-body wheel with its own modes."""
-    return ModelCriteria("fe_platform" if system.fe is not None else "reduced_model",
-                         "wheel_own_modes" if system.wheel_map is not None else "rigid_wheel",
-                         tuple(criteria))
-
-
 def _verdict(design: Design, result: DesignAnalysis) -> DesignVerdict:
     """The design's verdict: the criteria of the system analysed, of the reduced model
     beside an FE platform and of the paper's studies, as ``criteria.apply_to`` selects."""
-    models = [_model_criteria(result.system, result.criteria)]
+    models = [model_criteria(result.system, result.criteria)]
     if result.platform is not None:
         red = result.platform.reduced
-        models.append(_model_criteria(red.system, red.criteria))
+        models.append(model_criteria(red.system, red.criteria))
     if result.reference is not None:
         models += result.reference.criteria
     return design_verdict(models, design.criteria.apply_to)

@@ -6,8 +6,10 @@ pipeline's pieces and definitions (:func:`wheeliso.pipeline.analyze_design`): th
 size checked per design, :mod:`wheeliso.study.fe_basis`), the modes at rest, the
 imbalance critical speeds (without a Campbell sweep: :mod:`wheeliso.study.synchronous`,
 systems of one size stacked; the pipeline's sweep where that cannot solve a system), the
-steady response to the combined imbalance on the pipeline's grid, the design criteria. It
-keeps no mode shapes, draws nothing and runs no paper comparison, no control study, no
+steady response to the combined imbalance on the pipeline's grid, the design criteria
+(``passes_all``: on every model the pipeline's verdict counts, the reduced model beside an
+FE platform and a paper's two-body wheel included; the other columns: the design's
+model's). It keeps no mode shapes, draws nothing and runs no paper comparison, no control study, no
 spectra and no run-up. The metrics and their columns are
 :data:`wheeliso.study.metrics.METRICS`; a row does not depend on the rest of the batch.
 
@@ -20,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any, TypeVar
 
 import numpy as np
@@ -34,14 +36,16 @@ from wheeliso.analysis.critical import (
 )
 from wheeliso.analysis.modal import ModalResult, modal
 from wheeliso.analysis.response import disturbance_response
-from wheeliso.design.criteria import Criterion, check_criteria
+from wheeliso.design.criteria import Criterion, check_criteria, design_verdict, model_criteria
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Imbalance, check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import output_channel
+from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.papers import reference
 from wheeliso.pipeline import critical_orders, design_model, speed_grid
-from wheeliso.spec import Design
+from wheeliso.spec import Design, equivalent_support
 from wheeliso.study.fe_basis import NominalBasis, nominal_basis, reduce_fe
 from wheeliso.study.metrics import (
     CRITERIA,
@@ -123,7 +127,8 @@ def evaluate(designs: Sequence[Design], metrics: Sequence[str] | None = None, *,
         else nominal_basis(nominal, settings))
     jobs = [_guarded(columns, _prepare, d, names, settings, basis) for d in designs]
     if set(names) & _NEEDS_CRITICAL:
-        _solve_critical([j for j in jobs if isinstance(j, _Job)])
+        _solve_critical([x for j in jobs if isinstance(j, _Job)
+                         for x in (j, *(e for _, e in j.extras))])
     rows = [j if isinstance(j, Evaluation) else _guarded(columns, _finish, j, names)
             for j in jobs]
     return [r if isinstance(r, Evaluation) else Evaluation(
@@ -145,6 +150,8 @@ class _Job:
     speeds: np.ndarray | None = None
     system: SecondOrderSystem | None = None
     critical: list[CriticalSpeed] | None = None
+    #: The paper's verdict wheels (source, job of the reduced model), for ``passes_all``.
+    extras: list[tuple[str, _Job]] = field(default_factory=list)
 
 
 def _failed(columns: Sequence[str], message: str) -> Evaluation:
@@ -179,7 +186,29 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
         sys = red.system
         job.values.update(basis_modes=float(red.n_modes), basis_rel_error=red.error)
     job.system = sys
+    if "criteria" in names:
+        job.extras = _verdict_jobs(design, job.speeds)
     return job
+
+
+def _verdict_jobs(design: Design, speeds: np.ndarray) -> list[tuple[str, _Job]]:
+    """The other models the pipeline's verdict counts (:func:`wheeliso.pipeline.
+    analyze_design`), as jobs with their source: the reduced model beside an FE platform
+    (on its equivalent support), and the reduced models of the wheels the design's paper
+    counts (:attr:`wheeliso.papers.Reference.verdict_wheels`, e.g. the Table 2 two-body
+    wheel) on the design's support."""
+    wheels = [] if design.platform is None else [("", design.wheel)]
+    if design.reference is not None:
+        wheels += reference(design.reference, key="reference").verdict_wheels(design)
+    if not wheels:
+        return []
+    support = design.support
+    if support is None:
+        assert design.platform is not None  # a design has a support or a platform
+        support = equivalent_support(design.platform)
+    return [(source, _Job(design=replace(design, wheel=wheel), values={}, speeds=speeds,
+                          system=reduced_model(wheel, support)))
+            for source, wheel in wheels]
 
 
 def _solve_critical(jobs: Sequence[_Job]) -> None:
@@ -233,10 +262,24 @@ def _finish(job: _Job, names: tuple[str, ...]) -> dict[str, float]:
     if "peaks" in names:
         out.update(peak_values(design, sys, speeds, crit))
     if "criteria" in names:
-        out.update(criteria_values(
-            check_criteria(design.wheel, at_rest, crit, design.criteria),
-            float(to_rpm(design.wheel.abs_speed_range[1]))))
+        criteria = check_criteria(design.wheel, at_rest, crit, design.criteria)
+        models = [model_criteria(sys, criteria)]
+        models += [model_criteria(x.system, _criteria(x), source)  # type: ignore[arg-type]
+                   for source, x in job.extras]
+        verdict = design_verdict(models, design.criteria.apply_to)
+        out.update(criteria_values(criteria, float(to_rpm(design.wheel.abs_speed_range[1])),
+                                   passes=verdict.passes))
     return out
+
+
+def _criteria(job: _Job) -> list[Criterion]:
+    """The criteria of a verdict wheel's job (:func:`_verdict_jobs`)."""
+    assert job.system is not None and job.speeds is not None
+    at_rest = modal(job.system, 0.0)
+    crit = job.critical
+    if crit is None:  # the pipeline's sweep
+        crit = critical_speeds(job.system, campbell(job.system, job.speeds), orders=(1.0,))
+    return check_criteria(job.design.wheel, at_rest, crit, job.design.criteria)
 
 
 def excited_critical_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray
@@ -295,8 +338,11 @@ def _normalised(margin: float | None, scale: float) -> float:
     return margin / scale if scale > 0 else margin
 
 
-def criteria_values(criteria: Sequence[Criterion], top_rpm: float) -> dict[str, float]:
-    """Value, limit and normalised margin of each criterion, and ``passes_all``."""
+def criteria_values(criteria: Sequence[Criterion], top_rpm: float, *,
+                    passes: bool | None = None) -> dict[str, float]:
+    """Value, limit and normalised margin of each criterion, and ``passes_all``: the
+    design's verdict ``passes`` over every model evaluated, or (None) no criterion of
+    ``criteria`` fails."""
     out: dict[str, float] = {}
     by_key = {c.key: c for c in criteria}
     for key, unit in CRITERIA:
@@ -309,7 +355,9 @@ def criteria_values(criteria: Sequence[Criterion], top_rpm: float) -> dict[str, 
         else:
             out[f"limit_{key}_{unit}"] = scale = float(c.threshold)
         out[f"margin_{key}"] = _normalised(c.margin, scale)
-    out["passes_all"] = float(all(c.verdict != "fail" for c in criteria))
+    if passes is None:
+        passes = all(c.verdict != "fail" for c in criteria)
+    out["passes_all"] = float(passes)
     return out
 
 

@@ -39,6 +39,7 @@ from wheeliso.papers.zhou_li_2012.studies import (
     ratio_098_critical_speeds,
     run_studies,
     table2_study,
+    verdict_wheels,
 )
 
 __all__ = [
@@ -47,5 +48,5 @@ __all__ = [
     "mesh_study", "paper_wheel",
     "platform_comparison", "ratio_098_critical_speeds", "run_studies", "zhou_li_2012",
     "zhou_li_2012_platform", "zhou_li_2012_two_body", "Table2Study", "table2_study",
-    *_printed,
+    "verdict_wheels", *_printed,
 ]

@@ -26,7 +26,7 @@ from wheeliso.papers.zhou_li_2012.designs import (
     zhou_li_2012,
     zhou_li_2012_platform,
 )
-from wheeliso.papers.zhou_li_2012.studies import Table2Study, ZhouLi2012Studies
+from wheeliso.papers.zhou_li_2012.studies import Table2Study, ZhouLi2012Studies, verdict_wheels
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
 
-__all__ = ["TABLE2_SOURCE", "TITLE", "compare", "comparison", "platform_comparison",
+__all__ = ["TITLE", "compare", "comparison", "platform_comparison",
            "control_comparison", "design_differences", "differences_note", "table2_criteria",
            "table2_sentence"]
 
@@ -480,15 +480,12 @@ def compare(analysis: DesignAnalysis, studies: ZhouLi2012Studies) -> PaperCompar
                            criteria=table2_criteria(analysis.design, studies))
 
 
-#: Where the Table 2 study's model comes from, as the design's verdict names it.
-TABLE2_SOURCE = "Table 2 bearing, paper study"
-
-
 def table2_criteria(design: Design, studies: ZhouLi2012Studies) -> tuple[ModelCriteria, ...]:
     """The Table 2 study's criteria (the reduced model, the wheel with its own modes) for
-    the design's verdict; none when the design's own wheel already has a bearing (its
-    analysis is then the wheel with its own modes)."""
-    if studies.table2 is None or design.wheel.bearing is not None:
+    the design's verdict, when :func:`~wheeliso.papers.zhou_li_2012.studies.
+    verdict_wheels` counts it (the design's wheel is rigid)."""
+    if studies.table2 is None or not verdict_wheels(design):
         return ()
+    ((source, _),) = verdict_wheels(design)
     return (ModelCriteria("reduced_model", "wheel_own_modes", studies.table2.criteria,
-                          source=TABLE2_SOURCE),)
+                          source=source),)

@@ -42,7 +42,8 @@ if TYPE_CHECKING:
 
 __all__ = ["LayoutRow", "MeshRow", "ZhouLi2012Studies", "ratio_098_critical_speeds",
            "ratio_098_transverse_critical_speeds", "ratio_098_wheels", "layout_study",
-           "mesh_study", "run_studies", "Table2Study", "table2_study"]
+           "mesh_study", "run_studies", "TABLE2_SOURCE", "Table2Study", "table2_study",
+           "table2_wheel", "verdict_wheels"]
 
 #: Sweep of the 0.98 what-if [rpm]: past the paper's 4600 rpm and our 4984 rpm.
 RATIO_098_SWEEP_RPM = (0.0, 8000.0, 1601)
@@ -198,11 +199,30 @@ def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8, 16
     return tuple(rows)
 
 
+#: Where the Table 2 study's model comes from, as the design's verdict names it.
+TABLE2_SOURCE = "Table 2 bearing, paper study"
+
+
+def table2_wheel(wheel: Wheel) -> Wheel:
+    """``wheel`` with its flywheel on the Table 2 bearing (:func:`~wheeliso.papers.
+    zhou_li_2012.designs.paper_bearing`): the two-body wheel of :func:`table2_study`."""
+    return wheel.with_bearing(paper_bearing(wheel.flywheel))
+
+
+def verdict_wheels(design: Design) -> tuple[tuple[str, Wheel], ...]:
+    """The wheels besides ``design``'s whose criteria (reduced model on the design's
+    support) the design's verdict counts, each with its source: the Table 2 two-body wheel
+    when the design's wheel is rigid (a design whose wheel has a bearing is analysed with
+    the wheel's own modes already)."""
+    if design.wheel.bearing is not None:
+        return ()
+    return ((TABLE2_SOURCE, table2_wheel(design.wheel)),)
+
+
 def table2_study(design: Design, support: ElasticSupport) -> Table2Study:
-    """``design``'s wheel on the Table 2 bearing (:func:`~wheeliso.papers.zhou_li_2012.
-    designs.paper_bearing`), reduced model on ``support``: its own modes, critical speeds
-    (order 1, sweep to 1.1 R2) and criteria."""
-    wheel = design.wheel.with_bearing(paper_bearing(design.wheel.flywheel))
+    """``design``'s wheel on the Table 2 bearing (:func:`table2_wheel`), reduced model on
+    ``support``: its own modes, critical speeds (order 1, sweep to 1.1 R2) and criteria."""
+    wheel = table2_wheel(design.wheel)
     sys = reduced_model(wheel, support)
     top = 1.1 * float(to_rpm(wheel.max_abs_speed))
     speeds = rpm(np.linspace(0.0, top, int(np.ceil(top / 1000 * TABLE2_SPEEDS_PER_KRPM)) + 1))
