@@ -169,3 +169,18 @@ def test_printed_verdict_names_the_failing_criterion_and_its_model(loud):
                     "rpm in 3600-6000 rpm")
     (f,) = summary["verdict"]["failures"]
     assert f"{f['shortfall']}" in line and f["model"] in line
+
+
+def test_readme_quick_start_output_is_what_analyze_prints(loud):
+    # the README's Quick-start block, abridged with "...", holds lines of the printed table
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    quick = readme.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```text\n(.*?)```", quick, flags=re.S)
+    printed = loud[0].splitlines()
+    shown = [ln for ln in block.splitlines() if ln.strip() != "..."]
+    assert len(shown) == 4
+    for ln in shown:
+        assert ln in printed, ln
+    assert shown[-1] == next(ln for ln in printed if ln.startswith("verdict: "))

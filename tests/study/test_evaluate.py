@@ -58,7 +58,11 @@ def test_columns_carry_units_and_keep_their_order() -> None:
     units = ("_rpm", "_Hz", "_N", "_N_m", "_kg")
     counts = {"passes_all", "basis_modes", "basis_rel_error"}  # no unit: 1/0, a count, a ratio
     for c in cols:
-        assert c.startswith("margin_") or c in counts or c.endswith(units), c
+        assert (c.startswith(("margin_", "passes_")) or c in counts or c.endswith(units)), c
+    # one pass flag per model a verdict can count (platform model x wheel model)
+    assert [c for c in cols if c.startswith("passes_")] == [
+        "passes_all", "passes_fe_platform_rigid_wheel", "passes_fe_platform_wheel_own_modes",
+        "passes_reduced_model_rigid_wheel", "passes_reduced_model_wheel_own_modes"]
 
 
 def test_unknown_metric_is_refused_by_name() -> None:
@@ -89,6 +93,9 @@ def _expected(a: DesignAnalysis) -> dict[str, float]:
         out[f"margin_{c.key}"] = math.nan if c.margin is None else c.margin / scale
         out[f"{c.key}_{unit}"] = math.nan if c.value is None else c.value
     out["passes_all"] = float(a.verdict.passes)  # every model: the FE's reduced model too
+    for m in a.verdict.models:
+        out[f"passes_{m.platform_model}_{m.wheel_model}"] = float(
+            all(c.verdict != "fail" for c in m.criteria))
     return out
 
 
@@ -399,6 +406,12 @@ def test_passes_all_is_the_pipelines_verdict_over_every_model() -> None:
     rigid = replace(d, criteria=replace(d.criteria, apply_to=("rigid_wheel",)))
     rows = evaluate([d, rigid, replace(d, reference=None)], ["criteria"], settings=SETTINGS)
     assert [r.values["passes_all"] for r in rows] == [0.0, 1.0, 1.0]
+    # each model's own flag, whether the verdict counts it or not; NaN: not evaluated
+    for r, own in zip(rows, (0.0, 0.0, None), strict=True):
+        assert r.values["passes_reduced_model_rigid_wheel"] == 1.0
+        flag = r.values["passes_reduced_model_wheel_own_modes"]
+        assert math.isnan(flag) if own is None else flag == own
+        assert math.isnan(r.values["passes_fe_platform_rigid_wheel"])
     # the margin columns stay the design's own model's
     for r in rows:
         assert r.values["margin_no_critical_speed_in_range"] == pytest.approx(

@@ -78,6 +78,10 @@ def test_hash_covers_the_study_and_the_base_design(study_file, tmp_path):
      "study.scheduler must be a Dask scheduler address"),
     ('kind = "tolerance"\n[[study.parameters]]\nkey = "platform.strip_width_m"\n'
      'tolerance = 1e-4\ndistribution = "lognormal"\n', "distribution must be one of"),
+    *((f'kind = "grid"\ncriteria_apply_to = {v}\n' + GRID.split("\n", 1)[1],
+       "study.criteria_apply_to must be a non-empty list of distinct names out of "
+       "fe_platform, reduced_model, rigid_wheel, wheel_own_modes")
+      for v in ('"rigid_wheel"', "[]", '["rigid"]', '["rigid_wheel", "rigid_wheel"]', "[1]")),
 ])
 def test_bad_study_files_get_one_line_errors(study_file, body, message):
     with pytest.raises(InputError) as err:
@@ -101,3 +105,13 @@ def test_tolerance_percent_is_of_the_nominal(study_file):
     (p,) = load_study(study_file(body)).parameters
     assert p.tolerance == pytest.approx(0.05 * 2.1e11, rel=1e-15)  # 5 % of Table 1's E
     assert p.sigma == pytest.approx(p.tolerance / 3.0 ** 0.5)  # uniform: half-width/sqrt 3
+
+
+def test_criteria_apply_to_goes_into_every_design(study_file):
+    # the study's verdict (passes_all) counts the models the base design's
+    # criteria.apply_to would: the key is set in the base design for every point
+    s = load_study(study_file('kind = "grid"\ncriteria_apply_to = ["rigid_wheel"]\n'
+                              + GRID.split("\n", 1)[1]))
+    assert s.design_document["criteria"]["apply_to"] == ["rigid_wheel"]
+    assert s.design_document["criteria"]["first_six_max_hz"] == 25.0  # the rest kept
+    assert "apply_to" not in load_study(study_file(GRID)).design_document["criteria"]

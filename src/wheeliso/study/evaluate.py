@@ -36,7 +36,13 @@ from wheeliso.analysis.critical import (
 )
 from wheeliso.analysis.modal import ModalResult, modal
 from wheeliso.analysis.response import disturbance_response
-from wheeliso.design.criteria import Criterion, check_criteria, design_verdict, model_criteria
+from wheeliso.design.criteria import (
+    Criterion,
+    DesignVerdict,
+    check_criteria,
+    design_verdict,
+    model_criteria,
+)
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Imbalance, check_disturbances
 from wheeliso.errors import InputError
@@ -51,6 +57,7 @@ from wheeliso.study.metrics import (
     CRITERIA,
     DEFAULT_METRICS,
     METRICS,
+    MODEL_PASS_COLUMNS,
     N_FREQUENCIES,
     RADIAL_RESULTANTS,
     Metric,
@@ -269,6 +276,19 @@ def _finish(job: _Job, names: tuple[str, ...]) -> dict[str, float]:
         verdict = design_verdict(models, design.criteria.apply_to)
         out.update(criteria_values(criteria, float(to_rpm(design.wheel.abs_speed_range[1])),
                                    passes=verdict.passes))
+        out.update(model_pass_values(verdict))
+    return out
+
+
+def model_pass_values(verdict: DesignVerdict) -> dict[str, float]:
+    """:data:`~wheeliso.study.metrics.MODEL_PASS_COLUMNS`: whether the criteria pass on
+    each model of ``verdict`` (counted by ``criteria.apply_to`` or not), NaN for a model
+    it does not have; two of one kind (e.g. two two-body wheels) pass when both do."""
+    out = dict.fromkeys(MODEL_PASS_COLUMNS.values(), math.nan)
+    for m in verdict.models:
+        column = MODEL_PASS_COLUMNS[(m.platform_model, m.wheel_model)]
+        ok = all(c.verdict != "fail" for c in m.criteria)
+        out[column] = float(ok and out[column] != 0.0)
     return out
 
 

@@ -21,9 +21,10 @@ from dataclasses import dataclass
 
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
+from wheeliso.spec import PLATFORM_MODELS, WHEEL_MODELS
 
-__all__ = ["CRITERIA", "DEFAULT_METRICS", "METRICS", "Metric", "N_FREQUENCIES",
-           "metric_columns"]
+__all__ = ["CRITERIA", "DEFAULT_METRICS", "METRICS", "MODEL_PASS_COLUMNS", "Metric",
+           "N_FREQUENCIES", "metric_columns"]
 
 #: How many natural frequencies at rest the ``frequencies`` metric reports.
 N_FREQUENCIES = 7
@@ -36,6 +37,12 @@ CRITERIA: tuple[tuple[str, str], ...] = (
     ("axial_rotation_above_limit", "Hz"),
     ("no_critical_speed_in_range", "rpm"),
 )
+
+#: ``passes_<platform model>_<wheel model>``: 1 when no criterion fails on that model, 0
+#: when one does, NaN when the design's verdict has no such model
+#: (:class:`wheeliso.design.criteria.ModelCriteria`), by (platform model, wheel model).
+MODEL_PASS_COLUMNS: Mapping[tuple[str, str], str] = {
+    (p, w): f"passes_{p}_{w}" for p in PLATFORM_MODELS for w in WHEEL_MODELS}
 
 #: The resultants of the radial force and moment at O (the summary's ``F_radial_out``).
 RADIAL_RESULTANTS: tuple[tuple[str, str, str, str], ...] = (
@@ -69,7 +76,7 @@ def _criteria_columns() -> tuple[str, ...]:
         limits = ((f"limit_lo_{key}_{unit}", f"limit_hi_{key}_{unit}")
                   if key == "no_critical_speed_in_range" else (f"limit_{key}_{unit}",))
         cols += [f"{key}_{unit}", *limits, f"margin_{key}"]
-    return (*cols, "passes_all")
+    return (*cols, "passes_all", *MODEL_PASS_COLUMNS.values())
 
 
 _METRICS = (
@@ -90,8 +97,11 @@ _METRICS = (
            "peak amplitude of each output at O (and of the radial resultants) over the "
            "working speed range under the combined imbalance [N, N m]"),
     Metric("criteria", _criteria_columns(),
-           "every design criterion of section 3.1: value, limit, normalised margin "
-           "(>= 0 passes), and passes_all (1 when no criterion fails, else 0)"),
+           "every design criterion of section 3.1 on the design's model: value, limit, "
+           "normalised margin (>= 0 passes); passes_all: the design's verdict, 1 when no "
+           "criterion fails on any model it counts (the reduced model beside an FE "
+           "platform, a paper's two-body wheel; criteria.apply_to), else 0; and "
+           "passes_<platform model>_<wheel model> for each model (NaN: not evaluated)"),
     Metric("mass", ("wheel_mass_kg", "platform_beam_mass_kg"),
            "wheel mass; mass of the platform's beams (NaN without a platform) [kg]"),
     Metric("basis", ("basis_modes", "basis_rel_error"),

@@ -37,6 +37,7 @@ from wheeliso.errors import InputError
 from wheeliso.io.bounds import MAX_FILE_BYTES
 from wheeliso.io.config import load_design
 from wheeliso.io.values import as_float, check_keys, kind_of, read_whole
+from wheeliso.spec import CRITERIA_MODELS
 from wheeliso.study.design_points import document_value, parse_point
 from wheeliso.study.seam import DISTRIBUTIONS, Parameter
 
@@ -48,7 +49,7 @@ MAX_CHUNK_SIZE = 1000
 #: Most retries of a chunk whose worker died (distributed's ``retries=``).
 MAX_RETRIES = 10
 _STUDY = {"kind", "design", "metrics", "seed", "chunk_size", "scheduler", "retries",
-          "parameters"}
+          "parameters", "criteria_apply_to"}
 _PARAMETER = {"key", "nominal", "lower", "upper", "n", "values", "tolerance",
               "tolerance_percent", "distribution", "sigmas"}
 _KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+(\[[0-9]+\])?$")
@@ -108,6 +109,7 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
         raise InputError(f"[study.{other[0]}] is the table of kind \"{other[0]}\"; this "
                          f"study is kind = \"{kind}\" (rename the table or the kind)")
     design_path, document, design_raw = _base_design(s, path)
+    document = _apply_to(s, document)
     parameters = _parameters(s, document, design_path)
     section = s.get(kind, {})
     if not isinstance(section, dict):
@@ -144,6 +146,23 @@ def _base_design(s: Mapping[str, Any], path: Path) -> tuple[Path, dict[str, Any]
     raw = _read_bytes(design_path, "study.design: design file")
     load_design(design_path)  # every check of a design file, parse only
     return design_path, tomllib.loads(raw.decode("utf-8")), raw
+
+
+def _apply_to(s: Mapping[str, Any], document: dict[str, Any]) -> dict[str, Any]:
+    """The base design with ``study.criteria_apply_to`` as its ``criteria.apply_to``: the
+    models whose criteria every design's verdict (``passes_all``) counts, and the written
+    designs' (docs/studies.md)."""
+    if "criteria_apply_to" not in s:
+        return document
+    v = s["criteria_apply_to"]
+    if (not isinstance(v, list) or not v or len(set(map(str, v))) != len(v)
+            or any(not isinstance(m, str) or m not in CRITERIA_MODELS for m in v)):
+        raise InputError(f"study.criteria_apply_to must be a non-empty list of distinct "
+                         f"names out of {', '.join(CRITERIA_MODELS)}, got {kind_of(v)}")
+    crit = document.get("criteria", {})
+    if not isinstance(crit, dict):
+        raise InputError("study.criteria_apply_to: the base design's [criteria] is not a table")
+    return {**document, "criteria": {**crit, "apply_to": list(v)}}
 
 
 def _parameters(s: Mapping[str, Any], document: Mapping[str, Any],

@@ -28,7 +28,9 @@ from scipy.stats import binomtest
 from wheeliso.errors import InputError
 from wheeliso.io.bounds import MAX_STUDY_DESIGNS
 from wheeliso.io.values import check_keys, read_number, read_whole
+from wheeliso.spec import PLATFORM_MODELS, WHEEL_MODELS
 from wheeliso.study.kind_tools import read_choice
+from wheeliso.study.metrics import MODEL_PASS_COLUMNS
 from wheeliso.study.seam import (
     ERROR_COLUMN,
     PASSES_ALL,
@@ -70,22 +72,27 @@ def draw_points(settings: ToleranceSettings, parameters: Sequence[Parameter],
 
 
 def pass_probabilities(draws: pd.DataFrame, settings: ToleranceSettings) -> pd.DataFrame:
-    """Per criterion and for all of them: passed, samples, probability, interval.
+    """Per criterion (the design's model), for all of them on each model the verdict
+    evaluated, and for the verdict: passed, samples, probability, interval.
 
     A draw passes a criterion when it was evaluated and its margin is not negative (NaN:
     the criterion does not apply to that design); a criterion that applies to no draw
-    (a 6-DOF model has no seventh mode) is left out.
+    (a 6-DOF model has no seventh mode) and a model no draw has are left out.
     """
     ok = (draws[ERROR_COLUMN] == "").to_numpy()
     rows = []
-    for col in [*margin_columns(draws), PASSES_ALL]:
+    models = {c: f"all criteria on the {PLATFORM_MODELS[p]}, {WHEEL_MODELS[w]}"
+              for (p, w), c in MODEL_PASS_COLUMNS.items() if c in draws.columns}
+    for col in [*margin_columns(draws), *models, PASSES_ALL]:
         values = draws[col].to_numpy(dtype=float)
         if col != PASSES_ALL and not np.isfinite(values[ok]).any():
             continue
-        passed = ok & ~(values < 0.0) if col != PASSES_ALL else ok & (values == 1.0)
+        flags = col == PASSES_ALL or col in models  # 1/0, else a margin
+        passed = ok & (values == 1.0) if flags else ok & ~(values < 0.0)
         k, n = int(passed.sum()), len(draws)
         ci = binomtest(k, n).proportion_ci(settings.confidence, INTERVALS[settings.interval])
-        name = "all criteria" if col == PASSES_ALL else col.removeprefix("margin_")
+        name = ("all criteria" if col == PASSES_ALL
+                else models.get(col, col.removeprefix("margin_")))
         rows.append({"criterion": name, "passed": k, "samples": n, "probability": k / n,
                      "ci_low": float(ci.low), "ci_high": float(ci.high)})
     return pd.DataFrame(rows)
