@@ -58,6 +58,8 @@ def test_strict_exits_1_when_a_criterion_fails(tmp_path, capsys):
         ("first_six_below_limit", "wheel with its own modes (Table 2 bearing"),
         ("no_critical_speed_in_range", "wheel with its own modes (Table 2 bearing")]
     assert summary["all_criteria_pass"] is False
+    # the radial pair at 16.16 Hz (closed form, tests/cli/test_printed_table.py), 4 digits
+    assert summary["verdict"]["failures"][0]["shortfall"] == "sixth frequency 16.16 Hz above 10 Hz"
     assert main(["analyze", str(cfg), "--out", str(tmp_path / "b"), "--quiet",
                  "--strict"]) == 1
     err = capsys.readouterr().err.strip().splitlines()

@@ -162,6 +162,11 @@ def test_two_body_design_reports_the_wheels_own_modes():
     d = zhou_li_2012_two_body()
     assert isinstance(d.wheel.bearing, Bearing)
     a = analyze_design(d)
+    # its own model is the wheel with its own modes; the paper's Table 2 study is the
+    # same wheel, so the verdict has the one model, and fails on it
+    assert [(m.platform_model, m.wheel_model, m.source) for m in a.verdict.models] == [
+        ("reduced_model", "wheel_own_modes", "")]
+    assert [f.criterion.key for f in a.verdict.failures] == ["no_critical_speed_in_range"]
     s = summary_dict(a)
     wm = s["wheel_modes"]
     assert wm["criteria"]["seventh_above_max_speed"]["verdict"] == "pass"

@@ -36,6 +36,17 @@ def test_report_holds_every_section_and_table_of_summary_md(run):
     assert "Design as resolved" in html and "speed_range_rpm" in html
 
 
+def test_the_verdict_is_at_the_top_of_the_report(run):
+    # the design's verdict over every model (the paper design fails with the wheel's own
+    # modes: tests/papers/test_zhou_li_2012_two_body.py), before the first section
+    html = unescape((run / "report.html").read_text(encoding="utf-8"))
+    verdict = ("Verdict: fail: no_critical_speed_in_range on the reduced model, wheel with "
+               "its own modes (Table 2 bearing, paper study): critical speed 4956 rpm in "
+               "3600-6000 rpm")
+    assert verdict in html
+    assert html.index(verdict) < html.index(">Natural frequencies at rest (damped)</h2>")
+
+
 def test_report_is_self_contained_and_links_its_files(run):
     html = (run / "report.html").read_text(encoding="utf-8")
     assert not re.search(r"""(src|href)=["']https?:""", html)  # nothing from a network

@@ -416,3 +416,18 @@ def test_passes_all_is_the_pipelines_verdict_over_every_model() -> None:
     for r in rows:
         assert r.values["margin_no_critical_speed_in_range"] == pytest.approx(
             a.criteria[-1].margin / 6000.0, rel=1e-6)
+
+
+def test_an_fe_designs_verdict_counts_the_reduced_model_beside_it(platform) -> None:
+    # analyze_design evaluates the criteria on the FE platform and on the reduced model
+    # from its equivalent support; the verdict lists both, and the batch's flags are theirs
+    _, a, row = platform
+    assert [(m.platform_model, m.wheel_model) for m in a.verdict.models] == [
+        ("fe_platform", "rigid_wheel"), ("reduced_model", "rigid_wheel")]
+    assert a.verdict.models[0].criteria == tuple(a.criteria)
+    assert a.platform is not None
+    assert a.verdict.models[1].criteria == tuple(a.platform.reduced.criteria)
+    for m in a.verdict.models:
+        assert row.values[f"passes_{m.platform_model}_{m.wheel_model}"] == float(
+            all(c.verdict != "fail" for c in m.criteria))
+    assert math.isnan(row.values["passes_reduced_model_wheel_own_modes"])  # no reference
