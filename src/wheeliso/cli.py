@@ -39,7 +39,8 @@ _EXIT_COMMON = """\
 #: The exit statuses of ``wheeliso`` and ``analyze`` (the only command with --strict).
 _EXIT_TEXT = """exit status:
   0    success (criteria verdicts do not change it unless --strict)
-  1    analyze --strict and at least one design criterion fails
+  1    analyze --strict and at least one design criterion fails (on any model the
+       verdict counts: criteria.apply_to)
 """ + _EXIT_COMMON
 #: The exit statuses of the other commands.
 _EXIT_PLAIN = "exit status:\n  0    success\n" + _EXIT_COMMON
@@ -95,7 +96,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="also write results.nc: the Campbell diagram and the transmitted "
                    "force and moment as one labelled dataset (needs wheeliso[netcdf])")
     a.add_argument("--strict", action="store_true",
-                   help="exit with status 1 when any design criterion fails")
+                   help="exit with status 1 when any design criterion fails on a model "
+                   "the verdict counts (every model evaluated, unless criteria.apply_to)")
     i = sub.add_parser("init-config", parents=[common], epilog=_EXIT_PLAIN,
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        help="write the default design file as a template")
