@@ -56,6 +56,11 @@ def test_optimised_design_meets_every_criterion(optimised):
     verdicts = {c.key: c.verdict for c in optimised.criteria}
     assert verdicts == dict.fromkeys(verdicts, "pass"), verdicts
     assert len(verdicts) == 4
+    # the design's verdict: the reduced model beside the FE platform passes too (n/a:
+    # its seventh frequency)
+    assert [m.platform_model for m in optimised.verdict.models] == ["fe_platform",
+                                                                    "reduced_model"]
+    assert optimised.verdict.passes
 
 
 def test_optimised_design_transmits_less_force_than_the_paper(paper, optimised):
