@@ -78,6 +78,8 @@ def test_strict_exits_1_when_a_criterion_fails(tmp_path, capsys):
     assert summary["all_criteria_pass"] is True
     assert [m["counted"] for m in summary["verdict"]["models"]] == [True, False]
     assert summary["verdict"]["apply_to"] == ["rigid_wheel"]
+    assert ("**Verdict: pass (every criterion on the models criteria.apply_to selects: 1 of "
+            "the 2 evaluated)**") in (tmp_path / "d" / "summary.md").read_text()
 
 
 def test_every_exit_status_is_documented(capsys):

@@ -49,8 +49,17 @@ def test_tolerance_example_runs_and_its_nominal_design_analyses(tmp_path, capsys
     nominal, _ = load_design(out / "nominal_design.toml")
     base, _ = load_design(EXAMPLES / "zhou_li_2012_platform.toml")
     assert nominal.platform == base.platform and nominal.wheel == base.wheel
+    # the study counts the rigid-wheel models (study.criteria_apply_to), and so does the
+    # design file it writes; the Table 2 two-body wheel fails in every draw, shown apart
+    assert nominal.criteria.apply_to == ("rigid_wheel",) and base.criteria.apply_to == ()
+    assert (t.passes_all == 1.0).all() and (t.passes_reduced_model_wheel_own_modes == 0).all()
+    probs = pd.read_csv(out / "study_pass_probability.csv").set_index("criterion")
+    assert probs.loc["all criteria", "passed"] == 3
+    assert probs.loc["all criteria on the reduced model, wheel with its own modes",
+                     "passed"] == 0
+    assert probs.loc["all criteria on the FE platform, rigid wheel", "passed"] == 3
     assert main(["analyze", str(out / "nominal_design.toml"), "--out", str(tmp_path / "a"),
-                 "--no-figures", "--quiet"]) == 0
+                 "--no-figures", "--quiet", "--strict"]) == 0  # its verdict: the study's
 
 
 def test_grid_example_best_design_is_the_cheapest_passing_row(tmp_path, capsys):

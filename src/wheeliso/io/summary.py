@@ -211,10 +211,12 @@ def verdict_lines(verdict: dict[str, Any]) -> list[str]:
     """The verdict of ``summary.json``'s ``verdict`` in words: ``"verdict: pass ..."``, or
     one line per failed criterion naming its model and the numbers."""
     if verdict["passes"]:
-        n = sum(1 for m in verdict["models"] if m["counted"])
-        return [f"verdict: pass (every criterion on {'the' if n == 1 else 'each of the'} "
-                f"{n} model{'s' if n > 1 else ''} evaluated"
-                + (", as criteria.apply_to selects" if verdict["apply_to"] else "") + ")"]
+        n, k = len(verdict["models"]), sum(1 for m in verdict["models"] if m["counted"])
+        if k < n:
+            return [f"verdict: pass (every criterion on the models criteria.apply_to "
+                    f"selects: {k} of the {n} evaluated)"]
+        return ["verdict: pass (every criterion on "
+                + ("the model evaluated)" if n == 1 else f"each of the {n} models evaluated)")]
     return [f"verdict: fail: {f['key']} on the {f['model']}: {f['shortfall']}"
             for f in verdict["failures"]]
 

@@ -9,9 +9,10 @@ systems of one size stacked; the pipeline's sweep where that cannot solve a syst
 steady response to the combined imbalance on the pipeline's grid, the design criteria
 (``passes_all``: on every model the pipeline's verdict counts, the reduced model beside an
 FE platform and a paper's two-body wheel included; the other columns: the design's
-model's). It keeps no mode shapes, draws nothing and runs no paper comparison, no control study, no
-spectra and no run-up. The metrics and their columns are
-:data:`wheeliso.study.metrics.METRICS`; a row does not depend on the rest of the batch.
+model's). It keeps no mode shapes, draws nothing and runs no paper comparison (only the
+criteria of the paper's verdict wheels), no control study, no spectra and no run-up. The
+metrics and their columns are :data:`wheeliso.study.metrics.METRICS`; a row does not
+depend on the rest of the batch.
 
 A design that cannot be analysed (an :class:`~wheeliso.errors.InputError`, a singular
 matrix) gives an :class:`Evaluation` with its one-line ``error`` and NaN values; it never
@@ -157,7 +158,8 @@ class _Job:
     speeds: np.ndarray | None = None
     system: SecondOrderSystem | None = None
     critical: list[CriticalSpeed] | None = None
-    #: The paper's verdict wheels (source, job of the reduced model), for ``passes_all``.
+    #: The other models the verdict counts (source, job of the reduced model), for
+    #: ``passes_all``: :func:`_verdict_jobs`.
     extras: list[tuple[str, _Job]] = field(default_factory=list)
 
 
