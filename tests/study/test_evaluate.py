@@ -58,7 +58,11 @@ def test_columns_carry_units_and_keep_their_order() -> None:
     units = ("_rpm", "_Hz", "_N", "_N_m", "_kg")
     counts = {"passes_all", "basis_modes", "basis_rel_error"}  # no unit: 1/0, a count, a ratio
     for c in cols:
-        assert c.startswith("margin_") or c in counts or c.endswith(units), c
+        assert (c.startswith(("margin_", "passes_")) or c in counts or c.endswith(units)), c
+    # one pass flag per model a verdict can count (platform model x wheel model)
+    assert [c for c in cols if c.startswith("passes_")] == [
+        "passes_all", "passes_fe_platform_rigid_wheel", "passes_fe_platform_wheel_own_modes",
+        "passes_reduced_model_rigid_wheel", "passes_reduced_model_wheel_own_modes"]
 
 
 def test_unknown_metric_is_refused_by_name() -> None:
@@ -88,7 +92,10 @@ def _expected(a: DesignAnalysis) -> dict[str, float]:
         scale = top if isinstance(c.threshold, tuple) else c.threshold
         out[f"margin_{c.key}"] = math.nan if c.margin is None else c.margin / scale
         out[f"{c.key}_{unit}"] = math.nan if c.value is None else c.value
-    out["passes_all"] = float(all(c.verdict != "fail" for c in a.criteria))
+    out["passes_all"] = float(a.verdict.passes)  # every model: the FE's reduced model too
+    for m in a.verdict.models:
+        out[f"passes_{m.platform_model}_{m.wheel_model}"] = float(
+            all(c.verdict != "fail" for c in m.criteria))
     return out
 
 
@@ -387,3 +394,40 @@ def test_excited_critical_speed_of_a_harmonic_table_is_the_pipelines_lowest(redu
     assert row0.values["excited_critical_speed_rpm"] == pytest.approx(
         ev.values["critical_speed_rpm"], abs=1e-4)
     assert "excited_critical_speed_rpm" not in ev.values  # not a default metric
+
+
+def test_passes_all_is_the_pipelines_verdict_over_every_model() -> None:
+    # the built-in design passes with its rigid wheel and fails with the paper's Table 2
+    # two-body wheel (4956 rpm in 3600-6000 rpm: tests/papers/test_zhou_li_2012_two_body.py);
+    # the batch counts both, as analyze_design's verdict does, and criteria.apply_to the same
+    d = zhou_li_2012()
+    a = analyze_design(d, SETTINGS)
+    assert not a.verdict.passes and all(c.verdict != "fail" for c in a.criteria)
+    rigid = replace(d, criteria=replace(d.criteria, apply_to=("rigid_wheel",)))
+    rows = evaluate([d, rigid, replace(d, reference=None)], ["criteria"], settings=SETTINGS)
+    assert [r.values["passes_all"] for r in rows] == [0.0, 1.0, 1.0]
+    # each model's own flag, whether the verdict counts it or not; NaN: not evaluated
+    for r, own in zip(rows, (0.0, 0.0, None), strict=True):
+        assert r.values["passes_reduced_model_rigid_wheel"] == 1.0
+        flag = r.values["passes_reduced_model_wheel_own_modes"]
+        assert math.isnan(flag) if own is None else flag == own
+        assert math.isnan(r.values["passes_fe_platform_rigid_wheel"])
+    # the margin columns stay the design's own model's
+    for r in rows:
+        assert r.values["margin_no_critical_speed_in_range"] == pytest.approx(
+            a.criteria[-1].margin / 6000.0, rel=1e-6)
+
+
+def test_an_fe_designs_verdict_counts_the_reduced_model_beside_it(platform) -> None:
+    # analyze_design evaluates the criteria on the FE platform and on the reduced model
+    # from its equivalent support; the verdict lists both, and the batch's flags are theirs
+    _, a, row = platform
+    assert [(m.platform_model, m.wheel_model) for m in a.verdict.models] == [
+        ("fe_platform", "rigid_wheel"), ("reduced_model", "rigid_wheel")]
+    assert a.verdict.models[0].criteria == tuple(a.criteria)
+    assert a.platform is not None
+    assert a.verdict.models[1].criteria == tuple(a.platform.reduced.criteria)
+    for m in a.verdict.models:
+        assert row.values[f"passes_{m.platform_model}_{m.wheel_model}"] == float(
+            all(c.verdict != "fail" for c in m.criteria))
+    assert math.isnan(row.values["passes_reduced_model_wheel_own_modes"])  # no reference

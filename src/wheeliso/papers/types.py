@@ -9,10 +9,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.design.criteria import ModelCriteria
+
 if TYPE_CHECKING:  # the pipeline calls these; papers sit below it
     from wheeliso.models.support import ElasticSupport
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
+    from wheeliso.wheel import Wheel
 
 __all__ = ["PaperRow", "StudyTable", "PaperComparison", "Reference", "Cell",
            "input_differences"]
@@ -101,6 +104,10 @@ class PaperComparison:
         The paper's studies (e.g. layouts, mesh) as tables.
     studies : object
         The typed results of the paper's studies (one frozen type per paper).
+    criteria : tuple of ModelCriteria
+        The design criteria the paper's studies evaluated on models other than the
+        design's (e.g. the wheel with its own modes): the design's verdict counts them
+        (:func:`wheeliso.design.criteria.design_verdict`).
     """
 
     reference: str
@@ -109,6 +116,11 @@ class PaperComparison:
     rows: tuple[PaperRow, ...]
     tables: tuple[StudyTable, ...] = ()
     studies: Any = field(default=None, compare=False)
+    criteria: tuple[ModelCriteria, ...] = ()
+
+
+def _no_wheels(design: Design) -> tuple[tuple[str, Wheel], ...]:
+    return ()
 
 
 @dataclass(frozen=True)
@@ -118,10 +130,15 @@ class Reference:
     ``studies(design, support, analysis)`` runs the paper's own studies (``support``: the
     design's, or the equivalent support of its platform; ``analysis``: the design's
     results, for studies that start from them); ``compare(analysis, studies)`` only
-    reads results and returns the :class:`PaperComparison`.
+    reads results and returns the :class:`PaperComparison`. ``verdict_wheels(design)``
+    names the wheels besides the design's (with their source) whose criteria, on the
+    reduced model on the design's support, the design's verdict counts: the pipeline
+    gets them from the studies (``PaperComparison.criteria``), a batch evaluation
+    (:mod:`wheeliso.study.evaluate`) evaluates them itself.
     """
 
     name: str
     title: str
     studies: Callable[[Design, ElasticSupport, DesignAnalysis], Any]
     compare: Callable[[DesignAnalysis, Any], PaperComparison]
+    verdict_wheels: Callable[[Design], tuple[tuple[str, Wheel], ...]] = _no_wheels

@@ -19,7 +19,12 @@ from wheeliso.analysis.run_up import run_up, run_up_disturbances
 from wheeliso.analysis.spectra import design_spectra
 from wheeliso.analysis.speed_average import UndampedResonance
 from wheeliso.analysis.wheel_modes import wheel_mode_study
-from wheeliso.design.criteria import check_criteria
+from wheeliso.design.criteria import (
+    DesignVerdict,
+    check_criteria,
+    design_verdict,
+    model_criteria,
+)
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import (
     Disturbance,
@@ -92,6 +97,7 @@ def analyze_design(
         assert support is not None
         studies = ref.studies(design, support, result)
         result = replace(result, reference=ref.compare(result, studies))
+    result = replace(result, verdict=_verdict(design, result))
     if stages is not progress:
         stages.done()
     return result
@@ -164,11 +170,24 @@ def _analyze_system(
         design=design, settings=settings, system=sys, at_rest=at_rest, campbell=diagram,
         campbell_no_gyro=diagram0, critical=crit, critical_no_gyro=crit0,
         responses=responses, criteria=criteria,
+        verdict=design_verdict((model_criteria(sys, criteria),)),
         at_speed=None if speed is None else modal(sys, speed),
         critical_orders=orders, harmonic_peaks=table_peaks, spectra=spectra,
         run_up=transient,
         wheel_modes=wheel_modes,
     )
+
+
+def _verdict(design: Design, result: DesignAnalysis) -> DesignVerdict:
+    """The design's verdict: the criteria of the system analysed, of the reduced model
+    beside an FE platform and of the paper's studies, as ``criteria.apply_to`` selects."""
+    models = [model_criteria(result.system, result.criteria)]
+    if result.platform is not None:
+        red = result.platform.reduced
+        models.append(model_criteria(red.system, red.criteria))
+    if result.reference is not None:
+        models += result.reference.criteria
+    return design_verdict(models, design.criteria.apply_to)
 
 
 def _com_height(design: Design, system: SecondOrderSystem) -> float:
