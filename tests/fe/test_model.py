@@ -94,16 +94,20 @@ def _harmonic_outputs(system, w: float, speed: float) -> np.ndarray:  # type: ig
 
 
 def test_reduced_outputs_at_O_match_full(fe_sys) -> None:  # type: ignore[no-untyped-def]
-    red = modal_reduction(fe_sys, 20)
+    modes_only = modal_reduction(fe_sys, 20, static_correction=False)
+    corrected = modal_reduction(fe_sys, 20)
     speed = 3000 * np.pi / 30
     for f_hz in (3.0, 8.0, 50.0):
         w = 2 * np.pi * f_hz
         full = _harmonic_outputs(fe_sys, w, speed)
-        approx = _harmonic_outputs(red, w, speed)
-        scale = np.abs(full).max(axis=1, keepdims=True)
-        # below the 7th mode (328 Hz) 20 modes reproduce the transmitted loads to 0.5 %
-        # (the truncated modes' static contribution to Cd/Ca is what remains)
-        assert np.abs(approx - full).max() / scale.max() < 5e-3
+        scale = np.abs(full).max()
+        # below the 7th mode (328 Hz) 20 modes alone reproduce the transmitted loads to
+        # 0.5 %: the truncated modes' static contribution to Cd/Ca is what remains ...
+        err = np.abs(_harmonic_outputs(modes_only, w, speed) - full).max() / scale
+        assert 1e-5 < err < 5e-3
+        # ... and the residual vectors (docs/fe.md, "Static correction") carry it: the
+        # remainder is of order (w / w_21)^4 times it
+        assert np.abs(_harmonic_outputs(corrected, w, speed) - full).max() / scale < 1e-7
 
 
 def test_modal_reduction_converges(fe_sys) -> None:  # type: ignore[no-untyped-def]
@@ -114,9 +118,19 @@ def test_modal_reduction_converges(fe_sys) -> None:  # type: ignore[no-untyped-d
     assert err[-1] < 1e-5 and err[0] < 1e-3
     assert np.all(np.diff(err) <= 1e-12)
     assert choose_n_modes(fe_sys, tol=1e-3, speeds=speeds) <= 10
-    red = modal_reduction(fe_sys, 12)
+    red = modal_reduction(fe_sys, 12, static_correction=False)
     assert red.dofs[0] == "q1" and red.basis.vectors.shape == (fe_sys.n_dofs, 12)
-    assert np.allclose(red.M, np.eye(12))
+    assert np.allclose(red.M, np.eye(12)) and red.basis.n_modes is None
+    # with the correction: the 12 modes, then 2 x 6 residual vectors of the six inputs
+    # (G1 acts on the wheel's tilts, inputs already), M-orthonormal to them and each other
+    red = modal_reduction(fe_sys, 12)
+    phi = red.basis.vectors
+    assert phi.shape == (fe_sys.n_dofs, 24) and red.basis.n_modes == 12
+    np.testing.assert_allclose(phi.T @ (fe_sys.M @ phi), np.eye(24), atol=1e-10)
+    KK = phi.T @ (fe_sys.K @ phi)
+    assert np.abs(KK - np.diag(np.diag(KK))).max() < 1e-9 * np.abs(KK).max()
+    f = red.basis.frequencies_hz
+    assert np.all(f[12:] >= f[11] * (1 - 1e-9))  # Ritz values above the kept modes
 
 
 def test_campbell_on_reduced_basis_matches_full_model(fe_sys) -> None:  # type: ignore[no-untyped-def]

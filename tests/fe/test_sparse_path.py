@@ -138,13 +138,20 @@ def test_the_basis_check_is_unchanged_on_the_default_design(full) -> None:  # ty
     speeds = speed_grid(DESIGN, AnalysisSettings())
     check = np.array([0.0, speeds[speeds.size // 2], speeds[-1]])
     assert check == pytest.approx(GOLDEN["check_speeds_rad_s"], rel=1e-15)
+    # the golden file is of bases of modes only (the dense path had no static correction)
     n_modes, conv = select_basis(full, tol=PD.modal_tolerance, speeds=check,
-                                 n_compare=BASIS_COMPARE, candidates=BASIS_CANDIDATES)
+                                 n_compare=BASIS_COMPARE, candidates=BASIS_CANDIDATES,
+                                 static_correction=False)
     assert n_modes == GOLDEN["basis_n_modes"] == 10
     assert conv.n_modes == tuple(GOLDEN["basis_candidates"])
     # errors are differences from the full model's damped frequencies, so they carry the
     # dense reference's ~5e-8 scatter (test above)
     np.testing.assert_allclose(conv.max_error(), GOLDEN["basis_max_error"], rtol=0, atol=5e-8)
+    # the residual vectors enlarge the Ritz space: no candidate's frequencies get worse
+    n_corr, corr = select_basis(full, tol=PD.modal_tolerance, speeds=check,
+                                n_compare=BASIS_COMPARE, candidates=BASIS_CANDIDATES)
+    assert n_corr <= n_modes
+    assert np.all(corr.max_error() <= conv.max_error() + 5e-8)
 
 
 def _free_free() -> tuple:  # type: ignore[type-arg]

@@ -158,7 +158,10 @@ def modes_stack(
     The oscillatory modes (upper half of each conjugate pair, damping ratio < 0.999, see
     :func:`~wheeliso.models.modal_basis.oscillatory`) come first, sorted by frequency; the
     remaining columns (overdamped, real eigenvalues) follow and are no vibration modes.
-    Eigenvectors have unit kinetic-energy norm ``v^H M v = 1``.
+    Eigenvectors have unit kinetic-energy norm ``v^H M v = 1``. On a basis with residual
+    vectors (the static correction, ``system.basis.n_modes``) only the ``n_modes`` lowest
+    count: the residual vectors' Ritz frequencies lie above the kept modes and are no
+    natural frequencies of the full model.
     """
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     n = system.n_dofs
@@ -168,7 +171,9 @@ def modes_stack(
     order = np.argsort(key, axis=1, kind="stable")[:, :n]
     lam = np.take_along_axis(lam, order, axis=1)
     vec = np.take_along_axis(vec[:, :n, :], order[:, None, :], axis=2)
-    count = np.minimum(osc.sum(axis=1), n)
+    modes = n if system.basis is None or system.basis.n_modes is None else (
+        system.basis.n_modes)
+    count = np.minimum(osc.sum(axis=1), modes)
     U = energy_factor(system)
     norms = np.linalg.norm(np.einsum("ij,sjk->sik", U, vec), axis=1)
     vec = vec / np.where(norms > 0, norms, 1.0)[:, None, :]

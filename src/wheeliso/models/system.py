@@ -86,11 +86,19 @@ class ModalBasis:
     frequencies_hz : ndarray, shape (N,)
         ``sqrt(omega^2) / 2 pi`` of each basis vector [Hz] (undamped, at rest, for modes;
         the Rayleigh quotient's for static shapes added to a Ritz basis).
+    n_modes : int, optional
+        How many leading vectors are modes of the parent; the others are residual
+        vectors (the static correction of the truncated modes, docs/fe.md "Static
+        correction"), whose Ritz frequencies are no natural frequencies of the parent:
+        :func:`wheeliso.analysis.modal.modes_stack` reports the ``n_modes`` lowest modes
+        only. ``None``: every vector is a mode (or the basis is a Ritz basis whose every
+        eigenvalue counts, as the control study's).
     """
 
     vectors: FloatArray
     parent_dofs: tuple[str, ...]
     frequencies_hz: FloatArray
+    n_modes: int | None = None
 
     def __post_init__(self) -> None:
         phi = np.asarray(self.vectors, dtype=float)
@@ -104,6 +112,18 @@ class ModalBasis:
         object.__setattr__(self, "vectors", phi)
         object.__setattr__(self, "parent_dofs", dofs)
         object.__setattr__(self, "frequencies_hz", f)
+        if self.n_modes is not None:
+            k = self.n_modes
+            if isinstance(k, bool) or not isinstance(k, int | np.integer) or not (
+                    1 <= k <= phi.shape[1]):
+                raise InputError(f"basis n_modes must be an integer in [1, {phi.shape[1]}], "
+                                 f"got {k!r}")
+            object.__setattr__(self, "n_modes", int(k))
+
+    @property
+    def n_residual(self) -> int:
+        """Number of residual vectors after the modes (0 for a basis of modes)."""
+        return 0 if self.n_modes is None else self.vectors.shape[1] - self.n_modes
 
 
 @dataclass(frozen=True, eq=False)

@@ -23,7 +23,9 @@ from wheeliso.disturbance import IMBALANCE_CASES
 from wheeliso.pipeline.platform import (
     BASIS_CANDIDATES,
     BASIS_COMPARE,
+    ChosenBasis,
     basis_size,
+    choose_basis,
     design_plant_export,
 )
 from wheeliso.pipeline.results import BarePlatform, DesignAnalysis, PlatformAnalysis
@@ -41,5 +43,6 @@ from wheeliso.pipeline.stages import (
 
 __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "Progress", "analyze_design",
            "design_model", "speed_grid", "run_size", "IMBALANCE_CASES", "basis_size",
+           "ChosenBasis", "choose_basis",
            "design_plant_export", "BASIS_CANDIDATES", "BASIS_COMPARE", "BASIS_UNITS",
            "CONTROL_STAGES", "CONTROL_UNITS", "FE_BUILD_UNITS", "critical_orders"]

@@ -11,16 +11,24 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheeliso.analysis.basis_check import ResponseCheck, select_by_response
 from wheeliso.analysis.modal import is_wheel_mode, modal
 from wheeliso.design.settings import AnalysisSettings
+from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.fe.modes import nodal_mode_shapes
-from wheeliso.models.modal_basis import ModalConvergence, modal_reduction, select_basis
+from wheeliso.models.modal_basis import (
+    ModalConvergence,
+    ModeSet,
+    modal_reduction,
+    mode_set,
+    select_basis,
+)
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline.results import BarePlatform, DesignAnalysis, PlatformAnalysis
@@ -40,8 +48,8 @@ if TYPE_CHECKING:
     from wheeliso.control.plant_export import PlantExport
     from wheeliso.control.study import ActiveControlResult
 
-__all__ = ["BASIS_CANDIDATES", "BASIS_COMPARE", "analyze_platform", "basis_size",
-           "design_plant_export"]
+__all__ = ["BASIS_CANDIDATES", "BASIS_COMPARE", "ChosenBasis", "analyze_platform",
+           "basis_size", "choose_basis", "design_plant_export"]
 
 log = logging.getLogger("wheeliso.pipeline")
 
@@ -76,9 +84,8 @@ def analyze_platform(
     control = _control_study(design, bare, stages, speed, n)
     # the design as specified: with [control], the platform carries its layers
     full = bare if control is None else control.platform.system
-    n_modes, conv = _basis(design, full, speeds, stages)
-    fe = analyze(design, settings, system=modal_reduction(full, n_modes),
-                        progress=stages, speed=speed)
+    basis = _basis(design, full, speeds, stages)
+    fe = analyze(design, settings, system=basis.system, progress=stages, speed=speed)
     stages.stage("effective stiffness and equivalent support")
     effective = pd.effective_stiffness()
     support = design.support if design.support is not None else equivalent_support(
@@ -88,8 +95,8 @@ def analyze_platform(
     stages.stage("FE mode shapes")
     n_shapes = min(7, full.n_dofs)
     extra = PlatformAnalysis(
-        effective=effective, n_dofs_full=full.n_dofs, n_modes=n_modes,
-        convergence=conv, reduced=reduced,
+        effective=effective, n_dofs_full=full.n_dofs, n_modes=basis.n_modes,
+        convergence=basis.convergence, response_check=basis.response, reduced=reduced,
         modes=nodal_mode_shapes(full, n_modes=n_shapes), fe_system=full,
         support=support,
         bare=None if control is None else BarePlatform(
@@ -125,22 +132,42 @@ def _control_extras(design: Design, bare: SecondOrderSystem,
 def basis_size(design: Design, full: SecondOrderSystem, speeds: np.ndarray
                ) -> tuple[int, ModalConvergence]:
     """The smallest modal basis of ``full`` (the FE system of ``design``) whose lowest
-    frequencies agree with the next candidate's within ``platform.modal_basis_tolerance``
-    at rest, mid-sweep and at the top of ``speeds`` [rad/s]: the check
-    :func:`analyze_design` runs, for studies that reuse it without the whole analysis."""
+    frequencies agree with the full model's within ``platform.modal_basis_tolerance``
+    at rest, mid-sweep and at the top of ``speeds`` [rad/s], and whose responses at O agree
+    with the full model's direct solves within it too: the check :func:`analyze_design`
+    runs, for studies that reuse it without the whole analysis."""
+    basis = choose_basis(design, full, speeds)
+    return basis.n_modes, basis.convergence
+
+
+def choose_basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray
+                 ) -> ChosenBasis:
+    """:func:`basis_size` with the reduced system it chose and both checks."""
     return _basis(design, full, speeds, Stages(None))
 
 
+@dataclass(frozen=True, eq=False)
+class ChosenBasis:
+    """The modal basis the pipeline analyses an FE design on, and its two checks."""
+
+    n_modes: int
+    system: SecondOrderSystem
+    convergence: ModalConvergence
+    response: ResponseCheck
+
+
 def _basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray, stages: Stages
-           ) -> tuple[int, ModalConvergence]:
-    """The smallest basis of ``full`` (the system analysed) within the design's tolerance."""
+           ) -> ChosenBasis:
+    """The smallest basis of ``full`` (the system analysed), modes and their residual
+    vectors, within the design's tolerance by its frequencies and by its responses at O."""
     pd = design.platform
     assert pd is not None
     stages.stage("modal basis: convergence check")
     check = np.array([0.0, speeds[speeds.size // 2], speeds[-1]])
+    modes = _mode_set(full)  # one factorisation and eigen-solution for every candidate
     # compare the seven lowest frequencies, or fewer if strong damping leaves fewer
     # vibration modes (counted on the largest candidate basis)
-    probe = modal(modal_reduction(full, min(BASIS_CANDIDATES[-1], full.n_dofs)), 0.0)
+    probe = modal(modes.reduction(modes.phi.shape[1]), 0.0)
     if probe.eigenvalues.size == 0:
         raise InputError(f"every mode of the FE model is overdamped at rest: nothing "
                          f"vibrates to analyse; lower {damping_keys(design)}")
@@ -148,13 +175,25 @@ def _basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray, stages: 
     wheel = [i for i, t in enumerate(probe.types) if is_wheel_mode(t)]
     n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), probe.eigenvalues.size)
     try:
-        n_modes, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
-                                     n_compare=n_compare, candidates=BASIS_CANDIDATES)
+        n_freq, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
+                                    n_compare=n_compare, candidates=BASIS_CANDIDATES,
+                                    modes=modes)
+        sizes = [c for c in conv.n_modes if c >= n_freq]
+        n_modes, response = select_by_response(
+            ((c, modes.reduction(c)) for c in sizes), full, design.wheel,
+            check_disturbances(design.disturbances), speeds, design.wheel.abs_speed_range,
+            pd.modal_tolerance)
     except InputError as exc:
         raise InputError(f"platform.modal_basis_tolerance: {exc}") from None
-    log.info("modal basis: %d modes", n_modes)
+    log.info("modal basis: %d modes (frequencies: %d; responses at O: error %.2g, %d "
+             "direct solves)", n_modes, n_freq, response.error, response.n_solves)
     stages.advance(BASIS_UNITS * speeds.size)
-    return n_modes, conv
+    return ChosenBasis(n_modes, modes.reduction(n_modes), conv, response)
+
+
+def _mode_set(full: SecondOrderSystem) -> ModeSet:
+    """The modes of the largest candidate basis (or every dof of a small system)."""
+    return mode_set(full, min(BASIS_CANDIDATES[-1], full.n_dofs))
 
 
 def _control_laws(design: Design, control: ActiveControlResult | None,

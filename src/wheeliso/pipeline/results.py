@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from wheeliso.analysis.basis_check import ResponseCheck
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
@@ -87,6 +88,10 @@ class PlatformAnalysis:
         derived from ``effective`` (the platform without layers, as in the paper).
     bare : BarePlatform, optional
         With ``[control]``: the platform without the layers, for comparison.
+    response_check : ResponseCheck, optional
+        The basis checked by its responses at O against direct solves of the full model
+        at the peak speeds (:mod:`wheeliso.analysis.basis_check`); the chosen size is the
+        first within the tolerance by both checks.
     """
 
     effective: EffectiveStiffness
@@ -98,6 +103,7 @@ class PlatformAnalysis:
     fe_system: SecondOrderSystem
     support: ElasticSupport
     bare: BarePlatform | None = None
+    response_check: ResponseCheck | None = None
 
 
 @dataclass(frozen=True)

@@ -1,15 +1,19 @@
 """The modal basis of FE designs in a batch: the nominal design's size, checked per design.
 
-The pipeline chooses each FE design's basis by comparing candidate reductions with the
-full FE model's damped frequencies at three speeds (rest, mid-sweep, top), the smallest
-within ``platform.modal_basis_tolerance`` (:func:`wheeliso.pipeline.analyze_design`); the
-full model's damped eigen-solutions are most of an FE design's cost. A batch given a
-``nominal`` design runs that check once, on the nominal, and gives every FE design the
-nominal's size ``n``, checked per design: the ``n``-mode reduction's ``n_compare`` lowest
-damped frequencies (the nominal check's count) against those of the next candidate size
-at the same three speeds, from one eigen-solution of the larger basis. When their largest
-relative difference exceeds the design's own tolerance, the design gets the pipeline's
-full check instead. Without a nominal, every design gets the full check.
+The pipeline chooses each FE design's basis (modes and their residual vectors, the static
+correction) by comparing candidate reductions with the full FE model's damped
+frequencies at three speeds (rest, mid-sweep, top) and with its responses at O at the
+peak speeds, the smallest within ``platform.modal_basis_tolerance`` by both
+(:func:`wheeliso.pipeline.analyze_design`); the full model's damped eigen-solutions are
+most of an FE design's cost. A batch given a ``nominal`` design runs that check once, on
+the nominal, and gives every FE design the nominal's size ``n``, checked per design: the
+``n``-mode reduction's ``n_compare`` lowest damped frequencies (the nominal check's count)
+against those of the next candidate size at the same three speeds, from one
+eigen-solution of the larger basis, and its responses at O against the design's own full
+model at its peak speeds (a few sparse complex solves,
+:func:`wheeliso.analysis.basis_check.response_error`). When either error exceeds the
+design's own tolerance, the design gets the pipeline's full check instead. Without a
+nominal, every design gets the full check.
 """
 
 from __future__ import annotations
@@ -20,16 +24,19 @@ from typing import Any, TypeVar
 
 import numpy as np
 
+from wheeliso.analysis.basis_check import FullSolves, response_error
 from wheeliso.design.settings import AnalysisSettings
+from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.models.modal_basis import (
-    damped_frequencies,
-    modal_reduction,
-    project_onto_basis,
-    undamped_modes,
-)
+from wheeliso.models.modal_basis import damped_frequencies, mode_set
 from wheeliso.models.system import SecondOrderSystem
-from wheeliso.pipeline import BASIS_CANDIDATES, basis_size, design_model, speed_grid
+from wheeliso.pipeline import (
+    BASIS_CANDIDATES,
+    basis_size,
+    choose_basis,
+    design_model,
+    speed_grid,
+)
 from wheeliso.spec import Design
 
 __all__ = ["NominalBasis", "ReducedFE", "nominal_basis", "remembered_nominal_basis",
@@ -49,13 +56,15 @@ class ReducedFE:
     """An FE design's modal reduction and the check its size passed.
 
     ``error``: the largest relative frequency error the check found (against the next
-    candidate basis, or the full FE model when ``full_check``).
+    candidate basis, or the full FE model when ``full_check``); ``response_error``: the
+    largest relative error of the responses at O against the full model's direct solves.
     """
 
     system: SecondOrderSystem
     n_modes: int
     error: float
     full_check: bool
+    response_error: float = 0.0
 
 
 def _check_speeds(speeds: np.ndarray) -> np.ndarray:
@@ -118,9 +127,11 @@ def _next_size(n: int, n_dofs: int) -> int:
 
 
 def _full(design: Design, full: SecondOrderSystem, speeds: np.ndarray) -> ReducedFE:
-    n_modes, conv = basis_size(design, full, speeds)
-    err = float(conv.max_error()[conv.n_modes.index(n_modes)])
-    return ReducedFE(modal_reduction(full, n_modes), n_modes, err, full_check=True)
+    basis = choose_basis(design, full, speeds)
+    conv = basis.convergence
+    err = float(conv.max_error()[conv.n_modes.index(basis.n_modes)])
+    return ReducedFE(basis.system, basis.n_modes, err, full_check=True,
+                     response_error=basis.response.error)
 
 
 def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
@@ -130,9 +141,9 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
         return _full(design, full, speeds)
     assert design.platform is not None
     n = nominal.n_modes
-    w2, phi = undamped_modes(full, _next_size(n, full.n_dofs))
-    small = project_onto_basis(full, w2[:n], phi[:, :n])
-    big = project_onto_basis(full, w2, phi)
+    modes = mode_set(full, _next_size(n, full.n_dofs))
+    small = modes.reduction(n)
+    big = modes.reduction(modes.phi.shape[1])
     k = min(nominal.n_compare, n)
     err = 0.0
     try:
@@ -141,6 +152,12 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
             err = max(err, float(np.max(np.abs(damped_frequencies(small, s, k) - ref) / ref)))
     except InputError:  # fewer oscillatory modes than the nominal's: the full check
         err = np.inf
-    if err > design.platform.modal_tolerance:
+    tol = design.platform.modal_tolerance
+    if err > tol:
         return _full(design, full, speeds)
-    return ReducedFE(small, n, err, full_check=False)
+    resp, _ = response_error(small, FullSolves(full), design.wheel,
+                             check_disturbances(design.disturbances), speeds,
+                             design.wheel.abs_speed_range)
+    if resp > tol:
+        return _full(design, full, speeds)
+    return ReducedFE(small, n, err, full_check=False, response_error=resp)
