@@ -230,6 +230,15 @@ def _platform_dict(analysis: DesignAnalysis) -> dict[str, Any]:
             "checked_at_speed_rpm": [_num(float(to_rpm(w))) for w in conv.speeds],
             "candidates": list(conv.n_modes),
             "max_relative_error_of_7_lowest_frequencies": [_num(e) for e in conv.max_error()],
+            "residual_vectors": 0 if analysis.system.basis is None else (
+                analysis.system.basis.n_residual),
+            "response_check": None if pa.response_check is None else {
+                "candidates": list(pa.response_check.n_modes),
+                "max_relative_error_of_outputs_at_O": [
+                    _num(e) for e in pa.response_check.errors],
+                "checked_at_speed_rpm": [_num(v) for v in pa.response_check.speeds_rpm],
+                "direct_solves": pa.response_check.n_solves,
+            },
         },
         "K_A": {
             "matrix": [[_num(v) for v in row] for row in eff.K_A],
@@ -391,6 +400,19 @@ def summary_markdown(summary: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _response_check_words(basis: dict[str, Any]) -> str:
+    """The basis's static correction and response check, as a clause of the basis line."""
+    rc = basis.get("response_check")
+    if rc is None:
+        return ""
+    return (f", each mode set with its {basis['residual_vectors']} residual vectors (the "
+            f"static correction); its responses at O within {basis['tolerance']:g} of the "
+            f"full model's direct solves at {len(rc['checked_at_speed_rpm'])} speeds (every "
+            f"peak and a few others; errors "
+            f"{_fmt(rc['max_relative_error_of_outputs_at_O'], '.2g')} with "
+            f"{_fmt(rc['candidates'], 'd')} modes)")
+
+
 def _platform_markdown(p: dict[str, Any]) -> list[str]:
     names = ("x", "y", "z", "alpha", "beta", "gamma")
     basis = p["modal_basis"]
@@ -404,7 +426,8 @@ def _platform_markdown(p: dict[str, Any]) -> list[str]:
         f"the smallest of {basis['candidates']} whose seven lowest damped frequencies are "
         f"within {basis['tolerance']:g} (relative) of the full model at "
         f"{_fmt(basis['checked_at_speed_rpm'], '.0f')} rpm (errors "
-        f"{_fmt(basis['max_relative_error_of_7_lowest_frequencies'], '.2g')}).", "",
+        f"{_fmt(basis['max_relative_error_of_7_lowest_frequencies'], '.2g')})"
+        + _response_check_words(basis) + ".", "",
         "**Effective stiffness at A** (unit loads on the rigid plate, base clamped; Eq. 6)", "",
         "| K_A | " + " | ".join(names) + " |", "|---" * 7 + "|",
     ]
