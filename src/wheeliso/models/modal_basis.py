@@ -64,8 +64,12 @@ __all__ = [
 #: docs/fe.md "Static correction").
 RESIDUAL_BLOCKS = 2
 #: A residual vector keeping less than this fraction of its M-norm once the modes (and
-#: the vectors before it) are projected out lies in their span and is dropped.
-RESIDUAL_RTOL = 1e-9
+#: the vectors before it) are projected out lies in their span and is dropped (round-off
+#: leaves ~1e-15; a genuine residual of the paper's platform keeps 1e-10 with 40 modes).
+RESIDUAL_RTOL = 1e-12
+#: Unit residuals whose Gram matrix has an eigenvalue below this fraction of its largest
+#: are dependent: the combination is dropped.
+DEPENDENT_RTOL = 1e-10
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,22 +114,35 @@ def load_shapes(system: SecondOrderSystem) -> FloatArray:
 def _m_orthonormal(system: SecondOrderSystem, X: FloatArray, against: list[FloatArray]
                    ) -> FloatArray:
     """The part of ``X``'s columns M-orthogonal to the (M-orthonormal) blocks ``against``,
-    M-orthonormalised; columns (or combinations) left below :data:`RESIDUAL_RTOL` of
-    their norm are dropped."""
+    M-orthonormalised. A column left with less than :data:`RESIDUAL_RTOL` of its M-norm
+    lies in their span and is dropped; so is a combination of the (unit) remainders whose
+    Gram eigenvalue is below :data:`DEPENDENT_RTOL` (a shape repeated, e.g. the
+    gyroscopic forces on dofs the inputs load already)."""
     M = system.M
-    x = np.asarray(X, dtype=float)
-    before = np.sqrt(np.maximum(np.sum(x * np.asarray(M @ x), axis=0), 0.0))
-    x = x[:, before > 0] / before[before > 0]
-    for _ in range(2):  # twice: the second pass removes what round-off left
-        for A in against:
-            x = x - A @ (A.T @ np.asarray(M @ x))
-    if x.shape[1] == 0:
+
+    def norms(x: FloatArray) -> FloatArray:
+        return np.sqrt(np.maximum(np.sum(x * np.asarray(M @ x), axis=0), 0.0))
+
+    def project(x: FloatArray) -> FloatArray:
+        for _ in range(2):  # twice: the second pass removes what round-off left
+            for A in against:
+                x = x - A @ (A.T @ np.asarray(M @ x))
         return x
+
+    x = np.asarray(X, dtype=float)
+    before = norms(x)
+    x = project(x)
+    after = norms(x)
+    keep = after > RESIDUAL_RTOL * before
+    x = x[:, keep] / after[keep]  # the residual's scale is not its importance: the
+    # outputs at O are reactions, weighted by the stiffness of the high modes
     for _ in range(2):  # Cholesky-QR twice through the Gram matrix, with the rank drop
+        if x.shape[1] == 0:
+            break
         gram = x.T @ np.asarray(M @ x)
         lam, U = np.linalg.eigh(0.5 * (gram + gram.T))
-        keep = lam > RESIDUAL_RTOL**2
-        x = (x @ U[:, keep]) / np.sqrt(lam[keep])
+        ok = lam > DEPENDENT_RTOL * lam.max()
+        x = project((x @ U[:, ok]) / np.sqrt(lam[ok]))
     return np.asarray(x)
 
 
