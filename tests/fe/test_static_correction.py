@@ -5,7 +5,9 @@ The pipeline analyses an FE design on a modal basis with the residual vectors of
 Here that reduced path is compared with a direct sparse solve of the full FE model,
 ``scipy.sparse.linalg.spsolve`` on ``-W^2 M + i W (C + Omega G1) + K`` written out in this
 file (independent of the modal path and of wheeliso's own direct solves), for the four FE
-examples, over the whole sweep, for the combined imbalance and for a harmonic table with
+examples (and the paper's platform carrying the two-body wheel of
+``examples/zhou_li_2012_two_body.toml``), over the whole sweep, for the combined imbalance
+and for a harmonic table with
 orders 1, 2 and 5.3 (5.3 x 6600 rpm = 583 Hz: past the local beam modes, 328 and 471 Hz
 on the paper's platform). Tolerance 1e-4 relative to the largest output of its panel
 (forces, moments): the examples' ``modal_basis_tolerance``, which the basis is chosen by.
@@ -57,9 +59,14 @@ def _panel_error(got: np.ndarray, want: np.ndarray) -> float:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("example", ["zhou_li_2012_platform", "zhou_li_2012_optimised",
-                                     "three_fold_platform", "uneven_four_beam"])
+                                     "three_fold_platform", "uneven_four_beam",
+                                     "zhou_li_2012_platform+two_body"])
 def test_reduced_path_matches_the_full_fe_model(example: str) -> None:
-    design, settings = load_design(EXAMPLES / f"{example}.toml")
+    name, _, wheel_from = example.partition("+")
+    design, settings = load_design(EXAMPLES / f"{name}.toml")
+    if wheel_from:  # the two-body wheel: its bearing damping is not proportional
+        other, _ = load_design(EXAMPLES / f"zhou_li_2012_{wheel_from}.toml")
+        design = replace(design, wheel=other.wheel)
     disturbances = (Imbalance("combined"), TABLE)
     design = replace(design, disturbances=disturbances)
     full = design_model(design)

@@ -101,14 +101,19 @@ def factorize_stiffness(system: SecondOrderSystem) -> Stiffness:
 
 
 def load_shapes(system: SecondOrderSystem) -> FloatArray:
-    """The force patterns a corrected basis must carry statically: the input map ``B``
-    and the columns of ``G1`` that are not zero (the gyroscopic forces ``Omega G1 q'``
-    act on those dofs only: the rotor's tilts)."""
+    """The force patterns a corrected basis must carry statically: the input map ``B``,
+    the columns of ``G1`` that are not zero (the gyroscopic forces ``Omega G1 q'`` act on
+    those dofs only: the rotor's tilts) and, for a two-body wheel, the bearing's force
+    pattern ``wheel_map^T`` (its damping is not proportional to ``M`` and ``K``: it couples
+    the truncated modes through the base's dofs, which no input loads)."""
     G = system.G1
     used = np.flatnonzero(np.asarray(abs(G).sum(axis=0)).reshape(-1) > 0)
     cols = G[:, used]
     Gc = cols.toarray() if hasattr(cols, "toarray") else np.asarray(cols)
-    return np.hstack([np.asarray(system.B, dtype=float), np.asarray(Gc, dtype=float)])
+    shapes = [np.asarray(system.B, dtype=float), np.asarray(Gc, dtype=float)]
+    if system.wheel_map is not None:
+        shapes.append(np.asarray(system.wheel_map, dtype=float).T)
+    return np.hstack(shapes)
 
 
 def _m_orthonormal(system: SecondOrderSystem, X: FloatArray, against: list[FloatArray]
