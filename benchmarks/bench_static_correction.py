@@ -32,8 +32,8 @@ from wheeliso.analysis.response import disturbance_response  # noqa: E402
 from wheeliso.disturbance import HarmonicTable, Imbalance  # noqa: E402
 from wheeliso.io.config import load_design  # noqa: E402
 from wheeliso.models.modal_basis import (  # noqa: E402
-    mode_set,
     modal_reduction,
+    mode_set,
     project_onto_basis,
     residual_vectors,
 )
