@@ -170,5 +170,8 @@ def test_regression_overdamped_gyroscopic_modes_are_not_frequencies(fe_sys) -> N
     # Bug pinned: with 40 modes, Rayleigh-overdamped high modes (omega > 2/bb) coupled by
     # the gyroscope got tiny imaginary parts and were reported as the lowest frequencies
     # (error 100 %). Frequencies must converge further as modes are added.
-    conv = modal_convergence(fe_sys, [20, 40], [6000 * np.pi / 30])
+    conv = modal_convergence(fe_sys, [20, 40], [6000 * np.pi / 30], static_correction=False)
     assert conv.errors[1, 0] < 1e-6 and conv.errors[1, 0] < conv.errors[0, 0]
+    # with the residual vectors both sizes are at the reference's own accuracy (~1e-11)
+    conv = modal_convergence(fe_sys, [20, 40], [6000 * np.pi / 30])
+    assert np.all(conv.errors < 1e-9)
