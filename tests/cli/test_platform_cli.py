@@ -65,6 +65,13 @@ def test_summary_holds_fe_and_reduced_frequencies_and_critical_speeds(run):
     basis = p["modal_basis"]
     chosen = basis["candidates"].index(basis["n_modes"])
     assert basis["max_relative_error_of_7_lowest_frequencies"][chosen] <= basis["tolerance"]
+    # the basis carries the static correction (2 blocks x 6 inputs) and is checked by its
+    # responses at O too (issue 22): the size chosen is the last tried, within tolerance
+    assert basis["residual_vectors"] == 12
+    rc = basis["response_check"]
+    assert rc["candidates"][-1] == basis["n_modes"]
+    assert rc["max_relative_error_of_outputs_at_O"][-1] <= basis["tolerance"]
+    assert 3600.0 in rc["checked_at_speed_rpm"] and rc["direct_solves"] >= 5
     verdict = {c["key"]: c["verdict"] for c in s["criteria"]}
     assert verdict["seventh_above_max_speed"] == "pass"  # 328 Hz > 6000 rpm / 60 = 100 Hz
 

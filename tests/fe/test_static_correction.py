@@ -100,3 +100,25 @@ def test_without_the_correction_the_modes_alone_miss_the_working_range_peak() ->
         peaks[corrected] = np.abs(hr.outputs[:, 0]).max() / np.abs(want[:, 0]).max() - 1
     assert abs(peaks[False]) > 1e-2  # modes alone: 1-6 % off (issue 22 table)
     assert abs(peaks[True]) < 1e-5
+
+
+def test_the_response_check_refuses_modes_alone_and_takes_the_corrected_basis() -> None:
+    # the check's own decision: on the paper's platform 8 modes alone are off by more than
+    # the tolerance at the peak speeds (issue 22: 1-6 %), 8 modes with their residual
+    # vectors within it
+    from wheeliso.analysis.basis_check import FullSolves, response_error, select_by_response
+
+    design, settings = load_design(EXAMPLES / "zhou_li_2012_platform.toml")
+    full = design_model(design)
+    sweep = speed_grid(design, settings)[::4]
+    args = (design.wheel, design.disturbances, sweep, design.wheel.abs_speed_range)
+    solves = FullSolves(full)
+    alone, _ = response_error(modal_reduction(full, 8, static_correction=False), solves,
+                              *args)
+    corrected, speeds = response_error(modal_reduction(full, 8), solves, *args)
+    assert alone > 1e-2 and corrected < 1e-4
+    assert design.wheel.abs_speed_range[0] in speeds  # the working range's ends are compared
+    n, check = select_by_response(
+        [(8, modal_reduction(full, 8, static_correction=False)), (10, modal_reduction(full, 10))],
+        full, *args, tol=1e-4)
+    assert n == 10 and check.n_modes == (8, 10) and check.errors[0] > 1e-2
