@@ -9,8 +9,12 @@ Python/numpy memory (``tracemalloc``) and the process's peak resident memory aft
 * build: ``wheel_on_platform`` (assembly, constraints, positive-definiteness check);
 * K_A: ``effective_stiffness`` (its own assembly, one factorisation, 6 right-hand sides);
 * modal reduction to 20 modes: ``modal_reduction(system, 20)``;
-* basis check: ``select_basis`` exactly as the pipeline calls it (candidates
-  ``BASIS_CANDIDATES``, 7 frequencies, the design's tolerance, at 0, mid and top speed).
+* basis check: ``select_basis`` as the pipeline calls it (candidates
+  ``BASIS_CANDIDATES``, 7 frequencies, the design's tolerance, at 0, mid and top speed;
+  each candidate with its residual vectors, the static correction);
+* pipeline basis: ``choose_basis``, the pipeline's whole choice: one mode set, the
+  frequency check and the check by the responses at O against direct solves of the full
+  model at the peak speeds (the design's imbalances).
 
 The last lines fit the growth exponent ``t ~ dofs^p`` of each stage over the meshes run.
 Not a test: timings depend on the machine and its load.
@@ -37,9 +41,14 @@ from wheeliso.fe.model import wheel_on_platform  # noqa: E402
 from wheeliso.fe.stiffness import effective_stiffness  # noqa: E402
 from wheeliso.models.modal_basis import modal_reduction, select_basis  # noqa: E402
 from wheeliso.papers.zhou_li_2012.designs import zhou_li_2012_platform  # noqa: E402
-from wheeliso.pipeline import BASIS_CANDIDATES, BASIS_COMPARE, speed_grid  # noqa: E402
+from wheeliso.pipeline import (  # noqa: E402
+    BASIS_CANDIDATES,
+    BASIS_COMPARE,
+    choose_basis,
+    speed_grid,
+)
 
-STAGES = ("build", "K_A", "reduction (20 modes)", "basis check")
+STAGES = ("build", "K_A", "reduction (20 modes)", "basis check", "pipeline basis")
 
 
 def _measure(fn: Callable[[], object]) -> tuple[object, float, float, float]:
@@ -72,6 +81,9 @@ def run(eps: int, skip_basis_above: int) -> tuple[int, dict[str, tuple[float, fl
         _, *rows["basis check"] = _measure(lambda: select_basis(
             system, tol=pd.modal_tolerance, speeds=check,  # type: ignore[arg-type]
             n_compare=BASIS_COMPARE, candidates=BASIS_CANDIDATES))
+        d = replace(design, platform=pd)
+        _, *rows["pipeline basis"] = _measure(lambda: choose_basis(
+            d, system, speeds))  # type: ignore[arg-type]
     return n, rows  # type: ignore[return-value]
 
 
