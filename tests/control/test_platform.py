@@ -47,8 +47,8 @@ def _reduced(pp, n=24):
 def test_eight_loops_and_layers_stiffen(platforms):
     fe, pp = platforms
     assert pp.loops.names == tuple(f"b{b}_s{s}" for b in range(4) for s in (2, 4))
-    f0 = modal_reduction(fe, 6).basis.frequencies_hz
-    f1 = modal_reduction(pp.system, 6).basis.frequencies_hz
+    f0 = modal_reduction(fe, 6).basis.frequencies_hz[:6]  # the modes, not the residual
+    f1 = modal_reduction(pp.system, 6).basis.frequencies_hz[:6]  # vectors after them
     # paper: the layers' stiffness raises the critical speed 650 -> 681 rpm (+4.8 %);
     # every one of the six platform modes must rise
     assert np.all(f1 > f0)
@@ -81,7 +81,10 @@ def test_feedback_damps_five_modes_not_axial_rotation(platforms):
 
     f0, z0 = six(before)
     f1, z1 = six(after)
-    np.testing.assert_allclose(f1, f0, rtol=0.02)  # velocity feedback: frequencies ~kept
+    # velocity feedback moves the frequencies little: the full model's closed loop (dense,
+    # 222 dofs) moves them by at most 6.3 % (w5, 15.60 -> 16.58 Hz); modes alone (24) gave
+    # 0.1 % there, the basis with its residual vectors 4.9 % (16.37 Hz)
+    np.testing.assert_allclose(f1, f0, rtol=0.07)
     gain = z1 / z0
     # the axial rotation mode (about 10 Hz) is the one unchanged
     unchanged = np.flatnonzero(np.isclose(gain, 1.0, rtol=1e-6))
