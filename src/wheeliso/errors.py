@@ -4,7 +4,7 @@ from __future__ import annotations
 
 __all__ = ["InputError", "MAX_QUOTED", "check_positive", "check_finite", "excerpt", "quoted"]
 
-#: Most characters of a user's value, key or file text an error message quotes: enough to
+#: Most characters of a user's value, key or file text an error message quotes. Enough to
 #: recognise a key or a cell, too few to carry a file's content into a log.
 MAX_QUOTED = 40
 
