@@ -8,15 +8,16 @@ sorting frequencies, so branches keep their identity where their curves cross.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import linear_sum_assignment
 
 from wheeliso.analysis.modal import classify, damping_ratio, energy_factor, modes_stack
+from wheeliso.as_data import AsData
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
 
@@ -40,8 +41,8 @@ def mac_matrix(U: FloatArray, va: ComplexArray, vb: ComplexArray) -> FloatArray:
     return np.abs(np.einsum("...ia,...ib->...ab", wa.conj(), wb)) ** 2
 
 
-@dataclass(frozen=True)
-class CampbellResult:
+@dataclass(frozen=True, repr=False)
+class CampbellResult(AsData):
     """Tracked modal branches over a speed grid.
 
     Attributes
@@ -60,6 +61,12 @@ class CampbellResult:
     system_name : str
         Name of the analysed system.
     """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "speeds": ("speed",), "eigenvalues": ("speed", "branch"),
+        "shapes": ("speed", "dof", "branch"), "types": ("speed", "branch")}
+    _units: ClassVar[Mapping[str, str]] = {"speeds": "rad/s", "eigenvalues": "rad/s"}
+    _coords: ClassVar[Mapping[str, str]] = {"speed": "speeds"}
 
     speeds: FloatArray
     eigenvalues: ComplexArray

@@ -32,11 +32,14 @@ CoM) as above.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.as_data import AsData
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
@@ -78,8 +81,8 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 
-@dataclass(frozen=True)
-class ModalResult:
+@dataclass(frozen=True, repr=False)
+class ModalResult(AsData):
     """Modes of a system at one spin speed, sorted by damped natural frequency.
 
     Attributes
@@ -95,6 +98,11 @@ class ModalResult:
     dofs : tuple of str
         Names of the rows of ``shapes``.
     """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "eigenvalues": ("mode",), "shapes": ("dof", "mode")}
+    _units: ClassVar[Mapping[str, str]] = {"eigenvalues": "rad/s"}
+    _coords: ClassVar[Mapping[str, str]] = {"dof": "dofs"}
 
     speed: float
     eigenvalues: ComplexArray

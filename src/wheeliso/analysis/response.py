@@ -8,22 +8,25 @@ has ``w = h W`` (imbalance: ``h = 1``). All speeds are solved in batched linear 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.as_data import AsData
 from wheeliso.disturbance import Disturbance, Harmonic, Imbalance, ImbalanceCase
 from wheeliso.errors import InputError
+from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
-__all__ = ["DisturbanceResponse", "HarmonicResponse", "disturbance_response",
-           "harmonic_response", "imbalance_response", "rotating_components"]
+__all__ = ["DisturbanceResponse", "HarmonicResponse", "column_name", "disturbance_response",
+           "harmonic_response", "imbalance_response", "phase_deg", "rotating_components"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -46,8 +49,8 @@ def rotating_components(
     return np.abs(x + 1j * y) / 2, np.abs(x - 1j * y) / 2
 
 
-@dataclass(frozen=True)
-class HarmonicResponse:
+@dataclass(frozen=True, repr=False)
+class HarmonicResponse(AsData):
     """Complex amplitudes of inputs, dofs and outputs over a speed grid.
 
     Attributes
@@ -62,6 +65,15 @@ class HarmonicResponse:
         Phasors of the generalised coordinates.
     input_names, output_names : tuple of str
     """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "speeds": ("speed",), "frequencies": ("speed",), "inputs": ("speed", "input"),
+        "dofs": ("speed", "dof"), "outputs": ("speed", "output")}
+    _units: ClassVar[Mapping[str, str]] = {
+        "speeds": "rad/s", "frequencies": "rad/s", "inputs": "N, N m",
+        "outputs": "N, N m", "dofs": "m, rad"}
+    _coords: ClassVar[Mapping[str, str]] = {
+        "speed": "speeds", "input": "input_names", "output": "output_names"}
 
     speeds: FloatArray
     frequencies: FloatArray
@@ -94,6 +106,20 @@ class HarmonicResponse:
         fwd, bwd = rotating_components(self.phasor(x_name), self.phasor(y_name))
         return fwd + bwd
 
+    def columns(self) -> dict[str, FloatArray]:
+        """The table: ``speed_rpm``, the amplitude of every input then output
+        (:func:`column_name`), then the phase of each, ``<column>_phase_deg``
+        (:func:`phase_deg`)."""
+        names = [(n, True) for n in self.input_names] + [(n, False) for n in self.output_names]
+        y = {column_name(n, is_input=i): self.input(n) if i else self.output(n)
+             for n, i in names}
+        return {"speed_rpm": np.asarray(to_rpm(self.speeds), dtype=float),
+                **{c: np.abs(v) for c, v in y.items()},
+                **{f"{c}_phase_deg": phase_deg(v) for c, v in y.items()}}
+
+    def _table(self) -> dict[str, Any]:
+        return dict(self.columns())
+
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw with :func:`wheeliso.plot.plot_transmission`; returns the axes."""
         from wheeliso.plot import plot_transmission
@@ -105,6 +131,22 @@ def _index(name: str, names: tuple[str, ...], kind: str) -> int:
     if name not in names:
         raise InputError(f"unknown {kind} {name!r}; available: {', '.join(names)}")
     return names.index(name)
+
+
+def column_name(name: str, *, is_input: bool) -> str:
+    """The table column of an input or output, its unit in the name: ``Fx_in_N``,
+    ``Tz_in_N_m``, ``Fx_out_N``, ``My_out_N_m`` (an output not at O keeps its name)."""
+    if is_input:
+        return f"{name}_in_{'N' if name.startswith('F') else 'N_m'}"
+    if name in OUTPUT_NAMES:
+        return output_channel(name).key
+    return name
+
+
+def phase_deg(phasors: ArrayLike) -> FloatArray:
+    """Phase of ``y(t) = Re(Y e^{i w t})`` in degrees, ``(-180, 180]`` (0 where ``Y = 0``):
+    ``y(t) = |Y| cos(w t + phase)``, with ``t = 0`` the wheel's reference angle."""
+    return np.asarray(np.degrees(np.angle(np.asarray(phasors, dtype=complex))), dtype=float)
 
 
 def harmonic_response(
@@ -172,8 +214,8 @@ def harmonic_response(
     )
 
 
-@dataclass(frozen=True)
-class DisturbanceResponse:
+@dataclass(frozen=True, repr=False)
+class DisturbanceResponse(AsData):
     """Steady response to one disturbance: the complex amplitudes of each of its harmonics.
 
     Harmonics of one frequency (orders ``h`` and ``-h``, or repeated orders) are one
@@ -200,6 +242,10 @@ class DisturbanceResponse:
         ``h < 0`` enters with its input phasors conjugated, written at ``+|h| W``).
     input_names, output_names : tuple of str
     """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {"speeds": ("speed",)}
+    _units: ClassVar[Mapping[str, str]] = {"speeds": "rad/s"}
+    _coords: ClassVar[Mapping[str, str]] = {"speed": "speeds"}
 
     name: str
     description: str
@@ -232,6 +278,30 @@ class DisturbanceResponse:
         for r in self.harmonics:
             total = total + r.resultant(x_name, y_name)
         return total
+
+    def columns(self) -> dict[str, FloatArray]:
+        """The table of ``transmission_<case>.csv``: ``speed_rpm``, the amplitude
+        (:meth:`amplitude`, the peak bound) of every input then output
+        (:func:`column_name`: ``Fx_in_N`` ... ``Fx_out_N`` ...), then their phases.
+
+        With one harmonic, its phase ``<column>_phase_deg`` (:func:`phase_deg`). With
+        several, a peak bound has no one phase: each harmonic's amplitude and phase,
+        ``<column>_h<|h|>`` and ``<column>_h<|h|>_phase_deg``."""
+        names = [(n, True) for n in self.input_names] + [(n, False) for n in self.output_names]
+        out = {"speed_rpm": np.asarray(to_rpm(self.speeds), dtype=float)}
+        out |= {column_name(n, is_input=i): self.amplitude(n) for n, i in names}
+        for h, r in zip(self.orders, self.harmonics, strict=True):
+            tag = "" if len(self.harmonics) == 1 else f"_h{h:g}"
+            for n, i in names:
+                col = column_name(n, is_input=i) + tag
+                y = r.input(n) if i else r.output(n)
+                if tag:
+                    out[col] = np.abs(y)
+                out[f"{col}_phase_deg"] = phase_deg(y)
+        return out
+
+    def _table(self) -> dict[str, Any]:
+        return dict(self.columns())
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw with :func:`wheeliso.plot.plot_transmission`; returns the axes."""

@@ -3,13 +3,15 @@ steady amplitude and peaks, by channel name."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.as_data import AsData
 from wheeliso.disturbance import SpeedProfile
 from wheeliso.errors import InputError
 
@@ -38,8 +40,8 @@ class RunUpPeak:
     time: float | None = None
 
 
-@dataclass(frozen=True, eq=False)
-class RunUpResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class RunUpResult(AsData):
     """A run-up (or run-down): the record, its envelope and the steady amplitude beside it.
 
     Attributes
@@ -78,6 +80,21 @@ class RunUpResult:
     window_revolutions : float
         Length of the envelope's windows in revolutions (``1 / min|h|``).
     """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "times": ("time",), "speeds": ("time",), "outputs": ("time", "output"),
+        "envelope_times": ("window",), "envelope_speeds": ("window",),
+        "envelope": ("channel", "window"), "steady_speeds": ("steady_speed",),
+        "steady": ("channel", "steady_speed"), "peak_values": ("channel",),
+        "peak_speeds": ("channel",), "peak_times": ("channel",)}
+    _units: ClassVar[Mapping[str, str]] = {
+        "times": "s", "speeds": "rad/s", "outputs": "N, N m", "envelope_times": "s",
+        "envelope_speeds": "rad/s", "envelope": "N, N m", "steady_speeds": "rad/s",
+        "steady": "N, N m", "peak_values": "N, N m", "peak_speeds": "rad/s",
+        "peak_times": "s"}
+    _coords: ClassVar[Mapping[str, str]] = {
+        "time": "times", "output": "output_names", "channel": "channels",
+        "window": "envelope_times", "steady_speed": "steady_speeds"}
 
     times: FloatArray
     speeds: FloatArray

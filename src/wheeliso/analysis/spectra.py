@@ -34,8 +34,9 @@ isolator's static limit ``H(0)`` at rest (tests/verification/test_spectra.py).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,6 +53,7 @@ from wheeliso.analysis.speed_average import (
     harmonic_powers,
     speed_average,
 )
+from wheeliso.as_data import AsData
 from wheeliso.disturbance import INPUT_NAMES, BroadbandPSD, Disturbance
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import OUTPUT_NAMES
@@ -74,8 +76,8 @@ RESONANCE_SPAN = 10.0
 MIN_DAMPING_RATIO = 1e-9
 
 
-@dataclass(frozen=True)
-class OutputSpectrum:
+@dataclass(frozen=True, repr=False)
+class OutputSpectrum(AsData):
     """One-sided PSDs of outputs against frequency, with their mean squares.
 
     Attributes
@@ -91,6 +93,15 @@ class OutputSpectrum:
         ``integral_0^inf S_y df``.
     output_names : tuple of str
     """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "frequencies_hz": ("frequency",), "psd": ("frequency", "output"),
+        "cumulative": ("frequency", "output"), "mean_square": ("output",)}
+    _units: ClassVar[Mapping[str, str]] = {
+        "frequencies_hz": "Hz", "psd": "N^2/Hz, N^2 m^2/Hz", "cumulative": "N^2, N^2 m^2",
+        "mean_square": "N^2, N^2 m^2"}
+    _coords: ClassVar[Mapping[str, str]] = {
+        "frequency": "frequencies_hz", "output": "output_names"}
 
     frequencies_hz: FloatArray
     psd: FloatArray
@@ -116,8 +127,8 @@ class OutputSpectrum:
         return self.output_names.index(name)
 
 
-@dataclass(frozen=True)
-class SpectrumComparison:
+@dataclass(frozen=True, repr=False)
+class SpectrumComparison(AsData):
     """One source's spectra on the isolator and hard-mounted, on one frequency grid.
 
     Attributes
@@ -153,8 +164,8 @@ class SpectrumComparison:
         return plot_spectrum_comparison(self, axes, **kwargs)
 
 
-@dataclass(frozen=True)
-class Spectra:
+@dataclass(frozen=True, repr=False)
+class Spectra(AsData):
     """Every spectrum of a design: one :class:`SpectrumComparison` per source.
 
     Attributes

@@ -50,6 +50,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.analysis.run_up import run_up_samples
+from wheeliso.as_data import AsData
 from wheeliso.control.clipped_inputs import RunUpInputs
 from wheeliso.control.laws import ClosedLoop, ControlLaw, plant_state_space
 from wheeliso.control.loops import FeedbackLoops
@@ -81,8 +82,8 @@ _SCALE_SPEEDS = 33
 _AFFINE_RTOL = 1e-8
 
 
-@dataclass(frozen=True, eq=False)
-class ClippedSimulation:
+@dataclass(frozen=True, eq=False, repr=False)
+class ClippedSimulation(AsData):
     """A run-up with clipped and with unclipped actuators (module docstring).
 
     Attributes

@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
+from wheeliso.as_data import AsData
 from wheeliso.control.laws import ControlLaw, VelocityFeedback
 from wheeliso.control.loops import FeedbackLoops
 from wheeliso.control.lqg import LQGDesign, noise_rms
@@ -240,8 +241,8 @@ class LawResult:
                 "stable_over_speed_range": self.stable_over_speed_range}
 
 
-@dataclass(frozen=True, eq=False)
-class LawComparison:
+@dataclass(frozen=True, eq=False, repr=False)
+class LawComparison(AsData):
     """Several laws on the same plant over the same speeds (see :func:`compare_laws`).
 
     ``speeds`` [rad/s]; ``design_speed`` where every law was designed, ``critical_speed``

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.as_data import AsData
 from wheeliso.control.laws import ControlLaw
 from wheeliso.control.loops import FeedbackLoops
 from wheeliso.control.materials import PiezoMaterial
@@ -51,8 +52,8 @@ def default_voltage_limit(material: PiezoMaterial, actuator_thickness: float) ->
     return float(v)
 
 
-@dataclass(frozen=True, eq=False)
-class VoltageDemand:
+@dataclass(frozen=True, eq=False, repr=False)
+class VoltageDemand(AsData):
     """Steady actuator voltage over speed against the limit.
 
     Attributes

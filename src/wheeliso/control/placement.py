@@ -46,6 +46,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from wheeliso.analysis.critical import EXCITING_LOADS
+from wheeliso.as_data import AsData
 from wheeliso.control.basis import control_basis
 from wheeliso.control.controllability import controllability, modal_model
 from wheeliso.control.damping_table import damping_table
@@ -227,8 +228,8 @@ class PlacementRow:
         return None if self.damping is None else float(self.damping.min())
 
 
-@dataclass(frozen=True, eq=False)
-class PlacementRanking:
+@dataclass(frozen=True, eq=False, repr=False)
+class PlacementRanking(AsData):
     """Candidates best first (those that miss a mode that matters last).
 
     ``speeds`` are the PBH speeds [rad/s], ``evaluation_speed`` that of the damping

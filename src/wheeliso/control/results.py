@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.as_data import AsData
 from wheeliso.control.closed_loop import StabilityResult
 from wheeliso.control.controllability import ControllabilityReport
 from wheeliso.control.laws import ControlLaw
@@ -41,8 +42,8 @@ __all__ = [
 PLOT_KINDS = ("gain_study", "damping", "steady")
 
 
-@dataclass(frozen=True)
-class DampingRow:
+@dataclass(frozen=True, repr=False)
+class DampingRow(AsData):
     """One mode of Table 4: eigenvalues ``s/2pi + i wd/2pi`` [Hz] and damping ratios."""
 
     label: str
@@ -59,8 +60,8 @@ class DampingRow:
         return plot_damping_table((self,), ax=ax)
 
 
-@dataclass(frozen=True, eq=False)
-class SteadyAmplitudes:
+@dataclass(frozen=True, eq=False, repr=False)
+class SteadyAmplitudes(AsData):
     """Steady harmonic amplitudes ``|Y|`` of every output, without and with control.
 
     ``case``: ``"static"`` / ``"dynamic"`` imbalance at ``speed`` [rad/s]; amplitudes in
@@ -83,8 +84,8 @@ class SteadyAmplitudes:
         return plot_steady_amplitudes(self, names=names, ax=ax)
 
 
-@dataclass(frozen=True, eq=False)
-class ControlledResponse:
+@dataclass(frozen=True, eq=False, repr=False)
+class ControlledResponse(AsData):
     """A time response without (``open_loop``) and with (``closed_loop``) control.
 
     Signals (arrays over ``t``) keyed by name: the wheel CoM (node 1) coordinates
@@ -126,8 +127,8 @@ class ControlledResponse:
         return plot_response(self, signals=signals, fig=fig)
 
 
-@dataclass(frozen=True, eq=False)
-class GainStudy:
+@dataclass(frozen=True, eq=False, repr=False)
+class GainStudy(AsData):
     """Fig. 16: steady amplitudes under static imbalance at ``speed`` versus gain.
 
     ``Fx_out`` [N] per gain; ``actuator_voltages`` [V], shape (n_gains, n_loops);
@@ -178,8 +179,8 @@ class DetunedCase:
         return self.offset_hz / (self.w2_damping * self.w2_hz)
 
 
-@dataclass(frozen=True, eq=False)
-class ActiveControlResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class ActiveControlResult(AsData):
     """Everything of the active-control study (see :func:`active_control_study`).
 
     Attributes

@@ -10,9 +10,13 @@ same response speeds). Nothing is computed here beyond choosing what to write.
                                damping_ratio``: every tracked branch at every sweep speed
 ``transmission_<case>.csv``    ``speed_rpm`` and the amplitude of every input at the wheel
                                CoM (``Fx_in_N`` ... ``Tz_in_N_m``) and output at O
-                               (``Fx_out_N`` ... ``Mz_out_N_m``)
-``transmission_fe_vs_reduced   ``speed_rpm, case, model`` and the outputs at O, for the FE
-.csv``                         model and the reduced model from its equivalent support
+                               (``Fx_out_N`` ... ``Mz_out_N_m``), then the phase of each
+                               (``Fx_in_N_phase_deg`` ... ``Mz_out_N_m_phase_deg``:
+                               ``y(t) = amplitude cos(w t + phase)``, ``t = 0`` the wheel's
+                               reference angle)
+``transmission_fe_vs_reduced   ``speed_rpm, case, model``, the outputs at O and their
+.csv``                         phases, for the FE model and the reduced model from its
+                               equivalent support
 ``platform_3d.csv``            ``element, beam, segment`` and the end points ``x1_m`` ...
                                ``z2_m`` of every beam element
 ``mode_shapes.csv``            ``mode, frequency_hz, node`` with the node's position
@@ -90,24 +94,27 @@ def write_campbell_csv(diagram: CampbellResult, path: Path) -> None:
 
 
 def write_transmission_csv(resp: DisturbanceResponse, path: Path) -> None:
-    """``transmission_<case>.csv``: input and output amplitudes per speed."""
-    cols = {**{_in_col(n): resp.amplitude(n) for n in resp.input_names},
-            **{_out_col(n): resp.amplitude(n) for n in resp.output_names}}
-    rpm = to_rpm(resp.speeds)
-    _write_columns(path, ("speed_rpm", *cols), (rpm, *cols.values()))
+    """``transmission_<case>.csv``: input and output amplitudes and phases per speed
+    (:meth:`~wheeliso.analysis.response.DisturbanceResponse.columns`)."""
+    cols = resp.columns()
+    _write_columns(path, tuple(cols), tuple(cols.values()))
 
 
 def write_comparison_csv(pairs: Sequence[tuple[str, str, DisturbanceResponse]],
                          path: Path) -> None:
-    """``transmission_fe_vs_reduced.csv``: ``(case, model, response)`` in long form."""
+    """``transmission_fe_vs_reduced.csv``: ``(case, model, response)`` in long form, the
+    outputs' amplitudes then their phases."""
     names = pairs[0][2].output_names
+    header = [_out_col(n) for n in names]
+    header += [f"{c}_phase_deg" for c in header]
     rows = []
     for case, model, resp in pairs:
-        rpm = to_rpm(resp.speeds)
-        amps = [resp.amplitude(n) for n in names]
-        rows += [(float(rpm[i]), case, model, *(float(a[i]) for a in amps))
+        cols = resp.columns()
+        rpm = cols["speed_rpm"]
+        values = [cols[c] for c in header]
+        rows += [(float(rpm[i]), case, model, *(float(a[i]) for a in values))
                  for i in range(rpm.size)]
-    _write(path, ("speed_rpm", "case", "model", *(_out_col(n) for n in names)), rows)
+    _write(path, ("speed_rpm", "case", "model", *header), rows)
 
 
 def write_mesh_csv(modes: NodalModes, path: Path) -> None:

@@ -103,7 +103,8 @@ def results_dataset(analysis: DesignAnalysis) -> Any:
 
 
 #: Unit suffixes of CSV column names, longest first (``Fx_out_N2_per_Hz`` -> N^2/Hz).
-_COLUMN_UNITS = (("_N2_m2_per_Hz", "N^2 m^2/Hz"), ("_N2_per_Hz", "N^2/Hz"), ("_N_m", "N m"),
+_COLUMN_UNITS = (("_N2_m2_per_Hz", "N^2 m^2/Hz"), ("_N2_per_Hz", "N^2/Hz"), ("_deg", "deg"),
+                 ("_N_m", "N m"),
                  ("_rpm", "rpm"), ("_hz", "Hz"), ("_rad", "rad"), ("_N", "N"), ("_V", "V"),
                  ("_m", "m"), ("_s", "s"))
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
@@ -13,6 +13,7 @@ from wheeliso.analysis.response import DisturbanceResponse
 from wheeliso.analysis.run_up import RunUpResult
 from wheeliso.analysis.spectra import Spectra
 from wheeliso.analysis.wheel_modes import WheelModes
+from wheeliso.as_data import AsData
 from wheeliso.design.criteria import Criterion
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.fe.modes import NodalModes
@@ -33,8 +34,8 @@ if TYPE_CHECKING:
 __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis"]
 
 
-@dataclass(frozen=True)
-class BarePlatform:
+@dataclass(frozen=True, repr=False)
+class BarePlatform(AsData):
     """The platform without its piezo layers, shown beside the laminated one analysed.
 
     A design with ``[control]`` specifies the laminated platform; the headline analyses
@@ -60,8 +61,8 @@ class BarePlatform:
         return float(to_rpm(self.critical.speed))
 
 
-@dataclass(frozen=True)
-class PlatformAnalysis:
+@dataclass(frozen=True, repr=False)
+class PlatformAnalysis(AsData):
     """The FE platform's own results, beside the reduced model derived from it.
 
     Attributes
@@ -100,8 +101,8 @@ class PlatformAnalysis:
     bare: BarePlatform | None = None
 
 
-@dataclass(frozen=True)
-class DesignAnalysis:
+@dataclass(frozen=True, repr=False)
+class DesignAnalysis(AsData):
     """Everything ``wheeliso analyze`` reports for one design.
 
     For a design given by its platform geometry, the analyses run on the FE model's modal
@@ -151,3 +152,42 @@ class DesignAnalysis:
     def speed_range(self) -> tuple[float, float]:
         """Working range of |Omega| [rad/s]."""
         return self.design.wheel.abs_speed_range
+
+    def _summary(self) -> list[tuple[str, str]]:
+        """The short ``repr``: design, model, speed range, lowest modes, critical speeds
+        in the range and the criteria's verdict."""
+        lo, hi = (float(to_rpm(w)) for w in self.speed_range)
+        f = self.at_rest.frequencies_hz
+        lowest = ", ".join(f"{x:.2f}" for x in f[:6]) + (" ..." if f.size > 6 else "")
+        inside = [c for c in self.critical if lo <= abs(float(to_rpm(c.speed))) <= hi]
+        failed = [c.key for c in self.criteria if c.verdict == "fail"]
+        n_a = sum(c.verdict == "n/a" for c in self.criteria)
+        verdict = (f"fail: {', '.join(failed)}" if failed else
+                   f"pass ({len(self.criteria) - n_a} criteria met"
+                   f"{f', {n_a} n/a' if n_a else ''})")
+        return [
+            ("design", self.design.name),
+            ("model", f"{self.system.name} ({self.system.n_dofs} dofs)"),
+            ("speed range", f"{lo:g} to {hi:g} rpm"),
+            ("lowest modes at rest", f"{lowest} Hz"),
+            ("critical speeds in range",
+             ", ".join(f"{to_rpm(c.speed):.1f} rpm ({c.mode_type})" for c in inside)
+             or "none"),
+            ("responses", ", ".join(self.responses)),
+            ("criteria", verdict),
+        ]
+
+    def _table(self) -> dict[str, Any]:
+        """Every response's table (:meth:`DisturbanceResponse.columns`) in long form, its
+        disturbance in the first column."""
+        cols: dict[str, list[Any]] = {"disturbance": []}
+        for name, resp in self.responses.items():
+            table = resp.columns()
+            n = table["speed_rpm"].size
+            done = len(cols["disturbance"])
+            cols["disturbance"] += [name] * n
+            for k, v in table.items():
+                cols.setdefault(k, [float("nan")] * done).extend(v.tolist())
+            for column in cols.values():
+                column.extend([float("nan")] * (done + n - len(column)))
+        return cols

@@ -1,0 +1,416 @@
+"""Results leave Python as data, and come back: the one seam behind every result type's
+``to_xarray``, ``to_dataframe``, ``save``/``load``, short ``repr`` and ``_repr_html_``.
+
+A result type is a frozen dataclass that inherits :class:`AsData` and declares, as data,
+the dimension names and the unit of its array fields (``_dims``, ``_units``). Nothing
+else is written per type: the conversion walks the dataclass tree (nested dataclasses,
+dicts, lists, tuples, numpy arrays and scalars, scipy sparse arrays, python-control
+state-space systems, ``str``/``int``/``float``/``complex``/``bool``/``None``).
+
+**The file** (``save``) is netCDF-3, written by scipy's writer (no HDF5 library): one
+variable per numeric array, named by its path in the tree (``campbell.eigenvalues``;
+a complex array as ``<path>.real`` and ``<path>.imag``), with its ``units``; and the
+tree's structure, its labels and scalars in the dataset attribute ``wheeliso_tree``
+(JSON, ASCII). Floats are written with all their digits (JSON's ``repr``), arrays as
+their doubles, so :meth:`AsData.load` gives back every array bit for bit and every
+scalar and label exactly. No pickle: a file names the wheeliso dataclasses it holds, and
+loading accepts only those (nothing else is imported, no constructor or solver runs:
+the saved fields are set as they were).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+import importlib
+import json
+import math
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+
+from wheeliso.errors import InputError
+
+__all__ = ["AsData", "TREE_ATTR", "load_result"]
+
+#: The dataset attribute holding the tree (module docstring).
+TREE_ATTR = "wheeliso_tree"
+_FORMAT = "wheeliso-result-1"
+_EXTRA = "pip install 'wheeliso[netcdf]'"
+
+T = TypeVar("T", bound="AsData")
+
+
+def _xarray(what: str) -> Any:
+    try:
+        import xarray
+    except ImportError:
+        raise InputError(f"{what} needs xarray: {_EXTRA}") from None
+    return xarray
+
+
+class AsData:
+    """Mixin of a frozen result dataclass: its data out of Python and back.
+
+    Class attributes (data, not code) a result type may declare:
+
+    ``_dims``
+        ``{field: (dimension, ...)}``: the dimension names of an array field (each
+        prefixed with the object's path in the dataset, so two objects' speed grids stay
+        apart). Undeclared arrays get ``<path>.d0``, ``<path>.d1``, ...
+    ``_units``
+        ``{field: unit}``: the ``units`` attribute of the field's variable.
+    ``_coords``
+        ``{dimension: field}``: the field that labels a dimension (``"output":
+        "output_names"``, ``"speed": "speeds"``), its coordinate in :meth:`to_xarray`.
+    """
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {}
+    _units: ClassVar[Mapping[str, str]] = {}
+    _coords: ClassVar[Mapping[str, str]] = {}
+
+    # -- tables -----------------------------------------------------------------------
+    def _table(self) -> dict[str, Any]:
+        """Columns of :meth:`to_dataframe` (units in the names); the first is the index."""
+        raise InputError(f"{type(self).__name__} has no single table; use to_xarray()")
+
+    def to_dataframe(self) -> Any:
+        """The result's table as a ``pandas.DataFrame``, units in the column names
+        (``speed_rpm``, ``Fx_out_N``, ...; needs the ``netcdf`` extra's pandas)."""
+        _xarray("to_dataframe()")
+        import pandas as pd
+
+        return pd.DataFrame(self._table())
+
+    def to_xarray(self) -> Any:
+        """Every array of the result as one ``xarray.Dataset`` (complex arrays kept
+        complex), each with its ``units``; scalars and labels in ``attrs`` under their
+        path, and the whole tree in ``attrs["wheeliso_tree"]``."""
+        xr = _xarray("to_xarray()")
+        enc = _Encoder(for_file=False)
+        tree = enc.node(self, "")
+        ds = xr.Dataset({k: (dims, a, attrs) for k, (dims, a, attrs) in enc.arrays.items()},
+                        attrs={**enc.scalars, TREE_ATTR: _dumps(tree)})
+        return ds
+
+    # -- file -------------------------------------------------------------------------
+    def save(self, path: str | Path) -> Path:
+        """Write the result as netCDF-3 (module docstring); returns the path.
+
+        :meth:`load` of the file gives back an equal result, every array bit for bit."""
+        xr = _xarray("save()")
+        enc = _Encoder(for_file=True)
+        tree = enc.node(self, "")
+        ds = xr.Dataset({k: (dims, a, attrs) for k, (dims, a, attrs) in enc.arrays.items()},
+                        attrs={TREE_ATTR: _dumps(tree), "format": _FORMAT})
+        out = Path(path)
+        ds.to_netcdf(out, engine="scipy", format="NETCDF3_64BIT",
+                     encoding={k: {"_FillValue": None} for k in ds.data_vars})
+        return out
+
+    @classmethod
+    def load(cls: type[T], path: str | Path) -> T:
+        """Read a file written by :meth:`save`; it must hold a ``cls``."""
+        obj = load_result(path)
+        if not isinstance(obj, cls):
+            raise InputError(f"{path}: holds a {type(obj).__name__}, not a {cls.__name__}")
+        return obj
+
+    # -- display ----------------------------------------------------------------------
+    def _summary(self) -> list[tuple[str, str]]:
+        """``(label, value)`` rows of the short ``repr`` and of ``_repr_html_``; by
+        default one row per field, an array by its dtype and shape."""
+        return [(f.name, _brief(getattr(self, f.name)))
+                for f in dataclasses.fields(self)]  # type: ignore[arg-type]
+
+    def __repr__(self) -> str:
+        rows = self._summary()
+        width = max((len(k) for k, _ in rows), default=0)
+        body = "".join(f"\n  {k:<{width}}  {v}" for k, v in rows)
+        return f"{type(self).__name__}:{body}"
+
+    def _repr_html_(self) -> str:
+        rows = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th>"
+                       f"<td style='text-align:left'>{html.escape(v)}</td></tr>"
+                       for k, v in self._summary())
+        return (f"<table><caption style='text-align:left'><b>"
+                f"{html.escape(type(self).__name__)}</b></caption>{rows}</table>")
+
+
+def _brief(v: Any, limit: int = 60) -> str:
+    """A value in a few characters: an array as dtype and shape, a result by its type."""
+    if isinstance(v, np.ndarray):
+        return f"array {v.dtype} {v.shape}"
+    if dataclasses.is_dataclass(v):
+        return type(v).__name__
+    if isinstance(v, dict):
+        keys = ", ".join(map(str, v))
+        return f"dict of {len(v)}: {keys[:limit]}{'...' if len(keys) > limit else ''}"
+    if isinstance(v, list | tuple) and any(dataclasses.is_dataclass(x) for x in v):
+        return f"{type(v).__name__} of {len(v)} {type(v[0]).__name__}"
+    text = repr(v)
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
+# -- encoding ---------------------------------------------------------------------------
+def _dumps(tree: Any) -> str:
+    return json.dumps(tree, ensure_ascii=True, separators=(",", ":"), allow_nan=True)
+
+
+def _type_name(obj: Any) -> str:
+    t = type(obj)
+    return f"{t.__module__}:{t.__qualname__}"
+
+
+def _statespace_encode(enc: _Encoder, s: Any, path: str) -> dict[str, Any]:
+    return {"A": enc.node(np.asarray(s.A), f"{path}.A"),
+            "B": enc.node(np.asarray(s.B), f"{path}.B"),
+            "C": enc.node(np.asarray(s.C), f"{path}.C"),
+            "D": enc.node(np.asarray(s.D), f"{path}.D"),
+            "dt": enc.node(s.dt, f"{path}.dt"), "name": s.name,
+            "inputs": list(s.input_labels), "outputs": list(s.output_labels),
+            "states": list(s.state_labels)}
+
+
+def _statespace_decode(dec: _Decoder, d: dict[str, Any]) -> Any:
+    import control
+
+    return control.ss(dec.node(d["A"]), dec.node(d["B"]), dec.node(d["C"]), dec.node(d["D"]),
+                      dec.node(d["dt"]), inputs=d["inputs"], outputs=d["outputs"],
+                      states=d["states"], name=d["name"])
+
+
+#: Leaf types that are neither dataclasses nor arrays: ``type name -> (encode, decode)``.
+_CODECS: dict[str, tuple[Callable[..., dict[str, Any]], Callable[..., Any]]] = {
+    "control.statesp:StateSpace": (_statespace_encode, _statespace_decode),
+}
+
+
+class _Encoder:
+    """Walks a result tree: ``arrays`` (name -> dims, values, attrs) and the JSON tree."""
+
+    def __init__(self, *, for_file: bool) -> None:
+        self.for_file = for_file
+        self.arrays: dict[str, tuple[tuple[str, ...], np.ndarray, dict[str, str]]] = {}
+        self.scalars: dict[str, Any] = {}
+        self.sizes: dict[str, int] = {}
+
+    def _dims_for(self, path: str, a: np.ndarray, dims: tuple[str, ...] | None,
+                  owner: str) -> tuple[str, ...]:
+        prefix = f"{owner}." if owner else ""
+        if dims is not None and len(dims) == a.ndim:
+            named = tuple(prefix + d for d in dims)
+            if all(self.sizes.get(n, s) == s for n, s in zip(named, a.shape, strict=True)):
+                self.sizes.update(zip(named, a.shape, strict=True))
+                return named
+        return tuple(f"{path}.d{i}" for i in range(a.ndim))
+
+    def _label_dims(self, obj: Any, prefix: str, units: Mapping[str, str]) -> None:
+        """The coordinates of :meth:`AsData.to_xarray` (``_coords``)."""
+        for dim, name in getattr(type(obj), "_coords", {}).items():
+            values = np.asarray(getattr(obj, name))
+            if values.ndim == 1 and self.sizes.get(prefix + dim) == values.size:
+                attrs = {"units": units[name]} if name in units else {}
+                self.arrays[prefix + dim] = ((prefix + dim,), values, attrs)
+
+    def array(self, a: np.ndarray, path: str, dims: tuple[str, ...] | None = None,
+              unit: str | None = None, owner: str = "") -> dict[str, Any]:
+        node: dict[str, Any] = {"array": path, "dtype": a.dtype.str, "shape": list(a.shape)}
+        if a.dtype.kind not in "biufcUS":
+            raise InputError(f"{path}: arrays of {a.dtype} cannot be saved")
+        named = self._dims_for(path, a, dims, owner)
+        # labels, and empty arrays (a netCDF-3 dimension of length 0 is the record
+        # dimension), go exactly into the tree
+        if a.dtype.kind in "US" or a.size == 0:
+            node["values"] = a.tolist() if a.dtype.kind in "US" else []
+            if not self.for_file:
+                self.arrays[path] = (named, a, {"units": unit} if unit else {})
+            return node
+        attrs = {"units": unit} if unit else {}
+        if a.dtype.kind == "c" and self.for_file:
+            self.arrays[f"{path}.real"] = (named, np.ascontiguousarray(a.real), attrs)
+            self.arrays[f"{path}.imag"] = (named, np.ascontiguousarray(a.imag), attrs)
+        elif a.dtype.kind == "b" and self.for_file:
+            self.arrays[path] = (named, a.astype(np.int8), attrs)
+        elif a.dtype.kind in "iu" and self.for_file and a.dtype.itemsize > 4:
+            if a.size and (a.min() < -(2**31) or a.max() >= 2**31):
+                raise InputError(f"{path}: integers beyond 32 bits cannot be saved")
+            self.arrays[path] = (named, a.astype(np.int32), attrs)
+        else:
+            self.arrays[path] = (named, a, attrs)
+        return node
+
+    def node(self, obj: Any, path: str, dims: tuple[str, ...] | None = None,
+             unit: str | None = None, owner: str = "") -> Any:
+        if isinstance(obj, np.generic):
+            return {"scalar": obj.dtype.str, "value": self.node(obj.item(), path)}
+        if obj is None or isinstance(obj, bool | str):
+            if path and not self.for_file and not isinstance(obj, type(None)):
+                self.scalars[path] = int(obj) if isinstance(obj, bool) else obj
+            return obj
+        if isinstance(obj, int | float):
+            if type(obj) not in (int, float):
+                raise InputError(f"{path}: {type(obj).__name__} cannot be saved")
+            if path and not self.for_file and math.isfinite(obj):
+                self.scalars[path] = obj
+            return obj
+        if isinstance(obj, complex):
+            return {"complex": [obj.real, obj.imag]}
+        if isinstance(obj, np.ndarray):
+            return self.array(obj, path, dims, unit, owner)
+        if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+            cls_dims = getattr(type(obj), "_dims", {})
+            cls_units = getattr(type(obj), "_units", {})
+            prefix = f"{path}." if path else ""
+            node = {"dataclass": _type_name(obj),
+                    "fields": {f.name: self.node(getattr(obj, f.name), prefix + f.name,
+                                                 cls_dims.get(f.name), cls_units.get(f.name),
+                                                 path)
+                               for f in dataclasses.fields(obj)}}
+            if not self.for_file:
+                self._label_dims(obj, prefix, cls_units)
+            return node
+        if isinstance(obj, dict):
+            return {"dict": [[self.node(k, f"{path}.key{i}"),
+                              self.node(v, f"{path}.{_part(k, i)}", dims, unit, owner)]
+                             for i, (k, v) in enumerate(obj.items())]}
+        if isinstance(obj, list | tuple):
+            kind = "list" if isinstance(obj, list) else "tuple"
+            if type(obj) not in (list, tuple):
+                raise InputError(f"{path}: {type(obj).__name__} cannot be saved")
+            items = [self.node(v, f"{path}.{i}", dims, unit, owner) for i, v in enumerate(obj)]
+            if (not self.for_file and obj
+                    and all(type(v) in (str, int, float) for v in obj)):  # one attribute
+                for i in range(len(obj)):
+                    self.scalars.pop(f"{path}.{i}", None)
+                self.scalars[path] = list(obj)
+            return {kind: items}
+        if hasattr(obj, "tocsr") and hasattr(obj, "format"):  # scipy sparse
+            if obj.format not in ("csr", "csc"):
+                obj = obj.tocsr()
+            return {"sparse": _type_name(obj), "shape": list(obj.shape),
+                    "data": self.array(np.asarray(obj.data), f"{path}.data"),
+                    "indices": self.array(np.asarray(obj.indices), f"{path}.indices"),
+                    "indptr": self.array(np.asarray(obj.indptr), f"{path}.indptr")}
+        codec = _CODECS.get(_type_name(obj))
+        if codec is not None:
+            return {"codec": _type_name(obj), "value": codec[0](self, obj, path)}
+        raise InputError(f"{path}: a {type(obj).__name__} cannot be saved "
+                         f"(a result holds dataclasses, arrays, labels and numbers)")
+
+
+def _part(key: Any, i: int) -> str:
+    """A dict entry's name in a variable path: the key if it is a plain word."""
+    text = str(key)
+    return text if text.replace("_", "").isalnum() and text.isascii() else f"item{i}"
+
+
+# -- decoding ---------------------------------------------------------------------------
+class _Decoder:
+    """Rebuilds the tree from the JSON and the file's arrays."""
+
+    def __init__(self, ds: Any, source: str) -> None:
+        self.ds = ds
+        self.source = source
+
+    def _fail(self, what: str) -> InputError:
+        return InputError(f"{self.source}: {what}; not a file written by save()")
+
+    def _var(self, name: str) -> np.ndarray:
+        if name not in self.ds.variables:
+            raise self._fail(f"variable {name!r} is missing")
+        return np.asarray(self.ds.variables[name].values)
+
+    def _array(self, d: dict[str, Any]) -> np.ndarray:
+        dtype = np.dtype(d["dtype"])
+        shape = tuple(int(s) for s in d["shape"])
+        if "values" in d:
+            return np.array(d["values"], dtype=dtype).reshape(shape)
+        if dtype.kind not in "biufc":
+            raise self._fail(f"dtype {dtype} of {d['array']!r}")
+        if dtype.kind == "c":
+            re, im = self._var(f"{d['array']}.real"), self._var(f"{d['array']}.imag")
+            out = np.empty(shape, dtype=dtype)
+            out.real, out.imag = re.reshape(shape), im.reshape(shape)
+            return out
+        return self._var(d["array"]).astype(dtype).reshape(shape)
+
+    def _class(self, name: str) -> type:
+        module, _, qualname = name.partition(":")
+        if not (module == "wheeliso" or module.startswith("wheeliso.")) or not qualname:
+            raise self._fail(f"type {name!r} is not one of wheeliso's results")
+        try:
+            obj: Any = importlib.import_module(module)
+            for part in qualname.split("."):
+                obj = getattr(obj, part)
+        except (ImportError, AttributeError):
+            raise self._fail(f"type {name!r} is unknown to this wheeliso") from None
+        if not (isinstance(obj, type) and dataclasses.is_dataclass(obj)):
+            raise self._fail(f"type {name!r} is not one of wheeliso's results")
+        return obj
+
+    def node(self, d: Any) -> Any:
+        if d is None or isinstance(d, bool | int | float | str):
+            return d
+        if not isinstance(d, dict):
+            raise self._fail(f"unexpected {type(d).__name__} in the tree")
+        if "array" in d:
+            return self._array(d)
+        if "dataclass" in d:
+            cls = self._class(d["dataclass"])
+            names = {f.name for f in dataclasses.fields(cls)}
+            if set(d["fields"]) != names:
+                raise self._fail(f"the fields of {cls.__name__} differ from this wheeliso's")
+            obj: Any = object.__new__(cls)  # the saved state as it was: no constructor runs
+            for k, v in d["fields"].items():
+                object.__setattr__(obj, k, self.node(v))
+            return obj
+        if "dict" in d:
+            return {self.node(k): self.node(v) for k, v in d["dict"]}
+        if "list" in d:
+            return [self.node(v) for v in d["list"]]
+        if "tuple" in d:
+            return tuple(self.node(v) for v in d["tuple"])
+        if "complex" in d:
+            return complex(*d["complex"])
+        if "scalar" in d:
+            return np.dtype(d["scalar"]).type(self.node(d["value"]))
+        if "sparse" in d:
+            import scipy.sparse as sp
+
+            name = d["sparse"].partition(":")[2]
+            if name not in ("csr_array", "csc_array", "csr_matrix", "csc_matrix"):
+                raise self._fail(f"sparse type {d['sparse']!r}")
+            arrays = (self.node(d["data"]), self.node(d["indices"]), self.node(d["indptr"]))
+            return getattr(sp, name)(arrays, shape=tuple(d["shape"]))
+        if "codec" in d and d["codec"] in _CODECS:
+            return _CODECS[d["codec"]][1](self, d["value"])
+        raise self._fail(f"unknown entry {sorted(d)[:3]}")
+
+
+def load_result(path: str | Path) -> Any:
+    """The result saved in ``path`` by :meth:`AsData.save`, whatever its type."""
+    xr = _xarray("load()")
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{p}: no such file")
+    try:
+        with xr.open_dataset(p, engine="scipy", decode_cf=False,
+                             mask_and_scale=False) as ds:
+            ds.load()
+    except (OSError, ValueError, TypeError) as exc:
+        raise InputError(f"{p}: not a netCDF-3 file ({type(exc).__name__})") from None
+    if ds.attrs.get("format") != _FORMAT or TREE_ATTR not in ds.attrs:
+        raise InputError(f"{p}: not a result written by save() (no {TREE_ATTR!r})")
+    try:
+        tree = json.loads(ds.attrs[TREE_ATTR])
+    except ValueError:
+        raise InputError(f"{p}: its {TREE_ATTR!r} is not JSON") from None
+    try:
+        return _Decoder(ds, str(p)).node(tree)
+    except (KeyError, TypeError, ValueError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"{p}: damaged tree ({type(exc).__name__}: {exc})") from None

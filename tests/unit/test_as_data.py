@@ -1,0 +1,246 @@
+"""Results leave Python as data and come back (wheeliso.as_data): save/load round-trips
+exactly, the tables carry units in their names, the repr is short, hostile files are
+refused in one line."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from wheeliso import AnalysisSettings, analyze_design, load_design
+from wheeliso.analysis.campbell import CampbellResult
+from wheeliso.as_data import TREE_ATTR, AsData, load_result
+from wheeliso.errors import InputError
+from wheeliso.pipeline import DesignAnalysis
+from wheeliso.units import to_rpm
+
+pytest.importorskip("xarray")
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def assert_identical(a, b, path="result"):
+    """Same types all the way down; arrays equal byte for byte (dtype, shape, every bit),
+    floats equal bit for bit (``float.hex``), labels and ints equal."""
+    assert type(a) is type(b), (path, type(a), type(b))
+    if dataclasses.is_dataclass(a):
+        for f in dataclasses.fields(a):
+            assert_identical(getattr(a, f.name), getattr(b, f.name), f"{path}.{f.name}")
+    elif isinstance(a, dict):
+        assert list(a) == list(b), path
+        for k in a:
+            assert_identical(a[k], b[k], f"{path}[{k!r}]")
+    elif isinstance(a, list | tuple):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            assert_identical(x, y, f"{path}[{i}]")
+    elif isinstance(a, np.ndarray):
+        assert (a.dtype, a.shape) == (b.dtype, b.shape), path
+        assert a.tobytes() == b.tobytes(), path
+    elif sp.issparse(a):
+        assert a.shape == b.shape, path
+        for k in ("data", "indices", "indptr"):
+            assert_identical(getattr(a, k), getattr(b, k), f"{path}.{k}")
+    elif isinstance(a, float):
+        assert a.hex() == b.hex() or (math.isnan(a) and math.isnan(b)), path
+    elif isinstance(a, complex):
+        assert_identical(a.real, b.real, path)
+        assert_identical(a.imag, b.imag, path)
+    elif type(a).__name__ == "StateSpace":
+        for k in "ABCD":
+            assert_identical(np.asarray(getattr(a, k)), np.asarray(getattr(b, k)), path + k)
+        assert (a.dt, a.name) == (b.dt, b.name), path
+        assert (a.input_labels, a.output_labels, a.state_labels) == (
+            b.input_labels, b.output_labels, b.state_labels), path
+    else:
+        assert a == b, path
+
+
+def test_the_comparison_sees_one_bit(paper_analysis):
+    # the checker itself: a copy with one flipped bit in one array, or one label changed,
+    # is told apart
+    c = paper_analysis.campbell
+    flipped = c.eigenvalues.copy()
+    flipped.view(np.uint64)[3] ^= 1
+    with pytest.raises(AssertionError):
+        assert_identical(c, dataclasses.replace(c, eigenvalues=flipped))
+    with pytest.raises(AssertionError):
+        assert_identical(c, dataclasses.replace(c, labels=(*c.labels[:-1], "x")))
+    with pytest.raises(AssertionError):
+        assert_identical(1.0, 1.0 + 2**-52)
+
+
+def test_design_analysis_round_trips_exactly(paper_analysis, tmp_path):
+    path = paper_analysis.save(tmp_path / "a.nc")
+    back = DesignAnalysis.load(path)
+    assert_identical(paper_analysis, back)
+    assert repr(back) == repr(paper_analysis)
+
+
+def test_fe_platform_analysis_round_trips_exactly(tmp_path):
+    # sparse FE matrices (csr), integer meshes, nested platform results
+    design, settings = load_design(ROOT / "examples" / "zhou_li_2012_platform.toml")
+    a = analyze_design(design, AnalysisSettings(n_speeds=41))
+    assert a.platform is not None and sp.issparse(a.platform.fe_system.K)
+    assert_identical(a, DesignAnalysis.load(a.save(tmp_path / "fe.nc")))
+
+
+def test_control_study_round_trips_exactly(paper_control_study, tmp_path):
+    # a python-control StateSpace, complex scalars, dicts of records
+    r = paper_control_study
+    back = type(r).load(r.save(tmp_path / "control.nc"))
+    assert_identical(r, back)
+
+
+def test_every_result_type_with_a_plot_has_the_data_methods():
+    from wheeliso.analysis.response import DisturbanceResponse, HarmonicResponse
+    from wheeliso.analysis.run_up_result import RunUpResult
+    from wheeliso.analysis.spectra import Spectra, SpectrumComparison
+    from wheeliso.control.clipped import ClippedSimulation
+    from wheeliso.control.compare import LawComparison
+    from wheeliso.control.limits import VoltageDemand
+    from wheeliso.control.placement import PlacementRanking
+    from wheeliso.control.results import (
+        ActiveControlResult,
+        ControlledResponse,
+        DampingRow,
+        GainStudy,
+        SteadyAmplitudes,
+    )
+
+    for cls in (CampbellResult, HarmonicResponse, DisturbanceResponse, Spectra,
+                SpectrumComparison, RunUpResult, VoltageDemand, LawComparison,
+                ClippedSimulation, PlacementRanking, ActiveControlResult, ControlledResponse,
+                DampingRow, GainStudy, SteadyAmplitudes, DesignAnalysis):
+        assert hasattr(cls, "plot") or cls is DesignAnalysis, cls
+        for method in ("to_xarray", "to_dataframe", "save", "load", "_repr_html_"):
+            assert callable(getattr(cls, method)), (cls, method)
+        # the short repr, not the dataclass's field dump
+        assert cls.__repr__ is AsData.__repr__, cls
+
+
+def test_load_refuses_another_type(paper_analysis, tmp_path):
+    path = paper_analysis.campbell.save(tmp_path / "c.nc")
+    assert_identical(paper_analysis.campbell, CampbellResult.load(path))
+    with pytest.raises(InputError, match="holds a CampbellResult, not a DesignAnalysis"):
+        DesignAnalysis.load(path)
+
+
+def _with_tree(src: Path, dst: Path, edit) -> Path:
+    import xarray as xr
+
+    with xr.open_dataset(src, engine="scipy", decode_cf=False) as ds:
+        ds = ds.load()
+    tree = json.loads(ds.attrs[TREE_ATTR])
+    ds.attrs[TREE_ATTR] = json.dumps(edit(tree))
+    ds.to_netcdf(dst, engine="scipy")
+    return dst
+
+
+def test_hostile_files_get_one_line_errors(paper_analysis, tmp_path):
+    good = paper_analysis.campbell.save(tmp_path / "c.nc")
+    not_nc = tmp_path / "x.nc"
+    not_nc.write_text("hello", encoding="utf-8")
+    cases = {
+        # a file naming a class outside wheeliso: nothing is imported or called
+        "not one of wheeliso's results": _with_tree(
+            good, tmp_path / "os.nc", lambda t: {**t, "dataclass": "os:system"}),
+        "unknown to this wheeliso": _with_tree(
+            good, tmp_path / "gone.nc",
+            lambda t: {**t, "dataclass": "wheeliso.analysis.campbell:Gone"}),
+        "the fields of CampbellResult differ": _with_tree(
+            good, tmp_path / "fields.nc", lambda t: {**t, "fields": {}}),
+        "not a netCDF-3 file": not_nc,
+        "no such file": tmp_path / "absent.nc",
+    }
+    for message, path in cases.items():
+        with pytest.raises(InputError, match=message) as err:
+            load_result(path)
+        assert "\n" not in str(err.value)
+
+
+def test_hostile_file_variable_missing(paper_analysis, tmp_path):
+    import xarray as xr
+
+    good = paper_analysis.campbell.save(tmp_path / "c.nc")
+    with xr.open_dataset(good, engine="scipy", decode_cf=False) as ds:
+        ds = ds.load()
+    ds.drop_vars("eigenvalues.imag").to_netcdf(tmp_path / "cut.nc", engine="scipy")
+    with pytest.raises(InputError, match="variable 'eigenvalues.imag' is missing"):
+        load_result(tmp_path / "cut.nc")
+
+
+def test_repr_is_a_few_lines(paper_analysis):
+    a = paper_analysis
+    text = repr(a)
+    lines = text.splitlines()
+    assert len(lines) <= 10 and len(text) < 1000, text  # was 88,867 characters
+    rows = dict(line.strip().split("  ", 1) for line in lines[1:])
+    rows = {k.strip(): v.strip() for k, v in rows.items()}
+    assert rows["design"] == a.design.name
+    # the paper's working range, 3600 to 6000 rpm (section 3.1)
+    assert rows["speed range"] == "3600 to 6000 rpm"
+    lowest = [float(x) for x in rows["lowest modes at rest"].removesuffix(" ...")
+              .removesuffix(" Hz").split(", ")]
+    assert lowest == pytest.approx(np.sort(a.at_rest.frequencies_hz)[:6], abs=0.005)
+    assert rows["criteria"].startswith("pass")
+    # a failing criterion is named in the verdict
+    failing = dataclasses.replace(a.criteria[0], verdict="fail")
+    worse = dataclasses.replace(a, criteria=[failing, *a.criteria[1:]])
+    assert dict((k.strip(), v.strip()) for k, v in (
+        line.strip().split("  ", 1) for line in repr(worse).splitlines()[1:]))[
+        "criteria"] == f"fail: {failing.key}"
+    # the nested results are short too
+    assert len(repr(a.campbell)) < 600 and len(repr(a.responses["static"])) < 600
+
+
+def test_repr_html_is_a_small_escaped_table(paper_analysis):
+    page = paper_analysis._repr_html_()
+    assert page.startswith("<table>") and page.endswith("</table>")
+    assert page.count("<tr>") == len(paper_analysis._summary())
+    assert "Zhou &amp; Li" in page and "Zhou & Li" not in page
+    assert len(page) < 3000
+
+
+def test_to_dataframe_has_units_in_the_columns(paper_analysis):
+    a = paper_analysis
+    df = a.to_dataframe()
+    static = df[df["disturbance"] == "static"]
+    resp = a.responses["static"]
+    np.testing.assert_array_equal(static["speed_rpm"], to_rpm(resp.speeds))
+    np.testing.assert_array_equal(static["Fx_out_N"], resp.amplitude("Fx_out"))
+    np.testing.assert_array_equal(static["My_out_N_m"], resp.amplitude("My_out"))
+    assert "Fx_out_N_phase_deg" in df and "Tx_in_N_m" in df
+    assert len(df) == sum(r.speeds.size for r in a.responses.values())
+    with pytest.raises(InputError, match="CampbellResult has no single table; use to_xarray"):
+        a.campbell.to_dataframe()
+
+
+def test_to_xarray_labels_dimensions_and_units(paper_analysis):
+    ds = paper_analysis.responses["static"].to_xarray()
+    out = ds["harmonics.0.outputs"]
+    assert out.dims == ("harmonics.0.speed", "harmonics.0.output")
+    assert list(ds["harmonics.0.output"].values) == list(
+        paper_analysis.responses["static"].output_names)
+    assert ds["speeds"].attrs["units"] == "rad/s"
+    assert np.iscomplexobj(out.values)  # complex kept in memory; split only in the file
+    assert ds.attrs["name"] == "static"
+    c = paper_analysis.campbell.to_xarray()
+    assert c["eigenvalues"].dims == ("speed", "branch")
+    assert c["eigenvalues"].attrs["units"] == "rad/s"
+
+
+def test_without_xarray_a_one_line_error_names_the_extra(paper_analysis, monkeypatch,
+                                                          tmp_path):
+    monkeypatch.setitem(sys.modules, "xarray", None)
+    for call in (paper_analysis.to_xarray, lambda: paper_analysis.save(tmp_path / "a.nc"),
+                 lambda: DesignAnalysis.load(tmp_path / "a.nc"), paper_analysis.to_dataframe):
+        with pytest.raises(InputError, match=r"needs xarray: pip install 'wheeliso\[netcdf\]'"):
+            call()
