@@ -87,3 +87,73 @@ def test_float_columns_are_written_byte_for_byte_as_the_cell_writer(tmp_path):
     assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
     back = np.loadtxt(tmp_path / "b.csv", delimiter=",", skiprows=1)
     np.testing.assert_array_equal(back, np.column_stack(cols))
+
+
+def test_transmission_csv_phase_columns_beside_the_amplitudes(run):
+    # the amplitude columns keep their names and order; each has its phase after them
+    out, _ = run
+    with (out / "transmission_static.csv").open(encoding="utf-8") as fh:
+        header = fh.readline().strip().split(",")
+    amps = ["Fx_in_N", "Fy_in_N", "Fz_in_N", "Tx_in_N_m", "Ty_in_N_m", "Tz_in_N_m",
+            "Fx_out_N", "Fy_out_N", "Fz_out_N", "Mx_out_N_m", "My_out_N_m", "Mz_out_N_m"]
+    assert header == ["speed_rpm", *amps, *(f"{c}_phase_deg" for c in amps)]
+
+
+def test_transmission_phase_in_the_quasi_static_limit(run):
+    # Closed form: the static imbalance's force is U W^2 (cos W t, sin W t), so
+    # Fx_in = U W^2 cos(W t + 0) and Fy_in = U W^2 cos(W t - 90 deg). Far below the
+    # lowest mode (7.49 Hz) the isolator passes the load through unchanged: the force at O
+    # lags it by about 2 zeta r rad (r = f / f_mode, zeta < 0.01): at the first speed
+    # above rest (5 rpm, r = 0.011) below 0.013 deg; 0.05 deg allowed.
+    out, _ = run
+    r = _rows(out / "transmission_static.csv")[1]
+    assert 0 < float(r["speed_rpm"]) <= 10
+    assert float(r["Fx_in_N_phase_deg"]) == 0.0
+    assert float(r["Fy_in_N_phase_deg"]) == pytest.approx(-90.0, abs=1e-12)
+    assert float(r["Fx_out_N_phase_deg"]) == pytest.approx(0.0, abs=0.05)
+    assert float(r["Fy_out_N_phase_deg"]) == pytest.approx(-90.0, abs=0.05)
+
+
+def test_transmission_phase_is_the_phase_of_the_time_response(paper_analysis, tmp_path):
+    # An independent solve in the time domain: the reduced 6-DOF model integrated by
+    # scipy's DOP853 over 0.37 of a period from the steady state the response holds at
+    # t = 0 (q = Re X, q' = Re(i w X)), under the imbalance load u(t) = Re(F e^{i w t}).
+    # The CSV says y(t) = amplitude cos(w t + phase): its outputs there must match. A wrong
+    # sign or unit of the phase, or a state that is not the steady one, misses by O(1);
+    # the integration errs by < 1e-9 of the amplitude (rtol 1e-11).
+    from scipy.integrate import solve_ivp
+
+    from wheeliso.io.figure_data import write_transmission_csv
+
+    a = paper_analysis
+    resp, sysm = a.responses["static"], a.system
+    write_transmission_csv(resp, tmp_path / "t.csv")
+    rows = _rows(tmp_path / "t.csv")
+    h = resp.harmonics[0]
+    # near the first forward-whirl resonance and above the working range
+    for i in (int(np.argmax(resp.amplitude("Fx_out"))), resp.speeds.size - 1):
+        W = float(resp.speeds[i])
+        assert float(rows[i]["speed_rpm"]) == pytest.approx(W * 30 / np.pi, rel=1e-15)
+        X, F = h.dofs[i], h.inputs[i]
+        n = X.size
+        Minv = np.linalg.inv(sysm.M)
+        D = sysm.C + W * sysm.G1
+
+        def qdd(t, q, v, W=W, F=F, D=D, Minv=Minv):
+            u = np.real(F * np.exp(1j * W * t))
+            return Minv @ (sysm.B @ u - sysm.K @ q - D @ v)
+
+        def rhs(t, s, qdd=qdd, n=n):
+            return np.concatenate([s[n:], qdd(t, s[:n], s[n:])])
+
+        t1 = 0.37 * 2 * np.pi / W
+        s0 = np.concatenate([np.real(X), np.real(1j * W * X)])
+        sol = solve_ivp(rhs, (0.0, t1), s0, method="DOP853", rtol=1e-11, atol=1e-16)
+        q, v = sol.y[:n, -1], sol.y[n:, -1]
+        y = sysm.Cd @ q + sysm.Cv @ v + sysm.Ca @ qdd(t1, q, v)
+        for name, col in (("Fx_out", "Fx_out_N"), ("Fy_out", "Fy_out_N"),
+                          ("Mx_out", "Mx_out_N_m"), ("My_out", "My_out_N_m")):
+            amp, phase = float(rows[i][col]), float(rows[i][f"{col}_phase_deg"])
+            expected = amp * np.cos(W * t1 + np.radians(phase))
+            assert y[sysm.output_index(name)] == pytest.approx(expected, abs=1e-8 * amp), (
+                i, name)
