@@ -157,3 +157,15 @@ def test_transmission_phase_is_the_phase_of_the_time_response(paper_analysis, tm
             expected = amp * np.cos(W * t1 + np.radians(phase))
             assert y[sysm.output_index(name)] == pytest.approx(expected, abs=1e-8 * amp), (
                 i, name)
+
+
+def test_comparison_csv_carries_the_phases_too(paper_analysis, tmp_path):
+    from wheeliso.io.figure_data import write_comparison_csv, write_transmission_csv
+
+    resp = paper_analysis.responses["static"]
+    write_comparison_csv([("static", "reduced", resp)], tmp_path / "c.csv")
+    write_transmission_csv(resp, tmp_path / "t.csv")
+    long, wide = _rows(tmp_path / "c.csv"), _rows(tmp_path / "t.csv")
+    assert list(long[0])[:4] == ["speed_rpm", "case", "model", "Fx_out_N"]
+    for col in ("Fx_out_N", "Fx_out_N_phase_deg", "My_out_N_m_phase_deg"):
+        assert [r[col] for r in long] == [r[col] for r in wide]

@@ -244,3 +244,19 @@ def test_without_xarray_a_one_line_error_names_the_extra(paper_analysis, monkeyp
                  lambda: DesignAnalysis.load(tmp_path / "a.nc"), paper_analysis.to_dataframe):
         with pytest.raises(InputError, match=r"needs xarray: pip install 'wheeliso\[netcdf\]'"):
             call()
+
+
+def test_the_readme_results_as_data_block_runs_as_written(tmp_path, monkeypatch, capsys):
+    import re
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("### Results as data"):]
+    block = re.findall(r"```python\n(.*?)```", section, flags=re.S)[0]
+    monkeypatch.chdir(tmp_path)  # it writes a.nc where it runs
+    namespace: dict = {}
+    exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102
+    out = capsys.readouterr().out
+    assert "Zhou & Li (2012)" in out and "3600 to 6000 rpm" in out
+    assert "Fx_out_N_phase_deg" in out
+    assert_identical(namespace["a"], namespace["b"])
+    assert (tmp_path / "a.nc").is_file()
