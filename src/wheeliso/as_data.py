@@ -106,6 +106,8 @@ class AsData:
         ds = xr.Dataset({k: (dims, a, attrs) for k, (dims, a, attrs) in enc.arrays.items()},
                         attrs={TREE_ATTR: _dumps(tree), "format": _FORMAT})
         out = Path(path)
+        if out.is_symlink():
+            raise InputError(f"{out}: is a symbolic link; save() writes through none")
         ds.to_netcdf(out, engine="scipy", format="NETCDF3_64BIT",
                      encoding={k: {"_FillValue": None} for k in ds.data_vars})
         return out
@@ -330,10 +332,11 @@ class _Decoder:
             return np.array(d["values"], dtype=dtype).reshape(shape)
         if dtype.kind not in "biufc":
             raise self._fail(f"dtype {dtype} of {d['array']!r}")
-        if dtype.kind == "c":
-            re, im = self._var(f"{d['array']}.real"), self._var(f"{d['array']}.imag")
+        if dtype.kind == "c":  # reshaped first: a shape the file's values lack is refused
+            re = self._var(f"{d['array']}.real").reshape(shape)
+            im = self._var(f"{d['array']}.imag").reshape(shape)
             out = np.empty(shape, dtype=dtype)
-            out.real, out.imag = re.reshape(shape), im.reshape(shape)
+            out.real, out.imag = re, im
             return out
         return self._var(d["array"]).astype(dtype).reshape(shape)
 
@@ -376,7 +379,10 @@ class _Decoder:
         if "complex" in d:
             return complex(*d["complex"])
         if "scalar" in d:
-            return np.dtype(d["scalar"]).type(self.node(d["value"]))
+            kind = np.dtype(d["scalar"])
+            if kind.kind not in "biufcUS":
+                raise self._fail(f"scalar type {kind} is not one of wheeliso's results")
+            return kind.type(self.node(d["value"]))
         if "sparse" in d:
             import scipy.sparse as sp
 
@@ -406,11 +412,13 @@ def load_result(path: str | Path) -> Any:
         raise InputError(f"{p}: not a result written by save() (no {TREE_ATTR!r})")
     try:
         tree = json.loads(ds.attrs[TREE_ATTR])
-    except ValueError:
-        raise InputError(f"{p}: its {TREE_ATTR!r} is not JSON") from None
+    except (ValueError, RecursionError):
+        raise InputError(f"{p}: its {TREE_ATTR!r} is not JSON of a result") from None
     try:
         return _Decoder(ds, str(p)).node(tree)
-    except (KeyError, TypeError, ValueError) as exc:
-        if isinstance(exc, InputError):
-            raise
-        raise InputError(f"{p}: damaged tree ({type(exc).__name__}: {exc})") from None
+    except InputError:
+        raise
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError,
+            RecursionError) as exc:
+        raise InputError(f"{p}: damaged tree ({type(exc).__name__}); "
+                         "not a file written by save()") from None

@@ -133,13 +133,14 @@ def test_load_refuses_another_type(paper_analysis, tmp_path):
         DesignAnalysis.load(path)
 
 
-def _with_tree(src: Path, dst: Path, edit) -> Path:
+def _with_tree(src: Path, dst: Path, edit, raw: str | None = None) -> Path:
+    """``src`` with its tree edited (or replaced by the text ``raw``), as ``dst``."""
     import xarray as xr
 
     with xr.open_dataset(src, engine="scipy", decode_cf=False) as ds:
         ds = ds.load()
     tree = json.loads(ds.attrs[TREE_ATTR])
-    ds.attrs[TREE_ATTR] = json.dumps(edit(tree))
+    ds.attrs[TREE_ATTR] = raw if raw is not None else json.dumps(edit(tree))
     ds.to_netcdf(dst, engine="scipy")
     return dst
 
@@ -157,6 +158,16 @@ def test_hostile_files_get_one_line_errors(paper_analysis, tmp_path):
             lambda t: {**t, "dataclass": "wheeliso.analysis.campbell:Gone"}),
         "the fields of CampbellResult differ": _with_tree(
             good, tmp_path / "fields.nc", lambda t: {**t, "fields": {}}),
+        # an array claimed far larger than the file's values: refused, nothing allocated
+        "damaged tree": _with_tree(
+            good, tmp_path / "big.nc",
+            lambda t: {**t, "fields": {**t["fields"], "eigenvalues": {
+                **t["fields"]["eigenvalues"], "shape": [10**12]}}}),
+        # nesting deeper than any result: refused, not a RecursionError's traceback
+        "not JSON of a result": _with_tree(good, tmp_path / "deep.nc", None,
+                                           raw="[" * 100_000 + "]" * 100_000),
+        "is not one of wheeliso's results": _with_tree(
+            good, tmp_path / "obj.nc", lambda t: {"scalar": "|O", "value": 1}),
         "not a netCDF-3 file": not_nc,
         "no such file": tmp_path / "absent.nc",
     }
@@ -219,8 +230,8 @@ def test_to_dataframe_has_units_in_the_columns(paper_analysis):
     np.testing.assert_array_equal(static["My_out_N_m"], resp.amplitude("My_out"))
     assert "Fx_out_N_phase_deg" in df and "Tx_in_N_m" in df
     assert len(df) == sum(r.speeds.size for r in a.responses.values())
-    with pytest.raises(InputError, match="CampbellResult has no single table; use to_xarray"):
-        a.campbell.to_dataframe()
+    with pytest.raises(InputError, match="ModalResult has no single table; use to_xarray"):
+        a.at_rest.to_dataframe()
 
 
 def test_to_xarray_labels_dimensions_and_units(paper_analysis):
@@ -260,3 +271,70 @@ def test_the_readme_results_as_data_block_runs_as_written(tmp_path, monkeypatch,
     assert "Fx_out_N_phase_deg" in out
     assert_identical(namespace["a"], namespace["b"])
     assert (tmp_path / "a.nc").is_file()
+
+
+def test_save_writes_through_no_symbolic_link(paper_analysis, tmp_path):
+    target = tmp_path / "elsewhere.txt"
+    target.write_text("keep", encoding="utf-8")
+    (tmp_path / "a.nc").symlink_to(target)
+    with pytest.raises(InputError, match="symbolic link"):
+        paper_analysis.campbell.save(tmp_path / "a.nc")
+    assert target.read_text(encoding="utf-8") == "keep"
+
+
+@pytest.fixture(scope="module")
+def short_run_up():
+    from wheeliso import Imbalance, SpeedProfile, reduced_model, rpm, run_up, zhou_li_2012
+
+    design = zhou_li_2012()
+    return run_up(reduced_model(design.wheel, design.support), design.wheel,
+                  [Imbalance("combined")], SpeedProfile.ramp(rpm(500.0), rpm(800.0), 1.0))
+
+
+def test_run_up_and_spectra_round_trip_exactly(short_run_up, tmp_path):
+    design, settings = load_design(ROOT / "examples" / "zhou_li_2012_spectra.toml")
+    spectra = analyze_design(design, settings).spectra
+    assert spectra is not None
+    for r in (short_run_up, spectra):
+        assert_identical(r, type(r).load(r.save(tmp_path / f"{type(r).__name__}.nc")))
+
+
+def _csv(path: Path) -> tuple[list[str], list[list[str]]]:
+    import csv
+
+    with path.open(encoding="utf-8", newline="") as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], rows[1:]
+
+
+def _same_as_csv(df, path: Path, rtol: float = 0.0) -> None:
+    """The frame's columns are the CSV's, and every cell reads back as the same value
+    (floats written with repr: the same double; ``rtol`` for a CSV of fewer digits)."""
+    header, body = _csv(path)
+    assert list(df.columns) == header
+    for j, col in enumerate(header):
+        cells = [r[j] for r in body]
+        values = df[col].tolist()
+        if isinstance(values[0], str):
+            assert values == cells, col
+        else:
+            np.testing.assert_allclose(np.array(values, dtype=float),
+                                       np.array(cells, dtype=float), rtol=rtol, atol=0,
+                                       err_msg=col)
+
+
+def test_tables_are_the_csvs_behind_the_figures(paper_analysis, paper_control_study,
+                                                short_run_up, tmp_path):
+    from wheeliso.io import figure_data as fd
+    from wheeliso.io.run_up_report import write_run_up_csv
+
+    fd.write_campbell_csv(paper_analysis.campbell, tmp_path / "campbell.csv")
+    _same_as_csv(paper_analysis.campbell.to_dataframe(), tmp_path / "campbell.csv")
+    fd.write_transmission_csv(paper_analysis.responses["dynamic"], tmp_path / "t.csv")
+    _same_as_csv(paper_analysis.responses["dynamic"].to_dataframe(), tmp_path / "t.csv")
+    write_run_up_csv(short_run_up, tmp_path / "run_up.csv")
+    # run_up.csv has ten significant digits: half a unit of the tenth, 5e-10 relative
+    _same_as_csv(short_run_up.to_dataframe(), tmp_path / "run_up.csv", rtol=5e-10)
+    gains = paper_control_study.gain_study
+    fd.write_gain_study_csv(gains, tmp_path / "gains.csv")
+    _same_as_csv(gains.to_dataframe(), tmp_path / "gains.csv")

@@ -20,6 +20,7 @@ from wheeliso.analysis.modal import classify, damping_ratio, energy_factor, mode
 from wheeliso.as_data import AsData
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import to_rpm
 
 __all__ = ["CampbellResult", "campbell", "mac_matrix"]
 
@@ -67,6 +68,17 @@ class CampbellResult(AsData):
         "shapes": ("speed", "dof", "branch"), "types": ("speed", "branch")}
     _units: ClassVar[Mapping[str, str]] = {"speeds": "rad/s", "eigenvalues": "rad/s"}
     _coords: ClassVar[Mapping[str, str]] = {"speed": "speeds"}
+
+    def _table(self) -> dict[str, Any]:
+        """The columns of ``campbell.csv``, long form: ``speed_rpm, branch, label,
+        mode_type, frequency_hz, damping_ratio``."""
+        n, b = self.eigenvalues.shape
+        return {"speed_rpm": np.repeat(np.asarray(to_rpm(self.speeds), dtype=float), b),
+                "branch": np.tile(np.arange(b), n),
+                "label": np.tile(np.asarray(self.labels, dtype=str), n),
+                "mode_type": self.types.reshape(-1),
+                "frequency_hz": self.frequencies_hz.reshape(-1),
+                "damping_ratio": self.damping_ratios.reshape(-1)}
 
     speeds: FloatArray
     eigenvalues: ComplexArray

@@ -11,9 +11,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.analysis.response import column_name
 from wheeliso.as_data import AsData
 from wheeliso.disturbance import SpeedProfile
 from wheeliso.errors import InputError
+from wheeliso.units import to_rpm
 
 __all__ = ["InitialState", "RunUpPeak", "RunUpResult"]
 
@@ -95,6 +97,13 @@ class RunUpResult(AsData):
     _coords: ClassVar[Mapping[str, str]] = {
         "time": "times", "output": "output_names", "channel": "channels",
         "window": "envelope_times", "steady_speed": "steady_speeds"}
+
+    def _table(self) -> dict[str, Any]:
+        """The columns of ``run_up.csv``: ``time_s, speed_rpm`` and each output at O,
+        instantaneous (``Fx_out_N`` ...)."""
+        return {"time_s": self.times, "speed_rpm": to_rpm(self.speeds),
+                **{column_name(n, is_input=False): self.outputs[:, j]
+                   for j, n in enumerate(self.output_names)}}
 
     times: FloatArray
     speeds: FloatArray

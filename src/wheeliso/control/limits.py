@@ -18,9 +18,9 @@ largest of them (``> 1``: the actuators never saturate in steady state).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,6 +32,7 @@ from wheeliso.control.materials import PiezoMaterial
 from wheeliso.disturbance import Disturbance
 from wheeliso.errors import InputError, check_positive
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
 FloatArray = NDArray[np.float64]
@@ -77,6 +78,16 @@ class VoltageDemand(AsData):
     limit: float
     law: str
     disturbances: tuple[str, ...]
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "speeds": ("speed",), "voltages": ("speed", "loop")}
+    _units: ClassVar[Mapping[str, str]] = {"speeds": "rad/s", "voltages": "V", "limit": "V"}
+    _coords: ClassVar[Mapping[str, str]] = {"speed": "speeds", "loop": "loop_names"}
+
+    def _table(self) -> dict[str, Any]:
+        """``speed_rpm`` and ``Va_<loop>_V``, the steady voltage of each loop."""
+        return {"speed_rpm": to_rpm(self.speeds),
+                **{f"Va_{n}_V": self.voltages[:, j] for j, n in enumerate(self.loop_names)}}
 
     @property
     def peak(self) -> float:

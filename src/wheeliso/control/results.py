@@ -6,8 +6,9 @@ to :mod:`wheeliso.plot.control` (imported there, lazily) and returns the figure 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -142,6 +143,19 @@ class GainStudy(AsData):
     loop_names: tuple[str, ...]
     chosen_gain: float | None = None
     description: str = ""
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "gains": ("gain",), "Fx_out": ("gain",), "actuator_voltages": ("gain", "loop")}
+    _units: ClassVar[Mapping[str, str]] = {"speed": "rad/s", "Fx_out": "N",
+                                           "actuator_voltages": "V"}
+    _coords: ClassVar[Mapping[str, str]] = {"gain": "gains", "loop": "loop_names"}
+
+    def _table(self) -> dict[str, Any]:
+        """The columns of ``control_gain_study.csv``: ``gain``, ``Fx_out_N`` and
+        ``Va_<loop>_V``."""
+        return {"gain": self.gains, "Fx_out_N": self.Fx_out,
+                **{f"Va_{n}_V": self.actuator_voltages[:, j]
+                   for j, n in enumerate(self.loop_names)}}
 
     @property
     def max_actuator_voltage(self) -> FloatArray:
