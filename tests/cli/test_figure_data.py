@@ -96,7 +96,39 @@ def test_transmission_csv_phase_columns_beside_the_amplitudes(run):
         header = fh.readline().strip().split(",")
     amps = ["Fx_in_N", "Fy_in_N", "Fz_in_N", "Tx_in_N_m", "Ty_in_N_m", "Tz_in_N_m",
             "Fx_out_N", "Fy_out_N", "Fz_out_N", "Mx_out_N_m", "My_out_N_m", "Mz_out_N_m"]
-    assert header == ["speed_rpm", *amps, *(f"{c}_phase_deg" for c in amps)]
+    assert header == ["speed_rpm", *amps, *(f"{c}_phase_deg" for c in amps),
+                      *(f"{c}_transmissibility" for c in amps[6:])]
+
+
+@pytest.mark.parametrize("case", ["static", "dynamic"])
+def test_transmissibility_is_the_output_over_the_rigid_mounts(run, case):
+    # Rigid mount, closed form: the wheel bolted at O passes its load through, F_O = F and
+    # M_O = T + r x F with r = (0, 0, h) from O up to the wheel CoM, h = h_AF + h_AO
+    # (0.02 + 0.055 m in the example design, Table 1): |Mx_O| = |Tx - h Fy|, |My_O| = |Ty + h Fx|.
+    # For the static imbalance T = 0; for the dynamic one F = 0. So the transmissibility
+    # columns are the output over |F| or h |F| (static), over |T| (dynamic).
+    out, _ = run
+    h = 0.02 + 0.055
+    for r in _rows(out / f"transmission_{case}.csv")[1:]:
+        v = {k: float(x) for k, x in r.items()}
+        if case == "static":
+            rigid = {"Fx_out_N": v["Fx_in_N"], "Fy_out_N": v["Fy_in_N"],
+                     "Mx_out_N_m": h * v["Fy_in_N"], "My_out_N_m": h * v["Fx_in_N"]}
+        else:
+            rigid = {"Mx_out_N_m": v["Tx_in_N_m"], "My_out_N_m": v["Ty_in_N_m"]}
+            assert math.isnan(v["Fx_out_N_transmissibility"])  # no force to transmit
+        for col, load in rigid.items():
+            assert v[f"{col}_transmissibility"] == pytest.approx(v[col] / load, rel=1e-12)
+        assert math.isnan(v["Mz_out_N_m_transmissibility"])  # no torque about the spin axis
+
+
+def test_transmissibility_is_one_in_the_quasi_static_limit(run):
+    # far below the lowest mode the isolator passes the load through as a rigid mount
+    # does: |H| = 1 + O(r^2), r = f / f_mode = 0.011 at 5 rpm, so within 1e-3
+    out, _ = run
+    r = _rows(out / "transmission_static.csv")[1]
+    for col in ("Fx_out_N", "My_out_N_m"):
+        assert float(r[f"{col}_transmissibility"]) == pytest.approx(1.0, abs=1e-3)
 
 
 def test_transmission_phase_in_the_quasi_static_limit(run):

@@ -66,7 +66,8 @@ def test_results_nc_holds_every_csv_of_the_run(run):
                 var = ds[f"{path.stem}__{col}"]
                 assert var.dims == (f"{path.stem}_row",) and var.size == len(rows)
                 try:
-                    assert float(var.values[-1]) == pytest.approx(float(value), rel=1e-12)
+                    assert float(var.values[-1]) == pytest.approx(float(value), rel=1e-12,
+                                                                  nan_ok=True)
                 except ValueError:
                     assert str(var.values[-1]) == value
         assert ds["transmission_static__Fx_out_N"].attrs["units"] == "N"

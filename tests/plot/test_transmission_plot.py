@@ -102,3 +102,37 @@ def test_the_default_title_says_whether_the_load_has_an_input_of_its_quantity(
         "force: input at the wheel, output at O")
     assert plot_transmission(static, quantity="moment").get_title() == (
         "moment at O (no moment input at the wheel)")
+
+
+def test_transmissibility_panel_draws_the_output_over_the_rigid_mounts(paper_analysis):
+    from wheeliso.plot.response import plot_transmissibility
+
+    resp, rigid = paper_analysis.responses["static"], paper_analysis.rigid_mount["static"]
+    ax = plot_transmissibility(resp, rigid, quantity="force", log=True,
+                               zero_rtol=ROUNDOFF_RTOL)
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert list(lines) == ["1: rigid mount (no isolation)", "force Fx at O", "force Fy at O"]
+    # rigid mount, closed form: the force at O is the force at the wheel CoM
+    expected = resp.amplitude("Fx_out")[1:] / resp.amplitude("Fx")[1:]
+    np.testing.assert_allclose(lines["force Fx at O"].get_ydata()[1:], expected, rtol=1e-12)
+    assert ax.get_ylabel() == "transmissibility of the force [-]"
+    # the isolation above resonance stays on the axis
+    assert ax.get_ylim()[0] < np.nanmin(expected)
+
+
+def test_rigid_mount_moment_is_t_plus_r_cross_f(paper_analysis, paper_design):
+    # M_O = T + r x F, r = (0, 0, h) from O to the wheel CoM: Mx = Tx - h Fy,
+    # My = Ty + h Fx, with phases: the combined imbalance loads both, so a wrong sign
+    # of either term changes the magnitude
+    s = paper_design.support
+    h = s.h_AF + s.h_AO
+    rigid = paper_analysis.rigid_mount["combined"].harmonics[0]
+    for out, expected in (("Mx_out", rigid.input("Tx") - h * rigid.input("Fy")),
+                          ("My_out", rigid.input("Ty") + h * rigid.input("Fx")),
+                          ("Fx_out", rigid.input("Fx")), ("Mz_out", rigid.input("Tz"))):
+        np.testing.assert_allclose(rigid.output(out), expected, rtol=1e-13, atol=1e-300)
+
+
+def test_transmission_axes_say_peak_amplitude(static):
+    ax = plot_transmission(static, quantity="force")
+    assert ax.get_ylabel() == "force: peak amplitude [N]"

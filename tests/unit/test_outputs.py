@@ -99,11 +99,11 @@ def test_comparison_plot_labels_units_from_the_table(
     resp = imbalance_response(paper_system, paper_design.wheel, rpm(np.array([1000.0, 2000.0])),
                               case="dynamic")
     ax = plot_transmission_comparison({"reduced": resp}, output="My_out")
-    assert ax.get_ylabel() == "amplitude of moment My at O [N m]"
+    assert ax.get_ylabel() == "peak amplitude of moment My at O [N m]"
     ax = plot_transmission_comparison({"reduced": resp}, output="Fz_out")
-    assert ax.get_ylabel() == "amplitude of force Fz at O [N]"
+    assert ax.get_ylabel() == "peak amplitude of force Fz at O [N]"
     ax = plot_transmission(resp, quantity="moment")
-    assert ax.get_ylabel() == "moment amplitude [N m]"
+    assert ax.get_ylabel() == "moment: peak amplitude [N m]"
     labels = [ln.get_label() for ln in ax.get_lines()]
     # Mz_out is not drawn: the imbalance has no torque about the spin axis (Eqs. 1-5) and
     # the torsion gamma is decoupled in Eq. (7), so its amplitude is zero

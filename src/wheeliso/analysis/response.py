@@ -26,7 +26,8 @@ from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
 __all__ = ["DisturbanceResponse", "HarmonicResponse", "column_name", "disturbance_response",
-           "harmonic_response", "imbalance_response", "phase_deg", "rotating_components"]
+           "harmonic_response", "imbalance_response", "phase_deg", "rigid_mount_response",
+           "rotating_components", "transmissibility"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -308,6 +309,42 @@ class DisturbanceResponse(AsData):
         from wheeliso.plot import plot_transmission
 
         return plot_transmission(self, ax=ax, **kwargs)
+
+
+def rigid_mount_response(response: DisturbanceResponse,
+                         transfer: ArrayLike) -> DisturbanceResponse:
+    """The same load on a rigid mount: each harmonic's outputs are ``transfer`` times its
+    input phasors (no dofs move).
+
+    ``transfer`` (p, m) maps the inputs to the outputs at O of the wheel bolted to a rigid
+    base (:func:`wheeliso.analysis.spectra.hard_mount_transfer`)."""
+    T = np.asarray(transfer, dtype=float)
+    m, p = len(response.input_names), len(response.output_names)
+    if T.shape != (p, m):
+        raise InputError(f"transfer must have shape ({p}, {m}) for outputs "
+                         f"{response.output_names} and inputs {response.input_names}, "
+                         f"got {T.shape}")
+    harmonics = tuple(
+        HarmonicResponse(speeds=h.speeds, frequencies=h.frequencies, inputs=h.inputs,
+                         dofs=np.zeros((h.speeds.size, 0), dtype=complex),
+                         outputs=np.asarray(h.inputs @ T.T, dtype=complex),
+                         input_names=h.input_names, output_names=h.output_names)
+        for h in response.harmonics)
+    return DisturbanceResponse(
+        name=response.name, description=f"{response.description} on a rigid mount",
+        speeds=response.speeds, orders=response.orders, harmonics=harmonics,
+        input_names=response.input_names, output_names=response.output_names)
+
+
+def transmissibility(response: DisturbanceResponse, rigid: DisturbanceResponse,
+                     name: str) -> FloatArray:
+    """The isolator's figure of merit: the peak amplitude of output ``name`` at O over
+    that of the same load on a rigid mount (:func:`rigid_mount_response`), per speed;
+    NaN where the rigid mount transmits none of it (no load of that component)."""
+    num, den = response.amplitude(name), rigid.amplitude(name)
+    out = np.full(num.shape, np.nan)
+    np.divide(num, den, out=out, where=den > 0)
+    return out
 
 
 def _forcing(system: SecondOrderSystem, group: list[Harmonic], n: int) -> ComplexArray:

@@ -26,7 +26,10 @@ FIGURE_CAPTIONS: dict[str, str] = {
     "transmission_static": (
         "Steady force and moment transmitted to the spacecraft at O against spin speed, for "
         "the static imbalance Us alone: the complex amplitudes of the linear model solved at "
-        "each speed, beside the input force at the wheel. Logarithmic amplitude axes, four "
+        "each speed, beside the input force at the wheel; in the middle, the isolator's "
+        "transmissibility: the force at O over the force of the same load on a rigid mount "
+        "(the wheel bolted at O), below the dashed 1 where the isolator isolates. Peak "
+        "amplitudes; logarithmic axes, four "
         "decades below the peak; an output below 1e-9 of the largest of its panel is "
         "round-off of a channel zero by symmetry and is named in the legend's title, not "
         "drawn."),

@@ -13,7 +13,10 @@ same response speeds). Nothing is computed here beyond choosing what to write.
                                (``Fx_out_N`` ... ``Mz_out_N_m``), then the phase of each
                                (``Fx_in_N_phase_deg`` ... ``Mz_out_N_m_phase_deg``:
                                ``y(t) = amplitude cos(w t + phase)``, ``t = 0`` the wheel's
-                               reference angle)
+                               reference angle), then each output's transmissibility
+                               (``Fx_out_N_transmissibility`` ...: its amplitude over that
+                               of the same load on a rigid mount; ``nan`` where the rigid
+                               mount transmits none)
 ``transmission_fe_vs_reduced   ``speed_rpm, case, model``, the outputs at O and their
 .csv``                         phases, for the FE model and the reduced model from its
                                equivalent support
@@ -93,10 +96,17 @@ def write_campbell_csv(diagram: CampbellResult, path: Path) -> None:
              float(z[i, b])) for i in range(rpm.size) for b in range(diagram.n_branches)))
 
 
-def write_transmission_csv(resp: DisturbanceResponse, path: Path) -> None:
+def write_transmission_csv(resp: DisturbanceResponse, path: Path,
+                           rigid: DisturbanceResponse | None = None) -> None:
     """``transmission_<case>.csv``: input and output amplitudes and phases per speed
-    (:meth:`~wheeliso.analysis.response.DisturbanceResponse.columns`)."""
+    (:meth:`~wheeliso.analysis.response.DisturbanceResponse.columns`), and with ``rigid``
+    (the same load on a rigid mount) each output's transmissibility."""
+    from wheeliso.analysis.response import transmissibility
+
     cols = resp.columns()
+    if rigid is not None:
+        cols |= {f"{_out_col(n)}_transmissibility": transmissibility(resp, rigid, n)
+                 for n in resp.output_names}
     _write_columns(path, tuple(cols), tuple(cols.values()))
 
 

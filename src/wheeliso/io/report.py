@@ -147,7 +147,7 @@ def _figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *,
         ("static", f"static imbalance Us = {us:g} g cm"),
         ("dynamic", f"dynamic imbalance Ud = {ud:g} g cm^2"))
     for case, what in cases:
-        fig = fixed_figure((11.0, 4.5), top=0.8)
+        fig = fixed_figure((16.0 if case in analysis.rigid_mount else 11.0, 4.5), top=0.8)
         _transmission(analysis, fig, case, log=log)
         fixed_suptitle(fig, f"Transmitted to the spacecraft, {what} "
                        f"({analysis.design.name})", 110)
@@ -182,9 +182,9 @@ def _write_data(analysis: DesignAnalysis, folder: Path) -> list[str]:
     writers: dict[str, Any] = {
         "campbell": lambda p: fd.write_campbell_csv(analysis.campbell, p),
         "transmission_static": lambda p: fd.write_transmission_csv(
-            analysis.responses["static"], p),
+            analysis.responses["static"], p, rigid=analysis.rigid_mount.get("static")),
         "transmission_dynamic": lambda p: fd.write_transmission_csv(
-            analysis.responses["dynamic"], p),
+            analysis.responses["dynamic"], p, rigid=analysis.rigid_mount.get("dynamic")),
     }
     pa = analysis.platform
     if pa is not None:
@@ -346,13 +346,20 @@ def _campbell(analysis: DesignAnalysis, fig: Any) -> None:
 def _transmission(analysis: DesignAnalysis, fig: Any, case: ImbalanceCase, *,
                   log: bool) -> None:
     from wheeliso.plot import plot_transmission
+    from wheeliso.plot.response import plot_transmissibility
 
-    ax_f, ax_m = fig.subplots(1, 2)
+    rigid = analysis.rigid_mount.get(case)
+    axes = fig.subplots(1, 2 if rigid is None else 3)
+    ax_f, ax_m = axes[0], axes[-1]
     quantities: tuple[tuple[Any, Literal["force", "moment"]], ...] = (
         (ax_f, "force"), (ax_m, "moment"))
     for ax, q in quantities:
         plot_transmission(analysis.responses[case], ax, quantity=q, log=log,
                           speed_range=analysis.speed_range, zero_rtol=ROUNDOFF_RTOL)
+    if rigid is not None:  # the isolator's figure of merit, beside the force
+        plot_transmissibility(analysis.responses[case], rigid, axes[1], quantity="force",
+                              log=log, speed_range=analysis.speed_range,
+                              zero_rtol=ROUNDOFF_RTOL)
 
 
 def _platform_figures(analysis: DesignAnalysis, folder: Path,

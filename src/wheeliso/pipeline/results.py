@@ -5,17 +5,21 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.analysis.modal import ModalResult
-from wheeliso.analysis.response import DisturbanceResponse
+from wheeliso.analysis.response import DisturbanceResponse, transmissibility
 from wheeliso.analysis.run_up import RunUpResult
 from wheeliso.analysis.spectra import Spectra
 from wheeliso.analysis.wheel_modes import WheelModes
 from wheeliso.as_data import AsData
 from wheeliso.design.criteria import Criterion
 from wheeliso.design.settings import AnalysisSettings
+from wheeliso.errors import InputError
 from wheeliso.fe.modes import NodalModes
 from wheeliso.fe.stiffness import EffectiveStiffness
 from wheeliso.models.modal_basis import ModalConvergence
@@ -24,6 +28,8 @@ from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import PaperComparison
 from wheeliso.spec import Design
 from wheeliso.units import to_rpm
+
+FloatArray = NDArray[np.float64]
 
 if TYPE_CHECKING:
     from wheeliso.control.compare import LawComparison
@@ -123,6 +129,10 @@ class DesignAnalysis(AsData):
     on the isolator, at rest and at the top speed.
     ``control_laws`` (``[[control.compare]]``): the laws side by side over the sweep
     speeds (:func:`wheeliso.control.compare.compare_laws`).
+    ``rigid_mount`` holds, under the same names as ``responses``, the same loads on a
+    rigid mount (the wheel bolted at O: :func:`~wheeliso.analysis.response.
+    rigid_mount_response`), the reference of :meth:`transmissibility` (empty for a model
+    with outputs other than the loads at O).
     """
 
     design: Design
@@ -147,11 +157,21 @@ class DesignAnalysis(AsData):
     actuator_limits: ActuatorLimits | None = None
     placement: PlacementRanking | None = None
     control_laws: LawComparison | None = None
+    rigid_mount: dict[str, DisturbanceResponse] = field(default_factory=dict)
 
     @property
     def speed_range(self) -> tuple[float, float]:
         """Working range of |Omega| [rad/s]."""
         return self.design.wheel.abs_speed_range
+
+    def transmissibility(self, disturbance: str, output: str) -> FloatArray:
+        """Peak amplitude of ``output`` at O over that of the same load on a rigid mount,
+        per response speed (:func:`~wheeliso.analysis.response.transmissibility`)."""
+        if disturbance not in self.rigid_mount:
+            raise InputError(f"disturbance = {disturbance!r} has no rigid-mount reference; "
+                             f"available: {', '.join(self.rigid_mount) or 'none'}")
+        return transmissibility(self.responses[disturbance], self.rigid_mount[disturbance],
+                                output)
 
     def _summary(self) -> list[tuple[str, str]]:
         """The short ``repr``: design, model, speed range, lowest modes, critical speeds

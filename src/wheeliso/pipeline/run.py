@@ -14,9 +14,13 @@ from wheeliso.analysis.campbell import campbell
 from wheeliso.analysis.critical import critical_speeds, mark_excited
 from wheeliso.analysis.harmonic_peaks import harmonic_peaks
 from wheeliso.analysis.modal import modal
-from wheeliso.analysis.response import DisturbanceResponse, disturbance_response
+from wheeliso.analysis.response import (
+    DisturbanceResponse,
+    disturbance_response,
+    rigid_mount_response,
+)
 from wheeliso.analysis.run_up import run_up, run_up_disturbances
-from wheeliso.analysis.spectra import design_spectra
+from wheeliso.analysis.spectra import design_spectra, hard_mount_transfer
 from wheeliso.analysis.speed_average import UndampedResonance
 from wheeliso.analysis.wheel_modes import wheel_mode_study
 from wheeliso.design.criteria import check_criteria
@@ -28,6 +32,7 @@ from wheeliso.disturbance import (
     check_disturbances,
 )
 from wheeliso.errors import InputError
+from wheeliso.models.outputs import OUTPUT_NAMES
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import reference
 from wheeliso.pipeline.platform import (
@@ -136,6 +141,10 @@ def _analyze_system(
         stages.stage(f"{dist.description} response ({sys.name})")
         responses[dist.name] = disturbance_response(sys, design.wheel, dist, resp_speeds)
         stages.advance(speeds.size)  # the added peak speeds are not counted
+    rigid: dict[str, DisturbanceResponse] = {}
+    if all(n in OUTPUT_NAMES for n in sys.outputs):  # the loads at O: a rigid mount beside
+        hard = hard_mount_transfer(sys, _com_height(design, sys))
+        rigid = {k: rigid_mount_response(r, hard) for k, r in responses.items()}
     table_peaks = {d.name: harmonic_peaks(responses[d.name], design.wheel.abs_speed_range)
                    for d in disturbances if isinstance(d, HarmonicTable)}
     transient = None
@@ -167,7 +176,7 @@ def _analyze_system(
         at_speed=None if speed is None else modal(sys, speed),
         critical_orders=orders, harmonic_peaks=table_peaks, spectra=spectra,
         run_up=transient,
-        wheel_modes=wheel_modes,
+        wheel_modes=wheel_modes, rigid_mount=rigid,
     )
 
 

@@ -38,7 +38,7 @@ def _series(quantity: str) -> tuple[list[tuple[str, str, str, str]], str]:
         colour, style = _AXIS_STYLE[quantity][c.axis]
         series.append((c.name, c.words, colour, style))
         unit = c.unit
-    return series, f"{quantity} amplitude [{unit}]"
+    return series, f"{quantity}: peak amplitude [{unit}]"
 
 
 def plot_transmission(
@@ -82,6 +82,50 @@ def plot_transmission(
         note = f"{outputs_words(zero)}: zero by symmetry (not drawn)"
     _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
                        xlim=(float(x[0]), float(x[-1])), legend_title=note)
+    return ax
+
+
+def plot_transmissibility(
+    response: DisturbanceResponse,
+    rigid: DisturbanceResponse,
+    ax: Any = None,
+    *,
+    quantity: Literal["force", "moment"] = "force",
+    log: bool = False,
+    speed_range: tuple[float, float] | None = None,
+    zero_rtol: float = 0.0,
+) -> Any:
+    """The isolator's transmissibility against spin speed [rpm]: the peak amplitude of each
+    output at O of ``quantity`` over that of the same load on a rigid mount (``rigid``,
+    :func:`wheeliso.analysis.response.rigid_mount_response`); 1 (no isolation) is drawn
+    dashed. Outputs the rigid mount transmits none of, or zero by symmetry
+    (:func:`zero_by_symmetry`), are not drawn.
+    """
+    from wheeliso.analysis.response import transmissibility
+
+    if quantity not in _INPUT:
+        raise ValueError(f"quantity must be 'force' or 'moment', got {quantity!r}")
+    ax = new_axes(ax)
+    x = np.asarray(to_rpm(response.speeds))
+    series, _ = _series(quantity)
+    zero = zero_by_symmetry(response, [s[0] for s in series[1:]], zero_rtol)
+    ax.axhline(1.0, color="black", linestyle="--", linewidth=1.0,
+               label="1: rigid mount (no isolation)")
+    for name, label, colour, style in series[1:]:
+        ratio = transmissibility(response, rigid, name)
+        if name in zero or not np.any(ratio > 0):
+            continue
+        ax.plot(x, np.where(ratio > 0, ratio, np.nan), color=colour, linestyle=style,
+                linewidth=1.5, label=label)
+    _finish_speed_axes(ax, speed_range=speed_range, log=log,
+                       ylabel=f"transmissibility of the {quantity} [-]",
+                       title=f"transmissibility: {quantity} at O over a rigid mount's",
+                       xlim=(float(x[0]), float(x[-1])))
+    if log:  # the isolation above resonance is the point: the floor reaches its lowest
+        drawn = [np.asarray(ln.get_ydata(), dtype=float) for ln in ax.get_lines()[1:]]
+        lows = [float(np.nanmin(y)) for y in drawn if np.any(np.isfinite(y))]
+        if lows:
+            ax.set_ylim(bottom=min(ax.get_ylim()[0], 0.5 * min(lows)))
     return ax
 
 
@@ -156,8 +200,8 @@ def plot_transmission_comparison(
             y = np.where(y > 0, y, np.nan)
         ax.plot(np.asarray(to_rpm(resp.speeds)), y, linestyle=styles[i % 4],
                 color=colours[i % 4], linewidth=1.5, label=label)
-    ylabel = (f"amplitude of {output_channel(output).label}" if output in OUTPUT_NAMES
-              else f"{output} amplitude")
+    ylabel = (f"peak amplitude of {output_channel(output).label}" if output in OUTPUT_NAMES
+              else f"{output} peak amplitude")
     _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title)
     return ax
 
