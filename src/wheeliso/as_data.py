@@ -73,7 +73,8 @@ class AsData:
 
     # -- tables -----------------------------------------------------------------------
     def _table(self) -> dict[str, Any]:
-        """Columns of :meth:`to_dataframe` (units in the names); the first is the index."""
+        """Columns of :meth:`to_dataframe`, units in the names (a result that is one table
+        declares it here)."""
         raise InputError(f"{type(self).__name__} has no single table; use to_xarray()")
 
     def to_dataframe(self) -> Any:
