@@ -5,7 +5,8 @@ A result type is a frozen dataclass that inherits :class:`AsData` and declares, 
 the dimension names and the unit of its array fields (``_dims``, ``_units``). Nothing
 else is written per type: the conversion walks the dataclass tree (nested dataclasses,
 dicts, lists, tuples, numpy arrays and scalars, scipy sparse arrays, python-control
-state-space systems, ``str``/``int``/``float``/``complex``/``bool``/``None``).
+state-space systems, pandas DataFrames of numbers and text,
+``str``/``int``/``float``/``complex``/``bool``/``None``).
 
 **The file** (``save``) is netCDF-3, written by scipy's writer (no HDF5 library): one
 variable per numeric array, named by its path in the tree (``campbell.eigenvalues``;
@@ -185,10 +186,62 @@ def _statespace_decode(dec: _Decoder, d: dict[str, Any]) -> Any:
                       states=d["states"], name=d["name"])
 
 
+def _column(enc: _Encoder, values: Any, path: str) -> dict[str, Any]:
+    """A pandas column or index as an array node; text (object dtype) as labels."""
+    a = np.asarray(values)
+    if a.dtype == object:
+        if not all(isinstance(v, str) for v in a.tolist()):
+            raise InputError(f"{path}: a column of mixed objects cannot be saved")
+        return {"object": enc.node(np.asarray(a.tolist(), dtype=str).reshape(a.shape),
+                                   path)}
+    return enc.node(a, path)
+
+
+def _decode_column(dec: _Decoder, d: Any) -> np.ndarray:
+    if isinstance(d, dict) and "object" in d:
+        return np.asarray(dec.node(d["object"]).tolist(), dtype=object)
+    return np.asarray(dec.node(d))
+
+
+def _dataframe_encode(enc: _Encoder, df: Any, path: str) -> dict[str, Any]:
+    import pandas as pd
+
+    if isinstance(df.index, pd.RangeIndex):
+        index: Any = {"range": [df.index.start, df.index.stop, df.index.step]}
+    else:
+        index = _column(enc, df.index.to_numpy(), f"{path}.index")
+    return {"columns": [enc.node(c, f"{path}.label{j}") for j, c in enumerate(df.columns)],
+            "index": index, "index_name": enc.node(df.index.name, f"{path}.index_name"),
+            "data": [_column(enc, df.iloc[:, j].to_numpy(), f"{path}.{_part(c, j)}")
+                     for j, c in enumerate(df.columns)]}
+
+
+def _dataframe_decode(dec: _Decoder, d: dict[str, Any]) -> Any:
+    import pandas as pd
+
+    if isinstance(d["index"], dict) and "range" in d["index"]:
+        index: Any = pd.RangeIndex(*(int(v) for v in d["index"]["range"]))
+    else:
+        index = pd.Index(_decode_column(dec, d["index"]))
+    index.name = dec.node(d["index_name"])
+    data = {j: _decode_column(dec, c) for j, c in enumerate(d["data"])}
+    df = pd.DataFrame(data, index=index)
+    df.columns = pd.Index([dec.node(c) for c in d["columns"]])
+    return df
+
+
 #: Leaf types that are neither dataclasses nor arrays: ``type name -> (encode, decode)``.
 _CODECS: dict[str, tuple[Callable[..., dict[str, Any]], Callable[..., Any]]] = {
-    "control.statesp:StateSpace": (_statespace_encode, _statespace_decode),
+    "control:StateSpace": (_statespace_encode, _statespace_decode),
+    "pandas:DataFrame": (_dataframe_encode, _dataframe_decode),
 }
+
+
+def _codec_key(obj: Any) -> str:
+    """A leaf type's key in :data:`_CODECS`: its package and name (``pandas:DataFrame``,
+    wherever the package defines it)."""
+    t = type(obj)
+    return f"{t.__module__.partition('.')[0]}:{t.__qualname__}"
 
 
 class _Encoder:
@@ -297,9 +350,9 @@ class _Encoder:
                     "data": self.array(np.asarray(obj.data), f"{path}.data"),
                     "indices": self.array(np.asarray(obj.indices), f"{path}.indices"),
                     "indptr": self.array(np.asarray(obj.indptr), f"{path}.indptr")}
-        codec = _CODECS.get(_type_name(obj))
+        codec = _CODECS.get(_codec_key(obj))
         if codec is not None:
-            return {"codec": _type_name(obj), "value": codec[0](self, obj, path)}
+            return {"codec": _codec_key(obj), "value": codec[0](self, obj, path)}
         raise InputError(f"{path}: a {type(obj).__name__} cannot be saved "
                          f"(a result holds dataclasses, arrays, labels and numbers)")
 

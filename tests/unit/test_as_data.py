@@ -114,11 +114,12 @@ def test_every_result_type_with_a_plot_has_the_data_methods():
         GainStudy,
         SteadyAmplitudes,
     )
+    from wheeliso.study.seam import StudyOutcome
 
     for cls in (CampbellResult, HarmonicResponse, DisturbanceResponse, Spectra,
                 SpectrumComparison, RunUpResult, VoltageDemand, LawComparison,
                 ClippedSimulation, PlacementRanking, ActiveControlResult, ControlledResponse,
-                DampingRow, GainStudy, SteadyAmplitudes, DesignAnalysis):
+                DampingRow, GainStudy, SteadyAmplitudes, StudyOutcome, DesignAnalysis):
         assert hasattr(cls, "plot") or cls is DesignAnalysis, cls
         for method in ("to_xarray", "to_dataframe", "save", "load", "_repr_html_"):
             assert callable(getattr(cls, method)), (cls, method)
@@ -338,3 +339,50 @@ def test_tables_are_the_csvs_behind_the_figures(paper_analysis, paper_control_st
     gains = paper_control_study.gain_study
     fd.write_gain_study_csv(gains, tmp_path / "gains.csv")
     _same_as_csv(gains.to_dataframe(), tmp_path / "gains.csv")
+
+
+def test_study_outcomes_round_trip_exactly(tmp_path):
+    # pandas tables (floats, ints, text columns, NaN) inside a study's outcome, from the
+    # grid and tolerance kinds on the closed-form fake evaluator of tests/study
+    import pandas as pd
+
+    from wheeliso.study.grid import GRID
+    from wheeliso.study.kinds import Parameter
+    from wheeliso.study.seam import StudyOutcome
+    from wheeliso.study.tolerance import TOLERANCE
+
+    T = Parameter("platform.strip_thickness_m", 0.0015, lower=0.001, upper=0.002, n=5,
+                  tolerance=1e-4)
+    B = Parameter("platform.strip_width_m", 0.01, values=(0.008, 0.012), lower=0.008,
+                  upper=0.012, tolerance=1e-3, distribution="uniform")
+
+    def Fake():  # noqa: N802 - a stand-in evaluator: points -> rows of closed forms
+        def evaluate(points):
+            rows = [{"point": i, T.key: t, B.key: b,
+                     "peak": math.nan if t > 0.00195 else 1e6 * t * b,
+                     "margin_t": 1e3 * (t - 0.0015), "margin_na": math.nan,
+                     "passes_all": float(t >= 0.0015),
+                     "error": "failed" if t > 0.00195 else ""}
+                    for i, (t, b) in enumerate(points)]
+            return pd.DataFrame(rows, columns=["point", T.key, B.key, "peak", "margin_t",
+                                               "margin_na", "passes_all", "error"])
+        return evaluate
+
+    grid = GRID.run(GRID.parse({"metric": "peak"}, [T, B]), [T, B], Fake(), None)
+    s = TOLERANCE.parse({"samples": 40, "confidence": 0.9}, [T, B])
+    tol = TOLERANCE.run(s, [T, B], Fake(), np.random.default_rng(5))
+    for out in (grid, tol):
+        back = StudyOutcome.load(out.save(tmp_path / f"{out.kind}.nc"))
+        for name in ("table", *out.tables):
+            a = out.table if name == "table" else out.tables[name]
+            b = back.table if name == "table" else back.tables[name]
+            pd.testing.assert_frame_equal(a, b, check_exact=True)
+            assert list(a.dtypes) == list(b.dtypes)
+            for col in a.columns:
+                if a[col].dtype.kind == "f":
+                    assert a[col].to_numpy().tobytes() == b[col].to_numpy().tobytes()
+        assert_identical(dict(out.numbers), dict(back.numbers))
+        assert (out.kind, out.best, out.notes, out.figure) == (
+            back.kind, back.best, back.notes, back.figure)
+        pd.testing.assert_frame_equal(out.to_dataframe(), out.table, check_exact=True)
+        assert len(repr(out)) < 800

@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from wheeliso.as_data import AsData
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -128,8 +130,8 @@ def margin_columns(table: pd.DataFrame) -> tuple[str, ...]:
     return tuple(str(c) for c in table.columns if str(c).startswith("margin_"))
 
 
-@dataclass(frozen=True, eq=False)
-class StudyOutcome:
+@dataclass(frozen=True, eq=False, repr=False)
+class StudyOutcome(AsData):
     """What a kind's run found; the study report writes it and computes nothing.
 
     - ``table``: every point the kind evaluated, sorted by :data:`POINT_COLUMN` (the
@@ -157,6 +159,10 @@ class StudyOutcome:
     notes: tuple[str, ...] = ()
     figure: str | None = None
     plot_settings: Mapping[str, Any] = field(default_factory=dict)
+
+    def _table(self) -> dict[str, Any]:
+        """The table of every point evaluated (``table.csv``), units in its column names."""
+        return {str(c): self.table[c].to_numpy() for c in self.table.columns}
 
     def plot(self, parameters: Sequence[Parameter], **kwargs: Any) -> Any:
         """Draw the kind's figure (delegates to :func:`wheeliso.plot.study.plot_outcome`)."""
