@@ -130,9 +130,9 @@ class DesignAnalysis(AsData):
     ``control_laws`` (``[[control.compare]]``): the laws side by side over the sweep
     speeds (:func:`wheeliso.control.compare.compare_laws`).
     ``rigid_mount`` holds, under the same names as ``responses``, the same loads on a
-    rigid mount (the wheel bolted at O: :func:`~wheeliso.analysis.response.
-    rigid_mount_response`), the reference of :meth:`transmissibility` (empty for a model
-    with outputs other than the loads at O).
+    rigid mount (the wheel bolted at O:
+    :func:`~wheeliso.analysis.response.rigid_mount_response`), the reference of
+    :meth:`transmissibility` (empty for a model with outputs other than the loads at O).
     """
 
     design: Design
