@@ -386,3 +386,28 @@ def test_study_outcomes_round_trip_exactly(tmp_path):
             back.kind, back.best, back.notes, back.figure)
         pd.testing.assert_frame_equal(out.to_dataframe(), out.table, check_exact=True)
         assert len(repr(out)) < 800
+
+
+def test_control_laws_limits_and_clipped_runs_round_trip_exactly(paper_control_study,
+                                                                  tmp_path):
+    # the laws side by side (velocity, PPF, LQG: their designs, margins, sweeps), the
+    # voltage demand and a clipped run, on the shared control study's modal plant
+    from wheeliso import Imbalance, SpeedProfile, rpm, zhou_li_2012
+    from wheeliso.control.clipped import clipped_run_up
+    from wheeliso.control.compare import VelocityDesign, compare_laws
+    from wheeliso.control.limits import voltage_demand
+    from wheeliso.control.lqg import LQGDesign
+    from wheeliso.control.ppf import PPFDesign
+
+    r, wheel, imb = paper_control_study, zhou_li_2012().wheel, [Imbalance("combined")]
+    speeds = rpm(np.array([300.0, 1500.0]))
+    laws = compare_laws(r, [VelocityDesign(200.0), PPFDesign(gain=0.05), LQGDesign()],
+                        speeds, wheel)
+    demand = voltage_demand(r.modal_system, r.modal_loops, r.law, wheel, imb, speeds, 125.0)
+    W = rpm(683.0)
+    clipped = clipped_run_up(r.modal_system, r.modal_loops, r.law, wheel, imb,
+                             SpeedProfile.ramp(W, W, 0.2), 50.0, initial="rest")
+    for res in (laws, demand, clipped):
+        assert_identical(res, type(res).load(res.save(tmp_path / f"{type(res).__name__}.nc")))
+    assert list(demand.to_dataframe().columns) == [
+        "speed_rpm", *(f"Va_{n}_V" for n in demand.loop_names)]
