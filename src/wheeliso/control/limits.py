@@ -18,19 +18,21 @@ largest of them (``> 1``: the actuators never saturate in steady state).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.as_data import AsData
 from wheeliso.control.laws import ControlLaw
 from wheeliso.control.loops import FeedbackLoops
 from wheeliso.control.materials import PiezoMaterial
 from wheeliso.disturbance import Disturbance
 from wheeliso.errors import InputError, check_positive
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
 FloatArray = NDArray[np.float64]
@@ -51,8 +53,8 @@ def default_voltage_limit(material: PiezoMaterial, actuator_thickness: float) ->
     return float(v)
 
 
-@dataclass(frozen=True, eq=False)
-class VoltageDemand:
+@dataclass(frozen=True, eq=False, repr=False)
+class VoltageDemand(AsData):
     """Steady actuator voltage over speed against the limit.
 
     Attributes
@@ -76,6 +78,16 @@ class VoltageDemand:
     limit: float
     law: str
     disturbances: tuple[str, ...]
+
+    _dims: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "speeds": ("speed",), "voltages": ("speed", "loop")}
+    _units: ClassVar[Mapping[str, str]] = {"speeds": "rad/s", "voltages": "V", "limit": "V"}
+    _coords: ClassVar[Mapping[str, str]] = {"speed": "speeds", "loop": "loop_names"}
+
+    def _table(self) -> dict[str, Any]:
+        """``speed_rpm`` and ``Va_<loop>_V``, the steady voltage of each loop."""
+        return {"speed_rpm": to_rpm(self.speeds),
+                **{f"Va_{n}_V": self.voltages[:, j] for j, n in enumerate(self.loop_names)}}
 
     @property
     def peak(self) -> float:

@@ -3,19 +3,24 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from wheeliso.analysis.basis_check import ResponseCheck
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.analysis.modal import ModalResult
-from wheeliso.analysis.response import DisturbanceResponse
+from wheeliso.analysis.response import DisturbanceResponse, transmissibility
 from wheeliso.analysis.run_up import RunUpResult
 from wheeliso.analysis.spectra import Spectra
 from wheeliso.analysis.wheel_modes import WheelModes
+from wheeliso.as_data import AsData
 from wheeliso.design.criteria import Criterion, DesignVerdict
 from wheeliso.design.settings import AnalysisSettings
+from wheeliso.errors import InputError
 from wheeliso.fe.modes import NodalModes
 from wheeliso.fe.stiffness import EffectiveStiffness
 from wheeliso.models.modal_basis import ModalConvergence
@@ -24,6 +29,8 @@ from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import PaperComparison
 from wheeliso.spec import Design
 from wheeliso.units import to_rpm
+
+FloatArray = NDArray[np.float64]
 
 if TYPE_CHECKING:
     from wheeliso.control.compare import LawComparison
@@ -34,8 +41,8 @@ if TYPE_CHECKING:
 __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis"]
 
 
-@dataclass(frozen=True)
-class BarePlatform:
+@dataclass(frozen=True, repr=False)
+class BarePlatform(AsData):
     """The platform without its piezo layers, shown beside the laminated one analysed.
 
     A design with ``[control]`` specifies the laminated platform; the headline analyses
@@ -61,8 +68,8 @@ class BarePlatform:
         return float(to_rpm(self.critical.speed))
 
 
-@dataclass(frozen=True)
-class PlatformAnalysis:
+@dataclass(frozen=True, repr=False)
+class PlatformAnalysis(AsData):
     """The FE platform's own results, beside the reduced model derived from it.
 
     Attributes
@@ -106,8 +113,8 @@ class PlatformAnalysis:
     response_check: ResponseCheck | None = None
 
 
-@dataclass(frozen=True)
-class DesignAnalysis:
+@dataclass(frozen=True, repr=False)
+class DesignAnalysis(AsData):
     """Everything ``wheeliso analyze`` reports for one design.
 
     For a design given by its platform geometry, the analyses run on the FE model's modal
@@ -131,6 +138,10 @@ class DesignAnalysis:
     ``criteria`` are those of ``system``; ``verdict`` is the design's top-level verdict
     over every model the run evaluated them on (this system, the reduced model beside an
     FE platform, a paper study's two-body wheel) that ``criteria.apply_to`` selects.
+    ``rigid_mount`` holds, under the same names as ``responses``, the same loads on a
+    rigid mount (the wheel bolted at O:
+    :func:`~wheeliso.analysis.response.rigid_mount_response`), the reference of
+    :meth:`transmissibility` (empty for a model with outputs other than the loads at O).
     """
 
     design: Design
@@ -156,8 +167,57 @@ class DesignAnalysis:
     actuator_limits: ActuatorLimits | None = None
     placement: PlacementRanking | None = None
     control_laws: LawComparison | None = None
+    rigid_mount: dict[str, DisturbanceResponse] = field(default_factory=dict)
 
     @property
     def speed_range(self) -> tuple[float, float]:
         """Working range of ``|Omega|`` [rad/s]."""
         return self.design.wheel.abs_speed_range
+
+    def transmissibility(self, disturbance: str, output: str) -> FloatArray:
+        """Peak amplitude of ``output`` at O over that of the same load on a rigid mount,
+        per response speed (:func:`~wheeliso.analysis.response.transmissibility`)."""
+        if disturbance not in self.rigid_mount:
+            raise InputError(f"disturbance = {disturbance!r} has no rigid-mount reference; "
+                             f"available: {', '.join(self.rigid_mount) or 'none'}")
+        return transmissibility(self.responses[disturbance], self.rigid_mount[disturbance],
+                                output)
+
+    def _summary(self) -> list[tuple[str, str]]:
+        """The short ``repr``: design, model, speed range, lowest modes, critical speeds
+        in the range and the criteria's verdict."""
+        lo, hi = (float(to_rpm(w)) for w in self.speed_range)
+        f = self.at_rest.frequencies_hz
+        lowest = ", ".join(f"{x:.2f}" for x in f[:6]) + (" ..." if f.size > 6 else "")
+        inside = [c for c in self.critical if lo <= abs(float(to_rpm(c.speed))) <= hi]
+        failed = [c.key for c in self.criteria if c.verdict == "fail"]
+        n_a = sum(c.verdict == "n/a" for c in self.criteria)
+        verdict = (f"fail: {', '.join(failed)}" if failed else
+                   f"pass ({len(self.criteria) - n_a} criteria met"
+                   f"{f', {n_a} n/a' if n_a else ''})")
+        return [
+            ("design", self.design.name),
+            ("model", f"{self.system.name} ({self.system.n_dofs} dofs)"),
+            ("speed range", f"{lo:g} to {hi:g} rpm"),
+            ("lowest modes at rest", f"{lowest} Hz"),
+            ("critical speeds in range",
+             ", ".join(f"{to_rpm(c.speed):.1f} rpm ({c.mode_type})" for c in inside)
+             or "none"),
+            ("responses", ", ".join(self.responses)),
+            ("criteria", verdict),
+        ]
+
+    def _table(self) -> dict[str, Any]:
+        """Every response's table (:meth:`DisturbanceResponse.columns`) in long form, its
+        disturbance in the first column."""
+        cols: dict[str, list[Any]] = {"disturbance": []}
+        for name, resp in self.responses.items():
+            table = resp.columns()
+            n = table["speed_rpm"].size
+            done = len(cols["disturbance"])
+            cols["disturbance"] += [name] * n
+            for k, v in table.items():
+                cols.setdefault(k, [float("nan")] * done).extend(v.tolist())
+            for column in cols.values():
+                column.extend([float("nan")] * (done + n - len(column)))
+        return cols
