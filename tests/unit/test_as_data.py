@@ -202,13 +202,17 @@ def test_repr_is_a_few_lines(paper_analysis):
     lowest = [float(x) for x in rows["lowest modes at rest"].removesuffix(" ...")
               .removesuffix(" Hz").split(", ")]
     assert lowest == pytest.approx(np.sort(a.at_rest.frequencies_hz)[:6], abs=0.005)
-    assert rows["criteria"].startswith("pass")
-    # a failing criterion is named in the verdict
-    failing = dataclasses.replace(a.criteria[0], verdict="fail")
-    worse = dataclasses.replace(a, criteria=[failing, *a.criteria[1:]])
-    assert dict((k.strip(), v.strip()) for k, v in (
-        line.strip().split("  ", 1) for line in repr(worse).splitlines()[1:]))[
-        "criteria"] == f"fail: {failing.key}"
+    # the top-level verdict (issue 22): the paper's design fails with the wheel's own
+    # modes (Table 2 two-body wheel: 4956 rpm in 3600-6000 rpm; tests/papers)
+    assert rows["verdict"] == ("fail: no_critical_speed_in_range on the reduced model, "
+                               "wheel with its own modes (Table 2 bearing, paper study)")
+    assert [f.criterion.key for f in a.verdict.failures] == ["no_critical_speed_in_range"]
+    # a verdict that passes says so, with the number of models it counted
+    passing = dataclasses.replace(a.verdict, failures=(), passes=True)
+    shown = dict((k.strip(), v.strip()) for k, v in (
+        line.strip().split("  ", 1) for line in repr(
+            dataclasses.replace(a, verdict=passing)).splitlines()[1:]))
+    assert shown["verdict"] == f"pass ({sum(a.verdict.counted)} models counted)"
     # the nested results are short too
     assert len(repr(a.campbell)) < 600 and len(repr(a.responses["static"])) < 600
 

@@ -185,16 +185,18 @@ class DesignAnalysis(AsData):
 
     def _summary(self) -> list[tuple[str, str]]:
         """The short ``repr``: design, model, speed range, lowest modes, critical speeds
-        in the range and the criteria's verdict."""
+        in the range and the design's verdict over every model it counts."""
         lo, hi = (float(to_rpm(w)) for w in self.speed_range)
         f = self.at_rest.frequencies_hz
         lowest = ", ".join(f"{x:.2f}" for x in f[:6]) + (" ..." if f.size > 6 else "")
         inside = [c for c in self.critical if lo <= abs(float(to_rpm(c.speed))) <= hi]
-        failed = [c.key for c in self.criteria if c.verdict == "fail"]
-        n_a = sum(c.verdict == "n/a" for c in self.criteria)
-        verdict = (f"fail: {', '.join(failed)}" if failed else
-                   f"pass ({len(self.criteria) - n_a} criteria met"
-                   f"{f', {n_a} n/a' if n_a else ''})")
+        # the design's top-level verdict (every counted model), as summary.md opens with
+        v = self.verdict
+        n_models = sum(v.counted)
+        verdict = ("fail: " + "; ".join(f"{f.criterion.key} on the {f.model}"
+                                        for f in v.failures)
+                   if not v.passes else
+                   f"pass ({n_models} model{'s' if n_models != 1 else ''} counted)")
         return [
             ("design", self.design.name),
             ("model", f"{self.system.name} ({self.system.n_dofs} dofs)"),
@@ -204,7 +206,7 @@ class DesignAnalysis(AsData):
              ", ".join(f"{to_rpm(c.speed):.1f} rpm ({c.mode_type})" for c in inside)
              or "none"),
             ("responses", ", ".join(self.responses)),
-            ("criteria", verdict),
+            ("verdict", verdict),
         ]
 
     def _table(self) -> dict[str, Any]:
