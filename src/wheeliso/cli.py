@@ -124,6 +124,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="Nastran bulk data deck to write (SOL 103 modes of a [platform] "
                    "design: GRID, CBAR, PBAR, MAT1, RBE2, CONM2, SPC1, EIGRL)")
     _study_parser(sub, common)
+    _recover_parser(sub)
     r = sub.add_parser("presets", epilog=_EXIT_PLAIN,
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        help="list the wheel presets (wheel.preset) with their sources")
@@ -171,6 +172,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return _presets(args.name)
             if args.command == "study":
                 return _study(args, args_list)
+            if args.command == "recover":
+                return _recover(args)
             return _analyze(args, args_list)
         except InputError as exc:
             log.error("%s", _one_line(str(exc)))
@@ -319,7 +322,10 @@ def _write_one(path: Path, write: Any, *, force: bool, argv: list[str], command:
     with OutputFolder(path.parent, job=f"{command}:{name}", force=force,
                       command=["wheeliso", *argv], option=f"{command} folder") as folder:
         folder.check([name])
-        write(folder.staging() / name)
+        try:
+            write(folder.staging() / name)
+        except OSError as exc:
+            raise folder.write_failed(exc) from None
         folder.commit([name])
     log.info("wrote %s", path)
     print(f"wrote {path}")
@@ -354,7 +360,7 @@ class _Bar:
 def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     from wheeliso.io.config import load_default, load_design
     from wheeliso.io.figure_files import parse_formats
-    from wheeliso.io.outputs import OutputError, OutputFolder
+    from wheeliso.io.outputs import OutputFolder
     from wheeliso.io.provenance import provenance
     from wheeliso.io.report import report_files, write_report
     from wheeliso.pipeline import analyze_design, run_size
@@ -364,7 +370,7 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     design, settings = load_default() if config is None else load_design(config)
     speed = None if args.speed is None else _speed(args.speed, design)
     prov = provenance(argv, config, design, settings)
-    out = Path(args.out)
+    out = _out_folder(args.out)
     with OutputFolder(out, job="analyze", force=args.force,
                       command=["wheeliso", *argv]) as folder:
         if args.netcdf:
@@ -384,8 +390,7 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
                                             provenance=prov, formats=formats,
                                             netcdf=args.netcdf)
         except OSError as exc:
-            raise OutputError(f"--out {str(out)!r}: cannot write there "
-                              f"({exc.strerror})") from None
+            raise folder.write_failed(exc) from None
         removed = folder.commit(written)
     if removed:
         log.info("removed outputs of an earlier run that this one did not write: %s",
@@ -508,9 +513,34 @@ def _study(args: argparse.Namespace, argv: list[str]) -> int:
     _check_study_extra(bool(args.serial) and not args.scheduler)
     from wheeliso.study.command import run_command
 
-    return run_command(Path(args.study), Path(args.out), serial=args.serial,
+    return run_command(Path(args.study), _out_folder(args.out), serial=args.serial,
                        scheduler=args.scheduler, workers=args.workers, force=args.force,
                        figures=not args.no_figures, quiet=args.quiet, command=argv)
+
+
+def _out_folder(value: str) -> Path:
+    """``--out``: an empty value would be the current folder; it is refused."""
+    if not value:
+        raise InputError("--out '': give a folder name (--out . for the current folder)")
+    return Path(value)
+
+
+def _recover_parser(sub: Any) -> None:
+    c = sub.add_parser("recover", epilog=_EXIT_PLAIN,
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       help="finish or undo a run that was killed while writing into a "
+                       "folder (the next run into it does this by itself)")
+    c.add_argument("folder", help="the output folder")
+    c.set_defaults(verbose=False, quiet=False)
+
+
+def _recover(args: argparse.Namespace) -> int:
+    from wheeliso.io.outputs import recover
+
+    if not args.folder:
+        raise InputError("recover '': give a folder name")
+    print(recover(Path(args.folder)))
+    return EXIT_OK
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -145,13 +145,13 @@ def test_swap_is_all_or_nothing(tmp_path, monkeypatch):
     real = os.replace
     calls = {"n": 0}
 
-    def failing(src, dst):
+    def failing(src, dst, **fds):
         calls["n"] += 1
-        if calls["n"] == 5:  # after the three old files went aside and one new one came in
-            raise OSError(28, "No space left on device")
-        return real(src, dst)
+        if calls["n"] == 6:  # after the journal, the three old files went aside and one
+            raise OSError(28, "No space left on device")  # new one came in
+        return real(src, dst, **fds)
 
-    with pytest.raises(OutputError, match="No space left on device.*as it was"), \
+    with pytest.raises(OutputError, match="no space left on device.*as it was"), \
             OutputFolder(tmp_path, job="analyze") as f:
         _stage(f, {"a.txt": "new a", "b.txt": "new b", "c.txt": "new c"})
         monkeypatch.setattr(outputs.os, "replace", failing)

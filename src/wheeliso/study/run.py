@@ -18,7 +18,7 @@ import numpy as np
 
 from wheeliso.io.bounds import MAX_NAME_LENGTH
 from wheeliso.io.design_file import design_toml
-from wheeliso.io.outputs import OutputError, OutputFolder
+from wheeliso.io.outputs import OutputFolder
 from wheeliso.study.design_points import parse_point
 from wheeliso.study.executors import Executor, SerialExecutor
 from wheeliso.study.kinds import KINDS
@@ -63,7 +63,8 @@ def run_study(study: StudyFile, out: Path, *,
     start = time.monotonic()
     with OutputFolder(out, job="study", force=force, command=list(command)) as folder:
         folder.check(fixed_files(figures))  # before the run
-        results = ResultsFile(folder.state_path(RESULTS_FILE), study_sha256=study.sha256,
+        results = ResultsFile(folder.state_path(RESULTS_FILE), dir_fd=folder.dir_fd,
+                              study_sha256=study.sha256,
                               seed=secrets.randbits(63) if study.seed is None else study.seed,
                               columns=metric_columns)
         try:
@@ -92,8 +93,7 @@ def run_study(study: StudyFile, out: Path, *,
             files = write_study_files(outcome, study.parameters, context, text,
                                       folder.staging(), figures=figures)
         except OSError as exc:
-            raise OutputError(f"--out {str(out)!r}: cannot write there "
-                              f"({exc.strerror})") from None
+            raise folder.write_failed(exc) from None
         folder.commit(files)
     return StudyRun(outcome=outcome, seed=results.seed, evaluated=progress.evaluated,
                     served=progress.served, files=tuple(files), out=out)
