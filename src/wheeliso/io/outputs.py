@@ -350,7 +350,7 @@ class OutputFolder:
             self._fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY | _NOFOLLOW)
         except OSError as exc:
             self._remove_created()
-            if exc.errno == errno.ELOOP:
+            if exc.errno in (errno.ELOOP, errno.ENOTDIR) and self.path.is_symlink():
                 raise OutputError(
                     f"{self._where()} is a symbolic link; wheeliso writes only into a real "
                     f"folder (give the folder it points to)") from None

@@ -84,10 +84,11 @@ class ResultsFile:
         return self.path.name if self._dir_fd is not None else str(self.path)
 
     def _open(self, flags: int, mode: str) -> IO[Any]:
-        """The file, opened with ``flags`` and never through a link."""
+        """The file, opened with ``flags`` and never through a link (``O_TRUNC`` only
+        after the checks)."""
         try:
-            fd = os.open(self._name, flags | os.O_NOFOLLOW | os.O_CLOEXEC | os.O_NONBLOCK,
-                         0o644, dir_fd=self._dir_fd)
+            fd = os.open(self._name, (flags & ~os.O_TRUNC) | os.O_NOFOLLOW | os.O_CLOEXEC
+                         | os.O_NONBLOCK, 0o644, dir_fd=self._dir_fd)
         except OSError as exc:
             if exc.errno == errno.ELOOP:
                 raise InputError(f"{self.path} is a symbolic link; wheeliso never reads or "
@@ -102,6 +103,8 @@ class ResultsFile:
             raise InputError(f"{self.path} is {what}; wheeliso will not write it (remove "
                              "it)")
         os.set_blocking(fd, True)
+        if flags & os.O_TRUNC:
+            os.ftruncate(fd, 0)
         if "b" in mode:
             return os.fdopen(fd, mode)
         return os.fdopen(fd, mode, encoding="utf-8")
