@@ -593,13 +593,13 @@ class OutputFolder:
             name = self._new_dir()
             self._staging = name
             self._staging_fd = _open_dir(name, self.dir_fd)
+            record = _journal_bytes({"state": "staging", "staging": name, "job": self.job})
             try:
-                _write_atomic(JOURNAL, _journal_bytes({"state": "staging", "staging": name,
-                                                      "job": self.job}), self.dir_fd)
+                _write_atomic(JOURNAL, record, self.dir_fd)
             except OSError as exc:
                 self._drop_staging()
                 if exc.errno in _DISK_FULL:
-                    raise self._disk_full(exc, 0) from None
+                    raise self._disk_full(exc, len(record)) from None
                 raise self._os_error(exc, "cannot write there") from None
         return self.path / self._staging
 
@@ -832,10 +832,6 @@ class OutputFolder:
         """Finish or undo what an interrupted run left (see the module docstring);
         returns the one line saying what was done, or None when nothing was left."""
         fd = self.dir_fd
-        for tmp in (JOURNAL + ".tmp", MANIFEST + ".tmp"):
-            st = _lstat(tmp, fd)
-            if st is not None and stat.S_ISREG(st.st_mode):
-                os.unlink(tmp, dir_fd=fd)  # written by a run killed before its rename
         said = None
         if _lstat(JOURNAL, fd) is not None:
             journal = self._read_journal()
@@ -852,7 +848,16 @@ class OutputFolder:
                 said = (f"{self._where()}: completed the swap of an interrupted "
                         f"{journal['job']} run: its {len(journal['names'])} new files are in "
                         "place, with their manifest")
-        left = self._unrecorded_staging()
+        cleared = []
+        for tmp in (JOURNAL + ".tmp", MANIFEST + ".tmp"):
+            st = _lstat(tmp, fd)
+            if st is not None and stat.S_ISREG(st.st_mode):
+                os.unlink(tmp, dir_fd=fd)  # written by a run killed before its rename
+                cleared.append(tmp)
+        emptied, left = self._unrecorded_staging()
+        if said is None and (cleared or emptied):
+            said = (f"{self._where()}: rolled back an interrupted run (it had replaced "
+                    f"nothing): removed {', '.join(cleared + emptied)}")
         if left:
             log.warning("%s: left %s: staging folders no wheeliso journal records (an older "
                         "wheeliso's, or not wheeliso's); look inside, then delete them",
@@ -946,19 +951,20 @@ class OutputFolder:
         moves.append(("in", n))
         return ""
 
-    def _unrecorded_staging(self) -> list[str]:
+    def _unrecorded_staging(self) -> tuple[list[str], list[str]]:
         """Remove empty ``.wheeliso-staging-*`` folders (a run killed between creating one
-        and recording it); return the names of the others, which are left."""
-        left = []
+        and recording it); return their names and those of the others, which are left."""
+        left, emptied = [], []
         with os.scandir(self.dir_fd) as it:
             entries = [e.name for e in it if e.name.startswith(_STAGING_PREFIX)
                        and e.is_dir(follow_symlinks=False)]
         for name in entries:
             try:
                 os.rmdir(name, dir_fd=self.dir_fd)  # only if empty
+                emptied.append(f"the empty folder {name}")
             except OSError:
                 left.append(name)
-        return sorted(left)
+        return sorted(emptied), sorted(left)
 
 
 def recover(path: Path, *, option: str = "recover") -> str:
