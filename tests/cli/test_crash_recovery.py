@@ -304,3 +304,29 @@ def test_disk_full_in_the_study_results_file_is_one_line(tmp_path, monkeypatch):
         r.append([((1.0,), {"m": 2.0}, "")])
     r.close()
     assert "\n" not in str(exc.value)
+
+
+def test_a_swap_that_can_be_neither_finished_nor_undone_is_left_for_recovery(
+        tmp_path, monkeypatch):
+    """Every rename fails from the 2nd output moved in on, the undo's too: the journal
+    and both folders stay, and recovery completes the swap."""
+    out = tmp_path / "out"
+    _old_folder(out)
+    real, calls = os.replace, {"n": 0}
+
+    def replace(src, dst, **fds):
+        calls["n"] += 1
+        if calls["n"] >= 6:  # 1 the swap's journal, 2-3 aside, 4-5 in, 6 in: fails
+            raise OSError(errno.EIO, "Input/output error")
+        return real(src, dst, **fds)
+
+    with pytest.raises(OutputError, match="could not all be put back; the next run"), \
+            OutputFolder(out, job="analyze") as f:
+        for n, data in NEW.items():
+            (f.staging() / n).write_bytes(data)
+        monkeypatch.setattr(outputs.os, "replace", replace)
+        f.commit(list(NEW))
+    monkeypatch.setattr(outputs.os, "replace", real)
+    assert (out / JOURNAL).exists()
+    assert "completed the swap" in recover(out)
+    assert _consistent(out) == NEW

@@ -762,7 +762,16 @@ class OutputFolder:
         try:
             return self._finish(journal, manifest_staged=manifest_staged)
         except OSError as exc:
+            self._leave_for_recovery()
             raise self._recovery_failed(exc) from None
+
+    def _leave_for_recovery(self) -> None:
+        """Keep the journal and both folders of a swap that could not be finished nor
+        undone: the next run, or ``wheeliso recover``, completes it."""
+        self._staging = None
+        if self._staging_fd is not None:
+            os.close(self._staging_fd)
+            self._staging_fd = None
 
     def _undo(self, exc: OSError, journal: dict[str, Any], done: list[tuple[str, str]],
               s_fd: int | None, b_fd: int | None) -> None:
@@ -776,6 +785,7 @@ class OutputFolder:
                 else:
                     os.replace(n, n, src_dir_fd=fd, dst_dir_fd=s_fd)
         except OSError:  # the journal stays: the next run completes the swap
+            self._leave_for_recovery()
             raise OutputError(f"{self._where()}: cannot write there ({exc.strerror}), and "
                               "the previous files could not all be put back; the next run "
                               "into the folder, or `wheeliso recover`, completes this "
