@@ -238,7 +238,7 @@ _NAMES = ["a.txt", "b.txt", "c.txt", "../victim.txt", "ABS", "up/victim.txt", "u
 _LINK_SPOTS = [LOCK, MANIFEST, MANIFEST + ".tmp", JOURNAL, JOURNAL + ".tmp", RESULTS_FILE,
                "a.txt", "b.txt", "c.txt", "dangling", ".wheeliso-staging-000000000000"]
 _TARGETS = ["../victim.txt", "../escaped.txt", "..", "../sub", "ABS", "../sub/deep.txt",
-            "HARD"]
+            "HARD", "FIFO", "DIR"]
 _HASHES = ["victim", "deep", "old", "junk"]
 
 
@@ -284,6 +284,11 @@ def _build(tmp: Path, case: dict[str, object]) -> Path:
             continue
         if target == "HARD":
             os.link(victim, p)
+        elif target == "FIFO":
+            os.mkfifo(p)
+        elif target == "DIR":
+            p.mkdir()
+            (p / "inside.txt").write_bytes(b"a file in a folder in the way")
         else:
             p.symlink_to(str(victim) if target == "ABS" else target)
 
@@ -291,12 +296,12 @@ def _build(tmp: Path, case: dict[str, object]) -> Path:
         return str(victim) if n == "ABS" else n
 
     m = case["manifest"]
-    if m is not None and not (out / MANIFEST).is_symlink():
+    if m is not None and not os.path.lexists(out / MANIFEST):
         (out / MANIFEST).write_text(json.dumps({"wheeliso_manifest": 1, "files": {
             name(n): {"sha256": digests[h], "job": job}
             for n, (h, job) in m.items()}}))  # type: ignore[attr-defined]
     j = case["journal"]
-    if j is not None and not (out / JOURNAL).is_symlink():
+    if j is not None and not os.path.lexists(out / JOURNAL):
         staging = j["staging"]  # type: ignore[index]
         (out / JOURNAL).write_text(json.dumps({
             "wheeliso_journal": 1, "state": j["state"], "job": "analyze",  # type: ignore[index]
@@ -328,3 +333,28 @@ def test_no_byte_outside_out_ever_changes(case):
         except InputError as exc:  # OutputError included: one line, never a crash
             assert "\n" not in str(exc)
         assert _tree(tmp, out) == before
+
+
+@pytest.mark.parametrize("state", ["staging", "swapping"])
+@pytest.mark.parametrize("staging", ["link", "file", "absent", "../sub", "up"])
+def test_a_hostile_journal_changes_nothing_outside(tmp_path, state, staging):
+    """A journal naming a link, a file or a path as its staging folder, and outputs with
+    the hashes of files outside: refused, or done inside the folder only."""
+    victim, out = _setup(tmp_path)
+    (out / "up").symlink_to("..")
+    name = {"link": ".wheeliso-staging-1", "file": ".wheeliso-staging-2",
+            "absent": ".wheeliso-staging-3"}.get(staging, staging)
+    if staging == "link":
+        (out / name).symlink_to("..")
+    if staging == "file":
+        (out / name).write_bytes(b"x")
+    (out / JOURNAL).write_text(json.dumps({
+        "wheeliso_journal": 1, "state": state, "job": "analyze", "staging": name,
+        "backup": name, "stale": {"victim.txt": _sha(VICTIM)}, "files": {},
+        "names": {"victim.txt": {"sha256": _sha(VICTIM), "bytes": 1, "old": None}}}))
+    outside = _tree(tmp_path, out)
+    try:
+        _commit(out, {"a.txt": b"new"})
+    except OutputError as exc:
+        assert "\n" not in str(exc) and JOURNAL in str(exc)
+    assert _tree(tmp_path, out) == outside

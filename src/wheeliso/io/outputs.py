@@ -896,6 +896,9 @@ class OutputFolder:
             if not (plain_name(d) and str(d).startswith(_STAGING_PREFIX)):
                 raise bad(f"names {key} folder {_shown(str(d))}, not a "
                           f"{_STAGING_PREFIX}* folder")
+            st = _lstat(str(d), self.dir_fd)
+            if st is not None and not stat.S_ISDIR(st.st_mode):
+                raise bad(f"names {key} folder {d!r}, which is {_kind(st)}")
         if state == "staging":
             return data
         names, stale, files = data.get("names"), data.get("stale"), data.get("files")
