@@ -306,11 +306,14 @@ class OutputFolder:
         self._prepare_folder()
         try:
             self._acquire_lock()
-            self._check_bookkeeping()
-            self.recovered = self._recover()
-            if self.recovered and self.job != "recover":
-                log.warning("%s", self.recovered)
-            self._manifest = self._read_manifest()
+            try:
+                self._check_bookkeeping()
+                self.recovered = self._recover()
+                if self.recovered and self.job != "recover":
+                    log.warning("%s", self.recovered)
+                self._manifest = self._read_manifest()
+            except OSError as exc:  # the folder itself failing (EIO, EACCES, ...)
+                raise self._os_error(exc, "cannot use that folder") from None
         except BaseException:
             self._release_lock()
             self._close()
@@ -677,18 +680,10 @@ class OutputFolder:
             if st is None or not stat.S_ISREG(st.st_mode):
                 raise ValueError(f"output {n!r} was not staged")
         self.check(names)
-        record: dict[str, dict[str, Any]] = {}
-        for n in names:
-            fd = os.open(n, os.O_RDONLY | _NOFOLLOW, dir_fd=s_fd)
-            try:
-                os.fsync(fd)  # on disk before the journal says it is there
-                record[n] = {"sha256": _hash_fd(fd), "bytes": os.fstat(fd).st_size}
-            finally:
-                os.close(fd)
-            old = _lstat(n, self.dir_fd)
-            record[n]["old"] = None if old is None else (
-                "link" if stat.S_ISLNK(old.st_mode) else _hash_at(n, self.dir_fd))
-        os.fsync(s_fd)
+        try:
+            record = self._record(names, s_fd)
+        except OSError as exc:
+            raise self._os_error(exc, "cannot write there") from None
         stale = {n: str(e.get("sha256")) for n, e in self._manifest.items()
                  if e.get("job") == self.job and n not in record}
         files = {n: e for n, e in self._manifest.items() if n not in record and n not in stale}
@@ -720,6 +715,23 @@ class OutputFolder:
             self._manifest = files
             self.committed = True
         return removed
+
+    def _record(self, names: Sequence[str], s_fd: int) -> dict[str, dict[str, Any]]:
+        """Each staged file's hash and size (fsynced first: on disk before the journal
+        says it is there) and what it replaces: None, "link" or the old file's hash."""
+        record: dict[str, dict[str, Any]] = {}
+        for n in names:
+            fd = os.open(n, os.O_RDONLY | _NOFOLLOW, dir_fd=s_fd)
+            try:
+                os.fsync(fd)
+                record[n] = {"sha256": _hash_fd(fd), "bytes": os.fstat(fd).st_size}
+            finally:
+                os.close(fd)
+            old = _lstat(n, self.dir_fd)
+            record[n]["old"] = None if old is None else (
+                "link" if stat.S_ISLNK(old.st_mode) else _hash_at(n, self.dir_fd))
+        os.fsync(s_fd)
+        return record
 
     def _swap(self, journal: dict[str, Any], *, manifest_staged: bool,
               plan: Sequence[tuple[str, str]] | None = None) -> list[str]:
