@@ -98,6 +98,7 @@ def _old_folder(out: Path) -> None:
         (out / n).write_bytes(data)
 
 
+@pytest.mark.slow  # 8 kill points x a subprocess each (~30 s); init-config's loop runs by default
 def test_every_kill_point_of_a_swap_recovers_to_one_complete_set(tmp_path, caplog):
     seen = {"old": 0, "new": 0}
     n = 0
