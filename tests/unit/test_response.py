@@ -7,6 +7,7 @@ import pytest
 
 from wheeliso import ElasticSupport, imbalance_response, reduced_model, rpm
 from wheeliso.analysis.response import rotating_components
+from wheeliso.errors import InputError
 
 KX, KZ, KA, KG = 42816.0, 46056.0, 112.0, 208.0
 
@@ -69,3 +70,16 @@ def test_combined_response_superposes_with_phases(paper_design, paper_system):
     # a phase rotates the phasor: |.| unchanged, angle shifted by the phase
     w0 = imbalance_response(paper_system, paper_design.wheel, W, case="static")
     np.testing.assert_allclose(s.outputs, w0.outputs * np.exp(0.3j), rtol=1e-12, atol=1e-15)
+
+
+def test_an_unknown_name_lists_the_outputs_and_the_inputs(paper_design, paper_system):
+    # amplitude() reads an output or an input: the error names both lists, each by kind
+    resp = imbalance_response(paper_system, paper_design.wheel, rpm(np.array([1000.0])),
+                              case="static")
+    with pytest.raises(InputError) as err:
+        resp.amplitude("Fq")
+    msg = str(err.value)
+    assert "'Fq'" in msg and "\n" not in msg
+    outputs, inputs = msg.split("outputs: ")[1].split("; inputs: ")
+    assert outputs.split(", ") == list(resp.output_names)
+    assert inputs.split(", ") == list(resp.input_names)

@@ -83,7 +83,10 @@ class HarmonicResponse:
         """Phasors of the output ``name``, or of the input ``name`` if no output has it."""
         if name in self.output_names:
             return self.output(name)
-        return self.input(name)
+        if name in self.input_names:
+            return self.input(name)
+        raise InputError(f"unknown output or input {name!r}; outputs: "
+                         f"{', '.join(self.output_names)}; inputs: {', '.join(self.input_names)}")
 
     def amplitude(self, name: str) -> FloatArray:
         """Amplitude ``|Y|`` of an output (or input) called ``name``, shape (N,)."""
