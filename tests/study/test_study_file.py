@@ -115,3 +115,27 @@ def test_criteria_apply_to_goes_into_every_design(study_file):
     assert s.design_document["criteria"]["apply_to"] == ["rigid_wheel"]
     assert s.design_document["criteria"]["first_six_max_hz"] == 25.0  # the rest kept
     assert "apply_to" not in load_study(study_file(GRID)).design_document["criteria"]
+
+
+@pytest.mark.parametrize(("key", "nominal", "message"), [
+    # a table the base design lacks: named, with the tables it has; no advice to give a
+    # nominal, which would only lead into the next error ([support] beside [platform])
+    ("support.damping_beta", "", "the base design file has no [support] table, where "
+     "'damping_beta' would go (its tables: [wheel], [platform], [criteria], [analysis])"),
+    ("support.damping_beta", "nominal = 2e-4\n",
+     "study.parameters support.damping_beta: the base design has no 'damping_beta' in "
+     "[support], and setting it there fails: give either [support]"),
+    # a table it has, but no such key there: the key, its table, and the design's own words
+    ("platform.strip_thicknes_m", "", "holds no number at 'strip_thicknes_m' in its "
+     "[platform] table; close keys in the base design: platform.strip_thickness_m"),
+    ("platform.strip_thicknes_m", "nominal = 1e-3\n",
+     "the base design has no 'strip_thicknes_m' in [platform], and setting it there fails: "
+     "unknown key 'platform.strip_thicknes_m'; did you mean 'strip_thickness_m'?"),
+])
+def test_a_key_absent_from_the_base_design_is_named_with_its_table(study_file, key, nominal,
+                                                                   message):
+    body = f'kind = "tolerance"\n[[study.parameters]]\nkey = "{key}"\n{nominal}tolerance = 1e-5\n'
+    with pytest.raises(InputError) as err:
+        load_study(study_file(body))
+    text = str(err.value)
+    assert message in text and "\n" not in text

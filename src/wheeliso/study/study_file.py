@@ -162,8 +162,21 @@ def _parameters(s: Mapping[str, Any], document: Mapping[str, Any],
     keys = [p.key for p in out]
     if len(set(keys)) != len(keys):
         raise InputError(f"study.parameters repeats a key: {', '.join(keys)}")
-    # every key must be a design-file key: the nominal design must parse
-    parse_point(document, design_path.parent, out, [p.nominal for p in out])
+    # every key must be a design-file key: the nominal design must parse; when it does
+    # not, a key the base design leaves out is named with its table if it alone fails
+    try:
+        parse_point(document, design_path.parent, out, [p.nominal for p in out])
+    except InputError as err:
+        for p in out:
+            if document_value(document, p.key) is None:
+                try:
+                    parse_point(document, design_path.parent, [p], [p.nominal])
+                except InputError as alone:
+                    table, leaf = _table_of(p.key)
+                    raise InputError(f"study.parameters {p.key}: the base design has no "
+                                     f"{leaf!r} in [{table}], and setting it there fails: "
+                                     f"{alone}") from None
+        raise err
     return tuple(out)
 
 
@@ -195,9 +208,32 @@ def _nominal(r: Mapping[str, Any], key: str, where: str, document: Mapping[str, 
     if held is None:
         close = difflib.get_close_matches(key, _number_keys(document), n=3, cutoff=0.6)
         hint = f"; close keys in the base design: {', '.join(close)}" if close else ""
-        raise InputError(f"{where}: the base design file holds no number at {key!r}"
-                         f"{hint}; give nominal = ... for a key it leaves at its default")
+        table, leaf = _table_of(key)
+        if _table_absent(document, table):
+            tables = ", ".join(f"[{t}]" for t, v in document.items() if isinstance(v, dict))
+            raise InputError(f"{where}: the base design file has no [{table}] table, where "
+                             f"{leaf!r} would go (its tables: {tables}){hint}; vary a key "
+                             "of the base design, or add it there")
+        raise InputError(f"{where}: the base design file holds no number at {leaf!r} in its "
+                         f"[{table}] table{hint}; give nominal = ... for a key it leaves "
+                         "at its default")
     return held
+
+
+def _table_of(key: str) -> tuple[str, str]:
+    """``(table, leaf)`` of a dotted key: ``("wheel.bearing", "radial_stiffness_N_per_m")``."""
+    base = key.split("[", 1)[0]
+    table, _, leaf = base.rpartition(".")
+    return table, leaf
+
+
+def _table_absent(document: Mapping[str, Any], table: str) -> bool:
+    node: Any = document
+    for part in table.split("."):
+        if not isinstance(node, Mapping) or not isinstance(node.get(part), Mapping):
+            return True
+        node = node[part]
+    return False
 
 
 def _number_keys(document: Mapping[str, Any], prefix: str = "") -> list[str]:
