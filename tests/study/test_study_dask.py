@@ -4,6 +4,11 @@ again on another and the table is unchanged."""
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import cloudpickle
 import pandas as pd
 import pytest
@@ -80,3 +85,57 @@ def test_a_dead_workers_chunk_runs_again(cluster, study_file, tmp_path):
                      evaluate=dying_evaluate, metric_columns=COLUMNS, figures=False)
     assert marker.exists()  # one worker process did die
     pd.testing.assert_frame_equal(serial.outcome.table, dask.outcome.table, check_exact=True)
+
+
+_SLOW_EXIT_STUDY = """
+import sys
+from pathlib import Path
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import cloudpickle
+import study_fakes
+
+from wheeliso.study.executors import dask_executor
+from wheeliso.study.run import run_study
+from wheeliso.study.study_file import load_study
+
+
+def slow_to_exit(designs, metrics=None, *, settings=None, nominal=None):
+    # the worker process then takes 6 s to exit, past the 4 s its nanny waits before
+    # killing it: what a loaded machine does to an interpreter's teardown
+    import multiprocessing.util
+    import time
+
+    multiprocessing.util.Finalize(None, time.sleep, args=(6.0,), exitpriority=100)
+    return study_fakes.fake_evaluate(designs, metrics, settings=settings)
+
+
+if __name__ == "__main__":
+    cloudpickle.register_pickle_by_value(study_fakes)
+    run = run_study(load_study(Path(sys.argv[1])), Path(sys.argv[2]),
+                    executor=dask_executor(scheduler=None, workers=1, retries=0),
+                    evaluate=slow_to_exit, metric_columns=study_fakes.COLUMNS, figures=False)
+    print("evaluated", run.evaluated)
+"""
+
+
+@pytest.mark.slow
+def test_a_local_cluster_study_ends_without_a_warning(study_file, tmp_path):
+    # the study's own LocalCluster closes the client, then the cluster: a worker process
+    # slow to exit is killed without the nanny's "... killing" WARNING on stderr (in a
+    # fresh process: stderr as a user sees it, logging configured by distributed alone)
+    script = tmp_path / "slow_exit_study.py"
+    script.write_text(_SLOW_EXIT_STUDY, encoding="utf-8")
+    here = Path(__file__).resolve().parent
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(here.parents[1] / "src"), str(here), os.environ.get("PYTHONPATH", "")])}
+    done = subprocess.run([sys.executable, str(script), str(study_file(PLATFORM.replace(
+        "0.0013, ", ""))), str(tmp_path / "out")], capture_output=True, text=True, env=env,
+        timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "evaluated 3" in done.stdout
+    assert "WARNING" not in done.stderr, done.stderr

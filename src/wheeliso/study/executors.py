@@ -79,5 +79,28 @@ def dask_executor(*, scheduler: str | None, workers: int | None,
         warnings.filterwarnings("ignore", message="Port .* is already in use")
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None)
-    with cluster, Client(cluster) as client:
-        yield DaskExecutor(client, retries, f"Dask LocalCluster, {n} worker processes")
+    try:
+        with Client(cluster) as client:
+            yield DaskExecutor(client, retries, f"Dask LocalCluster, {n} worker processes")
+    finally:
+        # the client is closed first; then the cluster, without its shutdown warning
+        nanny = logging.getLogger("distributed.nanny")
+        quiet = _ShutdownKill()
+        nanny.addFilter(quiet)
+        try:
+            cluster.close()
+        finally:
+            nanny.removeFilter(quiet)
+
+
+class _ShutdownKill(logging.Filter):
+    """Drops the nanny's "Worker process still alive after 4.0 seconds, killing" while our
+    own LocalCluster closes: every result is in and the client is closed, so a worker
+    process that is slow to exit (its interpreter's teardown, on a loaded machine) has
+    nothing left to lose; the warning would only alarm the user at the end of every
+    study. Any other record passes."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        msg = record.getMessage()
+        return not (msg.startswith("Worker process still alive after")
+                    and msg.endswith("killing"))
