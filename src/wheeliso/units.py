@@ -1,6 +1,8 @@
 """Unit conversions at the edges. Everything inside wheeliso is SI (rad/s, kg m, kg m^2).
 
-Each function takes a number or an array and returns the same kind.
+Each conversion takes a number or an array and returns the same kind.
+:func:`spin_speeds` reads the speeds a public function takes in either unit: ``speeds=``
+[rad/s] or ``speeds_rpm=`` [rpm], exactly one of the two.
 
 Examples
 --------
@@ -12,14 +14,24 @@ Examples
 
 from __future__ import annotations
 
+import logging
 from typing import Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
+from wheeliso.errors import InputError
+
 __all__ = [
     "rpm", "to_rpm", "hz", "to_hz", "g_cm", "g_cm2", "to_g_cm", "to_g_cm2", "deg", "to_deg",
+    "spin_speeds", "SUSPECT_RAD_S",
 ]
+
+log = logging.getLogger("wheeliso.units")
+
+#: A spin speed given in rad/s above this (19,099 rpm, twice the fastest spacecraft
+#: reaction wheels' ~10,000 rpm) is most likely a speed in rpm passed as rad/s: warned.
+SUSPECT_RAD_S = 2000.0
 
 T = TypeVar("T", float, NDArray[np.float64])
 
@@ -79,3 +91,37 @@ def deg(value: T) -> T:
 def to_deg(value: T) -> T:
     """Angle in rad -> degrees."""
     return cast(T, _scale(value, 180.0 / np.pi))
+
+
+def spin_speeds(si: Any, in_rpm: Any, *, where: str, name: str = "speeds",
+                default: Any = None) -> Any:
+    """The spin speeds [rad/s] a function was given as exactly one of ``name=`` [rad/s] and
+    ``name_rpm=`` [rpm] (``where``: the function, for the messages).
+
+    Neither: ``default`` when there is one, else an :class:`InputError`; both: an
+    InputError. Speeds in rpm come back converted (a number stays a number, anything else
+    becomes an array); speeds in rad/s come back as given, with a logged warning naming
+    ``name_rpm=`` when one exceeds :data:`SUSPECT_RAD_S`.
+    """
+    rpm_name = f"{name}_rpm"
+    if si is not None and in_rpm is not None:
+        raise InputError(f"{where}: give {name}= [rad/s] or {rpm_name}= [rpm], not both")
+    if si is None and in_rpm is None:
+        if default is None:
+            raise InputError(f"{where}: give {name}= [rad/s] or {rpm_name}= [rpm], got "
+                             "neither")
+        return default
+    given, unit = (in_rpm, rpm_name) if in_rpm is not None else (si, name)
+    try:
+        values = np.asarray(given, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: {unit} must be numbers, got "
+                         f"{type(given).__name__}") from None
+    if in_rpm is not None:
+        return rpm(float(values)) if np.ndim(given) == 0 else rpm(values)
+    top = float(np.max(np.abs(values))) if values.size else 0.0
+    if top > SUSPECT_RAD_S:
+        log.warning("%s: %s reach %.6g rad/s (%s rpm), far above a reaction wheel's "
+                    "~10,000 rpm; %s= takes rad/s: for speeds in rpm pass %s= instead",
+                    where, name, top, f"{to_rpm(top):,.0f}", name, rpm_name)
+    return si

@@ -19,6 +19,7 @@ from scipy.optimize import linear_sum_assignment
 from wheeliso.analysis.modal import classify, damping_ratio, energy_factor, modes_stack
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import spin_speeds
 
 __all__ = ["CampbellResult", "campbell", "mac_matrix"]
 
@@ -120,11 +121,13 @@ def _align_phases(U: FloatArray, vec: ComplexArray) -> ComplexArray:
 
 def campbell(
     system: SecondOrderSystem,
-    speeds: ArrayLike,
+    speeds: ArrayLike | None = None,
     *,
+    speeds_rpm: ArrayLike | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> CampbellResult:
-    """Campbell diagram of ``system`` over ``speeds`` [rad/s] with tracked modes.
+    """Campbell diagram of ``system`` over ``speeds`` [rad/s] (or ``speeds_rpm`` [rpm])
+    with tracked modes.
 
     Parameters
     ----------
@@ -134,6 +137,8 @@ def campbell(
         Strictly increasing spin speeds [rad/s]; may include negative values (a
         reaction wheel spinning backwards). Tracking is reliable when the grid is fine
         enough that modes change little between neighbouring speeds.
+    speeds_rpm : array_like, shape (N,)
+        The same in rpm, instead of ``speeds`` (exactly one of the two).
     progress : callable, optional
         Called with the number of speeds finished after each batch (for progress bars).
 
@@ -146,6 +151,7 @@ def campbell(
     >>> res.labels
     ('backward', 'forward', 'torsional', 'axial', 'backward', 'forward')
     """
+    speeds = spin_speeds(speeds, speeds_rpm, where="campbell")
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     if w.ndim != 1 or w.size < 2:
         raise InputError(f"speeds must be a 1-D grid of at least 2 values, got shape {w.shape}")

@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import spin_speeds
 
 __all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "mode_type_name",
            "LOCAL_SHARE", "WHIRL_THRESHOLD", "WHEEL_MODE_TYPES", "WHEEL_SHARE",
@@ -253,8 +254,10 @@ def _wheel_types(system: SecondOrderSystem, w: FloatArray, shapes: ComplexArray,
     out[wheel] = typed[wheel]
 
 
-def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
-    """Complex modes of ``system`` at spin speed ``speed`` [rad/s].
+def modal(system: SecondOrderSystem, speed: float | None = None, *,
+          speed_rpm: float | None = None) -> ModalResult:
+    """Complex modes of ``system`` at spin speed ``speed`` [rad/s], or ``speed_rpm``
+    [rpm] (at most one of the two; neither: at rest).
 
     Only oscillatory modes are kept (see :func:`oscillatory`), sorted by frequency.
 
@@ -267,6 +270,7 @@ def modal(system: SecondOrderSystem, speed: float = 0.0) -> ModalResult:
     >>> [round(float(f), 2) for f in res.frequencies_hz]
     [7.49, 7.49, 9.37, 13.94, 16.16, 16.16]
     """
+    speed = spin_speeds(speed, speed_rpm, where="modal", name="speed", default=0.0)
     lam, vec, count = modes_stack(system, [speed])
     k = int(count[0])  # overdamped pairs are not vibration modes
     types = classify(system, [speed], vec[:, :, :k])[0]

@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from wheeliso.disturbance import Disturbance, Harmonic, Imbalance, ImbalanceCase
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import spin_speeds
 from wheeliso.wheel import Wheel
 
 __all__ = ["DisturbanceResponse", "HarmonicResponse", "disturbance_response",
@@ -112,9 +113,10 @@ def _index(name: str, names: tuple[str, ...], kind: str) -> int:
 
 def harmonic_response(
     system: SecondOrderSystem,
-    speeds: ArrayLike,
-    forcing: ArrayLike,
+    speeds: ArrayLike | None = None,
+    forcing: ArrayLike | None = None,
     *,
+    speeds_rpm: ArrayLike | None = None,
     order: float = 1.0,
     frequencies: ArrayLike | None = None,
     progress: Callable[[int], None] | None = None,
@@ -127,7 +129,10 @@ def harmonic_response(
     speeds : array_like, shape (N,)
         Spin speeds [rad/s].
     forcing : array_like of complex, shape (N, m)
-        Input phasors ``F`` per speed, in the order of ``system.inputs``.
+        Input phasors ``F`` per speed, in the order of ``system.inputs`` (each in its
+        input's SI unit: N, N m).
+    speeds_rpm : array_like, shape (N,)
+        The spin speeds in rpm, instead of ``speeds`` (exactly one of the two).
     order : float
         Excitation frequency over spin speed, ``w = order * W`` (1 for imbalance).
     frequencies : array_like, shape (N,), optional
@@ -136,6 +141,17 @@ def harmonic_response(
     progress : callable, optional
         Called with the number of speeds done after each batch.
     """
+    speeds = spin_speeds(speeds, speeds_rpm, where="harmonic_response")
+    if forcing is None:
+        raise InputError("harmonic_response: forcing (the input phasors per speed) is "
+                         "required")
+    return _harmonic(system, speeds, forcing, order, frequencies, progress)
+
+
+def _harmonic(system: SecondOrderSystem, speeds: ArrayLike, forcing: ArrayLike, order: float,
+              frequencies: ArrayLike | None, progress: Callable[[int], None] | None,
+              ) -> HarmonicResponse:
+    """:func:`harmonic_response` at ``speeds`` [rad/s], read already."""
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     F = np.asarray(forcing, dtype=complex)
     if F.shape != (w.size, system.n_inputs):
@@ -260,8 +276,9 @@ def disturbance_response(
     system: SecondOrderSystem,
     wheel: Wheel,
     disturbance: Disturbance,
-    speeds: ArrayLike,
+    speeds: ArrayLike | None = None,
     *,
+    speeds_rpm: ArrayLike | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> DisturbanceResponse:
     """Steady response of ``system`` to each harmonic of ``disturbance`` versus speed.
@@ -276,6 +293,8 @@ def disturbance_response(
     disturbance : Disturbance
     speeds : array_like, shape (N,)
         Spin speeds ``W`` [rad/s], signed.
+    speeds_rpm : array_like, shape (N,)
+        The same in rpm, instead of ``speeds`` (exactly one of the two).
     progress : callable, optional
         Called with the number of speeds done after each batch of each harmonic.
 
@@ -285,14 +304,21 @@ def disturbance_response(
         One :class:`HarmonicResponse` per distinct ``|h|`` (superposed phasors of the
         harmonics sharing it), frequencies ``|h| W``.
     """
+    speeds = spin_speeds(speeds, speeds_rpm, where="disturbance_response")
+    return _disturbance(system, wheel, disturbance, speeds, progress)
+
+
+def _disturbance(system: SecondOrderSystem, wheel: Wheel, disturbance: Disturbance,
+                 speeds: ArrayLike, progress: Callable[[int], None] | None,
+                 ) -> DisturbanceResponse:
+    """:func:`disturbance_response` at ``speeds`` [rad/s], read already."""
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     groups: dict[float, list[Harmonic]] = {}
     for h in disturbance.harmonics(wheel, w):
         groups.setdefault(abs(h.order), []).append(h)
     orders = tuple(sorted(groups))
     harmonics = tuple(
-        harmonic_response(system, w, _forcing(system, groups[k], w.size), order=k,
-                          progress=progress)
+        _harmonic(system, w, _forcing(system, groups[k], w.size), k, None, progress)
         for k in orders)
     return DisturbanceResponse(
         name=disturbance.name, description=disturbance.description, speeds=w, orders=orders,
@@ -303,17 +329,32 @@ def disturbance_response(
 def imbalance_response(
     system: SecondOrderSystem,
     wheel: Wheel,
-    speeds: ArrayLike,
+    speeds: ArrayLike | None = None,
     *,
+    speeds_rpm: ArrayLike | None = None,
     case: ImbalanceCase = "combined",
     progress: Callable[[int], None] | None = None,
 ) -> HarmonicResponse:
     """Steady response to the wheel's imbalance (Zhou & Li 2012, Eq. 5) versus speed.
 
-    ``system`` must have the inputs ``Fx, Fy, Tx, Ty`` at the wheel CoM (as every
-    wheeliso model does). ``case`` selects static, dynamic or both imbalances with their
-    phases. The single harmonic of :func:`disturbance_response` with
+    The single harmonic of :func:`disturbance_response` with
     :class:`~wheeliso.disturbance.Imbalance`.
+
+    Parameters
+    ----------
+    system : SecondOrderSystem
+        With the inputs ``Fx, Fy, Tx, Ty`` at the wheel CoM (as every wheeliso model).
+    wheel : Wheel
+        Its imbalances (kg m, kg m^2) and their phases.
+    speeds : array_like, shape (N,)
+        Spin speeds ``W`` [rad/s], signed.
+    speeds_rpm : array_like, shape (N,)
+        The same in rpm, instead of ``speeds`` (exactly one of the two).
+    case : {"static", "dynamic", "combined"}
+        Which imbalances load the wheel, with their phases.
+    progress : callable, optional
+        Called with the number of speeds done after each batch.
     """
-    resp = disturbance_response(system, wheel, Imbalance(case), speeds, progress=progress)
+    speeds = spin_speeds(speeds, speeds_rpm, where="imbalance_response")
+    resp = _disturbance(system, wheel, Imbalance(case), speeds, progress)
     return resp.harmonics[0]

@@ -41,6 +41,7 @@ from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import spin_speeds
 from wheeliso.wheel import Wheel
 
 if TYPE_CHECKING:
@@ -327,12 +328,16 @@ def evaluate_law(d: LawDesign, system: SecondOrderSystem, loops: FeedbackLoops,
 
 
 def compare_laws(result: ActiveControlResult, designs: Sequence[LawDesign],
-                 speeds: Sequence[float] | FloatArray, wheel: Wheel, *,
+                 speeds: Sequence[float] | FloatArray | None = None,
+                 wheel: Wheel | None = None, *,
+                 speeds_rpm: Sequence[float] | FloatArray | None = None,
                  passive: SecondOrderSystem | None = None,
                  case: ImbalanceCase = "static") -> LawComparison:
     """Every law of ``designs`` on the study's Ritz-basis plant, designed at the study's
-    evaluation speed and evaluated at ``speeds`` [rad/s] (the Campbell sweep).
+    evaluation speed and evaluated at ``speeds`` [rad/s] (the Campbell sweep), or at
+    ``speeds_rpm`` [rpm] (exactly one of the two).
 
+    ``wheel`` (required): its imbalances [kg m, kg m^2] load the plant, by ``case``.
     ``passive``: the platform without layers (a small modal model of it) for the
     passive curve. An H2 law without slycot is skipped with the reason, never an error.
     """
@@ -341,7 +346,9 @@ def compare_laws(result: ActiveControlResult, designs: Sequence[LawDesign],
     names = [d.name for d in designs]
     if len(set(names)) != len(names):
         raise InputError(f"control.compare: law names must be unique, got {names}")
-    s = np.asarray(speeds, dtype=float)
+    s = np.asarray(spin_speeds(speeds, speeds_rpm, where="compare_laws"), dtype=float)
+    if wheel is None:
+        raise InputError("compare_laws: wheel (whose imbalance loads the plant) is required")
     system, loops = result.modal_system, result.modal_loops
     W, Wc = float(result.speed), float(result.critical_piezo.speed)
     laws, skipped = [], []

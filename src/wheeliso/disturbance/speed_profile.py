@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from wheeliso.disturbance.csv_rows import known_header
 from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.reading import MAX_QUOTED_PATH, SPEED_PROFILE, read_input
-from wheeliso.units import rpm
+from wheeliso.units import rpm, spin_speeds
 
 __all__ = ["MAX_PROFILE_ROWS", "PROFILE_COLUMNS", "SpeedProfile", "read_speed_profile"]
 
@@ -78,9 +78,18 @@ class SpeedProfile:
         object.__setattr__(self, "speeds", w)
 
     @classmethod
-    def ramp(cls, from_speed: float, to_speed: float, duration: float) -> SpeedProfile:
-        """A linear ramp from ``from_speed`` to ``to_speed`` [rad/s] in ``duration`` [s]."""
-        return cls(times=(0.0, float(duration)), speeds=(float(from_speed), float(to_speed)))
+    def ramp(cls, from_speed: float | None = None, to_speed: float | None = None,
+             duration: float | None = None, *, from_speed_rpm: float | None = None,
+             to_speed_rpm: float | None = None) -> SpeedProfile:
+        """A linear ramp from ``from_speed`` to ``to_speed`` [rad/s] in ``duration`` [s];
+        each end in rpm instead by ``from_speed_rpm`` / ``to_speed_rpm`` (one of the two
+        per end)."""
+        a = spin_speeds(from_speed, from_speed_rpm, where="SpeedProfile.ramp",
+                        name="from_speed")
+        b = spin_speeds(to_speed, to_speed_rpm, where="SpeedProfile.ramp", name="to_speed")
+        if duration is None:
+            raise InputError("SpeedProfile.ramp: duration [s] is required")
+        return cls(times=(0.0, float(duration)), speeds=(float(a), float(b)))
 
     @property
     def start(self) -> float:
