@@ -49,7 +49,7 @@ class CriteriaSettings:
     seventh_min_hz : float or None
         Lower limit for the seventh natural frequency [Hz]; ``None`` uses ``R2/60``.
     axial_rotation_min_hz : float
-        Lower limit for the axial rotation (torsional) frequency [Hz] so attitude
+        Lower limit for the axial rotation frequency [Hz] so attitude
         control torques pass (paper: 8 Hz).
     apply_to : tuple of str
         The models whose criteria the design's verdict counts, names of

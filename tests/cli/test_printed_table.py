@@ -58,7 +58,8 @@ def _closed_forms() -> tuple[list[tuple[float, str]], float, list[float]]:
     radial = np.sqrt(np.array([b - disc, b + disc]) / (2 * m * it))
     hz = 1 / (2 * np.pi)
     modes = sorted([(radial[0] * hz, "radial")] * 2 + [(radial[1] * hz, "radial")] * 2
-                   + [(np.sqrt(kz / m) * hz, "axial"), (np.sqrt(kg / iz) * hz, "torsional")])
+                   + [(np.sqrt(kz / m) * hz, "axial_translation"),
+                      (np.sqrt(kg / iz) * hz, "axial_rotation")])
     roots = np.roots([m * (it - ip), -(m * (ka + kx * h1**2) + kx * (it - ip)), kx * ka])
     forward = np.sqrt(roots[(roots.real > 0) & (np.abs(roots.imag) < 1e-9)].real)
     assert forward.size == 1  # Ip > It: one forward crossing (paper section 3.3.2)
@@ -83,7 +84,7 @@ def test_printed_frequencies_are_summary_json_and_closed_form(loud):
         assert float(value) == pytest.approx(m["frequency_hz"], abs=0.005 + 1e-12)
     modes, _, _ = _closed_forms()
     assert [t for _, t in printed] == [mode_type_name(t) for _, t in modes]
-    assert "axial rotation" in {t for _, t in printed}  # not "torsional"
+    assert "axial rotation" in {t for _, t in printed}  # not "axial_rotation"
     for (value, _), (f, _) in zip(printed, modes, strict=True):
         assert abs(float(value) - f) <= 0.005 + 1e-5 * f  # rounding + damping shift
 

@@ -203,7 +203,7 @@ def test_an_overdamped_mode_is_reported_plainly(tmp_path):
     assert main(["analyze", str(cfg), "--out", str(tmp_path / "o"), "--quiet"]) == 0
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     types = [m["mode_type"] for m in s["natural_frequencies_at_rest"]]
-    assert len(types) == 5 and "axial" not in types
+    assert len(types) == 5 and "axial_translation" not in types
     first_six = next(c for c in s["criteria"] if c["key"] == "first_six_below_limit")
     assert "only 5 of the six lowest modes vibrate" in first_six["note"]
     assert "| - Hz |" in (tmp_path / "o" / "summary.md").read_text()  # paper row left blank

@@ -89,7 +89,8 @@ def test_table3_rows_pair_modes_by_type_with_an_overdamped_axial_mode(paper_desi
     s = replace(paper_design.support, damping=(4.3, 4.3, 5000.0, 1e-4 * ka, 1e-4 * kb,
                                                 1e-4 * kg))
     analysis = analyze_design(replace(paper_design, support=s))
-    assert "axial" not in analysis.at_rest.types  # the overdamped mode does not vibrate
+    # the overdamped mode does not vibrate
+    assert "axial_translation" not in analysis.at_rest.types
     rows = {r.quantity: r for r in analysis.reference.rows}
     # mode 4 is the paper's axial translation (13.94 Hz): wheeliso has none, '-'
     m4 = rows["Table 3 mode 4 (mathematical model)"]
@@ -104,6 +105,6 @@ def test_table3_rows_pair_modes_by_type_with_an_overdamped_axial_mode(paper_desi
         assert rows[f"Table 3 mode {k} (mathematical model)"].wheeliso == pytest.approx(
             radial[-1], rel=1e-12)  # the two of the pair agree to round-off
     assert radial[-1] == pytest.approx(16.16, abs=0.01)
-    assert rows["Table 3 mode 3 (mathematical model)"].wheeliso == f["torsional"]
+    assert rows["Table 3 mode 3 (mathematical model)"].wheeliso == f["axial_rotation"]
     m1 = rows["Table 3 mode 1 (mathematical model)"]
     assert m1.wheeliso == pytest.approx(radial[0], rel=1e-12)

@@ -44,9 +44,9 @@ def test_single_forward_critical_speed_near_650(reduced_closed_forms, analysis, 
 
 def test_axial_frequencies(analysis):
     f = dict(zip(analysis.at_rest.types, analysis.at_rest.frequencies_hz, strict=False))
-    assert f["axial"] == pytest.approx(13.9, abs=0.05)  # text: 13.9 Hz
-    assert f["axial"] == pytest.approx(13.94, abs=0.005)  # Table 3, mathematical model
-    assert f["torsional"] == pytest.approx(9.37, abs=0.005)  # Table 3 (text rounds to 9.3)
+    assert f["axial_translation"] == pytest.approx(13.9, abs=0.05)  # text: 13.9 Hz
+    assert f["axial_translation"] == pytest.approx(13.94, abs=0.005)  # Table 3, mathematical model
+    assert f["axial_rotation"] == pytest.approx(9.37, abs=0.005)  # Table 3 (text rounds to 9.3)
 
 
 def test_second_forward_branch_tends_to_1143_omega_and_never_crosses(paper_design):

@@ -34,21 +34,23 @@ def test_local_view_lists_only_what_is_in_it(diagram):
     it and left out of its legend; the lowest branch is in it and listed."""
     x_max, f_max = rpm(300.0), 12.0
     in_view = diagram.speeds <= x_max
-    axial = [b for b, t in enumerate(diagram.labels) if t == "axial"]
+    axial = [b for b, t in enumerate(diagram.labels) if t == "axial_translation"]
     assert axial and all(diagram.frequencies_hz[in_view, b].min() > f_max for b in axial)
     ax = plot_campbell(diagram, speed_range=(rpm(3600.0), rpm(6000.0)), legend=None,
                        speed_max=x_max, frequency_max_hz=f_max)
     labels = _legend(ax)
     assert "working speed range" not in labels
-    assert MODE_STYLE["axial"][2] not in labels
+    assert MODE_STYLE["axial_translation"][2] not in labels
     lowest = int(np.argmin(diagram.frequencies_hz[0]))
     assert MODE_STYLE[diagram.labels[lowest]][2] in labels
 
 
 def test_branches_carry_short_names(diagram):
-    assert branch_short_labels(["forward", "backward", "forward", "axial", "backward",
-                                "torsional"]) == ["1F", "1B", "2F", "axial", "2B", "rotation"]
-    assert branch_short_labels(["axial", "axial"]) == ["axial 1", "axial 2"]
+    assert branch_short_labels(["forward", "backward", "forward", "axial_translation",
+                                "backward", "axial_rotation"]) == [
+        "1F", "1B", "2F", "axial", "2B", "rotation"]
+    assert branch_short_labels(["axial_translation", "axial_translation"]) == [
+        "axial 1", "axial 2"]
     ax = plot_campbell(diagram, legend=None)
     names = {t.get_text() for t in ax.texts}
     assert {"1F", "1B"} <= names

@@ -176,7 +176,8 @@ def test_plot_platform_rejects_bad_input(system: SecondOrderSystem) -> None:
 
 
 def test_one_axes_per_mode_titled_with_its_frequency(modes: NodalModes) -> None:
-    types = ["radial", "radial", "torsional", "axial", "rocking", "rocking", "local"]
+    types = ["radial", "radial", "axial_rotation", "axial_translation", "rocking", "rocking",
+             "local"]
     # mode types are titled by their display names (the paper's words, section 3.3.2:
     # "axial rotation", "axial translation"); a label that is no mode type as given
     shown = ["radial", "radial", "axial rotation", "axial translation", "rocking", "rocking",

@@ -12,10 +12,10 @@ def test_tracking_keeps_branches_through_crossings(paper_system):
     # sorting frequencies would swap them there. Tracked, the axial branch stays flat.
     diag = campbell(paper_system, rpm(np.linspace(0.0, 6000.0, 601)))
     assert sorted(diag.labels) == sorted(
-        ["backward", "forward", "backward", "forward", "axial", "torsional"])
+        ["backward", "forward", "backward", "forward", "axial_translation", "axial_rotation"])
     f = diag.frequencies_hz
-    axial = diag.labels.index("axial")
-    tors = diag.labels.index("torsional")
+    axial = diag.labels.index("axial_translation")
+    tors = diag.labels.index("axial_rotation")
     assert np.ptp(f[:, axial]) < 1e-9 * f[0, axial]
     assert np.ptp(f[:, tors]) < 1e-9 * f[0, tors]
     # every tracked whirl branch is monotonic: forward rise, backward fall

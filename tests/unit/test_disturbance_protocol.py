@@ -56,7 +56,7 @@ def test_rotation_sense_follows_the_sign_of_the_order(paper_design, order, speed
     assert _turning(order, speed) == np.sign(order)
     parts = Rotating(order).harmonics(paper_design.wheel, [speed])[0].components(0)
     assert parts["co-rotating"] == (order > 0) and parts["counter-rotating"] == (order < 0)
-    assert not parts["axial"] and not parts["torsional"]
+    assert not parts["axial_force"] and not parts["axial_torque"]
 
 
 def test_counter_rotating_load_excites_the_backward_whirl_only(paper_design, paper_system):

@@ -75,7 +75,7 @@ def test_amplitude_is_c_omega_squared_at_h_omega():
     assert "Tx" not in h.phasors  # no torque column: no torque input
     # h < 0 rotates against the spin (base.Harmonic.components)
     assert h.components(0) == {"co-rotating": False, "counter-rotating": True,
-                               "axial": True, "torsional": False}
+                               "axial_force": True, "axial_torque": False}
 
 
 @pytest.mark.parametrize(("text", "match"), [

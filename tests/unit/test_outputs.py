@@ -113,8 +113,8 @@ def test_comparison_plot_labels_units_from_the_table(
 def test_mode_type_names_cover_every_type_once() -> None:
     # the paper's words (section 3.3.2): "axial translation", "axial rotation"
     assert tuple(MODE_TYPE_NAMES) == MODE_TYPES
-    assert mode_type_name("torsional") == "axial rotation"
-    assert mode_type_name("axial") == "axial translation"
+    assert mode_type_name("axial_rotation") == "axial rotation"
+    assert mode_type_name("axial_translation") == "axial translation"
     assert mode_type_name("overdamped when damped") == "overdamped when damped"
     from wheeliso.plot.style import MODE_STYLE
 
@@ -129,3 +129,23 @@ def test_several_outputs_in_plain_words():
     assert outputs_words(["Mz_out"]) == "moment Mz at O"
     assert outputs_words(["Fx_out", "Mx_out"]) == "force Fx at O, moment Mx at O"
     assert outputs_words(["Va_b0_s2"]) == "Va_b0_s2"  # not an output at O: as given
+
+
+def test_one_vocabulary_for_the_axial_modes_in_the_api_and_the_reports(paper_system) -> None:
+    # the type a result carries is the report's words, snake-cased; the names of 0.1.0
+    # are read as aliases; the wheel's coordinates z and gamma carry the same words
+    from wheeliso import modal
+    from wheeliso.analysis.modal import MODE_TYPE_ALIASES, mode_type
+    from wheeliso.models.dof_words import dof_words
+
+    types = modal(paper_system).types
+    assert "axial_translation" in types and "axial_rotation" in types
+    assert not {"axial", "torsional"} & set(types)
+    for t in ("axial_translation", "axial_rotation"):
+        assert MODE_TYPE_NAMES[t] == t.replace("_", " ")
+    assert MODE_TYPE_ALIASES == {"axial": "axial_translation", "torsional": "axial_rotation"}
+    assert (mode_type("torsional"), mode_type("axial"), mode_type("forward")) == (
+        "axial_rotation", "axial_translation", "forward")
+    assert mode_type_name("torsional") == "axial rotation"  # an old name still reads
+    assert dof_words("z") == "wheel, axial translation (z)"
+    assert dof_words("gamma") == "wheel, axial rotation (about z)"

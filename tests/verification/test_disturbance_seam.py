@@ -102,7 +102,7 @@ def test_axial_crossing_on_the_twice_spin_line_is_excited(analysis):
     wn = np.sqrt(KZ / M)
     zeta = CZ / (2 * np.sqrt(KZ * M))
     wd = wn * np.sqrt(1 - zeta**2)
-    axial2 = [c for c in analysis.critical if c.order == 2 and c.mode_type == "axial"]
+    axial2 = [c for c in analysis.critical if c.order == 2 and c.mode_type == "axial_translation"]
     assert len(axial2) == 1  # the pipeline searched omega = 2 W though settings ask k = 1
     c = axial2[0]
     assert c.speed == pytest.approx(wd / 2, abs=10 * XTOL)  # W = wd / h (docstring)
@@ -110,7 +110,7 @@ def test_axial_crossing_on_the_twice_spin_line_is_excited(analysis):
     # the resonance speed was added to the response grid: the peak is resolved
     assert c.speed in analysis.responses["axial_2x"].speeds
     # the axial crossing of order 1 (W = wd) is on no line of this disturbance
-    axial1 = [c for c in analysis.critical if c.order == 1 and c.mode_type == "axial"]
+    axial1 = [c for c in analysis.critical if c.order == 1 and c.mode_type == "axial_translation"]
     assert len(axial1) == 1 and axial1[0].excitations == ()
 
 

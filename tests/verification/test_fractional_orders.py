@@ -61,8 +61,8 @@ def _flat_frequencies(design, reduced_closed_forms):
     """Undamped frequencies [rad/s] of the flat branches without gyroscopic coupling."""
     radial, _ = reduced_closed_forms(design)
     kz, kg = design.support.stiffness[2], design.support.stiffness[5]
-    return {"radial": list(radial), "axial": [math.sqrt(kz / design.wheel.mass)],
-            "torsional": [math.sqrt(kg / design.wheel.inertia[2])]}
+    return {"radial": list(radial), "axial_translation": [math.sqrt(kz / design.wheel.mass)],
+            "axial_rotation": [math.sqrt(kg / design.wheel.inertia[2])]}
 
 
 def _damped(w):
@@ -118,11 +118,13 @@ def test_an_axial_only_harmonic_excites_only_axial_crossings(analysis, paper_des
                                                              reduced_closed_forms):
     for crit in (analysis.critical, analysis.critical_no_gyro):
         on_line = [c for c in crit if c.order == 2.9]
-        assert {c.mode_type for c in on_line} > {"axial"}  # other types cross it too
+        assert {c.mode_type for c in on_line} > {"axial_translation"}  # other types cross it too
         for c in on_line:  # and no imbalance case: they load order 1 only
-            assert c.excitations == (("harmonics",) if c.mode_type == "axial" else ()), c
-    wz = _flat_frequencies(paper_design, reduced_closed_forms)["axial"][0]
-    (axial,) = [c for c in analysis.critical if c.order == 2.9 and c.mode_type == "axial"]
+            axial = c.mode_type == "axial_translation"
+            assert c.excitations == (("harmonics",) if axial else ()), c
+    wz = _flat_frequencies(paper_design, reduced_closed_forms)["axial_translation"][0]
+    (axial,) = [c for c in analysis.critical
+                if c.order == 2.9 and c.mode_type == "axial_translation"]
     assert axial.speed == pytest.approx(_damped(wz) / 2.9, abs=10 * XTOL)  # W = w_d / h
     # the damped radial crossings without gyroscopic coupling, on a fractional line
     radial = sorted(c.speed for c in analysis.critical_no_gyro
@@ -187,7 +189,7 @@ def test_peak_table_matches_the_hand_solve(analysis):
 
 def test_summary_reports_the_peak_table_and_fractional_critical_speeds(analysis):
     s = summary_dict(analysis)
-    assert s["summary_schema_version"] == 2
+    assert s["summary_schema_version"] == 3
     peaks = s["harmonic_peaks_in_speed_range"]["harmonics"]
     assert peaks["speed_range_rpm"] == [3600.0, 6000.0]
     p = analysis.harmonic_peaks["harmonics"].peak("Fz_out")
@@ -196,7 +198,7 @@ def test_summary_reports_the_peak_table_and_fractional_critical_speeds(analysis)
     assert fz["at_speed_rpm"] == pytest.approx(p.speed * 60 / (2 * np.pi))
     assert peaks["outputs"]["Mz_out_N_m"]["harmonic"] is None
     (axial,) = [c for c in s["critical_speeds"]["with_gyroscopic"]
-                if c["order"] == 2.9 and c["mode_type"] == "axial"]
+                if c["order"] == 2.9 and c["mode_type"] == "axial_translation"]
     assert axial["excited_by"] == ["harmonics"] and not axial["excited_by_imbalance"]
     md = summary_markdown(s)
     assert "| | Fx_out [N] | Fy_out [N] | Fz_out [N] | Mx_out [N m] | My_out [N m] | " \

@@ -24,8 +24,8 @@ def test_uncoupled_axes_are_sqrt_k_over_m(paper_design):
     sys = reduced_model(paper_design.wheel, _support(0.0223))
     res = modal(sys, rpm(3000.0))
     f = dict(zip(res.types, res.frequencies_hz, strict=False))
-    assert f["axial"] == pytest.approx(np.sqrt(KZ / M_TOT) / (2 * np.pi), rel=1e-10)
-    assert f["torsional"] == pytest.approx(np.sqrt(KG / IZ) / (2 * np.pi), rel=1e-10)
+    assert f["axial_translation"] == pytest.approx(np.sqrt(KZ / M_TOT) / (2 * np.pi), rel=1e-10)
+    assert f["axial_rotation"] == pytest.approx(np.sqrt(KG / IZ) / (2 * np.pi), rel=1e-10)
 
 
 @pytest.mark.parametrize("speed_rpm", [500.0, 2000.0, 6000.0])

@@ -42,7 +42,7 @@ def test_mirror_mode_at_minus_omega_has_the_same_frequency_and_type(rwa_diagram)
     sys, diag = rwa_diagram
     n = diag.speeds.size
     assert np.allclose(diag.speeds, -diag.speeds[::-1], rtol=0, atol=1e-9)
-    checked = {"forward": 0, "backward": 0, "axial": 0, "torsional": 0}
+    checked = {"forward": 0, "backward": 0, "axial_translation": 0, "axial_rotation": 0}
     for i in range(n // 2):  # -Omega at i, +Omega at n-1-i
         j = n - 1 - i
         minus = diag.shapes[i]
@@ -69,11 +69,11 @@ def test_tracked_branch_swaps_label_through_zero(rwa_diagram):
     for b in range(diag.n_branches):
         assert t_minus[b] == swap.get(str(t_plus[b]), t_plus[b])
     # per type, the spectrum at -Omega equals that at +Omega
-    for kind in ("forward", "backward", "axial", "torsional"):
+    for kind in ("forward", "backward", "axial_translation", "axial_rotation"):
         np.testing.assert_allclose(np.sort(f_minus[t_minus == kind]),
                                    np.sort(f_plus[t_plus == kind]), rtol=1e-10)
-    assert sorted(t_plus.tolist()) == ["axial", "backward", "backward", "forward", "forward",
-                                       "torsional"]
+    assert sorted(t_plus.tolist()) == ["axial_rotation", "axial_translation", "backward",
+                                       "backward", "forward", "forward"]
 
 
 @pytest.mark.parametrize("speed_rpm", [-3000.0, -500.0, 500.0, 3000.0])
@@ -118,7 +118,8 @@ def test_higher_order_crossings_without_gyroscopics_are_frequency_over_k(paper_d
     b = M_TOT * (KA + KX * H1**2) + IT * KX
     disc = np.sqrt(b**2 - 4 * M_TOT * IT * KX * KA)
     radial = np.sqrt(np.array([b - disc, b + disc]) / (2 * M_TOT * IT))
-    flat = {"radial": radial, "axial": [np.sqrt(KZ / M_TOT)], "torsional": [np.sqrt(KG / IZ)]}
+    flat = {"radial": radial, "axial_translation": [np.sqrt(KZ / M_TOT)],
+            "axial_rotation": [np.sqrt(KG / IZ)]}
     expected = sorted((w / k, k, kind) for kind, ws in flat.items() for w in ws
                       for k in (1, 2, 3))
     assert [(c.order, c.mode_type) for c in got] == [(k, kind) for _, k, kind in expected]
@@ -141,7 +142,7 @@ def test_higher_order_whirl_crossings_match_the_gyroscopic_closed_form(paper_des
     for sense, kind in ((1, "forward"), (-1, "backward")):
         speeds = [c.speed for c in got if c.mode_type == kind]
         np.testing.assert_allclose(speeds, _whirl_crossings(k, sense), rtol=0, atol=2 * XTOL)
-    flat = sorted(c.speed for c in got if c.mode_type in ("axial", "torsional"))
+    flat = sorted(c.speed for c in got if c.mode_type in ("axial_translation", "axial_rotation"))
     np.testing.assert_allclose(flat, np.sort([np.sqrt(KZ / M_TOT) / k, np.sqrt(KG / IZ) / k]),
                                rtol=0, atol=2 * XTOL)
 
@@ -162,8 +163,8 @@ def _soft_gyroscopic_system():  # type: ignore[no-untyped-def]
 def test_crossings_on_a_fine_grid_match_closed_forms():
     sys = _soft_gyroscopic_system()
     got = critical_speeds(sys, campbell(sys, np.linspace(0.0, 100.0, 2001)))
-    want = [(np.sqrt(2.5), "backward"), (np.sqrt(2.5), "torsional"),
-            (np.sqrt(500.0), "radial"), (np.sqrt(500.0), "axial")]
+    want = [(np.sqrt(2.5), "backward"), (np.sqrt(2.5), "axial_rotation"),
+            (np.sqrt(500.0), "radial"), (np.sqrt(500.0), "axial_translation")]
     assert sorted((c.mode_type, round(c.speed, 5)) for c in got) == sorted(
         (t, round(s, 5)) for s, t in want)  # the radial x/y pair reported once
 

@@ -149,7 +149,7 @@ def campbell(
     >>> d = zhou_li_2012()
     >>> res = campbell(reduced_model(d.wheel, d.support), rpm(np.linspace(0, 6000, 601)))
     >>> res.labels
-    ('backward', 'forward', 'torsional', 'axial', 'backward', 'forward')
+    ('backward', 'forward', 'axial_rotation', 'axial_translation', 'backward', 'forward')
     """
     speeds = spin_speeds(speeds, speeds_rpm, where="campbell")
     w = np.atleast_1d(np.asarray(speeds, dtype=float))

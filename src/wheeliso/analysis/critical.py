@@ -7,7 +7,7 @@ Crossings are bracketed on the Campbell grid and refined by Brent's method on th
 branch followed by eigenvector similarity, to a speed tolerance of 1e-6 rad/s
 (~1e-5 rpm). A crossing of a forward-whirl branch (or, without gyroscopic coupling, of
 a radial branch) is excited by imbalance: that is a critical speed in the sense of the
-paper (Zhou & Li 2012, section 3.3.2). Backward, axial and torsional crossings are
+paper (Zhou & Li 2012, section 3.3.2). Backward and axial (translation, rotation) crossings are
 reported too, flagged as not excited by imbalance in an axisymmetric system.
 
 Any :class:`~wheeliso.disturbance.Disturbance` generalises the rule
@@ -51,8 +51,8 @@ EXCITING_LOADS: dict[str, tuple[str, ...]] = {
     "forward": ("co-rotating",),
     "backward": ("counter-rotating",),
     "radial": ("co-rotating", "counter-rotating"),
-    "axial": ("axial",),
-    "torsional": ("torsional",),
+    "axial_translation": ("axial_force",),
+    "axial_rotation": ("axial_torque",),
     "local": (),
     "wheel_rocking_forward": ("co-rotating",),
     "wheel_rocking_backward": ("counter-rotating",),
@@ -60,7 +60,7 @@ EXCITING_LOADS: dict[str, tuple[str, ...]] = {
     "wheel_radial_forward": ("co-rotating",),
     "wheel_radial_backward": ("counter-rotating",),
     "wheel_radial": ("co-rotating", "counter-rotating"),
-    "wheel_axial": ("axial",),
+    "wheel_axial": ("axial_force",),
 }
 
 #: Tolerance of the root refinement [rad/s].

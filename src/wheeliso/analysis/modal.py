@@ -12,9 +12,10 @@ Mode types, read from the rotor point's six coordinates weighted by kinetic ener
 ``radial``
     radial motion without a whirl sense (the system does not spin, or has no
     gyroscopic coupling);
-``axial``
-    translation along the spin axis; ``torsional``: rotation about it (the paper's
-    "axial rotation");
+``axial_translation`` / ``axial_rotation``
+    translation along the spin axis / rotation about it (the paper's words, one
+    vocabulary with the reports: :mod:`wheeliso.models.dof_words`; the old names
+    ``axial`` and ``torsional`` are read as aliases, :data:`MODE_TYPE_ALIASES`);
 ``local``
     the rotor point hardly moves (less than :data:`LOCAL_SHARE` of the mode's
     kinetic energy is at the rotor), e.g. a platform beam mode.
@@ -37,11 +38,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.models.dof_words import AXIAL_ROTATION, AXIAL_TRANSLATION
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import spin_speeds
 
-__all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "mode_type_name",
+__all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "MODE_TYPE_ALIASES",
+           "mode_type", "mode_type_name",
            "LOCAL_SHARE", "WHIRL_THRESHOLD", "WHEEL_MODE_TYPES", "WHEEL_SHARE",
            "is_wheel_mode"]
 
@@ -50,16 +53,20 @@ __all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "mode_type_n
 WHEEL_MODE_TYPES = ("wheel_rocking_forward", "wheel_rocking_backward", "wheel_rocking",
                     "wheel_radial_forward", "wheel_radial_backward", "wheel_radial",
                     "wheel_axial")
-MODE_TYPES = ("forward", "backward", "radial", "axial", "torsional", "local",
+MODE_TYPES = ("forward", "backward", "radial", "axial_translation", "axial_rotation", "local",
               *WHEEL_MODE_TYPES)
+#: The names of wheeliso up to 0.1.0 for the two axial mode types, still accepted
+#: wherever a mode type is read (:func:`mode_type`); results carry the new names.
+MODE_TYPE_ALIASES: dict[str, str] = {"axial": "axial_translation",
+                                     "torsional": "axial_rotation"}
 #: Display name of each mode type in reports and figures (the paper's words): the one
 #: place they are defined.
 MODE_TYPE_NAMES: dict[str, str] = {
     "forward": "forward whirl",
     "backward": "backward whirl",
     "radial": "radial",
-    "axial": "axial translation",
-    "torsional": "axial rotation",
+    "axial_translation": AXIAL_TRANSLATION,
+    "axial_rotation": AXIAL_ROTATION,
     "local": "local",
     "wheel_rocking_forward": "wheel rocking, forward whirl",
     "wheel_rocking_backward": "wheel rocking, backward whirl",
@@ -119,10 +126,18 @@ def is_wheel_mode(mode_type: str) -> bool:
     return mode_type in WHEEL_MODE_TYPES
 
 
+def mode_type(name: str) -> str:
+    """The mode type ``name`` names: itself, or the new name of an old one
+    (:data:`MODE_TYPE_ALIASES`: ``"torsional"`` -> ``"axial_rotation"``)."""
+    return MODE_TYPE_ALIASES.get(name, name)
+
+
 def mode_type_name(mode_type: str) -> str:
-    """Display name of ``mode_type`` (:data:`MODE_TYPE_NAMES`); a label that is no mode
-    type (e.g. ``"overdamped when damped"``) is returned unchanged."""
-    return MODE_TYPE_NAMES.get(mode_type, mode_type)
+    """Display name of ``mode_type`` (:data:`MODE_TYPE_NAMES`; an old name of
+    :data:`MODE_TYPE_ALIASES` too); a label that is no mode type (e.g. ``"overdamped
+    when damped"``) is returned unchanged."""
+    t = MODE_TYPE_ALIASES.get(mode_type, mode_type)
+    return MODE_TYPE_NAMES.get(t, t)
 
 
 def damping_ratio(eigenvalues: ArrayLike) -> FloatArray:
@@ -201,8 +216,8 @@ def classify(
     out = np.full((n_speeds, n_modes), "radial", dtype=f"<U{max(map(len, MODE_TYPES))}")
     out[direction > WHIRL_THRESHOLD] = "forward"
     out[direction < -WHIRL_THRESHOLD] = "backward"
-    out[(axial > radial) & (axial >= torsion)] = "axial"
-    out[(torsion > radial) & (torsion > axial)] = "torsional"
+    out[(axial > radial) & (axial >= torsion)] = "axial_translation"
+    out[(torsion > radial) & (torsion > axial)] = "axial_rotation"
     out[share < LOCAL_SHARE] = "local"
     if system.wheel_map is not None:
         _wheel_types(system, w, shapes, out)

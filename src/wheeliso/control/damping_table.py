@@ -11,7 +11,7 @@ from scipy.optimize import linear_sum_assignment
 
 from wheeliso.analysis.campbell import campbell, mac_matrix
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
-from wheeliso.analysis.modal import ModalResult, energy_factor, modal
+from wheeliso.analysis.modal import ModalResult, energy_factor, modal, mode_type
 from wheeliso.control.laws import ClosedLoop
 from wheeliso.control.results import DampingRow
 from wheeliso.control.settings import ActiveControlSettings
@@ -92,11 +92,14 @@ def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
 def mode_labels(types: Sequence[str], labels: Sequence[str]) -> list[str]:
     """Names for modes of ``types`` in frequency order: ``labels`` given first to the
     whirl (and other) modes in frequency order, then to the axial translation, then the
-    axial rotation (Zhou & Li 2012 Table 4: w1-w4 whirl, w5 axial, w6 torsional). Modes
-    beyond ``labels`` are numbered ``w<rank>``."""
-    order: list[int] = [i for i, t in enumerate(types) if t not in ("axial", "torsional")]
-    order += [i for i, t in enumerate(types) if t == "axial"]
-    order += [i for i, t in enumerate(types) if t == "torsional"]
+    axial rotation (Zhou & Li 2012 Table 4: w1-w4 whirl, w5 axial translation, w6 axial
+    rotation; the old type names ``axial``, ``torsional`` read too). Modes beyond
+    ``labels`` are numbered ``w<rank>``."""
+    kinds = [mode_type(t) for t in types]
+    axial = ("axial_translation", "axial_rotation")
+    order: list[int] = [i for i, t in enumerate(kinds) if t not in axial]
+    order += [i for i, t in enumerate(kinds) if t == "axial_translation"]
+    order += [i for i, t in enumerate(kinds) if t == "axial_rotation"]
     out = [""] * len(types)
     for rank, i in enumerate(order):
         out[i] = labels[rank] if rank < len(labels) else f"w{rank + 1}"

@@ -46,6 +46,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from wheeliso.analysis.critical import EXCITING_LOADS
+from wheeliso.analysis.modal import mode_type_name
 from wheeliso.control.basis import control_basis
 from wheeliso.control.controllability import controllability, modal_model
 from wheeliso.control.damping_table import damping_table
@@ -368,7 +369,7 @@ def _damping(pp: PiezoPlatform, law: ControlLaw, n_basis: int, speed: float,
     rows = damping_table(red, law.close(red, loops, speed), labels=MODE_LABELS)
     keep = [r for r in rows if r.mode_type in types] or list(rows)
     return (np.array([r.damping_after for r in keep]),
-            tuple(f"{r.label} ({r.mode_type})" for r in keep))
+            tuple(f"{r.label} ({mode_type_name(r.mode_type)})" for r in keep))
 
 
 def _platform(fe_system: SecondOrderSystem, s: ActiveControlSettings,

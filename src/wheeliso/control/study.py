@@ -238,7 +238,7 @@ def _impulse_responses(red: SecondOrderSystem, red_loops: FeedbackLoops, law: Co
 
 def _axial_frequency_hz(table: Sequence[DampingRow]) -> float:
     """Damped frequency of the axial translation before control (``w5``) [Hz]."""
-    w5 = next((r for r in table if r.mode_type == "axial"), table[4])
+    w5 = next((r for r in table if r.mode_type == "axial_translation"), table[4])
     return float(w5.eigenvalue_before_hz.imag)
 
 

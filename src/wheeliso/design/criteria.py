@@ -8,7 +8,7 @@ For a working speed range ``[R1, R2]`` rpm:
 2. the seventh natural frequency is above ``R2/60`` Hz (only models with more than six
    dofs have one): every mode above the six system modes, the platform's local modes and
    a two-body wheel's own modes (docs/wheel.md), must lie above the highest excitation;
-3. the axial rotation (torsional) frequency is above a lower limit (paper: 8 Hz) so the
+3. the axial rotation frequency is above a lower limit (paper: 8 Hz) so the
    attitude-control torque passes;
 4. no imbalance-excited critical speed lies inside the working range of ``|Omega|``.
 
@@ -129,11 +129,11 @@ def check_criteria(
     limit7 = settings.seventh_min_hz if settings.seventh_min_hz is not None else hi / 60.0
     out.append(_seventh(at_rest, f, float(limit7)))
 
-    torsional = [fr for fr, t in zip(at_rest.frequencies_hz, at_rest.types, strict=True)
-                 if t == "torsional"]
+    rotation = [fr for fr, t in zip(at_rest.frequencies_hz, at_rest.types, strict=True)
+                if t == "axial_rotation"]
     amin = settings.axial_rotation_min_hz
-    if torsional:
-        fa = float(min(torsional))
+    if rotation:
+        fa = float(min(rotation))
         out.append(Criterion(
             key="axial_rotation_above_limit",
             description="axial rotation frequency above attitude-control limit",
@@ -144,7 +144,7 @@ def check_criteria(
             key="axial_rotation_above_limit",
             description="axial rotation frequency above attitude-control limit",
             threshold=amin, value=None, margin=None, unit="Hz", verdict="n/a",
-            note="no torsional mode identified",
+            note="no axial rotation mode identified",
         ))
 
     speeds = imbalance_critical_rpm(criticals)

@@ -100,7 +100,8 @@ class Harmonic:
     def components(self, index: int) -> dict[str, bool]:
         """Which parts of the load are present at speed number ``index``.
 
-        Returns ``{"co-rotating", "counter-rotating", "axial", "torsional"}`` -> bool:
+        Returns ``{"co-rotating", "counter-rotating", "axial_force", "axial_torque"}``
+        -> bool:
         radial force or moment turning with / against the spin, ``Fz``, ``Tz`` (each
         above :data:`EXCITATION_RTOL` of the largest phasor of its kind).
         """
@@ -113,7 +114,7 @@ class Harmonic:
         minus = abs(fx - 1j * fy) / 2 > f_scale or abs(tx - 1j * ty) / 2 > t_scale
         with_spin, against = (plus, minus) if self.order > 0 else (minus, plus)
         return {"co-rotating": with_spin, "counter-rotating": against,
-                "axial": abs(fz) > f_scale, "torsional": abs(tz) > t_scale}
+                "axial_force": abs(fz) > f_scale, "axial_torque": abs(tz) > t_scale}
 
 
 @runtime_checkable

@@ -27,8 +27,9 @@ _PEAK_OUTPUTS = tuple((c.name, c.key_unit) for c in TRANSMITTED_OUTPUTS)
 
 #: Version of the layout of ``summary.json``. 2: critical speeds have fractional
 #: ``order`` values and ``excited_by`` (the disturbances' names);
-#: ``harmonic_peaks_in_speed_range`` added.
-SUMMARY_SCHEMA_VERSION = 2
+#: ``harmonic_peaks_in_speed_range`` added. 3: the axial mode types are named
+#: ``axial_translation`` and ``axial_rotation`` (were ``axial``, ``torsional``).
+SUMMARY_SCHEMA_VERSION = 3
 
 
 def _num(x: float | None, digits: int = 10) -> float | None:

@@ -154,8 +154,8 @@ class SecondOrderSystem:
     rotor_dofs : sequence of int, length 6, optional
         Indices into ``q`` of the rotor reference point's ``x, y, z, alpha, beta, gamma``
         (see :data:`ROTOR_DOF_NAMES`). Used to classify modes (forward/backward whirl,
-        axial, torsional). ``None`` when ``q`` has no such coordinates (e.g. a modal
-        basis); then :attr:`rotor_map` must be given instead.
+        axial translation, axial rotation). ``None`` when ``q`` has no such coordinates
+        (e.g. a modal basis); then :attr:`rotor_map` must be given instead.
     rotor_map : ndarray, shape (6, n), optional
         Linear map from ``q`` to the rotor's six coordinates. Derived from
         ``rotor_dofs`` when not given.

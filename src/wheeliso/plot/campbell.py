@@ -89,8 +89,8 @@ def plot_campbell(
 _TOP_BAND = 0.93
 
 #: Short names of the branches by mode type, numbered by type ("1F", "2B"; "axial").
-_SHORT = {"forward": "F", "backward": "B", "radial": "R", "axial": "axial",
-          "torsional": "rotation", "local": "local"}
+_SHORT = {"forward": "F", "backward": "B", "radial": "R", "axial_translation": "axial",
+          "axial_rotation": "rotation", "local": "local"}
 
 
 def branch_short_labels(labels: Sequence[str]) -> list[str]:

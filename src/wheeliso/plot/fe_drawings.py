@@ -343,7 +343,7 @@ def plot_mode_shapes(
         mode, so that its largest translation is 15 % of the platform size.
     types : sequence of str, optional
         One label per mode drawn, added to the titles; mode types (``"forward"``,
-        ``"torsional"``) are shown by their display names (:data:`MODE_TYPE_NAMES` of
+        ``"axial_rotation"``) are shown by their display names (:data:`MODE_TYPE_NAMES` of
         :mod:`wheeliso.analysis.modal`), other labels as given.
     ncols : int
         Columns of the grid (default 4).

@@ -11,8 +11,8 @@ _LINES: dict[str, tuple[str, str | tuple[int, tuple[int, int]]]] = {
     "forward": ("tab:red", "-"),
     "backward": ("tab:blue", "--"),
     "radial": ("tab:gray", "-"),
-    "axial": ("tab:green", ":"),
-    "torsional": ("tab:purple", "-."),
+    "axial_translation": ("tab:green", ":"),
+    "axial_rotation": ("tab:purple", "-."),
     "local": ("tab:brown", (0, (1, 1))),
     # the wheel's own modes (two-body wheel): darker/lighter kin of the system's styles
     "wheel_rocking_forward": ("darkred", "-"),

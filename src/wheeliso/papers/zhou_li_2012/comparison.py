@@ -151,12 +151,12 @@ def comparison(analysis: DesignAnalysis, studies: ZhouLi2012Studies | None = Non
         note = ("radial: paper value inconsistent with its Ks, hAS, hAF (docs/zhou_li_2012.md)"
                 if i in _RADIAL else "")
         if f is None:
-            note = _join(note, f"wheeliso has no vibrating {p.TABLE3_MODE_TYPES[i]} mode "
-                               "(overdamped)")
+            name = mode_type_name(p.TABLE3_MODE_TYPES[i])
+            note = _join(note, f"wheeliso has no vibrating {name} mode (overdamped)")
         rows.append(PaperRow(f"Table 3 mode {i + 1} (mathematical model)", "Hz", v, f, note))
     pairs = list(zip(analysis.at_rest.frequencies_hz, analysis.at_rest.types, strict=True))
-    axial = [float(x) for x, t in pairs if t == "axial"]
-    tors = [float(x) for x, t in pairs if t == "torsional"]
+    axial = [float(x) for x, t in pairs if t == "axial_translation"]
+    tors = [float(x) for x, t in pairs if t == "axial_rotation"]
     rows.append(PaperRow("axial translation w5", "Hz", p.AXIAL_TRANSLATION_HZ,
                          axial[0] if axial else None))
     rows.append(PaperRow("axial rotation w6", "Hz", p.AXIAL_ROTATION_HZ,

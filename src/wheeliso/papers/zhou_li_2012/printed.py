@@ -135,7 +135,8 @@ FIGURE_LABELS: dict[str, str] = {
 #: Table 3 / section 3.3.2: the type of each of modes 1-7 (wheeliso's mode-type names:
 #: "radial" a tilt-translation pair, "torsional" the axial rotation w6, "axial" the axial
 #: translation w5, "local" the seventh, a beam mode); the comparison pairs by type.
-TABLE3_MODE_TYPES = ("radial", "radial", "torsional", "axial", "radial", "radial", "local")
+TABLE3_MODE_TYPES = ("radial", "radial", "axial_rotation", "axial_translation", "radial",
+                     "radial", "local")
 #: Section 3.3.1 (effective-stiffness derivation): the moment arm lh1 + lh2 + lh3 [m]
 #: (conflicts with the 0.095 m clamp radius of the layout that reproduces Ks: docs/fe.md).
 MOMENT_ARM_LH_SUM_M = 0.07
