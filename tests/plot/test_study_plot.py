@@ -43,16 +43,18 @@ def test_grid_boundary_and_hatching_follow_the_failing_cells():
     hatched = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_hatch()
                and p.get_width() > 0]
     corners = sorted((p.get_x(), p.get_y()) for p in hatched)
-    # cell edges at midpoints between the values: t 0.5|1.5|2.5|3.5, b 5|15|25
-    assert corners == [(0.5, 5.0), (0.5, 15.0), (1.5, 15.0)]
+    # cell edges at midpoints between the values: t 0.5|1.5|2.5|3.5, b 5|15|25 (the keys'
+    # metres drawn in millimetres: x 1000)
+    assert corners == [(500.0, 5000.0), (500.0, 15000.0), (1500.0, 15000.0)]
     lines = [ln for ln in ax.lines if len(ln.get_xdata()) == 2 and ln.get_color() == "white"]
     segs = sorted((tuple(ln.get_xdata()), tuple(ln.get_ydata())) for ln in lines)
     # between t 1 | 2 at b 10 (x = 1.5), between t 2 | 3 at b 20 (x = 2.5), and between
     # b 10 | 20 at t 2 (y = 15, x from 1.5 to 2.5)
-    assert segs == [((1.5, 1.5), (5.0, 15.0)), ((1.5, 2.5), (15.0, 15.0)),
-                    ((2.5, 2.5), (15.0, 25.0))]
+    assert segs == [((1500.0, 1500.0), (5000.0, 15000.0)),
+                    ((1500.0, 2500.0), (15000.0, 15000.0)),
+                    ((2500.0, 2500.0), (15000.0, 25000.0))]
     star = [ln for ln in ax.lines if ln.get_marker() == "*"]
-    assert (star[0].get_xdata()[0], star[0].get_ydata()[0]) == (2.0, 10.0)
+    assert (star[0].get_xdata()[0], star[0].get_ydata()[0]) == (2000.0, 10000.0)
 
 
 def test_tolerance_limits_near_the_draws_are_lines_far_ones_named():
@@ -82,4 +84,45 @@ def test_sample_figure_has_a_panel_per_parameter():
     fig = out.plot([X, Y])
     assert [ax.get_xlabel() for ax in fig.axes] == [X.label, Y.label]
     green = [ln for ln in fig.axes[0].lines if ln.get_color() == "tab:green"]
-    assert list(green[0].get_xdata()) == [1.0, 3.0]
+    assert list(green[0].get_xdata()) == [1000.0, 3000.0]  # m drawn in mm
+
+
+def test_study_figures_speak_words_in_display_units():
+    # the keys' metres shown in mm, the metric columns in words with their unit
+    thick = Parameter("platform.strip_thickness_m", 1.5e-3, values=(1.2e-3, 1.5e-3))
+    width = Parameter("platform.strip_width_m", 1e-2, values=(8e-3, 1e-2))
+    assert (thick.label, width.label) == ("strip thickness [mm]", "strip width [mm]")
+    rows = [{"point": i, thick.key: t, width.key: b, "peak_Fx_out_N": 1e3 * t * b,
+             "passes_all": 1.0, "error": ""}
+            for i, (t, b) in enumerate((t, b) for t in thick.values for b in width.values)]
+    out = StudyOutcome(kind="grid", table=pd.DataFrame(rows),
+                       best={thick.key: 1.2e-3, width.key: 8e-3},
+                       plot_settings={"metric": "peak_Fx_out_N"})
+    fig = out.plot([thick, width])
+    ax = fig.axes[0]
+    assert fig._suptitle.get_text() == "Grid study: peak force Fx at O [N]"
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("strip thickness [mm]", "strip width [mm]")
+    assert fig.axes[1].get_ylabel() == "peak force Fx at O [N]"  # the colour bar
+    star = next(ln for ln in ax.lines if ln.get_marker() == "*")
+    np.testing.assert_allclose([star.get_xdata()[0], star.get_ydata()[0]], [1.2, 8.0],
+                               rtol=1e-12)  # 1.2e-3 m = 1.2 mm, 8e-3 m = 8 mm
+
+
+def test_metric_columns_and_keys_in_words():
+    from wheeliso.study.metrics import (
+        COLUMN_WORDS,
+        METRICS,
+        column_label,
+        key_display,
+        metric_columns,
+    )
+
+    assert column_label("peak_Fx_out_N") == "peak force Fx at O [N]"
+    assert column_label("peak_M_radial_out_N_m") == "peak radial moment at O [N m]"
+    assert column_label("margin_axial_rotation_above_limit") == (
+        "margin of the axial rotation frequency, relative to its limit [-]")
+    assert column_label("axial_rotation_above_limit_Hz") == "axial rotation frequency [Hz]"
+    assert set(metric_columns(tuple(METRICS))) <= set(COLUMN_WORDS)  # every column has words
+    assert key_display("platform.youngs_modulus_Pa") == (
+        "Young's modulus of the strips", "GPa", 1e-9)
+    assert key_display("support.stiffness_N_per_m[2]") == ("stiffness, entry 3", "N/m", 1.0)

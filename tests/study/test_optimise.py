@@ -271,7 +271,9 @@ def test_figure_draws_the_history_and_the_optimum_within_its_bounds(pareto):
     # positions within the bounds [0, 3]: (value - 0) / 3, first parameter on top
     np.testing.assert_allclose(best.get_xdata(), [outcome.best[X] / 3.0, outcome.best[Y] / 3.0])
     labels = {t.get_text(): t.get_position()[1] for t in axes[1].texts}
-    assert labels[f"{X} [m]"] > labels[f"{Y} [m]"] > 0.0  # Parameter.label, first on top
+    # Parameter.label (the key's words, its metres in mm), first on top
+    assert labels["a [mm]"] > labels["b [mm]"] > 0.0
+    assert labels["0 .. 3000"] > 0.0  # the bounds 0 .. 3 m in mm, as the label says
 
 
 def test_min_margin_moves_the_optimum_inside_the_constraint():

@@ -21,6 +21,7 @@ import numpy as np
 
 from wheeliso.plot.study_optimise import plot_optimise
 from wheeliso.plot.style import fixed_figure
+from wheeliso.study.metrics import column_label
 
 __all__ = ["FIGURES", "plot_grid", "plot_outcome", "plot_sample", "plot_tolerance"]
 
@@ -50,19 +51,19 @@ def plot_grid(outcome: Any, parameters: Sequence[Any], fig: Any = None) -> Any:
         _grid_line(ax, table, parameters[0], metric)
     else:
         _grid_map(fig, ax, table, parameters, metric, outcome.best)
-    fig.suptitle(f"Grid study: {metric}" + ("" if len(parameters) < 3 else
+    fig.suptitle(f"Grid study: {column_label(metric)}" + ("" if len(parameters) < 3 else
                  " (other parameters at the best design's values)"), fontsize=10)
     return fig
 
 
 def _grid_line(ax: Any, table: Any, p: Any, metric: str) -> None:
     t = table.sort_values(p.key)
-    x, y, ok = t[p.key].to_numpy(float), t[metric].to_numpy(float), _passes(t)
+    x, y, ok = t[p.key].to_numpy(float) * p.display_scale, t[metric].to_numpy(float), _passes(t)
     ax.plot(x, y, color="0.5", lw=1)
     ax.plot(x[ok], y[ok], "o", color=_PASS, label="meets every criterion")
     ax.plot(x[~ok], y[~ok], "x", color=_FAIL, label="fails a criterion or could not run")
     ax.set_xlabel(p.label)
-    ax.set_ylabel(metric)
+    ax.set_ylabel(column_label(metric))
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
 
@@ -81,13 +82,15 @@ def _grid_map(fig: Any, ax: Any, table: Any, parameters: Sequence[Any], metric: 
     iy = np.searchsorted(ys, t[py.key].to_numpy(float))
     z[iy, ix] = t[metric].to_numpy(float)
     ok[iy, ix] = _passes(t)
+    # drawn in the display units (mm for the key's m)
+    xs, ys = xs * px.display_scale, ys * py.display_scale
     mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(z), shading="nearest", cmap="viridis")
     cbar = fig.colorbar(mesh, ax=ax, pad=0.02)
-    cbar.set_label(metric)
+    cbar.set_label(column_label(metric))
     _boundary(ax, xs, ys, ok)
     if best is not None:
-        ax.plot(best[px.key], best[py.key], "*", color=_BEST, ms=14, mfc="gold",
-                label="best design")
+        ax.plot(best[px.key] * px.display_scale, best[py.key] * py.display_scale, "*",
+                color=_BEST, ms=14, mfc="gold", label="best design")
     ax.set_xlabel(px.label)
     ax.set_ylabel(py.label)
     ax.legend(fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, frameon=False)
@@ -135,22 +138,22 @@ def plot_sample(outcome: Any, parameters: Sequence[Any], fig: Any = None) -> Any
     y = table[metric].to_numpy(float)
     for j, p in enumerate(parameters):
         ax = fig.add_subplot(rows, cols, j + 1)
-        x = table[p.key].to_numpy(float)
+        x = table[p.key].to_numpy(float) * p.display_scale
         ax.plot(x[run & ~ok], y[run & ~ok], ".", color=_FAIL, ms=4,
                 label="fails a criterion")
         ax.plot(x[ok], y[ok], ".", color=_PASS, ms=4, label="meets every criterion")
         if outcome.best is not None:
-            at = outcome.best[p.key]
+            at = outcome.best[p.key] * p.display_scale
             ax.axvline(at, color=_BEST, lw=0.8, ls="--", label="best design")
         ax.set_xlabel(p.label)
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 4))
         if j % cols == 0:
-            ax.set_ylabel(metric)
+            ax.set_ylabel(column_label(metric))
         ax.grid(alpha=0.3)
         if j == 0:
             ax.legend(fontsize=7)
     failed = int((~run).sum())
-    fig.suptitle(f"Sample study: {metric} over {len(table)} designs"
+    fig.suptitle(f"Sample study: {column_label(metric)} over {len(table)} designs"
                  + (f" ({failed} could not be evaluated, not drawn)" if failed else ""),
                  fontsize=10)
     return fig
@@ -191,7 +194,7 @@ def plot_tolerance(outcome: Any, parameters: Sequence[Any], fig: Any = None) -> 
         unit = col.rsplit("_", 1)[-1] if limits else ""
         _mark_limits(ax, v, lims, "limit" if limits else "limit (margin 0)", unit)
         ax.axvline(float(nominal[col]), color=_BEST, ls="--", lw=1, label="nominal design")
-        ax.set_xlabel(col)
+        ax.set_xlabel(column_label(col))
         ax.set_ylabel("draws")
         ax.legend(fontsize=7)
     level = next((k.split(" interval")[0] for k in outcome.numbers if "interval, low" in k), "")

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from wheeliso.plot.style import fixed_figure, fixed_suptitle
+from wheeliso.study.metrics import column_label
 
 __all__ = ["plot_optimise"]
 
@@ -35,7 +36,8 @@ def plot_optimise(outcome: Any, parameters: Sequence[Any], fig: Any = None) -> A
     if pareto is not None:
         _pareto(axes[2], outcome.table, pareto, s, s["pareto"])
     found = "optimum" if s["feasible"] else "no feasible design: closest"
-    fixed_suptitle(fig, f"Optimisation: minimise {s['objective']} with every criterion met "
+    fixed_suptitle(fig, f"Optimisation: minimise {column_label(s['objective'])} with every "
+                   "criterion met "
                    f"({found} {outcome.numbers.get(_label(outcome.numbers), math.nan):.4g})")
     return fig
 
@@ -61,7 +63,7 @@ def _history(ax: Any, history: Any, objective: str, numbers: Any) -> None:
         ax.axhline(base, color=_BASE, ls="--", lw=1, label=f"base design ({base:.4g})")
     ax.set_xlabel("generation (0: initial population)")
     ax.xaxis.get_major_locator().set_params(integer=True)
-    ax.set_ylabel(objective)
+    ax.set_ylabel(column_label(objective))
     ax.set_title("convergence", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
@@ -75,15 +77,18 @@ def _design(ax: Any, design: Any, parameters: Sequence[Any], feasible: bool) -> 
     for yi, a, b, p in zip(y, lo, hi, parameters, strict=True):
         ax.plot([0.0, 1.0], [yi, yi], color="0.6", lw=4, solid_capstyle="butt", zorder=1)
         ax.text(0.0, yi + 0.22, p.label, ha="left", fontsize=8)
-        ax.text(1.0, yi + 0.22, f"{a:.4g} .. {b:.4g}", ha="right", fontsize=7, color="0.3")
+        k = p.display_scale  # the bounds and values in the unit the label names
+        ax.text(1.0, yi + 0.22, f"{a * k:.4g} .. {b * k:.4g}", ha="right", fontsize=7,
+                color="0.3")
     base = (design["base"].to_numpy(float) - lo) / span
     best = (design[col].to_numpy(float) - lo) / span
     inside = (base >= 0.0) & (base <= 1.0)
     ax.plot(base[inside], y[inside], "o", mfc="white", mec=_BASE, ms=8, label="base design",
             zorder=2)
     ax.plot(best, y, "D", color=_BEST, ms=7, label=col, zorder=3)
-    for yi, x, v in zip(y, best, design[col].to_numpy(float), strict=True):
-        ax.text(x, yi - 0.3, f"{v:.4g}", ha="center", fontsize=8, color=_BEST)
+    for yi, x, v, p in zip(y, best, design[col].to_numpy(float), parameters, strict=True):
+        ax.text(x, yi - 0.3, f"{v * p.display_scale:.4g}", ha="center", fontsize=8,
+                color=_BEST)
     ax.set_yticks(y, [p.key for p in parameters])
     ax.tick_params(axis="y", left=False, labelleft=False)
     ax.set_xlim(-0.05, 1.05)
@@ -103,8 +108,8 @@ def _pareto(ax: Any, table: Any, front: Any, s: Any, second: str) -> None:
     ax.plot(front[second].to_numpy(float), front[objective].to_numpy(float), "o-",
             color=_BEST, mec="black", ms=5, lw=1.5, zorder=3,
             label="Pareto front (non-dominated feasible)")
-    ax.set_xlabel(second)
-    ax.set_ylabel(objective)
+    ax.set_xlabel(column_label(second))
+    ax.set_ylabel(column_label(objective))
     ax.set_title("trade-off", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

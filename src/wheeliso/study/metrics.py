@@ -20,11 +20,14 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from wheeliso.errors import InputError, quoted
+from wheeliso.models.dof_words import AXIAL_ROTATION
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.spec import PLATFORM_MODELS, WHEEL_MODELS
+from wheeliso.study.seam import key_stem, key_unit
 
-__all__ = ["CRITERIA", "DEFAULT_METRICS", "METRICS", "MODEL_PASS_COLUMNS", "Metric",
-           "N_FREQUENCIES", "metric_columns"]
+__all__ = ["COLUMN_WORDS", "CRITERIA", "DEFAULT_METRICS", "DISPLAY_UNITS", "KEY_WORDS",
+           "METRICS", "MODEL_PASS_COLUMNS", "Metric", "N_FREQUENCIES", "column_label",
+           "key_display", "metric_columns"]
 
 #: How many natural frequencies at rest the ``frequencies`` metric reports.
 N_FREQUENCIES = 7
@@ -115,6 +118,101 @@ METRICS: Mapping[str, Metric] = {m.name: m for m in _METRICS}
 #: What :func:`wheeliso.study.evaluate.evaluate` computes when no metrics are named:
 #: all but ``excited_critical_speed`` (a Campbell sweep per design).
 DEFAULT_METRICS: tuple[str, ...] = tuple(m for m in METRICS if m != "excited_critical_speed")
+
+
+#: Each criterion's value in words, for figures (its unit is :data:`CRITERIA`'s).
+_CRITERION_WORDS = {
+    "first_six_below_limit": "sixth natural frequency",
+    "seventh_above_max_speed": "seventh natural frequency",
+    "axial_rotation_above_limit": f"{AXIAL_ROTATION} frequency",
+    "no_critical_speed_in_range": "imbalance-excited critical speed nearest the range",
+}
+
+
+def _column_words() -> dict[str, tuple[str, str]]:
+    words: dict[str, tuple[str, str]] = {
+        "critical_speed_rpm": ("lowest imbalance-excited critical speed", "rpm"),
+        "excited_critical_speed_rpm": ("lowest excited critical speed", "rpm"),
+        "excited_critical_speed_order": ("order of the lowest excited critical speed", "-"),
+        **{f"f{i}_Hz": (f"natural frequency {i} at rest", "Hz")
+           for i in range(1, N_FREQUENCIES + 1)},
+        **{f"peak_{c.key}": (f"peak {c.words}", c.unit) for c in TRANSMITTED_OUTPUTS},
+        "peak_F_radial_out_N": ("peak radial force at O", "N"),
+        "peak_M_radial_out_N_m": ("peak radial moment at O", "N m"),
+        "passes_all": ("meets every criterion (1) or not (0)", "-"),
+        "wheel_mass_kg": ("wheel mass", "kg"),
+        "platform_beam_mass_kg": ("mass of the platform's beams", "kg"),
+        "basis_modes": ("modes in the FE design's modal basis", "-"),
+        "basis_rel_error": ("largest relative frequency error of the modal basis", "-"),
+    }
+    for key, unit in CRITERIA:
+        what = _CRITERION_WORDS[key]
+        words[f"{key}_{unit}"] = (what, unit)
+        words[f"limit_{key}_{unit}"] = (f"limit of the {what}", unit)
+        words[f"limit_lo_{key}_{unit}"] = (f"lower limit of the {what}", unit)
+        words[f"limit_hi_{key}_{unit}"] = (f"upper limit of the {what}", unit)
+        words[f"margin_{key}"] = (f"margin of the {what}, relative to its limit", "-")
+    for (platform, wheel), col in MODEL_PASS_COLUMNS.items():
+        words[col] = (f"meets every criterion on the {platform.replace('_', ' ')} with the "
+                      f"{wheel.replace('_', ' ')}", "-")
+    return words
+
+
+#: The words and unit of each metric column, for the axes and titles of study figures
+#: (the columns carry their unit in their names: ``peak_Fx_out_N`` is "peak force Fx at
+#: O" in N).
+COLUMN_WORDS: Mapping[str, tuple[str, str]] = _column_words()
+
+
+def column_label(column: str) -> str:
+    """``"words [unit]"`` of a metric column (``peak_Fx_out_N`` -> ``"peak force Fx at O
+    [N]"``); a column of no metric (a test's fake) is returned unchanged."""
+    if column not in COLUMN_WORDS:
+        return column
+    words, unit = COLUMN_WORDS[column]
+    return f"{words} [{unit}]"
+
+
+#: The words of the design-file keys a study most often varies, for figures (a key not
+#: here is named by its last part, its unit suffix dropped).
+KEY_WORDS: Mapping[str, str] = {
+    "platform.strip_thickness_m": "strip thickness",
+    "platform.strip_width_m": "strip width",
+    "platform.lh1_m": "first radial length lh1",
+    "platform.lh2_m": "second radial length lh2",
+    "platform.lh3_m": "third radial length lh3",
+    "platform.lh4_m": "plate radius lh4",
+    "platform.lv1_m": "first vertical length lv1",
+    "platform.lv2_m": "second vertical length lv2",
+    "platform.h_AF_m": "wheel CoM above the plate centre h_AF",
+    "platform.h_AO_m": "plate centre above O h_AO",
+    "platform.youngs_modulus_Pa": "Young's modulus of the strips",
+    "platform.shear_modulus_Pa": "shear modulus of the strips",
+    "platform.density_kg_m3": "density of the strips",
+    "wheel.static_imbalance_g_cm": "static imbalance",
+    "wheel.dynamic_imbalance_g_cm2": "dynamic imbalance",
+    "wheel.speed_range_rpm[0]": "bottom of the working speed range",
+    "wheel.speed_range_rpm[1]": "top of the working speed range",
+}
+
+#: The unit a figure shows a key's values in, by the key's unit: (unit shown, factor from
+#: the key's unit). A platform's lengths are millimetres, its moduli gigapascals.
+DISPLAY_UNITS: Mapping[str, tuple[str, float]] = {"m": ("mm", 1e3), "Pa": ("GPa", 1e-9)}
+
+
+def key_display(key: str) -> tuple[str, str, float]:
+    """``(words, unit shown, factor)`` of a design-file key for figures: the value in the
+    key's unit times ``factor`` is in the unit shown (``platform.strip_thickness_m`` ->
+    ``("strip thickness", "mm", 1000.0)``)."""
+    unit = key_unit(key)
+    shown, factor = DISPLAY_UNITS.get(unit, (unit, 1.0))
+    if key in KEY_WORDS:
+        return KEY_WORDS[key], shown, factor
+    words = key_stem(key).replace("_", " ")
+    index = key.partition("[")[2]
+    if index:
+        words += f", entry {int(index.rstrip(']')) + 1}"
+    return words, shown, factor
 
 
 def check_metrics(metrics: Sequence[str] | None) -> tuple[str, ...]:

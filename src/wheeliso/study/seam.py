@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DISTRIBUTIONS", "ERROR_COLUMN", "POINT_COLUMN", "Parameter", "PointEvaluator",
-    "StudyKind", "StudyOutcome", "key_unit", "margin_columns", "PASSES_ALL",
+    "StudyKind", "StudyOutcome", "key_stem", "key_unit", "margin_columns", "PASSES_ALL",
 ]
 
 #: The table's column of the point's index: the order in which the kind first asked for
@@ -58,11 +58,21 @@ def key_unit(key: str) -> str:
     An index (``wheel.speed_range_rpm[1]``) is ignored; a key without a unit suffix gives
     ``"-"`` (a count, a ratio).
     """
+    return _split_unit(key)[1]
+
+
+def key_stem(key: str) -> str:
+    """The last part of a design-file key without its unit suffix or index
+    (``platform.strip_thickness_m`` -> ``strip_thickness``)."""
+    return _split_unit(key)[0]
+
+
+def _split_unit(key: str) -> tuple[str, str]:
     leaf = key.split("[", 1)[0].rsplit(".", 1)[-1]
     for suffix, unit in _UNITS:
         if leaf.endswith(suffix):
-            return unit
-    return "-"
+            return leaf.removesuffix(suffix), unit
+    return leaf, "-"
 
 
 @dataclass(frozen=True)
@@ -95,8 +105,20 @@ class Parameter:
 
     @property
     def label(self) -> str:
-        """``key [unit]`` for axes and tables."""
-        return f"{self.key} [{self.unit}]"
+        """``words [unit shown]`` for the axes of figures (``"strip thickness [mm]"``;
+        :func:`wheeliso.study.metrics.key_display`): the values drawn are the key's times
+        :attr:`display_scale`."""
+        from wheeliso.study.metrics import key_display
+
+        words, shown, _ = key_display(self.key)
+        return f"{words} [{shown}]"
+
+    @property
+    def display_scale(self) -> float:
+        """Factor from the key's unit to the unit :attr:`label` names (1000 for m -> mm)."""
+        from wheeliso.study.metrics import key_display
+
+        return key_display(self.key)[2]
 
     @property
     def bounds(self) -> tuple[float, float]:
