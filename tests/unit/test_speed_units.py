@@ -88,3 +88,16 @@ def test_rpm_passed_as_rad_s_is_warned_about(paper_system, caplog):
         campbell(paper_system, speeds_rpm=np.linspace(0.0, 6000.0, 31))  # rpm: no warning
         campbell(paper_system, RAD_S)  # the paper's 6000 rpm in rad/s: 628 rad/s
     assert not [r for r in caplog.records if r.levelno >= logging.WARNING]
+
+
+def test_active_control_settings_take_rpm_speeds():
+    from wheeliso.control.settings import ActiveControlSettings
+
+    s = ActiveControlSettings.from_rpm(speed_rpm=681.0, impulse_speed_rpm=3000.0,
+                                       clipped_speeds_rpm=(600.0, 750.0), gain=100.0)
+    k = 2.0 * math.pi / 60.0
+    assert (s.speed, s.impulse_speed, s.clipped_speeds, s.gain) == (
+        681.0 * k, 3000.0 * k, (600.0 * k, 750.0 * k), 100.0)
+    with pytest.raises(InputError, match=r"ActiveControlSettings.from_rpm: give speed= "
+                                         r"\[rad/s\] or speed_rpm= \[rpm\], not both"):
+        ActiveControlSettings.from_rpm(speed=71.3, speed_rpm=681.0)

@@ -240,7 +240,8 @@ def speed_averaged_spectra(
 def broadband_grid(system: SecondOrderSystem, psd: BroadbandPSD, speed: float,
                    n_frequencies: int) -> FloatArray:
     """Frequencies [Hz] of a broadband spectrum: log-spaced over the band, the table's
-    points and :data:`RESONANCE_POINTS` around each damped natural frequency at ``speed``."""
+    points and :data:`RESONANCE_POINTS` around each damped natural frequency at ``speed``
+    [rad/s]."""
     f1, f2 = psd.band_hz
     parts = [np.geomspace(f1, f2, n_frequencies), np.asarray(psd.frequencies_hz)]
     modes = modal(system, speed)

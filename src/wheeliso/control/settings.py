@@ -14,14 +14,15 @@ from wheeliso.control.materials import PiezoMaterial, get_material
 from wheeliso.control.patches import MAX_PATCHES_PER_SEGMENT
 from wheeliso.control.piezo_layers import VERTICAL_SEGMENTS
 from wheeliso.errors import InputError, check_finite, check_positive
-from wheeliso.units import rpm
+from wheeliso.units import rpm, spin_speeds
 
 __all__ = ["ActiveControlSettings"]
 
 
 @dataclass(frozen=True)
 class ActiveControlSettings:
-    """Inputs of :func:`active_control_study`; SI units (speeds in rad/s).
+    """Inputs of :func:`active_control_study`; SI units (speeds in rad/s; in rpm through
+    :meth:`from_rpm`).
 
     Parameters
     ----------
@@ -200,6 +201,24 @@ class ActiveControlSettings:
             raise InputError(f"campbell_points must be an integer >= 10, got "
                              f"{self.campbell_points!r}")
         _check_limit_settings(self)
+
+    @classmethod
+    def from_rpm(cls, *, speed_rpm: float | None = None, impulse_speed_rpm: float | None = None,
+                 critical_search_max_rpm: float | None = None,
+                 clipped_speeds_rpm: tuple[float, float] | None = None,
+                 **settings: Any) -> ActiveControlSettings:
+        """The settings with any of the speeds ``speed``, ``impulse_speed``,
+        ``critical_search_max`` and ``clipped_speeds`` given in rpm (``speed_rpm=``, ...;
+        not beside the same speed in rad/s); every other setting as for the constructor."""
+        for name, value in (("speed", speed_rpm), ("impulse_speed", impulse_speed_rpm),
+                            ("critical_search_max", critical_search_max_rpm),
+                            ("clipped_speeds", clipped_speeds_rpm)):
+            if value is None:
+                continue
+            w = spin_speeds(settings.get(name), value, where="ActiveControlSettings.from_rpm",
+                            name=name)
+            settings[name] = float(w) if np.ndim(w) == 0 else tuple(float(v) for v in w)
+        return cls(**settings)
 
     @property
     def actuator_limit(self) -> float:
