@@ -95,10 +95,10 @@ def dask_executor(*, scheduler: str | None, workers: int | None,
 
 class _ShutdownKill(logging.Filter):
     """Drops the nanny's "Worker process still alive after 4.0 seconds, killing" while our
-    own LocalCluster closes: every result is in and the client is closed, so a worker
-    process that is slow to exit (its interpreter's teardown, on a loaded machine) has
-    nothing left to lose; the warning would only alarm the user at the end of every
-    study. Any other record passes."""
+    own LocalCluster closes: the study is over (finished, or stopped) and the client is
+    closed, so a worker process slow to exit (its interpreter's teardown, on a loaded
+    machine) has nothing left to lose, and the warning would only alarm the user at the
+    end of every study. Any other record passes."""
 
     def filter(self, record: logging.LogRecord) -> bool:
         msg = record.getMessage()
