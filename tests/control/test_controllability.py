@@ -67,7 +67,7 @@ def test_decoupled_axial_rotation_gives_rank_10_of_12(speed):
     rep = controllability(_six_dof(), speed)
     assert (rep.rank, rep.n_states) == (10, 12)
     assert len(rep.uncontrollable_modes) == 1
-    assert rep.uncontrollable_modes[0].endswith("wheel, rotation about z)")
+    assert rep.uncontrollable_modes[0].endswith("wheel, axial rotation about z)")
     # singular-value gap: the 2 lost directions are round-off, the 10 kept are not
     assert rep.singular_values[9] > 1e3 * rep.tol > 1e3 * rep.singular_values[10]
 

@@ -14,11 +14,11 @@ from wheeliso.models.system import ROTOR_DOF_NAMES
     ("n1_ry", "plate centre, tilt about y"), ("n1_rz", "plate centre, rotation about z"),
     ("n12_uy", "node 12, y translation"), ("n10_rz", "node 10, rotation about z"),
     ("x", "wheel, x translation"), ("alpha", "wheel, tilt about x"),
-    ("beta", "wheel, tilt about y"), ("gamma", "wheel, axial rotation (about z)"),
+    ("beta", "wheel, tilt about y"), ("gamma", "wheel, axial rotation about z"),
     ("alpha_f", "flywheel on its bearing, tilt about x"),
-    ("z_f", "flywheel on its bearing, axial translation (z)"),
+    ("z_f", "flywheel on its bearing, axial translation along z"),
     ("q7", "q7"), ("n1_qq", "n1_qq"), ("gamma_f",
-     "flywheel on its bearing, axial rotation (about z)"),
+     "flywheel on its bearing, axial rotation about z"),
 ])
 def test_each_name_in_words(name, words):
     assert dof_words(name) == words

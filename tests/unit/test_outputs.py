@@ -147,5 +147,5 @@ def test_one_vocabulary_for_the_axial_modes_in_the_api_and_the_reports(paper_sys
     assert (mode_type("torsional"), mode_type("axial"), mode_type("forward")) == (
         "axial_rotation", "axial_translation", "forward")
     assert mode_type_name("torsional") == "axial rotation"  # an old name still reads
-    assert dof_words("z") == "wheel, axial translation (z)"
-    assert dof_words("gamma") == "wheel, axial rotation (about z)"
+    assert dof_words("z") == "wheel, axial translation along z"
+    assert dof_words("gamma") == "wheel, axial rotation about z"

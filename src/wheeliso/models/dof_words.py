@@ -26,9 +26,9 @@ AXIAL_TRANSLATION = "axial translation"
 #: up to wheeliso 0.1.0).
 AXIAL_ROTATION = "axial rotation"
 
-_MOTION = {"x": "x translation", "y": "y translation", "z": f"{AXIAL_TRANSLATION} (z)",
+_MOTION = {"x": "x translation", "y": "y translation", "z": f"{AXIAL_TRANSLATION} along z",
            "alpha": "tilt about x", "beta": "tilt about y",
-           "gamma": f"{AXIAL_ROTATION} (about z)"}
+           "gamma": f"{AXIAL_ROTATION} about z"}
 _NODAL = {"ux": "x translation", "uy": "y translation", "uz": "z translation",
           "rx": "tilt about x", "ry": "tilt about y", "rz": "rotation about z"}
 _FE = re.compile(r"n(\d+)_(ux|uy|uz|rx|ry|rz)")

@@ -37,7 +37,7 @@ SIGNAL_AXES: dict[str, tuple[str, float]] = {
     "z": ("wheel CoM, z [um]", 1e6),
     "alpha": ("wheel tilt about x [mrad]", 1e3),
     "beta": ("wheel tilt about y [mrad]", 1e3),
-    "gamma": ("wheel rotation about z [mrad]", 1e3),
+    "gamma": ("wheel axial rotation about z [mrad]", 1e3),
     "Fx_out": ("force Fx at O [N]", 1.0),
     "Fy_out": ("force Fy at O [N]", 1.0),
     "Fz_out": ("force Fz at O [N]", 1.0),
