@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.analysis.modal import mode_type_name
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
@@ -489,7 +490,7 @@ def plot_damping_table(rows: tuple[DampingRow, ...], *, ax: Any = None) -> Any:
            label="without control")
     ax.bar(x + 0.2, [r.damping_after for r in rows], width=0.4, color="tab:red",
            label="with control")
-    ax.set_xticks(x, [f"{r.label} ({r.mode_type})" for r in rows])
+    ax.set_xticks(x, [f"{r.label}\n{mode_type_name(r.mode_type)}" for r in rows], fontsize=8)
     ax.set_yscale("log")
     ax.set_ylabel("damping ratio [-]")
     ax.legend(fontsize=8)
