@@ -46,6 +46,9 @@ def test_rpm_keywords_give_the_rad_s_results(paper_design, paper_system):
     p = SpeedProfile.ramp(from_speed_rpm=0.0, to_speed_rpm=6000.0, duration=10.0)
     assert p.speeds == (0.0, 6000.0 * 2.0 * math.pi / 60.0)
     assert SpeedProfile.ramp(0.0, 100.0, 10.0).speeds == (0.0, 100.0)  # rad/s, positional
+    q = SpeedProfile.from_rpm([0.0, 5.0, 10.0], [0.0, 3000.0, -600.0])
+    assert q.times == (0.0, 5.0, 10.0)
+    assert q.speeds == (0.0, 3000.0 * 2.0 * math.pi / 60.0, -600.0 * 2.0 * math.pi / 60.0)
 
 
 def _calls(paper_design, paper_system):

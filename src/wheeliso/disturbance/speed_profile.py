@@ -78,6 +78,13 @@ class SpeedProfile:
         object.__setattr__(self, "speeds", w)
 
     @classmethod
+    def from_rpm(cls, times: Sequence[float], speeds_rpm: Sequence[float]) -> SpeedProfile:
+        """The profile through ``(times[i], speeds_rpm[i])``: times [s], speeds [rpm]."""
+        w = spin_speeds(None, speeds_rpm, where="SpeedProfile.from_rpm")
+        return cls(times=tuple(float(t) for t in times),
+                   speeds=tuple(float(v) for v in np.atleast_1d(w)))
+
+    @classmethod
     def ramp(cls, from_speed: float | None = None, to_speed: float | None = None,
              duration: float | None = None, *, from_speed_rpm: float | None = None,
              to_speed_rpm: float | None = None) -> SpeedProfile:
