@@ -20,7 +20,7 @@ from wheeliso.analysis.modal import classify, damping_ratio, energy_factor, mode
 from wheeliso.as_data import AsData
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
-from wheeliso.units import to_rpm
+from wheeliso.units import spin_speeds, to_rpm
 
 __all__ = ["CampbellResult", "campbell", "mac_matrix"]
 
@@ -139,11 +139,13 @@ def _align_phases(U: FloatArray, vec: ComplexArray) -> ComplexArray:
 
 def campbell(
     system: SecondOrderSystem,
-    speeds: ArrayLike,
+    speeds: ArrayLike | None = None,
     *,
+    speeds_rpm: ArrayLike | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> CampbellResult:
-    """Campbell diagram of ``system`` over ``speeds`` [rad/s] with tracked modes.
+    """Campbell diagram of ``system`` over ``speeds`` [rad/s] (or ``speeds_rpm`` [rpm])
+    with tracked modes.
 
     Parameters
     ----------
@@ -153,6 +155,8 @@ def campbell(
         Strictly increasing spin speeds [rad/s]; may include negative values (a
         reaction wheel spinning backwards). Tracking is reliable when the grid is fine
         enough that modes change little between neighbouring speeds.
+    speeds_rpm : array_like, shape (N,)
+        The same in rpm, instead of ``speeds`` (exactly one of the two).
     progress : callable, optional
         Called with the number of speeds finished after each batch (for progress bars).
 
@@ -163,8 +167,9 @@ def campbell(
     >>> d = zhou_li_2012()
     >>> res = campbell(reduced_model(d.wheel, d.support), rpm(np.linspace(0, 6000, 601)))
     >>> res.labels
-    ('backward', 'forward', 'torsional', 'axial', 'backward', 'forward')
+    ('backward', 'forward', 'axial_rotation', 'axial_translation', 'backward', 'forward')
     """
+    speeds = spin_speeds(speeds, speeds_rpm, where="campbell")
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     if w.ndim != 1 or w.size < 2:
         raise InputError(f"speeds must be a 1-D grid of at least 2 values, got shape {w.shape}")

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.analysis.modal import mode_type_name
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
@@ -37,7 +38,7 @@ SIGNAL_AXES: dict[str, tuple[str, float]] = {
     "z": ("wheel CoM, z [um]", 1e6),
     "alpha": ("wheel tilt about x [mrad]", 1e3),
     "beta": ("wheel tilt about y [mrad]", 1e3),
-    "gamma": ("wheel rotation about z [mrad]", 1e3),
+    "gamma": ("wheel axial rotation about z [mrad]", 1e3),
     "Fx_out": ("force Fx at O [N]", 1.0),
     "Fy_out": ("force Fy at O [N]", 1.0),
     "Fz_out": ("force Fz at O [N]", 1.0),
@@ -489,7 +490,7 @@ def plot_damping_table(rows: tuple[DampingRow, ...], *, ax: Any = None) -> Any:
            label="without control")
     ax.bar(x + 0.2, [r.damping_after for r in rows], width=0.4, color="tab:red",
            label="with control")
-    ax.set_xticks(x, [f"{r.label} ({r.mode_type})" for r in rows])
+    ax.set_xticks(x, [f"{r.label}\n{mode_type_name(r.mode_type)}" for r in rows], fontsize=8)
     ax.set_yscale("log")
     ax.set_ylabel("damping ratio [-]")
     ax.legend(fontsize=8)
