@@ -14,8 +14,11 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import logging
-from typing import Any, TypeVar, cast
+from collections.abc import Callable
+from contextvars import ContextVar
+from typing import Any, ParamSpec, TypeVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -120,8 +123,32 @@ def spin_speeds(si: Any, in_rpm: Any, *, where: str, name: str = "speeds",
     if in_rpm is not None:
         return rpm(float(values)) if np.ndim(given) == 0 else rpm(values)
     top = float(np.max(np.abs(values))) if values.size else 0.0
-    if top > SUSPECT_RAD_S:
+    if top > SUSPECT_RAD_S and not _FROM_DESIGN.get():
         log.warning("%s: %s reach %.6g rad/s (%s rpm), far above a reaction wheel's "
                     "~10,000 rpm; %s= takes rad/s: for speeds in rpm pass %s= instead",
                     where, name, top, f"{to_rpm(top):,.0f}", name, rpm_name)
     return si
+
+
+#: True inside a call whose speeds come from a design file's rpm keys (the pipeline, a
+#: study's batch): those are in rad/s by construction, so a fast flywheel's design warns
+#: nobody that its speeds look like rpm.
+_FROM_DESIGN: ContextVar[bool] = ContextVar("wheeliso_speeds_from_design", default=False)
+
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def speeds_from_design(func: Callable[_P, _R]) -> Callable[_P, _R]:
+    """Decorate an entry point whose spin speeds come from a design (its rpm keys,
+    converted once): inside it :func:`spin_speeds` does not warn of rpm-sized rad/s."""
+
+    @functools.wraps(func)
+    def wrapper(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        token = _FROM_DESIGN.set(True)
+        try:
+            return func(*args, **kwargs)
+        finally:
+            _FROM_DESIGN.reset(token)
+
+    return wrapper

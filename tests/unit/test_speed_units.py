@@ -104,3 +104,24 @@ def test_active_control_settings_take_rpm_speeds():
     with pytest.raises(InputError, match=r"ActiveControlSettings.from_rpm: give speed= "
                                          r"\[rad/s\] or speed_rpm= \[rpm\], not both"):
         ActiveControlSettings.from_rpm(speed=71.3, speed_rpm=681.0)
+
+
+def test_a_fast_design_file_is_not_taken_for_rpm_by_mistake(paper_design, paper_system,
+                                                              caplog):
+    """A design's speeds come from its rpm keys, so a flywheel at 20,000-30,000 rpm
+    (above the 2000 rad/s warning threshold) analyses without the warning meant for rad/s
+    typed as rpm; the same speeds given by hand to the API still warn."""
+    from dataclasses import replace
+
+    from wheeliso import analyze_design, campbell
+    from wheeliso.units import SUSPECT_RAD_S, rpm
+
+    fast = replace(paper_design, reference=None,
+                   wheel=replace(paper_design.wheel, speed_range=(rpm(20000), rpm(30000))))
+    assert rpm(30000) > SUSPECT_RAD_S
+    with caplog.at_level(logging.WARNING, logger="wheeliso"):
+        analyze_design(fast)
+    assert not [r for r in caplog.records if r.name == "wheeliso.units"]
+    with caplog.at_level(logging.WARNING, logger="wheeliso"):
+        campbell(paper_system, speeds=np.array([0.0, rpm(30000)]))
+    assert [r for r in caplog.records if r.name == "wheeliso.units"]

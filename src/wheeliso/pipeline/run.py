@@ -52,12 +52,14 @@ from wheeliso.pipeline.stages import (
     speed_grid,
 )
 from wheeliso.spec import Design
+from wheeliso.units import speeds_from_design
 
 __all__ = ["analyze_design", "critical_orders"]
 
 log = logging.getLogger("wheeliso.pipeline")
 
 
+@speeds_from_design
 def analyze_design(
     design: Design,
     settings: AnalysisSettings | None = None,

@@ -66,7 +66,7 @@ from wheeliso.study.metrics import (
     metric_columns,
 )
 from wheeliso.study.synchronous import imbalance_critical_speeds
-from wheeliso.units import to_rpm
+from wheeliso.units import speeds_from_design, to_rpm
 
 _T = TypeVar("_T")
 
@@ -100,6 +100,7 @@ class Evaluation:
         return self.error is None
 
 
+@speeds_from_design
 def evaluate(designs: Sequence[Design], metrics: Sequence[str] | None = None, *,
              settings: AnalysisSettings | None = None,
              nominal: Design | NominalBasis | None = None) -> list[Evaluation]:
