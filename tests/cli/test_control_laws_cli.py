@@ -71,3 +71,27 @@ def test_velocity_row_agrees_with_the_active_control_study(run):
     assert vel["gain_margin_dB"] == "inf" and float(vel["phase_margin_deg"]) > 90
     law = next(x for x in s["control_laws"]["laws"] if x["law"] == "velocity")
     assert law["disk_margin"]["design_speed"]["alpha"] == pytest.approx(2.0, rel=1e-4)
+
+
+def test_progress_ends_at_run_size_with_the_laws_compared(tmp_path):
+    """The laws compared report n_speeds units each (and one block for the open-loop and
+    passive curves): the count ends exactly at run_size, the stages name each law."""
+    from wheeliso.io.config import load_design
+    from wheeliso.pipeline import analyze_design, run_size
+
+    cfg = tmp_path / "laws.toml"
+    cfg.write_text(_fast_example())
+    design, settings = load_design(cfg)
+    units, stages = [], []
+
+    class Count:
+        def stage(self, name: str) -> None:
+            stages.append(name)
+
+        def advance(self, n: int) -> None:
+            units.append(n)
+
+    analyze_design(design, settings, progress=Count())
+    assert sum(units) == run_size(design, settings) and min(units) > 0
+    assert [s for s in stages if s.startswith("control law ")] == [
+        f"control law {law}: designed, 41 speeds" for law in ("velocity", "ppf", "lqg", "h2")]

@@ -19,7 +19,7 @@ from wheeliso.cli import main
 from wheeliso.disturbance import HarmonicTable
 from wheeliso.io.config import load_design, parse_design, template_text
 from wheeliso.io.provenance import resolved_design
-from wheeliso.pipeline import CONTROL_STAGES, run_size
+from wheeliso.pipeline import CONTROL_STAGES, CONTROL_UNITS, run_size
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")  # design files, not studies
@@ -181,12 +181,14 @@ def test_control_study_reports_each_stage_it_counts():
 
     wheel = zhou_li_2012().wheel
     fe = wheel_on_platform(FoldedBeamPlatform(elements_per_segment=2), wheel)
-    seen: list[str] = []
+    seen = _Count()
     short = ActiveControlSettings(imbalance_duration=0.5, harmonic_duration=0.5,
                                   impulse_duration=0.2, gains=(0.0, 100.0, 200.0),
                                   n_modes=12)
-    result = active_control_study(fe, wheel, short, progress=seen.append)
-    assert seen == list(CONTROL_STAGES) == list(result.timings)
+    result = active_control_study(fe, wheel, short, progress=seen)
+    assert list(CONTROL_STAGES) == list(result.timings)
+    assert seen.stages == [f"active control: {s.replace('_', ' ')}" for s in CONTROL_STAGES]
+    assert seen.units == CONTROL_UNITS  # one unit per stage; the pipeline scales it by n
 
 
 def test_an_overdamped_mode_is_reported_plainly(tmp_path):

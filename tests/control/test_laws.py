@@ -172,10 +172,8 @@ def test_a_law_defined_here_runs_through_the_study(small_fe):
     fe, wheel = small_fe
     s = ActiveControlSettings(n_modes=8, imbalance_duration=0.5, harmonic_duration=0.5,
                               impulse_duration=0.2, gains=(0.0, 1500.0, 3000.0))
-    stages: list[str] = []
-    r = active_control_study(fe, wheel, s, law=DisplacementFeedback(3000.0),
-                             progress=stages.append)
-    assert tuple(stages) == CONTROL_STAGES
+    r = active_control_study(fe, wheel, s, law=DisplacementFeedback(3000.0))
+    assert tuple(r.timings) == CONTROL_STAGES  # the stages the pipeline counts, in order
     assert r.law.describe().startswith("displacement feedback")
     from wheeliso.control.summary_section import control_markdown, control_summary
 

@@ -189,7 +189,8 @@ def test_drawn_seed_is_recorded_and_reused(study_file, tmp_path):
 def test_progress_logs_designs_done_and_rate(study_file, tmp_path, caplog):
     with caplog.at_level("INFO", logger="wheeliso.study"):
         _run(study_file(GRID), tmp_path / "out")
-    last = [r.getMessage() for r in caplog.records if r.name == "wheeliso.study"][-1]
+    last = [r.getMessage() for r in caplog.records if r.name == "wheeliso.study"
+            and "designs evaluated" in r.getMessage()][-1]
     assert last.startswith("study: 18 designs evaluated, 0 from the results file, 0 pending")
     assert last.endswith("designs/s")
 
@@ -213,3 +214,17 @@ def test_fe_rows_equal_the_batch_evaluation_with_the_nominal_design(study_file, 
     for i, r in enumerate(rows):
         for c, v in r.values.items():
             assert table[c].iloc[i] == v or (math.isnan(v) and math.isnan(table[c].iloc[i]))
+
+
+def test_progress_gets_one_unit_per_design_and_the_stages(study_file, tmp_path, caplog):
+    """run_study(progress=): the 6 x 3 grid is 18 designs, evaluated in chunks of 3; a
+    second run reads them all from the results file: 18 units again, none evaluated."""
+    calls: list[int] = []
+    with caplog.at_level("INFO", logger="wheeliso.study"):
+        run = _run(study_file(GRID), tmp_path / "out", progress=calls.append)
+    assert calls == [3] * 6 and run.evaluated == 18
+    logged = [r.getMessage() for r in caplog.records if r.name == "wheeliso.study"]
+    assert "study: grid, 2 parameters ..." in logged
+    again: list[int] = []
+    rerun = _run(study_file(GRID), tmp_path / "out", progress=again.append, force=True)
+    assert sum(again) == rerun.served + rerun.evaluated == 18

@@ -37,8 +37,9 @@ peak bound, which a single harmonic reaches.
 
 from __future__ import annotations
 
+import logging
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,11 +65,14 @@ from wheeliso.disturbance import (
 )
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.progress import ProgressLike, Stages
 from wheeliso.wheel import Wheel
 
 __all__ = ["DEFAULT_SAMPLES_PER_PERIOD", "INITIAL_STATES", "MAX_RUN_UP_SAMPLES",
            "RADIAL_CHANNELS", "STEP_TOLERANCE", "DisturbanceSum", "RunUpPeak", "RunUpResult",
            "RunUpSettings", "run_up", "run_up_disturbances", "run_up_samples"]
+
+log = logging.getLogger("wheeliso.analysis")
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -272,7 +276,7 @@ def run_up(
     initial: InitialState = "steady",
     x0: ArrayLike | None = None,
     critical: Sequence[CriticalSpeed] = (),
-    progress: Callable[[int], None] | None = None,
+    progress: ProgressLike = None,
 ) -> RunUpResult:
     """Response of ``system`` while the wheel follows ``profile`` (module docstring).
 
@@ -296,8 +300,10 @@ def run_up(
         Critical speeds (e.g. the pipeline's, marked with the disturbances exciting them);
         those of the run's disturbances in the profile's range are kept and added to the
         steady grid.
-    progress : callable, optional
-        Called with the number of samples done after each chunk.
+    progress : wheeliso.progress.Progress, tqdm bar or callable, optional
+        Told of the stages (integration, envelope) and of the samples done after each
+        chunk, :func:`run_up_samples` in all (:mod:`wheeliso.progress`); the stages
+        also go to the ``wheeliso.analysis`` log.
 
     Examples
     --------
@@ -334,9 +340,15 @@ def run_up(
         start = _steady_start(system, wheel, dists, float(w[0]))
     else:
         start = np.zeros(2 * system.n_dofs)
-    Y = integrate_speed_varying(system, t, theta, w, a, forcing, start, progress=progress)
-    return _result(system, wheel, dists, profile, t, w, ws, Y, h_min, critical,
-                   samples_per_period, initial)
+    stages = Stages.of(progress, total=n, logger=log)
+    stages.stage(f"run-up: {n} samples over {profile.times[-1] - profile.start:g} s")
+    Y = integrate_speed_varying(system, t, theta, w, a, forcing, start,
+                                progress=stages.advance)
+    stages.stage("run-up: envelope and steady state")
+    result = _result(system, wheel, dists, profile, t, w, ws, Y, h_min, critical,
+                     samples_per_period, initial)
+    stages.done()
+    return result
 
 
 def _result(system: SecondOrderSystem, wheel: Wheel, dists: tuple[Disturbance, ...],

@@ -24,6 +24,7 @@ model to < 1e-5 (docs/control.md, "Why a Ritz basis"). Nothing here draws or wri
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
@@ -41,15 +42,18 @@ from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.progress import ProgressLike, Stages
 from wheeliso.wheel import Wheel
 
 if TYPE_CHECKING:
     from wheeliso.control.results import ActiveControlResult
 
 FloatArray = NDArray[np.float64]
+log = logging.getLogger("wheeliso.control")
 
 __all__ = ["LawDesign", "VelocityDesign", "SpeedSweep", "LawResult", "LawComparison",
            "closed_loop_sweep", "steady_sweep", "peak_actuator_voltage", "compare_laws",
+           "compare_size",
            "CSV_COLUMNS"]
 
 #: Columns of ``control_laws.csv`` (one row per law).
@@ -326,15 +330,25 @@ def evaluate_law(d: LawDesign, system: SecondOrderSystem, loops: FeedbackLoops,
         disk_worst=disk_margin(system, loops, law, worst), noise_rms_N=noise)
 
 
+def compare_size(designs: Sequence[LawDesign]) -> int:
+    """Units :func:`compare_laws` reports to its ``progress``: one per law (a skipped
+    law too) and one for the uncontrolled and passive curves."""
+    return len(designs) + 1
+
+
 def compare_laws(result: ActiveControlResult, designs: Sequence[LawDesign],
                  speeds: Sequence[float] | FloatArray, wheel: Wheel, *,
                  passive: SecondOrderSystem | None = None,
-                 case: ImbalanceCase = "static") -> LawComparison:
+                 case: ImbalanceCase = "static", progress: ProgressLike = None
+                 ) -> LawComparison:
     """Every law of ``designs`` on the study's Ritz-basis plant, designed at the study's
     evaluation speed and evaluated at ``speeds`` [rad/s] (the Campbell sweep).
 
     ``passive``: the platform without layers (a small modal model of it) for the
     passive curve. An H2 law without slycot is skipped with the reason, never an error.
+    ``progress`` (:mod:`wheeliso.progress`: a tqdm bar, a callable or a ``Progress``)
+    is told of each law as a stage and of :func:`compare_size` units in all; the stages
+    also go to the ``wheeliso.control`` log.
     """
     from wheeliso.control.h2 import H2Design, h2_available
 
@@ -344,13 +358,18 @@ def compare_laws(result: ActiveControlResult, designs: Sequence[LawDesign],
     s = np.asarray(speeds, dtype=float)
     system, loops = result.modal_system, result.modal_loops
     W, Wc = float(result.speed), float(result.critical_piezo.speed)
+    stages = Stages.of(progress, total=compare_size(designs), logger=log)
     laws, skipped = [], []
     for d in designs:
         reason = h2_available() if isinstance(d, H2Design) else None
         if reason is not None:
             skipped.append((d.name, reason))
+            stages.advance(1)
             continue
+        stages.stage(f"control law {d.name}: designed, {s.size} speeds")
         laws.append(evaluate_law(d, system, loops, s, W, Wc, wheel, case))
+        stages.advance(1)
+    stages.stage("control laws: uncontrolled and passive curves")
     open_fx, _ = steady_sweep(system, loops, VelocityFeedback(0.0), [*s, Wc], wheel, case)
     passive_fx = None
     if passive is not None:
@@ -361,5 +380,7 @@ def compare_laws(result: ActiveControlResult, designs: Sequence[LawDesign],
         passive_fx = np.array([abs(harmonic_steady_state(passive, float(W_), float(W_),
                                                          input_amplitudes(passive, ph[j]))[i])
                                for j, W_ in enumerate(s)])
+    stages.advance(1)
+    stages.done()
     return LawComparison(s, W, Wc, case, tuple(laws), open_fx[:-1], float(open_fx[-1]),
                          passive_fx, tuple(skipped))

@@ -41,8 +41,9 @@ Time responses are exact at the samples (no truncation error in time):
 
 from __future__ import annotations
 
+import logging
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -77,6 +78,7 @@ from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.progress import ProgressLike, Stages
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
@@ -91,7 +93,11 @@ __all__ = [
     "control_basis",
     "active_control_study",
     "MODE_LABELS",
+    "STUDY_STAGES",
+    "control_study_size",
 ]
+
+log = logging.getLogger("wheeliso.control")
 
 #: Labels of the six platform modes of the damping table, in order (w1..w6: the
 #: ordinal names the reference paper also uses; which figure of the paper each record
@@ -103,20 +109,41 @@ _IMBALANCES: tuple[ImbalanceCase, ...] = ("static", "dynamic")
 _Phasors = dict[ImbalanceCase, dict[str, complex]]
 
 
-class _Laps:
-    """Wall time per stage; reports each finished stage to ``progress``."""
+#: The study's stages, in order: its ``timings`` keys; it reports one unit per stage.
+STUDY_STAGES = ("piezo_platform", "critical_speeds", "damping_table_controllability",
+                "steady_and_gain_study", "harmonic_time_responses", "impulse_responses",
+                "state_space")
 
-    def __init__(self, progress: Callable[[str], None] | None) -> None:
+
+def control_study_size() -> int:
+    """Units :func:`active_control_study` reports to its ``progress``: one per stage."""
+    return len(STUDY_STAGES)
+
+
+def _label(stage: str) -> str:
+    return f"active control: {stage.replace('_', ' ')}"
+
+
+class _Laps:
+    """Wall time per stage; tells ``progress`` (:mod:`wheeliso.progress`) of each stage
+    as it starts and of one unit as it ends, and logs it."""
+
+    def __init__(self, progress: ProgressLike) -> None:
         self.timings: dict[str, float] = {}
-        self._progress = progress
+        self.stages = Stages.of(progress, total=control_study_size(), logger=log)
         self._clock = time.perf_counter()
+        self.stages.stage(_label(STUDY_STAGES[0]))
 
     def __call__(self, stage: str) -> None:
         now = time.perf_counter()
         self.timings[stage] = now - self._clock
         self._clock = now
-        if self._progress is not None:
-            self._progress(stage)
+        self.stages.advance(1)
+        i = STUDY_STAGES.index(stage) + 1
+        if i < len(STUDY_STAGES):
+            self.stages.stage(_label(STUDY_STAGES[i]))
+        else:
+            self.stages.done()
 
 
 def _stability(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
@@ -249,7 +276,7 @@ def active_control_study(
     settings: ActiveControlSettings | None = None,
     *,
     law: ControlLaw | None = None,
-    progress: Callable[[str], None] | None = None,
+    progress: ProgressLike = None,
 ) -> ActiveControlResult:
     """Run the active-control study of Zhou & Li (2012) section 4.3.
 
@@ -267,9 +294,12 @@ def active_control_study(
         ``VelocityFeedback(settings.gain, groups=settings.loops)``. The gain study
         varies ``law.with_gain(g)`` over ``settings.gains``; ``with_gain(0)`` is the
         uncontrolled reference.
-    progress : callable, optional
-        Called with the name of each stage when it is done (the keys of
-        ``ActiveControlResult.timings``, in order).
+    progress : wheeliso.progress.Progress, tqdm bar or callable, optional
+        Told of each stage as it starts (``"active control: piezo platform"``, ... in
+        the order of :data:`STUDY_STAGES`, the keys of ``ActiveControlResult.timings``)
+        and of one unit as each ends, :func:`control_study_size` in all; a plain
+        callable gets the units only. The stages also go to the ``wheeliso.control``
+        log, with their durations.
 
     Returns
     -------
@@ -326,7 +356,9 @@ def active_control_study(
         return result
     from wheeliso.control.detuned import detuned_case  # detuned builds on this result
 
-    t0 = time.perf_counter()  # not a progress stage: the pipeline counts fixed stages
+    t0 = time.perf_counter()  # no units: the pipeline counts fixed stages
+    lap.stages.stage(_label("detuned_case"))
     detuned = detuned_case(result, wheel, s.detuning_hz)
+    lap.stages.done()
     return replace(result, detuned=detuned,
                    timings={**lap.timings, "detuned": time.perf_counter() - t0})

@@ -207,7 +207,7 @@ def _control_laws(design: Design, control: ActiveControlResult | None,
     stages.stage(f"control laws compared, {speeds.size} speeds")
     passive = modal_reduction(bare, min(control.settings.n_modes, bare.n_dofs))
     return compare_laws(control, control.settings.compare, speeds, design.wheel,
-                        passive=passive)
+                        passive=passive, progress=stages.scaled(speeds.size))
 
 
 def _control_study(design: Design, bare: SecondOrderSystem, stages: Stages,
@@ -229,12 +229,9 @@ def _control_study(design: Design, bare: SecondOrderSystem, stages: Stages,
             "(the active-control study solves the full model densely)")
 
     cs = design.control if speed is None else replace(design.control, speed=speed)
-    def control_stage(name: str) -> None:
-        stages.advance(n)  # one unit block per finished stage of the study
-        log.info("active control: %s done", name.replace("_", " "))
-
     stages.stage("active-control study")
-    return active_control_study(bare, design.wheel, cs, progress=control_stage)
+    # n units per stage of the study; its stages show on the bar and go to the log
+    return active_control_study(bare, design.wheel, cs, progress=stages.scaled(n))
 
 
 def design_plant_export(design: Design, speed: float) -> PlantExport:

@@ -5,7 +5,6 @@ the reports need (the stages of a platform given by its geometry are in
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -40,12 +39,13 @@ from wheeliso.pipeline.platform import (
 )
 from wheeliso.pipeline.results import DesignAnalysis
 from wheeliso.pipeline.stages import (
-    Progress,
     Stages,
     damping_keys,
     design_model,
+    run_size,
     speed_grid,
 )
+from wheeliso.progress import ProgressLike
 from wheeliso.spec import Design
 
 __all__ = ["analyze_design", "critical_orders"]
@@ -58,7 +58,7 @@ def analyze_design(
     settings: AnalysisSettings | None = None,
     *,
     system: SecondOrderSystem | None = None,
-    progress: Progress | Callable[[int], None] | None = None,
+    progress: ProgressLike = None,
     speed: float | None = None,
 ) -> DesignAnalysis:
     """Run the full passive analysis of ``design``.
@@ -71,8 +71,9 @@ def analyze_design(
         Sweep settings; defaults to :class:`AnalysisSettings()`.
     system : SecondOrderSystem, optional
         Model to analyse; defaults to the reduced 6-DOF model of the design.
-    progress : wheeliso.pipeline.stages.Progress or callable, optional
-        Told of each stage and of the units done; a plain callable gets the units only.
+    progress : wheeliso.progress.Progress, tqdm bar or callable, optional
+        Told of each stage and of the units done (:mod:`wheeliso.progress`); a plain
+        callable gets the units only, a tqdm bar without a total gets :func:`run_size`.
         The units add up to :func:`run_size` exactly (without ``system``).
     speed : float, optional
         A spin speed of interest [rad/s]: the modes there are reported, and the
@@ -84,7 +85,8 @@ def analyze_design(
         design.reference, key="Design.reference")
     speeds = speed_grid(design, settings)
     disturbances = check_disturbances(design.disturbances)  # refused before any solve
-    stages = progress if isinstance(progress, Stages) else Stages(progress)
+    stages = Stages.of(progress, total=None if system is not None else run_size(design, settings),
+                       logger=log)
     if system is None and design.platform is not None:
         result = analyze_platform(design, settings, speeds, stages, speed,
                                   analyze_design)

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import logging
-import time
-from collections.abc import Callable
-from typing import Protocol
 
 import numpy as np
 
@@ -14,6 +11,7 @@ from wheeliso.errors import InputError
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
+from wheeliso.progress import Progress, Stages
 from wheeliso.spec import Design
 from wheeliso.units import rpm, to_rpm
 
@@ -36,21 +34,14 @@ def speed_grid(design: Design, settings: AnalysisSettings) -> np.ndarray:
     return np.linspace(0.0, float(top), settings.n_speeds)
 
 
-class Progress(Protocol):
-    """Where :func:`analyze_design` reports how far it got (a progress bar, a log)."""
-
-    def stage(self, name: str) -> None:
-        """A named stage of the run starts."""
-
-    def advance(self, n: int) -> None:
-        """``n`` more units of the run's :func:`run_size` are done."""
-
-
 #: Work units of the stages that are not speed sweeps, in multiples of ``n_speeds``
 #: (rough shares of the run time on the default meshes; only the bar's pace depends on
 #: them, the count always ends exactly at :func:`run_size`).
 FE_BUILD_UNITS = 1
 BASIS_UNITS = 2
+#: the active-control study's stages (``control.study.STUDY_STAGES``, not imported here:
+#: the control package loads only for a design with ``[control]``); it reports one unit
+#: per stage, the pipeline counts ``n_speeds`` units for each
 CONTROL_STAGES = ("piezo_platform", "critical_speeds", "damping_table_controllability",
                   "steady_and_gain_study", "harmonic_time_responses", "impulse_responses",
                   "state_space")
@@ -63,7 +54,7 @@ def run_size(design: Design, settings: AnalysisSettings) -> int:
     One unit per speed of each sweep (two Campbell diagrams, one response per disturbance
     of the design: five by default; ``n_speeds`` units for a run-up); an FE design adds its
     build, its basis check, the reduced model beside it and, with ``[control]``, the
-    active-control study.
+    active-control study and the control laws compared.
     """
     n = settings.n_speeds
     sweeps = n * (2 + len(design.disturbances))
@@ -73,37 +64,11 @@ def run_size(design: Design, settings: AnalysisSettings) -> int:
     total = (FE_BUILD_UNITS + BASIS_UNITS) * n + 2 * sweeps + run_up_units
     if design.control is not None:
         total += CONTROL_UNITS * n
+        if design.control.compare:  # n units per unit of compare_laws
+            from wheeliso.control.compare import compare_size
+
+            total += compare_size(design.control.compare) * n
     return total
-
-
-class Stages:
-    """Adapts ``progress`` (a :class:`Progress`, a plain ``advance`` callable or None) and
-    logs each stage with its duration."""
-
-    def __init__(self, progress: Progress | Callable[[int], None] | None) -> None:
-        self._p = progress
-        self._name: str | None = None
-        self._t0 = 0.0
-
-    def stage(self, name: str) -> None:
-        self.done()
-        self._name, self._t0 = name, time.perf_counter()
-        log.info("%s ...", name)
-        if self._p is not None and hasattr(self._p, "stage"):
-            self._p.stage(name)
-
-    def done(self) -> None:
-        if self._name is not None:
-            log.info("%s done in %.2f s", self._name, time.perf_counter() - self._t0)
-            self._name = None
-
-    def advance(self, n: int) -> None:
-        if self._p is None:
-            return
-        if hasattr(self._p, "advance"):
-            self._p.advance(n)
-        else:
-            self._p(n)
 
 
 def damping_keys(design: Design) -> str:

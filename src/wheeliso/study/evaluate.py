@@ -21,6 +21,7 @@ stops the batch.
 
 from __future__ import annotations
 
+import logging
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -52,6 +53,7 @@ from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import reference
 from wheeliso.pipeline import critical_orders, design_model, speed_grid
+from wheeliso.progress import ProgressLike, Stages
 from wheeliso.spec import Design, equivalent_support
 from wheeliso.study.fe_basis import NominalBasis, nominal_basis, reduce_fe
 from wheeliso.study.metrics import (
@@ -71,7 +73,9 @@ from wheeliso.units import to_rpm
 _T = TypeVar("_T")
 
 __all__ = ["DEFAULT_METRICS", "METRICS", "Evaluation", "Metric", "evaluate",
-           "metric_columns"]
+           "evaluate_size", "metric_columns"]
+
+log = logging.getLogger("wheeliso.study")
 
 #: Speeds within this of the working range's ends [rad/s] count as inside it (as the
 #: summary's peak table does).
@@ -100,9 +104,16 @@ class Evaluation:
         return self.error is None
 
 
+def evaluate_size(designs: Sequence[Design]) -> int:
+    """Units :func:`evaluate` reports to its ``progress``: two per design (its model
+    and sweeps, then its metrics)."""
+    return 2 * len(designs)
+
+
 def evaluate(designs: Sequence[Design], metrics: Sequence[str] | None = None, *,
              settings: AnalysisSettings | None = None,
-             nominal: Design | NominalBasis | None = None) -> list[Evaluation]:
+             nominal: Design | NominalBasis | None = None,
+             progress: ProgressLike = None) -> list[Evaluation]:
     """Evaluate ``metrics`` (default :data:`DEFAULT_METRICS`) for each of ``designs``.
 
     Parameters
@@ -121,6 +132,9 @@ def evaluate(designs: Sequence[Design], metrics: Sequence[str] | None = None, *,
         (:func:`~wheeliso.study.fe_basis.nominal_basis`, to run it once for many batches);
         without it each FE design gets the pipeline's full check. A nominal that cannot
         be analysed raises its :class:`~wheeliso.errors.InputError` (it is no row).
+    progress : wheeliso.progress.Progress, tqdm bar or callable, optional
+        Told of the stages and of the units done, :func:`evaluate_size` in all
+        (:mod:`wheeliso.progress`); the stages also go to the ``wheeliso.study`` log.
 
     Returns
     -------
@@ -133,12 +147,22 @@ def evaluate(designs: Sequence[Design], metrics: Sequence[str] | None = None, *,
     basis = nominal if isinstance(nominal, NominalBasis) or nominal is None else (
         None if nominal.platform is None or names == ("mass",)
         else nominal_basis(nominal, settings))
-    jobs = [_guarded(columns, _prepare, d, names, settings, basis) for d in designs]
+    stages = Stages.of(progress, total=evaluate_size(designs), logger=log)
+    stages.stage(f"evaluate: models and sweeps of {len(designs)} designs")
+    jobs = []
+    for d in designs:
+        jobs.append(_guarded(columns, _prepare, d, names, settings, basis))
+        stages.advance(1)
     if set(names) & _NEEDS_CRITICAL:
+        stages.stage("evaluate: critical speeds")
         _solve_critical([x for j in jobs if isinstance(j, _Job)
                          for x in (j, *(e for _, e in j.extras))])
-    rows = [j if isinstance(j, Evaluation) else _guarded(columns, _finish, j, names)
-            for j in jobs]
+    stages.stage("evaluate: metrics")
+    rows = []
+    for j in jobs:
+        rows.append(j if isinstance(j, Evaluation) else _guarded(columns, _finish, j, names))
+        stages.advance(1)
+    stages.done()
     return [r if isinstance(r, Evaluation) else Evaluation(
         values={c: r.get(c, math.nan) for c in columns}) for r in rows]
 

@@ -7,6 +7,7 @@ lock is held and stays for a later rerun (resume).
 
 from __future__ import annotations
 
+import logging
 import secrets
 import time
 from collections.abc import Callable, Sequence
@@ -19,6 +20,7 @@ import numpy as np
 from wheeliso.io.bounds import MAX_NAME_LENGTH
 from wheeliso.io.design_file import design_toml
 from wheeliso.io.outputs import OutputError, OutputFolder
+from wheeliso.progress import ProgressLike, Stages
 from wheeliso.study.design_points import parse_point
 from wheeliso.study.executors import Executor, SerialExecutor
 from wheeliso.study.kinds import KINDS
@@ -34,6 +36,8 @@ from wheeliso.study.study_report import (
 )
 
 __all__ = ["StudyRun", "run_study"]
+
+log = logging.getLogger("wheeliso.study")
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,15 +56,24 @@ def run_study(study: StudyFile, out: Path, *,
               executor: Executor | AbstractContextManager[Executor] | None = None,
               force: bool = False, command: Sequence[str] = (), figures: bool = True,
               evaluate: EvaluateFn | None = None, metric_columns: Sequence[str] | None = None,
-              on_chunk: Callable[[int], None] | None = None) -> StudyRun:
+              on_chunk: Callable[[int], None] | None = None,
+              progress: ProgressLike = None) -> StudyRun:
     """Run ``study`` into ``out``; ``executor`` defaults to serial. ``evaluate`` and
-    ``metric_columns`` replace the batch evaluation (tests pass small fakes)."""
+    ``metric_columns`` replace the batch evaluation (tests pass small fakes).
+
+    ``progress`` (:mod:`wheeliso.progress`: a tqdm bar, a callable or a ``Progress``) is
+    told of the stages and of one unit per design done, evaluated or read from the
+    results file: ``evaluated + served`` of the returned run in all (an optimisation's
+    count is not known before it ends, so a bar gets no total). The stages and the
+    designs done with their rate also go to the ``wheeliso.study`` log.
+    """
     if metric_columns is None:
         from wheeliso.study.metrics import DEFAULT_METRICS
         from wheeliso.study.metrics import metric_columns as columns_of
 
         metric_columns = columns_of(study.metrics or DEFAULT_METRICS)
     start = time.monotonic()
+    stages = Stages.of(progress, logger=log)
     with OutputFolder(out, job="study", force=force, command=list(command)) as folder:
         folder.check(fixed_files(figures))  # before the run
         results = ResultsFile(folder.state_path(RESULTS_FILE), study_sha256=study.sha256,
@@ -72,8 +85,10 @@ def run_study(study: StudyFile, out: Path, *,
             manager = executor if isinstance(executor, AbstractContextManager) else (
                 nullcontext(executor or SerialExecutor()))
             with manager as ex:
+                stages.stage(f"study: {study.kind}, {len(study.parameters)} parameters")
                 evaluator = MemoEvaluator(job, results, ex, study.chunk_size,
-                                          progress=Progress(), on_chunk=on_chunk)
+                                          progress=Progress(units=stages),
+                                          on_chunk=on_chunk)
                 outcome = KINDS[study.kind].run(study.settings, study.parameters, evaluator,
                                                 np.random.default_rng(results.seed))
                 description = getattr(ex, "description", type(ex).__name__)
@@ -87,6 +102,7 @@ def run_study(study: StudyFile, out: Path, *,
             kind=study.kind, seed=results.seed, seed_given=study.seed is not None,
             executor=description, evaluated=progress.evaluated, served=progress.served,
             elapsed_s=time.monotonic() - start)
+        stages.stage("study: table, figure and study.md")
         text = _design_text(study, outcome)
         try:
             files = write_study_files(outcome, study.parameters, context, text,
@@ -95,6 +111,7 @@ def run_study(study: StudyFile, out: Path, *,
             raise OutputError(f"--out {str(out)!r}: cannot write there "
                               f"({exc.strerror})") from None
         folder.commit(files)
+    stages.done()
     return StudyRun(outcome=outcome, seed=results.seed, evaluated=progress.evaluated,
                     served=progress.served, files=tuple(files), out=out)
 

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from wheeliso.errors import InputError
+from wheeliso.progress import Stages
 from wheeliso.study.design_points import parse_point
 from wheeliso.study.executors import Executor
 from wheeliso.study.results_file import ResultsFile, Row
@@ -107,18 +108,23 @@ def _one_line(exc: BaseException) -> str:
 
 
 class Progress:
-    """Logs the designs done and the rate (the CLI shows the log)."""
+    """Logs the designs done and the rate (the CLI shows the log), and tells ``units``
+    (:class:`wheeliso.progress.Stages`) of one unit per design done, evaluated or read
+    from the results file."""
 
-    def __init__(self, every_s: float = 2.0) -> None:
+    def __init__(self, every_s: float = 2.0, units: Stages | None = None) -> None:
         self.start = time.monotonic()
         self.evaluated = 0
         self.served = 0
         self.every_s = every_s
+        self.units = units
         self._last = -math.inf
 
     def update(self, evaluated: int = 0, served: int = 0, pending: int = 0) -> None:
         self.evaluated += evaluated
         self.served += served
+        if self.units is not None:
+            self.units.advance(evaluated + served)
         now = time.monotonic()
         if now - self._last < self.every_s and pending:
             return
