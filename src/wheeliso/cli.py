@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import re
 import signal
 import sys
 import warnings
@@ -78,7 +79,9 @@ def _parser() -> argparse.ArgumentParser:
                        help="run the analysis of a design and write the report")
     a.add_argument("config", nargs="?", help="design file (TOML); default: the built-in "
                    "Zhou & Li (2012) design")
-    a.add_argument("--out", default="wheeliso-out", help="output folder (default: %(default)s)")
+    a.add_argument("--out", help="output folder (default: named for the job: wheeliso-out "
+                   "for the built-in design, wheeliso-out-<design file name> for a design "
+                   "file, -<speed>rpm appended with --speed)")
     scale = a.add_mutually_exclusive_group()
     scale.add_argument("--log", action="store_true",
                        help="logarithmic amplitude axes (the default; kept for old scripts)")
@@ -375,7 +378,7 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     design, settings = load_default() if config is None else load_design(config)
     speed = None if args.speed is None else _speed(args.speed, design)
     prov = provenance(argv, config, design, settings)
-    out = Path(args.out)
+    out = Path(args.out) if args.out is not None else default_out(config, args.speed)
     with OutputFolder(out, job="analyze", force=args.force,
                       command=["wheeliso", *argv]) as folder:
         if args.netcdf:
@@ -410,6 +413,19 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
                   out / "summary.md")
         return EXIT_CRITERIA
     return EXIT_OK
+
+
+def default_out(config: Path | None, speed_rpm: float | None) -> Path:
+    """``analyze``'s folder without ``--out``, named for the job, so a second job never
+    replaces the first's: ``wheeliso-out`` for the built-in design, else
+    ``wheeliso-out-<design file stem>``, with ``-<speed>rpm`` for ``--speed`` (a stem's
+    characters other than letters, digits, ``.``, ``_``, ``-`` become ``_``)."""
+    name = "wheeliso-out"
+    if config is not None:
+        name += "-" + re.sub(r"[^A-Za-z0-9._-]", "_", config.stem)[:80]
+    if speed_rpm is not None:
+        name += f"-{speed_rpm:g}rpm"
+    return Path(name)
 
 
 def _speed(value_rpm: float, design: Any) -> float:
