@@ -358,3 +358,126 @@ def test_a_hostile_journal_changes_nothing_outside(tmp_path, state, staging):
     except OutputError as exc:
         assert "\n" not in str(exc) and JOURNAL in str(exc)
     assert _tree(tmp_path, out) == outside
+
+
+# ---------------------------------------------------------------- inside the folder
+# A manifest or journal is text anyone can write: carrying a user file's real SHA-256
+# (public for a README or a committed file) must not make wheeliso own it. Ownership is
+# the hash and the file's identity (device, inode) wheeliso recorded when it wrote it.
+
+def _claim(name: str, data: bytes, job: str) -> dict[str, object]:
+    return {"sha256": hashlib.sha256(data).hexdigest(), "bytes": len(data), "job": job}
+
+
+@pytest.mark.parametrize("with_id", [False, True])
+def test_a_hand_written_manifest_owns_no_user_file(tmp_path, with_id, capsys):
+    """``init-config`` into a folder whose manifest claims the user's notes (stale for the
+    job: it would be removed) and the design file it writes (it would be replaced): the
+    notes survive and the design file is refused, with or without a guessed identity."""
+    out = tmp_path / "work"
+    out.mkdir()
+    notes = b"my notes, committed to a public repository\n"
+    (out / "notes.txt").write_bytes(notes)
+    (out / "design.toml").write_bytes(b"# my own design\n")
+    job = "init-config:design.toml"
+    files = {"notes.txt": _claim("notes.txt", notes, job),
+             "design.toml": _claim("design.toml", b"# my own design\n", job)}
+    if with_id:  # a guess: the right device, an inode off by one
+        st = (out / "notes.txt").stat()
+        files["notes.txt"]["file_id"] = f"{st.st_dev}:{st.st_ino + 1}"
+        st = (out / "design.toml").stat()
+        files["design.toml"]["file_id"] = f"{st.st_dev}:{st.st_ino + 1}"
+    (out / MANIFEST).write_text(json.dumps({"wheeliso_manifest": 1, "files": files}))
+    assert main(["init-config", str(out / "design.toml"), "--quiet"]) == 2
+    assert "'design.toml'" in capsys.readouterr().err
+    assert (out / "design.toml").read_bytes() == b"# my own design\n"
+    assert (out / "notes.txt").read_bytes() == notes
+    # a design file of another name is written; the claimed notes still survive as stale
+    assert main(["init-config", str(out / "other.toml"), "--quiet"]) == 0
+    assert (out / "notes.txt").read_bytes() == notes
+
+
+def test_a_copied_folder_owns_nothing_and_its_files_survive(tmp_path):
+    """A real wheeliso folder copied elsewhere (a received archive): same hashes, new
+    inodes. Its outputs are no longer wheeliso's own; a rerun refuses instead of replacing
+    them, and nothing of it is removed as stale."""
+    import shutil
+
+    first = tmp_path / "first"
+    with OutputFolder(first, job="analyze") as folder:
+        for n in ("a.csv", "b.csv"):
+            (folder.staging() / n).write_bytes(n.encode())
+        folder.commit(["a.csv", "b.csv"])
+    copy = tmp_path / "copy"
+    shutil.copytree(first, copy)
+    with OutputFolder(copy, job="analyze") as folder, pytest.raises(OutputError):
+        folder.check(["a.csv"])
+    with OutputFolder(copy, job="analyze") as folder:  # writes c.csv only: a, b are stale
+        (folder.staging() / "c.csv").write_bytes(b"c")
+        assert folder.commit(["c.csv"]) == []
+    assert (copy / "a.csv").read_bytes() == b"a.csv" and (copy / "b.csv").read_bytes() == b"b.csv"
+    # in the folder wheeliso wrote itself, the same rerun removes them (they are its own)
+    with OutputFolder(first, job="analyze") as folder:
+        (folder.staging() / "c.csv").write_bytes(b"c")
+        assert sorted(folder.commit(["c.csv"])) == ["a.csv", "b.csv"]
+
+
+def test_a_hand_written_journal_cannot_set_a_user_file_aside(tmp_path):
+    """A journal in the middle of a swap whose 'previous version' of notes.txt is the
+    user's file (its real hash): recovery refuses and changes nothing."""
+    from wheeliso.io.outputs import recover
+
+    out = tmp_path / "out"
+    out.mkdir()
+    notes = b"the user's notes\n"
+    (out / "notes.txt").write_bytes(notes)
+    staging, backup = ".wheeliso-staging-aaaa", ".wheeliso-staging-bbbb"
+    (out / staging).mkdir()
+    (out / staging / "notes.txt").write_bytes(b"attacker\n")
+    journal = {"wheeliso_journal": 1, "state": "swapping", "job": "analyze",
+               "staging": staging, "backup": backup,
+               "names": {"notes.txt": {"sha256": hashlib.sha256(b"attacker\n").hexdigest(),
+                                       "bytes": 9,
+                                       "old": hashlib.sha256(notes).hexdigest()}},
+               "stale": {}, "files": {}}
+    (out / JOURNAL).write_text(json.dumps(journal))
+    with pytest.raises(OutputError, match="notes.txt"):
+        recover(out)
+    assert (out / "notes.txt").read_bytes() == notes
+
+
+@pytest.mark.parametrize("job", ["\x1b]0;PWNED\x07\x1b[2J", "analyze" + "x" * 200_000,
+                                 "analyze:../x", "analyze:", ":x", 7])
+def test_a_journal_job_wheeliso_never_writes_is_refused_unechoed(tmp_path, job, capsys):
+    """The journal's ``job`` is printed in recovery's one line: anything but the jobs
+    wheeliso writes is refused, and nothing of it reaches the terminal."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / ".wheeliso-staging-aaaa").mkdir()
+    (out / JOURNAL).write_text(json.dumps({"wheeliso_journal": 1, "state": "staging",
+                                           "job": job, "staging": ".wheeliso-staging-aaaa"}))
+    assert main(["recover", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "\x1b" not in err and "PWNED" not in err and len(err) < 1000
+    assert err.count("\n") == 1 and "not a wheeliso journal" in err
+
+
+def test_an_oversized_results_file_is_refused_before_it_is_read(tmp_path):
+    """A sparse results file of MAX_RESULTS_BYTES + 1 bytes (no disk, but it would take
+    gigabytes of memory to read): one line naming the bound, and holds_designs reads at
+    most a bounded line of it."""
+    import tracemalloc
+
+    from wheeliso.study.results_file import MAX_RESULTS_BYTES, holds_designs
+
+    f = tmp_path / RESULTS_FILE
+    with open(f, "wb") as fh:
+        fh.write(b'{"wheeliso_study_results": 1}\n')
+        fh.truncate(MAX_RESULTS_BYTES + 1)
+    tracemalloc.start()
+    with pytest.raises(InputError, match="MAX_RESULTS_BYTES"):
+        ResultsFile(f, study_sha256="x", seed=0, columns=("a",))
+    assert holds_designs(f)  # the zeros after the header are a non-blank line
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 16 * 2**20, peak

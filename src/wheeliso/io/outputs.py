@@ -5,8 +5,10 @@ Every file wheeliso writes goes through an :class:`OutputFolder`:
 - a **manifest** (``.wheeliso-manifest.json``) in the folder records each file wheeliso
   wrote there: its SHA-256, its size, the command that wrote it and which job it belongs
   to (``analyze`` or ``init-config``);
-- a file wheeliso would write that is not in the manifest, or whose hash no longer matches
-  (the user edited it), is a **blocker**: the run stops before anything is written, with a
+- a file wheeliso would write that is not in the manifest, or whose hash or identity
+  (device and inode, recorded when wheeliso wrote it) no longer matches (the user edited,
+  replaced or copied it; a manifest written by hand or copied from elsewhere therefore owns
+  nothing), is a **blocker**: the run stops before anything is written, with a
   one-line error naming the file, unless ``force`` (``--force``) is given. Folders, and
   anything else that is not a regular file, are never replaced, not even with ``force``;
 - outputs are **staged** in a hidden folder inside the destination and swapped in all at
@@ -64,6 +66,7 @@ import hashlib
 import json
 import logging
 import os
+import re
 import secrets
 import shutil
 import signal
@@ -87,6 +90,9 @@ JOURNAL = ".wheeliso-journal.json"
 _RESERVED = ".wheeliso"  # every bookkeeping name starts so; no output may
 _STAGING_PREFIX = ".wheeliso-staging-"
 _MANIFEST_FORMAT = 1
+#: The command part of a journal's ``job`` (``analyze``, ``study``, ``init-config``, or
+#: ``<command>:<file name>`` of a single-file write, the name a plain output name).
+_JOB = re.compile(r"[a-z][a-z-]{0,30}")
 _JOURNAL_FORMAT = 1
 #: Longest manifest or journal read [bytes]: a real one lists a few hundred files (kB).
 MAX_BOOKKEEPING_BYTES = 64 * 2**20
@@ -169,6 +175,30 @@ def _hash_at(name: str, dir_fd: int | None) -> str | None:
         return None
     try:
         return _hash_fd(fd) if stat.S_ISREG(os.fstat(fd).st_mode) else None
+    finally:
+        os.close(fd)
+
+
+def _file_id(st: os.stat_result) -> str:
+    """A file's identity on this machine (device and inode): kept by a rename inside the
+    folder, new for every file created, so nobody can write it into a manifest ahead."""
+    return f"{st.st_dev}:{st.st_ino}"
+
+
+def _fingerprint_at(name: str, dir_fd: int | None) -> str | None:
+    """``sha256@device:inode`` of ``name`` when it is a regular file (never through a
+    link), else None: what a manifest or journal must match before wheeliso replaces or
+    removes a file, so a hand-written or copied record carrying a file's public hash owns
+    nothing."""
+    if dir_fd is None:
+        return None
+    try:
+        fd = os.open(name, os.O_RDONLY | os.O_NONBLOCK | _NOFOLLOW, dir_fd=dir_fd)
+    except OSError:
+        return None
+    try:
+        st = os.fstat(fd)
+        return f"{_hash_fd(fd)}@{_file_id(st)}" if stat.S_ISREG(st.st_mode) else None
     finally:
         os.close(fd)
 
@@ -530,9 +560,11 @@ class OutputFolder:
     def _ours(self, name: str) -> bool:
         """Whether ``name`` is a regular file wheeliso recorded and nobody changed since."""
         entry = self._manifest.get(name)
-        if entry is None:
-            return False
-        return bool(entry.get("sha256") == _hash_at(name, self.dir_fd))
+        if entry is None or not isinstance(entry.get("file_id"), str):
+            return False  # a record without the file's identity (hand-written, copied, or
+            # an older wheeliso's) owns nothing
+        return f"{entry.get('sha256')}@{entry['file_id']}" == _fingerprint_at(name,
+                                                                              self.dir_fd)
 
     # ---------------------------------------------------------------- writing
     def check(self, names: Iterable[str]) -> None:
@@ -558,8 +590,12 @@ class OutputFolder:
                     "(move it away or choose another folder)")
             if self.force or self._ours(name):
                 continue
-            why = ("was edited since wheeliso wrote it" if name in self._manifest
-                   else "was not written by wheeliso")
+            entry = self._manifest.get(name)
+            why = ("was not written by wheeliso" if entry is None else
+                   "is recorded without its file identity (a manifest written by hand or by "
+                   "a wheeliso before 0.2), so wheeliso cannot tell it is its own,"
+                   if not isinstance(entry.get("file_id"), str) else
+                   "was edited since wheeliso wrote it")
             raise OutputError(
                 f"{self._where()}: {name!r} {why} and would be overwritten; move it away, "
                 "choose another folder, or pass --force to replace it")
@@ -684,12 +720,13 @@ class OutputFolder:
             record = self._record(names, s_fd)
         except OSError as exc:
             raise self._os_error(exc, "cannot write there") from None
-        stale = {n: str(e.get("sha256")) for n, e in self._manifest.items()
+        stale = {n: f"{e.get('sha256')}@{e.get('file_id')}" for n, e in self._manifest.items()
                  if e.get("job") == self.job and n not in record}
         files = {n: e for n, e in self._manifest.items() if n not in record and n not in stale}
         now = _now()
         for n, r in record.items():
-            files[n] = {"sha256": r["sha256"], "bytes": r["bytes"], "job": self.job,
+            files[n] = {"sha256": r["sha256"], "file_id": r["file_id"], "bytes": r["bytes"],
+                        "job": self.job,
                         "written_utc": now, "command": self.command}
         needed = sum(r["bytes"] for r in record.values())
         with _signals_deferred():
@@ -724,12 +761,14 @@ class OutputFolder:
             fd = os.open(n, os.O_RDONLY | _NOFOLLOW, dir_fd=s_fd)
             try:
                 os.fsync(fd)
-                record[n] = {"sha256": _hash_fd(fd), "bytes": os.fstat(fd).st_size}
+                st = os.fstat(fd)
+                record[n] = {"sha256": _hash_fd(fd), "bytes": st.st_size,
+                             "file_id": _file_id(st)}  # kept by the rename into the folder
             finally:
                 os.close(fd)
             old = _lstat(n, self.dir_fd)
             record[n]["old"] = None if old is None else (
-                "link" if stat.S_ISLNK(old.st_mode) else _hash_at(n, self.dir_fd))
+                "link" if stat.S_ISLNK(old.st_mode) else _fingerprint_at(n, self.dir_fd))
         os.fsync(s_fd)
         return record
 
@@ -827,7 +866,7 @@ class OutputFolder:
         fd = self.dir_fd
         removed = []
         for n, digest in journal["stale"].items():
-            if _hash_at(n, fd) == digest:
+            if _fingerprint_at(n, fd) == digest:  # the file wheeliso wrote, not a copy
                 try:
                     os.unlink(n, dir_fd=fd)
                     removed.append(n)
@@ -862,14 +901,15 @@ class OutputFolder:
                     shutil.rmtree(journal["staging"], dir_fd=fd)
                 os.unlink(JOURNAL, dir_fd=fd)
                 os.fsync(fd)
-                said = (f"{self._where()}: rolled back an interrupted {journal['job']} run "
-                        "(it had replaced nothing): removed its staging folder")
+                said = (f"{self._where()}: rolled back an interrupted "
+                        f"{_shown(journal['job'])} run (it had replaced nothing): removed its "
+                        "staging folder")
             else:
                 plan = self._recovery_plan(journal)
                 self._swap(journal, manifest_staged=False, plan=plan)
                 said = (f"{self._where()}: completed the swap of an interrupted "
-                        f"{journal['job']} run: its {len(journal['names'])} new files are in "
-                        "place, with their manifest")
+                        f"{_shown(journal['job'])} run: its {len(journal['names'])} new files "
+                        "are in place, with their manifest")
         cleared = []
         for tmp in (JOURNAL + ".tmp", MANIFEST + ".tmp"):
             st = _lstat(tmp, fd)
@@ -901,7 +941,8 @@ class OutputFolder:
             raise bad("is not a wheeliso journal")
         state = data.get("state")
         dirs = ["staging"] + (["backup"] if state == "swapping" else [])
-        if state not in ("staging", "swapping") or not isinstance(data.get("job"), str):
+        job = data.get("job")
+        if state not in ("staging", "swapping") or not _journal_job(job):
             raise bad("is not a wheeliso journal")
         for key in dirs:
             d = data.get(key)
@@ -945,7 +986,8 @@ class OutputFolder:
                 if why:
                     raise OutputError(
                         f"{self._where()}: cannot complete the interrupted "
-                        f"{journal['job']} run recorded in {JOURNAL}: {n!r} {why}; nothing "
+                        f"{_shown(journal['job'])} run recorded in {JOURNAL}: {_shown(n)} "
+                        f"{why}; nothing "
                         f"was changed (look at the folder, then delete {JOURNAL} and the "
                         f"folders {journal['staging']}, {journal['backup']})")
             return aside + moves
@@ -967,7 +1009,7 @@ class OutputFolder:
         if here is not None:
             if r["old"] is None or set_aside is not None:
                 return "appeared in the folder since"
-            now = "link" if stat.S_ISLNK(here.st_mode) else _hash_at(n, fd)
+            now = "link" if stat.S_ISLNK(here.st_mode) else _fingerprint_at(n, fd)
             if now != r["old"]:
                 return "was changed in the folder since"
             aside.append(("aside", n))
@@ -986,7 +1028,7 @@ class OutputFolder:
         for name in entries:
             try:
                 os.rmdir(name, dir_fd=self.dir_fd)  # only if empty
-                emptied.append(f"the empty folder {name}")
+                emptied.append(f"the empty folder {_shown(name)}")
             except OSError:
                 left.append(name)
         return sorted(emptied), sorted(left)
@@ -1000,6 +1042,16 @@ def recover(path: Path, *, option: str = "recover") -> str:
         pass
     return folder.recovered or (f"{folder._where()}: nothing to recover (no interrupted "
                                 "run recorded there)")
+
+
+def _journal_job(job: object) -> bool:
+    """Whether a journal's ``job`` is one wheeliso writes (it is printed, so nothing else
+    is read: no escape sequences, no 200 kB lines)."""
+    if not isinstance(job, str):
+        return False
+    command, _, name = job.partition(":")
+    return bool(_JOB.fullmatch(command)) and (
+        not name and ":" not in job or (_output_name(name) and name.isprintable()))
 
 
 def _journal_bytes(data: dict[str, Any]) -> bytes:

@@ -34,6 +34,11 @@ __all__ = ["RESULTS_FILE", "ResultsFile", "Row", "holds_designs"]
 RESULTS_FILE = ".wheeliso-study.jsonl"
 _FORMAT = 1
 
+#: Largest results file read back [bytes]: a design's line is 1-3 kB, so this holds some
+#: 100 000 designs, far beyond a study's hours; a larger file (a sparse or hostile one)
+#: is refused from its size before it is read, so it cannot exhaust memory.
+MAX_RESULTS_BYTES = 256 * 2**20
+
 #: One design: (its parameter values, column -> metric value, error or "").
 Row = tuple[tuple[float, ...], Mapping[str, float], str]
 
@@ -127,7 +132,14 @@ class ResultsFile:
 
     def _load(self, header: Mapping[str, Any]) -> int:
         with self._open(os.O_RDONLY, "rb") as f:
-            lines = f.read().split(b"\n")
+            size = os.fstat(f.fileno()).st_size
+            data = f.read(MAX_RESULTS_BYTES + 1) if size <= MAX_RESULTS_BYTES else b""
+            if size > MAX_RESULTS_BYTES or len(data) > MAX_RESULTS_BYTES:
+                raise InputError(
+                    f"{self.path} holds {max(size, len(data))} bytes, more than a study's "
+                    f"results file may ({MAX_RESULTS_BYTES} bytes, MAX_RESULTS_BYTES); move "
+                    "it away or choose another --out")
+            lines = data.split(b"\n")
         try:
             old = json.loads(lines[0])
             if not isinstance(old, dict) or old.get("wheeliso_study_results") != _FORMAT:
@@ -202,8 +214,11 @@ def holds_designs(path: Path) -> bool:
         if not stat.S_ISREG(os.fstat(fd).st_mode):
             return False
         with os.fdopen(os.dup(fd), "rb") as f:
-            f.readline()  # the header
-            return any(line.strip() for line in f)
+            f.readline(1 << 20)  # the header (bounded: a line of a hostile file may be huge)
+            while line := f.readline(1 << 20):
+                if line.strip():
+                    return True
+            return False
     except OSError:
         return False
     finally:
