@@ -66,7 +66,7 @@ def test_hash_covers_the_study_and_the_base_design(study_file, tmp_path):
      "must not repeat a value"),
     ('kind = "sample"\n[study.sample]\nmethod = "sobol"\nsamples = 10\n'
      + GRID.split("\n", 1)[1].replace("values = [5000.0, 6000.0]", "lower = 5000.0\nupper = "
-                                      "6000.0"),
+                                      "6000.0").replace("n = 4\n", ""),
      "must be a power of 2"),
     ('kind = "tolerance"\n[[study.parameters]]\nkey = "platform.strip_width_m"\n',
      "a tolerance study needs tolerance or tolerance_percent"),

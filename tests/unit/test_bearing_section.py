@@ -64,9 +64,9 @@ def test_no_table_is_the_rigid_wheel():
     ({**TABLE2, "rocking_hz": 1.0}, r"unknown key 'wheel\.bearing\.rocking_hz'; did you mean "
                                     r"'rocking_frequency_hz'"),
     ({**TABLE2, "radial_frequency_hz": -80.0}, r"wheel\.bearing\.radial_frequency_hz must be "
-                                               r"> 0 Hz .*, got -80 Hz"),
+                                               r">= 1 Hz .*, got -80 Hz"),
     ({**TABLE2, "axial_frequency_hz": 2e4}, r"wheel\.bearing\.axial_frequency_hz must be "
-                                            r"> 0 Hz and <= 10000 Hz"),
+                                            r">= 1 Hz and <= 10000 Hz"),
     ({**TABLE2, "damping_ratio": 1.0}, r"wheel\.bearing\.damping_ratio must be < 1"),
     ({**TABLE2, "damping_ratio": -0.1}, r"wheel\.bearing\.damping_ratio must be >= 0"),
     ({**TABLE2, "damping_ratio": 0.02, "radial_damping_N_s_per_m": 1.0,
@@ -119,7 +119,7 @@ def test_cli_error_is_one_line(tmp_path, capsys):
     assert main(["analyze", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert "wheel.bearing.rocking_frequency_hz must be > 0 Hz" in err[0]
+    assert "wheel.bearing.rocking_frequency_hz must be >= 1 Hz" in err[0]
     assert not (tmp_path / "out").exists()
 
 

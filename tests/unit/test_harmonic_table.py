@@ -52,14 +52,15 @@ def test_h1_radial_torque_row_is_the_dynamic_imbalance(paper_design, paper_syste
 def test_unit_conversions_against_hand_values(tmp_path):
     # 1 N/rpm^2: F = 1 N at 1 rpm = 2 pi / 60 rad/s, so C = 1 / (2 pi / 60)^2 kg m
     #   = 3600 / (4 pi^2) = 91.18906528 kg m (hand value);
-    # 1 N/Hz^2: F = 1 N at 1 Hz = 2 pi rad/s, so C = 1 / (4 pi^2) = 0.02533029591 kg m
+    # 1 N/Hz^2: F = 1 N at 1 Hz = 2 pi rad/s, so C = 1 / (4 pi^2) = 0.02533029591 kg m;
+    # the table gives a thousandth of each (1 N/rpm^2 is 91 kg m, above the 10 kg m bound)
     p = _write(tmp_path, "harmonic,radial_force_N_per_rpm2,axial_force_N_per_Hz2,"
-                         "radial_torque_N_m_per_rpm2\n1,1,1,2\n2.9,0.5,0,0\n")
+                         "radial_torque_N_m_per_rpm2\n1,1e-3,1e-3,2e-3\n2.9,0.5e-3,0,0\n")
     t = read_harmonic_table(p)
     assert t.orders == (1.0, 2.9)
-    assert t.radial_force == pytest.approx((91.18906528, 45.59453264), rel=1e-9)
-    assert t.axial_force == pytest.approx((0.02533029591, 0.0), rel=1e-9)
-    assert t.radial_torque == pytest.approx((182.37813056, 0.0), rel=1e-9)
+    assert t.radial_force == pytest.approx((91.18906528e-3, 45.59453264e-3), rel=1e-9)
+    assert t.axial_force == pytest.approx((0.02533029591e-3, 0.0), rel=1e-9)
+    assert t.radial_torque == pytest.approx((182.37813056e-3, 0.0), rel=1e-9)
     assert t.description == "harmonic table table.csv"
 
 

@@ -67,7 +67,7 @@ def test_config_values_are_checked_with_their_key():
         parse_design(data)
     data = _template()
     data["support"]["stiffness_N_per_m"] = [42816.0, 0.0, 46056.0]
-    with pytest.raises(InputError, match=r"support\.stiffness_N_per_m\[1\] \(ky\) must be > 0"):
+    with pytest.raises(InputError, match=r"support\.stiffness_N_per_m\[1\] \(ky\) must be >= 1 N"):
         parse_design(data)
     data = _template()
     data["schema_version"] = 7

@@ -24,7 +24,6 @@ Columns (units in the names, as the harmonic table's and the design-file keys)::
 from __future__ import annotations
 
 import difflib
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,13 +36,22 @@ from wheeliso.disturbance.base import INPUT_NAMES
 from wheeliso.disturbance.csv_rows import number_cell, table_rows
 from wheeliso.errors import InputError
 
-__all__ = ["BROADBAND_COLUMNS", "MAX_PSD_ROWS", "BroadbandPSD", "psd_column",
-           "read_broadband_psd"]
+__all__ = ["BROADBAND_COLUMNS", "MAX_PSD_FREQUENCY_HZ", "MAX_PSD_ROWS", "MAX_PSD_VALUE",
+           "MIN_PSD_FREQUENCY_HZ", "BroadbandPSD", "psd_column", "read_broadband_psd"]
 
 #: At most this many rows in one PSD table (a measured PSD has a few thousand lines).
 MAX_PSD_ROWS = 100_000
 #: A CSV table of at most ``MAX_PSD_ROWS`` rows of seven numbers is below this size.
 MAX_PSD_BYTES = 20_000_000
+#: PSD frequencies [Hz]: at least 1 mHz (a period of 17 min, below the modes of any
+#: isolator), at most 100 kHz (ultrasound: wheel micro-vibration is measured to a few kHz,
+#: and the bearing of a wheel is bounded at 10 kHz, io/bounds.py).
+MIN_PSD_FREQUENCY_HZ = 1.0e-3
+MAX_PSD_FREQUENCY_HZ = 1.0e5
+#: Largest PSD value [N^2/Hz, (N m)^2/Hz]: 1000 N (or N m) rms in a 1 Hz band, the
+#: largest control-study force (io/bounds.py MAX_FORCE_N); measured wheel force PSDs
+#: are below 1 N^2/Hz.
+MAX_PSD_VALUE = 1.0e6
 
 
 def psd_column(component: str) -> str:
@@ -88,8 +96,9 @@ class BroadbandPSD:
         if len(f) > MAX_PSD_ROWS:
             raise InputError(f"a broadband PSD has at most {MAX_PSD_ROWS} rows "
                              f"(MAX_PSD_ROWS), got {len(f)}")
-        if not all(math.isfinite(v) and v > 0.0 for v in f):
-            raise InputError("broadband PSD frequencies must be finite and > 0 Hz")
+        if not all(MIN_PSD_FREQUENCY_HZ <= v <= MAX_PSD_FREQUENCY_HZ for v in f):
+            raise InputError(f"broadband PSD frequencies must be within "
+                             f"{MIN_PSD_FREQUENCY_HZ:g} .. {MAX_PSD_FREQUENCY_HZ:g} Hz")
         if any(b <= a for a, b in zip(f, f[1:], strict=False)):
             raise InputError("broadband PSD frequencies must be strictly increasing")
         comps = tuple(str(c) for c in self.components)
@@ -104,8 +113,9 @@ class BroadbandPSD:
             if len(col) != len(f):
                 raise InputError(f"broadband PSD of {c} has {len(col)} values, expected "
                                  f"one per frequency ({len(f)})")
-            if not all(math.isfinite(v) and v >= 0.0 for v in col):
-                raise InputError(f"broadband PSD of {c} must be finite and >= 0")
+            if not all(0.0 <= v <= MAX_PSD_VALUE for v in col):
+                raise InputError(f"broadband PSD of {c} must be within 0 .. "
+                                 f"{MAX_PSD_VALUE:g} (MAX_PSD_VALUE)")
         object.__setattr__(self, "frequencies_hz", f)
         object.__setattr__(self, "components", comps)
         object.__setattr__(self, "psd", psd)
@@ -184,6 +194,11 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
         if f <= 0.0:
             raise InputError(f"{where}row {r}, column 'frequency_hz': must be > 0 Hz (the "
                              f"PSD is interpolated log-log), got {row['frequency_hz']!r}")
+        if not MIN_PSD_FREQUENCY_HZ <= f <= MAX_PSD_FREQUENCY_HZ:
+            raise InputError(f"{where}row {r}, column 'frequency_hz': must be within "
+                             f"{MIN_PSD_FREQUENCY_HZ:g} .. {MAX_PSD_FREQUENCY_HZ:g} Hz (below "
+                             "every isolator mode .. ultrasound), got "
+                             f"{f:g} Hz")
         if freqs and f <= freqs[-1]:
             raise InputError(f"{where}row {r}, column 'frequency_hz': frequencies must be "
                              f"strictly increasing, got {f:g} after {freqs[-1]:g} Hz")
@@ -193,6 +208,9 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
             if s < 0.0:
                 raise InputError(f"{where}row {r}, column {c!r}: a PSD is >= 0, got "
                                  f"{row[c]!r}")
+            if s > MAX_PSD_VALUE:
+                raise InputError(f"{where}row {r}, column {c!r}: must be <= "
+                                 f"{MAX_PSD_VALUE:g} (1000 N or N m rms in 1 Hz), got {s:g}")
             vals[c].append(s)
     return BroadbandPSD(frequencies_hz=tuple(freqs), components=tuple(_COMPONENT[c]
                         for c in comps), psd=tuple(tuple(vals[c]) for c in comps),

@@ -7,13 +7,28 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 from wheeliso.errors import InputError
 
-__all__ = ["number_cell", "read_csv_rows", "table_rows"]
+__all__ = ["decimal_number", "number_cell", "read_csv_rows", "table_rows"]
+
+#: A number as a CSV cell writes it: ASCII digits with an optional sign, point and
+#: exponent (and nan/inf, refused as not finite by the readers). Python's float() also
+#: takes digit separators ("1_0" is 10) and non-ASCII digits (the full-width "\uff11" is
+#: 1); a table is a file from someone else, so neither is a number here.
+_DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+                      r"|[+-]?(?:nan|inf|infinity)", re.IGNORECASE | re.ASCII)
+
+
+def decimal_number(text: str) -> float | None:
+    """The number ``text`` writes in plain ASCII decimal (surrounding blanks allowed), or
+    ``None`` when it writes none (digit separators, non-ASCII digits, words)."""
+    t = text.strip()
+    return float(t) if _DECIMAL.fullmatch(t) else None
 
 
 def read_csv_rows(p: Path, what: str, max_bytes: int
@@ -48,9 +63,13 @@ def number_cell(value: Any, col: str, row: int, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(f"{at}: expected a number, got {value!r}")
     try:
-        x = float(value)
-    except ValueError:
-        raise InputError(f"{at}: expected a number, got {value!r}") from None
+        x = float(value) if not isinstance(value, str) else decimal_number(value)
+    except OverflowError:  # a TOML integer of hundreds of digits
+        raise InputError(f"{at}: must be finite, got a {len(str(value))}-digit integer"
+                         ) from None
+    if x is None:
+        raise InputError(f"{at}: expected a number in ASCII decimal (digits, point, "
+                         f"exponent; no digit separators), got {str(value)[:40]!r}")
     if not math.isfinite(x):
         raise InputError(f"{at}: must be finite, got {value!r}")
     return x
@@ -69,5 +88,10 @@ def table_rows(source: str | Path | Iterable[Mapping[str, Any]], what: str, max_
     rows = list(source)
     if not all(isinstance(r, Mapping) for r in rows):
         raise InputError(f"{what} rows must be tables (column = value)")
+    for i, r in enumerate(rows, start=1):  # a TOML string is no number, "1" neither
+        for k, v in r.items():
+            if isinstance(v, str):
+                raise InputError(f"{what}: row {i}, column {str(k)!r}: expected a number, "
+                                 f"got the string {v[:40]!r} (write it without quotes)")
     cols = list(dict.fromkeys(str(k) for r in rows for k in r))
     return cols, rows, f"{what}: ", what if description is None else description

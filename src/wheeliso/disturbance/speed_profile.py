@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.disturbance.csv_rows import decimal_number
 from wheeliso.errors import InputError
 from wheeliso.units import rpm
 
@@ -150,11 +151,11 @@ class SpeedProfile:
 
 
 def _number(cell: str, col: str, row: int, where: str) -> float:
-    try:
-        x = float(cell)
-    except ValueError:
-        raise InputError(f"{where}row {row}, column {col!r}: expected a number, got "
-                         f"{cell!r}") from None
+    x = decimal_number(cell)
+    if x is None:
+        raise InputError(f"{where}row {row}, column {col!r}: expected a number in ASCII "
+                         f"decimal (digits, point, exponent; no digit separators), got "
+                         f"{cell[:40]!r}")
     if not math.isfinite(x):
         raise InputError(f"{where}row {row}, column {col!r}: must be finite, got {cell!r}")
     return x

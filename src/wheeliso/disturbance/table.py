@@ -43,7 +43,9 @@ from wheeliso.disturbance.csv_rows import number_cell, table_rows
 from wheeliso.errors import InputError
 from wheeliso.wheel import Wheel
 
-__all__ = ["HARMONIC_COLUMNS", "MAX_HARMONICS", "HarmonicTable", "read_harmonic_table"]
+__all__ = ["HARMONIC_COLUMNS", "MAX_FORCE_COEFFICIENT_KG_M", "MAX_HARMONICS", "MAX_ORDER",
+           "MAX_TORQUE_COEFFICIENT_KG_M2", "MIN_ORDER", "HarmonicTable",
+           "read_harmonic_table"]
 
 #: At most this many rows (harmonics) in one table; Masterson's tables have about ten.
 MAX_HARMONICS = 1000
@@ -51,11 +53,30 @@ MAX_HARMONICS = 1000
 MAX_TABLE_BYTES = 1_000_000
 #: Phases are given within one turn either way.
 MAX_PHASE_DEG = 360.0
+#: Harmonic orders |h_i| of a table: at most 20 (as ``analysis.harmonic_orders``: each
+#: order is one crossing search over the Campbell diagram; measured wheel tables stop
+#: below about 10), at least 0.01 (the slowest measured lines, a bearing cage's, are near
+#: 0.4; a line at 1 % of the spin rate is quasi-static at every speed).
+MAX_ORDER = 20.0
+MIN_ORDER = 0.01
+#: Largest force coefficient C [kg m] (radial, axial): a 1000 kg flywheel (the heaviest
+#: allowed, io/bounds.py MAX_MASS_KG) with its centre of mass 1 cm off the spin axis; the
+#: paper's wheel has 1.8e-5 kg m of static imbalance (1.8 g cm).
+MAX_FORCE_COEFFICIENT_KG_M = 10.0
+#: Largest torque coefficient C [kg m^2]: the 1000 kg m^2 inertia allowed (MAX_INERTIA_KG_M2)
+#: tilted by 10 mrad; the paper's wheel has 3.6e-7 kg m^2 of dynamic imbalance (3.6 g cm^2).
+MAX_TORQUE_COEFFICIENT_KG_M2 = 10.0
 
 _RPM = (60.0 / (2.0 * math.pi)) ** 2  # C [kg m] per C [N / rpm^2] (module docstring)
 _HZ = 1.0 / (2.0 * math.pi) ** 2  # C [kg m] per C [N / Hz^2]
 _FORCE_UNITS = {"kg_m": 1.0, "N_per_rpm2": _RPM, "N_per_Hz2": _HZ}
 _TORQUE_UNITS = {"kg_m2": 1.0, "N_m_per_rpm2": _RPM, "N_m_per_Hz2": _HZ}
+#: Each quantity's largest coefficient [kg m or kg m^2] and what it is, for messages.
+_MAX_COEFFICIENT = {
+    "radial_force": (MAX_FORCE_COEFFICIENT_KG_M, "kg m", "1000 kg 1 cm off the axis"),
+    "axial_force": (MAX_FORCE_COEFFICIENT_KG_M, "kg m", "1000 kg 1 cm off the axis"),
+    "radial_torque": (MAX_TORQUE_COEFFICIENT_KG_M2, "kg m^2",
+                      "1000 kg m^2 tilted by 10 mrad")}
 #: The quantities of a table and, for each, its unit suffixes -> factor to kg m (kg m^2).
 QUANTITIES: dict[str, dict[str, float]] = {
     "radial_force": _FORCE_UNITS, "axial_force": _FORCE_UNITS, "radial_torque": _TORQUE_UNITS}
@@ -117,6 +138,8 @@ class HarmonicTable:
         if any(h == 0.0 for h in orders):
             raise InputError(f"harmonic orders must be non-zero (a steady load is no "
                              f"vibration), got {list(orders)}")
+        for h in orders:
+            _check_order(h, "harmonic order ")
         dup = sorted({h for h in orders if orders.count(h) > 1})
         if dup:
             raise InputError(f"harmonic orders must be distinct, {dup[0]:g} appears twice")
@@ -130,6 +153,12 @@ class HarmonicTable:
             if not field.endswith("_phase") and any(v < 0.0 for v in vals):
                 raise InputError(f"{field} coefficients must be >= 0 (a sign is a phase "
                                  f"of 180 deg), got {list(vals)}")
+            if not field.endswith("_phase"):
+                top, unit, why = _MAX_COEFFICIENT[field]
+                for v in vals:
+                    if v > top:
+                        raise InputError(f"{field} coefficients must be <= {top:g} {unit} "
+                                         f"({why}), got {v:g} {unit}")
             object.__setattr__(self, field, vals)
         bad = [q for q in self.loads if q not in QUANTITIES]
         if bad:
@@ -158,6 +187,14 @@ class HarmonicTable:
         return tuple(out)
 
 
+def _check_order(h: float, at: str) -> None:
+    """Refuse an order outside MIN_ORDER <= |h| <= MAX_ORDER (``at`` starts the message)."""
+    if not MIN_ORDER <= abs(h) <= MAX_ORDER:
+        raise InputError(f"{at}must be within {MIN_ORDER:g} <= |h| <= {MAX_ORDER:g} (each "
+                         "order is a crossing search over the Campbell diagram; below "
+                         f"{MIN_ORDER:g} a line is quasi-static), got {h:g}")
+
+
 def _column_error(col: str, where: str) -> InputError:
     for q, units in QUANTITIES.items():
         if col == q or col.startswith(q + "_"):
@@ -170,6 +207,13 @@ def _column_error(col: str, where: str) -> InputError:
     hint = f"; did you mean {close[0]!r}?" if close else ""
     return InputError(f"{where}unknown column {col!r}{hint} (allowed: "
                       f"{', '.join(HARMONIC_COLUMNS)})")
+
+
+def _unit_words(col: str, q: str) -> str:
+    """The unit of amplitude column ``col`` of quantity ``q`` as written ("N/rpm^2")."""
+    return {"kg_m": "kg m", "kg_m2": "kg m^2", "N_per_rpm2": "N/rpm^2",
+            "N_per_Hz2": "N/Hz^2", "N_m_per_rpm2": "N m/rpm^2",
+            "N_m_per_Hz2": "N m/Hz^2"}[col[len(q) + 1:]]
 
 
 def _columns(cols: Sequence[str], where: str) -> dict[str, tuple[str, float]]:
@@ -219,6 +263,7 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
         if h == 0.0:
             raise InputError(f"{where}row {r}: harmonic must be non-zero (a steady load "
                              f"is no vibration), got {row['harmonic']!r}")
+        _check_order(h, f"{where}row {r}, column 'harmonic': ")
         if h in seen:
             raise InputError(f"{where}row {r}: harmonic {h:g} already given in row {seen[h]}")
         seen[h] = r
@@ -231,6 +276,13 @@ def _from_rows(cols: Sequence[str], rows: Sequence[Mapping[str, Any]], where: st
                 if c < 0.0:
                     raise InputError(f"{where}row {r}, column {col!r}: must be >= 0 (a sign "
                                      f"is a phase of 180 deg), got {row[col]!r}")
+                top, unit, why = _MAX_COEFFICIENT[q]
+                if c * factor > top:  # the bound in the column's unit
+                    words = _unit_words(col, q)
+                    same = "" if factor == 1.0 else f"{top:g} {unit}: "
+                    raise InputError(f"{where}row {r}, column {col!r}: must be <= "
+                                     f"{top / factor:.4g} {words} ({same}{why}), got "
+                                     f"{c:g} {words}")
                 c *= factor
             phase = 0.0
             if f"{q}_phase_deg" in cols:

@@ -32,6 +32,7 @@ from wheeliso.io.bounds import (
     MAX_DAMPING,
     MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
     MAX_STIFFNESS_N_PER_M,
+    MIN_BEARING_FREQUENCY_HZ,
 )
 from wheeliso.io.values import build, check_keys, kind_of, read_number, read_positive
 from wheeliso.wheel import DEFAULT_BEARING_DAMPING_RATIO, Bearing, RigidBody
@@ -78,7 +79,9 @@ def parse_bearing(value: Any, flywheel: RigidBody) -> Bearing:
                          f"mode), got {zeta:g}")
     if by_f:
         f = [read_positive(value, k, WHERE, None, hi=MAX_BEARING_FREQUENCY_HZ, unit="Hz",
-                           why="above any wheel's own modes") for k in _FREQUENCY]
+                           lo=MIN_BEARING_FREQUENCY_HZ,
+                           why="below every isolator mode is no bearing; above any wheel's "
+                               "own modes is the rigid wheel") for k in _FREQUENCY]
         bearing = build(WHERE, Bearing.from_rigid_mount, flywheel, radial_hz=f[0],
                         axial_hz=f[1], rocking_hz=f[2], damping_ratio=zeta)
     else:
@@ -103,6 +106,12 @@ def _check_frequencies(bearing: Bearing, flywheel: RigidBody, by_frequency: bool
     if by_frequency:
         return
     for key, f in zip(_STIFFNESS, bearing.rigid_mount_frequencies_hz(flywheel), strict=True):
+        if f < MIN_BEARING_FREQUENCY_HZ:
+            raise InputError(
+                f"{WHERE}.{key} = {getattr(bearing, key.split('_')[0] + '_stiffness'):g} "
+                f"gives the flywheel a rigid-mount frequency of {f:.4g} Hz; at least "
+                f"{MIN_BEARING_FREQUENCY_HZ:g} Hz (below every isolator mode a bearing "
+                "holds nothing)")
         if f > MAX_BEARING_FREQUENCY_HZ:
             raise InputError(
                 f"{WHERE}.{key} = {getattr(bearing, key.split('_')[0] + '_stiffness'):g} "

@@ -7,6 +7,8 @@ reasons. Messages give the key, the value in the key's unit and the allowed rang
 
 from __future__ import annotations
 
+from wheeliso.disturbance import table as _table
+
 #: Most speeds in a sweep (the tracked Campbell diagram holds every eigenvector).
 MAX_SPEEDS = 20000
 #: Largest |speed| [rpm] of a working range, a sweep top, a control or impulse speed and
@@ -18,13 +20,25 @@ MAX_PHASE_DEG = 360.0
 #: Largest mass [kg] of the flywheel or the wheel base: 10x the rotor of the ISS control
 #: moment gyroscopes (about 100 kg), the heaviest spacecraft momentum devices.
 MAX_MASS_KG = 1000.0
+#: Smallest mass [kg] of the flywheel or the wheel base: 1 g, below the flywheel of the
+#: smallest CubeSat wheels (tens of grams); below it a mass is a typing slip (1e-300).
+MIN_MASS_KG = 1.0e-3
 #: Largest principal moment of inertia [kg m^2]: a 1000 kg disc of 1.4 m radius.
 MAX_INERTIA_KG_M2 = 1000.0
+#: Smallest principal moment of inertia [kg m^2]: a 1 g ring of 1 mm radius.
+MIN_INERTIA_KG_M2 = 1.0e-9
 #: Largest translational stiffness [N/m] at S: 50x the axial stiffness of a solid 10 cm
 #: steel cube (2e10 N/m); keeps the eigenproblem well scaled.
 MAX_STIFFNESS_N_PER_M = 1.0e12
 #: Largest rotational stiffness [N m/rad] at S: the same cube in bending is 2e7 N m/rad.
 MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD = 1.0e10
+#: Smallest translational stiffness [N/m] at S (and of a bearing): a 6 kg wheel on 1 N/m
+#: sways at 0.07 Hz, far below any isolator (the paper's first mode is near 14 Hz); the
+#: eigenproblem then spans 12 decades of stiffness up to MAX_STIFFNESS_N_PER_M.
+MIN_STIFFNESS_N_PER_M = 1.0
+#: Smallest rotational stiffness [N m/rad]: the paper's wheel (0.03 kg m^2 about x) rocks
+#: at 0.03 Hz on 1e-3 N m/rad.
+MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD = 1.0e-3
 #: Largest explicit damping [N s/m or N m s/rad]: 200x the critical damping of a 6 kg
 #: wheel on the stiffest support allowed (2 sqrt(k m) = 5e6 N s/m).
 MAX_DAMPING = 1.0e9
@@ -87,10 +101,12 @@ IMPULSE_STEP_S = 2.5e-4
 #: Largest force amplitude [N] of the control study's inputs (1000 N is 17x the weight of
 #: the 6 kg wheel on Earth; the model is linear, larger values only scale).
 MAX_FORCE_N = 1.0e3
-#: Harmonic orders k of the lines omega = k Omega: at most 10 orders, each in (0, 20],
-#: whole or fractional (each order is one crossing search over the whole Campbell diagram).
+#: Harmonic orders k of the lines omega = k Omega: at most 10 orders, each in
+#: [0.01, 20], whole or fractional (each order is one crossing search over the whole
+#: Campbell diagram; the bounds of each order are a harmonic table's, defined with it).
 MAX_HARMONIC_ORDERS = 10
-MAX_HARMONIC_ORDER = 20
+MAX_HARMONIC_ORDER = _table.MAX_ORDER
+MIN_HARMONIC_ORDER = _table.MIN_ORDER
 #: Longest design name [characters] (a report title).
 MAX_NAME_LENGTH = 200
 #: Largest design file [bytes]: a design file is a few kB.
@@ -100,12 +116,19 @@ MAX_FILE_BYTES = 1_000_000
 #: (tens to hundreds of Hz); a stiffer bearing is the rigid wheel (omit the table), and
 #: the eigenproblem would span the isolator's few Hz to it.
 MAX_BEARING_FREQUENCY_HZ = 1.0e4
+#: Smallest rigid-mount frequency [Hz] of a bearing, given or implied by a stiffness: 1 Hz,
+#: below every isolator's modes (the paper's first is near 14 Hz); a softer bearing is no
+#: bearing (the flywheel would hang loose in the wheel).
+MIN_BEARING_FREQUENCY_HZ = 1.0
 #: Most points of a spectrum's frequency grid (spectrum.n_frequencies): spectra.csv has a
 #: row per point, source and mount, and each broadband point is one solve per input.
 MAX_SPECTRUM_FREQUENCIES = 20000
 #: Most bins of a wheel-speed histogram (spectrum.speed_bin_edges_rpm): every edge is a
 #: node of each disturbance's speed grid; a speed profile needs tens of bins.
 MAX_SPEED_BINS = 1000
+#: Largest weight of a speed bin (spectrum.speed_bin_weights, relative time: hours,
+#: seconds, counts): 1e15 s is 30 million years; it keeps the sum of 1000 weights finite.
+MAX_SPEED_BIN_WEIGHT = 1.0e15
 #: Largest actuator voltage limit [V] (control.voltage_limit_V): 10 kV, above any piezo
 #: amplifier for bonded layers (PZT layers take a few hundred volts, thick PVDF ~1 kV).
 MAX_VOLTAGE_V = 1.0e4

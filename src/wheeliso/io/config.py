@@ -32,6 +32,10 @@ from wheeliso.io.bounds import (
     MAX_PHASE_DEG,
     MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
     MAX_STIFFNESS_N_PER_M,
+    MIN_INERTIA_KG_M2,
+    MIN_MASS_KG,
+    MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
+    MIN_STIFFNESS_N_PER_M,
 )
 from wheeliso.io.disturbance_section import parse_disturbance
 from wheeliso.io.presets import apply_preset
@@ -279,10 +283,12 @@ def _wheel(w: dict[str, Any]) -> Wheel:
     if kind not in ("MWA", "RWA"):
         raise InputError(f"wheel.kind must be \"MWA\" (momentum wheel, one spin direction) or "
                          f"\"RWA\" (reaction wheel, both directions), got {kind_of(kind)}")
-    mass: dict[str, Any] = {"hi": MAX_MASS_KG, "unit": "kg",
-                            "why": "10x the heaviest spacecraft rotors"}
-    inertia: dict[str, Any] = {"names": ("Ix", "Iy", "Iz"), "lo": 0.0, "lo_open": True,
-               "hi": MAX_INERTIA_KG_M2, "unit": "kg m^2"}
+    mass: dict[str, Any] = {"lo": MIN_MASS_KG, "hi": MAX_MASS_KG, "unit": "kg",
+                            "why": "1 g, below the smallest CubeSat flywheel, to 10x the "
+                                   "heaviest spacecraft rotors"}
+    inertia: dict[str, Any] = {"names": ("Ix", "Iy", "Iz"), "lo": MIN_INERTIA_KG_M2,
+               "hi": MAX_INERTIA_KG_M2, "unit": "kg m^2",
+               "why": "a 1 g ring of 1 mm radius to a 1000 kg disc of 1.4 m radius"}
     bodies = []
     for part in ("flywheel", "base"):
         m = read_positive(w, f"{part}_mass_kg", where, None, **mass)
@@ -323,11 +329,13 @@ def _wheel(w: dict[str, Any]) -> Wheel:
 def _support(s: dict[str, Any]) -> ElasticSupport:
     check_keys(s, _SUPPORT, "support.")
     where = "support"
-    k = (read_vector(s, "stiffness_N_per_m", where, 3, names=("kx", "ky", "kz"), lo=0.0,
-                 lo_open=True, hi=MAX_STIFFNESS_N_PER_M, unit="N/m")
+    k = (read_vector(s, "stiffness_N_per_m", where, 3, names=("kx", "ky", "kz"),
+                 lo=MIN_STIFFNESS_N_PER_M, hi=MAX_STIFFNESS_N_PER_M, unit="N/m",
+                 why="a 6 kg wheel on 1 N/m sways at 0.07 Hz; 50x a 10 cm steel cube")
          + read_vector(s, "rotational_stiffness_N_m_per_rad", where, 3, names=("ka", "kb", "kg"),
-                   lo=0.0, lo_open=True, hi=MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
-                   unit="N m/rad"))
+                   lo=MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
+                   hi=MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD, unit="N m/rad",
+                   why="the paper's wheel rocks at 0.03 Hz on 1e-3; 500x a steel cube"))
     h_af = read_height(s, "h_AF_m", where, None)
     h_ao = read_height(s, "h_AO_m", where, None, positive=True)
     h_as = read_height(s, "h_AS_m", where, None, signed=True)

@@ -110,6 +110,7 @@ def parse_placement(c: dict[str, Any], template: Any,
     if len(set(names)) != len(names):
         raise InputError(f"control.placement_candidates names must differ, got {names}")
     out["placement_candidates"] = cands
+    _check_patches_exist(cands, template)  # placement on or off: a patch names a segment
     if isinstance(template, FoldedBeamPlatform):  # fail before any solve
         check_patch_count(out["placement_patches"], template.elements_per_segment)
         for p in cands:
@@ -117,6 +118,27 @@ def parse_placement(c: dict[str, Any], template: Any,
                 check_equal_mesh(q, template.elements_per_segment)
         _check_count(template.n_beams, laminated, out["placement_patches"], cands)
     return out
+
+
+def _check_patches_exist(cands: tuple[Placement, ...], template: Any) -> None:
+    """Every patch's beam and segment exist on the platform: beams 0..n_beams-1, segments
+    1..5 on the template, 1..(segments of that beam's fold) on a general platform."""
+    from wheeliso.fe.fold import GeneralPlatform
+
+    if template is None:
+        return
+    n_beams = template.n_beams
+    counts = (template.segment_counts() if isinstance(template, GeneralPlatform)
+              else (5,) * n_beams)
+    for i, p in enumerate(cands):
+        for j, q in enumerate(p.patches):
+            key = f"control.placement_candidates[{i}].patches[{j}]"
+            if not 0 <= q.beam < n_beams:
+                raise InputError(f"{key}: beam {q.beam} does not exist; the platform's beams "
+                                 f"are 0..{n_beams - 1} (platform.n_beams = {n_beams})")
+            if not 1 <= q.segment <= counts[q.beam]:
+                raise InputError(f"{key}: segment {q.segment} of beam {q.beam} does not "
+                                 f"exist; its segments are 1..{counts[q.beam]}")
 
 
 def _check_count(n_beams: int, laminated: tuple[Sequence[int], Sequence[int] | None],

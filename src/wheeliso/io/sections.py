@@ -31,6 +31,7 @@ from wheeliso.io.bounds import (
     MAX_SPEED_RPM,
     MAX_SPEEDS,
     MIN_DENSITY_KG_M3,
+    MIN_HARMONIC_ORDER,
     MIN_LENGTH_M,
     MIN_MODAL_TOLERANCE,
     MIN_MODULUS_PA,
@@ -185,7 +186,7 @@ def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
         raise InputError(
             f"analysis.n_speeds must be a whole number in [10, {MAX_SPEEDS}], got {kind_of(n)}")
     orders = read_orders(a, "harmonic_orders", "analysis", [1], MAX_HARMONIC_ORDER,
-                         MAX_HARMONIC_ORDERS)
+                         MAX_HARMONIC_ORDERS, lo=MIN_HARMONIC_ORDER)
     return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=orders)
 
 

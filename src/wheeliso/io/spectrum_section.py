@@ -29,10 +29,11 @@ from wheeliso.analysis.spectrum_settings import (
 )
 from wheeliso.disturbance.broadband import BroadbandPSD, psd_column, read_broadband_psd
 from wheeliso.errors import InputError
-from wheeliso.io.bounds import MAX_SPECTRUM_FREQUENCIES, MAX_SPEED_BINS
+from wheeliso.io.bounds import MAX_SPECTRUM_FREQUENCIES, MAX_SPEED_BIN_WEIGHT, MAX_SPEED_BINS
 from wheeliso.io.values import (
     as_float,
     check_keys,
+    check_range,
     check_speed_rpm,
     kind_of,
     read_choice,
@@ -79,7 +80,11 @@ def _histogram(s: dict[str, Any], wheel: Wheel) -> SpeedDistribution:
         got = f"a list of {len(given)}" if isinstance(given, list) else kind_of(given)
         raise InputError(f"spectrum.speed_bin_weights must hold one weight per bin "
                          f"({len(edges) - 1} for {len(edges)} edges), got {got}")
-    weights = [as_float(x, f"spectrum.speed_bin_weights[{i}]") for i, x in enumerate(given)]
+    weights = [check_range(as_float(x, f"spectrum.speed_bin_weights[{i}]"),
+                           f"spectrum.speed_bin_weights[{i}]", None, MAX_SPEED_BIN_WEIGHT,
+                           lo_open=False, unit="", why="relative time; 1e15 s is 30 million "
+                           "years")
+               for i, x in enumerate(given)]
     if any(w < 0.0 for w in weights) or sum(weights) <= 0.0:
         raise InputError(f"spectrum.speed_bin_weights must be >= 0 and not all zero (relative "
                          f"time at each speed), got {weights}")

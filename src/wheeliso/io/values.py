@@ -211,16 +211,16 @@ def read_height(table: dict[str, Any], key: str, where: str, default: float | No
 
 
 def read_orders(table: dict[str, Any], key: str, where: str, default: list[float],
-                hi: float, max_len: int) -> tuple[float, ...]:
-    """A non-empty list of at most ``max_len`` distinct finite numbers in (0, hi], whole
+                hi: float, max_len: int, lo: float) -> tuple[float, ...]:
+    """A non-empty list of at most ``max_len`` distinct finite numbers in [lo, hi], whole
     or fractional (harmonic orders), kept as given (ints stay ints)."""
     v = table.get(key, default)
     bad = (not isinstance(v, list) or not v
            or any(isinstance(k, bool) or not isinstance(k, int | float)
-                  or not math.isfinite(k) or not 0 < k <= hi for k in v))
+                  or not math.isfinite(k) or not lo <= k <= hi for k in v))
     if bad:
         raise InputError(f"{where}.{key} must be a non-empty list of numbers (whole or "
-                         f"fractional), each > 0 and <= {hi:g}, got {v!r}")
+                         f"fractional), each >= {lo:g} and <= {hi:g}, got {v!r}")
     if len(set(v)) != len(v):
         raise InputError(f"{where}.{key} must not repeat a value, got {v!r}")
     if len(v) > max_len:

@@ -60,6 +60,10 @@ class GridKind:
     """Full-factorial grid; see the module docstring."""
 
     name = "grid"
+    parameter_keys = frozenset({"lower", "upper", "n", "values"})
+
+    def named_columns(self, settings: GridSettings) -> dict[str, str]:
+        return {"study.grid.metric": settings.metric}
 
     def parse(self, section: Mapping[str, Any], parameters: Sequence[Parameter]) -> GridSettings:
         check_keys(dict(section), _KEYS, "study.grid.")

@@ -294,6 +294,15 @@ class OptimiseKind:
     """Differential evolution under the criteria; see the module docstring."""
 
     name = "optimise"
+    parameter_keys = frozenset({"lower", "upper"})
+
+    def named_columns(self, settings: OptimiseSettings) -> dict[str, str]:
+        named = {f"{_WHERE}.objective": settings.objective}
+        if settings.pareto is not None:
+            named[f"{_WHERE}.pareto"] = settings.pareto
+        for i, c in enumerate(settings.constraints or ()):
+            named[f"{_WHERE}.constraints[{i}]"] = c
+        return named
 
     def parse(self, section: Mapping[str, Any],
               parameters: Sequence[Parameter]) -> OptimiseSettings:

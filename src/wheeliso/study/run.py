@@ -25,7 +25,7 @@ from wheeliso.study.kinds import KINDS
 from wheeliso.study.results_file import RESULTS_FILE, ResultsFile
 from wheeliso.study.runner import ChunkJob, EvaluateFn, MemoEvaluator, Progress
 from wheeliso.study.seam import StudyOutcome
-from wheeliso.study.study_file import StudyFile
+from wheeliso.study.study_file import StudyFile, check_named_columns
 from wheeliso.study.study_report import (
     StudyContext,
     design_file_name,
@@ -60,6 +60,7 @@ def run_study(study: StudyFile, out: Path, *,
         from wheeliso.study.metrics import metric_columns as columns_of
 
         metric_columns = columns_of(study.metrics or DEFAULT_METRICS)
+    check_named_columns(study, metric_columns)  # before the folder, the cluster, a design
     start = time.monotonic()
     with OutputFolder(out, job="study", force=force, command=list(command)) as folder:
         folder.check(fixed_files(figures))  # before the run

@@ -63,6 +63,10 @@ class SampleKind:
     """Space-filling samples; see the module docstring."""
 
     name = "sample"
+    parameter_keys = frozenset({"lower", "upper"})
+
+    def named_columns(self, settings: SampleSettings) -> dict[str, str]:
+        return {"study.sample.metric": settings.metric}
 
     def parse(self, section: Mapping[str, Any],
               parameters: Sequence[Parameter]) -> SampleSettings:

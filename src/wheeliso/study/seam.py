@@ -169,9 +169,18 @@ class StudyKind(Protocol):
     """A study kind: add one in a module of ``wheeliso.study`` and a row of ``KINDS``."""
 
     name: str
+    #: The ``[[study.parameters]]`` keys the kind reads besides ``key`` and ``nominal``;
+    #: the study parser refuses the others (a key given but never read is a mistake).
+    parameter_keys: frozenset[str]
 
     def parse(self, section: Mapping[str, Any], parameters: Sequence[Parameter]) -> Any:
         """Validate the ``[study.<name>]`` table; InputError naming ``study.<name>.<key>``."""
+        ...
+
+    def named_columns(self, settings: Any) -> Mapping[str, str]:
+        """The table columns the settings name (metric, objective, constraints), by the
+        key naming each (``"study.grid.metric"``): checked against the study's table
+        before the first design is evaluated."""
         ...
 
     def run(self, settings: Any, parameters: Sequence[Parameter],

@@ -28,7 +28,7 @@ import difflib
 import hashlib
 import re
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -40,7 +40,8 @@ from wheeliso.io.values import as_float, check_keys, kind_of, read_whole
 from wheeliso.study.design_points import document_value, parse_point
 from wheeliso.study.seam import DISTRIBUTIONS, Parameter
 
-__all__ = ["MAX_CHUNK_SIZE", "MAX_RETRIES", "StudyFile", "load_study", "parse_study"]
+__all__ = ["MAX_CHUNK_SIZE", "MAX_RETRIES", "StudyFile", "check_named_columns", "load_study",
+           "parse_study"]
 
 #: Most designs per task: a task of reduced designs takes ~0.1 s per design, of FE
 #: designs ~0.2-2 s; 1000 keeps a task under about half an hour and its rows in memory.
@@ -108,7 +109,7 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
         raise InputError(f"[study.{other[0]}] is the table of kind \"{other[0]}\"; this "
                          f"study is kind = \"{kind}\" (rename the table or the kind)")
     design_path, document, design_raw = _base_design(s, path)
-    parameters = _parameters(s, document, design_path)
+    parameters = _parameters(s, document, design_path, KINDS[kind].parameter_keys, kind)
     section = s.get(kind, {})
     if not isinstance(section, dict):
         raise InputError(f"study.{kind} must be a table, got {kind_of(section)}")
@@ -121,6 +122,23 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
                               why="MAX_CHUNK_SIZE"),
         scheduler=_scheduler(s),
         retries=read_whole(s, "retries", "study", 2, lo=0, hi=MAX_RETRIES, why="MAX_RETRIES"))
+
+
+def check_named_columns(study: StudyFile, metric_columns: Sequence[str]) -> None:
+    """Refuse a metric, objective, pareto metric or constraint the study's table will not
+    have (its columns: point, the parameters, ``metric_columns``, error), before the
+    output folder is locked, a cluster started or any design evaluated."""
+    from wheeliso.study.kinds import ERROR_COLUMN, KINDS, POINT_COLUMN
+
+    columns = (POINT_COLUMN, *(p.key for p in study.parameters), *metric_columns,
+               ERROR_COLUMN)
+    for name, column in KINDS[study.kind].named_columns(study.settings).items():
+        if column not in columns:
+            close = difflib.get_close_matches(column, columns, n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            raise InputError(f"{study.path}: {name} = {column!r} is not a column of the "
+                             f"study's table; {hint}columns: {', '.join(columns)} (a metric "
+                             "not in study.metrics has no column: add it there)")
 
 
 def _read_bytes(p: Path, what: str) -> bytes:
@@ -146,13 +164,19 @@ def _base_design(s: Mapping[str, Any], path: Path) -> tuple[Path, dict[str, Any]
     return design_path, tomllib.loads(raw.decode("utf-8")), raw
 
 
-def _parameters(s: Mapping[str, Any], document: Mapping[str, Any],
-                design_path: Path) -> tuple[Parameter, ...]:
+def _parameters(s: Mapping[str, Any], document: Mapping[str, Any], design_path: Path,
+                used: frozenset[str], kind: str) -> tuple[Parameter, ...]:
     rows = s.get("parameters")
     if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
         raise InputError("study.parameters must be a non-empty list of tables "
                          "([[study.parameters]] with key = \"section.key_unit\")")
     out = [_parameter(r, i, document) for i, r in enumerate(rows)]
+    for r, p in zip(rows, out, strict=True):  # a key given but never read is a mistake
+        unused = sorted(set(r) - {"key", "nominal"} - used)
+        if unused:
+            raise InputError(f"study.parameters {p.key}: {', '.join(unused)} "
+                             f"{'is' if len(unused) == 1 else 'are'} not read by a {kind} "
+                             f"study (it reads {', '.join(sorted(used))})")
     keys = [p.key for p in out]
     if len(set(keys)) != len(keys):
         raise InputError(f"study.parameters repeats a key: {', '.join(keys)}")
@@ -172,6 +196,10 @@ def _parameter(r: Mapping[str, Any], i: int, document: Mapping[str, Any]) -> Par
         raise InputError(f"{where}.key = {key!r}: [analysis] sets the sweeps every design "
                          "shares; vary design keys, or edit the base design")
     where = f"study.parameters {key}"
+    ranged = [k for k in ("lower", "upper", "n") if k in r]
+    if "values" in r and ranged:
+        raise InputError(f"{where}: give values = [...] or lower, upper and n, not both "
+                         f"(values replace the range; got values and {', '.join(ranged)})")
     nominal = _nominal(r, key, where, document)
     num = {k: as_float(r[k], f"{where}: {k}") for k in ("lower", "upper", "tolerance",
                                                           "tolerance_percent", "sigmas")

@@ -113,6 +113,10 @@ class ToleranceKind:
     """Monte Carlo tolerance study; see the module docstring."""
 
     name = "tolerance"
+    parameter_keys = frozenset({"tolerance", "tolerance_percent", "distribution", "sigmas"})
+
+    def named_columns(self, settings: ToleranceSettings) -> dict[str, str]:
+        return {}
 
     def parse(self, section: Mapping[str, Any],
               parameters: Sequence[Parameter]) -> ToleranceSettings:
