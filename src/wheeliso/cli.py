@@ -159,9 +159,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args, unknown = parser.parse_known_args(args_list)
     if unknown:
         _unrecognized(parser, args.command, unknown)
-    with _logging(args), _signals(), warnings.catch_warnings():
+    with _logging(args), _signals(), warnings.catch_warnings(), _printable_stdout():
         warnings.showwarning = _show_warning
         try:
+            _check_arguments_text(args_list)
             if args.command == "init-config":
                 return _init_config(Path(args.path), force=args.force, argv=args_list,
                                     source=args.source, template=args.template)
@@ -184,6 +185,37 @@ def main(argv: Sequence[str] | None = None) -> int:
             log.error("internal error: %s: %s (please report it; -v prints the traceback)",
                       type(exc).__name__, _one_line(str(exc)))
             return EXIT_INTERNAL
+
+
+def _check_arguments_text(arguments: Sequence[str]) -> None:
+    """Refuse, before anything runs, an argument the locale could not decode (a C locale
+    without UTF-8 mode decodes the bytes of a name like 'de\u0301.toml' as surrogates):
+    its path cannot be written into the outputs' UTF-8 records."""
+    for a in arguments:
+        try:
+            a.encode("utf-8")
+        except UnicodeEncodeError:
+            raise InputError(
+                f"argument {ascii(a)[:80]} is not text in this system's file-name encoding "
+                f"({sys.getfilesystemencoding()}, from the locale); run wheeliso under a UTF-8 "
+                "locale (LC_ALL=C.UTF-8) or with PYTHONUTF8=1") from None
+
+
+@contextmanager
+def _printable_stdout() -> Iterator[None]:
+    """Print what the terminal's encoding cannot show as escapes (\\xe9), not as a crash
+    after the run: stdout under LC_ALL=C or PYTHONIOENCODING=ascii."""
+    out = sys.stdout
+    errors = getattr(out, "errors", None)
+    reconfigure = getattr(out, "reconfigure", None)
+    if reconfigure is None or errors in (None, "backslashreplace"):
+        yield
+        return
+    reconfigure(errors="backslashreplace")
+    try:
+        yield
+    finally:
+        reconfigure(errors=errors)
 
 
 def _one_line(text: str) -> str:
@@ -274,6 +306,10 @@ def _export(args: argparse.Namespace, argv: list[str]) -> int:
     if args.speed is not None and args.mat is None:
         raise InputError(f"export --speed {args.speed:g}: the speed is for the state-space "
                          "models of --mat FILE; give --mat FILE too")
+    if args.mat is not None and args.bdf is not None and (
+            Path(args.mat).resolve() == Path(args.bdf).resolve()):
+        raise InputError(f"export --mat {args.mat!r} --bdf {args.bdf!r}: both name the same "
+                         "file, and one would replace the other; give two files")
     design, _ = load_design(Path(args.config))
     if args.bdf is not None:
         _export_bdf(design, Path(args.config), Path(args.bdf), args, argv)
@@ -478,10 +514,16 @@ def _study_parser(sub: Any, common: argparse.ArgumentParser) -> None:
     where.add_argument("--serial", action="store_true",
                        help="evaluate in this process, no Dask")
     where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="an existing Dask scheduler (tcp://host:8786); default: a "
-                       "LocalCluster on this machine, or [study] scheduler")
+                       help="an existing Dask scheduler you trust (tcp://host:8786 or "
+                       "tls://host:8786; it can run code on this machine); default: a "
+                       "LocalCluster on this machine")
     where.add_argument("--workers", type=int, metavar="N",
                        help="worker processes of the LocalCluster (default: the cores)")
+    s.add_argument("--trust-study-scheduler", action="store_true",
+                   help="use the study file's [study] scheduler (refused without this)")
+    s.add_argument("--scheduler-timeout", type=float, metavar="SECONDS",
+                   help="give up on a scheduler that does not answer within this time "
+                   "(default: 10 s)")
     s.add_argument("--no-figures", action="store_true", help="draw no figure")
 
 
@@ -510,7 +552,9 @@ def _study(args: argparse.Namespace, argv: list[str]) -> int:
 
     return run_command(Path(args.study), Path(args.out), serial=args.serial,
                        scheduler=args.scheduler, workers=args.workers, force=args.force,
-                       figures=not args.no_figures, quiet=args.quiet, command=argv)
+                       figures=not args.no_figures, quiet=args.quiet, command=argv,
+                       trust_study_scheduler=args.trust_study_scheduler,
+                       scheduler_timeout=args.scheduler_timeout)  # None: the default
 
 
 if __name__ == "__main__":  # pragma: no cover

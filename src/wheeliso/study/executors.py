@@ -6,6 +6,15 @@ point order). :class:`SerialExecutor` runs them in this process;
 :class:`DaskExecutor` submits each chunk as one task to a ``distributed`` client (a
 ``LocalCluster`` on this machine's cores by default, or an existing scheduler) with
 ``retries=``, so a chunk whose worker died runs again on another.
+
+**Trust.** A Dask scheduler runs whatever tasks its clients send on its workers, and the
+client unpickles the results the scheduler sends back: unpickling runs code. So a
+scheduler is a machine you trust with this one. Its address therefore comes from the
+command line (``--scheduler``), never silently from a study file someone sent
+(``[study] scheduler`` needs ``--trust-study-scheduler``); it is checked to be
+``tcp://HOST:PORT`` or ``tls://HOST:PORT`` (:func:`check_scheduler_address`), and a
+scheduler that does not answer within ``--scheduler-timeout`` seconds
+(:data:`SCHEDULER_TIMEOUT_S` by default) is a one-line error, not a hang.
 """
 
 from __future__ import annotations
@@ -17,9 +26,111 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, Protocol
 
-__all__ = ["DaskExecutor", "Executor", "SerialExecutor", "dask_executor"]
+from wheeliso.errors import InputError
+from wheeliso.io.values import kind_of
+
+__all__ = ["MAX_SCHEDULER_TIMEOUT_S", "SCHEDULER_SCHEMES", "SCHEDULER_TIMEOUT_S",
+           "DaskExecutor", "Executor", "SerialExecutor", "check_scheduler_address",
+           "connect", "dask_executor"]
 
 log = logging.getLogger("wheeliso.study")
+
+#: The transports a scheduler address may name: TCP, and TCP with TLS (distributed's
+#: ``inproc://`` lives in one process, ``ucx://`` needs its own stack; neither is a
+#: remote cluster a user names on the command line).
+SCHEDULER_SCHEMES = ("tcp", "tls")
+#: Seconds to wait for a scheduler to answer (``--scheduler-timeout``): a scheduler on a
+#: reachable network answers in well under a second; distributed's own default is 30 s.
+SCHEDULER_TIMEOUT_S = 10.0
+#: Longest ``--scheduler-timeout`` [s]: a scheduler still starting after 10 minutes is
+#: not coming.
+MAX_SCHEDULER_TIMEOUT_S = 600.0
+#: Longest address quoted in a message.
+_QUOTE = 80
+
+
+def check_scheduler_address(address: Any, name: str) -> str:
+    """``address`` if it is ``tcp://HOST:PORT`` or ``tls://HOST:PORT`` (port 1..65535, no
+    path, user or query); else one InputError naming ``name`` (the option or key)."""
+    from urllib.parse import urlsplit
+
+    if not isinstance(address, str):
+        raise InputError(f"{name} must be a Dask scheduler address like "
+                         f"\"tcp://scheduler-host:8786\", got {kind_of(address)}")
+    shown = repr(address[:_QUOTE]) + ("..." if len(address) > _QUOTE else "")
+
+    def refuse(why: str) -> InputError:
+        return InputError(f"{name} must be a Dask scheduler address tcp://HOST:PORT or "
+                          f"tls://HOST:PORT (port 1..65535), got {shown} ({why})")
+
+    try:
+        parts = urlsplit(address)
+        port = parts.port
+    except ValueError:  # a port that is no number or out of 0..65535, a bad IPv6 host
+        raise refuse("the port is no number in 1..65535, or the host is malformed") from None
+    if parts.scheme not in SCHEDULER_SCHEMES:
+        raise refuse((f"the scheme {parts.scheme!r}" if parts.scheme else "no scheme")
+                     + f"; {' or '.join(SCHEDULER_SCHEMES)} only")
+    if not parts.hostname:
+        raise refuse("no host")
+    if port is None or not 1 <= port <= 65535:
+        raise refuse("no port" if port is None else f"port {port}")
+    if parts.path not in ("", "/") or parts.query or parts.fragment or parts.username \
+            or parts.password:
+        raise refuse("nothing may follow the port, no user may precede the host")
+    return address
+
+
+def check_timeout(seconds: float, name: str = "--scheduler-timeout") -> float:
+    """A connection timeout [s] in (0, MAX_SCHEDULER_TIMEOUT_S]."""
+    if not 0.0 < seconds <= MAX_SCHEDULER_TIMEOUT_S:  # NaN fails too
+        raise InputError(f"{name} must be > 0 and <= {MAX_SCHEDULER_TIMEOUT_S:g} s, got "
+                         f"{seconds:g} s")
+    return seconds
+
+
+def connect(address: str, timeout: float) -> Any:
+    """A ``distributed.Client`` of the scheduler at ``address`` (checked), or one
+    InputError when none answers within ``timeout`` seconds: refused, unreachable, a
+    peer that is no Dask scheduler (whose bytes Dask may read as a huge message), TLS
+    without its certificates."""
+    import threading
+
+    from distributed import Client
+
+    check_scheduler_address(address, "--scheduler")
+    # distributed bounds each step of its handshake by the timeout, not the whole (a peer
+    # that accepts and stays silent held it for 25 s with timeout=2): a hard deadline, in a
+    # daemon thread that cannot hold the process at exit
+    got: list[Any] = []
+    lock, late = threading.Lock(), threading.Event()
+
+    def attempt() -> None:
+        try:
+            result: Any = Client(address, timeout=timeout)
+        except BaseException as exc:  # handed to the caller below
+            result = exc
+        with lock:
+            if not late.is_set():
+                got.append(result)
+                return
+        if isinstance(result, Client):
+            result.close()  # connected after the deadline: not used
+
+    thread = threading.Thread(target=attempt, name="wheeliso-connect", daemon=True)
+    thread.start()
+    thread.join(timeout)
+    with lock:
+        late.set()
+        result = got[0] if got else TimeoutError(f"no answer in {timeout:g} s")
+    if not isinstance(result, BaseException):
+        return result
+    if not isinstance(result, Exception):  # KeyboardInterrupt and the like
+        raise result
+    detail = " ".join(f"{type(result).__name__}: {result}".split())[:160]
+    raise InputError(f"--scheduler {address!r}: no Dask scheduler answered within "
+                     f"{timeout:g} s (--scheduler-timeout; {detail}); check the address, or "
+                     "run without --scheduler for a cluster on this machine")
 
 
 class Executor(Protocol):
@@ -62,14 +173,15 @@ class DaskExecutor:
 
 
 @contextmanager
-def dask_executor(*, scheduler: str | None, workers: int | None,
-                  retries: int) -> Iterator[DaskExecutor]:
-    """A Dask executor: the cluster at ``scheduler``, else a ``LocalCluster`` of
-    ``workers`` processes (default: this machine's cores), one thread each."""
+def dask_executor(*, scheduler: str | None, workers: int | None, retries: int,
+                  timeout: float = SCHEDULER_TIMEOUT_S) -> Iterator[DaskExecutor]:
+    """A Dask executor: the cluster at ``scheduler`` (connected within ``timeout``
+    seconds, :func:`connect`), else a ``LocalCluster`` of ``workers`` processes (default:
+    this machine's cores), one thread each."""
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        with Client(scheduler) as client:
+        with connect(scheduler, timeout) as client:
             yield DaskExecutor(client, retries, f"Dask cluster at {scheduler}")
         return
     n = workers or os.cpu_count() or 1

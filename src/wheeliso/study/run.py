@@ -25,7 +25,7 @@ from wheeliso.study.kinds import KINDS
 from wheeliso.study.results_file import RESULTS_FILE, ResultsFile
 from wheeliso.study.runner import ChunkJob, EvaluateFn, MemoEvaluator, Progress
 from wheeliso.study.seam import StudyOutcome
-from wheeliso.study.study_file import StudyFile, check_named_columns
+from wheeliso.study.study_file import StudyFile, check_named_columns, study_metric_columns
 from wheeliso.study.study_report import (
     StudyContext,
     design_file_name,
@@ -56,10 +56,7 @@ def run_study(study: StudyFile, out: Path, *,
     """Run ``study`` into ``out``; ``executor`` defaults to serial. ``evaluate`` and
     ``metric_columns`` replace the batch evaluation (tests pass small fakes)."""
     if metric_columns is None:
-        from wheeliso.study.metrics import DEFAULT_METRICS
-        from wheeliso.study.metrics import metric_columns as columns_of
-
-        metric_columns = columns_of(study.metrics or DEFAULT_METRICS)
+        metric_columns = study_metric_columns(study)
     check_named_columns(study, metric_columns)  # before the folder, the cluster, a design
     start = time.monotonic()
     with OutputFolder(out, job="study", force=force, command=list(command)) as folder:

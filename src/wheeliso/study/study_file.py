@@ -41,7 +41,7 @@ from wheeliso.study.design_points import document_value, parse_point
 from wheeliso.study.seam import DISTRIBUTIONS, Parameter
 
 __all__ = ["MAX_CHUNK_SIZE", "MAX_RETRIES", "StudyFile", "check_named_columns", "load_study",
-           "parse_study"]
+           "parse_study", "study_metric_columns"]
 
 #: Most designs per task: a task of reduced designs takes ~0.1 s per design, of FE
 #: designs ~0.2-2 s; 1000 keeps a task under about half an hour and its rows in memory.
@@ -122,6 +122,13 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
                               why="MAX_CHUNK_SIZE"),
         scheduler=_scheduler(s),
         retries=read_whole(s, "retries", "study", 2, lo=0, hi=MAX_RETRIES, why="MAX_RETRIES"))
+
+
+def study_metric_columns(study: StudyFile) -> tuple[str, ...]:
+    """The metric columns of the study's table (of ``study.metrics``, default all)."""
+    from wheeliso.study.metrics import DEFAULT_METRICS, metric_columns
+
+    return metric_columns(study.metrics or DEFAULT_METRICS)
 
 
 def check_named_columns(study: StudyFile, metric_columns: Sequence[str]) -> None:
@@ -313,10 +320,11 @@ def _seed(s: Mapping[str, Any]) -> int | None:
 
 
 def _scheduler(s: Mapping[str, Any]) -> str | None:
+    """The address of ``[study] scheduler``, checked (it is used only with
+    ``--trust-study-scheduler``: study.command)."""
+    from wheeliso.study.executors import check_scheduler_address
+
     v = s.get("scheduler")
     if v is None:
         return None
-    if not isinstance(v, str) or "://" not in v:
-        raise InputError(f"study.scheduler must be a Dask scheduler address like "
-                         f"\"tcp://scheduler-host:8786\", got {kind_of(v)}")
-    return v
+    return check_scheduler_address(v, "study.scheduler")
