@@ -182,8 +182,8 @@ def _parameters(s: Mapping[str, Any], document: Mapping[str, Any], design_path: 
         unused = sorted(set(r) - {"key", "nominal"} - used)
         if unused:
             raise InputError(f"study.parameters {p.key}: {', '.join(unused)} "
-                             f"{'is' if len(unused) == 1 else 'are'} not read by a {kind} "
-                             f"study (it reads {', '.join(sorted(used))})")
+                             f"{'is' if len(unused) == 1 else 'are'} not read by a study of "
+                             f"kind = \"{kind}\" (it reads {', '.join(sorted(used))})")
     keys = [p.key for p in out]
     if len(set(keys)) != len(keys):
         raise InputError(f"study.parameters repeats a key: {', '.join(keys)}")
