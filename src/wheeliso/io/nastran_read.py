@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wheeliso.disturbance.csv_rows import decimal_number
 from wheeliso.errors import InputError
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.mesh import FrameMesh
@@ -32,6 +33,7 @@ __all__ = ["DeckWheel", "read_platform", "parse_cards", "SUPPORTED_CARDS"]
 SUPPORTED_CARDS = ("GRID", "CBAR", "CBEAM", "PBAR", "PBEAM", "PBEAML", "MAT1", "RBE2",
                    "CONM2", "SPC", "SPC1")
 _NO_MODEL_DATA = ("PARAM", "EIGRL", "EIGR", "ENDDATA")
+_INTEGER = re.compile(r"[+-]?[0-9]+")  # ASCII digits only
 _IMPLICIT_EXP = re.compile(r"^([+-]?[0-9.]+)([+-][0-9]+)$")
 
 Card = tuple[str, list[str], int]  # name, fields (after the name), line number
@@ -84,11 +86,11 @@ def _real(card: Card, i: int, default: float | None = None) -> float:
                              "needed")
         return default
     m = _IMPLICIT_EXP.match(text)
-    try:
-        return float(f"{m.group(1)}e{m.group(2)}" if m and "E" not in text else text)
-    except ValueError:
-        raise InputError(f"bdf line {no}: {name} field {i + 2} = {f[i]!r} is not a "
-                         "number") from None
+    x = decimal_number(f"{m.group(1)}e{m.group(2)}" if m and "E" not in text else text)
+    if x is None:  # float() would take "1_0" and non-ASCII digits
+        raise InputError(f"bdf line {no}: {name} field {i + 2} = {f[i][:40]!r} is not a "
+                         "number")
+    return x
 
 
 def _int(card: Card, i: int, default: int | None = None) -> int:
@@ -97,6 +99,8 @@ def _int(card: Card, i: int, default: int | None = None) -> int:
     if text == "" and default is not None:
         return default
     try:
+        if not _INTEGER.fullmatch(text):  # int() would take "1_0" and non-ASCII digits
+            raise ValueError(text)
         return int(text)
     except ValueError:
         raise InputError(f"bdf line {no}: {name} field {i + 2} = {text!r} must be an "
