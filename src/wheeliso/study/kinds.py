@@ -7,8 +7,10 @@ The seam (contract, also used by the ``optimise`` kind):
 - :data:`~wheeliso.study.seam.PointEvaluator`: points ``(n, n_parameters)`` -> a DataFrame
   of ``n`` rows in order (``point``, parameter columns, metric columns, ``error``),
   memoised in the results file (resume) and evaluated in chunks on the executor;
-- :class:`~wheeliso.study.seam.StudyKind`: ``name``, ``parse(section, parameters)`` of the
-  ``[study.<name>]`` table, ``run(settings, parameters, evaluate, rng) -> StudyOutcome``;
+- :class:`~wheeliso.study.seam.StudyKind`: ``name``, ``parameter_keys`` (the parameter
+  keys it reads), ``parse(section, parameters)`` of the ``[study.<name>]`` table,
+  ``named_columns(settings)`` (the columns its settings name, checked before any design),
+  ``run(settings, parameters, evaluate, rng) -> StudyOutcome``;
 - :class:`~wheeliso.study.seam.StudyOutcome`: the table, the kind's numbers and tables for
   ``study.md``, the best or nominal point (written as a design file), notes, the figure.
 
