@@ -96,7 +96,7 @@ def test_bad_config_exits_2_without_traceback_or_output(tmp_path):
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
-    assert re.search(r"wheel\.flywheel_mass_kg must be > 0 kg .*, got -4 kg", proc.stderr)
+    assert re.search(r"wheel\.flywheel_mass_kg must be >= 0.001 kg .*, got -4 kg", proc.stderr)
     assert not out.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".wheeliso-")]
 
