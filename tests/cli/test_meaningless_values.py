@@ -141,6 +141,11 @@ CASES: list[tuple[str, Make, str]] = [
      "wheel.flywheel_mass_kg must be >= 0.001 kg"),
     ("base inertia 1e-300", _set("default", "base_inertia_kg_m2", "[1e-300, 1e-300, 1e-300]"),
      "wheel.base_inertia_kg_m2[0] (Ix) must be >= 1e-09 kg m^2"),
+    # --- criteria: frequency limits <= 100 kHz
+    ("criterion 1e300 Hz", _set("default", "first_six_max_hz", "1e300"),
+     "criteria.first_six_max_hz must be > 0 Hz and <= 100000 Hz"),
+    ("axial criterion 1e6 Hz", _set("default", "axial_rotation_min_hz", "1e6"),
+     "criteria.axial_rotation_min_hz must be >= 0 Hz and <= 100000 Hz"),
     # --- the support: stiffness >= 1 N/m, >= 1e-3 N m/rad
     ("stiffness 1e-300", _set("default", "stiffness_N_per_m", "[1e-300, 42816.0, 46056.0]"),
      "support.stiffness_N_per_m[0] (kx) must be >= 1 N/m"),

@@ -116,6 +116,9 @@ MAX_FILE_BYTES = 1_000_000
 #: (tens to hundreds of Hz); a stiffer bearing is the rigid wheel (omit the table), and
 #: the eigenproblem would span the isolator's few Hz to it.
 MAX_BEARING_FREQUENCY_HZ = 1.0e4
+#: Largest frequency limit [Hz] of a design criterion (criteria.*_hz): 100 kHz, ultrasound,
+#: above every structural mode a micro-vibration model holds (the bearing bound is 10 kHz).
+MAX_CRITERION_FREQUENCY_HZ = 1.0e5
 #: Smallest rigid-mount frequency [Hz] of a bearing, given or implied by a stiffness: 1 Hz,
 #: below every isolator's modes (the paper's first is near 14 Hz); a softer bearing is no
 #: bearing (the flywheel would hang loose in the wheel).

@@ -23,6 +23,7 @@ from wheeliso.disturbance import IMBALANCES, Disturbance
 from wheeliso.errors import InputError
 from wheeliso.io.bearing_section import parse_bearing
 from wheeliso.io.bounds import (
+    MAX_CRITERION_FREQUENCY_HZ,
     MAX_DAMPING,
     MAX_DAMPING_BETA_S,
     MAX_FILE_BYTES,
@@ -220,14 +221,16 @@ def parse_design(data: dict[str, Any], *, folder: Path | None = None
 
     c_tab = read_table(data, "criteria", False)
     check_keys(c_tab, _CRITERIA, "criteria.")
-    hz: dict[str, Any] = {"lo": 0.0, "lo_open": True, "unit": "Hz"}
+    top: dict[str, Any] = {"hi": MAX_CRITERION_FREQUENCY_HZ, "unit": "Hz",
+                           "why": "a structural mode's limit, far below ultrasound"}
+    hz: dict[str, Any] = {"lo": 0.0, "lo_open": True, **top}
     crit = CriteriaSettings(
         first_six_max_hz=(read_number(c_tab, "first_six_max_hz", "criteria", **hz)
                           if "first_six_max_hz" in c_tab else None),
         seventh_min_hz=(read_number(c_tab, "seventh_min_hz", "criteria", **hz)
                         if "seventh_min_hz" in c_tab else None),
         axial_rotation_min_hz=read_number(c_tab, "axial_rotation_min_hz", "criteria", 8.0,
-                                      lo=0.0, unit="Hz"),
+                                      lo=0.0, **top),
     )
 
     a_tab = read_table(data, "analysis", False)
