@@ -27,7 +27,8 @@ EXAMPLES = ROOT / "examples"
 BASES = {"default": DEFAULT, "intelligent": EXAMPLES / "zhou_li_2012_intelligent.toml",
          "spectra": EXAMPLES / "zhou_li_2012_spectra.toml",
          "two_body": EXAMPLES / "zhou_li_2012_two_body.toml",
-         "platform": EXAMPLES / "zhou_li_2012_platform.toml"}
+         "platform": EXAMPLES / "zhou_li_2012_platform.toml",
+         "three_fold": EXAMPLES / "three_fold_platform.toml"}
 
 Make = Callable[[Path], Path]
 
@@ -174,6 +175,15 @@ CASES: list[tuple[str, Make, str]] = [
      "segment 6 of beam 1 does not exist; its segments are 1..5"),
     ("patch on segment 0", _patches("[[1, 0]]"),
      "segment 0 of beam 1 does not exist"),
+    # a general platform: three beams, folds of seven segments (examples/three_fold_platform)
+    ("general platform: beam 3 of 3", _append(
+        "three_fold", '[control]\n[[control.placement_candidates]]\nname = "x"\n'
+                      "patches = [[3, 1]]\n"),
+     "beam 3 does not exist; the platform's beams are 0..2 (platform.n_beams = 3)"),
+    ("general platform: segment 8 of 7", _append(
+        "three_fold", '[control]\n[[control.placement_candidates]]\nname = "x"\n'
+                      "patches = [[2, 7], [2, 8]]\n"),
+     "patches[1]: segment 8 of beam 2 does not exist; its segments are 1..7"),
 ]
 
 
