@@ -83,6 +83,41 @@ def test_parameter_keys_a_kind_does_not_read_are_refused(tmp_path, capsys, body,
     assert expect in lines[0], lines[0]
 
 
+# ------------------------------------------- the ends of a range, by the key's rules (4)
+@pytest.mark.parametrize(("body", "expect"), [
+    # support.h_AF_m: 0 .. 10 m (docs/input.md); the base design's is 0.02 m
+    (GRID_H + "lower = -0.01\nupper = 0.03\nn = 3\n[study.grid]\n",
+     "study.parameters support.h_AF_m: lower = -0.01 m is outside the key's range: "
+     "support.h_AF_m must be >= 0 m and <= 10 m"),
+    (GRID_H + "values = [0.02, 20.0]\n[study.grid]\n", "max(values) = 20 m is outside"),
+    (SAMPLE_H + "lower = 0.01\nupper = 1e300\n", "upper = 1e+300 m is outside"),
+    (TOLERANCE_H + "tolerance = 0.05\n", "nominal - tolerance = -0.03 m is outside"),
+    # a mass of 1e-300 kg (>= 1 g) and a list item (each stiffness >= 1 N/m)
+    ('kind = "grid"\n[[study.parameters]]\nkey = "wheel.base_mass_kg"\n'
+     "values = [2.0, 1e-300]\n[study.grid]\n",
+     "min(values) = 1e-300 kg is outside the key's range: wheel.base_mass_kg must be >= "
+     "0.001 kg"),
+    ('kind = "grid"\n[[study.parameters]]\nkey = "support.stiffness_N_per_m[2]"\n'
+     "values = [46056.0, 1e-9]\n[study.grid]\n",
+     "support.stiffness_N_per_m[2] (kz) must be >= 1 N/m"),
+])
+def test_a_range_outside_its_keys_bounds_is_refused(tmp_path, capsys, body, expect):
+    status, lines, _ = _run(tmp_path, body, "--serial", capsys=capsys)
+    assert status == 2 and len(lines) == 1, lines
+    assert expect in lines[0], lines[0]
+
+
+def test_a_check_coupling_two_parameters_leaves_the_point_to_its_row(tmp_path):
+    # a strip 12 mm thick is refused beside the base's 10 mm width but not beside 14 mm:
+    # such a point is a row with its error (docs/studies.md), the study is not refused
+    p = tmp_path / "study.toml"
+    p.write_text(f'[study]\ndesign = "{ROOT / "examples" / "zhou_li_2012_platform.toml"}"\n'
+                 'kind = "grid"\n[[study.parameters]]\nkey = "platform.strip_thickness_m"\n'
+                 "values = [0.0015, 0.012]\n[[study.parameters]]\n"
+                 'key = "platform.strip_width_m"\nvalues = [0.010, 0.014]\n', "utf-8")
+    assert load_study(p).parameters[0].values == (0.0015, 0.012)
+
+
 # ------------------------------------------------ metrics, objective, constraints (4)
 @pytest.mark.parametrize(("body", "expect"), [
     (GRID_H + 'values = [0.02, 0.021]\n[study.grid]\nmetric = "peak_Fx_out"\n',

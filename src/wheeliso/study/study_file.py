@@ -188,8 +188,39 @@ def _parameters(s: Mapping[str, Any], document: Mapping[str, Any], design_path: 
     if len(set(keys)) != len(keys):
         raise InputError(f"study.parameters repeats a key: {', '.join(keys)}")
     # every key must be a design-file key: the nominal design must parse
-    parse_point(document, design_path.parent, out, [p.nominal for p in out])
+    nominal = [p.nominal for p in out]
+    parse_point(document, design_path.parent, out, nominal)
+    for j, p in enumerate(out):  # and each end of its range must be in the key's range
+        for label, v in _ends(p):
+            values = [*nominal[:j], v, *nominal[j + 1:]]
+            try:
+                parse_point(document, design_path.parent, out, values)
+            except InputError as exc:
+                # the key's own range: every design there fails it. A check coupling
+                # keys (a strip thicker than wide) may pass with the other parameters'
+                # values: such points are rows with their error, as documented
+                if _own_range(str(exc), p.key):
+                    raise InputError(f"study.parameters {p.key}: {label} = {v:g} "
+                                     f"{p.unit} is outside the key's range: {exc}") from None
     return tuple(out)
+
+
+def _own_range(message: str, key: str) -> bool:
+    """Is ``message`` a design-file error about ``key``'s own range or type (``<key> must
+    be ...``, ``<key>[i] (name) must be ...``, ``<key> takes whole numbers``), not a check
+    coupling it with another key (``<key> = 0.012 m must be <= ...``)?"""
+    return re.match(rf"{re.escape(key)}( \([^)]*\))? (must be|takes) ", message) is not None
+
+
+def _ends(p: Parameter) -> list[tuple[str, float]]:
+    """The ends of a parameter's range, each with the key(s) that give it."""
+    ends = [(k, v) for k, v in (("lower", p.lower), ("upper", p.upper)) if v is not None]
+    if p.values is not None:
+        ends += [("min(values)", min(p.values)), ("max(values)", max(p.values))]
+    if p.tolerance is not None:
+        ends += [("nominal - tolerance", p.nominal - p.tolerance),
+                 ("nominal + tolerance", p.nominal + p.tolerance)]
+    return ends
 
 
 def _parameter(r: Mapping[str, Any], i: int, document: Mapping[str, Any]) -> Parameter:
