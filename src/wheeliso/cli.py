@@ -55,6 +55,28 @@ class Interrupted(BaseException):
         self.signum = signum
 
 
+def _number(text: str) -> float:
+    """An option's number in ASCII decimal: float() also takes "1_0" and non-ASCII digits."""
+    from wheeliso.disturbance.csv_rows import decimal_number
+
+    x = decimal_number(text)
+    if x is None:
+        raise argparse.ArgumentTypeError(f"expected a number in ASCII decimal, got "
+                                         f"{text[:40]!r}")
+    return x
+
+
+def _whole(text: str) -> int:
+    """An option's whole number in ASCII digits: int() also takes "1_0" and non-ASCII ones."""
+    import re
+
+    t = text.strip()
+    if not re.fullmatch(r"[+-]?[0-9]{1,18}", t):
+        raise argparse.ArgumentTypeError(f"expected a whole number in ASCII digits, got "
+                                         f"{text[:40]!r}")
+    return int(t)
+
+
 def _parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     verbosity = common.add_mutually_exclusive_group()
@@ -88,7 +110,7 @@ def _parser() -> argparse.ArgumentParser:
                       "(default: png; report.html holds every figure as inline SVG)")
     figs.add_argument("--no-figures", action="store_true",
                       help="draw no figures (the CSV behind each figure is written anyway)")
-    a.add_argument("--speed", type=float, metavar="RPM",
+    a.add_argument("--speed", type=_number, metavar="RPM",
                    help="spin speed of interest [rpm]: modes there, and the active-control "
                    "study evaluated there (default: the controlled critical speed)")
     a.add_argument("--netcdf", action="store_true",
@@ -116,7 +138,7 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--mat", metavar="FILE",
                    help="MATLAB file to write: M, C, K, G1, B, Cd, Cv, Ca with the names "
                    "and units of dofs, inputs and outputs")
-    e.add_argument("--speed", type=float, metavar="RPM",
+    e.add_argument("--speed", type=_number, metavar="RPM",
                    help="with --mat: write state-space models at this spin speed instead "
                    "(A, B, C, D of the closed loop and the open-loop plant of a [control] "
                    "design, with named, united signals; docs/control.md)")
@@ -517,11 +539,11 @@ def _study_parser(sub: Any, common: argparse.ArgumentParser) -> None:
                        help="an existing Dask scheduler you trust (tcp://host:8786 or "
                        "tls://host:8786; it can run code on this machine); default: a "
                        "LocalCluster on this machine")
-    where.add_argument("--workers", type=int, metavar="N",
+    where.add_argument("--workers", type=_whole, metavar="N",
                        help="worker processes of the LocalCluster (default: the cores)")
     s.add_argument("--trust-study-scheduler", action="store_true",
                    help="use the study file's [study] scheduler (refused without this)")
-    s.add_argument("--scheduler-timeout", type=float, metavar="SECONDS",
+    s.add_argument("--scheduler-timeout", type=_number, metavar="SECONDS",
                    help="give up on a scheduler that does not answer within this time "
                    "(default: 10 s)")
     s.add_argument("--no-figures", action="store_true", help="draw no figure")

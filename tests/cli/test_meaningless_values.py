@@ -279,3 +279,26 @@ def test_an_ascii_terminal_gets_escapes_not_a_crash(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "r\\xe9sultats" in r.stdout
     assert (out / "summary.json").is_file()
+
+
+# ---------------------------------------------------------------------------- options
+@pytest.mark.parametrize(("args", "expect"), [
+    (["analyze", "--speed", "\uff13\uff10\uff10\uff10"],  # full-width 3000
+     "argument --speed: expected a number in ASCII decimal, got"),
+    (["analyze", "--speed", "3_000"], "argument --speed: expected a number in ASCII decimal"),
+    (["export", str(DEFAULT), "--mat", "m.mat", "--speed", "\u0663"],
+     "argument --speed: expected a number in ASCII decimal"),
+    (["study", "s.toml", "--workers", "1_0"],
+     "argument --workers: expected a whole number in ASCII digits, got '1_0'"),
+    (["study", "s.toml", "--workers", "\uff12"], "argument --workers: expected a whole number"),
+    (["study", "s.toml", "--scheduler-timeout", "1_0"],
+     "argument --scheduler-timeout: expected a number in ASCII decimal"),
+])
+def test_option_numbers_are_ascii(args, expect, tmp_path, capsys):
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as e:
+        main([*args, "--out", str(tmp_path / "out")] if args[0] != "export" else args)
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert expect in err
+    assert not (tmp_path / "out").exists()
