@@ -270,6 +270,22 @@ def test_a_path_the_c_locale_cannot_decode_is_refused_before_the_run(tmp_path):
     assert sorted(p.name for p in folder.iterdir()) == ["design.toml"]
 
 
+def test_a_file_the_design_names_that_the_c_locale_cannot_name_is_refused(tmp_path):
+    # the design file is UTF-8, so its "h\u00e9.csv" is text; an ASCII file-name encoding
+    # cannot name it ("no such file" before, which it is not)
+    (tmp_path / "h\u00e9.csv").write_text("harmonic,radial_force_kg_m\n1,1e-6\n", "utf-8")
+    design = tmp_path / "design.toml"
+    design.write_text(DEFAULT.read_text("utf-8")
+                      + '\n[disturbance]\nharmonics_csv = "h\u00e9.csv"\n', "utf-8")
+    r = _wheeliso(["analyze", str(design), "--out", str(tmp_path / "out"), "--quiet"],
+                  LC_ALL="C", PYTHONUTF8="0")
+    lines = r.stderr.splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert "disturbance.harmonics_csv = 'h\\xe9.csv' cannot be named in this system's " \
+           "file-name encoding (ascii" in lines[0]
+    assert not (tmp_path / "out").exists()
+
+
 def test_an_ascii_terminal_gets_escapes_not_a_crash(tmp_path):
     # stdout that cannot encode "\u00e9": the table and the "wrote" line are printed with
     # escapes (exit 0), not an internal error after the run

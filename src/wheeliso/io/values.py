@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -241,6 +243,13 @@ def design_relative_file(value: Any, key: str, folder: Path | None,
             raise InputError(f"{key} = {value!r} is relative, but the design was not read "
                              "from a file; give an absolute path")
         path = folder / path
+    try:
+        os.fsencode(path)
+    except UnicodeEncodeError:  # a C locale without UTF-8 mode: ASCII file names only
+        raise InputError(f"{key} = {value!r} cannot be named in this system's file-name "
+                         f"encoding ({sys.getfilesystemencoding()}, from the locale); run "
+                         "wheeliso under a UTF-8 locale (LC_ALL=C.UTF-8) or with "
+                         "PYTHONUTF8=1") from None
     if not path.is_file():
         raise InputError(f"{key} = {value!r}: no such file {str(path)!r}")
     return path
