@@ -211,8 +211,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _check_arguments_text(arguments: Sequence[str]) -> None:
     """Refuse, before anything runs, an argument the locale could not decode (a C locale
-    without UTF-8 mode decodes the bytes of a name like 'de\u0301.toml' as surrogates):
-    its path cannot be written into the outputs' UTF-8 records."""
+    without UTF-8 mode decodes the bytes of a non-ASCII name as surrogates): its path
+    cannot be written into the outputs' UTF-8 records."""
     for a in arguments:
         try:
             a.encode("utf-8")
