@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import wheeliso.io.bounds as bounds
@@ -13,4 +14,4 @@ DOC = (Path(__file__).resolve().parents[2] / "docs" / "input.md").read_text("utf
 def test_every_bound_is_named_in_the_docs():
     names = [n for n in dir(bounds) if n.isupper() and not n.startswith("_")]
     assert len(names) > 40
-    assert [n for n in names if f"`{n}`" not in DOC and n not in DOC] == []
+    assert [n for n in names if not re.search(rf"\b{n}\b", DOC)] == []
