@@ -58,3 +58,26 @@ def test_nastran_notations_still_read():
     card = _card("12,,1.5-3,2.0D+1,-3.+2")
     assert [_real(card, i) for i in (2, 3, 4)] == [1.5e-3, 20.0, -300.0]
     assert _int(card, 0) == 12
+
+
+def test_every_finite_float_as_python_writes_it_reads_back():
+    from hypothesis import given
+    from hypothesis import strategies as st
+
+    @given(st.floats(allow_nan=False, allow_infinity=False))
+    def check(x: float) -> None:
+        assert decimal_number(repr(x)) == x
+        assert decimal_number(f"{x:.17e}") == float(f"{x:.17e}")
+
+    check()
+
+
+def test_no_text_with_a_non_ascii_character_is_a_number():
+    from hypothesis import given
+    from hypothesis import strategies as st
+
+    @given(st.text(min_size=1, max_size=12).filter(lambda t: not t.strip().isascii()))
+    def check(text: str) -> None:
+        assert decimal_number(text) is None
+
+    check()
