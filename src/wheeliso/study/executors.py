@@ -99,38 +99,54 @@ def connect(address: str, timeout: float) -> Any:
     from distributed import Client
 
     check_scheduler_address(address, "--scheduler")
-    # distributed bounds each step of its handshake by the timeout, not the whole (a peer
-    # that accepts and stays silent held it for 25 s with timeout=2): a hard deadline, in a
-    # daemon thread that cannot hold the process at exit
-    got: list[Any] = []
-    lock, late = threading.Lock(), threading.Event()
-
-    def attempt() -> None:
-        try:
-            result: Any = Client(address, timeout=timeout)
-        except BaseException as exc:  # handed to the caller below
-            result = exc
-        with lock:
-            if not late.is_set():
-                got.append(result)
-                return
-        if isinstance(result, Client):
-            result.close()  # connected after the deadline: not used
-
-    thread = threading.Thread(target=attempt, name="wheeliso-connect", daemon=True)
+    # distributed bounds each step of the connection by the timeout but not the read of
+    # the peer's handshake: a peer that accepts and stays silent holds Client() for as
+    # long as it likes. So a first client, in its own event loop, is given the timeout
+    # as a whole and cancelled past it (no thread is left waiting); a scheduler that
+    # answered it then answers the client used for the study.
+    failure: list[BaseException] = []
+    thread = threading.Thread(target=lambda: failure.extend(_probe(address, timeout)),
+                              name="wheeliso-connect", daemon=True)
     thread.start()
-    thread.join(timeout)
-    with lock:
-        late.set()
-        result = got[0] if got else TimeoutError(f"no answer in {timeout:g} s")
-    if not isinstance(result, BaseException):
-        return result
+    thread.join()
+    if not failure:
+        try:
+            return Client(address, timeout=timeout)
+        except Exception as exc:  # it answered a moment ago
+            failure.append(exc)
+    result = failure[0]
     if not isinstance(result, Exception):  # KeyboardInterrupt and the like
         raise result
     detail = " ".join(f"{type(result).__name__}: {result}".split())[:160]
     raise InputError(f"--scheduler {address!r}: no Dask scheduler answered within "
                      f"{timeout:g} s (--scheduler-timeout; {detail}); check the address, or "
                      "run without --scheduler for a cluster on this machine")
+
+
+def _probe(address: str, timeout: float) -> list[BaseException]:
+    """Connect an asynchronous client to ``address`` and close it, all within ``timeout``
+    seconds (in a new event loop); ``[]`` if a scheduler answered, else the failure."""
+    import asyncio
+
+    from distributed import Client
+
+    async def attempt() -> None:
+        client = Client(address, asynchronous=True, timeout=timeout)
+        try:
+            await asyncio.wait_for(client, timeout)
+        finally:
+            try:
+                await asyncio.wait_for(client.close(), timeout)
+            except Exception:  # closing what never connected
+                pass
+
+    try:
+        asyncio.run(attempt())
+    except TimeoutError:
+        return [TimeoutError(f"no answer in {timeout:g} s")]
+    except BaseException as exc:  # every way a connection fails is the user's
+        return [exc]
+    return []
 
 
 class Executor(Protocol):
