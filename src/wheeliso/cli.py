@@ -57,6 +57,28 @@ class Interrupted(BaseException):
         self.signum = signum
 
 
+def _number(text: str) -> float:
+    """An option's number in ASCII decimal: float() also takes "1_0" and non-ASCII digits."""
+    from wheeliso.disturbance.csv_rows import decimal_number
+
+    x = decimal_number(text)
+    if x is None:
+        raise argparse.ArgumentTypeError(f"expected a number in ASCII decimal, got "
+                                         f"{text[:40]!r}")
+    return x
+
+
+def _whole(text: str) -> int:
+    """An option's whole number in ASCII digits: int() also takes "1_0" and non-ASCII ones."""
+    import re
+
+    t = text.strip()
+    if not re.fullmatch(r"[+-]?[0-9]{1,18}", t):
+        raise argparse.ArgumentTypeError(f"expected a whole number in ASCII digits, got "
+                                         f"{text[:40]!r}")
+    return int(t)
+
+
 def _parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     verbosity = common.add_mutually_exclusive_group()
@@ -92,7 +114,7 @@ def _parser() -> argparse.ArgumentParser:
                       "(default: png; report.html holds every figure as inline SVG)")
     figs.add_argument("--no-figures", action="store_true",
                       help="draw no figures (the CSV behind each figure is written anyway)")
-    a.add_argument("--speed", type=float, metavar="RPM",
+    a.add_argument("--speed", type=_number, metavar="RPM",
                    help="spin speed of interest [rpm]: modes there, and the active-control "
                    "study evaluated there (default: the controlled critical speed)")
     a.add_argument("--netcdf", action="store_true",
@@ -121,7 +143,7 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--mat", metavar="FILE",
                    help="MATLAB file to write: M, C, K, G1, B, Cd, Cv, Ca with the names "
                    "and units of dofs, inputs and outputs")
-    e.add_argument("--speed", type=float, metavar="RPM",
+    e.add_argument("--speed", type=_number, metavar="RPM",
                    help="with --mat: write state-space models at this spin speed instead "
                    "(A, B, C, D of the closed loop and the open-loop plant of a [control] "
                    "design, with named, united signals; docs/control.md)")
@@ -165,9 +187,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args, unknown = parser.parse_known_args(args_list)
     if unknown:
         _unrecognized(parser, args.command, unknown)
-    with _logging(args), _signals(), warnings.catch_warnings():
+    with _logging(args), _signals(), warnings.catch_warnings(), _printable_stdout():
         warnings.showwarning = _show_warning
         try:
+            _check_arguments_text(args_list)
             if args.command == "init-config":
                 return _init_config(Path(args.path), force=args.force, argv=args_list,
                                     source=args.source, template=args.template)
@@ -197,6 +220,35 @@ def main(argv: Sequence[str] | None = None) -> int:
 #: Longest error line [characters]: values in it are already quoted short
 #: (wheeliso.errors.quoted); this bounds whatever else a message holds.
 MAX_MESSAGE = 2000
+def _check_arguments_text(arguments: Sequence[str]) -> None:
+    """Refuse, before anything runs, an argument the locale could not decode (a C locale
+    without UTF-8 mode decodes the bytes of a non-ASCII name as surrogates): its path
+    cannot be written into the outputs' UTF-8 records."""
+    for a in arguments:
+        try:
+            a.encode("utf-8")
+        except UnicodeEncodeError:
+            raise InputError(
+                f"argument {ascii(a)[:80]} is not text in this system's file-name encoding "
+                f"({sys.getfilesystemencoding()}, from the locale); run wheeliso under a UTF-8 "
+                "locale (LC_ALL=C.UTF-8) or with PYTHONUTF8=1") from None
+
+
+@contextmanager
+def _printable_stdout() -> Iterator[None]:
+    """Print what the terminal's encoding cannot show as escapes (\\xe9), not as a crash
+    after the run: stdout under LC_ALL=C or PYTHONIOENCODING=ascii."""
+    out = sys.stdout
+    errors = getattr(out, "errors", None)
+    reconfigure = getattr(out, "reconfigure", None)
+    if reconfigure is None or errors in (None, "backslashreplace"):
+        yield
+        return
+    reconfigure(errors="backslashreplace")
+    try:
+        yield
+    finally:
+        reconfigure(errors=errors)
 
 
 def _one_line(text: str) -> str:
@@ -292,6 +344,10 @@ def _export(args: argparse.Namespace, argv: list[str]) -> int:
     if args.speed is not None and args.mat is None:
         raise InputError(f"export --speed {args.speed:g}: the speed is for the state-space "
                          "models of --mat FILE; give --mat FILE too")
+    if args.mat is not None and args.bdf is not None and (
+            Path(args.mat).resolve() == Path(args.bdf).resolve()):
+        raise InputError(f"export --mat {args.mat!r} --bdf {args.bdf!r}: both name the same "
+                         "file, and one would replace the other; give two files")
     design, _ = load_design(Path(args.config))
     if args.bdf is not None:
         _export_bdf(design, Path(args.config), Path(args.bdf), args, argv)
@@ -516,10 +572,16 @@ def _study_parser(sub: Any, common: argparse.ArgumentParser) -> None:
     where.add_argument("--serial", action="store_true",
                        help="evaluate in this process, no Dask")
     where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="an existing Dask scheduler (tcp://host:8786); default: a "
-                       "LocalCluster on this machine, or [study] scheduler")
-    where.add_argument("--workers", type=int, metavar="N",
+                       help="an existing Dask scheduler you trust (tcp://host:8786 or "
+                       "tls://host:8786; it can run code on this machine); default: a "
+                       "LocalCluster on this machine")
+    where.add_argument("--workers", type=_whole, metavar="N",
                        help="worker processes of the LocalCluster (default: the cores)")
+    s.add_argument("--trust-study-scheduler", action="store_true",
+                   help="use the study file's [study] scheduler (refused without this)")
+    s.add_argument("--scheduler-timeout", type=_number, metavar="SECONDS",
+                   help="give up on a scheduler that does not answer within this time "
+                   "(default: 10 s)")
     s.add_argument("--no-figures", action="store_true", help="draw no figure")
 
 
@@ -548,7 +610,9 @@ def _study(args: argparse.Namespace, argv: list[str]) -> int:
 
     return run_command(Path(args.study), _out_folder(args.out), serial=args.serial,
                        scheduler=args.scheduler, workers=args.workers, force=args.force,
-                       figures=not args.no_figures, quiet=args.quiet, command=argv)
+                       figures=not args.no_figures, quiet=args.quiet, command=argv,
+                       trust_study_scheduler=args.trust_study_scheduler,
+                       scheduler_timeout=args.scheduler_timeout)  # None: the default
 
 
 def _out_folder(value: str) -> Path:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -14,7 +15,21 @@ from typing import Any
 from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.reading import MAX_QUOTED_PATH, InputKind, label, read_input
 
-__all__ = ["known_header", "number_cell", "read_csv_rows", "table_rows"]
+__all__ = ["decimal_number", "known_header", "number_cell", "read_csv_rows", "table_rows"]
+
+#: A number as a CSV cell writes it: ASCII digits with an optional sign, point and
+#: exponent (and nan/inf, refused as not finite by the readers). Python's float() also
+#: takes digit separators ("1_0" is 10) and non-ASCII digits (the full-width "\uff11" is
+#: 1); a table is a file from someone else, so neither is a number here.
+_DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+                      r"|[+-]?(?:nan|inf|infinity)", re.IGNORECASE | re.ASCII)
+
+
+def decimal_number(text: str) -> float | None:
+    """The number ``text`` writes in plain ASCII decimal (surrounding blanks allowed), or
+    ``None`` when it writes none (digit separators, non-ASCII digits, words)."""
+    t = text.strip()
+    return float(t) if _DECIMAL.fullmatch(t) else None
 
 
 def read_csv_rows(p: Path, kind: InputKind, columns: Sequence[str]
@@ -57,9 +72,13 @@ def number_cell(value: Any, col: str, row: int, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(f"{at}: expected a number, got {quoted(value)}")
     try:
-        x = float(value)
-    except (ValueError, OverflowError):
-        raise InputError(f"{at}: expected a number, got {quoted(value)}") from None
+        x = float(value) if not isinstance(value, str) else decimal_number(value)
+    except OverflowError:  # a TOML integer of hundreds of digits
+        raise InputError(f"{at}: must be finite, got a {len(str(value))}-digit integer"
+                         ) from None
+    if x is None:
+        raise InputError(f"{at}: expected a number in ASCII decimal (digits, point, "
+                         f"exponent; no digit separators), got {quoted(value)}")
     if not math.isfinite(x):
         raise InputError(f"{at}: must be finite, got {quoted(value)}")
     return x
@@ -80,5 +99,10 @@ def table_rows(source: str | Path | Iterable[Mapping[str, Any]], kind: InputKind
     rows = list(source)
     if not all(isinstance(r, Mapping) for r in rows):
         raise InputError(f"{what} rows must be tables (column = value)")
+    for i, r in enumerate(rows, start=1):  # a TOML string is no number, "1" neither
+        for k, v in r.items():
+            if isinstance(v, str):
+                raise InputError(f"{what}: row {i}, column {str(k)!r}: expected a number, "
+                                 f"got the string {v[:40]!r} (write it without quotes)")
     cols = list(dict.fromkeys(str(k) for r in rows for k in r))
     return cols, rows, f"{what}: ", what if description is None else description

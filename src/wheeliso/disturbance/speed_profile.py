@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from wheeliso.disturbance.csv_rows import known_header
+from wheeliso.disturbance.csv_rows import decimal_number, known_header
 from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.reading import MAX_QUOTED_PATH, SPEED_PROFILE, read_input
 from wheeliso.units import rpm, spin_speeds
@@ -169,11 +169,11 @@ class SpeedProfile:
 
 
 def _number(cell: str, col: str, row: int, where: str) -> float:
-    try:
-        x = float(cell)
-    except (ValueError, OverflowError):
-        raise InputError(f"{where}row {row}, column {col!r}: expected a number, got "
-                         f"{quoted(cell)}") from None
+    x = decimal_number(cell)
+    if x is None:
+        raise InputError(f"{where}row {row}, column {col!r}: expected a number in ASCII "
+                         f"decimal (digits, point, exponent; no digit separators), got "
+                         f"{quoted(cell)}")
     if not math.isfinite(x):
         raise InputError(f"{where}row {row}, column {col!r}: must be finite, got "
                          f"{quoted(cell)}")

@@ -20,6 +20,7 @@ from wheeliso.disturbance import IMBALANCES, Disturbance
 from wheeliso.errors import InputError
 from wheeliso.io.bearing_section import parse_bearing
 from wheeliso.io.bounds import (
+    MAX_CRITERION_FREQUENCY_HZ,
     MAX_DAMPING,
     MAX_DAMPING_BETA_S,
     MAX_INERTIA_KG_M2,
@@ -28,6 +29,10 @@ from wheeliso.io.bounds import (
     MAX_PHASE_DEG,
     MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
     MAX_STIFFNESS_N_PER_M,
+    MIN_INERTIA_KG_M2,
+    MIN_MASS_KG,
+    MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
+    MIN_STIFFNESS_N_PER_M,
 )
 from wheeliso.io.disturbance_section import parse_disturbance
 from wheeliso.io.presets import apply_preset
@@ -182,14 +187,16 @@ def parse_design(data: dict[str, Any], *, folder: Path | None = None
 
     c_tab = read_table(data, "criteria", False)
     check_keys(c_tab, _CRITERIA, "criteria.")
-    hz: dict[str, Any] = {"lo": 0.0, "lo_open": True, "unit": "Hz"}
+    top: dict[str, Any] = {"hi": MAX_CRITERION_FREQUENCY_HZ, "unit": "Hz",
+                           "why": "a structural mode's limit, far below ultrasound"}
+    hz: dict[str, Any] = {"lo": 0.0, "lo_open": True, **top}
     crit = CriteriaSettings(
         first_six_max_hz=(read_number(c_tab, "first_six_max_hz", "criteria", **hz)
                           if "first_six_max_hz" in c_tab else None),
         seventh_min_hz=(read_number(c_tab, "seventh_min_hz", "criteria", **hz)
                         if "seventh_min_hz" in c_tab else None),
         axial_rotation_min_hz=read_number(c_tab, "axial_rotation_min_hz", "criteria", 8.0,
-                                      lo=0.0, unit="Hz"),
+                                      lo=0.0, **top),
         apply_to=_apply_to(c_tab),
     )
 
@@ -246,10 +253,12 @@ def _wheel(w: dict[str, Any]) -> Wheel:
     if kind not in ("MWA", "RWA"):
         raise InputError(f"wheel.kind must be \"MWA\" (momentum wheel, one spin direction) or "
                          f"\"RWA\" (reaction wheel, both directions), got {kind_of(kind)}")
-    mass: dict[str, Any] = {"hi": MAX_MASS_KG, "unit": "kg",
-                            "why": "10x the heaviest spacecraft rotors"}
-    inertia: dict[str, Any] = {"names": ("Ix", "Iy", "Iz"), "lo": 0.0, "lo_open": True,
-               "hi": MAX_INERTIA_KG_M2, "unit": "kg m^2"}
+    mass: dict[str, Any] = {"lo": MIN_MASS_KG, "hi": MAX_MASS_KG, "unit": "kg",
+                            "why": "1 g, below the smallest CubeSat flywheel, to 10x the "
+                                   "heaviest spacecraft rotors"}
+    inertia: dict[str, Any] = {"names": ("Ix", "Iy", "Iz"), "lo": MIN_INERTIA_KG_M2,
+               "hi": MAX_INERTIA_KG_M2, "unit": "kg m^2",
+               "why": "a 1 g ring of 1 mm radius to a 1000 kg disc of 1.4 m radius"}
     bodies = []
     for part in ("flywheel", "base"):
         m = read_positive(w, f"{part}_mass_kg", where, None, **mass)
@@ -290,11 +299,13 @@ def _wheel(w: dict[str, Any]) -> Wheel:
 def _support(s: dict[str, Any]) -> ElasticSupport:
     check_keys(s, _SUPPORT, "support.")
     where = "support"
-    k = (read_vector(s, "stiffness_N_per_m", where, 3, names=("kx", "ky", "kz"), lo=0.0,
-                 lo_open=True, hi=MAX_STIFFNESS_N_PER_M, unit="N/m")
+    k = (read_vector(s, "stiffness_N_per_m", where, 3, names=("kx", "ky", "kz"),
+                 lo=MIN_STIFFNESS_N_PER_M, hi=MAX_STIFFNESS_N_PER_M, unit="N/m",
+                 why="a 6 kg wheel on 1 N/m sways at 0.07 Hz; 50x a 10 cm steel cube")
          + read_vector(s, "rotational_stiffness_N_m_per_rad", where, 3, names=("ka", "kb", "kg"),
-                   lo=0.0, lo_open=True, hi=MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
-                   unit="N m/rad"))
+                   lo=MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
+                   hi=MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD, unit="N m/rad",
+                   why="the paper's wheel rocks at 0.03 Hz on 1e-3; 500x a steel cube"))
     h_af = read_height(s, "h_AF_m", where, None)
     h_ao = read_height(s, "h_AO_m", where, None, positive=True)
     h_as = read_height(s, "h_AS_m", where, None, signed=True)

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wheeliso.disturbance.csv_rows import decimal_number
 from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.mesh import FrameMesh
@@ -40,6 +41,7 @@ SUPPORTED_CARDS = ("GRID", "CBAR", "CBEAM", "PBAR", "PBEAM", "PBEAML", "MAT1", "
 _NO_MODEL_DATA = ("PARAM", "EIGRL", "EIGR", "ENDDATA")
 #: Largest deck [bytes] (wheeliso.reading.NASTRAN_DECK states why).
 MAX_DECK_BYTES = NASTRAN_DECK.max_bytes
+_INTEGER = re.compile(r"[+-]?[0-9]+")  # ASCII digits only
 _IMPLICIT_EXP = re.compile(r"^([+-]?[0-9.]+)([+-][0-9]+)$")
 
 Card = tuple[str, list[str], int]  # name, fields (after the name), line number
@@ -110,11 +112,11 @@ def _real(card: Card, i: int, default: float | None = None) -> float:
                              "needed")
         return default
     m = _IMPLICIT_EXP.match(text)
-    try:
-        return float(f"{m.group(1)}e{m.group(2)}" if m and "E" not in text else text)
-    except ValueError:
+    x = decimal_number(f"{m.group(1)}e{m.group(2)}" if m and "E" not in text else text)
+    if x is None:  # float() would take "1_0" and non-ASCII digits
         raise InputError(f"bdf line {no}: {name} field {i + 2} = {quoted(f[i])} is not a "
-                         "number") from None
+                         "number")
+    return x
 
 
 def _int(card: Card, i: int, default: int | None = None) -> int:
@@ -123,6 +125,8 @@ def _int(card: Card, i: int, default: int | None = None) -> int:
     if text == "" and default is not None:
         return default
     try:
+        if not _INTEGER.fullmatch(text):  # int() would take "1_0" and non-ASCII digits
+            raise ValueError(text)
         return int(text)
     except ValueError:
         raise InputError(f"bdf line {no}: {name} field {i + 2} = {quoted(text)} must be an "

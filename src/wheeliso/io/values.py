@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -213,16 +215,16 @@ def read_height(table: dict[str, Any], key: str, where: str, default: float | No
 
 
 def read_orders(table: dict[str, Any], key: str, where: str, default: list[float],
-                hi: float, max_len: int) -> tuple[float, ...]:
-    """A non-empty list of at most ``max_len`` distinct finite numbers in (0, hi], whole
+                hi: float, max_len: int, lo: float) -> tuple[float, ...]:
+    """A non-empty list of at most ``max_len`` distinct finite numbers in [lo, hi], whole
     or fractional (harmonic orders), kept as given (ints stay ints)."""
     v = table.get(key, default)
     bad = (not isinstance(v, list) or not v
            or any(isinstance(k, bool) or not isinstance(k, int | float)
-                  or not math.isfinite(k) or not 0 < k <= hi for k in v))
+                  or not math.isfinite(k) or not lo <= k <= hi for k in v))
     if bad:
         raise InputError(f"{where}.{key} must be a non-empty list of numbers (whole or "
-                         f"fractional), each > 0 and <= {hi:g}, got {quoted(v)}")
+                         f"fractional), each >= {lo:g} and <= {hi:g}, got {quoted(v)}")
     if len(set(v)) != len(v):
         raise InputError(f"{where}.{key} must not repeat a value, got {quoted(v)}")
     if len(v) > max_len:
@@ -244,6 +246,13 @@ def design_relative_file(value: Any, key: str, folder: Path | None,
             raise InputError(f"{key} = {quoted(value, MAX_QUOTED_PATH)} is relative, but the "
                              "design was not read from a file; give an absolute path")
         path = folder / path
+    try:
+        os.fsencode(path)
+    except UnicodeEncodeError:  # a C locale without UTF-8 mode: ASCII file names only
+        raise InputError(f"{key} = {quoted(value, MAX_QUOTED_PATH)} cannot be named in this "
+                         f"system's file-name encoding ({sys.getfilesystemencoding()}, from "
+                         "the locale); run wheeliso under a UTF-8 locale (LC_ALL=C.UTF-8) "
+                         "or with PYTHONUTF8=1") from None
     return path
 
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 import difflib
 import hashlib
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -40,7 +40,8 @@ from wheeliso.spec import CRITERIA_MODELS
 from wheeliso.study.design_points import document_value, parse_point
 from wheeliso.study.seam import DISTRIBUTIONS, Parameter
 
-__all__ = ["MAX_CHUNK_SIZE", "MAX_RETRIES", "StudyFile", "load_study", "parse_study"]
+__all__ = ["MAX_CHUNK_SIZE", "MAX_RETRIES", "StudyFile", "check_named_columns", "load_study",
+           "parse_study", "study_metric_columns"]
 
 #: Most designs per task: a task of reduced designs takes ~0.1 s per design, of FE
 #: designs ~0.2-2 s; 1000 keeps a task under about half an hour and its rows in memory.
@@ -106,7 +107,7 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
                          f"study is kind = \"{kind}\" (rename the table or the kind)")
     design_path, document, design_raw = _base_design(s, path)
     document = _apply_to(s, document)
-    parameters = _parameters(s, document, design_path)
+    parameters = _parameters(s, document, design_path, KINDS[kind].parameter_keys, kind)
     section = s.get(kind, {})
     if not isinstance(section, dict):
         raise InputError(f"study.{kind} must be a table, got {kind_of(section)}")
@@ -119,6 +120,30 @@ def parse_study(data: Mapping[str, Any], path: Path, raw: bytes) -> StudyFile:
                               why="MAX_CHUNK_SIZE"),
         scheduler=_scheduler(s),
         retries=read_whole(s, "retries", "study", 2, lo=0, hi=MAX_RETRIES, why="MAX_RETRIES"))
+
+
+def study_metric_columns(study: StudyFile) -> tuple[str, ...]:
+    """The metric columns of the study's table (of ``study.metrics``, default all)."""
+    from wheeliso.study.metrics import DEFAULT_METRICS, metric_columns
+
+    return metric_columns(study.metrics or DEFAULT_METRICS)
+
+
+def check_named_columns(study: StudyFile, metric_columns: Sequence[str]) -> None:
+    """Refuse a metric, objective, pareto metric or constraint the study's table will not
+    have (its columns: point, the parameters, ``metric_columns``, error), before the
+    output folder is locked, a cluster started or any design evaluated."""
+    from wheeliso.study.kinds import ERROR_COLUMN, KINDS, POINT_COLUMN
+
+    columns = (POINT_COLUMN, *(p.key for p in study.parameters), *metric_columns,
+               ERROR_COLUMN)
+    for name, column in KINDS[study.kind].named_columns(study.settings).items():
+        if column not in columns:
+            close = difflib.get_close_matches(column, columns, n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            raise InputError(f"{study.path}: {name} = {column!r} is not a column of the "
+                             f"study's table; {hint}columns: {', '.join(columns)} (a metric "
+                             "not in study.metrics has no column: add it there)")
 
 
 def _base_design(s: Mapping[str, Any], path: Path) -> tuple[Path, dict[str, Any], bytes]:
@@ -152,13 +177,19 @@ def _apply_to(s: Mapping[str, Any], document: dict[str, Any]) -> dict[str, Any]:
     return {**document, "criteria": {**crit, "apply_to": list(v)}}
 
 
-def _parameters(s: Mapping[str, Any], document: Mapping[str, Any],
-                design_path: Path) -> tuple[Parameter, ...]:
+def _parameters(s: Mapping[str, Any], document: Mapping[str, Any], design_path: Path,
+                used: frozenset[str], kind: str) -> tuple[Parameter, ...]:
     rows = s.get("parameters")
     if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
         raise InputError("study.parameters must be a non-empty list of tables "
                          "([[study.parameters]] with key = \"section.key_unit\")")
     out = [_parameter(r, i, document) for i, r in enumerate(rows)]
+    for r, p in zip(rows, out, strict=True):  # a key given but never read is a mistake
+        unused = sorted(set(r) - {"key", "nominal"} - used)
+        if unused:
+            raise InputError(f"study.parameters {p.key}: {', '.join(unused)} "
+                             f"{'is' if len(unused) == 1 else 'are'} not read by a study of "
+                             f"kind = \"{kind}\" (it reads {', '.join(sorted(used))})")
     keys = [p.key for p in out]
     if len(set(keys)) != len(keys):
         raise InputError(f"study.parameters repeats a key: {', '.join(keys)}")
@@ -177,7 +208,38 @@ def _parameters(s: Mapping[str, Any], document: Mapping[str, Any],
                                      f"{leaf!r} in [{table}], and setting it there fails: "
                                      f"{alone}") from None
         raise err
+    nominal = [p.nominal for p in out]
+    for j, p in enumerate(out):  # and each end of its range must be in the key's range
+        for label, v in _ends(p):
+            values = [*nominal[:j], v, *nominal[j + 1:]]
+            try:
+                parse_point(document, design_path.parent, out, values)
+            except InputError as exc:
+                # the key's own range: every design there fails it. A check coupling
+                # keys (a strip thicker than wide) may pass with the other parameters'
+                # values: such points are rows with their error, as documented
+                if _own_range(str(exc), p.key):
+                    raise InputError(f"study.parameters {p.key}: {label} = {v:g} "
+                                     f"{p.unit} is outside the key's range: {exc}") from None
     return tuple(out)
+
+
+def _own_range(message: str, key: str) -> bool:
+    """Is ``message`` a design-file error about ``key``'s own range or type (``<key> must
+    be ...``, ``<key>[i] (name) must be ...``, ``<key> takes whole numbers``), not a check
+    coupling it with another key (``<key> = 0.012 m must be <= ...``)?"""
+    return re.match(rf"{re.escape(key)}( \([^)]*\))? (must be|takes) ", message) is not None
+
+
+def _ends(p: Parameter) -> list[tuple[str, float]]:
+    """The ends of a parameter's range, each with the key(s) that give it."""
+    ends = [(k, v) for k, v in (("lower", p.lower), ("upper", p.upper)) if v is not None]
+    if p.values is not None:
+        ends += [("min(values)", min(p.values)), ("max(values)", max(p.values))]
+    if p.tolerance is not None:
+        ends += [("nominal - tolerance", p.nominal - p.tolerance),
+                 ("nominal + tolerance", p.nominal + p.tolerance)]
+    return ends
 
 
 def _parameter(r: Mapping[str, Any], i: int, document: Mapping[str, Any]) -> Parameter:
@@ -191,6 +253,10 @@ def _parameter(r: Mapping[str, Any], i: int, document: Mapping[str, Any]) -> Par
         raise InputError(f"{where}.key = {key!r}: [analysis] sets the sweeps every design "
                          "shares; vary design keys, or edit the base design")
     where = f"study.parameters {key}"
+    ranged = [k for k in ("lower", "upper", "n") if k in r]
+    if "values" in r and ranged:
+        raise InputError(f"{where}: give values = [...] or lower, upper and n, not both "
+                         f"(values replace the range; got values and {', '.join(ranged)})")
     nominal = _nominal(r, key, where, document)
     num = {k: as_float(r[k], f"{where}: {k}") for k in ("lower", "upper", "tolerance",
                                                           "tolerance_percent", "sigmas")
@@ -327,10 +393,11 @@ def _seed(s: Mapping[str, Any]) -> int | None:
 
 
 def _scheduler(s: Mapping[str, Any]) -> str | None:
+    """The address of ``[study] scheduler``, checked (it is used only with
+    ``--trust-study-scheduler``: study.command)."""
+    from wheeliso.study.executors import check_scheduler_address
+
     v = s.get("scheduler")
     if v is None:
         return None
-    if not isinstance(v, str) or "://" not in v:
-        raise InputError(f"study.scheduler must be a Dask scheduler address like "
-                         f"\"tcp://scheduler-host:8786\", got {kind_of(v)}")
-    return v
+    return check_scheduler_address(v, "study.scheduler")
