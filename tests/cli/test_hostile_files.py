@@ -405,5 +405,6 @@ def test_a_huge_csv_cell_is_one_short_line(tmp_path: Path, capsys) -> None:
     (tmp_path / "t.csv").write_text("harmonic,radial_force_kg_m\n1," + "9" * 100_000 + "x\n",
                                     encoding="utf-8")
     line = run(SLOTS["harmonics_csv"].setup(tmp_path, "t.csv"), tmp_path, capsys)
-    assert "expected a number, got '9999" in line and "(100001 characters)" in line
+    assert "expected a number in ASCII decimal" in line and "got '9999" in line
+    assert "(100001 characters)" in line
     assert len(line) < 600

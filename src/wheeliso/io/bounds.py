@@ -8,7 +8,7 @@ reasons. Messages give the key, the value in the key's unit and the allowed rang
 from __future__ import annotations
 
 from wheeliso.disturbance import table as _table
-from wheeliso.reading import DESIGN_FILE
+from wheeliso.reading import DESIGN_FILE as _DESIGN_FILE
 
 #: Most speeds in a sweep (the tracked Campbell diagram holds every eigenvector).
 MAX_SPEEDS = 20000
@@ -111,7 +111,7 @@ MIN_HARMONIC_ORDER = _table.MIN_ORDER
 #: Longest design name [characters] (a report title).
 MAX_NAME_LENGTH = 200
 #: Largest design file and study file [bytes] (wheeliso.reading.DESIGN_FILE states why).
-MAX_FILE_BYTES = DESIGN_FILE.max_bytes
+MAX_FILE_BYTES = _DESIGN_FILE.max_bytes
 #: Largest rigid-mount frequency [Hz] of a two-body wheel's bearing ([wheel.bearing]),
 #: given or implied by a stiffness: 10 kHz, above any wheel's own structural modes
 #: (tens to hundreds of Hz); a stiffer bearing is the rigid wheel (omit the table), and
