@@ -162,6 +162,12 @@ CASES: list[tuple[str, Make, str]] = [
         "rocking_stiffness_N_m_per_rad = 1e4\n")),
      "wheel.bearing.radial_stiffness_N_per_m = 0.001 gives the flywheel a rigid-mount "
      "frequency of 0.002516 Hz; at least 1 Hz"),
+    # --- control: an amplifier constant that is a short circuit, a weight that is a zero
+    ("amplifier 1e-300 Ohm", _set("intelligent", "amplifier_constant_ohm", "1e-300"),
+     "control.amplifier_constant_ohm must be >= 1 Ohm"),
+    ("lqg weight 1e-300", _append("intelligent", (
+        '[[control.compare]]\nlaw = "lqg"\nforce_weight_per_N2 = 1e-300\n')),
+     "force_weight_per_N2 must be >= 1e-12 1/N^2"),
     # --- speed-bin weights (their sum overflowed: exit 3)
     ("speed_bin_weights 1e308", _set("spectra", "speed_bin_weights", "[1e308, 1e308, 1.0, 1.0]"),
      "spectrum.speed_bin_weights[0] must be <= 1e+15"),

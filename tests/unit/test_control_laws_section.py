@@ -61,7 +61,7 @@ def test_study_law_ppf_takes_its_table_and_multiplier_gains():
     (lambda c: c["compare"].append({"gain": 3.0}),
      r"control\.compare\[4\]\.law must be one of velocity, ppf, lqg, h2, got nothing"),
     (lambda c: c["compare"][3].update(sensor_noise_V2_s=-1.0),
-     r"control\.compare\[3\]\.sensor_noise_V2_s must be > 0"),
+     r"control\.compare\[3\]\.sensor_noise_V2_s must be >= 1e-12"),
     (lambda c: c["compare"][1].update(mode=0), r"control\.compare\[1\]\.mode must be"),
     (lambda c: c.update(compare=[{"law": "velocity", "name": f"v{i}"} for i in range(9)]),
      r"at most MAX_COMPARED_LAWS = 8"),

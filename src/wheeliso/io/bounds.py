@@ -89,6 +89,15 @@ MAX_GAIN_STUDY_POINTS = 1000
 #: and a 1 GOhm electrometer resistor; the active damping grows as Gc Rf.
 MAX_GAIN = 2.0e5
 MAX_AMPLIFIER_OHM = 1.0e9
+#: Smallest amplifier constant Rf [Ohm]: below 1 Ohm the charge amplifier is a short
+#: circuit (the paper's assumed value is 1e5 Ohm, its fit 1.265e5 Ohm).
+MIN_AMPLIFIER_OHM = 1.0
+#: LQG / H2 weights and noise intensities: 1e-12 .. 1e12 in their units. Only their
+#: ratios shape the law, and the Riccati solvers lose the smaller of two weights 24
+#: decades apart to round-off; a weight of 1e-300 is a zero, which makes the cost or the
+#: noise singular.
+MIN_LQG_WEIGHT = 1.0e-12
+MAX_LQG_WEIGHT = 1.0e12
 #: Piezo layers at most this many times the strip thickness: the laminated-beam model
 #: (Euler-Bernoulli, thin layers bonded on the faces) and the fold clearance check assume
 #: thin layers (paper: 0.25 mm on 1.5 mm).

@@ -20,6 +20,7 @@ from __future__ import annotations
 from typing import Any
 
 from wheeliso.errors import InputError
+from wheeliso.io.bounds import MAX_LQG_WEIGHT, MIN_LQG_WEIGHT
 from wheeliso.io.values import check_keys, kind_of, read_choice, read_number, read_whole
 
 __all__ = ["LAWS", "LAW_KEYS", "MAX_COMPARED_LAWS", "parse_law", "parse_compare",
@@ -72,14 +73,18 @@ def _law_table(law: str, t: dict[str, Any], where: str, velocity: tuple[float, s
         d = LQGDesign()
         cls = H2Design if law == "h2" else LQGDesign
         return cls(
-            force_weight=read_number(t, "force_weight_per_N2", where, d.force_weight, lo=0.0,
-                                     lo_open=True, hi=1e12, unit="1/N^2"),
+            force_weight=read_number(t, "force_weight_per_N2", where, d.force_weight,
+                                     lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="1/N^2",
+                                     why=_WEIGHT_WHY),
             voltage_weight=read_number(t, "voltage_weight_per_V2", where, d.voltage_weight,
-                                       lo=0.0, lo_open=True, hi=1e12, unit="1/V^2"),
+                                       lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="1/V^2",
+                                       why=_WEIGHT_WHY),
             process_noise=read_number(t, "process_noise_N2_s", where, d.process_noise,
-                                      lo=0.0, lo_open=True, hi=1e12, unit="N^2 s"),
-            sensor_noise=read_number(t, "sensor_noise_V2_s", where, d.sensor_noise, lo=0.0,
-                                     lo_open=True, hi=1e12, unit="V^2 s"),
+                                      lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="N^2 s",
+                                      why=_WEIGHT_WHY),
+            sensor_noise=read_number(t, "sensor_noise_V2_s", where, d.sensor_noise,
+                                     lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="V^2 s",
+                                     why=_WEIGHT_WHY),
             n_modes=(None if "n_modes" not in t else read_whole(
                 t, "n_modes", where, 1, lo=1, hi=MAX_DESIGN_MODES,
                 why="the design model's size; Riccati equations grow with it")),
@@ -87,6 +92,9 @@ def _law_table(law: str, t: dict[str, Any], where: str, velocity: tuple[float, s
     except InputError as exc:
         msg = str(exc)
         raise InputError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+
+
+_WEIGHT_WHY = "only ratios count; 24 decades is the Riccati solvers' round-off"
 
 
 def parse_law(c: dict[str, Any], velocity: tuple[float, str]) -> Any:
