@@ -55,7 +55,7 @@ MAX_HARMONICS = 1000
 MAX_TABLE_BYTES = HARMONIC_TABLE.max_bytes
 #: Phases are given within one turn either way.
 MAX_PHASE_DEG = 360.0
-#: Harmonic orders |h_i| of a table: at most 20 (as ``analysis.harmonic_orders``: each
+#: Harmonic orders ``|h_i|`` of a table: at most 20 (as ``analysis.harmonic_orders``: each
 #: order is one crossing search over the Campbell diagram; measured wheel tables stop
 #: below about 10), at least 0.01 (the slowest measured lines, a bearing cage's, are near
 #: 0.4; a line at 1 % of the spin rate is quasi-static at every speed).
