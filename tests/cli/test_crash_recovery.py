@@ -98,7 +98,7 @@ def _old_folder(out: Path) -> None:
         (out / n).write_bytes(data)
 
 
-@pytest.mark.slow  # 8 kill points x a subprocess each (~30 s); init-config's loop runs by default
+@pytest.mark.slow  # 8 kill points x a subprocess each (~30 s); runs with --full
 def test_every_kill_point_of_a_swap_recovers_to_one_complete_set(tmp_path, caplog):
     seen = {"old": 0, "new": 0}
     n = 0
@@ -151,6 +151,7 @@ def test_a_kill_during_recovery_is_recovered_too(tmp_path):
     assert recover(out).endswith("nothing to recover (no interrupted run recorded there)")
 
 
+@pytest.mark.slow
 def test_init_config_killed_at_each_rename(tmp_path, capsys):
     target = tmp_path / "cfg" / "design.toml"
     assert main(["init-config", str(target)]) == 0
@@ -170,6 +171,7 @@ def test_init_config_killed_at_each_rename(tmp_path, capsys):
     assert n == 6  # staging journal, swap journal, the old file aside, the new in, manifest
 
 
+@pytest.mark.slow
 def test_a_killed_analyze_recovers_to_its_complete_report(tmp_path):
     """One real analysis, killed with half its files moved in."""
     from wheeliso import zhou_li_2012

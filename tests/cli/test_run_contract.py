@@ -45,6 +45,7 @@ def _rigid_wheel_only(tmp_path: Path, text: str | None = None) -> Path:
     return cfg
 
 
+@pytest.mark.slow
 def test_strict_exits_1_when_a_criterion_fails(tmp_path, capsys):
     cfg = _failing_design(tmp_path)
     assert main(["analyze", str(cfg), "--out", str(tmp_path / "a"), "--quiet"]) == 0

@@ -34,6 +34,7 @@ def test_examples_are_valid_study_files(name):
     assert s.design_path == EXAMPLES / "zhou_li_2012_platform.toml"
 
 
+@pytest.mark.slow
 def test_tolerance_example_runs_and_its_nominal_design_analyses(tmp_path, capsys):
     study = _shrunk(tmp_path, "study_tolerance.toml", ("samples = 200 ", "samples = 3 "))
     out = tmp_path / "out"
