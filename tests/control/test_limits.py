@@ -136,7 +136,14 @@ def test_clipped_run_up_bounds_and_errors(plant):
     long = SpeedProfile.ramp(rpm(600.0), rpm(6000.0), 300.0)
     with pytest.raises(InputError, match="MAX_CLIPPED_SAMPLES"):
         clipped_run_up(red, loops, law, WHEEL, IMB, long, 10.0)
-    assert MAX_CLIPPED_SAMPLES == 200_000
+    # the bound docs/input.md states for it
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "input.md").read_text("utf-8")
+    (row,) = [ln for ln in doc.splitlines() if "`MAX_CLIPPED_SAMPLES`" in ln]
+    stated = re.search(r"<= ([0-9 ]+) samples", row)
+    assert stated is not None and int(stated.group(1).replace(" ", "")) == MAX_CLIPPED_SAMPLES
     with pytest.raises(InputError, match="limit"):
         clipped_run_up(red, loops, law, WHEEL, IMB, RAMP, -1.0)
     with pytest.raises(InputError, match="initial"):

@@ -113,8 +113,16 @@ def test_bad_sections_name_the_key(tmp_path, extra, match):
     assert str(exc.value).startswith(str(p)) and "\n" not in str(exc.value)
 
 
-def test_the_sample_bound_is_the_named_constant():
-    assert MAX_RUN_UP_SAMPLES == 2_000_000  # docs/input.md states it
+def test_the_sample_bound_docs_input_states_is_the_constant():
+    """docs/input.md's row for MAX_RUN_UP_SAMPLES states the constant's value."""
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "input.md").read_text("utf-8")
+    (row,) = [ln for ln in doc.splitlines() if "`MAX_RUN_UP_SAMPLES`" in ln]
+    stated = re.search(r"<= ([0-9 ]+) samples", row)
+    assert stated is not None, row
+    assert int(stated.group(1).replace(" ", "")) == MAX_RUN_UP_SAMPLES
 
 
 @pytest.mark.parametrize(("text", "match"), [
