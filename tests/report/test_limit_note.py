@@ -1,5 +1,5 @@
 """A steady control figure says it is linear where its own record's steady actuator
-voltage is over the actuators' limit (io.report._limit_note)."""
+voltage is over the actuators' limit (io.report_figures._limit_note)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from wheeliso.control.results import ControlledResponse
-from wheeliso.io.report import _limit_note
+from wheeliso.io.report_figures import _limit_note
 
 T = np.linspace(0.0, 10.0, 1001)
 

@@ -25,12 +25,11 @@ from wheeliso.units import to_rpm
 if TYPE_CHECKING:
     from wheeliso.control.compare import LawComparison
 
-__all__ = ["TABLE_FILE", "FIGURE_STEMS", "write_laws_table", "write_laws_force_csv",
-           "write_laws_campbell_csv", "laws_figures"]
+__all__ = ["TABLE_FILE", "write_laws_table", "write_laws_force_csv",
+           "write_laws_campbell_csv"]
 
-#: The comparison table and the figures (their CSVs beside them).
+#: The comparison table (the figures and their CSVs: :mod:`wheeliso.io.report_figures`).
 TABLE_FILE = "control_laws.csv"
-FIGURE_STEMS = ("control_laws_force", "control_laws_campbell")
 
 
 def write_laws_table(cmp: LawComparison, path: Path) -> None:
@@ -70,9 +69,3 @@ def write_laws_campbell_csv(cmp: LawComparison, path: Path) -> None:
                 for k in np.flatnonzero(np.isfinite(f[i])):
                     out.writerow([r.name, repr(float(rpm)), int(k) + 1, repr(float(f[i, k])),
                                   repr(float(z[i, k]))])
-
-
-def laws_figures(cmp: LawComparison) -> dict[str, Any]:
-    """The comparison's figures by stem (drawn here, saved by :mod:`wheeliso.io.report`)."""
-    return {"control_laws_force": cmp.plot("force"),
-            "control_laws_campbell": cmp.plot("campbell")}

@@ -57,7 +57,11 @@ if TYPE_CHECKING:
 
 __all__ = ["write_campbell_csv", "write_transmission_csv", "write_comparison_csv",
            "write_mesh_csv", "write_mode_shapes_csv", "write_controlled_csv",
-           "write_gain_study_csv"]
+           "write_gain_study_csv", "write_waterfall_csv", "WATERFALL_COLUMNS"]
+
+#: Columns of ``waterfall.csv``: the outputs at O with their units.
+WATERFALL_COLUMNS = ("speed_rpm", "harmonic", "frequency_hz", "Fx_out_N", "Fy_out_N",
+                     "Fz_out_N", "Mx_out_N_m", "My_out_N_m", "Mz_out_N_m")
 
 
 def _write(path: Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
@@ -174,3 +178,23 @@ def write_gain_study_csv(study: GainStudy, path: Path) -> None:
     _write(path, ("gain", "Fx_out_N", *(f"Va_{n}_V" for n in study.loop_names)),
            ((float(g), float(study.Fx_out[i]), *(float(v) for v in study.actuator_voltages[i]))
             for i, g in enumerate(study.gains)))
+
+
+def write_waterfall_csv(resp: DisturbanceResponse, path: Path) -> None:
+    """``waterfall.csv``: one row per (speed, harmonic), the peak amplitude ``|Y_h|`` of each
+    output at O.
+
+    Harmonics ``h`` and ``-h`` share the frequency ``|h| W`` and are one sinusoid there
+    (:class:`~wheeliso.analysis.response.DisturbanceResponse`): one row, ``harmonic = |h|``.
+    """
+    names = ["Fx_out", "Fy_out", "Fz_out", "Mx_out", "My_out", "Mz_out"]  # columns 4-9
+    amps = {n: resp.amplitudes(n) for n in names}  # (n_harmonics, N) each
+    rpm = to_rpm(resp.speeds)
+    with path.open("w", encoding="utf-8", newline="") as fh:
+        out = csv.writer(fh, lineterminator="\n")
+        out.writerow(WATERFALL_COLUMNS)
+        for j, r in enumerate(rpm):
+            for i, h in enumerate(resp.orders):
+                f_hz = h * abs(float(resp.speeds[j])) / (2 * np.pi)
+                out.writerow([repr(float(r)), repr(h), repr(f_hz),
+                              *(repr(float(amps[n][i, j])) for n in names)])

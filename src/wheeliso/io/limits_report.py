@@ -2,7 +2,7 @@
 
 ``actuator_voltage.csv`` / figure (every ``[control]`` design), ``clipped_run_up.csv`` /
 figure (``clipped_simulation = true``), ``placements.csv`` / figure (``placement =
-true``). Called by :mod:`wheeliso.io.report`, which lists them in ``report_files``.
+true``): rows of ``FIGURES`` in :mod:`wheeliso.io.report_figures`.
 """
 
 from __future__ import annotations
@@ -19,23 +19,13 @@ if TYPE_CHECKING:
     from wheeliso.control.clipped import ClippedSimulation
     from wheeliso.control.limits import VoltageDemand
     from wheeliso.control.placement import PlacementRanking
-    from wheeliso.spec import Design
 
-__all__ = ["limit_stems", "write_voltage_csv", "write_clipped_csv", "write_placements_csv",
+__all__ = ["write_voltage_csv", "write_clipped_csv", "write_placements_csv",
            "PLACEMENT_COLUMNS", "limit_figure"]
 
 #: Columns of ``placements.csv``.
 PLACEMENT_COLUMNS = ("rank", "placement", "pairs", "n_pairs", "score", "missed_modes",
                      "uncontrollable_modes", "unobservable_modes", "min_damping_ratio")
-
-
-def limit_stems(design: Design) -> list[str]:
-    """The figure and CSV stems of ``design`` (none without ``[control]``)."""
-    c = design.control
-    if c is None:
-        return []
-    return (["actuator_voltage"] + (["clipped_run_up"] if c.clipped_simulation else [])
-            + (["placements"] if c.placement else []))
 
 
 def write_voltage_csv(d: VoltageDemand, path: Path) -> None:
@@ -78,7 +68,8 @@ def write_placements_csv(r: PlacementRanking, path: Path) -> None:
 
 
 def limit_figure(stem: str, analysis: Any) -> Any:
-    """The figure of ``stem`` (:func:`limit_stems`), titled with the design's name."""
+    """The figure of ``stem`` (``actuator_voltage``, ``clipped_run_up`` or ``placements``:
+    ``FIGURES`` of :mod:`wheeliso.io.report_figures`), titled with the design's name."""
     from wheeliso.plot.limits import plot_clipped, plot_placements, plot_voltage_demand
     from wheeliso.plot.style import fixed_figure, fixed_suptitle
 
