@@ -432,7 +432,7 @@ FIGURES: tuple[ReportFigure, ...] = (
     ReportFigure(
         "control_dynamic", _control, _draw_control_case("dynamic"),
         _write_controlled("dynamic"), caption=(
-"The same four signals without and with control for the dynamic imbalance.")),
+        "The same four signals without and with control for the dynamic imbalance.")),
     ReportFigure(
         "control_axial_harmonic", _control, _draw_control_case("axial_harmonic"),
         _write_controlled("axial_harmonic"), caption=(
