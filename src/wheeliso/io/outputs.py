@@ -165,8 +165,9 @@ def _lstat(name: str, dir_fd: int | None) -> os.stat_result | None:
         return None
 
 
-def _hash_at(name: str, dir_fd: int | None) -> str | None:
-    """SHA-256 of ``name`` when it is a regular file (never through a link), else None."""
+def _hashed_at(name: str, dir_fd: int | None) -> tuple[str, os.stat_result] | None:
+    """SHA-256 and status of ``name`` when it is a regular file (opened once, never
+    through a link), else None."""
     if dir_fd is None:
         return None
     try:
@@ -174,9 +175,16 @@ def _hash_at(name: str, dir_fd: int | None) -> str | None:
     except OSError:  # ELOOP: a symbolic link; absent; unreadable
         return None
     try:
-        return _hash_fd(fd) if stat.S_ISREG(os.fstat(fd).st_mode) else None
+        st = os.fstat(fd)
+        return (_hash_fd(fd), st) if stat.S_ISREG(st.st_mode) else None
     finally:
         os.close(fd)
+
+
+def _hash_at(name: str, dir_fd: int | None) -> str | None:
+    """SHA-256 of ``name`` when it is a regular file (never through a link), else None."""
+    got = _hashed_at(name, dir_fd)
+    return None if got is None else got[0]
 
 
 def _file_id(st: os.stat_result) -> str:
@@ -190,17 +198,8 @@ def _fingerprint_at(name: str, dir_fd: int | None) -> str | None:
     link), else None: what a manifest or journal must match before wheeliso replaces or
     removes a file, so a hand-written or copied record carrying a file's public hash owns
     nothing."""
-    if dir_fd is None:
-        return None
-    try:
-        fd = os.open(name, os.O_RDONLY | os.O_NONBLOCK | _NOFOLLOW, dir_fd=dir_fd)
-    except OSError:
-        return None
-    try:
-        st = os.fstat(fd)
-        return f"{_hash_fd(fd)}@{_file_id(st)}" if stat.S_ISREG(st.st_mode) else None
-    finally:
-        os.close(fd)
+    got = _hashed_at(name, dir_fd)
+    return None if got is None else f"{got[0]}@{_file_id(got[1])}"
 
 
 def _kind(st: os.stat_result) -> str:
