@@ -60,12 +60,7 @@ def plot_transmission(
     the panel is zero by symmetry (round-off): it is named in the legend's title, not
     drawn.
     """
-    if quantity not in _INPUT:
-        raise ValueError(f"quantity must be 'force' or 'moment', got {quantity!r}")
-    ax = new_axes(ax)
-    x = np.asarray(to_rpm(response.speeds))
-    series, ylabel = _series(quantity)
-    zero = zero_by_symmetry(response, [s[0] for s in series[1:]], zero_rtol)
+    ax, x, series, ylabel, zero = _panel(response, ax, quantity, zero_rtol)
     for name, label, colour, style in series:
         y = response.amplitude(name)
         if not np.any(y > 0) or name in zero:
@@ -83,6 +78,18 @@ def plot_transmission(
     _finish_speed_axes(ax, speed_range=speed_range, log=log, ylabel=ylabel, title=title,
                        xlim=(float(x[0]), float(x[-1])), legend_title=note)
     return ax
+
+
+def _panel(response: HarmonicResponse | DisturbanceResponse, ax: Any, quantity: str,
+           zero_rtol: float
+           ) -> tuple[Any, np.ndarray, list[tuple[str, str, str, str]], str, Any]:
+    """A panel's axes, speeds [rpm], series of ``quantity``, y label and the outputs zero
+    by symmetry (the start of the amplitude and the transmissibility panels)."""
+    if quantity not in _INPUT:
+        raise ValueError(f"quantity must be 'force' or 'moment', got {quantity!r}")
+    series, ylabel = _series(quantity)
+    zero = zero_by_symmetry(response, [s[0] for s in series[1:]], zero_rtol)
+    return new_axes(ax), np.asarray(to_rpm(response.speeds)), series, ylabel, zero
 
 
 def plot_transmissibility(
@@ -103,12 +110,7 @@ def plot_transmissibility(
     """
     from wheeliso.analysis.response import transmissibility
 
-    if quantity not in _INPUT:
-        raise ValueError(f"quantity must be 'force' or 'moment', got {quantity!r}")
-    ax = new_axes(ax)
-    x = np.asarray(to_rpm(response.speeds))
-    series, _ = _series(quantity)
-    zero = zero_by_symmetry(response, [s[0] for s in series[1:]], zero_rtol)
+    ax, x, series, _, zero = _panel(response, ax, quantity, zero_rtol)
     ax.axhline(1.0, color="black", linestyle="--", linewidth=1.0,
                label="1: rigid mount (no isolation)")
     for name, label, colour, style in series[1:]:
