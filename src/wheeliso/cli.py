@@ -408,23 +408,12 @@ def _presets(name: str | None) -> int:
     return EXIT_OK
 
 
-class _Bar:
-    """The run's progress bar (tqdm): one bar for every stage, its total exact."""
+def _tqdm(total: int) -> Any:
+    """The run's one progress bar, its total exact."""
+    from tqdm import tqdm
 
-    def __init__(self, total: int) -> None:
-        from tqdm import tqdm
-
-        self.bar = tqdm(total=total, desc="wheeliso", unit="step", file=sys.stderr,
-                        leave=False, dynamic_ncols=True)
-
-    def stage(self, name: str) -> None:
-        self.bar.set_description_str(name[:40], refresh=True)
-
-    def advance(self, n: int) -> None:
-        self.bar.update(n)
-
-    def close(self) -> None:
-        self.bar.close()
+    return tqdm(total=total, desc="wheeliso", unit="step", file=sys.stderr, leave=False,
+                dynamic_ncols=True)
 
 
 def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
@@ -448,8 +437,9 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
 
             netcdf_available()
         folder.check(report_files(design, formats, netcdf=args.netcdf))  # before the run
-        # the log lines of -v replace the bar
-        bar = None if args.quiet or args.verbose else _Bar(run_size(design, settings))
+        # the log lines of -v replace the bar; analyze_design names each stage on it
+        # (wheeliso.progress.Stages drives a tqdm bar as it is)
+        bar = None if args.quiet or args.verbose else _tqdm(run_size(design, settings))
         try:
             analysis = analyze_design(design, settings, progress=bar, speed=speed)
         finally:
