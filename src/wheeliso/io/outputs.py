@@ -79,7 +79,7 @@ from types import TracebackType
 from typing import Any
 
 from wheeliso._version import __version__
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 
 __all__ = ["MANIFEST", "LOCK", "JOURNAL", "KILL_AT_RENAME_ENV", "OutputError",
            "OutputFolder", "plain_name", "recover", "sha256_of"]
@@ -132,9 +132,10 @@ def _output_name(name: object) -> bool:
 
 
 def _shown(text: str, limit: int = 60) -> str:
-    """``text`` quoted for a message: escaped, at most ``limit`` characters of it."""
-    return repr(text[:limit]) + (f" (first {limit} of {len(text)} characters)"
-                                 if len(text) > limit else "")
+    """A name from the folder or its records, quoted for a message the one way messages
+    quote (:func:`wheeliso.errors.quoted`: escaped, cut to ``limit``), with room for a
+    file name."""
+    return quoted(text, limit)
 
 
 def sha256_of(path: Path) -> str:
