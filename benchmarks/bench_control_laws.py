@@ -52,7 +52,7 @@ def main() -> int:
 
     from wheeliso.control.compare import compare_laws
     from wheeliso.control.study import active_control_study
-    from wheeliso.io.config import load_design
+    from wheeliso.io.designfile.config import load_design
     from wheeliso.pipeline import design_model
     from wheeliso.units import rpm
 

@@ -30,7 +30,7 @@ import scipy.sparse.linalg as spla  # noqa: E402
 
 from wheeliso.analysis.response import disturbance_response  # noqa: E402
 from wheeliso.disturbance import HarmonicTable, Imbalance  # noqa: E402
-from wheeliso.io.config import load_design  # noqa: E402
+from wheeliso.io.designfile.config import load_design  # noqa: E402
 from wheeliso.models.modal_basis import (  # noqa: E402
     modal_reduction,
     mode_set,

@@ -8,7 +8,7 @@ axes at the same place and of the same kind (2-D or 3-D), with the same scales, 
 title and axis labels, tick labels only where the figure shows them, and no ticks where
 the figure has none, but no curve, marker,
 patch, legend, colour bar content nor annotation. The twin is saved the way a report
-figure is (:class:`wheeliso.io.figure_files.FigureWriter`: lean drawing, PNG at
+figure is (:class:`wheeliso.io.reports.figure_files.FigureWriter`: lean drawing, PNG at
 ``PNG_DPI``, then the report's SVG) and its CPU timed. The import of matplotlib is timed
 in a fresh child process. Printed: each figure's twin CPU, their sum, the import, and the
 floor = import + twins: drawing the run's figures cannot cost less CPU than that with
@@ -88,7 +88,7 @@ def main(argv: list[str]) -> int:
         print(__doc__.splitlines()[0], file=sys.stderr)
         print("usage: drawing_floor.py DESIGN.toml", file=sys.stderr)
         return 2
-    import wheeliso.io.figure_files as ff
+    import wheeliso.io.reports.figure_files as ff
     from wheeliso.cli import main as cli
     from wheeliso.plot.lean import lean_figure
     from wheeliso.plot.style import plain_log_labels

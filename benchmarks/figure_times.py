@@ -28,8 +28,8 @@ def main(argv: list[str]) -> int:
         print(__doc__.splitlines()[0], file=sys.stderr)
         print("usage: figure_times.py DESIGN.toml", file=sys.stderr)
         return 2
-    import wheeliso.io.figure_files as ff
-    import wheeliso.io.report as report
+    import wheeliso.io.reports.figure_files as ff
+    import wheeliso.io.reports.write as report
     from wheeliso.cli import main as cli
 
     rows: list[tuple[str, float, float, float]] = []

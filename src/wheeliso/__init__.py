@@ -52,8 +52,8 @@ from wheeliso.disturbance import (
 )
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform, effective_stiffness, wheel_on_platform
-from wheeliso.io.config import load_design
-from wheeliso.io.design_file import save_design
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.designfile.writer import save_design
 from wheeliso.models.modal_basis import modal_reduction
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.support import ElasticSupport

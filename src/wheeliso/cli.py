@@ -1,7 +1,7 @@
 """Command line: ``wheeliso analyze [CONFIG.toml] [--out DIR]``, ``wheeliso init-config
 [--from DESIGN]``, ``wheeliso export DESIGN --mat FILE`` and ``wheeliso presets [NAME]``.
 
-Thin: parses, calls the library, writes files through :class:`wheeliso.io.outputs.
+Thin: parses, calls the library, writes files through :class:`wheeliso.io.outfolder.folder.
 OutputFolder` (manifest, lock, all-or-nothing swap). Invalid input ends with a one-line
 message naming the parameter and exit status 2, before anything is written.
 """
@@ -322,8 +322,8 @@ def _show_warning(message: Warning | str, category: type[Warning], filename: str
 
 def _init_config(path: Path, *, force: bool, argv: list[str], source: str | None,
                  template: str) -> int:
-    from wheeliso.io.config import load_design, template_text
-    from wheeliso.io.design_file import design_toml
+    from wheeliso.io.designfile.config import load_design, template_text
+    from wheeliso.io.designfile.writer import design_toml
 
     if source is None:
         text = template_text(template)
@@ -335,8 +335,8 @@ def _init_config(path: Path, *, force: bool, argv: list[str], source: str | None
 
 
 def _export(args: argparse.Namespace, argv: list[str]) -> int:
-    from wheeliso.io.config import load_design
-    from wheeliso.io.export import write_mat
+    from wheeliso.io.designfile.config import load_design
+    from wheeliso.io.exports.mat import write_mat
     from wheeliso.pipeline import design_model
 
     if args.mat is None and args.bdf is None:
@@ -354,7 +354,7 @@ def _export(args: argparse.Namespace, argv: list[str]) -> int:
     if args.mat is None:
         return EXIT_OK
     if getattr(args, "speed", None) is not None:
-        from wheeliso.io.plant_export import plant_mat_variables, write_plant_mat
+        from wheeliso.io.exports.plant_mat import plant_mat_variables, write_plant_mat
         from wheeliso.pipeline import design_plant_export
 
         variables = plant_mat_variables(design_plant_export(design, _speed(args.speed,
@@ -371,7 +371,7 @@ def _export(args: argparse.Namespace, argv: list[str]) -> int:
 def _export_bdf(design: Any, config: Path, path: Path, args: argparse.Namespace,
                 argv: list[str]) -> None:
     """``export --bdf``: the Nastran deck of a ``[platform]`` design (io.nastran)."""
-    from wheeliso.io.nastran import bdf_text
+    from wheeliso.io.exports.nastran import bdf_text
     from wheeliso.reading import DESIGN_FILE, read_input
 
     digest = read_input(config, DESIGN_FILE).sha256
@@ -381,9 +381,9 @@ def _export_bdf(design: Any, config: Path, path: Path, args: argparse.Namespace,
 
 
 def _write_one(path: Path, write: Any, *, force: bool, argv: list[str], command: str) -> None:
-    """Write one file through :class:`~wheeliso.io.outputs.OutputFolder` (never over a
+    """Write one file through :class:`~wheeliso.io.outfolder.folder.OutputFolder` (never over a
     file wheeliso did not write, unless ``--force``; whole or not at all)."""
-    from wheeliso.io.outputs import OutputFolder
+    from wheeliso.io.outfolder.folder import OutputFolder
 
     name = path.name
     if not name or name in (".", ".."):
@@ -402,7 +402,7 @@ def _write_one(path: Path, write: Any, *, force: bool, argv: list[str], command:
 
 
 def _presets(name: str | None) -> int:
-    from wheeliso.io.presets import preset_listing, preset_text
+    from wheeliso.io.designfile.presets import preset_listing, preset_text
 
     print(preset_listing() if name is None else preset_text(name), end="")
     return EXIT_OK
@@ -417,11 +417,11 @@ def _tqdm(total: int) -> Any:
 
 
 def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
-    from wheeliso.io.config import load_default, load_design
-    from wheeliso.io.figure_files import parse_formats
-    from wheeliso.io.outputs import OutputFolder
-    from wheeliso.io.provenance import provenance
-    from wheeliso.io.report import report_files, write_report
+    from wheeliso.io.designfile.config import load_default, load_design
+    from wheeliso.io.designfile.provenance import provenance
+    from wheeliso.io.outfolder.folder import OutputFolder
+    from wheeliso.io.reports.figure_files import parse_formats
+    from wheeliso.io.reports.write import report_files, write_report
     from wheeliso.pipeline import analyze_design, run_size
 
     formats = () if args.no_figures else parse_formats(args.formats or "png")
@@ -433,7 +433,7 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     with OutputFolder(out, job="analyze", force=args.force,
                       command=["wheeliso", *argv]) as folder:
         if args.netcdf:
-            from wheeliso.io.netcdf import netcdf_available
+            from wheeliso.io.exports.netcdf import netcdf_available
 
             netcdf_available()
         folder.check(report_files(design, formats, netcdf=args.netcdf))  # before the run
@@ -482,7 +482,7 @@ def default_out(config: Path | None, speed_rpm: float | None) -> Path:
 def _speed(value_rpm: float, design: Any) -> float:
     """``--speed`` [rpm] -> rad/s: finite, within the speed bound, one way for an MWA (the
     checks of every ``*_rpm`` key of a design file)."""
-    from wheeliso.io.values import as_float, check_speed_rpm
+    from wheeliso.io.designfile.values import as_float, check_speed_rpm
     from wheeliso.units import rpm
 
     x = check_speed_rpm(as_float(value_rpm, "--speed [rpm]"), "--speed", design.wheel.kind)
@@ -505,7 +505,7 @@ def _criterion_lines(text: str) -> list[str]:
 
 def _table(summary: dict[str, Any]) -> str:
     from wheeliso.analysis.modal import mode_type_name
-    from wheeliso.io.summary import verdict_lines
+    from wheeliso.io.reports.summary import verdict_lines
 
     rows = ["", f"{summary['design']} ({summary['model']})", "",
             "natural frequencies at rest [Hz, damped]: " + ", ".join(
@@ -622,7 +622,7 @@ def _recover_parser(sub: Any) -> None:
 
 
 def _recover(args: argparse.Namespace) -> int:
-    from wheeliso.io.outputs import recover
+    from wheeliso.io.outfolder.folder import recover
 
     if not args.folder:
         raise InputError("recover '': give a folder name")

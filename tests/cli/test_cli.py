@@ -12,9 +12,9 @@ import pytest
 
 from wheeliso import zhou_li_2012
 from wheeliso.cli import main
-from wheeliso.io.config import load_design, template_text
-from wheeliso.io.outputs import MANIFEST, OutputFolder
-from wheeliso.io.report import report_files
+from wheeliso.io.designfile.config import load_design, template_text
+from wheeliso.io.outfolder.folder import MANIFEST, OutputFolder
+from wheeliso.io.reports.write import report_files
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -147,10 +147,10 @@ def test_unwritable_output_folder_exits_2(tmp_path, capsys):
 
 @pytest.mark.parametrize("name", ["passive", "platform", "intelligent", "harmonics"])
 def test_every_template_is_its_example_and_loads(tmp_path, name):
-    from wheeliso.io.config import TEMPLATES
+    from wheeliso.io.designfile.config import TEMPLATES
 
     # each shipped template is an example, byte for byte; regenerate the package copy with
-    #   cp examples/<example> src/wheeliso/data/<file>   (the table TEMPLATES in io/config)
+    #   cp examples/<example> src/wheeliso/data/<file>   (the table TEMPLATES in io/designfile/config)
     file, example, _ = TEMPLATES[name]
     target = tmp_path / "t.toml"
     assert main(["init-config", str(target), "--template", name, "--quiet"]) == 0

@@ -11,7 +11,7 @@ from example_keys import example_with
 
 from wheeliso import InputError
 from wheeliso.cli import main
-from wheeliso.io.config import parse_design
+from wheeliso.io.designfile.config import parse_design
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_intelligent.toml"

@@ -76,7 +76,7 @@ def test_velocity_row_agrees_with_the_active_control_study(run):
 def test_progress_ends_at_run_size_with_the_laws_compared(tmp_path):
     """The laws compared report n_speeds units each (and one block for the open-loop and
     passive curves): the count ends exactly at run_size, the stages name each law."""
-    from wheeliso.io.config import load_design
+    from wheeliso.io.designfile.config import load_design
     from wheeliso.pipeline import analyze_design, run_size
 
     cfg = tmp_path / "laws.toml"

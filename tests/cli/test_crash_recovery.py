@@ -2,7 +2,7 @@
 (issue 21, section 2), and a full disk is exit status 2 with the folder as it was.
 
 The kills are real: a subprocess with ``WHEELISO_TEST_KILL_AT_RENAME=N`` (test only,
-io/outputs.py) sends itself SIGKILL just before its N-th rename. N runs from 1 until the
+io/outfolder/folder.py) sends itself SIGKILL just before its N-th rename. N runs from 1 until the
 process finishes; after each kill the next run (or ``wheeliso recover``) must find either
 the complete previous set or the complete new one, with a manifest that matches it, and
 proceed without ``--force``.
@@ -24,8 +24,8 @@ from pathlib import Path
 import pytest
 
 from wheeliso.cli import main
-from wheeliso.io import outputs
-from wheeliso.io.outputs import (
+from wheeliso.io.outfolder import folder as outputs
+from wheeliso.io.outfolder.folder import (
     JOURNAL,
     KILL_AT_RENAME_ENV,
     LOCK,
@@ -44,7 +44,7 @@ USER = {"mine.txt": b"the user's"}
 SCRIPT = textwrap.dedent("""
     import sys
     from pathlib import Path
-    from wheeliso.io.outputs import OutputFolder
+    from wheeliso.io.outfolder.folder import OutputFolder
     new = {"a.txt": b"new a", "b.txt": b"new b", "c.txt": b"new c"}
     with OutputFolder(Path(sys.argv[1]), job="analyze") as f:
         for n, data in new.items():
@@ -175,7 +175,7 @@ def test_init_config_killed_at_each_rename(tmp_path, capsys):
 def test_a_killed_analyze_recovers_to_its_complete_report(tmp_path):
     """One real analysis, killed with half its files moved in."""
     from wheeliso import zhou_li_2012
-    from wheeliso.io.report import report_files
+    from wheeliso.io.reports.write import report_files
 
     out = tmp_path / "out"
     proc = _run(["-m", "wheeliso", "analyze", "--out", str(out), "--quiet"], kill_at=6)

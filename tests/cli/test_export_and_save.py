@@ -16,9 +16,9 @@ from scipy.sparse import issparse
 
 from wheeliso.cli import main
 from wheeliso.errors import InputError
-from wheeliso.io.config import load_design
-from wheeliso.io.design_file import save_design
-from wheeliso.io.export import dof_unit
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.designfile.writer import save_design
+from wheeliso.io.exports.mat import dof_unit
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")  # design files, not studies

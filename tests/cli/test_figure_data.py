@@ -75,7 +75,7 @@ def test_report_links_the_csv_files(run):
 def test_float_columns_are_written_byte_for_byte_as_the_cell_writer(tmp_path):
     # the fast writer of all-float records against the general one (csv module, repr per
     # cell): the same bytes, and every value reads back as the same double
-    from wheeliso.io.figure_data import _write, _write_columns
+    from wheeliso.io.reports.figure_data import _write, _write_columns
 
     rng = np.random.default_rng(1)
     cols = [rng.standard_normal(50) * 10.0 ** rng.integers(-300, 300, 50),
@@ -155,7 +155,7 @@ def test_transmission_phase_is_the_phase_of_the_time_response(paper_analysis, tm
     # the integration errs by < 1e-9 of the amplitude (rtol 1e-11).
     from scipy.integrate import solve_ivp
 
-    from wheeliso.io.figure_data import write_transmission_csv
+    from wheeliso.io.reports.figure_data import write_transmission_csv
 
     a = paper_analysis
     resp, sysm = a.responses["static"], a.system
@@ -192,7 +192,7 @@ def test_transmission_phase_is_the_phase_of_the_time_response(paper_analysis, tm
 
 
 def test_comparison_csv_carries_the_phases_too(paper_analysis, tmp_path):
-    from wheeliso.io.figure_data import write_comparison_csv, write_transmission_csv
+    from wheeliso.io.reports.figure_data import write_comparison_csv, write_transmission_csv
 
     resp = paper_analysis.responses["static"]
     write_comparison_csv([("static", "reduced", resp)], tmp_path / "c.csv")

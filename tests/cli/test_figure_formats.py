@@ -1,6 +1,6 @@
 """``wheeliso analyze --formats`` and ``--no-figures``: which figure files a run writes.
 
-The file lists are the contract of :func:`wheeliso.io.report.report_files` (the output
+The file lists are the contract of :func:`wheeliso.io.reports.write.report_files` (the output
 folder is checked against it before the run): PNG only by default, each asked format
 once, none with ``--no-figures``; the CSV behind each figure is written in every case and
 ``report.html`` holds every figure drawn as inline SVG (text as text), the very bytes of
@@ -15,10 +15,10 @@ import pytest
 
 from wheeliso.cli import main
 from wheeliso.errors import InputError
-from wheeliso.io.figure_files import FIGURE_FORMATS, parse_formats
-from wheeliso.io.html_report import inline_svg
-from wheeliso.io.outputs import MANIFEST
-from wheeliso.io.report import report_files
+from wheeliso.io.outfolder.folder import MANIFEST
+from wheeliso.io.reports.figure_files import FIGURE_FORMATS, parse_formats
+from wheeliso.io.reports.html import inline_svg
+from wheeliso.io.reports.write import report_files
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012
 
 STEMS = ("campbell", "transmission_static", "transmission_dynamic")  # the default design's

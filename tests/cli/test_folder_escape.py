@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from wheeliso.cli import main
 from wheeliso.errors import InputError
-from wheeliso.io.outputs import JOURNAL, LOCK, MANIFEST, OutputError, OutputFolder
+from wheeliso.io.outfolder.folder import JOURNAL, LOCK, MANIFEST, OutputError, OutputFolder
 from wheeliso.study.results_file import RESULTS_FILE, ResultsFile
 
 VICTIM = b"the victim's own bytes\n"
@@ -425,7 +425,7 @@ def test_a_copied_folder_owns_nothing_and_its_files_survive(tmp_path):
 def test_a_hand_written_journal_cannot_set_a_user_file_aside(tmp_path):
     """A journal in the middle of a swap whose 'previous version' of notes.txt is the
     user's file (its real hash): recovery refuses and changes nothing."""
-    from wheeliso.io.outputs import recover
+    from wheeliso.io.outfolder.folder import recover
 
     out = tmp_path / "out"
     out.mkdir()

@@ -365,7 +365,7 @@ def test_an_id_defined_twice_in_a_deck_names_both_lines(card: str, tmp_path: Pat
 
 def test_the_committed_deck_has_no_duplicate(tmp_path: Path) -> None:
     """The check refuses only duplicates: the deck itself reads."""
-    from wheeliso.io.nastran_read import read_platform
+    from wheeliso.io.designfile.nastran_deck import read_platform
 
     mesh, _ = read_platform(ROOT / "tests" / "fe" / "data" / "zhou_li_2012_platform.bdf")
     assert mesh.frame.n_elements == 80

@@ -17,8 +17,8 @@ from example_keys import example_with
 
 from wheeliso import InputError
 from wheeliso.cli import main
-from wheeliso.io.config import parse_design
-from wheeliso.io.report import report_files
+from wheeliso.io.designfile.config import parse_design
+from wheeliso.io.reports.write import report_files
 from wheeliso.units import rpm
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -4,7 +4,7 @@
 Each case is a shipped design with one value replaced or one table appended; before these
 checks every case here ran to exit 0 (a harmonic coefficient of 1e300 kg m reported a
 peak of 7e303 N) or ended in an internal error (exit 3). The bounds and their reasons are
-those of docs/input.md (constants in io/bounds.py, disturbance/table.py and
+those of docs/input.md (constants in io/designfile/bounds.py, disturbance/table.py and
 disturbance/broadband.py); each expected message quotes the bound it names.
 """
 
@@ -217,7 +217,7 @@ def test_meaningless_value_is_one_line_naming_the_key(make, expect, tmp_path, ca
 
 def test_the_bounds_are_inclusive(tmp_path):
     # the edges themselves are allowed: order 20 and 0.01, 10 kg m, 1 g, 1 N/m
-    from wheeliso.io.config import load_design
+    from wheeliso.io.designfile.config import load_design
 
     for make in (_harmonic(harmonic="20.0", radial_force_kg_m="10.0"),
                  _harmonic(harmonic="-0.01", radial_torque_kg_m2="10.0"),

@@ -17,9 +17,9 @@ import pytest
 
 from wheeliso import zhou_li_2012
 from wheeliso.cli import main
-from wheeliso.io import outputs
-from wheeliso.io.outputs import LOCK, MANIFEST, OutputError, OutputFolder
-from wheeliso.io.report import report_files
+from wheeliso.io.outfolder import folder as outputs
+from wheeliso.io.outfolder.folder import LOCK, MANIFEST, OutputError, OutputFolder
+from wheeliso.io.reports.write import report_files
 
 ROOT = Path(__file__).resolve().parents[2]
 USER_FILES = ("control_plan.md", "transmission_thesis.svg", "mode_shapes.json",

@@ -14,16 +14,16 @@ import pytest
 
 from wheeliso import InputError, zhou_li_2012
 from wheeliso.control.laws import VelocityFeedback
-from wheeliso.control.limits_summary import placement_markdown, placement_summary
 from wheeliso.control.patches import Patch
 from wheeliso.control.placement import Placement, rank_placements
 from wheeliso.control.settings import ActiveControlSettings
 from wheeliso.disturbance import Imbalance
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform
-from wheeliso.io.config import parse_design
-from wheeliso.io.limits_report import write_placements_csv
-from wheeliso.io.placement_section import placement_record
+from wheeliso.io.designfile.config import parse_design
+from wheeliso.io.designfile.placement import placement_record
+from wheeliso.io.reports.limits_files import write_placements_csv
+from wheeliso.io.reports.limits_summary import placement_markdown, placement_summary
 from wheeliso.units import rpm
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,7 +53,7 @@ def test_patch_keys_parse_and_survive_the_resolved_design():
 
 
 def test_the_resolved_design_reads_back_with_patch_candidates():
-    from wheeliso.io.provenance import resolved_design
+    from wheeliso.io.designfile.provenance import resolved_design
 
     design, settings = parse_design(_data(placement_patches_per_segment=2,
                                           placement_candidates=[ROOTS]))

@@ -10,7 +10,7 @@ import pytest
 
 from wheeliso import InputError
 from wheeliso.cli import main
-from wheeliso.io.config import parse_design
+from wheeliso.io.designfile.config import parse_design
 from wheeliso.papers.zhou_li_2012 import H_AS_PAPER_M, KS_PAPER, TABLE3_FEM_HZ
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -6,7 +6,7 @@ import subprocess
 import sys
 
 from wheeliso.cli import main
-from wheeliso.io.presets import presets
+from wheeliso.io.designfile.presets import presets
 
 
 def test_presets_lists_every_preset_with_kind_summary_and_source(capsys):

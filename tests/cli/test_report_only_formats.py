@@ -14,8 +14,8 @@ import scipy.linalg
 import scipy.sparse.linalg
 
 from wheeliso import analyze_design
-from wheeliso.io.config import parse_design
-from wheeliso.io.report import report_files, write_report
+from wheeliso.io.designfile.config import parse_design
+from wheeliso.io.reports.write import report_files, write_report
 
 ROOT = Path(__file__).resolve().parents[2]
 SOLVERS = ("solve", "eig", "eigh", "eigvals", "eigvalsh", "inv", "lstsq", "svd", "pinv",

@@ -17,8 +17,8 @@ import pytest
 from wheeliso import analyze_design, zhou_li_2012
 from wheeliso.cli import main
 from wheeliso.disturbance import HarmonicTable
-from wheeliso.io.config import load_design, parse_design, template_text
-from wheeliso.io.provenance import resolved_design
+from wheeliso.io.designfile.config import load_design, parse_design, template_text
+from wheeliso.io.designfile.provenance import resolved_design
 from wheeliso.pipeline import CONTROL_STAGES, CONTROL_UNITS, run_size
 
 ROOT = Path(__file__).resolve().parents[2]

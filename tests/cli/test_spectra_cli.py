@@ -12,9 +12,9 @@ import pytest
 
 from wheeliso import InputError, analyze_design
 from wheeliso.cli import main
-from wheeliso.io.config import load_design, parse_design, template_text
-from wheeliso.io.report import report_files
-from wheeliso.io.spectra_report import SPECTRA_COLUMNS
+from wheeliso.io.designfile.config import load_design, parse_design, template_text
+from wheeliso.io.reports.spectra_files import SPECTRA_COLUMNS
+from wheeliso.io.reports.write import report_files
 from wheeliso.pipeline import run_size
 
 H_COM = 0.02 + 0.055  # h_AF + h_AO of the template (Zhou & Li 2012 Table 1) [m]

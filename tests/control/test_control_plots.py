@@ -181,7 +181,7 @@ def test_zero_by_symmetry_is_the_round_off_rule_on_the_data(result):
     """A radial impulse Fx at the wheel CoM of the symmetric platform excites no axial
     force at O: Fz_out is round-off. The rule is the summary's (ROUNDOFF_RTOL = 1e-9 of
     the largest force of the record), checked here on the record's own samples."""
-    from wheeliso.io.summary import ROUNDOFF_RTOL
+    from wheeliso.io.reports.summary import ROUNDOFF_RTOL
 
     resp = result.responses["impulse_x"]
     forces = ("Fx_out", "Fy_out", "Fz_out")

@@ -175,7 +175,7 @@ def test_a_law_defined_here_runs_through_the_study(small_fe):
     r = active_control_study(fe, wheel, s, law=DisplacementFeedback(3000.0))
     assert tuple(r.timings) == CONTROL_STAGES  # the stages the pipeline counts, in order
     assert r.law.describe().startswith("displacement feedback")
-    from wheeliso.control.summary_section import control_markdown, control_summary
+    from wheeliso.io.reports.control_summary import control_markdown, control_summary
 
     summary = control_summary(r)  # the report names the law that ran, not settings.gain
     assert summary["gain"] == 3000.0 and summary["law"] == r.law.describe()

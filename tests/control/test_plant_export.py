@@ -99,7 +99,7 @@ def test_mat_export_reproduces_the_closed_loop_eigenvalues(tmp_path):
     np.testing.assert_allclose(_sorted(np.linalg.eigvals(A)),
                                _sorted(np.linalg.eigvals(m["A"])), rtol=1e-7, atol=1e-6)
     # and the library's closed loop, rebuilt from the design
-    from wheeliso.io.config import load_design
+    from wheeliso.io.designfile.config import load_design
     from wheeliso.pipeline import design_plant_export
 
     design, _ = load_design(cfg)

@@ -25,10 +25,10 @@ from wheeliso.control.study import (
     control_basis,
     project_loops,
 )
-from wheeliso.control.summary_section import control_markdown, control_summary
 from wheeliso.control.time_response import lti_response
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
+from wheeliso.io.reports.control_summary import control_markdown, control_summary
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012
 from wheeliso.units import rpm, to_rpm
 

@@ -19,11 +19,11 @@ from wheeliso.fe.folded_beam import FoldedBeamPlatform
 from wheeliso.fe.material import MATERIALS
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.fe.stiffness import effective_stiffness
-from wheeliso.io.config import parse_design
-from wheeliso.io.design_file import design_toml
-from wheeliso.io.nastran import bdf_text
-from wheeliso.io.nastran_read import read_platform
-from wheeliso.io.summary import summary_dict, summary_markdown
+from wheeliso.io.designfile.config import parse_design
+from wheeliso.io.designfile.nastran_deck import read_platform
+from wheeliso.io.designfile.writer import design_toml
+from wheeliso.io.exports.nastran import bdf_text
+from wheeliso.io.reports.summary import summary_dict, summary_markdown
 
 ROOT = Path(__file__).resolve().parents[2]
 THREE_FOLD = ROOT / "examples" / "three_fold_platform.toml"

@@ -25,8 +25,8 @@ import numpy as np
 import pytest
 
 from wheeliso.cli import main
-from wheeliso.io.config import load_design
-from wheeliso.io.nastran import bdf_text, format_number
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.exports.nastran import bdf_text, format_number
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_platform.toml"

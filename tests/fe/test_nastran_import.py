@@ -1,4 +1,4 @@
-"""Nastran deck in (io/nastran_read.py): wheeliso's own free-field reader.
+"""Nastran deck in (io/designfile/nastran_deck.py): wheeliso's own free-field reader.
 
 Round trip: the committed deck of the paper platform (tests/fe/data/zhou_li_2012_platform.bdf,
 written by ``wheeliso export``) read back gives the same FE model as the design it came
@@ -17,8 +17,8 @@ import scipy.sparse.linalg as spl
 from wheeliso.errors import InputError
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.fe.stiffness import effective_stiffness
-from wheeliso.io.config import load_design
-from wheeliso.io.nastran_read import parse_cards, read_platform
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.designfile.nastran_deck import parse_cards, read_platform
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_platform.toml"
@@ -148,7 +148,7 @@ def test_bad_decks_get_one_line_errors(tmp_path, edit, words):
 
 def test_reals_in_nastran_notations():
     (card,) = parse_cards("BEGIN BULK\nGRID,1,,1.5-3,2.0D+1,-3.+2\nENDDATA\n")
-    from wheeliso.io.nastran_read import _real
+    from wheeliso.io.designfile.nastran_deck import _real
 
     assert [_real(card, i) for i in (2, 3, 4)] == [1.5e-3, 20.0, -300.0]
 
@@ -207,7 +207,7 @@ def test_timoshenko_round_trip(tmp_path):
     frequencies and Ks to 1e-9 (K1 G A is wheeliso's kappa G A)."""
     from dataclasses import replace
 
-    from wheeliso.io.nastran import bdf_text
+    from wheeliso.io.exports.nastran import bdf_text
 
     design, _ = load_design(EXAMPLE)
     pd = design.platform

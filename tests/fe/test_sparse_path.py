@@ -243,7 +243,7 @@ def test_strong_damping_falls_back_to_a_large_reduced_basis(caplog) -> None:  # 
 def test_control_on_a_mesh_past_the_dense_bound_names_the_key(tmp_path: Path) -> None:
     # the active-control study solves the full laminated model densely: past
     # MAX_DENSE_DOFS the design is refused before any solve, naming the design-file key
-    from wheeliso.io.config import load_design
+    from wheeliso.io.designfile.config import load_design
     from wheeliso.pipeline import analyze_design
 
     example = Path(__file__).parents[2] / "examples" / "zhou_li_2012_intelligent.toml"

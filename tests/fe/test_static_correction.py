@@ -25,7 +25,7 @@ import scipy.sparse.linalg as spla
 
 from wheeliso.analysis.response import disturbance_response
 from wheeliso.disturbance import HarmonicTable, Imbalance
-from wheeliso.io.config import load_design
+from wheeliso.io.designfile.config import load_design
 from wheeliso.models.modal_basis import modal_reduction
 from wheeliso.pipeline import choose_basis, design_model, speed_grid
 

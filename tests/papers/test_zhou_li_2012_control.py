@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from wheeliso.control.summary_section import control_markdown, control_summary
+from wheeliso.io.reports.control_summary import control_markdown, control_summary
 from wheeliso.papers.zhou_li_2012 import control_comparison
 from wheeliso.units import to_rpm
 

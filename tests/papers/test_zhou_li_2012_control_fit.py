@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from wheeliso.io.config import load_design
+from wheeliso.io.designfile.config import load_design
 from wheeliso.papers.zhou_li_2012 import control_comparison, printed
 from wheeliso.papers.zhou_li_2012.comparison import design_differences, differences_note
 from wheeliso.papers.zhou_li_2012.control_fit import (

@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from wheeliso import analyze_design, zhou_li_2012
-from wheeliso.io.config import load_design
-from wheeliso.io.summary import summary_dict, summary_markdown
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.reports.summary import summary_dict, summary_markdown
 from wheeliso.models.support import ElasticSupport
 from wheeliso.papers.types import input_differences
 from wheeliso.papers.zhou_li_2012 import printed as p

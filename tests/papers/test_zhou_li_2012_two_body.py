@@ -23,7 +23,7 @@ import pytest
 from scipy.optimize import brentq
 
 from wheeliso import analyze_design, rpm, to_rpm, zhou_li_2012
-from wheeliso.io.summary import summary_dict, summary_markdown
+from wheeliso.io.reports.summary import summary_dict, summary_markdown
 from wheeliso.papers.zhou_li_2012 import (
     TABLE2_AXIAL_HZ,
     TABLE2_RADIAL_HZ,

@@ -17,7 +17,7 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.ticker import LogFormatterSciNotation
 
-from wheeliso.io.figure_files import FigureWriter
+from wheeliso.io.reports.figure_files import FigureWriter
 from wheeliso.plot.style import plain_log_labels, power_label
 
 
@@ -85,7 +85,7 @@ def test_plain_log_labels_keep_every_label_and_its_number():
 def test_report_figures_carry_no_mathtext(tmp_path: Path, paper_design):
     """Every tick label of every figure the report writes is plain text."""
     from wheeliso.design.settings import AnalysisSettings
-    from wheeliso.io.report import _figures
+    from wheeliso.io.reports.write import _figures
     from wheeliso.pipeline import analyze_design
 
     class Keep(FigureWriter):

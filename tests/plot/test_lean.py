@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from matplotlib.image import imread
 
 import wheeliso.plot.lean as lean_module
-from wheeliso.io.figure_files import svg_bytes
+from wheeliso.io.reports.figure_files import svg_bytes
 from wheeliso.plot.lean import DENSE_DECADES, lean_figure
 
 

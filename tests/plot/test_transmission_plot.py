@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wheeliso import imbalance_response, rpm
-from wheeliso.io.summary import ROUNDOFF_RTOL
+from wheeliso.io.reports.summary import ROUNDOFF_RTOL
 from wheeliso.plot.response import (
     LOG_DECADES,
     plot_transmission,

@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from wheeliso.io.captions import FIGURE_CAPTIONS, caption
-from wheeliso.io.config import load_design
-from wheeliso.io.report import report_files
-from wheeliso.io.report_figures import FIGURES, figures_of
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.reports.captions import FIGURE_CAPTIONS, caption
+from wheeliso.io.reports.figures import FIGURES, figures_of
+from wheeliso.io.reports.write import report_files
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")  # design files, not studies
@@ -64,6 +64,6 @@ def test_a_finished_run_wrote_the_csv_of_exactly_the_rows_that_declare_data(exam
 
 def test_no_figure_stem_is_written_out_in_the_report_module():
     # the hand-kept lists of stems (_figure_stems, _DATA_STEMS) are gone: a stem named
-    # in io/report.py would be a second source
-    text = (ROOT / "src" / "wheeliso" / "io" / "report.py").read_text(encoding="utf-8")
+    # in io/reports/write.py would be a second source
+    text = (ROOT / "src" / "wheeliso" / "io" / "reports" / "write.py").read_text(encoding="utf-8")
     assert not [s for s in STEMS if f'"{s}' in text]

@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from wheeliso.io.captions import FIGURE_CAPTIONS
-from wheeliso.io.config import load_design
-from wheeliso.io.html_report import html_report, key_unit
-from wheeliso.io.report import report_files
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.reports.captions import FIGURE_CAPTIONS
+from wheeliso.io.reports.html import html_report, key_unit
+from wheeliso.io.reports.write import report_files
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")  # design files, not studies

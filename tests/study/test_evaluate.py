@@ -14,7 +14,7 @@ import pytest
 from wheeliso.design.criteria import check_criteria
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError
-from wheeliso.io.summary import peak_table
+from wheeliso.io.reports.summary import peak_table
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012, zhou_li_2012_platform
 from wheeliso.pipeline import DesignAnalysis, analyze_design
@@ -373,7 +373,7 @@ def test_remembered_checks_are_bounded(monkeypatch) -> None:
 def test_excited_critical_speed_of_a_harmonic_table_is_the_pipelines_lowest(reduced) -> None:
     # the Ithaco table's harmonics (orders up to ~5) cross the forward whirl far below
     # the imbalance's order-1 critical speed; the batch gives what analyze_design marks
-    from wheeliso.io.config import load_design
+    from wheeliso.io.designfile.config import load_design
 
     d, _ = load_design(ROOT / "examples" / "ithaco_e_wheel.toml")
     a = analyze_design(d, SETTINGS)

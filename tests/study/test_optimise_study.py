@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 from study_fakes import COLUMNS, T_MIN, fake_evaluate
 
-from wheeliso.io.config import load_design
+from wheeliso.io.designfile.config import load_design
 from wheeliso.study.results_file import RESULTS_FILE
 from wheeliso.study.run import run_study
 from wheeliso.study.study_file import load_study

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from wheeliso.design.settings import AnalysisSettings
-from wheeliso.io.config import load_design
+from wheeliso.io.designfile.config import load_design
 from wheeliso.pipeline import DesignAnalysis, analyze_design
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

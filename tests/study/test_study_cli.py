@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from wheeliso.cli import main
-from wheeliso.io.config import TEMPLATES, load_design, template_text
+from wheeliso.io.designfile.config import TEMPLATES, load_design, template_text
 from wheeliso.study.study_file import load_study
 
 ROOT = Path(__file__).resolve().parents[2]

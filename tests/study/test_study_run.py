@@ -15,7 +15,7 @@ import pytest
 from study_fakes import COLUMNS, T_FAIL, T_MIN, fake_evaluate, metrics_of
 
 from wheeliso.errors import InputError
-from wheeliso.io.config import load_design
+from wheeliso.io.designfile.config import load_design
 from wheeliso.study.design_points import apply_values, parse_point
 from wheeliso.study.kinds import Parameter
 from wheeliso.study.results_file import RESULTS_FILE, ResultsFile, holds_designs

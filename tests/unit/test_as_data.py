@@ -330,8 +330,8 @@ def _same_as_csv(df, path: Path, rtol: float = 0.0) -> None:
 
 def test_tables_are_the_csvs_behind_the_figures(paper_analysis, paper_control_study,
                                                 short_run_up, tmp_path):
-    from wheeliso.io import figure_data as fd
-    from wheeliso.io.run_up_report import write_run_up_csv
+    from wheeliso.io.reports import figure_data as fd
+    from wheeliso.io.reports.run_up_files import write_run_up_csv
 
     fd.write_campbell_csv(paper_analysis.campbell, tmp_path / "campbell.csv")
     _same_as_csv(paper_analysis.campbell.to_dataframe(), tmp_path / "campbell.csv")

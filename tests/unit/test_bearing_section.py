@@ -11,8 +11,8 @@ import pytest
 
 from wheeliso import InputError
 from wheeliso.cli import main
-from wheeliso.io.config import load_design, parse_design, template_text
-from wheeliso.io.provenance import resolved_design
+from wheeliso.io.designfile.config import load_design, parse_design, template_text
+from wheeliso.io.designfile.provenance import resolved_design
 from wheeliso.wheel import Bearing
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "zhou_li_2012_two_body.toml"

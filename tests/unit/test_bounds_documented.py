@@ -1,4 +1,4 @@
-"""Every bound of io/bounds.py is named in docs/input.md, where its reason is stated
+"""Every bound of io/designfile/bounds.py is named in docs/input.md, where its reason is stated
 (issue 21: each value's range and resource bound stated with the reason)."""
 
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import wheeliso.io.bounds as bounds
+import wheeliso.io.designfile.bounds as bounds
 
 DOC = (Path(__file__).resolve().parents[2] / "docs" / "input.md").read_text("utf-8")
 

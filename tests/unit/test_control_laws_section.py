@@ -12,7 +12,7 @@ from wheeliso.control.h2 import H2Design
 from wheeliso.control.lqg import LQGDesign
 from wheeliso.control.ppf import PPFDesign
 from wheeliso.errors import InputError
-from wheeliso.io.config import parse_design
+from wheeliso.io.designfile.config import parse_design
 
 ROOT = Path(__file__).resolve().parents[2]
 LAWS = ROOT / "examples" / "zhou_li_2012_control_laws.toml"
@@ -85,7 +85,7 @@ def test_study_law_lqg_gain_study_is_open_loop_and_as_designed():
 
 
 def test_law_sections_read_back_from_the_resolved_design():
-    from wheeliso.io.provenance import resolved_design
+    from wheeliso.io.designfile.provenance import resolved_design
 
     data = _data()
     data["control"]["law"] = "ppf"

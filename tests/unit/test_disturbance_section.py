@@ -8,7 +8,7 @@ import pytest
 
 from wheeliso import InputError, load_design
 from wheeliso.disturbance import IMBALANCES, HarmonicTable
-from wheeliso.io.config import parse_design, template_text
+from wheeliso.io.designfile.config import parse_design, template_text
 
 CSV = "harmonic,axial_force_kg_m,axial_force_phase_deg\n2,1e-6,90\n-3,2e-6,0\n"
 

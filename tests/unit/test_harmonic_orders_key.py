@@ -9,8 +9,8 @@ import tomllib
 import pytest
 
 from wheeliso import InputError
-from wheeliso.io.bounds import MAX_HARMONIC_ORDER
-from wheeliso.io.config import parse_design, template_text
+from wheeliso.io.designfile.bounds import MAX_HARMONIC_ORDER
+from wheeliso.io.designfile.config import parse_design, template_text
 
 
 def _with_orders(orders: list[float]) -> dict:

@@ -7,7 +7,7 @@ import tomllib
 import pytest
 
 from wheeliso import ElasticSupport, InputError, RigidBody, Wheel, rpm
-from wheeliso.io.config import parse_design, template_text
+from wheeliso.io.designfile.config import parse_design, template_text
 
 
 def _template() -> dict:
@@ -85,7 +85,7 @@ def test_rwa_range_through_zero_is_accepted():
 
 def test_sweep_must_cover_the_working_range(paper_design):
     from wheeliso import analyze_design
-    from wheeliso.io.config import AnalysisSettings
+    from wheeliso.io.designfile.config import AnalysisSettings
 
     with pytest.raises(InputError, match=r"campbell_max_rpm = 100 does not reach .* \(6000 rpm\)"):
         analyze_design(paper_design, AnalysisSettings(campbell_max_rpm=100.0))

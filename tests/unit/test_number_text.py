@@ -11,7 +11,7 @@ import pytest
 
 from wheeliso.disturbance.csv_rows import decimal_number
 from wheeliso.errors import InputError
-from wheeliso.io.nastran_read import _int, _real, parse_cards
+from wheeliso.io.designfile.nastran_deck import _int, _real, parse_cards
 
 
 @pytest.mark.parametrize(("text", "value"), [

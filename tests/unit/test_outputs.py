@@ -3,7 +3,8 @@
 Source of the expected names, order and units: Zhou & Li (2012) Eq. (8), the force and
 moment ``f2 = [Fx, Fy, Fz, Mx, My, Mz]`` transmitted to the spacecraft at O, in SI units
 (N for forces, N m for moments); the JSON-key suffix rule (``_N``, ``_N_m``) is the one
-stated in ``wheeliso.io.summary`` and ``wheeliso.control.summary_section``: unit in the key.
+stated in ``wheeliso.io.reports.summary`` and
+``wheeliso.io.reports.control_summary``: unit in the key.
 """
 
 from __future__ import annotations
@@ -71,7 +72,7 @@ def test_reduced_model_and_its_reduction_name_the_table(
 def test_summary_json_keys_take_their_unit_from_the_table(
     paper_analysis: DesignAnalysis,
 ) -> None:
-    from wheeliso.io.summary import peak_table
+    from wheeliso.io.reports.summary import peak_table
 
     # paper_analysis: analyze_design(paper_design), shared (tests/conftest.py)
     table = peak_table(paper_analysis, in_range=False)
@@ -82,7 +83,7 @@ def test_summary_json_keys_take_their_unit_from_the_table(
 
 
 def test_control_summary_amplitude_keys_come_from_the_table() -> None:
-    from wheeliso.control.summary_section import _amplitudes
+    from wheeliso.io.reports.control_summary import _amplitudes
 
     values = {name: float(i + 1) for i, name in enumerate(OUTPUT_NAMES)}
     values.update({"Va_b0_s2": 7.0, "Vs_b0_s2": 8.0})

@@ -21,9 +21,9 @@ import pytest
 
 from wheeliso import InputError, zhou_li_2012
 from wheeliso.disturbance import IMBALANCES, HarmonicTable
-from wheeliso.io.config import parse_design, template_text
-from wheeliso.io.presets import NEEDED_WHEEL_KEYS, _parse, preset, presets
-from wheeliso.io.provenance import resolved_design
+from wheeliso.io.designfile.config import parse_design, template_text
+from wheeliso.io.designfile.presets import NEEDED_WHEEL_KEYS, _parse, preset, presets
+from wheeliso.io.designfile.provenance import resolved_design
 from wheeliso.papers.zhou_li_2012 import paper_wheel
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.units import rpm

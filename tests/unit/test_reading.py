@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from wheeliso.errors import MAX_QUOTED, InputError, excerpt, quoted
-from wheeliso.io.config import load_design
+from wheeliso.io.designfile.config import load_design
 from wheeliso.reading import (
     DESIGN_FILE,
     INPUT_KINDS,

@@ -12,7 +12,7 @@ import scipy.linalg
 import scipy.sparse.linalg
 
 from wheeliso import InputError, load_design, zhou_li_2012, zhou_li_2012_platform
-from wheeliso.io.config import parse_design, template_text
+from wheeliso.io.designfile.config import parse_design, template_text
 from wheeliso.papers import REFERENCES, reference
 
 ROOT = Path(__file__).resolve().parents[2]

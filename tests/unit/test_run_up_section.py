@@ -10,9 +10,9 @@ import pytest
 from wheeliso import InputError, load_design
 from wheeliso.analysis.run_up import MAX_RUN_UP_SAMPLES, RunUpSettings, run_up_disturbances
 from wheeliso.disturbance import IMBALANCES, HarmonicTable, Imbalance, SpeedProfile
-from wheeliso.io.config import parse_design, template_text
-from wheeliso.io.provenance import resolved_design
-from wheeliso.io.report import report_files
+from wheeliso.io.designfile.config import parse_design, template_text
+from wheeliso.io.designfile.provenance import resolved_design
+from wheeliso.io.reports.write import report_files
 from wheeliso.units import rpm
 
 RAMP = "[run_up]\nfrom_rpm = 0.0\nto_rpm = 6000.0\nduration_s = 60.0\n"

@@ -11,9 +11,9 @@ import pytest
 from wheeliso import AnalysisSettings, InputError, load_design, zhou_li_2012
 from wheeliso.analysis.spectrum_settings import SpectrumSettings, SpeedDistribution
 from wheeliso.disturbance import read_broadband_psd
-from wheeliso.io.bounds import MAX_SPECTRUM_FREQUENCIES, MAX_SPEED_BINS
-from wheeliso.io.config import parse_design, template_text
-from wheeliso.io.provenance import resolved_design
+from wheeliso.io.designfile.bounds import MAX_SPECTRUM_FREQUENCIES, MAX_SPEED_BINS
+from wheeliso.io.designfile.config import parse_design, template_text
+from wheeliso.io.designfile.provenance import resolved_design
 from wheeliso.units import rpm
 
 GOOD = "frequency_hz,Fx_N2_per_Hz,Tz_N2_m2_per_Hz\n1,1e-6,1e-8\n10,2e-6,1e-8\n100,1e-7,0\n"

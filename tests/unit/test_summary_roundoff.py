@@ -7,7 +7,7 @@ import copy
 import pytest
 
 from wheeliso import AnalysisSettings, analyze_design, zhou_li_2012
-from wheeliso.io.summary import ROUNDOFF_NOTE, summary_dict, summary_markdown
+from wheeliso.io.reports.summary import ROUNDOFF_NOTE, summary_dict, summary_markdown
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +43,7 @@ def test_a_small_but_real_value_is_printed(summary):
 def test_harmonic_peak_roundoff_is_shown_as_zero(tmp_path):
     import tomllib
 
-    from wheeliso.io.config import parse_design, template_text
+    from wheeliso.io.designfile.config import parse_design, template_text
 
     data = tomllib.loads(template_text() + "\n[[disturbance.harmonics]]\nharmonic = 2.0\n"
                          "radial_force_kg_m = 1e-6\n")
@@ -69,7 +69,7 @@ def _paper_row(md: str, quantity: str) -> list[str]:
 def test_paper_difference_at_round_off_is_shown_as_zero_with_a_note(summary):
     """80 Hz against 80 + 1.42e-14 Hz (the two-body example's Table 2 row) is the same
     value: 1.8e-16 of it, below ROUNDOFF_RTOL = 1e-9; 19.3 rpm beside 4600 rpm is not."""
-    from wheeliso.io.summary import DIFFERENCE_ROUNDOFF_NOTE
+    from wheeliso.io.reports.summary import DIFFERENCE_ROUNDOFF_NOTE
 
     s = copy.deepcopy(summary)
     rows = s["reference"]["rows"]
@@ -107,7 +107,7 @@ def test_the_default_designs_table_2_rows_show_round_off_as_zero(summary):
 
 
 def test_an_exact_zero_difference_is_zero_without_sign_or_star():
-    from wheeliso.io.summary import _difference
+    from wheeliso.io.reports.summary import _difference
 
     assert _difference({"difference": 0.0, "paper": 200.0, "wheeliso": 200.0}) == "0"
     assert _difference({"difference": 1.4e-14, "paper": 80.0, "wheeliso": 80.0}) == "0\\*"

@@ -22,7 +22,7 @@ import pytest
 
 from wheeliso import AnalysisSettings, analyze_design, zhou_li_2012
 from wheeliso.disturbance import IMBALANCES, read_harmonic_table
-from wheeliso.io.report import WATERFALL_COLUMNS, report_files, write_report
+from wheeliso.io.reports.write import WATERFALL_COLUMNS, report_files, write_report
 from wheeliso.units import rpm
 
 ROWS = [  # harmonic, radial force [kg m], axial force [kg m], radial torque [kg m^2], phase

@@ -13,8 +13,8 @@ import pytest
 from wheeliso import AnalysisSettings, analyze_design, zhou_li_2012
 from wheeliso.analysis.run_up import RunUpSettings
 from wheeliso.disturbance import SpeedProfile
-from wheeliso.io.report import report_files, write_report
-from wheeliso.io.run_up_report import RUN_UP_COLUMNS
+from wheeliso.io.reports.run_up_files import RUN_UP_COLUMNS
+from wheeliso.io.reports.write import report_files, write_report
 from wheeliso.pipeline import run_size
 from wheeliso.units import rpm, to_rpm
 

@@ -14,7 +14,7 @@ actuator and input shapes) at one spin speed ``W``:
   the law's own.
 
 Both are ``control.StateSpace`` with names on inputs, outputs and states;
-:mod:`wheeliso.io.plant_export` writes them to a ``.mat`` file.
+:mod:`wheeliso.io.exports.plant_mat` writes them to a ``.mat`` file.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@
 on the FE folded-beam platform and returns every number and curve of the paper's section
 4.3 (Table 4, Eq. 32, Figs. 11-16) in one immutable :class:`ActiveControlResult`; the
 figures are drawn by :mod:`wheeliso.plot.control` and the summary by
-:mod:`wheeliso.control.summary_section`. Nothing here draws or writes files, and nothing here
+:mod:`wheeliso.io.reports.control_summary`. Nothing here draws or writes files, and nothing here
 computes either: this module only orchestrates. Settings live in
 :mod:`~wheeliso.control.settings`, result types in :mod:`~wheeliso.control.results`, the
 Ritz basis in :mod:`~wheeliso.control.basis`, the modal checks and Table 4 in

@@ -35,7 +35,7 @@ A load that also depends on the angular acceleration ``dW/dt`` (a run-up) adds
 - a user's own disturbance (a script, a test): touches **no** wheeliso source file;
 - a new built-in one: its own module in ``wheeliso/disturbance/`` plus one line in
   ``wheeliso/disturbance/__init__.py`` (two files at most); a design file reading it
-  would add its parser in ``io/config.py``.
+  would add its parser in ``io/designfile/config.py``.
 """
 
 from __future__ import annotations

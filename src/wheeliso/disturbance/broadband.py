@@ -47,11 +47,11 @@ MAX_PSD_ROWS = 100_000
 MAX_PSD_BYTES = BROADBAND_PSD.max_bytes
 #: PSD frequencies [Hz]: at least 1 mHz (a period of 17 min, below the modes of any
 #: isolator), at most 100 kHz (ultrasound: wheel micro-vibration is measured to a few kHz,
-#: and the bearing of a wheel is bounded at 10 kHz, io/bounds.py).
+#: and the bearing of a wheel is bounded at 10 kHz, io/designfile/bounds.py).
 MIN_PSD_FREQUENCY_HZ = 1.0e-3
 MAX_PSD_FREQUENCY_HZ = 1.0e5
 #: Largest PSD value [N^2/Hz, (N m)^2/Hz]: 1000 N (or N m) rms in a 1 Hz band, the
-#: largest control-study force (io/bounds.py MAX_FORCE_N); measured wheel force PSDs
+#: largest control-study force (io/designfile/bounds.py MAX_FORCE_N); measured wheel force PSDs
 #: are below 1 N^2/Hz.
 MAX_PSD_VALUE = 1.0e6
 

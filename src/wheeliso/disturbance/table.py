@@ -61,8 +61,9 @@ MAX_PHASE_DEG = 360.0
 #: 0.4; a line at 1 % of the spin rate is quasi-static at every speed).
 MAX_ORDER = 20.0
 MIN_ORDER = 0.01
-#: Largest force coefficient C [kg m] (radial, axial): a 1000 kg flywheel (the heaviest
-#: allowed, io/bounds.py MAX_MASS_KG) with its centre of mass 1 cm off the spin axis; the
+#: Largest force coefficient C [kg m] (radial, axial): a 1000 kg flywheel (the
+#: heaviest allowed, io/designfile/bounds.py MAX_MASS_KG) with its centre of mass 1 cm off
+#: the spin axis; the
 #: paper's wheel has 1.8e-5 kg m of static imbalance (1.8 g cm).
 MAX_FORCE_COEFFICIENT_KG_M = 10.0
 #: Largest torque coefficient C [kg m^2]: the 1000 kg m^2 inertia allowed (MAX_INERTIA_KG_M2)

@@ -25,8 +25,9 @@ REFERENCES: dict[str, Reference] = {
         verdict_wheels=_zhou_li_2012.verdict_wheels),
 }
 
-#: Every paper's wheels as design-file presets (``wheel.preset``; :mod:`wheeliso.io.presets`
-#: reads them like the preset data files), one entry per paper.
+#: Every paper's wheels as design-file presets (``wheel.preset``;
+#: :mod:`wheeliso.io.designfile.presets` reads them like the preset data files), one entry
+#: per paper.
 WHEEL_PRESETS: tuple[dict[str, Any], ...] = (*_zhou_li_2012.WHEEL_PRESETS,)
 
 #: The paper the deprecated design-file key ``compare_with_paper = true`` meant.

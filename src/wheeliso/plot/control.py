@@ -140,10 +140,10 @@ def zero_by_symmetry(resp: ControlledResponse, names: tuple[str, ...],
     magnitude, without and with control, is at most ``rtol`` times the largest of the
     signals of the same kind (forces at O, moments at O, translations, rotations of the
     wheel) in ``resp``. ``rtol`` defaults to the report's round-off rule
-    :data:`wheeliso.io.summary.ROUNDOFF_RTOL`; voltages are never zero by symmetry here.
+    :data:`wheeliso.io.reports.summary.ROUNDOFF_RTOL`; voltages are never zero by symmetry here.
     """
     if rtol is None:
-        from wheeliso.io.summary import ROUNDOFF_RTOL
+        from wheeliso.io.reports.summary import ROUNDOFF_RTOL
 
         rtol = ROUNDOFF_RTOL
 

@@ -1,5 +1,5 @@
 """Cheaper drawing of a finished figure, with the same picture: what
-:class:`wheeliso.io.figure_files.FigureWriter` applies before saving (issue 11, "Faster
+:class:`wheeliso.io.reports.figure_files.FigureWriter` applies before saving (issue 11, "Faster
 drawing").
 
 Most of the report's drawing time went to matplotlib's tick machinery, not to the curves:

@@ -3,7 +3,7 @@
 A key is dotted (``platform.strip_thickness_m``, ``wheel.bearing.radial_stiffness_N_per_m``)
 with an optional list index (``wheel.speed_range_rpm[1]``); values are in the key's unit,
 as written in design files. The document with the values set is parsed by
-:func:`wheeliso.io.config.parse_design`, so every check of a design file applies; a key
+:func:`wheeliso.io.designfile.config.parse_design`, so every check of a design file applies; a key
 whose base value is a whole number (``platform.n_beams``) takes only whole values.
 """
 
@@ -17,7 +17,7 @@ from typing import Any
 
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError
-from wheeliso.io.config import parse_design
+from wheeliso.io.designfile.config import parse_design
 from wheeliso.spec import Design
 from wheeliso.study.seam import Parameter
 

@@ -27,7 +27,7 @@ from contextlib import contextmanager
 from typing import Any, Protocol
 
 from wheeliso.errors import InputError
-from wheeliso.io.values import kind_of
+from wheeliso.io.designfile.values import kind_of
 
 __all__ = ["MAX_SCHEDULER_TIMEOUT_S", "SCHEDULER_SCHEMES", "SCHEDULER_TIMEOUT_S",
            "DaskExecutor", "Executor", "SerialExecutor", "check_scheduler_address",

@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from wheeliso.errors import InputError
-from wheeliso.io.bounds import MAX_STUDY_DESIGNS
-from wheeliso.io.values import check_keys
+from wheeliso.io.designfile.bounds import MAX_STUDY_DESIGNS
+from wheeliso.io.designfile.values import check_keys
 from wheeliso.study.kind_tools import best_passing, check_metric, point_of, read_metric
 from wheeliso.study.seam import ERROR_COLUMN, PASSES_ALL, Parameter, PointEvaluator, StudyOutcome
 

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wheeliso.errors import InputError, quoted
-from wheeliso.io.values import kind_of
+from wheeliso.io.designfile.values import kind_of
 from wheeliso.study.seam import (
     ERROR_COLUMN,
     PASSES_ALL,

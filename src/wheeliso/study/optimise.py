@@ -41,8 +41,8 @@ import numpy as np
 from scipy.optimize import NonlinearConstraint, OptimizeResult, differential_evolution
 
 from wheeliso.errors import InputError
-from wheeliso.io.bounds import MAX_STUDY_DESIGNS
-from wheeliso.io.values import check_keys, kind_of, read_flag, read_number, read_whole
+from wheeliso.io.designfile.bounds import MAX_STUDY_DESIGNS
+from wheeliso.io.designfile.values import check_keys, kind_of, read_flag, read_number, read_whole
 from wheeliso.study.kind_tools import check_metric, read_metric
 from wheeliso.study.optimise_tables import feasible_mask, history_table, pareto_front
 from wheeliso.study.seam import (

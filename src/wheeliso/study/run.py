@@ -1,6 +1,6 @@
 """Run a study file into an output folder: the job behind ``wheeliso study``.
 
-The folder is an :class:`~wheeliso.io.outputs.OutputFolder` (lock, manifest,
+The folder is an :class:`~wheeliso.io.outfolder.folder.OutputFolder` (lock, manifest,
 all-or-nothing swap of the final files); the results file streams into it while the
 lock is held and stays for a later rerun (resume).
 """
@@ -17,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from wheeliso.io.bounds import MAX_NAME_LENGTH
-from wheeliso.io.design_file import design_toml
-from wheeliso.io.outputs import OutputFolder
+from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
+from wheeliso.io.designfile.writer import design_toml
+from wheeliso.io.outfolder.folder import OutputFolder
 from wheeliso.progress import ProgressLike, Stages
 from wheeliso.study.design_points import parse_point
 from wheeliso.study.executors import Executor, SerialExecutor

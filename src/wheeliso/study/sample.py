@@ -17,8 +17,8 @@ import numpy as np
 from scipy.stats import qmc
 
 from wheeliso.errors import InputError
-from wheeliso.io.bounds import MAX_STUDY_DESIGNS
-from wheeliso.io.values import check_keys, read_whole
+from wheeliso.io.designfile.bounds import MAX_STUDY_DESIGNS
+from wheeliso.io.designfile.values import check_keys, read_whole
 from wheeliso.study.kind_tools import (
     best_passing,
     check_bounds,

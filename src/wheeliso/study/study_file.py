@@ -18,7 +18,7 @@
 
 A parameter's ``nominal`` is the base design's value of its key (a key the base design
 file does not hold needs ``nominal``). Values replace the key in the base design file's
-TOML document and the document is parsed by :func:`wheeliso.io.config.parse_design`, so
+TOML document and the document is parsed by :func:`wheeliso.io.designfile.config.parse_design`, so
 every check of a design file applies to every point.
 """
 
@@ -33,8 +33,8 @@ from pathlib import Path
 from typing import Any
 
 from wheeliso.errors import InputError
-from wheeliso.io.config import load_design
-from wheeliso.io.values import as_float, check_keys, kind_of, read_whole
+from wheeliso.io.designfile.config import load_design
+from wheeliso.io.designfile.values import as_float, check_keys, kind_of, read_whole
 from wheeliso.reading import DESIGN_FILE, STUDY_FILE, read_toml
 from wheeliso.spec import CRITERIA_MODELS
 from wheeliso.study.design_points import document_value, parse_point
@@ -320,7 +320,7 @@ def _is_number(x: Any) -> bool:
 
 
 def _grid_n(r: Mapping[str, Any], where: str) -> int | None:
-    from wheeliso.io.bounds import MAX_STUDY_DESIGNS
+    from wheeliso.io.designfile.bounds import MAX_STUDY_DESIGNS
 
     if "n" not in r:
         return None

@@ -26,8 +26,8 @@ import pandas as pd
 from scipy.stats import binomtest
 
 from wheeliso.errors import InputError
-from wheeliso.io.bounds import MAX_STUDY_DESIGNS
-from wheeliso.io.values import check_keys, read_number, read_whole
+from wheeliso.io.designfile.bounds import MAX_STUDY_DESIGNS
+from wheeliso.io.designfile.values import check_keys, read_number, read_whole
 from wheeliso.spec import PLATFORM_MODELS, WHEEL_MODELS
 from wheeliso.study.kind_tools import read_choice
 from wheeliso.study.metrics import MODEL_PASS_COLUMNS

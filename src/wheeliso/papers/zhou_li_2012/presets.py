@@ -1,7 +1,7 @@
 """The paper's wheel as design-file presets: ``wheel.preset = "zhou_li_2012_mwa"``.
 
 Each preset is a mapping in the schema of the preset data files
-(``src/wheeliso/data/presets/*.toml``, read by :mod:`wheeliso.io.presets`): ``name``,
+(``src/wheeliso/data/presets/*.toml``, read by :mod:`wheeliso.io.designfile.presets`): ``name``,
 ``title``, ``[wheel]`` (design-file keys in their units) and ``[source]``. The numbers
 come from :mod:`.printed` only; nothing here copies them.
 """

@@ -1,0 +1,175 @@
+"""The layer-placement keys of ``[control]`` beyond ``placement = true`` (parse only).
+
+.. code-block:: toml
+
+    [control]
+    placement = true
+    placement_patches_per_segment = 2   # also rank candidates of 2 equal patches per segment
+    placement_top = 3                   # how many of the best get their closed-loop damping
+
+    [[control.placement_candidates]]    # a placement of your own (any number, bounded)
+    name = "root halves of segment 2"
+    patches = [[0, 2, 0.0, 0.5], [1, 2, 0.0, 0.5], [2, 2], [3, 2]]  # [beam, segment(, start, end)]
+
+A patch ``[beam, segment, start, end]`` covers the fractions ``start..end`` of the
+segment from its plate-side end (:mod:`wheeliso.control.patches`); ``[beam, segment]`` is
+the whole segment. Each patch is one electrode. On the folded-beam template (equal
+elements per segment) the ends are checked to fall on nodes here, before any solve; on
+any other mesh when the platform is built; either error names the key.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from wheeliso.errors import InputError, quoted
+from wheeliso.io.designfile.values import check_keys, kind_of, read_whole
+
+if TYPE_CHECKING:
+    from wheeliso.control.patches import Patch
+    from wheeliso.control.placement import Placement
+
+__all__ = ["PLACEMENT_KEYS", "parse_placement", "placement_record"]
+
+#: The keys this module reads (in ``[control]``).
+PLACEMENT_KEYS = {"placement_patches_per_segment", "placement_top", "placement_candidates"}
+_CANDIDATE_KEYS = {"name", "patches"}
+
+
+def _patch(v: Any, key: str) -> Patch:
+    from wheeliso.control.patches import Patch
+
+    ok = (isinstance(v, list) and len(v) in (2, 4)
+          and all(not isinstance(x, bool) and isinstance(x, int) for x in v[:2])
+          and all(not isinstance(x, bool) and isinstance(x, int | float) for x in v[2:]))
+    if not ok:
+        raise InputError(f"{key} = {quoted(v)}: give [beam, segment] or [beam, segment, start, "
+                         "end] (whole numbers, then fractions 0 <= start < end <= 1 of the "
+                         "segment from its plate-side end)")
+    if len(v) == 2:
+        return Patch(int(v[0]), int(v[1]), key=key)
+    try:
+        return Patch(int(v[0]), int(v[1]), float(v[2]), float(v[3]), key=key)
+    except InputError as exc:
+        raise InputError(f"{key}: {exc}") from None
+
+
+def _candidate(e: Any, i: int) -> Placement:
+    from wheeliso.control.patches import MAX_PLACEMENT_PATCHES
+    from wheeliso.control.placement import Placement
+
+    where = f"control.placement_candidates[{i}]"
+    if not isinstance(e, dict):
+        raise InputError(f"{where} must be a table ([[control.placement_candidates]]), got "
+                         f"{kind_of(e)}")
+    check_keys(e, _CANDIDATE_KEYS, f"{where}.")
+    name, ps = e.get("name", f"candidate {i}"), e.get("patches")
+    if not isinstance(name, str) or not name.strip():
+        raise InputError(f"{where}.name must be a non-empty string, got {kind_of(name)}")
+    if not isinstance(ps, list) or not 1 <= len(ps) <= MAX_PLACEMENT_PATCHES:
+        raise InputError(f"{where}.patches must be a list of 1..{MAX_PLACEMENT_PATCHES} "
+                         f"patches (MAX_PLACEMENT_PATCHES), got "
+                         f"{len(ps) if isinstance(ps, list) else kind_of(ps)}")
+    return Placement(name, patches=tuple(_patch(v, f"{where}.patches[{j}]")
+                                         for j, v in enumerate(ps)))
+
+
+def parse_placement(c: dict[str, Any], template: Any,
+                    laminated: tuple[Sequence[int], Sequence[int] | None],
+                    ) -> dict[str, Any]:
+    """``ActiveControlSettings`` keyword arguments of the placement keys; on the folded-beam
+    template ``template`` (equal elements per segment) the patch ends are checked here, and
+    the candidates counted with the built-in ones on the ``laminated`` (segments, beams)."""
+    from wheeliso.control.patches import (
+        MAX_PATCHES_PER_SEGMENT,
+        check_equal_mesh,
+        check_patch_count,
+    )
+    from wheeliso.control.placement import MAX_PLACEMENTS
+    from wheeliso.fe.folded_beam import FoldedBeamPlatform
+
+    where = "control"
+    out: dict[str, Any] = {
+        "placement_patches": read_whole(
+            c, "placement_patches_per_segment", where, 1, hi=MAX_PATCHES_PER_SEGMENT,
+            why="MAX_PATCHES_PER_SEGMENT: each patch is one more electrode of every "
+                "candidate"),
+        "placement_top": read_whole(c, "placement_top", where, 3, hi=MAX_PLACEMENTS,
+                                    why="MAX_PLACEMENTS"),
+    }
+    entries = c.get("placement_candidates", [])
+    if not isinstance(entries, list):
+        raise InputError("control.placement_candidates must be an array of tables "
+                         f"([[control.placement_candidates]]), got {kind_of(entries)}")
+    if len(entries) > MAX_PLACEMENTS:
+        raise InputError(f"control.placement_candidates has {len(entries)} candidates; at "
+                         f"most {MAX_PLACEMENTS} (MAX_PLACEMENTS)")
+    cands = tuple(_candidate(e, i) for i, e in enumerate(entries))
+    names = [p.name for p in cands]
+    if len(set(names)) != len(names):
+        raise InputError(f"control.placement_candidates names must differ, got {names}")
+    out["placement_candidates"] = cands
+    _check_patches_exist(cands, template)  # placement on or off: a patch names a segment
+    if isinstance(template, FoldedBeamPlatform):  # fail before any solve
+        check_patch_count(out["placement_patches"], template.elements_per_segment)
+        for p in cands:
+            for q in p.patches:
+                check_equal_mesh(q, template.elements_per_segment)
+        _check_count(template.n_beams, laminated, out["placement_patches"], cands)
+    return out
+
+
+def _check_patches_exist(cands: tuple[Placement, ...], template: Any) -> None:
+    """Every patch's beam and segment exist on the platform: beams 0..n_beams-1, segments
+    1..5 on the template, 1..(segments of that beam's fold) on a general platform."""
+    from wheeliso.fe.fold import GeneralPlatform
+
+    if template is None:
+        return
+    n_beams = template.n_beams
+    counts = (template.segment_counts() if isinstance(template, GeneralPlatform)
+              else (5,) * n_beams)
+    for i, p in enumerate(cands):
+        for j, q in enumerate(p.patches):
+            key = f"control.placement_candidates[{i}].patches[{j}]"
+            if not 0 <= q.beam < n_beams:
+                raise InputError(f"{key}: beam {q.beam} does not exist; the platform's beams "
+                                 f"are 0..{n_beams - 1} (platform.n_beams = {n_beams})")
+            if not 1 <= q.segment <= counts[q.beam]:
+                raise InputError(f"{key}: segment {q.segment} of beam {q.beam} does not "
+                                 f"exist; its segments are 1..{counts[q.beam]}")
+
+
+def _check_count(n_beams: int, laminated: tuple[Sequence[int], Sequence[int] | None],
+                 n: int, own: tuple[Placement, ...]) -> None:
+    """All candidates together within ``MAX_PLACEMENTS``, the design's names not taken
+    (the ranking checks both again)."""
+    from wheeliso.control.placement import (
+        MAX_PLACEMENTS,
+        builtin_placements,
+        check_own_names,
+    )
+
+    built = builtin_placements(n_beams, *laminated, n)
+    check_own_names(built, own)
+    total = len(built) + len(own)
+    if total > MAX_PLACEMENTS:
+        raise InputError(f"{total} candidate placements (the defaults, "
+                         f"control.placement_patches_per_segment = {n} and {len(own)} of "
+                         f"control.placement_candidates); at most {MAX_PLACEMENTS} "
+                         "(MAX_PLACEMENTS: each builds a laminated FE platform)")
+
+
+def placement_record(c: Any) -> dict[str, Any]:
+    """The placement keys as resolved (for the design as resolved, every default filled
+    in; the candidates only when there are some)."""
+    out: dict[str, Any] = {"placement_patches_per_segment": c.placement_patches,
+                           "placement_top": c.placement_top}
+    if c.placement_candidates:
+        out["placement_candidates"] = [
+            {"name": p.name,
+             "patches": [[q.beam, q.segment] if q.whole else
+                         [q.beam, q.segment, q.start, q.end] for q in p.patches]}
+            for p in c.placement_candidates]
+    return out

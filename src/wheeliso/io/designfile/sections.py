@@ -1,0 +1,302 @@
+"""Parsers of the ``[platform]``, ``[control]`` and ``[analysis]`` tables of a design file."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from wheeliso.design.settings import AnalysisSettings
+from wheeliso.errors import InputError, quoted
+from wheeliso.io.designfile.bounds import (
+    IMPULSE_STEP_S,
+    MAX_AMPLIFIER_OHM,
+    MAX_CONTROL_MODES,
+    MAX_DAMPING_BETA_S,
+    MAX_DENSITY_KG_M3,
+    MAX_ELEMENTS_PER_SEGMENT,
+    MAX_FE_ELEMENTS,
+    MAX_FORCE_N,
+    MAX_GAIN,
+    MAX_GAIN_STUDY_POINTS,
+    MAX_HARMONIC_ORDER,
+    MAX_HARMONIC_ORDERS,
+    MAX_IMPULSE_RECORD_S,
+    MAX_LAYER_TO_STRIP,
+    MAX_LENGTH_M,
+    MAX_MODULUS_PA,
+    MAX_N_BEAMS,
+    MAX_RAYLEIGH_ALPHA_PER_S,
+    MAX_RECORD_S,
+    MAX_SPEED_RPM,
+    MAX_SPEEDS,
+    MIN_AMPLIFIER_OHM,
+    MIN_DENSITY_KG_M3,
+    MIN_HARMONIC_ORDER,
+    MIN_LENGTH_M,
+    MIN_MODAL_TOLERANCE,
+    MIN_MODULUS_PA,
+    MIN_N_BEAMS,
+)
+from wheeliso.io.designfile.limits import LIMIT_KEYS, parse_limits
+from wheeliso.io.designfile.values import (
+    build,
+    check_keys,
+    check_speed_rpm,
+    kind_of,
+    read_choice,
+    read_flag,
+    read_height,
+    read_ints,
+    read_number,
+    read_orders,
+    read_positive,
+    read_whole,
+)
+from wheeliso.spec import PlatformDesign
+from wheeliso.units import rpm, to_rpm
+from wheeliso.wheel import Wheel
+
+__all__ = ["parse_platform", "parse_analysis", "parse_control"]
+
+_PLATFORM_LENGTHS = ("lh1", "lv1", "lh2", "lv2", "lh3", "lh4")
+_PLATFORM = {
+    "layout", "n_beams", *(f"{n}_m" for n in _PLATFORM_LENGTHS), "strip_width_m",
+    "strip_thickness_m", "width_orientation", "youngs_modulus_Pa", "shear_modulus_Pa",
+    "density_kg_m3", "elements_per_segment", "shear_deformation", "include_beam_mass",
+    "h_AF_m", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s", "modal_basis_tolerance",
+    "fold", "beam_angles_deg", "beam", "hub_radius_mm", "material",  # io/designfile/fold.py
+}
+_CONTROL = {
+    "gain", "amplifier_constant_ohm", "material", "sensor_thickness_m",
+    "actuator_thickness_m", "laminated_segments", "laminated_beams", "loops", "speed_rpm",
+    "n_modes",
+    "gain_study_max", "gain_study_points", "imbalance_duration_s", "harmonic_duration_s",
+    "harmonic_amplitude_N", "impulse_speed_rpm", "impulse_amplitude_N", "impulse_width_s",
+    "impulse_duration_s",
+    "law", "ppf", "lqg", "h2", "velocity", "compare",  # control laws: control_laws_section
+}
+_CONTROL |= LIMIT_KEYS  # voltage limit, clipped run-up, placement (io.limits_section)
+
+
+def parse_platform(p: dict[str, Any], folder: Path | None = None,
+                   wheel: Wheel | None = None) -> PlatformDesign:
+    from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform
+    from wheeliso.fe.material import STEEL, Material
+
+    if "bdf" in p:  # a platform read from a Nastran deck (io/designfile/bdf.py)
+        from wheeliso.io.designfile.bdf import parse_bdf_platform
+
+        return parse_bdf_platform(p, folder, wheel)
+    check_keys(p, _PLATFORM, "platform.")
+    where = "platform"
+    length: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LENGTH_M, "unit": "m"}
+    lengths = {n: read_positive(p, f"{n}_m", where, getattr(FoldedBeamPlatform, n), **length)
+               for n in _PLATFORM_LENGTHS}
+    width = read_positive(p, "strip_width_m", where, FoldedBeamPlatform.width, **length)
+    thickness = read_positive(p, "strip_thickness_m", where, FoldedBeamPlatform.thickness,
+                          **length)
+    if thickness > width:
+        raise InputError(
+            f"platform.strip_thickness_m = {thickness:g} m must be <= platform.strip_width_m "
+            f"= {width:g} m for a strip; turn the strip with layout = \"strip_turned\" instead")
+    modulus: dict[str, Any] = {"lo": MIN_MODULUS_PA, "hi": MAX_MODULUS_PA, "unit": "Pa"}
+    e_mod = read_positive(p, "youngs_modulus_Pa", where, STEEL.E, **modulus)
+    g_mod = read_positive(p, "shear_modulus_Pa", where, STEEL.G, **modulus)
+    nu = e_mod / (2.0 * g_mod) - 1.0
+    if not -1.0 < nu <= 0.5:
+        raise InputError(
+            f"platform.youngs_modulus_Pa = {e_mod:g} and platform.shear_modulus_Pa = "
+            f"{g_mod:g} give Poisson's ratio E/(2G) - 1 = {nu:.3g}; an isotropic material "
+            f"needs -1 < nu <= 0.5, i.e. platform.shear_modulus_Pa >= E/3 = {e_mod / 3:g}")
+    density = read_positive(p, "density_kg_m3", where, STEEL.density, lo=MIN_DENSITY_KG_M3,
+                        hi=MAX_DENSITY_KG_M3, unit="kg/m^3")
+    n_beams = read_whole(p, "n_beams", where, 4, lo=MIN_N_BEAMS, hi=MAX_N_BEAMS,
+                     why="Eq. 6 needs three or more equally spaced beams")
+    eps = read_whole(p, "elements_per_segment", where, 4, hi=MAX_ELEMENTS_PER_SEGMENT,
+                 why="past 64 round-off outgrows the discretisation error")
+    if 5 * n_beams * eps > MAX_FE_ELEMENTS:
+        raise InputError(
+            f"platform.n_beams = {n_beams} x 5 segments x platform.elements_per_segment = "
+            f"{eps} gives {5 * n_beams * eps} beam elements; at most {MAX_FE_ELEMENTS} (the "
+            "cost of the sparse FE model grows with its dofs)")
+    layout = read_choice(p, "layout", where, tuple(LAYOUTS), "paper")
+    geometry = build(
+        "platform.n_beams / platform.<length>_m / platform.layout", FoldedBeamPlatform,
+        n_beams=n_beams, **lengths, width=width, thickness=thickness,
+        material=Material(e_mod, g_mod, density, name="beam"),
+        layout=layout, elements_per_segment=eps,
+        width_orientation=read_choice(p, "width_orientation", where, ("flat", "fold_plane"), None),
+        shear_deformation=read_flag(p, "shear_deformation", where, False),
+    )
+    geometry, h_ao_default = _general_geometry(p, geometry)
+    h_af = read_height(p, "h_AF_m", where, 0.02)
+    h_ao = read_height(p, "h_AO_m", where, h_ao_default, positive=True)
+    depth = -float(geometry.corner_points()[..., 2].min())
+    if h_ao < depth:
+        raise InputError(
+            f"platform.h_AO_m = {h_ao:g} m puts the mounting plane O above the lowest point "
+            f"of the folds ({depth:g} m below A, set by the vertical lengths lv1_m, lv2_m "
+            "or the fold's segments): the folds would pass through the spacecraft; h_AO_m "
+            "must be >= that depth")
+    alpha = read_number(p, "rayleigh_alpha_per_s", where, 1e-4, lo=0.0,
+                    hi=MAX_RAYLEIGH_ALPHA_PER_S, unit="1/s",
+                    why="zeta = aa / (2 omega) is 1 at 80 Hz")
+    beta = read_number(p, "rayleigh_beta_s", where, 1e-4, lo=0.0, hi=MAX_DAMPING_BETA_S, unit="s",
+                   why="zeta = bb omega / 2 is 1 at 0.3 Hz")
+    if alpha * beta >= 1.0:
+        raise InputError(
+            f"every mode is overdamped: Rayleigh damping gives each mode zeta = aa/(2 omega) "
+            f"+ bb omega/2 >= sqrt(aa bb) = {math.sqrt(alpha * beta):.3g} >= 1; lower "
+            "platform.rayleigh_alpha_per_s / platform.rayleigh_beta_s")
+    tol = read_number(p, "modal_basis_tolerance", where, 1e-4, lo=MIN_MODAL_TOLERANCE, hi=0.1,
+                  why="round-off limits the basis error from below")
+    if tol >= 0.1:
+        raise InputError(f"platform.modal_basis_tolerance must be < 0.1, got {tol:g}")
+    return build(
+        where, PlatformDesign, geometry, h_AF=h_af, h_AO=h_ao, rayleigh=(alpha, beta),
+        include_beam_mass=read_flag(p, "include_beam_mass", where, True), modal_tolerance=tol,
+    )
+
+
+def _general_geometry(p: dict[str, Any], template: Any) -> tuple[Any, float]:
+    """The platform material (``platform.material``) and, with any of the general keys
+    (``fold``, ``beam_angles_deg``, ``beam``, ``hub_radius_mm``), the general platform and
+    its default h_AO (io/designfile/fold.py); else the template and 0.055 m."""
+    from wheeliso.io.designfile.fold import (
+        GENERAL_KEYS,
+        default_h_AO,
+        parse_general_platform,
+        with_material,
+    )
+
+    template = with_material(p, template)
+    if not GENERAL_KEYS & set(p):
+        return template, 0.055
+    general = parse_general_platform(p, template)
+    return general, default_h_AO(p, general)
+
+
+def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
+    top = None
+    if "campbell_max_rpm" in a:
+        top = read_number(a, "campbell_max_rpm", "analysis", lo=0.0, lo_open=True,
+                      hi=MAX_SPEED_RPM, unit="rpm", why="above any built flywheel")
+    n = a.get("n_speeds", 1201)
+    if isinstance(n, bool) or not isinstance(n, int) or not 10 <= n <= MAX_SPEEDS:
+        raise InputError(
+            f"analysis.n_speeds must be a whole number in [10, {MAX_SPEEDS}], got {kind_of(n)}")
+    orders = read_orders(a, "harmonic_orders", "analysis", [1], MAX_HARMONIC_ORDER,
+                         MAX_HARMONIC_ORDERS, lo=MIN_HARMONIC_ORDER)
+    return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=orders)
+
+
+def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
+    import numpy as np
+
+    from wheeliso.control.materials import PRESETS
+    from wheeliso.control.settings import ActiveControlSettings
+    from wheeliso.fe.fold import GeneralPlatform
+    from wheeliso.fe.folded_beam import FoldedBeamPlatform
+
+    check_keys(c, _CONTROL, "control.")
+    where = "control"
+    defaults = ActiveControlSettings()
+    from wheeliso.io.designfile.fold import control_segments
+
+    segments = control_segments(c, platform.platform) or read_ints(
+        c, "laminated_segments", where, list(defaults.segments), 1, 5,
+        "segment numbers (2 and 4 are the vertical beams)")
+    n_beams = platform.platform.n_beams
+    beams = None
+    if "laminated_beams" in c:
+        beams = read_ints(c, "laminated_beams", where, [], 0, n_beams - 1, "folded-beam indices")
+    speed = None
+    if "speed_rpm" in c:
+        s_rpm = check_speed_rpm(read_number(c, "speed_rpm", where, unit="rpm"),
+                                "control.speed_rpm", wheel.kind)
+        if s_rpm == 0:
+            raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
+                             "(omit it for the controlled critical speed)")
+        speed = rpm(s_rpm)
+    impulse_rpm = check_speed_rpm(
+        read_number(c, "impulse_speed_rpm", where, float(to_rpm(defaults.impulse_speed)),
+                unit="rpm"), "control.impulse_speed_rpm", wheel.kind)
+    gain: dict[str, Any] = {"lo": -MAX_GAIN, "hi": MAX_GAIN,
+                            "why": "1000x the paper's knee of Fig. 16"}
+    gmax = read_number(c, "gain_study_max", where, float(defaults.gains[-1]), lo=0.0,
+                   lo_open=True, hi=MAX_GAIN, why=gain["why"])
+    npts = read_whole(c, "gain_study_points", where, len(defaults.gains), lo=2,
+                  hi=MAX_GAIN_STUDY_POINTS, why="one full FE solve per point")
+    material = c.get("material", defaults.material)
+    if not isinstance(material, str) or material.lower() not in PRESETS:
+        raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
+                         f"available: {', '.join(PRESETS)}")
+    template = platform.platform
+    if not isinstance(template, FoldedBeamPlatform | GeneralPlatform):
+        raise InputError("[control] needs the folded-beam template platform; a [platform] "
+                         "bdf deck has no segments to laminate")
+    tb = template.thickness
+    layer: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LAYER_TO_STRIP * tb, "unit": "m",
+             "why": f"{MAX_LAYER_TO_STRIP:g}x platform.strip_thickness_m: thin bonded layers"}
+    record: dict[str, Any] = {"lo": 0.0, "hi": MAX_RECORD_S, "unit": "s",
+                              "why": "2e6 samples of 1 ms"}
+    force: dict[str, Any] = {"lo": 0.0, "hi": MAX_FORCE_N, "unit": "N", "why": "a linear model"}
+    impulse_duration = read_positive(c, "impulse_duration_s", where, defaults.impulse_duration,
+                                 hi=MAX_IMPULSE_RECORD_S, unit="s",
+                                 why="2e6 samples of 0.25 ms")
+    width = read_positive(c, "impulse_width_s", where, defaults.impulse_width,
+                      hi=impulse_duration, unit="s",
+                      why="shorter than control.impulse_duration_s")
+    steps = width / IMPULSE_STEP_S
+    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or width >= impulse_duration:
+        raise InputError(
+            f"control.impulse_width_s = {width:g} s must be a whole number of "
+            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
+            f"control.impulse_duration_s = {impulse_duration:g} s")
+    n_modes = read_whole(c, "n_modes", where, defaults.n_modes, lo=6, hi=MAX_CONTROL_MODES,
+                     why="the six platform modes at least; the state space grows with it")
+    from wheeliso.io.designfile.control_laws import parse_compare, parse_law
+
+    velocity = (read_number(c, "gain", where, defaults.gain, **gain),
+                str(read_choice(c, "loops", where, ("independent", "common"), defaults.loops)))
+    law_design = parse_law(c, velocity)
+    compare = parse_compare(c, velocity)
+    if law_design is not None and "gain_study_max" not in c:  # multipliers of the design
+        gmax = 1.0
+    if c.get("law") in ("lqg", "h2") and "gain_study_points" not in c:
+        npts = 2  # open loop and as designed: a scaled LQG is no LQG and may be unstable
+    return build(
+        where, ActiveControlSettings,
+        gain=read_number(c, "gain", where, defaults.gain, **gain),
+        Rf=read_positive(c, "amplifier_constant_ohm", where, defaults.Rf, hi=MAX_AMPLIFIER_OHM,
+                     lo=MIN_AMPLIFIER_OHM, unit="Ohm",
+                     why="a short circuit .. a 1 GOhm electrometer resistor"),
+        material=material,
+        sensor_thickness=read_positive(c, "sensor_thickness_m", where, defaults.sensor_thickness,
+                                   **layer),
+        actuator_thickness=read_positive(c, "actuator_thickness_m", where,
+                                     defaults.actuator_thickness, **layer),
+        segments=segments,
+        beams=beams,
+        loops=read_choice(c, "loops", where, ("independent", "common"), defaults.loops),
+        rayleigh=platform.rayleigh,
+        speed=speed,
+        n_modes=n_modes,
+        imbalance_duration=read_positive(c, "imbalance_duration_s", where,
+                                     defaults.imbalance_duration, **record),
+        harmonic_duration=read_positive(c, "harmonic_duration_s", where,
+                                    defaults.harmonic_duration, **record),
+        harmonic_amplitude=read_positive(c, "harmonic_amplitude_N", where,
+                                     defaults.harmonic_amplitude, **force),
+        impulse_speed=rpm(impulse_rpm),
+        impulse_amplitude=read_positive(c, "impulse_amplitude_N", where,
+                                    defaults.impulse_amplitude, **force),
+        impulse_width=width,
+        impulse_duration=impulse_duration,
+        gains=tuple(float(g) for g in np.linspace(0.0, gmax, npts)),
+        **parse_limits(c, wheel, template, (segments, beams)),
+        law_design=law_design,
+        compare=compare,
+    )
+

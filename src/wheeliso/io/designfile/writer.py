@@ -1,0 +1,65 @@
+"""Write a design back as a design file (TOML) that
+:func:`~wheeliso.io.designfile.config.load_design` reads to an equal design.
+
+The file holds the design as resolved (:func:`wheeliso.io.designfile.provenance.resolved_design`):
+every default filled in, units in the keys, a harmonic table's rows inline (kg m,
+kg m^2). It is written with ``tomli-w`` (the standard library reads TOML but does not
+write it).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import tomli_w
+
+from wheeliso._version import __version__
+from wheeliso.errors import InputError
+from wheeliso.io.designfile.provenance import resolved_design
+
+if TYPE_CHECKING:
+    from wheeliso.design.settings import AnalysisSettings
+    from wheeliso.spec import Design
+
+__all__ = ["design_toml", "save_design"]
+
+
+def design_toml(design: Design, settings: AnalysisSettings | None = None) -> str:
+    """``design`` (and its sweep ``settings``) as the text of a design file."""
+    from wheeliso.design.settings import AnalysisSettings
+
+    data = resolved_design(design, settings or AnalysisSettings())
+    head = (f"# {design.name}\n"
+            f"# Written by wheeliso {__version__}: the design as resolved, every default "
+            "filled in.\n# Units are in the keys; docs/input.md lists every key.\n\n")
+    return head + tomli_w.dumps(data)
+
+
+def save_design(design: Design, path: str | Path, *,
+                settings: AnalysisSettings | None = None, overwrite: bool = False) -> Path:
+    """Write ``design`` to ``path`` as a design file; returns the path.
+
+    The file appears whole or not at all (written beside it, then renamed). An existing
+    file is replaced only with ``overwrite=True``.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"save_design path = {str(p)!r} is a folder; give a file name")
+    if p.exists() and not overwrite:
+        raise InputError(f"save_design path = {str(p)!r} exists; pass overwrite=True "
+                         "to replace it")
+    if not p.parent.is_dir():
+        raise InputError(f"save_design path = {str(p)!r}: no folder {str(p.parent)!r}")
+    text = design_toml(design, settings)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, p)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return p

@@ -1,0 +1,1 @@
+"""Exports for other tools: Nastran bulk data, MATLAB ``.mat`` and netCDF."""

@@ -1,0 +1,200 @@
+"""The data behind the figures: one CSV of each figure's curves, beside it.
+
+Units are in the column names; every value is written with ``repr`` (all the digits it
+carries). The tables hold the results the figures draw, on the same speeds, so their
+numbers equal the summary's at the marked points (the peak amplitudes are taken over the
+same response speeds). Nothing is computed here beyond choosing what to write.
+
+==================================  ==============================================================
+``campbell.csv``                    ``speed_rpm, branch, label, mode_type, frequency_hz,
+                                    damping_ratio``: every tracked branch at every sweep speed
+``transmission_<case>.csv``         ``speed_rpm`` and the amplitude of every input at the wheel
+                                    CoM (``Fx_in_N`` ... ``Tz_in_N_m``) and output at O
+                                    (``Fx_out_N`` ... ``Mz_out_N_m``), then the phase of each
+                                    (``Fx_in_N_phase_deg`` ... ``Mz_out_N_m_phase_deg``:
+                                    ``y(t) = amplitude cos(w t + phase)``, ``t = 0`` the
+                                    wheel's reference angle), then each output's
+                                    transmissibility (``Fx_out_N_transmissibility`` ...: its
+                                    amplitude over that of the same load on a rigid mount;
+                                    ``nan`` where the rigid mount transmits none)
+``transmission_fe_vs_reduced.csv``  ``speed_rpm, case, model``, the outputs at O and their
+                                    phases, for the FE model and the reduced model from its
+                                    equivalent support
+``platform_3d.csv``                 ``element, beam, segment`` and the end points ``x1_m`` ...
+                                    ``z2_m`` of every beam element
+``mode_shapes.csv``                 ``mode, frequency_hz, node`` with the node's position
+                                    ``x_m, y_m, z_m`` and the mode's translations ``ux, uy, uz``
+                                    (mode scaled to a largest translation of 1)
+``control_<case>.csv``              ``time_s``, the disturbance inputs (``Fx_in_N`` ...) and
+                                    every signal without and with control
+                                    (``Fx_out_N_open_loop``, ``Fx_out_N_closed_loop``, ...;
+                                    ``x_m``, ``alpha_rad``, ``Vs_<loop>_V``, ``Va_<loop>_V``)
+``control_gain_study.csv``          ``gain``, ``Fx_out_N`` and each actuator's voltage
+                                    amplitude ``Va_<loop>_V``
+``run_up.csv``                      ``time_s, speed_rpm`` and the outputs at O, instantaneous:
+                                    the record the run-up figure's envelope is taken from
+                                    (:mod:`wheeliso.io.reports.run_up_files`)
+==================================  ==============================================================
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from wheeliso.models.outputs import output_channel
+from wheeliso.units import to_rpm
+
+if TYPE_CHECKING:
+    from wheeliso.analysis.campbell import CampbellResult
+    from wheeliso.analysis.response import DisturbanceResponse
+    from wheeliso.control.results import ControlledResponse, GainStudy
+    from wheeliso.fe.modes import NodalModes
+
+__all__ = ["write_campbell_csv", "write_transmission_csv", "write_comparison_csv",
+           "write_mesh_csv", "write_mode_shapes_csv", "write_controlled_csv",
+           "write_gain_study_csv", "write_waterfall_csv", "WATERFALL_COLUMNS"]
+
+#: Columns of ``waterfall.csv``: the outputs at O with their units.
+WATERFALL_COLUMNS = ("speed_rpm", "harmonic", "frequency_hz", "Fx_out_N", "Fy_out_N",
+                     "Fz_out_N", "Mx_out_N_m", "My_out_N_m", "Mz_out_N_m")
+
+
+def _write(path: Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
+    with path.open("w", encoding="utf-8", newline="") as fh:
+        out = csv.writer(fh, lineterminator="\n")
+        out.writerow(header)
+        for row in rows:
+            out.writerow([repr(v) if isinstance(v, float) else v for v in row])
+
+
+def _write_columns(path: Path, header: Sequence[str], columns: Sequence[Any]) -> None:
+    """:func:`_write` of all-float columns, byte for byte (``%r`` is ``repr``: the
+    shortest text that reads back as the same double), a row format at a time instead of
+    a cell at a time: a control record of 30 000 rows x 59 columns in about half the time."""
+    data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    line = ",".join(["%r"] * data.shape[1]) + "\n"
+    with path.open("w", encoding="utf-8", newline="") as fh:
+        csv.writer(fh, lineterminator="\n").writerow(header)
+        fh.writelines(line % tuple(r) for r in data.tolist())
+
+
+def _out_col(name: str) -> str:
+    return f"{name}_{output_channel(name).key_unit}"
+
+
+def _in_col(name: str) -> str:
+    return f"{name}_in_{'N' if name.startswith('F') else 'N_m'}"
+
+
+def write_campbell_csv(diagram: CampbellResult, path: Path) -> None:
+    """``campbell.csv``: every branch at every speed of the diagram."""
+    rpm = to_rpm(diagram.speeds)
+    f, z = diagram.frequencies_hz, diagram.damping_ratios
+    _write(path, ("speed_rpm", "branch", "label", "mode_type", "frequency_hz", "damping_ratio"),
+           ((float(rpm[i]), b, diagram.labels[b], str(diagram.types[i, b]), float(f[i, b]),
+             float(z[i, b])) for i in range(rpm.size) for b in range(diagram.n_branches)))
+
+
+def write_transmission_csv(resp: DisturbanceResponse, path: Path,
+                           rigid: DisturbanceResponse | None = None) -> None:
+    """``transmission_<case>.csv``: input and output amplitudes and phases per speed
+    (:meth:`~wheeliso.analysis.response.DisturbanceResponse.columns`), and with ``rigid``
+    (the same load on a rigid mount) each output's transmissibility."""
+    from wheeliso.analysis.response import transmissibility
+
+    cols = resp.columns()
+    if rigid is not None:
+        cols |= {f"{_out_col(n)}_transmissibility": transmissibility(resp, rigid, n)
+                 for n in resp.output_names}
+    _write_columns(path, tuple(cols), tuple(cols.values()))
+
+
+def write_comparison_csv(pairs: Sequence[tuple[str, str, DisturbanceResponse]],
+                         path: Path) -> None:
+    """``transmission_fe_vs_reduced.csv``: ``(case, model, response)`` in long form, the
+    outputs' amplitudes then their phases."""
+    names = pairs[0][2].output_names
+    header = [_out_col(n) for n in names]
+    header += [f"{c}_phase_deg" for c in header]
+    rows = []
+    for case, model, resp in pairs:
+        cols = resp.columns()
+        rpm = cols["speed_rpm"]
+        values = [cols[c] for c in header]
+        rows += [(float(rpm[i]), case, model, *(float(a[i]) for a in values))
+                 for i in range(rpm.size)]
+    _write(path, ("speed_rpm", "case", "model", *header), rows)
+
+
+def write_mesh_csv(modes: NodalModes, path: Path) -> None:
+    """``platform_3d.csv``: the beam elements drawn, with their end points [m]."""
+    mesh = modes.mesh
+    tags = {k: mesh.element_tags.get(k) for k in ("beam", "segment")}
+    rows = []
+    for e, (a, b) in enumerate(mesh.elements):
+        p, q = mesh.nodes[a], mesh.nodes[b]
+        rows.append((e, *(int(t[e]) if t is not None else "" for t in tags.values()),
+                     *(float(v) for v in p), *(float(v) for v in q)))
+    _write(path, ("element", "beam", "segment", "x1_m", "y1_m", "z1_m", "x2_m", "y2_m",
+                  "z2_m"), rows)
+
+
+def write_mode_shapes_csv(modes: NodalModes, path: Path) -> None:
+    """``mode_shapes.csv``: the translations of each mode drawn, at every node."""
+    mesh = modes.mesh
+    rows = []
+    for k, f in enumerate(modes.frequencies_hz):
+        u = np.real(modes.shapes[k])[:, :3]
+        u = u / (np.abs(u).max() or 1.0)
+        rows += [(k + 1, float(f), int(mesh.node_ids[i]), *(float(v) for v in mesh.nodes[i]),
+                  *(float(v) for v in u[i])) for i in range(mesh.n_nodes)]
+    _write(path, ("mode", "frequency_hz", "node", "x_m", "y_m", "z_m", "ux", "uy", "uz"), rows)
+
+
+def _signal_unit(name: str) -> str:
+    """The unit suffix of a control-study signal (module docstring)."""
+    if name.endswith("_out"):
+        return output_channel(name).key_unit
+    if name.startswith(("Vs_", "Va_")):
+        return "V"
+    return {"x": "m", "y": "m", "z": "m"}.get(name, "rad")
+
+
+def write_controlled_csv(resp: ControlledResponse, path: Path) -> None:
+    """``control_<case>.csv``: the disturbance and every signal without and with control."""
+    cols = {**{_in_col(n): v for n, v in resp.input.items()},
+            **{f"{n}_{_signal_unit(n)}_open_loop": v for n, v in resp.open_loop.items()},
+            **{f"{n}_{_signal_unit(n)}_closed_loop": v for n, v in resp.closed_loop.items()}}
+    _write_columns(path, ("time_s", *cols), (resp.t, *cols.values()))
+
+
+def write_gain_study_csv(study: GainStudy, path: Path) -> None:
+    """``control_gain_study.csv``: the steady amplitudes against the gain."""
+    _write(path, ("gain", "Fx_out_N", *(f"Va_{n}_V" for n in study.loop_names)),
+           ((float(g), float(study.Fx_out[i]), *(float(v) for v in study.actuator_voltages[i]))
+            for i, g in enumerate(study.gains)))
+
+
+def write_waterfall_csv(resp: DisturbanceResponse, path: Path) -> None:
+    """``waterfall.csv``: one row per (speed, harmonic), the peak amplitude ``|Y_h|`` of each
+    output at O.
+
+    Harmonics ``h`` and ``-h`` share the frequency ``|h| W`` and are one sinusoid there
+    (:class:`~wheeliso.analysis.response.DisturbanceResponse`): one row, ``harmonic = |h|``.
+    """
+    names = ["Fx_out", "Fy_out", "Fz_out", "Mx_out", "My_out", "Mz_out"]  # columns 4-9
+    amps = {n: resp.amplitudes(n) for n in names}  # (n_harmonics, N) each
+    rpm = to_rpm(resp.speeds)
+    with path.open("w", encoding="utf-8", newline="") as fh:
+        out = csv.writer(fh, lineterminator="\n")
+        out.writerow(WATERFALL_COLUMNS)
+        for j, r in enumerate(rpm):
+            for i, h in enumerate(resp.orders):
+                f_hz = h * abs(float(resp.speeds[j])) / (2 * np.pi)
+                out.writerow([repr(float(r)), repr(h), repr(f_hz),
+                              *(repr(float(amps[n][i, j])) for n in names)])

@@ -1,0 +1,514 @@
+"""The figures of the report, one row each (``FIGURES``): stem, when it applies to a
+design, how it is drawn, the CSV of its curves and its caption.
+
+The report (:mod:`~wheeliso.io.reports.write`) loops over this table: :func:`figures_of`
+of a design lists its figures in writing order, for ``report_files`` and ``write_report``
+alike, and :mod:`wheeliso.io.reports.captions` reads the captions from it.
+Adding a figure to the report is one row here and one drawing function in :mod:`wheeliso.plot`.
+
+The table lives in ``io``, not in ``plot``: a row's test reads the design and its data
+writer is one of ``io``'s CSV writers, while ``plot`` is imported only lazily, inside the
+drawing functions below (tests/unit/test_layering.py), so a run without figures never
+imports matplotlib's side of wheeliso.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal, TypeVar
+
+import numpy as np
+
+from wheeliso.analysis.modal import is_wheel_mode
+from wheeliso.disturbance import HarmonicTable
+from wheeliso.io.reports import figure_data as fd
+from wheeliso.io.reports import limits_files as lr
+from wheeliso.io.reports.run_up_files import run_up_figure, write_run_up_csv
+from wheeliso.io.reports.spectra_files import spectra_figure, write_spectra_csv
+from wheeliso.io.reports.summary import ROUNDOFF_RTOL
+from wheeliso.models.outputs import output_channel
+from wheeliso.units import to_g_cm, to_g_cm2
+
+if TYPE_CHECKING:
+    from wheeliso.disturbance import ImbalanceCase
+    from wheeliso.pipeline import DesignAnalysis
+    from wheeliso.spec import Design
+
+__all__ = ["ReportFigure", "FIGURES", "figures_of", "harmonic_table", "compares_laws"]
+
+_T = TypeVar("_T")
+
+
+@dataclass(frozen=True)
+class ReportFigure:
+    """One figure of the report: ``<stem>.<format>`` and, with ``data``, ``<stem>.csv``."""
+
+    #: File stem (``"campbell"``): the figure's files and its CSV are named for it.
+    stem: str
+    #: Whether a design has this figure (known before the analysis runs).
+    applies: Callable[[Design], bool]
+    #: ``draw(analysis, log)``: the matplotlib figure (``log``: logarithmic amplitude axes).
+    draw: Callable[[DesignAnalysis, bool], Any]
+    #: ``data(analysis, path)`` writes the CSV of the figure's curves; ``None``: no CSV.
+    data: Callable[[DesignAnalysis, Path], None] | None
+    #: What the figure shows and how it was computed (printed under it in ``report.html``).
+    caption: str
+
+
+def _some(x: _T | None) -> _T:
+    assert x is not None  # the row applies, so the analysis has it
+    return x
+
+
+def harmonic_table(design: Design) -> HarmonicTable | None:
+    """The design's harmonic table (the first, if several), or ``None``."""
+    return next((d for d in design.disturbances if isinstance(d, HarmonicTable)), None)
+
+
+def compares_laws(design: Design) -> bool:
+    """Whether the design has ``[[control.compare]]`` (control_laws.csv and figures)."""
+    return design.control is not None and bool(design.control.compare)
+
+
+def _always(design: Design) -> bool:
+    return True
+
+
+def _platform(design: Design) -> bool:
+    return design.platform is not None
+
+
+def _control(design: Design) -> bool:
+    return design.control is not None
+
+
+def _clipped(design: Design) -> bool:
+    return design.control is not None and bool(design.control.clipped_simulation)
+
+
+def _placement(design: Design) -> bool:
+    return design.control is not None and bool(design.control.placement)
+
+
+def _cases(analysis: DesignAnalysis) -> tuple[tuple[ImbalanceCase, str], ...]:
+    """The two imbalance cases with the words the titles use."""
+    wheel = analysis.design.wheel
+    us, ud = to_g_cm(wheel.static_imbalance), to_g_cm2(wheel.dynamic_imbalance)
+    return (("static", f"static imbalance Us = {us:g} g cm"),
+            ("dynamic", f"dynamic imbalance Ud = {ud:g} g cm^2"))
+
+
+def _draw_campbell(analysis: DesignAnalysis, log: bool) -> Any:
+    from wheeliso.plot.style import fixed_figure
+
+    fig = fixed_figure((13.0, 5.5), right=2.0, top=0.95, wspace=0.18)
+    _campbell(analysis, fig)
+    return fig
+
+
+def _campbell(analysis: DesignAnalysis, fig: Any) -> None:
+    from wheeliso.plot import plot_campbell
+    from wheeliso.plot.style import fixed_suptitle
+
+    diag = analysis.campbell
+    ax_full, ax_zoom = fig.subplots(1, 2)
+    # every line searched for critical speeds; the view reaches the settings' lines only
+    # (a table's high orders leave it at the top, labelled there)
+    orders = analysis.critical_orders or analysis.settings.harmonic_orders
+    common: dict[str, Any] = dict(critical=analysis.critical, speed_range=analysis.speed_range,
+                                  orders=orders)
+    f = diag.frequencies_hz
+    system_branches = [b for b, lab in enumerate(diag.labels) if lab != "local"] or [0]
+    top_line = (max(analysis.settings.harmonic_orders) * float(np.abs(diag.speeds).max())
+                / (2 * np.pi))
+    f_cap = 1.05 * max(float(f[:, system_branches].max()), top_line)
+    common["legend"] = None
+    plot_campbell(diag, ax_full, title="full view", frequency_max_hz=f_cap, **common)
+    # the local view zooms on the six system modes, not the wheel's own (two-body wheel)
+    zoom = [b for b in system_branches if not is_wheel_mode(diag.labels[b])] or system_branches
+    f0 = float(analysis.at_rest.frequencies_hz[zoom].max())
+    w_zoom = 2.0 * np.pi * 1.6 * f0  # where the omega = Omega line leaves the view
+    plot_campbell(diag, ax_zoom, title="local view",
+                  speed_max=min(w_zoom, float(diag.speeds[-1])), frequency_max_hz=1.6 * f0,
+                  **common)
+    # one legend for both views, beside them (inside, it would hide the order lines)
+    # what either view shows, once (each view labels only what is in it)
+    entries: dict[str, Any] = {}
+    for ax in (ax_full, ax_zoom):
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            entries.setdefault(label, handle)
+    fig.legend(list(entries.values()), list(entries), loc="center right", fontsize=8)
+    # long design and model names wrap instead of running off the figure
+    fixed_suptitle(fig, f"Campbell diagram: {analysis.design.name} "
+                   f"({analysis.system.name})", 120)
+
+
+def _draw_transmission(case: ImbalanceCase) -> Callable[[DesignAnalysis, bool], Any]:
+    def draw(analysis: DesignAnalysis, log: bool) -> Any:
+        from wheeliso.plot.style import fixed_figure, fixed_suptitle
+
+        what = dict(_cases(analysis))[case]
+        fig = fixed_figure((16.0 if case in analysis.rigid_mount else 11.0, 4.5), top=0.8)
+        _transmission(analysis, fig, case, log=log)
+        fixed_suptitle(fig, f"Transmitted to the spacecraft, {what} "
+                       f"({analysis.design.name})", 110)
+        return fig
+    return draw
+
+
+def _transmission(analysis: DesignAnalysis, fig: Any, case: ImbalanceCase, *,
+                  log: bool) -> None:
+    from wheeliso.plot import plot_transmission
+    from wheeliso.plot.response import plot_transmissibility
+
+    rigid = analysis.rigid_mount.get(case)
+    axes = fig.subplots(1, 2 if rigid is None else 3)
+    ax_f, ax_m = axes[0], axes[-1]
+    quantities: tuple[tuple[Any, Literal["force", "moment"]], ...] = (
+        (ax_f, "force"), (ax_m, "moment"))
+    for ax, q in quantities:
+        plot_transmission(analysis.responses[case], ax, quantity=q, log=log,
+                          speed_range=analysis.speed_range, zero_rtol=ROUNDOFF_RTOL)
+    if rigid is not None:  # the isolator's figure of merit, beside the force
+        plot_transmissibility(analysis.responses[case], rigid, axes[1], quantity="force",
+                              log=log, speed_range=analysis.speed_range,
+                              zero_rtol=ROUNDOFF_RTOL)
+
+
+def _draw_platform_3d(analysis: DesignAnalysis, log: bool) -> Any:
+    from wheeliso.plot import plot_platform
+    from wheeliso.plot.style import fixed_figure, fixed_suptitle
+
+    pa = _some(analysis.platform)
+    fig = fixed_figure((7.5, 6.5), left=0.1, right=0.1, bottom=0.1, top=0.4)
+    ax = fig.add_subplot(projection="3d")
+    plot_platform(pa.modes, ax, h_AO=analysis.design.platform.h_AO if
+                  analysis.design.platform else None)
+    # a long design name wraps above the view instead of running off the figure
+    fixed_suptitle(fig, f"{analysis.design.name}: platform and wheel", 75)
+    return fig
+
+
+def _draw_mode_shapes(analysis: DesignAnalysis, log: bool) -> Any:
+    from wheeliso.plot import plot_mode_shapes
+    from wheeliso.plot.fe_drawings import MODE_SCALE_FRACTION
+    from wheeliso.plot.style import fixed_figure, fixed_suptitle
+
+    pa = _some(analysis.platform)
+    fig = fixed_figure((15.0, 8.0), left=0.5, right=0.3, bottom=0.1, top=0.7, wspace=0.25,
+                       hspace=0.25)
+    n_shapes = pa.modes.frequencies_hz.size
+    # labels of the damped modes; undamped shapes beyond them (overdamped when damped)
+    types = (list(analysis.at_rest.types) + ["overdamped when damped"] * n_shapes)[:n_shapes]
+    plot_mode_shapes(pa.modes, fig, n_modes=pa.modes.frequencies_hz.size, types=types)
+    fixed_suptitle(fig, "Mode shapes at rest (FE model, undamped); displacements exaggerated: "
+                   f"each mode's largest translation drawn as {MODE_SCALE_FRACTION:.0%} of "
+                   "the platform size (grey: at rest)", 120)
+    return fig
+
+
+def _draw_fe_vs_reduced(analysis: DesignAnalysis, log: bool) -> Any:
+    from wheeliso.plot import plot_transmission_comparison
+    from wheeliso.plot.response import plot_transmission_difference
+    from wheeliso.plot.style import fixed_figure, fixed_suptitle
+
+    pa = _some(analysis.platform)
+    cases = _cases(analysis)
+    fig = fixed_figure((11.0, 11.0), left=0.95, top=0.8, hspace=0.5)
+    axes = fig.subplots(3, 2)
+    outputs = [output_channel(n) for n in ("Fx_out", "Mx_out")]
+    # with piezo layers the FE model is the laminated platform, while Ks (and so the
+    # reduced model) is the bare platform's, as the paper's section 3.3 has it: say so
+    fe_name, reduced_name = (("FE model", "reduced model (Ks at S)") if pa.bare is None else
+                             ("FE model (with its piezo layers)",
+                              "reduced model (Ks at S of the bare platform)"))
+    for row, (case, what) in enumerate(cases):
+        pair = {fe_name: analysis.responses[case], reduced_name: pa.reduced.responses[case]}
+        for col, c in enumerate(outputs):
+            plot_transmission_comparison(pair, axes[row, col], output=c.name, log=log,
+                                         speed_range=analysis.speed_range,
+                                         title=f"{c.words}, {what}")
+    diffs = {f"{case} imbalance": (analysis.responses[case], pa.reduced.responses[case])
+             for case, _ in cases}
+    for col, c in enumerate(outputs):
+        plot_transmission_difference(diffs, axes[2, col], output=c.name,
+                                     speed_range=analysis.speed_range,
+                                     title=f"{c.symbol} at O: reduced model / FE model")
+    fixed_suptitle(fig, "FE model vs reduced model from its equivalent support (Ks at S)")
+    return fig
+
+
+def _write_fe_vs_reduced(analysis: DesignAnalysis, path: Path) -> None:
+    pa = _some(analysis.platform)
+    fd.write_comparison_csv(
+        [(case, model, resp) for case in ("static", "dynamic") for model, resp in
+         (("FE", analysis.responses[case]), ("reduced", pa.reduced.responses[case]))], path)
+
+
+def _waterfall_response(analysis: DesignAnalysis) -> Any:
+    return analysis.responses[_some(harmonic_table(analysis.design)).name]
+
+
+def _draw_waterfall(analysis: DesignAnalysis, log: bool) -> Any:
+    from wheeliso.plot.style import fixed_figure, fixed_suptitle
+    from wheeliso.plot.waterfall import plot_waterfall
+
+    resp = _waterfall_response(analysis)
+    fig = fixed_figure((13.0, 5.0), right=1.9, top=0.8, wspace=0.45)
+    ax_f, ax_m = fig.subplots(1, 2)
+    plot_waterfall(resp, ax_f, campbell=analysis.campbell, title="force at O", unit="N",
+                   outputs=("Fx_out", "Fy_out", "Fz_out"))
+    plot_waterfall(resp, ax_m, campbell=analysis.campbell, title="moment at O", unit="N m",
+                   outputs=("Mx_out", "My_out", "Mz_out"))
+    fixed_suptitle(fig, f"Waterfall, {resp.description} ({analysis.design.name})", 110)
+    return fig
+
+
+def _limit_note(analysis: DesignAnalysis, case: str) -> str | None:
+    """The second title line of the control figure of record ``case`` when its own steady
+    actuator voltage (the largest ``|Va|`` of any loop over the record's last tenth) is
+    over the actuators' limit: the figure is linear, the limit not applied (the clipped
+    run-up shows a limited one, where asked); ``None`` within the limit or without
+    ``[control]``."""
+    limits, res = analysis.actuator_limits, analysis.control
+    if limits is None or res is None:
+        return None
+    resp = res.responses[case]
+    peak = max((resp.steady_amplitude(n, controlled=True) for n in resp.closed_loop
+                if n.startswith("Va_")), default=0.0)
+    if peak <= limits.demand.limit:
+        return None
+    return (f"linear: the actuators' {limits.demand.limit:.4g} V limit is not applied "
+            f"(steady |Va| here {peak:.4g} V"
+            + ("; the clipped run: figure clipped_run_up)" if limits.clipped is not None
+               else ")"))
+
+
+def _draw_control_case(case: str) -> Callable[[DesignAnalysis, bool], Any]:
+    def draw(analysis: DesignAnalysis, log: bool) -> Any:
+        from wheeliso.plot.control import plot_time_responses
+
+        return plot_time_responses(_some(analysis.control), case=case,
+                                   note=_limit_note(analysis, case))
+    return draw
+
+
+def _draw_impulse(axis: Literal["x", "z"]) -> Callable[[DesignAnalysis, bool], Any]:
+    def draw(analysis: DesignAnalysis, log: bool) -> Any:
+        from wheeliso.plot.control import plot_impulse
+
+        return plot_impulse(_some(analysis.control), axis=axis)
+    return draw
+
+
+def _draw_gain_study(analysis: DesignAnalysis, log: bool) -> Any:
+    from wheeliso.plot.control import plot_gain_study
+
+    limits = analysis.actuator_limits  # always there with [control]
+    return plot_gain_study(_some(analysis.control), voltage_limit=None if limits is None
+                           else limits.demand.limit)
+
+
+def _write_controlled(case: str) -> Callable[[DesignAnalysis, Path], None]:
+    return lambda a, p: fd.write_controlled_csv(_some(a.control).responses[case], p)
+
+
+def _draw_law(which: Literal["force", "campbell"]) -> Callable[[DesignAnalysis, bool], Any]:
+    return lambda a, log: _some(a.control_laws).plot(which)
+
+
+def _write_law(which: Literal["force", "campbell"]) -> Callable[[DesignAnalysis, Path], None]:
+    def write(analysis: DesignAnalysis, path: Path) -> None:
+        from wheeliso.io.reports import control_laws_files as clr
+
+        writer = clr.write_laws_force_csv if which == "force" else clr.write_laws_campbell_csv
+        writer(_some(analysis.control_laws), path)
+    return write
+
+
+# Every figure the report can write, in writing order (described in the module docstring;
+# no `#:` here, so autodoc does not print the table's repr)
+FIGURES: tuple[ReportFigure, ...] = (
+    ReportFigure(
+        "campbell", _always, _draw_campbell,
+        lambda a, p: fd.write_campbell_csv(a.campbell, p), caption=(
+        "Campbell diagram: the damped natural frequencies against spin speed, full view and "
+        "a local view of the low speeds. Branches are tracked from speed to speed by "
+        "eigenvector similarity (MAC) and styled by their whirl direction or mode type; the "
+        "lines omega = k Omega are the excitation orders (each labelled with its k where it "
+        "leaves the view, where there is room; the legend lists the orders, the first "
+        "eight and how many there are); critical speeds "
+        "(crossings, "
+        "refined by Brent's method to 1e-6 rad/s) are marked filled where a disturbance of "
+        "the design excites them. The working speed range is shaded. Branches carry short "
+        "names (1F, 1B: first forward and backward whirl; axial; rotation). One legend "
+        "beside both views lists what at least one of them shows (e.g. the working range, "
+        "shaded in the full view, may lie beyond the local one).")),
+    ReportFigure(
+        "transmission_static", _always, _draw_transmission("static"),
+        lambda a, p: fd.write_transmission_csv(a.responses["static"], p,
+                                               rigid=a.rigid_mount.get("static")), caption=(
+        "Steady force and moment transmitted to the spacecraft at O against spin speed, for "
+        "the static imbalance Us alone: the complex amplitudes of the linear model solved at "
+        "each speed, beside the input force at the wheel; in the middle, the isolator's "
+        "transmissibility: the force at O over the force of the same load on a rigid mount "
+        "(the wheel bolted at O), below the dashed 1 where the isolator isolates. Peak "
+        "amplitudes; logarithmic axes, four "
+        "decades below the peak; an output below 1e-9 of the largest of its panel is "
+        "round-off of a channel zero by symmetry and is named in the legend's title, not "
+        "drawn.")),
+    ReportFigure(
+        "transmission_dynamic", _always, _draw_transmission("dynamic"),
+        lambda a, p: fd.write_transmission_csv(a.responses["dynamic"], p,
+                                               rigid=a.rigid_mount.get("dynamic")), caption=(
+        "The same for the dynamic imbalance Ud alone: moment input at the wheel, force and "
+        "moment at O.")),
+    ReportFigure(
+        "platform_3d", _platform, _draw_platform_3d,
+        lambda a, p: fd.write_mesh_csv(_some(a.platform).modes, p), caption=(
+        "The finite element mesh of the platform: the beam elements of the folds "
+        "(horizontal and vertical beams), the rigid links from the wheel centre of mass to "
+        "the plate nodes, the wheel's outline, the clamped base nodes, the plate centre A "
+        "and the point O of the mounting plane below it.")),
+    ReportFigure(
+        "mode_shapes", _platform, _draw_mode_shapes,
+        lambda a, p: fd.write_mode_shapes_csv(_some(a.platform).modes, p), caption=(
+        "The lowest undamped mode shapes of the FE model at rest, drawn from the nodal "
+        "displacements of each mode over the undeformed mesh (grey), exaggerated: each "
+        "mode's largest translation drawn as 15 % of the platform size.")),
+    ReportFigure(
+        "transmission_fe_vs_reduced", _platform, _draw_fe_vs_reduced, _write_fe_vs_reduced,
+        caption=(
+        "Force and moment at O from the FE model (its modal basis) beside the reduced 6-DOF "
+        "model built from the platform's equivalent support (Ks and h_AS from the effective "
+        "stiffness at A), for the static and the dynamic imbalance, on logarithmic axes; "
+        "the bottom row is the ratio of their amplitudes, reduced over FE, in dB at each "
+        "speed (signed: below 0 dB the reduced model under-predicts; the reduced model "
+        "interpolated onto the FE model's speeds). With piezo layers the FE model carries "
+        "them while Ks is the bare platform's (the paper's section 3.3), so the two differ "
+        "by the layers' stiffness too, as the legend says.")),
+    ReportFigure(
+        "waterfall", lambda d: harmonic_table(d) is not None, _draw_waterfall,
+        lambda a, p: fd.write_waterfall_csv(_waterfall_response(a), p), caption=(
+        "Waterfall of the harmonic table: each harmonic's steady amplitude at O, at its "
+        "frequency h Omega, against spin speed, in log colour (where the speeds are "
+        "denser than the markers, each marker is the largest amplitude of the speeds it "
+        "covers; waterfall.csv holds every speed); the natural-frequency branches of the "
+        "Campbell diagram overlaid, on a logarithmic frequency axis (from half the lowest "
+        "natural frequency) so the low crossings get room.")),
+    ReportFigure(
+        "spectra", lambda d: d.spectrum is not None, lambda a, log: spectra_figure(a),
+        lambda a, p: write_spectra_csv(_some(a.spectra), p), caption=(
+        "Spectra at O: the one-sided PSD of each force and moment and its cumulative RMS "
+        "against frequency, on the isolator and hard-mounted (rigid base at O). A harmonic "
+        "disturbance is averaged over the wheel-speed distribution (each harmonic's power "
+        "spread over the frequencies its speeds visit, on a speed grid refined at the "
+        "crossings); a broadband load PSD goes through |H|^2 of the model at its speed. An "
+        "output zero on a mount (e.g. the force of a dynamic imbalance, a couple, "
+        "hard-mounted) is named in its panel's legend, not drawn.")),
+    ReportFigure(  # the CSV is the record the envelope is taken from
+        "run_up", lambda d: d.run_up is not None,
+        lambda a, log: run_up_figure(_some(a.run_up), a.design.name, log=log),
+        lambda a, p: write_run_up_csv(_some(a.run_up), p), caption=(
+        "Run-up (or run-down) transient: the envelope at O, the largest |y| in each "
+        "revolution of the wheel, against spin speed (solid), beside the steady amplitude at "
+        "constant speed (dashed), for the radial resultants sqrt(Fx^2 + Fy^2), "
+        "sqrt(Mx^2 + My^2) and the axial components. The record (run_up.csv) is integrated "
+        "by exact piecewise-LTI steps at the varying speed, each harmonic on the phase "
+        "h integral(Omega dt), with the imbalance's tangential load; the run's peak is "
+        "marked, the critical speeds dotted.")),
+    ReportFigure(
+        "control_static", _control, _draw_control_case("static"),
+        _write_controlled("static"), caption=(
+        "Displacement x and tilt alpha of the wheel centre of mass, force Fx and moment Mx "
+        "at O, without and with velocity feedback, for the static imbalance at the "
+        "evaluation speed: exact LTI time responses of the open and closed loop from rest. "
+        "A record of many cycles is drawn as its amplitude envelope (the largest |y| over "
+        "spans of about two cycles) on a logarithmic axis, so the controlled amplitude "
+        "reads beside the uncontrolled one; the steady amplitudes (largest |y| over the "
+        "last tenth) are written in each panel.")),
+    ReportFigure(
+        "control_dynamic", _control, _draw_control_case("dynamic"),
+        _write_controlled("dynamic"), caption=(
+        "The same four signals without and with control for the dynamic imbalance.")),
+    ReportFigure(
+        "control_axial_harmonic", _control, _draw_control_case("axial_harmonic"),
+        _write_controlled("axial_harmonic"), caption=(
+        "Axial displacement z of the wheel centre of mass and axial force Fz at O, without "
+        "and with control, for the axial harmonic load of the paper's study.")),
+    ReportFigure(
+        "control_impulse_x", _control, _draw_impulse("x"),
+        _write_controlled("impulse_x"), caption=(
+        "Response to a lateral impulse at the wheel, without and with control: each force "
+        "at O over time and its single-sided amplitude spectrum 2|FFT|/N of the record [N] "
+        "(log; it scales with the record's length, so compare the two loops, not runs of "
+        "different lengths), the wheel centre of mass's "
+        "displacements and the actuator voltages with control (more than four distinct "
+        "loops: the largest loop's trace inside the band of the largest |Va| of all). A "
+        "channel zero by symmetry gets no panel; the title names it.")),
+    ReportFigure(
+        "control_impulse_z", _control, _draw_impulse("z"),
+        _write_controlled("impulse_z"), caption=(
+        "The same for an axial impulse at the wheel (the axial motion is decoupled from the "
+        "lateral one, so only the axial channels have panels).")),
+    ReportFigure(
+        "control_gain_study", _control, _draw_gain_study,
+        lambda a, p: fd.write_gain_study_csv(_some(a.control).gain_study, p), caption=(
+        "Against the feedback gain Gc, at the evaluation speed, for the static imbalance: "
+        "the steady amplitude of the force Fx at O (left) and of each actuator voltage, one "
+        "line per group of loops with equal voltages (right); closed-loop complex steady "
+        "states. The chosen gain is marked, and the actuators' voltage limit dashed "
+        "(voltage_limit_V, or the material's derated default).")),
+    ReportFigure(
+        "actuator_voltage", _control, lambda a, log: lr.limit_figure("actuator_voltage", a),
+        lambda a, p: lr.write_voltage_csv(_some(a.actuator_limits).demand, p), caption=(
+        "Steady actuator voltage against spin speed: for every speed of the working range "
+        "(and the evaluation speed), the closed loop's complex amplitude of each loop's "
+        "Va for each disturbance (summed over its harmonics; the largest disturbance and "
+        "loop drawn), against the voltage limit (dashed: voltage_limit_V, by default the "
+        "material's derated depolarisation field times the actuator-layer thickness).")),
+    ReportFigure(
+        "clipped_run_up", _clipped, lambda a, log: lr.limit_figure("clipped_run_up", a),
+        lambda a, p: lr.write_clipped_csv(_some(_some(a.actuator_limits).clipped), p),
+        caption=(
+        "A run-up through the evaluation speed with the actuator voltages clipped at the "
+        "limit (nonlinear: the plant receives clip(Va)), beside the same run with "
+        "unlimited actuators: scipy.integrate.solve_ivp (LSODA, rtol 1e-7, atol 1e-12) on "
+        "the control Ritz basis, from the linear steady state at the first speed. Top: "
+        "Fx_out; bottom: the loop with the largest voltage, applied against linear, with "
+        "the limit; the spin speed on the top axis.")),
+    ReportFigure(
+        "placements", _placement, lambda a, log: lr.limit_figure("placements", a),
+        lambda a, p: lr.write_placements_csv(_some(a.placement), p), caption=(
+        "Candidate layer placements ranked by their weakest modal Hankel singular value "
+        "(exact two-state Gramians per mode, symmetric pairs measured together) over the "
+        "modes that matter (below 1.2 x the top excitation frequency and loaded by the "
+        "disturbances); red: a placement that misses one of them (PBH at rest, at the "
+        "evaluation speed and at the top speed, or a zero by symmetry). Logarithmic "
+        "axis from a decade below the smallest score; a score that is round-off of zero "
+        "(at most 1e-9 of the best: a mode missed by symmetry) is marked 0 at its foot.")),
+    ReportFigure(
+        "control_laws_force", compares_laws, _draw_law("force"), _write_law("force"),
+        caption=(
+        "Steady force Fx at O against spin speed for every compared control law, beside "
+        "the platform with its piezo layers in open loop and the passive platform without "
+        "layers, for the static imbalance: each law designed once at the design speed "
+        "(the controlled critical speed, dotted) and solved at every speed on the study's "
+        "Ritz basis (complex steady state of the closed loop, the law's own states "
+        "included).")),
+    ReportFigure(
+        "control_laws_campbell", compares_laws, _draw_law("campbell"), _write_law("campbell"),
+        caption=(
+        "Closed-loop Campbell diagrams: for each law, every oscillatory eigenvalue of the "
+        "closed loop (plant and controller) below the plot's frequency limit at every "
+        "speed of the sweep, coloured by damping ratio, and below it all damping ratios "
+        "with their minimum per speed; a law designed at one speed checked at all of them "
+        "(the title says whether it stays stable).")),
+)
+
+
+def figures_of(design: Design) -> list[ReportFigure]:
+    """The figures the report of ``design`` writes, in writing order."""
+    return [f for f in FIGURES if f.applies(design)]

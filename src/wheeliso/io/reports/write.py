@@ -1,0 +1,117 @@
+"""Write the report of an analysis: summaries, figures and ``report.html``, into one folder.
+
+The figures, the CSV of their curves and their captions are the rows of
+``FIGURES`` of :mod:`wheeliso.io.reports.figures`; this module loops over them.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from wheeliso.io.exports.netcdf import NETCDF_FILE
+from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
+from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigureWriter
+from wheeliso.io.reports.figures import compares_laws, figures_of
+from wheeliso.io.reports.html import REPORT_HTML, html_report
+from wheeliso.io.reports.summary import summary_dict, summary_markdown
+
+if TYPE_CHECKING:
+    from wheeliso.pipeline import DesignAnalysis
+    from wheeliso.spec import Design
+
+__all__ = ["WATERFALL_COLUMNS", "write_report", "report_files"]
+
+
+def report_files(design: Design, formats: Sequence[str] = DEFAULT_FORMATS, *,
+                 netcdf: bool = False) -> list[str]:
+    """Names of the files :func:`write_report` writes for ``design``, in writing order,
+    with the figures in ``formats`` (:data:`~wheeliso.io.reports.figure_files.FIGURE_FORMATS`;
+    none: no figure files, the CSVs still).
+
+    Known before the analysis runs, so an output folder can be checked first. ``netcdf``:
+    also ``results.nc`` (:mod:`wheeliso.io.exports.netcdf`).
+    """
+    figs = figures_of(design)
+    tables = [f.stem + ".csv" for f in figs if f.data is not None]
+    tables += ["control_laws.csv"] if compares_laws(design) else []
+    tables += [NETCDF_FILE] if netcdf else []
+    figures = FigureWriter(formats)
+    return ["summary.json", "summary.md", *tables] + [
+        name for f in figs for name in figures.names(f.stem)] + [
+        REPORT_HTML]
+
+
+def write_report(
+    analysis: DesignAnalysis, folder: Path, *, log: bool = True,
+    provenance: dict[str, Any] | None = None, formats: Sequence[str] = DEFAULT_FORMATS,
+    netcdf: bool = False,
+) -> tuple[list[str], dict[str, Any]]:
+    """Write ``summary.json``, ``summary.md``, the CSV behind each figure and the figures
+    (in ``formats``, PNG only by default; none: not drawn; amplitudes on logarithmic axes
+    unless ``log`` is false) into ``folder``, then
+    ``report.html`` (every figure drawn as inline SVG, text as text: the same SVG as
+    ``<stem>.svg`` when SVG is written).
+
+    Returns the names of the files written (:func:`report_files` of the design and
+    ``formats``, in that order) and the summary written to ``summary.json``, with
+    ``provenance`` in it.
+    """
+    written: list[str] = []
+    summary = summary_dict(analysis, provenance)
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
+                                         encoding="utf-8")
+    (folder / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
+    written += ["summary.json", "summary.md"]
+    data = _write_data(analysis, folder)
+    written += data
+    if netcdf:
+        from wheeliso.io.exports.netcdf import write_netcdf
+
+        write_netcdf(analysis, folder / NETCDF_FILE, [folder / n for n in data])
+        written.append(NETCDF_FILE)
+    out = FigureWriter(formats)
+    if out.formats:
+        written += _figures(analysis, folder, out, log=log)
+    written.append(_write_html(summary, folder, written, out))
+    expected = report_files(analysis.design, formats, netcdf=netcdf)
+    if written != expected:  # report_files is what output folders are checked against
+        raise RuntimeError(f"report wrote {written}, report_files promised {expected}")
+    return written, summary
+
+
+def _figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *,
+             log: bool) -> list[str]:
+    """Draw and save every figure of the report, in :func:`report_files` order."""
+    written: list[str] = []
+    for f in figures_of(analysis.design):
+        written += out.save(f.draw(analysis, log), folder / f.stem)
+    return written
+
+
+def _write_data(analysis: DesignAnalysis, folder: Path) -> list[str]:
+    """The CSV of each figure's curves, then ``control_laws.csv`` with
+    ``[[control.compare]]``, in :func:`report_files` order."""
+    names: list[str] = []
+    for f in figures_of(analysis.design):
+        if f.data is not None:
+            f.data(analysis, folder / f"{f.stem}.csv")
+            names.append(f"{f.stem}.csv")
+    if analysis.control_laws is not None:
+        from wheeliso.io.reports.control_laws_files import TABLE_FILE, write_laws_table
+
+        write_laws_table(analysis.control_laws, folder / TABLE_FILE)
+        names.append(TABLE_FILE)
+    return names
+
+
+def _write_html(summary: dict[str, Any], folder: Path, written: list[str],
+                out: FigureWriter) -> str:
+    """``report.html`` from the summary, its Markdown and the images of the figures just
+    drawn (none with ``--no-figures``: the page says so)."""
+    text = html_report(summary, (folder / "summary.md").read_text(encoding="utf-8"),
+                       out.images, written, figures_drawn=bool(out.formats))
+    (folder / REPORT_HTML).write_text(text, encoding="utf-8")
+    return REPORT_HTML
