@@ -217,6 +217,7 @@ def _other_scales() -> Figure:
 
 @pytest.mark.parametrize("make", [_every_kind_of_axis, _other_scales],
                          ids=["every-kind-of-axis", "other-scales"])
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_lean_ticks_draw_the_pixels_matplotlib_draws(monkeypatch, make):
     """Every tick mark, tick label, grid line, axis label and offset text where
     matplotlib's own Tick objects put them (the reference: the same figure made lean

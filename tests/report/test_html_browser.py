@@ -53,6 +53,7 @@ def report(tmp_path_factory) -> Path:
     return out / "report.html"
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_report_renders_in_a_real_browser(report, tmp_path):
     from matplotlib.image import imread
 

@@ -86,6 +86,7 @@ def run(settings: OptimiseSettings, evaluator: FakeEvaluator, seed: int = 3):
     return optimise(settings, PARAMS, evaluator, np.random.default_rng(seed))
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_constrained_quadratic_reaches_the_analytic_optimum():
     found = run(OptimiseSettings(objective="objective_N", maxiter=80, popsize=15,
                                  tol=1e-8), FakeEvaluator())
@@ -109,6 +110,7 @@ def test_polish_lands_on_the_optimum():
     assert found.table["generation"].max() == 21  # the polish's designs are tagged maxiter+1
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_the_unconstrained_problem_finds_the_free_minimum():
     # the same objective with only the n/a (NaN) margin: nothing constrains, so DE must go
     # to the free minimum (2, 1) -- catches a NaN margin read as a violation
@@ -182,6 +184,7 @@ def test_no_feasible_design_is_reported_as_such():
     assert any("no evaluated design meets every constraint" in n for n in outcome.notes)
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_designs_that_fail_are_never_the_optimum():
     # every design with x > 1.4 cannot be evaluated: the optimum moves to the feasible,
     # evaluable part of x + y <= 2, i.e. the closest point of x <= 1.4 to (2, 1) on
@@ -276,6 +279,7 @@ def test_figure_draws_the_history_and_the_optimum_within_its_bounds(pareto):
     assert labels["0 .. 3000"] > 0.0  # the bounds 0 .. 3 m in mm, as the label says
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_min_margin_moves_the_optimum_inside_the_constraint():
     # margin 2 - x - y >= 0.2: the optimum is the projection of (2, 1) onto x + y = 1.8,
     # (2, 1) - (3 - 1.8)/2 (1, 1) = (1.4, 0.4), f = 0.36 + 0.36 = 0.72

@@ -62,6 +62,7 @@ def test_optimise_study_finds_the_corner_and_writes_its_design(study_file, tmp_p
     assert history["best_peak"].iloc[-1] == pytest.approx(run.outcome.numbers["optimum peak"])
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_interrupted_optimisation_resumes_to_the_same_history(study_file, tmp_path):
     path = study_file(OPTIMISE.replace("MAXITER", "6"))
     whole = _run(path, tmp_path / "whole")

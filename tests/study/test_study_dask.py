@@ -61,6 +61,7 @@ def _dask(c):
     return dask_executor(scheduler=c.scheduler_address, workers=None, retries=2)
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_dask_table_equals_the_serial_table(cluster, study_file, tmp_path):
     c, _ = cluster
     path = study_file(REDUCED, design="zhou_li_2012.toml")

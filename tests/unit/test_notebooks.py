@@ -42,6 +42,7 @@ def test_every_notebook_is_tested():
                                                               "paper_platform.py"]
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_the_paper_platform_notebook_runs(tmp_path):
     text = _run(NOTEBOOKS / "paper_platform.py", tmp_path)
     assert "loads back bit for bit: True" in text
