@@ -150,7 +150,8 @@ def test_every_template_is_its_example_and_loads(tmp_path, name):
     from wheeliso.io.designfile.config import TEMPLATES
 
     # each shipped template is an example, byte for byte; regenerate the package copy with
-    #   cp examples/<example> src/wheeliso/data/<file>   (the table TEMPLATES in io/designfile/config)
+    #   cp examples/<example> src/wheeliso/data/<file>
+    # (the table TEMPLATES in io/designfile/config)
     file, example, _ = TEMPLATES[name]
     target = tmp_path / "t.toml"
     assert main(["init-config", str(target), "--template", name, "--quiet"]) == 0
