@@ -5,11 +5,11 @@ Run: ``PYTHONPATH=src python benchmarks/bench_control_laws.py [--speeds 500] [--
 Builds the paper's intelligent platform (examples/zhou_li_2012_control_laws.toml: 4
 elements per segment, the study's Ritz basis of 24 modes + 9 static shapes), runs the
 active-control study once (not timed), then times
-:func:`wheeliso.control.compare.compare_laws` for velocity feedback, PPF, LQG and H2
+:func:`wheeliso.control.study.compare.compare_laws` for velocity feedback, PPF, LQG and H2
 (H2 skipped without slycot) over ``--speeds`` speeds from 0 to 4000 rpm: the design of
 each law, its closed-loop eigenvalues and steady imbalance response at every speed, the
 per-loop margins and the disk margins at two speeds; then, for each law, the clipped
-run-up of ``control.limits`` (:func:`wheeliso.control.clipped.clipped_run_up`: the
+run-up of ``control.limits`` (:func:`wheeliso.control.limits.clipped.clipped_run_up`: the
 study's default ramp over 0.9 to 1.1 x the design speed in ``clipped_duration_s``, the
 actuators clipped at ``--limit``, by default 30 V: below every law's peak demand in the
 run, so the clipping engages, which the script prints law by law; the design's own
@@ -50,8 +50,8 @@ def main() -> int:
                    help="drive the laws' own states with the commanded voltage")
     args = p.parse_args()
 
-    from wheeliso.control.compare import compare_laws
-    from wheeliso.control.study import active_control_study
+    from wheeliso.control.study.compare import compare_laws
+    from wheeliso.control.study.run import active_control_study
     from wheeliso.io.designfile.config import load_design
     from wheeliso.pipeline import design_model
     from wheeliso.units import rpm
@@ -85,7 +85,7 @@ def clipped_runs(design: object, result: object, laws: list[object], names: list
     """CPU seconds of the clipped run-up of every law (a law whose clipped run fails,
     e.g. chatters past the solver bound, is reported with its message)."""
     from wheeliso.analysis.run_up import run_up_disturbances
-    from wheeliso.control.clipped import clipped_run_up
+    from wheeliso.control.limits.clipped import clipped_run_up
     from wheeliso.disturbance.speed_profile import SpeedProfile
     from wheeliso.errors import InputError
 

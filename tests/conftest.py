@@ -36,7 +36,7 @@ from wheeliso import (  # noqa: E402
     zhou_li_2012,
 )
 from wheeliso.cli import main  # noqa: E402
-from wheeliso.control.results import ActiveControlResult  # noqa: E402
+from wheeliso.control.study.results import ActiveControlResult  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -161,7 +161,7 @@ def paper_control_study(paper_control_fe: SecondOrderSystem) -> ActiveControlRes
     Short records keep it fast; the controlled loop settles in < 3 s (z w of the slowest
     controlled whirl mode ~ 0.027 * 72 rad/s ~ 1.9 1/s)."""
     from wheeliso.control import active_control_study
-    from wheeliso.control.study import ActiveControlSettings
+    from wheeliso.control.study.run import ActiveControlSettings
 
     fast = ActiveControlSettings(n_modes=12, imbalance_duration=8.0, harmonic_duration=4.0,
                                  impulse_duration=2.0)

@@ -1,8 +1,8 @@
 """How a long call reports how far it got: the one progress seam of wheeliso.
 
 Every long call of the API (:func:`~wheeliso.pipeline.analyze_design`,
-:func:`~wheeliso.control.study.active_control_study`,
-:func:`~wheeliso.control.compare.compare_laws`, :func:`~wheeliso.analysis.run_up.run_up`,
+:func:`~wheeliso.control.study.run.active_control_study`,
+:func:`~wheeliso.control.study.compare.compare_laws`, :func:`~wheeliso.analysis.run_up.run_up`,
 :func:`~wheeliso.study.evaluate.evaluate`, :func:`~wheeliso.study.run.run_study`) takes
 ``progress=``, any of:
 

@@ -22,7 +22,7 @@ from wheeliso.models.support import ElasticSupport
 from wheeliso.wheel import Wheel
 
 if TYPE_CHECKING:  # python-control is imported only when a control study runs
-    from wheeliso.control.settings import ActiveControlSettings
+    from wheeliso.control.study.settings import ActiveControlSettings
 
 __all__ = ["CRITERIA_MODELS", "PLATFORM_MODELS", "WHEEL_MODELS", "Design", "CriteriaSettings",
            "PlatformDesign", "equivalent_support"]

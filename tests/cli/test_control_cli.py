@@ -131,7 +131,7 @@ def test_control_config_errors_name_the_parameter(key, value, message):
     with pytest.raises(InputError, match=message):
         design, _ = parse_design(data)
         # segment numbers are checked against the platform when the layers are laid
-        from wheeliso.control.piezo_layers import piezo_platform
+        from wheeliso.control.piezo.layers import piezo_platform
         from wheeliso.fe import wheel_on_platform
 
         assert design.platform is not None and design.control is not None

@@ -20,7 +20,7 @@ import pytest
 from example_keys import example_with
 
 from wheeliso.cli import main
-from wheeliso.control.compare import CSV_COLUMNS
+from wheeliso.control.study.compare import CSV_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_control_laws.toml"

@@ -1,7 +1,7 @@
 """Design-file keys of placements made of patches, and their spans in the outputs.
 
 Sources: the keys and their bounds as documented in docs/input.md; the spans printed are
-the fractions given (control/patches.py: from each segment's plate-side end).
+the fractions given (control/piezo/patches.py: from each segment's plate-side end).
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ from pathlib import Path
 import pytest
 
 from wheeliso import InputError, zhou_li_2012
-from wheeliso.control.laws import VelocityFeedback
-from wheeliso.control.patches import Patch
-from wheeliso.control.placement import Placement, rank_placements
-from wheeliso.control.settings import ActiveControlSettings
+from wheeliso.control.laws.law import VelocityFeedback
+from wheeliso.control.limits.placement import Placement, rank_placements
+from wheeliso.control.piezo.patches import Patch
+from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import Imbalance
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform

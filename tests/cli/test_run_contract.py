@@ -177,7 +177,7 @@ def test_progress_covers_the_fe_build_and_the_reduced_model():
 def test_control_study_reports_each_stage_it_counts():
     """run_size counts CONTROL_STAGES; the study reports exactly those, in order."""
     from wheeliso import wheel_on_platform
-    from wheeliso.control.study import ActiveControlSettings, active_control_study
+    from wheeliso.control.study.run import ActiveControlSettings, active_control_study
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
 
     wheel = zhou_li_2012().wheel

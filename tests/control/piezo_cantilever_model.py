@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheeliso.control.closed_loop import FeedbackLoops, loop_from_element
-from wheeliso.control.materials import ZHOU_LI_2012
-from wheeliso.control.piezo_beam import PiezoBeamElement, intelligent_section
+from wheeliso.control.laws.closed_loop import FeedbackLoops, loop_from_element
+from wheeliso.control.piezo.beam import PiezoBeamElement, intelligent_section
+from wheeliso.control.piezo.materials import ZHOU_LI_2012
 from wheeliso.models.system import SecondOrderSystem
 
 

@@ -22,14 +22,14 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from wheeliso.control.anti_windup import observer_windup
-from wheeliso.control.clipped import clipped_run_up
-from wheeliso.control.h2 import H2Design, h2_available
-from wheeliso.control.laws import ClosedLoop, plant_state_space
-from wheeliso.control.loops import FeedbackLoops
-from wheeliso.control.lqg import LQGDesign
-from wheeliso.control.ppf import PPFDesign
-from wheeliso.control.responses import harmonic_signals
+from wheeliso.control.laws.anti_windup import observer_windup
+from wheeliso.control.laws.h2 import H2Design, h2_available
+from wheeliso.control.laws.law import ClosedLoop, plant_state_space
+from wheeliso.control.laws.lqg import LQGDesign
+from wheeliso.control.laws.ppf import PPFDesign
+from wheeliso.control.limits.clipped import clipped_run_up
+from wheeliso.control.piezo.loops import FeedbackLoops
+from wheeliso.control.study.responses import harmonic_signals
 from wheeliso.disturbance import Harmonic, SpeedProfile
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem

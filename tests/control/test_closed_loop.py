@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from piezo_cantilever_model import piezo_cantilever
 
-from wheeliso.control.closed_loop import (
+from wheeliso.control.laws.closed_loop import (
     FeedbackLoops,
     check_stability,
     closed_loop,

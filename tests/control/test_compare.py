@@ -14,18 +14,18 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from wheeliso.control.compare import (
+from wheeliso.control.laws.law import VelocityFeedback
+from wheeliso.control.laws.lqg import LQGDesign
+from wheeliso.control.laws.output_feedback import OutputFeedback
+from wheeliso.control.laws.ppf import PPFDesign
+from wheeliso.control.study.compare import (
     VelocityDesign,
     closed_loop_sweep,
     compare_laws,
     peak_actuator_voltage,
     steady_sweep,
 )
-from wheeliso.control.laws import VelocityFeedback
-from wheeliso.control.lqg import LQGDesign
-from wheeliso.control.output_feedback import OutputFeedback
-from wheeliso.control.ppf import PPFDesign
-from wheeliso.control.study import ActiveControlSettings, active_control_study
+from wheeliso.control.study.run import ActiveControlSettings, active_control_study
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform

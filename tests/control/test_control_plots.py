@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wheeliso.control.results import ControlledResponse
-from wheeliso.control.study import ActiveControlSettings, active_control_study
+from wheeliso.control.study.results import ControlledResponse
+from wheeliso.control.study.run import ActiveControlSettings, active_control_study
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012

@@ -6,7 +6,7 @@ import control
 import numpy as np
 import pytest
 
-from wheeliso.control.controllability import controllability, controllability_rank
+from wheeliso.control.study.controllability import controllability, controllability_rank
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
 

@@ -14,8 +14,8 @@ import pytest
 import scipy.linalg as sla
 
 from wheeliso.control import active_control_study
-from wheeliso.control.detuned import detuned_case
-from wheeliso.control.study import ActiveControlSettings
+from wheeliso.control.study.detuned import detuned_case
+from wheeliso.control.study.run import ActiveControlSettings
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform

@@ -1,4 +1,4 @@
-"""Control laws (wheeliso.control.laws): velocity feedback against closed forms and hand-built
+"""Control laws (wheeliso.control.laws.law): velocity feedback against closed forms and hand-built
 matrices, the first-order closed loop against the second-order one, and a law defined
 here running through active_control_study unchanged."""
 
@@ -11,17 +11,17 @@ import pytest
 import scipy.linalg
 from piezo_cantilever_model import piezo_cantilever
 
-from wheeliso.control.basis import project_loops
-from wheeliso.control.closed_loop import FeedbackLoops, closed_loop, with_rayleigh_damping
-from wheeliso.control.laws import (
+from wheeliso.control.laws.closed_loop import FeedbackLoops, closed_loop, with_rayleigh_damping
+from wheeliso.control.laws.law import (
     ClosedLoop,
     ControlLaw,
     VelocityFeedback,
     loop_output_names,
     plant_state_space,
 )
-from wheeliso.control.study import ActiveControlSettings, active_control_study
-from wheeliso.control.time_response import harmonic_steady_state, lti_response
+from wheeliso.control.laws.time_response import harmonic_steady_state, lti_response
+from wheeliso.control.study.basis import project_loops
+from wheeliso.control.study.run import ActiveControlSettings, active_control_study
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
 

@@ -1,7 +1,7 @@
 """PPF, LQG, H2 and the margins on small systems with closed-form answers.
 
 Sources of the expected numbers:
-* PPF: the double-pole tuning derived in wheeliso/control/ppf.py (characteristic
+* PPF: the double-pole tuning derived in wheeliso/control/laws/ppf.py (characteristic
   polynomial matched term by term): both closed-loop pairs at the mode's frequency with
   damping sqrt(g / (1 - g)) / 2; checked here on the eigenvalues of the assembled loop.
 * LQR: the algebraic Riccati equation of x'' + w^2 x = u with cost q1 x^2 + q2 x'^2 + r u^2
@@ -23,18 +23,18 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from wheeliso.control.compare import compare_laws
-from wheeliso.control.h2 import H2_UNAVAILABLE, H2Design, h2_available
-from wheeliso.control.laws import VelocityFeedback, plant_state_space
-from wheeliso.control.loops import FeedbackLoops
-from wheeliso.control.lqg import LQGDesign, lqg_controller, lqg_problem, noise_rms
-from wheeliso.control.margins import (
+from wheeliso.control.laws.h2 import H2_UNAVAILABLE, H2Design, h2_available
+from wheeliso.control.laws.law import VelocityFeedback, plant_state_space
+from wheeliso.control.laws.lqg import LQGDesign, lqg_controller, lqg_problem, noise_rms
+from wheeliso.control.laws.margins import (
     disk_gain_phase,
     disk_margin,
     disk_margin_from_sensitivity,
     loop_margins,
 )
-from wheeliso.control.ppf import PPFDesign, ppf_tuning, static_gain_limit
+from wheeliso.control.laws.ppf import PPFDesign, ppf_tuning, static_gain_limit
+from wheeliso.control.piezo.loops import FeedbackLoops
+from wheeliso.control.study.compare import compare_laws
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012

@@ -14,13 +14,19 @@ import pytest
 
 from wheeliso import zhou_li_2012
 from wheeliso.analysis.run_up import run_up
-from wheeliso.control.basis import control_basis
-from wheeliso.control.clipped import MAX_CLIPPED_SAMPLES, clipped_run_up
-from wheeliso.control.laws import VelocityFeedback
-from wheeliso.control.limits import default_voltage_limit, voltage_demand
-from wheeliso.control.materials import PVDF, PZT_5A, PZT_5H, ZHOU_LI_2012
-from wheeliso.control.piezo_layers import piezo_platform
-from wheeliso.control.responses import harmonic_signals, input_amplitudes
+from wheeliso.control.laws.law import VelocityFeedback
+from wheeliso.control.limits.clipped import MAX_CLIPPED_SAMPLES, clipped_run_up
+from wheeliso.control.limits.voltage import voltage_demand
+from wheeliso.control.piezo.layers import piezo_platform
+from wheeliso.control.piezo.materials import (
+    PVDF,
+    PZT_5A,
+    PZT_5H,
+    ZHOU_LI_2012,
+    default_voltage_limit,
+)
+from wheeliso.control.study.basis import control_basis
+from wheeliso.control.study.responses import harmonic_signals, input_amplitudes
 from wheeliso.disturbance import Imbalance, SpeedProfile, imbalance_phasor
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform

@@ -7,14 +7,7 @@ import warnings
 import numpy as np
 import pytest
 
-from wheeliso.control.materials import (
-    DEFAULT_MATERIAL,
-    PVDF,
-    PZT_5A,
-    ZHOU_LI_2012,
-    get_material,
-)
-from wheeliso.control.piezo_beam import (
+from wheeliso.control.piezo.beam import (
     LaminatedSection,
     PiezoBeamElement,
     PiezoLayer,
@@ -22,6 +15,13 @@ from wheeliso.control.piezo_beam import (
     embed_in_frame,
     in_plane_matrices,
     intelligent_section,
+)
+from wheeliso.control.piezo.materials import (
+    DEFAULT_MATERIAL,
+    PVDF,
+    PZT_5A,
+    ZHOU_LI_2012,
+    get_material,
 )
 from wheeliso.errors import InputError
 

@@ -12,15 +12,15 @@ import numpy as np
 import pytest
 
 from wheeliso import zhou_li_2012
-from wheeliso.control.laws import VelocityFeedback
-from wheeliso.control.placement import (
+from wheeliso.control.laws.law import VelocityFeedback
+from wheeliso.control.limits.placement import (
     MAX_PLACEMENTS,
     Placement,
     default_placements,
     modal_hankel,
     rank_placements,
 )
-from wheeliso.control.settings import ActiveControlSettings
+from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import Imbalance
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform

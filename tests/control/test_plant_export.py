@@ -16,10 +16,10 @@ from scipy.io import loadmat
 
 from wheeliso import zhou_li_2012
 from wheeliso.cli import main
-from wheeliso.control.basis import control_basis
-from wheeliso.control.laws import VelocityFeedback
-from wheeliso.control.piezo_layers import piezo_platform
-from wheeliso.control.plant_export import open_loop_plant, plant_export, signal_unit
+from wheeliso.control.laws.law import VelocityFeedback
+from wheeliso.control.piezo.layers import piezo_platform
+from wheeliso.control.study.basis import control_basis
+from wheeliso.control.study.plant_export import open_loop_plant, plant_export, signal_unit
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.units import rpm

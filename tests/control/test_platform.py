@@ -11,10 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from wheeliso.control.closed_loop import FeedbackLoops, closed_loop, damping_ratios
-from wheeliso.control.controllability import controllability
-from wheeliso.control.piezo_layers import piezo_platform
-from wheeliso.control.time_response import harmonic_steady_state
+from wheeliso.control.laws.closed_loop import FeedbackLoops, closed_loop, damping_ratios
+from wheeliso.control.laws.time_response import harmonic_steady_state
+from wheeliso.control.piezo.layers import piezo_platform
+from wheeliso.control.study.controllability import controllability
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform
@@ -136,7 +136,7 @@ def test_rank_10_on_the_default_mesh_regression():
 def test_radial_impulse_excites_y_not_axial_fig14(platforms):
     # Fig. 14: Fx = 1 N for 1 ms at node 1, 3000 rpm: the gyroscopic coupling carries the
     # motion into y; the axial modes (w5, w6) stay unexcited (decoupled: Fz_out ~ 0).
-    from wheeliso.control.time_response import lti_response
+    from wheeliso.control.laws.time_response import lti_response
 
     _, pp = platforms
     red, loops = _reduced(pp)

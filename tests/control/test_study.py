@@ -17,15 +17,15 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from wheeliso.control.closed_loop import closed_loop, damping_ratios
-from wheeliso.control.study import (
+from wheeliso.control.laws.closed_loop import closed_loop, damping_ratios
+from wheeliso.control.laws.time_response import lti_response
+from wheeliso.control.study.run import (
     ActiveControlSettings,
     _harmonic_response,
     active_control_study,
     control_basis,
     project_loops,
 )
-from wheeliso.control.time_response import lti_response
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.io.reports.control_summary import control_markdown, control_summary
@@ -161,7 +161,7 @@ def test_harmonic_response_is_exact(result):
 def test_ritz_basis_reproduces_the_full_closed_loop(result):
     # control_basis: modes + K^-1 B_a + K^-1 B; a pure 12-mode basis misses ~18 % of the
     # controlled amplitude (1.11 vs 1.34 N, docs/control.md).
-    from wheeliso.control.time_response import harmonic_steady_state
+    from wheeliso.control.laws.time_response import harmonic_steady_state
 
     pp, W = result.platform, result.speed
     red, loops = control_basis(pp.system, pp.loops, 6)
@@ -299,8 +299,8 @@ def test_layers_on_chosen_beams_only():
     # the x axis (beams 0 and 2). Their vertical strips bend in the x-z plane, so the
     # radial modes moving in y (translation y, rotation alpha) and the axial rotation are
     # not reached: PBH names exactly those three, rank 6 of 12 (vs 10 with all folds)
-    from wheeliso.control.controllability import controllability
-    from wheeliso.control.piezo_layers import piezo_platform
+    from wheeliso.control.piezo.layers import piezo_platform
+    from wheeliso.control.study.controllability import controllability
     from wheeliso.fe import wheel_on_platform
     from wheeliso.papers.zhou_li_2012 import zhou_li_2012
 

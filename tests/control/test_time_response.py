@@ -6,7 +6,7 @@ import control
 import numpy as np
 import pytest
 
-from wheeliso.control.time_response import harmonic_steady_state, lti_response
+from wheeliso.control.laws.time_response import harmonic_steady_state, lti_response
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
 

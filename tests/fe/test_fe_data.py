@@ -15,8 +15,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from wheeliso.control.closed_loop import closed_loop
-from wheeliso.control.piezo_layers import piezo_platform
+from wheeliso.control.laws.closed_loop import closed_loop
+from wheeliso.control.piezo.layers import piezo_platform
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.model import wheel_on_platform

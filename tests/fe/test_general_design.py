@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from wheeliso import analyze_design
-from wheeliso.control.piezo_layers import piezo_platform
+from wheeliso.control.piezo.layers import piezo_platform
 from wheeliso.errors import InputError
 from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.folded_beam import FoldedBeamPlatform

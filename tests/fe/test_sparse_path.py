@@ -19,7 +19,7 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from wheeliso.control.piezo_layers import piezo_platform
+from wheeliso.control.piezo.layers import piezo_platform
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError
 from wheeliso.fe.assembly import assemble, check_constrained, constrain

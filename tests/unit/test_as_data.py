@@ -103,11 +103,11 @@ def test_every_result_type_with_a_plot_has_the_data_methods():
     from wheeliso.analysis.response import DisturbanceResponse, HarmonicResponse
     from wheeliso.analysis.run_up_result import RunUpResult
     from wheeliso.analysis.spectra import Spectra, SpectrumComparison
-    from wheeliso.control.clipped import ClippedSimulation
-    from wheeliso.control.compare import LawComparison
-    from wheeliso.control.limits import VoltageDemand
-    from wheeliso.control.placement import PlacementRanking
-    from wheeliso.control.results import (
+    from wheeliso.control.limits.clipped import ClippedSimulation
+    from wheeliso.control.limits.placement import PlacementRanking
+    from wheeliso.control.limits.voltage import VoltageDemand
+    from wheeliso.control.study.compare import LawComparison
+    from wheeliso.control.study.results import (
         ActiveControlResult,
         ControlledResponse,
         DampingRow,
@@ -397,11 +397,11 @@ def test_control_laws_limits_and_clipped_runs_round_trip_exactly(paper_control_s
     # the laws side by side (velocity, PPF, LQG: their designs, margins, sweeps), the
     # voltage demand and a clipped run, on the shared control study's modal plant
     from wheeliso import Imbalance, SpeedProfile, rpm, zhou_li_2012
-    from wheeliso.control.clipped import clipped_run_up
-    from wheeliso.control.compare import VelocityDesign, compare_laws
-    from wheeliso.control.limits import voltage_demand
-    from wheeliso.control.lqg import LQGDesign
-    from wheeliso.control.ppf import PPFDesign
+    from wheeliso.control.laws.lqg import LQGDesign
+    from wheeliso.control.laws.ppf import PPFDesign
+    from wheeliso.control.limits.clipped import clipped_run_up
+    from wheeliso.control.limits.voltage import voltage_demand
+    from wheeliso.control.study.compare import VelocityDesign, compare_laws
 
     r, wheel, imb = paper_control_study, zhou_li_2012().wheel, [Imbalance("combined")]
     speeds = rpm(np.array([300.0, 1500.0]))

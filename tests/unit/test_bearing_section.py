@@ -124,7 +124,7 @@ def test_cli_error_is_one_line(tmp_path, capsys):
 
 
 def test_control_with_a_two_body_wheel_is_refused():
-    # the piezo platform recomputes C as Rayleigh damping (control/piezo_layers.py), which
+    # the piezo platform recomputes C as Rayleigh damping (control/piezo/layers.py), which
     # would drop the bearing's damping: refused rather than silently wrong
     path = Path(__file__).resolve().parents[2] / "examples" / "zhou_li_2012_intelligent.toml"
     data = tomllib.loads(path.read_text())

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from wheeliso.control.compare import VelocityDesign
-from wheeliso.control.h2 import H2Design
-from wheeliso.control.lqg import LQGDesign
-from wheeliso.control.ppf import PPFDesign
+from wheeliso.control.laws.h2 import H2Design
+from wheeliso.control.laws.lqg import LQGDesign
+from wheeliso.control.laws.ppf import PPFDesign
+from wheeliso.control.study.compare import VelocityDesign
 from wheeliso.errors import InputError
 from wheeliso.io.designfile.config import parse_design
 

@@ -109,9 +109,9 @@ def test_evaluate_reports_two_units_per_design(caplog):
 
 def test_control_study_and_law_comparison_report_their_stated_totals(caplog):
     from wheeliso import wheel_on_platform
-    from wheeliso.control.compare import VelocityDesign, compare_laws, compare_size
-    from wheeliso.control.ppf import PPFDesign
-    from wheeliso.control.study import (
+    from wheeliso.control.laws.ppf import PPFDesign
+    from wheeliso.control.study.compare import VelocityDesign, compare_laws, compare_size
+    from wheeliso.control.study.run import (
         STUDY_STAGES,
         ActiveControlSettings,
         active_control_study,

@@ -18,7 +18,7 @@ from wheeliso import (
     imbalance_response,
     modal,
 )
-from wheeliso.control.compare import compare_laws
+from wheeliso.control.study.compare import compare_laws
 from wheeliso.disturbance import Imbalance
 from wheeliso.errors import InputError
 
@@ -94,7 +94,7 @@ def test_rpm_passed_as_rad_s_is_warned_about(paper_system, caplog):
 
 
 def test_active_control_settings_take_rpm_speeds():
-    from wheeliso.control.settings import ActiveControlSettings
+    from wheeliso.control.study.settings import ActiveControlSettings
 
     s = ActiveControlSettings.from_rpm(speed_rpm=681.0, impulse_speed_rpm=3000.0,
                                        clipped_speeds_rpm=(600.0, 750.0), gain=100.0)

@@ -9,7 +9,7 @@ modes (Eqs. 30-33) and exact LTI time responses.
 
 from __future__ import annotations
 
-from wheeliso.control.closed_loop import (
+from wheeliso.control.laws.closed_loop import (
     FeedbackLoops,
     ModalDamping,
     StabilityResult,
@@ -21,42 +21,25 @@ from wheeliso.control.closed_loop import (
     loop_from_element,
     with_rayleigh_damping,
 )
-from wheeliso.control.compare import (
-    LawComparison,
-    LawDesign,
-    LawResult,
-    VelocityDesign,
-    compare_laws,
-    peak_actuator_voltage,
-)
-from wheeliso.control.controllability import (
-    ControllabilityReport,
-    ModalModel,
-    ModeControllability,
-    controllability,
-    controllability_rank,
-    modal_model,
-)
-from wheeliso.control.h2 import H2Design
-from wheeliso.control.laws import (
+from wheeliso.control.laws.h2 import H2Design
+from wheeliso.control.laws.law import (
     ClosedLoop,
     ControlLaw,
     LoopPlant,
     VelocityFeedback,
     plant_state_space,
 )
-from wheeliso.control.lqg import LQGDesign
-from wheeliso.control.materials import (
-    DEFAULT_MATERIAL,
-    PVDF,
-    PZT_5A,
-    PZT_5H,
-    ZHOU_LI_2012,
-    PiezoMaterial,
-    get_material,
+from wheeliso.control.laws.lqg import LQGDesign
+from wheeliso.control.laws.output_feedback import OutputFeedback
+from wheeliso.control.laws.ppf import PPFDesign
+from wheeliso.control.laws.time_response import (
+    TimeResponse,
+    discretise,
+    harmonic_steady_state,
+    input_array,
+    lti_response,
 )
-from wheeliso.control.output_feedback import OutputFeedback
-from wheeliso.control.piezo_beam import (
+from wheeliso.control.piezo.beam import (
     ELEMENT_DOFS,
     InPlaneMatrices,
     LaminatedSection,
@@ -68,24 +51,41 @@ from wheeliso.control.piezo_beam import (
     in_plane_matrices,
     intelligent_section,
 )
-from wheeliso.control.piezo_layers import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
-from wheeliso.control.ppf import PPFDesign
-from wheeliso.control.results import (
+from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
+from wheeliso.control.piezo.materials import (
+    DEFAULT_MATERIAL,
+    PVDF,
+    PZT_5A,
+    PZT_5H,
+    ZHOU_LI_2012,
+    PiezoMaterial,
+    get_material,
+)
+from wheeliso.control.study.compare import (
+    LawComparison,
+    LawDesign,
+    LawResult,
+    VelocityDesign,
+    compare_laws,
+    peak_actuator_voltage,
+)
+from wheeliso.control.study.controllability import (
+    ControllabilityReport,
+    ModalModel,
+    ModeControllability,
+    controllability,
+    controllability_rank,
+    modal_model,
+)
+from wheeliso.control.study.results import (
     ActiveControlResult,
     ControlledResponse,
     DampingRow,
     GainStudy,
     SteadyAmplitudes,
 )
-from wheeliso.control.settings import ActiveControlSettings
-from wheeliso.control.study import active_control_study, control_basis, project_loops
-from wheeliso.control.time_response import (
-    TimeResponse,
-    discretise,
-    harmonic_steady_state,
-    input_array,
-    lti_response,
-)
+from wheeliso.control.study.run import active_control_study, control_basis, project_loops
+from wheeliso.control.study.settings import ActiveControlSettings
 
 __all__ = [
     "ActiveControlResult", "ActiveControlSettings", "active_control_study", "control_basis",

@@ -311,7 +311,7 @@ def project_onto_basis(
     """The system in the coordinates of the basis ``phi``: ``q = phi p``.
 
     ``w2`` are the basis vectors' ``omega^2`` (kept in ``basis.frequencies_hz``);
-    ``phi`` need not hold modes only (:func:`wheeliso.control.study.control_basis` adds
+    ``phi`` need not hold modes only (:func:`wheeliso.control.study.run.control_basis` adds
     static shapes). ``n_modes``: how many leading vectors are modes, the rest residual
     vectors (:attr:`~wheeliso.models.system.ModalBasis.n_modes`).
     """

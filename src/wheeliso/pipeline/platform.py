@@ -42,11 +42,11 @@ from wheeliso.pipeline.stages import (
 from wheeliso.spec import Design, equivalent_support
 
 if TYPE_CHECKING:
-    from wheeliso.control.compare import LawComparison
-    from wheeliso.control.limits_study import ActuatorLimits
-    from wheeliso.control.placement import PlacementRanking
-    from wheeliso.control.plant_export import PlantExport
-    from wheeliso.control.study import ActiveControlResult
+    from wheeliso.control.limits.placement import PlacementRanking
+    from wheeliso.control.limits.run import ActuatorLimits
+    from wheeliso.control.study.compare import LawComparison
+    from wheeliso.control.study.plant_export import PlantExport
+    from wheeliso.control.study.run import ActiveControlResult
 
 __all__ = ["BASIS_CANDIDATES", "BASIS_COMPARE", "ChosenBasis", "analyze_platform",
            "basis_size", "choose_basis", "design_plant_export"]
@@ -116,7 +116,7 @@ def _control_extras(design: Design, bare: SecondOrderSystem,
     ``[control] placement = true``) of the study's law (docs/control.md)."""
     if control is None:
         return None, None
-    from wheeliso.control.limits_study import actuator_limits, placement_study
+    from wheeliso.control.limits.run import actuator_limits, placement_study
 
     t0 = time.perf_counter()
     limits = actuator_limits(control, design.wheel, design.disturbances)
@@ -199,10 +199,10 @@ def _mode_set(full: SecondOrderSystem) -> ModeSet:
 def _control_laws(design: Design, control: ActiveControlResult | None,
                   bare: SecondOrderSystem, speeds: np.ndarray, stages: Stages
                   ) -> LawComparison | None:
-    """``[[control.compare]]``: the laws side by side over the sweep (control/compare.py)."""
+    """``[[control.compare]]``: the laws side by side over the sweep (control/study/compare.py)."""
     if control is None or not control.settings.compare:
         return None
-    from wheeliso.control.compare import compare_laws
+    from wheeliso.control.study.compare import compare_laws
 
     stages.stage(f"control laws compared, {speeds.size} speeds")
     passive = modal_reduction(bare, min(control.settings.n_modes, bare.n_dofs))
@@ -216,7 +216,7 @@ def _control_study(design: Design, bare: SecondOrderSystem, stages: Stages,
     the piezo layers on ``bare`` and its platform is the system the pipeline analyses."""
     if design.control is None:
         return None
-    from wheeliso.control.study import active_control_study
+    from wheeliso.control.study.run import active_control_study
     from wheeliso.models.sparse_linalg import MAX_DENSE_DOFS
 
     if bare.n_dofs > MAX_DENSE_DOFS:  # the study solves the full laminated model densely
@@ -238,7 +238,7 @@ def design_plant_export(design: Design, speed: float) -> PlantExport:
     """The state-space models of ``export --mat --speed``: with ``[control]`` the open-loop
     plant and the closed loop on the control Ritz basis (nothing else of the study runs),
     without it the design's model at ``speed`` [rad/s]."""
-    from wheeliso.control.plant_export import (
+    from wheeliso.control.study.plant_export import (
         PlantExport,
         design_plant,
         passive_state_space,

@@ -33,10 +33,10 @@ from wheeliso.units import to_rpm
 FloatArray = NDArray[np.float64]
 
 if TYPE_CHECKING:
-    from wheeliso.control.compare import LawComparison
-    from wheeliso.control.limits_study import ActuatorLimits
-    from wheeliso.control.placement import PlacementRanking
-    from wheeliso.control.study import ActiveControlResult
+    from wheeliso.control.limits.placement import PlacementRanking
+    from wheeliso.control.limits.run import ActuatorLimits
+    from wheeliso.control.study.compare import LawComparison
+    from wheeliso.control.study.run import ActiveControlResult
 
 __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis"]
 
@@ -134,7 +134,7 @@ class DesignAnalysis(AsData):
     ``wheel_modes`` (a wheel with a bearing): the wheel's own modes on a rigid mount and
     on the isolator, at rest and at the top speed.
     ``control_laws`` (``[[control.compare]]``): the laws side by side over the sweep
-    speeds (:func:`wheeliso.control.compare.compare_laws`).
+    speeds (:func:`wheeliso.control.study.compare.compare_laws`).
     ``criteria`` are those of ``system``; ``verdict`` is the design's top-level verdict
     over every model the run evaluated them on (this system, the reduced model beside an
     FE platform, a paper study's two-body wheel) that ``criteria.apply_to`` selects.

@@ -65,7 +65,7 @@ def run_size(design: Design, settings: AnalysisSettings) -> int:
     if design.control is not None:
         total += CONTROL_UNITS * n
         if design.control.compare:  # n units per unit of compare_laws
-            from wheeliso.control.compare import compare_size
+            from wheeliso.control.study.compare import compare_size
 
             total += compare_size(design.control.compare) * n
     return total

@@ -1,11 +1,11 @@
 """Figures of the active-control study (Zhou & Li 2012, Figs. 11-16).
 
-The result types of :mod:`wheeliso.control.results` delegate their ``.plot()`` here:
-:func:`plot_response` (a :class:`~wheeliso.control.results.ControlledResponse`: time
+The result types of :mod:`wheeliso.control.study.results` delegate their ``.plot()`` here:
+:func:`plot_response` (a :class:`~wheeliso.control.study.results.ControlledResponse`: time
 panels, impulses with their spectra), :func:`plot_gain_curves` (a ``GainStudy``),
 :func:`plot_steady_amplitudes` and :func:`plot_damping_table` (on an ``ax``). The
 ``plot_time_responses``, ``plot_impulse`` and ``plot_gain_study`` functions take the
-whole :class:`~wheeliso.control.results.ActiveControlResult`. Each takes an optional
+whole :class:`~wheeliso.control.study.results.ActiveControlResult`. Each takes an optional
 ``fig`` (a :class:`matplotlib.figure.Figure`; a new one is made when ``None``) or ``ax``,
 draws on it and returns it. No pyplot, no global state; matplotlib is imported only here.
 """
@@ -20,7 +20,7 @@ from wheeliso.analysis.modal import mode_type_name
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
-    from wheeliso.control.results import (
+    from wheeliso.control.study.results import (
         ActiveControlResult,
         ControlledResponse,
         DampingRow,
@@ -430,7 +430,7 @@ def plot_gain_study(result: ActiveControlResult, *, fig: Any = None,
 
 def plot_gain_curves(study: GainStudy, *, fig: Any = None,
                      voltage_limit: float | None = None) -> Any:
-    """A :class:`~wheeliso.control.results.GainStudy`: Fx_out (left) and the actuator
+    """A :class:`~wheeliso.control.study.results.GainStudy`: Fx_out (left) and the actuator
     voltages (right) versus the gain, ``study.chosen_gain`` marked. Returns the figure."""
     gs = study
     fig = _figure(fig, (10.0, 4.0))

@@ -1,4 +1,4 @@
-"""Figures of a control-law comparison (:class:`wheeliso.control.compare.LawComparison`).
+"""Figures of a control-law comparison (:class:`wheeliso.control.study.compare.LawComparison`).
 
 * :func:`plot_law_forces`: the steady ``Fx_out`` against spin speed for every law, with
   the uncontrolled (laminated, open loop) and the passive (no layers) platform;
@@ -16,7 +16,7 @@ import numpy as np
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
-    from wheeliso.control.compare import LawComparison
+    from wheeliso.control.study.compare import LawComparison
 
 __all__ = ["plot_law_forces", "plot_law_campbell", "coinciding", "CAMPBELL_MAX_HZ",
            "COINCIDE_RTOL"]

@@ -1,8 +1,8 @@
 """Figures of the actuator limits and of the layer placement.
 
-:func:`plot_voltage_demand` (a :class:`~wheeliso.control.limits.VoltageDemand`),
-:func:`plot_clipped` (a :class:`~wheeliso.control.clipped.ClippedSimulation`) and
-:func:`plot_placements` (a :class:`~wheeliso.control.placement.PlacementRanking`). Each
+:func:`plot_voltage_demand` (a :class:`~wheeliso.control.limits.voltage.VoltageDemand`),
+:func:`plot_clipped` (a :class:`~wheeliso.control.limits.clipped.ClippedSimulation`) and
+:func:`plot_placements` (a :class:`~wheeliso.control.limits.placement.PlacementRanking`). Each
 takes ``ax=``/``fig=`` (a new one when ``None``), draws and returns it.
 """
 
@@ -17,9 +17,9 @@ from wheeliso.plot.style import fixed_figure, fixed_suptitle
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
-    from wheeliso.control.clipped import ClippedSimulation
-    from wheeliso.control.limits import VoltageDemand
-    from wheeliso.control.placement import PlacementRanking
+    from wheeliso.control.limits.clipped import ClippedSimulation
+    from wheeliso.control.limits.placement import PlacementRanking
+    from wheeliso.control.limits.voltage import VoltageDemand
 
 __all__ = ["plot_voltage_demand", "plot_clipped", "plot_placements"]
 

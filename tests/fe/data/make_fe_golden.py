@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wheeliso.control.piezo_layers import piezo_platform
+from wheeliso.control.piezo.layers import piezo_platform
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.fe.model import wheel_on_platform
 from wheeliso.models.modal_basis import damped_frequencies, select_basis, undamped_modes

@@ -47,10 +47,10 @@ MAX_DESIGN_MODES = 200
 
 def _law_table(law: str, t: dict[str, Any], where: str, velocity: tuple[float, str],
                name: str) -> Any:
-    from wheeliso.control.compare import VelocityDesign
-    from wheeliso.control.h2 import H2Design
-    from wheeliso.control.lqg import LQGDesign
-    from wheeliso.control.ppf import PPFDesign
+    from wheeliso.control.laws.h2 import H2Design
+    from wheeliso.control.laws.lqg import LQGDesign
+    from wheeliso.control.laws.ppf import PPFDesign
+    from wheeliso.control.study.compare import VelocityDesign
 
     try:
         if law == "velocity":
@@ -147,9 +147,9 @@ def parse_compare(c: dict[str, Any], velocity: tuple[float, str]) -> tuple[Any, 
 
 def law_record(d: Any) -> dict[str, Any]:
     """A law design back to its design-file keys (``law`` and, if not the law, ``name``)."""
-    from wheeliso.control.compare import VelocityDesign
-    from wheeliso.control.h2 import H2Design
-    from wheeliso.control.ppf import PPFDesign
+    from wheeliso.control.laws.h2 import H2Design
+    from wheeliso.control.laws.ppf import PPFDesign
+    from wheeliso.control.study.compare import VelocityDesign
 
     out: dict[str, Any]
     if isinstance(d, VelocityDesign):

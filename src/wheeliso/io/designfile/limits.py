@@ -53,7 +53,7 @@ def parse_limits(c: dict[str, Any], wheel: Wheel, template: Any,
 
 def _check_placement_platform(placement: bool, template: Any) -> None:
     """The ranking's candidates are the segments of the folded-beam template's folds
-    (control/placement.py): refused on reading, not after the control study, elsewhere."""
+    (control/limits/placement.py): refused on reading, not after the control study, elsewhere."""
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
 
     if placement and template is not None and not isinstance(template, FoldedBeamPlatform):

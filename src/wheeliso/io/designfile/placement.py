@@ -12,7 +12,7 @@
     patches = [[0, 2, 0.0, 0.5], [1, 2, 0.0, 0.5], [2, 2], [3, 2]]  # [beam, segment(, start, end)]
 
 A patch ``[beam, segment, start, end]`` covers the fractions ``start..end`` of the
-segment from its plate-side end (:mod:`wheeliso.control.patches`); ``[beam, segment]`` is
+segment from its plate-side end (:mod:`wheeliso.control.piezo.patches`); ``[beam, segment]`` is
 the whole segment. Each patch is one electrode. On the folded-beam template (equal
 elements per segment) the ends are checked to fall on nodes here, before any solve; on
 any other mesh when the platform is built; either error names the key.
@@ -27,8 +27,8 @@ from wheeliso.errors import InputError, quoted
 from wheeliso.io.designfile.values import check_keys, kind_of, read_whole
 
 if TYPE_CHECKING:
-    from wheeliso.control.patches import Patch
-    from wheeliso.control.placement import Placement
+    from wheeliso.control.limits.placement import Placement
+    from wheeliso.control.piezo.patches import Patch
 
 __all__ = ["PLACEMENT_KEYS", "parse_placement", "placement_record"]
 
@@ -38,7 +38,7 @@ _CANDIDATE_KEYS = {"name", "patches"}
 
 
 def _patch(v: Any, key: str) -> Patch:
-    from wheeliso.control.patches import Patch
+    from wheeliso.control.piezo.patches import Patch
 
     ok = (isinstance(v, list) and len(v) in (2, 4)
           and all(not isinstance(x, bool) and isinstance(x, int) for x in v[:2])
@@ -56,8 +56,8 @@ def _patch(v: Any, key: str) -> Patch:
 
 
 def _candidate(e: Any, i: int) -> Placement:
-    from wheeliso.control.patches import MAX_PLACEMENT_PATCHES
-    from wheeliso.control.placement import Placement
+    from wheeliso.control.limits.placement import Placement
+    from wheeliso.control.piezo.patches import MAX_PLACEMENT_PATCHES
 
     where = f"control.placement_candidates[{i}]"
     if not isinstance(e, dict):
@@ -81,12 +81,12 @@ def parse_placement(c: dict[str, Any], template: Any,
     """``ActiveControlSettings`` keyword arguments of the placement keys; on the folded-beam
     template ``template`` (equal elements per segment) the patch ends are checked here, and
     the candidates counted with the built-in ones on the ``laminated`` (segments, beams)."""
-    from wheeliso.control.patches import (
+    from wheeliso.control.limits.placement import MAX_PLACEMENTS
+    from wheeliso.control.piezo.patches import (
         MAX_PATCHES_PER_SEGMENT,
         check_equal_mesh,
         check_patch_count,
     )
-    from wheeliso.control.placement import MAX_PLACEMENTS
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
 
     where = "control"
@@ -145,7 +145,7 @@ def _check_count(n_beams: int, laminated: tuple[Sequence[int], Sequence[int] | N
                  n: int, own: tuple[Placement, ...]) -> None:
     """All candidates together within ``MAX_PLACEMENTS``, the design's names not taken
     (the ranking checks both again)."""
-    from wheeliso.control.placement import (
+    from wheeliso.control.limits.placement import (
         MAX_PLACEMENTS,
         builtin_placements,
         check_own_names,

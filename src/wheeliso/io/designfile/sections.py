@@ -194,8 +194,8 @@ def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
 def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
     import numpy as np
 
-    from wheeliso.control.materials import PRESETS
-    from wheeliso.control.settings import ActiveControlSettings
+    from wheeliso.control.piezo.materials import PRESETS
+    from wheeliso.control.study.settings import ActiveControlSettings
     from wheeliso.fe.fold import GeneralPlatform
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
 

@@ -22,7 +22,7 @@ unchanged). Variables (SI; names and units of every signal beside them):
 ``wheeliso``                       the version
 =================================  ======================================================
 
-This module only formats: the models come from :mod:`wheeliso.control.plant_export`.
+This module only formats: the models come from :mod:`wheeliso.control.study.plant_export`.
 """
 
 from __future__ import annotations
@@ -33,14 +33,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wheeliso._version import __version__
-from wheeliso.control.plant_export import signal_unit
+from wheeliso.control.study.plant_export import signal_unit
 from wheeliso.io.exports.mat import _cells
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
     import control
 
-    from wheeliso.control.plant_export import PlantExport
+    from wheeliso.control.study.plant_export import PlantExport
 
 __all__ = ["STATE_EQUATIONS", "state_space_variables", "plant_mat_variables", "write_plant_mat"]
 

@@ -23,7 +23,7 @@ import numpy as np
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
-    from wheeliso.control.compare import LawComparison
+    from wheeliso.control.study.compare import LawComparison
 
 __all__ = ["TABLE_FILE", "write_laws_table", "write_laws_force_csv",
            "write_laws_campbell_csv"]
@@ -33,8 +33,8 @@ TABLE_FILE = "control_laws.csv"
 
 
 def write_laws_table(cmp: LawComparison, path: Path) -> None:
-    """``control_laws.csv`` (:data:`wheeliso.control.compare.CSV_COLUMNS`)."""
-    from wheeliso.control.compare import CSV_COLUMNS
+    """``control_laws.csv`` (:data:`wheeliso.control.study.compare.CSV_COLUMNS`)."""
+    from wheeliso.control.study.compare import CSV_COLUMNS
 
     with path.open("w", encoding="utf-8", newline="") as fh:
         out = csv.DictWriter(fh, fieldnames=list(CSV_COLUMNS), lineterminator="\n")

@@ -1,6 +1,6 @@
 """Summary of a control-law comparison: plain-JSON dict and a Markdown section.
 
-:func:`laws_summary` turns a :class:`~wheeliso.control.compare.LawComparison` into plain
+:func:`laws_summary` turns a :class:`~wheeliso.control.study.compare.LawComparison` into plain
 types (units in the keys; an infinite margin -- no crossover -- is ``null``);
 :func:`laws_markdown` renders that dict (so it works on a re-loaded ``summary.json``).
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from wheeliso.control.compare import LawComparison, LawResult
+from wheeliso.control.study.compare import LawComparison, LawResult
 from wheeliso.units import to_rpm
 
 __all__ = ["laws_summary", "laws_markdown"]

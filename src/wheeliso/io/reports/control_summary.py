@@ -1,6 +1,6 @@
 """Summary of the active-control study: plain-JSON dict and a Markdown section.
 
-:func:`control_summary` turns an :class:`~wheeliso.control.study.ActiveControlResult`
+:func:`control_summary` turns an :class:`~wheeliso.control.study.run.ActiveControlResult`
 into plain Python types (``dict``, ``list``, ``str``, ``float``, ``int``, ``bool``;
 complex numbers as ``{"real": .., "imag": ..}``; units in the keys: ``_rpm``, ``_hz``,
 ``_N``, ``_N_m``, ``_V``, ``_s``); :func:`control_markdown` renders that dict (so it works
@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 
 from wheeliso.analysis.modal import mode_type_name
-from wheeliso.control.piezo_layers import VERTICAL_SEGMENTS
-from wheeliso.control.results import ActiveControlResult
+from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS
+from wheeliso.control.study.results import ActiveControlResult
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS, output_channel
 from wheeliso.units import to_rpm
 

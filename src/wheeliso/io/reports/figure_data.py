@@ -52,7 +52,7 @@ from wheeliso.units import to_rpm
 if TYPE_CHECKING:
     from wheeliso.analysis.campbell import CampbellResult
     from wheeliso.analysis.response import DisturbanceResponse
-    from wheeliso.control.results import ControlledResponse, GainStudy
+    from wheeliso.control.study.results import ControlledResponse, GainStudy
     from wheeliso.fe.modes import NodalModes
 
 __all__ = ["write_campbell_csv", "write_transmission_csv", "write_comparison_csv",

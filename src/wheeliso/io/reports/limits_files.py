@@ -16,9 +16,9 @@ import numpy as np
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
-    from wheeliso.control.clipped import ClippedSimulation
-    from wheeliso.control.limits import VoltageDemand
-    from wheeliso.control.placement import PlacementRanking
+    from wheeliso.control.limits.clipped import ClippedSimulation
+    from wheeliso.control.limits.placement import PlacementRanking
+    from wheeliso.control.limits.voltage import VoltageDemand
 
 __all__ = ["write_voltage_csv", "write_clipped_csv", "write_placements_csv",
            "PLACEMENT_COLUMNS", "limit_figure"]

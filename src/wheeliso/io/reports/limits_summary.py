@@ -3,7 +3,7 @@
 ``summary.json`` gets ``actuator_limits`` and ``placement`` from :func:`limits_summary`
 and :func:`placement_summary`; ``summary.md`` their sections from
 :func:`limits_markdown` and :func:`placement_markdown`. Nothing here computes: the
-numbers come from :mod:`wheeliso.control.limits_study`.
+numbers come from :mod:`wheeliso.control.limits.run`.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from wheeliso.control.clipped import ClippedSimulation
-from wheeliso.control.limits_study import ActuatorLimits
-from wheeliso.control.placement import PlacementRanking
+from wheeliso.control.limits.clipped import ClippedSimulation
+from wheeliso.control.limits.placement import PlacementRanking
+from wheeliso.control.limits.run import ActuatorLimits
 from wheeliso.units import to_rpm
 
 __all__ = ["limits_summary", "placement_summary", "limits_markdown", "placement_markdown"]

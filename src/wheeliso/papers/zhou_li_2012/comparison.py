@@ -37,7 +37,7 @@ from wheeliso.papers.zhou_li_2012.studies import Table2Study, ZhouLi2012Studies,
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
-    from wheeliso.control.study import ActiveControlResult
+    from wheeliso.control.study.run import ActiveControlResult
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
 

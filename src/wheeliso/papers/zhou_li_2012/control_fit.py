@@ -4,7 +4,7 @@
   681 rpm, while 681 rpm is an 11.350 Hz excitation: the paper excites
   :data:`PAPER_DETUNING_HZ` above its resonance. :func:`control_studies` evaluates the
   static imbalance at the same offset above our ``w2``
-  (:func:`wheeliso.control.detuned.detuned_case`), beside the exact-resonance worst case.
+  (:func:`wheeliso.control.study.detuned.detuned_case`), beside the exact-resonance worst case.
 * **Table 4 "after control".** ``d31``, ``Rf`` and ``Gc`` reach the closed loop only
   through the product ``P = Gc Rf d31^2`` (derivation: docs/control.md, "One product").
   :func:`fit_table4` finds the single ``P`` that best fits, by least squares, the paper's
@@ -25,11 +25,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from wheeliso.control.damping_table import damping_table
-from wheeliso.control.detuned import detuned_case
-from wheeliso.control.results import ActiveControlResult, DetunedCase
-from wheeliso.control.settings import ActiveControlSettings
-from wheeliso.control.study import MODE_LABELS
+from wheeliso.control.study.damping_table import damping_table
+from wheeliso.control.study.detuned import detuned_case
+from wheeliso.control.study.results import ActiveControlResult, DetunedCase
+from wheeliso.control.study.run import MODE_LABELS
+from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.errors import InputError
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.wheel import Wheel
@@ -53,7 +53,7 @@ FITTED_GAIN = 200.0
 #: tests/papers/test_zhou_li_2012_control_fit.py. A fit, not a paper value.
 FITTED_RF_OHM = 1.265e5
 #: The ``Rf`` [Ohm] of the assumed case shown beside the fit: the general default of
-#: :class:`~wheeliso.control.settings.ActiveControlSettings` (a typical transimpedance
+#: :class:`~wheeliso.control.study.settings.ActiveControlSettings` (a typical transimpedance
 #: resistor; not a paper value either).
 ASSUMED_RF_OHM = ActiveControlSettings().Rf
 

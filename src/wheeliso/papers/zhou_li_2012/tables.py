@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from wheeliso.control.results import ActiveControlResult
+from wheeliso.control.study.results import ActiveControlResult
 from wheeliso.errors import InputError
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.papers.zhou_li_2012.control_fit import (
@@ -39,7 +39,7 @@ TABLE_SETTINGS = fitted_settings(n_modes=12, imbalance_duration=2.0, harmonic_du
 
 def table4_study() -> ActiveControlResult:
     """The study the table is made from (the paper's wheel on its FE platform)."""
-    from wheeliso.control.study import active_control_study
+    from wheeliso.control.study.run import active_control_study
     from wheeliso.fe import FoldedBeamPlatform
     from wheeliso.fe.model import wheel_on_platform
 

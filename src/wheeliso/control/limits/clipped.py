@@ -1,0 +1,413 @@
+"""A run-up with the actuator voltages clipped at their limit (nonlinear time simulation).
+
+The closed loop of any :class:`~wheeliso.control.laws.law.ControlLaw` is
+``X' = A(W) X + B u`` with the commanded voltages ``Va = C_va X + D_va u`` among its
+outputs; the plant receives them through ``B_va`` (the plant's actuator columns of
+:func:`~wheeliso.control.laws.law.plant_state_space`, zero on the law's own states). With
+saturated amplifiers the plant receives ``sat(Va) = clip(Va, -V_lim, V_lim)`` instead::
+
+    X' = A(W, W') X + B u + (B_va + B_windup) (sat(Va) - Va)
+    y  = C(W, W') X + D u + D_va (sat(Va) - Va)
+
+``B_windup`` (:attr:`~wheeliso.control.laws.law.ClosedLoop.B_windup`, with ``anti_windup``,
+the default) drives the law's own states with the applied voltage: an LQG or H2 observer
+then sees ``sat(Va)``, as the plant does, and stays consistent with it
+(:mod:`wheeliso.control.laws.anti_windup`); PPF and velocity feedback have none to drive.
+With ``anti_windup=False`` the law's states see the commanded voltage (the controller
+does not know its amplifier saturates): an observer-based law clipped well below its
+demand then chatters (the saturated loop acts as a relay on a fast, inconsistent
+observer), which the integrator resolves only with ever shorter steps, and the run stops
+at :data:`MAX_SOLVER_EVALUATIONS` with an error that says so. The spin follows a
+:class:`~wheeliso.disturbance.SpeedProfile` as in :mod:`wheeliso.analysis.run_up`:
+``A`` is affine in ``W`` (the gyroscopic term, checked), and the angular acceleration
+adds ``W' G1`` to the stiffness; each harmonic of the disturbances runs on the phase
+``h theta(t)`` with its amplitude at ``W(t)`` plus the acceleration term.
+
+Integrator: ``scipy.integrate.solve_ivp`` with ``method="LSODA"`` (switches between
+Adams and BDF: the Ritz basis's static shapes are stiff, the response itself is not) and
+its Jacobian given (``A`` minus the saturated channels' feedback), relative tolerance
+``rtol = 1e-7`` and, by default, an absolute tolerance per state of
+:data:`ATOL_RELATIVE` ``= 1e-8`` times the largest steady harmonic amplitude of its
+group (``q``, ``q'``, the law's own states) of the linear closed loop over the ramp's
+speeds. (One ``atol`` for modal coordinates, velocities and observer states of very
+different sizes made the integrator resolve, to 1e-12 absolute, the ringing of the
+lightly excited local modes that each switching of a saturated amplifier starts: three
+times the evaluations for the same accuracy, some 5e-6 of the peak force against a run at
+``rtol = 1e-9``, ``atol = 1e-15`` on the benchmark platform.) The outputs are sampled
+at ``samples_per_period`` points per period of the highest excitation frequency (the
+run-up's rule). The same integrator with no limit gives the linear run beside it, so the
+two differ only by the saturation.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from wheeliso.analysis.run_up import run_up_samples
+from wheeliso.as_data import AsData
+from wheeliso.control.laws.law import ClosedLoop, ControlLaw, plant_state_space
+from wheeliso.control.limits.clipped_inputs import RunUpInputs
+from wheeliso.control.piezo.loops import FeedbackLoops
+from wheeliso.disturbance import Disturbance, SpeedProfile
+from wheeliso.errors import InputError, check_positive
+from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
+from wheeliso.models.system import SecondOrderSystem
+from wheeliso.wheel import Wheel
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["ClippedSimulation", "clipped_run_up", "MAX_CLIPPED_SAMPLES",
+           "MAX_SOLVER_EVALUATIONS", "DEFAULT_METHOD", "DEFAULT_RTOL", "ATOL_RELATIVE"]
+
+#: Most output samples of one clipped run (each holds the outputs of two runs).
+MAX_CLIPPED_SAMPLES = 200_000
+#: Most right-hand-side evaluations of the integrator per run (0.1-0.3 ms each on the
+#: paper's platform: about a minute). A smooth clipped run of velocity feedback or PPF
+#: needs some 1e4 per 0.1 s; a law that chatters at the limit (module docstring) hits it.
+MAX_SOLVER_EVALUATIONS = 500_000
+DEFAULT_METHOD = "LSODA"
+DEFAULT_RTOL = 1e-7
+#: Default absolute tolerance of each state, relative to the largest steady amplitude of
+#: its group (``q``, ``q'``, the law's own states) over the run's speeds (module docstring).
+ATOL_RELATIVE = 1e-8
+#: Speeds of the ramp at which that amplitude is computed.
+_SCALE_SPEEDS = 33
+#: Relative mismatch above which a law's closed loop is not affine in the speed.
+_AFFINE_RTOL = 1e-8
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class ClippedSimulation(AsData):
+    """A run-up with clipped and with unclipped actuators (module docstring).
+
+    Attributes
+    ----------
+    times, speeds : ndarray, shape (n,)
+        Samples [s] and spin speeds [rad/s].
+    output_names : tuple of str
+        The outputs at O (``Fx_out..``).
+    linear, clipped : ndarray, shape (n, p)
+        Those outputs without and with the voltage limit [N, N m].
+    loop_names : tuple of str
+    va_linear : ndarray, shape (n, k)
+        Actuator voltages of the linear run [V].
+    va_commanded, va_applied : ndarray, shape (n, k)
+        Commanded and applied (clipped) voltages of the clipped run [V].
+    limit : float
+        Voltage limit [V].
+    work_linear, work_clipped : ndarray, shape (k,)
+        Work of each actuator on the structure over the run [J] (``int q'^T B_a Va dt``;
+        negative: it takes energy out).
+    law, description, method : str
+    rtol : float
+    atol : ndarray, shape ``(n_states,)``
+        Absolute tolerance of each state (the closed loop's units).
+    states_linear, states_clipped : ndarray, shape ``(n, n_states)``
+        The closed loop's states of both runs (``[q, q']``, then the law's own).
+    evaluations : int
+        Right-hand-side evaluations of the clipped run.
+    anti_windup : bool
+        Whether the law's own states saw the applied voltage (module docstring).
+    windup_map : bool
+        Whether the law has states that respond to its voltage (a ``B_windup``: LQG, H2);
+        without, ``anti_windup`` changes nothing.
+    """
+
+    times: FloatArray
+    speeds: FloatArray
+    output_names: tuple[str, ...]
+    linear: FloatArray
+    clipped: FloatArray
+    loop_names: tuple[str, ...]
+    va_linear: FloatArray
+    va_commanded: FloatArray
+    va_applied: FloatArray
+    limit: float
+    work_linear: FloatArray
+    work_clipped: FloatArray
+    law: str
+    description: str
+    method: str
+    rtol: float
+    atol: FloatArray
+    states_linear: FloatArray
+    states_clipped: FloatArray
+    evaluations: int
+    anti_windup: bool = True
+    windup_map: bool = False
+
+    def output(self, name: str, *, clipped: bool = True) -> FloatArray:
+        """The output ``name`` over time, clipped run (default) or linear."""
+        if name not in self.output_names:
+            raise InputError(f"unknown output {name!r}; available: "
+                             f"{', '.join(self.output_names)}")
+        j = self.output_names.index(name)
+        return (self.clipped if clipped else self.linear)[:, j]
+
+    def peak(self, name: str, *, clipped: bool = True) -> float:
+        """Largest ``|output|`` over the run."""
+        return float(np.abs(self.output(name, clipped=clipped)).max())
+
+    @property
+    def saturated_fraction(self) -> float:
+        """Share of the samples at which some actuator is clipped."""
+        sat = np.abs(self.va_commanded) > self.limit
+        return float(sat.any(axis=1).mean())
+
+    def plot(self, *, output: str = "Fx_out", fig: Any = None) -> Any:
+        """Clipped against linear ``output`` and ``Va`` over time, limit marked."""
+        from wheeliso.plot.limits import plot_clipped
+
+        return plot_clipped(self, output=output, fig=fig)
+
+
+@dataclass(frozen=True, eq=False)
+class _Model:
+    """The closed loop's matrices, affine in ``W`` and ``W'``, and the clipping maps.
+
+    Outputs at O: ``y = (C0 + W C1 + W' Ca) X + D u + Dva (sat - Va)``; commanded
+    voltages ``Va = (V0 + W V1) X + Vu u``; ``Bva`` maps ``sat(Va) - Va`` into ``X'``
+    (the plant's ``B_va`` plus, with anti-windup, the law's ``B_windup``)."""
+
+    A0: FloatArray
+    A1: FloatArray
+    Aa: FloatArray
+    B: FloatArray
+    C0: FloatArray
+    C1: FloatArray
+    Ca: FloatArray
+    D: FloatArray
+    Dva: FloatArray
+    V0: FloatArray
+    V1: FloatArray
+    Vu: FloatArray
+    Bva: FloatArray
+    Bwin: FloatArray  # the law's B_windup (zeros without)
+    work: FloatArray  # (k, ns): B_a^T q' of each actuator
+    outputs: tuple[str, ...]
+
+
+def _affine(law: ControlLaw, system: SecondOrderSystem, loops: FeedbackLoops,
+            top: float) -> tuple[ClosedLoop, ClosedLoop]:
+    """The closed loop at 0 and at 1 rad/s, checked to be affine up to ``top``."""
+    c0, c1 = law.close(system, loops, 0.0), law.close(system, loops, 1.0)
+    ct = law.close(system, loops, top)
+    for key in ("A", "C"):
+        m0, m1, mt = (getattr(c, key) for c in (c0, c1, ct))
+        scale = max(float(np.abs(mt).max()), 1e-300)
+        if np.abs(m0 + top * (m1 - m0) - mt).max() > _AFFINE_RTOL * scale:
+            raise InputError(f"{law.describe()}: its closed loop is not affine in the spin "
+                             f"speed ({key} at {top:.6g} rad/s); the clipped run-up needs "
+                             "a law designed once (fixed gains)")
+    maps = [np.zeros(0) if c.B_windup is None else c.B_windup for c in (c0, c1, ct)]
+    if not all(np.array_equal(m, maps[0]) for m in maps[1:]):
+        raise InputError(f"{law.describe()}: its anti-windup map B_windup changes with the "
+                         "spin speed; the clipped run-up needs a fixed one")
+    return c0, c1
+
+
+def _model(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
+           top: float, anti_windup: bool) -> _Model:
+    if system.is_sparse:
+        raise InputError("the clipped run-up needs a reduced (dense) system; pass the "
+                         "control Ritz basis (control_basis)")
+    c0, c1 = _affine(law, system, loops, top)
+    n, ns = system.n_dofs, c0.n_states
+    plant = plant_state_space(system, loops, 0.0)
+    Bva = np.zeros((ns, loops.n_pairs))
+    Bva[:2 * n] = plant.B_va
+    Bwin = np.zeros_like(Bva) if c0.B_windup is None else c0.B_windup
+    if anti_windup:
+        Bva = Bva + Bwin
+    MiG = np.linalg.solve(system.M, system.G1)  # W' G1 q on the stiffness side
+    Aa = np.zeros((ns, ns))
+    Aa[n:2 * n, :n] = -MiG
+    names = tuple(o.name for o in TRANSMITTED_OUTPUTS if o.name in system.outputs)
+    out = np.array([c0.output_index(o) for o in names], dtype=np.intp)
+    pout = np.array([system.outputs.index(o) for o in names], dtype=np.intp)
+    Ca = np.zeros((out.size, ns))
+    Ca[:, :n] = -(system.Ca @ MiG)[pout]
+    va = np.array([c0.output_index(f"Va_{m}") for m in loops.names], dtype=np.intp)
+    work = np.zeros((loops.n_pairs, ns))
+    work[:, n:2 * n] = loops.B_a.T
+    return _Model(A0=c0.A, A1=c1.A - c0.A, Aa=Aa, B=c0.B, C0=c0.C[out],
+                  C1=(c1.C - c0.C)[out], Ca=Ca, D=c0.D[out], Dva=plant.D_va[pout],
+                  V0=c0.C[va], V1=(c1.C - c0.C)[va], Vu=c0.D[va], Bva=Bva, Bwin=Bwin, work=work,
+                  outputs=names)
+
+
+def _integrate(mod: _Model, u: RunUpInputs,
+               t: FloatArray, x0: FloatArray, limit: float, method: str, rtol: float,
+               atol: FloatArray) -> tuple[FloatArray, int]:
+    """States at ``t`` of the run with ``limit`` (inf: linear) and the evaluations used."""
+    from scipy.integrate import solve_ivp
+
+    ns, k = mod.A0.shape[0], mod.V0.shape[0]
+    # one product gives A0 x, V0 x and the non-zero rows of A1 x, Aa x, V1 x (X' and Va
+    # are affine in W, W'; only the plant's accelerations depend on them)
+    r1, ra, rv = (np.flatnonzero(np.any(m != 0, axis=1)) for m in (mod.A1, mod.Aa, mod.V1))
+    stack = np.vstack([mod.A0, mod.V0, mod.A1[r1], mod.Aa[ra], mod.V1[rv]])
+    c1, c2, c3, c4 = (int(c) for c in np.cumsum([ns, k, r1.size, ra.size]))
+    vu = bool(np.any(mod.Vu != 0))
+    count = [0]
+    clip = math.isfinite(limit)
+    last: list[Any] = [None, None]  # the integrator asks for several values at one time
+
+    def at(tk: float) -> tuple[float, float, FloatArray]:
+        count[0] += 1
+        if count[0] > MAX_SOLVER_EVALUATIONS:
+            raise InputError(f"the clipped run-up needs more than {MAX_SOLVER_EVALUATIONS} "
+                             "solver evaluations (MAX_SOLVER_EVALUATIONS): shorten the run "
+                             "(control.clipped_duration_s) or raise the limit "
+                             "(control.voltage_limit_V); a law whose own states see the "
+                             "commanded voltage (an LQG observer with control.anti_windup "
+                             "= false) may chatter when clipped")
+        if last[0] != tk:
+            last[0], last[1] = tk, u.one(tk)
+        return last[1]
+
+    def rhs(tk: float, x: FloatArray) -> FloatArray:
+        W, a, uk = at(tk)
+        y = stack @ x
+        dx = y[:c1] + mod.B @ uk
+        dx[r1] += W * y[c2:c3]
+        if a != 0.0:
+            dx[ra] += a * y[c3:c4]
+        if clip:
+            va = y[c1:c2]
+            if vu:
+                va = va + mod.Vu @ uk
+            va[rv] += W * y[c4:]
+            dx += mod.Bva @ (np.minimum(np.maximum(va, -limit), limit) - va)
+        return dx
+
+    def jac(tk: float, x: FloatArray) -> FloatArray:
+        W, a, uk = at(tk)
+        A = mod.A0 + W * mod.A1 + a * mod.Aa
+        if not clip:
+            return A
+        V = mod.V0 + W * mod.V1
+        cut = np.abs(V @ x + mod.Vu @ uk) > limit  # d sat / d Va = 0 there
+        return np.asarray(A - mod.Bva[:, cut] @ V[cut], dtype=float)
+
+    sol = solve_ivp(rhs, (float(t[0]), float(t[-1])), x0, method=method, t_eval=t,
+                    rtol=rtol, atol=atol, jac=jac)
+    if not sol.success:
+        raise InputError(f"the clipped run-up failed to integrate: {sol.message}")
+    return np.asarray(sol.y.T, dtype=float), count[0]
+
+
+def _signals(mod: _Model, profile: SpeedProfile, t: FloatArray, X: FloatArray,
+             U: FloatArray, limit: float) -> tuple[FloatArray, FloatArray, FloatArray,
+                                                   FloatArray]:
+    """Outputs at O, commanded and applied ``Va`` and each actuator's work [J]."""
+    W, a = profile.speed(t)[:, None], profile.acceleration(t)[:, None]
+    va = X @ mod.V0.T + W * (X @ mod.V1.T) + U @ mod.Vu.T
+    applied = np.clip(va, -limit, limit)
+    y = (X @ mod.C0.T + W * (X @ mod.C1.T) + a * (X @ mod.Ca.T) + U @ mod.D.T
+         + (applied - va) @ mod.Dva.T)
+    power = applied * (X @ mod.work.T)
+    work = np.asarray(np.trapezoid(power, t, axis=0), dtype=float)
+    return y, va, applied, work
+
+
+def _start(law: ControlLaw, system: SecondOrderSystem, loops: FeedbackLoops, wheel: Wheel,
+           disturbances: Sequence[Disturbance], W0: float, ns: int,
+           initial: str) -> FloatArray:
+    """Rest, or the linear closed loop's steady state at the first speed."""
+    if initial == "rest":
+        return np.zeros(ns)
+    cl = law.close(system, loops, W0)
+    x = np.zeros(ns)
+    for d in disturbances:
+        for h in d.harmonics(wheel, [W0]):
+            amps = {n: complex(p[0]) for n, p in h.phasors.items() if p[0] != 0}
+            if amps and h.order * W0 != 0:
+                x += cl.harmonic_state(h.order * W0, amps)[0].real
+    return x
+
+
+def _state_scale(mod: _Model, u: RunUpInputs, n: int) -> FloatArray:
+    """Per state, the largest steady harmonic amplitude of its group (``q``, ``q'``, the
+    law's own states) of the linear closed loop at :data:`_SCALE_SPEEDS` speeds of the
+    ramp (a floor of 1e-300 keeps a run without load well defined)."""
+    ns = mod.A0.shape[0]
+    peak = np.zeros(ns)
+    for i in np.unique(np.linspace(0, u.grid.size - 1, _SCALE_SPEEDS).astype(int)):
+        W = float(u.grid[i])
+        A = mod.A0 + W * mod.A1
+        for h, F in zip(u.orders, u.table[:, i], strict=True):
+            if np.any(F != 0):
+                X = np.linalg.solve(1j * h * W * np.eye(ns) - A, mod.B @ F)
+                peak = np.maximum(peak, np.abs(X))
+    out = np.empty(ns)
+    for g in (slice(0, n), slice(n, 2 * n), slice(2 * n, ns)):
+        out[g] = max(float(peak[g].max(initial=0.0)), 1e-300)
+    return out
+
+
+def clipped_run_up(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
+                   wheel: Wheel, disturbances: Sequence[Disturbance], profile: SpeedProfile,
+                   limit: float, *, samples_per_period: int = 32, initial: str = "steady",
+                   method: str = DEFAULT_METHOD, rtol: float = DEFAULT_RTOL,
+                   atol: float | None = None, anti_windup: bool = True
+                   ) -> ClippedSimulation:
+    """The run-up of ``law`` on ``system`` with actuators clipped at ``limit`` [V].
+
+    Parameters
+    ----------
+    system, loops : SecondOrderSystem, FeedbackLoops
+        A reduced (dense) plant, e.g. the control study's Ritz basis.
+    law : ControlLaw
+        Any law whose closed loop is affine in the speed (fixed gains).
+    wheel, disturbances, profile
+        As :func:`wheeliso.analysis.run_up.run_up` (acting together).
+    limit : float
+        ``|Va| <= limit`` [V]; ``inf`` gives the linear run twice.
+    samples_per_period : int
+        Output samples per period of the highest excitation frequency.
+    initial : {"steady", "rest"}
+        The linear closed loop's steady state at the first speed, or rest.
+    method, rtol, atol
+        Of ``scipy.integrate.solve_ivp`` (module docstring); ``atol=None``: per state,
+        :data:`ATOL_RELATIVE` times the largest steady amplitude of its group.
+    anti_windup : bool
+        Drive the law's own states with the applied voltage (its ``B_windup``); ``False``:
+        with the commanded one.
+    """
+    lim = float(limit) if limit == float("inf") else check_positive("limit", limit)
+    if initial not in ("steady", "rest"):
+        raise InputError(f"initial must be 'steady' or 'rest', got {initial!r}")
+    if not isinstance(anti_windup, bool):
+        raise InputError(f"anti_windup must be true or false, got {anti_windup!r}")
+    dists = tuple(disturbances)
+    n = run_up_samples(profile, dists, wheel, samples_per_period)
+    if n > MAX_CLIPPED_SAMPLES:
+        raise InputError(f"the clipped run-up needs {n} samples; at most "
+                         f"{MAX_CLIPPED_SAMPLES} (MAX_CLIPPED_SAMPLES): shorten the run or "
+                         "lower its speed")
+    t = np.linspace(profile.start, profile.times[-1], n)
+    mod = _model(system, loops, law, profile.max_abs_speed or 1.0, anti_windup)
+    u = RunUpInputs.build(system, wheel, dists, profile)
+    U = u.at(t)
+    x0 = _start(law, system, loops, wheel, dists, float(profile.speeds[0]),
+                mod.A0.shape[0], initial)
+    tol = (_state_scale(mod, u, system.n_dofs) * ATOL_RELATIVE if atol is None
+           else np.full(x0.size, check_positive("atol", atol)))
+    Xl, _ = _integrate(mod, u, t, x0, float("inf"), method, rtol, tol)
+    Xc, evals = _integrate(mod, u, t, x0, lim, method, rtol, tol)
+    yl, val, _, wl = _signals(mod, profile, t, Xl, U, float("inf"))
+    yc, vac, vaa, wc = _signals(mod, profile, t, Xc, U, lim)
+    return ClippedSimulation(
+        times=t, speeds=profile.speed(t), output_names=mod.outputs, linear=yl, clipped=yc,
+        loop_names=loops.names, va_linear=val, va_commanded=vac, va_applied=vaa, limit=lim,
+        work_linear=wl, work_clipped=wc, law=law.describe(),
+        description=", ".join(d.description for d in dists), method=method,
+        rtol=float(rtol), atol=tol, states_linear=Xl, states_clipped=Xc, evaluations=evals,
+        anti_windup=anti_windup, windup_map=bool(np.any(mod.Bwin != 0)))

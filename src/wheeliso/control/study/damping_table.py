@@ -1,0 +1,106 @@
+"""Modal checks of the active-control study: the critical speed it runs at, the Rayleigh
+damping it assumes and the damping table before/after control (Zhou & Li 2012 Table 4)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import linear_sum_assignment
+
+from wheeliso.analysis.campbell import campbell, mac_matrix
+from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.analysis.modal import ModalResult, energy_factor, modal, mode_type
+from wheeliso.control.laws.law import ClosedLoop
+from wheeliso.control.study.results import DampingRow
+from wheeliso.control.study.settings import ActiveControlSettings
+from wheeliso.errors import InputError
+from wheeliso.models.modal_basis import modal_reduction, oscillatory, undamped_modes
+from wheeliso.models.system import SecondOrderSystem
+from wheeliso.units import to_rpm
+
+__all__ = ["forward_critical_speed", "check_rayleigh", "damping_table", "mode_labels"]
+
+
+def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSettings,
+                           what: str) -> CriticalSpeed:
+    """Lowest forward-whirl, imbalance-excited critical speed (order 1) of ``system``."""
+    red = modal_reduction(system, min(settings.n_modes, system.n_dofs))
+    grid = np.linspace(0.0, settings.critical_search_max, settings.campbell_points)
+    found = [c for c in critical_speeds(red, campbell(red, grid))
+             if c.excited_by_imbalance and c.mode_type == "forward" and c.speed > 0]
+    if not found:
+        raise InputError(
+            f"no forward-whirl critical speed of the {what} below critical_search_max = "
+            f"{to_rpm(settings.critical_search_max):.0f} rpm; raise it or give speed"
+        )
+    return found[0]
+
+
+def check_rayleigh(system: SecondOrderSystem, rayleigh: tuple[float, float]) -> None:
+    """``C = aa M + bb K`` checked on the six lowest modes, where the modal damping is
+    ``aa + bb w^2`` (a check on the matrix entries would not see ``aa``: ``bb K``
+    dominates them)."""
+    aa, bb = (float(v) for v in rayleigh)
+    w2, phi = undamped_modes(system, min(6, system.n_dofs))
+    got = np.sum(phi * (system.C @ phi), axis=0)
+    want = aa + bb * w2
+    if np.any(np.abs(got - want) > 1e-6 * np.abs(want) + 1e-300):
+        raise InputError(
+            f"rayleigh = {tuple(rayleigh)} does not match the FE system's damping C "
+            f"(modal damping {got[0]:.6g} vs aa + bb w^2 = {want[0]:.6g} 1/s in mode 1); "
+            "pass the (aa, bb) the system was built with (wheel_on_platform(rayleigh=...))"
+        )
+
+
+def _six_modes(result: ModalResult) -> NDArray[np.intp]:
+    """Indices of the six lowest modes (``modal`` keeps oscillatory modes only)."""
+    if result.eigenvalues.size < 6:
+        raise InputError(f"only {result.eigenvalues.size} oscillatory modes; the damping "
+                         "table needs 6")
+    return np.arange(6)
+
+
+def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
+                  labels: Sequence[str]) -> tuple[DampingRow, ...]:
+    """Table 4: the first six modes of ``system`` before control and their continuation
+    in ``closed`` (at its speed), matched by kinetic-energy MAC on the plant's ``q``
+    (control reorders close modes, e.g. w3/w5); ``labels`` name the six modes in the
+    order of :func:`mode_labels`."""
+    before = modal(system, closed.speed)
+    after = closed.modes()
+    i0 = _six_modes(before)
+    cand = np.flatnonzero(oscillatory(after.eigenvalues))
+    U = energy_factor(system)  # closed loop changes C only: same M
+    mac = mac_matrix(U, before.shapes[:, i0], after.shapes[:, cand])
+    _, cols = linear_sum_assignment(-mac)
+    i1 = cand[cols]
+    names = mode_labels([before.types[i] for i in i0], labels)
+    rows = []
+    for k, (a, b) in enumerate(zip(i0, i1, strict=True)):
+        rows.append(DampingRow(
+            label=names[k], mode_type=before.types[a],
+            eigenvalue_before_hz=complex(before.eigenvalues[a] / (2 * np.pi)),
+            eigenvalue_after_hz=complex(after.eigenvalues[b] / (2 * np.pi)),
+            damping_before=float(before.damping_ratios[a]),
+            damping_after=float(after.damping_ratios[b]),
+        ))
+    return tuple(sorted(rows, key=lambda r: r.label))
+
+
+def mode_labels(types: Sequence[str], labels: Sequence[str]) -> list[str]:
+    """Names for modes of ``types`` in frequency order: ``labels`` given first to the
+    whirl (and other) modes in frequency order, then to the axial translation, then the
+    axial rotation (Zhou & Li 2012 Table 4: w1-w4 whirl, w5 axial translation, w6 axial
+    rotation; the old type names ``axial``, ``torsional`` read too). Modes beyond
+    ``labels`` are numbered ``w<rank>``."""
+    kinds = [mode_type(t) for t in types]
+    axial = ("axial_translation", "axial_rotation")
+    order: list[int] = [i for i, t in enumerate(kinds) if t not in axial]
+    order += [i for i, t in enumerate(kinds) if t == "axial_translation"]
+    order += [i for i, t in enumerate(kinds) if t == "axial_rotation"]
+    out = [""] * len(types)
+    for rank, i in enumerate(order):
+        out[i] = labels[rank] if rank < len(labels) else f"w{rank + 1}"
+    return out
