@@ -14,8 +14,8 @@ import pytest
 
 from wheeliso import InputError, zhou_li_2012
 from wheeliso.control.laws.law import VelocityFeedback
-from wheeliso.control.limits.placement import Placement, rank_placements
-from wheeliso.control.piezo.patches import Patch
+from wheeliso.control.limits.placement import rank_placements
+from wheeliso.control.piezo.patches import Patch, Placement
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import Imbalance
 from wheeliso.fe import FoldedBeamPlatform

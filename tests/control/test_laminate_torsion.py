@@ -14,9 +14,9 @@ import math
 import numpy as np
 import pytest
 
-from wheeliso.control.piezo.beam import LaminatedSection, PiezoLayer, intelligent_section
 from wheeliso.control.piezo.layers import _layer_increments
 from wheeliso.control.piezo.materials import ZHOU_LI_2012, PiezoMaterial
+from wheeliso.control.piezo.section import LaminatedSection, PiezoLayer, intelligent_section
 from wheeliso.errors import InputError
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.material import STEEL

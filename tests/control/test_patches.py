@@ -28,16 +28,16 @@ import scipy.sparse as sp
 
 from wheeliso import zhou_li_2012
 from wheeliso.control.laws.law import VelocityFeedback
-from wheeliso.control.limits.placement import (
+from wheeliso.control.limits.candidates import (
     default_placements,
     patch_placements,
     placement_candidates,
-    rank_placements,
 )
-from wheeliso.control.piezo.beam import intelligent_section
+from wheeliso.control.limits.placement import rank_placements
 from wheeliso.control.piezo.layers import _layer_increments, piezo_platform
 from wheeliso.control.piezo.materials import ZHOU_LI_2012
 from wheeliso.control.piezo.patches import Patch, electrode_terms, patch_elements, split_segment
+from wheeliso.control.piezo.section import intelligent_section
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import Imbalance
 from wheeliso.errors import InputError

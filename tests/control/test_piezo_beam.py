@@ -7,21 +7,19 @@ import warnings
 import numpy as np
 import pytest
 
-from wheeliso.control.piezo.beam import (
-    LaminatedSection,
-    PiezoBeamElement,
-    PiezoLayer,
-    bimorph_section,
-    embed_in_frame,
-    in_plane_matrices,
-    intelligent_section,
-)
+from wheeliso.control.piezo.beam import PiezoBeamElement, embed_in_frame, in_plane_matrices
 from wheeliso.control.piezo.materials import (
     DEFAULT_MATERIAL,
     PVDF,
     PZT_5A,
     ZHOU_LI_2012,
     get_material,
+)
+from wheeliso.control.piezo.section import (
+    LaminatedSection,
+    PiezoLayer,
+    bimorph_section,
+    intelligent_section,
 )
 from wheeliso.errors import InputError
 

@@ -13,13 +13,9 @@ import pytest
 
 from wheeliso import zhou_li_2012
 from wheeliso.control.laws.law import VelocityFeedback
-from wheeliso.control.limits.placement import (
-    MAX_PLACEMENTS,
-    Placement,
-    default_placements,
-    modal_hankel,
-    rank_placements,
-)
+from wheeliso.control.limits.candidates import default_placements
+from wheeliso.control.limits.placement import MAX_PLACEMENTS, modal_hankel, rank_placements
+from wheeliso.control.piezo.patches import Placement
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import Imbalance
 from wheeliso.errors import InputError

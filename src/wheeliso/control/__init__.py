@@ -42,14 +42,10 @@ from wheeliso.control.laws.time_response import (
 from wheeliso.control.piezo.beam import (
     ELEMENT_DOFS,
     InPlaneMatrices,
-    LaminatedSection,
     PiezoBeamElement,
-    PiezoLayer,
-    bimorph_section,
     embed_in_frame,
     frame_dofs,
     in_plane_matrices,
-    intelligent_section,
 )
 from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
 from wheeliso.control.piezo.materials import (
@@ -60,6 +56,12 @@ from wheeliso.control.piezo.materials import (
     ZHOU_LI_2012,
     PiezoMaterial,
     get_material,
+)
+from wheeliso.control.piezo.section import (
+    LaminatedSection,
+    PiezoLayer,
+    bimorph_section,
+    intelligent_section,
 )
 from wheeliso.control.study.compare import (
     LawComparison,

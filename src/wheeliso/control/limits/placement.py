@@ -49,13 +49,9 @@ from wheeliso.analysis.critical import EXCITING_LOADS
 from wheeliso.analysis.modal import mode_type_name
 from wheeliso.as_data import AsData
 from wheeliso.control.laws.law import ControlLaw
+from wheeliso.control.limits.candidates import placement_candidates
 from wheeliso.control.piezo.layers import PiezoPlatform, piezo_platform
-from wheeliso.control.piezo.patches import (
-    MAX_PATCHES_PER_SEGMENT,
-    Patch,
-    check_patch_count,
-    split_segment,
-)
+from wheeliso.control.piezo.patches import Patch, Placement
 from wheeliso.control.study.basis import control_basis
 from wheeliso.control.study.controllability import controllability, modal_model
 from wheeliso.control.study.damping_table import damping_table
@@ -68,10 +64,8 @@ from wheeliso.wheel import Wheel
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["Placement", "PlacementRow", "PlacementRanking", "default_placements",
-           "patch_placements", "builtin_placements", "placement_candidates",
-           "check_own_names", "modal_hankel",
-           "rank_placements", "MAX_PLACEMENTS", "MAX_PATCHES_PER_SEGMENT"]
+__all__ = ["PlacementRow", "PlacementRanking", "modal_hankel", "rank_placements",
+           "MAX_PLACEMENTS"]
 
 #: Most candidate placements of one ranking (each builds a laminated FE platform).
 MAX_PLACEMENTS = 64
@@ -81,110 +75,6 @@ _PBH_RTOL = 1e-8
 #: A mode whose Hankel singular value is below this share of the placement's largest is
 #: reached in name only (a symmetry zero up to round-off passes PBH): it counts as missed.
 _WEAK_RTOL = 1e-8
-
-
-@dataclass(frozen=True)
-class Placement:
-    """A named set of (beam, segment) pairs, or of patches (spans of segments,
-    :class:`~wheeliso.control.piezo.patches.Patch`, each its own electrode); with ``patches``
-    the ``pairs`` are their (beam, segment) pairs, in order (derived when not given)."""
-
-    name: str
-    pairs: tuple[tuple[int, int], ...] = ()
-    patches: tuple[Patch, ...] = ()
-
-    def __post_init__(self) -> None:
-        if self.patches and not self.pairs:
-            object.__setattr__(self, "pairs",
-                               tuple((p.beam, p.segment) for p in self.patches))
-
-    @property
-    def labels(self) -> tuple[str, ...]:
-        """One label per electrode: ``b0_s2`` or ``b0_s2[0-0.5]``."""
-        patches = self.patches or tuple(Patch(b, s) for b, s in self.pairs)
-        return tuple(p.label for p in patches)
-
-
-def default_placements(n_beams: int) -> tuple[Placement, ...]:
-    """The candidates ranked by default: the paper's (both vertical beams, segments 2 and
-    4, of every folded beam), one vertical beam of each, the horizontal segments 1 and 3,
-    segments 1-4, the vertical beams of half the folded beams (adjacent, opposite) and of
-    one folded beam, and a single segment."""
-    every = range(n_beams)
-    half_adj = range((n_beams + 1) // 2)
-    half_opp = range(0, n_beams, 2)
-
-    def on(beams: Sequence[int], segs: Sequence[int]) -> tuple[tuple[int, int], ...]:
-        return tuple((b, s) for b in beams for s in segs)
-
-    cands = [
-        Placement("paper: segments 2+4, all beams", on(every, (2, 4))),
-        Placement("segment 2, all beams", on(every, (2,))),
-        Placement("segment 4, all beams", on(every, (4,))),
-        Placement("segments 1+3, all beams", on(every, (1, 3))),
-        Placement("segments 1-4, all beams", on(every, (1, 2, 3, 4))),
-        Placement(f"segments 2+4, beams {','.join(map(str, half_adj))}", on(half_adj, (2, 4))),
-        Placement(f"segments 2+4, beams {','.join(map(str, half_opp))}", on(half_opp, (2, 4))),
-        Placement("segments 2+4, beam 0", on((0,), (2, 4))),
-        Placement("segment 2, beam 0", on((0,), (2,))),
-    ]
-    seen: set[tuple[tuple[int, int], ...]] = set()
-    out = []
-    for c in cands:  # half_adj == half_opp for 3 beams... keep each set once
-        if c.pairs not in seen:
-            seen.add(c.pairs)
-            out.append(c)
-    return tuple(out)
-
-
-def patch_placements(n_beams: int, segments: Sequence[int], beams: Sequence[int] | None,
-                     n: int) -> tuple[Placement, ...]:
-    """Candidates made of ``n`` equal patches per segment (``n >= 2``): for each patch
-    position ``k`` (plate side first), the ``k``-th patch of every ``segments`` x
-    ``beams`` segment, then of each segment alone (on every beam), each patch its own
-    electrode."""
-    every = tuple(range(n_beams)) if beams is None else tuple(beams)
-    on = "all beams" if beams is None else f"beams {','.join(map(str, every))}"
-    segs = tuple(int(v) for v in segments)
-    groups = [segs] + ([(v,) for v in segs] if len(segs) > 1 else [])
-    out = []
-    for g in groups:
-        what = f"segment{'s' if len(g) > 1 else ''} {'+'.join(map(str, g))}"
-        for k in range(n):
-            ps = tuple(split_segment(b, v, n)[k] for b in every for v in g)
-            out.append(Placement(f"{what} [{k / n:g}-{(k + 1) / n:g}], {on}", patches=ps))
-    return tuple(out)
-
-
-def builtin_placements(n_beams: int, segments: Sequence[int], beams: Sequence[int] | None,
-                       n: int) -> tuple[Placement, ...]:
-    """The candidates wheeliso makes itself: :func:`default_placements`, and with ``n > 1``
-    patches per segment also :func:`patch_placements` of the laminated ``segments`` x
-    ``beams``."""
-    out = default_placements(n_beams)
-    return out + patch_placements(n_beams, segments, beams, n) if n > 1 else out
-
-
-def placement_candidates(n_beams: int, elements_per_segment: int,
-                         settings: ActiveControlSettings) -> tuple[Placement, ...]:
-    """The candidates a design ranks: :func:`default_placements`, with
-    ``placement_patches > 1`` also :func:`patch_placements` of the laminated segments,
-    then the design's own ``placement_candidates``."""
-    n = settings.placement_patches
-    check_patch_count(n, elements_per_segment)
-    out = builtin_placements(n_beams, settings.segments, settings.beams, n)
-    check_own_names(out, settings.placement_candidates)
-    return out + tuple(settings.placement_candidates)
-
-
-def check_own_names(built: Sequence[Placement], own: Sequence[Placement]) -> None:
-    """Refuse a design's candidate (``control.placement_candidates[i]``) named as one of
-    the ``built`` candidates (:func:`builtin_placements`)."""
-    taken = {p.name for p in built}
-    for i, p in enumerate(own):
-        if p.name in taken:
-            raise InputError(f"control.placement_candidates[{i}].name = {p.name!r} is taken "
-                             "by a built-in candidate; choose another")
 
 
 @dataclass(frozen=True, eq=False)

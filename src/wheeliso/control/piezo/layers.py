@@ -14,7 +14,7 @@ the host element:
 
 * in-plane bending ``EI`` (laminate about its neutral axis), axial ``EA``, the other
   bending ``EIz`` (``cp tp b^3 / 12`` per layer), torsion ``GJ`` (the laminate's
-  :attr:`~wheeliso.control.piezo.beam.LaminatedSection.GJ`, the corrected rectangle
+  :attr:`~wheeliso.control.piezo.section.LaminatedSection.GJ`, the corrected rectangle
   formula of the host strip applied to every ply, minus the host's own), mass ``rho A``
   and polar inertia;
 * with ``electrodes="open"`` the condensed term ``k k^T / K_ff`` of each segment
@@ -34,10 +34,10 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from wheeliso.control.piezo.beam import LaminatedSection, intelligent_section
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.control.piezo.materials import DEFAULT_MATERIAL, PiezoMaterial
 from wheeliso.control.piezo.patches import Patch, electrode_name, electrode_terms, patch_elements
+from wheeliso.control.piezo.section import LaminatedSection, intelligent_section
 from wheeliso.errors import InputError, check_positive
 from wheeliso.models.system import SecondOrderSystem
 
@@ -202,19 +202,7 @@ def piezo_platform(
     from wheeliso.fe.fold_checks import check_laminable
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
 
-    fe = system.fe
-    if fe is None:
-        raise InputError(
-            f"system {system.name!r} has no fe data: pass the system of "
-            "wheeliso.fe.model.wheel_on_platform(..., include_beam_mass=True)"
-        )
-    if not fe.include_beam_mass:
-        raise InputError("piezo_platform needs wheel_on_platform(..., include_beam_mass=True)")
-    if electrodes not in ("open", "short"):
-        raise InputError(f"electrodes must be 'open' or 'short', got {electrodes!r}")
-    check_positive("Rf", Rf)
-    aa = check_positive("rayleigh aa", rayleigh[0], allow_zero=True)
-    bb = check_positive("rayleigh bb", rayleigh[1], allow_zero=True)
+    fe, aa, bb = _checked_fe(system, electrodes, Rf, rayleigh)
     platform = fe.platform
     if not isinstance(platform, FoldedBeamPlatform | GeneralPlatform):
         raise InputError("system.fe.platform must be a FoldedBeamPlatform or a "
@@ -236,20 +224,66 @@ def piezo_platform(
             raise InputError(f"segment {s} does not exist; allowed: 1..5 (2, 4 are vertical)")
     if not segments or not beam_list:
         raise InputError("segments and beams must each name at least one")
+    pair_list, patch_list = _where(beam_list, segments, pairs, patches, n_beams)
+    sec = _section(platform, sensor_thickness, actuator_thickness, material)
+    return _laminate(system, mesh, sp.csr_array(fe.expansion), sec,
+                     _electrodes(mesh, pair_list, patch_list), electrodes=electrodes, Rf=Rf,
+                     damping=(aa, bb), material=material)
+
+
+def _where(beam_list: list[int], segments: Sequence[int],
+           pairs: Sequence[tuple[int, int]] | None,
+           patches: Sequence[Patch | Sequence[Patch]] | None,
+           n_beams: int) -> tuple[list[tuple[int, int]], list[tuple[Patch, ...]] | None]:
+    """The (beam, segment) pairs to laminate and the checked patch groups (or ``None``)."""
     if pairs is not None and patches is not None:
         raise InputError("give pairs or patches, not both")
     pair_list = ([(b, int(s)) for b in beam_list for s in segments] if pairs is None
                  else _pairs(pairs, n_beams))
     patch_list = None if patches is None else _patch_groups(patches, n_beams)
+    return pair_list, patch_list
 
-    sec = intelligent_section(
+
+def _section(platform: Any, sensor_thickness: float, actuator_thickness: float,
+             material: PiezoMaterial) -> LaminatedSection:
+    """The paper's laminate (actuator on top, sensor below) on the platform's strip."""
+    return intelligent_section(
         width=platform.width, host_thickness=platform.thickness,
         host_modulus=platform.material.E, host_density=platform.material.density,
         host_shear_modulus=platform.material.G, sensor_thickness=sensor_thickness,
         actuator_thickness=actuator_thickness, material=material,
     )
+
+
+def _checked_fe(system: SecondOrderSystem, electrodes: str, Rf: float,
+                rayleigh: tuple[float, float]) -> tuple[Any, float, float]:
+    """The system's FE data (with beam mass) and the Rayleigh ``aa``, ``bb``, checked; the
+    electrode condition and ``Rf`` checked too."""
+    fe = system.fe
+    if fe is None:
+        raise InputError(
+            f"system {system.name!r} has no fe data: pass the system of "
+            "wheeliso.fe.model.wheel_on_platform(..., include_beam_mass=True)"
+        )
+    if not fe.include_beam_mass:
+        raise InputError("piezo_platform needs wheel_on_platform(..., include_beam_mass=True)")
+    if electrodes not in ("open", "short"):
+        raise InputError(f"electrodes must be 'open' or 'short', got {electrodes!r}")
+    check_positive("Rf", Rf)
+    aa = check_positive("rayleigh aa", rayleigh[0], allow_zero=True)
+    bb = check_positive("rayleigh bb", rayleigh[1], allow_zero=True)
+    return fe, aa, bb
+
+
+def _laminate(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, sec: LaminatedSection,
+              electrode_list: list[tuple[str, str, NDArray[np.int64]]], *, electrodes: str,
+              Rf: float, damping: tuple[float, float],
+              material: PiezoMaterial) -> PiezoPlatform:
+    """The layers of ``sec`` on every electrode's elements added to ``system`` through its
+    expansion ``u = X q`` (sparse on a full FE system), the Rayleigh damping ``aa M + bb K``
+    rebuilt, and one loop per electrode."""
+    aa, bb = damping
     inc = _layer_increments(sec)
-    X = sp.csr_array(fe.expansion)  # u = X q (sparse on a full FE system)
     n = system.n_dofs
     clamped = set(mesh.clamped)
     # element increments in nodal dofs u (COO triplets), projected once: X^T dK_u X
@@ -258,7 +292,7 @@ def piezo_platform(
     vals_m: list[FloatArray] = []
     dK_open = sp.csr_array((n, n))
     S_rows, B_cols, names = [], [], []
-    for name, where, elems in _electrodes(mesh, pair_list, patch_list):
+    for name, where, elems in electrode_list:
         if set(mesh.elements[elems].ravel()) & clamped:
             raise InputError(
                 f"{where} touches the clamped base; piezo layers there "

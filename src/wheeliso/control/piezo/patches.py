@@ -19,6 +19,9 @@ actuation is therefore a pair of equal and opposite moments at its two ends (int
 element columns cancel: Crawley & de Luis, AIAA J. 25(10), 1987; Preumont, "Vibration
 Control of Active Structures", ch. 4). :func:`~wheeliso.control.piezo.layers.piezo_platform`
 with ``patches=`` builds the laminated platform from them.
+
+**Placements.** A :class:`Placement` is a named set of whole segments or of patches, one
+electrode each: a candidate that :mod:`~wheeliso.control.limits.placement` ranks.
 """
 
 from __future__ import annotations
@@ -31,7 +34,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from wheeliso.control.piezo.beam import LaminatedSection, PiezoBeamElement, frame_dofs
+from wheeliso.control.piezo.beam import PiezoBeamElement, frame_dofs
+from wheeliso.control.piezo.section import LaminatedSection
 from wheeliso.errors import InputError
 
 FloatArray = NDArray[np.float64]
@@ -39,7 +43,8 @@ IntArray = NDArray[np.int64]
 
 __all__ = ["Patch", "ElectrodeTerms", "segment_elements", "patch_elements",
            "split_segment", "electrode_terms", "check_equal_mesh", "check_patch_count",
-           "electrode_name", "NODE_ATOL", "MAX_PATCHES_PER_SEGMENT", "MAX_PLACEMENT_PATCHES"]
+           "electrode_name", "Placement", "NODE_ATOL", "MAX_PATCHES_PER_SEGMENT",
+           "MAX_PLACEMENT_PATCHES"]
 
 #: Most patches per segment of the candidates made of patches
 #: (``[control] placement_patches_per_segment``): each patch is one more electrode,
@@ -217,3 +222,25 @@ def electrode_terms(mesh: Any, X: Any, elems: IntArray, sec: LaminatedSection,
         out.kff_a += kff[sec.layer_index("actuator")]
         out.kff_s += kff[sec.layer_index("sensor")]
     return out
+
+
+@dataclass(frozen=True)
+class Placement:
+    """A named set of (beam, segment) pairs, or of patches (spans of segments,
+    :class:`~wheeliso.control.piezo.patches.Patch`, each its own electrode); with ``patches``
+    the ``pairs`` are their (beam, segment) pairs, in order (derived when not given)."""
+
+    name: str
+    pairs: tuple[tuple[int, int], ...] = ()
+    patches: tuple[Patch, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.patches and not self.pairs:
+            object.__setattr__(self, "pairs",
+                               tuple((p.beam, p.segment) for p in self.patches))
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """One label per electrode: ``b0_s2`` or ``b0_s2[0-0.5]``."""
+        patches = self.patches or tuple(Patch(b, s) for b, s in self.pairs)
+        return tuple(p.label for p in patches)

@@ -54,12 +54,13 @@ from wheeliso.control.laws.closed_loop import FeedbackLoops, StabilityResult, ch
 from wheeliso.control.laws.law import ClosedLoop, ControlLaw, VelocityFeedback
 from wheeliso.control.piezo.layers import PiezoPlatform, piezo_platform
 from wheeliso.control.study.basis import control_basis, project_loops
-from wheeliso.control.study.controllability import controllability
+from wheeliso.control.study.controllability import ControllabilityReport, controllability
 from wheeliso.control.study.damping_table import (
     check_rayleigh,
     damping_table,
     forward_critical_speed,
 )
+from wheeliso.control.study.detuned import detuned_case
 from wheeliso.control.study.responses import (
     _harmonic_response as _harmonic_response,  # the former helper, kept importable here
 )
@@ -158,6 +159,19 @@ def _stability(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
         return check_stability(system, loops, gains, speed, law=law, action="raise")
     except InputError as exc:
         raise InputError(f"{what}: {exc}") from None
+
+
+def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
+               s: ActiveControlSettings, W: float) -> tuple[
+                   StabilityResult, ClosedLoop, tuple[DampingRow, ...], ControllabilityReport]:
+    """Stability (at ``W`` and at the impulse speed), the closed loop at ``W``, its
+    damping table and the controllability of the first six modes, on the full system."""
+    stab = _stability(system, loops, law, [law.gain], W, "gain")
+    _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
+    closed = law.close(system, loops, W)
+    table = damping_table(system, closed, labels=MODE_LABELS)
+    ctrb = controllability(system, W, n_modes=6, B_c=loops.B_a)
+    return stab, closed, table, ctrb
 
 
 def _checked(fe_system: SecondOrderSystem, settings: ActiveControlSettings | None,
@@ -332,11 +346,7 @@ def active_control_study(
         law = s.law_design.design(red, red_loops, W)
     lap("critical_speeds")
 
-    stab = _stability(system, loops, law, [law.gain], W, "gain")
-    _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
-    closed = law.close(system, loops, W)
-    table = damping_table(system, closed, labels=MODE_LABELS)
-    ctrb = controllability(system, W, n_modes=6, B_c=loops.B_a)
+    stab, closed, table, ctrb = _closed_at(system, loops, law, s, W)
     lap("damping_table_controllability")
 
     phasors: _Phasors = {c: input_amplitudes(system, imbalance_phasor(wheel, W, case=c)[0])
@@ -358,13 +368,15 @@ def active_control_study(
         controllability=ctrb, stability=stab, steady=steady, responses=responses,
         gain_study=study, state_space=ss, axial_frequency_hz=f5, timings=lap.timings,
     )
-    if s.detuning_hz is None:
-        return result
-    from wheeliso.control.study.detuned import detuned_case  # detuned builds on this result
+    return result if s.detuning_hz is None else _detuned(result, wheel, s.detuning_hz, lap)
 
+
+def _detuned(result: ActiveControlResult, wheel: Wheel, detuning_hz: float,
+             lap: _Laps) -> ActiveControlResult:
+    """``result`` with its detuned case (:func:`detuned_case` builds on the result)."""
     t0 = time.perf_counter()  # no units: the pipeline counts fixed stages
     lap.stages.stage(_label("detuned_case"))
-    detuned = detuned_case(result, wheel, s.detuning_hz)
+    detuned = detuned_case(result, wheel, detuning_hz)
     lap.stages.done()
     return replace(result, detuned=detuned,
                    timings={**lap.timings, "detuned": time.perf_counter() - t0})

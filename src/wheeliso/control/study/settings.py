@@ -12,7 +12,7 @@ import numpy as np
 
 from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS
 from wheeliso.control.piezo.materials import PiezoMaterial, default_voltage_limit, get_material
-from wheeliso.control.piezo.patches import MAX_PATCHES_PER_SEGMENT
+from wheeliso.control.piezo.patches import MAX_PATCHES_PER_SEGMENT, Placement
 from wheeliso.errors import InputError, check_finite, check_positive
 from wheeliso.units import rpm, spin_speeds
 
@@ -98,7 +98,7 @@ class ActiveControlSettings:
         Also rank the candidate layer placements (:mod:`wheeliso.control.limits.placement`).
     placement_patches : int
         With ``n > 1`` the ranking adds candidates made of ``n`` equal patches per
-        laminated segment (:func:`~wheeliso.control.limits.placement.patch_placements`).
+        laminated segment (:func:`~wheeliso.control.limits.candidates.patch_placements`).
     placement_candidates : tuple of Placement
         The design's own candidates, ranked with the built-in ones.
     placement_top : int
@@ -144,7 +144,7 @@ class ActiveControlSettings:
     placement: bool = False
     anti_windup: bool = True
     placement_patches: int = 1
-    placement_candidates: tuple[Any, ...] = ()
+    placement_candidates: tuple[Placement, ...] = ()
     placement_top: int = 3
     law_design: Any = None
     compare: tuple[Any, ...] = ()

@@ -27,8 +27,7 @@ from wheeliso.errors import InputError, quoted
 from wheeliso.io.designfile.values import check_keys, kind_of, read_whole
 
 if TYPE_CHECKING:
-    from wheeliso.control.limits.placement import Placement
-    from wheeliso.control.piezo.patches import Patch
+    from wheeliso.control.piezo.patches import Patch, Placement
 
 __all__ = ["PLACEMENT_KEYS", "parse_placement", "placement_record"]
 
@@ -56,8 +55,7 @@ def _patch(v: Any, key: str) -> Patch:
 
 
 def _candidate(e: Any, i: int) -> Placement:
-    from wheeliso.control.limits.placement import Placement
-    from wheeliso.control.piezo.patches import MAX_PLACEMENT_PATCHES
+    from wheeliso.control.piezo.patches import MAX_PLACEMENT_PATCHES, Placement
 
     where = f"control.placement_candidates[{i}]"
     if not isinstance(e, dict):
@@ -145,11 +143,8 @@ def _check_count(n_beams: int, laminated: tuple[Sequence[int], Sequence[int] | N
                  n: int, own: tuple[Placement, ...]) -> None:
     """All candidates together within ``MAX_PLACEMENTS``, the design's names not taken
     (the ranking checks both again)."""
-    from wheeliso.control.limits.placement import (
-        MAX_PLACEMENTS,
-        builtin_placements,
-        check_own_names,
-    )
+    from wheeliso.control.limits.candidates import builtin_placements, check_own_names
+    from wheeliso.control.limits.placement import MAX_PLACEMENTS
 
     built = builtin_placements(n_beams, *laminated, n)
     check_own_names(built, own)
