@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheeliso.control.laws.closed_loop import FeedbackLoops, loop_from_element
 from wheeliso.control.piezo.beam import PiezoBeamElement
+from wheeliso.control.piezo.loops import FeedbackLoops, loop_from_element
 from wheeliso.control.piezo.materials import ZHOU_LI_2012
 from wheeliso.control.piezo.section import intelligent_section
 from wheeliso.models.system import SecondOrderSystem

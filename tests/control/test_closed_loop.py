@@ -7,14 +7,12 @@ import pytest
 from piezo_cantilever_model import piezo_cantilever
 
 from wheeliso.control.laws.closed_loop import (
-    FeedbackLoops,
     check_stability,
     closed_loop,
     closed_loop_state_space,
     damping_ratios,
-    gain_matrix,
-    with_rayleigh_damping,
 )
+from wheeliso.control.piezo.loops import FeedbackLoops, gain_matrix, with_rayleigh_damping
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
 

@@ -11,7 +11,7 @@ import pytest
 import scipy.linalg
 from piezo_cantilever_model import piezo_cantilever
 
-from wheeliso.control.laws.closed_loop import FeedbackLoops, closed_loop, with_rayleigh_damping
+from wheeliso.control.laws.closed_loop import closed_loop
 from wheeliso.control.laws.law import (
     ClosedLoop,
     ControlLaw,
@@ -20,6 +20,7 @@ from wheeliso.control.laws.law import (
     plant_state_space,
 )
 from wheeliso.control.laws.time_response import harmonic_steady_state, lti_response
+from wheeliso.control.piezo.loops import FeedbackLoops, with_rayleigh_damping
 from wheeliso.control.study.basis import project_loops
 from wheeliso.control.study.run import ActiveControlSettings, active_control_study
 from wheeliso.errors import InputError

@@ -11,9 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from wheeliso.control.laws.closed_loop import FeedbackLoops, closed_loop, damping_ratios
+from wheeliso.control.laws.closed_loop import closed_loop, damping_ratios
 from wheeliso.control.laws.time_response import harmonic_steady_state
 from wheeliso.control.piezo.layers import piezo_platform
+from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.control.study.controllability import controllability
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform

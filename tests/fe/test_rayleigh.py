@@ -18,7 +18,7 @@ import pytest
 import scipy.linalg
 
 from wheeliso import modal, modal_reduction, reduced_model
-from wheeliso.control.laws.closed_loop import with_rayleigh_damping
+from wheeliso.control.piezo.loops import with_rayleigh_damping
 from wheeliso.fe import FoldedBeamPlatform
 from wheeliso.fe.assembly import assemble
 from wheeliso.fe.model import wheel_on_platform

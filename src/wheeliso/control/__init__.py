@@ -5,21 +5,23 @@ collocated sensor/actuator pairs on a :class:`~wheeliso.models.system.SecondOrde
 as the first :class:`ControlLaw` (``closed_loop(system, loops, law, speed=...)``) with a
 named ``python-control`` state space (Eqs. 24-29), controllability of the first
 modes (Eqs. 30-33) and exact LTI time responses.
+
+Four sub-packages by concept, their imports pointing one way (an import-linter contract):
+:mod:`~wheeliso.control.limits` (actuator limits, placement) over
+:mod:`~wheeliso.control.study` (the active-control study) over
+:mod:`~wheeliso.control.laws` (the control laws, the closed loop) over
+:mod:`~wheeliso.control.piezo` (the laminate, its elements and loops).
 """
 
 from __future__ import annotations
 
 from wheeliso.control.laws.closed_loop import (
-    FeedbackLoops,
     ModalDamping,
     StabilityResult,
     check_stability,
     closed_loop,
     closed_loop_state_space,
     damping_ratios,
-    gain_matrix,
-    loop_from_element,
-    with_rayleigh_damping,
 )
 from wheeliso.control.laws.h2 import H2Design
 from wheeliso.control.laws.law import (
@@ -48,6 +50,12 @@ from wheeliso.control.piezo.beam import (
     in_plane_matrices,
 )
 from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
+from wheeliso.control.piezo.loops import (
+    FeedbackLoops,
+    gain_matrix,
+    loop_from_element,
+    with_rayleigh_damping,
+)
 from wheeliso.control.piezo.materials import (
     DEFAULT_MATERIAL,
     PVDF,

@@ -50,9 +50,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from wheeliso.control.laws.closed_loop import FeedbackLoops, StabilityResult, check_stability
+from wheeliso.control.laws.closed_loop import StabilityResult, check_stability
 from wheeliso.control.laws.law import ClosedLoop, ControlLaw, VelocityFeedback
 from wheeliso.control.piezo.layers import PiezoPlatform, piezo_platform
+from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.control.study.basis import control_basis, project_loops
 from wheeliso.control.study.controllability import ControllabilityReport, controllability
 from wheeliso.control.study.damping_table import (
