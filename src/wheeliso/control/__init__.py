@@ -5,48 +5,58 @@ collocated sensor/actuator pairs on a :class:`~wheeliso.models.system.SecondOrde
 as the first :class:`ControlLaw` (``closed_loop(system, loops, law, speed=...)``) with a
 named ``python-control`` state space (Eqs. 24-29), controllability of the first
 modes (Eqs. 30-33) and exact LTI time responses.
+
+Four sub-packages by concept, their imports pointing one way (an import-linter contract):
+:mod:`~wheeliso.control.limits` (actuator limits, placement) over
+:mod:`~wheeliso.control.study` (the active-control study) over
+:mod:`~wheeliso.control.laws` (the control laws, the closed loop) over
+:mod:`~wheeliso.control.piezo` (the laminate, its elements and loops).
 """
 
 from __future__ import annotations
 
-from wheeliso.control.closed_loop import (
-    FeedbackLoops,
+from wheeliso.control.laws.closed_loop import (
     ModalDamping,
     StabilityResult,
     check_stability,
     closed_loop,
     closed_loop_state_space,
     damping_ratios,
-    gain_matrix,
-    loop_from_element,
-    with_rayleigh_damping,
 )
-from wheeliso.control.compare import (
-    LawComparison,
-    LawDesign,
-    LawResult,
-    VelocityDesign,
-    compare_laws,
-    peak_actuator_voltage,
-)
-from wheeliso.control.controllability import (
-    ControllabilityReport,
-    ModalModel,
-    ModeControllability,
-    controllability,
-    controllability_rank,
-    modal_model,
-)
-from wheeliso.control.h2 import H2Design
-from wheeliso.control.laws import (
+from wheeliso.control.laws.h2 import H2Design
+from wheeliso.control.laws.law import (
     ClosedLoop,
     ControlLaw,
     LoopPlant,
     VelocityFeedback,
     plant_state_space,
 )
-from wheeliso.control.lqg import LQGDesign
-from wheeliso.control.materials import (
+from wheeliso.control.laws.lqg import LQGDesign
+from wheeliso.control.laws.output_feedback import OutputFeedback
+from wheeliso.control.laws.ppf import PPFDesign
+from wheeliso.control.laws.time_response import (
+    TimeResponse,
+    discretise,
+    harmonic_steady_state,
+    input_array,
+    lti_response,
+)
+from wheeliso.control.piezo.beam import (
+    ELEMENT_DOFS,
+    InPlaneMatrices,
+    PiezoBeamElement,
+    embed_in_frame,
+    frame_dofs,
+    in_plane_matrices,
+)
+from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
+from wheeliso.control.piezo.loops import (
+    FeedbackLoops,
+    gain_matrix,
+    loop_from_element,
+    with_rayleigh_damping,
+)
+from wheeliso.control.piezo.materials import (
     DEFAULT_MATERIAL,
     PVDF,
     PZT_5A,
@@ -55,37 +65,37 @@ from wheeliso.control.materials import (
     PiezoMaterial,
     get_material,
 )
-from wheeliso.control.output_feedback import OutputFeedback
-from wheeliso.control.piezo_beam import (
-    ELEMENT_DOFS,
-    InPlaneMatrices,
+from wheeliso.control.piezo.section import (
     LaminatedSection,
-    PiezoBeamElement,
     PiezoLayer,
     bimorph_section,
-    embed_in_frame,
-    frame_dofs,
-    in_plane_matrices,
     intelligent_section,
 )
-from wheeliso.control.piezo_layers import VERTICAL_SEGMENTS, PiezoPlatform, piezo_platform
-from wheeliso.control.ppf import PPFDesign
-from wheeliso.control.results import (
+from wheeliso.control.study.compare import (
+    LawComparison,
+    LawDesign,
+    LawResult,
+    VelocityDesign,
+    compare_laws,
+    peak_actuator_voltage,
+)
+from wheeliso.control.study.controllability import (
+    ControllabilityReport,
+    ModalModel,
+    ModeControllability,
+    controllability,
+    controllability_rank,
+    modal_model,
+)
+from wheeliso.control.study.results import (
     ActiveControlResult,
     ControlledResponse,
     DampingRow,
     GainStudy,
     SteadyAmplitudes,
 )
-from wheeliso.control.settings import ActiveControlSettings
-from wheeliso.control.study import active_control_study, control_basis, project_loops
-from wheeliso.control.time_response import (
-    TimeResponse,
-    discretise,
-    harmonic_steady_state,
-    input_array,
-    lti_response,
-)
+from wheeliso.control.study.run import active_control_study, control_basis, project_loops
+from wheeliso.control.study.settings import ActiveControlSettings
 
 __all__ = [
     "ActiveControlResult", "ActiveControlSettings", "active_control_study", "control_basis",
