@@ -40,7 +40,8 @@ from wheeliso.errors import InputError, excerpt, quoted
 
 __all__ = [
     "BROADBAND_PSD", "DESIGN_FILE", "HARMONIC_TABLE", "INPUT_KINDS", "MAX_QUOTED_PATH",
-    "MAX_TOML_DEPTH", "MAX_TOML_STRING", "NASTRAN_DECK", "REFUSALS", "SPEED_PROFILE", "STUDY_FILE",
+    "MAX_TOML_DEPTH", "MAX_TOML_STRING", "MODULUS_TABLE", "NASTRAN_DECK", "REFUSALS",
+    "SPEED_PROFILE", "STUDY_FILE",
     "InputFile", "InputKind", "check_toml_text", "label", "read_input", "read_toml",
 ]
 
@@ -73,6 +74,10 @@ BROADBAND_PSD = InputKind(
 SPEED_PROFILE = InputKind(
     "speed profile", "CSV", 1_000_000, "MAX_PROFILE_BYTES",
     "10 000 rows (MAX_PROFILE_ROWS) of two numbers take under 500 kB")
+MODULUS_TABLE = InputKind(
+    "modulus table", "CSV", 1_000_000, "MAX_MODULUS_TABLE_BYTES",
+    "1000 rows (MAX_MODULUS_ROWS) of three numbers take under 100 kB; a dynamic test "
+    "measures tens of frequencies")
 NASTRAN_DECK = InputKind(
     "Nastran deck", "Nastran bulk data", 10_000_000, "MAX_DECK_BYTES",
     "a deck at MAX_FE_ELEMENTS = 2560 beam elements takes about 0.25 MB in free field "
@@ -80,7 +85,7 @@ NASTRAN_DECK = InputKind(
     "comments, while the deck of a whole spacecraft is refused before it is read")
 #: Every kind of input file, in the order docs/input.md lists them.
 INPUT_KINDS: tuple[InputKind, ...] = (DESIGN_FILE, STUDY_FILE, HARMONIC_TABLE, BROADBAND_PSD,
-                                      SPEED_PROFILE, NASTRAN_DECK)
+                                      SPEED_PROFILE, MODULUS_TABLE, NASTRAN_DECK)
 
 #: Deepest nesting of arrays and inline tables (and of tables, counting dotted keys) in a
 #: design or study file: the deepest key wheeliso reads (a segment of a beam's own fold,

@@ -23,6 +23,7 @@ Units: Pa, Hz (the keywords say so), s; SI inside.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,7 +31,8 @@ from scipy.optimize import nnls
 
 from wheeliso.errors import InputError, check_positive
 
-__all__ = ["ConstantLoss", "FractionalDerivative", "Prony", "PronyFit", "fit_prony"]
+__all__ = ["ComplexModulus", "ConstantLoss", "FractionalDerivative", "Prony", "PronyFit",
+           "fit_prony"]
 
 #: Relaxation times per decade of frequency in :func:`fit_prony`: two per decade keeps
 #: the arms' loss peaks (one decade and a bit wide each) overlapping, so the fitted loss
@@ -43,6 +45,15 @@ MIN_RELAXED_FRACTION = 1e-3
 #: The widest band :func:`fit_prony` accepts: 12 decades (25 arms; any measured modulus
 #: table spans far less).
 MAX_FIT_DECADES = 12.0
+
+
+class ComplexModulus(Protocol):
+    """Anything with a complex modulus: a model here, or a measured table
+    (:class:`~wheeliso.fe.modulus_table.ModulusTable`)."""
+
+    def modulus(self, frequency_hz: NDArray[np.float64] | float) -> NDArray[np.complex128]:
+        """``E*`` [Pa] at ``frequency_hz``."""
+        ...
 
 
 def _frequencies(frequency_hz: NDArray[np.float64] | float) -> NDArray[np.float64]:
@@ -144,7 +155,7 @@ class PronyFit:
     max_relative_error: float
 
 
-def fit_prony(target: FractionalDerivative | Prony | ConstantLoss, *, f_min_hz: float,
+def fit_prony(target: ComplexModulus, *, f_min_hz: float,
               f_max_hz: float) -> PronyFit:
     """Fit a :class:`Prony` series to ``target.modulus`` over ``[f_min_hz, f_max_hz]``.
 
