@@ -14,9 +14,8 @@ from wheeliso.analysis.run_up import RunUpSettings
 from wheeliso.analysis.spectrum_settings import SpectrumSettings
 from wheeliso.disturbance import IMBALANCES, Disturbance
 from wheeliso.errors import InputError, check_positive
-from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.folded_beam import FoldedBeamPlatform
-from wheeliso.fe.mesh_platform import MeshPlatform
+from wheeliso.fe.isolator import Isolator
 from wheeliso.fe.stiffness import EffectiveStiffness, effective_stiffness
 from wheeliso.models.support import ElasticSupport
 from wheeliso.wheel import Wheel
@@ -72,14 +71,16 @@ class CriteriaSettings:
 
 @dataclass(frozen=True)
 class PlatformDesign:
-    """A folded-beam platform given by its geometry, analysed by finite elements.
+    """An isolator given by its geometry, analysed by finite elements.
 
     Parameters
     ----------
-    platform : FoldedBeamPlatform or MeshPlatform or GeneralPlatform
-        Geometry, section, material, layout and mesh density; or a platform given by its
-        mesh (``[platform] bdf``: a Nastran deck, :mod:`wheeliso.fe.mesh_platform`); or a
-        general platform (any folds, beam angles, hub: :mod:`wheeliso.fe.fold`).
+    platform : Isolator
+        Any :class:`~wheeliso.fe.isolator.Isolator` (default: the paper's folded-beam
+        template): the template's geometry, section, material, layout and mesh density;
+        a platform given by its mesh (``[platform] bdf``: a Nastran deck,
+        :mod:`wheeliso.fe.mesh_platform`); a general platform (any folds, beam angles,
+        hub: :mod:`wheeliso.fe.fold`).
     h_AF : float
         Height of the wheel CoM above the plate centre A [m].
     h_AO : float
@@ -94,8 +95,7 @@ class PlatformDesign:
         the sweep; the smallest basis meeting it is used for the sweeps.
     """
 
-    platform: FoldedBeamPlatform | MeshPlatform | GeneralPlatform = field(
-        default_factory=FoldedBeamPlatform)
+    platform: Isolator = field(default_factory=FoldedBeamPlatform)
     h_AF: float = 0.02
     h_AO: float = 0.055
     rayleigh: tuple[float, float] = (1e-4, 1e-4)
@@ -193,13 +193,8 @@ class Design:
             raise InputError("[control] with a two-body wheel ([wheel.bearing]) is not "
                              "supported yet: the piezo study's Rayleigh damping would replace "
                              "the bearing's; omit one of them")
-        if (self.platform is not None and self.reference is not None
-                and isinstance(self.platform.platform, GeneralPlatform)):
-            raise InputError(
-                "reference (the paper's studies) needs the paper's template platform "
-                "(platform.layout and the lh*_m lengths), not a general fold; omit reference")
-        if self.platform is not None and isinstance(self.platform.platform, MeshPlatform):
-            if self.control is not None or self.reference is not None:
-                raise InputError(
-                    "[platform] bdf (a platform read from a deck) cannot have [control] or "
-                    "reference: both need the folded-beam template's segments and layouts")
+        if self.platform is not None:  # what the isolator cannot serve (fe/isolator.py)
+            for feature, wanted in (("reference", self.reference), ("control", self.control)):
+                why = self.platform.platform.unsupported(feature)
+                if wanted is not None and why is not None:
+                    raise InputError(why)

@@ -198,10 +198,6 @@ def piezo_platform(
         patches wired together; loop names are the patches' labels (``"b0_s2[0-0.5]"``,
         ``+``-joined for a group). Not together with ``pairs``.
     """
-    from wheeliso.fe.fold import GeneralPlatform
-    from wheeliso.fe.fold_checks import check_laminable
-    from wheeliso.fe.folded_beam import FoldedBeamPlatform
-
     fe = system.fe
     if fe is None:
         raise InputError(
@@ -215,25 +211,23 @@ def piezo_platform(
     check_positive("Rf", Rf)
     aa = check_positive("rayleigh aa", rayleigh[0], allow_zero=True)
     bb = check_positive("rayleigh bb", rayleigh[1], allow_zero=True)
-    platform = fe.platform
-    if not isinstance(platform, FoldedBeamPlatform | GeneralPlatform):
-        raise InputError("system.fe.platform must be a FoldedBeamPlatform or a "
-                         f"GeneralPlatform, got {platform!r}")
+    strips = fe.platform.strips()  # the isolator's beam strips with numbered segments
+    if strips is None:
+        raise InputError(f"piezo layers need beam strips with segments; the isolator "
+                         f"{fe.platform.describe()!r} ({fe.platform.kind!r}) has none")
     h_AF = fe.h_AF
-    mesh = platform.mesh(master_height=h_AF)  # for the element reference vectors
+    mesh = fe.platform.mesh(master_height=h_AF)  # for the element reference vectors
     if mesh.n_nodes != fe.mesh.n_nodes or not np.allclose(mesh.nodes, fe.mesh.nodes):
-        raise InputError(f"system.fe.mesh does not match the mesh of {platform!r}")
+        raise InputError(f"system.fe.mesh does not match the mesh of {fe.platform!r}")
+    platform = strips
     n_beams = platform.n_beams
     beam_list = list(range(n_beams)) if beams is None else [int(b) for b in beams]
     for b in beam_list:
         if b not in range(n_beams):
             raise InputError(f"beam {b} does not exist; allowed: 0..{n_beams - 1}")
-    for s in segments:
-        if isinstance(platform, GeneralPlatform):  # segments by index, per beam's fold
-            for b in beam_list:
-                check_laminable(platform, b, int(s))
-        elif int(s) not in range(1, 6):
-            raise InputError(f"segment {s} does not exist; allowed: 1..5 (2, 4 are vertical)")
+    for s in segments:  # segments by number, per beam's fold
+        for b in beam_list:
+            platform.check_laminable(b, int(s))
     if not segments or not beam_list:
         raise InputError("segments and beams must each name at least one")
     if pairs is not None and patches is not None:

@@ -390,15 +390,14 @@ def rank_placements(fe_system: SecondOrderSystem, wheel: Wheel,
     patches or candidates of the design, :func:`default_placements`) on ``fe_system``
     (the bare FE platform, module docstring); ``speed`` [rad/s] is the evaluation speed;
     the best ``top`` (default ``settings.placement_top``) get their damping."""
-    from wheeliso.fe.folded_beam import FoldedBeamPlatform
-
     fe = fe_system.fe
-    if fe is None or not isinstance(fe.platform, FoldedBeamPlatform):
+    strips = None if fe is None else fe.platform.strips()
+    if fe is None or strips is None or fe.platform.unsupported("placement") is not None:
         raise InputError("layer placement needs the FE system of a folded-beam platform")
     top = settings.placement_top if top is None else top
     if not 0 <= top <= MAX_PLACEMENTS:
         raise InputError(f"placement top = {top}; allowed 0..{MAX_PLACEMENTS} (MAX_PLACEMENTS)")
-    cands = tuple(placement_candidates(fe.platform.n_beams, fe.platform.elements_per_segment,
+    cands = tuple(placement_candidates(strips.n_beams, strips.elements_per_segment,
                                        settings) if candidates is None else candidates)
     if len({c.name for c in cands}) != len(cands):
         raise InputError("candidate placements must have different names")

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -170,6 +171,9 @@ class GeneralPlatform:
     shear_deformation: bool = False
     layout: str = "custom"
 
+    #: Its row of :data:`wheeliso.io.designfile.isolators.ISOLATORS`.
+    kind: ClassVar[str] = "general"
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "beams", tuple(self.beams))
         if not self.beams or not all(isinstance(b, Beam) for b in self.beams):
@@ -259,6 +263,52 @@ class GeneralPlatform:
         if self.width_orientation == "flat":
             return et if vertical else np.cross(ez, axis)
         return er if vertical else ez
+
+    # ------------------------------------------------------------------ the isolator seam
+    @property
+    def label(self) -> str:
+        """The fold's name (:class:`~wheeliso.fe.isolator.Isolator`)."""
+        return self.layout
+
+    @property
+    def interface_radius(self) -> float:
+        """The rigid hub's radius [m]."""
+        return self.hub_radius
+
+    @property
+    def mesh_density(self) -> int:
+        """Elements per segment."""
+        return self.elements_per_segment
+
+    def describe(self) -> str:
+        """``"folded-beam platform"``."""
+        return "folded-beam platform"
+
+    def lowest_z(self) -> float:
+        """Height of the lowest segment end above A [m]."""
+        return float(self.corner_points()[..., 2].min())
+
+    def strips(self) -> GeneralPlatform:
+        """Itself: each beam's fold numbers its segments from 1."""
+        return self
+
+    def check_laminable(self, beam: int, segment: int) -> None:
+        """Raise unless the segment exists and has the platform's own strip."""
+        from wheeliso.fe.fold_checks import check_laminable
+
+        check_laminable(self, beam, segment)
+
+    def unsupported(self, feature: str) -> str | None:
+        """The paper's studies and the placement ranking need the template."""
+        if feature == "reference":
+            return ("reference (the paper's studies) needs the paper's template platform "
+                    "(platform.layout and the lh*_m lengths), not a general fold; omit "
+                    "reference")
+        if feature == "placement":
+            return ("control.placement = true ranks layer placements on the segments of a "
+                    "folded-beam platform (the paper's template and its layouts); this "
+                    "design's platform is a GeneralPlatform: remove control.placement")
+        return None
 
     # ------------------------------------------------------------------ mesh
     def mesh(self, *, master_height: float = 0.0) -> FrameMesh:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,6 +23,7 @@ from wheeliso.fe.section import RectangularSection
 
 if TYPE_CHECKING:
     from wheeliso.fe.fold import GeneralPlatform
+    from wheeliso.fe.isolator import Isolator
 
 FloatArray = NDArray[np.float64]
 
@@ -129,6 +130,9 @@ class FoldedBeamPlatform:
     elements_per_segment: int = 4
     width_orientation: str | None = None
     shear_deformation: bool = False
+
+    #: Its row of :data:`wheeliso.io.designfile.isolators.ISOLATORS`.
+    kind: ClassVar[str] = "folded_beam"
 
     def __post_init__(self) -> None:
         for name in ("lh1", "lv1", "lh2", "lv2", "lh3", "lh4", "width", "thickness"):
@@ -250,6 +254,61 @@ class FoldedBeamPlatform:
                         f"folds intersect for layout={self.layout!r}, n_beams={self.n_beams}; "
                         "change the lengths, the layout or the number of beams"
                     )
+
+    # ------------------------------------------------------------------ the isolator seam
+    @classmethod
+    def of(cls, isolator: Isolator, what: str) -> FoldedBeamPlatform:
+        """``isolator`` as the template, for ``what`` needs it (a paper's studies vary
+        its layouts and lengths); an :class:`InputError` for any other isolator."""
+        if not isinstance(isolator, cls):
+            raise InputError(f"{what} needs the folded-beam template platform, got a "
+                             f"{isolator.describe()} ({isolator.kind!r})")
+        return isolator
+
+    @property
+    def label(self) -> str:
+        """The layout's name (:class:`~wheeliso.fe.isolator.Isolator`)."""
+        return self.layout
+
+    @property
+    def interface_radius(self) -> float:
+        """The rigid plate's radius [m]."""
+        return self.plate_radius
+
+    @property
+    def mesh_density(self) -> int:
+        """Elements per segment."""
+        return self.elements_per_segment
+
+    def describe(self) -> str:
+        """``"folded-beam platform"``."""
+        return "folded-beam platform"
+
+    def lowest_z(self) -> float:
+        """Height of the lowest segment end above A [m]."""
+        return float(self.corner_points()[..., 2].min())
+
+    def strips(self) -> FoldedBeamPlatform:
+        """Itself: five segments per beam, 2 and 4 vertical."""
+        return self
+
+    def segment_counts(self) -> tuple[int, ...]:
+        """Five segments on every beam."""
+        return (5,) * self.n_beams
+
+    def check_laminable(self, beam: int, segment: int) -> None:
+        """Raise unless ``segment`` is one of the five (every segment can carry layers)."""
+        if int(segment) not in range(1, 6):
+            raise InputError(f"segment {segment} does not exist; allowed: 1..5 (2, 4 are "
+                             "vertical)")
+
+    def materials(self) -> tuple[Material, ...]:
+        """The one strip material."""
+        return (self.material,)
+
+    def unsupported(self, feature: str) -> None:
+        """The template serves every feature."""
+        return None
 
     # ------------------------------------------------------------------ mesh
     def mesh(self, *, master_height: float = 0.0) -> FrameMesh:

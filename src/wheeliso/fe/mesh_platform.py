@@ -3,15 +3,16 @@
 :class:`MeshPlatform` holds a :class:`~wheeliso.fe.mesh.FrameMesh` whose node 0 is the
 rigid master (the wheel node) and whose one rigid body is the plate. It offers what
 :func:`wheeliso.fe.model.wheel_on_platform` and
-:func:`wheeliso.fe.stiffness.effective_stiffness` use of a
-:class:`~wheeliso.fe.folded_beam.FoldedBeamPlatform`: ``mesh(master_height=)``,
-``corner_points()``, ``layout``, ``n_beams`` and ``plate_radius``. A is the origin of the
+:func:`wheeliso.fe.stiffness.effective_stiffness` use of an isolator
+(:class:`wheeliso.fe.isolator.Isolator`): ``mesh(master_height=)``, ``lowest_z()``,
+``label``, ``interface_radius``; it has no strips for piezo layers. A is the origin of the
 mesh's frame, z up; the master sits on the z axis.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -48,6 +49,9 @@ class MeshPlatform:
     source: str = ""
     path: str = ""
     layout: str = "bdf"
+
+    #: Its row of :data:`wheeliso.io.designfile.isolators.ISOLATORS`.
+    kind: ClassVar[str] = "mesh"
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, MeshPlatform):
@@ -95,6 +99,47 @@ class MeshPlatform:
     def master_height(self) -> float:
         """Height of the wheel node above A in the mesh as given [m]."""
         return float(self.frame.nodes[0, 2])
+
+    # ------------------------------------------------------------------ the isolator seam
+    @property
+    def label(self) -> str:
+        """``layout`` (``"bdf"``)."""
+        return self.layout
+
+    @property
+    def interface_radius(self) -> float:
+        """:attr:`plate_radius` [m]."""
+        return self.plate_radius
+
+    @property
+    def mesh_density(self) -> None:
+        """``None``: the mesh is given."""
+        return None
+
+    def describe(self) -> str:
+        """``"folded-beam platform"`` (what a deck of the template holds)."""
+        return "folded-beam platform"
+
+    def lowest_z(self) -> float:
+        """Height of the lowest node but the master above A [m]."""
+        return float(self.frame.nodes[1:, 2].min())
+
+    def strips(self) -> None:
+        """``None``: a deck's elements have no segments to laminate."""
+        return None
+
+    def unsupported(self, feature: str) -> str | None:
+        """Every feature that needs the template's segments and layouts."""
+        if feature == "bdf_export":
+            return (f"export: --bdf of a platform read from a deck ([platform] bdf = "
+                    f"{self.source!r}): that deck is the platform already")
+        if feature == "reference":
+            return ("[platform] bdf (a platform read from a deck) cannot have [control] or "
+                    "reference: both need the folded-beam template's segments and layouts")
+        if feature in ("control", "placement"):
+            return ("[control] needs the folded-beam template platform; a [platform] bdf "
+                    "deck has no segments to laminate")
+        return None
 
     def corner_points(self) -> FloatArray:
         """Every node but the master, shape ``(1, nn - 1, 3)`` [m] (the template's corner

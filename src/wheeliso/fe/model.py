@@ -1,4 +1,4 @@
-"""Wheel on the folded-beam platform: the finite element :class:`SecondOrderSystem`.
+"""Wheel on an isolator: the finite element :class:`SecondOrderSystem`.
 
 Zhou & Li (2012) Eqs. (24)-(25) without the piezo terms::
 
@@ -17,7 +17,7 @@ node 1 as five extra dofs (:func:`wheeliso.models.two_body.attach_flywheel`).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -25,14 +25,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError, check_finite, check_positive
 from wheeliso.fe.assembly import assemble, check_constrained, constrain
-from wheeliso.fe.fold import GeneralPlatform
-from wheeliso.fe.folded_beam import FoldedBeamPlatform
 from wheeliso.fe.mesh import FrameMesh
-from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.models.fe_data import FEData, MeshData
 from wheeliso.models.outputs import OUTPUT_NAMES
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.models.two_body import attach_flywheel, base_body
+
+if TYPE_CHECKING:
+    from wheeliso.fe.isolator import Isolator
 
 FloatArray = NDArray[np.float64]
 
@@ -88,7 +88,7 @@ def _base_resultant_map(nodes: FloatArray, clamped: tuple[int, ...], h_AO: float
 
 
 def wheel_on_platform(
-    platform: FoldedBeamPlatform | MeshPlatform | GeneralPlatform,
+    platform: Isolator,
     wheel: WheelLike,
     *,
     h_AF: float = 0.02,
@@ -97,13 +97,14 @@ def wheel_on_platform(
     include_beam_mass: bool = True,
     name: str | None = None,
 ) -> SecondOrderSystem:
-    """Finite element model of a rigid wheel on the folded-beam platform.
+    """Finite element model of a rigid wheel on an isolator.
 
     Parameters
     ----------
-    platform : FoldedBeamPlatform or MeshPlatform
-        The platform (geometry, section, material, layout, mesh density), or a platform
-        given by its mesh (:mod:`wheeliso.fe.mesh_platform`, e.g. read from a Nastran deck).
+    platform : Isolator
+        Any :class:`~wheeliso.fe.isolator.Isolator`: the folded-beam template (geometry,
+        section, material, layout, mesh density), a general platform, a platform given
+        by its mesh (:mod:`wheeliso.fe.mesh_platform`, e.g. read from a Nastran deck).
     wheel : WheelLike
         ``mass`` [kg], ``inertia`` (Ix, Iy, Iz about the CoM) [kg m^2], ``spin_inertia``
         (Ifz of the flywheel) [kg m^2]; the wheel spins about +z. A
@@ -147,7 +148,7 @@ def wheel_on_platform(
     bearing = getattr(wheel, "bearing", None)  # a two-body wheel: its base on node 1
     mass, inertia, ifz = _wheel_properties(
         wheel if bearing is None else base_body(wheel))  # type: ignore[arg-type]
-    z_low = float(platform.corner_points()[..., 2].min())
+    z_low = float(platform.lowest_z())
     if z_low < -h_AO * (1.0 + 1e-12):  # O may lie in the plane of the lowest point
         raise InputError(
             f"h_AO [m] = {h_AO:g} puts the base plane above the lowest point of the "
@@ -204,7 +205,7 @@ def wheel_on_platform(
     system = SecondOrderSystem.build(
         M=Mq, C=C, K=Kq, G1=G1, dofs=dofs, B=B, inputs=INPUTS, Cd=Cd, Cv=Cv, Ca=Ca,
         outputs=OUTPUT_NAMES, rotor_dofs=list(range(rotor.start, rotor.stop)),
-        name=name or f"wheel on folded-beam platform (FE, layout {platform.layout!r})",
+        name=name or f"wheel on {platform.describe()} (FE, layout {platform.label!r})",
         fe=fe,
     )
     if bearing is None:
@@ -215,7 +216,7 @@ def wheel_on_platform(
 def _mesh_data(mesh: FrameMesh) -> MeshData:
     """The mesh's geometry and node sets: the rigid master (node index 0, the wheel CoM)
     and its slaves (the plate nodes), and the clamped base nodes."""
-    (master, plate), = mesh.rigid.items()  # FoldedBeamPlatform.mesh: one rigid body
+    (master, plate), = mesh.rigid.items()  # Isolator.mesh: one rigid body
     return MeshData(nodes=mesh.nodes, elements=mesh.elements, node_ids=mesh.node_ids,
                     wheel_node=master, plate_nodes=plate, clamp_nodes=mesh.clamped,
                     element_tags=dict(mesh.tags))

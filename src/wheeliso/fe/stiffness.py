@@ -14,17 +14,18 @@ gives ``K_A = T^T Ks T`` with the displacement transfer A -> S
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.errors import InputError
 from wheeliso.fe.assembly import assemble, check_constrained, constrain
-from wheeliso.fe.fold import GeneralPlatform
-from wheeliso.fe.folded_beam import FoldedBeamPlatform
 from wheeliso.fe.mesh import FrameMesh
-from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.models.support import displacement_transfer
+
+if TYPE_CHECKING:
+    from wheeliso.fe.isolator import Isolator
 
 FloatArray = NDArray[np.float64]
 
@@ -109,18 +110,17 @@ def compliance_at_master(mesh: FrameMesh) -> FloatArray:
 
 
 def effective_stiffness(
-    platform: FoldedBeamPlatform | MeshPlatform | GeneralPlatform | FrameMesh,
+    platform: Isolator | FrameMesh,
 ) -> EffectiveStiffness:
     """Effective stiffness ``K_A`` at A and its decomposition into ``Ks`` and ``hAS``.
 
     Parameters
     ----------
-    platform : FoldedBeamPlatform or FrameMesh
-        A platform (meshed with its master at A) or a mesh whose node 0 is the rigid
-        master at A.
+    platform : Isolator or FrameMesh
+        An isolator (:class:`~wheeliso.fe.isolator.Isolator`, meshed with its master at
+        A) or a mesh whose node 0 is the rigid master at A.
     """
-    mesh = platform.mesh(master_height=0.0) if isinstance(
-        platform, FoldedBeamPlatform | MeshPlatform | GeneralPlatform) else platform
+    mesh = platform if isinstance(platform, FrameMesh) else platform.mesh(master_height=0.0)
     K_A = np.linalg.inv(compliance_at_master(mesh))
     K_A = 0.5 * (K_A + K_A.T)
     h_xz = -K_A[0, 4] / K_A[0, 0]

@@ -6,22 +6,25 @@ loop) carries it on, the modal reduction with the expansion projected onto its b
 Drawing, nodal mode shapes and the piezo layers read the mesh and its node sets from here.
 
 ``models`` sits below ``fe`` in the layering, so this module imports nothing from
-:mod:`wheeliso.fe`: the mesh is plain arrays and the platform geometry is typed by the
-small :class:`PlatformGeometry` protocol (a :class:`wheeliso.fe.folded_beam.FoldedBeamPlatform`
-satisfies it).
+:mod:`wheeliso.fe`: the mesh is plain arrays and the isolator is typed by the small
+:class:`PlatformGeometry` protocol, the part of :class:`wheeliso.fe.isolator.Isolator`
+the spine reads (every isolator satisfies it).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError
 from wheeliso.models.sparse_linalg import Matrix, as_sparse, is_sparse
+
+if TYPE_CHECKING:  # for annotations only: models sits below fe
+    from wheeliso.fe.isolator import Isolator
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -30,16 +33,16 @@ __all__ = ["PlatformGeometry", "MeshData", "FEData"]
 
 
 class PlatformGeometry(Protocol):
-    """What the spine needs to know of the platform a FE model was built from."""
+    """What the spine needs to know of the isolator a FE model was built from (the full
+    protocol: :class:`wheeliso.fe.isolator.Isolator`)."""
 
     @property
-    def layout(self) -> str: ...  # name of the fold layout
+    def label(self) -> str: ...  # short name (a fold layout's, "bdf")
 
     @property
-    def n_beams(self) -> int: ...  # number of folded beams
+    def interface_radius(self) -> float: ...  # radius of the rigid interface (plate) [m]
 
-    @property
-    def plate_radius(self) -> float: ...  # radius of the rigid upper plate [m]
+    def describe(self) -> str: ...  # one line ("folded-beam platform")
 
 
 def _node_set(name: str, values: Sequence[int], nn: int) -> tuple[int, ...]:
@@ -128,8 +131,9 @@ class FEData:
         Height of the wheel CoM above A [m].
     h_AO : float
         Height of A above O, the centre of the mounting plane [m].
-    platform : PlatformGeometry
-        The platform the mesh was built from.
+    platform : Isolator
+        The isolator the mesh was built from (:class:`wheeliso.fe.isolator.Isolator`;
+        typed here by the part of it the spine reads, :class:`PlatformGeometry`).
     include_beam_mass : bool
         ``False``: massless beams, internal dofs condensed onto the wheel node.
     """
@@ -138,7 +142,7 @@ class FEData:
     expansion: Matrix
     h_AF: float
     h_AO: float
-    platform: PlatformGeometry
+    platform: Isolator
     include_beam_mass: bool = True
 
     def __post_init__(self) -> None:

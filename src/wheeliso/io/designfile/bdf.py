@@ -70,7 +70,7 @@ def parse_bdf_platform(p: dict[str, Any], folder: Path | None,
             "NSM); set platform.include_beam_mass = false (the internal dofs are then "
             "condensed)")
     h_ao = read_height(p, "h_AO_m", where, 0.055, positive=True)
-    depth = -float(mesh.corner_points()[..., 2].min())
+    depth = -mesh.lowest_z()
     if h_ao < depth:
         raise InputError(
             f"platform.h_AO_m = {h_ao:g} m puts the mounting plane O above the lowest node "

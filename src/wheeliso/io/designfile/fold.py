@@ -196,7 +196,7 @@ def with_material(p: dict[str, Any], template: FoldedBeamPlatform) -> FoldedBeam
 def default_h_AO(p: dict[str, Any], geometry: GeneralPlatform) -> float:
     """O from the geometry: on the axis in the plane of the platform's lowest point (the
     clamps of straight legs), unless ``h_AO_m`` is given."""
-    depth = -float(geometry.corner_points()[..., 2].min())
+    depth = -geometry.lowest_z()
     if "h_AO_m" not in p and depth <= 0.0:
         raise InputError(
             f"platform: the lowest point of the folds is {-depth * 1e3:g} mm above A, so the "
@@ -284,12 +284,10 @@ def general_record(g: GeneralPlatform) -> dict[str, Any]:
     return out
 
 
-def control_segments(c: dict[str, Any], platform: Any) -> tuple[int, ...] | None:
+def control_segments(c: dict[str, Any], platform: GeneralPlatform) -> tuple[int, ...]:
     """``control.laminated_segments`` of a general platform (segment numbers from 1 in
-    each beam's fold; default: the segments vertical in every fold); ``None`` for the
-    template (io/designfile/sections.py reads it)."""
-    if not isinstance(platform, GeneralPlatform):
-        return None
+    each beam's fold; default: the segments vertical in every fold): the ``"general"``
+    row's hook (io/designfile/isolators.py; the template's are read in sections.py)."""
     from wheeliso.io.designfile.values import read_ints
 
     hi = max(platform.segment_counts())
@@ -304,11 +302,9 @@ def control_segments(c: dict[str, Any], platform: Any) -> tuple[int, ...] | None
     return vertical
 
 
-def general_platform_summary(geo: Any) -> dict[str, Any]:
-    """``summary.json`` fields of a general platform (none for the template or a deck):
-    beam angles [deg], hub radius [m], segments per beam, the materials' names."""
-    if not isinstance(geo, GeneralPlatform):
-        return {}
+def general_platform_summary(geo: GeneralPlatform) -> dict[str, Any]:
+    """``summary.json`` fields of a general platform (the ``"general"`` row's, after
+    the template's): beam angles [deg], hub radius [m], segments per beam, materials."""
     return {"beam_angles_deg": [_u(math.degrees(b.angle)) for b in geo.beams],
             "hub_radius_m": geo.hub_radius, "segments_per_beam": list(geo.segment_counts()),
             "materials": [m.name for m in geo.materials()]}

@@ -53,11 +53,9 @@ def parse_limits(c: dict[str, Any], wheel: Wheel, template: Any,
 
 def _check_placement_platform(placement: bool, template: Any) -> None:
     """The ranking's candidates are the segments of the folded-beam template's folds
-    (control/placement.py): refused on reading, not after the control study, elsewhere."""
-    from wheeliso.fe.folded_beam import FoldedBeamPlatform
-
-    if placement and template is not None and not isinstance(template, FoldedBeamPlatform):
-        raise InputError(
-            "control.placement = true ranks layer placements on the segments of a "
-            "folded-beam platform (the paper's template and its layouts); this design's "
-            f"platform is a {type(template).__name__}: remove control.placement")
+    (control/placement.py): an isolator that cannot serve it
+    (``Isolator.unsupported("placement")``) is refused on reading, not after the
+    control study."""
+    why = None if template is None else template.unsupported("placement")
+    if placement and why is not None:
+        raise InputError(why)

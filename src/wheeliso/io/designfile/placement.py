@@ -87,7 +87,6 @@ def parse_placement(c: dict[str, Any], template: Any,
         check_patch_count,
     )
     from wheeliso.control.placement import MAX_PLACEMENTS
-    from wheeliso.fe.folded_beam import FoldedBeamPlatform
 
     where = "control"
     out: dict[str, Any] = {
@@ -111,25 +110,24 @@ def parse_placement(c: dict[str, Any], template: Any,
         raise InputError(f"control.placement_candidates names must differ, got {names}")
     out["placement_candidates"] = cands
     _check_patches_exist(cands, template)  # placement on or off: a patch names a segment
-    if isinstance(template, FoldedBeamPlatform):  # fail before any solve
-        check_patch_count(out["placement_patches"], template.elements_per_segment)
+    strips = None if template is None else template.strips()
+    if strips is not None and template.unsupported("placement") is None:  # before solves
+        check_patch_count(out["placement_patches"], strips.elements_per_segment)
         for p in cands:
             for q in p.patches:
-                check_equal_mesh(q, template.elements_per_segment)
-        _check_count(template.n_beams, laminated, out["placement_patches"], cands)
+                check_equal_mesh(q, strips.elements_per_segment)
+        _check_count(strips.n_beams, laminated, out["placement_patches"], cands)
     return out
 
 
 def _check_patches_exist(cands: tuple[Placement, ...], template: Any) -> None:
     """Every patch's beam and segment exist on the platform: beams 0..n_beams-1, segments
     1..5 on the template, 1..(segments of that beam's fold) on a general platform."""
-    from wheeliso.fe.fold import GeneralPlatform
-
-    if template is None:
+    strips = None if template is None else template.strips()
+    if strips is None:  # no strips: [control] is refused before
         return
-    n_beams = template.n_beams
-    counts = (template.segment_counts() if isinstance(template, GeneralPlatform)
-              else (5,) * n_beams)
+    n_beams = strips.n_beams
+    counts = strips.segment_counts()
     for i, p in enumerate(cands):
         for j, q in enumerate(p.patches):
             key = f"control.placement_candidates[{i}].patches[{j}]"

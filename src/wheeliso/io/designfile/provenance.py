@@ -19,8 +19,6 @@ from typing import TYPE_CHECKING, Any
 
 from wheeliso._version import __version__
 from wheeliso.disturbance import HarmonicTable
-from wheeliso.fe.fold import GeneralPlatform
-from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.io.designfile.bearing import bearing_record
 from wheeliso.io.designfile.spectrum import spectrum_record
 from wheeliso.reading import DESIGN_FILE, read_input
@@ -144,57 +142,12 @@ def _support_record(design: Design) -> dict[str, Any]:
 
 
 def _platform_record(design: Design) -> dict[str, Any]:
-    """``[platform]``: geometry, material, mesh and damping."""
+    """``[platform]``, by its isolator's row (io/designfile/isolators.py)."""
+    from wheeliso.io.designfile.isolators import isolator_record
+
     pd = design.platform
     assert pd is not None
-    p = pd.platform
-    if isinstance(p, MeshPlatform):  # [platform] bdf: the deck holds the geometry
-        return {"bdf": p.path, "include_beam_mass": pd.include_beam_mass,
-                "h_AO_m": _f(pd.h_AO), "rayleigh_alpha_per_s": _f(pd.rayleigh[0]),
-                "rayleigh_beta_s": _f(pd.rayleigh[1]),
-                "modal_basis_tolerance": _f(pd.modal_tolerance)}
-    if isinstance(p, GeneralPlatform):  # the general keys (io/designfile/fold.py)
-        return _general_platform_record(pd, p)
-    plat: dict[str, Any] = {
-        "layout": p.layout, "n_beams": p.n_beams,
-        **{f"{n}_m": _f(getattr(p, n)) for n in ("lh1", "lv1", "lh2", "lv2", "lh3",
-                                                  "lh4")},
-        "strip_width_m": _f(p.width), "strip_thickness_m": _f(p.thickness),
-        "youngs_modulus_Pa": _f(p.material.E), "shear_modulus_Pa": _f(p.material.G),
-        "density_kg_m3": _f(p.material.density),
-        **_mesh_and_mounting(pd, p),
-    }
-    if p.width_orientation is not None:
-        plat["width_orientation"] = p.width_orientation
-    from wheeliso.io.designfile.fold import preset_material_record
-
-    plat.update(preset_material_record(p.material, plat))
-    return plat
-
-
-def _mesh_and_mounting(pd: Any, p: Any) -> dict[str, Any]:
-    """The ``[platform]`` keys every geometry shares: mesh, beam mass, heights, damping."""
-    return {
-        "elements_per_segment": p.elements_per_segment,
-        "shear_deformation": p.shear_deformation,
-        "include_beam_mass": pd.include_beam_mass,
-        "h_AF_m": _f(pd.h_AF), "h_AO_m": _f(pd.h_AO),
-        "rayleigh_alpha_per_s": _f(pd.rayleigh[0]), "rayleigh_beta_s": _f(pd.rayleigh[1]),
-        "modal_basis_tolerance": _f(pd.modal_tolerance),
-    }
-
-
-def _general_platform_record(pd: Any, p: GeneralPlatform) -> dict[str, Any]:
-    """``[platform]`` of a general platform: section, mesh, heights, damping and the
-    general keys of :func:`wheeliso.io.designfile.fold.general_record`."""
-    from wheeliso.io.designfile.fold import general_record
-
-    return {
-        "strip_width_m": _f(p.width), "strip_thickness_m": _f(p.thickness),
-        "width_orientation": p.width_orientation,
-        **_mesh_and_mounting(pd, p),
-        **general_record(p),
-    }
+    return isolator_record(pd)
 
 
 def _control_record(design: Design) -> dict[str, Any]:

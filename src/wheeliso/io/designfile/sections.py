@@ -81,13 +81,18 @@ _CONTROL |= LIMIT_KEYS  # voltage limit, clipped run-up, placement (io.limits_se
 
 def parse_platform(p: dict[str, Any], folder: Path | None = None,
                    wheel: Wheel | None = None) -> PlatformDesign:
+    """``[platform]`` through its isolator's row (io/designfile/isolators.py)."""
+    from wheeliso.io.designfile.isolators import parse_isolator
+
+    return parse_isolator(p, folder, wheel)
+
+
+def parse_beam_platform(p: dict[str, Any]) -> PlatformDesign:
+    """``[platform]`` of the folded-beam template or, with a general key, a general
+    platform (the ``"folded_beam"`` and ``"general"`` rows of the isolators)."""
     from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform
     from wheeliso.fe.material import STEEL, Material
 
-    if "bdf" in p:  # a platform read from a Nastran deck (io/designfile/bdf.py)
-        from wheeliso.io.designfile.bdf import parse_bdf_platform
-
-        return parse_bdf_platform(p, folder, wheel)
     check_keys(p, _PLATFORM, "platform.")
     where = "platform"
     length: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LENGTH_M, "unit": "m"}
@@ -132,7 +137,7 @@ def parse_platform(p: dict[str, Any], folder: Path | None = None,
     geometry, h_ao_default = _general_geometry(p, geometry)
     h_af = read_height(p, "h_AF_m", where, 0.02)
     h_ao = read_height(p, "h_AO_m", where, h_ao_default, positive=True)
-    depth = -float(geometry.corner_points()[..., 2].min())
+    depth = -geometry.lowest_z()
     if h_ao < depth:
         raise InputError(
             f"platform.h_AO_m = {h_ao:g} m puts the mounting plane O above the lowest point "
@@ -196,18 +201,21 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
 
     from wheeliso.control.materials import PRESETS
     from wheeliso.control.settings import ActiveControlSettings
-    from wheeliso.fe.fold import GeneralPlatform
-    from wheeliso.fe.folded_beam import FoldedBeamPlatform
+    from wheeliso.io.designfile.isolators import format_of
 
     check_keys(c, _CONTROL, "control.")
     where = "control"
     defaults = ActiveControlSettings()
-    from wheeliso.io.designfile.fold import control_segments
-
-    segments = control_segments(c, platform.platform) or read_ints(
+    template, strips = platform.platform, platform.platform.strips()
+    why = template.unsupported("control")
+    if why is not None or strips is None:  # piezo layers need its strips
+        raise InputError(why or f"[control] needs beam strips to laminate; the "
+                         f"{template.describe()} ({template.kind!r}) has none")
+    own = format_of(template).control_segments
+    segments = (own(c, template) if own is not None else None) or read_ints(
         c, "laminated_segments", where, list(defaults.segments), 1, 5,
         "segment numbers (2 and 4 are the vertical beams)")
-    n_beams = platform.platform.n_beams
+    n_beams = strips.n_beams
     beams = None
     if "laminated_beams" in c:
         beams = read_ints(c, "laminated_beams", where, [], 0, n_beams - 1, "folded-beam indices")
@@ -232,11 +240,7 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
     if not isinstance(material, str) or material.lower() not in PRESETS:
         raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
                          f"available: {', '.join(PRESETS)}")
-    template = platform.platform
-    if not isinstance(template, FoldedBeamPlatform | GeneralPlatform):
-        raise InputError("[control] needs the folded-beam template platform; a [platform] "
-                         "bdf deck has no segments to laminate")
-    tb = template.thickness
+    tb = strips.thickness
     layer: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LAYER_TO_STRIP * tb, "unit": "m",
              "why": f"{MAX_LAYER_TO_STRIP:g}x platform.strip_thickness_m: thin bonded layers"}
     record: dict[str, Any] = {"lo": 0.0, "hi": MAX_RECORD_S, "unit": "s",

@@ -45,8 +45,6 @@ import numpy as np
 
 from wheeliso._version import __version__
 from wheeliso.errors import InputError
-from wheeliso.fe.fold import GeneralPlatform
-from wheeliso.fe.mesh_platform import MeshPlatform
 
 if TYPE_CHECKING:
     from wheeliso.fe.mesh import FrameMesh
@@ -174,17 +172,18 @@ def bdf_text(design: Design, *, design_sha256: str, source: str) -> str:
     if pd is None:
         raise InputError("export: --bdf needs a [platform] design (the FE platform); this "
                          "design has only a [support] (Ks at S)")
-    plat = pd.platform
-    if isinstance(plat, MeshPlatform):
-        raise InputError(f"export: --bdf of a platform read from a deck ([platform] bdf = "
-                         f"{plat.source!r}): that deck is the platform already")
-    materials = plat.materials() if isinstance(plat, GeneralPlatform) else (plat.material,)
+    iso = pd.platform
+    why, plat = iso.unsupported("bdf_export"), iso.strips()  # the deck: CBARs of strips
+    if why is not None or plat is None:
+        raise InputError(why or f"export: --bdf writes beam strips (CBAR, PBAR, MAT1); the "
+                         f"{iso.describe()} ({iso.kind!r}) has none")
+    materials = plat.materials()
     if len(materials) > 1:
         raise InputError(
             f"export: --bdf writes one MAT1, but the platform's segments use {len(materials)} "
             f"materials ({', '.join(m.name for m in materials)}); give every segment the "
             "platform's material to export it")
-    mesh = plat.mesh(master_height=pd.h_AF)
+    mesh = iso.mesh(master_height=pd.h_AF)
     (master, plate), = mesh.rigid.items()
     mat = plat.material
     rho = mat.density if pd.include_beam_mass else 0.0

@@ -12,7 +12,7 @@ from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.analysis.modal import ModalResult, mode_type_name
 from wheeliso.design.criteria import Criterion, DesignVerdict
-from wheeliso.io.designfile.fold import general_platform_markdown, general_platform_summary
+from wheeliso.io.designfile.isolators import isolator_summary, isolator_words
 from wheeliso.io.reports.spectra_summary import spectra_markdown, spectra_summary
 from wheeliso.io.reports.wheel_modes_summary import wheel_modes_markdown, wheel_modes_summary
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
@@ -254,11 +254,7 @@ def _platform_dict(analysis: DesignAnalysis) -> dict[str, Any]:
     conv = pa.convergence
     red = pa.reduced
     return {
-        "layout": geo.layout,
-        "n_beams": geo.n_beams,
-        "elements_per_segment": getattr(geo, "elements_per_segment", None),  # None: a deck
-        "bdf": getattr(geo, "source", None),  # [platform] bdf, as the design file gives it
-        **general_platform_summary(geo),  # a general platform: beam angles, hub, materials
+        **isolator_summary(geo),  # its row's: layout, beams, mesh; a deck's path; a fold's
         "beam_mass_kg": _num(geo.mesh().total_beam_mass()),
         "full_model_dofs": pa.n_dofs_full,
         "modal_basis": {
@@ -464,10 +460,7 @@ def _platform_markdown(p: dict[str, Any]) -> list[str]:
     basis = p["modal_basis"]
     lines = [
         "## Platform: finite element model", "",
-        (f"Layout `{p['layout']}`, {p['n_beams']} folded beams, {p['elements_per_segment']} "
-         "elements per segment" if p["elements_per_segment"] is not None else
-         f"Read from the Nastran deck `{p.get('bdf')}`: {p['n_beams']} plate nodes")
-        + general_platform_markdown(p) + f", beam mass {p['beam_mass_kg']:.4g} kg, "
+        isolator_words(p) + f", beam mass {p['beam_mass_kg']:.4g} kg, "
         f"{p['full_model_dofs']} dofs. Sweeps on a modal basis of {basis['n_modes']} modes: "
         f"the smallest of {basis['candidates']} whose seven lowest damped frequencies are "
         f"within {basis['tolerance']:g} (relative) of the full model at "

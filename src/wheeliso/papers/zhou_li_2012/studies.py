@@ -163,8 +163,7 @@ def layout_study(platform: PlatformDesign) -> tuple[LayoutRow, ...]:
     """
     paper = (*p.KS_PAPER, p.H_AS_PAPER_M)
     rows = []
-    template = platform.platform
-    assert isinstance(template, FoldedBeamPlatform)  # Design: no reference with a deck
+    template = FoldedBeamPlatform.of(platform.platform, "the paper's layout study")
     for name in LAYOUTS:
         eff = effective_stiffness(template.with_layout(name))
         ours = (*(float(k) for k in eff.Ks), float(eff.h_AS))
@@ -187,8 +186,7 @@ def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8, 16
     if pd is None:
         return ()
     rows = []
-    template = pd.platform
-    assert isinstance(template, FoldedBeamPlatform)  # Design: no reference with a deck
+    template = FoldedBeamPlatform.of(pd.platform, "the paper's mesh study")
     cases = [(n, True) for n in refinements] + [(template.elements_per_segment, False)]
     for n, mass in cases:
         fe = wheel_on_platform(template.with_elements_per_segment(n), design.wheel,
