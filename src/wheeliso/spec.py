@@ -195,6 +195,6 @@ class Design:
                              "the bearing's; omit one of them")
         if self.platform is not None:  # what the isolator cannot serve (fe/isolator.py)
             for feature, wanted in (("reference", self.reference), ("control", self.control)):
-                why = self.platform.platform.unsupported(feature)
-                if wanted is not None and why is not None:
+                why = None if wanted is None else self.platform.platform.unsupported(feature)
+                if why is not None:
                     raise InputError(why)
