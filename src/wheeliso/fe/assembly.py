@@ -5,27 +5,38 @@ nodes contribute nothing, a slave node of a rigid body follows its master by the
 small-rotation rigid-body kinematics ``u_s = u_m + theta_m x (x_s - x_m)``,
 ``theta_s = theta_m``, and every other node keeps its six dofs. Then
 ``K_q = T^T K T``, ``M_q = T^T M T`` and nodal loads map as ``f_q = T^T f``.
+
+The beams are assembled on a cached sparsity pattern (:func:`assemble`); the other element
+kinds of :mod:`wheeliso.fe.elements` (``mesh.discrete``) are summed onto them.
+:func:`assemble_parts` also keeps apart what the Rayleigh damping acts on and the
+elements' own viscous matrices, from which :mod:`wheeliso.fe.model` builds ``C``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any, Generic, TypeVar, cast
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from wheeliso.errors import InputError
-from wheeliso.fe.beam import global_matrices, local_mass, local_stiffness, rotation_matrices
+from wheeliso.fe.elements import ElementKind
 from wheeliso.fe.mesh import DOF_NAMES, FrameMesh
 from wheeliso.models.sparse_linalg import SPDFactor, factorize_spd
 
 FloatArray = NDArray[np.float64]
+A = TypeVar("A")
+B = TypeVar("B")
 
 __all__ = [
     "element_matrices",
     "assemble",
+    "MatrixParts",
+    "assemble_parts",
     "ConstrainedFrame",
     "constrain",
     "check_constrained",
@@ -33,13 +44,11 @@ __all__ = [
 
 
 def element_matrices(mesh: FrameMesh) -> tuple[FloatArray, FloatArray]:
-    """Global-axis element stiffness and mass matrices, each of shape ``(ne, 12, 12)``."""
-    a = mesh.nodes[mesh.elements[:, 0]]
-    b = mesh.nodes[mesh.elements[:, 1]]
-    L, R = rotation_matrices(a, b, mesh.reference)
-    ke = global_matrices(local_stiffness(mesh.props, L), R)
-    me = global_matrices(local_mass(mesh.props, L), R)
-    return ke, me
+    """Global-axis beam stiffness and mass matrices, each of shape ``(ne, 12, 12)``."""
+    mats = mesh.beams.matrices(mesh.nodes)
+    if mats.M is None:  # pragma: no cover - the beams always give their mass
+        raise RuntimeError("beam elements gave no mass matrix")
+    return mats.K, mats.M
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,8 +82,8 @@ def _pattern(elements: bytes, n_nodes: int) -> _Pattern:
     return _Pattern(indptr, c.astype(np.int32), scatter.ravel(), transpose)
 
 
-def assemble(mesh: FrameMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Unconstrained global stiffness ``K`` and consistent mass ``M`` (sparse, 6 nn square)."""
+def _assemble_beams(mesh: FrameMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The beams' global stiffness and consistent mass (sparse, 6 nn square)."""
     ke, me = element_matrices(mesh)
     pat = _pattern(np.ascontiguousarray(mesh.elements, dtype=np.int64).tobytes(),
                    mesh.n_nodes)
@@ -88,6 +97,101 @@ def assemble(mesh: FrameMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
         a.eliminate_zeros()  # entries zero by the geometry (axis-aligned elements)
         out.append(a)
     return out[0], out[1]
+
+
+def _sum_elements(elements: list[FloatArray], conn: list[NDArray[np.int64]],
+                  n: int) -> sp.csr_matrix:
+    """Sum ``(ne, 12, 12)`` blocks on their nodes' dofs into a sparse ``n x n`` matrix."""
+    if not elements:
+        return sp.csr_matrix((n, n))
+    e = np.concatenate(elements)
+    el = np.concatenate(conn)
+    dofs = (6 * el[:, :, None] + np.arange(6)[None, None, :]).reshape(-1, 12)
+    rows = np.repeat(dofs, 12, axis=1).ravel()
+    cols = np.tile(dofs, (1, 12)).ravel()
+    a = sp.coo_matrix((e.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+    a = (a + a.T) * 0.5
+    a.eliminate_zeros()
+    return sp.csr_matrix(a)
+
+
+@dataclass(frozen=True, eq=False)
+class MatrixParts(Generic[A]):
+    """A mesh's matrices by what damps them, kept through every linear map the model
+    applies (constraints, condensation, reactions) so ``C`` is built last.
+
+    Attributes
+    ----------
+    K, M : matrix
+        Stiffness and mass of every element.
+    K_rayleigh, M_rayleigh : matrix
+        The part the global Rayleigh damping acts on (the beams, and the elements with
+        ``rayleigh`` true); the same objects as ``K``, ``M`` when that is every element,
+        so a mesh of beams only gives ``C = aa M + bb K`` to the last bit.
+    C : matrix or None
+        The elements' own viscous damping (``None``: no element has any).
+    """
+
+    K: A
+    M: A
+    K_rayleigh: A
+    M_rayleigh: A
+    C: A | None
+
+    def map(self, stiffness: Callable[[A], B], mass: Callable[[A], B] | None = None
+            ) -> MatrixParts[B]:
+        """Apply ``stiffness`` to ``K``, ``K_rayleigh`` and ``C``, and ``mass`` (default
+        the same) to ``M``, ``M_rayleigh``; a shared object is mapped once."""
+        f_m = stiffness if mass is None else mass
+        K, M = stiffness(self.K), f_m(self.M)
+        KR = K if self.K_rayleigh is self.K else stiffness(self.K_rayleigh)
+        MR = M if self.M_rayleigh is self.M else f_m(self.M_rayleigh)
+        C = None if self.C is None else stiffness(self.C)
+        return MatrixParts(K, M, KR, MR, C)
+
+    def damping(self, aa: float, bb: float) -> Any:
+        """``aa M_rayleigh + bb K_rayleigh`` plus the elements' viscous ``C``."""
+        MR, KR, C = cast(Any, self.M_rayleigh), cast(Any, self.K_rayleigh), cast(Any, self.C)
+        out = aa * MR + bb * KR
+        return out if C is None else out + C
+
+
+def assemble_parts(mesh: FrameMesh) -> MatrixParts[sp.csr_matrix]:
+    """Assemble every element kind of ``mesh`` (beams first, then ``mesh.discrete``)."""
+    Kb, Mb = _assemble_beams(mesh)
+    if not mesh.discrete:
+        return MatrixParts(Kb, Mb, Kb, Mb, None)
+    n = 6 * mesh.n_nodes
+    blocks: dict[str, list[FloatArray]] = {"K": [], "M": [], "C": [], "KR": [], "MR": []}
+    conns: dict[str, list[NDArray[np.int64]]] = {k: [] for k in blocks}
+
+    def put(key: str, value: FloatArray | None, e: ElementKind) -> None:
+        if value is not None:
+            blocks[key].append(value)
+            conns[key].append(e.connectivity)
+
+    for e in mesh.discrete:
+        mats = e.matrices(mesh.nodes)
+        put("K", mats.K, e)
+        put("M", mats.M, e)
+        put("C", mats.C, e)
+        if e.rayleigh:
+            put("KR", mats.K, e)
+            put("MR", mats.M, e)
+    K, M = Kb + _sum_elements(blocks["K"], conns["K"], n), Mb + _sum_elements(
+        blocks["M"], conns["M"], n)
+    every = all(e.rayleigh for e in mesh.discrete)
+    KR = K if every else Kb + _sum_elements(blocks["KR"], conns["KR"], n)
+    MR = M if every else Mb + _sum_elements(blocks["MR"], conns["MR"], n)
+    C = _sum_elements(blocks["C"], conns["C"], n) if blocks["C"] else None
+    return MatrixParts(K, M, KR, MR, C)
+
+
+def assemble(mesh: FrameMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Unconstrained global stiffness ``K`` and mass ``M`` of every element (sparse,
+    6 nn square): for a mesh of beams only, the beams' consistent matrices."""
+    parts = assemble_parts(mesh)
+    return parts.K, parts.M
 
 
 def _skew(r: FloatArray) -> FloatArray:

@@ -1,4 +1,8 @@
-"""Immutable frame meshes: nodes, beam elements, rigid links and clamps."""
+"""Immutable frame meshes: nodes, beam elements, other element kinds, rigid links, clamps.
+
+The beams are arrays (``elements``, ``reference``, ``props``); bushings and struts
+(:mod:`wheeliso.fe.elements`) are a tuple ``discrete``, added with :meth:`FrameMesh.with_elements`.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError
 from wheeliso.fe.beam import ElementProperties
+from wheeliso.fe.elements import ELEMENT_KINDS, Beams, ElementKind
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -22,7 +27,7 @@ DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
 
 @dataclass(frozen=True, eq=False)
 class FrameMesh:
-    """A 3-D frame: nodes, 2-node beam elements, rigid links and clamped nodes.
+    """A 3-D frame: nodes, 2-node beam elements, other elements, rigid links and clamps.
 
     Parameters
     ----------
@@ -43,6 +48,9 @@ class FrameMesh:
         Labels of the nodes (1-based, as in Zhou & Li 2012 Fig. 3 for the platform).
     tags : dict
         Free per-element labels (e.g. ``{"beam": array, "segment": array}``) for drawing.
+    discrete : tuple of ElementKind
+        Elements of the other kinds (:class:`~wheeliso.fe.elements.Bushing`,
+        :class:`~wheeliso.fe.elements.Strut`), assembled after the beams.
     """
 
     nodes: FloatArray
@@ -53,6 +61,7 @@ class FrameMesh:
     clamped: tuple[int, ...] = ()
     node_ids: tuple[int, ...] = ()
     tags: Mapping[str, NDArray[np.int64]] = field(default_factory=dict)
+    discrete: tuple[ElementKind, ...] = ()
 
     def __post_init__(self) -> None:
         nodes = np.asarray(self.nodes, dtype=float)
@@ -80,6 +89,26 @@ class FrameMesh:
                                            self.rigid.items()})
         object.__setattr__(self, "clamped", tuple(int(c) for c in self.clamped))
         object.__setattr__(self, "node_ids", ids)
+        object.__setattr__(self, "discrete", tuple(self.discrete))
+        for k, e in enumerate(self.discrete):
+            c = e.connectivity
+            if c.size and (c.min() < 0 or c.max() >= nn):
+                raise InputError(f"{e.kind} {k} (discrete element) must refer to nodes "
+                                 f"0..{nn - 1}, got {c.tolist()}")
+
+    @classmethod
+    def without_beams(
+        cls, nodes: ArrayLike, *, rigid: Mapping[int, Sequence[int]] | None = None,
+        clamped: Sequence[int] = (), node_ids: Sequence[int] = (),
+    ) -> FrameMesh:
+        """A mesh of nodes and no beam (add bushings and struts with
+        :meth:`with_elements`)."""
+        empty = np.zeros(0)
+        props = ElementProperties(empty, empty, empty, empty, empty, empty)
+        return cls(nodes=np.asarray(nodes, dtype=float).reshape(-1, 3),
+                   elements=np.zeros((0, 2), dtype=np.int64), reference=np.zeros((0, 3)),
+                   props=props, rigid={k: tuple(v) for k, v in (rigid or {}).items()},
+                   clamped=tuple(clamped), node_ids=tuple(node_ids))
 
     # ------------------------------------------------------------------ properties
     @property
@@ -91,6 +120,19 @@ class FrameMesh:
     def n_elements(self) -> int:
         """Number of beam elements."""
         return int(self.elements.shape[0])
+
+    @property
+    def beams(self) -> Beams:
+        """The beam elements as an element kind."""
+        return Beams(self.elements, self.reference, self.props)
+
+    def element_counts(self) -> dict[str, int]:
+        """Number of elements of each kind of :data:`~wheeliso.fe.elements.ELEMENT_KINDS`."""
+        counts = dict.fromkeys(ELEMENT_KINDS, 0)
+        counts["beam"] = self.n_elements
+        for e in self.discrete:
+            counts[e.kind] += int(e.connectivity.shape[0])
+        return counts
 
     def dof_labels(self) -> tuple[str, ...]:
         """Names of all ``6 nn`` nodal dofs: ``"n7_uz"`` (node label, then dof)."""
@@ -112,7 +154,28 @@ class FrameMesh:
         if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-12):
             raise InputError("rotation must be a 3x3 orthogonal matrix")
         c = np.asarray(about, dtype=float)
-        return replace(self, nodes=(self.nodes - c) @ R.T + c, reference=self.reference @ R.T)
+        return replace(self, nodes=(self.nodes - c) @ R.T + c, reference=self.reference @ R.T,
+                       discrete=tuple(e.rotated(R) for e in self.discrete))
+
+    def with_elements(self, *elements: ElementKind) -> FrameMesh:
+        """A copy with ``elements`` (bushings, struts) added after the present ones."""
+        return replace(self, discrete=(*self.discrete, *elements))
+
+    def with_nodes(
+        self, points: ArrayLike, *, clamped: bool = False, labels: Sequence[int] = ()
+    ) -> FrameMesh:
+        """A copy with nodes appended at ``points`` [m], shape ``(k, 3)``: their indices are
+        ``n_nodes .. n_nodes + k - 1`` of this mesh; ``clamped`` clamps them (the ground
+        end of a bushing or strut); ``labels`` default to the next free labels."""
+        new = np.asarray(points, dtype=float).reshape(-1, 3)
+        k = new.shape[0]
+        start = max(self.node_ids, default=0) + 1
+        ids = tuple(int(i) for i in labels) or tuple(range(start, start + k))
+        if len(ids) != k or set(ids) & set(self.node_ids):
+            raise InputError(f"labels must be {k} labels not used yet, got {list(labels)}")
+        added = tuple(range(self.n_nodes, self.n_nodes + k)) if clamped else ()
+        return replace(self, nodes=np.vstack([self.nodes, new]),
+                       node_ids=(*self.node_ids, *ids), clamped=(*self.clamped, *added))
 
     def with_constraints(
         self,

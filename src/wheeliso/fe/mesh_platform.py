@@ -29,7 +29,7 @@ class MeshPlatform:
     """A beam-element platform from its mesh.
 
     Two are equal when their meshes are (nodes, elements, reference vectors, properties,
-    rigid body, clamps and labels), wherever they were read from.
+    rigid body, clamps, labels and the other element kinds), wherever they were read from.
 
     Parameters
     ----------
@@ -58,6 +58,8 @@ class MeshPlatform:
             arrays.append((getattr(a.props, k), getattr(b.props, k)))
         return (self.layout == other.layout and a.rigid == b.rigid
                 and a.clamped == b.clamped and a.node_ids == b.node_ids
+                and len(a.discrete) == len(b.discrete)
+                and all(x == y for x, y in zip(a.discrete, b.discrete, strict=True))
                 and all((x is None and y is None) or (x is not None and y is not None
                         and x.shape == y.shape and bool(np.array_equal(x, y)))
                         for x, y in arrays))
@@ -77,8 +79,8 @@ class MeshPlatform:
             raise InputError(
                 f"platform mesh {self.source!r}: the wheel node {m.node_ids[0]} must lie on "
                 f"the z axis through A (the origin), got x = {x:g} m, y = {y:g} m")
-        if m.n_elements == 0:
-            raise InputError(f"platform mesh {self.source!r}: no beam element")
+        if m.n_elements == 0 and not m.discrete:
+            raise InputError(f"platform mesh {self.source!r}: no element")
 
     @property
     def n_beams(self) -> int:

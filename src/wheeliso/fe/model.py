@@ -17,14 +17,14 @@ node 1 as five extra dofs (:func:`wheeliso.models.two_body.attach_flywheel`).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError, check_finite, check_positive
-from wheeliso.fe.assembly import assemble, check_constrained, constrain
+from wheeliso.fe.assembly import assemble_parts, check_constrained, constrain
 from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.folded_beam import FoldedBeamPlatform
 from wheeliso.fe.mesh import FrameMesh
@@ -57,6 +57,16 @@ class WheelLike(Protocol):
 
 def _skew(r: FloatArray) -> FloatArray:
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def _same(A: Any) -> Any:
+    return A
+
+
+def _symmetric(A: Any) -> Any:
+    """``(A + A^T) / 2``, exactly symmetric (sparse stays sparse, dense dense)."""
+    sym = 0.5 * (A + A.T)
+    return sp.csr_array(sym) if sp.issparse(sym) else sym
 
 
 def _wheel_properties(wheel: WheelLike) -> tuple[float, FloatArray, float]:
@@ -155,18 +165,18 @@ def wheel_on_platform(
         )
 
     mesh = platform.mesh(master_height=h_AF)
-    K, M = assemble(mesh)
+    parts = assemble_parts(mesh)  # every element kind, split by what damps it
     if not include_beam_mass:
-        M = M * 0.0
+        parts = parts.map(_same, lambda A: A * 0.0)
     cf = constrain(mesh)
     T = sp.csr_array(cf.T)
-    Kq, Mq = T.T @ K @ T, T.T @ M @ T  # sparse until the reduction
-    Kq, Mq = sp.csr_array(0.5 * (Kq + Kq.T)), sp.csr_array(0.5 * (Mq + Mq.T))
-    check_constrained(Kq, cf.dofs)  # one-line error on a mechanism
-    n = Kq.shape[0]
+    q = parts.map(lambda A: _symmetric(T.T @ A @ T))  # sparse until the reduction
+    check_constrained(q.K, cf.dofs)  # one-line error on a mechanism
+    n = q.K.shape[0]
     rotor = cf.node_slice(0)
     r = np.arange(rotor.start, rotor.stop)
-    Mq = Mq + sp.csr_array((np.array([mass, mass, mass, *inertia]), (r, r)), shape=(n, n))
+    wheel_mass = sp.csr_array((np.array([mass, mass, mass, *inertia]), (r, r)), shape=(n, n))
+    q = q.map(_same, lambda A: A + wheel_mass)  # Rayleigh's aa acts on the wheel too
     # Zhou & Li (2012) Eq. (7): G[3,4] = Omega Ifz
     G1 = sp.csr_array(([ifz, -ifz], ([r[3], r[4]], [r[4], r[3]])), shape=(n, n))
     B = np.zeros((n, 6))
@@ -175,9 +185,7 @@ def wheel_on_platform(
     # Reactions of the clamps on the structure: r_b = K_bq q + C_bq q' + M_bq q'';
     # the base receives -r_b, resolved about O.
     P = sp.csr_array(_base_resultant_map(mesh.nodes, mesh.clamped, h_AO))
-    Cd = -(P @ (K[cf.clamped_dofs, :] @ T)).toarray()
-    Ca = -(P @ (M[cf.clamped_dofs, :] @ T)).toarray()
-    Cv = aa * Ca + bb * Cd
+    out = parts.map(lambda A: -(P @ (A[cf.clamped_dofs, :] @ T)).toarray())
 
     expansion: object = T
     dofs = cf.dofs
@@ -187,18 +195,17 @@ def wheel_on_platform(
         drop = np.setdiff1d(np.arange(n), keep)
         R = np.zeros((n, 6))
         R[keep, :] = np.eye(6)
-        Kc = sp.csc_array(Kq)
+        Kc = sp.csc_array(q.K)
         R[drop, :] = -check_constrained(Kc[drop][:, drop], tuple(dofs[i] for i in drop)
                                         ).solve(Kc[drop][:, keep].toarray())
-        Kq, Mq = R.T @ (Kq @ R), R.T @ (Mq @ R)
+        q = q.map(lambda A: _symmetric(R.T @ (A @ R)), lambda A: R.T @ (A @ R))
         G1, B = R.T @ (G1 @ R), R.T @ B
-        Kq = 0.5 * (Kq + Kq.T)
-        Cd, Ca, expansion = Cd @ R, Ca @ R, T @ R
-        Cv = aa * Ca + bb * Cd
+        out, expansion = out.map(lambda A: A @ R), T @ R
         dofs = tuple(dofs[i] for i in keep)
         rotor = slice(0, 6)
 
-    C = aa * Mq + bb * Kq
+    Kq, Mq, Cd, Ca = q.K, q.M, out.K, out.M
+    C, Cv = q.damping(aa, bb), out.damping(aa, bb)  # Rayleigh + the elements' viscous
     fe = FEData(mesh=_mesh_data(mesh), expansion=expansion, h_AF=h_AF, h_AO=h_AO,
                 platform=platform, include_beam_mass=include_beam_mass)
     system = SecondOrderSystem.build(
