@@ -1,6 +1,8 @@
-"""Finite element model of the folded-beam platform (3-D Euler-Bernoulli frames).
+"""Finite element models of isolators (3-D Euler-Bernoulli frames and discrete elements).
 
-Pipeline: material and section -> beam element -> mesh (``FoldedBeamPlatform.mesh``) ->
+Any :class:`~wheeliso.fe.isolator.Isolator` (the folded-beam template, a general
+platform, a platform read from its mesh, or your own) meshes itself. Pipeline: material
+and section -> beam element -> mesh (``Isolator.mesh``) ->
 assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-platform
 :class:`~wheeliso.models.system.SecondOrderSystem` -> nodal mode shapes for drawing.
 """
@@ -8,6 +10,7 @@ assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-pla
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.fold import Beam, Fold, GeneralPlatform, Segment
 from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform, Layout
+from wheeliso.fe.isolator import Isolator, Strips
 from wheeliso.fe.material import MATERIALS, STEEL, Material
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.fe.model import INPUTS, WheelLike, wheel_on_platform
@@ -16,6 +19,8 @@ from wheeliso.fe.section import RectangularSection
 from wheeliso.fe.stiffness import KS_LABELS, EffectiveStiffness, effective_stiffness
 
 __all__ = [
+    "Isolator",
+    "Strips",
     "Material",
     "STEEL",
     "MATERIALS",
