@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -196,16 +197,14 @@ def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
     return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=orders)
 
 
-def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
-    import numpy as np
-
-    from wheeliso.control.materials import PRESETS
-    from wheeliso.control.settings import ActiveControlSettings
+def _laminated(c: dict[str, Any], platform: PlatformDesign, default: Sequence[int]
+               ) -> tuple[Any, Any, tuple[int, ...], tuple[int, ...] | None]:
+    """The isolator, its strips (refused without: ``Isolator.unsupported("control")``),
+    ``control.laminated_segments`` (its row's reader, else the template's 1..5) and
+    ``control.laminated_beams``."""
     from wheeliso.io.designfile.isolators import format_of
 
-    check_keys(c, _CONTROL, "control.")
     where = "control"
-    defaults = ActiveControlSettings()
     template, strips = platform.platform, platform.platform.strips()
     why = template.unsupported("control")
     if why is not None or strips is None:  # piezo layers need its strips
@@ -213,20 +212,56 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
                          f"{template.describe()} ({template.kind!r}) has none")
     own = format_of(template).control_segments
     segments = (own(c, template) if own is not None else None) or read_ints(
-        c, "laminated_segments", where, list(defaults.segments), 1, 5,
+        c, "laminated_segments", where, list(default), 1, 5,
         "segment numbers (2 and 4 are the vertical beams)")
     n_beams = strips.n_beams
     beams = None
     if "laminated_beams" in c:
         beams = read_ints(c, "laminated_beams", where, [], 0, n_beams - 1, "folded-beam indices")
-    speed = None
-    if "speed_rpm" in c:
-        s_rpm = check_speed_rpm(read_number(c, "speed_rpm", where, unit="rpm"),
-                                "control.speed_rpm", wheel.kind)
-        if s_rpm == 0:
-            raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
-                             "(omit it for the controlled critical speed)")
-        speed = rpm(s_rpm)
+    return template, strips, segments, beams
+
+
+def _control_speed(c: dict[str, Any], wheel: Wheel) -> float | None:
+    """``control.speed_rpm`` [rad/s], a non-zero speed; None when absent."""
+    if "speed_rpm" not in c:
+        return None
+    s_rpm = check_speed_rpm(read_number(c, "speed_rpm", "control", unit="rpm"),
+                            "control.speed_rpm", wheel.kind)
+    if s_rpm == 0:
+        raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
+                         "(omit it for the controlled critical speed)")
+    return rpm(s_rpm)
+
+
+def _impulse(c: dict[str, Any], duration: float, width: float) -> tuple[float, float]:
+    """``control.impulse_duration_s`` and ``control.impulse_width_s`` [s] (defaults
+    ``duration``, ``width``): the width a whole number of zoh steps, below the duration."""
+    where = "control"
+    impulse_duration = read_positive(c, "impulse_duration_s", where, duration,
+                                     hi=MAX_IMPULSE_RECORD_S, unit="s",
+                                     why="2e6 samples of 0.25 ms")
+    w = read_positive(c, "impulse_width_s", where, width, hi=impulse_duration, unit="s",
+                      why="shorter than control.impulse_duration_s")
+    steps = w / IMPULSE_STEP_S
+    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or w >= impulse_duration:
+        raise InputError(
+            f"control.impulse_width_s = {w:g} s must be a whole number of "
+            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
+            f"control.impulse_duration_s = {impulse_duration:g} s")
+    return impulse_duration, w
+
+
+def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
+    import numpy as np
+
+    from wheeliso.control.materials import PRESETS
+    from wheeliso.control.settings import ActiveControlSettings
+
+    check_keys(c, _CONTROL, "control.")
+    where = "control"
+    defaults = ActiveControlSettings()
+    template, strips, segments, beams = _laminated(c, platform, defaults.segments)
+    speed = _control_speed(c, wheel)
     impulse_rpm = check_speed_rpm(
         read_number(c, "impulse_speed_rpm", where, float(to_rpm(defaults.impulse_speed)),
                 unit="rpm"), "control.impulse_speed_rpm", wheel.kind)
@@ -246,18 +281,7 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
     record: dict[str, Any] = {"lo": 0.0, "hi": MAX_RECORD_S, "unit": "s",
                               "why": "2e6 samples of 1 ms"}
     force: dict[str, Any] = {"lo": 0.0, "hi": MAX_FORCE_N, "unit": "N", "why": "a linear model"}
-    impulse_duration = read_positive(c, "impulse_duration_s", where, defaults.impulse_duration,
-                                 hi=MAX_IMPULSE_RECORD_S, unit="s",
-                                 why="2e6 samples of 0.25 ms")
-    width = read_positive(c, "impulse_width_s", where, defaults.impulse_width,
-                      hi=impulse_duration, unit="s",
-                      why="shorter than control.impulse_duration_s")
-    steps = width / IMPULSE_STEP_S
-    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or width >= impulse_duration:
-        raise InputError(
-            f"control.impulse_width_s = {width:g} s must be a whole number of "
-            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
-            f"control.impulse_duration_s = {impulse_duration:g} s")
+    impulse_duration, width = _impulse(c, defaults.impulse_duration, defaults.impulse_width)
     n_modes = read_whole(c, "n_modes", where, defaults.n_modes, lo=6, hi=MAX_CONTROL_MODES,
                      why="the six platform modes at least; the state space grows with it")
     from wheeliso.io.designfile.control_laws import parse_compare, parse_law
