@@ -374,3 +374,17 @@ def test_mesh_platforms_compare_their_bushings() -> None:
 def test_module_docstring_example_runs() -> None:
     result = doctest.testmod(wheeliso.fe.elements, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_element_counts_count_every_element() -> None:
+    mesh = _toy(None).frame.with_elements(Strut((1, 3), 1e3), Strut((2, 4), 1e3))
+    assert mesh.element_counts() == {"beam": 0, "bushing": 4, "strut": 2}
+
+
+def test_nastran_export_refuses_what_it_cannot_write() -> None:
+    # the deck has CBAR cards only: a bushing must stop the export, not vanish from it
+    from wheeliso.io.exports.nastran import deck_cards
+
+    with pytest.raises(InputError, match="bushing"):
+        deck_cards(_toy(None).frame, E=2e11, G=8e10, rho=7850.0, wheel_mass=6.0,
+                   wheel_inertia=(0.035, 0.035, 0.06), wheel_node=0, plate_nodes=(1, 2, 3, 4))

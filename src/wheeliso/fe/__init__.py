@@ -1,11 +1,13 @@
 """Finite element model of the folded-beam platform (3-D Euler-Bernoulli frames).
 
-Pipeline: material and section -> beam element -> mesh (``FoldedBeamPlatform.mesh``) ->
+Pipeline: material and section -> element kinds (beam, bushing, strut:
+:mod:`wheeliso.fe.elements`) -> mesh (``FoldedBeamPlatform.mesh``) ->
 assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-platform
 :class:`~wheeliso.models.system.SecondOrderSystem` -> nodal mode shapes for drawing.
 """
 
 from wheeliso.fe.beam import ElementProperties
+from wheeliso.fe.elements import ELEMENT_KINDS, Bushing, Strut
 from wheeliso.fe.fold import Beam, Fold, GeneralPlatform, Segment
 from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform, Layout
 from wheeliso.fe.material import MATERIALS, STEEL, Material
@@ -22,6 +24,9 @@ __all__ = [
     "RectangularSection",
     "ElementProperties",
     "FrameMesh",
+    "Bushing",
+    "Strut",
+    "ELEMENT_KINDS",
     "FoldedBeamPlatform",
     "Layout",
     "LAYOUTS",

@@ -143,6 +143,10 @@ def deck_cards(mesh: FrameMesh, *, E: float, G: float, rho: float, wheel_mass: f
                wheel_inertia: Sequence[float], wheel_node: int,
                plate_nodes: Sequence[int]) -> list[str]:
     """The bulk data lines (``BEGIN BULK`` to ``ENDDATA`` exclusive) of ``mesh``."""
+    kinds = {e.kind for e in mesh.discrete}
+    if kinds:  # the deck writes beams only: refuse rather than drop an element
+        raise InputError(f"bdf export: the mesh has {', '.join(sorted(kinds))} elements; "
+                         "only beam elements can be exported (CBAR)")
     ids = mesh.node_ids
     lines = card("PARAM", ["COUPMASS", 1])
     for g in _grids(mesh):
