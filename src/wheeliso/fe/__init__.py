@@ -2,12 +2,14 @@
 
 Any :class:`~wheeliso.fe.isolator.Isolator` (the folded-beam template, a general
 platform, a platform read from its mesh, or your own) meshes itself. Pipeline: material
-and section -> beam element -> mesh (``Isolator.mesh``) ->
+and section -> element kinds (beam, bushing, strut: :mod:`wheeliso.fe.elements`) -> mesh
+(``Isolator.mesh``) ->
 assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-platform
 :class:`~wheeliso.models.system.SecondOrderSystem` -> nodal mode shapes for drawing.
 """
 
 from wheeliso.fe.beam import ElementProperties
+from wheeliso.fe.elements import ELEMENT_KINDS, Bushing, Strut
 from wheeliso.fe.fold import Beam, Fold, GeneralPlatform, Segment
 from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform, Layout
 from wheeliso.fe.isolator import Isolator, Strips
@@ -27,6 +29,9 @@ __all__ = [
     "RectangularSection",
     "ElementProperties",
     "FrameMesh",
+    "Bushing",
+    "Strut",
+    "ELEMENT_KINDS",
     "FoldedBeamPlatform",
     "Layout",
     "LAYOUTS",
