@@ -3,15 +3,16 @@
 :class:`MeshPlatform` holds a :class:`~wheeliso.fe.mesh.FrameMesh` whose node 0 is the
 rigid master (the wheel node) and whose one rigid body is the plate. It offers what
 :func:`wheeliso.fe.model.wheel_on_platform` and
-:func:`wheeliso.fe.stiffness.effective_stiffness` use of a
-:class:`~wheeliso.fe.folded_beam.FoldedBeamPlatform`: ``mesh(master_height=)``,
-``corner_points()``, ``layout``, ``n_beams`` and ``plate_radius``. A is the origin of the
+:func:`wheeliso.fe.stiffness.effective_stiffness` use of an isolator
+(:class:`wheeliso.fe.isolator.Isolator`): ``mesh(master_height=)``, ``lowest_z()``,
+``label``, ``interface_radius``; it has no strips for piezo layers. A is the origin of the
 mesh's frame, z up; the master sits on the z axis.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,7 +30,7 @@ class MeshPlatform:
     """A beam-element platform from its mesh.
 
     Two are equal when their meshes are (nodes, elements, reference vectors, properties,
-    rigid body, clamps and labels), wherever they were read from.
+    rigid body, clamps, labels and the other element kinds), wherever they were read from.
 
     Parameters
     ----------
@@ -49,6 +50,9 @@ class MeshPlatform:
     path: str = ""
     layout: str = "bdf"
 
+    #: Its row of :data:`wheeliso.io.designfile.isolators.ISOLATORS`.
+    kind: ClassVar[str] = "mesh"
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, MeshPlatform):
             return NotImplemented
@@ -58,6 +62,8 @@ class MeshPlatform:
             arrays.append((getattr(a.props, k), getattr(b.props, k)))
         return (self.layout == other.layout and a.rigid == b.rigid
                 and a.clamped == b.clamped and a.node_ids == b.node_ids
+                and len(a.discrete) == len(b.discrete)
+                and all(x == y for x, y in zip(a.discrete, b.discrete, strict=True))
                 and all((x is None and y is None) or (x is not None and y is not None
                         and x.shape == y.shape and bool(np.array_equal(x, y)))
                         for x, y in arrays))
@@ -77,8 +83,8 @@ class MeshPlatform:
             raise InputError(
                 f"platform mesh {self.source!r}: the wheel node {m.node_ids[0]} must lie on "
                 f"the z axis through A (the origin), got x = {x:g} m, y = {y:g} m")
-        if m.n_elements == 0:
-            raise InputError(f"platform mesh {self.source!r}: no beam element")
+        if m.n_elements == 0 and not m.discrete:
+            raise InputError(f"platform mesh {self.source!r}: no element")
 
     @property
     def n_beams(self) -> int:
@@ -95,6 +101,47 @@ class MeshPlatform:
     def master_height(self) -> float:
         """Height of the wheel node above A in the mesh as given [m]."""
         return float(self.frame.nodes[0, 2])
+
+    # ------------------------------------------------------------------ the isolator seam
+    @property
+    def label(self) -> str:
+        """``layout`` (``"bdf"``)."""
+        return self.layout
+
+    @property
+    def interface_radius(self) -> float:
+        """:attr:`plate_radius` [m]."""
+        return self.plate_radius
+
+    @property
+    def mesh_density(self) -> None:
+        """``None``: the mesh is given."""
+        return None
+
+    def describe(self) -> str:
+        """``"folded-beam platform"`` (what a deck of the template holds)."""
+        return "folded-beam platform"
+
+    def lowest_z(self) -> float:
+        """Height of the lowest node but the master above A [m]."""
+        return float(self.frame.nodes[1:, 2].min())
+
+    def strips(self) -> None:
+        """``None``: a deck's elements have no segments to laminate."""
+        return None
+
+    def unsupported(self, feature: str) -> str | None:
+        """Every feature that needs the template's segments and layouts."""
+        if feature == "bdf_export":
+            return (f"export: --bdf of a platform read from a deck ([platform] bdf = "
+                    f"{self.source!r}): that deck is the platform already")
+        if feature == "reference":
+            return ("[platform] bdf (a platform read from a deck) cannot have [control] or "
+                    "reference: both need the folded-beam template's segments and layouts")
+        if feature in ("control", "placement"):
+            return ("[control] needs the folded-beam template platform; a [platform] bdf "
+                    "deck has no segments to laminate")
+        return None
 
     def corner_points(self) -> FloatArray:
         """Every node but the master, shape ``(1, nn - 1, 3)`` [m] (the template's corner

@@ -1,4 +1,4 @@
-"""Wheel on the folded-beam platform: the finite element :class:`SecondOrderSystem`.
+"""Wheel on an isolator: the finite element :class:`SecondOrderSystem`.
 
 Zhou & Li (2012) Eqs. (24)-(25) without the piezo terms::
 
@@ -17,22 +17,22 @@ node 1 as five extra dofs (:func:`wheeliso.models.two_body.attach_flywheel`).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError, check_finite, check_positive
-from wheeliso.fe.assembly import assemble, check_constrained, constrain
-from wheeliso.fe.fold import GeneralPlatform
-from wheeliso.fe.folded_beam import FoldedBeamPlatform
+from wheeliso.fe.assembly import assemble_parts, check_constrained, constrain
 from wheeliso.fe.mesh import FrameMesh
-from wheeliso.fe.mesh_platform import MeshPlatform
 from wheeliso.models.fe_data import FEData, MeshData
 from wheeliso.models.outputs import OUTPUT_NAMES
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.models.two_body import attach_flywheel, base_body
+
+if TYPE_CHECKING:
+    from wheeliso.fe.isolator import Isolator
 
 FloatArray = NDArray[np.float64]
 
@@ -57,6 +57,16 @@ class WheelLike(Protocol):
 
 def _skew(r: FloatArray) -> FloatArray:
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def _same(A: Any) -> Any:
+    return A
+
+
+def _symmetric(A: Any) -> Any:
+    """``(A + A^T) / 2``, exactly symmetric (sparse stays sparse, dense dense)."""
+    sym = 0.5 * (A + A.T)
+    return sp.csr_array(sym) if sp.issparse(sym) else sym
 
 
 def _wheel_properties(wheel: WheelLike) -> tuple[float, FloatArray, float]:
@@ -88,7 +98,7 @@ def _base_resultant_map(nodes: FloatArray, clamped: tuple[int, ...], h_AO: float
 
 
 def wheel_on_platform(
-    platform: FoldedBeamPlatform | MeshPlatform | GeneralPlatform,
+    platform: Isolator,
     wheel: WheelLike,
     *,
     h_AF: float = 0.02,
@@ -97,13 +107,14 @@ def wheel_on_platform(
     include_beam_mass: bool = True,
     name: str | None = None,
 ) -> SecondOrderSystem:
-    """Finite element model of a rigid wheel on the folded-beam platform.
+    """Finite element model of a rigid wheel on an isolator.
 
     Parameters
     ----------
-    platform : FoldedBeamPlatform or MeshPlatform
-        The platform (geometry, section, material, layout, mesh density), or a platform
-        given by its mesh (:mod:`wheeliso.fe.mesh_platform`, e.g. read from a Nastran deck).
+    platform : Isolator
+        Any :class:`~wheeliso.fe.isolator.Isolator`: the folded-beam template (geometry,
+        section, material, layout, mesh density), a general platform, a platform given
+        by its mesh (:mod:`wheeliso.fe.mesh_platform`, e.g. read from a Nastran deck).
     wheel : WheelLike
         ``mass`` [kg], ``inertia`` (Ix, Iy, Iz about the CoM) [kg m^2], ``spin_inertia``
         (Ifz of the flywheel) [kg m^2]; the wheel spins about +z. A
@@ -147,7 +158,7 @@ def wheel_on_platform(
     bearing = getattr(wheel, "bearing", None)  # a two-body wheel: its base on node 1
     mass, inertia, ifz = _wheel_properties(
         wheel if bearing is None else base_body(wheel))  # type: ignore[arg-type]
-    z_low = float(platform.corner_points()[..., 2].min())
+    z_low = float(platform.lowest_z())
     if z_low < -h_AO * (1.0 + 1e-12):  # O may lie in the plane of the lowest point
         raise InputError(
             f"h_AO [m] = {h_AO:g} puts the base plane above the lowest point of the "
@@ -155,18 +166,18 @@ def wheel_on_platform(
         )
 
     mesh = platform.mesh(master_height=h_AF)
-    K, M = assemble(mesh)
+    parts = assemble_parts(mesh)  # every element kind, split by what damps it
     if not include_beam_mass:
-        M = M * 0.0
+        parts = parts.map(_same, lambda A: A * 0.0)
     cf = constrain(mesh)
     T = sp.csr_array(cf.T)
-    Kq, Mq = T.T @ K @ T, T.T @ M @ T  # sparse until the reduction
-    Kq, Mq = sp.csr_array(0.5 * (Kq + Kq.T)), sp.csr_array(0.5 * (Mq + Mq.T))
-    check_constrained(Kq, cf.dofs)  # one-line error on a mechanism
-    n = Kq.shape[0]
+    q = parts.map(lambda A: _symmetric(T.T @ A @ T))  # sparse until the reduction
+    check_constrained(q.K, cf.dofs)  # one-line error on a mechanism
+    n = q.K.shape[0]
     rotor = cf.node_slice(0)
     r = np.arange(rotor.start, rotor.stop)
-    Mq = Mq + sp.csr_array((np.array([mass, mass, mass, *inertia]), (r, r)), shape=(n, n))
+    wheel_mass = sp.csr_array((np.array([mass, mass, mass, *inertia]), (r, r)), shape=(n, n))
+    q = q.map(_same, lambda A: A + wheel_mass)  # Rayleigh's aa acts on the wheel too
     # Zhou & Li (2012) Eq. (7): G[3,4] = Omega Ifz
     G1 = sp.csr_array(([ifz, -ifz], ([r[3], r[4]], [r[4], r[3]])), shape=(n, n))
     B = np.zeros((n, 6))
@@ -175,9 +186,7 @@ def wheel_on_platform(
     # Reactions of the clamps on the structure: r_b = K_bq q + C_bq q' + M_bq q'';
     # the base receives -r_b, resolved about O.
     P = sp.csr_array(_base_resultant_map(mesh.nodes, mesh.clamped, h_AO))
-    Cd = -(P @ (K[cf.clamped_dofs, :] @ T)).toarray()
-    Ca = -(P @ (M[cf.clamped_dofs, :] @ T)).toarray()
-    Cv = aa * Ca + bb * Cd
+    out = parts.map(lambda A: -(P @ (A[cf.clamped_dofs, :] @ T)).toarray())
 
     expansion: object = T
     dofs = cf.dofs
@@ -187,24 +196,23 @@ def wheel_on_platform(
         drop = np.setdiff1d(np.arange(n), keep)
         R = np.zeros((n, 6))
         R[keep, :] = np.eye(6)
-        Kc = sp.csc_array(Kq)
+        Kc = sp.csc_array(q.K)
         R[drop, :] = -check_constrained(Kc[drop][:, drop], tuple(dofs[i] for i in drop)
                                         ).solve(Kc[drop][:, keep].toarray())
-        Kq, Mq = R.T @ (Kq @ R), R.T @ (Mq @ R)
+        q = q.map(lambda A: _symmetric(R.T @ (A @ R)), lambda A: R.T @ (A @ R))
         G1, B = R.T @ (G1 @ R), R.T @ B
-        Kq = 0.5 * (Kq + Kq.T)
-        Cd, Ca, expansion = Cd @ R, Ca @ R, T @ R
-        Cv = aa * Ca + bb * Cd
+        out, expansion = out.map(lambda A: A @ R), T @ R
         dofs = tuple(dofs[i] for i in keep)
         rotor = slice(0, 6)
 
-    C = aa * Mq + bb * Kq
+    Kq, Mq, Cd, Ca = q.K, q.M, out.K, out.M
+    C, Cv = q.damping(aa, bb), out.damping(aa, bb)  # Rayleigh + the elements' viscous
     fe = FEData(mesh=_mesh_data(mesh), expansion=expansion, h_AF=h_AF, h_AO=h_AO,
                 platform=platform, include_beam_mass=include_beam_mass)
     system = SecondOrderSystem.build(
         M=Mq, C=C, K=Kq, G1=G1, dofs=dofs, B=B, inputs=INPUTS, Cd=Cd, Cv=Cv, Ca=Ca,
         outputs=OUTPUT_NAMES, rotor_dofs=list(range(rotor.start, rotor.stop)),
-        name=name or f"wheel on folded-beam platform (FE, layout {platform.layout!r})",
+        name=name or f"wheel on {platform.describe()} (FE, layout {platform.label!r})",
         fe=fe,
     )
     if bearing is None:
@@ -215,7 +223,7 @@ def wheel_on_platform(
 def _mesh_data(mesh: FrameMesh) -> MeshData:
     """The mesh's geometry and node sets: the rigid master (node index 0, the wheel CoM)
     and its slaves (the plate nodes), and the clamped base nodes."""
-    (master, plate), = mesh.rigid.items()  # FoldedBeamPlatform.mesh: one rigid body
+    (master, plate), = mesh.rigid.items()  # Isolator.mesh: one rigid body
     return MeshData(nodes=mesh.nodes, elements=mesh.elements, node_ids=mesh.node_ids,
                     wheel_node=master, plate_nodes=plate, clamp_nodes=mesh.clamped,
                     element_tags=dict(mesh.tags))

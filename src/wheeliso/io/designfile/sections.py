@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -81,13 +82,18 @@ _CONTROL |= LIMIT_KEYS  # voltage limit, clipped run-up, placement (io.limits_se
 
 def parse_platform(p: dict[str, Any], folder: Path | None = None,
                    wheel: Wheel | None = None) -> PlatformDesign:
+    """``[platform]`` through its isolator's row (io/designfile/isolators.py)."""
+    from wheeliso.io.designfile.isolators import parse_isolator
+
+    return parse_isolator(p, folder, wheel)
+
+
+def parse_beam_platform(p: dict[str, Any]) -> PlatformDesign:
+    """``[platform]`` of the folded-beam template or, with a general key, a general
+    platform (the ``"folded_beam"`` and ``"general"`` rows of the isolators)."""
     from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform
     from wheeliso.fe.material import STEEL, Material
 
-    if "bdf" in p:  # a platform read from a Nastran deck (io/designfile/bdf.py)
-        from wheeliso.io.designfile.bdf import parse_bdf_platform
-
-        return parse_bdf_platform(p, folder, wheel)
     check_keys(p, _PLATFORM, "platform.")
     where = "platform"
     length: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LENGTH_M, "unit": "m"}
@@ -132,7 +138,7 @@ def parse_platform(p: dict[str, Any], folder: Path | None = None,
     geometry, h_ao_default = _general_geometry(p, geometry)
     h_af = read_height(p, "h_AF_m", where, 0.02)
     h_ao = read_height(p, "h_AO_m", where, h_ao_default, positive=True)
-    depth = -float(geometry.corner_points()[..., 2].min())
+    depth = -geometry.lowest_z()
     if h_ao < depth:
         raise InputError(
             f"platform.h_AO_m = {h_ao:g} m puts the mounting plane O above the lowest point "
@@ -191,34 +197,71 @@ def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
     return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=orders)
 
 
+def _laminated(c: dict[str, Any], platform: PlatformDesign, default: Sequence[int]
+               ) -> tuple[Any, Any, tuple[int, ...], tuple[int, ...] | None]:
+    """The isolator, its strips (refused without: ``Isolator.unsupported("control")``),
+    ``control.laminated_segments`` (its row's reader, else the template's 1..5) and
+    ``control.laminated_beams``."""
+    from wheeliso.io.designfile.isolators import format_of
+
+    where = "control"
+    template, strips = platform.platform, platform.platform.strips()
+    why = template.unsupported("control")
+    if why is not None or strips is None:  # piezo layers need its strips
+        raise InputError(why or f"[control] needs beam strips to laminate; the "
+                         f"{template.describe()} ({template.kind!r}) has none")
+    own = format_of(template).control_segments
+    segments = (own(c, template) if own is not None else None) or read_ints(
+        c, "laminated_segments", where, list(default), 1, 5,
+        "segment numbers (2 and 4 are the vertical beams)")
+    n_beams = strips.n_beams
+    beams = None
+    if "laminated_beams" in c:
+        beams = read_ints(c, "laminated_beams", where, [], 0, n_beams - 1, "folded-beam indices")
+    return template, strips, segments, beams
+
+
+def _control_speed(c: dict[str, Any], wheel: Wheel) -> float | None:
+    """``control.speed_rpm`` [rad/s], a non-zero speed; None when absent."""
+    if "speed_rpm" not in c:
+        return None
+    s_rpm = check_speed_rpm(read_number(c, "speed_rpm", "control", unit="rpm"),
+                            "control.speed_rpm", wheel.kind)
+    if s_rpm == 0:
+        raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
+                         "(omit it for the controlled critical speed)")
+    return rpm(s_rpm)
+
+
+def _impulse(c: dict[str, Any], duration: float, width: float) -> tuple[float, float]:
+    """``control.impulse_duration_s`` and ``control.impulse_width_s`` [s] (defaults
+    ``duration``, ``width``): the width a whole number of zoh steps, below the duration."""
+    where = "control"
+    impulse_duration = read_positive(c, "impulse_duration_s", where, duration,
+                                     hi=MAX_IMPULSE_RECORD_S, unit="s",
+                                     why="2e6 samples of 0.25 ms")
+    w = read_positive(c, "impulse_width_s", where, width, hi=impulse_duration, unit="s",
+                      why="shorter than control.impulse_duration_s")
+    steps = w / IMPULSE_STEP_S
+    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or w >= impulse_duration:
+        raise InputError(
+            f"control.impulse_width_s = {w:g} s must be a whole number of "
+            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
+            f"control.impulse_duration_s = {impulse_duration:g} s")
+    return impulse_duration, w
+
+
 def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
     import numpy as np
 
     from wheeliso.control.piezo.materials import PRESETS
     from wheeliso.control.study.settings import ActiveControlSettings
-    from wheeliso.fe.fold import GeneralPlatform
-    from wheeliso.fe.folded_beam import FoldedBeamPlatform
 
     check_keys(c, _CONTROL, "control.")
     where = "control"
     defaults = ActiveControlSettings()
-    from wheeliso.io.designfile.fold import control_segments
-
-    segments = control_segments(c, platform.platform) or read_ints(
-        c, "laminated_segments", where, list(defaults.segments), 1, 5,
-        "segment numbers (2 and 4 are the vertical beams)")
-    n_beams = platform.platform.n_beams
-    beams = None
-    if "laminated_beams" in c:
-        beams = read_ints(c, "laminated_beams", where, [], 0, n_beams - 1, "folded-beam indices")
-    speed = None
-    if "speed_rpm" in c:
-        s_rpm = check_speed_rpm(read_number(c, "speed_rpm", where, unit="rpm"),
-                                "control.speed_rpm", wheel.kind)
-        if s_rpm == 0:
-            raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
-                             "(omit it for the controlled critical speed)")
-        speed = rpm(s_rpm)
+    template, strips, segments, beams = _laminated(c, platform, defaults.segments)
+    speed = _control_speed(c, wheel)
     impulse_rpm = check_speed_rpm(
         read_number(c, "impulse_speed_rpm", where, float(to_rpm(defaults.impulse_speed)),
                 unit="rpm"), "control.impulse_speed_rpm", wheel.kind)
@@ -232,28 +275,13 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
     if not isinstance(material, str) or material.lower() not in PRESETS:
         raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
                          f"available: {', '.join(PRESETS)}")
-    template = platform.platform
-    if not isinstance(template, FoldedBeamPlatform | GeneralPlatform):
-        raise InputError("[control] needs the folded-beam template platform; a [platform] "
-                         "bdf deck has no segments to laminate")
-    tb = template.thickness
+    tb = strips.thickness
     layer: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LAYER_TO_STRIP * tb, "unit": "m",
              "why": f"{MAX_LAYER_TO_STRIP:g}x platform.strip_thickness_m: thin bonded layers"}
     record: dict[str, Any] = {"lo": 0.0, "hi": MAX_RECORD_S, "unit": "s",
                               "why": "2e6 samples of 1 ms"}
     force: dict[str, Any] = {"lo": 0.0, "hi": MAX_FORCE_N, "unit": "N", "why": "a linear model"}
-    impulse_duration = read_positive(c, "impulse_duration_s", where, defaults.impulse_duration,
-                                 hi=MAX_IMPULSE_RECORD_S, unit="s",
-                                 why="2e6 samples of 0.25 ms")
-    width = read_positive(c, "impulse_width_s", where, defaults.impulse_width,
-                      hi=impulse_duration, unit="s",
-                      why="shorter than control.impulse_duration_s")
-    steps = width / IMPULSE_STEP_S
-    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or width >= impulse_duration:
-        raise InputError(
-            f"control.impulse_width_s = {width:g} s must be a whole number of "
-            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
-            f"control.impulse_duration_s = {impulse_duration:g} s")
+    impulse_duration, width = _impulse(c, defaults.impulse_duration, defaults.impulse_width)
     n_modes = read_whole(c, "n_modes", where, defaults.n_modes, lo=6, hi=MAX_CONTROL_MODES,
                      why="the six platform modes at least; the state space grows with it")
     from wheeliso.io.designfile.control_laws import parse_compare, parse_law
