@@ -388,3 +388,16 @@ def test_nastran_export_refuses_what_it_cannot_write() -> None:
     with pytest.raises(InputError, match="bushing"):
         deck_cards(_toy(None).frame, E=2e11, G=8e10, rho=7850.0, wheel_mass=6.0,
                    wheel_inertia=(0.035, 0.035, 0.06), wheel_node=0, plate_nodes=(1, 2, 3, 4))
+
+
+def test_effective_stiffness_of_four_bushings() -> None:
+    # K_A at the plate centre: the four springs in parallel (x 4 kx, z 4 kz), the tilt
+    # 2 kz r^2 + 4 krx, the turn 2 (kx + ky) r^2 + 4 krz (as the modes above)
+    from wheeliso.fe.stiffness import effective_stiffness
+
+    r = 0.05
+    kx, ky, kz, krx, kry, krz = np.diag(K_DIAG)
+    K_A = effective_stiffness(_toy(None, r=r)).K_A
+    expected = np.diag([4 * kx, 4 * ky, 4 * kz, 2 * kz * r**2 + 4 * krx,
+                        2 * kz * r**2 + 4 * kry, 2 * (kx + ky) * r**2 + 4 * krz])
+    np.testing.assert_allclose(K_A, expected, rtol=0, atol=1e-9 * expected.max())

@@ -4,6 +4,11 @@ Zhou & Li (2012) Eqs. (24)-(25) without the piezo terms::
 
     M d'' + (Cs + Omega G1) d' + K d = Ds Fs(t),   Cs = aa M + bb K   (Rayleigh)
 
+with ``Cs`` summed per element (:mod:`wheeliso.fe.elements`): Rayleigh on the beams' ``M``
+and ``K`` (and the rigid wheel's mass), plus the own viscous matrices of the bushings and
+struts; for a mesh of beams only that is ``aa M + bb K`` exactly. Without beam mass
+(``include_beam_mass=False``) every element is massless, the struts' end masses too.
+
 Node 1 (mesh index 0) is the wheel CoM, ``h_AF`` above A on the axis; the rigid wheel
 (mass, three inertias) sits on it and the plate-edge nodes are rigid slaves of it (the
 paper's rigid links A-D). The base nodes are clamped; the outputs are the force and moment
@@ -124,7 +129,8 @@ def wheel_on_platform(
     h_AO : float
         Height of A above O, the centre of the mounting plane [m] (paper 0.055).
     rayleigh : (aa, bb)
-        Rayleigh damping ``C = aa M + bb K`` [1/s, s] (paper 1e-4, 1e-4, section 4.3).
+        Rayleigh damping ``aa M + bb K`` [1/s, s] of the beams (paper 1e-4, 1e-4, 4.3);
+        bushings and struts add their own viscous matrices (module docstring).
     include_beam_mass : bool
         With ``False`` the beams are massless; the internal dofs are then condensed
         statically (exactly) onto node 1's six dofs, giving the FE counterpart of the
