@@ -19,7 +19,8 @@ Damping: ``damping_ratio`` (each bearing mode's on a rigid mount at rest; defaul
 :data:`wheeliso.wheel.DEFAULT_BEARING_DAMPING_RATIO`) or the three viscous coefficients
 ``radial_damping_N_s_per_m``, ``axial_damping_N_s_per_m``,
 ``rocking_damping_N_m_s_per_rad``. The resolved design writes stiffness and damping
-coefficients (:func:`bearing_record`), which read back to the same bearing.
+coefficients (the rows of :data:`~wheeliso.io.designfile.schema_wheel.BEARING`),
+which read back to the same bearing.
 """
 
 from __future__ import annotations
@@ -27,25 +28,18 @@ from __future__ import annotations
 from typing import Any
 
 from wheeliso.errors import InputError
-from wheeliso.io.designfile.bounds import (
-    MAX_BEARING_FREQUENCY_HZ,
-    MAX_DAMPING,
-    MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
-    MAX_STIFFNESS_N_PER_M,
-    MIN_BEARING_FREQUENCY_HZ,
-)
-from wheeliso.io.designfile.values import build, check_keys, kind_of, read_number, read_positive
-from wheeliso.wheel import DEFAULT_BEARING_DAMPING_RATIO, Bearing, RigidBody
+from wheeliso.io.designfile.bounds import MAX_BEARING_FREQUENCY_HZ, MIN_BEARING_FREQUENCY_HZ
+from wheeliso.io.designfile.schema import check_table, read
+from wheeliso.io.designfile.schema_wheel import BEARING
+from wheeliso.io.designfile.values import build, kind_of
+from wheeliso.wheel import Bearing, RigidBody
 
-__all__ = ["parse_bearing", "bearing_record"]
+__all__ = ["parse_bearing"]
 
 WHERE = "wheel.bearing"
-_STIFFNESS = ("radial_stiffness_N_per_m", "axial_stiffness_N_per_m",
-              "rocking_stiffness_N_m_per_rad")
-_FREQUENCY = ("radial_frequency_hz", "axial_frequency_hz", "rocking_frequency_hz")
-_DAMPING = ("radial_damping_N_s_per_m", "axial_damping_N_s_per_m",
-            "rocking_damping_N_m_s_per_rad")
-_KEYS = {*_STIFFNESS, *_FREQUENCY, *_DAMPING, "damping_ratio"}
+# the three keys of each group (all three or none), in the order radial, axial, rocking
+_STIFFNESS, _FREQUENCY, _DAMPING = (tuple(k.name for k in BEARING.keys if group in k.name)
+                                    for group in ("_stiffness_", "_frequency_", "_damping_"))
 
 
 def _group(table: dict[str, Any], keys: tuple[str, ...]) -> bool:
@@ -62,7 +56,7 @@ def parse_bearing(value: Any, flywheel: RigidBody) -> Bearing:
     rigid-mount frequencies and a damping ratio into stiffness and damping)."""
     if not isinstance(value, dict):
         raise InputError(f"[{WHERE}] must be a table, got {kind_of(value)}")
-    check_keys(value, _KEYS, f"{WHERE}.")
+    check_table(value, BEARING)
     by_k, by_f = _group(value, _STIFFNESS), _group(value, _FREQUENCY)
     if by_k == by_f:
         raise InputError(f"[{WHERE}] needs either the three stiffness keys "
@@ -72,28 +66,20 @@ def parse_bearing(value: Any, flywheel: RigidBody) -> Bearing:
     if explicit and "damping_ratio" in value:
         raise InputError(f"give either {WHERE}.damping_ratio or the three damping "
                          "coefficients, not both")
-    zeta = read_number(value, "damping_ratio", WHERE, DEFAULT_BEARING_DAMPING_RATIO, lo=0.0,
-                       hi=1.0, why="an underdamped bearing mode")
+    zeta = read(value, BEARING, "damping_ratio")
     if zeta >= 1.0:
         raise InputError(f"{WHERE}.damping_ratio must be < 1 (an underdamped bearing "
                          f"mode), got {zeta:g}")
     if by_f:
-        f = [read_positive(value, k, WHERE, None, hi=MAX_BEARING_FREQUENCY_HZ, unit="Hz",
-                           lo=MIN_BEARING_FREQUENCY_HZ,
-                           why="below every isolator mode is no bearing; above any wheel's "
-                               "own modes is the rigid wheel") for k in _FREQUENCY]
+        f = [read(value, BEARING, k) for k in _FREQUENCY]
         bearing = build(WHERE, Bearing.from_rigid_mount, flywheel, radial_hz=f[0],
                         axial_hz=f[1], rocking_hz=f[2], damping_ratio=zeta)
     else:
-        k = [read_positive(value, key, WHERE, None, hi=hi, unit=unit) for key, hi, unit in (
-            (_STIFFNESS[0], MAX_STIFFNESS_N_PER_M, "N/m"),
-            (_STIFFNESS[1], MAX_STIFFNESS_N_PER_M, "N/m"),
-            (_STIFFNESS[2], MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD, "N m/rad"))]
+        k = [read(value, BEARING, key) for key in _STIFFNESS]
         bearing = build(WHERE, Bearing.from_stiffness, flywheel, radial=k[0], axial=k[1],
                         rocking=k[2], damping_ratio=zeta)
     if explicit:
-        c = [read_number(value, key, WHERE, lo=0.0, hi=MAX_DAMPING, unit=unit)
-             for key, unit in zip(_DAMPING, ("N s/m", "N s/m", "N m s/rad"), strict=True)]
+        c = [read(value, BEARING, key) for key in _DAMPING]
         bearing = build(WHERE, Bearing, bearing.radial_stiffness, bearing.axial_stiffness,
                         bearing.rocking_stiffness, *c)
     _check_frequencies(bearing, flywheel, by_f)
@@ -118,10 +104,3 @@ def _check_frequencies(bearing: Bearing, flywheel: RigidBody, by_frequency: bool
                 f"gives the flywheel a rigid-mount frequency of {f:.4g} Hz; at most "
                 f"{MAX_BEARING_FREQUENCY_HZ:g} Hz (above any wheel's own modes; a stiffer "
                 "bearing is the rigid wheel: omit [wheel.bearing])")
-
-
-def bearing_record(bearing: Bearing) -> dict[str, float]:
-    """``[wheel.bearing]`` as resolved: stiffness and damping coefficients (SI)."""
-    values = (bearing.radial_stiffness, bearing.axial_stiffness, bearing.rocking_stiffness,
-              bearing.radial_damping, bearing.axial_damping, bearing.rocking_damping)
-    return {k: float(v) for k, v in zip((*_STIFFNESS, *_DAMPING), values, strict=True)}

@@ -19,37 +19,16 @@ from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import IMBALANCES, Disturbance
 from wheeliso.errors import InputError
 from wheeliso.io.designfile.bearing import parse_bearing
-from wheeliso.io.designfile.bounds import (
-    MAX_CRITERION_FREQUENCY_HZ,
-    MAX_DAMPING,
-    MAX_DAMPING_BETA_S,
-    MAX_INERTIA_KG_M2,
-    MAX_MASS_KG,
-    MAX_NAME_LENGTH,
-    MAX_PHASE_DEG,
-    MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
-    MAX_STIFFNESS_N_PER_M,
-    MIN_INERTIA_KG_M2,
-    MIN_MASS_KG,
-    MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
-    MIN_STIFFNESS_N_PER_M,
-)
+from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
 from wheeliso.io.designfile.disturbance import parse_disturbance
 from wheeliso.io.designfile.presets import apply_preset
 from wheeliso.io.designfile.run_up import parse_run_up
+from wheeliso.io.designfile.schema import check_table, read
+from wheeliso.io.designfile.schema_run import ANALYSIS, CRITERIA
+from wheeliso.io.designfile.schema_wheel import SUPPORT, WHEEL
 from wheeliso.io.designfile.sections import parse_analysis, parse_control, parse_platform
 from wheeliso.io.designfile.spectrum import parse_spectrum
-from wheeliso.io.designfile.values import (
-    build,
-    check_keys,
-    check_speed_rpm,
-    kind_of,
-    read_height,
-    read_number,
-    read_positive,
-    read_table,
-    read_vector,
-)
+from wheeliso.io.designfile.values import build, check_keys, check_speed_rpm, kind_of, read_table
 from wheeliso.models.support import ElasticSupport
 from wheeliso.papers import LEGACY_REFERENCE, REFERENCES
 from wheeliso.reading import DESIGN_FILE, read_toml
@@ -67,18 +46,6 @@ SCHEMA_VERSION = 1
 
 _TOP = {"schema_version", "name", "reference", "compare_with_paper", "wheel", "support",
         "platform", "control", "criteria", "analysis", "disturbance", "spectrum", "run_up"}
-_WHEEL = {
-    "preset", "kind", "flywheel_mass_kg", "flywheel_inertia_kg_m2", "base_mass_kg",
-    "base_inertia_kg_m2", "static_imbalance_g_cm", "static_imbalance_phase_deg",
-    "dynamic_imbalance_g_cm2", "dynamic_imbalance_phase_deg", "speed_range_rpm",
-    "bearing",
-}
-_SUPPORT = {
-    "stiffness_N_per_m", "rotational_stiffness_N_m_per_rad", "h_AS_m", "h_AF_m", "h_AO_m",
-    "damping_beta_s", "damping_N_s_per_m", "rotational_damping_N_m_s_per_rad",
-}
-_CRITERIA = {"first_six_max_hz", "seventh_min_hz", "axial_rotation_min_hz", "apply_to"}
-_ANALYSIS = {"campbell_max_rpm", "n_speeds", "harmonic_orders"}
 
 
 #: Shipped design-file templates: name -> (file in the package data, the example it equals,
@@ -168,7 +135,8 @@ def parse_design(data: dict[str, Any], *, folder: Path | None = None
                          f"characters, got {len(name)} characters: {name[:40]!r}")
     ref = _reference(data)
 
-    choice = apply_preset(read_table(data, "wheel", True), _WHEEL)  # file keys over the preset
+    # the file's keys over the preset's
+    choice = apply_preset(read_table(data, "wheel", True), WHEEL.names)
     try:
         wheel = _wheel(choice.wheel)
     except InputError as exc:
@@ -186,22 +154,16 @@ def parse_design(data: dict[str, Any], *, folder: Path | None = None
         support = _support(read_table(data, "support", True))
 
     c_tab = read_table(data, "criteria", False)
-    check_keys(c_tab, _CRITERIA, "criteria.")
-    top: dict[str, Any] = {"hi": MAX_CRITERION_FREQUENCY_HZ, "unit": "Hz",
-                           "why": "a structural mode's limit, far below ultrasound"}
-    hz: dict[str, Any] = {"lo": 0.0, "lo_open": True, **top}
+    check_table(c_tab, CRITERIA)
     crit = CriteriaSettings(
-        first_six_max_hz=(read_number(c_tab, "first_six_max_hz", "criteria", **hz)
-                          if "first_six_max_hz" in c_tab else None),
-        seventh_min_hz=(read_number(c_tab, "seventh_min_hz", "criteria", **hz)
-                        if "seventh_min_hz" in c_tab else None),
-        axial_rotation_min_hz=read_number(c_tab, "axial_rotation_min_hz", "criteria", 8.0,
-                                      lo=0.0, **top),
+        first_six_max_hz=read(c_tab, CRITERIA, "first_six_max_hz"),
+        seventh_min_hz=read(c_tab, CRITERIA, "seventh_min_hz"),
+        axial_rotation_min_hz=read(c_tab, CRITERIA, "axial_rotation_min_hz"),
         apply_to=_apply_to(c_tab),
     )
 
     a_tab = read_table(data, "analysis", False)
-    check_keys(a_tab, _ANALYSIS, "analysis.")
+    check_table(a_tab, ANALYSIS)
     settings = parse_analysis(a_tab, wheel)
     control = None
     if "control" in data:
@@ -247,28 +209,18 @@ def _reference(data: dict[str, Any]) -> str | None:
 
 
 def _wheel(w: dict[str, Any]) -> Wheel:
-    check_keys(w, _WHEEL, "wheel.")
-    where = "wheel"
-    kind = w.get("kind", "MWA")
-    if kind not in ("MWA", "RWA"):
-        raise InputError(f"wheel.kind must be \"MWA\" (momentum wheel, one spin direction) or "
-                         f"\"RWA\" (reaction wheel, both directions), got {kind_of(kind)}")
-    mass: dict[str, Any] = {"lo": MIN_MASS_KG, "hi": MAX_MASS_KG, "unit": "kg",
-                            "why": "1 g, below the smallest CubeSat flywheel, to 10x the "
-                                   "heaviest spacecraft rotors"}
-    inertia: dict[str, Any] = {"names": ("Ix", "Iy", "Iz"), "lo": MIN_INERTIA_KG_M2,
-               "hi": MAX_INERTIA_KG_M2, "unit": "kg m^2",
-               "why": "a 1 g ring of 1 mm radius to a 1000 kg disc of 1.4 m radius"}
+    check_table(w, WHEEL)
+    kind = read(w, WHEEL, "kind")
     bodies = []
     for part in ("flywheel", "base"):
-        m = read_positive(w, f"{part}_mass_kg", where, None, **mass)
-        inert = read_vector(w, f"{part}_inertia_kg_m2", where, 3, **inertia)
+        m = read(w, WHEEL, f"{part}_mass_kg")
+        inert = read(w, WHEEL, f"{part}_inertia_kg_m2")
         try:
             bodies.append(RigidBody(m, (inert[0], inert[1], inert[2]), name=part))
         except InputError as exc:  # the triangle inequality of the three moments
             raise InputError(f"wheel.{part}_inertia_kg_m2: {exc}") from None
     flywheel, base = bodies
-    r1, r2 = read_vector(w, "speed_range_rpm", where, 2, unit="rpm")
+    r1, r2 = read(w, WHEEL, "speed_range_rpm")
     if not r1 < r2:
         raise InputError(f"wheel.speed_range_rpm must be [R1, R2] with R1 < R2, got "
                          f"[{r1:g}, {r2:g}] rpm")
@@ -279,36 +231,23 @@ def _wheel(w: dict[str, Any]) -> Wheel:
     # inertia, and a positive semi-definite inertia tensor has Ixz^2 <= Ix Iz.
     us_max = math.sqrt(flywheel.mass * flywheel.inertia[2]) * 1e5  # kg m -> g cm
     ud_max = math.sqrt(max(flywheel.inertia[:2]) * flywheel.inertia[2]) * 1e7  # -> g cm^2
-    us = read_number(w, "static_imbalance_g_cm", where, 0.0, lo=0.0, hi=float(f"{us_max:.4g}"),
-                 unit="g cm", why="Us = mf e with mf e^2 <= Ifz: at most sqrt(mf Ifz)")
-    ud = read_number(w, "dynamic_imbalance_g_cm2", where, 0.0, lo=0.0,
-                 hi=float(f"{ud_max:.4g}"), unit="g cm^2",
-                 why="a product of inertia: at most sqrt(Ifx Ifz)")
-    phase: dict[str, Any] = {"lo": -MAX_PHASE_DEG, "hi": MAX_PHASE_DEG, "unit": "deg",
-                             "why": "one turn"}
+    us = read(w, WHEEL, "static_imbalance_g_cm", hi=float(f"{us_max:.4g}"))
+    ud = read(w, WHEEL, "dynamic_imbalance_g_cm2", hi=float(f"{ud_max:.4g}"))
     return build(
         "wheel", Wheel, flywheel, base,
         static_imbalance=g_cm(us), dynamic_imbalance=g_cm2(ud),
-        static_phase=deg(read_number(w, "static_imbalance_phase_deg", where, 0.0, **phase)),
-        dynamic_phase=deg(read_number(w, "dynamic_imbalance_phase_deg", where, 0.0, **phase)),
+        static_phase=deg(read(w, WHEEL, "static_imbalance_phase_deg")),
+        dynamic_phase=deg(read(w, WHEEL, "dynamic_imbalance_phase_deg")),
         speed_range=(rpm(r1), rpm(r2)), kind=kind,
         bearing=parse_bearing(w["bearing"], flywheel) if "bearing" in w else None,
     )
 
 
 def _support(s: dict[str, Any]) -> ElasticSupport:
-    check_keys(s, _SUPPORT, "support.")
-    where = "support"
-    k = (read_vector(s, "stiffness_N_per_m", where, 3, names=("kx", "ky", "kz"),
-                 lo=MIN_STIFFNESS_N_PER_M, hi=MAX_STIFFNESS_N_PER_M, unit="N/m",
-                 why="a 6 kg wheel on 1 N/m sways at 0.07 Hz; 50x a 10 cm steel cube")
-         + read_vector(s, "rotational_stiffness_N_m_per_rad", where, 3, names=("ka", "kb", "kg"),
-                   lo=MIN_ROTATIONAL_STIFFNESS_N_M_PER_RAD,
-                   hi=MAX_ROTATIONAL_STIFFNESS_N_M_PER_RAD, unit="N m/rad",
-                   why="the paper's wheel rocks at 0.03 Hz on 1e-3; 500x a steel cube"))
-    h_af = read_height(s, "h_AF_m", where, None)
-    h_ao = read_height(s, "h_AO_m", where, None, positive=True)
-    h_as = read_height(s, "h_AS_m", where, None, signed=True)
+    check_table(s, SUPPORT)
+    k = read(s, SUPPORT, "stiffness_N_per_m") + read(s, SUPPORT,
+                                                     "rotational_stiffness_N_m_per_rad")
+    h_af, h_ao, h_as = (read(s, SUPPORT, f"h_{p}_m") for p in ("AF", "AO", "AS"))
     # S is where the platform's beams act: between the mounting plane O (nothing of the
     # platform lies below it) and the wheel CoM P1 (the wheel sits on the platform).
     if not -h_af <= h_as <= h_ao:
@@ -322,15 +261,9 @@ def _support(s: dict[str, Any]) -> ElasticSupport:
     if explicit and "damping_beta_s" in s:
         raise InputError("give either support.damping_beta_s or explicit damping, not both")
     if explicit:
-        damp: dict[str, Any] = {"lo": 0.0, "hi": MAX_DAMPING}
-        c = (read_vector(s, "damping_N_s_per_m", where, 3, names=("csx", "csy", "csz"),
-                     unit="N s/m", **damp)
-             + read_vector(s, "rotational_damping_N_m_s_per_rad", where, 3,
-                       names=("csa", "csb", "csg"), unit="N m s/rad", **damp))
+        c = read(s, SUPPORT, "damping_N_s_per_m") + read(s, SUPPORT,
+                                                         "rotational_damping_N_m_s_per_rad")
         return build("support", ElasticSupport, k, c, **heights)
-    beta = read_number(s, "damping_beta_s", where, 1e-4, lo=0.0, hi=MAX_DAMPING_BETA_S, unit="s",
-                   why="zeta = beta omega / 2 is 1 at 0.3 Hz")
+    beta = read(s, SUPPORT, "damping_beta_s")
     return build(
         "support", ElasticSupport.proportional, k, beta=beta, **heights)
-
-

@@ -20,13 +20,11 @@ from pathlib import Path
 from typing import Any
 
 from wheeliso.disturbance import HarmonicTable, read_harmonic_table
-from wheeliso.io.designfile.values import check_keys, rows_or_csv
+from wheeliso.io.designfile.schema import check_table
+from wheeliso.io.designfile.schema_run import DISTURBANCE
+from wheeliso.io.designfile.values import rows_or_csv
 
 __all__ = ["parse_disturbance"]
-
-#: the broadband keys are read by :mod:`wheeliso.io.designfile.spectrum`
-_DISTURBANCE = {"harmonics_csv", "harmonics", "broadband_psd_csv", "broadband_psd",
-                "broadband_speed_rpm"}
 
 
 def parse_disturbance(table: dict[str, Any], folder: Path | None) -> HarmonicTable | None:
@@ -40,7 +38,7 @@ def parse_disturbance(table: dict[str, Any], folder: Path | None) -> HarmonicTab
         The design file's folder, against which a relative ``harmonics_csv`` is read;
         ``None`` when the design was not read from a file (then the path must be absolute).
     """
-    check_keys(table, _DISTURBANCE, "disturbance.")
+    check_table(table, DISTURBANCE)  # the broadband keys: io/designfile/spectrum.py
     table_read: HarmonicTable | None = rows_or_csv(
         table, "disturbance", "harmonics", "harmonics_csv", folder, read_harmonic_table,
         what="harmonic table", per="harmonic")

@@ -18,14 +18,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from wheeliso._version import __version__
-from wheeliso.disturbance import HarmonicTable
 from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.mesh_platform import MeshPlatform
-from wheeliso.io.designfile.bearing import bearing_record
-from wheeliso.io.designfile.spectrum import spectrum_record
+from wheeliso.io.designfile.schema import in_unit, record
+from wheeliso.io.designfile.schema_run import ANALYSIS, CRITERIA, DISTURBANCE, RUN_UP, SPECTRUM
+from wheeliso.io.designfile.schema_wheel import SUPPORT, WHEEL
 from wheeliso.reading import DESIGN_FILE, read_input
 from wheeliso.spec import Design
-from wheeliso.units import to_deg, to_g_cm, to_g_cm2, to_rpm
+from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
     from wheeliso.design.settings import AnalysisSettings
@@ -40,10 +40,7 @@ def _f(x: float) -> float:
     return float(x)
 
 
-def _u(x: float) -> float:
-    """A value converted back from SI to the key's unit: 15 significant digits drop the
-    last-bit round-off of the two conversions (3000.0000000000005 rpm -> 3000.0)."""
-    return float(f"{float(x):.15g}")
+_u = in_unit  # a value converted back from SI to the key's unit
 
 
 def resolved_design(design: Design, settings: AnalysisSettings) -> dict[str, Any]:
@@ -51,96 +48,31 @@ def resolved_design(design: Design, settings: AnalysisSettings) -> dict[str, Any
 
     Values a design file leaves to a rule (``criteria.first_six_max_hz`` when absent,
     ``analysis.campbell_max_rpm``) are omitted when the rule applies, as in the file.
+    Each table but ``[platform]`` and ``[control]`` is written by its rows
+    (:mod:`wheeliso.io.designfile.schema`).
     """
-    w = design.wheel
     out: dict[str, Any] = {"schema_version": 1, "name": design.name}
     if design.reference is not None:
         out["reference"] = design.reference
-    out["wheel"] = {
-        "kind": w.kind,
-        "flywheel_mass_kg": _f(w.flywheel.mass),
-        "flywheel_inertia_kg_m2": [_f(v) for v in w.flywheel.inertia],
-        "base_mass_kg": _f(w.base.mass),
-        "base_inertia_kg_m2": [_f(v) for v in w.base.inertia],
-        "static_imbalance_g_cm": _u(to_g_cm(w.static_imbalance)),
-        "static_imbalance_phase_deg": _u(to_deg(w.static_phase)),
-        "dynamic_imbalance_g_cm2": _u(to_g_cm2(w.dynamic_imbalance)),
-        "dynamic_imbalance_phase_deg": _u(to_deg(w.dynamic_phase)),
-        "speed_range_rpm": [_u(to_rpm(v)) for v in w.speed_range],
-    }
-    if w.bearing is not None:
-        out["wheel"]["bearing"] = bearing_record(w.bearing)
+    out["wheel"] = record(WHEEL, design.wheel)
     if design.platform is None:
-        out["support"] = _support_record(design)
+        out["support"] = record(SUPPORT, design.support)
     else:
         out["platform"] = _platform_record(design)
     if design.control is not None:
         out["control"] = _control_record(design)
-    tables = [d for d in design.disturbances if isinstance(d, HarmonicTable)]
-    if tables:  # a design file holds one table ([disturbance]); CSV rows come back inline
-        out["disturbance"] = {"harmonics": _harmonic_rows(tables[0])}
+    disturbance = record(DISTURBANCE, design)
+    if "harmonics" in disturbance:  # the harmonic table before [spectrum], as ever
+        out["disturbance"] = disturbance
     if design.spectrum is not None:
-        out["spectrum"], broadband = spectrum_record(design.spectrum, w)
-        if broadband:
-            out.setdefault("disturbance", {}).update(broadband)
+        out["spectrum"] = record(SPECTRUM, (design.spectrum, design.wheel))
+    if disturbance:
+        out.setdefault("disturbance", disturbance)
     if design.run_up is not None:
-        out["run_up"] = _run_up_record(design)
-    cr = design.criteria
-    crit: dict[str, Any] = {"axial_rotation_min_hz": _f(cr.axial_rotation_min_hz)}
-    if cr.first_six_max_hz is not None:
-        crit["first_six_max_hz"] = _f(cr.first_six_max_hz)
-    if cr.seventh_min_hz is not None:
-        crit["seventh_min_hz"] = _f(cr.seventh_min_hz)
-    if cr.apply_to:
-        crit["apply_to"] = list(cr.apply_to)
-    out["criteria"] = crit
-    ana: dict[str, Any] = {"n_speeds": settings.n_speeds,
-                           "harmonic_orders": list(settings.harmonic_orders)}
-    if settings.campbell_max_rpm is not None:
-        ana["campbell_max_rpm"] = _f(settings.campbell_max_rpm)
-    out["analysis"] = ana
+        out["run_up"] = record(RUN_UP, design.run_up)
+    out["criteria"] = record(CRITERIA, design.criteria)
+    out["analysis"] = record(ANALYSIS, settings)
     return out
-
-
-def _harmonic_rows(table: HarmonicTable) -> list[dict[str, Any]]:
-    """The table's rows in the design file's inline form, coefficients in kg m, kg m^2."""
-    unit = {"radial_force": "kg_m", "axial_force": "kg_m", "radial_torque": "kg_m2"}
-    rows = []
-    for i, h in enumerate(table.orders):
-        row: dict[str, Any] = {"harmonic": _f(h)}
-        for q in table.loads:
-            row[f"{q}_{unit[q]}"] = _f(getattr(table, q)[i])
-            row[f"{q}_phase_deg"] = _u(to_deg(getattr(table, f"{q}_phase")[i]))
-        rows.append(row)
-    return rows
-
-
-def _run_up_record(design: Design) -> dict[str, Any]:
-    """``[run_up]``: a ramp as its three keys, any other profile inline (CSV rows too)."""
-    ru = design.run_up
-    assert ru is not None
-    p = ru.profile
-    rec: dict[str, Any]
-    if p.is_ramp:
-        rec = {"from_rpm": _u(to_rpm(p.speeds[0])), "to_rpm": _u(to_rpm(p.speeds[1])),
-               "duration_s": _f(p.times[1])}
-    else:
-        rec = {"profile_time_s": [_f(t) for t in p.times],
-               "profile_speed_rpm": [_u(to_rpm(w)) for w in p.speeds]}
-    return {**rec, "samples_per_period": ru.samples_per_period, "initial_state": ru.initial}
-
-
-def _support_record(design: Design) -> dict[str, Any]:
-    """``[support]``: Ks and Cs at S, and the heights."""
-    s = design.support
-    assert s is not None  # Design: a support or a platform
-    return {
-        "stiffness_N_per_m": [_f(v) for v in s.stiffness[:3]],
-        "rotational_stiffness_N_m_per_rad": [_f(v) for v in s.stiffness[3:]],
-        "h_AS_m": _f(s.h_AS), "h_AF_m": _f(s.h_AF), "h_AO_m": _f(s.h_AO),
-        "damping_N_s_per_m": [_f(v) for v in s.damping[:3]],
-        "rotational_damping_N_m_s_per_rad": [_f(v) for v in s.damping[3:]],
-    }
 
 
 def _platform_record(design: Design) -> dict[str, Any]:

@@ -26,36 +26,25 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from wheeliso.analysis.run_up import (
-    DEFAULT_SAMPLES_PER_PERIOD,
-    INITIAL_STATES,
-    MAX_SAMPLES_PER_PERIOD,
-    MIN_SAMPLES_PER_PERIOD,
-    RunUpSettings,
-    run_up_disturbances,
-    run_up_samples,
-)
+from wheeliso.analysis.run_up import RunUpSettings, run_up_disturbances, run_up_samples
 from wheeliso.disturbance import Disturbance, SpeedProfile, read_speed_profile
 from wheeliso.disturbance.speed_profile import MAX_PROFILE_ROWS
 from wheeliso.errors import InputError
+from wheeliso.io.designfile.schema import check_table, read
+from wheeliso.io.designfile.schema_run import RUN_UP
 from wheeliso.io.designfile.values import (
     as_float,
-    check_keys,
     check_speed_rpm,
     design_relative_file,
     kind_of,
-    read_choice,
-    read_number,
-    read_whole,
 )
 from wheeliso.units import rpm
 from wheeliso.wheel import Wheel
 
 __all__ = ["parse_run_up"]
 
-_RAMP = ("from_rpm", "to_rpm", "duration_s")
+_RAMP = ("from_rpm", "to_rpm", "duration_s")  # the three forms' keys (rows of RUN_UP)
 _INLINE = ("profile_time_s", "profile_speed_rpm")
-_RUN_UP = {*_RAMP, *_INLINE, "profile_csv", "samples_per_period", "initial_state"}
 
 
 def _forms(table: dict[str, Any]) -> str:
@@ -75,9 +64,9 @@ def _forms(table: dict[str, Any]) -> str:
 
 
 def _ramp(table: dict[str, Any], kind: str) -> SpeedProfile:
-    w0, w1 = (check_speed_rpm(read_number(table, k, "run_up", unit="rpm"), f"run_up.{k}", kind)
+    w0, w1 = (check_speed_rpm(read(table, RUN_UP, k), f"run_up.{k}", kind)
               for k in ("from_rpm", "to_rpm"))
-    duration = read_number(table, "duration_s", "run_up", lo=0.0, lo_open=True, unit="s")
+    duration = read(table, RUN_UP, "duration_s")
     return SpeedProfile.ramp(rpm(w0), rpm(w1), duration)
 
 
@@ -121,7 +110,7 @@ def parse_run_up(table: dict[str, Any], folder: Path | None, wheel: Wheel,
     :func:`~wheeliso.analysis.run_up.run_up_disturbances` of them); with ``wheel`` they
     give the highest excitation frequency, hence the number of samples, checked here.
     """
-    check_keys(table, _RUN_UP, "run_up.")
+    check_table(table, RUN_UP)
     form = _forms(table)
     if form == "ramp":
         profile = _ramp(table, wheel.kind)
@@ -129,10 +118,8 @@ def parse_run_up(table: dict[str, Any], folder: Path | None, wheel: Wheel,
         profile = _inline(table, wheel.kind)
     else:
         profile = _csv(table, folder, wheel.kind)
-    spp = read_whole(table, "samples_per_period", "run_up", DEFAULT_SAMPLES_PER_PERIOD,
-                     lo=MIN_SAMPLES_PER_PERIOD, hi=MAX_SAMPLES_PER_PERIOD,
-                     why="samples per period of the highest excitation frequency")
-    initial = read_choice(table, "initial_state", "run_up", INITIAL_STATES, "steady")
+    spp = read(table, RUN_UP, "samples_per_period")
+    initial = read(table, RUN_UP, "initial_state")
     settings = RunUpSettings(profile, spp, "rest" if initial == "rest" else "steady")
     dists = run_up_disturbances(disturbances)
     try:

@@ -19,8 +19,6 @@ from wheeliso.io.designfile.bounds import (
     MAX_FORCE_N,
     MAX_GAIN,
     MAX_GAIN_STUDY_POINTS,
-    MAX_HARMONIC_ORDER,
-    MAX_HARMONIC_ORDERS,
     MAX_IMPULSE_RECORD_S,
     MAX_LAYER_TO_STRIP,
     MAX_LENGTH_M,
@@ -28,28 +26,25 @@ from wheeliso.io.designfile.bounds import (
     MAX_N_BEAMS,
     MAX_RAYLEIGH_ALPHA_PER_S,
     MAX_RECORD_S,
-    MAX_SPEED_RPM,
-    MAX_SPEEDS,
     MIN_AMPLIFIER_OHM,
     MIN_DENSITY_KG_M3,
-    MIN_HARMONIC_ORDER,
     MIN_LENGTH_M,
     MIN_MODAL_TOLERANCE,
     MIN_MODULUS_PA,
     MIN_N_BEAMS,
 )
 from wheeliso.io.designfile.limits import LIMIT_KEYS, parse_limits
+from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.schema_run import ANALYSIS
 from wheeliso.io.designfile.values import (
     build,
     check_keys,
     check_speed_rpm,
-    kind_of,
     read_choice,
     read_flag,
     read_height,
     read_ints,
     read_number,
-    read_orders,
     read_positive,
     read_whole,
 )
@@ -178,17 +173,10 @@ def _general_geometry(p: dict[str, Any], template: Any) -> tuple[Any, float]:
 
 
 def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
-    top = None
-    if "campbell_max_rpm" in a:
-        top = read_number(a, "campbell_max_rpm", "analysis", lo=0.0, lo_open=True,
-                      hi=MAX_SPEED_RPM, unit="rpm", why="above any built flywheel")
-    n = a.get("n_speeds", 1201)
-    if isinstance(n, bool) or not isinstance(n, int) or not 10 <= n <= MAX_SPEEDS:
-        raise InputError(
-            f"analysis.n_speeds must be a whole number in [10, {MAX_SPEEDS}], got {kind_of(n)}")
-    orders = read_orders(a, "harmonic_orders", "analysis", [1], MAX_HARMONIC_ORDER,
-                         MAX_HARMONIC_ORDERS, lo=MIN_HARMONIC_ORDER)
-    return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=orders)
+    """``[analysis]`` by the rows of :data:`~wheeliso.io.designfile.schema_run.ANALYSIS`."""
+    return AnalysisSettings(campbell_max_rpm=read(a, ANALYSIS, "campbell_max_rpm"),
+                            n_speeds=read(a, ANALYSIS, "n_speeds"),
+                            harmonic_orders=read(a, ANALYSIS, "harmonic_orders"))
 
 
 def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:

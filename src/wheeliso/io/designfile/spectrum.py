@@ -22,38 +22,29 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from wheeliso.analysis.spectrum_settings import (
-    DEFAULT_N_FREQUENCIES,
-    SpectrumSettings,
-    SpeedDistribution,
-)
-from wheeliso.disturbance.broadband import BroadbandPSD, psd_column, read_broadband_psd
+from wheeliso.analysis.spectrum_settings import SpectrumSettings, SpeedDistribution
+from wheeliso.disturbance.broadband import BroadbandPSD, read_broadband_psd
 from wheeliso.errors import InputError
-from wheeliso.io.designfile.bounds import (
-    MAX_SPECTRUM_FREQUENCIES,
-    MAX_SPEED_BIN_WEIGHT,
-    MAX_SPEED_BINS,
-)
+from wheeliso.io.designfile.schema import check_table, read, value_of
+from wheeliso.io.designfile.schema_run import DISTURBANCE, SPECTRUM
 from wheeliso.io.designfile.values import (
     as_float,
-    check_keys,
     check_range,
     check_speed_rpm,
     kind_of,
-    read_choice,
-    read_number,
     read_table,
-    read_whole,
     rows_or_csv,
 )
 from wheeliso.units import rpm, to_rpm
 from wheeliso.wheel import Wheel
 
-__all__ = ["parse_spectrum", "spectrum_record"]
+__all__ = ["parse_spectrum"]
 
-_SPECTRUM = {"speed_distribution", "speed_bin_edges_rpm", "speed_bin_weights",
-             "n_frequencies"}
-_BROADBAND = ("broadband_psd_csv", "broadband_psd", "broadband_speed_rpm")
+_BROADBAND = tuple(k.name for k in DISTURBANCE.keys if k.name.startswith("broadband_"))
+
+
+_MAX_BINS = value_of(SPECTRUM["speed_bin_edges_rpm"].size)
+_MAX_WEIGHT = value_of(SPECTRUM["speed_bin_weights"].hi)
 
 
 def _numbers(table: dict[str, Any], key: str, lo_len: int, hi_len: int) -> list[float]:
@@ -70,7 +61,7 @@ def _histogram(s: dict[str, Any], wheel: Wheel) -> SpeedDistribution:
         if key not in s:
             raise InputError(f"spectrum.speed_distribution = \"histogram\" needs "
                              f"spectrum.{key}")
-    edges = _numbers(s, "speed_bin_edges_rpm", 2, MAX_SPEED_BINS + 1)
+    edges = _numbers(s, "speed_bin_edges_rpm", 2, _MAX_BINS + 1)
     r1, r2 = (float(to_rpm(v)) for v in wheel.speed_range)
     for i, (a, b) in enumerate(zip(edges, edges[1:], strict=False)):
         if b <= a:
@@ -85,7 +76,7 @@ def _histogram(s: dict[str, Any], wheel: Wheel) -> SpeedDistribution:
         raise InputError(f"spectrum.speed_bin_weights must hold one weight per bin "
                          f"({len(edges) - 1} for {len(edges)} edges), got {got}")
     weights = [check_range(as_float(x, f"spectrum.speed_bin_weights[{i}]"),
-                           f"spectrum.speed_bin_weights[{i}]", None, MAX_SPEED_BIN_WEIGHT,
+                           f"spectrum.speed_bin_weights[{i}]", None, _MAX_WEIGHT,
                            lo_open=False, unit="", why="relative time; 1e15 s is 30 million "
                            "years")
                for i, x in enumerate(given)]
@@ -109,7 +100,7 @@ def _broadband_speed(d: dict[str, Any], wheel: Wheel, given: bool) -> float | No
         raise InputError("disturbance.broadband_speed_rpm needs a broadband PSD "
                          "(disturbance.broadband_psd_csv or [[disturbance.broadband_psd]])")
     r1, r2 = (float(to_rpm(v)) for v in wheel.speed_range)
-    s = check_speed_rpm(read_number(d, "broadband_speed_rpm", "disturbance", unit="rpm"),
+    s = check_speed_rpm(read(d, DISTURBANCE, "broadband_speed_rpm"),
                         "disturbance.broadband_speed_rpm", wheel.kind)
     if not r1 - 1e-9 * abs(r1) <= s <= r2 + 1e-9 * abs(r2):
         raise InputError(f"disturbance.broadband_speed_rpm = {s:g} rpm must lie within "
@@ -128,9 +119,8 @@ def parse_spectrum(data: dict[str, Any], wheel: Wheel, folder: Path | None
     d = read_table(data, "disturbance", False)
     if "spectrum" not in data and not any(k in d for k in _BROADBAND):
         return None
-    check_keys(s, _SPECTRUM, "spectrum.")
-    kind = read_choice(s, "speed_distribution", "spectrum", ("uniform", "histogram"),
-                       "uniform")
+    check_table(s, SPECTRUM)
+    kind = read(s, SPECTRUM, "speed_distribution")
     if kind == "uniform":
         extra = sorted({"speed_bin_edges_rpm", "speed_bin_weights"} & set(s))
         if extra:
@@ -139,36 +129,7 @@ def parse_spectrum(data: dict[str, Any], wheel: Wheel, folder: Path | None
         dist = None  # SpectrumSettings' default: uniform over the working range
     else:
         dist = _histogram(s, wheel)
-    n = read_whole(s, "n_frequencies", "spectrum", DEFAULT_N_FREQUENCIES, lo=10,
-                   hi=MAX_SPECTRUM_FREQUENCIES, why="rows of spectra.csv; broadband solves")
+    n = read(s, SPECTRUM, "n_frequencies")
     psd = _broadband(d, folder)
     return SpectrumSettings(distribution=dist, n_frequencies=n, broadband=psd,
                             broadband_speed=_broadband_speed(d, wheel, psd is not None))
-
-
-def _rpm(speed: float) -> float:
-    """rad/s back to rpm; 15 significant digits drop the conversions' last-bit round-off."""
-    return float(f"{float(to_rpm(speed)):.15g}")
-
-
-def spectrum_record(settings: SpectrumSettings, wheel: Wheel
-                    ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """``[spectrum]`` and the ``[disturbance]`` broadband keys as a design file has them
-    (the PSD rows inline, SI units), for the resolved design."""
-    spec: dict[str, Any] = {"n_frequencies": settings.n_frequencies,
-                            "speed_distribution": "uniform"}
-    dist = settings.distribution
-    if dist is not None and dist != SpeedDistribution.uniform(wheel.speed_range):
-        spec["speed_distribution"] = "histogram"  # (a uniform one over another range too)
-        spec["speed_bin_edges_rpm"] = [_rpm(e) for e in dist.edges]
-        spec["speed_bin_weights"] = list(dist.weights)
-    extra: dict[str, Any] = {}
-    psd = settings.broadband
-    if psd is not None:
-        cols = [psd_column(c) for c in psd.components]
-        extra["broadband_psd"] = [
-            {"frequency_hz": f, **{c: col[i] for c, col in zip(cols, psd.psd, strict=True)}}
-            for i, f in enumerate(psd.frequencies_hz)]
-        if settings.broadband_speed is not None:
-            extra["broadband_speed_rpm"] = _rpm(settings.broadband_speed)
-    return spec, extra

@@ -1,0 +1,23 @@
+"""Every design-file table whose keys are rows of the schema, in the order docs/input.md
+lists them (:mod:`wheeliso.io.designfile.schema`).
+
+``[platform]`` (its sub-tables and the deck-read platform) and ``[control]`` are not
+rows yet: their parsers keep their key sets (``io/designfile/sections.py``,
+``fold.py``, ``bdf.py``, ``control_laws.py``, ``limits.py``, ``placement.py``). A
+table joins by declaring a :class:`~wheeliso.io.designfile.schema.Table` of rows, reading
+through :func:`~wheeliso.io.designfile.schema.read` and writing back through
+:func:`~wheeliso.io.designfile.schema.record`, and being added here; docs/make_input.py
+then lists it.
+"""
+
+from __future__ import annotations
+
+from wheeliso.io.designfile.schema import Table
+from wheeliso.io.designfile.schema_run import ANALYSIS, CRITERIA, DISTURBANCE, RUN_UP, SPECTRUM
+from wheeliso.io.designfile.schema_wheel import BEARING, SUPPORT, WHEEL
+
+__all__ = ["TABLES"]
+
+#: The tables of the schema, as docs/input.md lists them.
+TABLES: tuple[Table, ...] = (WHEEL, BEARING, SUPPORT, CRITERIA, ANALYSIS, DISTURBANCE,
+                             SPECTRUM, RUN_UP)
