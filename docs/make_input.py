@@ -74,7 +74,8 @@ def _allowed(k: Key) -> str:
     if k.allowed:
         text = k.allowed
     elif k.kind == "choice":
-        text = " or ".join(f'`"{c}"`' for c in k.choices)
+        quoted = [f'`"{c}"`' for c in k.choices]
+        text = f"{', '.join(quoted[:-1])} or {quoted[-1]}"
     elif k.kind == "flag":
         text = "`true` or `false`"
     elif k.kind == "vector":
@@ -88,7 +89,7 @@ def _allowed(k: Key) -> str:
 
 def _constants(k: Key) -> str:
     names = dict.fromkeys(f"`{b.name}`" + (f" (`{b.module}`)" if b.module else "")
-                          for b in (k.lo, k.hi, k.size) if isinstance(b, Limit))
+                          for b in (k.lo, k.hi, k.size, *k.also) if isinstance(b, Limit))
     return ", ".join(names)
 
 
@@ -102,11 +103,13 @@ def block() -> str:
     """The generated text between :data:`BEGIN` and :data:`END`."""
     lines = [
         "Each key of these tables is a row of the design-file schema",
-        "(`src/wheeliso/io/designfile/schema_wheel.py`, `schema_run.py`): its parser reads",
-        "it by the row, the resolved design in `summary.json` writes it back by the row, and",
-        "this section is generated from the rows. A key not listed is refused, naming the",
-        "nearest one. The bounds' constants live in `src/wheeliso/io/designfile/bounds.py`",
-        "unless named with their module.",
+        "(`src/wheeliso/io/designfile/schema_wheel.py`, `schema_run.py`, `schema_control.py`):",
+        "its parser reads it by the row, the resolved design in `summary.json` writes it back",
+        "by the row, and this section is generated from the rows (`python docs/make_input.py`;",
+        "its notes say how the `[platform]` tables join). A key not listed is refused, naming",
+        "the nearest one. The bounds' constants live in `src/wheeliso/io/designfile/bounds.py`",
+        "unless named with their module. The sub-tables of `[control]` and the `[platform]`",
+        "tables are below, in the tables of bounds and in their own sections.",
         "",
     ]
     for t in TABLES:

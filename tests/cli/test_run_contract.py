@@ -19,6 +19,7 @@ from wheeliso.cli import main
 from wheeliso.disturbance import HarmonicTable
 from wheeliso.io.designfile.config import load_design, parse_design, template_text
 from wheeliso.io.designfile.provenance import resolved_design
+from wheeliso.io.designfile.schema_tables import TABLES
 from wheeliso.pipeline import CONTROL_STAGES, CONTROL_UNITS, run_size
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -116,18 +117,25 @@ def test_summary_records_provenance(tmp_path):
     assert f"SHA-256 `{p['design_file_sha256'][:16]}" in md and "Provenance:" in md
 
 
+def _table(name):
+    return next(t for t in TABLES if t.name == name)
+
+
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
 def test_resolved_design_reads_back_to_the_same_design(path):
     design, settings = load_design(path)
     resolved = resolved_design(design, settings)
     assert parse_design(resolved) == (design, settings)
-    # every key of the shipped file is in the resolved form (defaults added, none lost)
+    # every key of the shipped file is in the resolved form (defaults added, none lost),
+    # but those its schema row says are written as others (damping_beta_s as the damping
+    # it stands for, wheel.preset as the values it fills)
+    unwritten = {t.name: {k.name for k in t.keys if k.write is None} for t in TABLES}
     given = tomllib.loads(path.read_text())
     for table, keys in given.items():
         if isinstance(keys, dict):
-            # damping_beta_s is resolved into the damping it stands for, wheel.preset into
-            # the values it fills
-            assert set(keys) - {"damping_beta_s", "preset"} <= set(resolved[table]), table
+            assert set(keys) - unwritten.get(table, set()) <= set(resolved[table]), table
+            if table in unwritten:  # and nothing beside the rows
+                assert set(resolved[table]) <= {k.name for k in _table(table).keys}
 
 
 def test_quiet_prints_nothing_and_verbose_logs_the_stages(builtin_run, tmp_path, capsys):

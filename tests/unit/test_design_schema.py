@@ -23,6 +23,8 @@ DOCS = ROOT / "docs"
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")
                   if not p.name.startswith("study_"))
 BASE = tomllib.loads((ROOT / "examples" / "zhou_li_2012.toml").read_text())
+# [control] needs a platform (parsing builds no FE model)
+INTELLIGENT = tomllib.loads((ROOT / "examples" / "zhou_li_2012_intelligent.toml").read_text())
 
 # designs that give the forms the examples do not: explicit support damping, every
 # criterion, a run-up as a ramp and as a profile, a histogram of speeds, a harmonic table
@@ -32,10 +34,14 @@ PROFILE = {"profile_time_s": [0.0, 2.0, 4.0], "profile_speed_rpm": [3600.0, 6000
 HARMONIC = [{"harmonic": 2.0, "radial_force_kg_m": 1e-6, "radial_force_phase_deg": 30.0}]
 
 
-def _with(**tables: dict) -> dict:
-    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in BASE.items()}
+def _with(base: dict = BASE, **tables: dict) -> dict:
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in base.items()}
     data.update(tables)
     return data
+
+
+def _control(**keys: object) -> dict:
+    return _with(INTELLIGENT, control={**INTELLIGENT["control"], **keys})
 
 
 def _variants() -> list[dict]:
@@ -50,6 +56,11 @@ def _variants() -> list[dict]:
         _with(spectrum={"speed_distribution": "histogram",
                         "speed_bin_edges_rpm": [3600.0, 4800.0, 6000.0],
                         "speed_bin_weights": [1.0, 3.0]}),
+        _control(laminated_beams=[0, 2], speed_rpm=1000.0, clipped_speeds_rpm=[900.0, 1100.0],
+                 placement_candidates=[{"name": "mine", "patches": [[0, 2], [1, 4]]}],
+                 law="ppf", ppf={"gain": 0.05}),
+        _control(law="lqg", lqg={"voltage_weight_per_V2": 1e-3}),
+        _control(law="h2", h2={"n_modes": 12}),
     ]
 
 
@@ -63,7 +74,7 @@ def _parse(data: dict, folder: Path = ROOT / "examples"):
 
 
 @pytest.mark.parametrize("data", _variants(), ids=["damping", "criteria", "ramp", "profile",
-                                                   "histogram"])
+                                                   "histogram", "ppf", "lqg", "h2"])
 def test_the_resolved_design_reads_back_to_the_same_design(data):
     # (the examples: tests/cli/test_run_contract.py)
     design, settings = _parse(data)
@@ -96,7 +107,8 @@ def _lookup(data: dict, dotted: str) -> dict | None:
 
 def _with_key(t: Table, key: str, value: object) -> dict:
     """The base design with ``t.key = value`` (the table added when absent)."""
-    data = _with(run_up=dict(RAMP), spectrum={})
+    data = (_with(INTELLIGENT) if t.name == "control" else
+            _with(run_up=dict(RAMP), spectrum={}))
     *parents, last = t.name.split(".")
     table = data
     for part in [*parents, last]:
@@ -126,11 +138,13 @@ def test_a_key_that_is_no_row_is_refused_naming_the_nearest_row(t):
 
 def test_each_bound_a_row_names_is_the_constant_of_that_name():
     from wheeliso.analysis import run_up
+    from wheeliso.control import patches, placement
 
-    modules = {"": bounds, "analysis/run_up.py": run_up}
+    modules = {"": bounds, "analysis/run_up.py": run_up, "control/patches.py": patches,
+               "control/placement.py": placement}
     for t in TABLES:
         for k in t.keys:
-            for b in (k.lo, k.hi, k.size):
+            for b in (k.lo, k.hi, k.size, *k.also):
                 if isinstance(b, Limit):
                     assert abs(b.value) == getattr(modules[b.module], b.name), (k.name, b)
 
@@ -156,6 +170,6 @@ def test_the_key_tables_list_every_row_with_its_bounds():
         for k in t.keys:
             line = next(ln for ln in block.splitlines()
                         if ln.startswith(f"| `{t.name}.{k.name}` |"))
-            for b in (k.lo, k.hi, k.size):
+            for b in (k.lo, k.hi, k.size, *k.also):
                 if isinstance(b, Limit):
                     assert f"`{b.name}`" in line, (k.name, b.name)

@@ -1,4 +1,5 @@
-"""The actuator-limit, clipped-run and placement keys of ``[control]`` (parse only)."""
+"""The actuator-limit, clipped-run and placement keys of ``[control]`` (parse only), by
+the rows of :data:`wheeliso.io.designfile.schema_control.CONTROL`."""
 
 from __future__ import annotations
 
@@ -6,17 +7,14 @@ from collections.abc import Sequence
 from typing import Any
 
 from wheeliso.errors import InputError
-from wheeliso.io.designfile.bounds import MAX_CLIPPED_DURATION_S, MAX_VOLTAGE_V
-from wheeliso.io.designfile.placement import PLACEMENT_KEYS, parse_placement
-from wheeliso.io.designfile.values import check_speed_rpm, read_flag, read_positive, read_vector
+from wheeliso.io.designfile.placement import parse_placement
+from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.values import check_speed_rpm
 from wheeliso.units import rpm
 from wheeliso.wheel import Wheel
 
-__all__ = ["LIMIT_KEYS", "parse_limits"]
+__all__ = ["parse_limits"]
 
-#: The keys this module reads.
-LIMIT_KEYS = {"voltage_limit_V", "clipped_simulation", "clipped_speeds_rpm",
-              "clipped_duration_s", "placement", "anti_windup"} | PLACEMENT_KEYS
 
 
 def parse_limits(c: dict[str, Any], wheel: Wheel, template: Any,
@@ -25,21 +23,18 @@ def parse_limits(c: dict[str, Any], wheel: Wheel, template: Any,
     """``ActiveControlSettings`` keyword arguments from ``[control]`` (SI); ``template``
     (the platform) and the ``laminated`` (segments, beams) let the placement keys be
     checked against its mesh and the built-in candidates."""
-    where = "control"
+    from wheeliso.io.designfile.schema_control import CONTROL
+
     out: dict[str, Any] = {
-        "clipped_simulation": read_flag(c, "clipped_simulation", where, False),
-        "placement": read_flag(c, "placement", where, False),
-        "anti_windup": read_flag(c, "anti_windup", where, True),
-        "clipped_duration": read_positive(
-            c, "clipped_duration_s", where, 2.0, hi=MAX_CLIPPED_DURATION_S, unit="s",
-            why="the nonlinear integration costs seconds per second of run"),
+        "clipped_simulation": read(c, CONTROL, "clipped_simulation"),
+        "placement": read(c, CONTROL, "placement"),
+        "anti_windup": read(c, CONTROL, "anti_windup"),
+        "clipped_duration": read(c, CONTROL, "clipped_duration_s"),
     }
     if "voltage_limit_V" in c:
-        out["voltage_limit"] = read_positive(c, "voltage_limit_V", where, None,
-                                             hi=MAX_VOLTAGE_V, unit="V",
-                                             why="above any piezo amplifier")
+        out["voltage_limit"] = read(c, CONTROL, "voltage_limit_V")
     if "clipped_speeds_rpm" in c:
-        v = read_vector(c, "clipped_speeds_rpm", where, 2, unit="rpm")
+        v = read(c, CONTROL, "clipped_speeds_rpm")
         for x in v:
             check_speed_rpm(x, "control.clipped_speeds_rpm", wheel.kind)
         if v[0] == v[1] or 0.0 in v:

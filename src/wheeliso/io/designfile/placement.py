@@ -24,16 +24,17 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from wheeliso.errors import InputError, quoted
-from wheeliso.io.designfile.values import check_keys, kind_of, read_whole
+from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.values import check_keys, kind_of
 
 if TYPE_CHECKING:
     from wheeliso.control.patches import Patch
     from wheeliso.control.placement import Placement
 
-__all__ = ["PLACEMENT_KEYS", "parse_placement", "placement_record"]
+__all__ = ["parse_placement", "placement_record"]
 
-#: The keys this module reads (in ``[control]``).
-PLACEMENT_KEYS = {"placement_patches_per_segment", "placement_top", "placement_candidates"}
+#: The keys of one ``[[control.placement_candidates]]`` entry (the ``[control]`` keys this
+#: module reads are rows of io/designfile/schema_control.py).
 _CANDIDATE_KEYS = {"name", "patches"}
 
 
@@ -82,21 +83,16 @@ def parse_placement(c: dict[str, Any], template: Any,
     template ``template`` (equal elements per segment) the patch ends are checked here, and
     the candidates counted with the built-in ones on the ``laminated`` (segments, beams)."""
     from wheeliso.control.patches import (
-        MAX_PATCHES_PER_SEGMENT,
         check_equal_mesh,
         check_patch_count,
     )
     from wheeliso.control.placement import MAX_PLACEMENTS
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
+    from wheeliso.io.designfile.schema_control import CONTROL
 
-    where = "control"
     out: dict[str, Any] = {
-        "placement_patches": read_whole(
-            c, "placement_patches_per_segment", where, 1, hi=MAX_PATCHES_PER_SEGMENT,
-            why="MAX_PATCHES_PER_SEGMENT: each patch is one more electrode of every "
-                "candidate"),
-        "placement_top": read_whole(c, "placement_top", where, 3, hi=MAX_PLACEMENTS,
-                                    why="MAX_PLACEMENTS"),
+        "placement_patches": read(c, CONTROL, "placement_patches_per_segment"),
+        "placement_top": read(c, CONTROL, "placement_top"),
     }
     entries = c.get("placement_candidates", [])
     if not isinstance(entries, list):

@@ -20,12 +20,11 @@ from typing import TYPE_CHECKING, Any
 from wheeliso._version import __version__
 from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.mesh_platform import MeshPlatform
-from wheeliso.io.designfile.schema import in_unit, record
+from wheeliso.io.designfile.schema import record
 from wheeliso.io.designfile.schema_run import ANALYSIS, CRITERIA, DISTURBANCE, RUN_UP, SPECTRUM
 from wheeliso.io.designfile.schema_wheel import SUPPORT, WHEEL
 from wheeliso.reading import DESIGN_FILE, read_input
 from wheeliso.spec import Design
-from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
     from wheeliso.design.settings import AnalysisSettings
@@ -38,9 +37,6 @@ PACKAGES = ("numpy", "scipy", "control", "matplotlib")
 
 def _f(x: float) -> float:
     return float(x)
-
-
-_u = in_unit  # a value converted back from SI to the key's unit
 
 
 def resolved_design(design: Design, settings: AnalysisSettings) -> dict[str, Any]:
@@ -130,48 +126,11 @@ def _general_platform_record(pd: Any, p: GeneralPlatform) -> dict[str, Any]:
 
 
 def _control_record(design: Design) -> dict[str, Any]:
-    """``[control]``: the active-control settings."""
-    c = design.control
-    assert c is not None
-    ctl: dict[str, Any] = {
-        "gain": _f(c.gain), "amplifier_constant_ohm": _f(c.Rf), "material": c.material,
-        "sensor_thickness_m": _f(c.sensor_thickness),
-        "actuator_thickness_m": _f(c.actuator_thickness),
-        "laminated_segments": list(c.segments), "loops": c.loops,
-        "n_modes": c.n_modes,
-        "gain_study_max": _f(c.gains[-1]), "gain_study_points": len(c.gains),
-        "imbalance_duration_s": _f(c.imbalance_duration),
-        "harmonic_duration_s": _f(c.harmonic_duration),
-        "harmonic_amplitude_N": _f(c.harmonic_amplitude),
-        "impulse_speed_rpm": _u(to_rpm(c.impulse_speed)),
-        "impulse_amplitude_N": _f(c.impulse_amplitude),
-        "impulse_width_s": _f(c.impulse_width),
-        "impulse_duration_s": _f(c.impulse_duration),
-    }
-    if c.beams is not None:
-        ctl["laminated_beams"] = list(c.beams)
-    if c.speed is not None:
-        ctl["speed_rpm"] = _u(to_rpm(c.speed))
-    ctl.update(_limits_record(c))
-    from wheeliso.io.designfile.control_laws import laws_record
+    """``[control]``: the active-control settings, by the rows of
+    :data:`~wheeliso.io.designfile.schema_control.CONTROL`."""
+    from wheeliso.io.designfile.schema_control import CONTROL
 
-    ctl.update(laws_record(c.law_design, c.compare))  # law, [control.<law>], compare
-    return ctl
-
-
-def _limits_record(c: Any) -> dict[str, Any]:
-    """The actuator-limit, clipped-run and placement keys (io.limits_section), resolved."""
-    out: dict[str, Any] = {"clipped_simulation": c.clipped_simulation,
-                           "clipped_duration_s": _f(c.clipped_duration),
-                           "placement": c.placement, "anti_windup": c.anti_windup}
-    if c.voltage_limit is not None:  # the material's default is derived, not stored
-        out["voltage_limit_V"] = _f(c.voltage_limit)
-    if c.clipped_speeds is not None:
-        out["clipped_speeds_rpm"] = [_u(to_rpm(v)) for v in c.clipped_speeds]
-    from wheeliso.io.designfile.placement import placement_record
-
-    out.update(placement_record(c))  # only the placement keys that are set
-    return out
+    return record(CONTROL, design.control)
 
 
 def _version(dist: str) -> str | None:

@@ -129,6 +129,7 @@ class Key:
     doc: str = ""
     allowed: str = ""
     rule: str = ""
+    also: tuple[Limit, ...] = ()
     default_doc: str = ""
     write: Callable[[Any], Any] | None = None
     unwritten: str = ""

@@ -10,31 +10,23 @@ from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError, quoted
 from wheeliso.io.designfile.bounds import (
     IMPULSE_STEP_S,
-    MAX_AMPLIFIER_OHM,
-    MAX_CONTROL_MODES,
     MAX_DAMPING_BETA_S,
     MAX_DENSITY_KG_M3,
     MAX_ELEMENTS_PER_SEGMENT,
     MAX_FE_ELEMENTS,
-    MAX_FORCE_N,
-    MAX_GAIN,
-    MAX_GAIN_STUDY_POINTS,
-    MAX_IMPULSE_RECORD_S,
     MAX_LAYER_TO_STRIP,
     MAX_LENGTH_M,
     MAX_MODULUS_PA,
     MAX_N_BEAMS,
     MAX_RAYLEIGH_ALPHA_PER_S,
-    MAX_RECORD_S,
-    MIN_AMPLIFIER_OHM,
     MIN_DENSITY_KG_M3,
     MIN_LENGTH_M,
     MIN_MODAL_TOLERANCE,
     MIN_MODULUS_PA,
     MIN_N_BEAMS,
 )
-from wheeliso.io.designfile.limits import LIMIT_KEYS, parse_limits
-from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.limits import parse_limits
+from wheeliso.io.designfile.schema import check_table, read
 from wheeliso.io.designfile.schema_run import ANALYSIS
 from wheeliso.io.designfile.values import (
     build,
@@ -49,7 +41,7 @@ from wheeliso.io.designfile.values import (
     read_whole,
 )
 from wheeliso.spec import PlatformDesign
-from wheeliso.units import rpm, to_rpm
+from wheeliso.units import rpm
 from wheeliso.wheel import Wheel
 
 __all__ = ["parse_platform", "parse_analysis", "parse_control"]
@@ -62,16 +54,6 @@ _PLATFORM = {
     "h_AF_m", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s", "modal_basis_tolerance",
     "fold", "beam_angles_deg", "beam", "hub_radius_mm", "material",  # io/designfile/fold.py
 }
-_CONTROL = {
-    "gain", "amplifier_constant_ohm", "material", "sensor_thickness_m",
-    "actuator_thickness_m", "laminated_segments", "laminated_beams", "loops", "speed_rpm",
-    "n_modes",
-    "gain_study_max", "gain_study_points", "imbalance_duration_s", "harmonic_duration_s",
-    "harmonic_amplitude_N", "impulse_speed_rpm", "impulse_amplitude_N", "impulse_width_s",
-    "impulse_duration_s",
-    "law", "ppf", "lqg", "h2", "velocity", "compare",  # control laws: control_laws_section
-}
-_CONTROL |= LIMIT_KEYS  # voltage limit, clipped run-up, placement (io.limits_section)
 
 
 def parse_platform(p: dict[str, Any], folder: Path | None = None,
@@ -186,37 +168,25 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
     from wheeliso.control.settings import ActiveControlSettings
     from wheeliso.fe.fold import GeneralPlatform
     from wheeliso.fe.folded_beam import FoldedBeamPlatform
+    from wheeliso.io.designfile.schema_control import CONTROL
 
-    check_keys(c, _CONTROL, "control.")
+    check_table(c, CONTROL)
     where = "control"
-    defaults = ActiveControlSettings()
     from wheeliso.io.designfile.fold import control_segments
 
     segments = control_segments(c, platform.platform) or read_ints(
-        c, "laminated_segments", where, list(defaults.segments), 1, 5,
+        c, "laminated_segments", where, CONTROL["laminated_segments"].default, 1, 5,
         "segment numbers (2 and 4 are the vertical beams)")
     n_beams = platform.platform.n_beams
     beams = None
     if "laminated_beams" in c:
         beams = read_ints(c, "laminated_beams", where, [], 0, n_beams - 1, "folded-beam indices")
-    speed = None
-    if "speed_rpm" in c:
-        s_rpm = check_speed_rpm(read_number(c, "speed_rpm", where, unit="rpm"),
-                                "control.speed_rpm", wheel.kind)
-        if s_rpm == 0:
-            raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
-                             "(omit it for the controlled critical speed)")
-        speed = rpm(s_rpm)
-    impulse_rpm = check_speed_rpm(
-        read_number(c, "impulse_speed_rpm", where, float(to_rpm(defaults.impulse_speed)),
-                unit="rpm"), "control.impulse_speed_rpm", wheel.kind)
-    gain: dict[str, Any] = {"lo": -MAX_GAIN, "hi": MAX_GAIN,
-                            "why": "1000x the paper's knee of Fig. 16"}
-    gmax = read_number(c, "gain_study_max", where, float(defaults.gains[-1]), lo=0.0,
-                   lo_open=True, hi=MAX_GAIN, why=gain["why"])
-    npts = read_whole(c, "gain_study_points", where, len(defaults.gains), lo=2,
-                  hi=MAX_GAIN_STUDY_POINTS, why="one full FE solve per point")
-    material = c.get("material", defaults.material)
+    speed = _control_speed(c, CONTROL, wheel)
+    impulse_rpm = check_speed_rpm(read(c, CONTROL, "impulse_speed_rpm"),
+                                  "control.impulse_speed_rpm", wheel.kind)
+    gmax = read(c, CONTROL, "gain_study_max")
+    npts = read(c, CONTROL, "gain_study_points")
+    material = c.get("material", CONTROL["material"].default)
     if not isinstance(material, str) or material.lower() not in PRESETS:
         raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
                          f"available: {', '.join(PRESETS)}")
@@ -225,29 +195,12 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
         raise InputError("[control] needs the folded-beam template platform; a [platform] "
                          "bdf deck has no segments to laminate")
     tb = template.thickness
-    layer: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LAYER_TO_STRIP * tb, "unit": "m",
-             "why": f"{MAX_LAYER_TO_STRIP:g}x platform.strip_thickness_m: thin bonded layers"}
-    record: dict[str, Any] = {"lo": 0.0, "hi": MAX_RECORD_S, "unit": "s",
-                              "why": "2e6 samples of 1 ms"}
-    force: dict[str, Any] = {"lo": 0.0, "hi": MAX_FORCE_N, "unit": "N", "why": "a linear model"}
-    impulse_duration = read_positive(c, "impulse_duration_s", where, defaults.impulse_duration,
-                                 hi=MAX_IMPULSE_RECORD_S, unit="s",
-                                 why="2e6 samples of 0.25 ms")
-    width = read_positive(c, "impulse_width_s", where, defaults.impulse_width,
-                      hi=impulse_duration, unit="s",
-                      why="shorter than control.impulse_duration_s")
-    steps = width / IMPULSE_STEP_S
-    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or width >= impulse_duration:
-        raise InputError(
-            f"control.impulse_width_s = {width:g} s must be a whole number of "
-            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
-            f"control.impulse_duration_s = {impulse_duration:g} s")
-    n_modes = read_whole(c, "n_modes", where, defaults.n_modes, lo=6, hi=MAX_CONTROL_MODES,
-                     why="the six platform modes at least; the state space grows with it")
+    layer_hi = MAX_LAYER_TO_STRIP * tb  # thin layers on this platform's strips
+    width, impulse_duration = _impulse(c, CONTROL)
+    n_modes = read(c, CONTROL, "n_modes")
     from wheeliso.io.designfile.control_laws import parse_compare, parse_law
 
-    velocity = (read_number(c, "gain", where, defaults.gain, **gain),
-                str(read_choice(c, "loops", where, ("independent", "common"), defaults.loops)))
+    velocity = (read(c, CONTROL, "gain"), str(read(c, CONTROL, "loops")))
     law_design = parse_law(c, velocity)
     compare = parse_compare(c, velocity)
     if law_design is not None and "gain_study_max" not in c:  # multipliers of the design
@@ -256,30 +209,22 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
         npts = 2  # open loop and as designed: a scaled LQG is no LQG and may be unstable
     return build(
         where, ActiveControlSettings,
-        gain=read_number(c, "gain", where, defaults.gain, **gain),
-        Rf=read_positive(c, "amplifier_constant_ohm", where, defaults.Rf, hi=MAX_AMPLIFIER_OHM,
-                     lo=MIN_AMPLIFIER_OHM, unit="Ohm",
-                     why="a short circuit .. a 1 GOhm electrometer resistor"),
+        gain=read(c, CONTROL, "gain"),
+        Rf=read(c, CONTROL, "amplifier_constant_ohm"),
         material=material,
-        sensor_thickness=read_positive(c, "sensor_thickness_m", where, defaults.sensor_thickness,
-                                   **layer),
-        actuator_thickness=read_positive(c, "actuator_thickness_m", where,
-                                     defaults.actuator_thickness, **layer),
+        sensor_thickness=read(c, CONTROL, "sensor_thickness_m", hi=layer_hi),
+        actuator_thickness=read(c, CONTROL, "actuator_thickness_m", hi=layer_hi),
         segments=segments,
         beams=beams,
-        loops=read_choice(c, "loops", where, ("independent", "common"), defaults.loops),
+        loops=read(c, CONTROL, "loops"),
         rayleigh=platform.rayleigh,
         speed=speed,
         n_modes=n_modes,
-        imbalance_duration=read_positive(c, "imbalance_duration_s", where,
-                                     defaults.imbalance_duration, **record),
-        harmonic_duration=read_positive(c, "harmonic_duration_s", where,
-                                    defaults.harmonic_duration, **record),
-        harmonic_amplitude=read_positive(c, "harmonic_amplitude_N", where,
-                                     defaults.harmonic_amplitude, **force),
+        imbalance_duration=read(c, CONTROL, "imbalance_duration_s"),
+        harmonic_duration=read(c, CONTROL, "harmonic_duration_s"),
+        harmonic_amplitude=read(c, CONTROL, "harmonic_amplitude_N"),
         impulse_speed=rpm(impulse_rpm),
-        impulse_amplitude=read_positive(c, "impulse_amplitude_N", where,
-                                    defaults.impulse_amplitude, **force),
+        impulse_amplitude=read(c, CONTROL, "impulse_amplitude_N"),
         impulse_width=width,
         impulse_duration=impulse_duration,
         gains=tuple(float(g) for g in np.linspace(0.0, gmax, npts)),
@@ -288,3 +233,28 @@ def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> 
         compare=compare,
     )
 
+
+def _control_speed(c: dict[str, Any], schema: Any, wheel: Wheel) -> float | None:
+    """``control.speed_rpm`` [rad/s]: a non-zero spin speed, or none (the controlled
+    critical speed)."""
+    if "speed_rpm" not in c:
+        return None
+    s_rpm = check_speed_rpm(read(c, schema, "speed_rpm"), "control.speed_rpm", wheel.kind)
+    if s_rpm == 0:
+        raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
+                         "(omit it for the controlled critical speed)")
+    return rpm(s_rpm)
+
+
+def _impulse(c: dict[str, Any], schema: Any) -> tuple[float, float]:
+    """``control.impulse_width_s`` and ``impulse_duration_s`` [s]: the width a whole number
+    of impulse steps (exact zoh), shorter than the record."""
+    duration = read(c, schema, "impulse_duration_s")
+    width = read(c, schema, "impulse_width_s", hi=duration)
+    steps = width / IMPULSE_STEP_S
+    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or width >= duration:
+        raise InputError(
+            f"control.impulse_width_s = {width:g} s must be a whole number of "
+            f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
+            f"control.impulse_duration_s = {duration:g} s")
+    return width, duration
