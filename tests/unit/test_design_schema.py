@@ -6,6 +6,7 @@ writes from the rows."""
 from __future__ import annotations
 
 import importlib.util
+import re
 import tomllib
 from pathlib import Path
 
@@ -58,8 +59,11 @@ def _variants() -> list[dict]:
                         "speed_bin_weights": [1.0, 3.0]}),
         _control(laminated_beams=[0, 2], speed_rpm=1000.0, clipped_speeds_rpm=[900.0, 1100.0],
                  placement_candidates=[{"name": "mine", "patches": [[0, 2], [1, 4]]}],
-                 law="ppf", ppf={"gain": 0.05}),
-        _control(law="lqg", lqg={"voltage_weight_per_V2": 1e-3}),
+                 law="ppf", ppf={"gain": 0.05, "mode": 2, "frequency_hz": 20.0,
+                                 "damping_ratio": 0.1},
+                 compare=[{"law": "velocity", "gain": 100.0, "loops": "common"},
+                          {"law": "ppf", "name": "ppf 2"}]),
+        _control(law="lqg", lqg={"voltage_weight_per_V2": 1e-3, "n_modes": 12}),
         _control(law="h2", h2={"n_modes": 12}),
     ]
 
@@ -88,11 +92,15 @@ def test_the_resolved_design_writes_exactly_the_written_rows():
     written: dict[str, set[str]] = {t.name: set() for t in TABLES}
     for data in _designs():
         resolved = resolved_design(*_parse(data))
+        entries = _lookup(resolved, "control.compare") or []
         for t in TABLES:
-            table = _lookup(resolved, t.name)
-            if table is not None:
-                assert set(table) <= t.names, t.name
-                written[t.name] |= set(table)
+            tables = [_lookup(resolved, t.name)] + [
+                {k: v for k, v in e.items() if k not in ("law", "name")}
+                for e in entries if f"control.{e['law']}" == t.name]
+            for table in tables:
+                if table is not None:
+                    assert set(table) <= t.names, t.name
+                    written[t.name] |= set(table)
     for t in TABLES:
         assert written[t.name] == {k.name for k in t.keys if k.write is not None}, t.name
 
@@ -105,8 +113,19 @@ def _lookup(data: dict, dotted: str) -> dict | None:
     return data
 
 
+LAW_TABLES = {t.name for t in TABLES if t.name.startswith("control.")}
+
+
+def _where(t: Table) -> str:
+    """Where the messages put ``t``'s keys in :func:`_with_key`'s design."""
+    return "control.compare[0]" if t.name in LAW_TABLES else t.name
+
+
 def _with_key(t: Table, key: str, value: object) -> dict:
-    """The base design with ``t.key = value`` (the table added when absent)."""
+    """The base design with ``t.key = value`` (the table added when absent); a law's key
+    in a ``[[control.compare]]`` entry of that law (every law has one)."""
+    if t.name in LAW_TABLES:
+        return _control(compare=[{"law": t.name.split(".")[1], key: value}])
     data = (_with(INTELLIGENT) if t.name == "control" else
             _with(run_up=dict(RAMP), spectrum={}))
     *parents, last = t.name.split(".")
@@ -131,7 +150,7 @@ def test_every_row_is_a_key_its_parser_reads(t):
 @pytest.mark.parametrize("t", TABLES, ids=[t.name for t in TABLES])
 def test_a_key_that_is_no_row_is_refused_naming_the_nearest_row(t):
     key = t.keys[1].name
-    with pytest.raises(InputError, match=rf"unknown key '{t.name}\.{key[:-1]}.*did you mean "
+    with pytest.raises(InputError, match=rf"unknown key '{re.escape(_where(t))}\.{key[:-1]}.*did you mean "
                                          rf"'{key}'\? \(units are part of the key\)"):
         _parse(_with_key(t, key[:-1], 1.0))
 
@@ -139,9 +158,10 @@ def test_a_key_that_is_no_row_is_refused_naming_the_nearest_row(t):
 def test_each_bound_a_row_names_is_the_constant_of_that_name():
     from wheeliso.analysis import run_up
     from wheeliso.control import patches, placement
+    from wheeliso.io.designfile import control_laws
 
     modules = {"": bounds, "analysis/run_up.py": run_up, "control/patches.py": patches,
-               "control/placement.py": placement}
+               "control/placement.py": placement, "io/designfile/schema_laws.py": control_laws}
     for t in TABLES:
         for k in t.keys:
             for b in (k.lo, k.hi, k.size, *k.also):

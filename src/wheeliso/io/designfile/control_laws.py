@@ -20,29 +20,19 @@ from __future__ import annotations
 from typing import Any
 
 from wheeliso.errors import InputError
-from wheeliso.io.designfile.bounds import MAX_LQG_WEIGHT, MIN_LQG_WEIGHT
-from wheeliso.io.designfile.values import check_keys, kind_of, read_choice, read_number, read_whole
+from wheeliso.io.designfile.schema import read, record
+from wheeliso.io.designfile.schema_laws import LAW_TABLES, LAWS, MAX_DESIGN_MODES
+from wheeliso.io.designfile.values import check_keys, kind_of, read_choice
 
-__all__ = ["LAWS", "LAW_KEYS", "MAX_COMPARED_LAWS", "parse_law", "parse_compare",
-           "law_record", "laws_record"]
+__all__ = ["LAWS", "LAW_KEYS", "MAX_COMPARED_LAWS", "MAX_DESIGN_MODES", "parse_law",
+           "parse_compare", "law_record", "laws_record"]
 
-#: The laws a design file can name.
-LAWS = ("velocity", "ppf", "lqg", "h2")
-
-_WEIGHTS = {"force_weight_per_N2", "voltage_weight_per_V2", "process_noise_N2_s",
-            "sensor_noise_V2_s", "n_modes"}
-#: Each law's own keys (besides ``law`` and ``name`` in a compare entry).
-LAW_KEYS: dict[str, set[str]] = {
-    "velocity": {"gain", "loops"},
-    "ppf": {"gain", "mode", "frequency_hz", "damping_ratio"},
-    "lqg": _WEIGHTS,
-    "h2": _WEIGHTS,
-}
+#: Each law's own keys (besides ``law`` and ``name`` in a compare entry): the rows of its
+#: table (io/designfile/schema_laws.py).
+LAW_KEYS: dict[str, set[str]] = {law: t.names for law, t in LAW_TABLES.items()}
 
 #: At most this many laws in ``[[control.compare]]`` (each is a sweep over every speed).
 MAX_COMPARED_LAWS = 8
-#: The design model of LQG / H2 has at most this many modal coordinates.
-MAX_DESIGN_MODES = 200
 
 
 def _law_table(law: str, t: dict[str, Any], where: str, velocity: tuple[float, str],
@@ -52,49 +42,31 @@ def _law_table(law: str, t: dict[str, Any], where: str, velocity: tuple[float, s
     from wheeliso.control.lqg import LQGDesign
     from wheeliso.control.ppf import PPFDesign
 
+    rows = LAW_TABLES[law]
     try:
         if law == "velocity":
-            gain = read_number(t, "gain", where, velocity[0], lo=-1e5, hi=1e5,
-                               why="1000x the paper's knee of Fig. 16")
-            loops = read_choice(t, "loops", where, ("independent", "common"), velocity[1])
+            gain = read(t, rows, "gain", where=where, default=velocity[0])
+            loops = read(t, rows, "loops", where=where, default=velocity[1])
             return VelocityDesign(gain, str(loops), name)
         if law == "ppf":
-            mode = None if "mode" not in t else read_whole(t, "mode", where, 1, lo=1,
-                                                           hi=10_000, why="a mode number")
+            mode = read(t, rows, "mode", where=where)  # checked first, as ever
             return PPFDesign(
-                gain=read_number(t, "gain", where, PPFDesign.gain, lo=0.0, hi=1.0,
-                                 lo_open=True, why="g in (0, 1): g >= 1 is unstable"),
+                gain=read(t, rows, "gain", where=where),
                 mode=mode,
-                frequency_hz=(None if "frequency_hz" not in t else read_number(
-                    t, "frequency_hz", where, lo=0.0, lo_open=True, hi=1e5, unit="Hz")),
-                damping=(None if "damping_ratio" not in t else read_number(
-                    t, "damping_ratio", where, lo=0.0, lo_open=True, hi=1.0)),
+                frequency_hz=read(t, rows, "frequency_hz", where=where),
+                damping=read(t, rows, "damping_ratio", where=where),
                 name=name, where=where)
-        d = LQGDesign()
         cls = H2Design if law == "h2" else LQGDesign
         return cls(
-            force_weight=read_number(t, "force_weight_per_N2", where, d.force_weight,
-                                     lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="1/N^2",
-                                     why=_WEIGHT_WHY),
-            voltage_weight=read_number(t, "voltage_weight_per_V2", where, d.voltage_weight,
-                                       lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="1/V^2",
-                                       why=_WEIGHT_WHY),
-            process_noise=read_number(t, "process_noise_N2_s", where, d.process_noise,
-                                      lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="N^2 s",
-                                      why=_WEIGHT_WHY),
-            sensor_noise=read_number(t, "sensor_noise_V2_s", where, d.sensor_noise,
-                                     lo=MIN_LQG_WEIGHT, hi=MAX_LQG_WEIGHT, unit="V^2 s",
-                                     why=_WEIGHT_WHY),
-            n_modes=(None if "n_modes" not in t else read_whole(
-                t, "n_modes", where, 1, lo=1, hi=MAX_DESIGN_MODES,
-                why="the design model's size; Riccati equations grow with it")),
+            force_weight=read(t, rows, "force_weight_per_N2", where=where),
+            voltage_weight=read(t, rows, "voltage_weight_per_V2", where=where),
+            process_noise=read(t, rows, "process_noise_N2_s", where=where),
+            sensor_noise=read(t, rows, "sensor_noise_V2_s", where=where),
+            n_modes=read(t, rows, "n_modes", where=where),
             name=name, where=where)
     except InputError as exc:
         msg = str(exc)
         raise InputError(msg if msg.startswith(where) else f"{where}: {msg}") from None
-
-
-_WEIGHT_WHY = "only ratios count; 24 decades is the Riccati solvers' round-off"
 
 
 def parse_law(c: dict[str, Any], velocity: tuple[float, str]) -> Any:
@@ -145,30 +117,23 @@ def parse_compare(c: dict[str, Any], velocity: tuple[float, str]) -> tuple[Any, 
     return tuple(out)
 
 
-def law_record(d: Any) -> dict[str, Any]:
-    """A law design back to its design-file keys (``law`` and, if not the law, ``name``)."""
+def _law_of(d: Any) -> str:
+    """The law a design is (its class's law: :data:`LAWS`)."""
     from wheeliso.control.compare import VelocityDesign
     from wheeliso.control.h2 import H2Design
+    from wheeliso.control.lqg import LQGDesign
     from wheeliso.control.ppf import PPFDesign
 
-    out: dict[str, Any]
-    if isinstance(d, VelocityDesign):
-        out = {"law": "velocity", "gain": float(d.gain), "loops": d.loops}
-    elif isinstance(d, PPFDesign):
-        out = {"law": "ppf", "gain": float(d.gain)}
-        for key, v in (("mode", d.mode), ("frequency_hz", d.frequency_hz),
-                       ("damping_ratio", d.damping)):
-            if v is not None:
-                out[key] = v
-    else:
-        out = {"law": "h2" if isinstance(d, H2Design) else "lqg",
-               "force_weight_per_N2": float(d.force_weight),
-               "voltage_weight_per_V2": float(d.voltage_weight),
-               "process_noise_N2_s": float(d.process_noise),
-               "sensor_noise_V2_s": float(d.sensor_noise)}
-        if d.n_modes is not None:
-            out["n_modes"] = d.n_modes
-    if d.name != out["law"]:
+    laws = {VelocityDesign: "velocity", PPFDesign: "ppf", LQGDesign: "lqg", H2Design: "h2"}
+    return laws[type(d)]
+
+
+def law_record(d: Any) -> dict[str, Any]:
+    """A law design back to its design-file keys (``law`` and, if not the law, ``name``),
+    by the rows of its table (io/designfile/schema_laws.py)."""
+    law = _law_of(d)
+    out: dict[str, Any] = {"law": law, **record(LAW_TABLES[law], d)}
+    if d.name != law:
         out["name"] = d.name
     return out
 

@@ -166,16 +166,19 @@ def check_table(table: dict[str, Any], schema: Table) -> None:
     check_keys(table, schema.names, f"{schema.name}.")
 
 
-def read(table: dict[str, Any], schema: Table, name: str, **override: Any) -> Any:
+def read(table: dict[str, Any], schema: Table, name: str, *, where: str | None = None,
+         **override: Any) -> Any:
     """The value of ``schema.name.key`` in ``table`` by its row: checked, or the default.
 
-    ``override`` replaces fields of the row for this reading: a bound that depends on
-    another key (``hi=`` the imbalance a flywheel allows), or a default a rule gives.
+    ``where`` names the table in messages when it is not ``schema.name`` (an entry of an
+    array of tables: ``control.compare[2]``). ``override`` replaces fields of the row for
+    this reading: a bound that depends on another key (``hi=`` the imbalance a flywheel
+    allows), or a default another key gives.
     """
     k = schema[name]
     if override:
         k = dataclasses.replace(k, **override)
-    where = schema.name
+    where = schema.name if where is None else where
     default: Any = None if k.default is REQUIRED else k.default
     if k.default is None and k.name not in table:
         return None  # an optional key: absent, a rule or nothing stands for it

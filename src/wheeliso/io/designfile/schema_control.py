@@ -18,8 +18,8 @@ from wheeliso.control.patches import MAX_PATCHES_PER_SEGMENT
 from wheeliso.control.placement import MAX_PLACEMENTS
 from wheeliso.control.settings import ActiveControlSettings
 from wheeliso.io.designfile import bounds
-from wheeliso.io.designfile.control_laws import LAWS
 from wheeliso.io.designfile.schema import OMIT, Key, Limit, Table, in_unit, limit
+from wheeliso.io.designfile.schema_laws import LAWS
 from wheeliso.units import to_rpm
 
 __all__ = ["CONTROL"]
