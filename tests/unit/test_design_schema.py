@@ -149,8 +149,8 @@ def test_every_row_is_a_key_its_parser_reads(t):
 
 @pytest.mark.parametrize("t", TABLES, ids=[t.name for t in TABLES])
 def test_a_key_that_is_no_row_is_refused_naming_the_nearest_row(t):
-    key = t.keys[1].name
-    with pytest.raises(InputError, match=rf"unknown key '{re.escape(_where(t))}\.{key[:-1]}.*did you mean "
+    key, where = t.keys[1].name, re.escape(_where(t))
+    with pytest.raises(InputError, match=rf"unknown key '{where}\.{key[:-1]}.*did you mean "
                                          rf"'{key}'\? \(units are part of the key\)"):
         _parse(_with_key(t, key[:-1], 1.0))
 
