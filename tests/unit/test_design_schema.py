@@ -17,6 +17,7 @@ from wheeliso.io.designfile import bounds
 from wheeliso.io.designfile.config import parse_design
 from wheeliso.io.designfile.provenance import resolved_design
 from wheeliso.io.designfile.schema import Limit, Table
+from wheeliso.io.designfile.schema_laws import LAW_TABLES as LAW_TABLE
 from wheeliso.io.designfile.schema_tables import TABLES
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -94,7 +95,8 @@ def test_the_resolved_design_writes_exactly_the_written_rows():
         resolved = resolved_design(*_parse(data))
         entries = _lookup(resolved, "control.compare") or []
         for t in TABLES:
-            tables = [_lookup(resolved, t.name)] + [
+            found = _lookup(resolved, t.name)
+            tables = (found if isinstance(found, list) else [found]) + [
                 {k: v for k, v in e.items() if k not in ("law", "name")}
                 for e in entries if f"control.{e['law']}" == t.name]
             for table in tables:
@@ -113,11 +115,14 @@ def _lookup(data: dict, dotted: str) -> dict | None:
     return data
 
 
-LAW_TABLES = {t.name for t in TABLES if t.name.startswith("control.")}
+LAW_TABLES = {f"control.{law}" for law in LAW_TABLE}
+ARRAYS = {"control.placement_candidates"}  # arrays of tables: one entry in the tests
 
 
 def _where(t: Table) -> str:
     """Where the messages put ``t``'s keys in :func:`_with_key`'s design."""
+    if t.name in ARRAYS:
+        return f"{t.name}[0]"
     return "control.compare[0]" if t.name in LAW_TABLES else t.name
 
 
@@ -126,6 +131,8 @@ def _with_key(t: Table, key: str, value: object) -> dict:
     in a ``[[control.compare]]`` entry of that law (every law has one)."""
     if t.name in LAW_TABLES:
         return _control(compare=[{"law": t.name.split(".")[1], key: value}])
+    if t.name in ARRAYS:
+        return _control(**{t.name.split(".")[1]: [{"patches": [[0, 2]], key: value}]})
     data = (_with(INTELLIGENT) if t.name == "control" else
             _with(run_up=dict(RAMP), spectrum={}))
     *parents, last = t.name.split(".")

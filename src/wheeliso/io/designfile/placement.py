@@ -33,11 +33,6 @@ if TYPE_CHECKING:
 
 __all__ = ["parse_placement", "placement_record"]
 
-#: The keys of one ``[[control.placement_candidates]]`` entry (the ``[control]`` keys this
-#: module reads are rows of io/designfile/schema_control.py).
-_CANDIDATE_KEYS = {"name", "patches"}
-
-
 def _patch(v: Any, key: str) -> Patch:
     from wheeliso.control.patches import Patch
 
@@ -59,12 +54,13 @@ def _patch(v: Any, key: str) -> Patch:
 def _candidate(e: Any, i: int) -> Placement:
     from wheeliso.control.patches import MAX_PLACEMENT_PATCHES
     from wheeliso.control.placement import Placement
+    from wheeliso.io.designfile.schema_control import CANDIDATE
 
     where = f"control.placement_candidates[{i}]"
     if not isinstance(e, dict):
         raise InputError(f"{where} must be a table ([[control.placement_candidates]]), got "
                          f"{kind_of(e)}")
-    check_keys(e, _CANDIDATE_KEYS, f"{where}.")
+    check_keys(e, CANDIDATE.names, f"{where}.")
     name, ps = e.get("name", f"candidate {i}"), e.get("patches")
     if not isinstance(name, str) or not name.strip():
         raise InputError(f"{where}.name must be a non-empty string, got {kind_of(name)}")
@@ -163,9 +159,8 @@ def placement_record(c: Any) -> dict[str, Any]:
     out: dict[str, Any] = {"placement_patches_per_segment": c.placement_patches,
                            "placement_top": c.placement_top}
     if c.placement_candidates:
-        out["placement_candidates"] = [
-            {"name": p.name,
-             "patches": [[q.beam, q.segment] if q.whole else
-                         [q.beam, q.segment, q.start, q.end] for q in p.patches]}
-            for p in c.placement_candidates]
+        from wheeliso.io.designfile.schema import record
+        from wheeliso.io.designfile.schema_control import CANDIDATE
+
+        out["placement_candidates"] = [record(CANDIDATE, p) for p in c.placement_candidates]
     return out

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from wheeliso.control.patches import MAX_PATCHES_PER_SEGMENT
+from wheeliso.control.patches import MAX_PATCHES_PER_SEGMENT, MAX_PLACEMENT_PATCHES
 from wheeliso.control.placement import MAX_PLACEMENTS
 from wheeliso.control.settings import ActiveControlSettings
 from wheeliso.io.designfile import bounds
@@ -22,7 +22,7 @@ from wheeliso.io.designfile.schema import OMIT, Key, Limit, Table, in_unit, limi
 from wheeliso.io.designfile.schema_laws import LAWS
 from wheeliso.units import to_rpm
 
-__all__ = ["CONTROL"]
+__all__ = ["CONTROL", "CANDIDATE"]
 
 _D = ActiveControlSettings()
 _GAIN_WHY = "1000x the paper's knee of Fig. 16"
@@ -64,6 +64,34 @@ def _law(key: str) -> Any:
 def _law_table(law: str) -> Key:
     return Key(law, kind="other", default=None, allowed=f"a `[control.{law}]` table (below)",
                doc=f"the {law} law's own keys, with `law = \"{law}\"`", write=_law(law))
+
+
+def _patches(p: Any) -> list[list[Any]]:
+    return [[q.beam, q.segment] if q.whole else [q.beam, q.segment, q.start, q.end]
+            for q in p.patches]
+
+
+#: One entry of ``[[control.placement_candidates]]`` (read by
+#: :mod:`wheeliso.io.designfile.placement`).
+CANDIDATE = Table("control.placement_candidates", (
+    Key("name", kind="other", default=None, default_doc="`candidate <i>`",
+        allowed="a non-empty string, unique among the candidates",
+        doc="the candidate's name in the ranking", write=lambda p: p.name),
+    Key("patches", kind="other",
+        size=Limit("MAX_PLACEMENT_PATCHES", MAX_PLACEMENT_PATCHES, "control/patches.py"),
+        allowed="1 .. 160 entries `[beam, segment]` or `[beam, segment, start, end]` on a "
+                "beam and segment that exist (beams 0 .. `n_beams` - 1, segments 1 .. 5 on "
+                "the template, 1 .. the fold's segments on a general platform; checked "
+                "whether `control.placement` is on or off) (0 <= start < end <= 1 from the "
+                "segment's plate-side end, on nodes of the mesh: multiples of "
+                "`1 / elements_per_segment`, checked on reading)",
+        rule="with the defaults and the patch candidates at most 64 candidates "
+             "(`MAX_PLACEMENTS`)", also=(Limit("MAX_PLACEMENTS", MAX_PLACEMENTS,
+                                                  "control/placement.py"),),
+        reason="each candidate builds a laminated FE platform; an end between nodes is "
+               "refused, naming the key and the two nearest allowed ends",
+        doc="the layers' patches", write=_patches),
+), doc="a layer placement of your own for the ranking (`control.placement`)")
 
 
 CONTROL = Table("control", (

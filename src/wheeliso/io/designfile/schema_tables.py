@@ -1,9 +1,8 @@
 """Every design-file table whose keys are rows of the schema, in the order docs/input.md
 lists them (:mod:`wheeliso.io.designfile.schema`).
 
-``[platform]`` (its sub-tables and the deck-read platform) and the entries of
-``[[control.placement_candidates]]`` are not rows yet: their parsers keep their key sets
-(``io/designfile/sections.py``, ``fold.py``, ``bdf.py``, ``placement.py``); a
+``[platform]`` (its sub-tables and the deck-read platform) is not rows yet: its parsers
+keep their key sets (``io/designfile/sections.py``, ``fold.py``, ``bdf.py``); a
 ``[[control.compare]]`` entry is its law's table and ``law``, ``name``. A
 table joins by declaring a :class:`~wheeliso.io.designfile.schema.Table` of rows, reading
 through :func:`~wheeliso.io.designfile.schema.read` and writing back through
@@ -14,7 +13,7 @@ then lists it.
 from __future__ import annotations
 
 from wheeliso.io.designfile.schema import Table
-from wheeliso.io.designfile.schema_control import CONTROL
+from wheeliso.io.designfile.schema_control import CANDIDATE, CONTROL
 from wheeliso.io.designfile.schema_laws import H2, LQG, PPF, VELOCITY
 from wheeliso.io.designfile.schema_run import ANALYSIS, CRITERIA, DISTURBANCE, RUN_UP, SPECTRUM
 from wheeliso.io.designfile.schema_wheel import BEARING, SUPPORT, WHEEL
@@ -23,4 +22,5 @@ __all__ = ["TABLES"]
 
 #: The tables of the schema, as docs/input.md lists them.
 TABLES: tuple[Table, ...] = (WHEEL, BEARING, SUPPORT, CRITERIA, ANALYSIS, DISTURBANCE,
-                             SPECTRUM, RUN_UP, CONTROL, PPF, LQG, H2, VELOCITY)
+                             SPECTRUM, RUN_UP, CONTROL, PPF, LQG, H2, VELOCITY,
+                             CANDIDATE)
