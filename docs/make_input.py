@@ -113,7 +113,8 @@ def block() -> str:
         "",
     ]
     for t in TABLES:
-        lines += [f"### `[{t.name}]`", "", f"{t.doc[0].upper()}{t.doc[1:]}.", "",
+        heading = f"[[{t.name}]]" if t.array else f"[{t.name}]"
+        lines += [f"### `{heading}`", "", f"{t.doc[0].upper()}{t.doc[1:]}.", "",
                   "| key | what | unit | default | allowed | constant | why |",
                   "|---|---|---|---|---|---|---|",
                   *(_row(t, k) for k in t.keys), ""]

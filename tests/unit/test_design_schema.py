@@ -116,7 +116,7 @@ def _lookup(data: dict, dotted: str) -> dict | None:
 
 
 LAW_TABLES = {f"control.{law}" for law in LAW_TABLE}
-ARRAYS = {"control.placement_candidates"}  # arrays of tables: one entry in the tests
+ARRAYS = {t.name for t in TABLES if t.array}  # arrays of tables: one entry in the tests
 
 
 def _where(t: Table) -> str:
@@ -193,7 +193,7 @@ def test_the_key_tables_of_docs_input_md_are_up_to_date():
 def test_the_key_tables_list_every_row_with_its_bounds():
     block = _generator().block()
     for t in TABLES:
-        assert f"### `[{t.name}]`" in block
+        assert f"### `[{'[' if t.array else ''}{t.name}]" in block
         for k in t.keys:
             line = next(ln for ln in block.splitlines()
                         if ln.startswith(f"| `{t.name}.{k.name}` |"))

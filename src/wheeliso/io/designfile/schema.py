@@ -148,6 +148,8 @@ class Table:
     name: str
     keys: tuple[Key, ...]
     doc: str = ""
+    #: an array of tables (``[[name]]``): each entry holds these keys
+    array: bool = False
 
     @property
     def names(self) -> set[str]:

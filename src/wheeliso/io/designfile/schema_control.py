@@ -91,7 +91,7 @@ CANDIDATE = Table("control.placement_candidates", (
         reason="each candidate builds a laminated FE platform; an end between nodes is "
                "refused, naming the key and the two nearest allowed ends",
         doc="the layers' patches", write=_patches),
-), doc="a layer placement of your own for the ranking (`control.placement`)")
+), doc="a layer placement of your own for the ranking (`control.placement`)", array=True)
 
 
 CONTROL = Table("control", (
