@@ -22,7 +22,7 @@ from typing import Any
 from wheeliso.errors import InputError
 from wheeliso.io.designfile.schema import read, record
 from wheeliso.io.designfile.schema_laws import LAW_TABLES, LAWS, MAX_DESIGN_MODES
-from wheeliso.io.designfile.values import check_keys, kind_of, read_choice
+from wheeliso.io.designfile.values import check_keys, kind_of
 
 __all__ = ["LAWS", "LAW_KEYS", "MAX_COMPARED_LAWS", "MAX_DESIGN_MODES", "parse_law",
            "parse_compare", "law_record", "laws_record"]
@@ -74,7 +74,9 @@ def parse_law(c: dict[str, Any], velocity: tuple[float, str]) -> Any:
 
     ``velocity``: ``[control] gain, loops`` (the defaults of a velocity entry).
     """
-    law = str(read_choice(c, "law", "control", LAWS, "velocity"))
+    from wheeliso.io.designfile.schema_control import CONTROL
+
+    law = str(read(c, CONTROL, "law"))
     for other in LAWS:
         if other in c and other != law:
             raise InputError(f"[control.{other}] is given but control.law = {law!r}; "
