@@ -24,17 +24,13 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from wheeliso.errors import InputError, quoted
-from wheeliso.io.designfile.values import check_keys, kind_of, read_whole
+from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.values import check_keys, kind_of
 
 if TYPE_CHECKING:
     from wheeliso.control.piezo.patches import Patch, Placement
 
-__all__ = ["PLACEMENT_KEYS", "parse_placement", "placement_record"]
-
-#: The keys this module reads (in ``[control]``).
-PLACEMENT_KEYS = {"placement_patches_per_segment", "placement_top", "placement_candidates"}
-_CANDIDATE_KEYS = {"name", "patches"}
-
+__all__ = ["parse_placement", "placement_record"]
 
 def _patch(v: Any, key: str) -> Patch:
     from wheeliso.control.piezo.patches import Patch
@@ -56,12 +52,13 @@ def _patch(v: Any, key: str) -> Patch:
 
 def _candidate(e: Any, i: int) -> Placement:
     from wheeliso.control.piezo.patches import MAX_PLACEMENT_PATCHES, Placement
+    from wheeliso.io.designfile.schema_control import CANDIDATE
 
     where = f"control.placement_candidates[{i}]"
     if not isinstance(e, dict):
         raise InputError(f"{where} must be a table ([[control.placement_candidates]]), got "
                          f"{kind_of(e)}")
-    check_keys(e, _CANDIDATE_KEYS, f"{where}.")
+    check_keys(e, CANDIDATE.names, f"{where}.")
     name, ps = e.get("name", f"candidate {i}"), e.get("patches")
     if not isinstance(name, str) or not name.strip():
         raise InputError(f"{where}.name must be a non-empty string, got {kind_of(name)}")
@@ -81,19 +78,14 @@ def parse_placement(c: dict[str, Any], template: Any,
     the candidates counted with the built-in ones on the ``laminated`` (segments, beams)."""
     from wheeliso.control.limits.placement import MAX_PLACEMENTS
     from wheeliso.control.piezo.patches import (
-        MAX_PATCHES_PER_SEGMENT,
         check_equal_mesh,
         check_patch_count,
     )
+    from wheeliso.io.designfile.schema_control import CONTROL
 
-    where = "control"
     out: dict[str, Any] = {
-        "placement_patches": read_whole(
-            c, "placement_patches_per_segment", where, 1, hi=MAX_PATCHES_PER_SEGMENT,
-            why="MAX_PATCHES_PER_SEGMENT: each patch is one more electrode of every "
-                "candidate"),
-        "placement_top": read_whole(c, "placement_top", where, 3, hi=MAX_PLACEMENTS,
-                                    why="MAX_PLACEMENTS"),
+        "placement_patches": read(c, CONTROL, "placement_patches_per_segment"),
+        "placement_top": read(c, CONTROL, "placement_top"),
     }
     entries = c.get("placement_candidates", [])
     if not isinstance(entries, list):
@@ -160,9 +152,8 @@ def placement_record(c: Any) -> dict[str, Any]:
     out: dict[str, Any] = {"placement_patches_per_segment": c.placement_patches,
                            "placement_top": c.placement_top}
     if c.placement_candidates:
-        out["placement_candidates"] = [
-            {"name": p.name,
-             "patches": [[q.beam, q.segment] if q.whole else
-                         [q.beam, q.segment, q.start, q.end] for q in p.patches]}
-            for p in c.placement_candidates]
+        from wheeliso.io.designfile.schema import record
+        from wheeliso.io.designfile.schema_control import CANDIDATE
+
+        out["placement_candidates"] = [record(CANDIDATE, p) for p in c.placement_candidates]
     return out

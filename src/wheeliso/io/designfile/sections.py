@@ -11,51 +11,38 @@ from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError, quoted
 from wheeliso.io.designfile.bounds import (
     IMPULSE_STEP_S,
-    MAX_AMPLIFIER_OHM,
-    MAX_CONTROL_MODES,
     MAX_DAMPING_BETA_S,
     MAX_DENSITY_KG_M3,
     MAX_ELEMENTS_PER_SEGMENT,
     MAX_FE_ELEMENTS,
-    MAX_FORCE_N,
-    MAX_GAIN,
-    MAX_GAIN_STUDY_POINTS,
-    MAX_HARMONIC_ORDER,
-    MAX_HARMONIC_ORDERS,
-    MAX_IMPULSE_RECORD_S,
     MAX_LAYER_TO_STRIP,
     MAX_LENGTH_M,
     MAX_MODULUS_PA,
     MAX_N_BEAMS,
     MAX_RAYLEIGH_ALPHA_PER_S,
-    MAX_RECORD_S,
-    MAX_SPEED_RPM,
-    MAX_SPEEDS,
-    MIN_AMPLIFIER_OHM,
     MIN_DENSITY_KG_M3,
-    MIN_HARMONIC_ORDER,
     MIN_LENGTH_M,
     MIN_MODAL_TOLERANCE,
     MIN_MODULUS_PA,
     MIN_N_BEAMS,
 )
-from wheeliso.io.designfile.limits import LIMIT_KEYS, parse_limits
+from wheeliso.io.designfile.limits import parse_limits
+from wheeliso.io.designfile.schema import check_table, read
+from wheeliso.io.designfile.schema_run import ANALYSIS
 from wheeliso.io.designfile.values import (
     build,
     check_keys,
     check_speed_rpm,
-    kind_of,
     read_choice,
     read_flag,
     read_height,
     read_ints,
     read_number,
-    read_orders,
     read_positive,
     read_whole,
 )
 from wheeliso.spec import PlatformDesign
-from wheeliso.units import rpm, to_rpm
+from wheeliso.units import rpm
 from wheeliso.wheel import Wheel
 
 __all__ = ["parse_platform", "parse_analysis", "parse_control"]
@@ -68,16 +55,6 @@ _PLATFORM = {
     "h_AF_m", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s", "modal_basis_tolerance",
     "fold", "beam_angles_deg", "beam", "hub_radius_mm", "material",  # io/designfile/fold.py
 }
-_CONTROL = {
-    "gain", "amplifier_constant_ohm", "material", "sensor_thickness_m",
-    "actuator_thickness_m", "laminated_segments", "laminated_beams", "loops", "speed_rpm",
-    "n_modes",
-    "gain_study_max", "gain_study_points", "imbalance_duration_s", "harmonic_duration_s",
-    "harmonic_amplitude_N", "impulse_speed_rpm", "impulse_amplitude_N", "impulse_width_s",
-    "impulse_duration_s",
-    "law", "ppf", "lqg", "h2", "velocity", "compare",  # control laws: control_laws_section
-}
-_CONTROL |= LIMIT_KEYS  # voltage limit, clipped run-up, placement (io.limits_section)
 
 
 def parse_platform(p: dict[str, Any], folder: Path | None = None,
@@ -184,17 +161,70 @@ def _general_geometry(p: dict[str, Any], template: Any) -> tuple[Any, float]:
 
 
 def parse_analysis(a: dict[str, Any], wheel: Wheel) -> AnalysisSettings:
-    top = None
-    if "campbell_max_rpm" in a:
-        top = read_number(a, "campbell_max_rpm", "analysis", lo=0.0, lo_open=True,
-                      hi=MAX_SPEED_RPM, unit="rpm", why="above any built flywheel")
-    n = a.get("n_speeds", 1201)
-    if isinstance(n, bool) or not isinstance(n, int) or not 10 <= n <= MAX_SPEEDS:
-        raise InputError(
-            f"analysis.n_speeds must be a whole number in [10, {MAX_SPEEDS}], got {kind_of(n)}")
-    orders = read_orders(a, "harmonic_orders", "analysis", [1], MAX_HARMONIC_ORDER,
-                         MAX_HARMONIC_ORDERS, lo=MIN_HARMONIC_ORDER)
-    return AnalysisSettings(campbell_max_rpm=top, n_speeds=n, harmonic_orders=orders)
+    """``[analysis]`` by the rows of :data:`~wheeliso.io.designfile.schema_run.ANALYSIS`."""
+    return AnalysisSettings(campbell_max_rpm=read(a, ANALYSIS, "campbell_max_rpm"),
+                            n_speeds=read(a, ANALYSIS, "n_speeds"),
+                            harmonic_orders=read(a, ANALYSIS, "harmonic_orders"))
+
+
+def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
+    import numpy as np
+
+    from wheeliso.control.piezo.materials import PRESETS
+    from wheeliso.control.study.settings import ActiveControlSettings
+    from wheeliso.io.designfile.schema_control import CONTROL
+
+    check_table(c, CONTROL)
+    where = "control"
+    template, strips, segments, beams = _laminated(
+        c, platform, CONTROL["laminated_segments"].default)
+    speed = _control_speed(c, CONTROL, wheel)
+    impulse_rpm = check_speed_rpm(read(c, CONTROL, "impulse_speed_rpm"),
+                                  "control.impulse_speed_rpm", wheel.kind)
+    gmax = read(c, CONTROL, "gain_study_max")
+    npts = read(c, CONTROL, "gain_study_points")
+    material = c.get("material", CONTROL["material"].default)
+    if not isinstance(material, str) or material.lower() not in PRESETS:
+        raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
+                         f"available: {', '.join(PRESETS)}")
+    tb = strips.thickness
+    layer_hi = MAX_LAYER_TO_STRIP * tb  # thin layers on this platform's strips
+    width, impulse_duration = _impulse(c, CONTROL)
+    n_modes = read(c, CONTROL, "n_modes")
+    from wheeliso.io.designfile.control_laws import parse_compare, parse_law
+
+    velocity = (read(c, CONTROL, "gain"), str(read(c, CONTROL, "loops")))
+    law_design = parse_law(c, velocity)
+    compare = parse_compare(c, velocity)
+    if law_design is not None and "gain_study_max" not in c:  # multipliers of the design
+        gmax = 1.0
+    if c.get("law") in ("lqg", "h2") and "gain_study_points" not in c:
+        npts = 2  # open loop and as designed: a scaled LQG is no LQG and may be unstable
+    return build(
+        where, ActiveControlSettings,
+        gain=read(c, CONTROL, "gain"),
+        Rf=read(c, CONTROL, "amplifier_constant_ohm"),
+        material=material,
+        sensor_thickness=read(c, CONTROL, "sensor_thickness_m", hi=layer_hi),
+        actuator_thickness=read(c, CONTROL, "actuator_thickness_m", hi=layer_hi),
+        segments=segments,
+        beams=beams,
+        loops=read(c, CONTROL, "loops"),
+        rayleigh=platform.rayleigh,
+        speed=speed,
+        n_modes=n_modes,
+        imbalance_duration=read(c, CONTROL, "imbalance_duration_s"),
+        harmonic_duration=read(c, CONTROL, "harmonic_duration_s"),
+        harmonic_amplitude=read(c, CONTROL, "harmonic_amplitude_N"),
+        impulse_speed=rpm(impulse_rpm),
+        impulse_amplitude=read(c, CONTROL, "impulse_amplitude_N"),
+        impulse_width=width,
+        impulse_duration=impulse_duration,
+        gains=tuple(float(g) for g in np.linspace(0.0, gmax, npts)),
+        **parse_limits(c, wheel, template, (segments, beams)),
+        law_design=law_design,
+        compare=compare,
+    )
 
 
 def _laminated(c: dict[str, Any], platform: PlatformDesign, default: Sequence[int]
@@ -221,110 +251,27 @@ def _laminated(c: dict[str, Any], platform: PlatformDesign, default: Sequence[in
     return template, strips, segments, beams
 
 
-def _control_speed(c: dict[str, Any], wheel: Wheel) -> float | None:
-    """``control.speed_rpm`` [rad/s], a non-zero speed; None when absent."""
+def _control_speed(c: dict[str, Any], schema: Any, wheel: Wheel) -> float | None:
+    """``control.speed_rpm`` [rad/s]: a non-zero spin speed, or none (the controlled
+    critical speed)."""
     if "speed_rpm" not in c:
         return None
-    s_rpm = check_speed_rpm(read_number(c, "speed_rpm", "control", unit="rpm"),
-                            "control.speed_rpm", wheel.kind)
+    s_rpm = check_speed_rpm(read(c, schema, "speed_rpm"), "control.speed_rpm", wheel.kind)
     if s_rpm == 0:
         raise InputError("control.speed_rpm must be a non-zero spin speed, got 0 rpm "
                          "(omit it for the controlled critical speed)")
     return rpm(s_rpm)
 
 
-def _impulse(c: dict[str, Any], duration: float, width: float) -> tuple[float, float]:
-    """``control.impulse_duration_s`` and ``control.impulse_width_s`` [s] (defaults
-    ``duration``, ``width``): the width a whole number of zoh steps, below the duration."""
-    where = "control"
-    impulse_duration = read_positive(c, "impulse_duration_s", where, duration,
-                                     hi=MAX_IMPULSE_RECORD_S, unit="s",
-                                     why="2e6 samples of 0.25 ms")
-    w = read_positive(c, "impulse_width_s", where, width, hi=impulse_duration, unit="s",
-                      why="shorter than control.impulse_duration_s")
-    steps = w / IMPULSE_STEP_S
-    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or w >= impulse_duration:
+def _impulse(c: dict[str, Any], schema: Any) -> tuple[float, float]:
+    """``control.impulse_width_s`` and ``impulse_duration_s`` [s]: the width a whole number
+    of impulse steps (exact zoh), shorter than the record."""
+    duration = read(c, schema, "impulse_duration_s")
+    width = read(c, schema, "impulse_width_s", hi=duration)
+    steps = width / IMPULSE_STEP_S
+    if abs(steps - round(steps)) > 1e-6 * steps or round(steps) < 1 or width >= duration:
         raise InputError(
-            f"control.impulse_width_s = {w:g} s must be a whole number of "
+            f"control.impulse_width_s = {width:g} s must be a whole number of "
             f"{IMPULSE_STEP_S:g} s steps (exact zoh) and shorter than "
-            f"control.impulse_duration_s = {impulse_duration:g} s")
-    return impulse_duration, w
-
-
-def parse_control(c: dict[str, Any], platform: PlatformDesign, wheel: Wheel) -> Any:
-    import numpy as np
-
-    from wheeliso.control.piezo.materials import PRESETS
-    from wheeliso.control.study.settings import ActiveControlSettings
-
-    check_keys(c, _CONTROL, "control.")
-    where = "control"
-    defaults = ActiveControlSettings()
-    template, strips, segments, beams = _laminated(c, platform, defaults.segments)
-    speed = _control_speed(c, wheel)
-    impulse_rpm = check_speed_rpm(
-        read_number(c, "impulse_speed_rpm", where, float(to_rpm(defaults.impulse_speed)),
-                unit="rpm"), "control.impulse_speed_rpm", wheel.kind)
-    gain: dict[str, Any] = {"lo": -MAX_GAIN, "hi": MAX_GAIN,
-                            "why": "1000x the paper's knee of Fig. 16"}
-    gmax = read_number(c, "gain_study_max", where, float(defaults.gains[-1]), lo=0.0,
-                   lo_open=True, hi=MAX_GAIN, why=gain["why"])
-    npts = read_whole(c, "gain_study_points", where, len(defaults.gains), lo=2,
-                  hi=MAX_GAIN_STUDY_POINTS, why="one full FE solve per point")
-    material = c.get("material", defaults.material)
-    if not isinstance(material, str) or material.lower() not in PRESETS:
-        raise InputError(f"control.material: unknown piezo material {quoted(material)}; "
-                         f"available: {', '.join(PRESETS)}")
-    tb = strips.thickness
-    layer: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LAYER_TO_STRIP * tb, "unit": "m",
-             "why": f"{MAX_LAYER_TO_STRIP:g}x platform.strip_thickness_m: thin bonded layers"}
-    record: dict[str, Any] = {"lo": 0.0, "hi": MAX_RECORD_S, "unit": "s",
-                              "why": "2e6 samples of 1 ms"}
-    force: dict[str, Any] = {"lo": 0.0, "hi": MAX_FORCE_N, "unit": "N", "why": "a linear model"}
-    impulse_duration, width = _impulse(c, defaults.impulse_duration, defaults.impulse_width)
-    n_modes = read_whole(c, "n_modes", where, defaults.n_modes, lo=6, hi=MAX_CONTROL_MODES,
-                     why="the six platform modes at least; the state space grows with it")
-    from wheeliso.io.designfile.control_laws import parse_compare, parse_law
-
-    velocity = (read_number(c, "gain", where, defaults.gain, **gain),
-                str(read_choice(c, "loops", where, ("independent", "common"), defaults.loops)))
-    law_design = parse_law(c, velocity)
-    compare = parse_compare(c, velocity)
-    if law_design is not None and "gain_study_max" not in c:  # multipliers of the design
-        gmax = 1.0
-    if c.get("law") in ("lqg", "h2") and "gain_study_points" not in c:
-        npts = 2  # open loop and as designed: a scaled LQG is no LQG and may be unstable
-    return build(
-        where, ActiveControlSettings,
-        gain=read_number(c, "gain", where, defaults.gain, **gain),
-        Rf=read_positive(c, "amplifier_constant_ohm", where, defaults.Rf, hi=MAX_AMPLIFIER_OHM,
-                     lo=MIN_AMPLIFIER_OHM, unit="Ohm",
-                     why="a short circuit .. a 1 GOhm electrometer resistor"),
-        material=material,
-        sensor_thickness=read_positive(c, "sensor_thickness_m", where, defaults.sensor_thickness,
-                                   **layer),
-        actuator_thickness=read_positive(c, "actuator_thickness_m", where,
-                                     defaults.actuator_thickness, **layer),
-        segments=segments,
-        beams=beams,
-        loops=read_choice(c, "loops", where, ("independent", "common"), defaults.loops),
-        rayleigh=platform.rayleigh,
-        speed=speed,
-        n_modes=n_modes,
-        imbalance_duration=read_positive(c, "imbalance_duration_s", where,
-                                     defaults.imbalance_duration, **record),
-        harmonic_duration=read_positive(c, "harmonic_duration_s", where,
-                                    defaults.harmonic_duration, **record),
-        harmonic_amplitude=read_positive(c, "harmonic_amplitude_N", where,
-                                     defaults.harmonic_amplitude, **force),
-        impulse_speed=rpm(impulse_rpm),
-        impulse_amplitude=read_positive(c, "impulse_amplitude_N", where,
-                                    defaults.impulse_amplitude, **force),
-        impulse_width=width,
-        impulse_duration=impulse_duration,
-        gains=tuple(float(g) for g in np.linspace(0.0, gmax, npts)),
-        **parse_limits(c, wheel, template, (segments, beams)),
-        law_design=law_design,
-        compare=compare,
-    )
-
+            f"control.impulse_duration_s = {duration:g} s")
+    return width, duration
