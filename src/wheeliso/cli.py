@@ -456,9 +456,9 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
         log.info("removed outputs of an earlier run that this one did not write: %s",
                  ", ".join(removed))
     if not args.quiet:
-        print(_table(summary))
+        print(_table(summary.to_json()))
         print(f"wrote {out}/: {', '.join(written)}")
-    failed = [f"{f['key']} ({f['model']})" for f in summary["verdict"]["failures"]]
+    failed = [f"{f.key} ({f.model})" for f in summary.verdict.failures]
     if failed and args.strict:
         log.error("--strict: design criteria fail: %s (see %s)", "; ".join(failed),
                   out / "summary.md")
@@ -505,7 +505,7 @@ def _criterion_lines(text: str) -> list[str]:
 
 def _table(summary: dict[str, Any]) -> str:
     from wheeliso.analysis.modal import mode_type_name
-    from wheeliso.io.reports.summary import verdict_lines
+    from wheeliso.io.reports.criteria_summary import Verdict, verdict_lines
 
     rows = ["", f"{summary['design']} ({summary['model']})", "",
             "natural frequencies at rest [Hz, damped]: " + ", ".join(
@@ -546,7 +546,7 @@ def _table(summary: dict[str, Any]) -> str:
             rows += [f"  {line}" for line in more]
             if c["value"] is None and c.get("note"):  # why there is no value
                 rows += [f"  ({line})" for line in _criterion_lines(c["note"])]
-    rows += ["", *verdict_lines(summary["verdict"])]
+    rows += ["", *verdict_lines(Verdict.from_json(summary["verdict"]))]
     return "\n".join(rows) + "\n"
 
 

@@ -175,11 +175,11 @@ def test_a_law_defined_here_runs_through_the_study(small_fe):
     r = active_control_study(fe, wheel, s, law=DisplacementFeedback(3000.0))
     assert tuple(r.timings) == CONTROL_STAGES  # the stages the pipeline counts, in order
     assert r.law.describe().startswith("displacement feedback")
-    from wheeliso.io.reports.control_summary import control_markdown, control_summary
+    from wheeliso.io.reports.control_summary import ControlSummary
 
-    summary = control_summary(r)  # the report names the law that ran, not settings.gain
-    assert summary["gain"] == 3000.0 and summary["law"] == r.law.describe()
-    assert r.law.describe() in control_markdown(summary)
+    summary = ControlSummary.of(r)  # the report names the law that ran, not settings.gain
+    assert summary.gain == 3000.0 and summary.law == r.law.describe()
+    assert r.law.describe() in "\n".join(summary.markdown())
     # Independent source for "after control": the second-order system with the
     # stiffness K - Kp B_a S_v built here (Eq. 25 with a displacement sensor); its
     # eigenvalues, one per Table 4 row, to round-off (1e-6 of |lambda|, see

@@ -28,7 +28,7 @@ from wheeliso.control.study import (
 from wheeliso.control.time_response import lti_response
 from wheeliso.errors import InputError
 from wheeliso.fe import FoldedBeamPlatform
-from wheeliso.io.reports.control_summary import control_markdown, control_summary
+from wheeliso.io.reports.control_summary import ControlSummary
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012
 from wheeliso.units import rpm, to_rpm
 
@@ -232,7 +232,8 @@ def _walk(obj, path="summary"):
 
 
 def test_summary_plain_numbers_and_markdown(result):
-    d = control_summary(result)
+    summary = ControlSummary.of(result)
+    d = summary.to_json()
     _walk(d)
     assert json.loads(json.dumps(d)) == d
     assert d["controllability"]["rank"] == 10 and d["controllability"]["size"] == 12
@@ -242,7 +243,8 @@ def test_summary_plain_numbers_and_markdown(result):
     assert d["critical_speed_with_piezo_rpm"] > d["critical_speed_without_piezo_rpm"]
     row = d["damping_table"][0]
     assert set(row["eigenvalue_before_hz"]) == {"real", "imag"}
-    md = control_markdown(d)
+    assert ControlSummary.from_json(d) == summary  # summary.json read back
+    md = "\n".join(summary.markdown())
     assert md.startswith("## Active control")
     assert "rank 10 of 12" in md  # ours; the paper's Table 4 and notes are in
     assert "-0.01053" not in md  # papers.zhou_li_2012 (tests/papers/..._control.py)
@@ -291,7 +293,7 @@ def test_chosen_speed_is_used(fe):
                               gains=(0.0, 200.0))
     r = active_control_study(fe, zhou_li_2012().wheel, s)
     assert to_rpm(r.speed) == pytest.approx(600.0)
-    assert control_summary(r)["evaluation_speed_is_critical"] is False
+    assert ControlSummary.of(r).evaluation_speed_is_critical is False
 
 
 def test_layers_on_chosen_beams_only():

@@ -67,16 +67,16 @@ def test_resolved_design_shows_the_values_without_binary_round_off():
     # 0.1 * 3 is 0.30000000000000004 in binary; the table shows 0.3, while a value given
     # to 9 digits keeps them, and whole numbers and names stay as they are
     assert 0.1 * 3 == 0.30000000000000004
-    summary = {"design": "x", "provenance": {"design_resolved": {"support": {
+    resolved = {"support": {
         "rotational_damping_N_m_s_per_rad": [0.0112, 0.1 * 3],
-        "stiffness_N_per_m": 123456.789, "n": 3, "name": "a"}}}}
-    html = html_report(summary, "# t\n", [], [])
+        "stiffness_N_per_m": 123456.789, "n": 3, "name": "a"}}
+    html = html_report(resolved, "# t\n", [], [])
     assert "[0.0112, 0.3]" in html and "0.30000000000000004" not in html
     assert "123456.789" in html and ">3<" in html
 
 
 def test_markdown_cannot_inject_html():
-    html = html_report({"design": "x"}, "# t\n\n## A\n\n<script>alert(1)</script>\n", [], [])
+    html = html_report(None, "# t\n\n## A\n\n<script>alert(1)</script>\n", [], [])
     assert "<script>alert" not in html and "&lt;script&gt;" in html
 
 

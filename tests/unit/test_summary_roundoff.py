@@ -107,7 +107,11 @@ def test_the_default_designs_table_2_rows_show_round_off_as_zero(summary):
 
 
 def test_an_exact_zero_difference_is_zero_without_sign_or_star():
-    from wheeliso.io.reports.summary import _difference
+    from wheeliso.io.reports.reference_summary import PaperRowSummary
+
+    def _difference(row):
+        return PaperRowSummary("q", "Hz", row["paper"], row["wheeliso"], row["difference"],
+                               "").difference_text()
 
     assert _difference({"difference": 0.0, "paper": 200.0, "wheeliso": 200.0}) == "0"
     assert _difference({"difference": 1.4e-14, "paper": 80.0, "wheeliso": 80.0}) == "0\\*"

@@ -71,7 +71,7 @@ def test_summary_reports_the_peaks_beside_the_steady_state(report):
     analysis, folder, _, summary, _ = report
     ru = analysis.run_up
     s = json.loads((folder / "summary.json").read_text(encoding="utf-8"))["run_up"]
-    assert s == summary["run_up"]
+    assert s == summary.to_json()["run_up"]
     row = s["peaks"]["F_radial_out_N"]
     peak, steady = ru.peak("F_radial_out"), ru.steady_peak("F_radial_out")
     assert row["run_peak"] == pytest.approx(peak.value, rel=1e-9)

@@ -98,7 +98,7 @@ def analyze_platform(
         effective=effective, n_dofs_full=full.n_dofs, n_modes=basis.n_modes,
         convergence=basis.convergence, response_check=basis.response, reduced=reduced,
         modes=nodal_mode_shapes(full, n_modes=n_shapes), fe_system=full,
-        support=support,
+        support=support, beam_mass=pd.platform.mesh().total_beam_mass(),
         bare=None if control is None else BarePlatform(
             fe_system=bare, modes=nodal_mode_shapes(bare, n_modes=n_shapes),
             critical=control.critical_passive),

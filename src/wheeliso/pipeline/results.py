@@ -93,6 +93,8 @@ class PlatformAnalysis(AsData):
     support : ElasticSupport
         The support at S of the reduced model: the design's, or the equivalent support
         derived from ``effective`` (the platform without layers, as in the paper).
+    beam_mass : float
+        Mass of the platform's beams [kg] (of its mesh; the layers' not included).
     bare : BarePlatform, optional
         With ``[control]``: the platform without the layers, for comparison.
     response_check : ResponseCheck, optional
@@ -109,6 +111,7 @@ class PlatformAnalysis(AsData):
     modes: NodalModes
     fe_system: SecondOrderSystem
     support: ElasticSupport
+    beam_mass: float
     bare: BarePlatform | None = None
     response_check: ResponseCheck | None = None
 

@@ -1,33 +1,46 @@
-"""Summary of the active-control study: plain-JSON dict and a Markdown section.
+"""Summary of the active-control study: a record and its Markdown section.
 
-:func:`control_summary` turns an :class:`~wheeliso.control.study.ActiveControlResult`
-into plain Python types (``dict``, ``list``, ``str``, ``float``, ``int``, ``bool``;
-complex numbers as ``{"real": .., "imag": ..}``; units in the keys: ``_rpm``, ``_hz``,
-``_N``, ``_N_m``, ``_V``, ``_s``); :func:`control_markdown` renders that dict (so it works
-on a re-loaded ``summary.json`` too). Only the design's own numbers: a reproduced
-paper's values (Table 4 of Zhou & Li 2012, ...) are in :mod:`wheeliso.papers`.
+:meth:`ControlSummary.of` turns an :class:`~wheeliso.control.results.ActiveControlResult`
+into a record of plain types (complex numbers as ``{"real": .., "imag": ..}``; units in the
+keys: ``_rpm``, ``_hz``, ``_N``, ``_N_m``, ``_V``, ``_s``); :meth:`ControlSummary.markdown`
+renders it (so it works on a re-loaded ``summary.json`` too). Only the design's own
+numbers: a reproduced paper's values (Table 4 of Zhou & Li 2012, ...) are in
+:mod:`wheeliso.papers`.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
 from wheeliso.analysis.modal import mode_type_name
 from wheeliso.control.piezo_layers import VERTICAL_SEGMENTS
 from wheeliso.control.results import ActiveControlResult
+from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS, output_channel
 from wheeliso.units import to_rpm
 
-__all__ = ["control_summary", "control_markdown"]
+__all__ = ["ControlSummary"]
 
 #: The forces at O (the impulse responses report their peaks, Figs. 14-15).
 _FORCES = tuple(c.name for c in TRANSMITTED_OUTPUTS if c.quantity == "force")
 
 
-def _complex(z: complex) -> dict[str, float]:
-    return {"real": float(z.real), "imag": float(z.imag)}
+@dataclass(frozen=True)
+class Complex(Record):
+    """A complex number."""
+
+    real: float
+    imag: float
+
+    @classmethod
+    def of(cls, z: complex) -> Complex:
+        return cls(float(z.real), float(z.imag))
+
+    def text(self, digits: int = 4) -> str:
+        sign = "+" if self.imag >= 0 else "-"
+        return f"{self.real:.{digits}f} {sign} {abs(self.imag):.{digits}f}i"
 
 
 def _amplitudes(values: dict[str, float], va_names: list[str]) -> dict[str, float]:
@@ -37,143 +50,168 @@ def _amplitudes(values: dict[str, float], va_names: list[str]) -> dict[str, floa
     return out
 
 
-def control_summary(result: ActiveControlResult) -> dict[str, Any]:
-    """The study as plain JSON types (see the module docstring for the conventions)."""
-    s = result.settings
-    names = list(result.loop_names)
-    va = [f"Va_{m}" for m in names]
-    rep = result.controllability
-    steady = {}
-    for case, amp in result.steady.items():
-        steady[f"{case}_imbalance"] = {
-            "without_control": _amplitudes(amp.open_loop, va),
-            "with_control": _amplitudes(amp.closed_loop, va),
-            "Fx_out_ratio": float(amp.ratio("Fx_out")),
-        }
-    impulses = {}
-    for key in ("impulse_x", "impulse_z"):
-        r = result.responses[key]
-        impulses[key] = {
-            "description": r.description,
-            "without_control": {f"peak_{output_channel(f).key}": float(
-                np.abs(r.open_loop[f]).max()) for f in _FORCES},
-            "with_control": {f"peak_{output_channel(f).key}": float(
-                np.abs(r.closed_loop[f]).max()) for f in _FORCES},
-        }
-    gs = result.gain_study
-    return {
-        "evaluation_speed_rpm": float(to_rpm(result.speed)),
-        "evaluation_speed_is_critical": s.speed is None,
-        "gain": float(result.law.gain),  # the law that ran (settings.gain by default)
-        "law": result.law.describe(),
-        "Rf_ohm": float(s.Rf),
-        "material": s.piezo_material.name,
-        "loops": s.loops,
-        "loop_names": names,
-        "segments": list(s.segments),
-        "critical_speed_without_piezo_rpm": float(to_rpm(result.critical_passive.speed)),
-        "critical_speed_with_piezo_rpm": float(to_rpm(result.critical_piezo.speed)),
-        "damping_table": [
-            {
-                "mode": row.label,
-                "type": mode_type_name(row.mode_type),
-                "eigenvalue_before_hz": _complex(row.eigenvalue_before_hz),
-                "eigenvalue_after_hz": _complex(row.eigenvalue_after_hz),
-                "damping_ratio_before": float(row.damping_before),
-                "damping_ratio_after": float(row.damping_after),
-            }
-            for row in result.damping
-        ],
-        "controllability": {
-            "rank": int(rep.rank),
-            "size": int(rep.n_states),
-            "uncontrollable": list(rep.uncontrollable_modes),
-            "summary": rep.summary(),
-        },
-        "steady_amplitudes": steady,
-        "axial_frequency_hz": float(result.axial_frequency_hz),
-        "impulses": impulses,
-        "gain_study": {
-            "gains": [float(g) for g in gs.gains],
-            "Fx_out_N": [float(v) for v in gs.Fx_out],
-            "Va_max_V": [float(v) for v in gs.max_actuator_voltage],
-        },
-        "model": {
-            "full_dofs": int(result.platform.system.n_dofs),
-            "basis_dofs": int(result.modal_system.n_dofs),
-            "n_modes": int(s.n_modes),
-            "state_space_states": int(result.state_space.nstates),
-        },
-        "timings_s": {k: float(v) for k, v in result.timings.items()},
-    }
+@dataclass(frozen=True)
+class DampingRow(Record):
+    """One mode's eigenvalue [Hz] and damping ratio before and after control."""
+
+    mode: str
+    type: str
+    eigenvalue_before_hz: Complex
+    eigenvalue_after_hz: Complex
+    damping_ratio_before: float
+    damping_ratio_after: float
 
 
-def _eig(z: dict[str, float], digits: int = 4) -> str:
-    sign = "+" if z["imag"] >= 0 else "-"
-    return f"{z['real']:.{digits}f} {sign} {abs(z['imag']):.{digits}f}i"
+@dataclass(frozen=True)
+class Controllability(Record):
+    """The rank test of the first six modes (Eq. 32)."""
+
+    rank: int
+    size: int
+    uncontrollable: tuple[str, ...]
+    summary: str
 
 
-def control_markdown(summary: dict[str, Any]) -> str:
-    """A ``## Active control`` Markdown section from :func:`control_summary`'s dict."""
-    w = summary["evaluation_speed_rpm"]
-    where = ("the critical speed with the piezo layers" if summary["evaluation_speed_is_critical"]
-             else "the chosen speed")
-    segments = tuple(summary.get("segments", VERTICAL_SEGMENTS))
-    beams = ("vertical beam segments" if segments == VERTICAL_SEGMENTS
-             else "beam segments " + ", ".join(str(k) for k in segments))
-    lines = [
-        "## Active control",
-        "",
-        f"Piezo sensor/actuator layers on the {beams}, {len(summary['loop_names'])} "
-        f"feedback loop(s) ({summary['loops']}), material {summary['material']}, "
-        f"Rf = {summary['Rf_ohm']:.3g} Ohm, {summary['law']}; "
-        f"evaluated at {w:.1f} rpm ({where}).",
-        "",
-        f"Critical speed (forward whirl, imbalance-excited) without / with the piezo layers: "
-        f"{summary['critical_speed_without_piezo_rpm']:.1f} / "
-        f"{summary['critical_speed_with_piezo_rpm']:.1f} rpm.",
-        "",
-        f"Eigenvalues `s/2pi + i wd/2pi` [Hz] and damping ratios before / after control "
-        f"at {w:.1f} rpm.",
-        "",
-        "| mode | type | eigenvalue before | eigenvalue after | z before | z after |",
-        "|---|---|---|---|---|---|",
-    ]
-    for row in summary["damping_table"]:
-        lines.append(
-            f"| {row['mode']} | {row['type']} | {_eig(row['eigenvalue_before_hz'])} | "
-            f"{_eig(row['eigenvalue_after_hz'])} | {row['damping_ratio_before']:.5f} | "
-            f"{row['damping_ratio_after']:.5f} |"
-        )
-    c = summary["controllability"]
-    bad = ", ".join(c["uncontrollable"]) if c["uncontrollable"] else "none"
-    lines += [
-        "",
-        f"Controllability of the first six modes (Eq. 32): rank {c['rank']} of {c['size']}; "
-        f"uncontrollable: {bad}.",
-        "",
-        f"Steady amplitudes at {w:.1f} rpm without / with control:",
-        "",
-        "| disturbance | Fx_out [N] | Fy_out [N] | Mx_out [N m] | My_out [N m] "
-        "| max actuator voltage [V] | Fx_out ratio |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for case, amp in summary["steady_amplitudes"].items():
-        a, b = amp["without_control"], amp["with_control"]
-        lines.append(
-            f"| {case.replace('_', ' ')} | {a['Fx_out_N']:.4g} / {b['Fx_out_N']:.4g} | "
-            f"{a['Fy_out_N']:.4g} / {b['Fy_out_N']:.4g} | {a['Mx_out_N_m']:.4g} / "
-            f"{b['Mx_out_N_m']:.4g} | {a['My_out_N_m']:.4g} / {b['My_out_N_m']:.4g} | "
-            f"{b['Va_max_V']:.3g} | {amp['Fx_out_ratio']:.3f} |"
-        )
-    gs = summary["gain_study"]
-    g, fx, v = gs["gains"], gs["Fx_out_N"], gs["Va_max_V"]
-    picks = [i for i, gi in enumerate(g) if gi in (0.0, 100.0, 200.0, 500.0)] or [0, len(g) - 1]
-    lines += [
-        "",
-        "Gain study (static imbalance): "
-        + ", ".join(f"Gc = {g[i]:g}: Fx_out {fx[i]:.3g} N, Va {v[i]:.3g} V" for i in picks)
-        + ".",
-        "",
-    ]
-    return "\n".join(lines)
+@dataclass(frozen=True)
+class SteadyAmplitudes(Record):
+    """Steady amplitudes at O and the largest voltages (keys with units), without and
+    with control, under one imbalance."""
+
+    without_control: dict[str, float]
+    with_control: dict[str, float]
+    Fx_out_ratio: float
+
+
+@dataclass(frozen=True)
+class ImpulsePeaks(Record):
+    """The peak forces at O of one impulse response, without and with control."""
+
+    description: str
+    without_control: dict[str, float]
+    with_control: dict[str, float]
+
+
+@dataclass(frozen=True)
+class GainStudy(Record):
+    """Fx_out and the largest actuator voltage against the gain."""
+
+    gains: tuple[float, ...]
+    Fx_out_N: tuple[float, ...]
+    Va_max_V: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class ControlModel(Record):
+    """The sizes of the models the study ran on."""
+
+    full_dofs: int
+    basis_dofs: int
+    n_modes: int
+    state_space_states: int
+
+
+def _peaks(r: dict[str, np.ndarray]) -> dict[str, float]:
+    return {f"peak_{output_channel(f).key}": float(np.abs(r[f]).max()) for f in _FORCES}
+
+
+@dataclass(frozen=True)
+class ControlSummary(Record):
+    """``summary.json["active_control"]``: the study's settings and results."""
+
+    evaluation_speed_rpm: float
+    evaluation_speed_is_critical: bool
+    gain: float  # the law that ran (settings.gain by default)
+    law: str
+    Rf_ohm: float
+    material: str
+    loops: str
+    loop_names: tuple[str, ...]
+    segments: tuple[int, ...]
+    critical_speed_without_piezo_rpm: float
+    critical_speed_with_piezo_rpm: float
+    damping_table: tuple[DampingRow, ...]
+    controllability: Controllability
+    steady_amplitudes: dict[str, SteadyAmplitudes]
+    axial_frequency_hz: float
+    impulses: dict[str, ImpulsePeaks]
+    gain_study: GainStudy
+    model: ControlModel
+    timings_s: dict[str, float]
+
+    @classmethod
+    def of(cls, result: ActiveControlResult) -> ControlSummary:
+        s, rep, gs = result.settings, result.controllability, result.gain_study
+        va = [f"Va_{m}" for m in result.loop_names]
+        return cls(
+            float(to_rpm(result.speed)), s.speed is None, float(result.law.gain),
+            result.law.describe(), float(s.Rf), s.piezo_material.name, s.loops,
+            tuple(result.loop_names), tuple(s.segments),
+            float(to_rpm(result.critical_passive.speed)),
+            float(to_rpm(result.critical_piezo.speed)),
+            tuple(DampingRow(row.label, mode_type_name(row.mode_type),
+                             Complex.of(row.eigenvalue_before_hz),
+                             Complex.of(row.eigenvalue_after_hz), float(row.damping_before),
+                             float(row.damping_after)) for row in result.damping),
+            Controllability(int(rep.rank), int(rep.n_states), tuple(rep.uncontrollable_modes),
+                            rep.summary()),
+            {f"{case}_imbalance": SteadyAmplitudes(
+                _amplitudes(amp.open_loop, va), _amplitudes(amp.closed_loop, va),
+                float(amp.ratio("Fx_out"))) for case, amp in result.steady.items()},
+            float(result.axial_frequency_hz),
+            {key: ImpulsePeaks(r.description, _peaks(r.open_loop), _peaks(r.closed_loop))
+             for key in ("impulse_x", "impulse_z") for r in (result.responses[key],)},
+            GainStudy(tuple(float(g) for g in gs.gains), tuple(float(v) for v in gs.Fx_out),
+                      tuple(float(v) for v in gs.max_actuator_voltage)),
+            ControlModel(int(result.platform.system.n_dofs), int(result.modal_system.n_dofs),
+                         int(s.n_modes), int(result.state_space.nstates)),
+            {k: float(v) for k, v in result.timings.items()})
+
+    def markdown(self) -> list[str]:
+        """The ``## Active control`` section of ``summary.md``."""
+        w = self.evaluation_speed_rpm
+        where = ("the critical speed with the piezo layers" if self.evaluation_speed_is_critical
+                 else "the chosen speed")
+        beams = ("vertical beam segments" if self.segments == VERTICAL_SEGMENTS
+                 else "beam segments " + ", ".join(str(k) for k in self.segments))
+        lines = [
+            "## Active control", "",
+            f"Piezo sensor/actuator layers on the {beams}, {len(self.loop_names)} "
+            f"feedback loop(s) ({self.loops}), material {self.material}, "
+            f"Rf = {self.Rf_ohm:.3g} Ohm, {self.law}; evaluated at {w:.1f} rpm ({where}).", "",
+            f"Critical speed (forward whirl, imbalance-excited) without / with the piezo "
+            f"layers: {self.critical_speed_without_piezo_rpm:.1f} / "
+            f"{self.critical_speed_with_piezo_rpm:.1f} rpm.", "",
+            f"Eigenvalues `s/2pi + i wd/2pi` [Hz] and damping ratios before / after control "
+            f"at {w:.1f} rpm.", "",
+            "| mode | type | eigenvalue before | eigenvalue after | z before | z after |",
+            "|---|---|---|---|---|---|",
+            *(f"| {r.mode} | {r.type} | {r.eigenvalue_before_hz.text()} | "
+              f"{r.eigenvalue_after_hz.text()} | {r.damping_ratio_before:.5f} | "
+              f"{r.damping_ratio_after:.5f} |" for r in self.damping_table)]
+        c = self.controllability
+        bad = ", ".join(c.uncontrollable) if c.uncontrollable else "none"
+        lines += ["", f"Controllability of the first six modes (Eq. 32): rank {c.rank} of "
+                  f"{c.size}; uncontrollable: {bad}.", ""]
+        return lines + self._steady() + self._gains()
+
+    def _steady(self) -> list[str]:
+        lines = [f"Steady amplitudes at {self.evaluation_speed_rpm:.1f} rpm without / with "
+                 "control:", "",
+                 "| disturbance | Fx_out [N] | Fy_out [N] | Mx_out [N m] | My_out [N m] "
+                 "| max actuator voltage [V] | Fx_out ratio |",
+                 "|---|---|---|---|---|---|---|"]
+        for case, amp in self.steady_amplitudes.items():
+            a, b = amp.without_control, amp.with_control
+            lines.append(
+                f"| {case.replace('_', ' ')} | {a['Fx_out_N']:.4g} / {b['Fx_out_N']:.4g} | "
+                f"{a['Fy_out_N']:.4g} / {b['Fy_out_N']:.4g} | {a['Mx_out_N_m']:.4g} / "
+                f"{b['Mx_out_N_m']:.4g} | {a['My_out_N_m']:.4g} / {b['My_out_N_m']:.4g} | "
+                f"{b['Va_max_V']:.3g} | {amp.Fx_out_ratio:.3f} |")
+        return lines
+
+    def _gains(self) -> list[str]:
+        g, fx, v = self.gain_study.gains, self.gain_study.Fx_out_N, self.gain_study.Va_max_V
+        picks = ([i for i, gi in enumerate(g) if gi in (0.0, 100.0, 200.0, 500.0)]
+                 or [0, len(g) - 1])
+        return ["", "Gain study (static imbalance): " + ", ".join(
+            f"Gc = {g[i]:g}: Fx_out {fx[i]:.3g} N, Va {v[i]:.3g} V" for i in picks) + ".", ""]

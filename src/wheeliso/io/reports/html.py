@@ -8,8 +8,8 @@ the two cannot drift apart. Beside them: the design as resolved (from the proven
 the unit of every key, every figure as inline SVG (text as text) with
 its caption
 (:mod:`wheeliso.io.reports.captions`) and links to the files behind it, and a table of contents.
-Nothing is computed here: the inputs are the summary, its Markdown and the figures
-already written.
+Nothing is computed here: the inputs are the resolved design, the summary's Markdown
+and the figures already written.
 """
 
 from __future__ import annotations
@@ -128,16 +128,16 @@ def _design_groups(resolved: Mapping[str, Any]) -> list[dict[str, Any]]:
     return groups
 
 
-def html_report(summary: Mapping[str, Any], markdown: str,
+def html_report(resolved: Mapping[str, Any] | None, markdown: str,
                 figures: Sequence[tuple[str, bytes]], files: Sequence[str], *,
                 figures_drawn: bool = True) -> str:
     """The text of ``report.html``.
 
     Parameters
     ----------
-    summary : mapping
-        What ``summary.json`` holds (its ``provenance.design_resolved``, when present,
-        becomes the section "Design as resolved").
+    resolved : mapping, optional
+        The design as resolved (``summary.json``'s ``provenance.design_resolved``): the
+        section "Design as resolved", when given.
     markdown : str
         ``summary.md``.
     figures : sequence of (stem, SVG bytes)
@@ -155,7 +155,6 @@ def html_report(summary: Mapping[str, Any], markdown: str,
     title, parts = _markdown_sections(markdown)
     taken: set[str] = {"contents"}
     sections = [_Section(_slug(t, taken), t, "markdown", html=md.render(b)) for t, b in parts]
-    resolved = (summary.get("provenance") or {}).get("design_resolved")
     if resolved:
         sections.append(_Section(_slug("Design as resolved", taken), "Design as resolved",
                                  "design", groups=_design_groups(resolved)))

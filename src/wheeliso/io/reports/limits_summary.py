@@ -1,140 +1,187 @@
-"""Summary fragments of the actuator limits and the layer placement (format only).
+"""Summary records of the actuator limits and the layer placement (format only).
 
-``summary.json`` gets ``actuator_limits`` and ``placement`` from :func:`limits_summary`
-and :func:`placement_summary`; ``summary.md`` their sections from
-:func:`limits_markdown` and :func:`placement_markdown`. Nothing here computes: the
-numbers come from :mod:`wheeliso.control.limits_study`.
+``summary.json`` gets ``actuator_limits`` and ``placement`` from
+:meth:`LimitsSummary.of` and :meth:`PlacementSummary.of`; ``summary.md`` their sections
+from their ``markdown``. Nothing here computes: the numbers come from
+:mod:`wheeliso.control.limits_study`.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from dataclasses import dataclass
 
 from wheeliso.control.clipped import ClippedSimulation
 from wheeliso.control.limits_study import ActuatorLimits
-from wheeliso.control.placement import PlacementRanking
+from wheeliso.control.placement import PlacementRanking, PlacementRow
+from wheeliso.io.reports.record import Record, key
 from wheeliso.units import to_rpm
 
-__all__ = ["limits_summary", "placement_summary", "limits_markdown", "placement_markdown"]
+__all__ = ["LimitsSummary", "PlacementSummary"]
 
 
-def _clipped(c: ClippedSimulation) -> dict[str, Any]:
-    return {
-        "speeds_rpm": [float(to_rpm(c.speeds[0])), float(to_rpm(c.speeds[-1]))],
-        "duration_s": float(c.times[-1] - c.times[0]),
-        "integrator": f"scipy.integrate.solve_ivp {c.method}, rtol {c.rtol:g}, "
-                      f"atol {float(c.atol.min()):.3g} to {float(c.atol.max()):.3g} by "
-                      "state",
-        "disturbances": c.description,
-        "peak_Fx_out_linear_N": c.peak("Fx_out", clipped=False),
-        "peak_Fx_out_clipped_N": c.peak("Fx_out"),
-        "saturated_fraction": c.saturated_fraction,
-        "anti_windup": c.anti_windup,
-        "law_has_windup_map": c.windup_map,
-        "actuator_work_linear_J": float(c.work_linear.sum()),
-        "actuator_work_clipped_J": float(c.work_clipped.sum()),
-    }
+@dataclass(frozen=True)
+class ClippedRunUp(Record):
+    """The run-up with the actuators clipped at their limit, against unlimited ones."""
+
+    speeds_rpm: tuple[float, ...]
+    duration_s: float
+    integrator: str
+    disturbances: str
+    peak_Fx_out_linear_N: float
+    peak_Fx_out_clipped_N: float
+    saturated_fraction: float
+    anti_windup: bool
+    law_has_windup_map: bool
+    actuator_work_linear_J: float
+    actuator_work_clipped_J: float
+
+    @classmethod
+    def of(cls, c: ClippedSimulation) -> ClippedRunUp:
+        return cls(
+            (float(to_rpm(c.speeds[0])), float(to_rpm(c.speeds[-1]))),
+            float(c.times[-1] - c.times[0]),
+            f"scipy.integrate.solve_ivp {c.method}, rtol {c.rtol:g}, atol "
+            f"{float(c.atol.min()):.3g} to {float(c.atol.max()):.3g} by state",
+            c.description, c.peak("Fx_out", clipped=False), c.peak("Fx_out"),
+            c.saturated_fraction, c.anti_windup, c.windup_map, float(c.work_linear.sum()),
+            float(c.work_clipped.sum()))
+
+    def words(self) -> str:
+        """The run in a sentence (and its anti-windup, when the law has one)."""
+        return (f"Clipped run-up {self.speeds_rpm[0]:.0f} to {self.speeds_rpm[1]:.0f} rpm in "
+                f"{self.duration_s:g} s ({self.disturbances}; {self.integrator}): peak "
+                f"Fx_out {self.peak_Fx_out_clipped_N:.4g} N clipped against "
+                f"{self.peak_Fx_out_linear_N:.4g} N with unlimited actuators; saturated "
+                f"{100 * self.saturated_fraction:.0f} % of the time; the actuators' work "
+                f"{self.actuator_work_clipped_J:.3g} J (linear "
+                f"{self.actuator_work_linear_J:.3g} J; negative: they dissipate)."
+                + self._windup_words())
+
+    def _windup_words(self) -> str:
+        if not self.law_has_windup_map:
+            return ""  # no state of the law responds to its voltage: nothing to wind up
+        return (" Anti-windup: the law's observer sees the applied voltage."
+                if self.anti_windup else
+                " No anti-windup: the law's observer sees the commanded voltage.")
 
 
-def limits_summary(limits: ActuatorLimits) -> dict[str, Any]:
-    """``summary.json["actuator_limits"]``."""
-    d = limits.demand
-    out: dict[str, Any] = {
-        "voltage_limit_V": d.limit, "limit_source": limits.limit_source, "law": d.law,
-        "disturbances": list(d.disturbances),
-        "speed_range_rpm": [float(to_rpm(d.speeds[0])), float(to_rpm(d.speeds[-1]))],
-        "peak_voltage_V": d.peak, "peak_speed_rpm": float(to_rpm(d.peak_speed)),
-        "peak_loop": d.peak_loop,
-        "margin": d.margin if math.isfinite(d.margin) else None,
-        "within_limit": d.within_limit,
-        "clipped_run_up": None if limits.clipped is None else _clipped(limits.clipped),
-    }
-    return out
+@dataclass(frozen=True)
+class LimitsSummary(Record):
+    """``summary.json["actuator_limits"]``: the steady voltage demand against the limit,
+    and the clipped run-up when one ran."""
+
+    voltage_limit_V: float
+    limit_source: str
+    law: str
+    disturbances: tuple[str, ...]
+    speed_range_rpm: tuple[float, ...]
+    peak_voltage_V: float
+    peak_speed_rpm: float
+    peak_loop: str
+    margin: float | None
+    within_limit: bool
+    clipped_run_up: ClippedRunUp | None
+
+    @classmethod
+    def of(cls, limits: ActuatorLimits) -> LimitsSummary:
+        d = limits.demand
+        return cls(d.limit, limits.limit_source, d.law, tuple(d.disturbances),
+                   (float(to_rpm(d.speeds[0])), float(to_rpm(d.speeds[-1]))), d.peak,
+                   float(to_rpm(d.peak_speed)), d.peak_loop,
+                   d.margin if math.isfinite(d.margin) else None, d.within_limit,
+                   None if limits.clipped is None else ClippedRunUp.of(limits.clipped))
+
+    def markdown(self) -> list[str]:
+        """The ``## Actuator limits`` section of ``summary.md``."""
+        margin = "no voltage needed" if self.margin is None else f"margin {self.margin:.3g}"
+        verdict = "within the limit" if self.within_limit else "**above the limit**"
+        lines = ["## Actuator limits", "",
+                 f"Limit {self.voltage_limit_V:.4g} V ({self.limit_source}). Steady demand of "
+                 f"{self.law} for {', '.join(self.disturbances)} over "
+                 f"{self.speed_range_rpm[0]:.0f} to {self.speed_range_rpm[1]:.0f} rpm and at "
+                 f"the evaluation speed: peak {self.peak_voltage_V:.4g} V at "
+                 f"{self.peak_speed_rpm:.1f} rpm (loop {self.peak_loop}), {margin}: {verdict}.",
+                 ""]
+        if self.clipped_run_up is not None:
+            lines += [self.clipped_run_up.words(), ""]
+        return lines
 
 
-def placement_summary(ranking: PlacementRanking) -> dict[str, Any]:
-    """``summary.json["placement"]``."""
-    rows = []
-    for i, r in enumerate(ranking.rows):
-        rows.append({
-            "rank": i + 1, "placement": r.name, "pairs": [list(p) for p in r.pairs],
-            "score": r.score, "modes_that_matter": list(r.modes),
-            "missed": list(r.missed), "uncontrollable": list(r.uncontrollable),
-            "unobservable": list(r.unobservable), "min_damping_ratio": r.min_damping,
-            "damped_modes": list(r.damped_modes),
-        })
-        if r.patches:  # spans of a patch candidate (whole segments: no key, as before)
-            rows[-1]["patches"] = [[p.beam, p.segment, p.start, p.end] for p in r.patches]
-    return {"criterion": ranking.criterion, "law": ranking.law,
-            "evaluation_speed_rpm": float(to_rpm(ranking.evaluation_speed)),
-            "pbh_speeds_rpm": [float(to_rpm(w)) for w in ranking.speeds],
-            "n_modes": ranking.n_modes, "rows": rows}
+@dataclass(frozen=True)
+class PlacementRowSummary(Record):
+    """One candidate placement and its score; ``patches`` (beam, segment, start, end)
+    only for a candidate made of patches."""
+
+    rank: int
+    placement: str
+    pairs: tuple[tuple[int, ...], ...]
+    score: float
+    modes_that_matter: tuple[str, ...]
+    missed: tuple[str, ...]
+    uncontrollable: tuple[str, ...]
+    unobservable: tuple[str, ...]
+    min_damping_ratio: float | None
+    damped_modes: tuple[str, ...]
+    patches: tuple[tuple[float, ...], ...] | None = key(omit=True)
+
+    @classmethod
+    def of(cls, rank: int, r: PlacementRow) -> PlacementRowSummary:
+        return cls(rank, r.name, tuple(tuple(p) for p in r.pairs), r.score, tuple(r.modes),
+                   tuple(r.missed), tuple(r.uncontrollable), tuple(r.unobservable),
+                   r.min_damping, tuple(r.damped_modes),
+                   # spans of a patch candidate (whole segments: no key, as before)
+                   tuple((p.beam, p.segment, p.start, p.end) for p in r.patches)
+                   if r.patches else None)
+
+    def spans(self) -> str:
+        """The distinct spans of the patches, ``whole`` for whole segments."""
+        if not self.patches:
+            return "whole"
+        out = dict.fromkeys("whole" if (a, b) == (0.0, 1.0) else f"{a:g}-{b:g}"
+                            for _, _, a, b in self.patches)
+        return ", ".join(out)
 
 
-def limits_markdown(s: dict[str, Any]) -> list[str]:
-    """The ``## Actuator limits`` section of ``summary.md``."""
-    margin = "no voltage needed" if s["margin"] is None else f"margin {s['margin']:.3g}"
-    verdict = "within the limit" if s["within_limit"] else "**above the limit**"
-    lines = ["## Actuator limits", "",
-             f"Limit {s['voltage_limit_V']:.4g} V ({s['limit_source']}). Steady demand of "
-             f"{s['law']} for {', '.join(s['disturbances'])} over "
-             f"{s['speed_range_rpm'][0]:.0f} to {s['speed_range_rpm'][1]:.0f} rpm and at the "
-             f"evaluation speed: peak {s['peak_voltage_V']:.4g} V at "
-             f"{s['peak_speed_rpm']:.1f} rpm (loop {s['peak_loop']}), {margin}: {verdict}.",
-             ""]
-    c = s["clipped_run_up"]
-    if c is not None:
-        lines += [f"Clipped run-up {c['speeds_rpm'][0]:.0f} to {c['speeds_rpm'][1]:.0f} rpm in "
-                  f"{c['duration_s']:g} s ({c['disturbances']}; {c['integrator']}): peak "
-                  f"Fx_out {c['peak_Fx_out_clipped_N']:.4g} N clipped against "
-                  f"{c['peak_Fx_out_linear_N']:.4g} N with unlimited actuators; saturated "
-                  f"{100 * c['saturated_fraction']:.0f} % of the time; the actuators' work "
-                  f"{c['actuator_work_clipped_J']:.3g} J (linear "
-                  f"{c['actuator_work_linear_J']:.3g} J; negative: they dissipate)."
-                  + _windup_words(c), ""]
-    return lines
+@dataclass(frozen=True)
+class PlacementSummary(Record):
+    """``summary.json["placement"]``: the candidates ranked."""
 
+    criterion: str
+    law: str
+    evaluation_speed_rpm: float
+    pbh_speeds_rpm: tuple[float, ...]
+    n_modes: int
+    rows: tuple[PlacementRowSummary, ...]
 
-def _windup_words(c: dict[str, Any]) -> str:
-    if not c.get("law_has_windup_map"):
-        return ""  # no state of the law responds to its voltage: nothing to wind up
-    return (" Anti-windup: the law's observer sees the applied voltage."
-            if c["anti_windup"] else
-            " No anti-windup: the law's observer sees the commanded voltage.")
+    @classmethod
+    def of(cls, ranking: PlacementRanking) -> PlacementSummary:
+        return cls(ranking.criterion, ranking.law, float(to_rpm(ranking.evaluation_speed)),
+                   tuple(float(to_rpm(w)) for w in ranking.speeds), ranking.n_modes,
+                   tuple(PlacementRowSummary.of(i + 1, r) for i, r in enumerate(ranking.rows)))
 
-
-def placement_markdown(s: dict[str, Any]) -> list[str]:
-    """The ``## Layer placement`` section of ``summary.md`` (a ``spans`` column when a
-    candidate is made of patches)."""
-    spans = any("patches" in r for r in s["rows"])
-    lines = ["## Layer placement", "",
-             "Candidates ranked by the weakest modal Hankel singular value of the "
-             f"{s['criterion']}"
-             f"; PBH at {', '.join(f'{w:.0f}' for w in s['pbh_speeds_rpm'])} rpm; damping "
-             f"with {s['law']} at {s['evaluation_speed_rpm']:.1f} rpm.", "",
-             "| rank | placement | pairs | score | min damping | missed modes |",
-             "|---:|---|---:|---:|---:|---|"]
-    if spans:
-        lines[-2:] = ["| rank | placement | pairs | spans | score | min damping | missed modes |",
+    def markdown(self) -> list[str]:
+        """The ``## Layer placement`` section of ``summary.md`` (a ``spans`` column when a
+        candidate is made of patches)."""
+        spans = any(r.patches is not None for r in self.rows)
+        lines = ["## Layer placement", "",
+                 "Candidates ranked by the weakest modal Hankel singular value of the "
+                 f"{self.criterion}; PBH at "
+                 f"{', '.join(f'{w:.0f}' for w in self.pbh_speeds_rpm)} rpm; damping "
+                 f"with {self.law} at {self.evaluation_speed_rpm:.1f} rpm.", ""]
+        if spans:
+            lines += ["| rank | placement | pairs | spans | score | min damping | missed modes |",
                       "|---:|---|---:|---|---:|---:|---|"]
-    for r in s["rows"]:
-        z = "" if r["min_damping_ratio"] is None else f"{r['min_damping_ratio']:.4f}"
-        missed = ", ".join(r["missed"]) or "none"
-        span = f" {_spans(r)} |" if spans else ""
-        lines.append(f"| {r['rank']} | {r['placement']} | {len(r['pairs'])} |{span} "
-                     f"{r['score']:.3e} | {z} | {missed} |")
-    if spans:
-        lines += ["", "Spans: fractions of each segment from its plate-side end "
-                  "(docs/control.md); each patch is one electrode."]
-    return [*lines, ""]
-
-
-def _spans(row: dict[str, Any]) -> str:
-    """The distinct spans of a row's patches, ``whole`` for whole segments."""
-    ps = row.get("patches")
-    if not ps:
-        return "whole"
-    out = dict.fromkeys("whole" if (a, b) == (0.0, 1.0) else f"{a:g}-{b:g}"
-                        for _, _, a, b in ps)
-    return ", ".join(out)
+        else:
+            lines += ["| rank | placement | pairs | score | min damping | missed modes |",
+                      "|---:|---|---:|---:|---:|---|"]
+        for r in self.rows:
+            z = "" if r.min_damping_ratio is None else f"{r.min_damping_ratio:.4f}"
+            missed = ", ".join(r.missed) or "none"
+            span = f" {r.spans()} |" if spans else ""
+            lines.append(f"| {r.rank} | {r.placement} | {len(r.pairs)} |{span} "
+                         f"{r.score:.3e} | {z} | {missed} |")
+        if spans:
+            lines += ["", "Spans: fractions of each segment from its plate-side end "
+                      "(docs/control.md); each patch is one electrode."]
+        return [*lines, ""]

@@ -4,15 +4,17 @@ isolator and hard-mounted, and their ratio in dB (formats only; computes nothing
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
+from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import output_channel
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
     from wheeliso.analysis.spectra import Spectra, SpectrumComparison
 
-__all__ = ["spectra_markdown", "spectra_summary"]
+__all__ = ["SpectraSummary"]
 
 _NOTE = ("RMS over all frequencies of the one-sided PSD of each output at O. Speed-averaged: "
          "each harmonic's power |Y_h|^2/2 spread over the frequencies its speed visits, "
@@ -28,67 +30,98 @@ def _num(x: float) -> float | None:
     return float(f"{x:.10g}") if math.isfinite(x) else None
 
 
-def _entry(e: SpectrumComparison) -> dict[str, Any]:
-    f = e.isolator.frequencies_hz
-    ratio = e.ratio_db
-    rms: dict[str, Any] = {}
-    for j, name in enumerate(e.isolator.output_names):
-        key = output_channel(name).key
-        rms[key] = {"isolator": _num(e.isolator.rms[j]),
-                    "hard_mounted": _num(e.hard_mounted.rms[e.hard_mounted.index(name)]),
-                    "isolator_over_hard_mounted_db": _num(ratio[j])}
-    return {"source": e.source, "disturbance": e.name, "description": e.description,
-            "speed_rpm": None if e.speed is None else _num(float(to_rpm(e.speed))),
-            "frequency_range_hz": [_num(f[0]), _num(f[-1])], "n_frequencies": int(f.size),
-            "rms": rms}
+@dataclass(frozen=True)
+class RmsRow(Record):
+    """One output's RMS on the isolator and hard-mounted, and their ratio."""
+
+    isolator: float | None
+    hard_mounted: float | None
+    isolator_over_hard_mounted_db: float | None
 
 
-def spectra_summary(spectra: Spectra) -> dict[str, Any]:
-    """``summary.json["spectra"]``."""
-    d = spectra.distribution
-    return {
-        "note": _NOTE,
-        "speed_distribution": {
-            "kind": d.kind,
-            "bin_edges_rpm": [_num(float(to_rpm(v))) for v in d.edges],
-            "bin_probabilities": [_num(p) for p in d.probabilities],
-        },
-        "hard_mount_com_height_above_O_m": _num(spectra.com_height),
-        "sources": [_entry(e) for e in spectra.entries],
-    }
+@dataclass(frozen=True)
+class SpectrumSource(Record):
+    """One disturbance's spectra: speed-averaged (``speed_rpm`` null) or broadband."""
+
+    source: str
+    disturbance: str
+    description: str
+    speed_rpm: float | None
+    frequency_range_hz: tuple[float | None, ...]
+    n_frequencies: int
+    rms: dict[str, RmsRow]
+
+    @classmethod
+    def of(cls, e: SpectrumComparison) -> SpectrumSource:
+        f = e.isolator.frequencies_hz
+        ratio = e.ratio_db
+        rms = {output_channel(name).key: RmsRow(
+            _num(e.isolator.rms[j]), _num(e.hard_mounted.rms[e.hard_mounted.index(name)]),
+            _num(ratio[j])) for j, name in enumerate(e.isolator.output_names)}
+        return cls(e.source, e.name, e.description,
+                   None if e.speed is None else _num(float(to_rpm(e.speed))),
+                   (_num(f[0]), _num(f[-1])), int(f.size), rms)
+
+    def markdown(self) -> list[str]:
+        keys = list(self.rms)
+        head = [k.replace("_N_m", " [N m]").replace("_N", " [N]") for k in keys]
+        where = ("speed-averaged" if self.speed_rpm is None
+                 else f"broadband, at {self.speed_rpm:g} rpm")
+        lo, hi = self.frequency_range_hz
+        rms = self.rms
+        return [f"**{self.description}** ({where}; {lo:.4g} to {hi:.4g} Hz)", "",
+                "| RMS | " + " | ".join(head) + " |", "|---" * (len(keys) + 1) + "|",
+                "| on the isolator | " + " | ".join(
+                    _fmt(rms[k].isolator, ".4g") for k in keys) + " |",
+                "| hard-mounted | " + " | ".join(
+                    _fmt(rms[k].hard_mounted, ".4g") for k in keys) + " |",
+                "| isolator / hard-mounted [dB] | " + " | ".join(
+                    _fmt(rms[k].isolator_over_hard_mounted_db, "+.1f") for k in keys) + " |",
+                ""]
+
+
+@dataclass(frozen=True)
+class SpeedDistribution(Record):
+    """The wheel speed distribution the speed-averaged spectra are weighted by."""
+
+    kind: str
+    bin_edges_rpm: tuple[float | None, ...]
+    bin_probabilities: tuple[float | None, ...]
+
+
+@dataclass(frozen=True)
+class SpectraSummary(Record):
+    """``summary.json["spectra"]``: RMS per output at O of every source."""
+
+    note: str
+    speed_distribution: SpeedDistribution
+    hard_mount_com_height_above_O_m: float | None
+    sources: tuple[SpectrumSource, ...]
+
+    @classmethod
+    def of(cls, spectra: Spectra) -> SpectraSummary:
+        d = spectra.distribution
+        return cls(_NOTE, SpeedDistribution(
+            d.kind, tuple(_num(float(to_rpm(v))) for v in d.edges),
+            tuple(_num(p) for p in d.probabilities)), _num(spectra.com_height),
+            tuple(map(SpectrumSource.of, spectra.entries)))
+
+    def markdown(self) -> list[str]:
+        """The ``## Spectra at O`` section of ``summary.md``."""
+        d = self.speed_distribution
+        edges = ", ".join(f"{v:g}" for v in d.bin_edges_rpm)
+        if d.kind == "uniform":
+            how = f"uniform over [{edges}] rpm"
+        else:
+            probs = ", ".join(f"{p:.3g}" for p in d.bin_probabilities)
+            how = f"a histogram, bin edges [{edges}] rpm, probabilities [{probs}]"
+        lines = ["## Spectra at O: on the isolator and hard-mounted", "",
+                 f"Wheel speed distribution of the speed-averaged spectra: {how}. Hard mount: "
+                 f"the wheel CoM {self.hard_mount_com_height_above_O_m:g} m above O. "
+                 f"{self.note} The PSDs and cumulative RMS are in `spectra.csv` and "
+                 "`spectra.png`.", ""]
+        return lines + [x for e in self.sources for x in e.markdown()]
 
 
 def _fmt(x: float | None, fmt: str) -> str:
     return "-" if x is None else format(x, fmt)
-
-
-def spectra_markdown(s: dict[str, Any]) -> list[str]:
-    """The summary.md section built from :func:`spectra_summary`'s output."""
-    d = s["speed_distribution"]
-    edges = ", ".join(f"{v:g}" for v in d["bin_edges_rpm"])
-    if d["kind"] == "uniform":
-        how = f"uniform over [{edges}] rpm"
-    else:
-        probs = ", ".join(f"{p:.3g}" for p in d["bin_probabilities"])
-        how = f"a histogram, bin edges [{edges}] rpm, probabilities [{probs}]"
-    lines = ["## Spectra at O: on the isolator and hard-mounted", "",
-             f"Wheel speed distribution of the speed-averaged spectra: {how}. Hard mount: "
-             f"the wheel CoM {s['hard_mount_com_height_above_O_m']:g} m above O. "
-             f"{s['note']} The PSDs and cumulative RMS are in `spectra.csv` and "
-             "`spectra.png`.", ""]
-    for e in s["sources"]:
-        keys = list(e["rms"])
-        head = [k.replace("_N_m", " [N m]").replace("_N", " [N]") for k in keys]
-        where = ("speed-averaged" if e["speed_rpm"] is None
-                 else f"broadband, at {e['speed_rpm']:g} rpm")
-        lo, hi = e["frequency_range_hz"]
-        lines += [f"**{e['description']}** ({where}; {lo:.4g} to {hi:.4g} Hz)", "",
-                  "| RMS | " + " | ".join(head) + " |", "|---" * (len(keys) + 1) + "|",
-                  "| on the isolator | " + " | ".join(
-                      _fmt(e["rms"][k]["isolator"], ".4g") for k in keys) + " |",
-                  "| hard-mounted | " + " | ".join(
-                      _fmt(e["rms"][k]["hard_mounted"], ".4g") for k in keys) + " |",
-                  "| isolator / hard-mounted [dB] | " + " | ".join(
-                      _fmt(e["rms"][k]["isolator_over_hard_mounted_db"], "+.1f")
-                      for k in keys) + " |", ""]
-    return lines

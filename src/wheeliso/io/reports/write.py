@@ -16,7 +16,7 @@ from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
 from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigureWriter
 from wheeliso.io.reports.figures import compares_laws, figures_of
 from wheeliso.io.reports.html import REPORT_HTML, html_report
-from wheeliso.io.reports.summary import summary_dict, summary_markdown
+from wheeliso.io.reports.summary import Summary
 
 if TYPE_CHECKING:
     from wheeliso.pipeline import DesignAnalysis
@@ -48,7 +48,7 @@ def write_report(
     analysis: DesignAnalysis, folder: Path, *, log: bool = True,
     provenance: dict[str, Any] | None = None, formats: Sequence[str] = DEFAULT_FORMATS,
     netcdf: bool = False,
-) -> tuple[list[str], dict[str, Any]]:
+) -> tuple[list[str], Summary]:
     """Write ``summary.json``, ``summary.md``, the CSV behind each figure and the figures
     (in ``formats``, PNG only by default; none: not drawn; amplitudes on logarithmic axes
     unless ``log`` is false) into ``folder``, then
@@ -60,10 +60,10 @@ def write_report(
     ``provenance`` in it.
     """
     written: list[str] = []
-    summary = summary_dict(analysis, provenance)
-    (folder / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
-                                         encoding="utf-8")
-    (folder / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
+    summary = Summary.of(analysis, provenance)
+    (folder / "summary.json").write_text(
+        json.dumps(summary.to_json(), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    (folder / "summary.md").write_text(summary.markdown(), encoding="utf-8")
     written += ["summary.json", "summary.md"]
     data = _write_data(analysis, folder)
     written += data
@@ -107,11 +107,12 @@ def _write_data(analysis: DesignAnalysis, folder: Path) -> list[str]:
     return names
 
 
-def _write_html(summary: dict[str, Any], folder: Path, written: list[str],
+def _write_html(summary: Summary, folder: Path, written: list[str],
                 out: FigureWriter) -> str:
     """``report.html`` from the summary, its Markdown and the images of the figures just
     drawn (none with ``--no-figures``: the page says so)."""
-    text = html_report(summary, (folder / "summary.md").read_text(encoding="utf-8"),
+    resolved = None if summary.provenance is None else summary.provenance.design_resolved
+    text = html_report(resolved, (folder / "summary.md").read_text(encoding="utf-8"),
                        out.images, written, figures_drawn=bool(out.formats))
     (folder / REPORT_HTML).write_text(text, encoding="utf-8")
     return REPORT_HTML
