@@ -14,6 +14,7 @@ from wheeliso import AnalysisSettings, analyze_design, zhou_li_2012
 from wheeliso.analysis.run_up import RunUpSettings
 from wheeliso.disturbance import SpeedProfile
 from wheeliso.io.reports.run_up_files import RUN_UP_COLUMNS
+from wheeliso.io.reports.summary import Summary
 from wheeliso.io.reports.write import report_files, write_report
 from wheeliso.pipeline import run_size
 from wheeliso.units import rpm, to_rpm
@@ -72,6 +73,7 @@ def test_summary_reports_the_peaks_beside_the_steady_state(report):
     ru = analysis.run_up
     s = json.loads((folder / "summary.json").read_text(encoding="utf-8"))["run_up"]
     assert s == summary.to_json()["run_up"]
+    assert Summary.load(folder / "summary.json") == summary  # read back: the same object
     row = s["peaks"]["F_radial_out_N"]
     peak, steady = ru.peak("F_radial_out"), ru.steady_peak("F_radial_out")
     assert row["run_peak"] == pytest.approx(peak.value, rel=1e-9)
