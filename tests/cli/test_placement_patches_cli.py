@@ -23,7 +23,7 @@ from wheeliso.fe.model import wheel_on_platform
 from wheeliso.io.designfile.config import parse_design
 from wheeliso.io.designfile.placement import placement_record
 from wheeliso.io.reports.limits_files import write_placements_csv
-from wheeliso.io.reports.limits_summary import placement_markdown, placement_summary
+from wheeliso.io.reports.limits_summary import PlacementSummary
 from wheeliso.units import rpm
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -111,11 +111,13 @@ def test_spans_reach_the_table_the_json_and_the_csv(tmp_path):
              Placement("halves", patches=tuple(Patch(b, 2, 0.0, 0.5) for b in range(4)))]
     r = rank_placements(fe, wheel, ActiveControlSettings(n_modes=12), VelocityFeedback(200.0),
                         [Imbalance("combined")], rpm(681.0), candidates=cands, top=0)
-    s = placement_summary(r)
+    summary = PlacementSummary.of(r)
+    s = summary.to_json()
+    assert PlacementSummary.from_json(s) == summary  # the patches read back too
     rows = {x["placement"]: x for x in s["rows"]}
     assert "patches" not in rows["paper"]  # whole segments: as before
     assert rows["halves"]["patches"][0] == [0, 2, 0.0, 0.5]
-    md = "\n".join(placement_markdown(s))
+    md = "\n".join(summary.markdown())
     assert "| spans |" in md and "| halves | 4 | 0-0.5 |" in md and "| 8 | whole |" in md
     write_placements_csv(r, tmp_path / "p.csv")
     with (tmp_path / "p.csv").open() as fh:

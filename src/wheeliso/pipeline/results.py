@@ -13,6 +13,7 @@ from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.analysis.modal import ModalResult
+from wheeliso.analysis.output_peaks import OutputPeak
 from wheeliso.analysis.response import DisturbanceResponse, transmissibility
 from wheeliso.analysis.run_up import RunUpResult
 from wheeliso.analysis.spectra import Spectra
@@ -141,6 +142,9 @@ class DesignAnalysis(AsData):
     ``criteria`` are those of ``system``; ``verdict`` is the design's top-level verdict
     over every model the run evaluated them on (this system, the reduced model beside an
     FE platform, a paper study's two-body wheel) that ``criteria.apply_to`` selects.
+    ``peaks_in_range`` and ``peaks_over_sweep`` hold, per response, the peak of each output
+    at O and of the radial resultants over the working speed range and over the sweep
+    (:func:`~wheeliso.analysis.output_peaks.output_peaks`).
     ``rigid_mount`` holds, under the same names as ``responses``, the same loads on a
     rigid mount (the wheel bolted at O:
     :func:`~wheeliso.analysis.response.rigid_mount_response`), the reference of
@@ -158,6 +162,8 @@ class DesignAnalysis(AsData):
     responses: dict[str, DisturbanceResponse]
     criteria: list[Criterion]
     verdict: DesignVerdict
+    peaks_in_range: dict[str, dict[str, OutputPeak]]
+    peaks_over_sweep: dict[str, dict[str, OutputPeak]]
     platform: PlatformAnalysis | None = None
     at_speed: ModalResult | None = None
     control: ActiveControlResult | None = None

@@ -13,6 +13,7 @@ from wheeliso.analysis.campbell import campbell
 from wheeliso.analysis.critical import critical_speeds, mark_excited
 from wheeliso.analysis.harmonic_peaks import harmonic_peaks
 from wheeliso.analysis.modal import modal
+from wheeliso.analysis.output_peaks import output_peaks
 from wheeliso.analysis.response import (
     DisturbanceResponse,
     disturbance_response,
@@ -184,6 +185,8 @@ def _analyze_system(
         campbell_no_gyro=diagram0, critical=crit, critical_no_gyro=crit0,
         responses=responses, criteria=criteria,
         verdict=design_verdict((model_criteria(sys, criteria),)),
+        peaks_in_range=output_peaks(responses, design.wheel.abs_speed_range),
+        peaks_over_sweep=output_peaks(responses, None),
         at_speed=None if speed is None else modal(sys, speed),
         critical_orders=orders, harmonic_peaks=table_peaks, spectra=spectra,
         run_up=transient,

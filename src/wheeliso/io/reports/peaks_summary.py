@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.io.reports.criteria_summary import fmt
 from wheeliso.io.reports.modes_summary import num, rpm
@@ -25,8 +23,9 @@ ROUNDOFF_RTOL = 1e-9
 ROUNDOFF_NOTE = ("0\\*: below 1e-9 of the largest force (moment) of its row: round-off of a "
                  "channel that is zero by symmetry (summary.json keeps the computed value).")
 _KINDS = ("_N", "_N_m")
-_RESULTANTS = (("F_radial_out", ("Fx_out", "Fy_out"), "N"),
-               ("M_radial_out", ("Mx_out", "My_out"), "N_m"))
+#: An output's JSON key: its name and unit (``Fx_out_N``, ``M_radial_out_N_m``).
+_KEYS = {**{c.name: f"{c.name}_{c.key_unit}" for c in TRANSMITTED_OUTPUTS},
+         "F_radial_out": "F_radial_out_N", "M_radial_out": "M_radial_out_N_m"}
 
 
 def kind(name: str) -> str:
@@ -58,22 +57,12 @@ PeakTable = dict[str, dict[str, Peak]]
 
 
 def peak_table(analysis: DesignAnalysis, *, in_range: bool) -> PeakTable:
-    """Peak output amplitudes per imbalance case, over the working range or the sweep."""
-    out: PeakTable = {}
-    lo, hi = analysis.speed_range
-    for case, resp in analysis.responses.items():
-        w = np.abs(resp.speeds)
-        mask = (w >= lo - 1e-9) & (w <= hi + 1e-9) if in_range else np.ones_like(w, bool)
-        row: dict[str, Peak] = {}
-        out[case] = row
-        if not np.any(mask):
-            continue
-        amps = [(f"{n}_{u}", resp.amplitude(n)) for n, u in PEAK_OUTPUTS] + [
-            (f"{label}_{u}", resp.resultant(xn, yn)) for label, (xn, yn), u in _RESULTANTS]
-        for name, amp in amps:
-            i = int(np.argmax(amp[mask]))
-            row[name] = Peak(num(amp[mask][i]), rpm(resp.speeds[mask][i]))
-    return out
+    """The pipeline's peak output amplitudes per imbalance case
+    (:attr:`~wheeliso.pipeline.DesignAnalysis.peaks_in_range`, ``peaks_over_sweep``),
+    keys with their units."""
+    peaks = analysis.peaks_in_range if in_range else analysis.peaks_over_sweep
+    return {case: {_KEYS[name]: Peak(num(p.amplitude), rpm(p.speed)) for name, p in row.items()}
+            for case, row in peaks.items()}
 
 
 def _table_markdown(title: str, table: PeakTable) -> list[str]:

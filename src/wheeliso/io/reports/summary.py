@@ -45,12 +45,12 @@ from wheeliso.io.reports.run_up_summary import RunUpSummary
 from wheeliso.io.reports.spectra_summary import SpectraSummary
 from wheeliso.io.reports.wheel_modes_summary import WheelModesSummary
 from wheeliso.pipeline import DesignAnalysis
-from wheeliso.reading import InputKind, read_input
+from wheeliso.reading import InputKind, label, read_input
 from wheeliso.units import to_g_cm, to_g_cm2
 
-__all__ = ["DIFFERENCE_ROUNDOFF_NOTE", "ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "SUMMARY_FILE", "SUMMARY_SCHEMA_VERSION",
-           "Provenance", "Summary", "SummaryError", "peak_table", "summary_dict",
-           "summary_markdown", "verdict_lines"]
+__all__ = ["DIFFERENCE_ROUNDOFF_NOTE", "ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "SUMMARY_FILE",
+           "SUMMARY_SCHEMA_VERSION", "Provenance", "Summary", "SummaryError", "peak_table",
+           "summary_dict", "summary_markdown", "verdict_lines"]
 
 #: Version of the layout of ``summary.json``. 2: critical speeds have fractional
 #: ``order`` values and ``excited_by`` (the disturbances' names);
@@ -185,7 +185,7 @@ class Summary(Record):
         the reading's :class:`~wheeliso.errors.InputError`), one line, when it holds
         anything else."""
         f = read_input(path, SUMMARY_FILE)
-        name = f"summary file {f.path.name!r}"
+        name = label(f.path, SUMMARY_FILE)
         try:
             data = json.loads(f.text, parse_constant=_no_constant)
         except json.JSONDecodeError as e:
