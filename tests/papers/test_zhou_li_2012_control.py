@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from wheeliso.io.reports.control_summary import control_markdown, control_summary
+from wheeliso.io.reports.control_summary import ControlSummary
 from wheeliso.papers.zhou_li_2012 import control_comparison
 from wheeliso.units import to_rpm
 
@@ -20,9 +20,9 @@ def result(paper_control_study):
 
 
 def test_the_control_report_holds_only_the_designs_numbers(result):
-    s = control_summary(result)
-    assert "paper" not in s
-    md = control_markdown(s)
+    summary = ControlSummary.of(result)
+    assert "paper" not in summary.to_json()
+    md = "\n".join(summary.markdown())
     assert "paper" not in md.lower()
     # the paper's 681 rpm, 650 rpm and Table 4's printed damping ratios appear nowhere
     for printed in ("681 rpm", "650 / 681", "0.09558", "0.00223", "rank 10 of 12 ("):

@@ -86,7 +86,7 @@ def _expected(a: DesignAnalysis) -> dict[str, float]:
     for i in range(N_FREQUENCIES):
         out[f"f{i + 1}_Hz"] = f[i] if i < f.size else math.nan
     for key, v in peak_table(a, in_range=True)["combined"].items():
-        out[f"peak_{key}"] = v["amplitude"]
+        out[f"peak_{key}"] = v.amplitude
     top = float(to_rpm(d.wheel.abs_speed_range[1]))
     for c, (_, unit) in zip(a.criteria, CRITERIA, strict=True):
         scale = top if isinstance(c.threshold, tuple) else c.threshold
