@@ -59,8 +59,8 @@ from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.support import ElasticSupport
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012, zhou_li_2012_platform
-from wheeliso.pipeline import DesignAnalysis, analyze_design
-from wheeliso.spec import CriteriaSettings, Design, PlatformDesign, equivalent_support
+from wheeliso.pipeline import DesignAnalysis, analyze_design, equivalent_support
+from wheeliso.spec import CriteriaSettings, Design, PlatformDesign
 from wheeliso.units import g_cm, g_cm2, hz, rpm, to_hz, to_rpm
 from wheeliso.wheel import Bearing, RigidBody, Wheel
 

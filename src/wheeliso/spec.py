@@ -1,7 +1,8 @@
 """Designs as data: a wheel on its support or platform, the criteria, the options.
 
-Nothing here solves anything: a platform design holds its geometry, and its equivalent
-support at S is derived by :func:`equivalent_support` when an analysis needs it. The
+Nothing here solves anything: a platform design holds its geometry, and its effective
+stiffness and equivalent support at S are derived by the pipeline's stages
+(:func:`wheeliso.pipeline.stages.equivalent_support`) when an analysis needs them. The
 paper's built-in designs live in :mod:`wheeliso.papers.zhou_li_2012`.
 """
 
@@ -17,7 +18,6 @@ from wheeliso.errors import InputError, check_positive
 from wheeliso.fe.fold import GeneralPlatform
 from wheeliso.fe.folded_beam import FoldedBeamPlatform
 from wheeliso.fe.mesh_platform import MeshPlatform
-from wheeliso.fe.stiffness import EffectiveStiffness, effective_stiffness
 from wheeliso.models.support import ElasticSupport
 from wheeliso.wheel import Wheel
 
@@ -25,7 +25,7 @@ if TYPE_CHECKING:  # python-control is imported only when a control study runs
     from wheeliso.control.settings import ActiveControlSettings
 
 __all__ = ["CRITERIA_MODELS", "PLATFORM_MODELS", "WHEEL_MODELS", "Design", "CriteriaSettings",
-           "PlatformDesign", "equivalent_support"]
+           "PlatformDesign"]
 
 
 #: The models a design's criteria are evaluated on, by the names ``criteria.apply_to``
@@ -112,45 +112,6 @@ class PlatformDesign:
         tol = check_positive("modal_basis_tolerance", self.modal_tolerance)
         if tol >= 0.1:
             raise InputError(f"modal_basis_tolerance must be < 0.1, got {tol!r}")
-
-    def effective_stiffness(self) -> EffectiveStiffness:
-        """Compliance at A under unit loads -> K_A -> diagonal Ks at S, h_AS (Eq. 6)."""
-        return effective_stiffness(self.platform)
-
-    def equivalent_support(self) -> ElasticSupport:
-        """The decoupled support of the effective-stiffness method (reduced model input).
-
-        Damping ``Cs = bb Ks``: the stiffness-proportional part of the FE model's
-        Rayleigh damping (the mass-proportional part has no counterpart at S).
-        """
-        return equivalent_support(self)
-
-
-def equivalent_support(platform: PlatformDesign,
-                       effective: EffectiveStiffness | None = None) -> ElasticSupport:
-    """The decoupled support at S of the effective-stiffness method (Eq. 6).
-
-    Parameters
-    ----------
-    platform : PlatformDesign
-        Geometry, heights and Rayleigh damping of the platform.
-    effective : EffectiveStiffness, optional
-        ``platform.effective_stiffness()`` if already computed (one FE solve); computed
-        here otherwise.
-
-    Returns
-    -------
-    ElasticSupport
-        Diagonal ``Ks`` [N/m, N m/rad] at S, ``h_AS`` [m] from the effective stiffness,
-        ``h_AF`` and ``h_AO`` [m] of the platform design, damping ``Cs = bb Ks`` (the
-        stiffness-proportional part of the Rayleigh damping).
-    """
-    eff = effective if effective is not None else platform.effective_stiffness()
-    return ElasticSupport.proportional(
-        tuple(float(k) for k in eff.Ks),  # type: ignore[arg-type]
-        h_AS=float(eff.h_AS), h_AF=platform.h_AF, h_AO=platform.h_AO,
-        beta=platform.rayleigh[1],
-    )
 
 
 @dataclass(frozen=True)

@@ -166,6 +166,7 @@ def _design_file(tmp_path: Path, platform_lines: str, deck: Path = DECK,
 def test_design_with_bdf_gives_the_template_designs_analysis(tmp_path):
     """Through the design file and the pipeline: the same frequencies and Ks as the
     template design the deck was exported from (the round trip at 1e-9)."""
+    from wheeliso.fe.stiffness import effective_stiffness
     from wheeliso.pipeline import design_model
 
     design_b, _ = load_design(_design_file(tmp_path, "h_AO_m = 0.055\n"))
@@ -173,8 +174,8 @@ def test_design_with_bdf_gives_the_template_designs_analysis(tmp_path):
     assert design_b.platform.h_AF == pytest.approx(design_a.platform.h_AF, rel=1e-15)
     np.testing.assert_allclose(_first_20(design_model(design_b)),
                                _first_20(design_model(design_a)), rtol=1e-9)
-    np.testing.assert_allclose(design_b.platform.effective_stiffness().Ks,
-                               design_a.platform.effective_stiffness().Ks, rtol=1e-9)
+    np.testing.assert_allclose(effective_stiffness(design_b.platform.platform).Ks,
+                               effective_stiffness(design_a.platform.platform).Ks, rtol=1e-9)
 
 
 @pytest.mark.parametrize("lines, words", [

@@ -146,12 +146,12 @@ def test_pipeline_on_the_fe_platform_with_a_two_body_wheel(design) -> None:  # t
     # wheel's own modes
     a = analyze_design(replace(design, reference=None), AnalysisSettings(n_speeds=61))
     assert a.platform is not None and a.wheel_modes is not None
-    assert a.platform.reduced.wheel_modes is not None
+    assert a.platform.reduced.analysis.wheel_modes is not None
     # the basis check compares every frequency up to the highest wheel mode (the wheel
     # axial, above four local modes): 15
     assert a.platform.convergence.reference_hz.shape[1] == 15
     fe_rest = a.wheel_modes.coupled_at_rest.frequencies_hz
-    red_rest = a.platform.reduced.wheel_modes.coupled_at_rest.frequencies_hz
+    red_rest = a.platform.reduced.analysis.wheel_modes.coupled_at_rest.frequencies_hz
     assert len(fe_rest) == len(red_rest) == 5
     assert fe_rest[0] == pytest.approx(red_rest[0], rel=6e-3)
     seventh = next(c for c in a.criteria if c.key == "seventh_above_max_speed")

@@ -227,8 +227,8 @@ def test_undamped_crossings_match_the_closed_form(reduced, reduced_closed_forms)
     # the pencil K v = W^2 (M - i G1) v of the undamped model against the closed form of
     # the forward synchronous whirl (tests/conftest.py); a wrong sign of G1 swaps forward
     # and backward whirl, a wrong factor moves every root
+    from wheeliso.analysis.synchronous import _undamped
     from wheeliso.models.six_dof import reduced_model
-    from wheeliso.study.synchronous import _undamped
 
     d, _, _ = reduced
     support = replace(d.support, damping=(0.0,) * 6)
@@ -257,7 +257,7 @@ def test_two_body_wheel_critical_speeds_match_analyze_design() -> None:
 def test_unsolved_systems_fall_back_to_the_sweep(reduced, monkeypatch) -> None:
     # with no branch ever matched, every system takes the pipeline's Campbell sweep and
     # the row is unchanged (within the refinement tolerance XTOL = 1e-6 rad/s)
-    import wheeliso.study.synchronous as sync
+    import wheeliso.analysis.synchronous as sync
 
     d, a, row0 = reduced
     monkeypatch.setattr(sync, "MIN_MAC", 2.0)
@@ -323,13 +323,11 @@ def test_mixed_batch_equals_one_by_one(reduced, platform) -> None:
 def test_a_system_breaking_the_stack_leaves_the_others_solved(reduced) -> None:
     # K not positive definite: the stacked Cholesky fails; the stack is split and only
     # that system goes to the pipeline's sweep (None)
-    from wheeliso.study.evaluate import _Job, _stacked_critical
+    from wheeliso.pipeline import imbalance_critical_batch
 
     d, a, row0 = reduced
     bad = replace(a.system, K=-a.system.K)
-    speeds = np.linspace(0.0, 700.0, 11)
-    jobs = [_Job(d, {}, speeds, a.system), _Job(d, {}, speeds, bad)]
-    good, broken = _stacked_critical(jobs)
+    good, broken = imbalance_critical_batch([a.system, bad], [700.0, 700.0])
     assert broken is None and good is not None
     assert float(to_rpm(good[0].speed)) == pytest.approx(row0.values["critical_speed_rpm"],
                                                           abs=1e-4)
@@ -426,7 +424,7 @@ def test_an_fe_designs_verdict_counts_the_reduced_model_beside_it(platform) -> N
         ("fe_platform", "rigid_wheel"), ("reduced_model", "rigid_wheel")]
     assert a.verdict.models[0].criteria == tuple(a.criteria)
     assert a.platform is not None
-    assert a.verdict.models[1].criteria == tuple(a.platform.reduced.criteria)
+    assert a.verdict.models[1].criteria == tuple(a.platform.reduced.analysis.criteria)
     for m in a.verdict.models:
         assert row.values[f"passes_{m.platform_model}_{m.wheel_model}"] == float(
             all(c.verdict != "fail" for c in m.criteria))

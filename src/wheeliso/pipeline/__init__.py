@@ -7,16 +7,21 @@ static, dynamic and combined imbalance) and checks the design criteria; for a de
 that names a reproduced paper (``reference``) it runs the paper's studies and its
 comparison. Every number the report prints is computed here: :mod:`wheeliso.io` only
 formats and writes, :mod:`wheeliso.plot` only draws. A platform design's equivalent
-support is derived here, once. A platform design with ``[control]`` is analysed as
+support is derived here, once (:func:`equivalent_support`), and the reduced model on it
+analysed beside the FE model (:class:`ReducedBeside`). A platform design with
+``[control]`` is analysed as
 specified: on the platform with its piezo layers (open loop), the bare platform beside it
 as a comparison (:class:`BarePlatform`).
 
 The package: :mod:`~wheeliso.pipeline.run` runs a design (:func:`analyze_design`) or
-any one system;
-:mod:`~wheeliso.pipeline.platform` holds the stages of a platform given by its geometry
-(FE model, modal basis, the reduced model beside it, the control studies),
-:mod:`~wheeliso.pipeline.results` the result types and :mod:`~wheeliso.pipeline.stages`
-the sweep speeds, the model and the progress reporting. Everything public is imported here.
+any one system, calling every stage in one place; the stages are plain functions with
+typed inputs and outputs: :mod:`~wheeliso.pipeline.stages` (sweep speeds, model, critical
+speeds, the analysis of one system, the equivalent support and the reduced model beside
+an FE platform, beam mass, progress) and :mod:`~wheeliso.pipeline.platform` (the FE
+platform's own: FE model, modal basis, mode shapes, the control studies);
+:mod:`~wheeliso.pipeline.results` holds the result types. Batch evaluation
+(:mod:`wheeliso.study.evaluate`) calls the same stages. Everything public is imported
+here.
 """
 
 from wheeliso.disturbance import IMBALANCE_CASES
@@ -28,20 +33,35 @@ from wheeliso.pipeline.platform import (
     choose_basis,
     design_plant_export,
 )
-from wheeliso.pipeline.results import BarePlatform, DesignAnalysis, PlatformAnalysis
-from wheeliso.pipeline.run import analyze_design, critical_orders
+from wheeliso.pipeline.results import (
+    BarePlatform,
+    DesignAnalysis,
+    PlatformAnalysis,
+    ReducedBeside,
+    SystemAnalysis,
+)
+from wheeliso.pipeline.run import analyze_design
 from wheeliso.pipeline.stages import (
     BASIS_UNITS,
     CONTROL_STAGES,
     CONTROL_UNITS,
     FE_BUILD_UNITS,
     Progress,
+    analyze_system,
+    basis_check_speeds,
+    beam_mass,
+    critical_orders,
+    critical_stage,
     design_model,
+    equivalent_support,
+    imbalance_critical_batch,
     run_size,
     speed_grid,
 )
 
-__all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "Progress", "analyze_design",
+__all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "Progress", "ReducedBeside",
+           "SystemAnalysis", "analyze_design", "analyze_system", "basis_check_speeds",
+           "beam_mass", "critical_stage", "equivalent_support", "imbalance_critical_batch",
            "design_model", "speed_grid", "run_size", "IMBALANCE_CASES", "basis_size",
            "ChosenBasis", "choose_basis",
            "design_plant_export", "BASIS_CANDIDATES", "BASIS_COMPARE", "BASIS_UNITS",

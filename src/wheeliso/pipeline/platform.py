@@ -1,16 +1,18 @@
-"""The pipeline's stages for a platform given by its geometry (the FE model).
+"""The pipeline's stages of a platform given by its geometry (the FE model).
 
-The FE model (with ``[control]``: the active-control study first, then its laminated
-platform, open loop) -> the modal basis its convergence check chooses -> the passive
-analysis on that basis, with the reduced model from the equivalent support beside it ->
-with ``[control]``: the laws compared, the actuator limits and the layer placement.
+:func:`wheeliso.pipeline.analyze_design` runs them in this order: the FE model (with
+``[control]``: the active-control study first, :func:`control_study`, then its laminated
+platform, open loop) -> the modal basis its convergence check chooses
+(:func:`select_basis_stage`) -> the passive analysis on that basis, with the reduced
+model beside it (:mod:`wheeliso.pipeline.stages`) -> its mode shapes
+(:func:`platform_modes`) -> with ``[control]``: the laws compared (:func:`control_laws`),
+the actuator limits and the layer placement (:func:`control_extras`).
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -18,10 +20,9 @@ import numpy as np
 
 from wheeliso.analysis.basis_check import ResponseCheck, select_by_response
 from wheeliso.analysis.modal import is_wheel_mode, modal
-from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.fe.modes import nodal_mode_shapes
+from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
 from wheeliso.models.modal_basis import (
     ModalConvergence,
     ModeSet,
@@ -29,17 +30,17 @@ from wheeliso.models.modal_basis import (
     mode_set,
     select_basis,
 )
-from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
-from wheeliso.pipeline.results import BarePlatform, DesignAnalysis, PlatformAnalysis
+from wheeliso.pipeline.results import BarePlatform
 from wheeliso.pipeline.stages import (
     BASIS_UNITS,
     FE_BUILD_UNITS,
     Stages,
+    basis_check_speeds,
     damping_keys,
     design_model,
 )
-from wheeliso.spec import Design, equivalent_support
+from wheeliso.spec import Design
 
 if TYPE_CHECKING:
     from wheeliso.control.compare import LawComparison
@@ -48,8 +49,9 @@ if TYPE_CHECKING:
     from wheeliso.control.plant_export import PlantExport
     from wheeliso.control.study import ActiveControlResult
 
-__all__ = ["BASIS_CANDIDATES", "BASIS_COMPARE", "ChosenBasis", "analyze_platform",
-           "basis_size", "choose_basis", "design_plant_export"]
+__all__ = ["BASIS_CANDIDATES", "BASIS_COMPARE", "ChosenBasis", "basis_size", "choose_basis",
+           "control_extras", "control_laws", "control_study", "design_plant_export", "fe_model",
+           "platform_modes", "select_basis_stage"]
 
 log = logging.getLogger("wheeliso.pipeline")
 
@@ -61,55 +63,16 @@ BASIS_CANDIDATES = (8, 10, 12, 16, 20, 24, 30, 40)
 BASIS_COMPARE = 7
 
 
-def analyze_platform(
-    design: Design,
-    settings: AnalysisSettings,
-    speeds: np.ndarray,
-    stages: Stages,
-    speed: float | None,
-    analyze: Callable[..., DesignAnalysis],
-) -> DesignAnalysis:
-    """FE model (with ``[control]``: the active-control study first, then its laminated
-    platform, open loop) -> modal basis chosen by its convergence check -> the passive
-    analysis, with the reduced model from the equivalent support beside it. ``analyze`` is
-    :func:`wheeliso.pipeline.analyze_design`, run on the modal basis and on the reduced
-    model."""
-    pd = design.platform
-    assert pd is not None
-    n = settings.n_speeds
+def fe_model(design: Design, stages: Stages, n_speeds: int) -> SecondOrderSystem:
+    """The full FE model of the design's platform, without piezo layers."""
     stages.stage("FE model of the platform")
     bare = design_model(design)
     log.info("FE model: %d dofs", bare.n_dofs)
-    stages.advance(FE_BUILD_UNITS * n)
-    control = _control_study(design, bare, stages, speed, n)
-    # the design as specified: with [control], the platform carries its layers
-    full = bare if control is None else control.platform.system
-    basis = _basis(design, full, speeds, stages)
-    fe = analyze(design, settings, system=basis.system, progress=stages, speed=speed)
-    stages.stage("effective stiffness and equivalent support")
-    effective = pd.effective_stiffness()
-    support = design.support if design.support is not None else equivalent_support(
-        pd, effective)
-    reduced = analyze(replace(design, support=support, run_up=None), settings,
-                             progress=stages, system=reduced_model(design.wheel, support))
-    stages.stage("FE mode shapes")
-    n_shapes = min(7, full.n_dofs)
-    extra = PlatformAnalysis(
-        effective=effective, n_dofs_full=full.n_dofs, n_modes=basis.n_modes,
-        convergence=basis.convergence, response_check=basis.response, reduced=reduced,
-        modes=nodal_mode_shapes(full, n_modes=n_shapes), fe_system=full,
-        support=support,
-        bare=None if control is None else BarePlatform(
-            fe_system=bare, modes=nodal_mode_shapes(bare, n_modes=n_shapes),
-            critical=control.critical_passive),
-    )
-    laws = _control_laws(design, control, bare, speeds, stages)
-    limits, placement = _control_extras(design, bare, control)
-    return replace(fe, platform=extra, control=control, actuator_limits=limits,
-                   placement=placement, control_laws=laws)
+    stages.advance(FE_BUILD_UNITS * n_speeds)
+    return bare
 
 
-def _control_extras(design: Design, bare: SecondOrderSystem,
+def control_extras(design: Design, bare: SecondOrderSystem,
                     control: ActiveControlResult | None,
                     ) -> tuple[ActuatorLimits | None, PlacementRanking | None]:
     """The actuator limits (always with ``[control]``) and the layer placement (with
@@ -143,7 +106,7 @@ def basis_size(design: Design, full: SecondOrderSystem, speeds: np.ndarray
 def choose_basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray
                  ) -> ChosenBasis:
     """:func:`basis_size` with the reduced system it chose and both checks."""
-    return _basis(design, full, speeds, Stages(None))
+    return select_basis_stage(design, full, speeds, Stages(None))
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,14 +119,14 @@ class ChosenBasis:
     response: ResponseCheck
 
 
-def _basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray, stages: Stages
-           ) -> ChosenBasis:
+def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
+                       stages: Stages) -> ChosenBasis:
     """The smallest basis of ``full`` (the system analysed), modes and their residual
     vectors, within the design's tolerance by its frequencies and by its responses at O."""
     pd = design.platform
     assert pd is not None
     stages.stage("modal basis: convergence check")
-    check = np.array([0.0, speeds[speeds.size // 2], speeds[-1]])
+    check = basis_check_speeds(speeds)
     modes = _mode_set(full)  # one factorisation and eigen-solution for every candidate
     # compare the seven lowest frequencies, or fewer if strong damping leaves fewer
     # vibration modes (counted on the largest candidate basis)
@@ -196,7 +159,7 @@ def _mode_set(full: SecondOrderSystem) -> ModeSet:
     return mode_set(full, min(BASIS_CANDIDATES[-1], full.n_dofs))
 
 
-def _control_laws(design: Design, control: ActiveControlResult | None,
+def control_laws(design: Design, control: ActiveControlResult | None,
                   bare: SecondOrderSystem, speeds: np.ndarray, stages: Stages
                   ) -> LawComparison | None:
     """``[[control.compare]]``: the laws side by side over the sweep (control/compare.py)."""
@@ -210,7 +173,7 @@ def _control_laws(design: Design, control: ActiveControlResult | None,
                         passive=passive, progress=stages.scaled(speeds.size))
 
 
-def _control_study(design: Design, bare: SecondOrderSystem, stages: Stages,
+def control_study(design: Design, bare: SecondOrderSystem, stages: Stages,
                    speed: float | None, n: int) -> ActiveControlResult | None:
     """The active-control study of a design with ``[control]`` (None without): it lays
     the piezo layers on ``bare`` and its platform is the system the pipeline analyses."""
@@ -232,6 +195,20 @@ def _control_study(design: Design, bare: SecondOrderSystem, stages: Stages,
     stages.stage("active-control study")
     # n units per stage of the study; its stages show on the bar and go to the log
     return active_control_study(bare, design.wheel, cs, progress=stages.scaled(n))
+
+
+def platform_modes(full: SecondOrderSystem, bare: SecondOrderSystem,
+                   control: ActiveControlResult | None, stages: Stages
+                   ) -> tuple[NodalModes, BarePlatform | None]:
+    """The lowest modes at rest at every node of ``full`` (the platform analysed), and
+    with ``[control]`` the bare platform beside it: its modes and its critical speed."""
+    stages.stage("FE mode shapes")
+    n_shapes = min(7, full.n_dofs)
+    modes = nodal_mode_shapes(full, n_modes=n_shapes)
+    if control is None:
+        return modes, None
+    return modes, BarePlatform(fe_system=bare, modes=nodal_mode_shapes(bare, n_modes=n_shapes),
+                               critical=control.critical_passive)
 
 
 def design_plant_export(design: Design, speed: float) -> PlantExport:

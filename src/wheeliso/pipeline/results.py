@@ -38,7 +38,8 @@ if TYPE_CHECKING:
     from wheeliso.control.placement import PlacementRanking
     from wheeliso.control.study import ActiveControlResult
 
-__all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis"]
+__all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "ReducedBeside",
+           "SystemAnalysis"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -69,6 +70,47 @@ class BarePlatform(AsData):
 
 
 @dataclass(frozen=True, repr=False)
+class SystemAnalysis(AsData):
+    """The passive analysis of one system: what :func:`wheeliso.pipeline.stages.
+    analyze_system` returns, and the fields of the same names in :class:`DesignAnalysis`
+    (documented there), which adds the design, its settings and its verdict."""
+
+    system: SecondOrderSystem
+    at_rest: ModalResult
+    campbell: CampbellResult
+    campbell_no_gyro: CampbellResult
+    critical: list[CriticalSpeed]
+    critical_no_gyro: list[CriticalSpeed]
+    responses: dict[str, DisturbanceResponse]
+    criteria: list[Criterion]
+    at_speed: ModalResult | None = None
+    critical_orders: tuple[float, ...] = ()
+    harmonic_peaks: dict[str, HarmonicPeaks] = field(default_factory=dict)
+    spectra: Spectra | None = None
+    run_up: RunUpResult | None = None
+    wheel_modes: WheelModes | None = None
+    rigid_mount: dict[str, DisturbanceResponse] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, repr=False)
+class ReducedBeside(AsData):
+    """The reduced 6-DOF model beside an FE platform, and its passive analysis.
+
+    Attributes
+    ----------
+    support : ElasticSupport
+        Its support at S: the design's ``support``, or the equivalent support derived
+        from the platform's effective stiffness (without piezo layers, as in the paper).
+    analysis : SystemAnalysis
+        The passive analysis of the 6-DOF model on ``support`` (no run-up, no modes at a
+        speed of interest).
+    """
+
+    support: ElasticSupport
+    analysis: SystemAnalysis
+
+
+@dataclass(frozen=True, repr=False)
 class PlatformAnalysis(AsData):
     """The FE platform's own results, beside the reduced model derived from it.
 
@@ -83,16 +125,16 @@ class PlatformAnalysis(AsData):
     convergence : ModalConvergence
         Errors of the candidate bases against the full eigen-solution at a few speeds;
         the chosen one is the first within the design's tolerance.
-    reduced : DesignAnalysis
-        The passive analysis of the 6-DOF model built from ``Ks`` and ``h_AS``.
+    reduced : ReducedBeside
+        The 6-DOF model built from ``Ks`` and ``h_AS`` (or the design's ``support``):
+        its support and its passive analysis.
     modes : NodalModes
         The lowest modes at rest at every node of ``fe_system``, for drawing.
     fe_system : SecondOrderSystem
         The full FE model analysed (the sweeps use its modal basis): with ``[control]``
         the platform with its piezo layers' stiffness and mass, open loop.
-    support : ElasticSupport
-        The support at S of the reduced model: the design's, or the equivalent support
-        derived from ``effective`` (the platform without layers, as in the paper).
+    beam_mass : float
+        Mass of the platform's beams ``sum rho A L`` [kg] (without piezo layers).
     bare : BarePlatform, optional
         With ``[control]``: the platform without the layers, for comparison.
     response_check : ResponseCheck, optional
@@ -105,12 +147,17 @@ class PlatformAnalysis(AsData):
     n_dofs_full: int
     n_modes: int
     convergence: ModalConvergence
-    reduced: DesignAnalysis
+    reduced: ReducedBeside
     modes: NodalModes
     fe_system: SecondOrderSystem
-    support: ElasticSupport
+    beam_mass: float
     bare: BarePlatform | None = None
     response_check: ResponseCheck | None = None
+
+    @property
+    def support(self) -> ElasticSupport:
+        """The support at S of the reduced model beside (``reduced.support``)."""
+        return self.reduced.support
 
 
 @dataclass(frozen=True, repr=False)

@@ -1,11 +1,12 @@
 """Batch evaluation: many designs, a lean row of metrics each.
 
 :func:`evaluate` computes, for each design, only what its metrics need, with the
-pipeline's pieces and definitions (:func:`wheeliso.pipeline.analyze_design`): the model
-(for a platform, its modal basis: the pipeline's convergence check, or a nominal design's
-size checked per design, :mod:`wheeliso.study.fe_basis`), the modes at rest, the
-imbalance critical speeds (without a Campbell sweep: :mod:`wheeliso.study.synchronous`,
-systems of one size stacked; the pipeline's sweep where that cannot solve a system), the
+pipeline's stages (:mod:`wheeliso.pipeline.stages`): the model (for a platform, its
+modal basis: the pipeline's convergence check, or a nominal design's size checked per
+design, :mod:`wheeliso.study.fe_basis`), the modes at rest, the imbalance critical speeds
+(without a Campbell sweep, systems of one size stacked:
+:func:`~wheeliso.pipeline.stages.imbalance_critical_batch`; the pipeline's sweep where
+that cannot solve a system), the
 steady response to the combined imbalance on the pipeline's grid, the design criteria
 (``passes_all``: on every model the pipeline's verdict counts, the reduced model beside an
 FE platform and a paper's two-body wheel included; the other columns: the design's
@@ -30,17 +31,11 @@ from typing import Any, TypeVar
 import numpy as np
 
 from wheeliso.analysis.campbell import campbell
-from wheeliso.analysis.critical import (
-    CriticalSpeed,
-    critical_speeds,
-    imbalance_critical_rpm,
-    mark_excited,
-)
+from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm, mark_excited
 from wheeliso.analysis.modal import ModalResult, modal
 from wheeliso.analysis.response import disturbance_response
 from wheeliso.design.criteria import (
     Criterion,
-    DesignVerdict,
     check_criteria,
     design_verdict,
     model_criteria,
@@ -52,22 +47,29 @@ from wheeliso.models.outputs import output_channel
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import reference
-from wheeliso.pipeline import critical_orders, design_model, speed_grid
+from wheeliso.pipeline import (
+    beam_mass,
+    critical_orders,
+    critical_stage,
+    design_model,
+    equivalent_support,
+    imbalance_critical_batch,
+    speed_grid,
+)
 from wheeliso.progress import ProgressLike, Stages
-from wheeliso.spec import Design, equivalent_support
+from wheeliso.spec import Design
 from wheeliso.study.fe_basis import NominalBasis, nominal_basis, reduce_fe
 from wheeliso.study.metrics import (
-    CRITERIA,
     DEFAULT_METRICS,
     METRICS,
-    MODEL_PASS_COLUMNS,
     N_FREQUENCIES,
     RADIAL_RESULTANTS,
     Metric,
     check_metrics,
+    criteria_values,
     metric_columns,
+    model_pass_values,
 )
-from wheeliso.study.synchronous import imbalance_critical_speeds
 from wheeliso.units import speeds_from_design, to_rpm
 
 _T = TypeVar("_T")
@@ -170,8 +172,6 @@ def evaluate(designs: Sequence[Design], metrics: Sequence[str] | None = None, *,
 
 #: Metrics that need the imbalance critical speeds.
 _NEEDS_CRITICAL = {"critical_speed", "peaks", "criteria"}
-#: Most systems stacked in one batched eigen-call (bounds the memory of a call).
-STACK = 256
 
 
 @dataclass
@@ -246,29 +246,20 @@ def _verdict_jobs(design: Design, speeds: np.ndarray) -> list[tuple[str, _Job]]:
 
 
 def _solve_critical(jobs: Sequence[_Job]) -> None:
-    """The imbalance critical speeds of every job, systems of one size stacked."""
-    by_size: dict[int, list[_Job]] = {}
-    for j in jobs:
-        assert j.system is not None and j.speeds is not None
-        by_size.setdefault(j.system.n_dofs, []).append(j)
-    for group in by_size.values():
-        for start in range(0, len(group), STACK):
-            chunk = group[start:start + STACK]
-            for j, f in zip(chunk, _stacked_critical(chunk), strict=True):
-                j.critical = f
+    """The imbalance critical speeds of every job, by the pipeline's batched stage."""
+    systems = [j.system for j in jobs]
+    tops = [float(j.speeds[-1]) for j in jobs]  # type: ignore[index]
+    found = imbalance_critical_batch(systems, tops)  # type: ignore[arg-type]
+    for j, f in zip(jobs, found, strict=True):
+        j.critical = f
 
 
-def _stacked_critical(chunk: Sequence[_Job]) -> list[list[CriticalSpeed] | None]:
-    """One stacked solve; if a system breaks it (e.g. a singular ``K``), one per system,
-    the failing ones left to the pipeline's sweep (``None``)."""
-    systems = [j.system for j in chunk]
-    tops = [float(j.speeds[-1]) for j in chunk]  # type: ignore[index]
-    try:
-        return imbalance_critical_speeds(systems, tops)  # type: ignore[arg-type]
-    except np.linalg.LinAlgError:
-        if len(chunk) == 1:
-            return [None]
-        return [found for j in chunk for found in _stacked_critical([j])]
+def _swept(job: _Job) -> list[CriticalSpeed]:
+    """The imbalance-order critical speeds of a job the batch could not solve: the
+    pipeline's stage on its Campbell sweep."""
+    assert job.system is not None and job.speeds is not None
+    return critical_stage(job.system, campbell(job.system, job.speeds), (1.0,), (),
+                          job.design)
 
 
 def _finish(job: _Job, names: tuple[str, ...]) -> dict[str, float]:
@@ -283,7 +274,7 @@ def _finish(job: _Job, names: tuple[str, ...]) -> dict[str, float]:
                          "vibrates to analyse")
     crit = job.critical
     if crit is None and set(names) & _NEEDS_CRITICAL:  # the pipeline's sweep
-        crit = critical_speeds(sys, campbell(sys, speeds), orders=(1.0,))
+        crit = _swept(job)
     if "frequencies" in names:
         out.update(frequency_values(at_rest))
     if "excited_critical_speed" in names:
@@ -307,25 +298,11 @@ def _finish(job: _Job, names: tuple[str, ...]) -> dict[str, float]:
     return out
 
 
-def model_pass_values(verdict: DesignVerdict) -> dict[str, float]:
-    """:data:`~wheeliso.study.metrics.MODEL_PASS_COLUMNS`: whether the criteria pass on
-    each model of ``verdict`` (counted by ``criteria.apply_to`` or not), NaN for a model
-    it does not have; two of one kind (e.g. two two-body wheels) pass when both do."""
-    out = dict.fromkeys(MODEL_PASS_COLUMNS.values(), math.nan)
-    for m in verdict.models:
-        column = MODEL_PASS_COLUMNS[(m.platform_model, m.wheel_model)]
-        ok = all(c.verdict != "fail" for c in m.criteria)
-        out[column] = float(ok and out[column] != 0.0)
-    return out
-
-
 def _criteria(job: _Job) -> list[Criterion]:
     """The criteria of a verdict wheel's job (:func:`_verdict_jobs`)."""
     assert job.system is not None and job.speeds is not None
     at_rest = modal(job.system, 0.0)
-    crit = job.critical
-    if crit is None:  # the pipeline's sweep
-        crit = critical_speeds(job.system, campbell(job.system, job.speeds), orders=(1.0,))
+    crit = job.critical if job.critical is not None else _swept(job)
     return check_criteria(job.design.wheel, at_rest, crit, job.design.criteria)
 
 
@@ -336,8 +313,7 @@ def excited_critical_values(design: Design, sys: SecondOrderSystem, speeds: np.n
     and that order; the pipeline's sweep, crossings and marking."""
     disturbances = check_disturbances(design.disturbances)
     orders = critical_orders((1.0,), disturbances, design, speeds)
-    found = mark_excited(critical_speeds(sys, campbell(sys, speeds), orders=orders),
-                         disturbances, design.wheel)
+    found = critical_stage(sys, campbell(sys, speeds), orders, disturbances, design)
     excited = [c for c in found if c.excitations]
     if not excited:
         return {"excited_critical_speed_rpm": math.nan,
@@ -379,41 +355,7 @@ def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
     return out
 
 
-def _normalised(margin: float | None, scale: float) -> float:
-    if margin is None:
-        return math.nan
-    return margin / scale if scale > 0 else margin
-
-
-def criteria_values(criteria: Sequence[Criterion], top_rpm: float, *,
-                    passes: bool | None = None) -> dict[str, float]:
-    """Value, limit and normalised margin of each criterion, and ``passes_all``: the
-    design's verdict ``passes`` over every model evaluated, or (None) no criterion of
-    ``criteria`` fails."""
-    out: dict[str, float] = {}
-    by_key = {c.key: c for c in criteria}
-    for key, unit in CRITERIA:
-        c = by_key[key]
-        out[f"{key}_{unit}"] = math.nan if c.value is None else float(c.value)
-        if isinstance(c.threshold, tuple):
-            out[f"limit_lo_{key}_{unit}"], out[f"limit_hi_{key}_{unit}"] = (
-                float(t) for t in c.threshold)
-            scale = top_rpm
-        else:
-            out[f"limit_{key}_{unit}"] = scale = float(c.threshold)
-        out[f"margin_{key}"] = _normalised(c.margin, scale)
-    if passes is None:
-        passes = all(c.verdict != "fail" for c in criteria)
-    out["passes_all"] = float(passes)
-    return out
-
-
 def mass_values(design: Design) -> dict[str, float]:
     """The wheel's mass and the platform's beam mass [kg] (NaN without a platform)."""
-    beams = math.nan
-    if design.platform is not None:
-        mesh = design.platform.platform.mesh()
-        ends = mesh.nodes[mesh.elements]
-        lengths = np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
-        beams = float(np.sum(np.asarray(mesh.props.rhoA) * lengths))
+    beams = math.nan if design.platform is None else beam_mass(design.platform)
     return {"wheel_mass_kg": float(design.wheel.mass), "platform_beam_mass_kg": beams}

@@ -32,6 +32,7 @@ from wheeliso.models.modal_basis import damped_frequencies, mode_set
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import (
     BASIS_CANDIDATES,
+    basis_check_speeds,
     basis_size,
     choose_basis,
     design_model,
@@ -65,10 +66,6 @@ class ReducedFE:
     error: float
     full_check: bool
     response_error: float = 0.0
-
-
-def _check_speeds(speeds: np.ndarray) -> np.ndarray:
-    return np.array([0.0, speeds[speeds.size // 2], speeds[-1]])
 
 
 #: Most nominal checks remembered per process (a study needs one per sweep setting).
@@ -147,7 +144,7 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     k = min(nominal.n_compare, n)
     err = 0.0
     try:
-        for s in _check_speeds(speeds):
+        for s in basis_check_speeds(speeds):
             ref = damped_frequencies(big, s, k)
             err = max(err, float(np.max(np.abs(damped_frequencies(small, s, k) - ref) / ref)))
     except InputError:  # fewer oscillatory modes than the nominal's: the full check

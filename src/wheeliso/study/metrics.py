@@ -2,7 +2,8 @@
 
 One row of :data:`METRICS` per metric; :func:`metric_columns` gives the table's metric
 columns for a selection, always in the same order. The values themselves are computed by
-:mod:`wheeliso.study.evaluate`.
+:mod:`wheeliso.study.evaluate`; :func:`criteria_values` and :func:`model_pass_values` turn
+its criteria and verdict into their columns.
 
 Criterion margins are **normalised**, so that one constraint ``margin >= 0`` fits them
 all: a frequency criterion's margin (in Hz, positive when met, as
@@ -16,9 +17,11 @@ criterion does not apply (a 6-DOF model has no seventh mode).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+from wheeliso.design.criteria import Criterion, DesignVerdict
 from wheeliso.errors import InputError, quoted
 from wheeliso.models.dof_words import AXIAL_ROTATION
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
@@ -27,7 +30,7 @@ from wheeliso.study.seam import key_stem, key_unit
 
 __all__ = ["COLUMN_WORDS", "CRITERIA", "DEFAULT_METRICS", "DISPLAY_UNITS", "KEY_WORDS",
            "METRICS", "MODEL_PASS_COLUMNS", "Metric", "N_FREQUENCIES", "column_label",
-           "key_display", "metric_columns"]
+           "criteria_values", "key_display", "metric_columns", "model_pass_values"]
 
 #: How many natural frequencies at rest the ``frequencies`` metric reports.
 N_FREQUENCIES = 7
@@ -233,3 +236,44 @@ def check_metrics(metrics: Sequence[str] | None) -> tuple[str, ...]:
 def metric_columns(metrics: Sequence[str]) -> tuple[str, ...]:
     """The table's metric columns for ``metrics``, in the fixed order of :data:`METRICS`."""
     return tuple(c for m in check_metrics(metrics) for c in METRICS[m].columns)
+
+
+def model_pass_values(verdict: DesignVerdict) -> dict[str, float]:
+    """:data:`~wheeliso.study.metrics.MODEL_PASS_COLUMNS`: whether the criteria pass on
+    each model of ``verdict`` (counted by ``criteria.apply_to`` or not), NaN for a model
+    it does not have; two of one kind (e.g. two two-body wheels) pass when both do."""
+    out = dict.fromkeys(MODEL_PASS_COLUMNS.values(), math.nan)
+    for m in verdict.models:
+        column = MODEL_PASS_COLUMNS[(m.platform_model, m.wheel_model)]
+        ok = all(c.verdict != "fail" for c in m.criteria)
+        out[column] = float(ok and out[column] != 0.0)
+    return out
+
+
+def _normalised(margin: float | None, scale: float) -> float:
+    if margin is None:
+        return math.nan
+    return margin / scale if scale > 0 else margin
+
+
+def criteria_values(criteria: Sequence[Criterion], top_rpm: float, *,
+                    passes: bool | None = None) -> dict[str, float]:
+    """Value, limit and normalised margin of each criterion, and ``passes_all``: the
+    design's verdict ``passes`` over every model evaluated, or (None) no criterion of
+    ``criteria`` fails."""
+    out: dict[str, float] = {}
+    by_key = {c.key: c for c in criteria}
+    for key, unit in CRITERIA:
+        c = by_key[key]
+        out[f"{key}_{unit}"] = math.nan if c.value is None else float(c.value)
+        if isinstance(c.threshold, tuple):
+            out[f"limit_lo_{key}_{unit}"], out[f"limit_hi_{key}_{unit}"] = (
+                float(t) for t in c.threshold)
+            scale = top_rpm
+        else:
+            out[f"limit_{key}_{unit}"] = scale = float(c.threshold)
+        out[f"margin_{key}"] = _normalised(c.margin, scale)
+    if passes is None:
+        passes = all(c.verdict != "fail" for c in criteria)
+    out["passes_all"] = float(passes)
+    return out

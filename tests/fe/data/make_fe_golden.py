@@ -25,6 +25,7 @@ import numpy as np
 from wheeliso.control.piezo_layers import piezo_platform
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.fe.model import wheel_on_platform
+from wheeliso.fe.stiffness import effective_stiffness
 from wheeliso.models.modal_basis import damped_frequencies, select_basis, undamped_modes
 from wheeliso.papers.zhou_li_2012.designs import zhou_li_2012_platform
 from wheeliso.pipeline import BASIS_CANDIDATES, BASIS_COMPARE, speed_grid
@@ -52,7 +53,7 @@ def golden() -> dict[str, object]:
         "elements_per_segment": pd.platform.elements_per_segment,
         "n_dofs": full.n_dofs,
         "undamped_hz": (np.sqrt(w2) / (2 * np.pi)).tolist(),
-        "K_A": pd.effective_stiffness().K_A.tolist(),
+        "K_A": effective_stiffness(pd.platform).K_A.tolist(),
         "check_speeds_rad_s": check.tolist(),
         "damped_hz": damped,
         "basis_n_modes": n_modes,

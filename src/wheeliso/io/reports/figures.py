@@ -215,6 +215,7 @@ def _draw_fe_vs_reduced(analysis: DesignAnalysis, log: bool) -> Any:
     from wheeliso.plot.style import fixed_figure, fixed_suptitle
 
     pa = _some(analysis.platform)
+    reduced = pa.reduced.analysis
     cases = _cases(analysis)
     fig = fixed_figure((11.0, 11.0), left=0.95, top=0.8, hspace=0.5)
     axes = fig.subplots(3, 2)
@@ -225,12 +226,12 @@ def _draw_fe_vs_reduced(analysis: DesignAnalysis, log: bool) -> Any:
                              ("FE model (with its piezo layers)",
                               "reduced model (Ks at S of the bare platform)"))
     for row, (case, what) in enumerate(cases):
-        pair = {fe_name: analysis.responses[case], reduced_name: pa.reduced.responses[case]}
+        pair = {fe_name: analysis.responses[case], reduced_name: reduced.responses[case]}
         for col, c in enumerate(outputs):
             plot_transmission_comparison(pair, axes[row, col], output=c.name, log=log,
                                          speed_range=analysis.speed_range,
                                          title=f"{c.words}, {what}")
-    diffs = {f"{case} imbalance": (analysis.responses[case], pa.reduced.responses[case])
+    diffs = {f"{case} imbalance": (analysis.responses[case], reduced.responses[case])
              for case, _ in cases}
     for col, c in enumerate(outputs):
         plot_transmission_difference(diffs, axes[2, col], output=c.name,
@@ -241,10 +242,10 @@ def _draw_fe_vs_reduced(analysis: DesignAnalysis, log: bool) -> Any:
 
 
 def _write_fe_vs_reduced(analysis: DesignAnalysis, path: Path) -> None:
-    pa = _some(analysis.platform)
+    reduced = _some(analysis.platform).reduced.analysis
     fd.write_comparison_csv(
         [(case, model, resp) for case in ("static", "dynamic") for model, resp in
-         (("FE", analysis.responses[case]), ("reduced", pa.reduced.responses[case]))], path)
+         (("FE", analysis.responses[case]), ("reduced", reduced.responses[case]))], path)
 
 
 def _waterfall_response(analysis: DesignAnalysis) -> Any:

@@ -252,14 +252,14 @@ def _platform_dict(analysis: DesignAnalysis) -> dict[str, Any]:
     geo = pd.platform
     eff = pa.effective
     conv = pa.convergence
-    red = pa.reduced
+    red = pa.reduced.analysis
     return {
         "layout": geo.layout,
         "n_beams": geo.n_beams,
         "elements_per_segment": getattr(geo, "elements_per_segment", None),  # None: a deck
         "bdf": getattr(geo, "source", None),  # [platform] bdf, as the design file gives it
         **general_platform_summary(geo),  # a general platform: beam angles, hub, materials
-        "beam_mass_kg": _num(geo.mesh().total_beam_mass()),
+        "beam_mass_kg": _num(pa.beam_mass),
         "full_model_dofs": pa.n_dofs_full,
         "modal_basis": {
             "n_modes": pa.n_modes,

@@ -38,7 +38,7 @@ from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
     from wheeliso.control.study import ActiveControlResult
-    from wheeliso.pipeline import DesignAnalysis
+    from wheeliso.pipeline import DesignAnalysis, SystemAnalysis
     from wheeliso.spec import Design
 
 __all__ = ["TITLE", "compare", "comparison", "platform_comparison",
@@ -141,8 +141,8 @@ def _by_type(frequencies: list[float], types: list[str], paper_types: tuple[str,
     return out
 
 
-def comparison(analysis: DesignAnalysis, studies: ZhouLi2012Studies | None = None
-               ) -> list[PaperRow]:
+def comparison(analysis: DesignAnalysis | SystemAnalysis,
+               studies: ZhouLi2012Studies | None = None) -> list[PaperRow]:
     """The paper's passive-analysis values (section 3.3) beside ``analysis``'s."""
     rows: list[PaperRow] = []
     ours = _by_type(list(analysis.at_rest.frequencies_hz), list(analysis.at_rest.types),
@@ -493,7 +493,8 @@ def compare(analysis: DesignAnalysis, studies: ZhouLi2012Studies) -> PaperCompar
     if analysis.platform is None:
         rows = comparison(analysis, studies)
     else:
-        rows = platform_comparison(analysis) + comparison(analysis.platform.reduced, studies)
+        rows = platform_comparison(analysis) + comparison(analysis.platform.reduced.analysis,
+                                                        studies)
     if analysis.control is not None:  # studies.control: computed by the pipeline
         rows += control_comparison(analysis.control, studies.control)
     differences = design_differences(analysis.design)
@@ -504,7 +505,7 @@ def compare(analysis: DesignAnalysis, studies: ZhouLi2012Studies) -> PaperCompar
                  "the 0.98 what-if, Table 3's seventh mode) differ by the wheel's own modes.")
     rigid = None
     if analysis.design.wheel.bearing is None:  # the rigid wheel on the same reduced model
-        rigid = (analysis.platform.reduced if analysis.platform is not None
+        rigid = (analysis.platform.reduced.analysis if analysis.platform is not None
                  else analysis).criteria
     return PaperComparison(reference=REFERENCE, title=TITLE, note=note, rows=tuple(rows),
                            tables=_tables(studies, rigid), studies=studies,
