@@ -129,11 +129,13 @@ def test_platform_design_matches_analyze_design(platform) -> None:
 
 def test_platform_beam_mass_closed_form(platform) -> None:
     # layout "paper": lh4 is the rigid plate's radius, each strip runs lh1+lv1+lh2+lv2+lh3
-    d, _, row = platform
+    # (the batch and the pipeline's result both from the stage beam_mass)
+    d, a, row = platform
     pf = d.platform.platform
     length = pf.lh1 + pf.lv1 + pf.lh2 + pf.lv2 + pf.lh3
     mass = pf.n_beams * length * pf.width * pf.thickness * pf.material.density
     assert row.values["platform_beam_mass_kg"] == pytest.approx(mass, rel=1e-12)
+    assert a.platform.beam_mass == pytest.approx(mass, rel=1e-12)
 
 
 def test_failed_criterion_has_negative_margin(reduced) -> None:
