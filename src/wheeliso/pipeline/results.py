@@ -39,7 +39,8 @@ if TYPE_CHECKING:
     from wheeliso.control.study.compare import LawComparison
     from wheeliso.control.study.run import ActiveControlResult
 
-__all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis"]
+__all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "ReducedBeside",
+           "SystemAnalysis"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -70,6 +71,49 @@ class BarePlatform(AsData):
 
 
 @dataclass(frozen=True, repr=False)
+class SystemAnalysis(AsData):
+    """The passive analysis of one system: what :func:`wheeliso.pipeline.stages.
+    analyze_system` returns, and the fields of the same names in :class:`DesignAnalysis`
+    (documented there), which adds the design, its settings and its verdict."""
+
+    system: SecondOrderSystem
+    at_rest: ModalResult
+    campbell: CampbellResult
+    campbell_no_gyro: CampbellResult
+    critical: list[CriticalSpeed]
+    critical_no_gyro: list[CriticalSpeed]
+    responses: dict[str, DisturbanceResponse]
+    criteria: list[Criterion]
+    peaks_in_range: dict[str, dict[str, OutputPeak]]
+    peaks_over_sweep: dict[str, dict[str, OutputPeak]]
+    at_speed: ModalResult | None = None
+    critical_orders: tuple[float, ...] = ()
+    harmonic_peaks: dict[str, HarmonicPeaks] = field(default_factory=dict)
+    spectra: Spectra | None = None
+    run_up: RunUpResult | None = None
+    wheel_modes: WheelModes | None = None
+    rigid_mount: dict[str, DisturbanceResponse] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, repr=False)
+class ReducedBeside(AsData):
+    """The reduced 6-DOF model beside an FE platform, and its passive analysis.
+
+    Attributes
+    ----------
+    support : ElasticSupport
+        Its support at S: the design's ``support``, or the equivalent support derived
+        from the platform's effective stiffness (without piezo layers, as in the paper).
+    analysis : SystemAnalysis
+        The passive analysis of the 6-DOF model on ``support`` (no run-up, no modes at a
+        speed of interest).
+    """
+
+    support: ElasticSupport
+    analysis: SystemAnalysis
+
+
+@dataclass(frozen=True, repr=False)
 class PlatformAnalysis(AsData):
     """The FE platform's own results, beside the reduced model derived from it.
 
@@ -84,18 +128,16 @@ class PlatformAnalysis(AsData):
     convergence : ModalConvergence
         Errors of the candidate bases against the full eigen-solution at a few speeds;
         the chosen one is the first within the design's tolerance.
-    reduced : DesignAnalysis
-        The passive analysis of the 6-DOF model built from ``Ks`` and ``h_AS``.
+    reduced : ReducedBeside
+        The 6-DOF model built from ``Ks`` and ``h_AS`` (or the design's ``support``):
+        its support and its passive analysis.
     modes : NodalModes
         The lowest modes at rest at every node of ``fe_system``, for drawing.
     fe_system : SecondOrderSystem
         The full FE model analysed (the sweeps use its modal basis): with ``[control]``
         the platform with its piezo layers' stiffness and mass, open loop.
-    support : ElasticSupport
-        The support at S of the reduced model: the design's, or the equivalent support
-        derived from ``effective`` (the platform without layers, as in the paper).
     beam_mass : float
-        Mass of the platform's beams [kg] (of its mesh; the layers' not included).
+        Mass of the platform's beams ``sum rho A L`` [kg] (without piezo layers).
     bare : BarePlatform, optional
         With ``[control]``: the platform without the layers, for comparison.
     response_check : ResponseCheck, optional
@@ -108,13 +150,17 @@ class PlatformAnalysis(AsData):
     n_dofs_full: int
     n_modes: int
     convergence: ModalConvergence
-    reduced: DesignAnalysis
+    reduced: ReducedBeside
     modes: NodalModes
     fe_system: SecondOrderSystem
-    support: ElasticSupport
     beam_mass: float
     bare: BarePlatform | None = None
     response_check: ResponseCheck | None = None
+
+    @property
+    def support(self) -> ElasticSupport:
+        """The support at S of the reduced model beside (``reduced.support``)."""
+        return self.reduced.support
 
 
 @dataclass(frozen=True, repr=False)
@@ -138,7 +184,7 @@ class DesignAnalysis(AsData):
     ``wheel_modes`` (a wheel with a bearing): the wheel's own modes on a rigid mount and
     on the isolator, at rest and at the top speed.
     ``control_laws`` (``[[control.compare]]``): the laws side by side over the sweep
-    speeds (:func:`wheeliso.control.study.compare.compare_laws`).
+    speeds (:func:`wheeliso.control.compare.compare_laws`).
     ``criteria`` are those of ``system``; ``verdict`` is the design's top-level verdict
     over every model the run evaluated them on (this system, the reduced model beside an
     FE platform, a paper study's two-body wheel) that ``criteria.apply_to`` selects.

@@ -161,7 +161,7 @@ class PlatformSummary(Record):
     def of(cls, analysis: DesignAnalysis) -> PlatformSummary:
         pa, pd = analysis.platform, analysis.design.platform
         assert pa is not None and pd is not None
-        conv, red, eff, rc = pa.convergence, pa.reduced, pa.effective, pa.response_check
+        conv, red, eff, rc = pa.convergence, pa.reduced.analysis, pa.effective, pa.response_check
         basis = ModalBasisRow(
             pa.n_modes, num(pd.modal_tolerance), tuple(rpm(w) for w in conv.speeds),
             tuple(conv.n_modes), tuple(num(e) for e in conv.max_error()),
