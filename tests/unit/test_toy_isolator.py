@@ -219,3 +219,38 @@ def test_a_study_over_the_toy_isolator(tmp_path: Path, toy: IsolatorFormat) -> N
     assert main(["study", str(tmp_path / "study.toml"), "--out", str(out), "--serial"]) == 0
     table = (out / "table.csv").read_text("utf-8").splitlines()
     assert len(table) == 1 + 4  # header and the 2 x 2 grid
+
+
+@dataclass(frozen=True)
+class ViscousBushings(FourBushings):
+    """The toy with the bushings' own viscous damping ``C_b = eta K_b`` instead of the
+    design's Rayleigh damping: damping not proportional to M and K."""
+
+    eta_s: float = 2e-3
+
+    def mesh(self, *, master_height: float = 0.0) -> FrameMesh:
+        base = super().mesh(master_height=master_height)
+        K_b = np.diag([self.k_r, self.k_r, self.k_z, self.k_t, self.k_t, self.k_t])
+        beams_only = FrameMesh(nodes=base.nodes, elements=base.elements,
+                               reference=base.reference, props=base.props,
+                               rigid=base.rigid, clamped=base.clamped)
+        return beams_only.with_elements(
+            *(Bushing((1 + i, 5 + i), K_b, damping=self.eta_s * K_b) for i in range(4)))
+
+
+def test_a_basis_carries_the_bushings_own_damping_to_the_full_models_forces():
+    """Converge what is reported: with damping of its own on the bushings (not Rayleigh),
+    the modal basis meets its tolerance on the forces at O against the full model's direct
+    solves (the basis check of the pipeline). Without the dampers' force patterns among
+    the static-correction shapes (models.modal_basis.load_shapes) it did not: 1e-3 with
+    40 modes and their residual vectors against the 1e-4 asked (0.39 here)."""
+    from dataclasses import replace
+
+    from wheeliso import analyze_design, zhou_li_2012
+
+    design = replace(zhou_li_2012(), support=None, reference=None, platform=PlatformDesign(
+        ViscousBushings(), h_AO=0.03, rayleigh=(1e-4, 1e-4), modal_tolerance=1e-4))
+    a = analyze_design(design)
+    assert a.platform is not None and a.platform.response_check is not None
+    # the check compares the basis with direct solves of the full sparse model at its speeds
+    assert a.platform.response_check.error <= 1e-4

@@ -214,7 +214,8 @@ def wheel_on_platform(
     Kq, Mq, Cd, Ca = q.K, q.M, out.K, out.M
     C, Cv = q.damping(aa, bb), out.damping(aa, bb)  # Rayleigh + the elements' viscous
     fe = FEData(mesh=_mesh_data(mesh), expansion=expansion, h_AF=h_AF, h_AO=h_AO,
-                platform=platform, include_beam_mass=include_beam_mass)
+                platform=platform, include_beam_mass=include_beam_mass,
+                viscous_pattern=_viscous_pattern(q.C))
     system = SecondOrderSystem.build(
         M=Mq, C=C, K=Kq, G1=G1, dofs=dofs, B=B, inputs=INPUTS, Cd=Cd, Cv=Cv, Ca=Ca,
         outputs=OUTPUT_NAMES, rotor_dofs=list(range(rotor.start, rotor.stop)),
@@ -224,6 +225,15 @@ def wheel_on_platform(
     if bearing is None:
         return system
     return attach_flywheel(system, wheel, name=name or f"{system.name}, two-body wheel")  # type: ignore[arg-type]
+
+
+def _viscous_pattern(C: Any) -> np.ndarray | None:
+    """The non-zero columns of the elements' own viscous ``C`` (dense), or ``None``."""
+    if C is None:
+        return None
+    Cs = sp.csc_array(C)
+    used = np.flatnonzero(np.asarray(abs(Cs).sum(axis=0)).reshape(-1) > 0)
+    return np.asarray(Cs[:, used].toarray(), dtype=float) if used.size else None
 
 
 def _mesh_data(mesh: FrameMesh) -> MeshData:

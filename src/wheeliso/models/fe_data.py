@@ -136,6 +136,12 @@ class FEData:
         typed here by the part of it the spine reads, :class:`PlatformGeometry`).
     include_beam_mass : bool
         ``False``: massless beams, internal dofs condensed onto the wheel node.
+    viscous_pattern : ndarray, shape (n, k), optional
+        The force patterns of the elements' own viscous damping (the non-zero columns of
+        their ``C``, in the system's coordinates): damping not proportional to ``M`` and
+        ``K`` couples the modes through these dofs, so a corrected modal basis carries
+        them statically (:func:`wheeliso.models.modal_basis.load_shapes`). ``None``: no
+        element has its own damping.
     """
 
     mesh: MeshData
@@ -144,6 +150,7 @@ class FEData:
     h_AO: float
     platform: Isolator
     include_beam_mass: bool = True
+    viscous_pattern: FloatArray | None = None
 
     def __post_init__(self) -> None:
         X = as_sparse(self.expansion) if is_sparse(self.expansion) else np.asarray(
@@ -166,7 +173,9 @@ class FEData:
         phi = np.asarray(basis, dtype=float)
         if phi.ndim != 2 or phi.shape[0] != self.n_dofs:
             raise InputError(f"basis must have shape ({self.n_dofs}, N), got {phi.shape}")
-        return replace(self, expansion=np.asarray(self.expansion @ phi))
+        pattern = None if self.viscous_pattern is None else phi.T @ self.viscous_pattern
+        return replace(self, expansion=np.asarray(self.expansion @ phi),
+                       viscous_pattern=pattern)
 
     def nodal_basis(self) -> FloatArray:
         """The expansion as nodal displacement shapes, shape ``(n, nn, 6)`` (dense)."""

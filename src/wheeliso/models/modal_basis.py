@@ -105,7 +105,10 @@ def load_shapes(system: SecondOrderSystem) -> FloatArray:
     the columns of ``G1`` that are not zero (the gyroscopic forces ``Omega G1 q'`` act on
     those dofs only: the rotor's tilts) and, for a two-body wheel, the bearing's force
     pattern ``wheel_map^T`` (its damping is not proportional to ``M`` and ``K``: it couples
-    the truncated modes through the base's dofs, which no input loads)."""
+    the truncated modes through the base's dofs, which no input loads) and, for an FE
+    model with elements of their own viscous damping (bushings, struts), those elements'
+    force patterns (``fe.viscous_pattern``: the same coupling, through the dofs the
+    dampers act on)."""
     G = system.G1
     used = np.flatnonzero(np.asarray(abs(G).sum(axis=0)).reshape(-1) > 0)
     cols = G[:, used]
@@ -113,6 +116,8 @@ def load_shapes(system: SecondOrderSystem) -> FloatArray:
     shapes = [np.asarray(system.B, dtype=float), np.asarray(Gc, dtype=float)]
     if system.wheel_map is not None:
         shapes.append(np.asarray(system.wheel_map, dtype=float).T)
+    if system.fe is not None and system.fe.viscous_pattern is not None:
+        shapes.append(np.asarray(system.fe.viscous_pattern, dtype=float))
     return np.hstack(shapes)
 
 

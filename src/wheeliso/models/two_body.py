@@ -127,8 +127,11 @@ def attach_flywheel(host: SecondOrderSystem, wheel: Wheel, *,
     if host.fe is not None:
         X = host.fe.expansion
         zero = sp.csr_array((X.shape[0], 5)) if is_sparse(X) else np.zeros((X.shape[0], 5))
+        vp = host.fe.viscous_pattern  # the flywheel's 5 dofs carry no element damper
         fe = replace(host.fe, expansion=(sp.hstack([X, zero], format="csr") if is_sparse(X)
-                                         else np.hstack([X, zero])))
+                                         else np.hstack([X, zero])),
+                     viscous_pattern=None if vp is None else np.vstack(
+                         [vp, np.zeros((5, vp.shape[1]))]))
     return SecondOrderSystem.build(
         M=M, C=0.5 * (C + C.T), K=0.5 * (K + K.T), G1=G1, dofs=(*host.dofs, *dof_names),
         B=B, inputs=host.inputs, Cd=np.hstack([host.Cd, pad]),
