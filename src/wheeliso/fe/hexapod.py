@@ -1,0 +1,141 @@
+"""A hexapod isolator: the wheel's plate on struts (an :class:`~wheeliso.fe.isolator.Isolator`).
+
+The plate (A at its centre, z up) is rigid and carries the struts' plate joints; their
+base joints are clamped. Each strut is either an ideal axial spring-damper
+(:class:`~wheeliso.fe.elements.Strut`: ``struts = "axial"``, six dofs in all, exactly the
+strut Jacobian's ``K_A = J^T diag(k) J`` of :mod:`wheeliso.fe.strut_geometry`) or a slender
+rod of beam elements (``struts = "rods"``) of the same axial stiffness, with its mass
+distributed and its joints welded, as a flexure-jointed strut: the rod's bending adds a
+stiffness of order ``k (r / L)^2`` across each strut, and its local modes (surge, bending)
+lie above the six suspension modes. The API builds one; design files do not yet (issue 25).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from wheeliso.errors import InputError, check_positive
+from wheeliso.fe.beam import ElementProperties
+from wheeliso.fe.elements import Strut
+from wheeliso.fe.mesh import FrameMesh
+from wheeliso.fe.strut_geometry import StrutSet, strut_jacobian
+
+__all__ = ["Hexapod"]
+
+#: Poisson's ratio of the rods' material (steel, titanium: 0.3); it sets their torsion only.
+ROD_POISSON = 0.3
+
+
+@dataclass(frozen=True)
+class Hexapod:
+    """A plate on struts: ``geometry`` in A's frame [m], axial stiffness per strut
+    ``stiffness_N_per_m`` (> 0), axial viscous damping ``damping_N_s_per_m`` (>= 0),
+    mass per strut ``strut_mass_kg`` (>= 0; at the ends of an axial strut, along a rod).
+
+    ``struts``: ``"axial"`` (ideal) or ``"rods"`` (``elements_per_strut`` beam elements of
+    radius ``rod_radius_m`` each, the rod's ``EA / L`` equal to the axial stiffness).
+    """
+
+    geometry: StrutSet
+    stiffness_N_per_m: float
+    damping_N_s_per_m: float = 0.0
+    strut_mass_kg: float = 0.0
+    struts: str = "axial"
+    elements_per_strut: int = 4
+    rod_radius_m: float = 1e-3
+
+    kind: ClassVar[str] = "hexapod"
+
+    def __post_init__(self) -> None:
+        check_positive("stiffness_N_per_m", self.stiffness_N_per_m)
+        check_positive("damping_N_s_per_m", self.damping_N_s_per_m, allow_zero=True)
+        check_positive("strut_mass_kg", self.strut_mass_kg, allow_zero=True)
+        check_positive("rod_radius_m", self.rod_radius_m)
+        if self.struts not in ("axial", "rods"):
+            raise InputError(f"struts must be 'axial' or 'rods', got {self.struts!r}")
+        if self.struts == "rods" and not self.strut_mass_kg > 0:
+            raise InputError("strut_mass_kg must be > 0 for rods: a massless rod's inner "
+                             "nodes have no inertia (use struts = 'axial')")
+        if not 1 <= int(self.elements_per_strut) <= 64:
+            raise InputError(f"elements_per_strut must be 1 .. 64, got "
+                             f"{self.elements_per_strut!r}")
+        strut_jacobian(self.geometry, (0.0, 0.0, 0.0))  # refuses a mechanism now
+
+    @property
+    def label(self) -> str:
+        return f"hexapod_{self.struts}"
+
+    @property
+    def interface_radius(self) -> float:
+        return float(np.max(np.linalg.norm(self.geometry.top[:, :2], axis=1)))
+
+    @property
+    def mesh_density(self) -> int | None:
+        return None if self.struts == "axial" else int(self.elements_per_strut)
+
+    def describe(self) -> str:
+        return f"hexapod of {len(self.geometry.base)} struts"
+
+    def lowest_z(self) -> float:
+        return float(min(self.geometry.base[:, 2].min(), self.geometry.top[:, 2].min()))
+
+    def mesh(self, *, master_height: float = 0.0) -> FrameMesh:
+        g = self.geometry
+        n = len(g.base)
+        if self.struts == "axial":
+            nodes = np.vstack([[0.0, 0.0, master_height], g.top, g.base])
+            mesh = FrameMesh.without_beams(nodes, rigid={0: tuple(range(1, n + 1))},
+                                           clamped=tuple(range(n + 1, 2 * n + 1)))
+            return mesh.with_elements(*(Strut(
+                (n + 1 + i, 1 + i), self.stiffness_N_per_m, damping=self.damping_N_s_per_m,
+                mass=self.strut_mass_kg) for i in range(n)))
+        return self._rods(master_height)
+
+    def _rods(self, master_height: float) -> FrameMesh:
+        """Each strut a chain of beam elements from its base joint (clamped) to its plate
+        joint (on the rigid plate)."""
+        g, ne = self.geometry, int(self.elements_per_strut)
+        n = len(g.base)
+        s = np.linspace(0.0, 1.0, ne + 1)[1:-1]  # the rods' inner nodes
+        inner = [g.base[i] + s[:, None] * (g.top[i] - g.base[i]) for i in range(n)]
+        nodes = np.vstack([[0.0, 0.0, master_height], g.top, g.base, *inner])
+        elements, reference = [], []
+        for i in range(n):
+            chain = [n + 1 + i, *range(2 * n + 1 + i * (ne - 1), 2 * n + 1 + (i + 1) * (ne - 1)),
+                     1 + i]
+            elements += list(zip(chain[:-1], chain[1:], strict=True))
+            d = g.directions[i]
+            ref = np.cross(d, [0.0, 0.0, 1.0] if abs(d[2]) < 0.9 else [1.0, 0.0, 0.0])
+            reference += [ref / np.linalg.norm(ref)] * ne
+        return FrameMesh(nodes=nodes, elements=np.array(elements, dtype=np.int64),
+                         reference=np.array(reference), props=self._rod_properties(),
+                         rigid={0: tuple(range(1, n + 1))},
+                         clamped=tuple(range(n + 1, 2 * n + 1)))
+
+    def _rod_properties(self) -> ElementProperties:
+        """Per element: ``EA = k L`` of its strut, a solid round rod of radius ``r`` of
+        that modulus (``EI = EA r^2 / 4``, ``GJ = G pi r^4 / 2``), the strut's mass spread
+        along it."""
+        ne, r = int(self.elements_per_strut), self.rod_radius_m
+        lengths = np.repeat(self.geometry.lengths, ne)
+        EA = self.stiffness_N_per_m * lengths
+        E = EA / (np.pi * r**2)
+        rhoA = self.strut_mass_kg / lengths
+        return ElementProperties(
+            EA=EA, EIy=EA * r**2 / 4, EIz=EA * r**2 / 4,
+            GJ=E / (2 * (1 + ROD_POISSON)) * np.pi * r**4 / 2,
+            rhoA=rhoA, rhoIp=rhoA * r**2 / 2)
+
+    def strips(self) -> None:
+        return None
+
+    def unsupported(self, feature: str) -> str | None:
+        if feature in ("control", "reference", "placement"):
+            return (f"{feature} needs beam strips with segments; a hexapod of struts has "
+                    "none")
+        if feature == "bdf_export":
+            return "export --bdf writes beam platforms only; a hexapod is not exported yet"
+        return None

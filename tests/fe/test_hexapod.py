@@ -1,0 +1,80 @@
+"""The hexapod isolator against the strut Jacobian (docs/isolators.md).
+
+Sources: with ideal axial struts the FE effective stiffness at A is exactly
+``J^T diag(k) J`` (statics of springs: round-off only); with struts of beam elements
+(welded joints) the rods' bending adds a stiffness of relative order ``(r / L)^2``
+(``12 EI / L^3`` across a strut of ``EA / L = k`` with ``EI = EA r^2 / 4``), so the
+difference must fall by 4 when the rod radius halves (second-order convergence).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from wheeliso.errors import InputError
+from wheeliso.fe.hexapod import Hexapod
+from wheeliso.fe.stiffness import effective_stiffness
+from wheeliso.fe.strut_geometry import cubic, joint_circles, strut_stiffness
+
+K_STRUT = 2.0e5  # N/m
+
+
+def _stewart():
+    return joint_circles(base_radius_m=0.1, top_radius_m=0.07, base_height_m=-0.09,
+                         top_height_m=0.0, base_pair_angle_deg=20.0, top_pair_angle_deg=40.0)
+
+
+@pytest.mark.parametrize("geometry", [_stewart(), cubic(edge_m=0.1, strut_length_m=0.08,
+                                                          centre_m=(0.0, 0.0, -0.03))])
+def test_axial_struts_give_the_strut_jacobian_stiffness_at_a(geometry):
+    K_A = effective_stiffness(Hexapod(geometry, K_STRUT)).K_A
+    expected = strut_stiffness(geometry, K_STRUT, (0.0, 0.0, 0.0))
+    np.testing.assert_allclose(K_A, expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+
+
+def test_rods_converge_to_the_jacobian_at_second_order_in_their_radius():
+    geometry = _stewart()
+    expected = strut_stiffness(geometry, K_STRUT, (0.0, 0.0, 0.0))
+    scale = np.sqrt(np.outer(np.diag(expected), np.diag(expected)))
+    errors = []
+    for r in (2e-3, 1e-3, 5e-4):
+        iso = Hexapod(geometry, K_STRUT, strut_mass_kg=0.01, struts="rods", rod_radius_m=r)
+        K_A = effective_stiffness(iso).K_A
+        errors.append(np.max(np.abs(K_A - expected) / scale))
+    ratios = np.array(errors[:-1]) / np.array(errors[1:])
+    assert errors[0] < 0.05  # a 2 mm rod on a 10 cm strut: (r/L)^2 ~ 4e-4, times the arm
+    np.testing.assert_allclose(ratios, 4.0, rtol=0.05)  # second order
+
+
+def test_a_hexapod_runs_through_the_pipeline_and_the_reduced_model_agrees():
+    """The FE path (rods with their local modes) and the reduced 6-DOF model on the
+    equivalent support of its K_A: the six suspension frequencies agree to the rods'
+    share (their 30 g beside the 4 kg wheel, and their bending: 0.7 % here). The cubic
+    hexapod is decoupled about its cube centre (docs/isolators.md), so the equivalent
+    support sits there: h_AS = the centre's depth, and Eq. 6 fits K_A to round-off."""
+    from wheeliso import analyze_design, zhou_li_2012
+    from wheeliso.spec import PlatformDesign
+
+    iso = Hexapod(cubic(edge_m=0.12, strut_length_m=0.1, centre_m=(0.0, 0.0, -0.035)),
+                  K_STRUT, strut_mass_kg=0.005, struts="rods", rod_radius_m=5e-4)
+    design = replace(zhou_li_2012(), support=None, reference=None, platform=PlatformDesign(
+        iso, h_AO=-iso.lowest_z() + 1e-3, modal_tolerance=1e-4))
+    a = analyze_design(design)
+    assert a.platform is not None
+    fe = np.sort(a.at_rest.frequencies_hz)[:6]
+    reduced = np.sort(a.platform.reduced.analysis.at_rest.frequencies_hz)[:6]
+    np.testing.assert_allclose(fe, reduced, rtol=1e-2)
+    assert a.platform.effective.h_AS == pytest.approx(0.035, rel=1e-9)
+    assert a.platform.effective.residual < 1e-12
+
+
+def test_a_mechanism_and_massless_rods_are_refused():
+    base = np.array([[np.cos(t), np.sin(t), -1.0] for t in np.linspace(0, 5, 6)]) * 0.05
+    from wheeliso.fe.strut_geometry import StrutSet
+    with pytest.raises(InputError, match="mechanism"):
+        Hexapod(StrutSet(base=base, top=base + [0.0, 0.0, 0.05]), K_STRUT)
+    with pytest.raises(InputError, match="strut_mass_kg must be > 0 for rods"):
+        Hexapod(_stewart(), K_STRUT, struts="rods")
