@@ -7,12 +7,14 @@ holds what this writes, between the two markers).
 
 Generator notes: a table joins by declaring its rows (a ``Table`` of ``Key`` rows,
 wheeliso/io/designfile/schema.py) and being added to ``TABLES``. The ``[platform]``
-tables (the template, ``[platform.fold]``, ``[[platform.beam]]``, ``bdf``) are expected
-to join per isolator: each isolator's design-file hook declares the ``Table`` of its own
-keys, and the isolator registry adds them to ``TABLES`` (a table named
-``platform`` per isolator kind, shown under its kind); the shared keys (``h_AF_m``,
-``h_AO_m``, the Rayleigh keys, ``modal_basis_tolerance``) are one tuple of rows every
-isolator's table includes.
+tables join per isolator: each row of the isolator registry
+(wheeliso/io/designfile/isolators.py, ``IsolatorFormat.table``) brings the ``Table`` of
+its keys (the shipped three's in schema_platform.py), listed here under its kind, in
+the registry's order; a row already listed under an earlier isolator (the shared keys:
+``h_AF_m``, ``h_AO_m``, the Rayleigh keys, ``modal_basis_tolerance``,
+``include_beam_mass``, ``isolator``) is named, not repeated. The structured sub-tables
+(``[platform.fold]``, ``[[platform.beam]]``, ``[platform.material]``) stay in their own
+hand-written section.
 """
 
 import sys
@@ -20,6 +22,7 @@ from pathlib import Path
 
 # the modules of this source tree, not of whatever wheeliso is installed
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+from wheeliso.io.designfile.isolators import ISOLATORS  # noqa: E402
 from wheeliso.io.designfile.schema import REQUIRED, Key, Limit, Table, value_of  # noqa: E402
 from wheeliso.io.designfile.schema_tables import TABLES  # noqa: E402
 
@@ -99,25 +102,51 @@ def _row(t: Table, k: Key) -> str:
     return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
 
 
+HEADER = ["| key | what | unit | default | allowed | constant | why |",
+          "|---|---|---|---|---|---|---|"]
+
+
+def platform_tables() -> list[tuple[str, Table]]:
+    """``(isolator kind, its [platform] rows)`` of every isolator row with a table."""
+    return [(name, fmt.table) for name, fmt in ISOLATORS.items() if fmt.table is not None]
+
+
+def _platform(shown: set[str], name: str, t: Table) -> list[str]:
+    """The section of isolator ``name``'s ``[platform]``: its rows not in ``shown`` (the
+    lines of earlier isolators'), and the names of the others."""
+    rows = [(k, _row(t, k)) for k in t.keys]
+    same = [f"`{k.name}`" for k, line in rows if line in shown]
+    lines = [f'### `[platform]` with `isolator = "{name}"`', "",
+             f"{t.doc[0].upper()}{t.doc[1:]}.", "", *HEADER,
+             *(line for _, line in rows if line not in shown), ""]
+    if same:
+        lines += [f"It also takes {', '.join(same)}, as above.", ""]
+    shown.update(line for _, line in rows)
+    return lines
+
+
 def block() -> str:
     """The generated text between :data:`BEGIN` and :data:`END`."""
     lines = [
         "Each key of these tables is a row of the design-file schema",
-        "(`src/wheeliso/io/designfile/schema_wheel.py`, `schema_run.py`, `schema_control.py`):",
-        "its parser reads it by the row, the resolved design in `summary.json` writes it back",
-        "by the row, and this section is generated from the rows (`python docs/make_input.py`;",
-        "its notes say how the `[platform]` tables join). A key not listed is refused, naming",
-        "the nearest one. The bounds' constants live in `src/wheeliso/io/designfile/bounds.py`",
-        "unless named with their module. The sub-tables of `[control]` and the `[platform]`",
-        "tables are below, in the tables of bounds and in their own sections.",
+        "(`src/wheeliso/io/designfile/schema_wheel.py`, `schema_run.py`, `schema_control.py`,",
+        "`schema_platform.py`): its parser reads it by the row, the resolved design in",
+        "`summary.json` writes it back by the row, and this section is generated from the",
+        "rows (`python docs/make_input.py`). A key not listed is refused, naming the nearest",
+        "one. The bounds' constants live in `src/wheeliso/io/designfile/bounds.py` unless",
+        "named with their module. `[platform]` has one table per isolator (which one: the",
+        "section \"Which isolator a `[platform]` describes\"); the sub-tables of `[control]`",
+        "and of a general platform are below, in the tables of bounds and in their own",
+        "sections.",
         "",
     ]
     for t in TABLES:
         heading = f"[[{t.name}]]" if t.array else f"[{t.name}]"
-        lines += [f"### `{heading}`", "", f"{t.doc[0].upper()}{t.doc[1:]}.", "",
-                  "| key | what | unit | default | allowed | constant | why |",
-                  "|---|---|---|---|---|---|---|",
+        lines += [f"### `{heading}`", "", f"{t.doc[0].upper()}{t.doc[1:]}.", "", *HEADER,
                   *(_row(t, k) for k in t.keys), ""]
+    shown: set[str] = set()
+    for name, t in platform_tables():
+        lines += _platform(shown, name, t)
     return "\n".join(lines)
 
 

@@ -18,34 +18,28 @@ from typing import Any
 import numpy as np
 
 from wheeliso.errors import InputError, quoted
-from wheeliso.io.designfile.bounds import (
-    MAX_DAMPING_BETA_S,
-    MAX_RAYLEIGH_ALPHA_PER_S,
-    MIN_MODAL_TOLERANCE,
-)
 from wheeliso.io.designfile.nastran_deck import read_platform
-from wheeliso.io.designfile.values import (
-    build,
-    check_keys,
-    kind_of,
-    read_flag,
-    read_height,
-    read_number,
-)
+from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.schema_platform import MESH
+from wheeliso.io.designfile.values import build, check_keys, kind_of
 from wheeliso.reading import MAX_QUOTED_PATH
 from wheeliso.spec import PlatformDesign
 from wheeliso.wheel import Wheel
 
 __all__ = ["BDF_KEYS", "parse_bdf_platform"]
 
-#: Keys of ``[platform]`` beside ``bdf`` (the deck gives the geometry and ``h_AF``).
-BDF_KEYS = {"bdf", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s",
-            "modal_basis_tolerance", "include_beam_mass"}
+#: Keys of ``[platform]`` beside ``bdf`` (the deck gives the geometry and ``h_AF``): the
+#: rows of :data:`~wheeliso.io.designfile.schema_platform.MESH` (``isolator`` is read by
+#: :func:`~wheeliso.io.designfile.isolators.parse_isolator` before them).
+BDF_KEYS = MESH.names - {"isolator"}
 
 
 def parse_bdf_platform(p: dict[str, Any], folder: Path | None,
                        wheel: Wheel | None) -> PlatformDesign:
-    """The ``[platform]`` of a design file with ``bdf`` (path relative to the file)."""
+    """The ``[platform]`` of a design file with ``bdf`` (path relative to the file), by
+    the rows of :data:`~wheeliso.io.designfile.schema_platform.MESH`."""
+    from wheeliso.io.designfile.sections import read_tolerance
+
     extra = sorted(set(p) - BDF_KEYS)
     if extra:
         raise InputError(
@@ -63,27 +57,21 @@ def parse_bdf_platform(p: dict[str, Any], folder: Path | None,
     if wheel is not None and deck_wheel is not None:
         _check_wheel(deck_wheel.mass, deck_wheel.inertia, wheel, name)
     where = "platform"
-    with_mass = read_flag(p, "include_beam_mass", where, True)
+    with_mass = read(p, MESH, "include_beam_mass")
     if with_mass and not np.any(mesh.frame.props.rhoA > 0.0):
         raise InputError(
             f"platform.bdf = {_shown(name)}: the deck's beams are massless (MAT1 RHO = 0, no "
             "NSM); set platform.include_beam_mass = false (the internal dofs are then "
             "condensed)")
-    h_ao = read_height(p, "h_AO_m", where, 0.055, positive=True)
+    h_ao = read(p, MESH, "h_AO_m")
     depth = -mesh.lowest_z()
     if h_ao < depth:
         raise InputError(
             f"platform.h_AO_m = {h_ao:g} m puts the mounting plane O above the lowest node "
             f"of the deck {_shown(name)} ({depth:g} m below A, its origin)")
-    alpha = read_number(p, "rayleigh_alpha_per_s", where, 1e-4, lo=0.0,
-                        hi=MAX_RAYLEIGH_ALPHA_PER_S, unit="1/s",
-                        why="zeta = aa / (2 omega) is 1 at 80 Hz")
-    beta = read_number(p, "rayleigh_beta_s", where, 1e-4, lo=0.0, hi=MAX_DAMPING_BETA_S,
-                       unit="s", why="zeta = bb omega / 2 is 1 at 0.3 Hz")
-    tol = read_number(p, "modal_basis_tolerance", where, 1e-4, lo=MIN_MODAL_TOLERANCE,
-                      hi=0.1, why="round-off limits the basis error from below")
-    if tol >= 0.1:
-        raise InputError(f"platform.modal_basis_tolerance must be < 0.1, got {tol:g}")
+    alpha = read(p, MESH, "rayleigh_alpha_per_s")  # (no overdamping check here, as ever)
+    beta = read(p, MESH, "rayleigh_beta_s")
+    tol = read_tolerance(p, MESH)
     return build(where, PlatformDesign, mesh, h_AF=mesh.master_height, h_AO=h_ao,
                  rayleigh=(alpha, beta), modal_tolerance=tol,
                  include_beam_mass=with_mass)

@@ -29,14 +29,14 @@ from wheeliso.io.designfile.bounds import (
     MIN_LENGTH_M,
     MIN_MODULUS_PA,
 )
+from wheeliso.io.designfile.schema import read
+from wheeliso.io.designfile.schema_platform import GENERAL, GENERAL_KEYS, material_preset_name
 from wheeliso.io.designfile.values import build, check_keys, kind_of, read_number, read_positive
 
 __all__ = ["GENERAL_KEYS", "parse_general_platform", "read_material", "general_record",
            "default_h_AO", "control_segments", "general_platform_summary",
            "general_platform_markdown"]
 
-#: ``[platform]`` keys that make the platform a general one.
-GENERAL_KEYS = {"fold", "beam_angles_deg", "beam", "hub_radius_mm"}
 _FOLD = {"name", "segment"}
 _SEGMENT = {"direction", "length_mm", "width_mm", "thickness_mm", "material"}
 _BEAM = {"index", "root_height_mm", "fold"}
@@ -158,8 +158,8 @@ def parse_general_platform(p: dict[str, Any], template: FoldedBeamPlatform) -> G
     common = _fold(p["fold"], "platform.fold") if "fold" in p else template.general.beams[0].fold
     if "fold" in p and "layout" in p:
         raise InputError("platform.layout and [platform.fold] both give the fold; give one")
-    hub = (read_positive(p, "hub_radius_mm", "platform", None, **_MM) * 1e-3
-           if "hub_radius_mm" in p else template.plate_radius)
+    hub_mm = read(p, GENERAL, "hub_radius_mm")  # the row's: None when absent
+    hub = hub_mm * 1e-3 if hub_mm is not None else template.plate_radius
     over = _overrides(p, len(angles))
     beams = []
     for k, deg in enumerate(angles):
@@ -209,22 +209,11 @@ def _u(x: float) -> float:
 
 
 def _material_record(m: Material) -> str | dict[str, Any]:
-    for name, preset in MATERIALS.items():
-        if m == preset:
-            return name
+    name = material_preset_name(m)
+    if name is not None:
+        return name
     return {"name": m.name, "youngs_modulus_Pa": m.E, "shear_modulus_Pa": m.G,
             "density_kg_m3": m.density}
-
-
-def preset_material_record(m: Material, plat: dict[str, Any]) -> dict[str, Any]:
-    """A template's material as ``material = "<preset>"`` when it is a preset (the
-    E/G/density keys dropped from ``plat``, in place); ``{}`` otherwise."""
-    name = _material_record(m)
-    if not isinstance(name, str):
-        return {}
-    for key in ("youngs_modulus_Pa", "shear_modulus_Pa", "density_kg_m3"):
-        plat.pop(key, None)
-    return {"material": name}
 
 
 def _fold_record(f: Fold) -> dict[str, Any]:

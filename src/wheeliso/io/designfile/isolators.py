@@ -25,12 +25,18 @@ from typing import TYPE_CHECKING, Any
 
 from wheeliso.errors import InputError, quoted
 from wheeliso.io.designfile.fold import (
-    GENERAL_KEYS,
     control_segments,
     general_platform_markdown,
     general_platform_summary,
-    general_record,
-    preset_material_record,
+)
+from wheeliso.io.designfile.schema import Table as Rows
+from wheeliso.io.designfile.schema import record
+from wheeliso.io.designfile.schema_platform import (
+    FOLDED_BEAM,
+    GENERAL,
+    GENERAL_KEYS,
+    MESH,
+    MOUNTING,
 )
 
 if TYPE_CHECKING:
@@ -84,6 +90,11 @@ class IsolatorFormat:
     control_segments : callable or None
         ``control_segments(control_table, isolator)``: ``control.laminated_segments`` read
         its own way (None: the template's, 1..5).
+    table : wheeliso.io.designfile.schema.Table or None
+        The rows of the ``[platform]`` keys it reads (:mod:`wheeliso.io.designfile.schema`;
+        the shipped three's in :mod:`~wheeliso.io.designfile.schema_platform`): its
+        ``parse`` reads through them (``schema.read``), its ``record`` may write by them
+        (``schema.record``), docs/make_input.py lists them. None: keys of its own.
     """
 
     name: str
@@ -93,61 +104,32 @@ class IsolatorFormat:
     summary: Callable[[Isolator], Table] = generic_summary
     words: Callable[[Mapping[str, Any]], str] = generic_words
     control_segments: Callable[[Table, Any], tuple[int, ...] | None] | None = None
+    table: Rows | None = None
 
 
-def _f(x: float) -> float:
-    return float(x)
+_MOUNTING = Rows("platform", MOUNTING)
 
 
 def mounting_record(pd: PlatformDesign) -> Table:
-    """The ``[platform]`` keys of every isolator: beam mass, heights, damping, basis."""
-    return {
-        "include_beam_mass": pd.include_beam_mass,
-        "h_AF_m": _f(pd.h_AF), "h_AO_m": _f(pd.h_AO),
-        "rayleigh_alpha_per_s": _f(pd.rayleigh[0]), "rayleigh_beta_s": _f(pd.rayleigh[1]),
-        "modal_basis_tolerance": _f(pd.modal_tolerance),
-    }
-
-
-def _mesh_and_mounting(pd: PlatformDesign, p: Any) -> Table:
-    return {"elements_per_segment": p.elements_per_segment,
-            "shear_deformation": p.shear_deformation, **mounting_record(pd)}
+    """The ``[platform]`` keys of every isolator: beam mass, heights, damping, basis (the
+    rows of :data:`~wheeliso.io.designfile.schema_platform.MOUNTING`)."""
+    return record(_MOUNTING, pd)
 
 
 def _template_record(pd: PlatformDesign) -> Table:
     """``[platform]`` of the template: layout, lengths, strip, material, mesh, damping."""
-    p: Any = pd.platform
-    plat: Table = {
-        "layout": p.layout, "n_beams": p.n_beams,
-        **{f"{n}_m": _f(getattr(p, n)) for n in ("lh1", "lv1", "lh2", "lv2", "lh3",
-                                                  "lh4")},
-        "strip_width_m": _f(p.width), "strip_thickness_m": _f(p.thickness),
-        "youngs_modulus_Pa": _f(p.material.E), "shear_modulus_Pa": _f(p.material.G),
-        "density_kg_m3": _f(p.material.density),
-        **_mesh_and_mounting(pd, p),
-    }
-    if p.width_orientation is not None:
-        plat["width_orientation"] = p.width_orientation
-    plat.update(preset_material_record(p.material, plat))
-    return plat
+    return record(FOLDED_BEAM, pd)
 
 
 def _general_record(pd: PlatformDesign) -> Table:
     """``[platform]`` of a general platform: section, mesh, heights, damping and the
-    general keys of :func:`wheeliso.io.designfile.fold.general_record`."""
-    p: Any = pd.platform
-    return {"strip_width_m": _f(p.width), "strip_thickness_m": _f(p.thickness),
-            "width_orientation": p.width_orientation, **_mesh_and_mounting(pd, p),
-            **general_record(p)}
+    general keys (:func:`wheeliso.io.designfile.fold.general_record`)."""
+    return record(GENERAL, pd)
 
 
 def _mesh_record(pd: PlatformDesign) -> Table:
     """``[platform] bdf``: the deck holds the geometry (its absolute path)."""
-    p: Any = pd.platform
-    return {"bdf": p.path, "include_beam_mass": pd.include_beam_mass,
-            "h_AO_m": _f(pd.h_AO), "rayleigh_alpha_per_s": _f(pd.rayleigh[0]),
-            "rayleigh_beta_s": _f(pd.rayleigh[1]),
-            "modal_basis_tolerance": _f(pd.modal_tolerance)}
+    return record(MESH, pd)
 
 
 def _beam_summary(g: Any) -> Table:
@@ -198,13 +180,14 @@ ISOLATORS: dict[str, IsolatorFormat] = {
     "folded_beam": IsolatorFormat(
         "folded_beam", _parse_beams, _template_record,
         claims=lambda p: "bdf" not in p and not _is_general(p),
-        summary=_beam_summary, words=_beam_words),
+        summary=_beam_summary, words=_beam_words, table=FOLDED_BEAM),
     "general": IsolatorFormat(
         "general", _parse_beams, _general_record, claims=_is_general,
-        summary=_general_summary, words=_general_words, control_segments=control_segments),
+        summary=_general_summary, words=_general_words, control_segments=control_segments,
+        table=GENERAL),
     "mesh": IsolatorFormat(
         "mesh", _parse_bdf, _mesh_record, claims=lambda p: "bdf" in p,
-        summary=_mesh_summary, words=_mesh_words),
+        summary=_mesh_summary, words=_mesh_words, table=MESH),
 }
 
 

@@ -1,8 +1,11 @@
 """Every design-file table whose keys are rows of the schema, in the order docs/input.md
 lists them (:mod:`wheeliso.io.designfile.schema`).
 
-``[platform]`` (its sub-tables and the deck-read platform) is not rows yet: its parsers
-keep their key sets (``io/designfile/sections.py``, ``fold.py``, ``bdf.py``); a
+``[platform]`` has one table per isolator, brought by the isolator's row
+(``IsolatorFormat.table``, :mod:`wheeliso.io.designfile.isolators`; the shipped three's
+in :mod:`~wheeliso.io.designfile.schema_platform`), so an isolator registered later
+brings its own; its structured sub-tables (``[platform.fold]``, ``[[platform.beam]]``,
+``[platform.material]``) keep their parsers (``io/designfile/fold.py``). A
 ``[[control.compare]]`` entry is its law's table and ``law``, ``name``. A
 table joins by declaring a :class:`~wheeliso.io.designfile.schema.Table` of rows, reading
 through :func:`~wheeliso.io.designfile.schema.read` and writing back through

@@ -9,52 +9,23 @@ from typing import Any
 
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError, quoted
-from wheeliso.io.designfile.bounds import (
-    IMPULSE_STEP_S,
-    MAX_DAMPING_BETA_S,
-    MAX_DENSITY_KG_M3,
-    MAX_ELEMENTS_PER_SEGMENT,
-    MAX_FE_ELEMENTS,
-    MAX_LAYER_TO_STRIP,
-    MAX_LENGTH_M,
-    MAX_MODULUS_PA,
-    MAX_N_BEAMS,
-    MAX_RAYLEIGH_ALPHA_PER_S,
-    MIN_DENSITY_KG_M3,
-    MIN_LENGTH_M,
-    MIN_MODAL_TOLERANCE,
-    MIN_MODULUS_PA,
-    MIN_N_BEAMS,
-)
+from wheeliso.io.designfile.bounds import IMPULSE_STEP_S, MAX_FE_ELEMENTS, MAX_LAYER_TO_STRIP
 from wheeliso.io.designfile.limits import parse_limits
-from wheeliso.io.designfile.schema import check_table, read
+from wheeliso.io.designfile.schema import Table, check_table, read
+from wheeliso.io.designfile.schema_platform import FOLDED_BEAM, GENERAL, GENERAL_KEYS, LENGTHS
 from wheeliso.io.designfile.schema_run import ANALYSIS
-from wheeliso.io.designfile.values import (
-    build,
-    check_keys,
-    check_speed_rpm,
-    read_choice,
-    read_flag,
-    read_height,
-    read_ints,
-    read_number,
-    read_positive,
-    read_whole,
-)
+from wheeliso.io.designfile.values import build, check_keys, check_speed_rpm, read_ints
 from wheeliso.spec import PlatformDesign
 from wheeliso.units import rpm
 from wheeliso.wheel import Wheel
 
-__all__ = ["parse_platform", "parse_analysis", "parse_control"]
+__all__ = ["parse_platform", "parse_beam_platform", "read_damping", "read_tolerance",
+           "parse_analysis",
+           "parse_control"]
 
-_PLATFORM_LENGTHS = ("lh1", "lv1", "lh2", "lv2", "lh3", "lh4")
-_PLATFORM = {
-    "layout", "n_beams", *(f"{n}_m" for n in _PLATFORM_LENGTHS), "strip_width_m",
-    "strip_thickness_m", "width_orientation", "youngs_modulus_Pa", "shear_modulus_Pa",
-    "density_kg_m3", "elements_per_segment", "shear_deformation", "include_beam_mass",
-    "h_AF_m", "h_AO_m", "rayleigh_alpha_per_s", "rayleigh_beta_s", "modal_basis_tolerance",
-    "fold", "beam_angles_deg", "beam", "hub_radius_mm", "material",  # io/designfile/fold.py
-}
+#: The keys the template and the general platform accept (``isolator`` is read by
+#: :func:`~wheeliso.io.designfile.isolators.parse_isolator` before them).
+_PLATFORM = GENERAL.names - {"isolator"}
 
 
 def parse_platform(p: dict[str, Any], folder: Path | None = None,
@@ -67,54 +38,13 @@ def parse_platform(p: dict[str, Any], folder: Path | None = None,
 
 def parse_beam_platform(p: dict[str, Any]) -> PlatformDesign:
     """``[platform]`` of the folded-beam template or, with a general key, a general
-    platform (the ``"folded_beam"`` and ``"general"`` rows of the isolators)."""
-    from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform
-    from wheeliso.fe.material import STEEL, Material
-
+    platform (the ``"folded_beam"`` and ``"general"`` rows of the isolators), by the rows
+    of :data:`~wheeliso.io.designfile.schema_platform.FOLDED_BEAM` (and ``GENERAL``)."""
     check_keys(p, _PLATFORM, "platform.")
-    where = "platform"
-    length: dict[str, Any] = {"lo": MIN_LENGTH_M, "hi": MAX_LENGTH_M, "unit": "m"}
-    lengths = {n: read_positive(p, f"{n}_m", where, getattr(FoldedBeamPlatform, n), **length)
-               for n in _PLATFORM_LENGTHS}
-    width = read_positive(p, "strip_width_m", where, FoldedBeamPlatform.width, **length)
-    thickness = read_positive(p, "strip_thickness_m", where, FoldedBeamPlatform.thickness,
-                          **length)
-    if thickness > width:
-        raise InputError(
-            f"platform.strip_thickness_m = {thickness:g} m must be <= platform.strip_width_m "
-            f"= {width:g} m for a strip; turn the strip with layout = \"strip_turned\" instead")
-    modulus: dict[str, Any] = {"lo": MIN_MODULUS_PA, "hi": MAX_MODULUS_PA, "unit": "Pa"}
-    e_mod = read_positive(p, "youngs_modulus_Pa", where, STEEL.E, **modulus)
-    g_mod = read_positive(p, "shear_modulus_Pa", where, STEEL.G, **modulus)
-    nu = e_mod / (2.0 * g_mod) - 1.0
-    if not -1.0 < nu <= 0.5:
-        raise InputError(
-            f"platform.youngs_modulus_Pa = {e_mod:g} and platform.shear_modulus_Pa = "
-            f"{g_mod:g} give Poisson's ratio E/(2G) - 1 = {nu:.3g}; an isotropic material "
-            f"needs -1 < nu <= 0.5, i.e. platform.shear_modulus_Pa >= E/3 = {e_mod / 3:g}")
-    density = read_positive(p, "density_kg_m3", where, STEEL.density, lo=MIN_DENSITY_KG_M3,
-                        hi=MAX_DENSITY_KG_M3, unit="kg/m^3")
-    n_beams = read_whole(p, "n_beams", where, 4, lo=MIN_N_BEAMS, hi=MAX_N_BEAMS,
-                     why="Eq. 6 needs three or more equally spaced beams")
-    eps = read_whole(p, "elements_per_segment", where, 4, hi=MAX_ELEMENTS_PER_SEGMENT,
-                 why="past 64 round-off outgrows the discretisation error")
-    if 5 * n_beams * eps > MAX_FE_ELEMENTS:
-        raise InputError(
-            f"platform.n_beams = {n_beams} x 5 segments x platform.elements_per_segment = "
-            f"{eps} gives {5 * n_beams * eps} beam elements; at most {MAX_FE_ELEMENTS} (the "
-            "cost of the sparse FE model grows with its dofs)")
-    layout = read_choice(p, "layout", where, tuple(LAYOUTS), "paper")
-    geometry = build(
-        "platform.n_beams / platform.<length>_m / platform.layout", FoldedBeamPlatform,
-        n_beams=n_beams, **lengths, width=width, thickness=thickness,
-        material=Material(e_mod, g_mod, density, name="beam"),
-        layout=layout, elements_per_segment=eps,
-        width_orientation=read_choice(p, "width_orientation", where, ("flat", "fold_plane"), None),
-        shear_deformation=read_flag(p, "shear_deformation", where, False),
-    )
-    geometry, h_ao_default = _general_geometry(p, geometry)
-    h_af = read_height(p, "h_AF_m", where, 0.02)
-    h_ao = read_height(p, "h_AO_m", where, h_ao_default, positive=True)
+    geometry, h_ao_default = _general_geometry(p, _template(p))
+    t = FOLDED_BEAM
+    h_af = read(p, t, "h_AF_m")
+    h_ao = read(p, t, "h_AO_m", default=h_ao_default)
     depth = -geometry.lowest_z()
     if h_ao < depth:
         raise InputError(
@@ -122,40 +52,83 @@ def parse_beam_platform(p: dict[str, Any]) -> PlatformDesign:
             f"of the folds ({depth:g} m below A, set by the vertical lengths lv1_m, lv2_m "
             "or the fold's segments): the folds would pass through the spacecraft; h_AO_m "
             "must be >= that depth")
-    alpha = read_number(p, "rayleigh_alpha_per_s", where, 1e-4, lo=0.0,
-                    hi=MAX_RAYLEIGH_ALPHA_PER_S, unit="1/s",
-                    why="zeta = aa / (2 omega) is 1 at 80 Hz")
-    beta = read_number(p, "rayleigh_beta_s", where, 1e-4, lo=0.0, hi=MAX_DAMPING_BETA_S, unit="s",
-                   why="zeta = bb omega / 2 is 1 at 0.3 Hz")
+    alpha, beta, tol = read_damping(p, t)
+    return build(
+        "platform", PlatformDesign, geometry, h_AF=h_af, h_AO=h_ao, rayleigh=(alpha, beta),
+        include_beam_mass=read(p, t, "include_beam_mass"), modal_tolerance=tol,
+    )
+
+
+def read_damping(p: dict[str, Any], t: Table) -> tuple[float, float, float]:
+    """``rayleigh_alpha_per_s``, ``rayleigh_beta_s`` (not every mode overdamped) and
+    ``modal_basis_tolerance`` (< 0.1) by the rows of ``t`` (the template's)."""
+    alpha = read(p, t, "rayleigh_alpha_per_s")
+    beta = read(p, t, "rayleigh_beta_s")
     if alpha * beta >= 1.0:
         raise InputError(
             f"every mode is overdamped: Rayleigh damping gives each mode zeta = aa/(2 omega) "
             f"+ bb omega/2 >= sqrt(aa bb) = {math.sqrt(alpha * beta):.3g} >= 1; lower "
             "platform.rayleigh_alpha_per_s / platform.rayleigh_beta_s")
-    tol = read_number(p, "modal_basis_tolerance", where, 1e-4, lo=MIN_MODAL_TOLERANCE, hi=0.1,
-                  why="round-off limits the basis error from below")
+    return alpha, beta, read_tolerance(p, t)
+
+
+def read_tolerance(p: dict[str, Any], t: Table) -> float:
+    """``modal_basis_tolerance`` by the row of ``t``, < 0.1: every isolator's."""
+    tol = read(p, t, "modal_basis_tolerance")
     if tol >= 0.1:
         raise InputError(f"platform.modal_basis_tolerance must be < 0.1, got {tol:g}")
+    return float(tol)
+
+
+def _template(p: dict[str, Any]) -> Any:
+    """The folded-beam template of ``p``'s template keys (rows of ``FOLDED_BEAM``)."""
+    from wheeliso.fe.folded_beam import FoldedBeamPlatform
+    from wheeliso.fe.material import Material
+
+    t = FOLDED_BEAM
+    lengths = {n: read(p, t, f"{n}_m") for n in LENGTHS}
+    width = read(p, t, "strip_width_m")
+    thickness = read(p, t, "strip_thickness_m")
+    if thickness > width:
+        raise InputError(
+            f"platform.strip_thickness_m = {thickness:g} m must be <= platform.strip_width_m "
+            f"= {width:g} m for a strip; turn the strip with layout = \"strip_turned\" instead")
+    e_mod = read(p, t, "youngs_modulus_Pa")
+    g_mod = read(p, t, "shear_modulus_Pa")
+    nu = e_mod / (2.0 * g_mod) - 1.0
+    if not -1.0 < nu <= 0.5:
+        raise InputError(
+            f"platform.youngs_modulus_Pa = {e_mod:g} and platform.shear_modulus_Pa = "
+            f"{g_mod:g} give Poisson's ratio E/(2G) - 1 = {nu:.3g}; an isotropic material "
+            f"needs -1 < nu <= 0.5, i.e. platform.shear_modulus_Pa >= E/3 = {e_mod / 3:g}")
+    density = read(p, t, "density_kg_m3")
+    n_beams = read(p, t, "n_beams")
+    eps = read(p, t, "elements_per_segment")
+    if 5 * n_beams * eps > MAX_FE_ELEMENTS:
+        raise InputError(
+            f"platform.n_beams = {n_beams} x 5 segments x platform.elements_per_segment = "
+            f"{eps} gives {5 * n_beams * eps} beam elements; at most {MAX_FE_ELEMENTS} (the "
+            "cost of the sparse FE model grows with its dofs)")
+    layout = read(p, t, "layout")
     return build(
-        where, PlatformDesign, geometry, h_AF=h_af, h_AO=h_ao, rayleigh=(alpha, beta),
-        include_beam_mass=read_flag(p, "include_beam_mass", where, True), modal_tolerance=tol,
+        "platform.n_beams / platform.<length>_m / platform.layout", FoldedBeamPlatform,
+        n_beams=n_beams, **lengths, width=width, thickness=thickness,
+        material=Material(e_mod, g_mod, density, name="beam"),
+        layout=layout, elements_per_segment=eps,
+        width_orientation=read(p, t, "width_orientation"),
+        shear_deformation=read(p, t, "shear_deformation"),
     )
 
 
 def _general_geometry(p: dict[str, Any], template: Any) -> tuple[Any, float]:
     """The platform material (``platform.material``) and, with any of the general keys
     (``fold``, ``beam_angles_deg``, ``beam``, ``hub_radius_mm``), the general platform and
-    its default h_AO (io/designfile/fold.py); else the template and 0.055 m."""
-    from wheeliso.io.designfile.fold import (
-        GENERAL_KEYS,
-        default_h_AO,
-        parse_general_platform,
-        with_material,
-    )
+    its default h_AO (io/designfile/fold.py); else the template and its default h_AO."""
+    from wheeliso.io.designfile.fold import default_h_AO, parse_general_platform, with_material
 
     template = with_material(p, template)
     if not GENERAL_KEYS & set(p):
-        return template, 0.055
+        return template, FOLDED_BEAM["h_AO_m"].default
     general = parse_general_platform(p, template)
     return general, default_h_AO(p, general)
 
