@@ -78,3 +78,87 @@ def test_a_mechanism_and_massless_rods_are_refused():
         Hexapod(StrutSet(base=base, top=base + [0.0, 0.0, 0.05]), K_STRUT)
     with pytest.raises(InputError, match="strut_mass_kg must be > 0 for rods"):
         Hexapod(_stewart(), K_STRUT, struts="rods")
+
+
+def _hexapod_file(tmp_path, **keys):
+    import tomllib
+    from pathlib import Path
+
+    src = Path(__file__).resolve().parents[2] / "examples" / "zhou_li_2012_hexapod.toml"
+    data = tomllib.loads(src.read_text(encoding="utf-8"))
+    plat = {**data["platform"], **keys}
+    lines = ["schema_version = 1", f"name = {data['name']!r}".replace("'", '"'), "[wheel]",
+             'preset = "zhou_li_2012_mwa"', "[platform]"]
+    lines += [f"{k} = {v!r}".replace("'", '"') for k, v in plat.items() if v is not None]
+    path = tmp_path / "h.toml"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def test_the_example_reads_as_the_cubic_hexapod_it_describes(tmp_path):
+    from wheeliso import load_design
+    from wheeliso.fe.strut_geometry import CubicLayout
+
+    design, _ = load_design(_hexapod_file(tmp_path))
+    iso = design.platform.platform
+    assert isinstance(iso, Hexapod) and iso.geometry == CubicLayout(0.12, 0.1, 0.035)
+    np.testing.assert_allclose(
+        effective_stiffness(Hexapod(iso.geometry, K_STRUT)).K_A,
+        strut_stiffness(cubic(edge_m=0.12, strut_length_m=0.1, centre_m=(0, 0, -0.035)),
+                        K_STRUT, (0.0, 0.0, 0.0)), rtol=1e-9, atol=1e-3)
+
+
+@pytest.mark.parametrize("keys, match", [
+    ({"base_radius_mm": 90.0}, "platform.base_radius_mm is a key of the other layout"),
+    ({"strut_length_mm": 120.0}, "platform.strut_length_mm = 120 mm must be shorter"),
+    ({"h_AO_m": 0.05}, "platform.h_AO_m = 0.05 m puts the mounting plane O above"),
+    ({"struts": "springs"}, "platform.struts must be one of rods, axial"),
+    ({"strut_stiffness_N_per_m": -1.0}, "platform.strut_stiffness_N_per_m"),
+    ({"strut_stifness_N_per_m": 1.0}, "did you mean 'strut_stiffness_N_per_m'"),
+])
+def test_bad_hexapod_keys_are_one_line_errors_naming_the_key(tmp_path, keys, match):
+    from wheeliso import load_design
+
+    with pytest.raises(InputError, match=match) as err:
+        load_design(_hexapod_file(tmp_path, **keys))
+    assert "\n" not in str(err.value)
+
+
+@pytest.mark.slow
+def test_the_hexapod_example_runs_from_the_cli(tmp_path):
+    import json
+    from pathlib import Path
+
+    from wheeliso.cli import main
+
+    example = Path(__file__).resolve().parents[2] / "examples" / "zhou_li_2012_hexapod.toml"
+    code = main(["analyze", str(example), "--out", str(tmp_path / "out"), "--quiet",
+                 "--no-figures"])
+    assert code == 0  # a verdict of fail is exit 0 without --strict
+    s = json.loads((tmp_path / "out" / "summary.json").read_text(encoding="utf-8"))
+    assert s["platform"]["isolator"] == "hexapod"
+    assert s["provenance"]["design_resolved"]["platform"]["isolator"] == "hexapod"
+
+
+@pytest.mark.slow
+def test_a_study_varies_the_hexapods_struts(tmp_path):
+    """Its keys are study parameters: a stiffer strut raises every suspension frequency
+    as sqrt(k) (the rods' mass and bending aside: 2 % here)."""
+    import csv
+    import shutil
+    from pathlib import Path
+
+    from wheeliso.cli import main
+
+    shutil.copy(Path(__file__).resolve().parents[2] / "examples" / "zhou_li_2012_hexapod.toml",
+                tmp_path / "h.toml")
+    (tmp_path / "s.toml").write_text(
+        '[study]\nkind = "grid"\ndesign = "h.toml"\nmetrics = ["frequencies"]\n'
+        '[[study.parameters]]\nkey = "platform.strut_stiffness_N_per_m"\n'
+        'values = [1.0e5, 4.0e5]\n[study.grid]\nmetric = "f1_Hz"\n', encoding="utf-8")
+    assert main(["study", str(tmp_path / "s.toml"), "--out", str(tmp_path / "out"),
+                 "--serial", "--quiet"]) == 0
+    with open(tmp_path / "out" / "table.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    f1 = [float(r["f1_Hz"]) for r in rows]
+    assert f1[1] / f1[0] == pytest.approx(2.0, rel=2e-2)

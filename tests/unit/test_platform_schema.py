@@ -26,10 +26,10 @@ from wheeliso.spec import PlatformDesign
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
-SHIPPED = ("folded_beam", "general", "mesh")
+SHIPPED = ("folded_beam", "general", "mesh", "hexapod")
 # one example of each shipped isolator
 BASE = {"folded_beam": "zhou_li_2012_platform.toml", "general": "three_fold_platform.toml",
-        "mesh": "zhou_li_2012_from_bdf.toml"}
+        "mesh": "zhou_li_2012_from_bdf.toml", "hexapod": "zhou_li_2012_hexapod.toml"}
 _MATERIAL = ("youngs_modulus_Pa", "shear_modulus_Pa", "density_kg_m3")
 
 
@@ -58,6 +58,10 @@ def _variants() -> list[dict[str, Any]]:
         _with(t, ("n_beams",), beam_angles_deg=[0.0, 100.0, 200.0, 290.0]),
         _with(t, ("n_beams",), beam_angles_deg=[0.0, 120.0, 240.0], hub_radius_mm=24.0),
         _with(g, width_orientation="fold_plane", shear_deformation=True),
+        _with(BASE["hexapod"], ("cube_edge_mm", "strut_length_mm", "cube_centre_depth_mm"),
+              layout="joint_circles", base_radius_mm=110.0, top_radius_mm=60.0,
+              base_depth_mm=60.0, top_depth_mm=5.0, base_pair_angle_deg=15.0,
+              top_pair_angle_deg=30.0, struts="axial", strut_damping_N_s_per_m=20.0),
     ]
 
 

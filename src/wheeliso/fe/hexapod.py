@@ -21,7 +21,7 @@ from wheeliso.errors import InputError, check_positive
 from wheeliso.fe.beam import ElementProperties
 from wheeliso.fe.elements import Strut
 from wheeliso.fe.mesh import FrameMesh
-from wheeliso.fe.strut_geometry import StrutSet, strut_jacobian
+from wheeliso.fe.strut_geometry import StrutLayout, StrutSet, strut_jacobian
 
 __all__ = ["Hexapod"]
 
@@ -31,7 +31,8 @@ ROD_POISSON = 0.3
 
 @dataclass(frozen=True)
 class Hexapod:
-    """A plate on struts: ``geometry`` in A's frame [m], axial stiffness per strut
+    """A plate on struts: ``geometry`` in A's frame [m] (a :class:`StrutSet` or a layout
+    by parameters, :class:`~wheeliso.fe.strut_geometry.CubicLayout`...), axial stiffness per strut
     ``stiffness_N_per_m`` (> 0), axial viscous damping ``damping_N_s_per_m`` (>= 0),
     mass per strut ``strut_mass_kg`` (>= 0; at the ends of an axial strut, along a rod).
 
@@ -39,7 +40,7 @@ class Hexapod:
     radius ``rod_radius_m`` each, the rod's ``EA / L`` equal to the axial stiffness).
     """
 
-    geometry: StrutSet
+    geometry: StrutLayout
     stiffness_N_per_m: float
     damping_N_s_per_m: float = 0.0
     strut_mass_kg: float = 0.0
@@ -62,7 +63,12 @@ class Hexapod:
         if not 1 <= int(self.elements_per_strut) <= 64:
             raise InputError(f"elements_per_strut must be 1 .. 64, got "
                              f"{self.elements_per_strut!r}")
-        strut_jacobian(self.geometry, (0.0, 0.0, 0.0))  # refuses a mechanism now
+        strut_jacobian(self.joints, (0.0, 0.0, 0.0))  # refuses a mechanism now
+
+    @property
+    def joints(self) -> StrutSet:
+        """The struts' joints [m] in A's frame."""
+        return self.geometry.struts()
 
     @property
     def label(self) -> str:
@@ -70,20 +76,20 @@ class Hexapod:
 
     @property
     def interface_radius(self) -> float:
-        return float(np.max(np.linalg.norm(self.geometry.top[:, :2], axis=1)))
+        return float(np.max(np.linalg.norm(self.joints.top[:, :2], axis=1)))
 
     @property
     def mesh_density(self) -> int | None:
         return None if self.struts == "axial" else int(self.elements_per_strut)
 
     def describe(self) -> str:
-        return f"hexapod of {len(self.geometry.base)} struts"
+        return f"hexapod of {len(self.joints.base)} struts"
 
     def lowest_z(self) -> float:
-        return float(min(self.geometry.base[:, 2].min(), self.geometry.top[:, 2].min()))
+        return float(min(self.joints.base[:, 2].min(), self.joints.top[:, 2].min()))
 
     def mesh(self, *, master_height: float = 0.0) -> FrameMesh:
-        g = self.geometry
+        g = self.joints
         n = len(g.base)
         if self.struts == "axial":
             nodes = np.vstack([[0.0, 0.0, master_height], g.top, g.base])
@@ -97,7 +103,7 @@ class Hexapod:
     def _rods(self, master_height: float) -> FrameMesh:
         """Each strut a chain of beam elements from its base joint (clamped) to its plate
         joint (on the rigid plate)."""
-        g, ne = self.geometry, int(self.elements_per_strut)
+        g, ne = self.joints, int(self.elements_per_strut)
         n = len(g.base)
         s = np.linspace(0.0, 1.0, ne + 1)[1:-1]  # the rods' inner nodes
         inner = [g.base[i] + s[:, None] * (g.top[i] - g.base[i]) for i in range(n)]
@@ -120,7 +126,7 @@ class Hexapod:
         that modulus (``EI = EA r^2 / 4``, ``GJ = G pi r^4 / 2``), the strut's mass spread
         along it."""
         ne, r = int(self.elements_per_strut), self.rod_radius_m
-        lengths = np.repeat(self.geometry.lengths, ne)
+        lengths = np.repeat(self.joints.lengths, ne)
         EA = self.stiffness_N_per_m * lengths
         E = EA / (np.pi * r**2)
         rhoA = self.strut_mass_kg / lengths

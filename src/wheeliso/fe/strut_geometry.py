@@ -21,13 +21,15 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.errors import InputError
 
-__all__ = ["StrutSet", "cubic", "joint_circles", "strut_jacobian", "strut_stiffness"]
+__all__ = ["CircleLayout", "CubicLayout", "StrutLayout", "StrutSet", "cubic", "joint_circles",
+           "strut_jacobian", "strut_stiffness"]
 
 #: Two joints closer than this fraction of the largest strut length are one joint, and
 #: two struts whose lines pass closer than it cross (mm on a strut of a metre: far above
@@ -71,6 +73,10 @@ class StrutSet:
                                  "a joint but not pass through each other")
         object.__setattr__(self, "base", base)
         object.__setattr__(self, "top", top)
+
+    def struts(self) -> StrutSet:
+        """Itself (a :class:`StrutLayout` given by its joints)."""
+        return self
 
     @property
     def lengths(self) -> NDArray[np.float64]:
@@ -213,3 +219,45 @@ def _diagonal_to_z() -> NDArray[np.float64]:
     rz = np.array([[np.cos(phi), -np.sin(phi), 0.0], [np.sin(phi), np.cos(phi), 0.0],
                    [0.0, 0.0, 1.0]])
     return np.asarray(rz @ r)
+
+
+class StrutLayout(Protocol):
+    """Anything that gives its struts: a :class:`StrutSet`, or a layout by parameters
+    (:class:`CubicLayout`, :class:`CircleLayout`) that a design file can write back."""
+
+    def struts(self) -> StrutSet:
+        """The struts' joints [m]."""
+        ...
+
+
+@dataclass(frozen=True)
+class CubicLayout:
+    """:func:`cubic` by its parameters [m]: the cube's edge, the struts' length and the
+    depth of the cube centre below A."""
+
+    edge_m: float
+    strut_length_m: float
+    centre_depth_m: float
+
+    def struts(self) -> StrutSet:
+        return cubic(edge_m=self.edge_m, strut_length_m=self.strut_length_m,
+                     centre_m=(0.0, 0.0, -self.centre_depth_m))
+
+
+@dataclass(frozen=True)
+class CircleLayout:
+    """:func:`joint_circles` by its parameters: radii [m], the depths of the base and
+    plate joints below A [m], and the joint pairs' angles [deg]."""
+
+    base_radius_m: float
+    top_radius_m: float
+    base_depth_m: float
+    top_depth_m: float
+    base_pair_angle_deg: float
+    top_pair_angle_deg: float
+
+    def struts(self) -> StrutSet:
+        return joint_circles(base_radius_m=self.base_radius_m, top_radius_m=self.top_radius_m,
+                             base_height_m=-self.base_depth_m, top_height_m=-self.top_depth_m,
+                             base_pair_angle_deg=self.base_pair_angle_deg,
+                             top_pair_angle_deg=self.top_pair_angle_deg)

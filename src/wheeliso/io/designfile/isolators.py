@@ -9,7 +9,9 @@ words ``summary.md`` makes of them. The first three:
   table without ``bdf`` and without a general key;
 * ``"general"``: a table with any of ``fold``, ``beam_angles_deg``, ``beam``,
   ``hub_radius_mm`` (io/designfile/fold.py);
-* ``"mesh"``: a table with ``bdf`` (a Nastran deck, io/designfile/bdf.py).
+* ``"mesh"``: a table with ``bdf`` (a Nastran deck, io/designfile/bdf.py);
+* ``"hexapod"``: a plate on six struts, named by ``isolator = "hexapod"``
+  (io/designfile/hexapod.py).
 
 A table may also name its isolator, ``isolator = "<name>"``; an isolator registered by
 :func:`register_isolator` (from a script or a test: no wheeliso file changes) is selected
@@ -29,6 +31,7 @@ from wheeliso.io.designfile.fold import (
     general_platform_markdown,
     general_platform_summary,
 )
+from wheeliso.io.designfile.hexapod import HEXAPOD, hexapod_record, parse_hexapod
 from wheeliso.io.designfile.schema import Table as Rows
 from wheeliso.io.designfile.schema import record
 from wheeliso.io.designfile.schema_platform import (
@@ -188,6 +191,8 @@ ISOLATORS: dict[str, IsolatorFormat] = {
     "mesh": IsolatorFormat(
         "mesh", _parse_bdf, _mesh_record, claims=lambda p: "bdf" in p,
         summary=_mesh_summary, words=_mesh_words, table=MESH),
+    "hexapod": IsolatorFormat(  # named only: isolator = "hexapod" (docs/isolators.md)
+        "hexapod", parse_hexapod, hexapod_record, table=HEXAPOD),
 }
 
 
