@@ -2,7 +2,7 @@
 (issue 21, section 2), and a full disk is exit status 2 with the folder as it was.
 
 The kills are real: a subprocess with ``WHEELISO_TEST_KILL_AT_RENAME=N`` (test only,
-io/outfolder/folder.py) sends itself SIGKILL just before its N-th rename. N runs from 1 until the
+io/outfolder/files.py) sends itself SIGKILL just before its N-th rename. N runs from 1 until the
 process finishes; after each kill the next run (or ``wheeliso recover``) must find either
 the complete previous set or the complete new one, with a manifest that matches it, and
 proceed without ``--force``.
@@ -24,7 +24,7 @@ from pathlib import Path
 import pytest
 
 from wheeliso.cli import main
-from wheeliso.io.outfolder import folder as outputs
+from wheeliso.io.outfolder import swap
 from wheeliso.io.outfolder.folder import (
     JOURNAL,
     KILL_AT_RENAME_ENV,
@@ -235,9 +235,11 @@ def test_disk_full_while_writing_bookkeeping_is_exit_2_and_the_folder_as_it_was(
             raise OSError(code, os.strerror(code))
         return real(fd, data)
 
-    monkeypatch.setattr(outputs.os, "write", write)
+    # os.write is called by the lock (io/outfolder/folder.py) and by files._write_new
+    # (the journal and the manifest): patched where both find it
+    monkeypatch.setattr(os, "write", write)
     assert main(["init-config", str(target), "--template", "platform"]) == 2
-    monkeypatch.setattr(outputs.os, "write", real)
+    monkeypatch.setattr(os, "write", real)
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1, err
     word = "no space left on device (ENOSPC)" if code == errno.ENOSPC else (
@@ -253,14 +255,14 @@ def test_disk_full_names_the_bytes_the_swap_needs(tmp_path, monkeypatch):
     out = tmp_path / "out"
     _old_folder(out)
     before = _contents(out)
-    real = outputs._write_new
+    real = swap._write_new  # the commit (io/outfolder/swap.py) writes the manifest with it
 
     def write_new(name, data, dir_fd):
         if name == MANIFEST + ".tmp":
             raise OSError(errno.ENOSPC, "No space left on device")
         return real(name, data, dir_fd)
 
-    monkeypatch.setattr(outputs, "_write_new", write_new)
+    monkeypatch.setattr(swap, "_write_new", write_new)
     needed = sum(len(v) for v in NEW.values())
     with pytest.raises(OutputError, match=f"this run needs {needed} bytes there"), \
             OutputFolder(out, job="analyze") as f:
@@ -327,9 +329,10 @@ def test_a_swap_that_can_be_neither_finished_nor_undone_is_left_for_recovery(
             OutputFolder(out, job="analyze") as f:
         for n, data in NEW.items():
             (f.staging() / n).write_bytes(data)
-        monkeypatch.setattr(outputs.os, "replace", replace)
+        # os.replace makes the swap's renames (files._rename) and the undo's (swap._undo)
+        monkeypatch.setattr(os, "replace", replace)
         f.commit(list(NEW))
-    monkeypatch.setattr(outputs.os, "replace", real)
+    monkeypatch.setattr(os, "replace", real)
     assert (out / JOURNAL).exists()
     assert "completed the swap" in recover(out)
     assert _consistent(out) == NEW

@@ -17,7 +17,6 @@ import pytest
 
 from wheeliso import zhou_li_2012
 from wheeliso.cli import main
-from wheeliso.io.outfolder import folder as outputs
 from wheeliso.io.outfolder.folder import LOCK, MANIFEST, OutputError, OutputFolder
 from wheeliso.io.reports.write import report_files
 
@@ -154,9 +153,10 @@ def test_swap_is_all_or_nothing(tmp_path, monkeypatch):
     with pytest.raises(OutputError, match="no space left on device.*as it was"), \
             OutputFolder(tmp_path, job="analyze") as f:
         _stage(f, {"a.txt": "new a", "b.txt": "new b", "c.txt": "new c"})
-        monkeypatch.setattr(outputs.os, "replace", failing)
+        # os.replace makes the swap's renames (files._rename) and the undo's (swap._undo)
+        monkeypatch.setattr(os, "replace", failing)
         f.commit(["a.txt", "b.txt", "c.txt"])
-    monkeypatch.setattr(outputs.os, "replace", real)
+    monkeypatch.setattr(os, "replace", real)
     assert _snapshot(tmp_path) == before  # old files back, no staging or backup left
 
 
