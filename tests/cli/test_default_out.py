@@ -8,7 +8,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from wheeliso.cli import default_out, main
+from wheeliso.cli import main
+from wheeliso.cli.analyze import default_out
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -135,6 +135,6 @@ def test_without_the_study_extra_one_line_names_it(tmp_path, capsys, monkeypatch
     assert not out.exists()
     monkeypatch.setattr(importlib.util, "find_spec",
                         lambda name, *a: None if name == "distributed" else real(name, *a))
-    from wheeliso.cli import _check_study_extra
+    from wheeliso.cli.commands import _check_study_extra
 
     _check_study_extra(serial=True)  # serial: Dask not needed, nothing raised

@@ -189,7 +189,7 @@ def test_quoted_is_short_printable_and_says_it_was_cut() -> None:
 def test_the_command_line_prints_one_bounded_printable_line() -> None:
     """Whatever a message holds, stderr gets one line: whitespace runs (newlines) become a
     space, other non-printables are escaped, and past MAX_MESSAGE it is cut."""
-    from wheeliso.cli import MAX_MESSAGE, _one_line
+    from wheeliso.cli.terminal import MAX_MESSAGE, _one_line
 
     assert _one_line("a\n  b\x1b[2J\u202ec") == "a b\\x1b[2J\\u202ec"
     long = _one_line("x" * 10_000)

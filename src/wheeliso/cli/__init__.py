@@ -1,0 +1,74 @@
+"""Command line: ``wheeliso analyze [CONFIG.toml] [--out DIR]``, ``wheeliso init-config
+[--from DESIGN]``, ``wheeliso export DESIGN --mat FILE`` and ``wheeliso presets [NAME]``.
+
+Thin: parses, calls the library, writes files through :class:`wheeliso.io.outfolder.folder.
+OutputFolder` (manifest, lock, all-or-nothing swap). Invalid input ends with a one-line
+message naming the parameter and exit status 2, before anything is written.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+from wheeliso.cli.analyze import _analyze
+from wheeliso.cli.commands import _export, _init_config, _presets, _recover, _study
+from wheeliso.cli.parser import _parser, _unrecognized
+from wheeliso.cli.terminal import (
+    EXIT_CRITERIA,
+    EXIT_INPUT,
+    EXIT_INTERNAL,
+    EXIT_OK,
+    Interrupted,
+    _check_arguments_text,
+    _logging,
+    _one_line,
+    _printable_stdout,
+    _show_warning,
+    _signals,
+    log,
+)
+from wheeliso.errors import InputError
+
+__all__ = ["main", "EXIT_OK", "EXIT_CRITERIA", "EXIT_INPUT", "EXIT_INTERNAL"]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``wheeliso`` command; returns the exit status."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = _parser()
+    args, unknown = parser.parse_known_args(args_list)
+    if unknown:
+        _unrecognized(parser, args.command, unknown)
+    with _logging(args), _signals(), warnings.catch_warnings(), _printable_stdout():
+        warnings.showwarning = _show_warning
+        try:
+            _check_arguments_text(args_list)
+            if args.command == "init-config":
+                return _init_config(Path(args.path), force=args.force, argv=args_list,
+                                    source=args.source, template=args.template)
+            if args.command == "export":
+                return _export(args, args_list)
+            if args.command == "presets":
+                return _presets(args.name)
+            if args.command == "study":
+                return _study(args, args_list)
+            if args.command == "recover":
+                return _recover(args)
+            return _analyze(args, args_list)
+        except InputError as exc:
+            log.error("%s", _one_line(str(exc)))
+            return EXIT_INPUT
+        except Interrupted as exc:
+            name = signal.Signals(exc.signum).name
+            log.error("interrupted by %s; no partial output was left", name)
+            return 128 + exc.signum
+        except Exception as exc:  # a bug: one line, the traceback only with -v
+            log.debug("traceback of the internal error:", exc_info=True)
+            log.error("internal error: %s: %s (please report it; -v prints the traceback)",
+                      type(exc).__name__, _one_line(str(exc)))
+            return EXIT_INTERNAL
+
