@@ -7,7 +7,9 @@ panels, impulses with their spectra), :func:`plot_gain_curves` (a ``GainStudy``)
 ``plot_time_responses``, ``plot_impulse`` and ``plot_gain_study`` functions take the
 whole :class:`~wheeliso.control.study.results.ActiveControlResult`. Each takes an optional
 ``fig`` (a :class:`matplotlib.figure.Figure`; a new one is made when ``None``) or ``ax``,
-draws on it and returns it. No pyplot, no global state; matplotlib is imported only here.
+draws on it and returns it. No pyplot, no global state. The gain figures live in
+:mod:`~wheeliso.plot.control_gain`, what the figures share in
+:mod:`~wheeliso.plot.control_common`; both are importable from here.
 """
 
 from __future__ import annotations
@@ -16,198 +18,43 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from wheeliso.analysis.modal import mode_type_name
-from wheeliso.units import to_rpm
+from wheeliso.plot.control_common import (
+    _AT_O,
+    _CASE_SIGNALS,
+    _CLOSED,
+    _OPEN,
+    ENVELOPE_CYCLES,
+    ENVELOPE_DECADES,
+    IMPULSE_SPECTRUM_MAX_HZ,
+    MAX_VOLTAGE_LINES,
+    SIGNAL_AXES,
+    _cycles,
+    _distinct_columns,
+    _envelope,
+    _figure,
+    _gain_text,
+    _label,
+    _loops_label,
+    _suptitle,
+    _zero_note,
+    loop_label,
+    zero_by_symmetry,
+)
+from wheeliso.plot.control_gain import (
+    plot_damping_table,
+    plot_gain_curves,
+    plot_gain_study,
+    plot_steady_amplitudes,
+)
 
 if TYPE_CHECKING:
     from wheeliso.control.study.results import (
         ActiveControlResult,
         ControlledResponse,
-        DampingRow,
-        GainStudy,
-        SteadyAmplitudes,
     )
 
 __all__ = ["plot_time_responses", "plot_impulse", "plot_gain_study", "plot_response",
            "plot_gain_curves", "plot_steady_amplitudes", "plot_damping_table", "SIGNAL_AXES"]
-
-#: signal -> (axis label, scale from SI to the plotted unit).
-SIGNAL_AXES: dict[str, tuple[str, float]] = {
-    "x": ("wheel CoM, x [um]", 1e6),
-    "y": ("wheel CoM, y [um]", 1e6),
-    "z": ("wheel CoM, z [um]", 1e6),
-    "alpha": ("wheel tilt about x [mrad]", 1e3),
-    "beta": ("wheel tilt about y [mrad]", 1e3),
-    "gamma": ("wheel axial rotation about z [mrad]", 1e3),
-    "Fx_out": ("force Fx at O [N]", 1.0),
-    "Fy_out": ("force Fy at O [N]", 1.0),
-    "Fz_out": ("force Fz at O [N]", 1.0),
-    "Mx_out": ("moment Mx at O [N m]", 1.0),
-    "My_out": ("moment My at O [N m]", 1.0),
-    "Mz_out": ("moment Mz at O [N m]", 1.0),
-}
-
-#: Signals compared with each other for "zero by symmetry": one scale per kind.
-_KINDS = {"force": ("Fx_out", "Fy_out", "Fz_out"), "moment": ("Mx_out", "My_out", "Mz_out"),
-          "translation": ("x", "y", "z"), "rotation": ("alpha", "beta", "gamma")}
-#: Segment of a folded beam -> its plain name (:data:`wheeliso.control.VERTICAL_SEGMENTS`).
-_SEGMENT_NAMES = {1: "inner horizontal beam lh1", 2: "first vertical beam lv1",
-                  3: "middle horizontal beam lh2", 4: "second vertical beam lv2",
-                  5: "outer horizontal beam lh3"}
-#: Voltage traces drawn one by one at most; more are drawn as the largest loop's trace
-#: inside the band of the largest ``|Va|`` of all loops.
-MAX_VOLTAGE_LINES = 4
-#: Decades shown below the smaller steady amplitude on an envelope's log axis (the
-#: record's start from rest, below that, leaves the view at the bottom).
-ENVELOPE_DECADES = 1.0
-#: A record is drawn as its envelope when it holds more cycles than this.
-ENVELOPE_CYCLES = 60
-
-#: Outputs at O drawn by default (forces and moments).
-_AT_O = ("Fx_out", "Fy_out", "Fz_out", "Mx_out", "My_out", "Mz_out")
-
-#: Panels per time-response case (Figs. 11-13).
-_CASE_SIGNALS = {
-    "static": ("x", "alpha", "Fx_out", "Mx_out"),
-    "dynamic": ("x", "alpha", "Fx_out", "Mx_out"),
-    "axial_harmonic": ("z", "Fz_out"),
-}
-
-#: Upper end of the impulse spectra [Hz]: w4 (~55 Hz at 3000 rpm) stays in view.
-IMPULSE_SPECTRUM_MAX_HZ = 100.0
-
-_OPEN = {"color": "tab:gray", "linewidth": 0.8, "label": "without control"}
-_CLOSED = {"color": "tab:red", "linewidth": 0.9, "label": "with control"}
-
-
-def _figure(fig: Any, size: tuple[float, float]) -> Any:
-    if fig is not None:
-        return fig
-    from wheeliso.plot.style import fixed_figure
-
-    return fixed_figure(size)
-
-
-def _suptitle(fig: Any, title: str) -> None:
-    """``title`` over ``fig``, each line wrapped to the figure's width (about 11
-    characters an inch at 10 pt), so a long load description is never cut."""
-    import textwrap
-
-    width = max(40, int(11 * fig.get_figwidth()))
-    fig.suptitle("\n".join(textwrap.fill(line, width) for line in title.split("\n")),
-                 fontsize=10)
-
-
-def _label(name: str) -> tuple[str, float]:
-    if name in SIGNAL_AXES:
-        return SIGNAL_AXES[name]
-    return (f"{name} [V]", 1.0) if name.startswith(("Va_", "Vs_")) else (name, 1.0)
-
-
-def loop_label(name: str) -> str:
-    """Plain words for a piezo loop ``b<k>_s<j>`` (fold ``k + 1``, segment ``j``):
-    ``"b0_s2"`` -> ``"fold 1, first vertical beam lv1"``; other names as given."""
-    import re
-
-    m = re.fullmatch(r"b(\d+)_s(\d+)", name)
-    if m is None:
-        return name
-    seg = int(m.group(2))
-    return f"fold {int(m.group(1)) + 1}, {_SEGMENT_NAMES.get(seg, f'segment {seg}')}"
-
-
-def _loops_label(names: list[str]) -> str:
-    """Plain words for a group of loops with equal voltages: one segment on several folds
-    is ``"first vertical beam lv1, folds 1-4"``."""
-    import re
-
-    parsed = [re.fullmatch(r"b(\d+)_s(\d+)", n) for n in names]
-    if len(names) < 2 or any(m is None for m in parsed):
-        return "; ".join(loop_label(n) for n in names)
-    segs = {int(m.group(2)) for m in parsed if m is not None}
-    folds = sorted(int(m.group(1)) + 1 for m in parsed if m is not None)
-    if len(segs) != 1:
-        return "; ".join(loop_label(n) for n in names)
-    seg = segs.pop()
-    run = folds == list(range(folds[0], folds[-1] + 1))
-    which = f"{folds[0]}-{folds[-1]}" if run else ", ".join(map(str, folds))
-    return f"{_SEGMENT_NAMES.get(seg, f'segment {seg}')}, folds {which}"
-
-
-def zero_by_symmetry(resp: ControlledResponse, names: tuple[str, ...],
-                     rtol: float | None = None) -> list[str]:
-    """Of ``names``, the signals of ``resp`` that are zero by symmetry: their largest
-    magnitude, without and with control, is at most ``rtol`` times the largest of the
-    signals of the same kind (forces at O, moments at O, translations, rotations of the
-    wheel) in ``resp``. ``rtol`` defaults to the report's round-off rule
-    :data:`wheeliso.io.reports.summary.ROUNDOFF_RTOL`; voltages are never zero by symmetry here.
-    """
-    if rtol is None:
-        from wheeliso.io.reports.summary import ROUNDOFF_RTOL
-
-        rtol = ROUNDOFF_RTOL
-
-    def peak(n: str) -> float:
-        return max(float(np.max(np.abs(resp.signal(n, controlled=c)))) for c in (False, True))
-
-    zero = []
-    for name in names:
-        kind = next((k for k in _KINDS.values() if name in k), None)
-        if kind is None:
-            continue
-        scale = max(peak(n) for n in kind if n in resp.open_loop)
-        if scale > 0.0 and peak(name) <= rtol * scale:
-            zero.append(name)
-    return zero
-
-
-def _zero_note(ax: Any, name: str) -> None:
-    label = _label(name)[0].rsplit(" [", 1)[0]
-    ax.text(0.5, 0.5, f"{label}:\nzero by symmetry\n(round-off, not drawn)",
-            transform=ax.transAxes, ha="center", va="center", fontsize=9, color="0.3")
-    ax.set_yticks([])
-
-
-def _envelope(t: Any, y: Any, cycles: int) -> tuple[Any, Any, Any]:
-    """``(t, lower, upper)``: the minimum and maximum of ``y`` in equal spans of samples,
-    each holding about two of its ``cycles`` (so a crest and a trough), at most 400
-    spans: what a long oscillation fills on screen, drawn as a band."""
-    bins = max(1, min(400, cycles // 2, len(t)))
-    edges = np.linspace(0, len(t), bins + 1).astype(int)
-    spans = [(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
-    tc = np.array([0.5 * (t[a] + t[b - 1]) for a, b in spans])
-    return (tc, np.array([y[a:b].min() for a, b in spans]),
-            np.array([y[a:b].max() for a, b in spans]))
-
-
-def _cycles(t: Any, y: Any) -> int:
-    """Number of oscillation cycles in ``y`` (half its sign changes)."""
-    return int(np.count_nonzero(np.diff(np.signbit(y - np.mean(y)))) // 2)
-
-
-def _distinct_columns(values: Any, rtol: float = 1e-6) -> list[list[int]]:
-    """Group the columns of ``values`` that coincide (symmetric beams give equal
-    voltages); one line per group keeps the figure readable."""
-    groups: list[list[int]] = []
-    scale = max(float(np.abs(values).max()), 1e-300)
-    for k in range(values.shape[1]):
-        for grp in groups:
-            if np.abs(values[:, k] - values[:, grp[0]]).max() <= rtol * scale:
-                grp.append(k)
-                break
-        else:
-            groups.append([k])
-    return groups
-
-
-def _axes(ax: Any, size: tuple[float, float]) -> Any:
-    if ax is not None:
-        return ax
-    return _figure(None, size).subplots()
-
-
-def _gain_text(result: ActiveControlResult) -> str:
-    return f"{result.law.describe()}, Rf = {result.settings.Rf:.3g} Ohm"
 
 
 def plot_time_responses(
@@ -419,79 +266,3 @@ def _actuator_voltages(ax: Any, resp: ControlledResponse) -> None:
     ax.legend(fontsize=6, loc="upper right")
 
 
-def plot_gain_study(result: ActiveControlResult, *, fig: Any = None,
-                    voltage_limit: float | None = None) -> Any:
-    """Fig. 16: steady Fx_out amplitude (left) and actuator voltage amplitudes (right,
-    one line per group of loops with equal voltages) versus the gain Gc, static
-    imbalance at the evaluation speed. The chosen gain is marked, and ``voltage_limit``
-    [V] (the actuators' limit, where one is stated) dashed. Returns the figure."""
-    return plot_gain_curves(result.gain_study, fig=fig, voltage_limit=voltage_limit)
-
-
-def plot_gain_curves(study: GainStudy, *, fig: Any = None,
-                     voltage_limit: float | None = None) -> Any:
-    """A :class:`~wheeliso.control.study.results.GainStudy`: Fx_out (left) and the actuator
-    voltages (right) versus the gain, ``study.chosen_gain`` marked. Returns the figure."""
-    gs = study
-    fig = _figure(fig, (10.0, 4.0))
-    ax_f, ax_v = fig.subplots(1, 2, squeeze=True)
-    ax_f.plot(gs.gains, gs.Fx_out, color="tab:red", marker="o", markersize=3,
-              label="force Fx at O (static imbalance)")
-    ax_f.set_ylabel("steady amplitude of force Fx at O [N]")
-    ax_f.set_ylim(bottom=0.0)
-    styles = ("-", "--", ":", "-.")
-    for k, members in enumerate(_distinct_columns(gs.actuator_voltages)):
-        ax_v.plot(gs.gains, gs.actuator_voltages[:, members[0]],
-                  linestyle=styles[k % len(styles)], linewidth=1.4,
-                  label=_loops_label([gs.loop_names[m] for m in members]))
-    ax_v.set_ylabel("actuator voltage amplitude [V]")
-    if voltage_limit is not None:
-        ax_v.axhline(voltage_limit, color="tab:red", linestyle="--", linewidth=1.0,
-                     label=f"voltage limit {voltage_limit:.4g} V")
-    ax_v.set_ylim(bottom=0.0)
-    for ax in (ax_f, ax_v):
-        if gs.chosen_gain is not None:
-            ax.axvline(gs.chosen_gain, color="black", linewidth=0.8, linestyle=":",
-                       label=f"chosen Gc = {gs.chosen_gain:g}")
-        ax.set_xlabel("signal gain Gc [-]")
-        ax.set_xlim(float(gs.gains[0]), float(gs.gains[-1]))
-        ax.grid(True, alpha=0.3)
-    ax_f.legend(fontsize=8)
-    ax_v.legend(fontsize=7)
-    fig.suptitle(gs.description or f"Gain study at {to_rpm(gs.speed):.0f} rpm", fontsize=10)
-    return fig
-
-
-def plot_steady_amplitudes(
-    steady: SteadyAmplitudes, *, names: tuple[str, ...] | None = None, ax: Any = None
-) -> Any:
-    """Steady amplitudes without and with control, two bars per output (default the
-    outputs at O; forces [N] and moments [N m] share the axis). Returns the axes."""
-    shown = tuple(n for n in _AT_O if n in steady.open_loop) if names is None else names
-    ax = _axes(ax, (7.0, 3.5))
-    x = np.arange(len(shown))
-    ax.bar(x - 0.2, [steady.open_loop[n] for n in shown], width=0.4, color="tab:gray",
-           label="without control")
-    ax.bar(x + 0.2, [steady.closed_loop[n] for n in shown], width=0.4, color="tab:red",
-           label="with control")
-    ax.set_xticks(x, shown)
-    ax.set_ylabel("steady amplitude [N, N m]")
-    ax.set_title(f"{steady.case} imbalance at {to_rpm(steady.speed):.0f} rpm", fontsize=10)
-    ax.legend(fontsize=8)
-    return ax
-
-
-def plot_damping_table(rows: tuple[DampingRow, ...], *, ax: Any = None) -> Any:
-    """Damping ratios of the modes of ``rows`` before and after control (bars, log
-    axis). Returns the axes."""
-    ax = _axes(ax, (7.0, 3.5))
-    x = np.arange(len(rows))
-    ax.bar(x - 0.2, [r.damping_before for r in rows], width=0.4, color="tab:gray",
-           label="without control")
-    ax.bar(x + 0.2, [r.damping_after for r in rows], width=0.4, color="tab:red",
-           label="with control")
-    ax.set_xticks(x, [f"{r.label}\n{mode_type_name(r.mode_type)}" for r in rows], fontsize=8)
-    ax.set_yscale("log")
-    ax.set_ylabel("damping ratio [-]")
-    ax.legend(fontsize=8)
-    return ax
