@@ -21,13 +21,8 @@ from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
 from wheeliso.models.modal_basis import modal_reduction
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012
-from wheeliso.plot.fe_drawings import (
-    BEAM_STYLE,
-    MODE_SCALE_FRACTION,
-    _frame_of,
-    plot_mode_shapes,
-    plot_platform,
-)
+from wheeliso.plot.fe_drawings import MODE_SCALE_FRACTION, plot_mode_shapes, plot_platform
+from wheeliso.plot.fe_frame import BEAM_STYLE, _frame_of
 
 PLATFORM = FoldedBeamPlatform(elements_per_segment=2)  # paper layout, coarse for speed
 
