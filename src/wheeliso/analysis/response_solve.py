@@ -1,0 +1,102 @@
+"""The arithmetic under the forced responses: the harmonic solve of a second-order
+system, the forcing of a group of harmonics, rotating components, and the names and
+phases of the response columns (:mod:`wheeliso.analysis.response` re-exports the
+public ones)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import ArrayLike, NDArray
+
+from wheeliso.disturbance import Harmonic
+from wheeliso.errors import InputError
+from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
+from wheeliso.models.system import SecondOrderSystem
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+CHUNK = 500
+
+
+def rotating_components(
+    cx: ArrayLike, cy: ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """Forward and backward rotating amplitudes of a planar harmonic vector.
+
+    For ``vx = Re(cx e^{i w t})``, ``vy = Re(cy e^{i w t})``, the vector
+    ``vx + i vy = a+ e^{i w t} + a- e^{-i w t}`` with ``|a+| = |cx + i cy| / 2`` and
+    ``|a-| = |cx - i cy| / 2`` (for ``w > 0``; a+ turns counter-clockwise about +z).
+    Its magnitude oscillates between ``| |a+| - |a-| |`` and ``|a+| + |a-|``.
+    """
+    x = np.asarray(cx, dtype=complex)
+    y = np.asarray(cy, dtype=complex)
+    return np.abs(x + 1j * y) / 2, np.abs(x - 1j * y) / 2
+
+
+def _index(name: str, names: tuple[str, ...], kind: str) -> int:
+    if name not in names:
+        raise InputError(f"unknown {kind} {name!r}; available: {', '.join(names)}")
+    return names.index(name)
+
+
+def column_name(name: str, *, is_input: bool) -> str:
+    """The table column of an input or output, its unit in the name: ``Fx_in_N``,
+    ``Tz_in_N_m``, ``Fx_out_N``, ``My_out_N_m`` (an output not at O keeps its name)."""
+    if is_input:
+        return f"{name}_in_{'N' if name.startswith('F') else 'N_m'}"
+    if name in OUTPUT_NAMES:
+        return output_channel(name).key
+    return name
+
+
+def phase_deg(phasors: ArrayLike) -> FloatArray:
+    """Phase of ``y(t) = Re(Y e^{i w t})`` in degrees, ``(-180, 180]`` (0 where ``Y = 0``):
+    ``y(t) = |Y| cos(w t + phase)``, with ``t = 0`` the wheel's reference angle."""
+    return np.asarray(np.degrees(np.angle(np.asarray(phasors, dtype=complex))), dtype=float)
+
+
+def _forcing(system: SecondOrderSystem, group: list[Harmonic], n: int) -> ComplexArray:
+    """Input matrix (N, m) of harmonics sharing one frequency, written at ``+|h| W``."""
+    F = np.zeros((n, system.n_inputs), dtype=complex)
+    for h in group:
+        for name, v in h.phasors.items():
+            if v.shape != (n,):
+                raise InputError(f"harmonic {h.order:g}: phasors of {name!r} have shape "
+                                 f"{v.shape}, expected ({n},) for {n} speeds")
+            # Re(F e^{-i w t}) = Re(conj(F) e^{i w t})
+            F[:, system.input_index(name)] += v if h.order > 0 else np.conj(v)
+    return F
+
+
+def harmonic_solve(system: SecondOrderSystem, w: FloatArray, om: FloatArray, F: ComplexArray,
+                   progress: Callable[[int], None] | None) -> tuple[ComplexArray, ComplexArray]:
+    """The dof and output phasors ``(X, Y)`` of ``system`` under input phasors ``F`` at
+    spin speeds ``w`` and excitation frequencies ``om`` [rad/s] (checked already):
+    ``(K + i om (C + w G1) - om^2 M) X = B F``, ``Y = (Cd + i om Cv - om^2 Ca) X``; a
+    sparse system one complex solve per speed, a dense one in batches of :data:`CHUNK`."""
+    n = system.n_dofs
+    X = np.empty((w.size, n), dtype=complex)
+    if system.is_sparse:  # a full FE system: one sparse complex solve per speed
+        for i in range(w.size):
+            Zi = (system.K + 1j * om[i] * (system.C + w[i] * system.G1)
+                  - om[i] ** 2 * system.M)
+            X[i] = spla.spsolve(sp.csc_array(Zi, dtype=complex), system.B @ F[i])
+        if progress is not None:
+            progress(w.size)
+    for start in range(0, w.size if not system.is_sparse else 0, CHUNK):
+        sl = slice(start, min(start + CHUNK, w.size))
+        o = om[sl][:, None, None]
+        Z = (system.K[None] + 1j * o * (system.C[None] + w[sl][:, None, None] * system.G1[None])
+             - o**2 * system.M[None])
+        rhs = F[sl] @ system.B.T
+        X[sl] = np.linalg.solve(Z, rhs[..., None])[..., 0]
+        if progress is not None:
+            progress(sl.stop - sl.start)
+    o1 = om[:, None]
+    Y = (X @ system.Cd.T + 1j * o1 * (X @ system.Cv.T) - o1**2 * (X @ system.Ca.T)).astype(complex)
+    return X, Y
