@@ -15,31 +15,32 @@ import numpy as np
 
 from wheeliso.analysis.critical import imbalance_critical_rpm
 from wheeliso.analysis.modal import mode_type_name
-from wheeliso.analysis.wheel_modes import ModeList
-from wheeliso.design.criteria import Criterion, ModelCriteria, speeds_in_range
-from wheeliso.papers.types import Cell, PaperComparison, PaperRow, StudyTable, input_differences
+from wheeliso.design.criteria import Criterion
+from wheeliso.papers.types import PaperComparison, PaperRow, StudyTable
 from wheeliso.papers.zhou_li_2012 import printed as p
 from wheeliso.papers.zhou_li_2012.control_fit import (
     FITTED_GAIN,
     FITTED_RF_OHM,
     ZhouLi2012Control,
     fitted_product,
-    fitted_settings,
     is_fitted_preset,
 )
 from wheeliso.papers.zhou_li_2012.designs import (
     REFERENCE,
-    paper_wheel,
-    zhou_li_2012,
-    zhou_li_2012_platform,
 )
-from wheeliso.papers.zhou_li_2012.studies import Table2Study, ZhouLi2012Studies, verdict_wheels
+from wheeliso.papers.zhou_li_2012.differences import design_differences, differences_note
+from wheeliso.papers.zhou_li_2012.studies import ZhouLi2012Studies
+from wheeliso.papers.zhou_li_2012.table2 import (
+    _table2_rows,
+    _table2_table,
+    table2_criteria,
+    table2_sentence,
+)
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
     from wheeliso.control.study.run import ActiveControlResult
     from wheeliso.pipeline import DesignAnalysis, SystemAnalysis
-    from wheeliso.spec import Design
 
 __all__ = ["TITLE", "compare", "comparison", "platform_comparison",
            "control_comparison", "design_differences", "differences_note", "table2_criteria",
@@ -50,73 +51,6 @@ NOTE = ("Reproduced from the paper's stated inputs; nothing is tuned to a printe
         "The paper's Table 3 radial values do not follow from its own Ks, hAS and hAF (see "
         "docs/zhou_li_2012.md).")
 _RADIAL = (0, 1, 4, 5)
-#: Inputs the printed values do not depend on, or that the paper's own variants change:
-#: names, the speed range and kind (section 4 runs the wheel as an RWA), the wheel's
-#: bearing (noted on its own), the mesh and the modal-basis tolerance.
-_NOT_INPUTS = frozenset({"name", "speed_range", "kind", "bearing", "elements_per_segment",
-                         "modal_tolerance"})
-#: How many differing inputs the note names before "and N more".
-_NAMED_DIFFERENCES = 4
-
-
-#: The ``[control]`` inputs of the paper's section 4 (those of the paper preset,
-#: :func:`~wheeliso.papers.zhou_li_2012.control_fit.fitted_settings`), compared when a
-#: design has ``[control]``; the others set the evaluation (speeds, durations, sweeps,
-#: numerics).
-_CONTROL_INPUTS = ("gain", "Rf", "material", "sensor_thickness", "actuator_thickness",
-                   "segments", "beams", "loops", "rayleigh", "harmonic_amplitude",
-                   "impulse_speed", "impulse_amplitude", "impulse_width")
-#: Inputs whose reference value is not printed by the paper: how the note names it.
-_REFERENCE_WORDS = {"control.Rf": "the paper preset, a fit to Table 4:"}
-
-
-def design_differences(design: Design) -> list[tuple[str, object, object]]:
-    """``(input, this design's, the paper's)`` for each input of ``design`` that differs
-    from the paper's design it builds on: the wheel, the support at S (a design by
-    ``Ks``) or the platform (a design by geometry), and the ``[control]`` inputs of
-    section 4 (:data:`_CONTROL_INPUTS`, against the paper preset: ``Rf`` is the Table 4
-    fit). (A platform read from a mesh cannot name the paper: the design file refuses
-    ``reference`` with ``[platform] bdf``.)"""
-    out = input_differences(design.wheel, paper_wheel(), "wheel", ignore=_NOT_INPUTS)
-    if design.platform is None:
-        paper_support = zhou_li_2012().support
-        out += input_differences(design.support, paper_support, "support",
-                                 ignore=_NOT_INPUTS)
-    else:
-        paper_platform = zhou_li_2012_platform().platform
-        assert paper_platform is not None
-        out += input_differences(design.platform, paper_platform, "platform",
-                                 ignore=_NOT_INPUTS)
-    if design.control is not None:
-        paper_control = fitted_settings()
-        for name in _CONTROL_INPUTS:
-            out += input_differences(getattr(design.control, name),
-                                     getattr(paper_control, name), f"control.{name}")
-    return out
-
-
-def _value_text(x: object) -> str:
-    """A differing input as the note prints it: numbers to 6 digits, else as text."""
-    if x is None or isinstance(x, str | bool):
-        return "none" if x is None else str(x).lower() if isinstance(x, bool) else x
-    try:
-        a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        return str(x)
-    return f"{float(a):.6g}" if a.ndim == 0 else "[" + ", ".join(f"{v:.6g}" for v in
-                                                              a.ravel()) + "]"
-
-
-def differences_note(differences: list[tuple[str, object, object]]) -> str:
-    """The note that replaces "Reproduced from the paper's stated inputs" when the design
-    is not the paper's: which inputs differ (SI units), the first few by value."""
-    named = "; ".join(f"{k} = {_value_text(a)} ({_REFERENCE_WORDS.get(k, 'paper')} "
-                      f"{_value_text(b)})" for k, a, b in differences[:_NAMED_DIFFERENCES])
-    more = len(differences) - _NAMED_DIFFERENCES
-    return ("Not a reproduction: this design's inputs differ from the paper's (" + named
-            + (f"; and {more} more" if more > 0 else "") + ", SI units). The paper's "
-            "printed values are those of its own design, shown for reference; a difference "
-            "below is the effect of the changes, not an error.")
 
 
 def _nearest(values: list[float], target: float) -> float | None:
@@ -182,99 +116,6 @@ def comparison(analysis: DesignAnalysis | SystemAnalysis,
         if studies.table2 is not None:
             rows += _table2_rows(studies.table2)
     return rows
-
-
-def _table2_rows(t: Table2Study) -> list[PaperRow]:
-    """Table 2's rigid-mount frequencies beside the two-body wheel's rigid-mount model."""
-    note = "rigid mount (base fixed), undamped, at rest; the bearing is fitted to it"
-    return [PaperRow(f"Table 2 {name} on a rigid mount (two-body wheel)", "Hz", v, f, note)
-            for name, v, f in zip(("radial translation", "axial translation", "rocking"),
-                                  (p.TABLE2_RADIAL_HZ, p.TABLE2_AXIAL_HZ, p.TABLE2_ROCKING_HZ),
-                                  t.rigid_mount_undamped_hz, strict=True)]
-
-
-def _modes_cell(modes: ModeList) -> str:
-    """The mode names of ``modes`` in order, "; " apart (a name may hold a comma)."""
-    return "; ".join(mode_type_name(m) for m in modes.types)
-
-
-def _verdict_words(criteria: Sequence[Criterion], model: str) -> str:
-    """``"passes with <model>"``, or ``"fails with <model>: <shortfall>; ..."`` naming
-    each failed criterion."""
-    failed = [c.shortfall for c in criteria if c.verdict == "fail"]
-    return f"passes with {model}" if not failed else f"fails with {model}: " + "; ".join(failed)
-
-
-def table2_sentence(t: Table2Study, rigid: Sequence[Criterion] | None) -> str:
-    """The Table 2 study's verdict beside the rigid wheel's on the same reduced model
-    (``rigid``; None when the design's own wheel has a bearing): "The design passes with a
-    rigid wheel; fails with the wheel's own modes: critical speed 4956 rpm in 3600-6000
-    rpm." """
-    own = _verdict_words(t.criteria, "the wheel's own modes")
-    if rigid is None:
-        return f"With the Table 2 bearing, the design {own}."
-    return f"The design {_verdict_words(rigid, 'a rigid wheel')}; {own}."
-
-
-def _table2_table(t: Table2Study, rigid: Sequence[Criterion] | None) -> StudyTable:
-    """The Table 2 study: the wheel's own modes and the criteria of the two-body MWA."""
-    wm = t.wheel_modes
-    top = f"{to_rpm(wm.top_speed):.0f} rpm"
-    seventh, crit = t.criterion("seventh_above_max_speed"), t.criterion(
-        "no_critical_speed_in_range")
-    band = crit.threshold  # the criterion's speed range [rpm]
-    assert isinstance(band, tuple), band
-    inside = ", ".join(f"{mode_type_name(c.mode_type)} at {to_rpm(abs(c.speed)):.1f} rpm "
-                       f"({c.frequency_hz:.2f} Hz)" for c in wm.critical_in_range) or "none"
-    records: tuple[dict[str, Cell], ...] = (
-        {"case": "rigid mount, at rest (Table 2)", "modes": "radial, axial, rocking",
-         "frequencies_hz": t.rigid_mount_undamped_hz,
-         "note": f"undamped; paper {p.TABLE2_RADIAL_HZ:g}, {p.TABLE2_AXIAL_HZ:g}, "
-                 f"{p.TABLE2_ROCKING_HZ:g} Hz"},
-        {"case": "on the support, at rest", "modes": _modes_cell(wm.coupled_at_rest),
-         "frequencies_hz": wm.coupled_at_rest.frequencies_hz,
-         "note": "damped; the base moves: higher than on a rigid mount"},
-        {"case": f"rigid mount, {top}", "modes": _modes_cell(wm.rigid_mount_at_top),
-         "frequencies_hz": wm.rigid_mount_at_top.frequencies_hz,
-         "note": "rocking splits: w^2 -/+ (Ifz/Ifx) W w - k_theta/Ifx = 0"},
-        {"case": f"on the support, {top}", "modes": _modes_cell(wm.coupled_at_top),
-         "frequencies_hz": wm.coupled_at_top.frequencies_hz, "note": "damped"},
-        {"case": "criterion: seventh frequency above R2/60",
-         "modes": "lowest mode above the six system modes",
-         "frequencies_hz": () if seventh.value is None else (seventh.value,),
-         "note": f"{seventh.verdict}: threshold {_num_text(seventh.threshold)} Hz; "
-                 f"{seventh.note}"},
-        {"case": "criterion: no imbalance-excited critical speed in the working range",
-         "modes": inside,
-         "frequencies_hz": tuple(c.frequency_hz for c in wm.critical_in_range),
-         "note": f"{crit.verdict}: in the working range {_range_text(crit.threshold)}: "
-                 + (", ".join(f"{v:.1f}" for v in speeds_in_range(t.critical_rpm, band))
-                    or "none")
-                 + " rpm (every imbalance-excited critical speed: "
-                 + (", ".join(f"{v:.1f}" for v in t.critical_rpm) or "none") + " rpm)"},
-    )
-    return StudyTable(
-        key="table2_wheel_modes",
-        title="Zhou & Li (2012) MWA with its Table 2 wheel modes (two-body wheel)",
-        note=("The paper's models treat the wheel as rigid; its Table 2 gives the wheel's own "
-              "modes on a rigid mount. Here the flywheel sits on a bearing fitted to them "
-              "(docs/wheel.md; damping ratio 2 %, assumed), in the reduced model on this "
-              f"design's support. {table2_sentence(t, rigid)} The design's verdict counts "
-              "every model its criteria were evaluated on, this one too, unless "
-              "criteria.apply_to selects some (the rows below)."),
-        columns=(("case", "case"), ("modes", "modes"), ("frequencies_hz", "frequencies [Hz]"),
-                 ("note", "note")),
-        records=records,
-    )
-
-
-def _range_text(x: float | tuple[float, float]) -> str:
-    """A speed range [rpm] as ``3600-6000 rpm`` (a single value as ``3600 rpm``)."""
-    return f"{x:g} rpm" if isinstance(x, float | int) else f"{x[0]:g}-{x[1]:g} rpm"
-
-
-def _num_text(x: float | tuple[float, float]) -> str:
-    return f"{x:g}" if isinstance(x, float | int) else ", ".join(f"{v:g}" for v in x)
 
 
 def _join(a: str, b: str) -> str:
@@ -512,12 +353,3 @@ def compare(analysis: DesignAnalysis, studies: ZhouLi2012Studies) -> PaperCompar
                            criteria=table2_criteria(analysis.design, studies))
 
 
-def table2_criteria(design: Design, studies: ZhouLi2012Studies) -> tuple[ModelCriteria, ...]:
-    """The Table 2 study's criteria (the reduced model, the wheel with its own modes) for
-    the design's verdict, when :func:`~wheeliso.papers.zhou_li_2012.studies.
-    verdict_wheels` counts it (the design's wheel is rigid)."""
-    if studies.table2 is None or not verdict_wheels(design):
-        return ()
-    ((source, _),) = verdict_wheels(design)
-    return (ModelCriteria("reduced_model", "wheel_own_modes", studies.table2.criteria,
-                          source=source),)
