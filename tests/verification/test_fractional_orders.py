@@ -34,7 +34,7 @@ from matplotlib.figure import Figure
 from wheeliso import AnalysisSettings, analyze_design, campbell, critical_speeds, zhou_li_2012
 from wheeliso.analysis.critical import XTOL
 from wheeliso.disturbance import IMBALANCES, read_harmonic_table
-from wheeliso.io.reports.figures import _campbell
+from wheeliso.io.reports.figure_draws import _campbell
 from wheeliso.io.reports.summary import summary_dict, summary_markdown
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.support import ElasticSupport
