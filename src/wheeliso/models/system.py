@@ -27,6 +27,18 @@ from numpy.typing import ArrayLike, NDArray
 from wheeliso.errors import InputError
 from wheeliso.models.fe_data import FEData
 from wheeliso.models.sparse_linalg import Matrix, as_sparse, is_sparse, to_dense
+from wheeliso.models.system_checks import (
+    WHEEL_DOF_NAMES,
+    _as_matrix,
+    _as_sparse_matrix,
+    _check_symmetry,
+    _index,
+    _input_map,
+    _names,
+    _output_maps,
+    _rotor_map,
+    _wheel_maps,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -36,41 +48,6 @@ __all__ = ["SecondOrderSystem", "ModalBasis", "ROTOR_DOF_NAMES", "WHEEL_DOF_NAME
 #: expected by :attr:`SecondOrderSystem.rotor_dofs` (translations, then small rotations
 #: about x, y, z; the wheel spins about +z).
 ROTOR_DOF_NAMES = ("x", "y", "z", "alpha", "beta", "gamma")
-#: Names of the five coordinates of a two-body wheel's flywheel relative to its base, at
-#: the bearing centre, in the order of :attr:`SecondOrderSystem.wheel_map` (the spin
-#: angle has none: it is tied to the base).
-WHEEL_DOF_NAMES = ("x", "y", "z", "alpha", "beta")
-
-
-def _as_matrix(name: str, value: ArrayLike, shape: tuple[int, int]) -> FloatArray:
-    arr = np.asarray(value, dtype=float)
-    if arr.shape != shape:
-        raise InputError(f"{name} must have shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(f"{name} contains non-finite entries")
-    return arr
-
-
-def _as_sparse_matrix(name: str, value: ArrayLike | Matrix, shape: tuple[int, int]) -> Matrix:
-    arr = as_sparse(value)
-    if arr.shape != shape:
-        raise InputError(f"{name} must have shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr.data)):
-        raise InputError(f"{name} contains non-finite entries")
-    return arr
-
-
-def _abs_max(a: Matrix) -> float:
-    return float(abs(a).max()) if np.prod(a.shape) else 0.0
-
-
-def _names(name: str, values: Sequence[str], count: int) -> tuple[str, ...]:
-    out = tuple(str(v) for v in values)
-    if len(out) != count:
-        raise InputError(f"{name} must hold {count} names, got {len(out)}")
-    if len(set(out)) != len(out):
-        raise InputError(f"{name} must be unique, got {out}")
-    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -250,63 +227,11 @@ class SecondOrderSystem:
         Cm = square("C", zero if C is None else C, sq)
         Gm = square("G1", zero if G1 is None else G1, sq)
         dof_names = _names("dofs", dofs, n)
-        if B is None:
-            Bm = np.eye(n)
-            in_names = dof_names if inputs is None else _names("inputs", inputs, n)
-        else:
-            Bm = np.asarray(B, dtype=float)
-            if Bm.ndim != 2 or Bm.shape[0] != n:
-                raise InputError(f"B must have shape ({n}, m), got {Bm.shape}")
-            if inputs is None:
-                raise InputError("inputs (names) are required when B is given")
-            in_names = _names("inputs", inputs, Bm.shape[1])
-        if Cd is None and Cv is None and Ca is None:
-            Cdm = np.eye(n)
-            p = n
-            out_names = dof_names if outputs is None else _names("outputs", outputs, n)
-        else:
-            given = next(np.asarray(a) for a in (Cd, Cv, Ca) if a is not None)
-            p = given.shape[0]
-            Cdm = _as_matrix("Cd", np.zeros((p, n)) if Cd is None else Cd, (p, n))
-            if outputs is None:
-                raise InputError("outputs (names) are required when an output map is given")
-            out_names = _names("outputs", outputs, p)
-        Cvm = _as_matrix("Cv", np.zeros((p, n)) if Cv is None else Cv, (p, n))
-        Cam = _as_matrix("Ca", np.zeros((p, n)) if Ca is None else Ca, (p, n))
-
-        scale_m = max(_abs_max(Mm), 1e-300)
-        scale_k = max(_abs_max(Km), 1e-300)
-        if _abs_max(Mm - Mm.T) > symmetry_rtol * scale_m:
-            raise InputError("M must be symmetric")
-        if _abs_max(Km - Km.T) > symmetry_rtol * scale_k:
-            raise InputError("K must be symmetric")
-        scale_g = max(_abs_max(Gm), 1e-300)
-        if _abs_max(Gm + Gm.T) > symmetry_rtol * scale_g:
-            raise InputError("G1 must be skew-symmetric")
-
-        if rotor_map is not None:
-            Rm = _as_matrix("rotor_map", rotor_map, (6, n))
-        elif rotor_dofs is not None:
-            idx = [int(i) for i in rotor_dofs]
-            if len(idx) != 6 or min(idx) < 0 or max(idx) >= n:
-                raise InputError(
-                    f"rotor_dofs must be 6 indices in [0, {n - 1}], got {list(rotor_dofs)}"
-                )
-            Rm = np.zeros((6, n))
-            Rm[np.arange(6), idx] = 1.0
-        else:
-            Rm = None
-        Wm = None if wheel_map is None else _as_matrix(
-            "wheel_map", wheel_map, (len(WHEEL_DOF_NAMES), n))
-        if (wheel_map is None) != (wheel_stiffness is None):
-            raise InputError("wheel_map and wheel_stiffness go together (a two-body wheel)")
-        Wk = None
-        if wheel_stiffness is not None:
-            Wk = np.asarray(wheel_stiffness, dtype=float).reshape(-1)
-            if Wk.shape != (len(WHEEL_DOF_NAMES),) or not np.all(np.isfinite(Wk)) or np.any(
-                    Wk <= 0):
-                raise InputError(f"wheel_stiffness must be {len(WHEEL_DOF_NAMES)} finite "
-                                 f"values > 0, got {wheel_stiffness!r}")
+        Bm, in_names = _input_map(B, inputs, dof_names)
+        Cdm, Cvm, Cam, out_names = _output_maps(Cd, Cv, Ca, outputs, dof_names)
+        _check_symmetry(Mm, Km, Gm, symmetry_rtol)
+        Rm = _rotor_map(rotor_map, rotor_dofs, n)
+        Wm, Wk = _wheel_maps(wheel_map, wheel_stiffness, n)
         return cls(
             M=Mm, C=Cm, K=Km, G1=Gm, dofs=dof_names, B=Bm, inputs=in_names,
             Cd=Cdm, Cv=Cvm, Ca=Cam, outputs=out_names, rotor_map=Rm, name=name,
@@ -392,9 +317,3 @@ class SecondOrderSystem:
         """A copy with ``G1 = 0`` (Zhou & Li 2012, section 3.3.3 comparison)."""
         return replace(self, G1=self.G1 * 0.0, name=f"{self.name} (no gyroscopic)")
 
-
-def _index(kind: str, name: str, names: tuple[str, ...]) -> int:
-    try:
-        return names.index(name)
-    except ValueError:
-        raise InputError(f"unknown {kind} {name!r}; available: {', '.join(names)}") from None
