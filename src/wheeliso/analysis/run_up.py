@@ -331,15 +331,7 @@ def run_up(
     steps = _harmonic_arrays(system, wheel, dists, ws, np.diff(w) / dt)
     samples = _harmonic_arrays(system, wheel, dists, w, a)
     forcing = [StepForcing(h, steps[h], samples[h]) for h in steps]
-    if x0 is not None:
-        start = np.asarray(x0, dtype=float).reshape(-1)
-        if start.size != 2 * system.n_dofs:
-            raise InputError(f"x0 must hold {2 * system.n_dofs} values [q, q'], got "
-                             f"{start.size}")
-    elif initial == "steady":
-        start = _steady_start(system, wheel, dists, float(w[0]))
-    else:
-        start = np.zeros(2 * system.n_dofs)
+    start = _start_state(system, wheel, dists, initial, x0, float(w[0]))
     stages = Stages.of(progress, total=n, logger=log)
     stages.stage(f"run-up: {n} samples over {profile.times[-1] - profile.start:g} s")
     Y = integrate_speed_varying(system, t, theta, w, a, forcing, start,
@@ -349,6 +341,21 @@ def run_up(
                      samples_per_period, initial)
     stages.done()
     return result
+
+
+def _start_state(system: SecondOrderSystem, wheel: Wheel, dists: tuple[Disturbance, ...],
+                 initial: InitialState, x0: ArrayLike | None, w0: float) -> FloatArray:
+    """``[q, q']`` at the run-up's start: ``x0`` when given, else the steady state at the
+    first speed ``w0`` [rad/s] or rest (``initial``)."""
+    if x0 is not None:
+        start = np.asarray(x0, dtype=float).reshape(-1)
+        if start.size != 2 * system.n_dofs:
+            raise InputError(f"x0 must hold {2 * system.n_dofs} values [q, q'], got "
+                             f"{start.size}")
+        return start
+    if initial == "steady":
+        return _steady_start(system, wheel, dists, w0)
+    return np.zeros(2 * system.n_dofs)
 
 
 def _result(system: SecondOrderSystem, wheel: Wheel, dists: tuple[Disturbance, ...],
