@@ -129,24 +129,33 @@ def check_criteria(
     limit7 = settings.seventh_min_hz if settings.seventh_min_hz is not None else hi / 60.0
     out.append(_seventh(at_rest, f, float(limit7)))
 
+    out.append(_axial_rotation(at_rest, settings.axial_rotation_min_hz))
+    out.append(_no_critical_in_range(criticals, lo, hi))
+    return out
+
+
+def _axial_rotation(at_rest: ModalResult, amin: float) -> Criterion:
+    """Criterion 3: the lowest axial rotation frequency above ``amin`` [Hz]."""
     rotation = [fr for fr, t in zip(at_rest.frequencies_hz, at_rest.types, strict=True)
                 if t == "axial_rotation"]
-    amin = settings.axial_rotation_min_hz
     if rotation:
         fa = float(min(rotation))
-        out.append(Criterion(
+        return Criterion(
             key="axial_rotation_above_limit",
             description="axial rotation frequency above attitude-control limit",
             threshold=amin, value=fa, margin=fa - amin, unit="Hz", verdict=_verdict(fa - amin),
-        ))
-    else:
-        out.append(Criterion(
-            key="axial_rotation_above_limit",
-            description="axial rotation frequency above attitude-control limit",
-            threshold=amin, value=None, margin=None, unit="Hz", verdict="n/a",
-            note="no axial rotation mode identified",
-        ))
+        )
+    return Criterion(
+        key="axial_rotation_above_limit",
+        description="axial rotation frequency above attitude-control limit",
+        threshold=amin, value=None, margin=None, unit="Hz", verdict="n/a",
+        note="no axial rotation mode identified",
+    )
 
+
+def _no_critical_in_range(criticals: Sequence[CriticalSpeed], lo: float,
+                          hi: float) -> Criterion:
+    """Criterion 4: no imbalance-excited critical speed in the working range [rpm]."""
     speeds = imbalance_critical_rpm(criticals)
     inside = speeds_in_range(speeds, (lo, hi))
     margin: float | None
@@ -159,7 +168,7 @@ def check_criteria(
         margin = min(abs(value - lo), abs(value - hi))
     else:
         value, margin = None, None
-    out.append(Criterion(
+    return Criterion(
         key="no_critical_speed_in_range",
         description=f"no imbalance-excited critical speed at speeds {lo:g} to {hi:g} rpm",
         threshold=(lo, hi), value=value, margin=margin, unit="rpm",
@@ -167,8 +176,7 @@ def check_criteria(
         note="value: nearest critical speed; margin: its distance to the range"
         if not inside else "value: critical speed inside the range; margin: minus its "
         "distance to the nearer range end",
-    ))
-    return out
+    )
 
 
 def speeds_in_range(speeds_rpm: Sequence[float], speed_range: tuple[float, float]
