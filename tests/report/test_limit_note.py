@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from wheeliso.control.study.results import ControlledResponse
-from wheeliso.io.reports.figures import _limit_note
+from wheeliso.io.reports.figure_draws import _limit_note
 
 T = np.linspace(0.0, 10.0, 1001)
 
