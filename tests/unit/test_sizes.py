@@ -15,19 +15,15 @@ MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 80
 
 #: Over the limit today, in files other helpers of issue 24 are splitting in parallel
-#: (the summary, the design-file schema, the pipeline, the studies, the FE model). The
-#: lead empties these after merging their branches. An entry that is within the limit
-#: again (or gone) fails the test below, so the lists cannot rot: remove it.
+#: (the studies, the FE model). The lead empties these after merging their branches.
+#: An entry that is within the limit again (or gone) fails the test below, so the lists
+#: cannot rot: remove it.
 ALLOWED_LONG_FILES = {
-    "io/reports/summary.py",    # the typed summary (section 6)
-    "study/evaluate.py",        # one pipeline reused by studies (section 5)
     "study/optimise.py",        # one pipeline reused by studies (section 5)
     "study/study_file.py",      # one pipeline reused by studies (section 5)
 }
 ALLOWED_LONG_FUNCTIONS = {
     "fe/model.py:wheel_on_platform",                # the isolator seam (section 1)
-    "io/designfile/sections.py:parse_control",      # the schema as data (section 2)
-    "io/reports/summary.py:summary_markdown",       # the typed summary (section 6)
 }
 
 
