@@ -14,17 +14,11 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "wheeliso"
 MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 80
 
-#: Over the limit today, in files other helpers of issue 24 are splitting in parallel
-#: (the studies, the FE model). The lead empties these after merging their branches.
-#: An entry that is within the limit again (or gone) fails the test below, so the lists
+#: Files and functions allowed over the limit, each with its reason (none today). An
+#: entry that is within the limit again (or gone) fails the test below, so the lists
 #: cannot rot: remove it.
-ALLOWED_LONG_FILES = {
-    "study/optimise.py",        # one pipeline reused by studies (section 5)
-    "study/study_file.py",      # one pipeline reused by studies (section 5)
-}
-ALLOWED_LONG_FUNCTIONS = {
-    "fe/model.py:wheel_on_platform",                # the isolator seam (section 1)
-}
+ALLOWED_LONG_FILES: set[str] = set()
+ALLOWED_LONG_FUNCTIONS: set[str] = set()
 
 
 def _sources() -> list[Path]:

@@ -22,6 +22,7 @@ node 1 as five extra dofs (:func:`wheeliso.models.two_body.attach_flywheel`).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -29,7 +30,7 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError, check_finite, check_positive
-from wheeliso.fe.assembly import assemble_parts, check_constrained, constrain
+from wheeliso.fe.assembly import MatrixParts, assemble_parts, check_constrained, constrain
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.models.fe_data import FEData, MeshData
 from wheeliso.models.outputs import OUTPUT_NAMES
@@ -155,23 +156,64 @@ def wheel_on_platform(
     Static check of the sign convention: a force ``+Fx`` at the CoM gives
     ``Fx_out = +Fx`` and ``My_out = +(h_AF + h_AO) Fx``.
     """
+    h_AF, h_AO, aa, bb = _checked_inputs(platform, h_AF, h_AO, rayleigh)
+    bearing = getattr(wheel, "bearing", None)  # a two-body wheel: its base on node 1
+    mass, inertia, ifz = _wheel_properties(
+        wheel if bearing is None else base_body(wheel))  # type: ignore[arg-type]
+    mesh = platform.mesh(master_height=h_AF)
+    m = _assembled(mesh, h_AO, include_beam_mass, mass, inertia, ifz)
+    if not include_beam_mass:
+        m = _condensed(m)
+    q, out = m.q, m.out
+    C, Cv = q.damping(aa, bb), out.damping(aa, bb)  # Rayleigh + the elements' viscous
+    fe = FEData(mesh=_mesh_data(mesh), expansion=m.expansion, h_AF=h_AF, h_AO=h_AO,
+                platform=platform, include_beam_mass=include_beam_mass,
+                viscous_pattern=_viscous_pattern(q.C))
+    system = SecondOrderSystem.build(
+        M=q.M, C=C, K=q.K, G1=m.G1, dofs=m.dofs, B=m.B, inputs=INPUTS, Cd=out.K, Cv=Cv,
+        Ca=out.M, outputs=OUTPUT_NAMES, rotor_dofs=list(range(m.rotor.start, m.rotor.stop)),
+        name=name or f"wheel on {platform.describe()} (FE, layout {platform.label!r})",
+        fe=fe,
+    )
+    if bearing is None:
+        return system
+    return attach_flywheel(system, wheel, name=name or f"{system.name}, two-body wheel")  # type: ignore[arg-type]
+
+
+def _checked_inputs(platform: Isolator, h_AF: float, h_AO: float,
+                    rayleigh: tuple[float, float]) -> tuple[float, float, float, float]:
+    """``h_AF``, ``h_AO`` (O not above the isolator's lowest point) and Rayleigh's pair."""
     h_AF = check_finite("h_AF [m]", h_AF)
     h_AO = check_positive("h_AO [m]", h_AO)
     if not isinstance(rayleigh, tuple | list) or len(rayleigh) != 2:
         raise InputError(f"rayleigh must be a pair (aa, bb) of numbers >= 0, got {rayleigh!r}")
     aa = check_positive("rayleigh aa [1/s]", rayleigh[0], allow_zero=True)
     bb = check_positive("rayleigh bb [s]", rayleigh[1], allow_zero=True)
-    bearing = getattr(wheel, "bearing", None)  # a two-body wheel: its base on node 1
-    mass, inertia, ifz = _wheel_properties(
-        wheel if bearing is None else base_body(wheel))  # type: ignore[arg-type]
     z_low = float(platform.lowest_z())
     if z_low < -h_AO * (1.0 + 1e-12):  # O may lie in the plane of the lowest point
         raise InputError(
             f"h_AO [m] = {h_AO:g} puts the base plane above the lowest point of the "
             f"folds (z = {z_low:g} m below A); h_AO must be >= {-z_low:g}"
         )
+    return h_AF, h_AO, aa, bb
 
-    mesh = platform.mesh(master_height=h_AF)
+
+@dataclass(frozen=True)
+class _Model:
+    """The constrained model's parts before ``C`` is built (fields of the spine)."""
+
+    q: MatrixParts[Any]
+    out: MatrixParts[Any]
+    G1: Any
+    B: np.ndarray
+    expansion: Any
+    dofs: tuple[str, ...]
+    rotor: slice
+
+
+def _assembled(mesh: FrameMesh, h_AO: float, include_beam_mass: bool, mass: float,
+               inertia: Any, ifz: float) -> _Model:
+    """The mesh assembled and constrained, the wheel on node 1, the reactions at O."""
     parts = assemble_parts(mesh)  # every element kind, split by what damps it
     if not include_beam_mass:
         parts = parts.map(_same, lambda A: A * 0.0)
@@ -188,43 +230,26 @@ def wheel_on_platform(
     G1 = sp.csr_array(([ifz, -ifz], ([r[3], r[4]], [r[4], r[3]])), shape=(n, n))
     B = np.zeros((n, 6))
     B[rotor, :] = np.eye(6)
-
     # Reactions of the clamps on the structure: r_b = K_bq q + C_bq q' + M_bq q'';
     # the base receives -r_b, resolved about O.
     P = sp.csr_array(_base_resultant_map(mesh.nodes, mesh.clamped, h_AO))
     out = parts.map(lambda A: -(P @ (A[cf.clamped_dofs, :] @ T)).toarray())
+    return _Model(q, out, G1, B, T, cf.dofs, rotor)
 
-    expansion: object = T
-    dofs = cf.dofs
-    if not include_beam_mass:
-        # Exact static condensation of the massless dofs onto node 1 (dense: 6 dofs).
-        keep = r
-        drop = np.setdiff1d(np.arange(n), keep)
-        R = np.zeros((n, 6))
-        R[keep, :] = np.eye(6)
-        Kc = sp.csc_array(q.K)
-        R[drop, :] = -check_constrained(Kc[drop][:, drop], tuple(dofs[i] for i in drop)
-                                        ).solve(Kc[drop][:, keep].toarray())
-        q = q.map(lambda A: _symmetric(R.T @ (A @ R)), lambda A: R.T @ (A @ R))
-        G1, B = R.T @ (G1 @ R), R.T @ B
-        out, expansion = out.map(lambda A: A @ R), T @ R
-        dofs = tuple(dofs[i] for i in keep)
-        rotor = slice(0, 6)
 
-    Kq, Mq, Cd, Ca = q.K, q.M, out.K, out.M
-    C, Cv = q.damping(aa, bb), out.damping(aa, bb)  # Rayleigh + the elements' viscous
-    fe = FEData(mesh=_mesh_data(mesh), expansion=expansion, h_AF=h_AF, h_AO=h_AO,
-                platform=platform, include_beam_mass=include_beam_mass,
-                viscous_pattern=_viscous_pattern(q.C))
-    system = SecondOrderSystem.build(
-        M=Mq, C=C, K=Kq, G1=G1, dofs=dofs, B=B, inputs=INPUTS, Cd=Cd, Cv=Cv, Ca=Ca,
-        outputs=OUTPUT_NAMES, rotor_dofs=list(range(rotor.start, rotor.stop)),
-        name=name or f"wheel on {platform.describe()} (FE, layout {platform.label!r})",
-        fe=fe,
-    )
-    if bearing is None:
-        return system
-    return attach_flywheel(system, wheel, name=name or f"{system.name}, two-body wheel")  # type: ignore[arg-type]
+def _condensed(m: _Model) -> _Model:
+    """Exact static condensation of the massless dofs onto node 1 (dense: 6 dofs)."""
+    n = m.q.K.shape[0]
+    keep = np.arange(m.rotor.start, m.rotor.stop)
+    drop = np.setdiff1d(np.arange(n), keep)
+    R = np.zeros((n, 6))
+    R[keep, :] = np.eye(6)
+    Kc = sp.csc_array(m.q.K)
+    R[drop, :] = -check_constrained(Kc[drop][:, drop], tuple(m.dofs[i] for i in drop)
+                                    ).solve(Kc[drop][:, keep].toarray())
+    q = m.q.map(lambda A: _symmetric(R.T @ (A @ R)), lambda A: R.T @ (A @ R))
+    return _Model(q, m.out.map(lambda A: A @ R), R.T @ (m.G1 @ R), R.T @ m.B,
+                  m.expansion @ R, tuple(m.dofs[i] for i in keep), slice(0, 6))
 
 
 def _viscous_pattern(C: Any) -> np.ndarray | None:

@@ -38,7 +38,8 @@ from wheeliso.io.designfile.values import as_float, check_keys, kind_of, read_wh
 from wheeliso.reading import DESIGN_FILE, STUDY_FILE, read_toml
 from wheeliso.spec import CRITERIA_MODELS
 from wheeliso.study.design_points import document_value, parse_point
-from wheeliso.study.seam import DISTRIBUTIONS, Parameter
+from wheeliso.study.parameter_values import distribution, grid_n, sigmas, tolerance, values
+from wheeliso.study.seam import Parameter
 
 __all__ = ["MAX_CHUNK_SIZE", "MAX_RETRIES", "StudyFile", "check_named_columns", "load_study",
            "parse_study", "study_metric_columns"]
@@ -262,9 +263,9 @@ def _parameter(r: Mapping[str, Any], i: int, document: Mapping[str, Any]) -> Par
                                                           "tolerance_percent", "sigmas")
            if k in r}
     return Parameter(key=key, nominal=nominal, lower=num.get("lower"), upper=num.get("upper"),
-                     n=_grid_n(r, where), values=_values(r, where),
-                     tolerance=_tolerance(num, nominal, where),
-                     distribution=_distribution(r, where), sigmas=_sigmas(num, where))
+                     n=grid_n(r, where), values=values(r, where),
+                     tolerance=tolerance(num, nominal, where),
+                     distribution=distribution(r, where), sigmas=sigmas(num, where))
 
 
 def _nominal(r: Mapping[str, Any], key: str, where: str, document: Mapping[str, Any]) -> float:
@@ -317,58 +318,6 @@ def _number_keys(document: Mapping[str, Any], prefix: str = "") -> list[str]:
 
 def _is_number(x: Any) -> bool:
     return not isinstance(x, bool) and isinstance(x, int | float)
-
-
-def _grid_n(r: Mapping[str, Any], where: str) -> int | None:
-    from wheeliso.io.designfile.bounds import MAX_STUDY_DESIGNS
-
-    if "n" not in r:
-        return None
-    n = r["n"]
-    if isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= MAX_STUDY_DESIGNS:
-        raise InputError(f"{where}: n must be a whole number in [2, {MAX_STUDY_DESIGNS}] "
-                         f"(MAX_STUDY_DESIGNS), got {kind_of(n)}")
-    return n
-
-
-def _values(r: Mapping[str, Any], where: str) -> tuple[float, ...] | None:
-    if "values" not in r:
-        return None
-    v = r["values"]
-    if not isinstance(v, list) or not v:
-        raise InputError(f"{where}: values must be a non-empty list of numbers, got "
-                         f"{kind_of(v)}")
-    out = tuple(as_float(x, f"{where}: values[{j}]") for j, x in enumerate(v))
-    if len(set(out)) != len(out):
-        raise InputError(f"{where}: values must not repeat a value, got {v!r}")
-    return out
-
-
-def _tolerance(num: Mapping[str, float], nominal: float, where: str) -> float | None:
-    if "tolerance" in num and "tolerance_percent" in num:
-        raise InputError(f"{where}: give tolerance or tolerance_percent, not both")
-    tol = num.get("tolerance")
-    if "tolerance_percent" in num:
-        tol = abs(nominal) * num["tolerance_percent"] / 100.0
-    if tol is not None and not tol > 0.0:
-        raise InputError(f"{where}: the tolerance must be > 0, got {tol:g}")
-    return tol
-
-
-def _distribution(r: Mapping[str, Any], where: str) -> str:
-    d = r.get("distribution", "normal")
-    if d not in DISTRIBUTIONS:
-        raise InputError(f"{where}: distribution must be one of "
-                         f"{', '.join(map(repr, DISTRIBUTIONS))}, got {kind_of(d)}")
-    return str(d)
-
-
-def _sigmas(num: Mapping[str, float], where: str) -> float:
-    s = num.get("sigmas", 3.0)
-    if not 0.5 <= s <= 10.0:
-        raise InputError(f"{where}: sigmas (standard deviations in the tolerance) must be "
-                         f"in [0.5, 10], got {s:g}")
-    return s
 
 
 def _metrics(s: Mapping[str, Any]) -> tuple[str, ...] | None:
