@@ -138,6 +138,7 @@ def test_every_kill_point_of_a_swap_recovers_to_one_complete_set(tmp_path, caplo
     assert _consistent(tmp_path / "kill9") == NEW
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_a_kill_during_recovery_is_recovered_too(tmp_path):
     out = tmp_path / "out"
     _old_folder(out)

@@ -60,6 +60,7 @@ def test_cli_bad_format_is_one_line_exit_2(tmp_path, capsys):
     assert not (tmp_path / "o").exists()  # refused before anything was written
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_svg_and_pdf_only(tmp_path):
     out = tmp_path / "o"
     assert main(["analyze", "--out", str(out), "--quiet", "--formats", "svg,pdf"]) == 0

@@ -313,6 +313,7 @@ def _build(tmp: Path, case: dict[str, object]) -> Path:
     return out
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(case=_folders())
 def test_no_byte_outside_out_ever_changes(case):

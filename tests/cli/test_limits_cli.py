@@ -96,6 +96,7 @@ def run(tmp_path_factory):
     return out, json.loads((out / "summary.json").read_text())
 
 
+@pytest.mark.slow  # a control run with limits and placement: runs with --full
 def test_summary_reports_the_demand_the_margin_and_the_clipped_run(run):
     out, s = run
     lim = s["actuator_limits"]
@@ -114,6 +115,7 @@ def test_summary_reports_the_demand_the_margin_and_the_clipped_run(run):
     assert "## Layer placement" in md
 
 
+@pytest.mark.slow  # a control run with limits and placement: runs with --full
 def test_placements_csv_ranks_the_papers_choice_among_the_best(run):
     out, s = run
     with (out / "placements.csv").open() as fh:

@@ -292,6 +292,7 @@ def test_a_file_the_design_names_that_the_c_locale_cannot_name_is_refused(tmp_pa
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_an_ascii_terminal_gets_escapes_not_a_crash(tmp_path):
     # stdout that cannot encode "\u00e9": the table and the "wrote" line are printed with
     # escapes (exit 0), not an internal error after the run

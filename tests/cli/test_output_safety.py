@@ -64,6 +64,7 @@ def test_force_replaces_only_the_files_it_writes(tmp_path):
     assert manifest["files"]["summary.md"]["job"] == "analyze"
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_empty_folder_then_rerun_then_edited_output(tmp_path, capsys):
     out = tmp_path / "empty"
     out.mkdir()
@@ -182,6 +183,7 @@ def test_second_run_into_a_locked_folder_is_refused(tmp_path):
     assert list(out.iterdir()) == [] if out.exists() else True
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 @pytest.mark.parametrize(("sig", "status"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_signals_leave_no_partial_output(tmp_path, sig, status):
     """The FE example runs for several seconds: interrupt it mid-run."""

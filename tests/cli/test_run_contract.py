@@ -173,6 +173,7 @@ def test_progress_ends_exactly_at_its_stated_total():
         assert any(st.startswith(what) for st in count.stages), what
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_progress_covers_the_fe_build_and_the_reduced_model():
     design, settings = load_design(ROOT / "examples" / "zhou_li_2012_platform.toml")
     count = _Count()
@@ -200,6 +201,7 @@ def test_control_study_reports_each_stage_it_counts():
     assert seen.units == CONTROL_UNITS  # one unit per stage; the pipeline scales it by n
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_an_overdamped_mode_is_reported_plainly(tmp_path):
     """The axial dof of the reduced model is a single oscillator, mass m = 4 + 2 kg (the
     whole wheel, Table 1) on kz = 46056 N/m: critically damped at cz = 2 sqrt(kz m) =

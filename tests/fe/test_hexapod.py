@@ -49,6 +49,7 @@ def test_rods_converge_to_the_jacobian_at_second_order_in_their_radius():
     np.testing.assert_allclose(ratios, 4.0, rtol=0.05)  # second order
 
 
+@pytest.mark.slow  # a full FE analysis: runs with --full
 def test_a_hexapod_runs_through_the_pipeline_and_the_reduced_model_agrees():
     """The FE path (rods with their local modes) and the reduced 6-DOF model on the
     equivalent support of its K_A: the six suspension frequencies agree to the rods'

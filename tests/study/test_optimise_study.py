@@ -45,6 +45,7 @@ def _run(path: Path, out: Path, **kw):
                      figures=False, **kw)
 
 
+@pytest.mark.slow  # an optimisation of FE designs: runs with --full
 def test_optimise_study_finds_the_corner_and_writes_its_design(study_file, tmp_path):
     run = _run(study_file(OPTIMISE.replace("MAXITER", "25")), tmp_path / "o")
     best = run.outcome.best

@@ -76,6 +76,7 @@ def test_dask_table_equals_the_serial_table(cluster, study_file, tmp_path):
     assert dask.evaluated == 6
 
 
+@pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
 def test_a_dead_workers_chunk_runs_again(cluster, study_file, tmp_path):
     c, marker = cluster
     path = study_file(PLATFORM)

@@ -238,6 +238,7 @@ class ViscousBushings(FourBushings):
             *(Bushing((1 + i, 5 + i), K_b, damping=self.eta_s * K_b) for i in range(4)))
 
 
+@pytest.mark.slow  # a full FE analysis: runs with --full
 def test_a_basis_carries_the_bushings_own_damping_to_the_full_models_forces():
     """Converge what is reported: with damping of its own on the bushings (not Rayleigh),
     the modal basis meets its tolerance on the forces at O against the full model's direct
