@@ -149,14 +149,34 @@ def test_unwritable_output_folder_exits_2(tmp_path, capsys):
 def test_every_template_is_its_example_and_loads(tmp_path, name):
     from wheeliso.io.designfile.config import TEMPLATES
 
-    # each shipped template is an example, byte for byte; regenerate the package copy with
-    #   cp examples/<example> src/wheeliso/data/<file>
-    # (the table TEMPLATES in io/designfile/config)
+    # each shipped template is its example with the schema's comment above each key
+    # (docs/make_templates.py; regenerate with python docs/make_templates.py), and reads
+    # to the example's design
     file, example, _ = TEMPLATES[name]
     target = tmp_path / "t.toml"
     assert main(["init-config", str(target), "--template", name, "--quiet"]) == 0
-    assert target.read_text() == (ROOT / "examples" / example).read_text() == template_text(name)
-    load_design(target)
+    assert target.read_text() == template_text(name)
+    assert target.read_text() == _make_templates().annotated(
+        (ROOT / "examples" / example).read_text())
+    assert load_design(target) == load_design(ROOT / "examples" / example)
+
+
+def _make_templates():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_templates",
+                                                  ROOT / "docs" / "make_templates.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_shipped_templates_are_what_the_generator_writes():
+    """Generated, not hand-kept: a row changed without rerunning the generator fails."""
+    for path, text in _make_templates().expected().items():
+        assert path.read_text(encoding="utf-8") == text, (
+            f"{path.name} is stale: run python docs/make_templates.py")
 
 
 def test_unknown_template_is_refused_with_the_list(tmp_path, capsys):
