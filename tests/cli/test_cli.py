@@ -75,10 +75,10 @@ def test_summary_md_shows_the_paper_beside_ours(default_run):
 def test_init_config_writes_the_example(tmp_path):
     target = tmp_path / "design.toml"
     assert main(["init-config", str(target)]) == 0
-    # examples/zhou_li_2012.toml is this template; regenerate it with
-    #   wheeliso init-config --force examples/zhou_li_2012.toml
-    assert target.read_text() == (ROOT / "examples" / "zhou_li_2012.toml").read_text()
-    assert target.read_text() == template_text()
+    # the template is examples/zhou_li_2012.toml with the schema's comments
+    # (docs/make_templates.py; regenerate with python docs/make_templates.py)
+    example = (ROOT / "examples" / "zhou_li_2012.toml").read_text()
+    assert target.read_text() == _make_templates().annotated(example) == template_text()
     design, _ = load_design(target)
     assert design == zhou_li_2012()  # the file and the built-in design agree
     target.write_text(target.read_text().replace("name = ", "name = 'mine' #"))
