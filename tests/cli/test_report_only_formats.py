@@ -78,4 +78,5 @@ def test_writing_the_report_calls_no_solver(tmp_path, monkeypatch):
     assert calls == []
     assert written == report_files(design)
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(written)
-    assert "active_control" in summary and "reference" in summary
+    as_json = summary.to_json()
+    assert "active_control" in as_json and "reference" in as_json

@@ -13,7 +13,7 @@ from wheeliso.analysis.response import DisturbanceResponse
 from wheeliso.as_data import AsData
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 
-__all__ = ["RESULTANTS", "OutputPeak", "output_peaks"]
+__all__ = ["RESULTANTS", "SweepPeak", "output_peaks"]
 
 #: The planar resultants beside the six outputs: (name, (x output, y output)).
 RESULTANTS = (("F_radial_out", ("Fx_out", "Fy_out")), ("M_radial_out", ("Mx_out", "My_out")))
@@ -22,7 +22,7 @@ _EDGE = 1e-9
 
 
 @dataclass(frozen=True, repr=False)
-class OutputPeak(AsData):
+class SweepPeak(AsData):
     """The largest amplitude of an output (its unit: N or N m) and the signed speed
     [rad/s] of the sweep it occurs at (the first such speed)."""
 
@@ -31,16 +31,16 @@ class OutputPeak(AsData):
 
 
 def output_peaks(responses: Mapping[str, DisturbanceResponse],
-                 speed_range: tuple[float, float] | None) -> dict[str, dict[str, OutputPeak]]:
+                 speed_range: tuple[float, float] | None) -> dict[str, dict[str, SweepPeak]]:
     """Per response, per output (the six at O, then the two radial resultants): its peak
     over the sweep speeds whose ``|Omega|`` lies in ``speed_range`` [rad/s] (``None``: over
     the whole sweep); no output for a case with no speed in the range."""
-    out: dict[str, dict[str, OutputPeak]] = {}
+    out: dict[str, dict[str, SweepPeak]] = {}
     for case, resp in responses.items():
         w = np.abs(resp.speeds)
         mask = (np.ones_like(w, bool) if speed_range is None else
                 (w >= speed_range[0] - _EDGE) & (w <= speed_range[1] + _EDGE))
-        row: dict[str, OutputPeak] = {}
+        row: dict[str, SweepPeak] = {}
         out[case] = row
         if not np.any(mask):
             continue
@@ -48,5 +48,5 @@ def output_peaks(responses: Mapping[str, DisturbanceResponse],
             (name, resp.resultant(xn, yn)) for name, (xn, yn) in RESULTANTS]
         for name, amp in amps:
             i = int(np.argmax(amp[mask]))
-            row[name] = OutputPeak(float(amp[mask][i]), float(resp.speeds[mask][i]))
+            row[name] = SweepPeak(float(amp[mask][i]), float(resp.speeds[mask][i]))
     return out

@@ -13,7 +13,7 @@ from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
 from wheeliso.analysis.modal import ModalResult
-from wheeliso.analysis.output_peaks import OutputPeak
+from wheeliso.analysis.output_peaks import SweepPeak
 from wheeliso.analysis.response import DisturbanceResponse, transmissibility
 from wheeliso.analysis.run_up import RunUpResult
 from wheeliso.analysis.spectra import Spectra
@@ -84,8 +84,8 @@ class SystemAnalysis(AsData):
     critical_no_gyro: list[CriticalSpeed]
     responses: dict[str, DisturbanceResponse]
     criteria: list[Criterion]
-    peaks_in_range: dict[str, dict[str, OutputPeak]]
-    peaks_over_sweep: dict[str, dict[str, OutputPeak]]
+    peaks_in_range: dict[str, dict[str, SweepPeak]]
+    peaks_over_sweep: dict[str, dict[str, SweepPeak]]
     at_speed: ModalResult | None = None
     critical_orders: tuple[float, ...] = ()
     harmonic_peaks: dict[str, HarmonicPeaks] = field(default_factory=dict)
@@ -208,8 +208,8 @@ class DesignAnalysis(AsData):
     responses: dict[str, DisturbanceResponse]
     criteria: list[Criterion]
     verdict: DesignVerdict
-    peaks_in_range: dict[str, dict[str, OutputPeak]]
-    peaks_over_sweep: dict[str, dict[str, OutputPeak]]
+    peaks_in_range: dict[str, dict[str, SweepPeak]]
+    peaks_over_sweep: dict[str, dict[str, SweepPeak]]
     platform: PlatformAnalysis | None = None
     at_speed: ModalResult | None = None
     control: ActiveControlResult | None = None

@@ -73,7 +73,7 @@ def generic_words(p: Mapping[str, Any]) -> str:
 class IsolatorFormat:
     """One isolator's design-file hooks.
 
-    Attributes
+    Parameters
     ----------
     name : str
         The isolator's ``kind`` and the value of ``platform.isolator``.

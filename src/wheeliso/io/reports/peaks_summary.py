@@ -12,7 +12,7 @@ from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.pipeline import DesignAnalysis
 
-__all__ = ["ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "HarmonicPeak", "HarmonicTable", "Peak",
+__all__ = ["ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "HarmonicPeak", "HarmonicPeakTable", "Peak",
            "PeakTable", "is_roundoff", "peak_table", "peaks_markdown"]
 
 PEAK_OUTPUTS = tuple((c.name, c.key_unit) for c in TRANSMITTED_OUTPUTS)
@@ -127,7 +127,7 @@ def _output_key(name: str) -> str:
 
 
 @dataclass(frozen=True)
-class HarmonicTable(Record):
+class HarmonicPeakTable(Record):
     """``harmonic_peaks_in_speed_range[name]``: the peak of each output under one
     harmonic table over the working range, as computed by the pipeline."""
 
@@ -135,7 +135,7 @@ class HarmonicTable(Record):
     outputs: dict[str, HarmonicPeak]
 
     @classmethod
-    def of(cls, p: HarmonicPeaks) -> HarmonicTable:
+    def of(cls, p: HarmonicPeaks) -> HarmonicPeakTable:
         return cls(tuple(rpm(v) for v in p.speed_range), {
             _output_key(pk.output): HarmonicPeak(
                 num(pk.amplitude), _rpm_or_none(pk.speed), num(pk.frequency_hz),

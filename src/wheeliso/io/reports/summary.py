@@ -33,7 +33,7 @@ from wheeliso.io.reports.modes_summary import (
 from wheeliso.io.reports.peaks_summary import (
     ROUNDOFF_NOTE,
     ROUNDOFF_RTOL,
-    HarmonicTable,
+    HarmonicPeakTable,
     PeakTable,
     peak_table,
     peaks_markdown,
@@ -134,7 +134,7 @@ class Summary(Record):
     all_criteria_pass: bool = key()
     peak_transmission_in_speed_range: PeakTable = key()
     peak_transmission_over_sweep: PeakTable = key()
-    harmonic_peaks_in_speed_range: dict[str, HarmonicTable] = key()
+    harmonic_peaks_in_speed_range: dict[str, HarmonicPeakTable] = key()
     provenance: Provenance | None = key(omit=True)
     modes_at_speed: ModesAtSpeed | None = key(omit=True)
     wheel_modes: WheelModesSummary | None = key(omit=True)
@@ -173,7 +173,7 @@ class Summary(Record):
             peak_transmission_in_speed_range=peak_table(analysis, in_range=True),
             peak_transmission_over_sweep=peak_table(analysis, in_range=False),
             harmonic_peaks_in_speed_range={
-                name: HarmonicTable.of(p) for name, p in analysis.harmonic_peaks.items()},
+                name: HarmonicPeakTable.of(p) for name, p in analysis.harmonic_peaks.items()},
             provenance=provenance,
             modes_at_speed=None if analysis.at_speed is None else ModesAtSpeed.of(
                 analysis.at_speed),
