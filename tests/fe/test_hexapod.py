@@ -113,7 +113,7 @@ def test_the_example_reads_as_the_cubic_hexapod_it_describes(tmp_path):
     ({"base_radius_mm": 90.0}, "platform.base_radius_mm is a key of the other layout"),
     ({"strut_length_mm": 120.0}, "platform.strut_length_mm = 120 mm must be shorter"),
     ({"h_AO_m": 0.05}, "platform.h_AO_m = 0.05 m puts the mounting plane O above"),
-    ({"struts": "springs"}, "platform.struts must be one of rods, axial"),
+    ({"struts": "axial"}, "platform.struts must be one of rods"),
     ({"strut_stiffness_N_per_m": -1.0}, "platform.strut_stiffness_N_per_m"),
     ({"strut_stifness_N_per_m": 1.0}, "did you mean 'strut_stiffness_N_per_m'"),
 ])
@@ -163,3 +163,17 @@ def test_a_study_varies_the_hexapods_struts(tmp_path):
         rows = list(csv.DictReader(fh))
     f1 = [float(r["f1_Hz"]) for r in rows]
     assert f1[1] / f1[0] == pytest.approx(2.0, rel=2e-2)
+
+
+def test_a_plate_on_massless_struts_is_refused_by_the_fe_pipeline_naming_the_way_out():
+    """Six dofs (a rigid plate on ideal struts) are fewer than the smallest modal basis;
+    the refusal says what to give instead (its stiffness as a [support], or rods)."""
+    from wheeliso import analyze_design, zhou_li_2012
+    from wheeliso.spec import PlatformDesign
+
+    iso = Hexapod(_stewart(), K_STRUT)
+    design = replace(zhou_li_2012(), support=None, reference=None,
+                     platform=PlatformDesign(iso, h_AO=0.1))
+    with pytest.raises(InputError, match=r"has 6 dofs, fewer than the smallest modal basis "
+                                         r"\(8\).*\[support\].*rods"):
+        analyze_design(design)

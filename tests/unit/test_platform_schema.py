@@ -61,7 +61,7 @@ def _variants() -> list[dict[str, Any]]:
         _with(BASE["hexapod"], ("cube_edge_mm", "strut_length_mm", "cube_centre_depth_mm"),
               layout="joint_circles", base_radius_mm=110.0, top_radius_mm=60.0,
               base_depth_mm=60.0, top_depth_mm=5.0, base_pair_angle_deg=15.0,
-              top_pair_angle_deg=30.0, struts="axial", strut_damping_N_s_per_m=20.0),
+              top_pair_angle_deg=30.0, elements_per_strut=3, strut_damping_N_s_per_m=20.0),
     ]
 
 

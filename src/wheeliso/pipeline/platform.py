@@ -126,6 +126,12 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     pd = design.platform
     assert pd is not None
     stages.stage("modal basis: convergence check")
+    if full.n_dofs < BASIS_CANDIDATES[0]:  # a rigid plate on massless springs
+        raise InputError(
+            f"the FE model of the {pd.platform.describe()} has {full.n_dofs} dofs, fewer "
+            f"than the smallest modal basis ({BASIS_CANDIDATES[0]}): an isolator with no "
+            "mass of its own is its 6x6 stiffness at A; give that as a [support] (Ks at S), "
+            "or model its parts with mass (a hexapod's struts as rods)")
     check = basis_check_speeds(speeds)
     modes = _mode_set(full)  # one factorisation and eigen-solution for every candidate
     # compare the seven lowest frequencies, or fewer if strong damping leaves fewer

@@ -11,7 +11,7 @@
     strut_stiffness_N_per_m = 2.0e5
     strut_damping_N_s_per_m = 0.0  # axial viscous damping of each strut
     strut_mass_kg = 0.005
-    struts = "rods"                # "rods" (beam elements) or "axial" (ideal springs)
+    struts = "rods"                # rods of beam elements
     h_AO_m = 0.065                 # below the base joints
 
 The keys are the rows of :data:`HEXAPOD` (the parser reads by them, the resolved design
@@ -96,8 +96,9 @@ _ROWS: tuple[Key, ...] = (
     Key("strut_mass_kg", unit="kg", default=0.005, lo=0.0, hi=100.0,
         why="a strut, lighter than any wheel", doc="each strut's mass (along a rod, at "
         "the ends of an axial strut)", write=_iso("strut_mass_kg")),
-    Key("struts", kind="choice", default="rods", choices=("rods", "axial"),
-        doc="rods of beam elements (flexure joints, local modes) or ideal axial springs",
+    Key("struts", kind="choice", default="rods", choices=("rods",),
+        doc="rods of beam elements (flexure joints, local modes); ideal axial struts "
+            "(`Hexapod(struts=\"axial\")`, six dofs) are the Python API's, for K_A",
         write=_iso("struts")),
     Key("elements_per_strut", kind="whole", default=4, lo=1, hi=64,
         why="the rod's local modes converge long before", doc="rods: beam elements per "
