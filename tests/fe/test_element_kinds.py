@@ -306,7 +306,8 @@ def test_beams_kind_gives_the_mesh_matrices_and_rayleigh() -> None:
     parts = assemble_parts(mesh)
     assert parts.K_rayleigh is parts.K and parts.M_rayleigh is parts.M and parts.C is None
     assert mesh.beams.rayleigh and ELEMENT_KINDS["beam"] is Beams
-    assert mesh.element_counts() == {"beam": mesh.n_elements, "bushing": 0, "strut": 0}
+    assert mesh.element_counts() == {"beam": mesh.n_elements, "bushing": 0, "strut": 0,
+                                     "point_mass": 0}
 
 
 def test_bushing_added_to_a_beam_platform(wheel) -> None:  # type: ignore[no-untyped-def]
@@ -378,7 +379,7 @@ def test_module_docstring_example_runs() -> None:
 
 def test_element_counts_count_every_element() -> None:
     mesh = _toy(None).frame.with_elements(Strut((1, 3), 1e3), Strut((2, 4), 1e3))
-    assert mesh.element_counts() == {"beam": 0, "bushing": 4, "strut": 2}
+    assert mesh.element_counts() == {"beam": 0, "bushing": 4, "strut": 2, "point_mass": 0}
 
 
 def test_nastran_export_refuses_what_it_cannot_write() -> None:

@@ -41,7 +41,7 @@ any mesh element)::
     >>> K_b = np.diag([1e4, 1e4, 2e4, 5.0, 5.0, 8.0])   # N/m, N m/rad, local axes
     >>> mesh = mesh.with_elements(Bushing((1, ground), K_b, damping=1e-3 * K_b))
     >>> mesh.element_counts()
-    {'beam': 0, 'bushing': 1, 'strut': 0}
+    {'beam': 0, 'bushing': 1, 'strut': 0, 'point_mass': 0}
 """
 
 from __future__ import annotations
@@ -65,7 +65,8 @@ from wheeliso.fe.beam import (
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-__all__ = ["ElementMatrices", "ElementKind", "Beams", "Bushing", "Strut", "ELEMENT_KINDS"]
+__all__ = ["ElementMatrices", "ElementKind", "Beams", "Bushing", "Strut", "PointMass",
+           "ELEMENT_KINDS"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -320,5 +321,42 @@ class Strut:
         return self
 
 
+@dataclass(frozen=True, eq=False)
+class PointMass:
+    """A rigid point mass on node a: ``mass`` [kg] on its translations and one rotary
+    inertia ``rotary_inertia`` [kg m^2] about every axis (so it turns with the mesh
+    unchanged). It has no stiffness; node b is any other node and carries nothing (the
+    two-node form of the assembly): the mass of a mount or a joint between two springs.
+    """
+
+    nodes: tuple[int, int]
+    mass: float
+    rotary_inertia: float = 0.0
+    rayleigh: bool = False
+    kind: ClassVar[str] = "point_mass"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "nodes", _two_nodes("point mass", self.nodes))
+        object.__setattr__(self, "mass", check_positive("point mass [kg]", self.mass))
+        object.__setattr__(self, "rotary_inertia", check_positive(
+            "point mass rotary inertia [kg m^2]", self.rotary_inertia, allow_zero=True))
+
+    @property
+    def connectivity(self) -> IntArray:
+        """``[[a, b]]``."""
+        return np.array([self.nodes], dtype=np.int64)
+
+    def matrices(self, nodes: FloatArray) -> ElementMatrices:
+        """No stiffness; ``diag(m, m, m, J, J, J)`` on node a's dofs."""
+        M = np.zeros((1, 12, 12))
+        M[0, :6, :6] = np.diag([self.mass] * 3 + [self.rotary_inertia] * 3)
+        return ElementMatrices(K=np.zeros((1, 12, 12)), M=M)
+
+    def rotated(self, rotation: FloatArray) -> PointMass:
+        """The same point mass (its inertia is the same about every axis)."""
+        return self
+
+
 #: The element kinds by name (the registry a design file or a summary names them by).
-ELEMENT_KINDS: Mapping[str, type] = {"beam": Beams, "bushing": Bushing, "strut": Strut}
+ELEMENT_KINDS: Mapping[str, type] = {"beam": Beams, "bushing": Bushing, "strut": Strut,
+                                     "point_mass": PointMass}
