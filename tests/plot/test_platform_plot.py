@@ -278,3 +278,19 @@ def test_mode_views_have_no_ticks_nor_grid(modes: NodalModes) -> None:
     for axis, name in ((ax.xaxis, "x"), (ax.yaxis, "y"), (ax.zaxis, "z")):
         assert len(axis.get_ticklocs()) == 0  # shapes, not coordinates: no tick, no grid
         assert axis.get_label_text() == name
+
+
+def test_a_hexapods_struts_are_drawn_as_inclined_beams() -> None:
+    """The cubic hexapod's struts rise at 35.3 deg (a cube edge against the body
+    diagonal's normal plane: arcsin(1/sqrt(3))), neither horizontal nor vertical."""
+    from wheeliso import zhou_li_2012
+    from wheeliso.fe.hexapod import Hexapod
+    from wheeliso.fe.model import wheel_on_platform
+    from wheeliso.fe.strut_geometry import cubic
+
+    iso = Hexapod(cubic(edge_m=0.12, strut_length_m=0.1, centre_m=(0.0, 0.0, -0.035)),
+                  2e5, strut_mass_kg=0.005, struts="rods")
+    system = wheel_on_platform(iso, zhou_li_2012().wheel, h_AO=0.07)
+    ax = plot_platform(system)
+    labels = {c.get_label() for c in _collections(ax, "beam")}
+    assert labels == {BEAM_STYLE["inclined"][1]}

@@ -26,7 +26,11 @@ MM = 1e3  # drawing unit: mm per m
 
 #: Colour, legend label per element class.
 BEAM_STYLE = {"horizontal": ("tab:blue", "horizontal beam"),
-              "vertical": ("tab:orange", "vertical beam")}
+              "vertical": ("tab:orange", "vertical beam"),
+              "inclined": ("tab:green", "inclined beam")}
+#: An element within this angle of the horizontal plane (of the z axis) is drawn as
+#: horizontal (vertical); between the two, as inclined (a hexapod's struts, a slanted fold).
+LEVEL_DEG = 10.0
 
 
 LINK_COLOUR = "dimgray"
@@ -60,10 +64,13 @@ class _Frame:
     clamped: tuple[int, ...]
     h_AO: float | None
 
-    def vertical(self) -> NDArray[np.bool_]:
-        """Per element: ``True`` if its axis is closer to z than to the horizontal plane."""
+    def kinds(self) -> NDArray[np.str_]:
+        """Per element: ``"horizontal"``, ``"vertical"`` or ``"inclined"``
+        (:data:`LEVEL_DEG` from the plane or the axis)."""
         d = self.nodes[self.elements[:, 1]] - self.nodes[self.elements[:, 0]]
-        return np.asarray(np.abs(d[:, 2]) > np.hypot(d[:, 0], d[:, 1]))
+        elevation = np.degrees(np.arctan2(np.abs(d[:, 2]), np.hypot(d[:, 0], d[:, 1])))
+        return np.where(elevation < LEVEL_DEG, "horizontal",
+                        np.where(elevation > 90.0 - LEVEL_DEG, "vertical", "inclined"))
 
     def wheel_radius(self) -> float:
         """Radius of the drawn wheel outline [m]: the plate radius (slaves' distance to z)."""
@@ -175,8 +182,7 @@ def _draw_frame(ax: Any, frame: _Frame, nodes: FloatArray, ring: FloatArray, *,
     collection of segments; the wheel outline one line.
     """
     P = nodes * MM
-    vertical = frame.vertical()
-    kinds = np.where(vertical, "vertical", "horizontal")
+    kinds = frame.kinds()
     beam_colours = ([BEAM_STYLE[str(k)][0] for k in kinds] if colours is None
                     else list(colours))
     colour_of = np.asarray(beam_colours, dtype=object)
