@@ -53,13 +53,19 @@ def block() -> str:
     return "\n".join(lines)
 
 
+def replaced(page: str, begin: str, end: str, generated: str) -> str:
+    """``page`` with the text between its one ``begin`` and its one ``end`` marker replaced
+    by ``generated`` (docs/make_input.py writes its own block the same way)."""
+    if page.count(begin) != 1 or page.count(end) != 1 or page.index(begin) > page.index(end):
+        raise SystemExit(f"{PAGE} must hold one {begin!r} before one {end!r}")
+    head, rest = page.split(begin)
+    _, tail = rest.split(end)
+    return f"{head}{begin}\n{generated}{end}{tail}"
+
+
 def text(page: str) -> str:
     """``page`` with the generated block replaced by today's."""
-    if page.count(BEGIN) != 1 or page.count(END) != 1 or page.index(BEGIN) > page.index(END):
-        raise SystemExit(f"{PAGE} must hold one {BEGIN!r} before one {END!r}")
-    head, rest = page.split(BEGIN)
-    _, tail = rest.split(END)
-    return f"{head}{BEGIN}\n{block()}{END}{tail}"
+    return replaced(page, BEGIN, END, block())
 
 
 if __name__ == "__main__":
