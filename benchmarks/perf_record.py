@@ -1,0 +1,75 @@
+"""The benchmarks' measurements, kept for the README's Performance table.
+
+A benchmark run with ``--record`` writes its rows to ``benchmarks/performance.json``
+(one entry per benchmark, replaced whole); ``python docs/make_performance.py`` renders
+the README's table from that file, and a test keeps the two equal. Each row is one
+measure: what was measured, its value, its unit, the target and whether lower or higher
+is better. The entry states the command, the date, the machine and its load average, so a
+reader can tell a quiet machine's figures from a busy one's.
+
+Usage in a benchmark::
+
+    from perf_record import Row, add_record_flag, record
+    add_record_flag(parser)
+    ...
+    if args.record:
+        record("bench_reduced", [Row("Campbell / eig", 1.18, "x", 1.2)], sys.argv)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+PERFORMANCE_JSON = Path(__file__).with_name("performance.json")
+
+
+@dataclass(frozen=True)
+class Row:
+    """One measure: ``value`` in ``unit`` against ``target`` (None: no target)."""
+
+    measure: str
+    value: float
+    unit: str
+    target: float | None = None
+    better: str = "lower"  # "lower" or "higher"
+
+    def met(self) -> bool | None:
+        if self.target is None:
+            return None
+        return self.value <= self.target if self.better == "lower" else self.value >= self.target
+
+
+def add_record_flag(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--record", action="store_true",
+                        help="write this run's rows to benchmarks/performance.json")
+
+
+def _machine() -> str:
+    return (f"{os.cpu_count()} cores, {platform.machine()}, {platform.system()} "
+            f"{platform.release()}, Python {platform.python_version()}")
+
+
+def record(bench: str, rows: Sequence[Row], argv: Sequence[str], note: str = "") -> None:
+    """Replace ``bench``'s entry in ``performance.json`` with ``rows``."""
+    data = json.loads(PERFORMANCE_JSON.read_text()) if PERFORMANCE_JSON.exists() else {}
+    benches = data.setdefault("benchmarks", {})
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    benches[bench] = {
+        "command": "PYTHONPATH=src python benchmarks/" + " ".join(
+            [Path(argv[0]).name, *argv[1:]]),
+        "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "machine": _machine(),
+        "load_average_1min": round(load[0], 2),
+        "note": note,
+        "rows": [asdict(r) for r in rows],
+    }
+    data["benchmarks"] = dict(sorted(benches.items()))
+    PERFORMANCE_JSON.write_text(json.dumps(data, indent=2) + "\n")
+    print(f"recorded {len(rows)} rows of {bench} in {PERFORMANCE_JSON.name}")
