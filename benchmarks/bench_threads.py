@@ -27,6 +27,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from perf_record import Row, add_record_flag, record
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT / "examples" / "zhou_li_2012_platform.toml"
 _BURN = "while True:\n    pass\n"
@@ -66,6 +68,7 @@ def main() -> int:
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--busy", type=int, default=1, help="CPU-burning processes beside it")
     p.add_argument("--figures", action="store_true", help="draw the figures too")
+    add_record_flag(p)
     args = p.parse_args()
     burners = [subprocess.Popen([sys.executable, "-c", _BURN]) for _ in range(args.busy)]
     best: dict[str, tuple[float, float]] = {}
@@ -88,6 +91,12 @@ def main() -> int:
     print(f"smallest: default threads wall {wd:.2f} s cpu {cd:.2f} s; one BLAS thread "
           f"wall {wp:.2f} s cpu {cp:.2f} s")
     print(f"ratio default / one thread: wall {wd / wp:.2f}, cpu {cd / cp:.2f}")
+    if args.record:
+        what = f"{args.design.stem}, {'with' if args.figures else 'no'} figures"
+        record("bench_threads", [
+            Row(f"{what}, {args.busy} busy core(s): wall, one BLAS thread", wp, "s"),
+            Row(f"{what}: wall, default threads / one thread", wd / wp, "x", 1.0, "higher"),
+        ], sys.argv)
     return 0
 
 
