@@ -22,16 +22,20 @@ from numpy.typing import NDArray
 from wheeliso.errors import InputError
 from wheeliso.fe.assembly import assemble, check_constrained, constrain
 from wheeliso.fe.mesh import FrameMesh
+from wheeliso.models.six_dof import FREE_BASE_DOF_NAMES
+from wheeliso.models.sparse_linalg import factorize_spd, is_sparse
 from wheeliso.models.support import displacement_transfer
 
 if TYPE_CHECKING:
     from wheeliso.fe.isolator import Isolator
+    from wheeliso.models.system import SecondOrderSystem
 
 FloatArray = NDArray[np.float64]
 
 __all__ = [
     "EffectiveStiffness",
     "effective_stiffness",
+    "model_effective_stiffness",
     "compliance_at_master",
     "support_transfer",
     "KS_LABELS",
@@ -122,7 +126,46 @@ def effective_stiffness(
     """
     mesh = platform if isinstance(platform, FrameMesh) else platform.mesh(master_height=0.0)
     K_A = np.linalg.inv(compliance_at_master(mesh))
-    K_A = 0.5 * (K_A + K_A.T)
+    return _decomposed(0.5 * (K_A + K_A.T))
+
+
+def model_effective_stiffness(system: SecondOrderSystem) -> EffectiveStiffness | None:
+    """:func:`effective_stiffness` of the isolator a wheel-on-platform model was built on
+    (:func:`wheeliso.fe.model.wheel_on_platform`, clamped), from the model's own ``K``:
+    no mesh or assembly of its own, and the factorisation of ``K`` the build's check made
+    (:func:`~wheeliso.models.sparse_linalg.factorize_spd` keeps it by content).
+
+    The model's node 1 (its first six dofs) is the rigid master at the wheel CoM F,
+    ``h_AF`` above A on the same rigid plate: unit loads there give the compliance
+    ``B_F``, and the rigid transfer ``u_F = T u_A`` (``T``: :func:`support_transfer` of
+    ``-h_AF``) gives ``K_A = T^T B_F^-1 T`` (the same matrix as the mesh's with the master
+    at A, to rounding). A condensed model (no beam mass) is ``B_F^-1`` already. ``None``
+    for a model this does not describe: no FE data, a free base, a two-body wheel's
+    flywheel dofs, a modal reduction.
+    """
+    fe = system.fe
+    if (fe is None or system.basis is not None or system.n_dofs != fe.expansion.shape[1]
+            or system.rotor_map is None or system.wheel_map is not None
+            or not np.array_equal(system.rotor_map, np.eye(6, system.n_dofs))
+            or system.dofs[-6:] == FREE_BASE_DOF_NAMES):
+        return None
+    K = system.K
+    if not is_sparse(K) and (fe.include_beam_mass or K.shape != (6, 6)):
+        return None
+    if is_sparse(K):
+        E = np.zeros((system.n_dofs, 6))
+        E[:6, :] = np.eye(6)
+        B = factorize_spd(K, system.dofs).solve(E)[:6, :]
+        K_F = np.linalg.inv(0.5 * (B + B.T))
+    else:  # the exact static condensation onto node 1
+        K_F = np.asarray(K, dtype=float)
+    T = support_transfer(-fe.h_AF)
+    K_A = T.T @ (0.5 * (K_F + K_F.T)) @ T
+    return _decomposed(0.5 * (K_A + K_A.T))
+
+
+def _decomposed(K_A: FloatArray) -> EffectiveStiffness:
+    """``K_A`` (symmetric) and its decomposition into ``Ks`` and ``hAS`` (Eq. 6)."""
     h_xz = -K_A[0, 4] / K_A[0, 0]
     h_yz = K_A[1, 3] / K_A[1, 1]
     h = 0.5 * (h_xz + h_yz)

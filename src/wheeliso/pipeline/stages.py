@@ -36,7 +36,7 @@ from wheeliso.design.criteria import check_criteria
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Disturbance, Harmonic, HarmonicTable
 from wheeliso.errors import InputError
-from wheeliso.fe.model import wheel_on_platform
+from wheeliso.fe.model import isolator_mesh, wheel_on_platform
 from wheeliso.fe.stiffness import EffectiveStiffness, effective_stiffness
 from wheeliso.models.moduli import Modulus
 from wheeliso.models.outputs import OUTPUT_NAMES
@@ -238,8 +238,10 @@ def equivalent_support(platform: PlatformDesign,
 
 def _one_material(platform: PlatformDesign) -> Modulus | None:
     """The material every stiffness of the isolator follows (no beams; each element with
-    a stiffness has the same ``modulus``), else ``None``."""
-    mesh = platform.platform.mesh()
+    a stiffness has the same ``modulus``), else ``None``. The model's mesh (kept by
+    :func:`~wheeliso.fe.model.isolator_mesh`): which elements have a stiffness does not
+    depend on the height of the rigid master."""
+    mesh = isolator_mesh(platform.platform, platform.h_AF)
     if len(mesh.elements):
         return None
     found = {id(m): m for m in (getattr(e, "modulus", None) for e in mesh.discrete
@@ -250,8 +252,9 @@ def _one_material(platform: PlatformDesign) -> Modulus | None:
 
 
 def beam_mass(platform: PlatformDesign) -> float:
-    """Mass of the platform's beams ``sum rho A L`` [kg] (its mesh, no piezo layers)."""
-    return platform.platform.mesh().total_beam_mass()
+    """Mass of the platform's beams ``sum rho A L`` [kg] (its mesh, no piezo layers: the
+    model's, :func:`~wheeliso.fe.model.isolator_mesh`)."""
+    return isolator_mesh(platform.platform, platform.h_AF).total_beam_mass()
 
 
 def reduced_beside(design: Design, settings: AnalysisSettings, speeds: np.ndarray,

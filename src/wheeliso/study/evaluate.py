@@ -44,6 +44,7 @@ from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Imbalance, check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.fe.model import isolator_mesh
+from wheeliso.fe.stiffness import EffectiveStiffness, model_effective_stiffness
 from wheeliso.models.outputs import output_channel
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
@@ -224,6 +225,10 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
                          "(the active-control study); use wheeliso analyze")
     job.speeds = speed_grid(design, settings)
     sys = design_model(design)
+    # K_A from the model's own K, while its factorisation is the last kept (for the
+    # reduced model beside: the verdict's)
+    effective = (model_effective_stiffness(sys)
+                 if design.platform is not None and "criteria" in names else None)
     if design.platform is not None:
         red = reduce_fe(design, sys, job.speeds, basis)
         sys = red.system
@@ -231,16 +236,17 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
     job.system, job.view = sys, _view(design, sys, job.speeds)
     job.orders = tuple(settings.harmonic_orders)
     if "criteria" in names:
-        job.extras = _verdict_jobs(design, job.speeds)
+        job.extras = _verdict_jobs(design, job.speeds, effective)
     return job
 
 
-def _verdict_jobs(design: Design, speeds: np.ndarray) -> list[tuple[str, _Job]]:
+def _verdict_jobs(design: Design, speeds: np.ndarray,
+                  effective: EffectiveStiffness | None = None) -> list[tuple[str, _Job]]:
     """The other models the pipeline's verdict counts (:func:`wheeliso.pipeline.
     analyze_design`), as jobs with their source: the reduced model beside an FE platform
     (on its equivalent support), and the reduced models of the wheels the design's paper
     counts (:attr:`wheeliso.papers.Reference.verdict_wheels`, e.g. the Table 2 two-body
-    wheel) on the design's support."""
+    wheel) on the design's support; ``effective``: the platform's K_A if known."""
     wheels = [] if design.platform is None else [("", design.wheel)]
     if design.reference is not None:
         wheels += reference(design.reference, key="reference").verdict_wheels(design)
@@ -249,7 +255,7 @@ def _verdict_jobs(design: Design, speeds: np.ndarray) -> list[tuple[str, _Job]]:
     support = design.support
     if support is None:
         assert design.platform is not None  # a design has a support or a platform
-        support = equivalent_support(design.platform)
+        support = equivalent_support(design.platform, effective)
     jobs = [(source, _Job(design=replace(design, wheel=wheel), values={}, speeds=speeds,
                           system=reduced_model(wheel, support))) for source, wheel in wheels]
     for _, j in jobs:
