@@ -211,7 +211,7 @@ _LOCK = threading.Lock()
 
 def isolator_mesh(platform: Isolator, master_height: float) -> FrameMesh:
     """``platform.mesh(master_height=...)``, built once for the model and what else reads
-    the same mesh (a study's mass metric: :func:`wheeliso.study.evaluate.mass_values`).
+    the same mesh (a study's mass metric: :func:`wheeliso.study.metrics.mass_values`).
     An isolator that is not hashable (one holding arrays) is meshed every time."""
     key = (platform, float(master_height))
     try:

@@ -26,7 +26,7 @@ import logging
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -43,7 +43,6 @@ from wheeliso.design.criteria import (
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Imbalance, check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.fe.model import isolator_mesh
 from wheeliso.fe.stiffness import EffectiveStiffness, model_effective_stiffness
 from wheeliso.models.outputs import output_channel
 from wheeliso.models.six_dof import reduced_model
@@ -69,14 +68,12 @@ from wheeliso.study.metrics import (
     Metric,
     check_metrics,
     criteria_values,
+    mass_values,
     metric_columns,
     model_pass_values,
 )
 from wheeliso.study.pointing_metric import coupled_of, pointing_model, pointing_values
 from wheeliso.units import speeds_from_design, to_rpm
-
-if TYPE_CHECKING:
-    from wheeliso.fe.mesh import FrameMesh
 
 _T = TypeVar("_T")
 
@@ -384,23 +381,3 @@ def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
     for label, xn, yn, unit in RADIAL_RESULTANTS:
         out[f"peak_{label}_{unit}"] = float(resp.resultant(xn, yn)[mask].max())
     return out
-
-
-def mass_values(design: Design) -> dict[str, float]:
-    """The wheel's mass, the platform's beam mass and the isolator's mass [kg] (NaN
-    without a platform)."""
-    if design.platform is None:
-        return {"wheel_mass_kg": float(design.wheel.mass),
-                "platform_beam_mass_kg": math.nan, "isolator_mass_kg": math.nan}
-    # the mesh the design's model is built on (one mesh per design: the masses do not
-    # depend on the height of the rigid master, the wheel's CoM)
-    pd = design.platform
-    mesh = isolator_mesh(pd.platform, pd.h_AF)
-    beams = float(mesh.total_beam_mass())
-    return {"wheel_mass_kg": float(design.wheel.mass), "platform_beam_mass_kg": beams,
-            "isolator_mass_kg": beams + discrete_mass(mesh)}
-
-
-def discrete_mass(mesh: FrameMesh) -> float:
-    """The mass of a mesh's discrete elements [kg] (:meth:`FrameMesh.discrete_mass`)."""
-    return mesh.discrete_mass()

@@ -3,7 +3,7 @@
 One row of :data:`METRICS` per metric; :func:`metric_columns` gives the table's metric
 columns for a selection, always in the same order. The values themselves are computed by
 :mod:`wheeliso.study.evaluate`; :func:`criteria_values` and :func:`model_pass_values` turn
-its criteria and verdict into their columns.
+its criteria and verdict into their columns; :func:`mass_values` is the ``mass`` metric.
 
 Criterion margins are **normalised**, so that one constraint ``margin >= 0`` fits them
 all: a frequency criterion's margin (in Hz, positive when met, as
@@ -20,13 +20,19 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from wheeliso.design.criteria import Criterion, DesignVerdict
 from wheeliso.errors import InputError, quoted
+from wheeliso.fe.model import isolator_mesh
 from wheeliso.models.dof_words import AXIAL_ROTATION
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.spec import PLATFORM_MODELS, WHEEL_MODELS
 from wheeliso.study.seam import key_stem, key_unit
+
+if TYPE_CHECKING:
+    from wheeliso.fe.mesh import FrameMesh
+    from wheeliso.spec import Design
 
 __all__ = ["COLUMN_WORDS", "CRITERIA", "DEFAULT_METRICS", "DISPLAY_UNITS", "KEY_WORDS",
            "METRICS", "MODEL_PASS_COLUMNS", "Metric", "N_FREQUENCIES", "column_label",
@@ -295,3 +301,23 @@ def criteria_values(criteria: Sequence[Criterion], top_rpm: float, *,
         passes = all(c.verdict != "fail" for c in criteria)
     out["passes_all"] = float(passes)
     return out
+
+
+def mass_values(design: Design) -> dict[str, float]:
+    """The wheel's mass, the platform's beam mass and the isolator's mass [kg] (NaN
+    without a platform)."""
+    if design.platform is None:
+        return {"wheel_mass_kg": float(design.wheel.mass),
+                "platform_beam_mass_kg": math.nan, "isolator_mass_kg": math.nan}
+    # the mesh the design's model is built on (one mesh per design: the masses do not
+    # depend on the height of the rigid master, the wheel's CoM)
+    pd = design.platform
+    mesh = isolator_mesh(pd.platform, pd.h_AF)
+    beams = float(mesh.total_beam_mass())
+    return {"wheel_mass_kg": float(design.wheel.mass), "platform_beam_mass_kg": beams,
+            "isolator_mass_kg": beams + discrete_mass(mesh)}
+
+
+def discrete_mass(mesh: FrameMesh) -> float:
+    """The mass of a mesh's discrete elements [kg] (:meth:`FrameMesh.discrete_mass`)."""
+    return mesh.discrete_mass()
