@@ -140,7 +140,7 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     n = nominal.n_modes
     modes = mode_set(full, _next_size(n, full.n_dofs))
     small = modes.reduction(n)
-    big = modes.reduction(modes.phi.shape[1])
+    big = modes.frequency_model(modes.phi.shape[1])  # its frequencies only
     k = min(nominal.n_compare, n)
     err = 0.0
     try:
