@@ -1,8 +1,8 @@
 """Benchmark: batch evaluation (wheeliso.study.evaluate), designs per hour on one core.
 
 Run: ``PYTHONPATH=src python benchmarks/bench_evaluate.py [--reduced N] [--fe N]
-[--check N]``. One BLAS thread; CPU time of this process (``time.process_time``), so a
-busy machine changes the wall time but hardly the figures.
+[--check N] [--growth N] [--record]``. One BLAS thread; CPU time of this process
+(``time.process_time``), so a busy machine changes the wall time but hardly the figures.
 
 - reduced: ``N`` (default 2000) variants of the paper's reduced design (``zhou_li_2012``:
   support stiffnesses and imbalances drawn +/-20 %), the default metrics and sweep
@@ -10,7 +10,13 @@ busy machine changes the wall time but hardly the figures.
 - lean FE: ``N`` (default 200) variants of the paper's platform
   (``zhou_li_2012_platform``: strip thickness +/-0.05 mm, width +/-0.2 mm, modulus
   +/-5 %, imbalances +/-20 %), with the nominal design's basis size
-  (``evaluate(..., nominal=...)``). Target 20,000 designs per hour per core (0.18 s).
+  (``evaluate(..., nominal=...)``), 4 elements per segment (462 dofs). Target 300,000
+  designs per hour per core (issue 28; 12 ms per design).
+- growth: for ``--growth`` (default 6) of the FE variants at 4 and 32 elements per
+  segment (462 and 3822 dofs), the per-design cost of ``evaluate`` and of the modes stage
+  (``mode_set`` of the check's larger size), each the smallest CPU time of
+  :data:`ROUNDS` rounds, interleaved; the row is the ratio of the two growths (target
+  <= 1: the batch grows no faster than the modes with the mesh).
 - basis check on a sample: for ``--check`` (default 10) of the FE variants, the
   pipeline's full basis check (candidate reductions against the full FE model's damped
   frequencies at rest, mid-sweep and top): the size it chooses and the error of the
@@ -27,21 +33,31 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 from dataclasses import replace  # noqa: E402
 
 import numpy as np  # noqa: E402
+from perf_record import Row, add_record_flag, record  # noqa: E402
 
 from wheeliso.design.settings import AnalysisSettings  # noqa: E402
-from wheeliso.models.modal_basis import modal_convergence  # noqa: E402
+from wheeliso.models.modal_basis import modal_convergence, mode_set  # noqa: E402
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012, zhou_li_2012_platform  # noqa: E402
-from wheeliso.pipeline import basis_size, design_model, speed_grid  # noqa: E402
+from wheeliso.pipeline import (  # noqa: E402
+    BASIS_CANDIDATES,
+    basis_size,
+    design_model,
+    speed_grid,
+)
 from wheeliso.spec import Design  # noqa: E402
 from wheeliso.study.evaluate import evaluate  # noqa: E402
-from wheeliso.study.fe_basis import nominal_basis  # noqa: E402
+from wheeliso.study.fe_basis import NominalBasis, nominal_basis  # noqa: E402
 
 TARGET_REDUCED_PER_HOUR = 100_000
-TARGET_FE_PER_HOUR = 20_000
+TARGET_FE_PER_HOUR = 300_000
+TARGET_GROWTH = 1.0
+GROWTH_MESHES = (4, 32)
+ROUNDS = 3
 SEED = 12
 
 
@@ -77,7 +93,7 @@ def fe_designs(n: int, rng: np.random.Generator) -> tuple[Design, list[Design]]:
     return d, out
 
 
-def rate(label: str, designs: list[Design], target: float, **kw: object) -> None:
+def rate(label: str, designs: list[Design], target: float, **kw: object) -> float:
     t0 = time.process_time()
     rows = evaluate(designs, **kw)  # type: ignore[arg-type]
     cpu = time.process_time() - t0
@@ -87,6 +103,53 @@ def rate(label: str, designs: list[Design], target: float, **kw: object) -> None
     print(f"{label}: {len(designs)} designs in {cpu:.2f} s CPU = {1e3 * cpu / len(designs):.1f}"
           f" ms/design = {per_hour:,.0f} designs/hour/core (target {target:,.0f}: "
           f"{verdict}); {failed} error rows")
+    return per_hour
+
+
+def refined(d: Design, elements_per_segment: int) -> Design:
+    pd = d.platform
+    assert pd is not None
+    return replace(d, platform=replace(pd, platform=replace(
+        pd.platform, elements_per_segment=elements_per_segment)))
+
+
+def _per_design(designs: list[Design], nb: NominalBasis) -> tuple[float, float]:
+    """CPU seconds per design of ``evaluate`` and of the modes stage (one round)."""
+    t0 = time.process_time()
+    evaluate(designs, nominal=nb)
+    batch = time.process_time() - t0
+    modes = 0.0
+    for d in designs:
+        full = design_model(d)  # the build is not the modes stage
+        bigger = [c for c in BASIS_CANDIDATES if c > nb.n_modes]  # fe_basis's check size
+        t0 = time.process_time()
+        mode_set(full, min(bigger[0] if bigger else nb.n_modes + 8, full.n_dofs))
+        modes += time.process_time() - t0
+    return batch / len(designs), modes / len(designs)
+
+
+def growth(nominal: Design, designs: list[Design], settings: AnalysisSettings) -> float:
+    """How much faster the batch's per-design cost grows than the modes stage's from the
+    coarse to the fine mesh of :data:`GROWTH_MESHES` (module docstring)."""
+    cases = []
+    for e in GROWTH_MESHES:
+        nb = nominal_basis(refined(nominal, e), settings)
+        batch = [refined(d, e) for d in designs]
+        evaluate(batch[:1], nominal=nb)  # warm
+        cases.append((nb, batch))
+    best = [[np.inf, np.inf] for _ in cases]
+    for _ in range(ROUNDS):  # interleaved: the coarse and fine meshes see the same load
+        for b, (nb, batch) in zip(best, cases, strict=True):
+            ev, ms = _per_design(batch, nb)
+            b[0], b[1] = min(b[0], ev), min(b[1], ms)
+    (ev0, ms0), (ev1, ms1) = best
+    ratio = (ev1 / ev0) / (ms1 / ms0)
+    lo, hi = GROWTH_MESHES
+    print(f"growth {lo} -> {hi} elements per segment: evaluate {1e3 * ev0:.1f} -> "
+          f"{1e3 * ev1:.1f} ms/design (x{ev1 / ev0:.2f}), modes {1e3 * ms0:.1f} -> "
+          f"{1e3 * ms1:.1f} ms (x{ms1 / ms0:.2f}); ratio {ratio:.2f} (target <= "
+          f"{TARGET_GROWTH:g}: {'meets' if ratio <= TARGET_GROWTH else 'MISSES'})")
+    return ratio
 
 
 def basis_sample(nominal: Design, designs: list[Design], settings: AnalysisSettings) -> None:
@@ -113,15 +176,28 @@ def main() -> int:
     p.add_argument("--reduced", type=int, default=2000, metavar="N")
     p.add_argument("--fe", type=int, default=200, metavar="N")
     p.add_argument("--check", type=int, default=10, metavar="N")
+    p.add_argument("--growth", type=int, default=6, metavar="N")
+    add_record_flag(p)
     args = p.parse_args()
     rng = np.random.default_rng(SEED)
     settings = AnalysisSettings()
     evaluate(reduced_designs(2, rng))  # imports and caches warm
-    rate("reduced", reduced_designs(args.reduced, rng), TARGET_REDUCED_PER_HOUR)
+    reduced = rate("reduced", reduced_designs(args.reduced, rng), TARGET_REDUCED_PER_HOUR)
     nominal, designs = fe_designs(args.fe, rng)
     nb = nominal_basis(nominal, settings)  # once per study, not counted per design
-    rate("lean FE", designs, TARGET_FE_PER_HOUR, nominal=nb)
+    lean = rate("lean FE", designs, TARGET_FE_PER_HOUR, nominal=nb)
     basis_sample(nominal, designs[:args.check], settings)
+    rows = [Row("reduced evaluate", round(reduced), "designs/h/core",
+                TARGET_REDUCED_PER_HOUR, "higher"),
+            Row("lean FE evaluate (4 el/segment)", round(lean), "designs/h/core",
+                TARGET_FE_PER_HOUR, "higher")]
+    if args.growth > 0:
+        ratio = growth(nominal, designs[:args.growth], settings)
+        lo, hi = GROWTH_MESHES
+        rows.append(Row(f"lean FE evaluate's growth {lo} -> {hi} el/segment / the modes'",
+                        round(ratio, 2), "x", TARGET_GROWTH, "lower"))
+    if args.record:
+        record("bench_evaluate", rows, sys.argv)
     return 0
 
 
