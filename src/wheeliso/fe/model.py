@@ -37,6 +37,7 @@ node 1 as five extra dofs (:func:`wheeliso.models.two_body.attach_flywheel`).
 
 from __future__ import annotations
 
+import hashlib
 import threading
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, Protocol
@@ -46,7 +47,13 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError, check_finite, check_positive
-from wheeliso.fe.assembly import MatrixParts, assemble_parts, check_constrained, constrain
+from wheeliso.fe.assembly import (
+    ConstrainedFrame,
+    MatrixParts,
+    assemble_parts,
+    check_constrained,
+    constrain,
+)
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.models.fe_data import FEData, MeshData
 from wheeliso.models.moduli import ModulusTerm
@@ -228,6 +235,34 @@ def isolator_mesh(platform: Isolator, master_height: float) -> FrameMesh:
     return mesh
 
 
+#: Constraint transformations :func:`_constrained` keeps, the most recent, by content.
+KEEP_FRAMES = 4
+_FRAMES: dict[bytes, ConstrainedFrame] = {}
+
+
+def _constrained(mesh: FrameMesh) -> ConstrainedFrame:
+    """``constrain(mesh)``, built once for every mesh of the same nodes, rigid links,
+    clamps and labels, what it depends on (designs that vary sections or materials share
+    it: at 32 elements per segment it is a third of the build). Keyed by a digest of that
+    content; the frame is read only."""
+    h = hashlib.blake2b(digest_size=16)
+    h.update(np.ascontiguousarray(mesh.nodes, dtype=np.float64).tobytes())
+    h.update(repr((mesh.nodes.shape, sorted((int(m), tuple(int(x) for x in ss))
+                                            for m, ss in mesh.rigid.items()),
+                   tuple(int(c) for c in mesh.clamped),
+                   tuple(int(i) for i in mesh.node_ids))).encode())
+    key = h.digest()
+    with _LOCK:
+        frame = _FRAMES.get(key)
+    if frame is None:
+        frame = constrain(mesh)
+        with _LOCK:
+            while len(_FRAMES) >= KEEP_FRAMES:
+                del _FRAMES[next(iter(_FRAMES))]  # the oldest
+            _FRAMES[key] = frame
+    return frame
+
+
 def _checked_inputs(platform: Isolator, h_AF: float, h_AO: float,
                     rayleigh: tuple[float, float]) -> tuple[float, float, float, float]:
     """``h_AF``, ``h_AO`` (O not above the isolator's lowest point) and Rayleigh's pair."""
@@ -277,7 +312,7 @@ def _assembled(mesh: FrameMesh, h_AO: float, include_beam_mass: bool, mass: floa
     parts = assemble_parts(work)  # every element kind, split by what damps it
     if not include_beam_mass:
         parts = parts.map(_same, lambda A: A * 0.0)
-    cf = constrain(work)
+    cf = _constrained(work)
     T = sp.csr_array(cf.T)
     q = parts.map(lambda A: _symmetric(T.T @ A @ T))  # sparse until the reduction
     n = q.K.shape[0]
