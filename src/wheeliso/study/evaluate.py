@@ -361,23 +361,25 @@ def frequency_values(at_rest: ModalResult) -> dict[str, float]:
 def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
                 crit: Sequence[CriticalSpeed]) -> dict[str, float]:
     """Peak of each output at O over the working range under the combined imbalance, on
-    the pipeline's grid: the sweep plus the critical speeds the imbalance excites."""
+    the pipeline's grid: the sweep plus the critical speeds the imbalance excites. Only
+    the grid's speeds inside the working range are solved (each speed's steady response
+    is its own solve, so the peaks are those of the whole grid's response)."""
     dist = Imbalance("combined")
     excited = [c.speed for c in mark_excited(crit, (dist,), design.wheel) if c.excitations]
     grid = np.union1d(speeds, np.asarray(excited, dtype=float))
-    resp = disturbance_response(sys, design.wheel, dist, grid)
     lo, hi = design.wheel.abs_speed_range
     w = np.abs(grid)
-    mask = (w >= lo - RANGE_SLACK) & (w <= hi + RANGE_SLACK)
+    inside = grid[(w >= lo - RANGE_SLACK) & (w <= hi + RANGE_SLACK)]
     out: dict[str, float] = {}
     for column in METRICS["peaks"].columns:
         out[column] = math.nan
-    if not np.any(mask):
+    if inside.size == 0:
         return out
+    resp = disturbance_response(sys, design.wheel, dist, inside)
     for name in sys.outputs:
         key = f"peak_{output_channel(name).key}"
         if key in out:
-            out[key] = float(resp.amplitude(name)[mask].max())
+            out[key] = float(resp.amplitude(name).max())
     for label, xn, yn, unit in RADIAL_RESULTANTS:
-        out[f"peak_{label}_{unit}"] = float(resp.resultant(xn, yn)[mask].max())
+        out[f"peak_{label}_{unit}"] = float(resp.resultant(xn, yn).max())
     return out
