@@ -12,7 +12,7 @@ Run: ``PYTHONPATH=src python benchmarks/bench_evaluate.py [--reduced N] [--fe N]
   +/-5 %, imbalances +/-20 %), with the nominal design's basis size
   (``evaluate(..., nominal=...)``), 4 elements per segment (462 dofs). Target 300,000
   designs per hour per core (issue 28; 12 ms per design).
-- growth: for ``--growth`` (default 6) of the FE variants at 4 and 32 elements per
+- growth: for ``--growth`` (default 10) of the FE variants at 4 and 32 elements per
   segment (462 and 3822 dofs), the per-design cost of ``evaluate`` and of the modes stage
   (``mode_set`` of the check's larger size), each the smallest CPU time of
   :data:`ROUNDS` rounds, interleaved; the row is the ratio of the two growths (target
@@ -176,7 +176,7 @@ def main() -> int:
     p.add_argument("--reduced", type=int, default=2000, metavar="N")
     p.add_argument("--fe", type=int, default=200, metavar="N")
     p.add_argument("--check", type=int, default=10, metavar="N")
-    p.add_argument("--growth", type=int, default=6, metavar="N")
+    p.add_argument("--growth", type=int, default=10, metavar="N")
     add_record_flag(p)
     args = p.parse_args()
     rng = np.random.default_rng(SEED)
