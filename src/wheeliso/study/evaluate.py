@@ -26,7 +26,7 @@ import logging
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -43,7 +43,7 @@ from wheeliso.design.criteria import (
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Imbalance, check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.fe.model import isolator_mesh
+from wheeliso.fe.stiffness import EffectiveStiffness, model_effective_stiffness
 from wheeliso.models.outputs import output_channel
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
@@ -68,14 +68,12 @@ from wheeliso.study.metrics import (
     Metric,
     check_metrics,
     criteria_values,
+    mass_values,
     metric_columns,
     model_pass_values,
 )
 from wheeliso.study.pointing_metric import coupled_of, pointing_model, pointing_values
 from wheeliso.units import speeds_from_design, to_rpm
-
-if TYPE_CHECKING:
-    from wheeliso.fe.mesh import FrameMesh
 
 _T = TypeVar("_T")
 
@@ -224,6 +222,10 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
                          "(the active-control study); use wheeliso analyze")
     job.speeds = speed_grid(design, settings)
     sys = design_model(design)
+    # K_A from the model's own K, while its factorisation is the last kept (for the
+    # reduced model beside: the verdict's)
+    effective = (model_effective_stiffness(sys)
+                 if design.platform is not None and "criteria" in names else None)
     if design.platform is not None:
         red = reduce_fe(design, sys, job.speeds, basis)
         sys = red.system
@@ -231,16 +233,17 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
     job.system, job.view = sys, _view(design, sys, job.speeds)
     job.orders = tuple(settings.harmonic_orders)
     if "criteria" in names:
-        job.extras = _verdict_jobs(design, job.speeds)
+        job.extras = _verdict_jobs(design, job.speeds, effective)
     return job
 
 
-def _verdict_jobs(design: Design, speeds: np.ndarray) -> list[tuple[str, _Job]]:
+def _verdict_jobs(design: Design, speeds: np.ndarray,
+                  effective: EffectiveStiffness | None = None) -> list[tuple[str, _Job]]:
     """The other models the pipeline's verdict counts (:func:`wheeliso.pipeline.
     analyze_design`), as jobs with their source: the reduced model beside an FE platform
     (on its equivalent support), and the reduced models of the wheels the design's paper
     counts (:attr:`wheeliso.papers.Reference.verdict_wheels`, e.g. the Table 2 two-body
-    wheel) on the design's support."""
+    wheel) on the design's support; ``effective``: the platform's K_A if known."""
     wheels = [] if design.platform is None else [("", design.wheel)]
     if design.reference is not None:
         wheels += reference(design.reference, key="reference").verdict_wheels(design)
@@ -249,7 +252,7 @@ def _verdict_jobs(design: Design, speeds: np.ndarray) -> list[tuple[str, _Job]]:
     support = design.support
     if support is None:
         assert design.platform is not None  # a design has a support or a platform
-        support = equivalent_support(design.platform)
+        support = equivalent_support(design.platform, effective)
     jobs = [(source, _Job(design=replace(design, wheel=wheel), values={}, speeds=speeds,
                           system=reduced_model(wheel, support))) for source, wheel in wheels]
     for _, j in jobs:
@@ -358,43 +361,25 @@ def frequency_values(at_rest: ModalResult) -> dict[str, float]:
 def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
                 crit: Sequence[CriticalSpeed]) -> dict[str, float]:
     """Peak of each output at O over the working range under the combined imbalance, on
-    the pipeline's grid: the sweep plus the critical speeds the imbalance excites."""
+    the pipeline's grid: the sweep plus the critical speeds the imbalance excites. Only
+    the grid's speeds inside the working range are solved (each speed's steady response
+    is its own solve, so the peaks are those of the whole grid's response)."""
     dist = Imbalance("combined")
     excited = [c.speed for c in mark_excited(crit, (dist,), design.wheel) if c.excitations]
     grid = np.union1d(speeds, np.asarray(excited, dtype=float))
-    resp = disturbance_response(sys, design.wheel, dist, grid)
     lo, hi = design.wheel.abs_speed_range
     w = np.abs(grid)
-    mask = (w >= lo - RANGE_SLACK) & (w <= hi + RANGE_SLACK)
+    inside = grid[(w >= lo - RANGE_SLACK) & (w <= hi + RANGE_SLACK)]
     out: dict[str, float] = {}
     for column in METRICS["peaks"].columns:
         out[column] = math.nan
-    if not np.any(mask):
+    if inside.size == 0:
         return out
+    resp = disturbance_response(sys, design.wheel, dist, inside)
     for name in sys.outputs:
         key = f"peak_{output_channel(name).key}"
         if key in out:
-            out[key] = float(resp.amplitude(name)[mask].max())
+            out[key] = float(resp.amplitude(name).max())
     for label, xn, yn, unit in RADIAL_RESULTANTS:
-        out[f"peak_{label}_{unit}"] = float(resp.resultant(xn, yn)[mask].max())
+        out[f"peak_{label}_{unit}"] = float(resp.resultant(xn, yn).max())
     return out
-
-
-def mass_values(design: Design) -> dict[str, float]:
-    """The wheel's mass, the platform's beam mass and the isolator's mass [kg] (NaN
-    without a platform)."""
-    if design.platform is None:
-        return {"wheel_mass_kg": float(design.wheel.mass),
-                "platform_beam_mass_kg": math.nan, "isolator_mass_kg": math.nan}
-    # the mesh the design's model is built on (one mesh per design: the masses do not
-    # depend on the height of the rigid master, the wheel's CoM)
-    pd = design.platform
-    mesh = isolator_mesh(pd.platform, pd.h_AF)
-    beams = float(mesh.total_beam_mass())
-    return {"wheel_mass_kg": float(design.wheel.mass), "platform_beam_mass_kg": beams,
-            "isolator_mass_kg": beams + discrete_mass(mesh)}
-
-
-def discrete_mass(mesh: FrameMesh) -> float:
-    """The mass of a mesh's discrete elements [kg] (:meth:`FrameMesh.discrete_mass`)."""
-    return mesh.discrete_mass()
