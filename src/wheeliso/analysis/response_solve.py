@@ -145,8 +145,7 @@ def harmonic_solve(system: SecondOrderSystem, w: FloatArray, om: FloatArray, F: 
         _block_solve(system, system.modal_block, (w, om, F, R), X, progress)
     else:
         _dense_solve(system, (w, om, F, R), X, np.arange(w.size), progress)
-    o1 = om[:, None]
-    Y = (X @ system.Cd.T + 1j * o1 * (X @ system.Cv.T) - o1**2 * (X @ system.Ca.T)).astype(complex)
+    Y = _outputs(system, om, X)
     for t, r in zip(system.moduli, R, strict=True):
         if t.Cd is not None:
             Y = Y + r[:, None] * (X @ np.asarray(t.Cd).T)
@@ -156,24 +155,72 @@ def harmonic_solve(system: SecondOrderSystem, w: FloatArray, om: FloatArray, F: 
 _Load = tuple[FloatArray, FloatArray, ComplexArray, ComplexArray]  # w, om, F, R
 
 
+def _any(a: Matrix) -> bool:
+    """Whether ``a`` (dense or sparse) has a non-zero entry."""
+    return bool(a.count_nonzero() if is_sparse(a) else np.any(a))
+
+
+def _outputs(system: SecondOrderSystem, om: FloatArray, X: ComplexArray) -> ComplexArray:
+    """``Y = X Cd^T + i om X Cv^T - om^2 X Ca^T`` (N, p), the terms of an all-zero map
+    left out (they add exact zeros)."""
+    Y = np.asarray(X @ system.Cd.T, dtype=complex)
+    if _any(system.Cv):
+        V = np.asarray(X @ system.Cv.T, dtype=complex)
+        V *= (1j * om)[:, None]
+        Y += V
+    if _any(system.Ca):
+        A = np.asarray(X @ system.Ca.T, dtype=complex)
+        A *= (om * om)[:, None]
+        Y -= A
+    return Y
+
+
+def _stiffness_basis(system: SecondOrderSystem) -> FloatArray:
+    """The rows ``K, C, G1, M`` of a dense system, each flattened into the real (``K``,
+    ``M``) or imaginary (``C``, ``G1``) slots of a complex ``n x n`` matrix: the
+    ``(4, 2 n^2)`` right factor of :func:`_stiffness_stack`."""
+    n = system.n_dofs
+    basis = np.zeros((4, n * n, 2))
+    basis[0, :, 0], basis[3, :, 0] = np.ravel(system.K), np.ravel(system.M)
+    basis[1, :, 1], basis[2, :, 1] = np.ravel(system.C), np.ravel(system.G1)
+    return basis.reshape(4, -1)
+
+
+def _stiffness_stack(basis: FloatArray, n: int, w: FloatArray, om: FloatArray
+                     ) -> ComplexArray:
+    """``K + i om (C + w G1) - om^2 M`` (N, n, n) at spin speeds ``w`` and excitation
+    frequencies ``om``: one real product of the coefficients ``(1, om, om w, -om^2)``
+    with :func:`_stiffness_basis`, written straight into the real and imaginary parts of
+    the result (no temporaries of its size)."""
+    coef = np.empty((w.size, 4))
+    coef[:, 0], coef[:, 1] = 1.0, om
+    np.multiply(om, w, out=coef[:, 2])
+    np.multiply(om, om, out=coef[:, 3])
+    np.negative(coef[:, 3], out=coef[:, 3])
+    Z = np.empty((w.size, n, n), dtype=complex)
+    np.matmul(coef, basis, out=Z.reshape(w.size, -1).view(np.float64))
+    return Z
+
+
 def _dense_solve(system: SecondOrderSystem, load: _Load, X: ComplexArray,
                  rows: NDArray[np.int64], progress: Callable[[int], None] | None) -> None:
     """``X[rows]`` of a dense system, one batched LU of the ``n x n`` dynamic stiffness per
-    frequency, :data:`CHUNK` frequencies at a time."""
+    frequency, :data:`CHUNK` frequencies at a time (``rows`` increasing)."""
     w, om, F, R = load
     terms = [np.asarray(t.K.toarray() if is_sparse(t.K) else t.K, dtype=float)[None]
              for t in system.moduli]
+    basis = _stiffness_basis(system)
+    every = rows.size == w.size  # all rows: slices, no gathers
+    rhs = (F if every else F[rows]) @ system.B.T
     for start in range(0, rows.size, CHUNK):
-        sl = rows[start:start + CHUNK]
-        o = om[sl][:, None, None]
-        Z = (system.K[None] + 1j * o * (system.C[None] + w[sl][:, None, None] * system.G1[None])
-             - o**2 * system.M[None])
+        part = slice(start, min(start + CHUNK, rows.size))
+        sl = part if every else rows[part]
+        Z = _stiffness_stack(basis, system.n_dofs, w[sl], om[sl])
         for Kj, r in zip(terms, R[:, sl], strict=True):  # per material, batched
-            Z = Z + r[:, None, None] * Kj
-        rhs = F[sl] @ system.B.T
-        X[sl] = np.linalg.solve(Z, rhs[..., None])[..., 0]
+            Z += r[:, None, None] * Kj
+        X[sl] = np.linalg.solve(Z, rhs[part, :, None])[..., 0]
         if progress is not None:
-            progress(sl.size)
+            progress(part.stop - part.start)
 
 
 def _block_solve(system: SecondOrderSystem, block: ModalBlock, load: _Load, X: ComplexArray,
