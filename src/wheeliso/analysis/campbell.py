@@ -15,7 +15,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import linear_sum_assignment
 
-from wheeliso.analysis.modal import classify, damping_ratio, energy_factor, mode_solver
+from wheeliso.analysis.modal import (
+    MODE_TYPE_ARRAY,
+    MODE_TYPES,
+    damping_ratio,
+    energy_factor,
+    row_solver,
+    type_codes,
+)
 from wheeliso.analysis.nonlinear_modes import pencil, physical_modes_stack, physical_view
 from wheeliso.as_data import AsData
 from wheeliso.errors import InputError
@@ -114,10 +121,10 @@ class CampbellResult(AsData):
 UNIQUE_MARGIN = 1e-9
 
 
-def _track(U: FloatArray, lam: ComplexArray, vec: ComplexArray
-           ) -> tuple[NDArray[np.intp], FloatArray]:
+def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
     """Permutation ``perm (N, n)`` (branch b at speed i is raw mode ``perm[i, b]``) and
-    the phase step ``(N-1, n)`` of each branch from one speed to the next.
+    the phase step ``(N-1, n)`` of each branch from one speed to the next, from the
+    energy-weighted modes ``wt (N, n, n_dofs)`` (rows ``(U v)^T``, unit norm).
 
     The similarity of every pair of neighbouring speeds is one batched product. Where
     each mode's best match beats its second best by :data:`UNIQUE_MARGIN` and no two
@@ -125,16 +132,14 @@ def _track(U: FloatArray, lam: ComplexArray, vec: ComplexArray
     its minimum); only the other speeds solve the small assignment problem.
     """
     n_speeds, n = lam.shape
-    w = U @ vec
-    inner = np.conj(np.swapaxes(w[:-1], 1, 2)) @ w[1:]  # (N-1, n, n), raw order
+    inner = np.conj(wt[:-1]) @ np.swapaxes(wt[1:], 1, 2)  # (N-1, n, n), raw order
     f = np.abs(lam.imag)
     scale = np.maximum(f[:-1, :, None], 1e-12)
     # frequency proximity breaks ties between (near-)degenerate modes
     cost = np.abs(f[:-1, :, None] - f[1:, None, :])
     cost *= 1e-3 / scale
-    mac = np.abs(inner)
-    mac *= mac
-    cost -= mac  # -MAC + 1e-3 |f_a - f_b| / f_a, in place (arrays of N n^2)
+    re = inner.view(np.float64).reshape(*cost.shape, 2)
+    cost -= np.einsum("ijkl,ijkl->ijk", re, re)  # -MAC + 1e-3 |f_a - f_b| / f_a
     cols = np.argmin(cost, axis=2)
     if n > 1:
         two = np.partition(cost, 1, axis=2)[:, :, :2]
@@ -154,52 +159,54 @@ def _track(U: FloatArray, lam: ComplexArray, vec: ComplexArray
     return perm, np.angle(inner[rows, perm[:-1], perm[1:]])
 
 
-def _align_phases(vec: ComplexArray, step: FloatArray) -> ComplexArray:
-    """Rotate each eigenvector's phase by the sum of its branch's ``step`` so far, so that
-    a branch's shape varies smoothly (in place)."""
-    total = np.vstack([np.zeros((1, vec.shape[2])), np.cumsum(step, axis=0)])
-    vec *= np.exp(-1j * total)[:, None, :]
-    return vec
+def _phases(step: FloatArray) -> ComplexArray:
+    """``exp(-i phi)`` ``(N, n)`` with ``phi`` each branch's ``step`` summed so far: the
+    rotation that makes a branch's shape vary smoothly."""
+    total = np.empty((step.shape[0] + 1, step.shape[1]))
+    total[0] = 0.0
+    np.cumsum(step, axis=0, out=total[1:])
+    return np.asarray(np.exp(-1j * total))
 
 
 def _modes(system: SecondOrderSystem, w: FloatArray,
            progress: Callable[[int], None] | None
-           ) -> tuple[ComplexArray, ComplexArray, NDArray[np.intp]]:
-    """:func:`~wheeliso.analysis.modal.modes_stack` over the grid, in batches of
-    :data:`CHUNK` speeds; a realisation's physical modes followed over the whole grid at
-    once."""
+           ) -> tuple[ComplexArray, ComplexArray, ComplexArray | None, NDArray[np.intp]]:
+    """The modes over the grid with each mode's displacements a row, ``(N, n, n_dofs)``
+    (:func:`~wheeliso.analysis.modal.row_solver`, in batches of :data:`CHUNK` speeds,
+    with the energy-weighted rows); a realisation's physical modes followed over the whole
+    grid at once (no weighted rows: None)."""
     p = pencil(system) if system.internal_dofs else None
     if p is not None:
-        out = physical_modes_stack(system, w, p)
+        lam, vec, count = physical_modes_stack(system, w, p)
         if progress is not None:
             progress(w.size)
-        return out
+        return lam, np.swapaxes(vec, 1, 2), None, count
     n = system.n_dofs
-    solve = mode_solver(system)
+    solve = row_solver(system)
     lam = np.empty((w.size, n), dtype=complex)
-    vec = np.empty((w.size, n, n), dtype=complex)
+    vt = np.empty((w.size, n, n), dtype=complex)
+    wt = np.empty((w.size, n, n), dtype=complex)
     count = np.empty(w.size, dtype=np.intp)
     for start in range(0, w.size, CHUNK):
         stop = min(start + CHUNK, w.size)
-        lam[start:stop], vec[start:stop], count[start:stop] = solve(w[start:stop])
+        lam[start:stop], vt[start:stop], wt[start:stop], count[start:stop] = solve(
+            w[start:stop])
         if progress is not None:
             progress(stop - start)
-    return lam, vec, count
+    return lam, vt, wt, count
 
 
-def _labels(types: NDArray[np.str_], w: FloatArray) -> tuple[str, ...]:
-    """One type per branch: the most common over the spinning speeds (all speeds if none
-    spins); of equally common ones, the first met along the grid."""
-    spinning = types[w != 0.0] if np.any(w != 0.0) else types
-    names, codes = np.unique(spinning, return_inverse=True)
-    codes = codes.reshape(spinning.shape)
-    labels = []
-    for col in codes.T:
-        counts = np.bincount(col, minlength=names.size)
-        best = np.flatnonzero(counts == counts.max())
-        first = [int(np.argmax(col == c)) for c in best]  # first met along the grid
-        labels.append(str(names[best[int(np.argmin(first))]]))
-    return tuple(labels)
+def _labels(codes: NDArray[np.intp], w: FloatArray) -> tuple[str, ...]:
+    """One type per branch from the type codes ``(N, n)`` (indices into
+    :data:`~wheeliso.analysis.modal.MODE_TYPES`): the most common over the spinning speeds
+    (all speeds if none spins); of equally common ones, the first met along the grid."""
+    spinning = codes[w != 0.0] if np.any(w != 0.0) else codes
+    n_rows, n = spinning.shape
+    met = spinning[:, :, None] == np.arange(len(MODE_TYPES))  # (rows, branch, type)
+    counts = met.sum(axis=0)
+    first = np.where(met.any(axis=0), np.argmax(met, axis=0), n_rows)
+    first[counts < counts.max(axis=1, keepdims=True)] = n_rows + 1  # not the most common
+    return tuple(MODE_TYPES[int(c)] for c in np.argmin(first, axis=1))
 
 
 def campbell(
@@ -240,16 +247,16 @@ def campbell(
         raise InputError(f"speeds must be a 1-D grid of at least 2 values, got shape {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(np.diff(w) <= 0):
         raise InputError("speeds must be finite and strictly increasing")
-    lam, vec, count = _modes(system, w, progress)
-    if vec.shape[1] != system.n_dofs:  # a realisation: its physical coordinates
+    lam, vt, wt, count = _modes(system, w, progress)
+    if vt.shape[2] != system.n_dofs:  # a realisation: its physical coordinates
         system = physical_view(system)
     # branches: the modes that vibrate at every speed (overdamped ones have no frequency)
     n_keep = int(count.min())
     if n_keep == 0:
         raise InputError(f"{system.name}: no oscillatory mode at some speed (all overdamped)")
-    lam, vec = lam[:, :n_keep], vec[:, :, :n_keep]
-    U = energy_factor(system)
-    perm, step = _track(U, lam, vec)
+    lam, vt = lam[:, :n_keep], vt[:, :n_keep]
+    wt = vt @ energy_factor(system).T if wt is None else wt[:, :n_keep]
+    perm, step = _track(lam, wt)
     # branches in order of frequency at the first speed; of a degenerate pair
     # (x/y at rest) the one lower at the last speed (backward whirl) first
     f = np.abs(np.take_along_axis(lam[[0, -1]], perm[[0, -1]], axis=1).imag)
@@ -257,9 +264,11 @@ def campbell(
     perm, step = perm[:, order], step[:, order]  # one gather of the shapes below
     rows = np.arange(w.size)[:, None]
     lam = lam[rows, perm]
-    vec = _align_phases(np.swapaxes(np.swapaxes(vec, 1, 2)[rows, perm], 1, 2), step)
-    types = classify(system, w, vec)
+    vt = vt[rows, perm]
+    vt *= _phases(step)[:, :, None]
+    vec = np.swapaxes(vt, 1, 2)
+    codes = type_codes(system, w, vec)
     return CampbellResult(
-        speeds=w, eigenvalues=lam, shapes=vec, types=types, labels=_labels(types, w),
-        system_name=system.name,
+        speeds=w, eigenvalues=lam, shapes=vec, types=MODE_TYPE_ARRAY[codes],
+        labels=_labels(codes, w), system_name=system.name,
     )

@@ -49,6 +49,13 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.analysis.mode_filters import (
+    INTERNAL_SHARE,
+    RIGID_MODE_HZ,
+    RIGID_STRAIN,
+    internal_share,
+    rigid_body,
+)
 from wheeliso.analysis.nonlinear_modes import pencil, physical_modes_stack, physical_view
 from wheeliso.as_data import AsData
 from wheeliso.models.dof_words import AXIAL_ROTATION, AXIAL_TRANSLATION
@@ -60,6 +67,7 @@ __all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "MODE_TYPE_A
            "mode_type", "mode_type_name",
            "LOCAL_SHARE", "WHIRL_THRESHOLD", "WHEEL_MODE_TYPES", "WHEEL_SHARE",
            "is_wheel_mode", "INTERNAL_SHARE", "internal_share", "mode_solver", "ModeSolver",
+           "row_solver", "RowSolver", "type_codes", "MODE_TYPE_ARRAY",
            "RIGID_MODE_HZ", "RIGID_STRAIN", "rigid_body"]
 
 #: The wheel's own modes (two-body wheel): relative rocking and radial translation, each
@@ -96,49 +104,8 @@ LOCAL_SHARE = 0.02
 #: gets a whirl sense; below it, the orbit is nearly a line and the mode is "radial".
 WHIRL_THRESHOLD = 0.05
 
-#: A mode with more than this share of its kinetic-plus-strain energy in the internal
-#: coordinates of a realisation is dropped from the mode lists.
-INTERNAL_SHARE = 0.5
-
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
-
-#: Below this ``|lambda| / 2 pi`` [Hz] a strain-free mode is a rigid-body one (the value
-#: of :data:`wheeliso.structure.op2.RIGID_BODY_HZ`, a period of 100 s).
-RIGID_MODE_HZ = 0.01
-#: A mode is strain-free when ``v^H K v / v^H M v`` is below this share of the largest
-#: ``|lambda|^2``: round-off leaves about 1e-14 on a rigid motion, an elastic mode has
-#: ``(w / w_max)^2``.
-RIGID_STRAIN = 1e-12
-
-
-def rigid_body(system: SecondOrderSystem, lam: ComplexArray,
-               vec: ComplexArray) -> NDArray[np.bool_]:
-    """Mask ``(N, k)`` of the rigid-body modes among eigenvalues ``lam (N, k)`` with
-    displacements ``vec (N, n, k)``: below :data:`RIGID_MODE_HZ` and strain-free
-    (:data:`RIGID_STRAIN`).
-
-    A free structure's rigid-body modes are double zeros of the first-order form, which
-    round-off splits into a random mix of pairs ``+-e``, ``+-i e`` and ``+-a +- i b``
-    (``|e|`` 1e-7 to 1e-3 rad/s), so the upper half-plane (:func:`oscillatory`) keeps
-    some and not others; they are all dropped from the vibration modes instead. A slow
-    elastic mode (a backward whirl falling with speed) strains its support and stays. A
-    spinning wheel turns one rigid pair of a free system into its nutation (``H / I`` of
-    the whole system, strain-free): dropped below ``RIGID_MODE_HZ``, kept above.
-    """
-    out = np.abs(lam) < 2 * np.pi * RIGID_MODE_HZ
-    if not out.any():
-        return np.asarray(out)
-    system = system.dense()
-    K, M = np.asarray(system.K, dtype=float), np.asarray(system.M, dtype=float)
-    for i in np.flatnonzero(out.any(axis=1)):
-        cols = np.flatnonzero(out[i])
-        v = vec[i][:, cols]
-        strain = np.sum(v.conj() * (K @ v), axis=0).real
-        kinetic = np.sum(v.conj() * (M @ v), axis=0).real
-        w_max = np.abs(lam[i]).max()
-        out[i, cols] = np.abs(strain) <= RIGID_STRAIN * w_max**2 * kinetic
-    return np.asarray(out)
 
 
 @dataclass(frozen=True, repr=False)
@@ -215,27 +182,6 @@ def energy_factor(system: SecondOrderSystem) -> FloatArray:
     return np.asarray(np.linalg.cholesky(system.M).T, dtype=float)
 
 
-def internal_share(system: SecondOrderSystem, lam: ComplexArray,
-                   vec: ComplexArray) -> FloatArray:
-    """Share ``(N, k)`` of each mode's energy ``|lambda|^2 v^H M v + v^H K v`` (diagonal
-    blocks) in ``system.internal_dofs``; ``lam (N, k)``, displacements ``vec (N, n, k)``."""
-    system = system.dense()
-    idx = np.asarray(system.internal_dofs, dtype=np.intp)
-    phys = np.setdiff1d(np.arange(system.n_dofs), idx)
-    w2 = np.abs(lam) ** 2
-
-    def energy(rows: NDArray[np.intp]) -> FloatArray:
-        v = vec[:, rows, :]
-        M, K = (np.asarray(a, dtype=float)[np.ix_(rows, rows)] for a in (system.M, system.K))
-        kin = np.sum(v.conj() * (M @ v), axis=1).real
-        pot = np.sum(v.conj() * (K @ v), axis=1).real
-        return np.asarray(w2 * kin + pot)
-
-    e_int, e_phys = energy(idx), energy(phys)
-    total = e_int + e_phys
-    return np.asarray(np.where(total > 0, e_int / np.where(total > 0, total, 1.0), 0.0))
-
-
 def modes_stack(
     system: SecondOrderSystem, speeds: ArrayLike
 ) -> tuple[ComplexArray, ComplexArray, NDArray[np.intp]]:
@@ -259,6 +205,11 @@ def modes_stack(
 
 
 ModeSolver = Callable[[ArrayLike], tuple[ComplexArray, ComplexArray, NDArray[np.intp]]]
+#: :func:`row_solver`'s function: eigenvalues ``(N, n)``, the displacement eigenvectors as
+#: rows ``(N, n, n_dofs)``, the same times ``U^T`` (the energy factor, ``|U v| = 1``) and
+#: the count of oscillatory modes ``(N,)``.
+RowSolver = Callable[[ArrayLike], tuple[ComplexArray, ComplexArray, ComplexArray,
+                                        NDArray[np.intp]]]
 
 
 def mode_solver(system: SecondOrderSystem) -> ModeSolver:
@@ -269,18 +220,35 @@ def mode_solver(system: SecondOrderSystem) -> ModeSolver:
     if p is not None:
         return lambda speeds: physical_modes_stack(
             system, np.atleast_1d(np.asarray(speeds, dtype=float)), p)
+    rows = row_solver(system)
+
+    def solve(speeds: ArrayLike) -> tuple[ComplexArray, ComplexArray, NDArray[np.intp]]:
+        lam, vt, _, count = rows(speeds)
+        return lam, np.swapaxes(vt, 1, 2), count
+
+    return solve
+
+
+def row_solver(system: SecondOrderSystem) -> RowSolver:
+    """:func:`mode_solver`'s modes of a system solved in full (no realisation of
+    :func:`~wheeliso.models.realisation.realise`'s form), each mode's displacements a
+    row, with their energy-weighted form ``v^T U^T`` (what tracking compares): the
+    Campbell's one pass over the eigenvectors."""
     dense = system.dense()  # the dense first-order form (bounded: MAX_DENSE_DOFS)
     n = dense.n_dofs
     A0 = dense.state_matrices(0.0)[0]
     dA = np.zeros_like(A0)
     dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
-    U = energy_factor(dense)
+    UT = np.asarray(energy_factor(dense).T, dtype=complex)  # one complex product below
     modes = n if system.basis is None or system.basis.n_modes is None else (
         system.basis.n_modes)
 
-    def solve(speeds: ArrayLike) -> tuple[ComplexArray, ComplexArray, NDArray[np.intp]]:
+    def solve(speeds: ArrayLike) -> tuple[ComplexArray, ComplexArray, ComplexArray,
+                                          NDArray[np.intp]]:
         w = np.atleast_1d(np.asarray(speeds, dtype=float))
-        lam, vec = np.linalg.eig(A0[None] + w[:, None, None] * dA[None])
+        A = np.multiply(w[:, None, None], dA[None])
+        A += A0
+        lam, vec = np.linalg.eig(A)
         osc = oscillatory(lam) & ~rigid_body(system, lam, vec[:, :n, :])
         if system.internal_dofs:
             osc &= internal_share(system, lam, vec[:, :n, :]) <= INTERNAL_SHARE
@@ -288,12 +256,15 @@ def mode_solver(system: SecondOrderSystem) -> ModeSolver:
         order = np.argsort(key, axis=1, kind="stable")[:, :n]
         rows = np.arange(w.size)[:, None]
         lam = np.asarray(lam[rows, order], dtype=complex)
-        vec = np.swapaxes(np.asarray(np.swapaxes(vec, 1, 2)[rows, order, :n], dtype=complex),
-                          1, 2)  # a fresh array: scaled in place below
+        vt = np.asarray(np.swapaxes(vec, 1, 2)[rows, order, :n], dtype=complex)
         count = np.minimum(osc.sum(axis=1), modes)
-        norms = np.linalg.norm(U @ vec, axis=1)
-        vec /= np.where(norms > 0, norms, 1.0)[:, None, :]
-        return lam, vec, count
+        wt = (vt.reshape(-1, n) @ UT).reshape(vt.shape)  # one product for the stack
+        re = wt.view(np.float64)
+        norms = np.sqrt(np.einsum("ijk,ijk->ij", re, re))
+        norms[norms == 0] = 1.0
+        vt /= norms[:, :, None]
+        wt /= norms[:, :, None]
+        return lam, vt, wt, count
 
     return solve
 
@@ -305,22 +276,35 @@ def classify(
 
     Requires ``system.rotor_map``; without it every mode is labelled ``"local"``.
     """
+    return np.asarray(MODE_TYPE_ARRAY[type_codes(system, speeds, shapes)])
+
+
+#: :data:`MODE_TYPES` as an array: a stack of :func:`type_codes` indexes it.
+MODE_TYPE_ARRAY = np.asarray(MODE_TYPES)
+MODE_TYPE_ARRAY.setflags(write=False)
+_CODE = {t: i for i, t in enumerate(MODE_TYPES)}
+
+
+def type_codes(
+    system: SecondOrderSystem, speeds: ArrayLike, shapes: ComplexArray
+) -> NDArray[np.intp]:
+    """:func:`classify` as indices into :data:`MODE_TYPES` ``(N, n_modes)``."""
     w = np.atleast_1d(np.asarray(speeds, dtype=float))
     n_speeds, _, n_modes = shapes.shape
     R = system.rotor_map
     if R is None:
-        return np.full((n_speeds, n_modes), "local")
+        return np.full((n_speeds, n_modes), _CODE["local"], dtype=np.intp)
     system = system.dense()
     e, direction = _energies(system, R, w, shapes)
     radial = e[:, 0] + e[:, 1] + e[:, 3] + e[:, 4]
     axial, torsion = e[:, 2], e[:, 5]
     share = radial + axial + torsion
-    out = np.full((n_speeds, n_modes), "radial", dtype=f"<U{max(map(len, MODE_TYPES))}")
-    out[direction > WHIRL_THRESHOLD] = "forward"
-    out[direction < -WHIRL_THRESHOLD] = "backward"
-    out[(axial > radial) & (axial >= torsion)] = "axial_translation"
-    out[(torsion > radial) & (torsion > axial)] = "axial_rotation"
-    out[share < LOCAL_SHARE] = "local"
+    out = np.full((n_speeds, n_modes), _CODE["radial"], dtype=np.intp)
+    out[direction > WHIRL_THRESHOLD] = _CODE["forward"]
+    out[direction < -WHIRL_THRESHOLD] = _CODE["backward"]
+    out[(axial > radial) & (axial >= torsion)] = _CODE["axial_translation"]
+    out[(torsion > radial) & (torsion > axial)] = _CODE["axial_rotation"]
+    out[share < LOCAL_SHARE] = _CODE["local"]
     if system.wheel_map is not None:
         _wheel_types(system, w, shapes, out)
     return out
@@ -355,19 +339,20 @@ WHEEL_SHARE = 0.5
 
 
 def _wheel_types(system: SecondOrderSystem, w: FloatArray, shapes: ComplexArray,
-                 out: NDArray[np.str_]) -> None:
-    """Overwrite in ``out`` the types of the modes that are the wheel's own: more than
-    :data:`WHEEL_SHARE` of the strain energy ``Re(v^H K v)`` in the bearing."""
+                 out: NDArray[np.intp]) -> None:
+    """Overwrite in ``out`` (type codes) the types of the modes that are the wheel's own:
+    more than :data:`WHEEL_SHARE` of the strain energy ``Re(v^H K v)`` in the bearing."""
     assert system.wheel_map is not None and system.wheel_stiffness is not None
     e, direction = _energies(system, system.wheel_map, w, shapes, system.wheel_stiffness)
     total = np.sum(shapes.conj() * (np.asarray(system.K) @ shapes), axis=1).real
     trans, axial, tilt = e[:, 0] + e[:, 1], e[:, 2], e[:, 3] + e[:, 4]
     wheel = trans + axial + tilt > WHEEL_SHARE * np.where(total > 0, total, np.inf)
-    kind = np.where(tilt >= trans, "wheel_rocking", "wheel_radial")
-    sense = np.where(direction > WHIRL_THRESHOLD, "_forward",
-                     np.where(direction < -WHIRL_THRESHOLD, "_backward", ""))
-    typed = np.char.add(kind, sense)
-    typed = np.where(axial > trans + tilt, "wheel_axial", typed)
+    # WHEEL_MODE_TYPES: rocking then radial, each forward, backward, without a sense
+    kind = np.where(tilt >= trans, _CODE["wheel_rocking_forward"],
+                    _CODE["wheel_radial_forward"])
+    sense = np.where(direction > WHIRL_THRESHOLD, 0,
+                     np.where(direction < -WHIRL_THRESHOLD, 1, 2))
+    typed = np.where(axial > trans + tilt, _CODE["wheel_axial"], kind + sense)
     out[wheel] = typed[wheel]
 
 
