@@ -121,15 +121,33 @@ class CampbellResult(AsData):
 UNIQUE_MARGIN = 1e-9
 
 
+def _assign(cost: FloatArray) -> NDArray[np.intp]:
+    """The optimal assignment ``(k, n)`` of each of ``k`` cost matrices ``(k, n, n)``: the
+    row-wise best matches where each beats its second best by :data:`UNIQUE_MARGIN` and
+    no two rows pick one column (then they are the unique optimum), else
+    :func:`~scipy.optimize.linear_sum_assignment`."""
+    k, n = cost.shape[:2]
+    cols = np.argmin(cost, axis=2)
+    if n > 1:
+        two = np.partition(cost, 1, axis=2)[:, :, :2]
+        clear = np.all(two[:, :, 1] - two[:, :, 0] > UNIQUE_MARGIN, axis=1)
+    else:
+        clear = np.ones(k, dtype=bool)
+    clear &= np.all(np.sort(cols, axis=1) == np.arange(n), axis=1)
+    for i in np.flatnonzero(~clear):
+        cols[i] = linear_sum_assignment(cost[i])[1]
+    return cols
+
+
 def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
     """Permutation ``perm (N, n)`` (branch b at speed i is raw mode ``perm[i, b]``) and
     the phase step ``(N-1, n)`` of each branch from one speed to the next, from the
     energy-weighted modes ``wt (N, n, n_dofs)`` (rows ``(U v)^T``, unit norm).
 
     The similarity of every pair of neighbouring speeds is one batched product. Where
-    each mode's best match beats its second best by :data:`UNIQUE_MARGIN` and no two
-    modes pick the same one, those matches are the unique optimal assignment (each row at
-    its minimum); only the other speeds solve the small assignment problem.
+    each mode's own column beats every other by :data:`UNIQUE_MARGIN` the order is kept
+    (the unique optimum: each row at its minimum); only the other speeds go to
+    :func:`_assign`.
     """
     n_speeds, n = lam.shape
     inner = np.conj(wt[:-1]) @ np.swapaxes(wt[1:], 1, 2)  # (N-1, n, n), raw order
@@ -138,20 +156,19 @@ def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], Float
     # frequency proximity breaks ties between (near-)degenerate modes
     cost = np.abs(f[:-1, :, None] - f[1:, None, :])
     cost *= 1e-3 / scale
-    re = inner.view(np.float64).reshape(*cost.shape, 2)
-    cost -= np.einsum("ijkl,ijkl->ijk", re, re)  # -MAC + 1e-3 |f_a - f_b| / f_a
-    cols = np.argmin(cost, axis=2)
-    if n > 1:
-        two = np.partition(cost, 1, axis=2)[:, :, :2]
-        clear = np.all(two[:, :, 1] - two[:, :, 0] > UNIQUE_MARGIN, axis=1)
-    else:
-        clear = np.ones(n_speeds - 1, dtype=bool)
-    clear &= np.all(np.sort(cols, axis=1) == np.arange(n), axis=1)
-    for i in np.flatnonzero(~clear):
-        cols[i] = linear_sum_assignment(cost[i])[1]
+    mac = np.abs(inner)
+    mac *= mac
+    cost -= mac  # -MAC + 1e-3 |f_a - f_b| / f_a, in place (arrays of N n^2)
+    # most neighbours keep the order: each mode's own column beats every other by the margin
+    own = np.diagonal(cost, axis1=1, axis2=2)
+    keep = np.greater(cost - own[:, :, None], UNIQUE_MARGIN)
+    keep |= np.eye(n, dtype=bool)
+    cols = np.broadcast_to(np.arange(n), (n_speeds - 1, n)).copy()
+    other = np.flatnonzero(~keep.reshape(n_speeds - 1, -1).all(axis=1))
+    cols[other] = _assign(cost[other])
     perm = np.empty((n_speeds, n), dtype=np.intp)
     current, start = np.arange(n), 0
-    for i in np.flatnonzero(np.any(cols != np.arange(n), axis=1)):  # where modes swap
+    for i in other[np.any(cols[other] != np.arange(n), axis=1)]:  # where modes swap
         perm[start:i + 1] = current
         current, start = cols[i][current], int(i) + 1
     perm[start:] = current

@@ -27,10 +27,12 @@ import numpy as np
 from scipy.optimize import brentq
 
 from wheeliso.analysis.campbell import CampbellResult
-from wheeliso.analysis.modal import ModeSolver, energy_factor, mode_solver
+from wheeliso.analysis.modal import energy_factor
+from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
 from wheeliso.analysis.nonlinear_modes import Pencil, follow, pencil
 from wheeliso.disturbance import Disturbance, Harmonic
 from wheeliso.errors import InputError
+from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
@@ -132,26 +134,54 @@ class CriticalSpeed:
         return False
 
 
-def _branch_frequency(solve: ModeSolver, U: np.ndarray, ref_c: np.ndarray, speed: float
-                      ) -> float:
-    """Frequency of the mode at ``speed`` most like the reference (``ref_c``: ``U ref``
-    conjugated) by the kinetic-energy MAC (:func:`~wheeliso.analysis.campbell.mac_matrix`:
-    the shapes have unit norm, so the largest ``|ref^H M v|`` is the largest MAC)."""
-    lam, vec, count = solve([speed])
-    k = int(count[0])
-    return float(abs(lam[0, int(np.argmax(np.abs(ref_c @ (U @ vec[0][:, :k]))))].imag))
+#: :func:`_nearest_mode`'s function: the frequency [rad/s] at a speed [rad/s] of the mode
+#: most like a reference (its ``U ref``, conjugated).
+NearestMode = Callable[[float, np.ndarray], float]
 
 
-def _residual(solve: ModeSolver | None, p: Pencil | None, U: np.ndarray, ref: np.ndarray,
+def _nearest_mode(system: SecondOrderSystem) -> NearestMode:
+    """The frequency of the mode at a speed most like a reference by the kinetic-energy
+    MAC (:func:`~wheeliso.analysis.campbell.mac_matrix`): the largest ``|ref^H M v| /
+    |U v|`` among the modes :func:`~wheeliso.analysis.modal.mode_solver` keeps (the
+    oscillatory ones, rigid-body and internal ones dropped, at most the basis's
+    ``n_modes`` lowest), from one ``eig`` of the state matrix and nothing sorted or
+    gathered: the residual Brent's method evaluates ten times per root."""
+    dense = system.dense()
+    n = dense.n_dofs
+    A0 = dense.state_matrices(0.0)[0]
+    dA = np.zeros_like(A0)
+    dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
+    U = energy_factor(dense)
+    modes = n if system.basis is None or system.basis.n_modes is None else (
+        system.basis.n_modes)
+
+    def frequency(speed: float, ref_c: np.ndarray) -> float:
+        lam, vec = np.linalg.eig(A0 + speed * dA)
+        v = vec[:n]
+        osc = oscillatory(lam) & ~rigid_body(system, lam[None], v[None])[0]
+        if system.internal_dofs:
+            osc &= internal_share(system, lam[None], v[None])[0] <= INTERNAL_SHARE
+        idx = np.flatnonzero(osc)
+        if idx.size > modes:  # the lowest by frequency (mode_solver's order)
+            idx = idx[np.argsort(lam.imag[idx], kind="stable")[:modes]]
+        uv = U @ v[:, idx]
+        norms = np.linalg.norm(uv, axis=0)
+        norms[norms == 0] = 1.0
+        return float(abs(lam[idx[int(np.argmax(np.abs(ref_c @ uv) / norms))]].imag))
+
+    return frequency
+
+
+def _residual(nearest: NearestMode | None, p: Pencil | None, U: np.ndarray, ref: np.ndarray,
               s0: complex, k: float) -> Callable[[float], float]:
     """``omega(W) - k |W|`` of the branch of shape ``ref`` (eigenvalue ``s0``) near ``W``:
-    followed by similarity (the modes of ``solve``), or on a realisation (``p``) by
+    followed by similarity (:func:`_nearest_mode`), or on a realisation (``p``) by
     Newton from ``s0``."""
-    ref_c = np.conj(U @ ref) if solve is not None else ref
+    ref_c = np.conj(U @ ref) if nearest is not None else ref
 
     def resid(s: float) -> float:
-        if solve is not None:
-            f = _branch_frequency(solve, U, ref_c, s)
+        if nearest is not None:
+            f = nearest(s, ref_c)
         else:
             assert p is not None
             f = abs(follow(p, s, s0, ref).imag)
@@ -223,7 +253,7 @@ def critical_speeds(
     # a realisation: each branch's eigenvalue followed from the bracket's start (Newton)
     p = pencil(system) if system.internal_dofs else None
     U = energy_factor(system) if p is None else np.zeros((0, 0))
-    solve = mode_solver(system) if p is None else None  # set up once for every root
+    nearest = _nearest_mode(system) if p is None else None  # set up once for every root
     omega = np.abs(diagram.eigenvalues.imag)
     jumped = jumps(omega, w)  # (N - 1, branches), the same for every order's line
     found: list[CriticalSpeed] = []
@@ -237,7 +267,7 @@ def critical_speeds(
                 ref = diagram.shapes[i, :, b]
                 lo, hi = float(w[i]), float(w[i + 1])
 
-                resid = _residual(solve, p, U, ref, complex(diagram.eigenvalues[i, b]), k)
+                resid = _residual(nearest, p, U, ref, complex(diagram.eigenvalues[i, b]), k)
 
                 try:
                     root = float(brentq(resid, lo, hi, xtol=XTOL))

@@ -262,8 +262,8 @@ def row_solver(system: SecondOrderSystem) -> RowSolver:
         re = wt.view(np.float64)
         norms = np.sqrt(np.einsum("ijk,ijk->ij", re, re))
         norms[norms == 0] = 1.0
-        vt /= norms[:, :, None]
-        wt /= norms[:, :, None]
+        vt.view(np.float64)[...] /= norms[:, :, None]  # real division: as by a real
+        wt.view(np.float64)[...] /= norms[:, :, None]
         return lam, vt, wt, count
 
     return solve
@@ -315,7 +315,9 @@ def _energies(system: SecondOrderSystem, R: FloatArray, w: FloatArray, shapes: C
     """Energies ``(N, rows, modes)`` of the coordinates ``R q`` and the signed whirl sense
     ``(N, modes)`` of their radial part (0 where nothing spins). ``weights``: per row
     (e.g. a stiffness, for strain energies); default the kinetic-energy weights."""
-    r = R @ shapes  # (N, rows, modes) coordinates
+    rt = np.swapaxes(shapes, 1, 2)  # each mode a row: one product for the whole stack
+    r = (np.swapaxes((rt.reshape(-1, rt.shape[2]) @ R.T).reshape(*rt.shape[:2], -1), 1, 2)
+         if rt.flags.c_contiguous else R @ shapes)  # (N, rows, modes) coordinates
     if weights is None:
         # kinetic-energy weights of the coordinates: 1 / diag(R M^-1 R^T)
         # (exactly the mass and inertias for a rigid rotor on massless supports)
