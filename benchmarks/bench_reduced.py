@@ -1,7 +1,8 @@
 """Benchmark: the reduced model's Campbell diagram, critical speeds and imbalance
 responses over 1000 speeds, each as a ratio to its floor, measured in one process.
 
-Run: ``python benchmarks/bench_reduced.py [--repeat N]``. One BLAS thread. Every case and
+Run: ``python benchmarks/bench_reduced.py [--repeat N] [--record]`` (``--record``: the four
+ratios into ``benchmarks/performance.json``, :mod:`perf_record`). One BLAS thread. Every case and
 its floor run once per round, interleaved, for ``N`` rounds (default 40); the smallest
 CPU time of each is kept (``time.process_time``: with one thread, the wall time of a quiet
 machine; on a busy one the wall time of a 30 ms call varies by 2x, its CPU time by a few
@@ -28,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
 from collections.abc import Callable
 
@@ -35,6 +37,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from perf_record import Row, add_record_flag, record  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 
 from wheeliso import (  # noqa: E402
@@ -106,6 +109,7 @@ def _cases() -> dict[str, Callable[[], object]]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=40, help="interleaved rounds")
+    add_record_flag(parser)
     args = parser.parse_args()
     cases = _cases()
     best = dict.fromkeys(cases, np.inf)
@@ -116,11 +120,16 @@ def main() -> None:
             fn()
             best[name] = min(best[name], time.process_time() - t0)
     print(f"1000 speeds, one BLAS thread, smallest CPU time of {args.repeat} interleaved rounds")
+    rows = []
     for name, (floor, target) in TARGETS.items():
         ratio = best[name] / best[floor]
         flag = "ok" if ratio <= target else "ABOVE TARGET"
         print(f"{name:20s} {best[name] * 1e3:7.2f} ms / {floor:14s} {best[floor] * 1e3:7.2f} ms"
               f" = {ratio:5.2f}x   (target <= {target:.1f}x: {flag})")
+        rows.append(Row(f"reduced model, 1000 speeds: {name} / {floor}", round(ratio, 3), "x",
+                        target))
+    if args.record:
+        record("bench_reduced", rows, sys.argv)
 
 
 if __name__ == "__main__":

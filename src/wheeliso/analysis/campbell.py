@@ -34,7 +34,10 @@ __all__ = ["CampbellResult", "campbell", "mac_matrix"]
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
-#: Number of speeds solved per batched eigen-call (bounds memory; drives progress).
+#: Number of speeds solved per batched eigen-call (bounds memory; drives progress). Small
+#: batches are faster too: their temporaries (under 1 MB for a 6-dof model) are reused
+#: from one batch to the next, where one batch of 1000 speeds frees 5 MB at once, which
+#: the allocator may hand back to the system and fault in again at the next call.
 CHUNK = 250
 
 
@@ -200,6 +203,11 @@ def _modes(system: SecondOrderSystem, w: FloatArray,
         return lam, np.swapaxes(vec, 1, 2), None, count
     n = system.n_dofs
     solve = row_solver(system)
+    if w.size <= CHUNK:  # one batch: its arrays are the result
+        out = solve(w)
+        if progress is not None:
+            progress(w.size)
+        return out
     lam = np.empty((w.size, n), dtype=complex)
     vt = np.empty((w.size, n, n), dtype=complex)
     wt = np.empty((w.size, n, n), dtype=complex)
@@ -218,12 +226,16 @@ def _labels(codes: NDArray[np.intp], w: FloatArray) -> tuple[str, ...]:
     :data:`~wheeliso.analysis.modal.MODE_TYPES`): the most common over the spinning speeds
     (all speeds if none spins); of equally common ones, the first met along the grid."""
     spinning = codes[w != 0.0] if np.any(w != 0.0) else codes
-    n_rows, n = spinning.shape
-    met = spinning[:, :, None] == np.arange(len(MODE_TYPES))  # (rows, branch, type)
-    counts = met.sum(axis=0)
-    first = np.where(met.any(axis=0), np.argmax(met, axis=0), n_rows)
-    first[counts < counts.max(axis=1, keepdims=True)] = n_rows + 1  # not the most common
-    return tuple(MODE_TYPES[int(c)] for c in np.argmin(first, axis=1))
+    n_types = len(MODE_TYPES)
+    n = spinning.shape[1]
+    counts = np.bincount((spinning + n_types * np.arange(n)).ravel(),
+                         minlength=n * n_types).reshape(n, n_types)
+    best = np.argmax(counts, axis=1)
+    for b in np.flatnonzero(np.sum(counts == counts[np.arange(n), best][:, None], axis=1) > 1):
+        tied = np.flatnonzero(counts[b] == counts[b].max())
+        col = spinning[:, b]
+        best[b] = tied[int(np.argmin([np.argmax(col == c) for c in tied]))]  # first met
+    return tuple(MODE_TYPES[int(c)] for c in best)
 
 
 def campbell(

@@ -22,7 +22,11 @@ from wheeliso.models.system import SecondOrderSystem
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
+#: Speeds per batched dense solve, at least (bounds memory, drives progress); a small
+#: system takes up to :data:`CHUNK_ENTRIES` entries of ``Z`` per batch (2000 speeds of a
+#: 6-dof model).
 CHUNK = 500
+CHUNK_ENTRIES = 72_000
 
 #: An entry of a modal block's diagonal dynamic stiffness at most this fraction of its
 #: terms' size sends its frequency to the dense solve: dividing by it would lose
@@ -157,7 +161,7 @@ _Load = tuple[FloatArray, FloatArray, ComplexArray, ComplexArray]  # w, om, F, R
 
 def _any(a: Matrix) -> bool:
     """Whether ``a`` (dense or sparse) has a non-zero entry."""
-    return bool(a.count_nonzero() if is_sparse(a) else np.any(a))
+    return bool(a.any() if isinstance(a, np.ndarray) else a.count_nonzero())
 
 
 def _outputs(system: SecondOrderSystem, om: FloatArray, X: ComplexArray) -> ComplexArray:
@@ -205,15 +209,20 @@ def _stiffness_stack(basis: FloatArray, n: int, w: FloatArray, om: FloatArray
 def _dense_solve(system: SecondOrderSystem, load: _Load, X: ComplexArray,
                  rows: NDArray[np.int64], progress: Callable[[int], None] | None) -> None:
     """``X[rows]`` of a dense system, one batched LU of the ``n x n`` dynamic stiffness per
-    frequency, :data:`CHUNK` frequencies at a time (``rows`` increasing)."""
+    frequency, :data:`CHUNK` frequencies or more at a time (``rows`` increasing)."""
     w, om, F, R = load
     terms = [np.asarray(t.K.toarray() if is_sparse(t.K) else t.K, dtype=float)[None]
              for t in system.moduli]
     basis = _stiffness_basis(system)
     every = rows.size == w.size  # all rows: slices, no gathers
-    rhs = (F if every else F[rows]) @ system.B.T
-    for start in range(0, rows.size, CHUNK):
-        part = slice(start, min(start + CHUNK, rows.size))
+    loads = F if every else F[rows]
+    B = system.B
+    identity = (isinstance(B, np.ndarray) and B.shape[0] == B.shape[1]
+                and np.array_equal(B, np.eye(B.shape[0])))
+    rhs = loads if identity else loads @ B.T  # B = I (the reduced model): F exactly
+    chunk = max(CHUNK, CHUNK_ENTRIES // system.n_dofs**2)
+    for start in range(0, rows.size, chunk):
+        part = slice(start, min(start + chunk, rows.size))
         sl = part if every else rows[part]
         Z = _stiffness_stack(basis, system.n_dofs, w[sl], om[sl])
         for Kj, r in zip(terms, R[:, sl], strict=True):  # per material, batched
