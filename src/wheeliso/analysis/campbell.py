@@ -34,11 +34,11 @@ __all__ = ["CampbellResult", "campbell", "mac_matrix"]
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
-#: Number of speeds solved per batched eigen-call (bounds memory; drives progress). Small
-#: batches are faster too: their temporaries (under 1 MB for a 6-dof model) are reused
-#: from one batch to the next, where one batch of 1000 speeds frees 5 MB at once, which
-#: the allocator may hand back to the system and fault in again at the next call.
-CHUNK = 250
+#: Number of speeds solved per batched eigen-call (bounds memory; drives progress). Not
+#: more: a batch's temporaries (about 2 MB for a 6-dof model) are reused from one batch
+#: to the next, where one batch of 1000 speeds frees 5 MB at once, which the allocator
+#: may hand back to the system and fault in again at the next call (4 ms of 30).
+CHUNK = 500
 
 
 def mac_matrix(U: FloatArray, va: ComplexArray, vb: ComplexArray) -> FloatArray:
