@@ -316,23 +316,26 @@ def _energies(system: SecondOrderSystem, R: FloatArray, w: FloatArray, shapes: C
     ``(N, modes)`` of their radial part (0 where nothing spins). ``weights``: per row
     (e.g. a stiffness, for strain energies); default the kinetic-energy weights."""
     rt = np.swapaxes(shapes, 1, 2)  # each mode a row: one product for the whole stack
-    r = (np.swapaxes((rt.reshape(-1, rt.shape[2]) @ R.T).reshape(*rt.shape[:2], -1), 1, 2)
-         if rt.flags.c_contiguous else R @ shapes)  # (N, rows, modes) coordinates
+    r = ((rt.reshape(-1, rt.shape[2]) @ R.T).reshape(*rt.shape[:2], -1)
+         if rt.flags.c_contiguous else np.swapaxes(R @ shapes, 1, 2))  # (N, modes, rows)
     if weights is None:
         # kinetic-energy weights of the coordinates: 1 / diag(R M^-1 R^T)
         # (exactly the mass and inertias for a rigid rotor on massless supports)
         mob = np.einsum("ij,ji->i", R, np.linalg.solve(system.M, R.T))
         weights = 1.0 / np.where(mob > 0, mob, np.inf)
-    e = weights[None, :, None] * (r.real**2 + r.imag**2)  # energies (modal norm 1: kinetic)
-    radial = e[:, 0] + e[:, 1] + e[:, 3] + e[:, 4]
+    e = np.abs(r)
+    e *= e
+    e *= weights  # energies (modal norm 1: kinetic), (N, modes, rows)
+    radial = e[..., 0] + e[..., 1] + e[..., 3] + e[..., 4]
     # orbit sense: translation (x, y) and axis-tip (beta, -alpha) both turning about +z
     # in energy-scaled coordinates (sqrt(w) r), so anisotropic weights are honoured
-    s = np.sqrt(weights)[None, :, None] * r
-    x, y, a, b = s[:, 0], s[:, 1], s[:, 3], s[:, 4]
-    sense = np.imag(x * np.conj(y)) + np.imag(b * np.conj(-a))
+    root = np.sqrt(weights)
+    x, y, a, b = r[..., 0], r[..., 1], r[..., 3], r[..., 4]
+    sense = (root[0] * root[1] * np.imag(x * np.conj(y))
+             + root[3] * root[4] * np.imag(b * np.conj(-a)))
     sense = 2.0 * sense / np.where(radial > 0, radial, 1.0)  # in [-1, 1]
     spinning = (w != 0.0)[:, None] & bool(np.any(system.G1))
-    return e, np.where(spinning, np.sign(w)[:, None] * sense, 0.0)
+    return np.swapaxes(e, 1, 2), np.where(spinning, np.sign(w)[:, None] * sense, 0.0)
 
 
 #: A mode is the wheel's own when more than this share of its strain energy is in the
