@@ -65,3 +65,31 @@ def test_overdamped_modes_are_not_branches():
     assert diag.n_branches == 2
     assert np.all(diag.frequencies_hz > 0)
     assert all(c.speed > 0 for c in critical_speeds(sys, diag))
+
+
+def test_labels_are_the_most_common_type_and_ties_go_to_the_first_met():
+    # codes index MODE_TYPES; branch 0: "backward" (1) three times, "forward" (0) once;
+    # branch 1: a tie of two each, "axial_rotation" (4) met first, then "forward" (0)
+    from wheeliso.analysis.campbell import _labels
+    codes = np.array([[1, 4], [0, 0], [1, 4], [1, 0]])
+    assert _labels(codes, np.array([1.0, 2.0, 3.0, 4.0])) == ("backward", "axial_rotation")
+    # the speed at rest does not count when others spin: branch 1 is then "forward" (2 of 3)
+    assert _labels(codes, np.array([0.0, 2.0, 3.0, 4.0]))[1] == "forward"
+
+
+def test_kept_order_is_the_assignment_the_general_solver_finds():
+    # the fast path (each mode's own column beats every other by the margin) must agree
+    # with _assign (row-wise best matches or linear_sum_assignment) on every speed pair
+    from wheeliso.analysis.campbell import UNIQUE_MARGIN, _assign, _kept
+    rng = np.random.default_rng(7)
+    cost = rng.uniform(-1.0, 0.0, (400, 5, 5))
+    cost[:200] -= 2.0 * np.eye(5)  # clearly diagonal: the order is kept
+    cost[200:300, 0, 1] = cost[200:300, 0, 0] - 0.5  # mode 0 prefers column 1
+    cost[300:310] = -np.eye(5)  # the margin decides: just above it kept, at it not
+    cost[300:305, 1, 2] = -1.0 + 2 * UNIQUE_MARGIN
+    cost[305:310, 1, 2] = -1.0 + UNIQUE_MARGIN / 2
+    keep = _kept(cost)
+    cols = _assign(cost)
+    assert keep[:200].all() and not keep[200:300].any()
+    assert keep[300:305].all() and not keep[305:310].any()
+    assert np.all(cols[keep] == np.arange(5))

@@ -142,6 +142,17 @@ def _assign(cost: FloatArray) -> NDArray[np.intp]:
     return cols
 
 
+def _kept(cost: FloatArray) -> NDArray[np.bool_]:
+    """Per cost matrix ``(k, n, n)``, whether each row's own column beats every other by
+    :data:`UNIQUE_MARGIN`: then the order is the unique optimal assignment (what
+    :func:`_assign` returns, without solving), as between most neighbouring speeds."""
+    k, n = cost.shape[:2]
+    own = np.diagonal(cost, axis1=1, axis2=2)
+    keep = np.greater(cost - own[:, :, None], UNIQUE_MARGIN)
+    keep |= np.eye(n, dtype=bool)
+    return np.asarray(keep.reshape(k, -1).all(axis=1))
+
+
 def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
     """Permutation ``perm (N, n)`` (branch b at speed i is raw mode ``perm[i, b]``) and
     the phase step ``(N-1, n)`` of each branch from one speed to the next, from the
@@ -162,12 +173,8 @@ def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], Float
     mac = np.abs(inner)
     mac *= mac
     cost -= mac  # -MAC + 1e-3 |f_a - f_b| / f_a, in place (arrays of N n^2)
-    # most neighbours keep the order: each mode's own column beats every other by the margin
-    own = np.diagonal(cost, axis1=1, axis2=2)
-    keep = np.greater(cost - own[:, :, None], UNIQUE_MARGIN)
-    keep |= np.eye(n, dtype=bool)
     cols = np.broadcast_to(np.arange(n), (n_speeds - 1, n)).copy()
-    other = np.flatnonzero(~keep.reshape(n_speeds - 1, -1).all(axis=1))
+    other = np.flatnonzero(~_kept(cost))
     cols[other] = _assign(cost[other])
     perm = np.empty((n_speeds, n), dtype=np.intp)
     current, start = np.arange(n), 0

@@ -316,7 +316,7 @@ def _energies(system: SecondOrderSystem, R: FloatArray, w: FloatArray, shapes: C
     ``(N, modes)`` of their radial part (0 where nothing spins). ``weights``: per row
     (e.g. a stiffness, for strain energies); default the kinetic-energy weights."""
     rt = np.swapaxes(shapes, 1, 2)  # each mode a row: one product for the whole stack
-    r = ((rt.reshape(-1, rt.shape[2]) @ R.T).reshape(*rt.shape[:2], -1)
+    r = ((rt.reshape(-1, rt.shape[2]) @ R.T).reshape(*rt.shape[:2], R.shape[0])
          if rt.flags.c_contiguous else np.swapaxes(R @ shapes, 1, 2))  # (N, modes, rows)
     if weights is None:
         # kinetic-energy weights of the coordinates: 1 / diag(R M^-1 R^T)
