@@ -6,7 +6,9 @@ solve with a full stiffness goes through :func:`factorize_spd`: one sparse LU of
 Jacobi-scaled ``K`` with symmetric (fill-reducing) ordering and diagonal pivots, i.e. an
 ``L D L^T`` factorisation. It doubles as the positive-definiteness test (Sylvester: a
 symmetric matrix is positive definite iff every pivot of such a factorisation is
-positive), so no eigen-solve is needed to detect a mechanism. The lowest modes come from
+positive), and the same factor gives the softest direction of the scaled ``K`` in one
+block solve (:func:`softest_direction`), which tells a mechanism (zero energy) from a
+fine but valid mesh (small pivots, positive energy). The lowest modes come from
 ARPACK in shift-invert mode about 0 on the same factor (:func:`lowest_modes`), and the
 lowest damped eigenvalues from ARPACK on the inverse of the first-order form, applied with
 that factor too (:func:`lowest_damped_eigenvalues`), so nothing of size ``n x n`` or
@@ -35,7 +37,7 @@ FloatArray = NDArray[np.float64]
 Matrix: TypeAlias = Any
 
 __all__ = [
-    "PIVOT_RTOL",
+    "SOFTEST_STARTS",
     "MAX_DENSE_DOFS",
     "Matrix",
     "SPDFactor",
@@ -46,13 +48,15 @@ __all__ = [
     "lowest_modes",
     "lowest_damped_eigenvalues",
     "rayleigh_functional",
+    "softest_direction",
 ]
 
-#: A pivot of the Jacobi-scaled stiffness at or below this fraction of the largest one is a
-#: mechanism (zero in exact arithmetic; round-off of order 1e-14 here). The genuine
-#: smallest pivot of the platform meshes falls as (elements per segment)^-3: 6.8e-6 at 4,
-#: 2.1e-9 at 64, 2.6e-10 at 128 elements per segment (tests/fe/test_sparse_path.py).
-PIVOT_RTOL = 1e-12
+#: Start vectors of the softest-direction test of :func:`factorize_spd`: the dofs of this
+#: many smallest pivots (a free part has up to six rigid-body motions; a mechanism's zero
+#: appears as a pivot at round-off level on a dof of its motion).
+SOFTEST_STARTS = 6
+#: Unit round-off of IEEE double precision (half the machine epsilon).
+UNIT_ROUNDOFF = float(np.finfo(float).eps) / 2
 #: Most ARPACK restarts of the damped solve: it bounds the time when clusters of
 #: overdamped eigenvalues (strong damping) keep ARPACK from converging at tol 0; the
 #: caller then falls back to a reduced basis.
@@ -150,7 +154,8 @@ def factorize_spd(
     ------
     InputError
         One line naming the cause: a dof without stiffness, or a mechanism (a pivot of
-        the scaled matrix at or below :data:`PIVOT_RTOL`, or one needing a row exchange:
+        the scaled matrix at or below 0, or one needing a row exchange, or a softest
+        direction whose energy is zero to working precision, :func:`softest_direction`:
         rigid-body motion, an unclamped or unlinked part) and the dof it involves.
     """
     Ks = sp.csc_array(K, dtype=float)
@@ -191,25 +196,77 @@ def _factorize(Ks: Any, dofs: tuple[str, ...] | None, what: str) -> SPDFactor:
     n = int(Ks.shape[0])
     d = _diagonal(Ks, dofs, what)
     s = 1.0 / np.sqrt(d)
-    S = sp.diags_array(s)
-    scaled = sp.csc_array(S @ Ks @ S)
+    scaled = Ks.copy()  # S K S, S = diag(s), each entry rounded as (s_i K_ij) s_j
+    cols = np.repeat(np.arange(n), np.diff(Ks.indptr))
+    scaled.data = (s[Ks.indices] * Ks.data) * s[cols]
     try:
         lu = spla.splu(scaled, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                        options={"SymmetricMode": True})
     except RuntimeError:  # SuperLU: "Factor is exactly singular"
         lu = None
     piv = None if lu is None else np.asarray(lu.U.diagonal())
-    exchanged = lu is not None and not np.array_equal(lu.perm_r, lu.perm_c)
-    if lu is None or exchanged or piv is None or not np.all(
-            piv > PIVOT_RTOL * max(float(np.abs(piv).max(initial=0.0)), 1e-300)):
-        worst = "?" if piv is None else _name(dofs, int(lu.perm_c[int(np.argmin(piv))]))
+    if lu is None or piv is None or not np.array_equal(lu.perm_r, lu.perm_c) or not np.all(
+            piv > 0.0):
+        worst = "?" if piv is None else _name(dofs, _pivot_dof(lu, int(np.argmin(piv))))
         smallest = float("nan") if piv is None else float(piv.min())
         raise InputError(
             f"{what} is not fully constrained (stiffness singular or indefinite: smallest "
             f"scaled pivot {smallest:.3g}); a mechanism involves dof {worst!r}; clamp the "
             "base nodes and link every free part"
         )
+    lam, floor, at = softest_direction(scaled, lu, piv)
+    if lam <= floor:
+        raise InputError(
+            f"{what} is not fully constrained (stiffness singular to working precision: "
+            f"smallest eigenvalue of the scaled stiffness {lam:.3g} <= its round-off "
+            f"{floor:.3g}); a mechanism involves dof {_name(dofs, at)!r}, or the elements are "
+            "too short for double precision; clamp the base nodes and link every free part, "
+            "or mesh coarser"
+        )
     return SPDFactor(n=n, scale=s, lu=lu)
+
+
+def _pivot_dof(lu: Any, j: int) -> int:
+    """The dof (row of the unpermuted matrix) of the factor's ``j``-th pivot
+    (``Pr A Pc = L U``: column ``j`` of ``A Pc`` is column ``i`` of ``A`` with
+    ``perm_c[i] = j``)."""
+    return int(np.flatnonzero(lu.perm_c == j)[0])
+
+
+def softest_direction(H: Any, lu: Any, piv: FloatArray) -> tuple[float, float, int]:
+    """The smallest eigenvalue of a Jacobi-scaled stiffness ``H`` as one step of block
+    inverse iteration sees it, the round-off of that value, and the dof moving most.
+
+    The pivots alone cannot tell a mechanism from a fine mesh: a beam mesh's smallest
+    genuine pivot falls as elements^-3, while a mechanism's zero pivot comes out at
+    round-off that the elimination amplifies (up to 3e-13 on the paper's platform,
+    docs/fe.md "Sparse path"). Here ``X = H^-1 E`` (``E``: the unit vectors on the dofs of
+    the :data:`SOFTEST_STARTS` smallest pivots, where a mechanism's zero appears), then
+    Rayleigh-Ritz of the *unfactored* ``H`` on ``span(X)``: for a mechanism ``X`` is its
+    motion to the factor's accuracy ``delta``, and its energy ``x^T H x`` vanishes to
+    ``O(delta^2)`` (the first-order error of the factor cancels), leaving the products'
+    own round-off. Returns ``(lam, floor, dof)``: the smallest Ritz value of the unit
+    vector ``x``, ``floor = u sqrt(m) |x|^T |H| |x|`` (``u`` the unit round-off, ``m`` the
+    mean entries per row: the probabilistic error bound of the products, Higham & Mary
+    2019) and the dof of ``x``'s largest entry. ``lam <= floor``: ``H`` is singular to
+    working precision (a mechanism, or a mesh whose condition number reaches ~1/u).
+    ``H``: CSC, ``lu`` its factor, ``piv`` the factor's pivots (``diag U``).
+    """
+    n = int(H.shape[0])
+    k = min(SOFTEST_STARTS, n)
+    starts = np.argpartition(piv, k - 1)[:k] if k < n else np.arange(n)
+    inv = np.argsort(lu.perm_c)  # pivot position -> dof
+    E = np.zeros((n, k))
+    E[inv[starts], np.arange(k)] = 1.0
+    Q, _ = np.linalg.qr(lu.solve(E))
+    HQ = H @ Q
+    w, V = np.linalg.eigh(0.5 * (Q.T @ HQ + HQ.T @ Q))
+    x = Q @ V[:, 0]
+    m = H.nnz / max(n, 1)
+    ax = np.abs(x)
+    absH = sp.csc_array((np.abs(H.data), H.indices, H.indptr), shape=H.shape)
+    floor = UNIT_ROUNDOFF * np.sqrt(m) * float(ax @ (absH @ ax))
+    return float(w[0]), floor, int(np.argmax(np.abs(x)))
 
 
 def _start_vector(n: int) -> FloatArray:
