@@ -68,21 +68,38 @@ class _Pattern:
 @lru_cache(maxsize=16)
 def _pattern(elements: bytes, n_nodes: int) -> _Pattern:
     """The assembly pattern of a connectivity (cached: designs that change only sections,
-    lengths or materials share it, so the topology is built once)."""
+    lengths or materials share it, so the topology is built once).
+
+    Built on the node pairs (the 6 x 6 blocks), not on the 144 entries of every element:
+    the CSR rows are the blocks of their node in column order, each six columns wide, so
+    every entry's place follows from its block's rank in the block pattern."""
     el = np.frombuffer(elements, dtype=np.int64).reshape(-1, 2)
-    dofs = (6 * el[:, :, None] + np.arange(6)[None, None, :]).reshape(-1, 12)
-    rows = np.repeat(dofs, 12, axis=1).ravel()
-    cols = np.tile(dofs, (1, 12)).ravel()
-    n = 6 * n_nodes
-    key = rows * n + cols
-    unique, scatter = np.unique(key, return_inverse=True)
-    r, c = unique // n, unique % n
-    indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(np.bincount(r, minlength=n), out=indptr[1:])
+    ne, nn = el.shape[0], n_nodes
+    pairs = (el[:, :, None] * nn + el[:, None, :]).reshape(-1)  # (ne, 2, 2): (a|b, a|b)
+    blocks, inverse = np.unique(pairs, return_inverse=True)
+    bi, bj = blocks // nn, blocks % nn  # block row and column nodes, sorted by (bi, bj)
+    per_row = np.bincount(bi, minlength=nn)
+    first = np.zeros(nn + 1, dtype=np.int64)
+    np.cumsum(per_row, out=first[1:])
+    six = np.arange(6)
+    # entry (i, j) of block b at row 6 I + i, 6 (b - first[I]) + j into that row
+    base = 36 * first[bi] + 6 * (np.arange(blocks.size) - first[bi])
+    pos = (base[:, None, None] + (6 * per_row[bi])[:, None, None] * six[:, None]
+           + six[None, None, :])  # (nb, 6, 6)
+    nnz = 36 * blocks.size
+    indices = np.empty(nnz, dtype=np.int32)
+    indices[pos.reshape(-1)] = np.broadcast_to(6 * bj[:, None, None] + six, pos.shape).ravel()
+    # the element entries in the order of (ne, 12, 12): (a|b, i, a|b, j)
+    b_el = inverse.reshape(ne, 2, 1, 2, 1)
+    scatter = pos[b_el, six[None, None, :, None, None], six[None, None, None, None, :]]
     # every element block is square in its dofs, so the pattern is symmetric: the entry
-    # (c, r) exists for each (r, c)
-    transpose = np.searchsorted(unique, c * n + r)
-    return _Pattern(indptr, c.astype(np.int32), scatter.ravel(), transpose)
+    # (c, r) exists for each (r, c); block (J, I) of each block (I, J), its entry (j, i)
+    bt = np.searchsorted(blocks, bj * nn + bi)
+    transpose = np.empty(nnz, dtype=np.intp)
+    transpose[pos.reshape(-1)] = pos[bt].transpose(0, 2, 1).reshape(-1)
+    indptr = np.zeros(6 * nn + 1, dtype=np.int32)
+    np.cumsum(np.repeat(6 * per_row, 6), out=indptr[1:])
+    return _Pattern(indptr, indices, scatter.reshape(-1).astype(np.intp), transpose)
 
 
 def _assemble_beams(mesh: FrameMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
@@ -255,33 +272,38 @@ class ConstrainedFrame:
 def constrain(mesh: FrameMesh) -> ConstrainedFrame:
     """Build the transformation ``u = T q`` for the mesh's rigid links and clamps."""
     nn = mesh.n_nodes
-    slave_of = {s: m for m, ss in mesh.rigid.items() for s in ss}
-    clamped = set(mesh.clamped)
-    free = np.array([i for i in range(nn) if i not in slave_of and i not in clamped],
-                    dtype=np.int64)
-    col_of = {int(node): 6 * k for k, node in enumerate(free)}
-    rows: list[int] = []
-    cols: list[int] = []
-    vals: list[float] = []
-    for node in range(nn):
-        if node in clamped:
-            continue
-        if node in slave_of:
-            m = slave_of[node]
-            c = col_of[m]
-            block = np.eye(6)
-            # u_s = u_m + theta_m x r = u_m - [r]x theta_m
-            block[:3, 3:] = -_skew(mesh.nodes[node] - mesh.nodes[m])
-        else:
-            c = col_of[node]
-            block = np.eye(6)
-        ii, jj = np.nonzero(block)
-        rows.extend((6 * node + ii).tolist())
-        cols.extend((c + jj).tolist())
-        vals.extend(block[ii, jj].tolist())
-    T = sp.coo_matrix((vals, (rows, cols)), shape=(6 * nn, 6 * free.size)).tocsr()
-    labels = tuple(f"n{mesh.node_ids[i]}_{d}" for i in free for d in DOF_NAMES)
-    cdofs = np.array(sorted(6 * c + k for c in clamped for k in range(6)), dtype=np.int64)
+    master = np.arange(nn)
+    for m, ss in mesh.rigid.items():
+        master[list(ss)] = m
+    clamped = np.zeros(nn, dtype=bool)
+    clamped[list(mesh.clamped)] = True
+    slave = master != np.arange(nn)
+    free = np.flatnonzero(~slave & ~clamped).astype(np.int64)
+    col = np.full(nn, -1, dtype=np.int64)
+    col[free] = 6 * np.arange(free.size)
+    kept = np.flatnonzero(~clamped)
+    six = np.arange(6)
+    # u_i = u_m(i) (identity blocks; m(i) = i for a free node), and for a slave
+    # u_s = u_m + theta_m x r = u_m - [r]x theta_m, r = x_s - x_m
+    rows = [(6 * kept[:, None] + six).ravel()]
+    cols = [(col[master[kept]][:, None] + six).ravel()]
+    vals = [np.ones(6 * kept.size)]
+    s = np.flatnonzero(slave & ~clamped)
+    r = mesh.nodes[s] - mesh.nodes[master[s]]
+    for i, j, v in ((0, 4, r[:, 2]), (0, 5, -r[:, 1]), (1, 3, -r[:, 2]), (1, 5, r[:, 0]),
+                    (2, 3, r[:, 1]), (2, 4, -r[:, 0])):
+        rows.append(6 * s + i)
+        cols.append(col[master[s]] + j)
+        vals.append(v)
+    v_all = np.concatenate(vals)
+    keep = v_all != 0.0
+    T = sp.csr_matrix((v_all[keep], (np.concatenate(rows)[keep], np.concatenate(cols)[keep])),
+                      shape=(6 * nn, 6 * free.size))
+    T.sort_indices()
+    ids = mesh.node_ids
+    labels = tuple(f"n{ids[i]}_{d}" for i in free.tolist() for d in DOF_NAMES)
+    cdofs = np.array(sorted(6 * c + k for c in set(mesh.clamped) for k in range(6)),
+                     dtype=np.int64)
     return ConstrainedFrame(T=T, dofs=labels, free_nodes=free, clamped_dofs=cdofs)
 
 

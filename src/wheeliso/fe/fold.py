@@ -320,13 +320,16 @@ class GeneralPlatform:
         (0-based) and ``"segment"`` (1-based) of each element."""
         ne = self.elements_per_segment
         stations = [len(b.fold.segments) * ne + 1 for b in self.beams]
-        index: dict[tuple[int, int], int] = {}
-        for s in range(max(stations)):
-            for k, n_st in enumerate(stations):
-                if s < n_st:
-                    index[(k, s)] = 1 + len(index)
-        nodes = np.zeros((1 + len(index), 3))
+        # node numbers: station by station, over the beams that reach that station
+        beam_of = np.concatenate([np.full(n, k) for k, n in enumerate(stations)])
+        station = np.concatenate([np.arange(n) for n in stations])
+        number = np.empty(beam_of.size, dtype=np.int64)
+        number[np.lexsort((beam_of, station))] = 1 + np.arange(beam_of.size)
+        starts = np.r_[0, np.cumsum(stations)]
+        index = [number[starts[k]:starts[k + 1]] for k in range(self.n_beams)]
+        nodes = np.zeros((1 + beam_of.size, 3))
         nodes[0, 2] = float(master_height)
+        j = np.arange(ne)
         elems, refs, beam_tag, seg_tag, rows = [], [], [], [], []
         for k, beam in enumerate(self.beams):
             er, et = beam.frame()
@@ -334,21 +337,21 @@ class GeneralPlatform:
             for s, seg in enumerate(beam.fold.segments):
                 a, b = pts[s], pts[s + 1]
                 ref = self.reference_vector((b - a) / np.linalg.norm(b - a), er, et)
-                for j in range(ne):
-                    st = s * ne + j
-                    nodes[index[(k, st)]] = a + (b - a) * j / ne
-                    elems.append((index[(k, st)], index[(k, st + 1)]))
-                    refs.append(ref)
-                    beam_tag.append(k)
-                    seg_tag.append(s + 1)
+                at = index[k][s * ne + j]
+                nodes[at] = a + (b - a) * j[:, None] / ne
+                elems.append(np.column_stack([at, index[k][s * ne + j + 1]]))
+                refs.append(np.broadcast_to(ref, (ne, 3)))
+                beam_tag.append(np.full(ne, k))
+                seg_tag.append(np.full(ne, s + 1))
                 rows.append(self._props(seg, ne))
-            nodes[index[(k, stations[k] - 1)]] = pts[-1]
-        plate = tuple(index[(k, 0)] for k in range(self.n_beams))
-        base = tuple(index[(k, n - 1)] for k, n in enumerate(stations))
+            nodes[index[k][-1]] = pts[-1]
+        plate = tuple(int(index[k][0]) for k in range(self.n_beams))
+        base = tuple(int(index[k][-1]) for k in range(self.n_beams))
         return FrameMesh(
-            nodes=nodes, elements=np.array(elems, dtype=np.int64), reference=np.array(refs),
-            props=_stack(rows), rigid={0: plate}, clamped=base,
-            tags={"beam": np.array(beam_tag), "segment": np.array(seg_tag)},
+            nodes=nodes, elements=np.concatenate(elems).astype(np.int64),
+            reference=np.concatenate(refs), props=_stack(rows), rigid={0: plate},
+            clamped=base, tags={"beam": np.concatenate(beam_tag),
+                                "segment": np.concatenate(seg_tag)},
         )
 
     def _props(self, seg: Segment, n: int) -> ElementProperties:
