@@ -28,6 +28,7 @@ BASES = {
     "default": ROOT / "src" / "wheeliso" / "data" / "zhou_li_2012.toml",
     "platform": ROOT / "examples" / "zhou_li_2012_platform.toml",
     "intelligent": ROOT / "examples" / "zhou_li_2012_intelligent.toml",
+    "general": ROOT / "examples" / "three_fold_platform.toml",
 }
 NAN, INF = math.nan, math.inf
 
@@ -279,9 +280,14 @@ for key, bad in (("platform.elements_per_segment", 5000),
                  ("platform.youngs_modulus_Pa", 1e300), ("platform.density_kg_m3", 1e300),
                  ("platform.rayleigh_alpha_per_s", 1e6), ("platform.rayleigh_beta_s", 10.0)):
     cset("platform", key, bad)
-case("platform:16 beams x 64 elements", "platform.elements_per_segment",
-     _design("platform", _all(_set("platform.n_beams", 16), _set("platform.strip_width_m", 0.002),
-                              _set("platform.elements_per_segment", 64))))
+# past MAX_FE_ELEMENTS = 16384 (the template reaches 32 x 5 x 64 = 10240 at most): 13
+# beams of 20 segments at 64 elements each, 16640
+case("general:13 beams x 20 segments x 64 elements", "platform.elements_per_segment",
+     _design("general", _all(
+         _set("platform.beam_angles_deg", [360.0 * k / 13 for k in range(13)]),
+         _set("platform.hub_radius_mm", 200.0), _set("platform.elements_per_segment", 64),
+         _set("platform.fold.segment", [{"direction": d, "length_mm": 5.0}
+                                        for d in ("out", "down", "out", "up") * 5]))))
 case("platform:every mode overdamped", "platform.rayleigh_alpha_per_s",
      _design("platform", _all(_set("platform.rayleigh_alpha_per_s", 100.0),
                               _set("platform.rayleigh_beta_s", 0.02))))

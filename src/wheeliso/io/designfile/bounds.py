@@ -65,15 +65,18 @@ MAX_DENSITY_KG_M3 = 1.0e5
 MIN_N_BEAMS = 3
 #: Most folded beams (strips that clash are refused by the geometry check anyway).
 MAX_N_BEAMS = 32
-#: Most beam elements per segment: the frequencies converge to 1e-6 by 16 elements, and
-#: past 64 the round-off of the assembled stiffness (its condition number grows as the
-#: elements^4) outgrows the discretisation error: the symmetric pairs split by 1e-7 at 64
-#: and 1e-6 at 128 elements per segment (docs/fe.md, mesh study).
+#: Most beam elements per segment, a bound of accuracy, not of cost: the frequencies
+#: converge to 1e-6 by 16 elements, and past 64 the round-off of the assembled stiffness
+#: (the smallest eigenvalue of the scaled K falls as elements^-4) outgrows the
+#: discretisation error: K_A moves by 2e-6 at 64, 5e-4 at 256, 3e-2 at 834 elements per
+#: segment on the paper's 1.5 mm strips, more on thinner ones (docs/fe.md, "Where the
+#: mesh limits come from").
 MAX_ELEMENTS_PER_SEGMENT = 64
-#: Most beam elements in the whole platform (5 segments per beam): the sparse FE path
-#: costs about linear in the dofs; 2560 elements (about 15 000 dofs) take a few seconds per
-#: stage (benchmarks/bench_fe_scaling.py).
-MAX_FE_ELEMENTS = 2560
+#: Most beam elements in the whole platform (every beam's segments x elements per
+#: segment; CBARs of a deck), a bound of cost: 16 384 elements are about 98 000 dofs, where
+#: the build, K_A and the 40 modes take 0.6, 0.6 and 3.1 s and 0.5 GB (docs/fe.md, "Where
+#: the mesh limits come from").
+MAX_FE_ELEMENTS = 16384
 #: Most segments of one fold ([[platform.fold.segment]]): the clearance check compares
 #: every pair of segments of the platform (a bracket or a four-fold beam has < 10).
 MAX_FOLD_SEGMENTS = 20

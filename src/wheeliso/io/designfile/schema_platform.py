@@ -124,13 +124,13 @@ _TEMPLATE: tuple[Key, ...] = (
     Key("n_beams", kind="whole", default=default_of(FoldedBeamPlatform, "n_beams"),
         lo=limit("MIN_N_BEAMS"), hi=limit("MAX_N_BEAMS"),
         why="Eq. 6 needs three or more equally spaced beams",
-        rule="`n_beams` x 5 segments x `elements_per_segment` <= 2560 beam elements "
+        rule="`n_beams` x 5 segments x `elements_per_segment` <= 16384 beam elements "
              "(`MAX_FE_ELEMENTS`)", also=(limit("MAX_FE_ELEMENTS"),),
         reason="Eq. 6 fits a diagonal Ks at one point on the axis: it needs the axisymmetric "
                "lateral stiffness (kx = ky) of three or more equally spaced beams; the "
                "clearance check is quadratic in the beams (clashing strips are refused by it "
-               "anyway); the elements: the sparse FE path costs about linear in the dofs, ~15 000 "
-               "dofs, a few seconds per stage (docs/fe.md)",
+               "anyway); the elements: the sparse FE path costs about linear in the dofs, "
+               "~98 000 dofs at the bound, the build, K_A and modes within 5 s (docs/fe.md)",
         doc="folded beams, equally spaced about z", write=lambda pd: pd.platform.n_beams),
     *(_length(n) for n in LENGTHS),
     Key("strip_width_m", default=default_of(FoldedBeamPlatform, "width"),
@@ -153,7 +153,8 @@ _TEMPLATE: tuple[Key, ...] = (
         why="past 64 round-off outgrows the discretisation error",
         reason="the frequencies converge to 1e-6 by 16; past 64 the stiffness's round-off "
                "(condition number ~ elements^4) outgrows the discretisation error "
-               "(symmetric pairs split by 1e-7 at 64, 1e-6 at 128)",
+               "(K_A moves by 2e-6 at 64, 5e-4 at 256 elements per segment): a bound of "
+               "accuracy, not of cost",
         doc="beam elements per segment",
         write=lambda pd: pd.platform.elements_per_segment),
     Key("shear_deformation", kind="flag",

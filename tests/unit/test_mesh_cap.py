@@ -1,0 +1,52 @@
+"""The design file's mesh bounds (issue 28): ``MAX_FE_ELEMENTS`` is 16 384 beam elements
+(about 98 000 dofs, the cost bound the FE stages meet: docs/fe.md, "Where the mesh limits
+come from"); ``MAX_ELEMENTS_PER_SEGMENT`` stays 64 (accuracy). Reading only: no model is
+built. The counts: every beam's segments x ``elements_per_segment``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from wheeliso.errors import InputError
+from wheeliso.io.designfile.config import parse_design
+
+EXAMPLE = Path(__file__).parents[2] / "examples" / "three_fold_platform.toml"
+
+
+def _general(n_beams: int, n_segments: int, eps: int) -> dict[str, Any]:
+    """The three-fold example with ``n_beams`` beams on a 200 mm hub, each a fold of
+    ``n_segments`` segments (out 5 mm, down 10, out 5, up 10, ...), meshed ``eps``."""
+    data = tomllib.loads(EXAMPLE.read_text(encoding="utf-8"))
+    cycle = (("out", 5.0), ("down", 10.0), ("out", 5.0), ("up", 10.0))
+    data["platform"].update(
+        beam_angles_deg=[360.0 * k / n_beams for k in range(n_beams)], hub_radius_mm=200.0,
+        elements_per_segment=eps,
+        fold={"name": "long", "segment": [
+            {"direction": cycle[i % 4][0], "length_mm": cycle[i % 4][1]}
+            for i in range(n_segments)]})
+    return data
+
+
+def test_a_general_platform_up_to_the_element_bound_is_read() -> None:
+    # 12 beams x 20 segments x 64 = 15 360 elements (2560 was the bound before)
+    design, _ = parse_design(_general(12, 20, 64))
+    assert design.platform is not None
+    assert sum(design.platform.platform.segment_counts()) * 64 == 15360
+
+
+def test_a_general_platform_past_the_element_bound_is_refused_in_one_line() -> None:
+    # 13 x 20 x 64 = 16 640 > 16 384
+    with pytest.raises(InputError, match=r"13 beams .* give 16640 beam elements; at most "
+                                         r"16384") as exc:
+        parse_design(_general(13, 20, 64))
+    assert "\n" not in str(exc.value)
+
+
+def test_more_elements_per_segment_than_the_accuracy_bound_are_refused() -> None:
+    with pytest.raises(InputError, match="elements_per_segment"):
+        parse_design(_general(3, 5, 65))
