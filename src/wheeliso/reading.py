@@ -85,8 +85,9 @@ MODULUS_TABLE = InputKind(
     "measures tens of frequencies")
 NASTRAN_DECK = InputKind(
     "Nastran deck", "Nastran bulk data", 10_000_000, "MAX_DECK_BYTES",
-    "a deck at MAX_FE_ELEMENTS = 16384 beam elements takes about 1.6 MB in free field "
-    "(the exported paper platform: 7 kB for 85 GRIDs and 80 CBARs); 6x leaves room for "
+    "a deck at MAX_FE_ELEMENTS = 16384 beam elements takes about 1.7 MB in free field "
+    "(the exported paper platform: 7 kB for 85 GRIDs and 80 CBARs; a 12-beam one of 16 200 "
+    "CBARs: 1.73 MB, read in 0.5 s); 5x leaves room for "
     "comments, while the deck of a whole spacecraft is refused before it is read")
 TEST_RECORD = InputKind("test record", "CSV", 100_000_000, "MAX_RECORD_BYTES", "60 s at 5 kHz "
     "(300 000 rows: a time, six loads, a speed; ~15 characters each) take about 40 MB")

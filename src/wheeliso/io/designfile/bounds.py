@@ -74,7 +74,8 @@ MAX_N_BEAMS = 32
 MAX_ELEMENTS_PER_SEGMENT = 64
 #: Most beam elements in the whole platform (every beam's segments x elements per
 #: segment; CBARs of a deck), a bound of cost: 16 384 elements are about 98 000 dofs, where
-#: the build, K_A and the 40 modes take 0.6, 0.6 and 3.1 s and 0.5 GB (docs/fe.md, "Where
+#: the build and K_A take 0.6 s each, the 40 modes 3 s (12 beams of 5 segments) to 12 s
+#: (12 beams of 20 segments: clusters of equal local modes), 0.5 GB (docs/fe.md, "Where
 #: the mesh limits come from").
 MAX_FE_ELEMENTS = 16384
 #: Most segments of one fold ([[platform.fold.segment]]): the clearance check compares

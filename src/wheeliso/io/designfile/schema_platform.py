@@ -130,7 +130,8 @@ _TEMPLATE: tuple[Key, ...] = (
                "lateral stiffness (kx = ky) of three or more equally spaced beams; the "
                "clearance check is quadratic in the beams (clashing strips are refused by it "
                "anyway); the elements: the sparse FE path costs about linear in the dofs, "
-               "~98 000 dofs at the bound, the build, K_A and modes within 5 s (docs/fe.md)",
+               "~98 000 dofs at the bound: the build and K_A within 1 s, the modes 3-12 s "
+               "(docs/fe.md)",
         doc="folded beams, equally spaced about z", write=lambda pd: pd.platform.n_beams),
     *(_length(n) for n in LENGTHS),
     Key("strip_width_m", default=default_of(FoldedBeamPlatform, "width"),
