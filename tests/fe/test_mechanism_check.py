@@ -130,3 +130,11 @@ def test_the_softest_direction_is_the_smallest_eigenvalue() -> None:
     assert exact[0] * (1 - 1e-9) <= lam <= exact[0] * 1.01
     # the floor: u sqrt(m) |x|^T |H| |x| with |x| = 1 and |H| of order 1 (Jacobi-scaled)
     assert 1e-16 < floor < 1e-14
+
+
+def test_an_empty_stiffness_has_no_mechanism() -> None:
+    # a massless condensation that keeps every dof factorises the empty block
+    # (tests/unit/test_fe_moduli.py, the hexapod): nothing to move, nothing refused
+    from wheeliso.models.sparse_linalg import factorize_spd
+
+    assert factorize_spd(sp.csr_array((0, 0))).n == 0

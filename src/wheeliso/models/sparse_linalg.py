@@ -253,6 +253,8 @@ def softest_direction(H: Any, lu: Any, piv: FloatArray) -> tuple[float, float, i
     ``H``: CSC, ``lu`` its factor, ``piv`` the factor's pivots (``diag U``).
     """
     n = int(H.shape[0])
+    if n == 0:  # nothing to move (a condensation that keeps every dof)
+        return float("inf"), 0.0, 0
     k = min(SOFTEST_STARTS, n)
     starts = np.argpartition(piv, k - 1)[:k] if k < n else np.arange(n)
     inv = np.argsort(lu.perm_c)  # pivot position -> dof
