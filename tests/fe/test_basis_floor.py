@@ -16,6 +16,7 @@ import pytest
 import scipy.sparse as sp
 
 import wheeliso.models.damped as damped
+import wheeliso.models.modal_basis as modal_basis
 import wheeliso.models.sparse_linalg as sl
 from wheeliso.analysis import basis_check
 from wheeliso.analysis.basis_check import FullSolves, _reduced_harmonics, select_by_response
@@ -80,8 +81,15 @@ def test_the_rayleigh_functional_recovers_an_eigenvalue_from_its_vector(damping:
     assert err.max() > 1e-12  # the perturbation did reach it
 
 
+def _arpack_route(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The reference by ARPACK (the route where the projected one does not converge)."""
+    monkeypatch.setattr(modal_basis, "projected_reference", lambda *a, **kw: None)
+
+
 def _perturbed(monkeypatch: pytest.MonkeyPatch, rel: float) -> None:
-    """ARPACK's eigenvalues off by ``rel`` (a solver's round-off), its vectors exact."""
+    """ARPACK's eigenvalues off by ``rel`` (a solver's round-off), its vectors exact; the
+    reference taken by ARPACK."""
+    _arpack_route(monkeypatch)
     real = sl.lowest_damped_eigenvalues
 
     def off(M, D, factor, k, *, vectors=False):  # type: ignore[no-untyped-def]
@@ -97,6 +105,7 @@ def test_a_reference_off_by_round_off_is_refined_and_the_size_is_kept(
         full, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[no-untyped-def]
     kw = dict(tol=PD.modal_tolerance, speeds=_check_speeds(), n_compare=BASIS_COMPARE,
               candidates=BASIS_CANDIDATES)
+    _arpack_route(monkeypatch)
     n0, conv0 = select_basis(full, **kw)  # type: ignore[arg-type]
     assert conv0.floor is not None and conv0.floor.max() < 1e-8  # ARPACK accurate here
     assert not conv0.at_floor(PD.modal_tolerance).any()
@@ -122,15 +131,22 @@ def test_a_basis_too_small_fails_even_with_the_floor(
 
 
 @pytest.mark.slow
-def test_on_a_fine_mesh_the_check_converges_to_the_solvers_accuracy() -> None:
+def test_on_a_fine_mesh_the_check_converges_to_the_solvers_accuracy(
+        monkeypatch: pytest.MonkeyPatch) -> None:
     # 64 elements per segment (7662 dofs): ARPACK's frequencies through K^-1 are 2.2e-5
     # off at 326 Hz, every candidate's error sits at 2.3e-5; against the refined
     # frequencies 8 modes are within 1.3e-6: once that error is allowed for, within 1e-5
     platform = PD.platform.with_elements_per_segment(64)
     system = wheel_on_platform(platform, DESIGN.wheel, h_AF=PD.h_AF, h_AO=PD.h_AO,
                                rayleigh=PD.rayleigh)
-    n, conv = select_basis(system, tol=1e-5, speeds=_check_speeds(),
-                           n_compare=BASIS_COMPARE, candidates=BASIS_CANDIDATES)
+    kw = dict(tol=1e-5, speeds=_check_speeds(), n_compare=BASIS_COMPARE,
+              candidates=BASIS_CANDIDATES)
+    # the projected reference has no solve's round-off in its frequencies: 8 modes are
+    # within 1e-5 of it outright
+    n, conv = select_basis(system, **kw)  # type: ignore[arg-type]
+    assert n == 8 and conv.max_error()[0] < 1e-9 and not conv.at_floor(1e-5)[0]
+    _arpack_route(monkeypatch)
+    n, conv = select_basis(system, **kw)  # type: ignore[arg-type]
     assert conv.floor is not None and conv.beyond_floor is not None
     assert np.all(conv.max_error() > 1e-5) and conv.floor.max() > 1e-5
     assert n == 8 and conv.at_floor(1e-5)[0]

@@ -8,20 +8,27 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError
-from wheeliso.models.basis_vectors import FloatArray, Stiffness, _positive_definite
+from wheeliso.models.basis_vectors import (
+    FloatArray,
+    Stiffness,
+    _m_orthonormal,
+    _positive_definite,
+)
 from wheeliso.models.sparse_linalg import lowest_damped_eigenvalues, rayleigh_functional
 from wheeliso.models.system import SecondOrderSystem
 
 log = logging.getLogger("wheeliso.models.modal_basis")
 
-__all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "ModalConvergence",
-           "damped_frequencies", "oscillatory", "reference_frequencies"]
+__all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "REFERENCE_BLOCKS", "REFERENCE_RTOL",
+           "ModalConvergence", "damped_frequencies", "oscillatory", "projected_reference",
+           "reference_frequencies"]
 
 
 def oscillatory(lam: ArrayLike, *, max_damping_ratio: float = 0.999) -> NDArray[np.bool_]:
@@ -135,6 +142,135 @@ def reference_frequencies(system: SecondOrderSystem, speed: float, n: int, *,
     return np.asarray(lam.imag[keep] / (2 * np.pi)), np.asarray(p.imag / (2 * np.pi))
 
 
+#: Blocks of residual vectors in the space the projected reference is solved on (a
+#: candidate basis carries 2): its frequencies with this many blocks and with one fewer
+#: give its own error.
+REFERENCE_BLOCKS = 4
+
+#: The projected reference stands where its frequencies' change with its last block, and
+#: each eigenpair's backward error in the full matrices unless that is round-off
+#: (:data:`ROUNDING_FACTOR`), are at most this, relative; elsewhere ARPACK's reference
+#: does (:func:`reference_frequencies`).
+REFERENCE_RTOL = 1e-8
+
+#: Most vectors of the projected reference's space (its dense first-order form is twice
+#: as large); a model with more load patterns gets ARPACK's reference.
+REFERENCE_MAX_VECTORS = 240
+
+
+def projected_reference(system: SecondOrderSystem, phi: FloatArray, stiffness: Stiffness,
+                        static: FloatArray, speeds: FloatArray, n: int
+                        ) -> tuple[FloatArray, FloatArray] | None:
+    """The ``n`` lowest damped frequencies [Hz] of the full (sparse) ``system`` at each of
+    ``speeds`` and their own relative error (len(speeds), n), by Rayleigh-Ritz on the
+    modes ``phi`` and :data:`REFERENCE_BLOCKS` blocks of residual vectors of the loads
+    (``static``: ``K^-1`` of :func:`~wheeliso.models.basis_vectors.load_shapes`); ``None``
+    where that space does not hold the eigenvectors to :data:`REFERENCE_RTOL`.
+
+    Why it holds them: an eigenvector ``x`` of ``lambda^2 M + lambda D + K`` with
+    ``D = C0 + P`` (``C0`` diagonal in the modes, Rayleigh damping; ``P`` the
+    gyroscopic and non-proportional damping terms, whose columns are load patterns)
+    solves ``(lambda^2 M + lambda C0 + K) x = -lambda P x``: it is the response of the
+    proportionally damped structure to forces of the load patterns, the modes' part plus
+    the truncated modes' series in ``K^-1 M``, which the blocks are, converging by
+    ``(omega / omega_{N+1})^2`` per block. The Ritz values use the matrices unfactored
+    (products only): no solve's round-off enters them, unlike ARPACK's through ``K^-1``
+    (docs/fe.md "The floor of the basis check"). The own error is the frequencies'
+    change with the last block: the round-off of the products is shared with the
+    candidates, which are Ritz values on the same modes. ``None`` (ARPACK's reference
+    instead) where that change exceeds :data:`REFERENCE_RTOL`, or where a Ritz pair's
+    backward error ``|Q(theta) x| / (|theta|^2 |M x| + |theta| |D x| + |K x|)`` in the
+    full matrices exceeds both it and :data:`ROUNDING_FACTOR` times the round-off of its
+    products (a damping outside the load patterns leaves the blocks converged but the
+    pairs' residuals far above round-off), or the space exceeds
+    :data:`REFERENCE_MAX_VECTORS`."""
+    against, ends = [np.asarray(phi, dtype=float)], [int(phi.shape[1])]
+    x = static
+    for _ in range(REFERENCE_BLOCKS):
+        v = _m_orthonormal(system, x, against)
+        if v.shape[1] == 0:
+            break
+        against.append(v)
+        ends.append(ends[-1] + v.shape[1])
+        if ends[-1] > REFERENCE_MAX_VECTORS:
+            return None
+        x = stiffness.solve(np.asarray(system.M @ v))
+    if len(ends) < 3:
+        return None
+    E = np.hstack(against)
+    mats = (system.M, system.K, system.C, system.G1)
+    prods = [np.asarray(A @ E) for A in mats]
+    P = [E.T @ AE for AE in prods]
+    absolute = tuple(abs(A) for A in mats)
+    ref, own = np.empty((len(speeds), n)), np.empty((len(speeds), n))
+    for i, w in enumerate(np.asarray(speeds, dtype=float)):
+        coarse, fine = _ritz(P, ends[-2], w, n, vectors=False), _ritz(P, ends[-1], w, n)
+        if coarse is None or fine is None:
+            return None
+        lam, y = fine
+        assert y is not None
+        res, rounding = _backward_error(absolute, prods, E, w, lam, y)
+        if np.any(res > np.maximum(REFERENCE_RTOL, ROUNDING_FACTOR * rounding)):
+            log.info("%s: the projected reference's eigenpairs are off by up to %.2g "
+                     "(backward error); ARPACK's instead", system.name, float(res.max()))
+            return None
+        ref[i] = lam.imag / (2 * np.pi)
+        own[i] = np.abs(lam.imag - coarse[0].imag) / lam.imag
+        if np.any(own[i] > REFERENCE_RTOL):
+            log.info("%s: the projected reference moved with its last block; ARPACK's "
+                     "instead", system.name)
+            return None
+    return ref, own
+
+
+#: A Ritz pair whose backward error is within this factor of the round-off of the
+#: products that compute it (``eps |A| |x|``) is as exact as the matrices can tell: on the
+#: paper's platform up to 340 at 30,702 dofs; a damping outside the load patterns
+#: (a random diagonal one) gives 4e6.
+ROUNDING_FACTOR = 1e4
+
+
+def _backward_error(absolute: tuple[Any, ...], prods: list[FloatArray], E: FloatArray,
+                    speed: float, lam: NDArray[np.complex128], y: NDArray[np.complex128]
+                    ) -> tuple[FloatArray, FloatArray]:
+    """Each Ritz pair's (``lam``, ``E y``) backward error in the full matrices
+    ``(M, K, C, G1)`` (``prods``: each times ``E``; ``absolute``: their entries' moduli)
+    and the round-off level of that error, relative as it is."""
+    MX, KX, CX, GX = (_times(AE, y) for AE in prods)
+    DX = CX + speed * GX
+    a = np.abs(lam)
+    nrm = np.linalg.norm
+    scale = a**2 * nrm(MX, axis=0) + a * nrm(DX, axis=0) + nrm(KX, axis=0)
+    res = nrm(lam**2 * MX + lam * DX + KX, axis=0) / scale
+    ax = np.abs(_times(E, y))
+    M, K, C, G = absolute
+    bound = (a**2 * nrm(M @ ax, axis=0) + a * nrm(C @ ax + abs(speed) * (G @ ax), axis=0)
+             + nrm(K @ ax, axis=0))
+    return np.asarray(res), np.asarray(np.finfo(float).eps * bound / scale)
+
+
+def _times(A: FloatArray, y: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``A @ y`` for a real ``A`` (tall) and a complex ``y``, without a complex copy of ``A``."""
+    return np.asarray(A @ y.real + 1j * (A @ y.imag))
+
+
+def _ritz(P: list[FloatArray], m: int, speed: float, n: int, *, vectors: bool = True
+          ) -> tuple[NDArray[np.complex128], NDArray[np.complex128] | None] | None:
+    """The ``n`` lowest oscillatory Ritz values on the first ``m`` vectors of the
+    projected ``P = (M, K, C, G1)`` at ``speed`` and (``vectors``) their coefficient
+    vectors (m, n); None with fewer oscillatory ones."""
+    Mr, Kr, Cr, Gr = (A[:m, :m] for A in P)
+    Minv = np.linalg.inv(0.5 * (Mr + Mr.T))
+    A = np.block([[np.zeros((m, m)), np.eye(m)],
+                  [-Minv @ (0.5 * (Kr + Kr.T)), -Minv @ (Cr + speed * 0.5 * (Gr - Gr.T))]])
+    lam, Z = np.linalg.eig(A) if vectors else (np.linalg.eigvals(A), None)
+    keep = np.flatnonzero(oscillatory(lam))
+    if keep.size < n:
+        return None
+    keep = keep[np.argsort(lam.imag[keep], kind="stable")][:n]
+    return np.asarray(lam[keep]), None if Z is None else np.asarray(Z[:m, keep])
+
+
 @dataclass(frozen=True, eq=False)
 class ModalConvergence:
     """Relative error of reduced-model frequencies against the full model.
@@ -151,6 +287,7 @@ class ModalConvergence:
         Largest relative error over the ``n_compare`` lowest frequencies.
     floor : ndarray, shape (len(speeds), n_compare), or None
         The reference's own relative error, estimated for a sparse (full FE) system:
+        that of the projected reference (:func:`projected_reference`) or, for ARPACK's,
         ``|f_ref - f_refined| / f_ref``, ``f_refined`` the frequencies of the full
         model's eigenvectors re-evaluated in its unfactored matrices
         (:func:`reference_frequencies`; docs/fe.md "The floor of the basis check").

@@ -41,6 +41,7 @@ from wheeliso.models.damped import (
     ModalConvergence,
     damped_frequencies,
     oscillatory,
+    projected_reference,
     reference_frequencies,
 )
 from wheeliso.models.system import ModalBasis, SecondOrderSystem
@@ -162,6 +163,14 @@ class ModeSet:
             raise InputError(f"n_modes must be in [1, {self.phi.shape[1]}], got {n_modes!r}")
         return int(n_modes), bool(static_correction)
 
+    def static(self) -> FloatArray:
+        """``K^-1`` of the load shapes (:func:`static_shapes`): one solve for every
+        candidate and the reference."""
+        if (0, True) not in self._bases:
+            self._bases[(0, True)] = (np.zeros(0), static_shapes(self.system, self.stiffness),
+                                      None)
+        return self._bases[(0, True)][1]
+
     def _basis(self, n_modes: int, static_correction: bool
                ) -> tuple[FloatArray, FloatArray, int | None]:
         """``omega^2``, vectors and mode count of a candidate (:func:`corrected_projection`'s)."""
@@ -171,11 +180,8 @@ class ModeSet:
         w2, phi = self.w2[:n_modes], self.phi[:, :n_modes]
         out: tuple[FloatArray, FloatArray, int | None] = (w2, phi, None)
         if static_correction:
-            if (0, True) not in self._bases:  # K^-1 of the load shapes: one solve for all
-                st = static_shapes(self.system, self.stiffness)
-                self._bases[(0, True)] = (np.zeros(0), st, None)
             w2r, V = residual_vectors(self.system, phi, stiffness=self.stiffness,
-                                      static=self._bases[(0, True)][1])
+                                      static=self.static())
             out = (np.concatenate([w2, w2r]), np.hstack([phi, V]),
                    phi.shape[1] if V.shape[1] else None)
         if sum(b[1].nbytes for b in self._bases.values()) + out[1].nbytes <= KEEP_BYTES:
@@ -278,9 +284,7 @@ def modal_convergence(
         raise InputError(f"n_modes must be sizes in [1, {system.n_dofs}], got {list(n_modes)}")
     if modes is None or modes.phi.shape[1] < max(sizes) or modes.system is not system:
         modes = mode_set(system, max(sizes))  # one eigen-solution for every size
-    solved = [reference_frequencies(system, s, n_compare, stiffness=modes.stiffness)
-              for s in sp]
-    ref = np.array([f for f, _ in solved])
+    ref, floor = _reference(modes, sp, n_compare)
     reduced = np.empty((len(sizes), sp.size, n_compare))
     for i, nm in enumerate(sizes):
         red = modes.frequency_model(nm, static_correction=static_correction)
@@ -288,12 +292,30 @@ def modal_convergence(
             reduced[i, j] = damped_frequencies(red, s, n_compare)
     err = np.max(np.abs(reduced - ref[None]) / ref[None], axis=2)
     conv = ModalConvergence(tuple(int(m) for m in n_modes), sp, ref, err)
-    if any(r is None for _, r in solved):
+    if floor is None:
         return conv
-    floor = np.abs(ref - np.array([r for _, r in solved])) / ref
     rel = np.abs(reduced - ref[None]) / ref[None]
     return replace(conv, floor=floor,
                    beyond_floor=np.max(rel - FLOOR_FACTOR * floor[None], axis=2))
+
+
+def _reference(modes: ModeSet, speeds: FloatArray, n: int
+               ) -> tuple[FloatArray, FloatArray | None]:
+    """The full model's ``n`` lowest damped frequencies at ``speeds`` and their own error
+    (None where not estimated): a sparse system's projected on its modes and residual
+    vectors (:func:`~wheeliso.models.damped.projected_reference`), else, or where that
+    does not converge, :func:`reference_frequencies` (ARPACK, refined)."""
+    system = modes.system
+    if system.is_sparse:
+        got = projected_reference(system, modes.phi, modes.stiffness, modes.static(),
+                                  speeds, n)
+        if got is not None:
+            return got
+    solved = [reference_frequencies(system, s, n, stiffness=modes.stiffness) for s in speeds]
+    ref = np.array([f for f, _ in solved])
+    if any(r is None for _, r in solved):
+        return ref, None
+    return ref, np.abs(ref - np.array([r for _, r in solved])) / ref
 
 
 def choose_n_modes(
