@@ -52,7 +52,7 @@ def test_the_projected_reference_is_the_full_models_eigenvalues() -> None:
     system = _chain()
     modes = mode_set(system, 20)
     speeds = np.array([0.0, 300.0, 900.0])
-    got = damped.projected_reference(system, modes.phi, modes.stiffness, modes.static(),
+    got = damped.projected_reference(system, modes.phi, modes.blocks(damped.REFERENCE_BLOCKS),
                                      speeds, N_COMPARE)
     assert got is not None
     ref, own = got
@@ -67,7 +67,7 @@ def test_a_damping_outside_the_load_patterns_is_left_to_arpack() -> None:
     system = _chain(extra_damping=True)
     modes = mode_set(system, 20)
     speeds = np.array([0.0, 900.0])
-    assert damped.projected_reference(system, modes.phi, modes.stiffness, modes.static(),
+    assert damped.projected_reference(system, modes.phi, modes.blocks(damped.REFERENCE_BLOCKS),
                                       speeds, N_COMPARE) is None
     conv = modal_convergence(system, [20], speeds, n_compare=N_COMPARE, modes=modes)
     for i, w in enumerate(speeds):  # ARPACK's route: the full model's frequencies still
@@ -80,7 +80,7 @@ def test_on_the_papers_platform_it_agrees_with_arpacks_reference() -> None:
     modes = mode_set(full, 40)
     grid = speed_grid(design, AnalysisSettings())
     speeds = np.array([0.0, grid[grid.size // 2], grid[-1]])
-    got = damped.projected_reference(full, modes.phi, modes.stiffness, modes.static(),
+    got = damped.projected_reference(full, modes.phi, modes.blocks(damped.REFERENCE_BLOCKS),
                                      speeds, BASIS_COMPARE)
     assert got is not None
     ref, own = got

@@ -4,7 +4,7 @@ load shapes and the residual vectors of the truncated modes, M-orthonormalised
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,8 +20,9 @@ from wheeliso.models.sparse_linalg import (
 )
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["RESIDUAL_BLOCKS", "Stiffness", "factorize_stiffness", "load_shapes",
-           "residual_vectors", "static_shapes", "undamped_modes"]
+__all__ = ["RESIDUAL_BLOCKS", "Stiffness", "diagonalised", "factorize_stiffness",
+           "load_shapes", "residual_blocks", "residual_vectors", "static_shapes",
+           "undamped_modes"]
 
 
 FloatArray = NDArray[np.float64]
@@ -170,15 +171,33 @@ def residual_vectors(
     it does not depend on ``phi``, so the candidate bases of one check share it).
     """
     st = factorize_stiffness(system) if stiffness is None else stiffness
-    against = [np.asarray(phi, dtype=float)]
     x = static_shapes(system, st) if static is None else static
-    for _ in range(blocks):
+    return diagonalised(system, residual_blocks(system, phi, st, x, blocks))
+
+
+def residual_blocks(system: SecondOrderSystem, phi: FloatArray, stiffness: Stiffness,
+                    static: FloatArray, blocks: int, made: Sequence[FloatArray] = ()
+                    ) -> list[FloatArray]:
+    """The blocks of :func:`residual_vectors` before they are diagonalised: block 1 the
+    M-orthonormal part of ``static`` (``K^-1`` of the load shapes) outside ``phi``, block
+    ``k + 1`` that of ``K^-1 M`` times block ``k`` outside ``phi`` and the blocks before;
+    ``blocks`` of them, fewer where one is empty (``made``: the first ones, made already)."""
+    against = [np.asarray(phi, dtype=float), *made]
+    x = static if not made else stiffness.solve(np.asarray(system.M @ made[-1]))
+    for _ in range(blocks - len(made)):
         v = _m_orthonormal(system, x, against)
         if v.shape[1] == 0:
             break
         against.append(v)
-        x = st.solve(np.asarray(system.M @ v))
-    V = np.hstack(against[1:]) if len(against) > 1 else np.zeros((system.n_dofs, 0))
+        x = stiffness.solve(np.asarray(system.M @ v))
+    return against[1:]
+
+
+def diagonalised(system: SecondOrderSystem, blocks: Sequence[FloatArray]
+                 ) -> tuple[FloatArray, FloatArray]:
+    """The residual vectors of ``blocks`` diagonalising ``K`` within their span, and their
+    Ritz ``omega^2`` (ascending)."""
+    V = np.hstack(list(blocks)) if blocks else np.zeros((system.n_dofs, 0))
     if V.shape[1] == 0:
         return np.zeros(0), V
     Kr = V.T @ np.asarray(system.K @ V)

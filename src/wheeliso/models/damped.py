@@ -7,6 +7,7 @@ check"), and the check's result (:class:`ModalConvergence`)."""
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -15,12 +16,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.errors import InputError
-from wheeliso.models.basis_vectors import (
-    FloatArray,
-    Stiffness,
-    _m_orthonormal,
-    _positive_definite,
-)
+from wheeliso.models.basis_vectors import FloatArray, Stiffness, _positive_definite
 from wheeliso.models.sparse_linalg import lowest_damped_eigenvalues, rayleigh_functional
 from wheeliso.models.system import SecondOrderSystem
 
@@ -158,14 +154,15 @@ REFERENCE_RTOL = 1e-8
 REFERENCE_MAX_VECTORS = 240
 
 
-def projected_reference(system: SecondOrderSystem, phi: FloatArray, stiffness: Stiffness,
-                        static: FloatArray, speeds: FloatArray, n: int
+def projected_reference(system: SecondOrderSystem, phi: FloatArray,
+                        blocks: Sequence[FloatArray], speeds: FloatArray, n: int
                         ) -> tuple[FloatArray, FloatArray] | None:
     """The ``n`` lowest damped frequencies [Hz] of the full (sparse) ``system`` at each of
     ``speeds`` and their own relative error (len(speeds), n), by Rayleigh-Ritz on the
-    modes ``phi`` and :data:`REFERENCE_BLOCKS` blocks of residual vectors of the loads
-    (``static``: ``K^-1`` of :func:`~wheeliso.models.basis_vectors.load_shapes`); ``None``
-    where that space does not hold the eigenvectors to :data:`REFERENCE_RTOL`.
+    modes ``phi`` and the ``blocks`` of residual vectors of the loads against them
+    (:func:`~wheeliso.models.basis_vectors.residual_blocks`, :data:`REFERENCE_BLOCKS`
+    of them); ``None`` where that space does not hold the eigenvectors to
+    :data:`REFERENCE_RTOL`.
 
     Why it holds them: an eigenvector ``x`` of ``lambda^2 M + lambda D + K`` with
     ``D = C0 + P`` (``C0`` diagonal in the modes, Rayleigh damping; ``P`` the
@@ -184,19 +181,10 @@ def projected_reference(system: SecondOrderSystem, phi: FloatArray, stiffness: S
     products (a damping outside the load patterns leaves the blocks converged but the
     pairs' residuals far above round-off), or the space exceeds
     :data:`REFERENCE_MAX_VECTORS`."""
-    against, ends = [np.asarray(phi, dtype=float)], [int(phi.shape[1])]
-    x = static
-    for _ in range(REFERENCE_BLOCKS):
-        v = _m_orthonormal(system, x, against)
-        if v.shape[1] == 0:
-            break
-        against.append(v)
-        ends.append(ends[-1] + v.shape[1])
-        if ends[-1] > REFERENCE_MAX_VECTORS:
-            return None
-        x = stiffness.solve(np.asarray(system.M @ v))
-    if len(ends) < 3:
+    ends = list(np.cumsum([phi.shape[1]] + [b.shape[1] for b in blocks]))
+    if len(ends) < 3 or ends[-1] > REFERENCE_MAX_VECTORS:
         return None
+    against = [np.asarray(phi, dtype=float), *blocks]
     E = np.hstack(against)
     mats = (system.M, system.K, system.C, system.G1)
     prods = [np.asarray(A @ E) for A in mats]

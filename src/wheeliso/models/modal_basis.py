@@ -29,8 +29,10 @@ from wheeliso.models.basis_vectors import (
     RESIDUAL_BLOCKS,
     FloatArray,
     Stiffness,
+    diagonalised,
     factorize_stiffness,
     load_shapes,
+    residual_blocks,
     residual_vectors,
     static_shapes,
     undamped_modes,
@@ -38,6 +40,8 @@ from wheeliso.models.basis_vectors import (
 from wheeliso.models.damped import (
     FLOOR_FACTOR,
     REFERENCE_BASIS_MODES,
+    REFERENCE_BLOCKS,
+    REFERENCE_MAX_VECTORS,
     ModalConvergence,
     damped_frequencies,
     oscillatory,
@@ -134,6 +138,8 @@ class ModeSet:
         default_factory=dict, repr=False, compare=False)
     _made: dict[tuple[int, bool], SecondOrderSystem] = field(
         default_factory=dict, repr=False, compare=False)
+    _blocks: list[FloatArray] = field(default_factory=list, repr=False, compare=False)
+    _ended: list[bool] = field(default_factory=list, repr=False, compare=False)
 
     def reduction(self, n_modes: int, *, static_correction: bool = True) -> SecondOrderSystem:
         """:func:`modal_reduction` on the ``n_modes`` lowest of these modes (each made once:
@@ -171,6 +177,17 @@ class ModeSet:
                                       None)
         return self._bases[(0, True)][1]
 
+    def blocks(self, k: int) -> list[FloatArray]:
+        """The first ``k`` blocks of residual vectors of the loads against all these modes
+        (:func:`residual_blocks`; fewer where the sequence ends), each made once: the
+        largest candidate's residual vectors and the projected reference share them."""
+        if len(self._blocks) < k and not self._ended:
+            more = residual_blocks(self.system, self.phi, self.stiffness, self.static(), k,
+                                   self._blocks)
+            self._ended.extend([True] if len(more) < k else [])
+            self._blocks[:] = more
+        return self._blocks[:k]
+
     def _basis(self, n_modes: int, static_correction: bool
                ) -> tuple[FloatArray, FloatArray, int | None]:
         """``omega^2``, vectors and mode count of a candidate (:func:`corrected_projection`'s)."""
@@ -179,7 +196,11 @@ class ModeSet:
             return self._bases[key]
         w2, phi = self.w2[:n_modes], self.phi[:, :n_modes]
         out: tuple[FloatArray, FloatArray, int | None] = (w2, phi, None)
-        if static_correction:
+        if static_correction and n_modes == self.phi.shape[1]:
+            w2r, V = diagonalised(self.system, self.blocks(RESIDUAL_BLOCKS))
+            out = (np.concatenate([w2, w2r]), np.hstack([phi, V]),
+                   phi.shape[1] if V.shape[1] else None)
+        elif static_correction:
             w2r, V = residual_vectors(self.system, phi, stiffness=self.stiffness,
                                       static=self.static())
             out = (np.concatenate([w2, w2r]), np.hstack([phi, V]),
@@ -306,8 +327,9 @@ def _reference(modes: ModeSet, speeds: FloatArray, n: int
     vectors (:func:`~wheeliso.models.damped.projected_reference`), else, or where that
     does not converge, :func:`reference_frequencies` (ARPACK, refined)."""
     system = modes.system
-    if system.is_sparse:
-        got = projected_reference(system, modes.phi, modes.stiffness, modes.static(),
+    size = modes.phi.shape[1] + REFERENCE_BLOCKS * modes.static().shape[1]
+    if system.is_sparse and size <= REFERENCE_MAX_VECTORS:
+        got = projected_reference(system, modes.phi, modes.blocks(REFERENCE_BLOCKS),
                                   speeds, n)
         if got is not None:
             return got
