@@ -50,7 +50,7 @@ def _lapack(system: SecondOrderSystem, speed: float) -> np.ndarray:
 
 def test_the_projected_reference_is_the_full_models_eigenvalues() -> None:
     system = _chain()
-    modes = mode_set(system, 20)
+    modes = mode_set(system, 30)
     speeds = np.array([0.0, 300.0, 900.0])
     got = damped.projected_reference(system, modes.phi, modes.blocks(damped.REFERENCE_BLOCKS),
                                      speeds, N_COMPARE)
@@ -65,11 +65,11 @@ def test_the_projected_reference_is_the_full_models_eigenvalues() -> None:
 
 def test_a_damping_outside_the_load_patterns_is_left_to_arpack() -> None:
     system = _chain(extra_damping=True)
-    modes = mode_set(system, 20)
+    modes = mode_set(system, 30)
     speeds = np.array([0.0, 900.0])
     assert damped.projected_reference(system, modes.phi, modes.blocks(damped.REFERENCE_BLOCKS),
                                       speeds, N_COMPARE) is None
-    conv = modal_convergence(system, [20], speeds, n_compare=N_COMPARE, modes=modes)
+    conv = modal_convergence(system, [30], speeds, n_compare=N_COMPARE, modes=modes)
     for i, w in enumerate(speeds):  # ARPACK's route: the full model's frequencies still
         np.testing.assert_allclose(conv.reference_hz[i], _lapack(system, w), rtol=1e-9)
 

@@ -138,10 +138,11 @@ def reference_frequencies(system: SecondOrderSystem, speed: float, n: int, *,
     return np.asarray(lam.imag[keep] / (2 * np.pi)), np.asarray(p.imag / (2 * np.pi))
 
 
-#: Blocks of residual vectors in the space the projected reference is solved on (a
-#: candidate basis carries 2): its frequencies with this many blocks and with one fewer
-#: give its own error.
-REFERENCE_BLOCKS = 4
+#: Blocks of residual vectors in the space the projected reference is solved on: its
+#: frequencies with this many blocks and with one fewer (the largest candidate's space,
+#: which carries 2) give its own error; where that exceeds :data:`REFERENCE_RTOL` (the
+#: largest candidate then off by as much), ARPACK's reference is taken.
+REFERENCE_BLOCKS = 3
 
 #: The projected reference stands where its frequencies' change with its last block, and
 #: each eigenpair's backward error in the full matrices unless that is round-off
@@ -177,31 +178,33 @@ def projected_reference(system: SecondOrderSystem, phi: FloatArray,
     candidates, which are Ritz values on the same modes. ``None`` (ARPACK's reference
     instead) where that change exceeds :data:`REFERENCE_RTOL`, or where a Ritz pair's
     backward error ``|Q(theta) x| / (|theta|^2 |M x| + |theta| |D x| + |K x|)`` in the
-    full matrices exceeds both it and :data:`ROUNDING_FACTOR` times the round-off of its
-    products (a damping outside the load patterns leaves the blocks converged but the
-    pairs' residuals far above round-off), or the space exceeds
-    :data:`REFERENCE_MAX_VECTORS`."""
+    full matrices, at the largest of ``speeds`` (the gyroscopic term largest), exceeds
+    both it and :data:`ROUNDING_FACTOR` times the round-off of its products (a damping
+    outside the load patterns leaves the blocks converged but the pairs' residuals far
+    above round-off), or the space exceeds :data:`REFERENCE_MAX_VECTORS`."""
     ends = list(np.cumsum([phi.shape[1]] + [b.shape[1] for b in blocks]))
     if len(ends) < 3 or ends[-1] > REFERENCE_MAX_VECTORS:
         return None
     against = [np.asarray(phi, dtype=float), *blocks]
     E = np.hstack(against)
     mats = (system.M, system.K, system.C, system.G1)
-    prods = [np.asarray(A @ E) for A in mats]
-    P = [E.T @ AE for AE in prods]
+    P = [E.T @ np.asarray(A @ E) for A in mats]
     absolute = tuple(abs(A) for A in mats)
     ref, own = np.empty((len(speeds), n)), np.empty((len(speeds), n))
-    for i, w in enumerate(np.asarray(speeds, dtype=float)):
-        coarse, fine = _ritz(P, ends[-2], w, n, vectors=False), _ritz(P, ends[-1], w, n)
+    speeds = np.asarray(speeds, dtype=float)
+    top = int(np.argmax(np.abs(speeds))) if speeds.size else -1
+    for i, w in enumerate(speeds):
+        coarse = _ritz(P, ends[-2], w, n, vectors=False)
+        fine = _ritz(P, ends[-1], w, n, vectors=i == top)
         if coarse is None or fine is None:
             return None
         lam, y = fine
-        assert y is not None
-        res, rounding = _backward_error(absolute, prods, E, w, lam, y)
-        if np.any(res > np.maximum(REFERENCE_RTOL, ROUNDING_FACTOR * rounding)):
-            log.info("%s: the projected reference's eigenpairs are off by up to %.2g "
-                     "(backward error); ARPACK's instead", system.name, float(res.max()))
-            return None
+        if y is not None:  # the pairs' residuals where the gyroscopic term is largest
+            res, rounding = _backward_error(absolute, mats, E, w, lam, y)
+            if np.any(res > np.maximum(REFERENCE_RTOL, ROUNDING_FACTOR * rounding)):
+                log.info("%s: the projected reference's eigenpairs are off by up to %.2g "
+                         "(backward error); ARPACK's instead", system.name, float(res.max()))
+                return None
         ref[i] = lam.imag / (2 * np.pi)
         own[i] = np.abs(lam.imag - coarse[0].imag) / lam.imag
         if np.any(own[i] > REFERENCE_RTOL):
@@ -218,19 +221,20 @@ def projected_reference(system: SecondOrderSystem, phi: FloatArray,
 ROUNDING_FACTOR = 1e4
 
 
-def _backward_error(absolute: tuple[Any, ...], prods: list[FloatArray], E: FloatArray,
+def _backward_error(absolute: tuple[Any, ...], mats: tuple[Any, ...], E: FloatArray,
                     speed: float, lam: NDArray[np.complex128], y: NDArray[np.complex128]
                     ) -> tuple[FloatArray, FloatArray]:
-    """Each Ritz pair's (``lam``, ``E y``) backward error in the full matrices
-    ``(M, K, C, G1)`` (``prods``: each times ``E``; ``absolute``: their entries' moduli)
-    and the round-off level of that error, relative as it is."""
-    MX, KX, CX, GX = (_times(AE, y) for AE in prods)
+    """Each Ritz pair's (``lam``, ``E y``) backward error in the full matrices ``mats``
+    ``(M, K, C, G1)`` (``absolute``: their entries' moduli) and the round-off level of that
+    error, relative as it is."""
+    x = _times(E, y)
+    MX, KX, CX, GX = (np.asarray(A @ x) for A in mats)
     DX = CX + speed * GX
     a = np.abs(lam)
     nrm = np.linalg.norm
     scale = a**2 * nrm(MX, axis=0) + a * nrm(DX, axis=0) + nrm(KX, axis=0)
     res = nrm(lam**2 * MX + lam * DX + KX, axis=0) / scale
-    ax = np.abs(_times(E, y))
+    ax = np.abs(x)
     M, K, C, G = absolute
     bound = (a**2 * nrm(M @ ax, axis=0) + a * nrm(C @ ax + abs(speed) * (G @ ax), axis=0)
              + nrm(K @ ax, axis=0))
