@@ -1,7 +1,8 @@
 """Benchmark: cost of the FE path against mesh size (issue 10, section 1).
 
 Run: ``OMP_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_fe_scaling.py`` (options:
-``--elements 4 8 16 32 64 84`` elements per segment, ``--skip-basis-above DOFS``).
+``--elements 4 8 16 32 64 84`` elements per segment, ``--skip-basis-above DOFS``,
+``--rounds N`` for the ratio, ``--record`` to keep the rows in performance.json).
 The paper's wheel (Zhou & Li 2012 Table 1) on the paper's platform design, one BLAS
 thread. Stages, each timed once in CPU seconds (``time.process_time``) with the peak of
 Python/numpy memory (``tracemalloc``) and the process's peak resident memory after it:
@@ -20,7 +21,9 @@ Python/numpy memory (``tracemalloc``) and the process's peak resident memory aft
 * response sweep: the combined imbalance over the pipeline's grid (1201 speeds) on the
   basis the pipeline chose.
 
-Each row ends with the pipeline basis over the modes stage (issue 28's target: at most 3).
+Each row ends with the pipeline basis over the modes stage (issue 28's target: at most 3),
+measured in one process with the two interleaved, the smallest CPU time of ``--rounds``
+rounds each (robust to a busy machine; the table's own cells are the first round's).
 A stage that fails prints its one-line error instead of a time.
 The last lines fit the growth exponent ``t ~ dofs^p`` of each stage over the meshes run.
 Not a test: timings depend on the machine and its load.
@@ -35,6 +38,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
 import resource  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 import tracemalloc  # noqa: E402
 from collections.abc import Callable  # noqa: E402
@@ -57,6 +61,10 @@ from wheeliso.pipeline import (  # noqa: E402
     choose_basis,
     speed_grid,
 )
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from perf_record import Row as Record  # noqa: E402
+from perf_record import add_record_flag, record  # noqa: E402
 
 STAGES = ("build", "K_A", "modes (40)", "reduction (20 modes)", "basis check",
           "pipeline basis", "response sweep")
@@ -87,7 +95,20 @@ def _stage(rows: Row, name: str, fn: Callable[[], object]) -> object:
     return out
 
 
-def run(eps: int, skip_basis_above: int) -> tuple[int, Row]:
+def _ratio(design: Any, system: Any, speeds: np.ndarray, rounds: int) -> float:
+    """Pipeline basis over modes: the smallest CPU time of ``rounds`` of each, interleaved."""
+    modes, basis = [], []
+    for _ in range(rounds):
+        t0 = time.process_time()
+        mode_set(system, 40)
+        modes.append(time.process_time() - t0)
+        t0 = time.process_time()
+        choose_basis(design, system, speeds)
+        basis.append(time.process_time() - t0)
+    return min(basis) / min(modes)
+
+
+def run(eps: int, skip_basis_above: int, rounds: int = 1) -> tuple[int, Row]:
     design = zhou_li_2012_platform()
     pd = design.platform
     assert pd is not None
@@ -113,6 +134,7 @@ def run(eps: int, skip_basis_above: int) -> tuple[int, Row]:
         if chosen is not None:
             _stage(rows, "response sweep", lambda: disturbance_response(
                 chosen.system, design.wheel, Imbalance("combined"), speeds))
+            rows["ratio"] = f"{_ratio(d, system, speeds, rounds):.4g}"
     return n, rows
 
 
@@ -120,6 +142,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--elements", type=int, nargs="+", default=[4, 8, 16, 32, 64, 84])
     ap.add_argument("--skip-basis-above", type=int, default=10**9, metavar="DOFS")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds of the ratio (min)")
+    add_record_flag(ap)
     args = ap.parse_args()
     print("| elements per segment | dofs | " + " | ".join(STAGES)
           + " | pipeline basis / modes |")
@@ -127,8 +151,10 @@ def main() -> None:
     run(2, 0)  # warm-up (imports, first calls), not printed
     dofs: list[int] = []
     times: dict[str, list[float]] = {s: [] for s in STAGES}
+    records: list[Record] = []
+    last: tuple[int, Row] = (0, {})
     for eps in args.elements:
-        n, rows = run(eps, args.skip_basis_above)
+        n, rows = run(eps, args.skip_basis_above, args.rounds)
         if not n:
             print(f"| {eps} | - | {rows['build']} |", flush=True)
             continue
@@ -143,8 +169,11 @@ def main() -> None:
                 cpu, peak, rss = row
                 times[s].append(cpu)
                 cells.append(f"{cpu:.3g} s, {peak:.0f} MiB (RSS {rss:.0f})")
-        ratio = times["pipeline basis"][-1] / times["modes (40)"][-1]
-        print(f"| {eps} | {n} | " + " | ".join(cells) + f" | {ratio:.2f} |", flush=True)
+        ratio = rows.get("ratio")
+        if isinstance(ratio, str):
+            records.append(Record(f"pipeline basis / modes at {n} dofs", float(ratio), "x", 3))
+        last = (n, rows)
+        print(f"| {eps} | {n} | " + " | ".join(cells) + f" | {ratio or '-'} |", flush=True)
     print()
     for s in STAGES:
         t = np.array(times[s])
@@ -152,6 +181,14 @@ def main() -> None:
         if ok.sum() >= 2:
             p = np.polyfit(np.log(np.array(dofs)[ok]), np.log(t[ok]), 1)[0]
             print(f"growth exponent of {s}: {p:.2f} (t ~ dofs^p, {ok.sum()} meshes)")
+    n_last, rows_last = last
+    for stage in STAGES:
+        cell = rows_last.get(stage)
+        if n_last and isinstance(cell, tuple):
+            records.append(Record(f"{stage} at {n_last} dofs [CPU]", round(cell[0], 4), "s",
+                                  5.0 if n_last >= 10**5 else None))
+    if args.record:
+        record("bench_fe_scaling", records, sys.argv)
     try:
         import openseespy  # noqa: F401
     except ImportError:
