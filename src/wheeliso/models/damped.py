@@ -92,11 +92,16 @@ def _sparse_damped(system: SecondOrderSystem, speed: float, n: int,
     return np.asarray(np.linalg.eigvals(red.state_matrices(speed)[0]), dtype=complex)
 
 
+#: Above this many dofs a dense system's damped frequencies are found by ARPACK
+#: (shift-invert about 0) rather than by LAPACK on its whole first-order form.
+DENSE_ARPACK_DOFS = 60
+
+
 def _dense_damped(system: SecondOrderSystem, speed: float, n: int) -> NDArray[np.complex128]:
     k = system.n_dofs
     A = system.state_matrices(speed)[0]
     lam = None
-    if k > 60:
+    if k > DENSE_ARPACK_DOFS:
         n_ev = min(2 * k - 2, 2 * n + 8)
         try:
             lam = spla.eigs(A, k=n_ev, sigma=0.0, which="LM", return_eigenvectors=False)
