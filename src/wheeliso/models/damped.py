@@ -23,8 +23,8 @@ from wheeliso.models.system import SecondOrderSystem
 log = logging.getLogger("wheeliso.models.modal_basis")
 
 __all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "REFERENCE_BLOCKS", "REFERENCE_RTOL",
-           "ModalConvergence", "damped_frequencies", "oscillatory", "projected_reference",
-           "reference_frequencies"]
+           "ModalConvergence", "damped_frequencies", "frequencies_at", "oscillatory",
+           "projected_reference", "reference_frequencies"]
 
 
 def oscillatory(lam: ArrayLike, *, max_damping_ratio: float = 0.999) -> NDArray[np.bool_]:
@@ -112,6 +112,27 @@ def _dense_damped(system: SecondOrderSystem, speed: float, n: int) -> NDArray[np
     if lam is None:
         lam = np.linalg.eigvals(A)
     return np.asarray(lam, dtype=complex)
+
+
+def frequencies_at(red: SecondOrderSystem, speeds: FloatArray, n: int) -> FloatArray:
+    """:func:`damped_frequencies` of a candidate's frequency model (``M = I``) at every one
+    of ``speeds`` (len(speeds), n): LAPACK on its first-order forms at once where it uses
+    LAPACK (the same matrices :meth:`SecondOrderSystem.state_matrices` makes, ``M^-1 = I``
+    exactly), else one call per speed."""
+    m = red.n_dofs
+    if m > DENSE_ARPACK_DOFS or not np.array_equal(red.M, np.eye(m)):
+        return np.array([damped_frequencies(red, s, n) for s in speeds])
+    A = np.zeros((speeds.size, 2 * m, 2 * m))
+    A[:, :m, m:] = np.eye(m)
+    A[:, m:, :m] = -red.K
+    A[:, m:, m:] = -(red.C[None] + speeds[:, None, None] * red.G1[None])
+    out = np.empty((speeds.size, n))
+    for j, lam in enumerate(np.linalg.eigvals(A)):
+        f = np.sort(lam.imag[oscillatory(lam)]) / (2 * np.pi)
+        if f.size < n:
+            raise InputError(f"{red.name}: only {f.size} oscillatory modes, {n} requested")
+        out[j] = f[:n]
+    return out
 
 
 def reference_frequencies(system: SecondOrderSystem, speed: float, n: int, *,

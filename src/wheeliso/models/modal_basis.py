@@ -38,13 +38,13 @@ from wheeliso.models.basis_vectors import (
     undamped_modes,
 )
 from wheeliso.models.damped import (
-    DENSE_ARPACK_DOFS,
     FLOOR_FACTOR,
     REFERENCE_BASIS_MODES,
     REFERENCE_BLOCKS,
     REFERENCE_MAX_VECTORS,
     ModalConvergence,
     damped_frequencies,
+    frequencies_at,
     oscillatory,
     projected_reference,
     reference_frequencies,
@@ -309,7 +309,7 @@ def modal_convergence(
     ref, floor = _reference(modes, sp, n_compare)
     reduced = np.empty((len(sizes), sp.size, n_compare))
     for i, nm in enumerate(sizes):
-        reduced[i] = _frequencies(modes.frequency_model(nm, static_correction=static_correction),
+        reduced[i] = frequencies_at(modes.frequency_model(nm, static_correction=static_correction),
                                   sp, n_compare)
     err = np.max(np.abs(reduced - ref[None]) / ref[None], axis=2)
     conv = ModalConvergence(tuple(int(m) for m in n_modes), sp, ref, err)
@@ -318,27 +318,6 @@ def modal_convergence(
     rel = np.abs(reduced - ref[None]) / ref[None]
     return replace(conv, floor=floor,
                    beyond_floor=np.max(rel - FLOOR_FACTOR * floor[None], axis=2))
-
-
-def _frequencies(red: SecondOrderSystem, speeds: FloatArray, n: int) -> FloatArray:
-    """:func:`damped_frequencies` of a candidate's frequency model (``M = I``) at every one
-    of ``speeds`` (len(speeds), n): LAPACK on its first-order forms at once where it uses
-    LAPACK (the same matrices :meth:`SecondOrderSystem.state_matrices` makes, ``M^-1 = I``
-    exactly), else one call per speed."""
-    m = red.n_dofs
-    if m > DENSE_ARPACK_DOFS or not np.array_equal(red.M, np.eye(m)):
-        return np.array([damped_frequencies(red, s, n) for s in speeds])
-    A = np.zeros((speeds.size, 2 * m, 2 * m))
-    A[:, :m, m:] = np.eye(m)
-    A[:, m:, :m] = -red.K
-    A[:, m:, m:] = -(red.C[None] + speeds[:, None, None] * red.G1[None])
-    out = np.empty((speeds.size, n))
-    for j, lam in enumerate(np.linalg.eigvals(A)):
-        f = np.sort(lam.imag[oscillatory(lam)]) / (2 * np.pi)
-        if f.size < n:
-            raise InputError(f"{red.name}: only {f.size} oscillatory modes, {n} requested")
-        out[j] = f[:n]
-    return out
 
 
 def _reference(modes: ModeSet, speeds: FloatArray, n: int
