@@ -109,3 +109,44 @@ def test_against_it_a_basis_too_small_still_fails() -> None:
         select_basis(full, tol=1e-5, candidates=(8,), **kw)  # type: ignore[arg-type]
     n, conv = select_basis(full, tol=1e-5, candidates=(8, 30), **kw)  # type: ignore[arg-type]
     assert n == 30 and not conv.at_floor(1e-5).any()
+
+
+@pytest.mark.parametrize(("tol", "corrected"), [(1e-4, True), (1e-5, False)])
+def test_growth_chooses_what_every_candidate_would(tol: float, corrected: bool) -> None:
+    from wheeliso.models.modal_basis import select_basis
+    from wheeliso.pipeline import BASIS_CANDIDATES
+
+    design = zhou_li_2012_platform()
+    full = design_model(design)
+    grid = speed_grid(design, AnalysisSettings())
+    kw = dict(tol=tol, speeds=np.array([0.0, grid[grid.size // 2], grid[-1]]),
+              n_compare=BASIS_COMPARE, candidates=BASIS_CANDIDATES,
+              modes=mode_set(full, 40), static_correction=corrected)
+    n_all, every = select_basis(full, **kw)  # type: ignore[arg-type]
+    n_grown, grown = select_basis(full, every=False, **kw)  # type: ignore[arg-type]
+    assert n_grown == n_all
+    k = len(grown.n_modes)
+    assert grown.n_modes == every.n_modes[:k] and grown.n_modes[-1] >= n_all
+    np.testing.assert_array_equal(grown.errors, every.errors[:k])
+    if corrected:  # the first candidate passes: no other is solved
+        assert grown.n_modes == (BASIS_CANDIDATES[0],)
+    else:  # modes alone: 16 the first within 1e-5 (8.8e-6, the golden file)
+        assert n_grown == 16 and grown.n_modes == (8, 10, 12, 16)
+
+
+def test_the_pipeline_records_the_frequencies_of_the_size_the_responses_chose(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    import wheeliso.pipeline.platform as platform
+    from wheeliso.analysis.basis_check import select_by_response
+    from wheeliso.pipeline import BASIS_CANDIDATES, choose_basis
+
+    def second(reductions, *args):  # type: ignore[no-untyped-def]
+        # the responses refuse the first size: the second is taken
+        return select_by_response(list(reductions)[1:], *args)
+
+    monkeypatch.setattr(platform, "select_by_response", second)
+    design = zhou_li_2012_platform()
+    chosen = choose_basis(design, design_model(design),
+                          speed_grid(design, AnalysisSettings()))
+    assert chosen.n_modes == BASIS_CANDIDATES[1]
+    assert chosen.convergence.n_modes == BASIS_CANDIDATES[:2]

@@ -53,27 +53,11 @@ from wheeliso.models.system import ModalBasis, SecondOrderSystem
 
 log = logging.getLogger("wheeliso.models.modal_basis")
 
-__all__ = [
-    "RESIDUAL_BLOCKS",
-    "REFERENCE_BASIS_MODES",
-    "FLOOR_FACTOR",
-    "Stiffness",
-    "factorize_stiffness",
-    "load_shapes",
-    "residual_vectors",
-    "undamped_modes",
-    "modal_reduction",
-    "project_onto_basis",
-    "corrected_projection",
-    "ModeSet",
-    "mode_set",
-    "oscillatory",
-    "damped_frequencies",
-    "ModalConvergence",
-    "modal_convergence",
-    "choose_n_modes",
-    "reference_frequencies",
-]
+__all__ = ["RESIDUAL_BLOCKS", "REFERENCE_BASIS_MODES", "FLOOR_FACTOR", "Stiffness",
+           "factorize_stiffness", "load_shapes", "residual_vectors", "undamped_modes",
+           "modal_reduction", "project_onto_basis", "corrected_projection", "ModeSet",
+           "mode_set", "oscillatory", "damped_frequencies", "ModalConvergence",
+           "modal_convergence", "choose_n_modes", "reference_frequencies"]
 
 
 def modal_reduction(system: SecondOrderSystem, n_modes: int, *,
@@ -294,12 +278,14 @@ def modal_convergence(
     n_compare: int = 6,
     static_correction: bool = True,
     modes: ModeSet | None = None,
+    stop_below: float | None = None,
 ) -> ModalConvergence:
     """Errors of :func:`modal_reduction` frequencies vs the full gyroscopic solution
     (one factorisation of ``K`` for the reference, the modes and the residual vectors;
     ``modes``: the modes already solved, at least ``max(n_modes)`` of them). For a sparse
     system the reference's own error is estimated too (the floor:
-    ``ModalConvergence.floor``, ``beyond_floor``)."""
+    ``ModalConvergence.floor``, ``beyond_floor``). ``stop_below``: the sizes after the
+    first whose error is at most this are not tried (growth, smallest first)."""
     sp = np.atleast_1d(np.asarray(speeds, dtype=float))
     sizes = [int(m) for m in n_modes]
     if not sizes or min(sizes) < 1 or max(sizes) > system.n_dofs:
@@ -311,8 +297,11 @@ def modal_convergence(
     for i, nm in enumerate(sizes):
         reduced[i] = frequencies_at(modes.frequency_model(nm, static_correction=static_correction),
                                   sp, n_compare)
+        if stop_below is not None and np.max(np.abs(reduced[i] - ref) / ref) <= stop_below:
+            sizes, reduced = sizes[:i + 1], reduced[:i + 1]
+            break
     err = np.max(np.abs(reduced - ref[None]) / ref[None], axis=2)
-    conv = ModalConvergence(tuple(int(m) for m in n_modes), sp, ref, err)
+    conv = ModalConvergence(tuple(sizes), sp, ref, err)
     if floor is None:
         return conv
     rel = np.abs(reduced - ref[None]) / ref[None]
@@ -363,9 +352,11 @@ def select_basis(
     candidates: Sequence[int] = (6, 8, 10, 12, 16, 20, 30, 40),
     modes: ModeSet | None = None,
     static_correction: bool = True,
+    every: bool = True,
 ) -> tuple[int, ModalConvergence]:
     """:func:`choose_n_modes` and the convergence check it was chosen by (``modes``: the
-    modes already solved, see :func:`modal_convergence`).
+    modes already solved, see :func:`modal_convergence`; ``every``: every candidate's
+    error, else the sizes after the first within ``tol`` are not tried: the same choice).
 
     Where no size is within ``tol`` of the reference, the smallest within it once the
     reference's own error is allowed for is chosen (converged to the solver's accuracy:
@@ -377,7 +368,8 @@ def select_basis(
     if not usable:
         raise InputError(f"no candidate size in {list(candidates)} fits {system.n_dofs} dofs")
     conv = modal_convergence(system, usable, speeds, n_compare=n_compare, modes=modes,
-                             static_correction=static_correction)
+                             static_correction=static_correction,
+                             stop_below=None if every else tol)
     ok = np.flatnonzero(conv.max_error() <= tol)
     if ok.size:
         return usable[int(ok[0])], conv

@@ -26,6 +26,7 @@ from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
 from wheeliso.models.modal_basis import (
     ModalConvergence,
     ModeSet,
+    modal_convergence,
     modal_reduction,
     mode_set,
     select_basis,
@@ -142,14 +143,18 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     wheel = [i for i, t in enumerate(probe.types) if is_wheel_mode(t)]
     n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), probe.eigenvalues.size)
     try:
+        # candidates tried smallest first, none after the first within tolerance
         n_freq, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
                                     n_compare=n_compare, candidates=candidates,
-                                    modes=modes)
-        sizes = [c for c in conv.n_modes if c >= n_freq]
+                                    modes=modes, every=False)
+        sizes = [c for c in candidates if n_freq <= c <= full.n_dofs]
         n_modes, response = select_by_response(
             ((c, modes.reduction(c)) for c in sizes), full, design.wheel,
             check_disturbances(design.disturbances), speeds, design.wheel.abs_speed_range,
             pd.modal_tolerance)
+        if n_modes not in conv.n_modes:  # the responses needed more: their frequencies too
+            conv = modal_convergence(full, [c for c in candidates if n_compare <= c <= n_modes],
+                                     check, n_compare=n_compare, modes=modes)
     except InputError as exc:
         raise InputError(f"platform.modal_basis_tolerance: {exc}") from None
     log.info("modal basis: %d modes (frequencies: %d; responses at O: error %.2g, %d "
