@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
@@ -84,6 +85,7 @@ class FullSolves:
     system: SecondOrderSystem
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
+    _pencil: _Pencil | None = field(default=None, repr=False)
 
     def outputs(self, order: float, speed: float) -> ComplexArray:
         """``(Cd(f) + i w Cv - w^2 Ca) Z(f)^-1 B`` at spin ``speed`` [rad/s],
@@ -93,11 +95,14 @@ class FullSolves:
         if key not in self.transfer:
             s = self.system
             w = float(order) * float(speed)
-            Z = dynamic_stiffness(s, float(speed), w)  # K(f) of the moduli at f = w / 2 pi
             B = np.asarray(s.B, dtype=complex)
-            if s.is_sparse:
-                solve = spla.splu(sp.csc_array(Z, dtype=complex)).solve
+            if s.is_sparse:  # K(f) of the moduli at f = w / 2 pi
+                if self._pencil is None:
+                    self._pencil = _Pencil.of(s)
+                Zc, Z = self._pencil.at(s, float(speed), w)
+                solve = spla.splu(Zc).solve
             else:
+                Z = dynamic_stiffness(s, float(speed), w)
                 lu = sla.lu_factor(np.asarray(Z, dtype=complex))
                 solve = lambda b: sla.lu_solve(lu, b)  # noqa: E731
             X = solve(B)
@@ -111,6 +116,63 @@ class FullSolves:
         """The outputs of the refinement's correction at (``order``, ``speed``), (p, m)."""
         self.outputs(order, speed)
         return self.correction[(float(order), float(speed))]
+
+
+@dataclass(frozen=True, eq=False)
+class _Pencil:
+    """``K``, ``C``, ``G1``, ``M`` and the moduli's ``K_j`` of a sparse system on their
+    common pattern, so that ``Z = K(f) + i w (C + W G1) - w^2 M`` at a speed is a sum of
+    their entries: the numbers of
+    :func:`~wheeliso.analysis.response_solve.dynamic_stiffness` (the same operations on
+    each entry) without its sparse additions, which cost more than the factorisation on
+    small meshes. ``rows``/``indptr``: the CSC pattern; ``cols``/``rowptr``/``order`` the
+    same entries as CSR (the product ``Z X`` of the refinement step, as before)."""
+
+    shape: tuple[int, int]
+    rows: NDArray[np.intp]
+    indptr: NDArray[np.intp]
+    cols: NDArray[np.intp]
+    rowptr: NDArray[np.intp]
+    order: NDArray[np.intp]
+    data: tuple[FloatArray, ...]
+
+    @classmethod
+    def of(cls, s: SecondOrderSystem) -> _Pencil:
+        n = s.n_dofs
+        mats = [sp.csc_array(A) for A in (s.K, s.C, s.G1, s.M, *(t.K for t in s.moduli))]
+        union = sp.csc_array(sum((abs(A) for A in mats[1:]), abs(mats[0])))
+        union.sort_indices()
+
+        def keys(A: Any) -> NDArray[np.int64]:  # column-major positions: CSC order
+            cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
+            return np.asarray(cols * n + A.indices)
+
+        at = keys(union)
+        data = []
+        for A in mats:
+            A = A.copy()
+            A.sum_duplicates()
+            A.eliminate_zeros()  # every entry left is in the union's pattern
+            d = np.zeros(at.size)
+            d[np.searchsorted(at, keys(A))] = A.data
+            data.append(d)
+        # the CSR order of the same entries: their CSC positions carried through tocsr
+        csr = sp.csc_array((np.arange(at.size, dtype=float), union.indices, union.indptr),
+                           shape=(n, n)).tocsr()
+        csr.sort_indices()
+        return cls((n, n), union.indices.astype(np.intp), union.indptr.astype(np.intp),
+                   csr.indices.astype(np.intp), csr.indptr.astype(np.intp),
+                   csr.data.astype(np.intp), tuple(data))
+
+    def at(self, s: SecondOrderSystem, speed: float, w: float) -> tuple[Any, Any]:
+        """``Z`` at spin ``speed`` and excitation ``w`` [rad/s], CSC (to factorise) and CSR
+        (to multiply)."""
+        K, C, G, M, *terms = self.data
+        z = K + 1j * w * (C + speed * G) - w**2 * M
+        for Kj, r in zip(terms, modulus_ratios(s, [w])[:, 0], strict=True):
+            z = z + (r - 1.0) * Kj
+        return (sp.csc_array((z, self.rows, self.indptr), shape=self.shape),
+                sp.csr_array((z[self.order], self.cols, self.rowptr), shape=self.shape))
 
 
 @dataclass(frozen=True)
