@@ -150,3 +150,26 @@ def test_the_pipeline_records_the_frequencies_of_the_size_the_responses_chose(
                           speed_grid(design, AnalysisSettings()))
     assert chosen.n_modes == BASIS_CANDIDATES[1]
     assert chosen.convergence.n_modes == BASIS_CANDIDATES[:2]
+
+
+def test_the_reference_on_fewer_modes_is_the_same() -> None:
+    # the truncated modes are in the blocks' series: the 16-mode space (the pipeline's)
+    # gives the 40-mode space's frequencies to well within either's use
+    from wheeliso.models.basis_vectors import residual_blocks
+
+    design = zhou_li_2012_platform()
+    full = design_model(design)
+    modes = mode_set(full, 40)
+    grid = speed_grid(design, AnalysisSettings())
+    speeds = np.array([0.0, grid[grid.size // 2], grid[-1]])
+    k = damped.REFERENCE_MODES
+    few = damped.projected_reference(
+        full, modes.phi[:, :k], residual_blocks(full, modes.phi[:, :k], modes.stiffness,
+                                                modes.static(), damped.REFERENCE_BLOCKS),
+        speeds, BASIS_COMPARE)
+    every = damped.projected_reference(full, modes.phi, modes.blocks(damped.REFERENCE_BLOCKS),
+                                       speeds, BASIS_COMPARE)
+    assert few is not None and every is not None
+    np.testing.assert_allclose(few[0], every[0], rtol=1e-10)
+    conv = modal_convergence(full, [8], speeds, n_compare=BASIS_COMPARE, modes=modes)
+    np.testing.assert_array_equal(conv.reference_hz, few[0])  # the one the check takes

@@ -298,11 +298,16 @@ def test_fe_perturbed_designs_reuse_the_nominal_basis(platform) -> None:
 
 def test_failed_basis_check_takes_the_full_check(platform) -> None:
     # a tolerance below what the next candidate size confirms: the design gets the
-    # pipeline's full check, which cannot reach it either: an error row naming the key
+    # pipeline's full check, which cannot reach it either: an error row naming the key,
+    # or a larger basis accepted at the full model's own accuracy (its errors, ~5e-13
+    # against the projected reference, within its floors: docs/fe.md)
     d, _, _ = platform
     strict = replace(d, platform=replace(d.platform, modal_tolerance=1e-14))
     row = evaluate([strict, d], settings=SETTINGS, nominal=d)
-    assert row[0].error is not None and "platform.modal_basis_tolerance" in row[0].error
+    if row[0].error is None:
+        assert row[0].values["basis_modes"] > row[1].values["basis_modes"]
+    else:
+        assert "platform.modal_basis_tolerance" in row[0].error
     assert row[1].error is None
 
 

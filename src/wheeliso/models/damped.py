@@ -22,9 +22,9 @@ from wheeliso.models.system import SecondOrderSystem
 
 log = logging.getLogger("wheeliso.models.modal_basis")
 
-__all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "REFERENCE_BLOCKS", "REFERENCE_RTOL",
-           "ModalConvergence", "damped_frequencies", "frequencies_at", "oscillatory",
-           "projected_reference", "reference_frequencies"]
+__all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "REFERENCE_BLOCKS", "REFERENCE_MODES",
+           "REFERENCE_RTOL", "ModalConvergence", "damped_frequencies", "frequencies_at",
+           "oscillatory", "projected_reference", "reference_frequencies"]
 
 
 def oscillatory(lam: ArrayLike, *, max_damping_ratio: float = 0.999) -> NDArray[np.bool_]:
@@ -169,6 +169,12 @@ def reference_frequencies(system: SecondOrderSystem, speed: float, n: int, *,
 #: which carries 2) give its own error; where that exceeds :data:`REFERENCE_RTOL` (the
 #: largest candidate then off by as much), ARPACK's reference is taken.
 REFERENCE_BLOCKS = 3
+
+#: Modes of the projected reference's space (at least ``2 n + 2`` for ``n`` frequencies
+#: compared): on the paper's platform 12 to 40 modes give the same frequencies to 2e-11
+#: (the truncated ones are in the blocks' series); where that space does not converge,
+#: all the mode set's modes are taken.
+REFERENCE_MODES = 16
 
 #: The projected reference stands where its frequencies' change with its last block, and
 #: each eigenpair's backward error in the full matrices unless that is round-off

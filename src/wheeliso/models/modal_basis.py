@@ -42,6 +42,7 @@ from wheeliso.models.damped import (
     REFERENCE_BASIS_MODES,
     REFERENCE_BLOCKS,
     REFERENCE_MAX_VECTORS,
+    REFERENCE_MODES,
     ModalConvergence,
     damped_frequencies,
     frequencies_at,
@@ -312,14 +313,18 @@ def modal_convergence(
 def _reference(modes: ModeSet, speeds: FloatArray, n: int
                ) -> tuple[FloatArray, FloatArray | None]:
     """The full model's ``n`` lowest damped frequencies at ``speeds`` and their own error
-    (None where not estimated): a sparse system's projected on its modes and residual
-    vectors (:func:`~wheeliso.models.damped.projected_reference`), else, or where that
-    does not converge, :func:`reference_frequencies` (ARPACK, refined)."""
-    system = modes.system
-    size = modes.phi.shape[1] + REFERENCE_BLOCKS * modes.static().shape[1]
-    if system.is_sparse and size <= REFERENCE_MAX_VECTORS:
-        got = projected_reference(system, modes.phi, modes.blocks(REFERENCE_BLOCKS),
-                                  speeds, n)
+    (None where not estimated): a sparse system's projected on its lowest
+    :data:`~wheeliso.models.damped.REFERENCE_MODES` modes (at least ``2 n + 2``) and
+    their residual vectors (:func:`~wheeliso.models.damped.projected_reference`), failing
+    that on all the mode set's, else :func:`reference_frequencies` (ARPACK, refined)."""
+    system, m = modes.system, modes.phi.shape[1]
+    for k in dict.fromkeys((min(max(REFERENCE_MODES, 2 * n + 2), m), m)):
+        if not system.is_sparse or k + REFERENCE_BLOCKS * modes.static().shape[1] > (
+                REFERENCE_MAX_VECTORS):
+            break
+        blocks = modes.blocks(REFERENCE_BLOCKS) if k == m else residual_blocks(
+            system, modes.phi[:, :k], modes.stiffness, modes.static(), REFERENCE_BLOCKS)
+        got = projected_reference(system, modes.phi[:, :k], blocks, speeds, n)
         if got is not None:
             return got
     solved = [reference_frequencies(system, s, n, stiffness=modes.stiffness) for s in speeds]
