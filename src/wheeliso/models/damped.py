@@ -180,7 +180,7 @@ REFERENCE_MODES = 16
 #: each eigenpair's backward error in the full matrices unless that is round-off
 #: (:data:`ROUNDING_FACTOR`), are at most this, relative; elsewhere ARPACK's reference
 #: does (:func:`reference_frequencies`).
-REFERENCE_RTOL = 1e-8
+REFERENCE_RTOL = 1e-7
 
 #: Most vectors of the projected reference's space (its dense first-order form is twice
 #: as large); a model with more load patterns gets ARPACK's reference.
@@ -235,13 +235,13 @@ def projected_reference(system: SecondOrderSystem, phi: FloatArray,
             res, rounding = _backward_error(absolute, mats, E, w, lam, y)
             if np.any(res > np.maximum(REFERENCE_RTOL, ROUNDING_FACTOR * rounding)):
                 log.info("%s: the projected reference's eigenpairs are off by up to %.2g "
-                         "(backward error); ARPACK's instead", system.name, float(res.max()))
+                         "(backward error); not taken", system.name, float(res.max()))
                 return None
         ref[i] = lam.imag / (2 * np.pi)
         own[i] = np.abs(lam.imag - coarse[0].imag) / lam.imag
         if np.any(own[i] > REFERENCE_RTOL):
-            log.info("%s: the projected reference moved with its last block; ARPACK's "
-                     "instead", system.name)
+            log.info("%s: the projected reference on %d vectors moved by %.2g with its "
+                     "last block; not taken", system.name, ends[-1], float(own[i].max()))
             return None
     return ref, own
 
