@@ -29,8 +29,10 @@ from wheeliso.models.basis_vectors import (
     RESIDUAL_BLOCKS,
     FloatArray,
     Stiffness,
+    diagonalised,
     factorize_stiffness,
     load_shapes,
+    residual_blocks,
     residual_vectors,
     static_shapes,
     undamped_modes,
@@ -38,36 +40,25 @@ from wheeliso.models.basis_vectors import (
 from wheeliso.models.damped import (
     FLOOR_FACTOR,
     REFERENCE_BASIS_MODES,
+    REFERENCE_BLOCKS,
+    REFERENCE_MAX_VECTORS,
+    REFERENCE_MODES,
     ModalConvergence,
     damped_frequencies,
+    frequencies_at,
     oscillatory,
+    projected_reference,
     reference_frequencies,
 )
 from wheeliso.models.system import ModalBasis, SecondOrderSystem
 
 log = logging.getLogger("wheeliso.models.modal_basis")
 
-__all__ = [
-    "RESIDUAL_BLOCKS",
-    "REFERENCE_BASIS_MODES",
-    "FLOOR_FACTOR",
-    "Stiffness",
-    "factorize_stiffness",
-    "load_shapes",
-    "residual_vectors",
-    "undamped_modes",
-    "modal_reduction",
-    "project_onto_basis",
-    "corrected_projection",
-    "ModeSet",
-    "mode_set",
-    "oscillatory",
-    "damped_frequencies",
-    "ModalConvergence",
-    "modal_convergence",
-    "choose_n_modes",
-    "reference_frequencies",
-]
+__all__ = ["RESIDUAL_BLOCKS", "REFERENCE_BASIS_MODES", "FLOOR_FACTOR", "Stiffness",
+           "factorize_stiffness", "load_shapes", "residual_vectors", "undamped_modes",
+           "modal_reduction", "project_onto_basis", "corrected_projection", "ModeSet",
+           "mode_set", "oscillatory", "damped_frequencies", "ModalConvergence",
+           "modal_convergence", "choose_n_modes", "reference_frequencies"]
 
 
 def modal_reduction(system: SecondOrderSystem, n_modes: int, *,
@@ -133,6 +124,8 @@ class ModeSet:
         default_factory=dict, repr=False, compare=False)
     _made: dict[tuple[int, bool], SecondOrderSystem] = field(
         default_factory=dict, repr=False, compare=False)
+    _blocks: list[FloatArray] = field(default_factory=list, repr=False, compare=False)
+    _ended: list[bool] = field(default_factory=list, repr=False, compare=False)
 
     def reduction(self, n_modes: int, *, static_correction: bool = True) -> SecondOrderSystem:
         """:func:`modal_reduction` on the ``n_modes`` lowest of these modes (each made once:
@@ -162,6 +155,25 @@ class ModeSet:
             raise InputError(f"n_modes must be in [1, {self.phi.shape[1]}], got {n_modes!r}")
         return int(n_modes), bool(static_correction)
 
+    def static(self) -> FloatArray:
+        """``K^-1`` of the load shapes (:func:`static_shapes`): one solve for every
+        candidate and the reference."""
+        if (0, True) not in self._bases:
+            self._bases[(0, True)] = (np.zeros(0), static_shapes(self.system, self.stiffness),
+                                      None)
+        return self._bases[(0, True)][1]
+
+    def blocks(self, k: int) -> list[FloatArray]:
+        """The first ``k`` blocks of residual vectors of the loads against all these modes
+        (:func:`residual_blocks`; fewer where the sequence ends), each made once: the
+        largest candidate's residual vectors and the projected reference share them."""
+        if len(self._blocks) < k and not self._ended:
+            more = residual_blocks(self.system, self.phi, self.stiffness, self.static(), k,
+                                   self._blocks)
+            self._ended.extend([True] if len(more) < k else [])
+            self._blocks[:] = more
+        return self._blocks[:k]
+
     def _basis(self, n_modes: int, static_correction: bool
                ) -> tuple[FloatArray, FloatArray, int | None]:
         """``omega^2``, vectors and mode count of a candidate (:func:`corrected_projection`'s)."""
@@ -170,12 +182,13 @@ class ModeSet:
             return self._bases[key]
         w2, phi = self.w2[:n_modes], self.phi[:, :n_modes]
         out: tuple[FloatArray, FloatArray, int | None] = (w2, phi, None)
-        if static_correction:
-            if (0, True) not in self._bases:  # K^-1 of the load shapes: one solve for all
-                st = static_shapes(self.system, self.stiffness)
-                self._bases[(0, True)] = (np.zeros(0), st, None)
+        if static_correction and n_modes == self.phi.shape[1]:
+            w2r, V = diagonalised(self.system, self.blocks(RESIDUAL_BLOCKS))
+            out = (np.concatenate([w2, w2r]), np.hstack([phi, V]),
+                   phi.shape[1] if V.shape[1] else None)
+        elif static_correction:
             w2r, V = residual_vectors(self.system, phi, stiffness=self.stiffness,
-                                      static=self._bases[(0, True)][1])
+                                      static=self.static())
             out = (np.concatenate([w2, w2r]), np.hstack([phi, V]),
                    phi.shape[1] if V.shape[1] else None)
         if sum(b[1].nbytes for b in self._bases.values()) + out[1].nbytes <= KEEP_BYTES:
@@ -266,34 +279,59 @@ def modal_convergence(
     n_compare: int = 6,
     static_correction: bool = True,
     modes: ModeSet | None = None,
+    stop_below: float | None = None,
 ) -> ModalConvergence:
     """Errors of :func:`modal_reduction` frequencies vs the full gyroscopic solution
     (one factorisation of ``K`` for the reference, the modes and the residual vectors;
     ``modes``: the modes already solved, at least ``max(n_modes)`` of them). For a sparse
     system the reference's own error is estimated too (the floor:
-    ``ModalConvergence.floor``, ``beyond_floor``)."""
+    ``ModalConvergence.floor``, ``beyond_floor``). ``stop_below``: the sizes after the
+    first whose error is at most this are not tried (growth, smallest first)."""
     sp = np.atleast_1d(np.asarray(speeds, dtype=float))
     sizes = [int(m) for m in n_modes]
     if not sizes or min(sizes) < 1 or max(sizes) > system.n_dofs:
         raise InputError(f"n_modes must be sizes in [1, {system.n_dofs}], got {list(n_modes)}")
     if modes is None or modes.phi.shape[1] < max(sizes) or modes.system is not system:
         modes = mode_set(system, max(sizes))  # one eigen-solution for every size
-    solved = [reference_frequencies(system, s, n_compare, stiffness=modes.stiffness)
-              for s in sp]
-    ref = np.array([f for f, _ in solved])
+    ref, floor = _reference(modes, sp, n_compare)
     reduced = np.empty((len(sizes), sp.size, n_compare))
     for i, nm in enumerate(sizes):
-        red = modes.frequency_model(nm, static_correction=static_correction)
-        for j, s in enumerate(sp):
-            reduced[i, j] = damped_frequencies(red, s, n_compare)
+        reduced[i] = frequencies_at(modes.frequency_model(nm, static_correction=static_correction),
+                                  sp, n_compare)
+        if stop_below is not None and np.max(np.abs(reduced[i] - ref) / ref) <= stop_below:
+            sizes, reduced = sizes[:i + 1], reduced[:i + 1]
+            break
     err = np.max(np.abs(reduced - ref[None]) / ref[None], axis=2)
-    conv = ModalConvergence(tuple(int(m) for m in n_modes), sp, ref, err)
-    if any(r is None for _, r in solved):
+    conv = ModalConvergence(tuple(sizes), sp, ref, err)
+    if floor is None:
         return conv
-    floor = np.abs(ref - np.array([r for _, r in solved])) / ref
     rel = np.abs(reduced - ref[None]) / ref[None]
     return replace(conv, floor=floor,
                    beyond_floor=np.max(rel - FLOOR_FACTOR * floor[None], axis=2))
+
+
+def _reference(modes: ModeSet, speeds: FloatArray, n: int
+               ) -> tuple[FloatArray, FloatArray | None]:
+    """The full model's ``n`` lowest damped frequencies at ``speeds`` and their own error
+    (None where not estimated): a sparse system's projected on its lowest
+    :data:`~wheeliso.models.damped.REFERENCE_MODES` modes (at least ``2 n + 2``) and
+    their residual vectors (:func:`~wheeliso.models.damped.projected_reference`), failing
+    that on all the mode set's, else :func:`reference_frequencies` (ARPACK, refined)."""
+    system, m = modes.system, modes.phi.shape[1]
+    for k in dict.fromkeys((min(max(REFERENCE_MODES, 2 * n + 2), m), m)):
+        if not system.is_sparse or k + REFERENCE_BLOCKS * modes.static().shape[1] > (
+                REFERENCE_MAX_VECTORS):
+            break
+        blocks = modes.blocks(REFERENCE_BLOCKS) if k == m else residual_blocks(
+            system, modes.phi[:, :k], modes.stiffness, modes.static(), REFERENCE_BLOCKS)
+        got = projected_reference(system, modes.phi[:, :k], blocks, speeds, n)
+        if got is not None:
+            return got
+    solved = [reference_frequencies(system, s, n, stiffness=modes.stiffness) for s in speeds]
+    ref = np.array([f for f, _ in solved])
+    if any(r is None for _, r in solved):
+        return ref, None
+    return ref, np.abs(ref - np.array([r for _, r in solved])) / ref
 
 
 def choose_n_modes(
@@ -319,9 +357,11 @@ def select_basis(
     candidates: Sequence[int] = (6, 8, 10, 12, 16, 20, 30, 40),
     modes: ModeSet | None = None,
     static_correction: bool = True,
+    every: bool = True,
 ) -> tuple[int, ModalConvergence]:
     """:func:`choose_n_modes` and the convergence check it was chosen by (``modes``: the
-    modes already solved, see :func:`modal_convergence`).
+    modes already solved, see :func:`modal_convergence`; ``every``: every candidate's
+    error, else the sizes after the first within ``tol`` are not tried: the same choice).
 
     Where no size is within ``tol`` of the reference, the smallest within it once the
     reference's own error is allowed for is chosen (converged to the solver's accuracy:
@@ -333,7 +373,8 @@ def select_basis(
     if not usable:
         raise InputError(f"no candidate size in {list(candidates)} fits {system.n_dofs} dofs")
     conv = modal_convergence(system, usable, speeds, n_compare=n_compare, modes=modes,
-                             static_correction=static_correction)
+                             static_correction=static_correction,
+                             stop_below=None if every else tol)
     ok = np.flatnonzero(conv.max_error() <= tol)
     if ok.size:
         return usable[int(ok[0])], conv
