@@ -25,8 +25,8 @@ static response), three ways:
 - by hand: :func:`structured_sweep`, the same algebra written out for this one wheel (the
   bus's receptance at O), an independent check of the fast path on all 201 speeds.
 
-Then the whole coupled stage (:func:`wheeliso.study.pointing_metric.coupled_of`, as the
-pipeline runs it: coupling, the eigen view and its check, the modes at rest, the
+Then the whole coupled analysis (the two stages of :mod:`wheeliso.pipeline.coupled`, as
+the pipeline runs them: coupling, the eigen view and its check, the modes at rest, the
 Campbell diagram and the critical speeds over 31 speeds 0-6600 rpm, the responses to
 the imbalance) of the paper's design on a bus of :data:`STAGE_MODES` modes: six
 rigid-body modes and the rest evenly spaced from 20 Hz to 5 kHz (a plate-like modal
@@ -195,8 +195,11 @@ def stage(n_modes: int = STAGE_MODES) -> None:
     from pathlib import Path
 
     from wheeliso.analysis.modal import modal
+    from wheeliso.disturbance import check_disturbances
     from wheeliso.io.designfile.config import load_design
-    from wheeliso.pipeline.stages import speed_grid
+    from wheeliso.pipeline.coupled import coupled_eigen_stage
+    from wheeliso.pipeline.stages import critical_orders, speed_grid
+    from wheeliso.progress import Stages
     from wheeliso.structure.modal_file import save_structure
     from wheeliso.structure.truncation import truncated
     from wheeliso.study.pointing_metric import coupled_of
@@ -211,7 +214,10 @@ def stage(n_modes: int = STAGE_MODES) -> None:
         design, settings = load_design(Path(tmp) / "d.toml")
         speeds = speed_grid(design, settings)
         t = time.perf_counter()
-        c = coupled_of(design, speeds, settings.harmonic_orders)
+        orders = critical_orders(settings.harmonic_orders,
+                                 check_disturbances(design.disturbances), design, speeds)
+        c = coupled_eigen_stage(coupled_of(design, speeds, settings.harmonic_orders),
+                                speeds, Stages.of(None), orders)
         seconds = time.perf_counter() - t
     assert c is not None and c.eigen_check is not None
     k = c.eigen_check

@@ -72,3 +72,26 @@ def test_a_design_without_a_structure_has_no_pointing_values(on_bus):
     assert row.ok
     assert all(np.isnan(row.values[c]) for c in COLUMNS)
     assert "pointing" in DEFAULT_METRICS
+
+
+def test_a_study_never_computes_the_coupled_eigen_analyses(on_bus, monkeypatch):
+    """Issue 28, "no work done twice": the metric runs the LOS stage only. With the
+    coupled Campbell diagram and critical speeds made to raise, the row is the same as
+    without (the LOS numbers of the analysis, first test), while the pipeline, which
+    runs the eigen stage, fails: the patches reach that stage."""
+    from wheeliso.pipeline import coupled
+
+    design, settings, _ = on_bus
+    (free,) = evaluate([design], ["criteria", "pointing"], settings=settings)
+
+    def never(*args, **kwargs):
+        raise AssertionError("the coupled eigen analyses were computed")
+
+    for name in ("campbell", "wheels_critical_speeds", "coupled_eigen_stage"):
+        monkeypatch.setattr(coupled, name, never)
+    (row,) = evaluate([design], ["criteria", "pointing"], settings=settings)
+    assert row.ok, row.error
+    assert row.values == free.values
+    assert not math.isnan(row.values["los_peak_urad"])
+    with pytest.raises(AssertionError, match="eigen analyses"):
+        analyze_design(design, settings)

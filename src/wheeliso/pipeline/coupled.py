@@ -1,14 +1,15 @@
-"""The wheel on the spacecraft: the stage of a design with ``[structure]``.
+"""The wheel on the spacecraft: the two stages of a design with ``[structure]``.
 
-:func:`coupled_stage` builds the isolated wheel with its base at O free (the reduced
+:func:`coupled_los_stage` builds the isolated wheel with its base at O free (the reduced
 model on its support: :func:`~wheeliso.models.six_dof.free_base_model`; an FE platform:
 :func:`~wheeliso.fe.model.wheel_on_platform` with ``free_base=True``), ties it to the
 structure's interface node (:func:`wheeliso.structure.coupling.couple`) and analyses the
-coupled system beside the rigid mount: its modes at rest and Campbell diagram (the bus
-modes among them), its critical speeds (every branch crossing a line of the design's
-orders, in and out of the working range), the steady response of every output (the
-payload nodes' among them) to each disturbance over the sweep speeds, and with
-``[pointing]`` the line of sight:
+coupled system beside the rigid mount: its modes at rest (the bus modes among them), the
+steady response of every output (the payload nodes' among them) to each disturbance over
+the sweep speeds, and with ``[pointing]`` the line of sight. :func:`coupled_eigen_stage`
+adds its Campbell diagram and its critical speeds (every branch crossing a line of the
+design's orders, in and out of the working range); a study, which reads the LOS only,
+runs the first stage alone (:mod:`wheeliso.study.pointing_metric`). The line of sight:
 
 * the **deterministic** LOS at each working speed: every harmonic of the imbalance
   (``combined``: static and dynamic in their phases) and of a harmonic table gives a
@@ -70,8 +71,8 @@ from wheeliso.structure.coupling import PAYLOAD_DISPLACEMENTS, Mount, couple, co
 from wheeliso.structure.mounting import StructureMounting
 from wheeliso.structure.truncation import EigenViewCheck, eigen_band_hz, eigen_view
 
-__all__ = ["CoupledAnalysis", "PointingResult", "coupled_stage", "free_base_isolated",
-           "los_disturbances"]
+__all__ = ["CoupledAnalysis", "CoupledLos", "PointingResult", "coupled_eigen_stage",
+           "coupled_los_stage", "free_base_isolated", "los_disturbances"]
 
 FloatArray = NDArray[np.float64]
 
@@ -121,6 +122,27 @@ class PointingResult:
     def broadband_rms(self) -> FloatArray | None:
         """Per LOS, the RMS of the random part [rad] (``None`` without one)."""
         return None if self.broadband is None else self.broadband.index_sigma()
+
+
+@dataclass(frozen=True, eq=False)
+class CoupledLos:
+    """The wheel on its isolator on the structure, without the eigen analyses over the
+    speeds (:func:`coupled_los_stage`): the coupled ``system``, the ``view`` the eigen
+    analyses are solved on (``eigen_check``: how, :class:`CoupledAnalysis`), its modes
+    ``at_rest``, the ``responses``, the LOS (``pointing``), its ``criteria`` verdicts and
+    ``speed_range``; ``campbell``: the diagram when the speed-distributed LOS needed it
+    (its grid's seeds), else ``None``."""
+
+    mounting: StructureMounting
+    system: SecondOrderSystem
+    view: SecondOrderSystem
+    at_rest: ModalResult
+    responses: dict[str, DisturbanceResponse]
+    pointing: PointingResult | None
+    criteria: tuple[Criterion, ...]
+    speed_range: tuple[float, float]
+    eigen_check: EigenViewCheck | None = None
+    campbell: CampbellResult | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,10 +211,12 @@ def los_disturbances(disturbances: tuple[Disturbance, ...]) -> tuple[Disturbance
                  if not (isinstance(d, Imbalance) and d.case != "combined"))
 
 
-def coupled_stage(design: Design, speeds: FloatArray, stages: Stages,
-                  disturbances: tuple[Disturbance, ...], orders: tuple[float, ...]
-                  ) -> CoupledAnalysis | None:
-    """The analysis on the structure of ``design.structure`` (``None`` without one)."""
+def coupled_los_stage(design: Design, speeds: FloatArray, stages: Stages,
+                      disturbances: tuple[Disturbance, ...], orders: tuple[float, ...]
+                      ) -> CoupledLos | None:
+    """The first part of the analysis on the structure of ``design.structure`` (``None``
+    without one): the coupled system, its modes at rest, the responses and the LOS; what
+    a study reads (:mod:`wheeliso.study.pointing_metric`)."""
     mounting = design.structure
     if mounting is None:
         return None
@@ -203,29 +227,47 @@ def coupled_stage(design: Design, speeds: FloatArray, stages: Stages,
         system, mounting.structure, lambda s: _coupled(design, replace(mounting, structure=s)),
         eigen_band_hz(system, speeds, orders, ratios), speed=float(max(speeds, key=abs)))
     view, _ = time_domain_view(eigen, speeds, orders, run_up=False)
-    stages.stage(f"modes and Campbell diagram on the structure ({view.n_dofs} dofs)")
+    stages.stage(f"modes at rest on the structure ({view.n_dofs} dofs)")
     at_rest = modal(view, 0.0)
-    diagram = campbell(view, speeds)
-    stages.stage("critical speeds on the structure")
-    critical = wheels_critical_speeds(view, diagram, orders, ratios)
     grid = _response_speeds(design, speeds, at_rest, orders, ratios)
     stages.stage("responses at the payload")
     n = len(mounting.wheels)
     responses = {f"{_tag(k, n)}{d.name}": wheel_disturbance_response(
         driven_by(system, k, n), design.wheel, d, grid, ratios[k])
         for k in range(n) for d in disturbances}
-    pointing = None
+    pointing, diagram = None, None
     if design.pointing is not None:
         stages.stage("line of sight and pointing budget")
         pointing = _pointing(design, system, responses, disturbances, n)
-        if design.spectrum is not None:
+        if design.spectrum is not None:  # its speed grid is seeded at the crossings
+            stages.stage(f"Campbell diagram on the structure ({view.n_dofs} dofs)")
+            diagram = campbell(view, speeds)
             stages.stage("speed-distributed line of sight")
             pointing = _distributed(design, system, diagram, disturbances, pointing)
     crit = () if pointing is None else pointing_criteria(pointing.verdicts)
     if pointing is not None and pointing.distributed_verdicts is not None:
         crit += pointing_criteria(pointing.distributed_verdicts, model=DISTRIBUTED)
-    return CoupledAnalysis(mounting, system, at_rest, diagram, responses, pointing, crit,
-                           design.wheel.abs_speed_range, critical, check)
+    return CoupledLos(mounting, system, view, at_rest, responses, pointing, crit,
+                      design.wheel.abs_speed_range, check, diagram)
+
+
+def coupled_eigen_stage(los: CoupledLos | None, speeds: FloatArray, stages: Stages,
+                        orders: tuple[float, ...]) -> CoupledAnalysis | None:
+    """The analysis on the structure: ``los`` (:func:`coupled_los_stage`) with the
+    coupled Campbell diagram (``los``'s if it has one) and critical speeds, solved on its
+    eigen view (``None`` without ``los``)."""
+    if los is None:
+        return None
+    diagram = los.campbell
+    if diagram is None:
+        stages.stage(f"Campbell diagram on the structure ({los.view.n_dofs} dofs)")
+        diagram = campbell(los.view, speeds)
+    stages.stage("critical speeds on the structure")
+    ratios = tuple(w.speed_ratio for w in los.mounting.wheels)
+    critical = wheels_critical_speeds(los.view, diagram, orders, ratios)
+    return CoupledAnalysis(los.mounting, los.system, los.at_rest, diagram, los.responses,
+                           los.pointing, los.criteria, los.speed_range, critical,
+                           los.eigen_check)
 
 
 def _coupled(design: Design, mounting: StructureMounting) -> SecondOrderSystem:

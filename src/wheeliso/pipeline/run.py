@@ -22,7 +22,7 @@ from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Disturbance, check_disturbances
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import reference
-from wheeliso.pipeline.coupled import coupled_stage
+from wheeliso.pipeline.coupled import coupled_eigen_stage, coupled_los_stage
 from wheeliso.pipeline.platform import (
     control_extras,
     control_laws,
@@ -92,8 +92,9 @@ def analyze_design(
         result = _design_analysis(design, settings, analyze_system(
             design, settings, speeds, stages, speed, model, disturbances))
     if system is None and design.structure is not None:  # the wheel on the spacecraft
-        result = replace(result, coupled=coupled_stage(
-            design, speeds, stages, disturbances, result.critical_orders))
+        orders = result.critical_orders
+        los = coupled_los_stage(design, speeds, stages, disturbances, orders)
+        result = replace(result, coupled=coupled_eigen_stage(los, speeds, stages, orders))
     if ref is not None:  # the report's paper numbers (none for a system given)
         stages.stage(f"paper studies and comparison ({ref.title})")
         support = (result.platform.reduced.support if result.platform is not None

@@ -1,8 +1,10 @@
 """The line of sight as study metrics: a design on a spacecraft structure in a batch.
 
 A design with ``[structure]`` is evaluated on the structure as :func:`wheeliso.pipeline.
-analyze_design` analyses it (:func:`wheeliso.pipeline.coupled.coupled_stage`, the same
-stage, so a study row and ``wheeliso analyze`` agree). The ``pointing`` metric's columns
+analyze_design` analyses it (:func:`wheeliso.pipeline.coupled.coupled_los_stage`, the same
+stage, so a study row and ``wheeliso analyze`` agree), without the coupled Campbell diagram
+and critical speeds (:func:`~wheeliso.pipeline.coupled.coupled_eigen_stage`), which no
+column reads. The ``pointing`` metric's columns
 (NaN for a design without a structure, or without ``[pointing]``):
 
 * ``los_peak_urad``: the largest peak bound of the deterministic LOS lines over the LOS
@@ -29,7 +31,7 @@ import numpy as np
 
 from wheeliso.design.criteria import ModelCriteria
 from wheeliso.disturbance import check_disturbances
-from wheeliso.pipeline.coupled import CoupledAnalysis, coupled_stage
+from wheeliso.pipeline.coupled import CoupledLos, coupled_los_stage
 from wheeliso.pipeline.stages import critical_orders
 from wheeliso.progress import Stages
 from wheeliso.spec import Design
@@ -43,17 +45,17 @@ POINTING_COLUMNS: tuple[str, ...] = METRICS["pointing"].columns
 
 
 def coupled_of(design: Design, speeds: np.ndarray, requested: tuple[float, ...]
-               ) -> CoupledAnalysis | None:
-    """The design on its structure, as the pipeline's stage gives it (``None`` without a
-    ``[structure]``); ``requested``: the settings' harmonic orders."""
+               ) -> CoupledLos | None:
+    """The design on its structure, as the pipeline's first coupled stage gives it
+    (``None`` without a ``[structure]``); ``requested``: the settings' harmonic orders."""
     if design.structure is None:
         return None
     disturbances = check_disturbances(design.disturbances)
     orders = critical_orders(requested, disturbances, design, speeds)
-    return coupled_stage(design, speeds, Stages.of(None), disturbances, orders)
+    return coupled_los_stage(design, speeds, Stages.of(None), disturbances, orders)
 
 
-def pointing_values(coupled: CoupledAnalysis | None) -> dict[str, float]:
+def pointing_values(coupled: CoupledLos | None) -> dict[str, float]:
     """The ``pointing`` metric's values of a coupled analysis (NaN where none applies)."""
     out = dict.fromkeys(POINTING_COLUMNS, math.nan)
     p = None if coupled is None else coupled.pointing
@@ -73,7 +75,7 @@ def pointing_values(coupled: CoupledAnalysis | None) -> dict[str, float]:
     return out
 
 
-def pointing_model(coupled: CoupledAnalysis | None, head: ModelCriteria
+def pointing_model(coupled: CoupledLos | None, head: ModelCriteria
                    ) -> ModelCriteria | None:
     """The pointing budget as one model of the verdict, beside ``head`` (the design's own
     model), as :func:`wheeliso.pipeline.run.analyze_design` counts it (``None`` without
