@@ -44,3 +44,20 @@ def test_analyze_draws_a_design_whose_name_has_dollars(tmp_path):
     cfg.write_text("\n".join(lines).replace(ODD, ODD.replace("\\", "\\\\")) + "\n")
     assert main(["analyze", str(cfg), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     assert (tmp_path / "out" / "campbell.png").is_file()
+
+
+def test_a_dollar_in_a_tick_label_is_written_and_no_tick_is_made_for_it(tmp_path):
+    """A user's name as a tick label (e.g. a layer's, a study parameter's) is drawn as
+    written by the lean axis too (it copies its first tick's flag), and marking the texts
+    makes no ``Tick`` per location on a lean axis (matplotlib's ``findobj`` made one for
+    every location of both locators, only to set the flag)."""
+    fig, (ax, logs) = plt.subplots(1, 2)
+    ax.bar([0, 1], [1, 2])
+    ax.set_xticks([0, 1], [r"odd $\frac$ name", "plain"])  # two $: mathtext, if parsed
+    logs.loglog([1e-3, 1e3], [1e-3, 1e3])
+    FigureWriter(("png", "svg")).save(fig, tmp_path / "ticks")
+    svg = (tmp_path / "ticks.svg").read_text()
+    plt.close(fig)
+    assert "odd $\\frac$ name" in svg
+    # the log axis' 6 decades have 26 minor locations in view: none became a Tick
+    assert len(logs.xaxis.minorTicks) <= 1 and len(logs.yaxis.minorTicks) <= 1

@@ -62,16 +62,8 @@ def plot_campbell(
         lo, hi = (float(to_rpm(v)) for v in speed_range)
         ax.axvspan(lo, hi, color="tab:orange", alpha=0.12,
                    label="working speed range" if lo < x_max else None)
-    shown = [c for c in critical
-             if float(to_rpm(c.speed)) <= x_max and c.frequency_hz <= f_max]
-    for i, c in enumerate(shown):
-        filled = _excited(c)
-        ax.plot(float(to_rpm(c.speed)), c.frequency_hz, marker="o", markersize=7,
-                markerfacecolor="black" if filled else "none", markeredgecolor="black",
-                linestyle="none",
-                label=("critical speed (excited)" if filled else
-                       "crossing, not excited") if i == _first(shown, filled)
-                else None)
+    _critical_markers(ax, [c for c in critical
+                           if float(to_rpm(c.speed)) <= x_max and c.frequency_hz <= f_max])
     _annotate_critical(ax, [c for c in critical if _excited(c)], (float(x[0]), x_max), f_max)
     ax.set_xlim(float(x[0]), x_max)
     ax.set_ylim(0.0, f_max)
@@ -146,6 +138,19 @@ def _branch_labels(ax: Any, x: np.ndarray, f: np.ndarray, labels: Sequence[str],
                             fontsize=7, color=MODE_STYLE.get(labels[b], ("black",))[0],
                             textcoords="offset points", xytext=(3, -2) if top else (-3, 2))
                 break
+
+
+def _critical_markers(ax: Any, shown: Sequence[CriticalSpeed]) -> None:
+    """The crossings ``shown`` as circles, filled where excited: one line of markers a
+    kind (the same circles as one a crossing, a tenth of the drawing on a harmonic
+    table's many crossings), the kind met first drawn and listed first."""
+    kinds = sorted({_excited(c) for c in shown}, key=lambda k: _first(shown, k))
+    for filled in kinds:
+        mine = [c for c in shown if _excited(c) == filled]
+        ax.plot([float(to_rpm(c.speed)) for c in mine], [c.frequency_hz for c in mine],
+                marker="o", markersize=7, markerfacecolor="black" if filled else "none",
+                markeredgecolor="black", linestyle="none",
+                label="critical speed (excited)" if filled else "crossing, not excited")
 
 
 def _excited(c: CriticalSpeed) -> bool:

@@ -257,6 +257,7 @@ class _TickPainter:
             label = pool[used]
             used += 1
             label.update_from(proto)
+            label.set_parse_math(proto.get_parse_math())  # as the ticks' (plain_texts)
             label.set_position(xy)
             label.set_text(text)
             label.draw(renderer)

@@ -109,11 +109,31 @@ def plain_texts(fig: Any) -> None:
     """Draw every text of ``fig`` as it is written, without matplotlib's mathtext: a
     design's name, a line of sight's or a mode's come from the user's files, and a ``$``
     in them would be parsed (``"odd $\\frac$ name"`` fails the drawing). wheeliso's own
-    labels use no mathtext (:func:`plain_log_labels`)."""
+    labels use no mathtext (:func:`plain_log_labels`). An axis drawn by
+    :func:`wheeliso.plot.lean.lean_ticks` has its label, offset text and the ticks it has
+    made visited (its tick labels are copies of its first tick's): matplotlib's
+    ``findobj`` would make a ``Tick`` for every location of its locators, about a quarter
+    of a log-log panel's drawing time, only to set this flag."""
     from matplotlib.text import Text
 
-    for t in fig.findobj(Text):
+    for t in _texts(fig, Text):
         t.set_parse_math(False)
+
+
+def _texts(artist: Any, kind: type) -> Any:
+    """The artists of type ``kind`` in ``artist``'s tree, as ``findobj`` finds them, but
+    without making ticks on an axis drawn by ``lean_ticks`` (:func:`plain_texts`)."""
+    from matplotlib.axis import Axis
+
+    if isinstance(artist, Axis) and hasattr(artist, "_wheeliso_painter"):
+        children = [artist.label, artist.offsetText, *artist.majorTicks,
+                    *artist.minorTicks]
+    else:
+        children = artist.get_children()
+    for child in children:
+        yield from _texts(child, kind)
+    if isinstance(artist, kind):
+        yield artist
 
 
 def plain_log_labels(fig: Any) -> None:

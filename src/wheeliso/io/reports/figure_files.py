@@ -90,8 +90,8 @@ class FigureWriter:
         from wheeliso.plot.style import plain_log_labels, plain_texts
 
         plain_log_labels(fig)
-        plain_texts(fig)
         lean_figure(fig)
+        plain_texts(fig)  # after lean_figure: it makes no ticks on the lean axes
         png = {"dpi": PNG_DPI, "pil_kwargs": {"compress_level": PNG_COMPRESS_LEVEL}}
         for ext in self.formats:
             if ext != "svg":
