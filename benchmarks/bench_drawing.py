@@ -22,6 +22,8 @@ figures drawn by ``wheeliso analyze``'s default workers), of the same with
 ``--figure-workers 1`` (drawn in turn) and without figures, the smallest of ``--repeat``
 each, against issue 28's target: an example whose run without figures takes under
 2 s wall completes with its figures in at most 3 s wall. Wall times need a quiet machine.
+``--record`` (implies ``--wall``) writes one row per such example, "<stem>: wall with
+figures" [s] against 3 s, to ``benchmarks/performance.json`` (:mod:`perf_record`).
 One BLAS thread. Not part of the test suite.
 """
 
@@ -35,6 +37,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from perf_record import Row, add_record_flag, record
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_RATIO = 2.0
@@ -57,9 +61,9 @@ def cpu_seconds(args: list[str]) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def _walls(cfg: Path, repeat: int) -> bool:
+def _walls(cfg: Path, repeat: int) -> dict[str, float]:
     """Print the wall times of ``cfg`` with figures (default workers, one worker) and
-    without; whether it meets the wall target."""
+    without, against the wall target; return them (``default``, ``one``, ``none``)."""
     best = {"default": float("inf"), "one": float("inf"), "none": float("inf")}
     extra = {"default": [], "one": ["--figure-workers", "1"], "none": ["--no-figures"]}
     for _ in range(max(1, repeat)):
@@ -73,7 +77,7 @@ def _walls(cfg: Path, repeat: int) -> bool:
             else f"computes in >= {WALL_QUICK:g} s: no wall target")
     print(f"    wall: figures {best['default']:.1f} s, figures drawn in turn "
           f"{best['one']:.1f} s, no figures {best['none']:.1f} s ({note})")
-    return ok
+    return best
 
 
 def _script(name: str, cfg: Path) -> list[str]:
@@ -116,7 +120,9 @@ def main() -> int:
     p.add_argument("--per-figure", action="store_true")
     p.add_argument("--floor", action="store_true")
     p.add_argument("--wall", action="store_true")
+    add_record_flag(p)
     args = p.parse_args()
+    rows: list[Row] = []
     print(f"{'example':34s} {'figures [s]':>12s} {'no figures [s]':>15s} {'ratio':>6s}")
     worst = 0.0
     for cfg in sorted((ROOT / "examples").glob("*.toml")):
@@ -142,9 +148,15 @@ def main() -> int:
             _per_figure(cfg)
         if args.floor:
             _floor(cfg, bare, args.repeat)
-        if args.wall:
-            _walls(cfg, args.repeat)
+        if args.wall or args.record:
+            walls = _walls(cfg, args.repeat)
+            if walls["none"] < WALL_QUICK:
+                rows.append(Row(f"{cfg.stem}: wall with figures", round(walls["default"], 2),
+                                "s", WALL_TARGET))
     print(f"largest ratio {worst:.2f} (target <= {TARGET_RATIO:g})")
+    if args.record:
+        record("bench_drawing", rows, sys.argv,
+               note=f"examples computing in under {WALL_QUICK:g} s wall without figures")
     return 0
 
 
