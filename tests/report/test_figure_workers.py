@@ -109,3 +109,48 @@ def test_cli_refuses_a_worker_count_out_of_range(value: str, tmp_path: Path,
     assert code == 2
     assert len(err) == 1 and "--figure-workers" in err[0] and value in err[0]
     assert not (tmp_path / "o").exists()
+
+
+def _titled(i: int) -> Any:
+    """A picklable ``draw(i)`` (a module's function): figure ``i`` of a tiny report."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2, 1.5))
+    fig.add_subplot().set_title(f"figure {i}")
+    return fig
+
+
+@linux
+def test_drawers_forked_before_draw_the_same_files(tmp_path: Path) -> None:
+    """Processes forked before the figures exist (``wheeliso analyze`` forks them before
+    its analysis) are sent the pool's job and draw it: the same files and images as one
+    process; a ``draw`` that cannot be pickled (a closure) gets the pool's own forks."""
+    stems = [f"f{i}" for i in range(5)]
+    results = {}
+    closure = _tiny_figures(False, os.getpid())
+    for name, draw, drawers in (("serial", _titled, None), ("early", _titled, 3),
+                                ("closure", closure, 3)):
+        folder = tmp_path / name
+        folder.mkdir()
+        out = ff.FigureWriter(("png", "svg"))
+        with ff.Drawers(drawers or 1) as early:
+            pids = {proc.pid for proc, _, _ in early.children}
+            with ff.FigurePool(draw, stems, folder, out, drawers=early) as pool:
+                used = {proc.pid for proc, _ in pool.children}
+                written = pool.finish()
+        results[name] = (written, out.images, _files(folder))
+        if name == "early":
+            assert used == pids and len(pids) == 2  # the early ones drew
+        if name == "closure":
+            assert used and not used & pids  # new forks drew
+    assert results["early"] == results["serial"]
+    assert results["closure"][0] == results["serial"][0]
+    assert [s for s, _ in results["closure"][1]] == stems
+
+
+@linux
+def test_drawers_never_given_a_job_stop(tmp_path: Path) -> None:
+    with ff.Drawers(3) as early:
+        procs = [proc for proc, _, _ in early.children]
+        assert len(procs) == 2
+    assert all(not p.is_alive() for p in procs)
