@@ -109,3 +109,80 @@ def test_cli_refuses_a_worker_count_out_of_range(value: str, tmp_path: Path,
     assert code == 2
     assert len(err) == 1 and "--figure-workers" in err[0] and value in err[0]
     assert not (tmp_path / "o").exists()
+
+
+def _titled(i: int) -> Any:
+    """A picklable ``draw(i)`` (a module's function): figure ``i`` of a tiny report."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2, 1.5))
+    fig.add_subplot().set_title(f"figure {i}")
+    return fig
+
+
+@linux
+def test_drawers_forked_before_draw_the_same_files(tmp_path: Path) -> None:
+    """Processes forked before the figures exist (``wheeliso analyze`` forks them before
+    its analysis) are sent the pool's job and draw it: the same files and images as one
+    process; a ``draw`` that cannot be pickled (a closure) gets the pool's own forks."""
+    stems = [f"f{i}" for i in range(5)]
+    results = {}
+    closure = _tiny_figures(False, os.getpid())
+    for name, draw, drawers in (("serial", _titled, None), ("early", _titled, 3),
+                                ("closure", closure, 3)):
+        folder = tmp_path / name
+        folder.mkdir()
+        out = ff.FigureWriter(("png", "svg"))
+        with ff.Drawers(drawers or 1) as early:
+            pids = {proc.pid for proc, _, _ in early.children}
+            with ff.FigurePool(draw, stems, folder, out, drawers=early) as pool:
+                used = {proc.pid for proc, _ in pool.children}
+                written = pool.finish()
+        results[name] = (written, out.images, _files(folder))
+        if name == "early":
+            assert used == pids and len(pids) == 2  # the early ones drew
+        if name == "closure":
+            assert used and not used & pids  # new forks drew
+    assert results["early"] == results["serial"]
+    assert results["closure"][0] == results["serial"][0]
+    assert [s for s, _ in results["closure"][1]] == stems
+
+
+@linux
+def test_drawers_never_given_a_job_stop(tmp_path: Path) -> None:
+    with ff.Drawers(3) as early:
+        procs = [proc for proc, _, _ in early.children]
+        assert len(procs) == 2
+    assert all(not p.is_alive() for p in procs)
+
+
+@linux
+def test_drawers_stop_when_the_run_is_gone(tmp_path: Path) -> None:
+    """A drawer waits for its job on a pipe whose sending ends only the run holds (the
+    forks close theirs): the run gone (its ends closed), every drawer ends by itself."""
+    with ff.Drawers(3) as early:
+        procs = [proc for proc, _, _ in early.children]
+        for _, job, _ in early.children:
+            job.close()  # what the run's death does to its ends
+        for proc in procs:
+            proc.join(timeout=30)
+        assert all(p.exitcode == 0 for p in procs)
+
+
+@linux
+def test_a_drawer_ends_on_sigterm_whatever_handler_it_inherited() -> None:
+    """The CLI's SIGTERM handler raises an exception a library could swallow; a drawer
+    answers SIGTERM by ending (the default action), so stopping it, its job pipe still
+    open, never waits (the 10 s before a SIGKILL)."""
+    import signal
+    import time
+
+    old = signal.signal(signal.SIGTERM, lambda *_: None)  # a handler that swallows it
+    try:
+        with ff.Drawers(2) as early:
+            (proc, _, _), = early.children
+            time.sleep(2.0)  # past its first lines (where it sets its handlers)
+            ff._stop(proc)
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    assert proc.exitcode == -signal.SIGTERM
