@@ -203,15 +203,47 @@ def _input_terms(G0: FloatArray, G1: FloatArray,
 
 
 def _march(X: FloatArray, Phi: FloatArray, P0: FloatArray, P1: FloatArray) -> None:
-    """``X[k+1] = Phi X[k] + P0[k] + P1[k]`` in place, in that order of operations
-    (``P0``, ``P1`` one row for all steps when 1-D)."""
+    """``X[k+1] = Phi X[k] + P0[k] + P1[k]`` in place (``P0``, ``P1`` one row for all
+    steps when 1-D: no input, both zero). The steps up to the last one with an input are
+    taken one by one in that order of operations; the input-free rest (all of a free
+    response, the tail of a pulse) by :func:`_free_march`."""
     mm, add = np.matmul, np.add
-    steady = P0.ndim == 1
-    for k in range(X.shape[0] - 1):
+    if P0.ndim == 1:  # no input: P0 = P1 = 0 (_input_terms)
+        forced = 0
+    else:
+        busy = np.flatnonzero(P0.any(axis=1) | P1.any(axis=1))
+        forced = int(busy[-1]) + 1 if busy.size else 0
+    for k in range(forced):
         nxt = X[k + 1]
         mm(Phi, X[k], out=nxt)
-        add(nxt, P0 if steady else P0[k], out=nxt)
-        add(nxt, P1 if steady else P1[k], out=nxt)
+        add(nxt, P0[k], out=nxt)
+        add(nxt, P1[k], out=nxt)
+    _free_march(X[forced:], Phi)
+
+
+#: Steps of one product of :func:`_free_march`.
+FREE_BLOCK = 32
+
+
+def _free_march(X: FloatArray, Phi: FloatArray) -> None:
+    """``X[k+1] = Phi X[k]`` in place, :data:`FREE_BLOCK` steps at a time: the powers
+    ``Phi^1 .. Phi^b`` stacked into one ``(b n, n)`` matrix take a block's first state to
+    its next ``b`` in one product (the same ``n^2`` operations per step, a Python step
+    per block instead of per sample). The rounding differs from step-by-step products by
+    that of the powers, ``~ b eps`` relative (tests/control/test_state_march.py bounds
+    both against the exact ``expm(A t_k) x0``)."""
+    steps = X.shape[0] - 1
+    if steps <= 0:
+        return
+    n, b = Phi.shape[0], min(FREE_BLOCK, steps)
+    powers = np.empty((b, n, n))
+    powers[0] = Phi
+    for i in range(1, b):
+        np.matmul(Phi, powers[i - 1], out=powers[i])
+    stack = powers.reshape(b * n, n)
+    for k in range(0, steps, b):
+        m = min(b, steps - k)
+        X[k + 1:k + 1 + m] = (stack[:m * n] @ X[k]).reshape(m, n)
 
 
 def harmonic_steady_state(
