@@ -17,7 +17,8 @@ run, so the clipping engages, which the script prints law by law; the design's o
 wall and CPU time of each part; the target is on the CPU time of both together (a shared
 machine stretches the wall time, hardly the CPU). Target: under 30 s. One BLAS thread
 (set before numpy loads: with several threads on a shared machine OpenBLAS thrashes,
-15x slower on 132 x 132 eigenproblems). Not a test.
+15x slower on 132 x 132 eigenproblems). ``--record`` writes the CPU rows to
+benchmarks/performance.json (benchmarks/perf_record.py). Not a test.
 """
 
 from __future__ import annotations
@@ -28,10 +29,12 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+from perf_record import Row, add_record_flag, record  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_control_laws.toml"
@@ -48,6 +51,7 @@ def main() -> int:
                    "demand, so the clipping engages; 0: the design's voltage_limit_V)")
     p.add_argument("--no-anti-windup", action="store_true",
                    help="drive the laws' own states with the commanded voltage")
+    add_record_flag(p)
     args = p.parse_args()
 
     from wheeliso.control.study.compare import compare_laws
@@ -77,6 +81,12 @@ def main() -> int:
                                not args.no_anti_windup)
     total = cpu + clipped_cpu
     print(f"comparison + clipped run-ups: {total:.1f} s CPU (target {TARGET_S:g} s)")
+    if args.record:
+        record("bench_control_laws", [
+            Row(f"{len(cmp.laws)} laws over {speeds.size} speeds with margins, CPU", round(cpu, 2),
+                "s"),
+            Row(f"clipped run-ups of the {len(cmp.laws)} laws, CPU", round(clipped_cpu, 2), "s"),
+            Row("comparison + clipped run-ups, CPU", round(total, 2), "s", TARGET_S)], sys.argv)
     return 0 if total < TARGET_S else 1  # CPU: a busy machine stretches the wall time
 
 
