@@ -72,19 +72,31 @@ def _write(path: Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> 
             out.writerow([repr(v) if isinstance(v, float) else v for v in row])
 
 
+#: Rows formatted by one ``%`` of :func:`_write_columns`.
+_ROWS_PER_FORMAT = 512
+
+
 def _write_columns(path: Path, header: Sequence[str], columns: Sequence[Any]) -> None:
     """:func:`_write` of all-float columns, byte for byte (``%r`` is ``repr``: the
-    shortest text that reads back as the same double), a row format at a time instead of
-    a cell at a time: a control record of 30 000 rows x 59 columns in about half the time.
-    The shortest round-trip text of each double is the floor here, and this is at it: on
-    that record numpy's ``astype(str)`` (shortest digits too), ``pandas.DataFrame.to_csv``
-    and ``",".join(map(repr, row))`` took 0.95 to 1.3 times as long, and ``%.17g`` (17
-    digits, larger files) 0.8 to 0.9 times (issue 28, measured on the 2-core machine)."""
+    shortest text that reads back as the same double), :data:`_ROWS_PER_FORMAT` rows at a
+    time instead of a cell at a time. The shortest round-trip text of each double is the
+    floor here: on a control record of 30 000 rows x 59 columns, a row per ``%`` took 1.1
+    times as long as ``repr`` of every value alone, and a block of rows per ``%`` takes
+    0.9 times (it builds no per-row tuple or string); numpy's ``astype(str)`` (shortest
+    digits too), ``pandas.DataFrame.to_csv`` and ``",".join(map(repr, row))`` took 0.95
+    to 1.3 times as long as a row per ``%``, ``%.17g`` (17 digits, larger files) 0.8 to
+    0.9 times (issue 28, measured on the 2-core machine)."""
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
-    line = ",".join(["%r"] * data.shape[1]) + "\n"
+    n_cols = data.shape[1]
+    line = ",".join(["%r"] * n_cols) + "\n"
+    flat, per = data.ravel().tolist(), _ROWS_PER_FORMAT * n_cols
+    block = line * _ROWS_PER_FORMAT
     with path.open("w", encoding="utf-8", newline="") as fh:
         csv.writer(fh, lineterminator="\n").writerow(header)
-        fh.writelines(line % tuple(r) for r in data.tolist())
+        for start in range(0, len(flat), per):
+            cells = flat[start:start + per]
+            fmt = block if len(cells) == per else line * (len(cells) // n_cols)
+            fh.write(fmt % tuple(cells))
 
 
 def _out_col(name: str) -> str:
