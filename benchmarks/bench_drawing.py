@@ -21,9 +21,12 @@ Target: ratio <= 2 (drawing every figure costs no more CPU than computing the re
 figures drawn by ``wheeliso analyze``'s default workers), of the same with
 ``--figure-workers 1`` (drawn in turn) and without figures, the smallest of ``--repeat``
 each, against issue 28's target: an example whose run without figures takes under
-2 s wall completes with its figures in at most 3 s wall. Wall times need a quiet machine.
+2 s wall completes with its figures in at most 3 s wall. Wall times need a quiet machine;
+they are measured only for examples under ``WALL_CPU_BELOW`` CPU seconds without figures.
 ``--record`` (implies ``--wall``) writes one row per such example, "<stem>: wall with
-figures" [s] against 3 s, to ``benchmarks/performance.json`` (:mod:`perf_record`).
+figures" [s] against 3 s, and one per control example, "<stem>: CPU with figures" [s]
+against issue 28's ``CPU_TARGETS``, to ``benchmarks/performance.json``
+(:mod:`perf_record`).
 One BLAS thread. Not part of the test suite.
 """
 
@@ -44,6 +47,12 @@ ROOT = Path(__file__).resolve().parents[1]
 TARGET_RATIO = 2.0
 #: Issue 28: a run under WALL_QUICK s without figures takes at most WALL_TARGET s with them.
 WALL_QUICK, WALL_TARGET = 2.0, 3.0
+#: Issue 28, section 3: the control examples' CPU with figures [s].
+CPU_TARGETS = {"zhou_li_2012_control_laws": 8.0, "zhou_li_2012_actuator_limits": 8.0,
+               "zhou_li_2012_intelligent": 6.0}
+#: Wall times are measured only for examples under this many CPU seconds without figures
+#: (a run that takes longer on CPU cannot compute in under WALL_QUICK s wall on 2 cores).
+WALL_CPU_BELOW = 2.0 * WALL_QUICK
 WALLS: dict[str, float] = {}
 
 
@@ -148,7 +157,10 @@ def main() -> int:
             _per_figure(cfg)
         if args.floor:
             _floor(cfg, bare, args.repeat)
-        if args.wall or args.record:
+        if cfg.stem in CPU_TARGETS:
+            rows.append(Row(f"{cfg.stem}: CPU with figures", round(full, 1), "s",
+                            CPU_TARGETS[cfg.stem]))
+        if (args.wall or args.record) and bare < WALL_CPU_BELOW:
             walls = _walls(cfg, args.repeat)
             if walls["none"] < WALL_QUICK:
                 rows.append(Row(f"{cfg.stem}: wall with figures", round(walls["default"], 2),
@@ -156,7 +168,8 @@ def main() -> int:
     print(f"largest ratio {worst:.2f} (target <= {TARGET_RATIO:g})")
     if args.record:
         record("bench_drawing", rows, sys.argv,
-               note=f"examples computing in under {WALL_QUICK:g} s wall without figures")
+               note=f"wall rows: the examples computing in under {WALL_QUICK:g} s wall "
+                    "without figures")
     return 0
 
 
