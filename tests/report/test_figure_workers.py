@@ -167,22 +167,3 @@ def test_drawers_stop_when_the_run_is_gone(tmp_path: Path) -> None:
         for proc in procs:
             proc.join(timeout=30)
         assert all(p.exitcode == 0 for p in procs)
-
-
-@linux
-def test_a_drawer_ends_on_sigterm_whatever_handler_it_inherited() -> None:
-    """The CLI's SIGTERM handler raises an exception a library could swallow; a drawer
-    answers SIGTERM by ending (the default action), so stopping it, its job pipe still
-    open, never waits (the 10 s before a SIGKILL)."""
-    import signal
-    import time
-
-    old = signal.signal(signal.SIGTERM, lambda *_: None)  # a handler that swallows it
-    try:
-        with ff.Drawers(2) as early:
-            (proc, _, _), = early.children
-            time.sleep(2.0)  # past its first lines (where it sets its handlers)
-            ff._stop(proc)
-    finally:
-        signal.signal(signal.SIGTERM, old)
-    assert proc.exitcode == -signal.SIGTERM

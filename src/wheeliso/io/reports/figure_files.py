@@ -174,7 +174,9 @@ class FigurePool:
     def __exit__(self, *exc: object) -> None:
         for proc, recv in self.children:
             recv.close()
-            _stop(proc)
+            if proc.is_alive():
+                proc.terminate()
+            proc.join()
         self.children = []
 
     def _take(self) -> int:
@@ -289,31 +291,16 @@ class Drawers:
         for proc, job, result in self.children:
             job.close()
             result.close()
-            _stop(proc)
+            if proc.is_alive():
+                proc.terminate()
+            proc.join()
         self.children = []
-
-
-def _stop(proc: Any) -> None:
-    """End ``proc`` (terminate, then kill if it has not ended within 10 s) and reap it."""
-    if proc.is_alive():
-        proc.terminate()
-        proc.join(timeout=10.0)
-        if proc.is_alive():
-            proc.kill()
-    proc.join()
 
 
 def _serve(jobs: Any, send: Any, counter: Any, ends: list[Any]) -> None:
     """A process of :class:`Drawers`: close the sending ``ends`` it inherited, warm up,
     wait for the pool's figures, draw those it takes (:meth:`FigurePool._work`); nothing
     if no job comes (``None``, or the run's process gone)."""
-    import signal
-
-    # the run's process answers a signal (and stops this one); a handler inherited from
-    # it (the CLI's raises an exception, which a library's broad except could swallow)
-    # must not keep this process waiting for a job
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
     for end in ends:
         end.close()
     try:
