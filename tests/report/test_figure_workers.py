@@ -154,16 +154,3 @@ def test_drawers_never_given_a_job_stop(tmp_path: Path) -> None:
         procs = [proc for proc, _, _ in early.children]
         assert len(procs) == 2
     assert all(not p.is_alive() for p in procs)
-
-
-@linux
-def test_drawers_stop_when_the_run_is_gone(tmp_path: Path) -> None:
-    """A drawer waits for its job on a pipe whose sending ends only the run holds (the
-    forks close theirs): the run gone (its ends closed), every drawer ends by itself."""
-    with ff.Drawers(3) as early:
-        procs = [proc for proc, _, _ in early.children]
-        for _, job, _ in early.children:
-            job.close()  # what the run's death does to its ends
-        for proc in procs:
-            proc.join(timeout=30)
-        assert all(p.exitcode == 0 for p in procs)

@@ -252,11 +252,7 @@ class Drawers:
         for _ in range(self.workers - 1):
             jobs, job = ctx.Pipe(duplex=False)
             result, send = ctx.Pipe(duplex=False)
-            # the job pipes' sending ends (its own, the earlier ones'), which the fork
-            # inherits, are closed there: a run killed leaves no process waiting
-            ends = [job, *(j for _, j, _ in self.children)]
-            proc = ctx.Process(target=_serve, args=(jobs, send, self.next, ends),
-                               daemon=True)
+            proc = ctx.Process(target=_serve, args=(jobs, send, self.next), daemon=True)
             proc.start()
             jobs.close()
             send.close()
@@ -297,12 +293,9 @@ class Drawers:
         self.children = []
 
 
-def _serve(jobs: Any, send: Any, counter: Any, ends: list[Any]) -> None:
-    """A process of :class:`Drawers`: close the sending ``ends`` it inherited, warm up,
-    wait for the pool's figures, draw those it takes (:meth:`FigurePool._work`); nothing
-    if no job comes (``None``, or the run's process gone)."""
-    for end in ends:
-        end.close()
+def _serve(jobs: Any, send: Any, counter: Any) -> None:
+    """A process of :class:`Drawers`: warm up, wait for the pool's figures, draw those it
+    takes (:meth:`FigurePool._work`); nothing if no job comes (or ``None``)."""
     try:
         _warm_up()
         job = jobs.recv()
