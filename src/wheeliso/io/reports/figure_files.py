@@ -12,9 +12,7 @@ are independent. The library draws in its own process unless asked (``workers=1`
 default of :func:`~wheeliso.io.reports.write.write_report`); ``wheeliso analyze`` asks
 for :func:`default_workers` (``--figure-workers N`` to choose, 1 for none). Each worker
 is a fork of the process that ran the analysis (Linux only; elsewhere the figures are
-drawn in turn), made after matplotlib is imported once, or made before the analysis
-(:class:`Drawers`, what ``wheeliso analyze`` does: they import matplotlib on the other
-cores while it computes and are then sent the figures, pickled); the workers and the calling
+drawn in turn), made after matplotlib is imported once; the workers and the calling
 process each take the next figure not yet drawn, save it into the same folder (the
 report's staging folder, nowhere else) and keep its SVG for ``report.html``, which the
 workers send back. The files are the same bytes as drawn in turn
@@ -33,7 +31,7 @@ from typing import Any
 
 from wheeliso.errors import InputError
 
-__all__ = ["DEFAULT_FORMATS", "FIGURE_FORMATS", "Drawers", "FigurePool", "FigureWriter",
+__all__ = ["DEFAULT_FORMATS", "FIGURE_FORMATS", "FigurePool", "FigureWriter",
            "default_workers", "parse_formats", "svg_bytes", "MAX_FIGURE_WORKERS"]
 
 #: The figure formats wheeliso writes, in writing order.
@@ -143,17 +141,12 @@ class FigurePool:
     """
 
     def __init__(self, draw: Draw, stems: Sequence[str], folder: Path, out: FigureWriter,
-                 workers: int = 1, *, drawers: Drawers | None = None) -> None:
+                 workers: int = 1) -> None:
         self.draw, self.stems, self.folder, self.out = draw, list(stems), folder, out
         self.children: list[tuple[Any, Any]] = []
-        self.next: Any = None
-        if drawers is not None:
-            if drawers.start(self):  # forked before, warm: they take the job
-                self.next, self.children = drawers.next, drawers.results()
-                return
-            workers = drawers.workers  # a draw they cannot be sent: forks of this one
         n = len(self.stems)
         workers = max(1, min(int(workers), n)) if sys.platform.startswith("linux") else 1
+        self.next: Any = None
         if workers == 1:
             return
         import multiprocessing
@@ -230,92 +223,11 @@ class FigurePool:
         return [name for stem in self.stems for name in self.out.names(stem)]
 
 
-class Drawers:
-    """``workers - 1`` drawing processes forked now, before the analysis, for the
-    :class:`FigurePool` given them (``drawers=``): each imports matplotlib
-    (:func:`_warm_up`) on another core while this process computes, then waits for the
-    pool's figures (its ``draw``, stems, folder and formats, pickled: a ``draw`` that
-    cannot be pickled gets the pool's own forks instead). None on one worker or off
-    Linux. ``wheeliso analyze`` makes them before its analysis; use it as a context
-    manager: leaving it stops them."""
-
-    def __init__(self, workers: int) -> None:
-        self.workers = max(1, int(workers))
-        self.children: list[tuple[Any, Any, Any]] = []  # (process, job pipe, result pipe)
-        self.next: Any = None
-        if self.workers == 1 or not sys.platform.startswith("linux"):
-            return
-        import multiprocessing
-
-        ctx = multiprocessing.get_context("fork")
-        self.next = ctx.Value("i", 0)
-        for _ in range(self.workers - 1):
-            jobs, job = ctx.Pipe(duplex=False)
-            result, send = ctx.Pipe(duplex=False)
-            proc = ctx.Process(target=_serve, args=(jobs, send, self.next), daemon=True)
-            proc.start()
-            jobs.close()
-            send.close()
-            self.children.append((proc, job, result))
-
-    def start(self, pool: FigurePool) -> bool:
-        """Send ``pool``'s figures to the processes; whether they took them (none
-        without processes, or when its ``draw`` cannot be pickled: they are stopped)."""
-        import pickle
-
-        if not self.children:
-            return False
-        taken = True
-        try:
-            job = pickle.dumps((pool.draw, pool.stems, pool.folder, pool.out.formats),
-                               protocol=pickle.HIGHEST_PROTOCOL)
-        except (pickle.PicklingError, AttributeError, TypeError):
-            job, taken = pickle.dumps(None), False
-        for _, pipe, _ in self.children:
-            pipe.send_bytes(job)
-            pipe.close()
-        return taken
-
-    def results(self) -> list[tuple[Any, Any]]:
-        """(process, result pipe) of each process, for the pool to collect."""
-        return [(proc, result) for proc, _, result in self.children]
-
-    def __enter__(self) -> Drawers:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        for proc, job, result in self.children:
-            job.close()
-            result.close()
-            if proc.is_alive():
-                proc.terminate()
-            proc.join()
-        self.children = []
-
-
-def _serve(jobs: Any, send: Any, counter: Any) -> None:
-    """A process of :class:`Drawers`: warm up, wait for the pool's figures, draw those it
-    takes (:meth:`FigurePool._work`); nothing if no job comes (or ``None``)."""
-    try:
-        _warm_up()
-        job = jobs.recv()
-    except BaseException:  # noqa: BLE001  (stopped, or the parent went away)
-        return
-    if job is None:
-        return
-    draw, stems, folder, formats = job
-    pool = FigurePool(draw, stems, folder, FigureWriter(formats))
-    pool.next = counter
-    pool._work(send)
-
-
 def _warm_up() -> None:
-    """Import matplotlib's side of wheeliso, the figure and its axes (about half of
-    matplotlib's import) and the Agg and SVG backends and load the font list: what every
-    drawing process would otherwise do again after the fork."""
+    """Import matplotlib's side of wheeliso and the Agg and SVG backends and load the
+    font list: what every drawing process would otherwise do again after the fork."""
     import matplotlib.backends.backend_agg  # noqa: F401
     import matplotlib.backends.backend_svg  # noqa: F401
-    import matplotlib.figure  # noqa: F401
     import matplotlib.font_manager  # noqa: F401
 
     import wheeliso.plot  # noqa: F401

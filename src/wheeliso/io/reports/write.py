@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from wheeliso.io.exports.netcdf import NETCDF_FILE
 from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
-from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, Drawers, FigurePool, FigureWriter
+from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigurePool, FigureWriter
 from wheeliso.io.reports.figures import compares_laws, figures_of
 from wheeliso.io.reports.html import REPORT_HTML, html_report
 from wheeliso.io.reports.summary import Summary
@@ -48,7 +47,7 @@ def report_files(design: Design, formats: Sequence[str] = DEFAULT_FORMATS, *,
 def write_report(
     analysis: DesignAnalysis, folder: Path, *, log: bool = True,
     provenance: dict[str, Any] | None = None, formats: Sequence[str] = DEFAULT_FORMATS,
-    netcdf: bool = False, figure_workers: int | Drawers = 1,
+    netcdf: bool = False, figure_workers: int = 1,
 ) -> tuple[list[str], Summary]:
     """Write ``summary.json``, ``summary.md``, the CSV behind each figure and the figures
     (in ``formats``, PNG only by default; none: not drawn; amplitudes on logarithmic axes
@@ -58,9 +57,7 @@ def write_report(
 
     ``figure_workers``: processes drawing the figures at once (1: this one only, the
     default; more: forks of this one, on Linux,
-    :class:`~wheeliso.io.reports.figure_files.FigurePool`; or
-    :class:`~wheeliso.io.reports.figure_files.Drawers` forked before the analysis, warm;
-    the same files either way).
+    :class:`~wheeliso.io.reports.figure_files.FigurePool`; the same files either way).
 
     Returns the names of the files written (:func:`report_files` of the design and
     ``formats``, in that order) and the summary written to ``summary.json``, with
@@ -92,19 +89,12 @@ def write_report(
 
 
 def _pool(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *, log: bool,
-          workers: int | Drawers) -> FigurePool:
-    """The report's figures (none without a format) to draw with ``workers`` processes
-    (or ``Drawers`` forked before), started."""
+          workers: int) -> FigurePool:
+    """The report's figures (none without a format) to draw with ``workers`` processes,
+    started."""
     figs = figures_of(analysis.design) if out.formats else []
-    drawers = workers if isinstance(workers, Drawers) else None
-    return FigurePool(partial(_draw_figure, analysis, log), [f.stem for f in figs], folder,
-                      out, workers if isinstance(workers, int) else 1, drawers=drawers)
-
-
-def _draw_figure(analysis: DesignAnalysis, log: bool, i: int) -> Any:
-    """Figure ``i`` of the report of ``analysis`` (a function of its arguments alone, so
-    a pool's processes forked before the analysis can be sent it)."""
-    return figures_of(analysis.design)[i].draw(analysis, log)
+    return FigurePool(lambda i: figs[i].draw(analysis, log), [f.stem for f in figs], folder,
+                      out, workers)
 
 
 def _figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *,
