@@ -25,10 +25,12 @@ then one more round of each under ``tracemalloc`` for the peak of Python/numpy m
 factor's own memory, held by SuperLU in C, is outside it: stated as the factor's ``nnz``)
 and the process's peak resident memory. Accuracy, against scipy default: the largest
 relative difference of the eigenvalues, the largest principal angle between the two mode
-subspaces (the whole 40, and the modes below the last cluster the 40th cuts), and of every
+subspaces (the whole 40, and the leading modes up to the last gap between clusters), and of every
 returned mode the residual ``||K x - w2 M x|| / ||K x||`` and the relative difference of
-its Rayleigh quotient ``x^T K x / x^T M x`` from ``w2`` (the error the factor's solves
-leave in ``w2``). Not part of the test suite: timings depend on the machine and its load.
+its Rayleigh quotient ``x^T K x / x^T M x`` (unfactored matrices: its error is of second
+order in the vector's) from ``w2`` (the error the factor's solves leave in ``w2``), and
+the two solvers' Rayleigh quotients compared. Not part of the test suite: timings depend
+on the machine and its load.
 """
 
 from __future__ import annotations
@@ -46,11 +48,12 @@ from typing import Any
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import tomllib  # noqa: E402
+
 import numpy as np  # noqa: E402
 import scipy.linalg as sla  # noqa: E402
 import scipy.sparse as sp  # noqa: E402
 import scipy.sparse.linalg as spla  # noqa: E402
-import tomllib  # noqa: E402
 from perf_record import Row, add_record_flag, record  # noqa: E402
 
 from wheeliso.fe.model import wheel_on_platform  # noqa: E402
@@ -65,8 +68,9 @@ TARGET_S = 5.0
 #: clustered one)
 SIZES = {"small": (28, 2), "mid": (140, 10), "large": (278, 20)}
 EXAMPLE = Path(__file__).parents[1] / "examples" / "three_fold_platform.toml"
-#: Relative spread within which neighbouring eigenvalues count as one cluster.
-CLUSTER_RTOL = 1e-5
+#: Relative spread within which neighbouring eigenvalues count as one cluster: above the
+#: eigenvalues' accuracy at 10^5 dofs (the two solvers differ by up to about 1e-4 there).
+CLUSTER_RTOL = 1e-3
 
 
 def well_conditioned(eps: int) -> Any:
@@ -119,28 +123,34 @@ def _traced(fn: Callable[[], Any]) -> float:
     return peak
 
 
-def _below_last_cluster(w2: np.ndarray) -> int:
-    """How many leading modes lie below the cluster the last mode belongs to."""
-    m = w2.size
-    while m > 1 and w2[m - 1] - w2[m - 2] <= CLUSTER_RTOL * w2[m - 1]:
-        m -= 1
-    return m - 1
+def _whole_clusters(w2: np.ndarray) -> int:
+    """How many leading modes end at a gap: the largest ``m < w2.size`` with ``w2[m]``
+    more than :data:`CLUSTER_RTOL` above ``w2[m - 1]`` (the subspace of the first ``m``
+    is then defined to the solver's accuracy; a cut inside a cluster is not)."""
+    for m in range(w2.size - 1, 0, -1):
+        if w2[m] - w2[m - 1] > CLUSTER_RTOL * w2[m]:
+            return m
+    return w2.size
+
+
+def _rayleigh(system: Any, phi: np.ndarray) -> np.ndarray:
+    return np.asarray(np.sum(phi * (system.K @ phi), 0) / np.sum(phi * (system.M @ phi), 0))
 
 
 def accuracy(system: Any, got: tuple[np.ndarray, np.ndarray],
              ref: tuple[np.ndarray, np.ndarray]) -> dict[str, float]:
     (w2, phi), (w2r, phir) = got, ref
-    K, M = system.K, system.M
-    Kx, Mx = K @ phi, M @ phi
-    m = _below_last_cluster(w2r)
+    Kx, Mx = system.K @ phi, system.M @ phi
+    rq = _rayleigh(system, phi)
+    m = _whole_clusters(w2r)
     return {
         "eigenvalue diff": float(np.max(np.abs(w2 / w2r - 1))),
+        "RQ diff": float(np.max(np.abs(rq / _rayleigh(system, phir) - 1))),
         "angle, all 40": float(np.max(sla.subspace_angles(phi, phir))),
         f"angle, first {m}": float(np.max(sla.subspace_angles(phi[:, :m], phir[:, :m]))),
         "residual max": float(np.max(np.linalg.norm(Kx - Mx * w2, axis=0)
                                      / np.linalg.norm(Kx, axis=0))),
-        "RQ - w2 max": float(np.max(np.abs(np.sum(phi * Kx, 0) / np.sum(phi * Mx, 0) / w2
-                                           - 1))),
+        "RQ - w2 max": float(np.max(np.abs(rq / w2 - 1))),
     }
 
 
@@ -182,9 +192,9 @@ def main() -> None:
     rows = []
     for size in args.sizes:
         eps, segs = SIZES[size]
-        for kind, build in (("well-conditioned", lambda: well_conditioned(eps)),
-                            ("clustered", lambda: clustered(segs))):
-            r = run(kind, build(), args.repeat)
+        for kind, build, arg in (("well-conditioned", well_conditioned, eps),
+                                 ("clustered", clustered, segs)):
+            r = run(kind, build(arg), args.repeat)
             _print(r)
             rows.append(Row(f"modes at {r['dofs']} dofs ({kind})",
                             round(r["best"]["wheeliso"], 3), "s", TARGET_S))

@@ -284,6 +284,17 @@ def lowest_modes(
     ARPACK shift-invert about 0 (``mu = 1 / omega^2`` of ``K^-1 M``, largest first), so the
     lowest frequencies keep full relative accuracy on meshes whose highest element
     frequencies are many orders above them. ``phi`` is not yet mass-normalised.
+
+    Its cost at 10^5 dofs (``benchmarks/bench_modes.py``): half sparse solves (124-145, 13-18
+    ms each), half ARPACK's own orthogonalisation of 81 Lanczos vectors; it converges in
+    under two Lanczos lengths at ``tol = 0``, even where 12 equal beams put the 40th mode
+    in a cluster of 12 spread 1e-6. Measured and slower or no faster: ``ncv`` 60 or 100,
+    ``tol`` 1e-13 to 1e-8 (the same count of solves within 15 %), a start in the range of
+    ``K^-1 M``, two runs of 20 modes (each 1.5-1.9 s of the 3-4 s), a shift at a quarter or
+    half of the 40th ``omega^2`` (124 solves, a second factorisation, and an inertia count
+    to prove none is missed), LOBPCG with this factor as preconditioner and a block of 52
+    (21 s at 46k dofs, unconverged). PRIMME 3.2.3: pip finds no wheel for Python 3.11 on
+    Linux, only its C sources to build (over 5 min), so it is not a dependency.
     """
     Ms = sp.csr_array(M)
     ncv = min(factor.n, max(2 * n_modes + 1, n_modes + 20))
