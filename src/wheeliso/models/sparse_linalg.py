@@ -9,13 +9,14 @@ symmetric matrix is positive definite iff every pivot of such a factorisation is
 positive), and the same factor gives the softest direction of the scaled ``K`` in one
 block solve (:func:`softest_direction`), which tells a mechanism (zero energy) from a
 fine but valid mesh (small pivots, positive energy). The lowest modes come from
-ARPACK in shift-invert mode about 0 on the same factor (:func:`lowest_modes`), and the
+ARPACK in shift-invert mode about 0 on QDLDL's factor of the same scaled matrix, whose
+solves are 4-8x faster on beam meshes (:func:`lowest_modes`), and the
 lowest damped eigenvalues from ARPACK on the inverse of the first-order form, applied with
-that factor too (:func:`lowest_damped_eigenvalues`), so nothing of size ``n x n`` or
+SuperLU's factor (:func:`lowest_damped_eigenvalues`), so nothing of size ``n x n`` or
 ``2n x 2n`` is ever dense.
 
-The factorisation is scipy's SuperLU. A CHOLMOD or PARDISO backend was considered and
-measured (docs/fe.md): the factorisation is a small part of every stage, so none is used.
+The factorisation is scipy's SuperLU, and QDLDL's for the modes' solves. A CHOLMOD or
+PARDISO backend was considered and measured (docs/fe.md): neither installs cleanly.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from dataclasses import dataclass
 from typing import Any, TypeAlias
 
 import numpy as np
+import qdldl
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
@@ -285,24 +287,44 @@ def lowest_modes(
     lowest frequencies keep full relative accuracy on meshes whose highest element
     frequencies are many orders above them. ``phi`` is not yet mass-normalised.
 
-    Its cost at 10^5 dofs (``benchmarks/bench_modes.py``): half sparse solves (124-145, 13-18
-    ms each), half ARPACK's own orthogonalisation of 81 Lanczos vectors; it converges in
-    under two Lanczos lengths at ``tol = 0``, even where 12 equal beams put the 40th mode
-    in a cluster of 12 spread 1e-6. Measured and slower or no faster: ``ncv`` 60 or 100,
-    ``tol`` 1e-13 to 1e-8 (the same count of solves within 15 %), a start in the range of
-    ``K^-1 M``, two runs of 20 modes (each 1.5-1.9 s of the 3-4 s), a shift at a quarter or
-    half of the 40th ``omega^2`` (124 solves, a second factorisation, and an inertia count
-    to prove none is missed), LOBPCG with this factor as preconditioner and a block of 52
-    (21 s at 46k dofs, unconverged). PRIMME 3.2.3: pip finds no wheel for Python 3.11 on
-    Linux, only its C sources to build (over 5 min), so it is not a dependency.
+    The solves: QDLDL's ``L D L^T`` of the same Jacobi-scaled ``K`` as ``factor`` (whose
+    SuperLU factor proved it positive definite), with AMD ordering: one solve 2.1 ms at
+    92k dofs against SuperLU's 8-18 ms for the same fill (SuperLU's per-supernode work
+    dominates on beam meshes, whose supernodes are one node's 6 dofs), for 124-145 solves.
+    ARPACK's own orthogonalisation of 81 Lanczos vectors is the rest; it converges in under
+    two Lanczos lengths at ``tol = 0``, even where 12 equal beams put the 40th mode in a
+    cluster of 12 spread 1e-6 (``benchmarks/bench_modes.py``). Measured and slower or no
+    faster: ``ncv`` 60 or 100, ``tol`` 1e-13 to 1e-8 (the same count of solves within 15
+    %), a start in the range of ``K^-1 M``, two runs of 20 modes (each 1.5-1.9 s of the 3-4
+    s), a shift at a quarter or half of the 40th ``omega^2`` (124 solves, a second
+    factorisation, and an inertia count to prove none is missed), LOBPCG with the factor as
+    preconditioner and a block of 52 (21 s at 46k dofs, unconverged). PRIMME 3.2.3: pip
+    finds no wheel for Python 3.11 on Linux, only its C sources (over 5 min to build).
     """
     Ms = sp.csr_array(M)
+    op = _ldl_operator(K, factor)
     ncv = min(factor.n, max(2 * n_modes + 1, n_modes + 20))
     w2, phi = spla.eigsh(sp.csr_array(K), k=n_modes, M=Ms, sigma=0.0, which="LM",
-                         OPinv=factor.operator(), v0=_start_vector(factor.n), ncv=ncv,
-                         tol=0.0)
+                         OPinv=op, v0=_start_vector(factor.n), ncv=ncv, tol=0.0)
     order = np.argsort(w2)
     return np.asarray(w2[order]), np.asarray(phi[:, order])
+
+
+def _ldl_operator(K: Any, factor: SPDFactor) -> spla.LinearOperator:
+    """``K^-1`` as a linear operator from QDLDL's factor of ``S K S`` (``S`` the scaling of
+    ``factor``, each entry rounded as in :func:`factorize_spd`)."""
+    Kc = sp.csc_array(K, dtype=float)
+    s = factor.scale
+    cols = np.repeat(np.arange(factor.n), np.diff(Kc.indptr))
+    scaled = sp.csc_matrix(((s[Kc.indices] * Kc.data) * s[cols], Kc.indices, Kc.indptr),
+                           shape=Kc.shape)
+    scaled.sort_indices()
+    ldl = qdldl.Solver(scaled)
+
+    def solve(b: NDArray[Any]) -> NDArray[Any]:
+        return np.asarray(s * ldl.solve(s * np.ravel(b)))
+
+    return spla.LinearOperator((factor.n, factor.n), matvec=solve, dtype=float)
 
 
 def lowest_damped_eigenvalues(
