@@ -16,14 +16,16 @@ Run: ``python benchmarks/bench_modes.py [--repeat N] [--sizes small mid large] [
 Per model, in one process, interleaved for ``N`` rounds (default 3), the smallest CPU time
 (``time.process_time``) of
 
-* **wheeliso**: ``mode_set(system, 40)`` (the build's factorisation of ``K`` is reused,
-  as in the pipeline), and
+* **wheeliso**: ``mode_set(system, 40)`` (as in the pipeline, after the build's check),
+* **SuperLU solves**: the same ARPACK call with the build's SuperLU factor's solves (the
+  modes before QDLDL, ``models/sparse_linalg.lowest_modes``), and
 * **scipy default**: ``scipy.sparse.linalg.eigsh(K, 40, M, sigma=0)`` with scipy's default
   settings (its own LU of ``K``, ``ncv = 2k + 1``, ``tol = 0``): the reference,
 
 then one more round of each under ``tracemalloc`` for the peak of Python/numpy memory (the
-factor's own memory, held by SuperLU in C, is outside it: stated as the factor's ``nnz``)
-and the process's peak resident memory. Accuracy, against scipy default: the largest
+factors' own memory, held in C by SuperLU and QDLDL, is outside it: stated as SuperLU's
+``nnz``) and the process's peak resident memory. Accuracy, against the SuperLU solves (the
+path the goldens were made with): the largest
 relative difference of the eigenvalues, the largest principal angle between the two mode
 subspaces (the whole 40, and the leading modes up to the last gap between clusters), and of every
 returned mode the residual ``||K x - w2 M x|| / ||K x||`` and the relative difference of
@@ -63,6 +65,8 @@ from wheeliso.models.modal_basis import mode_set  # noqa: E402
 from wheeliso.papers.zhou_li_2012.designs import zhou_li_2012_platform  # noqa: E402
 
 N_MODES = 40
+#: The case the others' results are compared with: the path the goldens were made with.
+REFERENCE = "SuperLU solves"
 TARGET_S = 5.0
 #: size -> (elements per segment of the well-conditioned model, segments per fold of the
 #: clustered one)
@@ -100,6 +104,16 @@ def clustered(n_segments: int, n_beams: int = 12, eps: int = 64) -> Any:
 def ours(system: Any) -> tuple[np.ndarray, np.ndarray]:
     ms = mode_set(system, N_MODES)
     return np.asarray(ms.w2), np.asarray(ms.phi)
+
+
+def superlu_solves(system: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The modes as before QDLDL: the same ARPACK call on the build's SuperLU factor."""
+    f = sparse_linalg.factorize_spd(system.K)
+    w2, phi = spla.eigsh(sp.csr_array(system.K), k=N_MODES, M=sp.csr_array(system.M),
+                         sigma=0.0, which="LM", OPinv=f.operator(),
+                         v0=sparse_linalg._start_vector(f.n), ncv=2 * N_MODES + 1, tol=0.0)
+    order = np.argsort(w2)
+    return w2[order], phi[:, order]
 
 
 def scipy_default(system: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -156,7 +170,8 @@ def accuracy(system: Any, got: tuple[np.ndarray, np.ndarray],
 
 def run(kind: str, system: Any, repeat: int) -> dict[str, Any]:
     cases: dict[str, Callable[[], Any]] = {
-        "wheeliso": lambda: ours(system), "scipy default": lambda: scipy_default(system)}
+        "wheeliso": lambda: ours(system), "SuperLU solves": lambda: superlu_solves(system),
+        "scipy default": lambda: scipy_default(system)}
     best = dict.fromkeys(cases, np.inf)
     out: dict[str, Any] = {}
     for _ in range(repeat):
@@ -168,17 +183,17 @@ def run(kind: str, system: Any, repeat: int) -> dict[str, Any]:
     lu = sparse_linalg.factorize_spd(system.K).lu
     return {"kind": kind, "dofs": system.n_dofs, "best": best, "peaks": peaks, "rss": rss,
             "factor nnz": int(lu.L.nnz + lu.U.nnz),
-            "acc": {n: accuracy(system, out[n], out["scipy default"]) for n in cases}}
+            "acc": {n: accuracy(system, out[n], out[REFERENCE]) for n in cases}}
 
 
 def _print(r: dict[str, Any]) -> None:
     b, p = r["best"], r["peaks"]
-    print(f"{r['kind']}, {r['dofs']} dofs: wheeliso {b['wheeliso']:.2f} s "
-          f"({p['wheeliso']:.0f} MiB traced), scipy default {b['scipy default']:.2f} s "
-          f"({p['scipy default']:.0f} MiB traced), ratio {b['wheeliso'] / b['scipy default']:.2f};"
-          f" factor nnz {r['factor nnz']}, process peak RSS {r['rss']:.0f} MiB", flush=True)
+    print(f"{r['kind']}, {r['dofs']} dofs (SuperLU factor nnz {r['factor nnz']}, process "
+          f"peak RSS {r['rss']:.0f} MiB):", flush=True)
     for name, acc in r["acc"].items():
-        print(f"    {name:14s} " + ", ".join(f"{k} {v:.1e}" for k, v in acc.items()))
+        print(f"    {name:14s} {b[name]:6.2f} s ({p[name]:4.0f} MiB traced, "
+              f"{b[name] / b['scipy default']:.2f}x scipy default) "
+              + ", ".join(f"{k} {v:.1e}" for k, v in acc.items()))
 
 
 def main() -> None:
