@@ -62,3 +62,18 @@ def test_the_modes_equal_the_superlu_path_to_the_solves_accuracy(eps: int) -> No
     d = np.sqrt(np.diag(mass))
     off = mass / np.outer(d, d) - np.eye(N_MODES)
     assert np.max(np.abs(off)) <= 1e-8  # ARPACK's M-orthogonal Lanczos basis, at tol 0
+
+
+def test_a_zero_pivot_of_qdldl_falls_back_to_the_superlu_solves(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    system = _system(4)
+    factor = sl.factorize_spd(system.K)
+
+    def refuse(*_: object, **__: object) -> None:
+        raise ValueError("Error in computing numerical factorization")
+
+    monkeypatch.setattr(sl.qdldl, "Solver", refuse)
+    w2, phi = sl.lowest_modes(system.K, system.M, N_MODES, factor)
+    w2_old, phi_old = _superlu_modes(system.K, system.M, factor)
+    np.testing.assert_array_equal(w2, w2_old)  # the same solves, the same ARPACK run
+    np.testing.assert_array_equal(phi, phi_old)

@@ -312,14 +312,19 @@ def lowest_modes(
 
 def _ldl_operator(K: Any, factor: SPDFactor) -> spla.LinearOperator:
     """``K^-1`` as a linear operator from QDLDL's factor of ``S K S`` (``S`` the scaling of
-    ``factor``, each entry rounded as in :func:`factorize_spd`)."""
+    ``factor``, each entry rounded as in :func:`factorize_spd`); ``factor``'s own solves
+    where QDLDL meets a zero pivot (its ordering's round-off on a matrix SuperLU found
+    positive definite at the edge of working precision)."""
     Kc = sp.csc_array(K, dtype=float)
     s = factor.scale
     cols = np.repeat(np.arange(factor.n), np.diff(Kc.indptr))
     scaled = sp.csc_matrix(((s[Kc.indices] * Kc.data) * s[cols], Kc.indices, Kc.indptr),
                            shape=Kc.shape)
     scaled.sort_indices()
-    ldl = qdldl.Solver(scaled)
+    try:
+        ldl = qdldl.Solver(scaled)
+    except ValueError:  # QDLDL: "Error in computing numerical factorization"
+        return factor.operator()
 
     def solve(b: NDArray[Any]) -> NDArray[Any]:
         return np.asarray(s * ldl.solve(s * np.ravel(b)))
