@@ -16,8 +16,9 @@ so an output that is zero by symmetry (``Fz`` under a radial imbalance) does not
 a relative error of round-off.
 
 Cost: the reduced model is swept once per harmonic order for every disturbance at once
-(one batched factorisation per speed, a right-hand side per disturbance), and each full
-solve is kept per (order, speed) for every candidate basis of the check.
+(one batched factorisation per speed, a right-hand side per disturbance; the sweep is
+kept, :attr:`FullSolves.swept`, for later stages on that model), and each full solve is
+kept per (order, speed) for every candidate basis of the check.
 
 The floor. Each direct solve is followed by one step of iterative refinement with its own
 factor: the correction ``d = Z^-1 (B - Z X)`` estimates the solve's forward error
@@ -44,15 +45,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
+from wheeliso.analysis.basis_sweep import SweptResponses, sweep
 from wheeliso.analysis.response_solve import (
-    CHUNK,
-    _forcing,
     dynamic_stiffness,
-    harmonic_solve,
     modulus_ratios,
     output_map,
 )
-from wheeliso.disturbance import Disturbance, Harmonic
+from wheeliso.disturbance import Disturbance
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
 from wheeliso.models.system import SecondOrderSystem
@@ -80,11 +79,14 @@ FLOOR_FACTOR = 10.0
 class FullSolves:
     """Direct solves of the full FE model, kept per (order, speed) for every candidate
     basis of one check: the output phasors for a unit phasor of each input, (p, m), and
-    the outputs of one refinement step's correction (the floor, module docstring)."""
+    the outputs of one refinement step's correction (the floor, module docstring);
+    ``swept``: the reduced model's sweep of the last candidate compared with them (for a
+    later stage on that model: :class:`~wheeliso.analysis.basis_sweep.SweptResponses`)."""
 
     system: SecondOrderSystem
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
+    swept: SweptResponses | None = None
     _pencil: _Pencil | None = field(default=None, repr=False)
 
     def outputs(self, order: float, speed: float) -> ComplexArray:
@@ -252,55 +254,8 @@ def _reduced_harmonics(reduced: SecondOrderSystem, wheel: Wheel,
                        ) -> list[tuple[float, ComplexArray, ComplexArray]]:
     """(order, input phasors (N, m), output phasors (N, p)) of every harmonic of every
     disturbance on ``reduced``, as :func:`~wheeliso.analysis.response.disturbance_response`
-    gives them; a dense system is solved once per order and speed for all of them."""
-    items: list[tuple[float, ComplexArray]] = []
-    for dist in disturbances:
-        groups: dict[float, list[Harmonic]] = {}
-        for h in dist.harmonics(wheel, speeds):
-            groups.setdefault(abs(h.order), []).append(h)
-        items += [(k, _forcing(reduced, groups[k], speeds.size)) for k in sorted(groups)]
-    if reduced.is_sparse:
-        return [(k, F, harmonic_solve(reduced, speeds, k * speeds, F, None)[1])
-                for k, F in items]
-    out: list[tuple[float, ComplexArray, ComplexArray]] = []
-    for order in sorted({k for k, _ in items}):
-        forcings = [F for k, F in items if k == order]
-        ys = _dense_outputs(reduced, speeds, order * speeds, forcings)
-        out += [(order, F, Y) for F, Y in zip(forcings, ys, strict=True)]
-    return out
-
-
-def _dense_outputs(s: SecondOrderSystem, w: FloatArray, om: FloatArray,
-                   forcings: list[ComplexArray]) -> list[ComplexArray]:
-    """Output phasors of the dense ``s`` under each of ``forcings`` (N, m): the equations
-    of :func:`~wheeliso.analysis.response_solve.harmonic_solve`, one LU per speed for all."""
-    R = modulus_ratios(s, om) - 1.0
-    terms = [np.asarray(t.K.toarray() if sp.issparse(t.K) else t.K, dtype=float)
-             for t in s.moduli]
-    X = np.empty((w.size, s.n_dofs, len(forcings)), dtype=complex)
-    for start in range(0, w.size, CHUNK):
-        sl = slice(start, min(start + CHUNK, w.size))
-        o = om[sl][:, None, None]
-        Z = np.empty((o.shape[0], s.n_dofs, s.n_dofs), dtype=complex)
-        np.multiply(-(o**2), s.M[None], out=Z.real)  # K - w^2 M, real and imaginary
-        Z.real += s.K  # parts in place: the same numbers, a third of the time
-        np.multiply(w[sl][:, None, None], s.G1[None], out=Z.imag)
-        Z.imag += s.C
-        Z.imag *= o
-        for Kj, r in zip(terms, R[:, sl], strict=True):
-            Z = Z + r[:, None, None] * Kj
-        rhs = np.stack([F[sl] @ s.B.T for F in forcings], axis=-1)
-        X[sl] = np.linalg.solve(Z, rhs)
-    o1 = om[:, None]
-    out = []
-    for j in range(len(forcings)):
-        x = X[:, :, j]
-        Y = (x @ s.Cd.T + 1j * o1 * (x @ s.Cv.T) - o1**2 * (x @ s.Ca.T)).astype(complex)
-        for t, r in zip(s.moduli, R, strict=True):
-            if t.Cd is not None:
-                Y = Y + r[:, None] * (x @ np.asarray(t.Cd).T)
-        out.append(Y)
-    return out
+    gives them (:func:`~wheeliso.analysis.basis_sweep.sweep`)."""
+    return [(k, F, Y) for _, k, F, Y in sweep(reduced, wheel, disturbances, speeds).items]
 
 
 def response_error(
@@ -335,7 +290,8 @@ def response_error_and_floor(
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     worst = floor = 0.0
     compared: set[float] = set()
-    for order, F, Y in _reduced_harmonics(reduced, wheel, disturbances, speeds):
+    solves.swept = sweep(reduced, wheel, disturbances, speeds)
+    for _, order, F, Y in solves.swept.items:
         idx = _check_indices(np.abs(Y), speeds, speed_range, panels)
         if idx.size == 0 or not np.any(F[idx]):
             continue
@@ -362,12 +318,16 @@ def select_by_response(
     speeds: FloatArray,
     speed_range: tuple[float, float],
     tol: float,
+    solves: FullSolves | None = None,
 ) -> tuple[int, ResponseCheck]:
     """The first of ``reductions`` (size, reduced model; smallest first) whose responses at
     O are within ``tol`` of the full model's (:func:`response_error`), or within
     :data:`FLOOR_FACTOR` times the floor where that is above ``tol`` (converged to the
-    solver's accuracy), with the check. Raises :class:`InputError` when none is."""
-    solves = FullSolves(full)
+    solver's accuracy), with the check. Raises :class:`InputError` when none is.
+    ``solves``: the full model's solves already made (the same ``full``), kept and added to;
+    its ``swept`` is then the chosen size's reduced sweep."""
+    if solves is None or solves.system is not full:
+        solves = FullSolves(full)
     sizes: list[int] = []
     errors: list[float] = []
     floors: list[float] = []

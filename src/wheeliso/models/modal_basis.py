@@ -209,9 +209,11 @@ def _size(red: SecondOrderSystem) -> int:
     return n + (0 if e is None else int(getattr(e, "nbytes", 0) or 0))
 
 
-def mode_set(system: SecondOrderSystem, n_modes: int) -> ModeSet:
-    """The ``n_modes`` lowest modes of ``system`` and its factorisation (:class:`ModeSet`)."""
-    st = factorize_stiffness(system)
+def mode_set(system: SecondOrderSystem, n_modes: int, *,
+             stiffness: Stiffness | None = None) -> ModeSet:
+    """The ``n_modes`` lowest modes of ``system`` and its factorisation (:class:`ModeSet`;
+    ``stiffness``: the factorisation of ``system``'s ``K`` already made)."""
+    st = factorize_stiffness(system) if stiffness is None else stiffness
     w2, phi = undamped_modes(system, n_modes, stiffness=st)
     return ModeSet(system, w2, phi, st)
 

@@ -18,7 +18,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from wheeliso.analysis.basis_check import ResponseCheck, select_by_response
+from wheeliso.analysis.basis_check import FullSolves, ResponseCheck, select_by_response
+from wheeliso.analysis.basis_sweep import SweptResponses
 from wheeliso.analysis.modal import is_wheel_mode, modal
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
@@ -26,6 +27,7 @@ from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
 from wheeliso.models.modal_basis import (
     ModalConvergence,
     ModeSet,
+    Stiffness,
     modal_convergence,
     modal_reduction,
     mode_set,
@@ -105,26 +107,34 @@ def basis_size(design: Design, full: SecondOrderSystem, speeds: np.ndarray
     return basis.n_modes, basis.convergence
 
 
-def choose_basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray
+def choose_basis(design: Design, full: SecondOrderSystem, speeds: np.ndarray, *,
+                 solves: FullSolves | None = None, stiffness: Stiffness | None = None
                  ) -> ChosenBasis:
-    """:func:`basis_size` with the reduced system it chose and both checks."""
-    return select_basis_stage(design, full, speeds, Stages(None))
+    """:func:`basis_size` with the reduced system it chose and both checks; ``solves``,
+    ``stiffness``: the full model's direct solves and the factorisation of its ``K``
+    already made (a batch's per-design check, :mod:`wheeliso.study.fe_basis`), reused."""
+    return select_basis_stage(design, full, speeds, Stages(None), solves=solves,
+                              stiffness=stiffness)
 
 
 @dataclass(frozen=True, eq=False)
 class ChosenBasis:
-    """The modal basis the pipeline analyses an FE design on, and its two checks."""
+    """The modal basis the pipeline analyses an FE design on, and its two checks;
+    ``swept``: the response check's sweep of ``system`` (for later stages on it)."""
 
     n_modes: int
     system: SecondOrderSystem
     convergence: ModalConvergence
     response: ResponseCheck
+    swept: SweptResponses | None = None
 
 
 def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
-                       stages: Stages) -> ChosenBasis:
+                       stages: Stages, *, solves: FullSolves | None = None,
+                       stiffness: Stiffness | None = None) -> ChosenBasis:
     """The smallest basis of ``full`` (the system analysed), modes and their residual
-    vectors, within the design's tolerance by its frequencies and by its responses at O."""
+    vectors, within the design's tolerance by its frequencies and by its responses at O
+    (``solves``, ``stiffness``: as :func:`choose_basis` takes them)."""
     pd = design.platform
     assert pd is not None
     stages.stage("modal basis: convergence check")
@@ -132,7 +142,9 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     # dofs) is analysed on all its modes, which is the full model exactly
     candidates = BASIS_CANDIDATES if full.n_dofs >= BASIS_CANDIDATES[0] else (full.n_dofs,)
     check = basis_check_speeds(speeds)
-    modes = _mode_set(full)  # one factorisation and eigen-solution for every candidate
+    # one factorisation and eigen-solution for every candidate
+    modes = _mode_set(full, stiffness)
+    solves = FullSolves(full) if solves is None or solves.system is not full else solves
     # compare the seven lowest frequencies, or fewer if strong damping leaves fewer
     # vibration modes (counted on the largest candidate basis)
     probe = modal(modes.reduction(modes.phi.shape[1]), 0.0)
@@ -151,7 +163,7 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
         n_modes, response = select_by_response(
             ((c, modes.reduction(c)) for c in sizes), full, design.wheel,
             check_disturbances(design.disturbances), speeds, design.wheel.abs_speed_range,
-            pd.modal_tolerance)
+            pd.modal_tolerance, solves)
         if n_modes not in conv.n_modes:  # the responses needed more: their frequencies too
             conv = modal_convergence(full, [c for c in candidates if n_compare <= c <= n_modes],
                                      check, n_compare=n_compare, modes=modes)
@@ -160,12 +172,14 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     log.info("modal basis: %d modes (frequencies: %d; responses at O: error %.2g, %d "
              "direct solves)", n_modes, n_freq, response.error, response.n_solves)
     stages.advance(BASIS_UNITS * speeds.size)
-    return ChosenBasis(n_modes, modes.reduction(n_modes), conv, response)
+    chosen = modes.reduction(n_modes)
+    swept = solves.swept if solves.swept is not None and solves.swept.system is chosen else None
+    return ChosenBasis(n_modes, chosen, conv, response, swept)
 
 
-def _mode_set(full: SecondOrderSystem) -> ModeSet:
+def _mode_set(full: SecondOrderSystem, stiffness: Stiffness | None = None) -> ModeSet:
     """The modes of the largest candidate basis (or every dof of a small system)."""
-    return mode_set(full, min(BASIS_CANDIDATES[-1], full.n_dofs))
+    return mode_set(full, min(BASIS_CANDIDATES[-1], full.n_dofs), stiffness=stiffness)
 
 
 def control_laws(design: Design, control: ActiveControlResult | None,

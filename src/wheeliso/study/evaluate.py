@@ -30,10 +30,10 @@ from typing import Any, TypeVar
 
 import numpy as np
 
+from wheeliso.analysis.basis_sweep import SweptResponses
 from wheeliso.analysis.campbell import campbell
-from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm, mark_excited
+from wheeliso.analysis.critical import CriticalSpeed, imbalance_critical_rpm
 from wheeliso.analysis.modal import ModalResult, modal
-from wheeliso.analysis.response import disturbance_response
 from wheeliso.design.criteria import (
     Criterion,
     check_criteria,
@@ -41,10 +41,9 @@ from wheeliso.design.criteria import (
     model_criteria,
 )
 from wheeliso.design.settings import AnalysisSettings
-from wheeliso.disturbance import Imbalance, check_disturbances
+from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.fe.stiffness import EffectiveStiffness, model_effective_stiffness
-from wheeliso.models.outputs import output_channel
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import reference
@@ -64,7 +63,6 @@ from wheeliso.study.metrics import (
     DEFAULT_METRICS,
     METRICS,
     N_FREQUENCIES,
-    RADIAL_RESULTANTS,
     Metric,
     check_metrics,
     criteria_values,
@@ -72,6 +70,7 @@ from wheeliso.study.metrics import (
     metric_columns,
     model_pass_values,
 )
+from wheeliso.study.peak_metric import peak_values
 from wheeliso.study.pointing_metric import coupled_of, pointing_model, pointing_values
 from wheeliso.units import speeds_from_design, to_rpm
 
@@ -81,11 +80,6 @@ __all__ = ["DEFAULT_METRICS", "METRICS", "Evaluation", "Metric", "evaluate",
            "evaluate_size", "metric_columns"]
 
 log = logging.getLogger("wheeliso.study")
-
-#: Speeds within this of the working range's ends [rad/s] count as inside it (as the
-#: summary's peak table does).
-RANGE_SLACK = 1e-9
-
 
 @dataclass(frozen=True)
 class Evaluation:
@@ -193,6 +187,8 @@ class _Job:
     extras: list[tuple[str, _Job]] = field(default_factory=list)
     #: The settings' harmonic orders (the coupled stage's, :mod:`~wheeliso.study.pointing_metric`).
     orders: tuple[float, ...] = (1.0,)
+    #: The basis check's sweep of ``system`` (an FE design's), read by the peaks metric.
+    swept: SweptResponses | None = None
 
 
 def _failed(columns: Sequence[str], message: str) -> Evaluation:
@@ -228,7 +224,7 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
                  if design.platform is not None and "criteria" in names else None)
     if design.platform is not None:
         red = reduce_fe(design, sys, job.speeds, basis)
-        sys = red.system
+        sys, job.swept = red.system, red.swept
         job.values.update(basis_modes=float(red.n_modes), basis_rel_error=red.error)
     job.system, job.view = sys, _view(design, sys, job.speeds)
     job.orders = tuple(settings.harmonic_orders)
@@ -311,7 +307,7 @@ def _finish(job: _Job, names: tuple[str, ...]) -> dict[str, float]:
         rpms = imbalance_critical_rpm(crit)
         out["critical_speed_rpm"] = min(rpms) if rpms else math.nan
     if "peaks" in names:
-        out.update(peak_values(design, sys, speeds, crit))
+        out.update(peak_values(design, sys, speeds, crit, job.swept))
     if "criteria" in names:
         criteria = check_criteria(design.wheel, at_rest, crit, design.criteria)
         models = [model_criteria(sys, criteria)]
@@ -356,30 +352,3 @@ def frequency_values(at_rest: ModalResult) -> dict[str, float]:
     f = np.sort(at_rest.frequencies_hz)
     return {f"f{i + 1}_Hz": float(f[i]) if i < f.size else math.nan
             for i in range(N_FREQUENCIES)}
-
-
-def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
-                crit: Sequence[CriticalSpeed]) -> dict[str, float]:
-    """Peak of each output at O over the working range under the combined imbalance, on
-    the pipeline's grid: the sweep plus the critical speeds the imbalance excites. Only
-    the grid's speeds inside the working range are solved (each speed's steady response
-    is its own solve, so the peaks are those of the whole grid's response)."""
-    dist = Imbalance("combined")
-    excited = [c.speed for c in mark_excited(crit, (dist,), design.wheel) if c.excitations]
-    grid = np.union1d(speeds, np.asarray(excited, dtype=float))
-    lo, hi = design.wheel.abs_speed_range
-    w = np.abs(grid)
-    inside = grid[(w >= lo - RANGE_SLACK) & (w <= hi + RANGE_SLACK)]
-    out: dict[str, float] = {}
-    for column in METRICS["peaks"].columns:
-        out[column] = math.nan
-    if inside.size == 0:
-        return out
-    resp = disturbance_response(sys, design.wheel, dist, inside)
-    for name in sys.outputs:
-        key = f"peak_{output_channel(name).key}"
-        if key in out:
-            out[key] = float(resp.amplitude(name).max())
-    for label, xn, yn, unit in RADIAL_RESULTANTS:
-        out[f"peak_{label}_{unit}"] = float(resp.resultant(xn, yn).max())
-    return out

@@ -12,8 +12,11 @@ against those of the next candidate size at the same three speeds, from one
 eigen-solution of the larger basis, and its responses at O against the design's own full
 model at its peak speeds (a few sparse complex solves,
 :func:`wheeliso.analysis.basis_check.response_error`). When either error exceeds the
-design's own tolerance, the design gets the pipeline's full check instead. Without a
-nominal, every design gets the full check.
+design's own tolerance, the design gets the pipeline's full check instead, on the
+factorisation of ``K`` and the direct solves the failed check made (the same numbers, not
+solved again). Without a nominal, every design gets the full check. The reduced model's
+sweep of the check that passed is handed on (:attr:`ReducedFE.swept`): the batch's peaks
+metric reads it rather than solving that model again.
 """
 
 from __future__ import annotations
@@ -25,10 +28,11 @@ from typing import Any, TypeVar
 import numpy as np
 
 from wheeliso.analysis.basis_check import FullSolves, response_error
+from wheeliso.analysis.basis_sweep import SweptResponses
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.models.modal_basis import damped_frequencies, mode_set
+from wheeliso.models.modal_basis import ModeSet, damped_frequencies, mode_set
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import (
     BASIS_CANDIDATES,
@@ -58,7 +62,8 @@ class ReducedFE:
 
     ``error``: the largest relative frequency error the check found (against the next
     candidate basis, or the full FE model when ``full_check``); ``response_error``: the
-    largest relative error of the responses at O against the full model's direct solves.
+    largest relative error of the responses at O against the full model's direct solves;
+    ``swept``: that check's sweep of ``system`` (the peaks metric reads it).
     """
 
     system: SecondOrderSystem
@@ -66,6 +71,7 @@ class ReducedFE:
     error: float
     full_check: bool
     response_error: float = 0.0
+    swept: SweptResponses | None = None
 
 
 #: Most nominal checks remembered per process (a study needs one per sweep setting).
@@ -123,12 +129,16 @@ def _next_size(n: int, n_dofs: int) -> int:
     return min(bigger[0] if bigger else n + 8, n_dofs)
 
 
-def _full(design: Design, full: SecondOrderSystem, speeds: np.ndarray) -> ReducedFE:
-    basis = choose_basis(design, full, speeds)
+def _full(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
+          solves: FullSolves | None = None, modes: ModeSet | None = None) -> ReducedFE:
+    """The pipeline's full check, with the full solves and the factorisation of ``K`` the
+    per-design check made already."""
+    basis = choose_basis(design, full, speeds, solves=solves,
+                         stiffness=None if modes is None else modes.stiffness)
     conv = basis.convergence
     err = float(conv.max_error()[conv.n_modes.index(basis.n_modes)])
     return ReducedFE(basis.system, basis.n_modes, err, full_check=True,
-                     response_error=basis.response.error)
+                     response_error=basis.response.error, swept=basis.swept)
 
 
 def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
@@ -151,10 +161,11 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
         err = np.inf
     tol = design.platform.modal_tolerance
     if err > tol:
-        return _full(design, full, speeds)
-    resp, _ = response_error(small, FullSolves(full), design.wheel,
+        return _full(design, full, speeds, modes=modes)
+    solves = FullSolves(full)
+    resp, _ = response_error(small, solves, design.wheel,
                              check_disturbances(design.disturbances), speeds,
                              design.wheel.abs_speed_range)
     if resp > tol:
-        return _full(design, full, speeds)
-    return ReducedFE(small, n, err, full_check=False, response_error=resp)
+        return _full(design, full, speeds, solves, modes)
+    return ReducedFE(small, n, err, full_check=False, response_error=resp, swept=solves.swept)
