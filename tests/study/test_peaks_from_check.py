@@ -75,6 +75,13 @@ def test_speeds_off_the_grid_are_solved_and_the_rest_read() -> None:
         np.testing.assert_array_equal(g.speeds, w.speeds)
         np.testing.assert_array_equal(g.inputs, w.inputs)
         np.testing.assert_array_equal(g.outputs, w.outputs)
+    kept = red.swept.only(dist)  # what a job keeps: the same arrays
+    assert kept is not None and kept.disturbances == (dist,)
+    assert [(k, F is F0, Y is Y0) for (k, F, Y), (_, F0, Y0) in zip(
+        kept.of(red.system, dist) or [], red.swept.of(red.system, dist) or [],
+        strict=True)] == [(1.0, True, True)]
+    assert red.swept.only(Imbalance("static")) is not None and kept.only(
+        Imbalance("static")) is None
     # not the check's system, or a load it did not sweep: nothing read
     assert peak_metric._read_swept(DESIGN, full, speeds, inside, red.swept, dist) is None
     assert peak_metric._read_swept(DESIGN, red.system, speeds, inside, red.swept,

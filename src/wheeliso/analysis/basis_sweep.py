@@ -63,6 +63,15 @@ class SweptResponses:
                               key=lambda t: t[0])
         return None
 
+    def only(self, disturbance: Disturbance) -> SweptResponses | None:
+        """This sweep of ``disturbance`` alone (what a later stage keeps), or None where
+        it has not that disturbance."""
+        i = next((i for i, d in enumerate(self.disturbances) if d == disturbance), None)
+        if i is None:
+            return None
+        return SweptResponses(self.system, self.speeds, (disturbance,),
+                              tuple((0, k, F, Y) for j, k, F, Y in self.items if j == i))
+
 
 def sweep(reduced: SecondOrderSystem, wheel: Wheel, disturbances: Sequence[Disturbance],
           speeds: FloatArray) -> SweptResponses:

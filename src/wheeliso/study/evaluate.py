@@ -70,7 +70,7 @@ from wheeliso.study.metrics import (
     metric_columns,
     model_pass_values,
 )
-from wheeliso.study.peak_metric import peak_values
+from wheeliso.study.peak_metric import PEAK_LOAD, peak_values
 from wheeliso.study.pointing_metric import coupled_of, pointing_model, pointing_values
 from wheeliso.units import speeds_from_design, to_rpm
 
@@ -224,7 +224,9 @@ def _prepare(design: Design, names: tuple[str, ...], settings: AnalysisSettings,
                  if design.platform is not None and "criteria" in names else None)
     if design.platform is not None:
         red = reduce_fe(design, sys, job.speeds, basis)
-        sys, job.swept = red.system, red.swept
+        sys = red.system
+        if "peaks" in names and red.swept is not None:  # what the peaks metric reads
+            job.swept = red.swept.only(PEAK_LOAD)
         job.values.update(basis_modes=float(red.n_modes), basis_rel_error=red.error)
     job.system, job.view = sys, _view(design, sys, job.speeds)
     job.orders = tuple(settings.harmonic_orders)

@@ -28,11 +28,14 @@ from wheeliso.models.system import SecondOrderSystem
 from wheeliso.spec import Design
 from wheeliso.study.metrics import METRICS, RADIAL_RESULTANTS
 
-__all__ = ["RANGE_SLACK", "peak_values"]
+__all__ = ["PEAK_LOAD", "RANGE_SLACK", "peak_values"]
 
 #: Speeds within this of the working range's ends [rad/s] count as inside it (as the
 #: summary's peak table does).
 RANGE_SLACK = 1e-9
+
+#: The load whose peaks the metric reports.
+PEAK_LOAD = Imbalance("combined")
 
 
 def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
@@ -45,7 +48,7 @@ def peak_values(design: Design, sys: SecondOrderSystem, speeds: np.ndarray,
     the basis check's sweep of ``sys`` over ``speeds``, whose rows are read where it has
     the combined imbalance (the same solves), only the critical speeds off the grid then
     solved."""
-    dist = Imbalance("combined")
+    dist = PEAK_LOAD
     excited = [c.speed for c in mark_excited(crit, (dist,), design.wheel) if c.excitations]
     grid = np.union1d(speeds, np.asarray(excited, dtype=float))
     lo, hi = design.wheel.abs_speed_range
