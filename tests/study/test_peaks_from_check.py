@@ -10,6 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from wheeliso.analysis import basis_check
 from wheeliso.analysis.basis_check import FullSolves, response_error
 from wheeliso.analysis.response import disturbance_response
 from wheeliso.design.settings import AnalysisSettings
@@ -111,8 +112,15 @@ def test_a_failed_check_hands_its_solves_to_the_full_check(
     monkeypatch.setattr(fe_basis, "response_error", lambda *a: (
         response_error(*a)[0] + 1.0, ()))  # the nominal's size refused by its responses
     monkeypatch.setattr(fe_basis, "choose_basis", spy)
+    factorised: list[int] = []
+    splu = basis_check.spla.splu
+    monkeypatch.setattr(basis_check.spla, "splu",
+                        lambda A: (factorised.append(A.shape[0]), splu(A))[1])
     red = reduce_fe(DESIGN, full, speeds, nb)
     assert red.full_check and len(handed) == 1 and handed[0].transfer
+    # each (order, speed) of both checks factorised once: the failed check's not again
+    assert len(factorised) == len(handed[0].transfer)
+    monkeypatch.undo()
     fresh = choose_basis(DESIGN, full, speeds)
     assert red.n_modes == fresh.n_modes
     assert red.response_error == fresh.response.error
