@@ -167,9 +167,10 @@ def main() -> int:
                                 "s", WALL_TARGET))
     print(f"largest ratio {worst:.2f} (target <= {TARGET_RATIO:g})")
     if args.record:
+        quick = sum(r.measure.endswith("wall with figures") for r in rows)
         record("bench_drawing", rows, sys.argv,
-               note=f"wall rows: the examples computing in under {WALL_QUICK:g} s wall "
-                    "without figures")
+               note=f"wall rows: the {quick} examples computing in under {WALL_QUICK:g} s "
+                    "wall without figures")
     return 0
 
 
