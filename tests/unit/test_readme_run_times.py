@@ -43,7 +43,7 @@ DATA = json.loads(TIMES.read_text(encoding="utf-8"))
 def test_the_times_file_says_where_when_and_how_it_was_measured():
     assert DATA["machine"].startswith("2 cores")
     assert DATA["command"] == BENCH.COMMAND and DATA["date"].endswith("UTC")
-    assert "shared" in DATA["note"]
+    assert "load" in DATA["note"]  # how busy the machine was
     assert set(DATA["examples"]) == {e.key for e in EXAMPLES}, "rerun the benchmark"
 
 
