@@ -7,7 +7,8 @@ disturbances they are of, so that a later stage on the same reduced model (the b
 peaks metric, :func:`wheeliso.study.peak_metric.peak_values`) reads them instead of solving
 the same systems again. The equations are those of
 :func:`~wheeliso.analysis.response_solve.harmonic_solve` with the same operations (the
-same dynamic-stiffness stack and output products), one LU per speed for every load.
+same dynamic-stiffness stack and output products,
+:func:`~wheeliso.analysis.response_solve.dense_outputs`), one LU per speed for every load.
 """
 
 from __future__ import annotations
@@ -16,19 +17,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from wheeliso.analysis.response_solve import (
-    CHUNK,
-    CHUNK_ENTRIES,
-    _forcing,
-    _outputs,
-    _stiffness_basis,
-    _stiffness_stack,
-    harmonic_solve,
-    modulus_ratios,
-)
+from wheeliso.analysis.response_solve import _forcing, dense_outputs, harmonic_solve
 from wheeliso.disturbance import Disturbance, Harmonic
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.wheel import Wheel
@@ -90,37 +81,7 @@ def sweep(reduced: SecondOrderSystem, wheel: Wheel, disturbances: Sequence[Distu
     else:
         for order in sorted({k for _, k, _ in items}):
             same = [(i, F) for i, k, F in items if k == order]
-            ys = _dense_outputs(reduced, speeds, order * speeds, [F for _, F in same])
+            ys = dense_outputs(reduced, speeds, order * speeds, [F for _, F in same])
             out += [(i, order, F, Y) for (i, F), Y in zip(same, ys, strict=True)]
     return SweptResponses(reduced, speeds, tuple(disturbances), tuple(out))
 
-
-def _dense_outputs(s: SecondOrderSystem, w: FloatArray, om: FloatArray,
-                   forcings: list[ComplexArray]) -> list[ComplexArray]:
-    """Output phasors of the dense ``s`` under each of ``forcings`` (N, m): the equations
-    and operations of :func:`~wheeliso.analysis.response_solve.harmonic_solve`, one LU per
-    speed for all."""
-    R = modulus_ratios(s, om) - 1.0
-    terms = [np.asarray(t.K.toarray() if sp.issparse(t.K) else t.K, dtype=float)[None]
-             for t in s.moduli]
-    basis = _stiffness_basis(s)
-    X = np.empty((w.size, s.n_dofs, len(forcings)), dtype=complex)
-    B = s.B
-    identity = B.shape[0] == B.shape[1] and np.array_equal(B, np.eye(B.shape[0]))
-    rhs = np.stack([F if identity else F @ B.T for F in forcings], axis=-1)
-    chunk = max(CHUNK, CHUNK_ENTRIES // s.n_dofs**2)
-    for start in range(0, w.size, chunk):
-        sl = slice(start, min(start + chunk, w.size))
-        Z = _stiffness_stack(basis, s.n_dofs, w[sl], om[sl])
-        for Kj, r in zip(terms, R[:, sl], strict=True):
-            Z += r[:, None, None] * Kj
-        X[sl] = np.linalg.solve(Z, rhs[sl])
-    out = []
-    for j in range(len(forcings)):
-        x = np.ascontiguousarray(X[:, :, j])
-        Y = _outputs(s, om, x)
-        for t, r in zip(s.moduli, R, strict=True):
-            if t.Cd is not None:
-                Y = Y + r[:, None] * (x @ np.asarray(t.Cd).T)
-        out.append(Y)
-    return out

@@ -149,11 +149,32 @@ def harmonic_solve(system: SecondOrderSystem, w: FloatArray, om: FloatArray, F: 
         _block_solve(system, system.modal_block, (w, om, F, R), X, progress)
     else:
         _dense_solve(system, (w, om, F, R), X, np.arange(w.size), progress)
+    return X, _outputs_with_moduli(system, om, X, R)
+
+
+def dense_outputs(system: SecondOrderSystem, w: FloatArray, om: FloatArray,
+                  forcings: list[ComplexArray]) -> list[ComplexArray]:
+    """The output phasors ``Y`` of the dense ``system`` under each of ``forcings`` (input
+    phasors, (N, m) each) at spin speeds ``w`` and excitation frequencies ``om`` [rad/s]:
+    :func:`harmonic_solve`'s equations and operations, one batched LU per frequency for
+    every forcing at once (the loads as the columns of one right-hand side)."""
+    R = modulus_ratios(system, om) - 1.0
+    rhs = np.stack([_mapped(system, F) for F in forcings], axis=-1)  # (N, n, k)
+    X = np.empty((w.size, system.n_dofs, len(forcings)), dtype=complex)
+    _dense_columns(system, (w, om, R), rhs, X, np.arange(w.size), None)
+    return [_outputs_with_moduli(system, om, np.ascontiguousarray(X[:, :, j]), R)
+            for j in range(len(forcings))]
+
+
+def _outputs_with_moduli(system: SecondOrderSystem, om: FloatArray, X: ComplexArray,
+                         R: ComplexArray) -> ComplexArray:
+    """:func:`_outputs` plus each material's output term ``(r_j(f) - 1) X Cd_j^T``
+    (``R``: :func:`modulus_ratios` less 1)."""
     Y = _outputs(system, om, X)
     for t, r in zip(system.moduli, R, strict=True):
         if t.Cd is not None:
             Y = Y + r[:, None] * (X @ np.asarray(t.Cd).T)
-    return X, Y
+    return Y
 
 
 _Load = tuple[FloatArray, FloatArray, ComplexArray, ComplexArray]  # w, om, F, R
@@ -211,15 +232,31 @@ def _dense_solve(system: SecondOrderSystem, load: _Load, X: ComplexArray,
     """``X[rows]`` of a dense system, one batched LU of the ``n x n`` dynamic stiffness per
     frequency, :data:`CHUNK` frequencies or more at a time (``rows`` increasing)."""
     w, om, F, R = load
+    loads = F if rows.size == w.size else F[rows]
+    _dense_columns(system, (w, om, R), _mapped(system, loads)[:, :, None], X[:, :, None],
+                   rows, progress)
+
+
+def _mapped(system: SecondOrderSystem, F: ComplexArray) -> ComplexArray:
+    """The loads ``B F`` (N, n) of input phasors ``F`` (N, m); ``F`` itself where ``B`` is
+    the identity (the reduced model), exactly."""
+    B = system.B
+    identity = (isinstance(B, np.ndarray) and B.shape[0] == B.shape[1]
+                and np.array_equal(B, np.eye(B.shape[0])))
+    return F if identity else F @ B.T
+
+
+def _dense_columns(system: SecondOrderSystem, load: tuple[FloatArray, FloatArray, ComplexArray],
+                   rhs: ComplexArray, X: ComplexArray, rows: NDArray[np.int64],
+                   progress: Callable[[int], None] | None) -> None:
+    """``X[rows]`` (rows, n, k) of a dense system under the right-hand sides ``rhs``
+    (``rows.size``, n, k), one batched LU per frequency for the ``k`` columns;
+    ``load``: spin speeds, excitation frequencies and :func:`modulus_ratios` less 1."""
+    w, om, R = load
     terms = [np.asarray(t.K.toarray() if is_sparse(t.K) else t.K, dtype=float)[None]
              for t in system.moduli]
     basis = _stiffness_basis(system)
     every = rows.size == w.size  # all rows: slices, no gathers
-    loads = F if every else F[rows]
-    B = system.B
-    identity = (isinstance(B, np.ndarray) and B.shape[0] == B.shape[1]
-                and np.array_equal(B, np.eye(B.shape[0])))
-    rhs = loads if identity else loads @ B.T  # B = I (the reduced model): F exactly
     chunk = max(CHUNK, CHUNK_ENTRIES // system.n_dofs**2)
     for start in range(0, rows.size, chunk):
         part = slice(start, min(start + chunk, rows.size))
@@ -227,7 +264,7 @@ def _dense_solve(system: SecondOrderSystem, load: _Load, X: ComplexArray,
         Z = _stiffness_stack(basis, system.n_dofs, w[sl], om[sl])
         for Kj, r in zip(terms, R[:, sl], strict=True):  # per material, batched
             Z += r[:, None, None] * Kj
-        X[sl] = np.linalg.solve(Z, rhs[part, :, None])[..., 0]
+        X[sl] = np.linalg.solve(Z, rhs[part])
         if progress is not None:
             progress(part.stop - part.start)
 
