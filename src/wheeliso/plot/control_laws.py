@@ -105,12 +105,15 @@ def plot_law_campbell(cmp: LawComparison, *, fig: Any = None,
         x = np.broadcast_to(rpm[:, None], f.shape)
         keep = np.isfinite(f) & (f <= max_hz)
         top, bottom = axes[0, j], axes[1, j]
+        # every eigenvalue of every law at every speed (10^5 markers): rasterized in the
+        # vector formats (SVG, PDF), which would otherwise write each marker (2 s of SVG)
         sc = top.scatter(x[keep], f[keep], c=np.log10(np.maximum(z[keep], 1e-4)), s=2,
-                         cmap="viridis", vmin=-4, vmax=0, linewidths=0)
+                         cmap="viridis", vmin=-4, vmax=0, linewidths=0, rasterized=True)
         top.set_ylim(0, max_hz)
         top.set_title(f"{r.name}: {'stable' if r.stable_over_speed_range else 'UNSTABLE'}",
                       fontsize=9)
-        bottom.scatter(x[keep], z[keep], s=2, color="C0", linewidths=0)
+        every = np.isfinite(f)  # all damping ratios, as the title says: the minimum (red)
+        bottom.scatter(x[every], z[every], s=2, color="C0", linewidths=0, rasterized=True)
         bottom.plot(rpm, r.sweep.min_damping, color="C3", lw=1.0,
                     label=f"min {r.min_damping_ratio:.2g}")
         bottom.set_yscale("log")
