@@ -41,7 +41,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from perf_record import Row, add_record_flag, record
+from perf_record import Row, add_record_flag, as_a_user, record
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_RATIO = 2.0
@@ -60,8 +60,8 @@ def cpu_seconds(args: list[str]) -> float:
     """CPU time [s] of ``python -m wheeliso <args>`` in a child process (its wall time
     in ``WALLS``, keyed by the output folder)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
-               PYTHONPATH=str(ROOT / "src"))
+    env = as_a_user(dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+                         PYTHONPATH=str(ROOT / "src")))
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "wheeliso", *args], check=True, env=env,
                    stdout=subprocess.DEVNULL)
@@ -91,8 +91,8 @@ def _walls(cfg: Path, repeat: int) -> dict[str, float]:
 
 def _script(name: str, cfg: Path) -> list[str]:
     """The lines ``benchmarks/<name> cfg`` prints, run in a fresh process."""
-    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
-               PYTHONPATH=str(ROOT / "src"))
+    env = as_a_user(dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+                         PYTHONPATH=str(ROOT / "src")))
     out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / name), str(cfg)],
                          check=True, env=env, capture_output=True, text=True)
     return out.stdout.splitlines()

@@ -39,6 +39,9 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from perf_record import as_a_user  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 TIMES = ROOT / "benchmarks" / "example_times.json"
@@ -137,6 +140,7 @@ def measure(example: Example) -> tuple[float, int]:
            if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
     env["PYTHONPATH"] = str(ROOT / "src")
     env["MPLBACKEND"] = "Agg"
+    env = as_a_user(env)
     with tempfile.TemporaryDirectory(prefix="bench-examples-") as tmp:
         shutil.copytree(ROOT / "examples", Path(tmp) / "examples")
         if example.kind == "cli":

@@ -27,7 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from perf_record import Row, add_record_flag, record
+from perf_record import Row, add_record_flag, as_a_user, record
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT / "examples" / "zhou_li_2012_platform.toml"
@@ -42,7 +42,7 @@ def _env(policy: bool) -> dict[str, str]:
     env["MPLBACKEND"] = "Agg"
     if not policy:
         env["WHEELISO_BLAS_THREADS"] = "auto"
-    return env
+    return as_a_user(env)
 
 
 def _run(design: Path, policy: bool, figures: bool) -> tuple[float, float]:

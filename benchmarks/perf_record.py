@@ -73,3 +73,23 @@ def record(bench: str, rows: Sequence[Row], argv: Sequence[str], note: str = "")
     data["benchmarks"] = dict(sorted(benches.items()))
     PERFORMANCE_JSON.write_text(json.dumps(data, indent=2) + "\n")
     print(f"recorded {len(rows)} rows of {bench} in {PERFORMANCE_JSON.name}")
+
+
+_COMPILED: list[bool] = []
+
+
+def as_a_user(env: dict[str, str]) -> dict[str, str]:
+    """``env`` for a child process timed as a user runs it: with Python's bytecode cache.
+
+    A machine that sets ``PYTHONDONTWRITEBYTECODE`` (this project's 2-core machine does,
+    for every process) makes each fresh process compile all of wheeliso's modules again,
+    about 450 of them and 0.7 s of CPU, which no installed copy does (pip writes the
+    cache when it installs; an editable install writes it on the first import). So the
+    variable is dropped from the child's environment and ``src/`` is compiled once, here,
+    before the first timed run (into the ``__pycache__`` folders git ignores)."""
+    if not _COMPILED:
+        import compileall
+
+        compileall.compile_dir(Path(__file__).resolve().parents[1] / "src", quiet=1)
+        _COMPILED.append(True)
+    return {k: v for k, v in env.items() if k != "PYTHONDONTWRITEBYTECODE"}
