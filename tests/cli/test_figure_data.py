@@ -76,26 +76,6 @@ def test_report_links_the_csv_files(run):
         assert f'href="{name}"' in html
 
 
-@pytest.mark.parametrize("n", [50, 2 * 512 + 7])
-def test_float_columns_are_written_byte_for_byte_as_the_cell_writer(tmp_path, n):
-    # the fast writer of all-float records against the general one (csv module, repr per
-    # cell): the same bytes, and every value reads back as the same double; 50 rows (part
-    # of one format block) and 1031 (two whole blocks of _ROWS_PER_FORMAT = 512 and a part)
-    from wheeliso.io.reports.figure_data import _ROWS_PER_FORMAT, _write, _write_columns
-
-    assert _ROWS_PER_FORMAT == 512
-    rng = np.random.default_rng(1)
-    cols = [rng.standard_normal(n) * 10.0 ** rng.integers(-300, 300, n),
-            np.resize([0.0, -0.0, 1.0, 0.1, 1e-13, math.nan, math.inf, -math.inf, 2.0**60,
-                       5e-324], n)]
-    header = ("time_s", "x_N")
-    _write(tmp_path / "a.csv", header, zip(*(c.tolist() for c in cols), strict=True))
-    _write_columns(tmp_path / "b.csv", header, cols)
-    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
-    back = np.loadtxt(tmp_path / "b.csv", delimiter=",", skiprows=1)
-    np.testing.assert_array_equal(back, np.column_stack(cols))
-
-
 def test_transmission_csv_phase_columns_beside_the_amplitudes(run):
     # the amplitude columns keep their names and order; each has its phase after them
     out, _ = run

@@ -1,9 +1,11 @@
 """The data behind the figures: one CSV of each figure's curves, beside it.
 
-Units are in the column names; every value is written with ``repr`` (all the digits it
-carries). The tables hold the results the figures draw, on the same speeds, so their
-numbers equal the summary's at the marked points (the peak amplitudes are taken over the
-same response speeds). Nothing is computed here beyond choosing what to write.
+Units are in the column names; every value is written as the shortest text that reads back
+as the same double (all the digits it carries: ``repr`` in the tables with text columns,
+orjson's in the all-float ones, :func:`_float_lines`). The tables hold the results the
+figures draw, on the same speeds, so their numbers equal the summary's at the marked points
+(the peak amplitudes are taken over the same response speeds). Nothing is computed here
+beyond choosing what to write.
 
 ==================================  ==============================================================
 ``campbell.csv``                    ``speed_rpm, branch, label, mode_type, frequency_hz,
@@ -40,11 +42,13 @@ same response speeds). Nothing is computed here beyond choosing what to write.
 from __future__ import annotations
 
 import csv
+import io
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import orjson
 
 from wheeliso.models.outputs import output_channel
 from wheeliso.units import to_rpm
@@ -72,31 +76,53 @@ def _write(path: Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> 
             out.writerow([repr(v) if isinstance(v, float) else v for v in row])
 
 
-#: Rows formatted by one ``%`` of :func:`_write_columns`.
-_ROWS_PER_FORMAT = 512
+#: How :func:`_float_lines` spells the values JSON has no number for (``repr``'s words).
+_NOT_FINITE = (b"nan", b"inf", b"-inf")
+
+
+def _float_lines(data: np.ndarray) -> bytes:
+    """The rows of a 2-D array of doubles as CSV lines, each value as its shortest text that
+    reads back as the same double (``-0.0`` kept, ``nan``, ``inf`` and ``-inf`` spelt as
+    ``repr`` spells them).
+
+    orjson writes the numbers (compiled Rust): the digits ``repr`` writes, spelt as JSON
+    spells them (``1e-7`` for ``1e-07``, ``0.00001`` for ``1e-05``, and before orjson 3.11.7
+    ``1e30`` for ``1e+30``; Python's ``float``, numpy, pandas and spreadsheets read each
+    spelling), and ``null`` for a value that is not finite, in the
+    array's order, so each ``null`` is replaced by the word of the value in its place. The
+    five control CSVs of ``zhou_li_2012_actuator_limits`` (130 005 rows x 58-59 columns)
+    take 0.15 times the CPU to write that the ``%r`` of 512 rows at a time it replaced did
+    (0.85 s against 5.5 s, in one process), itself as fast as ``repr`` of each value
+    alone; numpy's ``astype(str)``, ``pandas.DataFrame.to_csv`` and ``%.17g`` (17 digits)
+    were at most 20 % faster than that (issue 28, measured on the 2-core machine)."""
+    data = np.ascontiguousarray(data, dtype=np.float64)
+    if data.size == 0:
+        return b""
+    text = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].replace(b"],[", b"\n")
+    bad = ~np.isfinite(data)
+    if bad.any():
+        v = data[bad]  # in C order, the order of the nulls in ``text``
+        pieces = text.split(b"null")
+        if len(pieces) != v.size + 1:
+            raise RuntimeError(f"orjson wrote {len(pieces) - 1} nulls for {v.size} values "
+                               "that are not finite")
+        word = np.where(np.isnan(v), 0, np.where(v > 0, 1, 2)).tolist()
+        parts: list[bytes] = [b""] * (2 * v.size + 1)
+        parts[0::2] = pieces
+        parts[1::2] = [_NOT_FINITE[k] for k in word]
+        text = b"".join(parts)
+    return text + b"\n"
 
 
 def _write_columns(path: Path, header: Sequence[str], columns: Sequence[Any]) -> None:
-    """:func:`_write` of all-float columns, byte for byte (``%r`` is ``repr``: the
-    shortest text that reads back as the same double), :data:`_ROWS_PER_FORMAT` rows at a
-    time instead of a cell at a time. The shortest round-trip text of each double is the
-    floor here: on a control record of 30 000 rows x 59 columns, a row per ``%`` took 1.1
-    times as long as ``repr`` of every value alone, and a block of rows per ``%`` takes
-    0.9 times (it builds no per-row tuple or string); numpy's ``astype(str)`` (shortest
-    digits too), ``pandas.DataFrame.to_csv`` and ``",".join(map(repr, row))`` took 0.95
-    to 1.3 times as long as a row per ``%``, ``%.17g`` (17 digits, larger files) 0.8 to
-    0.9 times (issue 28, measured on the 2-core machine)."""
+    """All-float columns as :func:`_write` writes them, the values as
+    :func:`_float_lines` spells them (the same doubles read back)."""
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
-    n_cols = data.shape[1]
-    line = ",".join(["%r"] * n_cols) + "\n"
-    flat, per = data.ravel().tolist(), _ROWS_PER_FORMAT * n_cols
-    block = line * _ROWS_PER_FORMAT
-    with path.open("w", encoding="utf-8", newline="") as fh:
-        csv.writer(fh, lineterminator="\n").writerow(header)
-        for start in range(0, len(flat), per):
-            cells = flat[start:start + per]
-            fmt = block if len(cells) == per else line * (len(cells) // n_cols)
-            fh.write(fmt % tuple(cells))
+    head = io.StringIO()
+    csv.writer(head, lineterminator="\n").writerow(header)
+    with path.open("wb") as fh:
+        fh.write(head.getvalue().encode("utf-8"))
+        fh.write(_float_lines(data))
 
 
 def _out_col(name: str) -> str:
