@@ -187,4 +187,5 @@ def test_comparison_csv_carries_the_phases_too(paper_analysis, tmp_path):
     long, wide = _rows(tmp_path / "c.csv"), _rows(tmp_path / "t.csv")
     assert list(long[0])[:4] == ["speed_rpm", "case", "model", "Fx_out_N"]
     for col in ("Fx_out_N", "Fx_out_N_phase_deg", "My_out_N_m_phase_deg"):
-        assert [r[col] for r in long] == [r[col] for r in wide]
+        # the same doubles (both written with every digit)
+        assert [float(r[col]) for r in long] == [float(r[col]) for r in wide]

@@ -121,3 +121,34 @@ def test_columns_of_any_layout_and_type_are_written_as_doubles(tmp_path):
     _, rows = _cells(tmp_path / "t.csv")
     want = np.column_stack([np.asarray(c, dtype=np.float64) for c in cols])
     np.testing.assert_array_equal(_bits([[float(c) for c in r] for r in rows]), _bits(want))
+
+
+def test_mixed_table_as_the_row_writer_writes_it(tmp_path):
+    # floats, integers and text (one needing csv quotes) column by column against the
+    # general writer row by row: text and integers byte for byte, floats the same doubles
+    from wheeliso.io.reports.figure_data import _write_table
+
+    x = _table(500, 2, seed=11)
+    n = np.arange(500) - 250
+    text = np.resize(np.array(["a", "b, c", 'say "hi"', "rocking (x)", ""]), 500)
+    header = ["speed_rpm", "mode", "label", "f_hz"]
+    _write_table(tmp_path / "new.csv", header, [x[:, 0], n, text, x[:, 1]])
+    _write(tmp_path / "old.csv", header, zip(x[:, 0].tolist(), n.tolist(), text.tolist(),
+                                             x[:, 1].tolist(), strict=True))
+    new_head, new = _cells(tmp_path / "new.csv")
+    old_head, old = _cells(tmp_path / "old.csv")
+    assert new_head == old_head == header and len(new) == len(old) == 500
+    assert [r[1:3] for r in new] == [r[1:3] for r in old]
+    for j in (0, 3):
+        np.testing.assert_array_equal(_bits([float(r[j]) for r in new]),
+                                      _bits([float(r[j]) for r in old]))
+    raw_new = (tmp_path / "new.csv").read_bytes().splitlines()
+    raw_old = (tmp_path / "old.csv").read_bytes().splitlines()
+    assert [line.count(b'"') for line in raw_new] == [line.count(b'"') for line in raw_old]
+
+
+def test_empty_mixed_table_is_its_header(tmp_path):
+    from wheeliso.io.reports.figure_data import _write_table
+
+    _write_table(tmp_path / "t.csv", ["law", "mode"], [[], []])
+    assert (tmp_path / "t.csv").read_bytes() == b"law,mode\n"

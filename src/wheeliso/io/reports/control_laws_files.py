@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheeliso.io.reports.figure_data import _write_table
 from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:
@@ -60,12 +61,12 @@ def write_laws_force_csv(cmp: LawComparison, path: Path) -> None:
 
 def write_laws_campbell_csv(cmp: LawComparison, path: Path) -> None:
     """The points of ``control_laws_campbell``."""
-    with path.open("w", encoding="utf-8", newline="") as fh:
-        out = csv.writer(fh, lineterminator="\n")
-        out.writerow(["law", "speed_rpm", "mode", "frequency_hz", "damping_ratio"])
-        for r in cmp.laws:
-            f, z = r.sweep.frequencies_hz, r.sweep.damping
-            for i, rpm in enumerate(to_rpm(cmp.speeds)):
-                for k in np.flatnonzero(np.isfinite(f[i])):
-                    out.writerow([r.name, repr(float(rpm)), int(k) + 1, repr(float(f[i, k])),
-                                  repr(float(z[i, k]))])
+    rpm = np.asarray(to_rpm(cmp.speeds), dtype=float)
+    parts = []
+    for r in cmp.laws:
+        f, z = np.asarray(r.sweep.frequencies_hz), np.asarray(r.sweep.damping)
+        i, k = np.nonzero(np.isfinite(f))  # speed by speed, the modes in order
+        parts.append(([r.name] * i.size, rpm[i], k + 1, f[i, k], z[i, k]))
+    _write_table(path, ("law", "speed_rpm", "mode", "frequency_hz", "damping_ratio"),
+                 [np.concatenate(c) for c in zip(*parts, strict=True)] if parts
+                 else [[] for _ in range(5)])

@@ -1,8 +1,9 @@
 """The data behind the figures: one CSV of each figure's curves, beside it.
 
 Units are in the column names; every value is written as the shortest text that reads back
-as the same double (all the digits it carries: ``repr`` in the tables with text columns,
-orjson's in the all-float ones, :func:`_float_lines`). The tables hold the results the
+as the same double (all the digits it carries): orjson's (:func:`_float_lines`) in the
+long tables, ``repr`` in the short ones (``platform_3d``, ``mode_shapes``, the gain study
+and the waterfall). The tables hold the results the
 figures draw, on the same speeds, so their numbers equal the summary's at the marked points
 (the peak amplitudes are taken over the same response speeds). Nothing is computed here
 beyond choosing what to write.
@@ -118,11 +119,42 @@ def _write_columns(path: Path, header: Sequence[str], columns: Sequence[Any]) ->
     """All-float columns as :func:`_write` writes them, the values as
     :func:`_float_lines` spells them (the same doubles read back)."""
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    with path.open("wb") as fh:
+        fh.write(_header_line(header))
+        fh.write(_float_lines(data))
+
+
+def _header_line(header: Sequence[str]) -> bytes:
     head = io.StringIO()
     csv.writer(head, lineterminator="\n").writerow(header)
+    return head.getvalue().encode("utf-8")
+
+
+def _cells(column: Any) -> list[bytes]:
+    """One column's cells as :func:`_write` writes them: a float column's values as
+    :func:`_float_lines` spells them, integers in decimal, text as the csv module quotes it
+    (each distinct text once)."""
+    a = np.asarray(column)
+    if a.dtype.kind == "f":
+        return _float_lines(a.reshape(-1, 1)).split(b"\n")[:-1]
+    if a.dtype.kind in "iu":
+        return [b"%d" % v for v in a.tolist()]
+    quoted: dict[str, bytes] = {}
+    for text in set(a.tolist()):
+        line = io.StringIO()
+        csv.writer(line, lineterminator="").writerow([text, ""])  # a cell among others
+        quoted[text] = line.getvalue()[:-1].encode("utf-8")
+    return [quoted[t] for t in a.tolist()]
+
+
+def _write_table(path: Path, header: Sequence[str], columns: Sequence[Any]) -> None:
+    """Columns of floats, integers or text (each column of one kind) as :func:`_write`
+    writes their rows, a column at a time: the floats as :func:`_write_columns` spells
+    them."""
+    lines = [b",".join(row) for row in zip(*map(_cells, columns), strict=True)]
     with path.open("wb") as fh:
-        fh.write(head.getvalue().encode("utf-8"))
-        fh.write(_float_lines(data))
+        fh.write(_header_line(header))
+        fh.write(b"\n".join(lines) + b"\n" if lines else b"")
 
 
 def _out_col(name: str) -> str:
@@ -135,11 +167,14 @@ def _in_col(name: str) -> str:
 
 def write_campbell_csv(diagram: CampbellResult, path: Path) -> None:
     """``campbell.csv``: every branch at every speed of the diagram."""
-    rpm = to_rpm(diagram.speeds)
-    f, z = diagram.frequencies_hz, diagram.damping_ratios
-    _write(path, ("speed_rpm", "branch", "label", "mode_type", "frequency_hz", "damping_ratio"),
-           ((float(rpm[i]), b, diagram.labels[b], str(diagram.types[i, b]), float(f[i, b]),
-             float(z[i, b])) for i in range(rpm.size) for b in range(diagram.n_branches)))
+    rpm, nb = np.asarray(to_rpm(diagram.speeds), dtype=float), diagram.n_branches
+    _write_table(path, ("speed_rpm", "branch", "label", "mode_type", "frequency_hz",
+                        "damping_ratio"),
+                 (np.repeat(rpm, nb), np.tile(np.arange(nb), rpm.size),
+                  np.tile(np.asarray(diagram.labels, dtype=str), rpm.size),
+                  np.asarray(diagram.types, dtype=str).ravel(),
+                  np.asarray(diagram.frequencies_hz, dtype=float).ravel(),
+                  np.asarray(diagram.damping_ratios, dtype=float).ravel()))
 
 
 def write_transmission_csv(resp: DisturbanceResponse, path: Path,
@@ -163,14 +198,13 @@ def write_comparison_csv(pairs: Sequence[tuple[str, str, DisturbanceResponse]],
     names = pairs[0][2].output_names
     header = [_out_col(n) for n in names]
     header += [f"{c}_phase_deg" for c in header]
-    rows = []
+    parts = []
     for case, model, resp in pairs:
         cols = resp.columns()
-        rpm = cols["speed_rpm"]
-        values = [cols[c] for c in header]
-        rows += [(float(rpm[i]), case, model, *(float(a[i]) for a in values))
-                 for i in range(rpm.size)]
-    _write(path, ("speed_rpm", "case", "model", *header), rows)
+        n = np.size(cols["speed_rpm"])
+        parts.append([cols["speed_rpm"], [case] * n, [model] * n, *(cols[c] for c in header)])
+    _write_table(path, ("speed_rpm", "case", "model", *header),
+                 [np.concatenate(c) for c in zip(*parts, strict=True)])
 
 
 def write_mesh_csv(modes: NodalModes, path: Path) -> None:
