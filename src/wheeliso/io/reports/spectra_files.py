@@ -9,10 +9,12 @@ one curve.
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
+from wheeliso.io.reports.figure_data import _write_table
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 
 if TYPE_CHECKING:
@@ -38,17 +40,18 @@ SPECTRA_COLUMNS = ("source", "disturbance", "mount", "frequency_hz", *_PSD, *_CU
 def write_spectra_csv(spectra: Spectra, path: Path) -> None:
     """Write every entry of ``spectra``, isolator rows then hard-mounted rows."""
     names = [c.name for c in TRANSMITTED_OUTPUTS]
-    with path.open("w", encoding="utf-8", newline="") as fh:
-        out = csv.writer(fh, lineterminator="\n")
-        out.writerow(SPECTRA_COLUMNS)
-        for e in spectra.entries:
-            for mount, sp in (("isolator", e.isolator), ("hard_mounted", e.hard_mounted)):
-                cols = [sp.index(n) for n in names]
-                cum = sp.cumulative_rms
-                for i, f in enumerate(sp.frequencies_hz):
-                    out.writerow([e.source, e.name, mount, repr(float(f)),
-                                  *(repr(float(sp.psd[i, j])) for j in cols),
-                                  *(repr(float(cum[i, j])) for j in cols)])
+    parts = []
+    for e in spectra.entries:
+        for mount, sp in (("isolator", e.isolator), ("hard_mounted", e.hard_mounted)):
+            cols = [sp.index(n) for n in names]
+            psd, cum = np.asarray(sp.psd, dtype=float), np.asarray(sp.cumulative_rms, dtype=float)
+            n = np.size(sp.frequencies_hz)
+            parts.append([[e.source] * n, [e.name] * n, [mount] * n,
+                          np.asarray(sp.frequencies_hz, dtype=float),
+                          *(psd[:, j] for j in cols), *(cum[:, j] for j in cols)])
+    columns = ([np.concatenate(c) for c in zip(*parts, strict=True)] if parts
+               else [[] for _ in SPECTRA_COLUMNS])
+    _write_table(path, SPECTRA_COLUMNS, columns)
 
 
 def spectra_figure(analysis: DesignAnalysis) -> Any:
