@@ -49,8 +49,8 @@ def write_spectra_csv(spectra: Spectra, path: Path) -> None:
             parts.append([[e.source] * n, [e.name] * n, [mount] * n,
                           np.asarray(sp.frequencies_hz, dtype=float),
                           *(psd[:, j] for j in cols), *(cum[:, j] for j in cols)])
-    columns = ([np.concatenate(c) for c in zip(*parts, strict=True)] if parts
-               else [[] for _ in SPECTRA_COLUMNS])
+    columns: list[Any] = ([np.concatenate(c) for c in zip(*parts, strict=True)] if parts
+                          else [[] for _ in SPECTRA_COLUMNS])
     _write_table(path, SPECTRA_COLUMNS, columns)
 
 
