@@ -169,7 +169,8 @@ def test_loop_phase_margin_of_a_first_order_loop():
     beta, c = 3.0, 0.4
     wc = np.sqrt(beta**2 - c**2)
     (m,) = loop_margins(system, loops, law, 0.0)
-    assert m.phase_margin_deg == pytest.approx(180 - np.degrees(np.arctan(wc / c)), abs=0.05)
+    # the crossover is refined on the exact response (no spline): to round-off
+    assert m.phase_margin_deg == pytest.approx(180 - np.degrees(np.arctan(wc / c)), rel=1e-9)
     assert m.gain_margin_dB == np.inf
 
 

@@ -192,6 +192,7 @@ def check_stability(
     law: ControlLaw | None = None,
     action: str = "raise",
     rtol: float = 1e-9,
+    eigenvalues: Sequence[ArrayLike] | None = None,
 ) -> StabilityResult:
     """Closed-loop stability over scalar ``gains`` at spin ``speed`` [rad/s].
 
@@ -201,7 +202,8 @@ def check_stability(
     Unstable means ``max Re(lambda) > rtol * max |lambda|`` (the relative tolerance keeps
     the round-off of an undamped loop, ``Re ~ 1e-15 |lambda|``, from counting).
     ``action="raise"`` raises :class:`InputError` naming the first destabilising gain,
-    ``"warn"`` warns, ``"ignore"`` only reports.
+    ``"warn"`` warns, ``"ignore"`` only reports. ``eigenvalues``: the closed loops'
+    eigenvalues per gain when already computed (e.g. with the modes), not solved again.
     """
     if action not in ("raise", "warn", "ignore"):
         raise InputError(f"action must be 'raise', 'warn' or 'ignore', got {action!r}")
@@ -209,8 +211,11 @@ def check_stability(
     worst = np.empty(g.size)
     stable = np.empty(g.size, dtype=bool)
     base = VelocityFeedback(0.0, groups=_groups(groups)) if law is None else law
+    if eigenvalues is not None and len(eigenvalues) != g.size:
+        raise InputError(f"eigenvalues: one array per gain ({g.size}), got {len(eigenvalues)}")
     for i, gi in enumerate(g):
-        lam = base.with_gain(float(gi)).close(system, loops, speed).eigenvalues()
+        lam = (base.with_gain(float(gi)).close(system, loops, speed).eigenvalues()
+               if eigenvalues is None else np.asarray(eigenvalues[i], dtype=complex))
         worst[i] = lam.real.max()
         stable[i] = worst[i] <= rtol * np.abs(lam).max()
     if not stable.all():

@@ -140,12 +140,19 @@ class ClosedLoop:
         """Eigenvalues of ``A`` [rad/s] (unsorted)."""
         return np.asarray(np.linalg.eigvals(self.A), dtype=complex)
 
-    def modes(self) -> ModalResult:
+    def modes(self, eigensolution: tuple[ComplexArray, ComplexArray] | None = None
+              ) -> ModalResult:
         """Oscillatory modes sorted by frequency; shapes are the plant-``q`` part of the
-        eigenvectors with unit kinetic energy (typed on the plant's rotor map)."""
-        if self.system is not None:
+        eigenvectors with unit kinetic energy (typed on the plant's rotor map).
+
+        ``eigensolution``: ``np.linalg.eig(self.A)`` when already computed (its
+        eigenvalues also serve a stability check); the modes are then read from it on
+        the first-order form for a static law too, the same modes to round-off on a model
+        without rigid-body or internal coordinates (``modal`` drops those).
+        """
+        if self.system is not None and eigensolution is None:
             return modal(self.system, self.speed)
-        lam, vec = np.linalg.eig(self.A)
+        lam, vec = np.linalg.eig(self.A) if eigensolution is None else eigensolution
         keep = np.flatnonzero(oscillatory(lam))
         keep = keep[np.argsort(lam[keep].imag, kind="stable")]
         n = self.plant.n_dofs

@@ -7,9 +7,11 @@ python-control the loop transfer at the plant input is ``L(s) = -K(s) P(s)`` (k 
 
 * **Per loop** (:func:`loop_margins`): the loop broken at actuator ``i`` with the others
   closed, ``L_i(s) = -c_i / v_i`` (``v_i`` injected at actuator ``i``, ``c_i`` the
-  controller's output ``i``); python-control's ``stability_margins`` on its frequency
-  response (an ``FRD`` on :func:`frequency_grid`; no transfer-function polynomials, which
-  are ill-conditioned for ~100 states).
+  controller's output ``i``); the crossovers are bracketed on its frequency response on
+  :func:`frequency_grid` and refined on the exact response by :func:`crossover_margins`
+  (python-control's ``stability_margins`` rule for frequency data, without its spline
+  through the samples; no transfer-function polynomials, which are ill-conditioned for
+  ~100 states).
 * **Disk margin** (:func:`disk_margin`): Seiler, Packard & Gahinet, "An introduction to
   disk margins", IEEE Control Systems Magazine 40(5), 2020, 78-95. For the symmetric
   disk (skew ``sigma = 0``) a stable loop tolerates every simultaneous, independent,
@@ -25,11 +27,13 @@ python-control the loop transfer at the plant input is ``L(s) = -K(s) P(s)`` (k 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
+from scipy.optimize import brentq
 
 from wheeliso.control.laws.law import ControlLaw, LoopPlant, VelocityFeedback, plant_state_space
 from wheeliso.control.laws.output_feedback import OutputFeedback, closed_matrices
@@ -41,7 +45,7 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 __all__ = ["LoopMargin", "DiskMargin", "as_output_feedback", "frequency_grid",
-           "loop_margins", "disk_margin", "disk_margin_from_sensitivity",
+           "crossover_margins", "loop_margins", "disk_margin", "disk_margin_from_sensitivity",
            "disk_gain_phase"]
 
 
@@ -89,13 +93,59 @@ def frequency_grid(lam: NDArray[np.generic], n: int = 600) -> FloatArray:
     return np.unique(grid)
 
 
+def _modal_form(A: FloatArray, B: FloatArray, C: FloatArray
+                ) -> tuple[ComplexArray, ComplexArray, ComplexArray]:
+    """``lam, left, right`` with ``C (s I - A)^-1 B = left diag(1 / (s - lam)) right``."""
+    lam, V = np.linalg.eig(A)
+    return lam, C @ V, np.linalg.solve(V, B)
+
+
 def _response(A: FloatArray, B: FloatArray, C: FloatArray, w: FloatArray) -> ComplexArray:
     """``C (i w I - A)^-1 B`` on the grid ``w``, shape (n_w, p, m), by one eigensolution."""
-    lam, V = np.linalg.eig(A)
-    left = C @ V
-    right = np.linalg.solve(V, B)
+    lam, left, right = _modal_form(A, B, C)
     inv = 1.0 / (1j * w[:, None] - lam[None, :])
     return np.einsum("pk,wk,km->wpm", left, inv, right)
+
+
+def _negative_siso(A: FloatArray, B: FloatArray, C: FloatArray, w: FloatArray
+                   ) -> tuple[ComplexArray, Callable[[float], complex]]:
+    """``L = -C (s I - A)^-1 B`` (one input and output) on the grid ``w`` and anywhere."""
+    lam, left, right = _modal_form(A, B, C)
+    coef = -(left[0] * right[:, 0])
+
+    def at(x: float) -> complex:
+        return complex(coef @ (1.0 / (1j * x - lam)))
+
+    return np.asarray((1.0 / (1j * w[:, None] - lam[None, :])) @ coef), at
+
+
+def crossover_margins(w: FloatArray, resp: ComplexArray,
+                      at: Callable[[float], complex]) -> tuple[float, float]:
+    """Gain margin [-] and phase margin [deg] of the SISO loop transfer ``L`` sampled as
+    ``resp`` on the increasing grid ``w`` [rad/s], ``at(w)`` its exact value anywhere.
+
+    The rule of python-control's ``stability_margins`` on frequency data (0.10): phase
+    crossovers where ``angle(-L)`` changes sign between grid points with ``Re L <= 0``
+    at the first, gain crossovers where ``|L| - 1`` does; each refined by ``brentq``,
+    here on the exact ``L`` instead of a spline through the samples; the gain margin
+    ``1 / |L|`` closest to 1 in log scale (``inf`` without a crossover) and the phase
+    margin ``angle(L) mod 360 - 180`` smallest in magnitude (``inf`` without one).
+    """
+    arg = np.angle(-resp)
+    i180 = np.flatnonzero(np.diff(np.sign(arg)))
+    i180 = i180[resp[i180].real <= 0]
+    w180 = [brentq(lambda x: float(np.angle(-at(x))), w[i], w[i + 1]) for i in i180]
+    with np.errstate(divide="ignore"):
+        gms = np.array([1.0 / abs(at(x)) for x in w180])
+    ic = np.flatnonzero(np.diff(np.sign(np.abs(resp) - 1.0)))
+    wc = [brentq(lambda x: float(abs(at(x)) - 1.0), w[i], w[i + 1]) for i in ic]
+    pms = np.array([np.remainder(np.angle(at(x), deg=True), 360.0) - 180.0 for x in wc])
+    gm = float("inf")
+    if gms.size and not np.isinf(gms).all():
+        with np.errstate(divide="ignore"):
+            gm = float(gms[np.argmin(np.abs(np.log(gms)))])
+    pm = float(pms[np.argmin(np.abs(pms))]) if pms.size else float("inf")
+    return gm, pm
 
 
 def _loop_transfer(p: LoopPlant, law: OutputFeedback, w: FloatArray) -> ComplexArray:
@@ -108,15 +158,9 @@ def _loop_transfer(p: LoopPlant, law: OutputFeedback, w: FloatArray) -> ComplexA
     return -np.einsum("wij,wjk->wik", K, P)
 
 
-def _stable(p: LoopPlant, law: OutputFeedback) -> bool:
-    return bool(np.linalg.eigvals(closed_matrices(p, law)[0]).real.max() < 0)
-
-
 def loop_margins(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                  speed: float) -> tuple[LoopMargin, ...]:
     """Gain and phase margins of every loop at ``speed`` [rad/s] (module docstring)."""
-    import control
-
     of = as_output_feedback(law, loops)
     p = plant_state_space(system, loops, speed)
     A_all = closed_matrices(p, of)[0]
@@ -132,8 +176,7 @@ def loop_margins(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLa
         B = np.concatenate([p.B_va[:, i], np.zeros(r)])[:, None]
         C = of.gain * np.concatenate([of.D_k[i] @ Z, of.C_k[i]])[None, :] if r else (
             of.gain * (of.D_k[i] @ Z)[None, :])
-        resp = -_response(A, B, C, w)[:, 0, 0]
-        gm, pm, *_ = control.stability_margins(control.frd(resp, w), method="frd")
+        gm, pm = crossover_margins(w, *_negative_siso(A, B, C, w))
         out.append(LoopMargin(name, _db(gm), _phase_margin(pm)))
     return tuple(out)
 
@@ -190,9 +233,10 @@ def disk_margin(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw
     """The multi-loop symmetric disk margin at ``speed`` [rad/s] (0 if unstable)."""
     of = as_output_feedback(law, loops)
     p = plant_state_space(system, loops, speed)
-    if not _stable(p, of):
+    lam = np.linalg.eigvals(closed_matrices(p, of)[0])
+    if not lam.real.max() < 0:
         return DiskMargin(float(speed), 0.0, float("nan"), 0.0, 0.0)
-    w = frequency_grid(np.linalg.eigvals(closed_matrices(p, of)[0]))
+    w = frequency_grid(lam)
     L = _loop_transfer(p, of, w)
     S = np.linalg.inv(np.eye(of.n_loops)[None] + L)
     alpha, j = disk_margin_from_sensitivity(S)

@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.as_data import AsData
 from wheeliso.control.laws.law import ControlLaw
+from wheeliso.control.laws.speed_sweep import sweep_steady_state
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.disturbance import Disturbance
 from wheeliso.errors import InputError, check_positive
@@ -125,17 +126,15 @@ def voltage_demand(system: SecondOrderSystem, loops: FeedbackLoops, law: Control
     lim = check_positive("voltage_limit_V", limit)
     if not disturbances:
         raise InputError("voltage demand needs at least one disturbance")
-    va = [f"Va_{m}" for m in loops.names]
     out = np.zeros((w.size, loops.n_pairs))
-    for i, W in enumerate(w):
-        cl = law.close(system, loops, float(W))
-        idx = [cl.output_index(v) for v in va]
-        for d in disturbances:
-            one = np.zeros(loops.n_pairs)
-            for h in d.harmonics(wheel, [W]):
-                amps = {n: complex(p[0]) for n, p in h.phasors.items() if p[0] != 0}
-                if amps:
-                    one += np.abs(cl.steady_state(h.order * float(W), amps)[idx])
-            out[i] = np.maximum(out[i], one)
+    for d in disturbances:  # all speeds at once per harmonic (control.laws.speed_sweep)
+        one = np.zeros((w.size, loops.n_pairs))
+        for h in d.harmonics(wheel, w):
+            F = np.zeros((w.size, system.n_inputs), dtype=complex)
+            for name, p in h.phasors.items():
+                F[:, system.input_index(name)] = p
+            Y, names = sweep_steady_state(system, loops, law, w, F, frequencies=h.order * w)
+            one += np.abs(Y[:, [names.index(f"Va_{m}") for m in loops.names]])
+        out = np.maximum(out, one)
     return VoltageDemand(speeds=w, voltages=out, loop_names=loops.names, limit=lim,
                          law=law.describe(), disturbances=tuple(d.name for d in disturbances))

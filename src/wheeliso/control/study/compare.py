@@ -37,8 +37,8 @@ from wheeliso.control.laws.law import ControlLaw, VelocityFeedback
 from wheeliso.control.laws.lqg import LQGDesign, noise_rms
 from wheeliso.control.laws.margins import DiskMargin, LoopMargin, disk_margin, loop_margins
 from wheeliso.control.laws.output_feedback import OutputFeedback
+from wheeliso.control.laws.speed_sweep import sweep_eigenvalues, sweep_steady_state
 from wheeliso.control.piezo.loops import FeedbackLoops
-from wheeliso.control.study.responses import input_amplitudes
 from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError
 from wheeliso.models.modal_basis import oscillatory
@@ -135,14 +135,15 @@ def oscillatory_damping(lam: NDArray[np.complex128]) -> tuple[FloatArray, FloatA
 
 def closed_loop_sweep(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                       speeds: Sequence[float] | FloatArray) -> SpeedSweep:
-    """The closed-loop eigenvalues of ``law`` on ``system`` at every speed [rad/s]."""
+    """The closed-loop eigenvalues of ``law`` on ``system`` at every speed [rad/s]
+    (batched on the line in speed, :mod:`wheeliso.control.laws.speed_sweep`)."""
     s = np.asarray(speeds, dtype=float)
-    rows: list[tuple[FloatArray, FloatArray]] = []
-    max_real = np.empty(s.size)
-    for i, W in enumerate(s):
-        lam = law.close(system, loops, float(W)).eigenvalues()
-        max_real[i] = lam.real.max()
-        rows.append(oscillatory_damping(lam))
+    return _speed_sweep(s, sweep_eigenvalues(system, loops, law, s))
+
+
+def _speed_sweep(s: FloatArray, lams: Sequence[NDArray[np.complex128]]) -> SpeedSweep:
+    rows = [oscillatory_damping(lam) for lam in lams]
+    max_real = np.array([lam.real.max() for lam in lams], dtype=float)
     n = max(r[0].size for r in rows)
     f, z = np.full((s.size, n), np.nan), np.full((s.size, n), np.nan)
     for i, (fi, zi) in enumerate(rows):
@@ -156,14 +157,9 @@ def steady_sweep(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLa
     """Steady ``|Fx_out|`` [N] (n_speeds,) and actuator voltage amplitudes [V]
     (n_speeds, n_loops) for the wheel's imbalance ``case`` at every speed [rad/s]."""
     s = np.asarray(speeds, dtype=float)
-    phasors = imbalance_phasor(wheel, s, case=case)
-    fx, va = np.empty(s.size), np.empty((s.size, loops.n_pairs))
-    for i, W in enumerate(s):
-        closed = law.close(system, loops, float(W))
-        Y = closed.steady_state(float(W), input_amplitudes(system, phasors[i]))
-        fx[i] = abs(Y[closed.output_index("Fx_out")])
-        va[i] = [abs(Y[closed.output_index(f"Va_{m}")]) for m in loops.names]
-    return fx, va
+    Y, names = sweep_steady_state(system, loops, law, s, imbalance_phasor(wheel, s, case=case))
+    va = [names.index(f"Va_{m}") for m in loops.names]
+    return np.abs(Y[:, names.index("Fx_out")]), np.abs(Y[:, va]).reshape(s.size, len(va))
 
 
 def peak_actuator_voltage(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
@@ -293,23 +289,9 @@ class LawComparison(AsData):
 def _sweep_once(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                 speeds: FloatArray, wheel: Wheel, case: ImbalanceCase
                 ) -> tuple[SpeedSweep, FloatArray, FloatArray]:
-    """:func:`closed_loop_sweep` and :func:`steady_sweep` with one closing per speed."""
-    phasors = imbalance_phasor(wheel, speeds, case=case)
-    fx, va = np.empty(speeds.size), np.empty((speeds.size, loops.n_pairs))
-    rows, max_real = [], np.empty(speeds.size)
-    for i, W in enumerate(speeds):
-        closed = law.close(system, loops, float(W))
-        lam = closed.eigenvalues()
-        max_real[i] = lam.real.max()
-        rows.append(oscillatory_damping(lam))
-        Y = closed.steady_state(float(W), input_amplitudes(system, phasors[i]))
-        fx[i] = abs(Y[closed.output_index("Fx_out")])
-        va[i] = [abs(Y[closed.output_index(f"Va_{m}")]) for m in loops.names]
-    n = max(r[0].size for r in rows)
-    f, z = np.full((speeds.size, n), np.nan), np.full((speeds.size, n), np.nan)
-    for i, (fi, zi) in enumerate(rows):
-        f[i, :fi.size], z[i, :zi.size] = fi, zi
-    return SpeedSweep(speeds, f, z, max_real), fx, va
+    """:func:`closed_loop_sweep` and :func:`steady_sweep` over ``speeds``."""
+    fx, va = steady_sweep(system, loops, law, speeds, wheel, case)
+    return closed_loop_sweep(system, loops, law, speeds), fx, va
 
 
 def evaluate_law(d: LawDesign, system: SecondOrderSystem, loops: FeedbackLoops,
@@ -381,13 +363,10 @@ def compare_laws(result: ActiveControlResult, designs: Sequence[LawDesign],
     open_fx, _ = steady_sweep(system, loops, VelocityFeedback(0.0), [*s, Wc], wheel, case)
     passive_fx = None
     if passive is not None:
-        from wheeliso.control.laws.time_response import harmonic_steady_state
+        from wheeliso.analysis.response import harmonic_response
 
-        ph = imbalance_phasor(wheel, s, case=case)
-        i = passive.outputs.index("Fx_out")
-        passive_fx = np.array([abs(harmonic_steady_state(passive, float(W_), float(W_),
-                                                         input_amplitudes(passive, ph[j]))[i])
-                               for j, W_ in enumerate(s)])
+        resp = harmonic_response(passive, s, imbalance_phasor(wheel, s, case=case))
+        passive_fx = np.abs(resp.outputs[:, passive.outputs.index("Fx_out")])
     stages.advance(1)
     stages.done()
     return LawComparison(s, W, Wc, case, tuple(laws), open_fx[:-1], float(open_fx[-1]),

@@ -63,13 +63,14 @@ def _six_modes(result: ModalResult) -> NDArray[np.intp]:
 
 
 def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
-                  labels: Sequence[str]) -> tuple[DampingRow, ...]:
+                  labels: Sequence[str], after: ModalResult | None = None
+                  ) -> tuple[DampingRow, ...]:
     """Table 4: the first six modes of ``system`` before control and their continuation
     in ``closed`` (at its speed), matched by kinetic-energy MAC on the plant's ``q``
     (control reorders close modes, e.g. w3/w5); ``labels`` name the six modes in the
-    order of :func:`mode_labels`."""
+    order of :func:`mode_labels`. ``after``: ``closed.modes()`` if already computed."""
     before = modal(system, closed.speed)
-    after = closed.modes()
+    after = closed.modes() if after is None else after
     i0 = _six_modes(before)
     cand = np.flatnonzero(oscillatory(after.eigenvalues))
     U = energy_factor(system)  # closed loop changes C only: same M

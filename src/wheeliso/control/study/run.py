@@ -156,9 +156,11 @@ class _Laps:
 
 
 def _stability(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
-               gains: Sequence[float], speed: float, what: str) -> StabilityResult:
+               gains: Sequence[float], speed: float, what: str,
+               eigenvalues: Sequence[np.ndarray] | None = None) -> StabilityResult:
     try:
-        return check_stability(system, loops, gains, speed, law=law, action="raise")
+        return check_stability(system, loops, gains, speed, law=law, action="raise",
+                               eigenvalues=eigenvalues)
     except InputError as exc:
         raise InputError(f"{what}: {exc}") from None
 
@@ -167,11 +169,13 @@ def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                s: ActiveControlSettings, W: float) -> tuple[
                    StabilityResult, ClosedLoop, tuple[DampingRow, ...], ControllabilityReport]:
     """Stability (at ``W`` and at the impulse speed), the closed loop at ``W``, its
-    damping table and the controllability of the first six modes, on the full system."""
-    stab = _stability(system, loops, law, [law.gain], W, "gain")
-    _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
+    damping table and the controllability of the first six modes, on the full system.
+    One eigensolution of the closed loop at ``W`` serves its stability and its modes."""
     closed = law.close(system, loops, W)
-    table = damping_table(system, closed, labels=MODE_LABELS)
+    eig = np.linalg.eig(closed.A)
+    stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[eig[0]])
+    _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
+    table = damping_table(system, closed, labels=MODE_LABELS, after=closed.modes(eig))
     ctrb = controllability(system, W, n_modes=6, B_c=loops.B_a)
     return stab, closed, table, ctrb
 
