@@ -15,7 +15,13 @@ actuators clipped at ``--limit``, by default 30 V: below every law's peak demand
 run, so the clipping engages, which the script prints law by law; the design's own
 125 V limit is never reached; with anti-windup unless ``--no-anti-windup``). Prints the
 wall and CPU time of each part; the target is on the CPU time of both together (a shared
-machine stretches the wall time, hardly the CPU). Target: under 30 s. One BLAS thread
+machine stretches the wall time, hardly the CPU). Then, in the same process, the parts
+issue 28 made faster against the way they ran before (``--no-paths`` skips it): each
+law's closed-loop sweep and steady imbalance response closed and solved speed by speed
+against the batched line in speed (:mod:`wheeliso.control.laws.speed_sweep`), and the
+per-loop margins by python-control's ``stability_margins`` on an FRD (its spline) against
+:func:`~wheeliso.control.laws.margins.loop_margins` (exact crossovers): CPU of each and
+the ratio, with the largest difference of the results. Target: under 30 s. One BLAS thread
 (set before numpy loads: with several threads on a shared machine OpenBLAS thrashes,
 15x slower on 132 x 132 eigenproblems). ``--record`` writes the CPU rows to
 benchmarks/performance.json (benchmarks/perf_record.py). Not a test.
@@ -51,6 +57,8 @@ def main() -> int:
                    "demand, so the clipping engages; 0: the design's voltage_limit_V)")
     p.add_argument("--no-anti-windup", action="store_true",
                    help="drive the laws' own states with the commanded voltage")
+    p.add_argument("--no-paths", action="store_true",
+                   help="skip timing the per-speed and FRD reference paths")
     add_record_flag(p)
     args = p.parse_args()
 
@@ -63,7 +71,11 @@ def main() -> int:
     design, _ = load_design(EXAMPLE)
     assert design.control is not None
     bare = design_model(design)
+    study_cpu = time.process_time()
     result = active_control_study(bare, design.wheel, design.control)
+    study_cpu = time.process_time() - study_cpu
+    print(f"active-control study: {study_cpu:.1f} s CPU (stages, wall: "
+          + ", ".join(f"{k} {v:.2f}" for k, v in result.timings.items()) + ")")
     speeds = rpm(np.linspace(0.0, 4000.0, args.speeds))
     wall, cpu = time.perf_counter(), time.process_time()
     cmp = compare_laws(result, design.control.compare, speeds, design.wheel)
@@ -76,6 +88,10 @@ def main() -> int:
               f"min zeta={r.min_damping_ratio:.2g} peak Fx_out={r.peak_Fx_out_N:.3g} N")
     for name, why in cmp.skipped:
         print(f"  {name}: {why}")
+    if not args.no_paths:
+        paths(result, [r.law for r in cmp.laws], [r.name for r in cmp.laws], speeds,
+              design.wheel)
+        study_paths(result, design)
     clipped_cpu = clipped_runs(design, result, [r.law for r in cmp.laws],
                                [r.name for r in cmp.laws], args.limit or None,
                                not args.no_anti_windup)
@@ -88,6 +104,128 @@ def main() -> int:
             Row(f"clipped run-ups of the {len(cmp.laws)} laws, CPU", round(clipped_cpu, 2), "s"),
             Row("comparison + clipped run-ups, CPU", round(total, 2), "s", TARGET_S)], sys.argv)
     return 0 if total < TARGET_S else 1  # CPU: a busy machine stretches the wall time
+
+
+def _per_speed(system: object, loops: object, law: object, speeds: np.ndarray,
+               wheel: object) -> tuple[list[np.ndarray], np.ndarray]:
+    """The sweep as it ran before issue 28: closed, solved and eigen-solved speed by speed."""
+    from wheeliso.control.study.responses import input_amplitudes
+    from wheeliso.disturbance import imbalance_phasor
+
+    ph = imbalance_phasor(wheel, speeds, case="static")  # type: ignore[arg-type]
+    lams, fx = [], np.empty(speeds.size)
+    for i, W in enumerate(speeds):
+        closed = law.close(system, loops, float(W))  # type: ignore[attr-defined]
+        lams.append(closed.eigenvalues())
+        Y = closed.steady_state(float(W), input_amplitudes(system, ph[i]))  # type: ignore[arg-type]
+        fx[i] = abs(Y[closed.output_index("Fx_out")])
+    return lams, fx
+
+
+def _frd_margins(system: object, loops: object, law: object, speed: float) -> list[float]:
+    """Phase margins [deg] of every loop by python-control's ``stability_margins`` on an
+    FRD of the loop's response (the path of loop_margins before issue 28)."""
+    from dataclasses import replace
+
+    import control
+
+    from wheeliso.control.laws import margins as mg
+    from wheeliso.control.laws.law import plant_state_space
+    from wheeliso.control.laws.output_feedback import closed_matrices
+
+    of = mg.as_output_feedback(law, loops)  # type: ignore[arg-type]
+    p = plant_state_space(system, loops, speed)  # type: ignore[arg-type]
+    w = mg.frequency_grid(np.linalg.eigvals(closed_matrices(p, of)[0]))
+    Z = of.sensor_rows(p)
+    out = []
+    for i in range(of.n_loops):
+        keep = np.ones(of.n_loops)
+        keep[i] = 0.0
+        A = closed_matrices(p, replace(of, C_k=keep[:, None] * of.C_k,
+                                       D_k=keep[:, None] * of.D_k))[0]
+        r = A.shape[0] - p.A.shape[0]
+        B = np.concatenate([p.B_va[:, i], np.zeros(r)])[:, None]
+        C = of.gain * np.concatenate([of.D_k[i] @ Z, of.C_k[i]])[None, :]
+        resp = mg._negative_siso(A, B, C, w)[0]
+        _, pm, *_ = control.stability_margins(control.frd(resp, w), method="frd")
+        out.append(mg._phase_margin(pm))
+    return out
+
+
+def _voltage_per_speed(system: object, loops: object, law: object, wheel: object,
+                       disturbances: object, speeds: np.ndarray) -> np.ndarray:
+    """voltage_demand's voltages as computed before issue 28: closed at every speed."""
+    out = np.zeros((speeds.size, loops.n_pairs))  # type: ignore[attr-defined]
+    for i, W in enumerate(speeds):
+        cl = law.close(system, loops, float(W))  # type: ignore[attr-defined]
+        idx = [cl.output_index(f"Va_{m}") for m in loops.names]  # type: ignore[attr-defined]
+        for d in disturbances:  # type: ignore[attr-defined]
+            one = np.zeros(len(idx))
+            for h in d.harmonics(wheel, [W]):
+                amps = {n: complex(p[0]) for n, p in h.phasors.items() if p[0] != 0}
+                if amps:
+                    one += np.abs(cl.steady_state(h.order * float(W), amps)[idx])
+            out[i] = np.maximum(out[i], one)
+    return out
+
+
+def study_paths(result: object, design: object) -> None:
+    """The study's law: voltage_demand over the working range closed per speed against
+    the batched line; the 924-state eigensolution no longer made twice."""
+    from wheeliso.control.limits.voltage import voltage_demand
+    from wheeliso.disturbance import IMBALANCES
+
+    system, loops, law = (result.modal_system, result.modal_loops,  # type: ignore[attr-defined]
+                          result.law)  # type: ignore[attr-defined]
+    wheel = design.wheel  # type: ignore[attr-defined]
+    lo, hi = wheel.abs_speed_range
+    w = np.linspace(lo, hi, 402)
+    t0 = time.process_time()
+    old = _voltage_per_speed(system, loops, law, wheel, IMBALANCES, w)
+    t1 = time.process_time()
+    new = voltage_demand(system, loops, law, wheel, IMBALANCES, w, 125.0).voltages
+    t2 = time.process_time()
+    d = float(np.max(np.abs(new - old)) / np.max(np.abs(old)))
+    print(f"  voltage demand, {w.size} speeds x 3 imbalances: {t1 - t0:5.2f} / {t2 - t1:5.2f} s"
+          f" = {(t1 - t0) / (t2 - t1):4.1f}x (within {d:.1e} of the peak)")
+    full = law.close(result.platform.system, result.platform.loops,  # type: ignore[attr-defined]
+                     float(result.speed))  # type: ignore[attr-defined]
+    t0 = time.process_time()
+    np.linalg.eigvals(full.A)
+    print(f"  the study's duplicate eigensolution ({full.n_states} states) no longer made: "
+          f"{time.process_time() - t0:.2f} s")
+
+
+def paths(result: object, laws: list[object], names: list[str], speeds: np.ndarray,
+          wheel: object) -> None:
+    """CPU of the reference paths against the library's, law by law (module docstring)."""
+    from wheeliso.control.laws.margins import loop_margins
+    from wheeliso.control.study.compare import closed_loop_sweep, steady_sweep
+
+    system, loops = result.modal_system, result.modal_loops  # type: ignore[attr-defined]
+    W = float(result.speed)  # type: ignore[attr-defined]
+    print("paths made faster by issue 28 (CPU, before / now = ratio; largest difference):")
+    for name, law in zip(names, laws, strict=True):
+        t0 = time.process_time()
+        lams, fx0 = _per_speed(system, loops, law, speeds, wheel)
+        t1 = time.process_time()
+        sweep = closed_loop_sweep(system, loops, law, speeds)
+        fx, _ = steady_sweep(system, loops, law, speeds, wheel)
+        t2 = time.process_time()
+        dre = max(abs(float(a.real.max()) - float(b)) / float(np.abs(a).max())
+                  for a, b in zip(lams, sweep.max_real, strict=True))
+        dfx = float(np.max(np.abs(fx - fx0)) / np.max(np.abs(fx0)))
+        print(f"  {name:9s} sweep of {speeds.size} speeds: {t1 - t0:5.2f} / {t2 - t1:5.2f} s "
+              f"= {(t1 - t0) / (t2 - t1):4.1f}x (Fx_out within {dfx:.1e} of its peak, "
+              f"max Re(lambda) {dre:.1e} of |lambda|)")
+        t0 = time.process_time()
+        old = _frd_margins(system, loops, law, W)
+        t1 = time.process_time()
+        new = [m.phase_margin_deg for m in loop_margins(system, loops, law, W)]
+        t2 = time.process_time()
+        dpm = max(abs(a - b) for a, b in zip(old, new, strict=True))
+        print(f"  {name:9s} loop margins: {t1 - t0:5.2f} / {t2 - t1:5.2f} s "
+              f"= {(t1 - t0) / (t2 - t1):4.1f}x (phase margins within {dpm:.2g} deg)")
 
 
 def clipped_runs(design: object, result: object, laws: list[object], names: list[str],
