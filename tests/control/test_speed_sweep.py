@@ -9,7 +9,9 @@ Sources of the expected numbers:
 * margins: the loop L = 4 / (s + 1)^3 in closed form (phase crossover at w = sqrt(3),
   |L| = 1/2 there: GM = 2; gain crossover at w = sqrt(4^(2/3) - 1), PM = 180 - 3 atan(w)),
   and python-control's ``stability_margins`` on the transfer function of the same loop
-  (its polynomial method, exact for a few states), both to 1e-9.
+  (its polynomial method, exact for a few states), both to 1e-9;
+* the shared eigensolution of the study's closed loop: the modes of the second-order
+  path (analysis.modal, its own eigenproblem) and the stability check that solves again.
 """
 
 from __future__ import annotations
@@ -151,3 +153,29 @@ def test_loop_margins_of_ppf_against_python_control_on_the_same_loop():
     # rule loop_margins follows, has no crossover to bracket and reports none
     assert 20 * np.log10(gm) == pytest.approx(20 * np.log10(1 / 0.3), rel=1e-9)
     assert m.gain_margin_dB == np.inf
+
+
+def test_one_eigensolution_serves_the_stability_check_and_the_modes():
+    # the study's closed loop at its speed: eigen-solved once (run._closed_at); the modes
+    # read from it equal the second-order path's (analysis.modal) and the stability check
+    # on its eigenvalues the check that solves again, to round-off
+    from wheeliso.control.laws.closed_loop import check_stability
+    from wheeliso.errors import InputError
+
+    system, loops = gyroscopic_pair()
+    law, W = VelocityFeedback(0.8), 2.5
+    closed = law.close(system, loops, W)
+    eig = np.linalg.eig(closed.A)
+    shared, own = closed.modes(eig), closed.modes()
+    assert own.eigenvalues.size == 2
+    assert shared.eigenvalues == pytest.approx(own.eigenvalues, rel=1e-12)
+    assert shared.types == own.types
+    # the shapes agree up to each mode's complex phase (unit kinetic energy both)
+    mac = np.abs(np.sum(shared.shapes.conj() * (system.M @ own.shapes), axis=0))
+    assert mac == pytest.approx(np.ones(2), rel=1e-10)
+    a = check_stability(system, loops, [0.8], W, law=law, eigenvalues=[eig[0]])
+    b = check_stability(system, loops, [0.8], W, law=law)
+    assert a.stable.all() and b.stable.all()
+    assert a.max_real_part == pytest.approx(b.max_real_part, rel=1e-12)
+    with pytest.raises(InputError, match=r"eigenvalues: one array per gain \(2\), got 1"):
+        check_stability(system, loops, [0.8, 1.0], W, law=law, eigenvalues=[eig[0]])
