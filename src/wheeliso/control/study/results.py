@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.as_data import AsData
 from wheeliso.control.laws.closed_loop import StabilityResult
-from wheeliso.control.laws.law import ControlLaw
+from wheeliso.control.laws.law import ClosedLoop, ControlLaw
 from wheeliso.control.piezo.layers import PiezoPlatform
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.control.study.controllability import ControllabilityReport
@@ -223,9 +223,12 @@ class ActiveControlResult(AsData):
         ``"impulse_x"`` (Fig. 14), ``"impulse_z"`` (Fig. 15).
     gain_study : GainStudy
         Fig. 16.
-    state_space : control.StateSpace
+    closed_loop : ClosedLoop
         Closed loop at ``speed`` on the Ritz basis (:func:`control_basis`), named
-        inputs ``Fx..Tz`` and outputs ``Fx_out..Mz_out, Vs_*, Va_*``.
+        inputs ``Fx..Tz`` and outputs ``Fx_out..Mz_out, Vs_*, Va_*``; :attr:`state_space`
+        is the same as a python-control system, made when first asked for (python-control
+        and ``scipy.signal`` cost about a second to import, which a run that only reads
+        the loop's matrices does not pay).
     axial_frequency_hz : float
         ``w5`` of Fig. 13 (axial translation, before control, at ``speed``).
     timings : dict of float
@@ -249,10 +252,15 @@ class ActiveControlResult(AsData):
     steady: dict[str, SteadyAmplitudes]
     responses: dict[str, ControlledResponse]
     gain_study: GainStudy
-    state_space: control.StateSpace
+    closed_loop: ClosedLoop
     axial_frequency_hz: float
     timings: dict[str, float]
     detuned: DetunedCase | None = None
+
+    @property
+    def state_space(self) -> control.StateSpace:
+        """:attr:`closed_loop` as a named ``control.StateSpace`` (made at each call)."""
+        return self.closed_loop.state_space()
 
     @property
     def loop_names(self) -> tuple[str, ...]:

@@ -366,13 +366,13 @@ def active_control_study(
     lap("harmonic_time_responses")
     responses.update(_impulse_responses(red, red_loops, law, s))
     lap("impulse_responses")
-    ss = law.close(red, red_loops, W).state_space()
+    closed_loop = law.close(red, red_loops, W)
     lap("state_space")
     result = ActiveControlResult(
         settings=s, law=law, platform=pp, modal_system=red, modal_loops=red_loops,
         critical_passive=crit0, critical_piezo=crit1, speed=W, damping=table,
         controllability=ctrb, stability=stab, steady=steady, responses=responses,
-        gain_study=study, state_space=ss, axial_frequency_hz=f5, timings=lap.timings,
+        gain_study=study, closed_loop=closed_loop, axial_frequency_hz=f5, timings=lap.timings,
     )
     return result if s.detuning_hz is None else _detuned(result, wheel, s.detuning_hz, lap)
 

@@ -163,7 +163,7 @@ class ControlSummary(Record):
             GainStudy(tuple(float(g) for g in gs.gains), tuple(float(v) for v in gs.Fx_out),
                       tuple(float(v) for v in gs.max_actuator_voltage)),
             ControlModel(int(result.platform.system.n_dofs), int(result.modal_system.n_dofs),
-                         int(s.n_modes), int(result.state_space.nstates)),
+                         int(s.n_modes), int(result.closed_loop.A.shape[0])),
             {k: float(v) for k, v in result.timings.items()})
 
     def markdown(self) -> list[str]:
