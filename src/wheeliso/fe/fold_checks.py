@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wheeliso.errors import InputError
-from wheeliso.fe.folded_beam import _segment_distance
+from wheeliso.fe.folded_beam import segment_distances
 
 if TYPE_CHECKING:
     from wheeliso.fe.fold import GeneralPlatform
@@ -86,18 +86,27 @@ def _check_clearance(p: GeneralPlatform) -> None:
         pts = p.beam_points(k)
         for s, seg in enumerate(beam.fold.segments):
             segs.append((k, s, pts[s], pts[s + 1], p.section_of(seg)))
-    for i, (k1, s1, a1, b1, sec1) in enumerate(segs):
-        for k2, s2, a2, b2, sec2 in segs[i + 1:]:
-            if k1 == k2 and abs(s1 - s2) <= 1:
-                continue
-            gap = _segment_distance(a1, b1, a2, b2)
-            clearance = (max(sec1.thickness, sec2.thickness) if k1 == k2
-                         else max(sec1.width, sec2.width))
-            if gap < clearance:
-                raise InputError(
-                    f"geometry: {_where(p, k1, s1)} and {_where(p, k2, s2)} come within "
-                    f"{gap * 1e3:.3g} mm (< {clearance * 1e3:.3g} mm): the strips intersect; "
-                    "change the lengths, directions or beam angles")
+    if len(segs) < 2:
+        return
+    owner = np.array([g[0] for g in segs])
+    index = np.array([g[1] for g in segs])
+    i, j = np.triu_indices(len(segs), 1)  # every pair once, in the order of the loops
+    keep = (owner[i] != owner[j]) | (np.abs(index[i] - index[j]) > 1)  # no shared end
+    i, j = i[keep], j[keep]
+    ends = np.array([np.concatenate([g[2], g[3]]) for g in segs], dtype=float)
+    gap = segment_distances(ends[i, :3], ends[i, 3:], ends[j, :3], ends[j, 3:])
+    thick = np.array([g[4].thickness for g in segs])
+    wide = np.array([g[4].width for g in segs])
+    clearance = np.where(owner[i] == owner[j], np.maximum(thick[i], thick[j]),
+                         np.maximum(wide[i], wide[j]))
+    bad = np.flatnonzero(gap < clearance)
+    if bad.size:  # the first pair the loops over segments met
+        q = int(bad[0])
+        (k1, s1), (k2, s2) = segs[i[q]][:2], segs[j[q]][:2]
+        raise InputError(
+            f"geometry: {_where(p, k1, s1)} and {_where(p, k2, s2)} come within "
+            f"{gap[q] * 1e3:.3g} mm (< {clearance[q] * 1e3:.3g} mm): the strips intersect; "
+            "change the lengths, directions or beam angles")
 
 
 def check_laminable(p: GeneralPlatform, beam: int, segment: int) -> None:

@@ -349,3 +349,20 @@ def _segment_distance(p1: FloatArray, q1: FloatArray, p2: FloatArray, q2: FloatA
     elif t > 1.0:
         t, s = 1.0, min(max((b - c) / a, 0.0), 1.0)
     return float(np.linalg.norm(p1 + d1 * s - (p2 + d2 * t)))
+
+
+def segment_distances(p1: FloatArray, q1: FloatArray, p2: FloatArray, q2: FloatArray
+                      ) -> FloatArray:
+    """:func:`_segment_distance` of every row of the (N, 3) end points at once: the same
+    steps (Ericson 2005, 5.1.9) on arrays, for the clearance checks of many segments."""
+    d1, d2, r = q1 - p1, q2 - p2, p1 - p2
+    a, e, f = (np.einsum("ij,ij->i", x, y) for x, y in ((d1, d1), (d2, d2), (d2, r)))
+    c, b = np.einsum("ij,ij->i", d1, r), np.einsum("ij,ij->i", d1, d2)
+    denom = a * e - b * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(denom > 1e-20 * a * e, np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        t = (b * s + f) / e
+        s = np.where(t < 0.0, np.clip(-c / a, 0.0, 1.0),
+                     np.where(t > 1.0, np.clip((b - c) / a, 0.0, 1.0), s))
+    t = np.clip(t, 0.0, 1.0)
+    return np.asarray(np.linalg.norm(p1 + d1 * s[:, None] - (p2 + d2 * t[:, None]), axis=1))
