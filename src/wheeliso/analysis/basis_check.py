@@ -20,8 +20,10 @@ Cost: the reduced model is swept once per harmonic order for every disturbance a
 kept, :attr:`FullSolves.swept`, for later stages on that model), and each full solve is
 kept per (order, speed) for every candidate basis of the check.
 
-The floor. Each direct solve is followed by one step of iterative refinement with its own
-factor: the correction ``d = Z^-1 (B - Z X)`` estimates the solve's forward error
+The floor. Where a size's error exceeds the tolerance, each direct solve it was compared
+with is followed by one step of iterative refinement with its own factor (kept for it; a
+size within the tolerance needs no floor, and the study's per-design check none): the
+correction ``d = Z^-1 (B - Z X)`` estimates the solve's forward error
 (Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., section 12.1: in
 working precision the correction is the size of the error of ``X``, which grows with the
 condition of ``Z`` on fine meshes). Its outputs ``(Cd(f) + i w Cv - w^2 Ca) d``, relative
@@ -35,6 +37,7 @@ than refused.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -79,15 +82,24 @@ FLOOR_FACTOR = 10.0
 class FullSolves:
     """Direct solves of the full FE model, kept per (order, speed) for every candidate
     basis of one check: the output phasors for a unit phasor of each input, (p, m), and
-    the outputs of one refinement step's correction (the floor, module docstring);
-    ``swept``: the reduced model's sweep of the last candidate compared with them (for a
-    later stage on that model: :class:`~wheeliso.analysis.basis_sweep.SweptResponses`)."""
+    the outputs of one refinement step's correction (the floor, module docstring), made
+    when asked for (:meth:`floor`: only a size whose error exceeds the tolerance needs
+    it); ``swept``: the reduced model's sweep of the last candidate compared with them
+    (for a later stage on that model:
+    :class:`~wheeliso.analysis.basis_sweep.SweptResponses`).
+
+    The factor of each solve is kept for its refinement step while all the factors kept
+    take at most :data:`KEEP_FACTOR_BYTES`; a solve beyond that makes its refinement
+    step at once, with its factor, as a floor asked for later could not."""
 
     system: SecondOrderSystem
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     swept: SweptResponses | None = None
     _pencil: _Pencil | None = field(default=None, repr=False)
+    _kept: dict[tuple[float, float], tuple[Any, Any, ComplexArray, ComplexArray]] = field(
+        default_factory=dict, repr=False)
+    _kept_bytes: int = field(default=0, repr=False)
 
     def outputs(self, order: float, speed: float) -> ComplexArray:
         """``(Cd(f) + i w Cv - w^2 Ca) Z(f)^-1 B`` at spin ``speed`` [rad/s],
@@ -102,22 +114,44 @@ class FullSolves:
                 if self._pencil is None:
                     self._pencil = _Pencil.of(s)
                 Zc, Z = self._pencil.at(s, float(speed), w)
-                solve = spla.splu(Zc).solve
+                lu = spla.splu(Zc)
+                solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz)
             else:
                 Z = dynamic_stiffness(s, float(speed), w)
-                lu = sla.lu_factor(np.asarray(Z, dtype=complex))
-                solve = lambda b: sla.lu_solve(lu, b)  # noqa: E731
+                dense = sla.lu_factor(np.asarray(Z, dtype=complex))
+                solve = lambda b: sla.lu_solve(dense, b)  # noqa: E731
+                size = dense[0].nbytes
             X = solve(B)
-            d = solve(B - Z @ X)  # one refinement step: the forward error's estimate
             Y = output_map(s, w)
             self.transfer[key] = np.asarray(Y @ X)
-            self.correction[key] = np.asarray(Y @ d)
+            size += 2 * X.nbytes
+            if self._kept_bytes + size <= KEEP_FACTOR_BYTES:
+                self._kept[key] = (solve, Z, X, Y)
+                self._kept_bytes += size
+            else:
+                self.correction[key] = self._refined(solve, Z, X, Y, B)
         return self.transfer[key]
 
     def floor(self, order: float, speed: float) -> ComplexArray:
         """The outputs of the refinement's correction at (``order``, ``speed``), (p, m)."""
+        key = (float(order), float(speed))
         self.outputs(order, speed)
-        return self.correction[(float(order), float(speed))]
+        if key not in self.correction:
+            solve, Z, X, Y = self._kept[key]
+            self.correction[key] = self._refined(solve, Z, X, Y,
+                                                 np.asarray(self.system.B, dtype=complex))
+        return self.correction[key]
+
+    @staticmethod
+    def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: ComplexArray
+                 ) -> ComplexArray:
+        """``Y d``, ``d = Z^-1 (B - Z X)``: one refinement step (module docstring)."""
+        return np.asarray(Y @ solve(B - Z @ X))
+
+
+#: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the refinement
+#: steps asked for later (a check's every solve to about 10^4 dofs; a factor at 10^5: 40 MB).
+KEEP_FACTOR_BYTES = 64 * 2**20
 
 
 @dataclass(frozen=True, eq=False)
@@ -194,7 +228,8 @@ class ResponseCheck:
         Sparse complex factorisations of the full model, over every size tried.
     floors : tuple of float
         The full solves' own accuracy at the speeds compared, per size tried, relative as
-        ``errors`` are (module docstring).
+        ``errors`` are (module docstring); NaN for a size within the tolerance (its floor
+        is not needed, and not found).
     at_floor : bool
         Whether the size chosen passed by the floor: its error is above the tolerance
         but within :data:`FLOOR_FACTOR` times the floor (converged to the solver's
@@ -268,9 +303,9 @@ def response_error(
 ) -> tuple[float, tuple[float, ...]]:
     """Largest relative error of ``reduced``'s outputs at O against the full model's direct
     solves (``solves``) at the peak speeds of each harmonic of each disturbance, and the
-    speeds compared [rad/s]."""
+    speeds compared [rad/s] (no floor: :func:`response_error_and_floor`)."""
     err, _, compared = response_error_and_floor(reduced, solves, wheel, disturbances,
-                                                speeds, speed_range)
+                                                speeds, speed_range, tol=math.inf)
     return err, compared
 
 
@@ -281,30 +316,43 @@ def response_error_and_floor(
     disturbances: Sequence[Disturbance],
     speeds: FloatArray,
     speed_range: tuple[float, float],
+    tol: float | None = None,
 ) -> tuple[float, float, tuple[float, ...]]:
     """:func:`response_error` and the floor at the speeds compared (the full solves' own
-    accuracy, relative as the error is; module docstring)."""
+    accuracy, relative as the error is; module docstring). ``tol``: the floor is only
+    found where the error exceeds it (NaN where it does not: a size within the tolerance
+    needs no floor); None: always."""
     if reduced.outputs != solves.system.outputs or reduced.inputs != solves.system.inputs:
         raise InputError("the reduced model must have the full model's inputs and outputs")
     panels = _panels(reduced.outputs)
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    worst = floor = 0.0
+    worst = 0.0
     compared: set[float] = set()
     solves.swept = sweep(reduced, wheel, disturbances, speeds)
+    rows = []
     for _, order, F, Y in solves.swept.items:
         idx = _check_indices(np.abs(Y), speeds, speed_range, panels)
         if idx.size == 0 or not np.any(F[idx]):
             continue
         full = np.array([solves.outputs(order, speeds[i]) @ F[i] for i in idx])
-        dfull = np.array([solves.floor(order, speeds[i]) @ F[i] for i in idx])
         red = Y[idx]
         compared |= {float(speeds[i]) for i in idx}
+        rows.append((order, F, idx, full))
         for p in panels:  # relative to the panel's largest output at each speed
             scale = np.abs(full[:, p]).max(axis=1)
             ok = scale > 0
             if np.any(ok):
                 dev = np.abs(red[:, p] - full[:, p]).max(axis=1)
                 worst = max(worst, float(np.max(dev[ok] / scale[ok])))
+    if tol is not None and worst <= tol:
+        return worst, math.nan, tuple(sorted(compared))
+    floor = 0.0
+    for order, F, idx, full in rows:
+        dfull = np.array([solves.floor(order, speeds[i]) @ F[i] for i in idx])
+        for p in panels:
+            scale = np.abs(full[:, p]).max(axis=1)
+            ok = scale > 0
+            if np.any(ok):
                 fl = np.abs(dfull[:, p]).max(axis=1)
                 floor = max(floor, float(np.max(fl[ok] / scale[ok])))
     return worst, floor, tuple(sorted(compared))
@@ -334,7 +382,7 @@ def select_by_response(
     compared: tuple[float, ...] = ()
     for n, red in reductions:
         err, fl, compared = response_error_and_floor(red, solves, wheel, disturbances,
-                                                     speeds, speed_range)
+                                                     speeds, speed_range, tol)
         sizes.append(n)
         errors.append(err)
         floors.append(fl)
