@@ -32,7 +32,8 @@ from wheeliso.analysis.basis_sweep import SweptResponses
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.models.modal_basis import ModeSet, damped_frequencies, mode_set
+from wheeliso.models.damped import frequencies_at
+from wheeliso.models.modal_basis import ModeSet, mode_set
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import (
     BASIS_CANDIDATES,
@@ -152,11 +153,10 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     small = modes.reduction(n)
     big = modes.frequency_model(modes.phi.shape[1])  # its frequencies only
     k = min(nominal.n_compare, n)
-    err = 0.0
-    try:
-        for s in basis_check_speeds(speeds):
-            ref = damped_frequencies(big, s, k)
-            err = max(err, float(np.max(np.abs(damped_frequencies(small, s, k) - ref) / ref)))
+    check = basis_check_speeds(speeds)
+    try:  # the three speeds' first-order forms at once (the same eigenvalues, batched)
+        ref = frequencies_at(big, check, k)
+        err = float(np.max(np.abs(frequencies_at(small, check, k) - ref) / ref))
     except InputError:  # fewer oscillatory modes than the nominal's: the full check
         err = np.inf
     tol = design.platform.modal_tolerance
