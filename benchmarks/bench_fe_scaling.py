@@ -1,8 +1,10 @@
 """Benchmark: cost of the FE path against mesh size (issue 10, section 1).
 
 Run: ``OMP_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_fe_scaling.py`` (options:
-``--elements 4 8 16 32 64 84`` elements per segment, ``--skip-basis-above DOFS``,
-``--rounds N`` for the ratio, ``--record`` to keep the rows in performance.json).
+``--elements 4 8 16 32 64 84`` elements per segment, ``--beams N`` beams instead of the
+paper's 4, ``--skip-basis-above DOFS``, ``--rounds N`` for the ratio, ``--record`` to keep
+the rows in performance.json). The 10^5-dof case of issue 28: ``--beams 12 --elements 278
+--rounds 1`` (100,014 dofs, about 1 GB).
 The paper's wheel (Zhou & Li 2012 Table 1) on the paper's platform design, one BLAS
 thread. Stages, each timed once in CPU seconds (``time.process_time``) with the peak of
 Python/numpy memory (``tracemalloc``) and the process's peak resident memory after it:
@@ -108,11 +110,13 @@ def _ratio(design: Any, system: Any, speeds: np.ndarray, rounds: int) -> float:
     return min(basis) / min(modes)
 
 
-def run(eps: int, skip_basis_above: int, rounds: int = 1) -> tuple[int, Row]:
+def run(eps: int, skip_basis_above: int, rounds: int = 1, beams: int | None = None
+        ) -> tuple[int, Row]:
     design = zhou_li_2012_platform()
     pd = design.platform
     assert pd is not None
-    platform = pd.platform.with_elements_per_segment(eps)
+    platform = (pd.platform if beams is None else pd.platform.with_n_beams(beams)
+                ).with_elements_per_segment(eps)
     pd = replace(pd, platform=platform)
     rows: Row = {}
     system: Any = _stage(rows, "build", lambda: wheel_on_platform(
@@ -141,6 +145,8 @@ def run(eps: int, skip_basis_above: int, rounds: int = 1) -> tuple[int, Row]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--elements", type=int, nargs="+", default=[4, 8, 16, 32, 64, 84])
+    ap.add_argument("--beams", type=int, default=None, metavar="N",
+                    help="beams of the platform (default: the paper's 4)")
     ap.add_argument("--skip-basis-above", type=int, default=10**9, metavar="DOFS")
     ap.add_argument("--rounds", type=int, default=3, help="rounds of the ratio (min)")
     add_record_flag(ap)
@@ -154,7 +160,7 @@ def main() -> None:
     records: list[Record] = []
     last: tuple[int, Row] = (0, {})
     for eps in args.elements:
-        n, rows = run(eps, args.skip_basis_above, args.rounds)
+        n, rows = run(eps, args.skip_basis_above, args.rounds, args.beams)
         if not n:
             print(f"| {eps} | - | {rows['build']} |", flush=True)
             continue
