@@ -44,7 +44,6 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
@@ -57,6 +56,7 @@ from wheeliso.analysis.response_solve import (
 from wheeliso.disturbance import Disturbance
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
+from wheeliso.models.pencil import Pencil
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
@@ -96,7 +96,7 @@ class FullSolves:
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     swept: SweptResponses | None = None
-    _pencil: _Pencil | None = field(default=None, repr=False)
+    _pencil: Pencil | None = field(default=None, repr=False)
     _kept: dict[tuple[float, float], tuple[Any, Any, ComplexArray, ComplexArray]] = field(
         default_factory=dict, repr=False)
     _kept_bytes: int = field(default=0, repr=False)
@@ -112,10 +112,11 @@ class FullSolves:
             B = np.asarray(s.B, dtype=complex)
             if s.is_sparse:  # K(f) of the moduli at f = w / 2 pi
                 if self._pencil is None:
-                    self._pencil = _Pencil.of(s)
-                Zc, Z = self._pencil.at(s, float(speed), w)
-                lu = spla.splu(Zc)
+                    self._pencil = Pencil.of(s)
+                z = self._pencil.values(float(speed), w, modulus_ratios(s, [w])[:, 0])
+                lu = spla.splu(self._pencil.csc(z))
                 solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz)
+                Z: Any = (self._pencil, z)  # made CSR for a refinement step, if asked
             else:
                 Z = dynamic_stiffness(s, float(speed), w)
                 dense = sla.lu_factor(np.asarray(Z, dtype=complex))
@@ -146,69 +147,14 @@ class FullSolves:
     def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: ComplexArray
                  ) -> ComplexArray:
         """``Y d``, ``d = Z^-1 (B - Z X)``: one refinement step (module docstring)."""
+        if isinstance(Z, tuple):  # a sparse Z kept as its pencil's entries
+            Z = Z[0].csr(Z[1])
         return np.asarray(Y @ solve(B - Z @ X))
 
 
 #: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the refinement
 #: steps asked for later (a check's every solve to about 10^4 dofs; a factor at 10^5: 40 MB).
 KEEP_FACTOR_BYTES = 64 * 2**20
-
-
-@dataclass(frozen=True, eq=False)
-class _Pencil:
-    """``K``, ``C``, ``G1``, ``M`` and the moduli's ``K_j`` of a sparse system on their
-    common pattern, so that ``Z = K(f) + i w (C + W G1) - w^2 M`` at a speed is a sum of
-    their entries: the numbers of
-    :func:`~wheeliso.analysis.response_solve.dynamic_stiffness` (the same operations on
-    each entry) without its sparse additions, which cost more than the factorisation on
-    small meshes. ``rows``/``indptr``: the CSC pattern; ``cols``/``rowptr``/``order`` the
-    same entries as CSR (the product ``Z X`` of the refinement step, as before)."""
-
-    shape: tuple[int, int]
-    rows: NDArray[np.intp]
-    indptr: NDArray[np.intp]
-    cols: NDArray[np.intp]
-    rowptr: NDArray[np.intp]
-    order: NDArray[np.intp]
-    data: tuple[FloatArray, ...]
-
-    @classmethod
-    def of(cls, s: SecondOrderSystem) -> _Pencil:
-        n = s.n_dofs
-        mats = [sp.csc_array(A) for A in (s.K, s.C, s.G1, s.M, *(t.K for t in s.moduli))]
-        union = sp.csc_array(sum((abs(A) for A in mats[1:]), abs(mats[0])))
-        union.sort_indices()
-
-        def keys(A: Any) -> NDArray[np.int64]:  # column-major positions: CSC order
-            cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
-            return np.asarray(cols * n + A.indices)
-
-        at = keys(union)
-        data = []
-        for A in mats:
-            A = A.copy()
-            A.sum_duplicates()
-            A.eliminate_zeros()  # every entry left is in the union's pattern
-            d = np.zeros(at.size)
-            d[np.searchsorted(at, keys(A))] = A.data
-            data.append(d)
-        # the CSR order of the same entries: their CSC positions carried through tocsr
-        csr = sp.csc_array((np.arange(at.size, dtype=float), union.indices, union.indptr),
-                           shape=(n, n)).tocsr()
-        csr.sort_indices()
-        return cls((n, n), union.indices.astype(np.intp), union.indptr.astype(np.intp),
-                   csr.indices.astype(np.intp), csr.indptr.astype(np.intp),
-                   csr.data.astype(np.intp), tuple(data))
-
-    def at(self, s: SecondOrderSystem, speed: float, w: float) -> tuple[Any, Any]:
-        """``Z`` at spin ``speed`` and excitation ``w`` [rad/s], CSC (to factorise) and CSR
-        (to multiply)."""
-        K, C, G, M, *terms = self.data
-        z = K + 1j * w * (C + speed * G) - w**2 * M
-        for Kj, r in zip(terms, modulus_ratios(s, [w])[:, 0], strict=True):
-            z = z + (r - 1.0) * Kj
-        return (sp.csc_array((z, self.rows, self.indptr), shape=self.shape),
-                sp.csr_array((z[self.order], self.cols, self.rowptr), shape=self.shape))
 
 
 @dataclass(frozen=True)
