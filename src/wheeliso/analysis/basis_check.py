@@ -115,7 +115,7 @@ class FullSolves:
                     self._pencil = Pencil.of(s)
                 z = self._pencil.values(float(speed), w, modulus_ratios(s, [w])[:, 0])
                 lu = spla.splu(self._pencil.csc(z))
-                solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz)
+                solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz) + z.nbytes
                 Z: Any = (self._pencil, z)  # made CSR for a refinement step, if asked
             else:
                 Z = dynamic_stiffness(s, float(speed), w)
@@ -153,8 +153,9 @@ class FullSolves:
 
 
 #: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the refinement
-#: steps asked for later (a check's every solve to about 10^4 dofs; a factor at 10^5: 40 MB).
-KEEP_FACTOR_BYTES = 64 * 2**20
+#: steps asked for later (a check's every solve to about 2,000 dofs; larger, it refines
+#: as it solves, as memory allows).
+KEEP_FACTOR_BYTES = 16 * 2**20
 
 
 @dataclass(frozen=True)
