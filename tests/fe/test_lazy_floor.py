@@ -1,6 +1,7 @@
 """The response check's floor is found only where it is needed (analysis/basis_check.py):
-the refinement step made later with the kept factor, or at once beyond the memory budget,
-is the direct computation ``Cd Z^-1 (B - Z X)``; a size within the tolerance, and the
+the refinement step made later with the kept factor, at once beyond the memory budget,
+or later with the factorisation made again (a check that needs no floor), is the direct
+computation ``Cd Z^-1 (B - Z X)``; a size within the tolerance, and the
 study's per-design check, make none."""
 
 from __future__ import annotations
@@ -38,14 +39,17 @@ def _direct_floor(system, speed: float) -> np.ndarray:  # type: ignore[no-untype
     return np.asarray(output_map(system, speed) @ lu.solve(B - Z @ X))
 
 
-@pytest.mark.parametrize("budget", [basis_check.KEEP_FACTOR_BYTES, 0])
+@pytest.mark.parametrize(("budget", "eager"), [(basis_check.KEEP_FACTOR_BYTES, True),
+                                               (0, True), (0, False)])
 def test_the_floor_later_or_at_once_is_the_refinement_step(
-        full, budget: int, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[no-untyped-def]
+        full, budget: int, eager: bool, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[no-untyped-def]
+    # kept factor: made when asked; over the budget: at once, or (not eager) when asked
+    # with the factorisation made again
     monkeypatch.setattr(basis_check, "KEEP_FACTOR_BYTES", budget)
-    solves = FullSolves(full)
+    solves = FullSolves(full, eager_floor=eager)
     speed = 2 * np.pi * 20.0
     solves.outputs(1.0, speed)
-    assert (solves.correction == {}) == (budget > 0)  # made when asked, or at once
+    assert (solves.correction == {}) == (budget > 0 or not eager)
     got = solves.floor(1.0, speed)
     want = _direct_floor(full, speed)
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-6 * np.abs(want).max())

@@ -90,12 +90,15 @@ class FullSolves:
 
     The factor of each solve is kept for its refinement step while all the factors kept
     take at most :data:`KEEP_FACTOR_BYTES`; a solve beyond that makes its refinement
-    step at once, with its factor, as a floor asked for later could not."""
+    step at once with its factor (``eager_floor``, a check that may need its floor) or,
+    with ``eager_floor`` False (a check that needs none: the study's per-design one),
+    none, and a floor asked for later factorises that ``Z`` again (the same numbers)."""
 
     system: SecondOrderSystem
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     swept: SweptResponses | None = None
+    eager_floor: bool = True
     _pencil: Pencil | None = field(default=None, repr=False)
     _kept: dict[tuple[float, float], tuple[Any, Any, ComplexArray, ComplexArray]] = field(
         default_factory=dict, repr=False)
@@ -107,49 +110,51 @@ class FullSolves:
         with the system's moduli, :func:`~wheeliso.analysis.response_solve.dynamic_stiffness`)."""
         key = (float(order), float(speed))
         if key not in self.transfer:
-            s = self.system
-            w = float(order) * float(speed)
-            B = np.asarray(s.B, dtype=complex)
-            if s.is_sparse:  # K(f) of the moduli at f = w / 2 pi
-                if self._pencil is None:
-                    self._pencil = Pencil.of(s)
-                z = self._pencil.values(float(speed), w, modulus_ratios(s, [w])[:, 0])
-                lu = spla.splu(self._pencil.csc(z))
-                solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz) + z.nbytes
-                Z: Any = (self._pencil, z)  # made CSR for a refinement step, if asked
-            else:
-                Z = dynamic_stiffness(s, float(speed), w)
-                dense = sla.lu_factor(np.asarray(Z, dtype=complex))
-                solve = lambda b: sla.lu_solve(dense, b)  # noqa: E731
-                size = dense[0].nbytes
-            X = solve(B)
-            Y = output_map(s, w)
+            solve, Z, X, Y, size = self._solved(order, speed)
             self.transfer[key] = np.asarray(Y @ X)
-            size += 2 * X.nbytes
             if self._kept_bytes + size <= KEEP_FACTOR_BYTES:
                 self._kept[key] = (solve, Z, X, Y)
                 self._kept_bytes += size
-            else:
-                self.correction[key] = self._refined(solve, Z, X, Y, B)
+            elif self.eager_floor:
+                self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
         return self.transfer[key]
+
+    def _solved(self, order: float, speed: float) -> tuple[Any, Any, ComplexArray, Any, int]:
+        """The factor's solve, ``Z``, ``X = Z^-1 B``, the output map and their bytes."""
+        s = self.system
+        w = float(order) * float(speed)
+        B = np.asarray(s.B, dtype=complex)
+        if s.is_sparse:  # K(f) of the moduli at f = w / 2 pi
+            if self._pencil is None:
+                self._pencil = Pencil.of(s)
+            z = self._pencil.values(float(speed), w, modulus_ratios(s, [w])[:, 0])
+            lu = spla.splu(self._pencil.csc(z))
+            solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz) + z.nbytes
+            Z: Any = (self._pencil, z)  # made CSR for a refinement step, if asked
+        else:
+            Z = dynamic_stiffness(s, float(speed), w)
+            dense = sla.lu_factor(np.asarray(Z, dtype=complex))
+            solve = lambda b: sla.lu_solve(dense, b)  # noqa: E731
+            size = dense[0].nbytes
+        X = solve(B)
+        return solve, Z, X, output_map(s, w), size + 2 * X.nbytes
 
     def floor(self, order: float, speed: float) -> ComplexArray:
         """The outputs of the refinement's correction at (``order``, ``speed``), (p, m)."""
         key = (float(order), float(speed))
         self.outputs(order, speed)
         if key not in self.correction:
-            solve, Z, X, Y = self._kept[key]
-            self.correction[key] = self._refined(solve, Z, X, Y,
-                                                 np.asarray(self.system.B, dtype=complex))
+            solve, Z, X, Y = (self._kept[key] if key in self._kept
+                              else self._solved(order, speed)[:4])
+            self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
         return self.correction[key]
 
     @staticmethod
-    def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: ComplexArray
-                 ) -> ComplexArray:
+    def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: Any) -> ComplexArray:
         """``Y d``, ``d = Z^-1 (B - Z X)``: one refinement step (module docstring)."""
         if isinstance(Z, tuple):  # a sparse Z kept as its pencil's entries
             Z = Z[0].csr(Z[1])
-        return np.asarray(Y @ solve(B - Z @ X))
+        return np.asarray(Y @ solve(np.asarray(B, dtype=complex) - Z @ X))
 
 
 #: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the refinement
