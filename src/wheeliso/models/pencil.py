@@ -62,12 +62,13 @@ class Pencil:
             A.sum_duplicates()
             A.eliminate_zeros()  # every entry left is in the union's pattern
             clean.append(A)
-        key = _digest(n, clean)
+        # a pattern too large to keep is not looked up either (its digest costs time)
+        key = _digest(n, clean) if sum(A.nnz for A in clean) <= PATTERN_ENTRIES else None
         with _LOCK:
-            pattern = _PATTERNS.get(key)
+            pattern = None if key is None else _PATTERNS.get(key)
         if pattern is None:
             pattern = _pattern(mats, clean, n)
-            if pattern[0].size <= PATTERN_ENTRIES:
+            if key is not None and pattern[0].size <= PATTERN_ENTRIES:
                 with _LOCK:  # threads of one process share the store
                     while len(_PATTERNS) >= KEEP_PATTERNS:
                         del _PATTERNS[next(iter(_PATTERNS))]  # the oldest
