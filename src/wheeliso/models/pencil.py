@@ -31,8 +31,9 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 #: Patterns :meth:`Pencil.of` keeps, the most recent, by the digest of the matrices'
-#: patterns; one is kept only up to this many entries (a mesh of about 10^4 dofs).
-KEEP_PATTERNS = 4
+#: patterns; one is kept only up to this many entries (a mesh of about 10^4 dofs; about
+#: 56 bytes an entry, so at most about 45 MB kept).
+KEEP_PATTERNS = 2
 PATTERN_ENTRIES = 400_000
 _PATTERNS: dict[bytes, tuple[NDArray[np.intp], ...]] = {}
 _LOCK = threading.Lock()
