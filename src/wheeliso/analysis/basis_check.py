@@ -20,8 +20,10 @@ Cost: the reduced model is swept once per harmonic order for every disturbance a
 kept, :attr:`FullSolves.swept`, for later stages on that model), and each full solve is
 kept per (order, speed) for every candidate basis of the check.
 
-The floor. Each direct solve is followed by one step of iterative refinement with its own
-factor: the correction ``d = Z^-1 (B - Z X)`` estimates the solve's forward error
+The floor. Where a size's error exceeds the tolerance, each direct solve it was compared
+with is followed by one step of iterative refinement with its own factor (kept for it; a
+size within the tolerance needs no floor, and the study's per-design check none): the
+correction ``d = Z^-1 (B - Z X)`` estimates the solve's forward error
 (Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., section 12.1: in
 working precision the correction is the size of the error of ``X``, which grows with the
 condition of ``Z`` on fine meshes). Its outputs ``(Cd(f) + i w Cv - w^2 Ca) d``, relative
@@ -35,13 +37,13 @@ than refused.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
@@ -54,6 +56,7 @@ from wheeliso.analysis.response_solve import (
 from wheeliso.disturbance import Disturbance
 from wheeliso.errors import InputError
 from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
+from wheeliso.models.pencil import Pencil
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
@@ -79,15 +82,27 @@ FLOOR_FACTOR = 10.0
 class FullSolves:
     """Direct solves of the full FE model, kept per (order, speed) for every candidate
     basis of one check: the output phasors for a unit phasor of each input, (p, m), and
-    the outputs of one refinement step's correction (the floor, module docstring);
-    ``swept``: the reduced model's sweep of the last candidate compared with them (for a
-    later stage on that model: :class:`~wheeliso.analysis.basis_sweep.SweptResponses`)."""
+    the outputs of one refinement step's correction (the floor, module docstring), made
+    when asked for (:meth:`floor`: only a size whose error exceeds the tolerance needs
+    it); ``swept``: the reduced model's sweep of the last candidate compared with them
+    (for a later stage on that model:
+    :class:`~wheeliso.analysis.basis_sweep.SweptResponses`).
+
+    The factor of each solve is kept for its refinement step while all the factors kept
+    take at most :data:`KEEP_FACTOR_BYTES`; a solve beyond that makes its refinement
+    step at once with its factor (``eager_floor``, a check that may need its floor) or,
+    with ``eager_floor`` False (a check that needs none: the study's per-design one),
+    none, and a floor asked for later factorises that ``Z`` again (the same numbers)."""
 
     system: SecondOrderSystem
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
     swept: SweptResponses | None = None
-    _pencil: _Pencil | None = field(default=None, repr=False)
+    eager_floor: bool = True
+    _pencil: Pencil | None = field(default=None, repr=False)
+    _kept: dict[tuple[float, float], tuple[Any, Any, ComplexArray, ComplexArray]] = field(
+        default_factory=dict, repr=False)
+    _kept_bytes: int = field(default=0, repr=False)
 
     def outputs(self, order: float, speed: float) -> ComplexArray:
         """``(Cd(f) + i w Cv - w^2 Ca) Z(f)^-1 B`` at spin ``speed`` [rad/s],
@@ -95,86 +110,57 @@ class FullSolves:
         with the system's moduli, :func:`~wheeliso.analysis.response_solve.dynamic_stiffness`)."""
         key = (float(order), float(speed))
         if key not in self.transfer:
-            s = self.system
-            w = float(order) * float(speed)
-            B = np.asarray(s.B, dtype=complex)
-            if s.is_sparse:  # K(f) of the moduli at f = w / 2 pi
-                if self._pencil is None:
-                    self._pencil = _Pencil.of(s)
-                Zc, Z = self._pencil.at(s, float(speed), w)
-                solve = spla.splu(Zc).solve
-            else:
-                Z = dynamic_stiffness(s, float(speed), w)
-                lu = sla.lu_factor(np.asarray(Z, dtype=complex))
-                solve = lambda b: sla.lu_solve(lu, b)  # noqa: E731
-            X = solve(B)
-            d = solve(B - Z @ X)  # one refinement step: the forward error's estimate
-            Y = output_map(s, w)
+            solve, Z, X, Y, size = self._solved(order, speed)
             self.transfer[key] = np.asarray(Y @ X)
-            self.correction[key] = np.asarray(Y @ d)
+            if self._kept_bytes + size <= KEEP_FACTOR_BYTES:
+                self._kept[key] = (solve, Z, X, Y)
+                self._kept_bytes += size
+            elif self.eager_floor:
+                self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
         return self.transfer[key]
+
+    def _solved(self, order: float, speed: float) -> tuple[Any, Any, ComplexArray, Any, int]:
+        """The factor's solve, ``Z``, ``X = Z^-1 B``, the output map and their bytes."""
+        s = self.system
+        w = float(order) * float(speed)
+        B = np.asarray(s.B, dtype=complex)
+        if s.is_sparse:  # K(f) of the moduli at f = w / 2 pi
+            if self._pencil is None:
+                self._pencil = Pencil.of(s)
+            z = self._pencil.values(float(speed), w, modulus_ratios(s, [w])[:, 0])
+            lu = spla.splu(self._pencil.csc(z))
+            solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz) + z.nbytes
+            Z: Any = (self._pencil, z)  # made CSR for a refinement step, if asked
+        else:
+            Z = dynamic_stiffness(s, float(speed), w)
+            dense = sla.lu_factor(np.asarray(Z, dtype=complex))
+            solve = lambda b: sla.lu_solve(dense, b)  # noqa: E731
+            size = dense[0].nbytes
+        X = solve(B)
+        return solve, Z, X, output_map(s, w), size + 2 * X.nbytes
 
     def floor(self, order: float, speed: float) -> ComplexArray:
         """The outputs of the refinement's correction at (``order``, ``speed``), (p, m)."""
+        key = (float(order), float(speed))
         self.outputs(order, speed)
-        return self.correction[(float(order), float(speed))]
+        if key not in self.correction:
+            solve, Z, X, Y = (self._kept[key] if key in self._kept
+                              else self._solved(order, speed)[:4])
+            self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
+        return self.correction[key]
+
+    @staticmethod
+    def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: Any) -> ComplexArray:
+        """``Y d``, ``d = Z^-1 (B - Z X)``: one refinement step (module docstring)."""
+        if isinstance(Z, tuple):  # a sparse Z kept as its pencil's entries
+            Z = Z[0].csr(Z[1])
+        return np.asarray(Y @ solve(np.asarray(B, dtype=complex) - Z @ X))
 
 
-@dataclass(frozen=True, eq=False)
-class _Pencil:
-    """``K``, ``C``, ``G1``, ``M`` and the moduli's ``K_j`` of a sparse system on their
-    common pattern, so that ``Z = K(f) + i w (C + W G1) - w^2 M`` at a speed is a sum of
-    their entries: the numbers of
-    :func:`~wheeliso.analysis.response_solve.dynamic_stiffness` (the same operations on
-    each entry) without its sparse additions, which cost more than the factorisation on
-    small meshes. ``rows``/``indptr``: the CSC pattern; ``cols``/``rowptr``/``order`` the
-    same entries as CSR (the product ``Z X`` of the refinement step, as before)."""
-
-    shape: tuple[int, int]
-    rows: NDArray[np.intp]
-    indptr: NDArray[np.intp]
-    cols: NDArray[np.intp]
-    rowptr: NDArray[np.intp]
-    order: NDArray[np.intp]
-    data: tuple[FloatArray, ...]
-
-    @classmethod
-    def of(cls, s: SecondOrderSystem) -> _Pencil:
-        n = s.n_dofs
-        mats = [sp.csc_array(A) for A in (s.K, s.C, s.G1, s.M, *(t.K for t in s.moduli))]
-        union = sp.csc_array(sum((abs(A) for A in mats[1:]), abs(mats[0])))
-        union.sort_indices()
-
-        def keys(A: Any) -> NDArray[np.int64]:  # column-major positions: CSC order
-            cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
-            return np.asarray(cols * n + A.indices)
-
-        at = keys(union)
-        data = []
-        for A in mats:
-            A = A.copy()
-            A.sum_duplicates()
-            A.eliminate_zeros()  # every entry left is in the union's pattern
-            d = np.zeros(at.size)
-            d[np.searchsorted(at, keys(A))] = A.data
-            data.append(d)
-        # the CSR order of the same entries: their CSC positions carried through tocsr
-        csr = sp.csc_array((np.arange(at.size, dtype=float), union.indices, union.indptr),
-                           shape=(n, n)).tocsr()
-        csr.sort_indices()
-        return cls((n, n), union.indices.astype(np.intp), union.indptr.astype(np.intp),
-                   csr.indices.astype(np.intp), csr.indptr.astype(np.intp),
-                   csr.data.astype(np.intp), tuple(data))
-
-    def at(self, s: SecondOrderSystem, speed: float, w: float) -> tuple[Any, Any]:
-        """``Z`` at spin ``speed`` and excitation ``w`` [rad/s], CSC (to factorise) and CSR
-        (to multiply)."""
-        K, C, G, M, *terms = self.data
-        z = K + 1j * w * (C + speed * G) - w**2 * M
-        for Kj, r in zip(terms, modulus_ratios(s, [w])[:, 0], strict=True):
-            z = z + (r - 1.0) * Kj
-        return (sp.csc_array((z, self.rows, self.indptr), shape=self.shape),
-                sp.csr_array((z[self.order], self.cols, self.rowptr), shape=self.shape))
+#: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the refinement
+#: steps asked for later (a check's every solve to about 2,000 dofs; larger, it refines
+#: as it solves, as memory allows).
+KEEP_FACTOR_BYTES = 16 * 2**20
 
 
 @dataclass(frozen=True)
@@ -194,7 +180,8 @@ class ResponseCheck:
         Sparse complex factorisations of the full model, over every size tried.
     floors : tuple of float
         The full solves' own accuracy at the speeds compared, per size tried, relative as
-        ``errors`` are (module docstring).
+        ``errors`` are (module docstring); NaN for a size within the tolerance (its floor
+        is not needed, and not found).
     at_floor : bool
         Whether the size chosen passed by the floor: its error is above the tolerance
         but within :data:`FLOOR_FACTOR` times the floor (converged to the solver's
@@ -268,9 +255,9 @@ def response_error(
 ) -> tuple[float, tuple[float, ...]]:
     """Largest relative error of ``reduced``'s outputs at O against the full model's direct
     solves (``solves``) at the peak speeds of each harmonic of each disturbance, and the
-    speeds compared [rad/s]."""
+    speeds compared [rad/s] (no floor: :func:`response_error_and_floor`)."""
     err, _, compared = response_error_and_floor(reduced, solves, wheel, disturbances,
-                                                speeds, speed_range)
+                                                speeds, speed_range, tol=math.inf)
     return err, compared
 
 
@@ -281,30 +268,43 @@ def response_error_and_floor(
     disturbances: Sequence[Disturbance],
     speeds: FloatArray,
     speed_range: tuple[float, float],
+    tol: float | None = None,
 ) -> tuple[float, float, tuple[float, ...]]:
     """:func:`response_error` and the floor at the speeds compared (the full solves' own
-    accuracy, relative as the error is; module docstring)."""
+    accuracy, relative as the error is; module docstring). ``tol``: the floor is only
+    found where the error exceeds it (NaN where it does not: a size within the tolerance
+    needs no floor); None: always."""
     if reduced.outputs != solves.system.outputs or reduced.inputs != solves.system.inputs:
         raise InputError("the reduced model must have the full model's inputs and outputs")
     panels = _panels(reduced.outputs)
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    worst = floor = 0.0
+    worst = 0.0
     compared: set[float] = set()
     solves.swept = sweep(reduced, wheel, disturbances, speeds)
+    rows = []
     for _, order, F, Y in solves.swept.items:
         idx = _check_indices(np.abs(Y), speeds, speed_range, panels)
         if idx.size == 0 or not np.any(F[idx]):
             continue
         full = np.array([solves.outputs(order, speeds[i]) @ F[i] for i in idx])
-        dfull = np.array([solves.floor(order, speeds[i]) @ F[i] for i in idx])
         red = Y[idx]
         compared |= {float(speeds[i]) for i in idx}
+        rows.append((order, F, idx, full))
         for p in panels:  # relative to the panel's largest output at each speed
             scale = np.abs(full[:, p]).max(axis=1)
             ok = scale > 0
             if np.any(ok):
                 dev = np.abs(red[:, p] - full[:, p]).max(axis=1)
                 worst = max(worst, float(np.max(dev[ok] / scale[ok])))
+    if tol is not None and worst <= tol:
+        return worst, math.nan, tuple(sorted(compared))
+    floor = 0.0
+    for order, F, idx, full in rows:
+        dfull = np.array([solves.floor(order, speeds[i]) @ F[i] for i in idx])
+        for p in panels:
+            scale = np.abs(full[:, p]).max(axis=1)
+            ok = scale > 0
+            if np.any(ok):
                 fl = np.abs(dfull[:, p]).max(axis=1)
                 floor = max(floor, float(np.max(fl[ok] / scale[ok])))
     return worst, floor, tuple(sorted(compared))
@@ -334,7 +334,7 @@ def select_by_response(
     compared: tuple[float, ...] = ()
     for n, red in reductions:
         err, fl, compared = response_error_and_floor(red, solves, wheel, disturbances,
-                                                     speeds, speed_range)
+                                                     speeds, speed_range, tol)
         sizes.append(n)
         errors.append(err)
         floors.append(fl)
