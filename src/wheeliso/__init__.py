@@ -30,56 +30,61 @@ The public API, in pipeline order (SI units inside; convert at the edges with
   :func:`wheeliso.identify.identify` -> :class:`Identification` (not a top-level name:
   ``wheeliso.identify`` is its package).
 
-Importing wheeliso changes no global state (matplotlib is imported only to draw; the
-identification, which needs scipy.signal and scipy.stats, on first use of its names).
+Importing wheeliso changes no global state and imports none of its subpackages: each
+name below is imported on first use (PEP 562), so a command or a script pays only for
+what it uses (matplotlib only to draw; scipy.optimize only where a crossing is refined
+or an optimiser runs; the identification's scipy.signal and scipy.stats only for it).
 """
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from wheeliso._version import __version__
-from wheeliso.analysis.campbell import CampbellResult, campbell
-from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
-from wheeliso.analysis.modal import ModalResult, modal
-from wheeliso.analysis.response import (
-    DisturbanceResponse,
-    HarmonicResponse,
-    disturbance_response,
-    harmonic_response,
-    imbalance_response,
-)
-from wheeliso.analysis.run_up import RunUpResult, run_up
-from wheeliso.analysis.spectra import Spectra, design_spectra
-from wheeliso.analysis.spectrum_settings import SpectrumSettings, SpeedDistribution
-from wheeliso.design.criteria import Criterion, check_criteria
-from wheeliso.design.settings import AnalysisSettings
-from wheeliso.disturbance import (
-    BroadbandPSD,
-    Disturbance,
-    Harmonic,
-    Imbalance,
-    SpeedProfile,
-    imbalance_force,
-    imbalance_phasor,
-)
 from wheeliso.errors import InputError
-from wheeliso.fe import FoldedBeamPlatform, effective_stiffness, wheel_on_platform
-from wheeliso.fe.hexapod import Hexapod
-from wheeliso.fe.mounts import MountSet
-from wheeliso.io.designfile.config import load_design
-from wheeliso.io.designfile.writer import save_design
-from wheeliso.models.modal_basis import modal_reduction
-from wheeliso.models.six_dof import reduced_model
-from wheeliso.models.support import ElasticSupport
-from wheeliso.models.system import SecondOrderSystem
-from wheeliso.papers.zhou_li_2012 import zhou_li_2012, zhou_li_2012_platform
-from wheeliso.pipeline import DesignAnalysis, analyze_design, equivalent_support
-from wheeliso.pipeline.compare import Comparison, compare
-from wheeliso.spec import CriteriaSettings, Design, PlatformDesign
-from wheeliso.structure.coupling import couple, couple_many
-from wheeliso.structure.modal_file import load_structure, save_structure
-from wheeliso.structure.modal_model import ModalStructure
-from wheeliso.units import g_cm, g_cm2, hz, rpm, to_hz, to_rpm
-from wheeliso.wheel import Bearing, RigidBody, Wheel
+
+if TYPE_CHECKING:  # the names for type checkers; at run time __getattr__ imports them
+    from wheeliso.analysis.campbell import CampbellResult, campbell
+    from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+    from wheeliso.analysis.modal import ModalResult, modal
+    from wheeliso.analysis.response import (
+        DisturbanceResponse,
+        HarmonicResponse,
+        disturbance_response,
+        harmonic_response,
+        imbalance_response,
+    )
+    from wheeliso.analysis.run_up import RunUpResult, run_up
+    from wheeliso.analysis.spectra import Spectra, design_spectra
+    from wheeliso.analysis.spectrum_settings import SpectrumSettings, SpeedDistribution
+    from wheeliso.design.criteria import Criterion, check_criteria
+    from wheeliso.design.settings import AnalysisSettings
+    from wheeliso.disturbance import (
+        BroadbandPSD,
+        Disturbance,
+        Harmonic,
+        Imbalance,
+        SpeedProfile,
+        imbalance_force,
+        imbalance_phasor,
+    )
+    from wheeliso.fe import FoldedBeamPlatform, effective_stiffness, wheel_on_platform
+    from wheeliso.fe.hexapod import Hexapod
+    from wheeliso.fe.mounts import MountSet
+    from wheeliso.identify import Identification, read_test
+    from wheeliso.io.designfile.config import load_design
+    from wheeliso.io.designfile.writer import save_design
+    from wheeliso.models.modal_basis import modal_reduction
+    from wheeliso.models.six_dof import reduced_model
+    from wheeliso.models.support import ElasticSupport
+    from wheeliso.models.system import SecondOrderSystem
+    from wheeliso.papers.zhou_li_2012 import zhou_li_2012, zhou_li_2012_platform
+    from wheeliso.pipeline import DesignAnalysis, analyze_design, equivalent_support
+    from wheeliso.pipeline.compare import Comparison, compare
+    from wheeliso.spec import CriteriaSettings, Design, PlatformDesign
+    from wheeliso.structure.coupling import couple, couple_many
+    from wheeliso.structure.modal_file import load_structure, save_structure
+    from wheeliso.structure.modal_model import ModalStructure
+    from wheeliso.units import g_cm, g_cm2, hz, rpm, to_hz, to_rpm
+    from wheeliso.wheel import Bearing, RigidBody, Wheel
 
 __all__ = [
     "__version__",
@@ -99,9 +104,44 @@ __all__ = [
 ]
 __all__ += ["RunUpResult", "SpeedProfile", "run_up"]
 
-#: Names imported on first use, with their module (PEP 562): the identification's
-#: scipy.signal and scipy.stats would double the import time of every other use.
-_LAZY = {"Identification": "wheeliso.identify", "read_test": "wheeliso.identify"}
+#: The module of each public name, imported on first use (PEP 562): ``import wheeliso``
+#: (and so ``import wheeliso.cli``) costs no numpy, scipy or subpackage; the names
+#: above under ``TYPE_CHECKING`` are the same (tests/unit/test_top_level_names.py).
+_MODULES: dict[str, tuple[str, ...]] = {
+    "wheeliso.analysis.campbell": ("CampbellResult", "campbell"),
+    "wheeliso.analysis.critical": ("CriticalSpeed", "critical_speeds"),
+    "wheeliso.analysis.modal": ("ModalResult", "modal"),
+    "wheeliso.analysis.response": ("DisturbanceResponse", "HarmonicResponse",
+                                   "disturbance_response", "harmonic_response",
+                                   "imbalance_response"),
+    "wheeliso.analysis.run_up": ("RunUpResult", "run_up"),
+    "wheeliso.analysis.spectra": ("Spectra", "design_spectra"),
+    "wheeliso.analysis.spectrum_settings": ("SpectrumSettings", "SpeedDistribution"),
+    "wheeliso.design.criteria": ("Criterion", "check_criteria"),
+    "wheeliso.design.settings": ("AnalysisSettings",),
+    "wheeliso.disturbance": ("BroadbandPSD", "Disturbance", "Harmonic", "Imbalance",
+                             "SpeedProfile", "imbalance_force", "imbalance_phasor"),
+    "wheeliso.fe": ("FoldedBeamPlatform", "effective_stiffness", "wheel_on_platform"),
+    "wheeliso.fe.hexapod": ("Hexapod",),
+    "wheeliso.fe.mounts": ("MountSet",),
+    "wheeliso.io.designfile.config": ("load_design",),
+    "wheeliso.io.designfile.writer": ("save_design",),
+    "wheeliso.models.modal_basis": ("modal_reduction",),
+    "wheeliso.models.six_dof": ("reduced_model",),
+    "wheeliso.models.support": ("ElasticSupport",),
+    "wheeliso.models.system": ("SecondOrderSystem",),
+    "wheeliso.papers.zhou_li_2012": ("zhou_li_2012", "zhou_li_2012_platform"),
+    "wheeliso.pipeline": ("DesignAnalysis", "analyze_design", "equivalent_support"),
+    "wheeliso.pipeline.compare": ("Comparison", "compare"),
+    "wheeliso.spec": ("CriteriaSettings", "Design", "PlatformDesign"),
+    "wheeliso.structure.coupling": ("couple", "couple_many"),
+    "wheeliso.structure.modal_file": ("load_structure", "save_structure"),
+    "wheeliso.structure.modal_model": ("ModalStructure",),
+    "wheeliso.units": ("g_cm", "g_cm2", "hz", "rpm", "to_hz", "to_rpm"),
+    "wheeliso.wheel": ("Bearing", "RigidBody", "Wheel"),
+    "wheeliso.identify": ("Identification", "read_test"),
+}
+_LAZY = {name: module for module, names in _MODULES.items() for name in names}
 
 
 def __getattr__(name: str) -> Any:
@@ -112,3 +152,7 @@ def __getattr__(name: str) -> Any:
         globals()[name] = value
         return value
     raise AttributeError(f"module 'wheeliso' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

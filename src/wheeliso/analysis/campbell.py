@@ -13,7 +13,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import linear_sum_assignment
 
 from wheeliso.analysis.modal import (
     MODE_TYPE_ARRAY,
@@ -138,6 +137,8 @@ def _assign(cost: FloatArray) -> NDArray[np.intp]:
         clear = np.ones(k, dtype=bool)
     clear &= np.all(np.sort(cols, axis=1) == np.arange(n), axis=1)
     for i in np.flatnonzero(~clear):
+        from scipy.optimize import linear_sum_assignment  # only where the matches clash
+
         cols[i] = linear_sum_assignment(cost[i])[1]
     return cols
 

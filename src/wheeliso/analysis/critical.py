@@ -24,7 +24,6 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.modal import energy_factor
@@ -268,6 +267,7 @@ def critical_speeds(
                 lo, hi = float(w[i]), float(w[i + 1])
 
                 resid = _residual(nearest, p, U, ref, complex(diagram.eigenvalues[i, b]), k)
+                from scipy.optimize import brentq  # only where a crossing is refined
 
                 try:
                     root = float(brentq(resid, lo, hi, xtol=XTOL))

@@ -33,7 +33,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linear_sum_assignment
 
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import ModalBasis, SecondOrderSystem
@@ -231,6 +230,8 @@ def _linear_starts(p: Pencil, speed: float, sigma: ComplexArray, tol: float, *,
         lam, vec = np.linalg.eig(A)
         d = lam[None, :] - s0[g][:, None]
         cost = np.abs(d.imag) + 1e3 * np.abs(d) * (lam.imag < 0) if by_frequency else np.abs(d)
+        from scipy.optimize import linear_sum_assignment
+
         _, cols = linear_sum_assignment(cost)
         s0[g], x0[g] = lam[cols], vec[:n, cols].T
     return s0, x0

@@ -24,7 +24,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import cumulative_trapezoid
 
 from wheeliso.analysis.pointing_indices import PointingIndex
 from wheeliso.as_data import AsData
@@ -45,6 +44,8 @@ _URAD = 1e6
 
 
 def _psd_columns(f: FloatArray, psd: FloatArray, names: tuple[str, ...]) -> dict[str, Any]:
+    from scipy.integrate import cumulative_trapezoid
+
     cum = np.sqrt(cumulative_trapezoid(psd, f, axis=0, initial=0.0)) * _URAD
     out: dict[str, Any] = {"frequency_Hz": f}
     for j, n in enumerate(names):
@@ -100,6 +101,8 @@ class LosSpectrum(AsData):
     def cumulative_ms(self, index: PointingIndex | None = None) -> FloatArray:
         """``integral_0^f F S df`` (F, n_los) [rad^2] (``F = 1``: the plain mean square;
         trapezoids on the grid)."""
+        from scipy.integrate import cumulative_trapezoid
+
         g = self.psd if index is None else self.psd * index.weight(self.frequencies_hz)[:, None]
         return np.asarray(cumulative_trapezoid(g, self.frequencies_hz, axis=0, initial=0.0))
 
@@ -119,6 +122,8 @@ class LosSpectrum(AsData):
         e = np.asarray(edges_hz, dtype=float)
         if e.ndim != 1 or e.size < 2 or not np.all(np.isfinite(e)) or np.any(np.diff(e) <= 0):
             raise InputError("band edges must be >= 2 finite, increasing frequencies [Hz]")
+        from scipy.integrate import cumulative_trapezoid
+
         f = self.frequencies_hz
         g = self.psd if index is None else self.psd * index.weight(f)[:, None]
         c = cumulative_trapezoid(g, f, axis=0, initial=0.0)

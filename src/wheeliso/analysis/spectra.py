@@ -53,7 +53,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import cumulative_trapezoid
 
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.modal import modal
@@ -246,6 +245,7 @@ def hard_mount_transfer(system: SecondOrderSystem, com_height: float,
 
 
 def _spectrum(f: FloatArray, psd: FloatArray, names: tuple[str, ...]) -> OutputSpectrum:
+    from scipy.integrate import cumulative_trapezoid
     cum = cumulative_trapezoid(psd, f, axis=0, initial=0.0)
     return OutputSpectrum(frequencies_hz=f, psd=psd, cumulative=cum, mean_square=cum[-1],
                           output_names=names)

@@ -8,17 +8,20 @@ assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-pla
 :class:`~wheeliso.models.system.SecondOrderSystem` -> nodal mode shapes for drawing.
 """
 
-from wheeliso.fe.beam import ElementProperties
-from wheeliso.fe.elements import ELEMENT_KINDS, Bushing, Strut
-from wheeliso.fe.fold import Beam, Fold, GeneralPlatform, Segment
-from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform, Layout
-from wheeliso.fe.isolator import Isolator, Strips
-from wheeliso.fe.material import MATERIALS, STEEL, Material
-from wheeliso.fe.mesh import FrameMesh
-from wheeliso.fe.model import INPUTS, WheelLike, wheel_on_platform
-from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
-from wheeliso.fe.section import RectangularSection
-from wheeliso.fe.stiffness import KS_LABELS, EffectiveStiffness, effective_stiffness
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the names for type checkers; at run time __getattr__ imports them
+    from wheeliso.fe.beam import ElementProperties
+    from wheeliso.fe.elements import ELEMENT_KINDS, Bushing, Strut
+    from wheeliso.fe.fold import Beam, Fold, GeneralPlatform, Segment
+    from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform, Layout
+    from wheeliso.fe.isolator import Isolator, Strips
+    from wheeliso.fe.material import MATERIALS, STEEL, Material
+    from wheeliso.fe.mesh import FrameMesh
+    from wheeliso.fe.model import INPUTS, WheelLike, wheel_on_platform
+    from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
+    from wheeliso.fe.section import RectangularSection
+    from wheeliso.fe.stiffness import KS_LABELS, EffectiveStiffness, effective_stiffness
 
 __all__ = [
     "Isolator",
@@ -48,3 +51,35 @@ __all__ = [
     "NodalModes",
     "nodal_mode_shapes",
 ]
+
+
+#: The module of each public name, imported on first use (PEP 562): importing
+#: ``wheeliso.fe`` (or one of its modules) imports none of the others.
+_MODULES: dict[str, tuple[str, ...]] = {
+    "wheeliso.fe.beam": ("ElementProperties",),
+    "wheeliso.fe.elements": ("ELEMENT_KINDS", "Bushing", "Strut"),
+    "wheeliso.fe.fold": ("Beam", "Fold", "GeneralPlatform", "Segment"),
+    "wheeliso.fe.folded_beam": ("LAYOUTS", "FoldedBeamPlatform", "Layout"),
+    "wheeliso.fe.isolator": ("Isolator", "Strips"),
+    "wheeliso.fe.material": ("MATERIALS", "STEEL", "Material"),
+    "wheeliso.fe.mesh": ("FrameMesh",),
+    "wheeliso.fe.model": ("INPUTS", "WheelLike", "wheel_on_platform"),
+    "wheeliso.fe.modes": ("NodalModes", "nodal_mode_shapes"),
+    "wheeliso.fe.section": ("RectangularSection",),
+    "wheeliso.fe.stiffness": ("KS_LABELS", "EffectiveStiffness", "effective_stiffness"),
+}
+_LAZY = {name: module for module, names in _MODULES.items() for name in names}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -27,7 +27,6 @@ from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import nnls
 
 from wheeliso.errors import InputError, check_positive
 
@@ -180,6 +179,8 @@ def fit_prony(target: ComplexModulus, *, f_min_hz: float,
     a = np.vstack([basis.real, basis.imag])
     b = np.concatenate([(e_target / scale).real, (e_target / scale).imag])
     floor = MIN_RELAXED_FRACTION * float(scale[0])  # E_inf >= floor: a static stiffness
+    from scipy.optimize import nnls
+
     coef, _ = nnls(a, b - floor * a[:, 0])
     coef[0] += floor
     prony = Prony(E_inf=float(coef[0]), E_k=tuple(float(c) for c in coef[1:]),

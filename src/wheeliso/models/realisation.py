@@ -53,7 +53,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import nnls
 
 from wheeliso.errors import InputError, check_positive
 from wheeliso.models.moduli import Modulus, ModulusTerm
@@ -206,6 +205,7 @@ def _band(modulus: Modulus, lo: float, hi: float) -> tuple[float, float]:
 
 def _fit(modulus: Modulus, lo: float, hi: float) -> _Oscillators:
     """Minioscillators fitted to ``modulus.ratio`` over ``[lo, hi]`` (module docstring)."""
+    from scipy.optimize import nnls
     decades = np.log10(hi / lo) + 2 * BEYOND_DECADES
     n = int(np.ceil(decades * OSCILLATORS_PER_DECADE)) + 1
     w = 2 * np.pi * np.geomspace(lo / 10 ** BEYOND_DECADES, hi * 10 ** BEYOND_DECADES, n)

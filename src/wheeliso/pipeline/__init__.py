@@ -20,44 +20,47 @@ speeds, the analysis of one system, the equivalent support and the reduced model
 an FE platform, beam mass, progress) and :mod:`~wheeliso.pipeline.platform` (the FE
 platform's own: FE model, modal basis, mode shapes, the control studies);
 :mod:`~wheeliso.pipeline.results` holds the result types. Batch evaluation
-(:mod:`wheeliso.study.evaluate`) calls the same stages. Everything public is imported
-here.
+(:mod:`wheeliso.study.evaluate`) calls the same stages. Everything public is exported
+here, each name imported on first use (a reduced design never imports the FE stages).
 """
 
-from wheeliso.disturbance import IMBALANCE_CASES
-from wheeliso.pipeline.platform import (
-    BASIS_CANDIDATES,
-    BASIS_COMPARE,
-    ChosenBasis,
-    basis_size,
-    choose_basis,
-    design_plant_export,
-)
-from wheeliso.pipeline.results import (
-    BarePlatform,
-    DesignAnalysis,
-    PlatformAnalysis,
-    ReducedBeside,
-    SystemAnalysis,
-)
-from wheeliso.pipeline.run import analyze_design
-from wheeliso.pipeline.stages import (
-    BASIS_UNITS,
-    CONTROL_STAGES,
-    CONTROL_UNITS,
-    FE_BUILD_UNITS,
-    Progress,
-    analyze_system,
-    basis_check_speeds,
-    beam_mass,
-    critical_orders,
-    critical_stage,
-    design_model,
-    equivalent_support,
-    imbalance_critical_batch,
-    run_size,
-    speed_grid,
-)
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the names for type checkers; at run time __getattr__ imports them
+    from wheeliso.disturbance import IMBALANCE_CASES
+    from wheeliso.pipeline.platform import (
+        BASIS_CANDIDATES,
+        BASIS_COMPARE,
+        ChosenBasis,
+        basis_size,
+        choose_basis,
+        design_plant_export,
+    )
+    from wheeliso.pipeline.results import (
+        BarePlatform,
+        DesignAnalysis,
+        PlatformAnalysis,
+        ReducedBeside,
+        SystemAnalysis,
+    )
+    from wheeliso.pipeline.run import analyze_design
+    from wheeliso.pipeline.stages import (
+        BASIS_UNITS,
+        CONTROL_STAGES,
+        CONTROL_UNITS,
+        FE_BUILD_UNITS,
+        Progress,
+        analyze_system,
+        basis_check_speeds,
+        beam_mass,
+        critical_orders,
+        critical_stage,
+        design_model,
+        equivalent_support,
+        imbalance_critical_batch,
+        run_size,
+        speed_grid,
+    )
 
 __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "Progress", "ReducedBeside",
            "SystemAnalysis", "analyze_design", "analyze_system", "basis_check_speeds",
@@ -66,3 +69,35 @@ __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "Progress", "Re
            "ChosenBasis", "choose_basis",
            "design_plant_export", "BASIS_CANDIDATES", "BASIS_COMPARE", "BASIS_UNITS",
            "CONTROL_STAGES", "CONTROL_UNITS", "FE_BUILD_UNITS", "critical_orders"]
+
+
+#: The module of each public name, imported on first use (PEP 562): importing
+#: ``wheeliso.pipeline`` (or one of its modules) imports none of the others.
+_MODULES: dict[str, tuple[str, ...]] = {
+    "wheeliso.disturbance": ("IMBALANCE_CASES",),
+    "wheeliso.pipeline.platform": ("BASIS_CANDIDATES", "BASIS_COMPARE", "ChosenBasis",
+                                   "basis_size", "choose_basis", "design_plant_export"),
+    "wheeliso.pipeline.results": ("BarePlatform", "DesignAnalysis", "PlatformAnalysis",
+                                  "ReducedBeside", "SystemAnalysis"),
+    "wheeliso.pipeline.run": ("analyze_design",),
+    "wheeliso.pipeline.stages": ("BASIS_UNITS", "CONTROL_STAGES", "CONTROL_UNITS",
+                                 "FE_BUILD_UNITS", "Progress", "analyze_system",
+                                 "basis_check_speeds", "beam_mass", "critical_orders",
+                                 "critical_stage", "design_model", "equivalent_support",
+                                 "imbalance_critical_batch", "run_size", "speed_grid"),
+}
+_LAZY = {name: module for module, names in _MODULES.items() for name in names}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

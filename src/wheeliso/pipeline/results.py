@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from wheeliso.analysis.basis_check import ResponseCheck
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.critical import CriticalSpeed
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
@@ -22,24 +21,25 @@ from wheeliso.as_data import AsData
 from wheeliso.design.criteria import Criterion, DesignVerdict
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError
-from wheeliso.fe.modes import NodalModes
-from wheeliso.fe.stiffness import EffectiveStiffness
 from wheeliso.models.modal_basis import ModalConvergence
 from wheeliso.models.realisation import RealisationReport
 from wheeliso.models.support import ElasticSupport
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import PaperComparison
-from wheeliso.pipeline.coupled import CoupledAnalysis
 from wheeliso.spec import Design
 from wheeliso.units import to_rpm
 
 FloatArray = NDArray[np.float64]
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # the FE, coupled and control paths' types: imported where they run
+    from wheeliso.analysis.basis_check import ResponseCheck
     from wheeliso.control.limits.placement import PlacementRanking
     from wheeliso.control.limits.run import ActuatorLimits
     from wheeliso.control.study.compare import LawComparison
     from wheeliso.control.study.run import ActiveControlResult
+    from wheeliso.fe.modes import NodalModes
+    from wheeliso.fe.stiffness import EffectiveStiffness
+    from wheeliso.pipeline.coupled import CoupledAnalysis
 
 __all__ = ["BarePlatform", "DesignAnalysis", "PlatformAnalysis", "ReducedBeside",
            "SystemAnalysis"]

@@ -22,15 +22,6 @@ from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Disturbance, check_disturbances
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.papers import reference
-from wheeliso.pipeline.coupled import coupled_eigen_stage, coupled_los_stage
-from wheeliso.pipeline.platform import (
-    control_extras,
-    control_laws,
-    control_study,
-    fe_model,
-    platform_modes,
-    select_basis_stage,
-)
 from wheeliso.pipeline.results import DesignAnalysis, PlatformAnalysis, SystemAnalysis
 from wheeliso.pipeline.stages import (
     Stages,
@@ -92,6 +83,8 @@ def analyze_design(
         result = _design_analysis(design, settings, analyze_system(
             design, settings, speeds, stages, speed, model, disturbances))
     if system is None and design.structure is not None:  # the wheel on the spacecraft
+        from wheeliso.pipeline.coupled import coupled_eigen_stage, coupled_los_stage
+
         orders = result.critical_orders
         los = coupled_los_stage(design, speeds, stages, disturbances, orders)
         result = replace(result, coupled=coupled_eigen_stage(los, speeds, stages, orders))
@@ -116,6 +109,15 @@ def _platform_analysis(design: Design, settings: AnalysisSettings, speeds: np.nd
     platform, open loop) -> modal basis chosen by its convergence check -> the passive
     analysis on it, with the reduced model beside it -> mode shapes -> the control laws,
     the actuator limits and the layer placement."""
+    from wheeliso.pipeline.platform import (  # the FE stages: platform designs only
+        control_extras,
+        control_laws,
+        control_study,
+        fe_model,
+        platform_modes,
+        select_basis_stage,
+    )
+
     pd = design.platform
     assert pd is not None
     bare = fe_model(design, stages, settings.n_speeds)

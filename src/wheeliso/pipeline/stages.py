@@ -14,6 +14,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Sequence
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -36,8 +37,6 @@ from wheeliso.design.criteria import check_criteria
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import Disturbance, Harmonic, HarmonicTable
 from wheeliso.errors import InputError
-from wheeliso.fe.model import isolator_mesh, wheel_on_platform
-from wheeliso.fe.stiffness import EffectiveStiffness, effective_stiffness
 from wheeliso.models.moduli import Modulus
 from wheeliso.models.outputs import OUTPUT_NAMES
 from wheeliso.models.six_dof import reduced_model
@@ -53,6 +52,9 @@ from wheeliso.pipeline.time_domain import (
 from wheeliso.progress import Progress, Stages
 from wheeliso.spec import Design, PlatformDesign
 from wheeliso.units import rpm, to_rpm
+
+if TYPE_CHECKING:  # the FE package is imported only for a platform design
+    from wheeliso.fe.stiffness import EffectiveStiffness
 
 __all__ = ["Progress", "Stages", "analyze_system", "basis_check_speeds", "beam_mass",
            "critical_orders", "critical_stage", "damping_keys", "design_model",
@@ -127,6 +129,7 @@ def design_model(design: Design) -> SecondOrderSystem:
     ``platform`` (without piezo layers), else the reduced 6-DOF model on its ``support``."""
     pd = design.platform
     if pd is not None:
+        from wheeliso.fe.model import wheel_on_platform
         return wheel_on_platform(pd.platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
                                  rayleigh=pd.rayleigh, include_beam_mass=pd.include_beam_mass)
     if design.support is None:
@@ -222,6 +225,7 @@ def equivalent_support(platform: PlatformDesign,
         too (``moduli``: the whole of it, at A), so the reduced model beside carries the
         material's ``K(f)`` as the FE model does.
     """
+    from wheeliso.fe.stiffness import effective_stiffness
     eff = effective if effective is not None else effective_stiffness(platform.platform)
     support = ElasticSupport.proportional(
         tuple(float(k) for k in eff.Ks),  # type: ignore[arg-type]
@@ -241,6 +245,7 @@ def _one_material(platform: PlatformDesign) -> Modulus | None:
     a stiffness has the same ``modulus``), else ``None``. The model's mesh (kept by
     :func:`~wheeliso.fe.model.isolator_mesh`): which elements have a stiffness does not
     depend on the height of the rigid master."""
+    from wheeliso.fe.model import isolator_mesh
     mesh = isolator_mesh(platform.platform, platform.h_AF)
     if len(mesh.elements):
         return None
@@ -254,6 +259,7 @@ def _one_material(platform: PlatformDesign) -> Modulus | None:
 def beam_mass(platform: PlatformDesign) -> float:
     """Mass of the platform's beams ``sum rho A L`` [kg] (its mesh, no piezo layers: the
     model's, :func:`~wheeliso.fe.model.isolator_mesh`)."""
+    from wheeliso.fe.model import isolator_mesh
     return isolator_mesh(platform.platform, platform.h_AF).total_beam_mass()
 
 
@@ -265,6 +271,7 @@ def reduced_beside(design: Design, settings: AnalysisSettings, speeds: np.ndarra
     pd = design.platform
     assert pd is not None
     stages.stage("effective stiffness and equivalent support")
+    from wheeliso.fe.stiffness import effective_stiffness
     effective = effective_stiffness(pd.platform)
     support = design.support if design.support is not None else equivalent_support(
         pd, effective)

@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from wheeliso.control.study.compare import LawComparison, LawResult
 from wheeliso.io.reports.record import Record
 from wheeliso.units import to_rpm
+
+if TYPE_CHECKING:  # the control path's types; imported only when it runs
+    from wheeliso.control.study.compare import LawComparison, LawResult
 
 __all__ = ["LawsSummary"]
 

@@ -11,15 +11,17 @@ numbers: a reproduced paper's values (Table 4 of Zhou & Li 2012, ...) are in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from wheeliso.analysis.modal import mode_type_name
-from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS
-from wheeliso.control.study.results import ActiveControlResult
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS, output_channel
 from wheeliso.units import to_rpm
+
+if TYPE_CHECKING:  # the control path's types; imported only when it runs
+    from wheeliso.control.study.results import ActiveControlResult
 
 __all__ = ["ControlSummary"]
 
@@ -168,6 +170,8 @@ class ControlSummary(Record):
 
     def markdown(self) -> list[str]:
         """The ``## Active control`` section of ``summary.md``."""
+        from wheeliso.control.piezo.layers import VERTICAL_SEGMENTS
+
         w = self.evaluation_speed_rpm
         where = ("the critical speed with the piezo layers" if self.evaluation_speed_is_critical
                  else "the chosen speed")

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from wheeliso.control.limits.clipped import ClippedSimulation
-from wheeliso.control.limits.placement import PlacementRanking, PlacementRow
-from wheeliso.control.limits.run import ActuatorLimits
 from wheeliso.io.reports.record import Record, key
 from wheeliso.units import to_rpm
+
+if TYPE_CHECKING:  # the control path's types; imported only when it runs
+    from wheeliso.control.limits.clipped import ClippedSimulation
+    from wheeliso.control.limits.placement import PlacementRanking, PlacementRow
+    from wheeliso.control.limits.run import ActuatorLimits
 
 __all__ = ["LimitsSummary", "PlacementSummary"]
 

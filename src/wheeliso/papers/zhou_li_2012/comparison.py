@@ -18,13 +18,6 @@ from wheeliso.analysis.modal import mode_type_name
 from wheeliso.design.criteria import Criterion
 from wheeliso.papers.types import PaperComparison, PaperRow, StudyTable
 from wheeliso.papers.zhou_li_2012 import printed as p
-from wheeliso.papers.zhou_li_2012.control_fit import (
-    FITTED_GAIN,
-    FITTED_RF_OHM,
-    ZhouLi2012Control,
-    fitted_product,
-    is_fitted_preset,
-)
 from wheeliso.papers.zhou_li_2012.designs import (
     REFERENCE,
 )
@@ -40,6 +33,7 @@ from wheeliso.units import to_rpm
 
 if TYPE_CHECKING:  # the pipeline calls this module; papers sit below it
     from wheeliso.control.study.run import ActiveControlResult
+    from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
     from wheeliso.pipeline import DesignAnalysis, SystemAnalysis
 
 __all__ = ["TITLE", "compare", "comparison", "platform_comparison",
@@ -244,6 +238,13 @@ def control_comparison(result: ActiveControlResult,
 
 def _after_control_note(result: ActiveControlResult) -> str:
     """What the "after control" rows of the study are: the fitted preset or not."""
+    from wheeliso.papers.zhou_li_2012.control_fit import (  # the control path only
+        FITTED_GAIN,
+        FITTED_RF_OHM,
+        fitted_product,
+        is_fitted_preset,
+    )
+
     s, g = result.settings, float(result.law.gain)
     if is_fitted_preset(s, g):
         return (f"the paper preset: fitted Gc Rf d31^2 = {fitted_product():.3g} Ohm m^2/V^2 "

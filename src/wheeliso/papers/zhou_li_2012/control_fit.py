@@ -23,7 +23,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from wheeliso.control.study.damping_table import damping_table
 from wheeliso.control.study.detuned import detuned_case
@@ -154,6 +153,8 @@ def fit_table4(result: ActiveControlResult) -> Table4Fit:
 
     def cost(log_g: float) -> float:
         return float(np.sum((zeta(log_g) - paper) ** 2))
+
+    from scipy.optimize import minimize_scalar
 
     lo, hi = np.log(g0 * _SEARCH[0]), np.log(g0 * _SEARCH[1])
     opt = minimize_scalar(cost, bounds=(lo, hi), method="bounded",

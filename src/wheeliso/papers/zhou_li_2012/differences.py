@@ -9,9 +9,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wheeliso.papers.types import input_differences
-from wheeliso.papers.zhou_li_2012.control_fit import (
-    fitted_settings,
-)
 from wheeliso.papers.zhou_li_2012.designs import (
     paper_wheel,
     zhou_li_2012,
@@ -66,6 +63,8 @@ def design_differences(design: Design) -> list[tuple[str, object, object]]:
         out += input_differences(design.platform, paper_platform, "platform",
                                  ignore=_NOT_INPUTS)
     if design.control is not None:
+        from wheeliso.papers.zhou_li_2012.control_fit import fitted_settings
+
         paper_control = fitted_settings()
         for name in _CONTROL_INPUTS:
             out += input_differences(getattr(design.control, name),

@@ -24,20 +24,18 @@ from wheeliso.analysis.modal import modal
 from wheeliso.analysis.wheel_modes import WheelModes, wheel_mode_list, wheel_mode_study
 from wheeliso.design.criteria import Criterion, check_criteria
 from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform
-from wheeliso.fe.model import wheel_on_platform
-from wheeliso.fe.stiffness import effective_stiffness
 from wheeliso.models.modal_basis import undamped_modes
 from wheeliso.models.six_dof import reduced_model
 from wheeliso.models.support import ElasticSupport
 from wheeliso.models.two_body import rigid_mount_model
 from wheeliso.papers.zhou_li_2012 import printed as p
-from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control, control_studies
 from wheeliso.papers.zhou_li_2012.designs import paper_bearing
 from wheeliso.spec import Design, PlatformDesign
 from wheeliso.units import rpm, to_rpm
 from wheeliso.wheel import Wheel
 
 if TYPE_CHECKING:
+    from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
     from wheeliso.pipeline import DesignAnalysis
 
 __all__ = ["LayoutRow", "MeshRow", "ZhouLi2012Studies", "ratio_098_critical_speeds",
@@ -161,6 +159,8 @@ def layout_study(platform: PlatformDesign) -> tuple[LayoutRow, ...]:
 
     Each reading is computed from the same stated inputs, nothing tuned.
     """
+    from wheeliso.fe.stiffness import effective_stiffness  # platform designs only
+
     paper = (*p.KS_PAPER, p.H_AS_PAPER_M)
     rows = []
     template = FoldedBeamPlatform.of(platform.platform, "the paper's layout study")
@@ -185,6 +185,8 @@ def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8, 16
     pd = design.platform
     if pd is None:
         return ()
+    from wheeliso.fe.model import wheel_on_platform
+
     rows = []
     template = FoldedBeamPlatform.of(pd.platform, "the paper's mesh study")
     cases = [(n, True) for n in refinements] + [(template.elements_per_segment, False)]
@@ -248,6 +250,8 @@ def run_studies(design: Design, support: ElasticSupport,
     raised = ratio_098_transverse_critical_speeds(design.wheel, support)
     control = None
     if analysis is not None and analysis.control is not None:
+        from wheeliso.papers.zhou_li_2012.control_fit import control_studies
+
         control = control_studies(analysis.control, design.wheel)
     table2 = table2_study(design, support)
     if design.platform is None:
