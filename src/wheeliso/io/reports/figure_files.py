@@ -224,10 +224,12 @@ class FigurePool:
 
 
 def _warm_up() -> None:
-    """Import matplotlib's side of wheeliso and the Agg and SVG backends and load the
-    font list: what every drawing process would otherwise do again after the fork."""
+    """Import matplotlib's side of wheeliso, the Agg and SVG backends and the figure
+    with its axes and projections (0.2 s CPU), and load the font list: what every
+    drawing process would otherwise do again after the fork."""
     import matplotlib.backends.backend_agg  # noqa: F401
     import matplotlib.backends.backend_svg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
     import matplotlib.font_manager  # noqa: F401
 
     import wheeliso.plot  # noqa: F401
