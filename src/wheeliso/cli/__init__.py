@@ -11,6 +11,7 @@ message naming the parameter and exit status 2, before anything is written.
 from __future__ import annotations
 
 import argparse
+import gc
 import signal
 import sys
 import warnings
@@ -40,7 +41,7 @@ from wheeliso.cli.terminal import (
 from wheeliso.cli.threads import blas_policy
 from wheeliso.errors import InputError
 
-__all__ = ["main", "EXIT_OK", "EXIT_CRITERIA", "EXIT_INPUT", "EXIT_INTERNAL"]
+__all__ = ["main", "command", "EXIT_OK", "EXIT_CRITERIA", "EXIT_INPUT", "EXIT_INTERNAL"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -68,6 +69,20 @@ def main(argv: Sequence[str] | None = None) -> int:
             log.error("internal error: %s: %s (please report it; -v prints the traceback)",
                       type(exc).__name__, _one_line(str(exc)))
             return EXIT_INTERNAL
+
+
+def command() -> int:
+    """The ``wheeliso`` command and ``python -m wheeliso``: :func:`main` on ``sys.argv``,
+    then the process ends without collecting what the run left behind (``gc.freeze``
+    before the interpreter's last collection). Every file is written and closed when
+    :func:`main` returns (the output folder is swapped in before), and every ``atexit``
+    handler still runs; only the freeing of memory the operating system takes back
+    anyway is skipped. Collecting a report's matplotlib figures at exit took about 0.25 s
+    of a short example's 3 s wall time (issue 28; measured with and without, the 2-core
+    machine). Not for a caller that goes on: use :func:`main` there."""
+    code = main()
+    gc.freeze()
+    return code
 
 
 def _dispatch(args: argparse.Namespace, args_list: list[str]) -> int:

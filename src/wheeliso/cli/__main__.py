@@ -1,5 +1,5 @@
 """``python -m wheeliso.cli``: the ``wheeliso`` command."""
 
-from wheeliso.cli import main
+from wheeliso.cli import command
 
-raise SystemExit(main())
+raise SystemExit(command())
