@@ -26,6 +26,7 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     from wheeliso.io.designfile.config import load_default, load_design
     from wheeliso.io.designfile.provenance import provenance
     from wheeliso.io.outfolder.folder import OutputFolder
+    from wheeliso.io.reports.early_drawers import EarlyDrawers
     from wheeliso.io.reports.figure_files import MAX_FIGURE_WORKERS, default_workers, parse_formats
     from wheeliso.io.reports.write import report_files, write_report
     from wheeliso.pipeline import analyze_design, run_size
@@ -47,20 +48,24 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
 
             netcdf_available()
         folder.check(report_files(design, formats, netcdf=args.netcdf))  # before the run
-        # the log lines of -v replace the bar; analyze_design names each stage on it
-        # (wheeliso.progress.Stages drives a tqdm bar as it is)
-        bar = None if args.quiet or args.verbose else _tqdm(run_size(design, settings))
-        try:
-            analysis = analyze_design(design, settings, progress=bar, speed=speed)
-        finally:
-            if bar is not None:
-                bar.close()
-        try:
-            written, summary = write_report(analysis, folder.staging(), log=not args.linear,
-                                            provenance=prov, formats=formats,
-                                            netcdf=args.netcdf, figure_workers=workers)
-        except OSError as exc:
-            raise folder.write_failed(exc) from None
+        # the drawing processes import matplotlib on the other core while the analysis
+        # runs (io/reports/early_drawers.py); leaving the block ends them
+        with EarlyDrawers(workers if formats else 1) as drawers:
+            # the log lines of -v replace the bar; analyze_design names each stage on it
+            # (wheeliso.progress.Stages drives a tqdm bar as it is)
+            bar = None if args.quiet or args.verbose else _tqdm(run_size(design, settings))
+            try:
+                analysis = analyze_design(design, settings, progress=bar, speed=speed)
+            finally:
+                if bar is not None:
+                    bar.close()
+            try:
+                written, summary = write_report(
+                    analysis, folder.staging(), log=not args.linear, provenance=prov,
+                    formats=formats, netcdf=args.netcdf, figure_workers=workers,
+                    drawers=drawers)
+            except OSError as exc:
+                raise folder.write_failed(exc) from None
         removed = folder.commit(written)
     failed = [f"{f.key} ({f.model})" for f in summary.verdict.failures]
     return end_of_run(args, out, removed, _table(summary.to_json()), written, failed,

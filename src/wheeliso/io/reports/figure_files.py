@@ -17,7 +17,9 @@ process each take the next figure not yet drawn, save it into the same folder (t
 report's staging folder, nowhere else) and keep its SVG for ``report.html``, which the
 workers send back. The files are the same bytes as drawn in turn
 (tests/report/test_figure_workers.py); a figure a worker failed to deliver is drawn
-again by the calling process, which then raises what a serial run would.
+again by the calling process, which then raises what a serial run would. ``wheeliso
+analyze`` forks its drawing process before the analysis instead
+(:mod:`wheeliso.io.reports.early_drawers`), so matplotlib is imported while it runs.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from typing import Any
 
 from wheeliso.errors import InputError
 
-__all__ = ["DEFAULT_FORMATS", "FIGURE_FORMATS", "FigurePool", "FigureWriter",
+__all__ = ["DEFAULT_FORMATS", "FIGURE_FORMATS", "FigurePool", "FigureWriter", "complete",
            "default_workers", "parse_formats", "svg_bytes", "MAX_FIGURE_WORKERS"]
 
 #: The figure formats wheeliso writes, in writing order.
@@ -214,13 +216,21 @@ class FigurePool:
                 got = None
             proc.join()
             images.update(got or [])
-        writer = FigureWriter(self.out.formats)  # what no worker delivered
-        for i, stem in enumerate(self.stems):
-            if stem not in images:
-                writer.save(self.draw(i), self.folder / stem)
-        images.update(writer.images)
-        self.out.images.extend((stem, images[stem]) for stem in self.stems)
-        return [name for stem in self.stems for name in self.out.names(stem)]
+        return complete(images, self.draw, self.stems, self.folder, self.out)
+
+
+def complete(images: dict[str, bytes], draw: Draw, stems: Sequence[str], folder: Path,
+             out: FigureWriter) -> list[str]:
+    """Draw here every figure of ``stems`` no other process delivered (``images``: the
+    SVGs delivered, by stem), add all SVGs to ``out.images`` in order and return the
+    names written."""
+    writer = FigureWriter(out.formats)
+    for i, stem in enumerate(stems):
+        if stem not in images:
+            writer.save(draw(i), folder / stem)
+    images.update(writer.images)
+    out.images.extend((stem, images[stem]) for stem in stems)
+    return [name for stem in stems for name in out.names(stem)]
 
 
 def _warm_up() -> None:

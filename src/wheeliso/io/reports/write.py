@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from wheeliso.io.exports.netcdf import NETCDF_FILE
+from wheeliso.io.reports.early_drawers import EarlyDrawers, HandedPool
 from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
 from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigurePool, FigureWriter
 from wheeliso.io.reports.figures import compares_laws, figures_of
@@ -47,7 +48,7 @@ def report_files(design: Design, formats: Sequence[str] = DEFAULT_FORMATS, *,
 def write_report(
     analysis: DesignAnalysis, folder: Path, *, log: bool = True,
     provenance: dict[str, Any] | None = None, formats: Sequence[str] = DEFAULT_FORMATS,
-    netcdf: bool = False, figure_workers: int = 1,
+    netcdf: bool = False, figure_workers: int = 1, drawers: EarlyDrawers | None = None,
 ) -> tuple[list[str], Summary]:
     """Write ``summary.json``, ``summary.md``, the CSV behind each figure and the figures
     (in ``formats``, PNG only by default; none: not drawn; amplitudes on logarithmic axes
@@ -58,6 +59,8 @@ def write_report(
     ``figure_workers``: processes drawing the figures at once (1: this one only, the
     default; more: forks of this one, on Linux,
     :class:`~wheeliso.io.reports.figure_files.FigurePool`; the same files either way).
+    ``drawers``: processes forked before the analysis that draw instead
+    (:class:`~wheeliso.io.reports.early_drawers.EarlyDrawers`, ``wheeliso analyze``).
 
     Returns the names of the files written (:func:`report_files` of the design and
     ``formats``, in that order) and the summary written to ``summary.json``, with
@@ -66,7 +69,8 @@ def write_report(
     written: list[str] = []
     out = FigureWriter(formats)
     # the workers start on the figures while this process writes the summary and CSVs
-    with _pool(analysis, folder, out, log=log, workers=figure_workers) as pool:
+    with _pool(analysis, folder, out, log=log, workers=figure_workers,
+               drawers=drawers) as pool:
         summary = Summary.of(analysis, provenance)
         (folder / "summary.json").write_text(
             json.dumps(summary.to_json(), indent=2, allow_nan=False) + "\n",
@@ -89,12 +93,18 @@ def write_report(
 
 
 def _pool(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *, log: bool,
-          workers: int) -> FigurePool:
+          workers: int, drawers: EarlyDrawers | None = None) -> FigurePool | HandedPool:
     """The report's figures (none without a format) to draw with ``workers`` processes,
-    started."""
+    started: handed to ``drawers`` where they wait for it."""
     figs = figures_of(analysis.design) if out.formats else []
-    return FigurePool(lambda i: figs[i].draw(analysis, log), [f.stem for f in figs], folder,
-                      out, workers)
+    stems = [f.stem for f in figs]
+
+    def draw(i: int) -> Any:
+        return figs[i].draw(analysis, log)
+
+    if figs and drawers is not None and drawers.hand(analysis, folder, out.formats, log):
+        return HandedPool(drawers, draw, stems, folder, out)
+    return FigurePool(draw, stems, folder, out, workers)
 
 
 def _figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *,

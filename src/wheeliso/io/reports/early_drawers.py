@@ -1,0 +1,195 @@
+"""Drawing processes started before the analysis, for ``wheeliso analyze``.
+
+:class:`~wheeliso.io.reports.figure_files.FigurePool` forks its workers once the analysis
+is done and matplotlib imported, so a short run waits for that import (0.4 to 0.6 s)
+before any figure is drawn. :class:`EarlyDrawers` forks one drawing process before the
+analysis instead: it imports matplotlib and the plotting modules on the other core while
+the analysis runs, then waits. Once the analysis is done, :meth:`EarlyDrawers.hand`
+sends it (pickled once); the drawer forks ``workers - 1`` siblings of itself (matplotlib
+and the analysis already in their memory), and each takes the next figure not yet
+taken, saves it into the report's staging folder (nowhere else) and hands back the SVG
+for ``report.html``, while the caller writes the summaries and CSVs. The caller draws
+only what no process delivered, so the files are the same bytes as drawn in turn
+(tests/report/test_early_drawers.py). Linux only (forks), and only where asked for
+(``workers`` > 1); an analysis that cannot be pickled, or a drawer that failed, is drawn
+by the caller as before. Leaving the context (an error, an interrupt) ends the drawer:
+it blocks on its pipe, which closes.
+"""
+
+from __future__ import annotations
+
+import pickle
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from wheeliso.io.reports.figure_files import Draw, FigureWriter, complete
+
+if TYPE_CHECKING:
+    from wheeliso.pipeline import DesignAnalysis
+
+__all__ = ["EarlyDrawers", "HandedPool"]
+
+
+class EarlyDrawers:
+    """The drawing process forked now, to draw with ``workers`` processes (none with
+    ``workers`` < 2 or off Linux: :attr:`active` is then false and the report draws as
+    it would without it)."""
+
+    def __init__(self, workers: int) -> None:
+        self.children: list[tuple[Any, Any, Any]] = []
+        if workers < 2 or not sys.platform.startswith("linux"):
+            return
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("fork")
+        job_recv, job_send = ctx.Pipe(duplex=False)
+        res_recv, res_send = ctx.Pipe(duplex=False)
+        # not a daemon: it forks its siblings once it has the job (a daemon may not)
+        proc = ctx.Process(target=_drawer, args=(job_recv, res_send, int(workers),
+                                                 (job_send, res_recv)))
+        proc.start()
+        job_recv.close()
+        res_send.close()
+        self.children.append((proc, job_send, res_recv))
+
+    @property
+    def active(self) -> bool:
+        """Whether there are drawers waiting to be handed an analysis."""
+        return bool(self.children)
+
+    def __enter__(self) -> EarlyDrawers:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for proc, job_send, res_recv in self.children:
+            job_send.close()  # a drawer still waiting for its job ends
+            res_recv.close()
+            proc.join(timeout=5.0)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join()
+        self.children = []
+
+    def hand(self, analysis: DesignAnalysis, folder: Path, formats: tuple[str, ...],
+             log: bool) -> bool:
+        """Send the drawers their job (the analysis, the staging folder, the formats);
+        false, and the drawers ended, where there are none or the analysis cannot be
+        pickled."""
+        if not self.children:
+            return False
+        try:
+            blob = pickle.dumps((analysis, Path(folder), tuple(formats), bool(log)),
+                                protocol=pickle.HIGHEST_PROTOCOL)
+        except Exception:  # noqa: BLE001  (drawn by the caller instead)
+            self.__exit__()
+            return False
+        for _, job_send, _ in self.children:
+            job_send.send_bytes(blob)
+        return True
+
+    def images(self) -> dict[str, bytes]:
+        """The SVGs the drawers delivered, by stem (a failed drawer delivers none)."""
+        got: dict[str, bytes] = {}
+        for proc, _, res_recv in self.children:
+            try:
+                images = res_recv.recv()
+            except (EOFError, OSError):  # the drawer died without a word
+                images = None
+            proc.join()
+            got.update(images or [])
+        return got
+
+
+class HandedPool:
+    """What :func:`~wheeliso.io.reports.write.write_report` draws with once the drawers
+    have their job: :meth:`finish` as :class:`FigurePool`'s (the SVGs the drawers
+    delivered, the rest drawn here). Leaving it leaves the drawers to their context."""
+
+    def __init__(self, drawers: EarlyDrawers, draw: Draw, stems: list[str], folder: Path,
+                 out: FigureWriter) -> None:
+        self.drawers, self.draw, self.stems, self.folder, self.out = (
+            drawers, draw, stems, folder, out)
+
+    def __enter__(self) -> HandedPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def finish(self) -> list[str]:
+        """Collect the drawers' SVGs, draw what is missing, return the names written."""
+        return complete(self.drawers.images(), self.draw, self.stems, self.folder, self.out)
+
+
+def _take(counter: Any, n: int) -> int:
+    with counter.get_lock():
+        i = int(counter.value)
+        counter.value = i + 1
+    return min(i, n)
+
+
+def _share(job: tuple[Any, ...], figs: list[Any], counter: Any) -> list[tuple[str, bytes]]:
+    """Draw and save the figures taken one by one until none is left; their SVGs."""
+    analysis, folder, formats, log = job
+    writer = FigureWriter(formats)
+    while (i := _take(counter, len(figs))) < len(figs):
+        writer.save(figs[i].draw(analysis, log), folder / figs[i].stem)
+    return writer.images
+
+
+def _sibling(job: tuple[Any, ...], figs: list[Any], counter: Any, results: Any) -> None:
+    """A fork of the drawer, made once it has the job: its share of the figures."""
+    images: list[tuple[str, bytes]] | None = None
+    try:
+        images = _share(job, figs, counter)
+    except BaseException:  # noqa: BLE001  (drawn by the caller)
+        images = None
+    try:
+        results.send(images)
+    except BaseException:  # noqa: BLE001  (nobody left to tell)
+        pass
+
+
+def _drawer(jobs: Any, results: Any, workers: int, callers_ends: tuple[Any, ...]) -> None:
+    """The drawing process: import what drawing needs, wait for the job, fork
+    ``workers - 1`` siblings (matplotlib and the analysis already in memory), draw its
+    share, send every SVG drawn (those of a sibling that failed are drawn by the
+    caller; ``None`` if this process failed). ``callers_ends``: the caller's ends of the
+    two pipes, inherited by the fork and closed here, so that the job pipe reads as closed
+    once the caller closes it."""
+    for end in callers_ends:
+        end.close()
+    images: list[tuple[str, bytes]] | None = None
+    try:
+        import multiprocessing
+
+        from wheeliso.io.reports.figure_files import _warm_up
+        from wheeliso.io.reports.figures import figures_of
+
+        _warm_up()
+        job = pickle.loads(jobs.recv_bytes())
+        figs = figures_of(job[0].design)
+        ctx = multiprocessing.get_context("fork")
+        counter = ctx.Value("i", 0)
+        siblings = []
+        for _ in range(workers - 1):
+            recv, send = ctx.Pipe(duplex=False)
+            proc = ctx.Process(target=_sibling, args=(job, figs, counter, send), daemon=True)
+            proc.start()
+            send.close()
+            siblings.append((proc, recv))
+        images = _share(job, figs, counter)
+        for proc, recv in siblings:
+            try:
+                got = recv.recv()
+            except EOFError:
+                got = None
+            proc.join()
+            images += got or []
+    except BaseException:  # noqa: BLE001  (EOF: no job came; else drawn by the caller)
+        images = None
+    try:
+        results.send(images)
+    except BaseException:  # noqa: BLE001  (the caller has gone: nothing to tell)
+        pass

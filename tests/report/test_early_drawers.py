@@ -1,0 +1,91 @@
+"""The drawing process forked before the analysis (io/reports/early_drawers.EarlyDrawers,
+``wheeliso analyze``): the report's files the same bytes as drawn in turn, with one
+drawer and with siblings; an analysis that cannot be pickled, or a drawer that fails,
+drawn by the caller; no process without being asked, none left after the context."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+from wheeliso.io.reports import early_drawers as ed
+from wheeliso.io.reports import figure_files as ff
+from wheeliso.io.reports.write import write_report
+from wheeliso.pipeline import DesignAnalysis
+
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"),
+                           reason="the drawers are forks: Linux only")
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def _report(analysis: DesignAnalysis, folder: Path, drawers: int | None) -> tuple:
+    folder.mkdir()
+    if drawers is None:
+        written, _ = write_report(analysis, folder, formats=("png", "svg"))
+    else:
+        with ed.EarlyDrawers(drawers) as early:
+            assert early.active
+            written, _ = write_report(analysis, folder, formats=("png", "svg"),
+                                      figure_workers=drawers, drawers=early)
+    return written, _files(folder)
+
+
+@linux
+def test_same_bytes_as_drawn_in_turn(paper_analysis: DesignAnalysis, tmp_path: Path) -> None:
+    serial = _report(paper_analysis, tmp_path / "serial", None)
+    assert any(name.endswith(".png") for name in serial[0])
+    for n in (2, 3):  # the drawer alone with one sibling, and with two
+        assert _report(paper_analysis, tmp_path / f"early{n}", n) == serial
+
+
+@linux
+def test_an_analysis_that_cannot_be_pickled_is_drawn_by_the_caller(
+        paper_analysis: DesignAnalysis, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    serial = _report(paper_analysis, tmp_path / "serial", None)
+
+    def refuse(*args: object, **kwargs: object) -> bytes:
+        raise TypeError("cannot pickle this")
+
+    monkeypatch.setattr(ed.pickle, "dumps", refuse)
+    with ed.EarlyDrawers(2) as early:
+        assert not early.hand(paper_analysis, tmp_path, ("png",), True)
+        assert not early.active  # ended at once
+    assert _report(paper_analysis, tmp_path / "fallback", 2) == serial
+
+
+@linux
+def test_a_failing_drawer_leaves_its_figures_to_the_caller(
+        paper_analysis: DesignAnalysis, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    serial = _report(paper_analysis, tmp_path / "serial", None)
+    parent, save = os.getpid(), ff.FigureWriter.save
+
+    def save_here_only(self: ff.FigureWriter, fig: object, stem: Path) -> list[str]:
+        if os.getpid() != parent:
+            raise RuntimeError("a drawer's failure")
+        return save(self, fig, stem)
+
+    monkeypatch.setattr(ff.FigureWriter, "save", save_here_only)  # the forks inherit it
+    assert _report(paper_analysis, tmp_path / "failing", 2) == serial
+
+
+@linux
+def test_leaving_the_context_ends_the_drawer() -> None:
+    with ed.EarlyDrawers(2) as early:
+        (proc, _, _), = early.children
+        assert proc.is_alive()
+    assert early.children == [] and not proc.is_alive()
+    assert proc.exitcode == 0  # it saw its pipe close and ended on its own
+
+
+def test_no_process_without_being_asked() -> None:
+    early = ed.EarlyDrawers(1)
+    assert not early.active and early.children == []
+    assert not early.hand(None, Path("."), ("png",), True)  # type: ignore[arg-type]
