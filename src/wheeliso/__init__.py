@@ -36,8 +36,9 @@ what it uses (matplotlib only to draw; scipy.optimize only where a crossing is r
 or an optimiser runs; the identification's scipy.signal and scipy.stats only for it).
 """
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from wheeliso._lazy import lazy_exports
 from wheeliso._version import __version__
 from wheeliso.errors import InputError
 
@@ -141,18 +142,4 @@ _MODULES: dict[str, tuple[str, ...]] = {
     "wheeliso.wheel": ("Bearing", "RigidBody", "Wheel"),
     "wheeliso.identify": ("Identification", "read_test"),
 }
-_LAZY = {name: module for module, names in _MODULES.items() for name in names}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'wheeliso' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_LAZY, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)

@@ -8,7 +8,9 @@ assembly and constraints -> effective stiffness at A (Eq. 6) or the wheel-on-pla
 :class:`~wheeliso.models.system.SecondOrderSystem` -> nodal mode shapes for drawing.
 """
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from wheeliso._lazy import lazy_exports
 
 if TYPE_CHECKING:  # the names for type checkers; at run time __getattr__ imports them
     from wheeliso.fe.beam import ElementProperties
@@ -68,18 +70,4 @@ _MODULES: dict[str, tuple[str, ...]] = {
     "wheeliso.fe.section": ("RectangularSection",),
     "wheeliso.fe.stiffness": ("KS_LABELS", "EffectiveStiffness", "effective_stiffness"),
 }
-_LAZY = {name: module for module, names in _MODULES.items() for name in names}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_LAZY, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)

@@ -24,7 +24,9 @@ platform's own: FE model, modal basis, mode shapes, the control studies);
 here, each name imported on first use (a reduced design never imports the FE stages).
 """
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from wheeliso._lazy import lazy_exports
 
 if TYPE_CHECKING:  # the names for type checkers; at run time __getattr__ imports them
     from wheeliso.disturbance import IMBALANCE_CASES
@@ -86,18 +88,4 @@ _MODULES: dict[str, tuple[str, ...]] = {
                                  "critical_stage", "design_model", "equivalent_support",
                                  "imbalance_critical_batch", "run_size", "speed_grid"),
 }
-_LAZY = {name: module for module, names in _MODULES.items() for name in names}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_LAZY, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)
