@@ -120,6 +120,25 @@ def test_transmissibility_panel_draws_the_output_over_the_rigid_mounts(paper_ana
     assert ax.get_ylim()[0] < np.nanmin(expected)
 
 
+def test_transmissibility_panel_says_a_pure_moment_has_no_force_to_divide_by(
+        paper_analysis):
+    from wheeliso.plot.response import plot_transmissibility
+
+    # the dynamic imbalance is a pure moment at the wheel CoM: on a rigid mount the force
+    # at O is the force at the wheel, zero (M_O = T + r x F, F_O = F), so no force ratio
+    # exists; the isolator does transmit Fx, Fy (its tilt couples to translation)
+    resp, rigid = paper_analysis.responses["dynamic"], paper_analysis.rigid_mount["dynamic"]
+    for name in ("Fx_out", "Fy_out", "Fz_out"):
+        assert not np.any(rigid.amplitude(name) > 0)
+    assert resp.amplitude("Fx_out").max() > 0
+    ax = plot_transmissibility(resp, rigid, quantity="force", log=True,
+                               zero_rtol=ROUNDOFF_RTOL)
+    assert [ln.get_label() for ln in ax.get_lines()] == ["1: rigid mount (no isolation)"]
+    assert ax.get_legend().get_title().get_text().splitlines() == [
+        "force Fz at O: zero by symmetry (not drawn)",
+        "force Fx, Fy at O: no rigid-mount force to divide by (not drawn)"]
+
+
 def test_rigid_mount_moment_is_t_plus_r_cross_f(paper_analysis, paper_design):
     # M_O = T + r x F, r = (0, 0, h) from O to the wheel CoM: Mx = Tx - h Fy,
     # My = Ty + h Fx, with phases: the combined imbalance loads both, so a wrong sign

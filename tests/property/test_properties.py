@@ -21,7 +21,7 @@ import warnings
 
 import numpy as np
 import scipy.linalg
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from wheeliso import (
@@ -38,13 +38,7 @@ from wheeliso.analysis.critical import XTOL
 
 # derandomize: the same 40 examples on every run (seeded by the test's name), so CI
 # does not fail on a draw no one can reproduce; a case a random run finds is added as an
-# @example once its cause is fixed. Open (found 2026-12-25): flywheel 1 kg, inertia
-# (5.623e-4, 5.623e-4, 1.1247e-3) kg m^2; base 1 kg, (0.20908, 0.20908, 0.41816);
-# stiffness (1e3, 1e3, 1e3, 1, 1, 1), no damping, h_AS = h_AF = 0, h_AO = 0.125 m, speed
-# 0: a backward branch crosses omega = W at 2.18992 rad/s, 0.0117 rad/s from another
-# mode; the MAC picks the other mode on both sides of Brent's last point, so Brent stops
-# on that jump 1.3e-5 rad/s (13 XTOL) from the root and calls it refined. Fix to make:
-# refine on the mode nearest by frequency where the followed branch jumps.
+# @example once its cause is fixed.
 PROPERTY = settings(max_examples=40, deadline=None, database=None, derandomize=True)
 MIRROR = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 
@@ -96,8 +90,21 @@ def test_model_matrices_have_the_mechanical_symmetries(design, speed):
     assert sys_.G(speed)[3, 4] == speed * design[0].spin_inertia
 
 
+#: Found by a random run (2026-12-25): from rest, where the x/y pairs are degenerate, a
+#: backward and a forward branch cross omega = W 0.0117 rad/s apart (2.17821, 2.18992
+#: rad/s); the MAC-followed branch jumped between them and Brent's method stopped on
+#: the jump 2.3e-5 rad/s from the backward root, reported refined (and typed forward).
+SOFT_PAIR = (
+    Wheel(flywheel=RigidBody(1.0, (10**-3.25, 10**-3.25, 2 * 10**-3.25), name="flywheel"),
+          base=RigidBody(1.0, (0.20908, 0.20908, 2 * 0.20908), name="base")),
+    ElasticSupport.proportional((1e3, 1e3, 1e3, 1.0, 1.0, 1.0), h_AS=0.0, h_AF=0.0,
+                                h_AO=0.125, beta=0.0),
+)
+
+
 @PROPERTY
 @given(_design(), SPEED)
+@example(SOFT_PAIR, 0.0)
 def test_analyses_run_and_frequencies_are_positive(design, speed):
     sys_ = reduced_model(*design)
     res = modal(sys_, speed)

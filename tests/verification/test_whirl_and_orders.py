@@ -169,20 +169,21 @@ def test_crossings_on_a_fine_grid_match_closed_forms():
         (t, round(s, 5)) for s, t in want)  # the radial x/y pair reported once
 
 
-def test_a_jump_of_the_followed_branch_is_not_a_refined_crossing():
+def test_crossings_on_a_coarse_grid_are_refined_to_the_closed_forms():
     # On a coarse grid (12.5 rad/s steps) the backward branch falls from 4 to 0.8 rad/s
-    # inside one step and the MAC-followed mode jumps; root finding used to "converge" on
-    # the jump (5.6 rad/s, where no mode has w = W) and call it a refined radial (i.e.
-    # imbalance-excited) critical speed. Now: every refined crossing is a true one, and the
-    # rest are flagged with a warning and typed at the spinning end of the bracket.
+    # inside the first step, from rest, where the x/y pairs are degenerate: the shape the
+    # branch was followed by (any mix of the two whirls at rest) made the MAC-followed
+    # mode jump, and the crossing was left at the grid's estimate (before that, root
+    # finding "converged" on the jump, 5.6 rad/s, and called it a radial critical speed).
+    # Now the branch is followed by the mix of the rest pair most like it at 12.5 rad/s:
+    # every crossing is refined, within XTOL of the closed forms above.
     sys = _soft_gyroscopic_system()
-    with pytest.warns(UserWarning, match="could not be refined"):
-        got = critical_speeds(sys, campbell(sys, np.linspace(0.0, 100.0, 9)))
-    for c in got:
-        f = np.abs(modal(sys, c.speed).eigenvalues)
-        if c.refined:
-            assert np.abs(f - abs(c.speed)).min() < 10 * XTOL
-        else:
-            assert c.mode_type == "backward" and not c.excited_by_imbalance
+    got = critical_speeds(sys, campbell(sys, np.linspace(0.0, 100.0, 9)))
+    want = [(np.sqrt(2.5), "axial_rotation"), (np.sqrt(2.5), "backward"),
+            (np.sqrt(500.0), "radial"), (np.sqrt(500.0), "axial_translation")]
+    assert [c.mode_type for c in got] == [t for _, t in want]
+    np.testing.assert_allclose([c.speed for c in got], [s for s, _ in want], rtol=0,
+                               atol=XTOL)
+    assert all(c.refined for c in got)
     assert [c.speed for c in got if c.excited_by_imbalance] == pytest.approx(
-        [np.sqrt(500.0)], abs=2 * XTOL)
+        [np.sqrt(500.0)], abs=XTOL)

@@ -4,8 +4,11 @@
 fractional (a harmonic table's ``h = 2.9``, a bearing cage order ``0.4``).
 
 Crossings are bracketed on the Campbell grid and refined by Brent's method on the
-branch followed by eigenvector similarity, to a speed tolerance of 1e-6 rad/s
-(~1e-5 rpm). A crossing of a forward-whirl branch (or, without gyroscopic coupling, of
+branch followed by eigenvector similarity, or where that jumps between two close modes
+by the mode nearest the branch's chord, to a speed tolerance of :data:`XTOL` = 1e-6 rad/s
+(~1e-5 rpm); a root is reported refined only when certified within it
+(:mod:`wheeliso.analysis.critical_refine`), else the grid's estimate is kept with a
+warning. A crossing of a forward-whirl branch (or, without gyroscopic coupling, of
 a radial branch) is excited by imbalance: that is a critical speed in the sense of the
 paper (Zhou & Li 2012, section 3.3.2). Backward and axial (translation, rotation) crossings are
 reported too, flagged as not excited by imbalance in an axisymmetric system.
@@ -20,24 +23,23 @@ load of a kind that drives type ``t`` (:data:`EXCITING_LOADS`). For the imbalanc
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from wheeliso.analysis.campbell import CampbellResult
+from wheeliso.analysis.critical_refine import XTOL, kept_modes, pencil_root, refine
 from wheeliso.analysis.modal import energy_factor
-from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
-from wheeliso.analysis.nonlinear_modes import Pencil, follow, pencil
+from wheeliso.analysis.nonlinear_modes import pencil
 from wheeliso.disturbance import Disturbance, Harmonic
 from wheeliso.errors import InputError
-from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
 __all__ = ["CriticalSpeed", "critical_speeds", "imbalance_critical_rpm", "mark_excited",
-           "EXCITING_LOADS", "IMBALANCE_EXCITED", "JUMP", "JUMP_SLOPE", "jumps"]
+           "XTOL", "EXCITING_LOADS", "IMBALANCE_EXCITED", "JUMP", "JUMP_SLOPE", "jumps"]
 
 #: Branch types whose crossing with omega = Omega is excited by a rotating imbalance
 #: (the wheel's own forward and sense-less radial/rocking modes too: the imbalance acts
@@ -64,10 +66,6 @@ EXCITING_LOADS: dict[str, tuple[str, ...]] = {
     "wheel_radial": ("co-rotating", "counter-rotating"),
     "wheel_axial": ("axial_force",),
 }
-
-#: Tolerance of the root refinement [rad/s].
-XTOL = 1e-6
-
 
 @dataclass(frozen=True)
 class CriticalSpeed:
@@ -133,62 +131,6 @@ class CriticalSpeed:
         return False
 
 
-#: :func:`_nearest_mode`'s function: the frequency [rad/s] at a speed [rad/s] of the mode
-#: most like a reference (its ``U ref``, conjugated).
-NearestMode = Callable[[float, np.ndarray], float]
-
-
-def _nearest_mode(system: SecondOrderSystem) -> NearestMode:
-    """The frequency of the mode at a speed most like a reference by the kinetic-energy
-    MAC (:func:`~wheeliso.analysis.campbell.mac_matrix`): the largest ``|ref^H M v| /
-    |U v|`` among the modes :func:`~wheeliso.analysis.modal.mode_solver` keeps (the
-    oscillatory ones, rigid-body and internal ones dropped, at most the basis's
-    ``n_modes`` lowest), from one ``eig`` of the state matrix and nothing sorted or
-    gathered: the residual Brent's method evaluates ten times per root."""
-    dense = system.dense()
-    n = dense.n_dofs
-    A0 = dense.state_matrices(0.0)[0]
-    dA = np.zeros_like(A0)
-    dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
-    U = energy_factor(dense)
-    modes = n if system.basis is None or system.basis.n_modes is None else (
-        system.basis.n_modes)
-
-    def frequency(speed: float, ref_c: np.ndarray) -> float:
-        lam, vec = np.linalg.eig(A0 + speed * dA)
-        v = vec[:n]
-        osc = oscillatory(lam) & ~rigid_body(system, lam[None], v[None])[0]
-        if system.internal_dofs:
-            osc &= internal_share(system, lam[None], v[None])[0] <= INTERNAL_SHARE
-        idx = np.flatnonzero(osc)
-        if idx.size > modes:  # the lowest by frequency (mode_solver's order)
-            idx = idx[np.argsort(lam.imag[idx], kind="stable")[:modes]]
-        uv = U @ v[:, idx]
-        norms = np.linalg.norm(uv, axis=0)
-        norms[norms == 0] = 1.0
-        return float(abs(lam[idx[int(np.argmax(np.abs(ref_c @ uv) / norms))]].imag))
-
-    return frequency
-
-
-def _residual(nearest: NearestMode | None, p: Pencil | None, U: np.ndarray, ref: np.ndarray,
-              s0: complex, k: float) -> Callable[[float], float]:
-    """``omega(W) - k |W|`` of the branch of shape ``ref`` (eigenvalue ``s0``) near ``W``:
-    followed by similarity (:func:`_nearest_mode`), or on a realisation (``p``) by
-    Newton from ``s0``."""
-    ref_c = np.conj(U @ ref) if nearest is not None else ref
-
-    def resid(s: float) -> float:
-        if nearest is not None:
-            f = nearest(s, ref_c)
-        else:
-            assert p is not None
-            f = abs(follow(p, s, s0, ref).imag)
-        return f - k * abs(s)
-
-    return resid
-
-
 #: A branch's frequency change between two grid speeds that is no continuous mode but a
 #: change of the modes kept (:func:`critical_speeds`): more than :data:`JUMP` of the
 #: larger frequency and more than :data:`JUMP_SLOPE` times the speed step. A gyroscopic
@@ -252,7 +194,7 @@ def critical_speeds(
     # a realisation: each branch's eigenvalue followed from the bracket's start (Newton)
     p = pencil(system) if system.internal_dofs else None
     U = energy_factor(system) if p is None else np.zeros((0, 0))
-    nearest = _nearest_mode(system) if p is None else None  # set up once for every root
+    kept = kept_modes(system) if p is None else None  # set up once for every root
     omega = np.abs(diagram.eigenvalues.imag)
     jumped = jumps(omega, w)  # (N - 1, branches), the same for every order's line
     found: list[CriticalSpeed] = []
@@ -260,24 +202,16 @@ def critical_speeds(
         g = omega - k * np.abs(w)[:, None]
         for b in range(diagram.n_branches):
             gb = g[:, b]
-            idx = _brackets(gb, jumped[:, b])
-            exact = np.nonzero(gb == 0.0)[0]
-            for i in idx:
-                ref = diagram.shapes[i, :, b]
+            for i in _brackets(gb, jumped[:, b]):
                 lo, hi = float(w[i]), float(w[i + 1])
-
-                resid = _residual(nearest, p, U, ref, complex(diagram.eigenvalues[i, b]), k)
-                from scipy.optimize import brentq  # only where a crossing is refined
-
-                try:
-                    root = float(brentq(resid, lo, hi, xtol=XTOL))
-                    # brentq also "converges" on a jump of the followed branch (the MAC
-                    # picks another mode inside the bracket); at a true root the residual
-                    # is below slope * bracket, branch slopes |dw/dW| < 2 (Ifz < 2 Ifx)
-                    refined = abs(resid(root)) <= 10 * (k + 2) * XTOL
-                except ValueError:  # tracking jumped inside the bracket: keep grid estimate
-                    refined = False
-                if not refined:
+                if kept is not None:
+                    root = refine(kept, U, diagram, omega, i, b, k)
+                else:
+                    assert p is not None
+                    root = pencil_root(p, diagram.shapes[i, :, b],
+                                       complex(diagram.eigenvalues[i, b]), lo, hi, k)
+                refined = root is not None
+                if root is None:
                     root = float(lo - gb[i] * (hi - lo) / (gb[i + 1] - gb[i]))
                     warnings.warn(
                         f"critical speed near {root * 30 / np.pi:.1f} rpm (branch {b}, k = {k:g})"
@@ -288,7 +222,7 @@ def critical_speeds(
                 # "radial", which would count a backward crossing as imbalance-excited)
                 j = i + 1 if w[i] == 0.0 else i
                 found.append(_make(root, k, b, str(diagram.types[j, b]), refined))
-            for i in exact:
+            for i in np.nonzero(gb == 0.0)[0]:
                 found.append(_make(float(w[i]), k, b, str(diagram.types[i, b])))
     found.sort(key=lambda c: (c.speed, c.order))
     merged: list[CriticalSpeed] = []

@@ -105,24 +105,33 @@ def plot_transmissibility(
     """The isolator's transmissibility against spin speed [rpm]: the peak amplitude of each
     output at O of ``quantity`` over that of the same load on a rigid mount (``rigid``,
     :func:`wheeliso.analysis.response.rigid_mount_response`); 1 (no isolation) is drawn
-    dashed. Outputs the rigid mount transmits none of, or zero by symmetry
-    (:func:`zero_by_symmetry`), are not drawn.
+    dashed. Outputs zero by symmetry (:func:`zero_by_symmetry`), or that the rigid mount
+    transmits none of (a pure moment input has no rigid-mount force to divide by), are not
+    drawn; the legend's title names them and why.
     """
     from wheeliso.analysis.response import transmissibility
 
     ax, x, series, _, zero = _panel(response, ax, quantity, zero_rtol)
     ax.axhline(1.0, color="black", linestyle="--", linewidth=1.0,
                label="1: rigid mount (no isolation)")
+    undivided = []  # outputs with no rigid-mount amplitude at any speed
     for name, label, colour, style in series[1:]:
         ratio = transmissibility(response, rigid, name)
+        if name not in zero and not np.any(rigid.amplitude(name) > 0):
+            undivided.append(name)
         if name in zero or not np.any(ratio > 0):
             continue
         ax.plot(x, np.where(ratio > 0, ratio, np.nan), color=colour, linestyle=style,
                 linewidth=1.5, label=label)
+    notes = [f"{outputs_words(zero)}: zero by symmetry (not drawn)"] if zero else []
+    if undivided:
+        notes.append(f"{outputs_words(undivided)}: no rigid-mount {quantity} to divide by"
+                     " (not drawn)")
     _finish_speed_axes(ax, speed_range=speed_range, log=log,
                        ylabel=f"transmissibility of the {quantity} [-]",
                        title=f"transmissibility: {quantity} at O over a rigid mount's",
-                       xlim=(float(x[0]), float(x[-1])))
+                       xlim=(float(x[0]), float(x[-1])),
+                       legend_title="\n".join(notes) or None)
     if log:  # the isolation above resonance is the point: the floor reaches its lowest
         drawn = [np.asarray(ln.get_ydata(), dtype=float) for ln in ax.get_lines()[1:]]
         lows = [float(np.nanmin(y)) for y in drawn if np.any(np.isfinite(y))]

@@ -1,0 +1,174 @@
+"""Refinement of one bracketed critical speed (:func:`wheeliso.analysis.critical.critical_speeds`).
+
+A branch of the Campbell diagram whose frequency less the line's ``k |W|`` changes sign
+between two grid speeds is refined by Brent's method on a residual that follows it inside
+the bracket: first the mode most like the branch (the kinetic-energy MAC), then, where
+that one jumps, the mode nearest by frequency to the branch's chord between the grid
+values. A root is kept only when it is certified (:func:`certified_root`): one continuous
+mode's residual changes sign within :data:`XTOL` of it, and the modes most like the
+branch at either end of the bracket are that mode there. Otherwise the caller reports the
+crossing as not refined.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from wheeliso.analysis.campbell import CampbellResult
+from wheeliso.analysis.modal import energy_factor
+from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
+from wheeliso.analysis.nonlinear_modes import Pencil, follow
+from wheeliso.models.damped import oscillatory
+from wheeliso.models.system import SecondOrderSystem
+
+__all__ = ["XTOL", "KeptModes", "certified_root", "kept_modes", "refine"]
+
+#: Tolerance of the root refinement [rad/s].
+XTOL = 1e-6
+
+#: :func:`kept_modes`'s function: at a speed [rad/s], the kept modes' eigenvalues and
+#: their shapes' kinetic-energy factors ``U v``, normalised.
+KeptModes = Callable[[float], tuple[np.ndarray, np.ndarray]]
+#: A mode picked among the kept ones at a speed: (eigenvalues, ``U v``, speed) -> index.
+Pick = Callable[[np.ndarray, np.ndarray, float], int]
+Residual = Callable[[float], float]
+
+
+def kept_modes(system: SecondOrderSystem) -> KeptModes:
+    """The modes :func:`~wheeliso.analysis.modal.mode_solver` keeps at a speed (the
+    oscillatory ones, rigid-body and internal ones dropped, at most the basis's
+    ``n_modes`` lowest), from one ``eig`` of the state matrix and nothing sorted or
+    gathered but them: what Brent's method evaluates ten times per root. Their ``U v``
+    (``U``: :func:`energy_factor`) times a reference's ``conj(U ref)`` is the square root
+    of the kinetic-energy MAC (:func:`~wheeliso.analysis.campbell.mac_matrix`) up to the
+    reference's norm."""
+    dense = system.dense()
+    n = dense.n_dofs
+    A0 = dense.state_matrices(0.0)[0]
+    dA = np.zeros_like(A0)
+    dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
+    U = energy_factor(dense)
+    modes = n if system.basis is None or system.basis.n_modes is None else (
+        system.basis.n_modes)
+
+    def kept(speed: float) -> tuple[np.ndarray, np.ndarray]:
+        lam, vec = np.linalg.eig(A0 + speed * dA)
+        v = vec[:n]
+        osc = oscillatory(lam) & ~rigid_body(system, lam[None], v[None])[0]
+        if system.internal_dofs:
+            osc &= internal_share(system, lam[None], v[None])[0] <= INTERNAL_SHARE
+        idx = np.flatnonzero(osc)
+        if idx.size > modes:  # the lowest by frequency (mode_solver's order)
+            idx = idx[np.argsort(lam.imag[idx], kind="stable")[:modes]]
+        uv = U @ v[:, idx]
+        norms = np.linalg.norm(uv, axis=0)
+        norms[norms == 0] = 1.0
+        return lam[idx], uv / norms
+
+    return kept
+
+
+def _mac(ref_c: np.ndarray) -> Pick:
+    """The kept mode most like a reference (``conj(U ref)``): largest MAC."""
+    return lambda lam, uv, s: int(np.argmax(np.abs(ref_c @ uv)))
+
+
+def _chord(lo: float, hi: float, f_lo: float, f_hi: float) -> Pick:
+    """The kept mode nearest by frequency to the branch's chord between its grid values
+    ``f_lo`` at ``lo`` and ``f_hi`` at ``hi`` [rad/s]: at the bracket's ends the branch
+    itself, so the grid's sign change is this residual's; inside, the mode on the branch
+    wherever the branch departs from its chord by less than half its distance to the
+    next mode."""
+    slope = (f_hi - f_lo) / (hi - lo)
+    return lambda lam, uv, s: int(np.argmin(np.abs(np.abs(lam.imag) - f_lo - slope * (s - lo))))
+
+
+def reference(diagram: CampbellResult, omega: np.ndarray, U: np.ndarray, i: int,
+              b: int) -> np.ndarray:
+    """The shape branch ``b`` is followed by in the bracket from grid speed ``i``: its
+    shape there; but where other modes lie closer to it there than it moves over the
+    bracket (a degenerate x/y pair at rest, where any mix of the forward and backward
+    whirl is a shape of the pair, or two close modes the spin separates), the mix of them
+    most like the branch at the bracket's other end (least squares in the kinetic-energy
+    norm), which tells the two whirls apart."""
+    near = np.abs(omega[i] - omega[i, b]) <= abs(omega[i + 1, b] - omega[i, b])
+    if np.count_nonzero(near) < 2:
+        return np.asarray(diagram.shapes[i, :, b])
+    basis = diagram.shapes[i][:, near]
+    mix = np.linalg.lstsq(U @ basis, U @ diagram.shapes[i + 1, :, b], rcond=None)[0]
+    return np.asarray(basis @ mix)
+
+
+def certified_root(resid: Residual, lo: float, hi: float, k: float) -> float | None:
+    """Brent's root of ``resid`` in ``[lo, hi]`` to :data:`XTOL`, or ``None`` when it is
+    no root of one continuous mode. Brent's method stops on a sign change of its last
+    bracket, two evaluated points less than ``XTOL`` apart; that is a root within ``XTOL``
+    when one mode's residual changes sign there, i.e. the two values differ by at most a
+    branch's slope times their distance, ``|dw/dW| + k < 10 (k + 2)`` (``|dw/dW| < 2`` for
+    ``Ifz < 2 Ifx``, times a wheel's speed ratio). A jump of the followed mode (the
+    residual's sign changes between two modes, e.g. where the MAC passes from one to the
+    other) differs by the two modes' distance and is refused."""
+    from scipy.optimize import brentq  # only where a crossing is refined
+
+    seen: dict[float, float] = {}
+
+    def recorded(s: float) -> float:
+        seen[s] = f = resid(s)
+        return f
+
+    try:
+        root = float(brentq(recorded, lo, hi, xtol=XTOL))
+    except ValueError:  # no sign change of the followed mode over the bracket
+        return None
+    f0 = seen[root] if root in seen else recorded(root)
+    if f0 == 0.0:
+        return root
+    d, f1 = min((abs(s - root), f) for s, f in seen.items() if f * f0 <= 0.0)
+    rounding = 1e-9 * max(1.0, k * abs(root))  # a 12 x 12 eigenvalue's, relative
+    ok = (d <= XTOL + 4 * np.finfo(float).eps * abs(root)
+          and abs(f1 - f0) <= 10 * (k + 2) * d + rounding)
+    return root if ok else None
+
+
+def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.ndarray,
+           i: int, b: int, k: float) -> float | None:
+    """The certified root of branch ``b``'s crossing with ``k |W|`` in the grid interval
+    ``i`` (``omega``: the diagram's frequencies [rad/s], ``U``: :func:`energy_factor`),
+    or ``None``. The branch is followed by the MAC with :func:`reference`, then, where
+    that jumps, by the chord's nearest mode; a root is kept where the modes most like the
+    branch at the bracket's two ends have the followed mode's frequency (not so where the
+    diagram's branch is no one mode over a coarse step, or a reference is like two)."""
+    lo, hi = float(diagram.speeds[i]), float(diagram.speeds[i + 1])
+    cache: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+
+    def modes(s: float) -> tuple[np.ndarray, np.ndarray]:
+        got = cache.get(s)
+        if got is None:
+            got = cache[s] = kept(s)
+        return got
+
+    ends = (_mac(np.conj(U @ reference(diagram, omega, U, i, b))),
+            _mac(np.conj(U @ diagram.shapes[i + 1, :, b])))
+    for pick in (ends[0], _chord(lo, hi, float(omega[i, b]), float(omega[i + 1, b]))):
+        def resid(s: float, pick: Pick = pick) -> float:
+            lam, uv = modes(s)
+            return float(abs(lam[pick(lam, uv, s)].imag)) - k * abs(s)
+
+        root = certified_root(resid, lo, hi, k)
+        if root is None:
+            continue
+        lam, uv = modes(root)
+        f = np.abs(lam.imag)
+        m = f[pick(lam, uv, root)]
+        if all(abs(f[e(lam, uv, root)] - m) <= 1e-9 * max(1.0, m) for e in ends):
+            return root
+    return None
+
+
+def pencil_root(p: Pencil, ref: np.ndarray, s0: complex, lo: float, hi: float,
+                k: float) -> float | None:
+    """The certified root on a realisation: the branch of shape ``ref`` (eigenvalue
+    ``s0`` at ``lo``) followed by Newton from ``s0``."""
+    return certified_root(lambda s: abs(follow(p, s, s0, ref).imag) - k * abs(s), lo, hi, k)
