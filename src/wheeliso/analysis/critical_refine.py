@@ -6,7 +6,8 @@ the bracket: first the mode most like the branch (the kinetic-energy MAC), then,
 that one jumps, the mode nearest by frequency to the branch's chord between the grid
 values. A root is kept only when it is certified (:func:`certified_root`): one continuous
 mode's residual changes sign within :data:`XTOL` of it, and the modes most like the
-branch at either end of the bracket are that mode there. Otherwise the caller reports the
+branch at either end of the bracket are that mode there (on a realisation, followed by
+Newton from the bracket's start, the first test only). Otherwise the caller reports the
 crossing as not refined.
 """
 
@@ -23,7 +24,8 @@ from wheeliso.analysis.nonlinear_modes import Pencil, follow
 from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["XTOL", "KeptModes", "certified_root", "kept_modes", "refine"]
+__all__ = ["XTOL", "KeptModes", "certified_root", "kept_modes", "pencil_root", "reference",
+           "refine"]
 
 #: Tolerance of the root refinement [rad/s].
 XTOL = 1e-6
