@@ -73,8 +73,11 @@ def plot_compare_transmissibility(comparison: Comparison, ax: Any = None, *,
         np.divide(c.force_out, c.force_hard, out=ratio, where=c.force_hard > 0)
         f = np.abs(c.speeds) / (2 * math.pi)
         order = np.argsort(f, kind="stable")
+        label = _label(c.name)
+        if not np.any(c.force_hard > 0):  # a pure moment: named, with nothing drawn
+            label += ": no hard-mount force to divide by (not drawn)"
         ax.plot(f[order], np.where(ratio > 0, ratio, np.nan)[order], color=DESIGN_COLOURS[i],
-                linestyle=_STYLES[i], linewidth=1.6, label=_label(c.name))
+                linestyle=_STYLES[i], linewidth=1.6, label=label)
         top = max(top, float(f.max()))
     extra = _ranges(ax, comparison, hz=True)
     _legend(ax, extra, "best")
