@@ -32,7 +32,11 @@ which the full model's outputs at O are known. A basis whose error exceeds the t
 but stays within :data:`FLOOR_FACTOR` times the floor has converged to the solver's
 accuracy: its outputs differ from the full model's by no more than the full model's own
 solve can resolve, and it is accepted as such (:attr:`ResponseCheck.at_floor`) rather
-than refused.
+than refused. The floor bounds the direct solves' error, not the basis's:
+:meth:`FullSolves.accurate` solves the full model to working accuracy (refinement with
+an extended-precision residual), and against it the bases that pass at the floor on fine
+meshes are off by more than the tolerance (docs/fe.md, "What a pass at the floor means");
+the check does not use it yet.
 """
 
 from __future__ import annotations
@@ -76,6 +80,10 @@ SPREAD = 6
 #: and a genuinely too-small basis is off by orders of magnitude more (1-6 % with 8 modes
 #: alone on the paper's platform, against a floor of 2e-9 there).
 FLOOR_FACTOR = 10.0
+
+#: Most refinement steps of :meth:`FullSolves.accurate` (three to four reach working
+#: accuracy at 10^5 dofs near the sharpest resonance, docs/fe.md).
+REFINE_STEPS = 8
 
 
 @dataclass
@@ -148,6 +156,38 @@ class FullSolves:
                               else self._solved(order, speed)[:4])
             self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
         return self.correction[key]
+
+    def accurate(self, order: float, speed: float, *, steps: int = REFINE_STEPS
+                 ) -> tuple[ComplexArray, float]:
+        """The outputs (p, m) of the full model at (``order``, ``speed``) solved to working
+        accuracy, and how far the last step moved them (relative to the largest): the
+        direct solve followed by iterative refinement in mixed precision, the residual in
+        extended precision (:meth:`~wheeliso.models.pencil.Pencil.residual`), the solution
+        kept in it, until a step moves the outputs by less than 1e-12 of their largest or
+        stops shrinking them (at most ``steps``). It converges where the factor's backward
+        error times the condition of ``Z`` is below 1 (Higham, section 12.1; at 10^5 dofs
+        near a resonance three to four steps, docs/fe.md), where the refinement of
+        :meth:`floor`, its residual in double, stagnates at that residual's round-off.
+        A dense system is returned as solved (small: its round-off is far below)."""
+        solve, Z, X, Y, _ = self._solved(order, speed)
+        if not isinstance(Z, tuple):
+            return np.asarray(Y @ X), 0.0
+        pencil, z = Z
+        B = np.asarray(self.system.B, dtype=complex)
+        Yx = np.asarray(Y).astype(np.clongdouble)
+        x = np.asarray(X).astype(np.clongdouble)
+        out = Yx @ x
+        moved, last = math.inf, math.inf
+        for _ in range(steps):
+            d = solve(np.asarray(pencil.residual(z, x, B), dtype=complex))
+            x = x + d.astype(np.clongdouble)
+            step = np.asarray(Y @ d)
+            out = Yx @ x
+            moved = float(np.abs(step).max() / max(float(np.abs(out).max()), 1e-300))
+            if moved <= 1e-12 or moved >= 0.5 * last:
+                break
+            last = moved
+        return np.asarray(out, dtype=complex), moved
 
     @staticmethod
     def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: Any) -> ComplexArray:

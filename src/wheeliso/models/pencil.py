@@ -9,6 +9,10 @@ meshes (the basis check's direct solves, :mod:`wheeliso.analysis.basis_check`). 
 pattern (the union's CSC indices, the same entries in CSR order and where each matrix's
 entries go) is made once for every system of the same patterns: a batch's variants of one
 mesh share it (:data:`KEEP_PATTERNS`).
+
+:meth:`Pencil.residual` forms ``B - Z X`` in extended precision, the residual of an
+iterative refinement that reaches working accuracy on meshes where a residual in working
+precision is only the round-off of ``Z X`` (docs/fe.md, "The floor of the basis check").
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ from numpy.typing import NDArray
 
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["KEEP_PATTERNS", "PATTERN_ENTRIES", "Pencil"]
+__all__ = ["EXTENDED", "KEEP_PATTERNS", "PATTERN_ENTRIES", "Pencil"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -37,6 +41,11 @@ KEEP_PATTERNS = 2
 PATTERN_ENTRIES = 400_000
 _PATTERNS: dict[bytes, tuple[NDArray[np.intp], ...]] = {}
 _LOCK = threading.Lock()
+
+#: Whether numpy's ``longdouble`` is wider than double here (x86-64: 80 bits, a 64-bit
+#: mantissa, unit round-off 5.4e-20; where it is double, :meth:`Pencil.residual` is one
+#: of working precision and a refinement with it stagnates at the round-off of ``Z X``).
+EXTENDED = bool(np.finfo(np.longdouble).eps < np.finfo(np.float64).eps)
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,6 +115,27 @@ class Pencil:
     def csr(self, z: ComplexArray) -> Any:
         """``Z`` of the entries ``z`` (:meth:`values`), CSR (to multiply)."""
         return sp.csr_array((z[self.order], self.cols, self.rowptr), shape=self.shape)
+
+    def residual(self, z: ComplexArray, X: NDArray[Any], B: NDArray[Any]) -> NDArray[Any]:
+        """``B - Z X`` for the entries ``z`` (:meth:`values`), ``X``, ``B`` (n,) or (n, m),
+        every product and sum in ``longdouble`` (:data:`EXTENDED`), returned in it: its
+        own round-off is ``u_ext |Z| |X|`` (``u_ext`` = 5.4e-20 on x86-64) where a residual
+        in double carries ``1.1e-16 |Z| |X|``, which on a fine mesh near a resonance is
+        as large as the solve's error itself. ``X`` may be ``longdouble`` (a refined
+        solution kept in it)."""
+        ext = np.clongdouble
+        X2 = np.asarray(X).reshape(self.shape[0], -1)
+        B2 = np.asarray(B).reshape(self.shape[0], -1).astype(ext)
+        zr = np.asarray(z)[self.order].astype(ext)
+        rows = np.flatnonzero(np.diff(self.rowptr))  # rows with entries: reduceat's starts
+        out = np.empty(B2.shape, dtype=ext)
+        for j in range(X2.shape[1]):
+            prod = zr * X2[self.cols, j].astype(ext)
+            col = np.zeros(self.shape[0], dtype=ext)
+            if prod.size:
+                col[rows] = np.add.reduceat(prod, self.rowptr[rows])
+            out[:, j] = B2[:, j] - col
+        return out.reshape(np.shape(B))
 
 
 def _digest(n: int, clean: list[Any]) -> bytes:
