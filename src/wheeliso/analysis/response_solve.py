@@ -158,12 +158,22 @@ def dense_outputs(system: SecondOrderSystem, w: FloatArray, om: FloatArray,
     phasors, (N, m) each) at spin speeds ``w`` and excitation frequencies ``om`` [rad/s]:
     :func:`harmonic_solve`'s equations and operations, one batched LU per frequency for
     every forcing at once (the loads as the columns of one right-hand side)."""
+    return [Y for _, Y in dense_solves(system, w, om, forcings)]
+
+
+def dense_solves(system: SecondOrderSystem, w: FloatArray, om: FloatArray,
+                 forcings: list[ComplexArray]) -> list[tuple[ComplexArray, ComplexArray]]:
+    """:func:`dense_outputs` with the dof phasors: ``(X, Y)`` of each of ``forcings``, as
+    :func:`harmonic_solve` gives them."""
     R = modulus_ratios(system, om) - 1.0
     rhs = np.stack([_mapped(system, F) for F in forcings], axis=-1)  # (N, n, k)
     X = np.empty((w.size, system.n_dofs, len(forcings)), dtype=complex)
     _dense_columns(system, (w, om, R), rhs, X, np.arange(w.size), None)
-    return [_outputs_with_moduli(system, om, np.ascontiguousarray(X[:, :, j]), R)
-            for j in range(len(forcings))]
+    out = []
+    for j in range(len(forcings)):
+        Xj = np.ascontiguousarray(X[:, :, j])
+        out.append((Xj, _outputs_with_moduli(system, om, Xj, R)))
+    return out
 
 
 def _outputs_with_moduli(system: SecondOrderSystem, om: FloatArray, X: ComplexArray,

@@ -20,7 +20,7 @@ import numpy as np
 
 from wheeliso.analysis.basis_check import FullSolves, ResponseCheck, select_by_response
 from wheeliso.analysis.basis_sweep import SweptResponses
-from wheeliso.analysis.modal import is_wheel_mode, modal
+from wheeliso.analysis.modal import RIGID_MODE_HZ, is_wheel_mode, modal
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
@@ -31,6 +31,7 @@ from wheeliso.models.modal_basis import (
     modal_convergence,
     modal_reduction,
     mode_set,
+    oscillatory,
     select_basis,
 )
 from wheeliso.models.system import SecondOrderSystem
@@ -147,13 +148,12 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     solves = FullSolves(full) if solves is None or solves.system is not full else solves
     # compare the seven lowest frequencies, or fewer if strong damping leaves fewer
     # vibration modes (counted on the largest candidate basis)
-    probe = modal(modes.reduction(modes.phi.shape[1]), 0.0)
-    if probe.eigenvalues.size == 0:
+    n_vibrating, wheel = _vibration_modes_at_rest(modes)
+    if n_vibrating == 0:
         raise InputError(f"every mode of the FE model is overdamped at rest: nothing "
                          f"vibrates to analyse; lower {damping_keys(design)}")
     # a two-body wheel: every frequency up to its highest own mode (docs/wheel.md)
-    wheel = [i for i, t in enumerate(probe.types) if is_wheel_mode(t)]
-    n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), probe.eigenvalues.size)
+    n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), n_vibrating)
     try:
         # candidates tried smallest first, none after the first within tolerance
         n_freq, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
@@ -175,6 +175,27 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     chosen = modes.reduction(n_modes)
     swept = solves.swept if solves.swept is not None and solves.swept.system is chosen else None
     return ChosenBasis(n_modes, chosen, conv, response, swept)
+
+
+def _vibration_modes_at_rest(modes: ModeSet) -> tuple[int, list[int]]:
+    """How many vibration modes at rest the largest basis of ``modes`` has (all its modes
+    and their residual vectors), and which of them are the wheel's own (a two-body wheel):
+    :func:`~wheeliso.analysis.modal.modal` on that reduction, the count and the types.
+    Without a two-body wheel only the count is needed: the eigenvalues of the same
+    first-order matrix, made from the projected ``K``, ``C`` (``M = I``) alone
+    (:meth:`~wheeliso.models.modal_basis.ModeSet.frequency_model`: the same numbers) by
+    LAPACK without the eigenvectors (the same eigenvalues, to the bit on the examples; a
+    count differs only for one on the threshold of ``oscillatory``), with no maps or types,
+    unless an eigenvalue is small enough to be a rigid-body motion
+    (:func:`~wheeliso.analysis.modal.rigid_body` reads the eigenvectors)."""
+    n = modes.phi.shape[1]
+    if modes.system.wheel_map is None and not modes.system.internal_dofs:
+        lam = np.linalg.eigvals(modes.frequency_model(n).state_matrices(0.0)[0])
+        if not np.any(np.abs(lam) < 2 * np.pi * RIGID_MODE_HZ):
+            # modal() counts at most the basis's modes (not its residual vectors)
+            return min(int(np.count_nonzero(oscillatory(lam))), n), []
+    probe = modal(modes.reduction(n), 0.0)
+    return probe.eigenvalues.size, [i for i, t in enumerate(probe.types) if is_wheel_mode(t)]
 
 
 def _mode_set(full: SecondOrderSystem, stiffness: Stiffness | None = None) -> ModeSet:

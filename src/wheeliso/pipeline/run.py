@@ -125,7 +125,8 @@ def _platform_analysis(design: Design, settings: AnalysisSettings, speeds: np.nd
     # the design as specified: with [control], the platform carries its layers
     full = bare if control is None else control.platform.system
     basis = select_basis_stage(design, full, speeds, stages)
-    fe = analyze_system(design, settings, speeds, stages, speed, basis.system, disturbances)
+    fe = analyze_system(design, settings, speeds, stages, speed, basis.system, disturbances,
+                        swept=basis.swept)  # the check's sweep of that basis: read, not redone
     effective, reduced = reduced_beside(design, settings, speeds, stages, disturbances)
     modes, bare_platform = platform_modes(full, bare, control, stages)
     platform = PlatformAnalysis(

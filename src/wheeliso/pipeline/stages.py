@@ -18,16 +18,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheeliso.analysis.basis_sweep import SweptResponses, swept_response
 from wheeliso.analysis.campbell import CampbellResult, campbell
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds, mark_excited
 from wheeliso.analysis.harmonic_peaks import harmonic_peaks
 from wheeliso.analysis.modal import modal
 from wheeliso.analysis.output_peaks import output_peaks
-from wheeliso.analysis.response import (
-    DisturbanceResponse,
-    disturbance_response,
-    rigid_mount_response,
-)
+from wheeliso.analysis.response import DisturbanceResponse, rigid_mount_response
 from wheeliso.analysis.run_up import RunUpResult, run_up, run_up_disturbances, run_up_samples
 from wheeliso.analysis.spectra import Spectra, design_spectra, hard_mount_transfer
 from wheeliso.analysis.speed_average import UndampedResonance
@@ -121,7 +118,6 @@ def damping_keys(design: Design) -> str:
         return "platform.rayleigh_alpha_per_s / platform.rayleigh_beta_s"
     return ("support.damping_beta_s (or support.damping_N_s_per_m / "
             "rotational_damping_N_m_s_per_rad)")
-
 
 
 def design_model(design: Design) -> SecondOrderSystem:
@@ -283,12 +279,14 @@ def reduced_beside(design: Design, settings: AnalysisSettings, speeds: np.ndarra
 
 def analyze_system(design: Design, settings: AnalysisSettings, speeds: np.ndarray,
                    stages: Stages, speed: float | None, sys: SecondOrderSystem,
-                   disturbances: tuple[Disturbance, ...]) -> SystemAnalysis:
+                   disturbances: tuple[Disturbance, ...], *,
+                   swept: SweptResponses | None = None) -> SystemAnalysis:
     """The passive analysis of ``sys`` (a model of ``design``) over ``speeds`` [rad/s]
     under ``disturbances`` (``design.disturbances``, checked by the caller); ``speed``
     [rad/s]: the modes there too. A viscoelastic ``sys``: the eigen and time-domain
     stages on its realisation (:mod:`wheeliso.pipeline.time_domain`), the
-    frequency-domain ones on ``sys``."""
+    frequency-domain ones on ``sys``. ``swept``: the basis check's sweep of ``sys`` over
+    ``speeds``, read by the responses (:func:`~wheeliso.analysis.basis_sweep.swept_response`)."""
     orders = critical_orders(settings.harmonic_orders, disturbances, design, speeds)
     # eigen and time-domain stages on the realisation of a viscoelastic system
     if sys.is_viscoelastic:
@@ -316,7 +314,7 @@ def analyze_system(design: Design, settings: AnalysisSettings, speeds: np.ndarra
     crit0 = critical_stage(plain, diagram0, orders, disturbances, design)
     n = sys.n_dofs
     diagram, diagram0 = physical_campbell(diagram, n), physical_campbell(diagram0, n)
-    responses, rigid = _responses(design, sys, speeds, stages, crit, disturbances)
+    responses, rigid = _responses(design, sys, speeds, stages, crit, disturbances, swept)
     table_peaks = {d.name: harmonic_peaks(responses[d.name], design.wheel.abs_speed_range)
                    for d in disturbances if isinstance(d, HarmonicTable)}
     transient = _run_up(design, view, speeds, stages, crit, disturbances)
@@ -340,17 +338,18 @@ def analyze_system(design: Design, settings: AnalysisSettings, speeds: np.ndarra
 
 
 def _responses(design: Design, sys: SecondOrderSystem, speeds: np.ndarray, stages: Stages,
-               crit: list[CriticalSpeed], disturbances: tuple[Disturbance, ...]
+               crit: list[CriticalSpeed], disturbances: tuple[Disturbance, ...],
+               swept: SweptResponses | None = None
                ) -> tuple[dict[str, DisturbanceResponse], dict[str, DisturbanceResponse]]:
-    """The steady response to each disturbance, and to the same loads on a rigid mount
-    (for a model whose outputs are the loads at O; else none)."""
+    """The steady response to each disturbance (read from ``swept`` where it has it), and
+    to the same loads on a rigid mount (for a model whose outputs are the loads at O)."""
     # resolve resonance peaks: add the critical speeds some disturbance excites to the grid
     peaks = [c.speed for c in crit if c.excitations]
     resp_speeds = np.union1d(speeds, np.asarray(peaks, dtype=float))
     responses: dict[str, DisturbanceResponse] = {}
     for dist in disturbances:
         stages.stage(f"{dist.description} response ({sys.name})")
-        responses[dist.name] = disturbance_response(sys, design.wheel, dist, resp_speeds)
+        responses[dist.name] = swept_response(swept, sys, design.wheel, dist, resp_speeds)
         stages.advance(speeds.size)  # the added peak speeds are not counted
     rigid: dict[str, DisturbanceResponse] = {}
     if all(n in OUTPUT_NAMES for n in sys.outputs):  # the loads at O: a rigid mount beside
