@@ -11,8 +11,9 @@ from scipy.optimize import linear_sum_assignment
 
 from wheeliso.analysis.campbell import campbell, mac_matrix
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
-from wheeliso.analysis.modal import ModalResult, energy_factor, modal, mode_type
+from wheeliso.analysis.modal import ModalResult, damping_ratio, energy_factor, modal, mode_type
 from wheeliso.control.laws.law import ClosedLoop
+from wheeliso.control.study.refine import refine_eigenvalue
 from wheeliso.control.study.results import DampingRow
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.errors import InputError
@@ -68,7 +69,13 @@ def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
     """Table 4: the first six modes of ``system`` before control and their continuation
     in ``closed`` (at its speed), matched by kinetic-energy MAC on the plant's ``q``
     (control reorders close modes, e.g. w3/w5); ``labels`` name the six modes in the
-    order of :func:`mode_labels`. ``after``: ``closed.modes()`` if already computed."""
+    order of :func:`mode_labels`. ``after``: ``closed.modes()`` if already computed.
+
+    The twelve eigenvalues are refined on the second-order pencils (before: ``system``'s;
+    after: the closed loop's, for a static law) by
+    :func:`~wheeliso.control.study.refine.refine_eigenvalue`, so they keep the digits the
+    data have rather than the ``eps ||A||`` of a dense first-order solution; a law with
+    states of its own keeps the dense eigenvalues after control."""
     before = modal(system, closed.speed)
     after = closed.modes() if after is None else after
     i0 = _six_modes(before)
@@ -80,12 +87,16 @@ def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
     names = mode_labels([before.types[i] for i in i0], labels)
     rows = []
     for k, (a, b) in enumerate(zip(i0, i1, strict=True)):
+        lam0 = refine_eigenvalue(system, closed.speed, before.eigenvalues[a],
+                                 before.shapes[:, a])
+        lam1 = (after.eigenvalues[b] if closed.system is None else refine_eigenvalue(
+            closed.system, closed.speed, after.eigenvalues[b], after.shapes[:, b]))
+        z0, z1 = damping_ratio([lam0, lam1])
         rows.append(DampingRow(
             label=names[k], mode_type=before.types[a],
-            eigenvalue_before_hz=complex(before.eigenvalues[a] / (2 * np.pi)),
-            eigenvalue_after_hz=complex(after.eigenvalues[b] / (2 * np.pi)),
-            damping_before=float(before.damping_ratios[a]),
-            damping_after=float(after.damping_ratios[b]),
+            eigenvalue_before_hz=complex(lam0 / (2 * np.pi)),
+            eigenvalue_after_hz=complex(lam1 / (2 * np.pi)),
+            damping_before=float(z0), damping_after=float(z1),
         ))
     return tuple(sorted(rows, key=lambda r: r.label))
 
