@@ -24,8 +24,11 @@ print(code, "control" in sys.modules, "scipy.signal" in sys.modules)
 
 
 @pytest.mark.slow
-def test_the_intelligent_example_does_not_import_python_control(tmp_path):
-    design = ROOT / "examples" / "zhou_li_2012_intelligent.toml"
+@pytest.mark.parametrize("example", ["zhou_li_2012_intelligent", "zhou_li_2012_control_laws"])
+def test_the_control_examples_do_not_import_python_control(tmp_path, example):
+    # control_laws designs LQG (scipy's Riccati solver) and H2 (slycot's sb10hd) without
+    # python-control too (control/laws/lqg.py, h2.py)
+    design = ROOT / "examples" / f"{example}.toml"
     done = subprocess.run([sys.executable, "-c", _RUN, str(design), str(tmp_path / "out")],
                           capture_output=True, text=True, check=False, timeout=600)
     assert done.returncode == 0, done.stderr[-800:]

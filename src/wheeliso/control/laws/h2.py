@@ -1,4 +1,5 @@
-"""H2-optimal output feedback (python-control ``h2syn``, needs slycot: extra ``h2``).
+"""H2-optimal output feedback (SLICOT's ``SB10HD``, python-control's ``h2syn``, called
+through slycot directly: extra ``h2``).
 
 The generalised plant carries the LQG problem of :mod:`wheeliso.control.laws.lqg` (same
 weights, same noise assumptions) in the standard form::
@@ -35,7 +36,7 @@ H2_UNAVAILABLE = ("H2 synthesis skipped: slycot is not installed (pip install "
 
 
 def h2_available() -> str | None:
-    """``None`` when ``control.h2syn`` can run, else why not (one line)."""
+    """``None`` when slycot's ``sb10hd`` can run, else why not (one line)."""
     try:
         import slycot  # noqa: F401
     except ImportError:
@@ -66,11 +67,13 @@ class H2Design(LQGDesign):
 
 
 def h2_controller(prob: LQGProblem, d: H2Design) -> OutputFeedback:
-    """``h2syn`` on the generalised plant of the module docstring. SB10HD's central
+    """``h2syn`` on the generalised plant of the module docstring: slycot's ``sb10hd``
+    with python-control's arguments, without importing python-control (about 2 s of CPU
+    with ``scipy.signal``, issue 28). SB10HD's central
     controller is an observer of the plant in its coordinates (checked by
     :func:`~wheeliso.control.laws.anti_windup.observer_windup`), so its anti-windup map is
     ``B_va``."""
-    import control
+    from slycot import sb10hd  # the routine of python-control's h2syn, called directly
 
     p = prob.plant
     n, k = p.A.shape[0], p.B_va.shape[1]
@@ -79,14 +82,14 @@ def h2_controller(prob: LQGProblem, d: H2Design) -> OutputFeedback:
     C1 = np.vstack([np.sqrt(d.force_weight) * prob.C_F, np.zeros((k, n))])
     D12 = np.vstack([np.sqrt(d.force_weight) * prob.D_F, np.sqrt(d.voltage_weight) * np.eye(k)])
     D21 = np.hstack([np.zeros((k, nw)), np.sqrt(d.sensor_noise) * np.eye(k)])
-    P = control.ss(p.A, np.hstack([B1, p.B_va]), np.vstack([C1, p.S_vel]),
-                   np.block([[np.zeros((nf + k, nw + k)), D12],
-                             [D21, np.zeros((k, k))]]))
+    B = np.hstack([B1, p.B_va])
+    C = np.vstack([C1, p.S_vel])
+    D = np.block([[np.zeros((nf + k, nw + k)), D12], [D21, np.zeros((k, k))]])
     try:
-        K = control.h2syn(P, k, k)
+        out = sb10hd(n, B.shape[1], C.shape[0], k, k, p.A, B, C, D)
     except Exception as exc:  # slycot raises its own error types
         raise InputError(f"{d.where}: h2syn failed ({exc}); change the weights") from None
-    Ak, Bk, Ck, Dk = (np.asarray(m, dtype=float) for m in (K.A, K.B, K.C, K.D))
+    Ak, Bk, Ck, Dk = (np.asarray(m, dtype=float) for m in out[:4])
     return OutputFeedback(Ak, Bk, Ck, Dk, sensor="velocity", label=d.name,
                           details=d.describe().removeprefix("H2, "), state_prefix="xk",
                           B_w=observer_windup(p, Ak, Bk, Ck, Dk))

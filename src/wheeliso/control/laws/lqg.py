@@ -1,6 +1,7 @@
 """LQR state feedback with a Kalman-filter observer (LQG) on the reduced modal plant.
 
-Designed with python-control (``lqr``, ``lqe``) on the plant of
+Designed by scipy's Riccati solver (python-control's ``lqr``, ``lqe`` with
+``method="scipy"``, step for step, without importing it) on the plant of
 :func:`~wheeliso.control.laws.law.plant_state_space` at one design speed (the Ritz basis of
 the study, :func:`~wheeliso.control.study.basis.control_basis`), then used as a fixed
 controller (:class:`~wheeliso.control.laws.output_feedback.OutputFeedback`) at every speed.
@@ -150,16 +151,14 @@ def lqg_problem(p: LoopPlant, d: LQGDesign) -> LQGProblem:
 
 
 def lqg_controller(prob: LQGProblem, d: LQGDesign) -> OutputFeedback:
-    """``x' = (A - B_va K - L S_vel) x + L V_s``, ``V_a = -K x`` (python-control
-    ``lqr`` for ``K``, ``lqe`` for ``L``); an observer, so its anti-windup map is ``B_va``
-    (:mod:`wheeliso.control.laws.anti_windup`)."""
-    import control
-
+    """``x' = (A - B_va K - L S_vel) x + L V_s``, ``V_a = -K x`` (``K`` and ``L`` from the
+    two Riccati equations: :func:`lqr_gain`, :func:`lqe_gain`); an observer, so its
+    anti-windup map is ``B_va`` (:mod:`wheeliso.control.laws.anti_windup`)."""
     p = prob.plant
     try:
-        K, _, _ = control.lqr(p.A, p.B_va, prob.Q, prob.R, prob.N, method="scipy")
-        L, _, _ = control.lqe(p.A, prob.G, p.S_vel, prob.QN, prob.RN, method="scipy")
-    except (ValueError, np.linalg.LinAlgError, control.ControlArgument) as exc:
+        K = lqr_gain(p.A, p.B_va, prob.Q, prob.R, prob.N)
+        L = lqe_gain(p.A, prob.G, p.S_vel, prob.QN, prob.RN)
+    except (ValueError, np.linalg.LinAlgError) as exc:
         raise InputError(f"{d.where}: the LQG Riccati equations have no stabilising "
                          f"solution ({exc}); change the weights") from None
     K, L = np.asarray(K, dtype=float), np.asarray(L, dtype=float)
@@ -168,6 +167,26 @@ def lqg_controller(prob: LQGProblem, d: LQGDesign) -> OutputFeedback:
     return OutputFeedback(A_k, L, -K, np.zeros((k, k)), sensor="velocity",
                           label=d.name, details=d.describe().removeprefix("LQG, "),
                           state_prefix="xhat", B_w=p.B_va)
+
+
+def lqr_gain(A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray,
+             N: FloatArray) -> FloatArray:
+    """The state-feedback gain ``K`` of ``lqr`` with cross weight ``N``: python-control's
+    ``lqr(A, B, Q, R, N, method="scipy")`` operation for operation (scipy's generalised
+    CARE with ``E = I``, then ``K = R^-1 (B^T X E + N^T)``), without importing
+    python-control and ``scipy.signal`` (about 2 s of CPU, issue 28)."""
+    E = np.eye(A.shape[0])
+    X = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N, e=E)
+    return np.asarray(np.linalg.solve(R, B.T @ X @ E + N.T), dtype=float)
+
+
+def lqe_gain(A: FloatArray, G: FloatArray, C: FloatArray, QN: FloatArray,
+             RN: FloatArray) -> FloatArray:
+    """The Kalman gain ``L`` of python-control's ``lqe(A, G, C, QN, RN, method="scipy")``,
+    operation for operation: the dual CARE ``(A^T, C^T, G QN G^T, RN)``, ``L = (RN^-1 C P)^T``."""
+    At, Ct = np.array(A.T, ndmin=2), np.array(C.T, ndmin=2)
+    P = scipy.linalg.solve_continuous_are(At, Ct, G @ QN @ G.T, RN)
+    return np.asarray(np.linalg.solve(RN, Ct.T @ P).T, dtype=float)
 
 
 def noise_rms(system: SecondOrderSystem, loops: FeedbackLoops, law: OutputFeedback,
