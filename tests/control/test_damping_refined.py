@@ -52,6 +52,18 @@ def test_table_is_stable_under_a_one_ulp_change_of_m_c_k(paper_control_study):
         assert abs(new.damping_after - old.damping_after) <= 5e-10, old.label
 
 
+def test_uncontrollable_mode_keeps_its_eigenvalue(paper_control_study):
+    # w6, the axial rotation, is uncontrollable (Eq. 32: the actuators' B_a has no
+    # component on it, test_study), so control leaves its eigenvalue where it was, in
+    # exact arithmetic exactly. Refined, before and after agree to 2e-13 relative here
+    # (2 elements per segment) and 3e-11 at 4 elements per segment; the dense solutions
+    # differed by 2e-9 and 3e-7 relative. Bound 1e-10: the round-off of two refined
+    # values (1e-12 to 8e-11 each, refine.SETTLED), and 20x below the old values here.
+    w6 = next(r for r in paper_control_study.damping if r.mode_type == "axial_rotation")
+    a, b = w6.eigenvalue_before_hz, w6.eigenvalue_after_hz
+    assert abs(b - a) <= 1e-10 * abs(a)
+
+
 def test_before_column_agrees_with_the_dense_eigenvalues(paper_control_study):
     # The old values: the open loop's eigenvalues by LAPACK geev on the balanced first-
     # order matrix B, each accurate to about s_i eps ||B||_2 (s_i the condition number of

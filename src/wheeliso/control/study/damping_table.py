@@ -13,7 +13,7 @@ from wheeliso.analysis.campbell import campbell, mac_matrix
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
 from wheeliso.analysis.modal import ModalResult, damping_ratio, energy_factor, modal, mode_type
 from wheeliso.control.laws.law import ClosedLoop
-from wheeliso.control.study.refine import refine_eigenvalue
+from wheeliso.control.study.refine import refine_eigenvalues
 from wheeliso.control.study.results import DampingRow
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.errors import InputError
@@ -73,7 +73,7 @@ def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
 
     The twelve eigenvalues are refined on the second-order pencils (before: ``system``'s;
     after: the closed loop's, for a static law) by
-    :func:`~wheeliso.control.study.refine.refine_eigenvalue`, so they keep the digits the
+    :func:`~wheeliso.control.study.refine.refine_eigenvalues`, so they keep the digits the
     data have rather than the ``eps ||A||`` of a dense first-order solution; a law with
     states of its own keeps the dense eigenvalues after control."""
     before = modal(system, closed.speed)
@@ -85,19 +85,16 @@ def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
     _, cols = linear_sum_assignment(-mac)
     i1 = cand[cols]
     names = mode_labels([before.types[i] for i in i0], labels)
-    rows = []
-    for k, (a, b) in enumerate(zip(i0, i1, strict=True)):
-        lam0 = refine_eigenvalue(system, closed.speed, before.eigenvalues[a],
-                                 before.shapes[:, a])
-        lam1 = (after.eigenvalues[b] if closed.system is None else refine_eigenvalue(
-            closed.system, closed.speed, after.eigenvalues[b], after.shapes[:, b]))
-        z0, z1 = damping_ratio([lam0, lam1])
-        rows.append(DampingRow(
-            label=names[k], mode_type=before.types[a],
-            eigenvalue_before_hz=complex(lam0 / (2 * np.pi)),
-            eigenvalue_after_hz=complex(lam1 / (2 * np.pi)),
-            damping_before=float(z0), damping_after=float(z1),
-        ))
+    lam0 = refine_eigenvalues(system, closed.speed, before.eigenvalues[i0],
+                              before.shapes[:, i0])
+    lam1 = (after.eigenvalues[i1] if closed.system is None else refine_eigenvalues(
+        closed.system, closed.speed, after.eigenvalues[i1], after.shapes[:, i1]))
+    z0, z1 = damping_ratio(lam0), damping_ratio(lam1)
+    rows = [DampingRow(label=names[k], mode_type=before.types[a],
+                       eigenvalue_before_hz=complex(lam0[k] / (2 * np.pi)),
+                       eigenvalue_after_hz=complex(lam1[k] / (2 * np.pi)),
+                       damping_before=float(z0[k]), damping_after=float(z1[k]))
+            for k, a in enumerate(i0)]
     return tuple(sorted(rows, key=lambda r: r.label))
 
 

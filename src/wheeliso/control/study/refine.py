@@ -9,25 +9,27 @@ least that spectral radius and the low modes' damping ratios keep about five sig
 digits (a one-ulp change of ``A`` moves them by up to 1e-5 relative). No diagonal
 similarity lowers a spectral radius. Newton's method on the pencil itself,
 ``T(lambda) x = (lambda^2 M + lambda D + K) x = 0`` with ``D = C + Omega G1`` (one sparse
-LU of ``T`` per step), started from the dense solution's eigenpair, converges in two to
-four steps to the eigenvalue of the data ``M, D, K`` to their own conditioning: a one-ulp
-change of every entry of ``M, C, K`` moves the table's eigenvalues by < 1e-10 relative
-(tests/control/test_damping_refined.py).
+LU of ``T`` per step; a dense solve on a small dense model), started from the dense
+solution's eigenpair, converges in two steps to the eigenvalue of the data ``M, D, K``
+to their own conditioning: a one-ulp change of every entry of ``M, C, K`` moves the
+table's eigenvalues by < 1e-10 relative (tests/control/test_damping_refined.py).
 """
 
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 
 import numpy as np
 import scipy.sparse as sp
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["refine_eigenvalue"]
+__all__ = ["refine_eigenvalues"]
 
 log = logging.getLogger("wheeliso.control")
+ComplexArray = NDArray[np.complex128]
 
 #: Newton steps at most; from a dense eigenpair (1e-6 off) two reach round-off.
 MAX_STEPS = 8
@@ -42,39 +44,64 @@ SETTLED = 1e-9
 DRIFT = 1e-4
 
 
-def _pencil(system: SecondOrderSystem, speed: float
-            ) -> tuple[sp.csc_array, sp.csc_array, sp.csc_array]:
-    def csc(a: object) -> sp.csc_array:
-        return sp.csc_array(a)
+def _solver(system: SecondOrderSystem, speed: float
+            ) -> Callable[[complex, ComplexArray], tuple[ComplexArray, ComplexArray]]:
+    """``(lam, x) -> (T(lam)^-1 T'(lam) x, T'(lam) x)`` for ``system``'s pencil: a sparse LU on
+    a sparse system (the FE platform), a dense solve on a dense one (a Ritz basis)."""
+    if system.is_sparse:
+        from scipy.sparse.linalg import splu
 
-    return csc(system.M), csc(system.C) + speed * csc(system.G1), csc(system.K)
+        M, K = sp.csc_array(system.M), sp.csc_array(system.K)
+        D = sp.csc_array(system.C) + speed * sp.csc_array(system.G1)
+
+        def sparse(lam: complex, x: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+            dTx = (2 * lam) * (M @ x) + D @ x
+            T = ((lam * lam) * M + lam * D + K).tocsc()
+            return np.asarray(splu(T).solve(dTx), dtype=complex), dTx
+
+        return sparse
+    Md, Cd, Kd, Gd = (np.asarray(a.toarray() if sp.issparse(a) else a, dtype=float)
+                      for a in (system.M, system.C, system.K, system.G1))
+    Dd = Cd + speed * Gd
+
+    def dense(lam: complex, x: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+        dTx = (2 * lam) * (Md @ x) + Dd @ x
+        return np.asarray(np.linalg.solve((lam * lam) * Md + lam * Dd + Kd, dTx),
+                          dtype=complex), dTx
+
+    return dense
 
 
-def refine_eigenvalue(system: SecondOrderSystem, speed: float, lam: complex,
-                      q: NDArray[np.complex128]) -> complex:
-    """The eigenvalue of ``M s^2 + (C + speed G1) s + K`` near ``lam`` [rad/s], Newton's
-    method from the eigenpair ``(lam, q)`` (``q``: the displacement part of a dense
-    eigenvector), normalised on ``q``'s largest entry. Returns ``lam`` unchanged (and
-    logs why) if Newton does not settle within :data:`MAX_STEPS` or drifts further than
-    :data:`DRIFT` from it."""
-    from scipy.sparse.linalg import splu
+def refine_eigenvalues(system: SecondOrderSystem, speed: float, lam: ArrayLike,
+                       q: ArrayLike) -> ComplexArray:
+    """The eigenvalues of ``M s^2 + (C + speed G1) s + K`` near ``lam`` [rad/s] (k,), each by
+    Newton's method from its eigenpair ``(lam[i], q[:, i])`` (``q`` (n, k): the
+    displacement parts of dense eigenvectors), normalised on the largest entry of the
+    start vector. An eigenvalue whose iteration does not settle within
+    :data:`MAX_STEPS`, or drifts further than :data:`DRIFT` from its start, is returned
+    unchanged (and logged)."""
+    lam0 = np.atleast_1d(np.asarray(lam, dtype=complex))
+    Q = np.asarray(q, dtype=complex).reshape(system.n_dofs, lam0.size)
+    solve = _solver(system, float(speed))
+    return np.array([_newton(solve, complex(v), Q[:, i]) for i, v in enumerate(lam0)],
+                    dtype=complex)
 
-    M, D, K = _pencil(system, speed)
-    x = np.asarray(q, dtype=complex)
-    j = int(np.argmax(np.abs(x)))
-    x = x / x[j]
-    lam0 = new = complex(lam)
+
+def _newton(solve: Callable[[complex, ComplexArray], tuple[ComplexArray, ComplexArray]],
+            lam: complex, q: ComplexArray) -> complex:
+    j = int(np.argmax(np.abs(q)))
+    x = q / q[j]
+    new = lam
     for _ in range(MAX_STEPS):
-        T = (new * new) * M + new * D + K
-        u = splu(T.tocsc()).solve((2 * new) * (M @ x) + D @ x)
+        u, _ = solve(new, x)
         step = 1.0 / complex(u[j])
         new, x = new - step, u * step
         if abs(step) <= SETTLED * abs(new):
             break
     else:
         log.warning("eigenvalue %s: Newton on the pencil did not settle; kept LAPACK's", lam)
-        return lam0
-    if abs(new - lam0) > DRIFT * abs(lam0):
+        return lam
+    if abs(new - lam) > DRIFT * abs(lam):
         log.warning("eigenvalue %s: Newton on the pencil went to %s; kept LAPACK's", lam, new)
-        return lam0
+        return lam
     return new
