@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, overload
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.analysis.modal import damping_ratio
@@ -68,6 +69,7 @@ __all__ = [
     "damping_ratios",
     "StabilityResult",
     "check_stability",
+    "dissipative",
 ]
 
 
@@ -233,6 +235,28 @@ def check_stability(
         if action == "warn":
             warnings.warn(msg, stacklevel=2)
     return StabilityResult(gains=g, max_real_part=worst, stable=stable)
+
+
+def dissipative(closed: ClosedLoop) -> bool:
+    """Whether ``closed`` is a second-order loop ``M q'' + (D + Omega G1) q' + K q`` with
+    ``M``, ``K`` and the symmetric part of ``D`` positive definite (Cholesky of each):
+    then every eigenvalue has a negative real part at every speed. (For an eigenpair,
+    ``x^H (s^2 M + s D' + K) x = 0`` divided by ``s``, real part:
+    ``Re(s) (m + k / |s|^2) = -x^H D_sym x < 0``; the gyroscopic ``G1`` is skew and drops
+    out.) Velocity feedback on the paper's element with ``Gc >= 0`` is such a loop
+    (``-B_a S_v`` positive semi-definite, Rayleigh ``C`` definite)."""
+    cs = closed.system
+    if cs is None:
+        return False
+    dense = [np.asarray(a.toarray() if sp.issparse(a) else a, dtype=float)
+             for a in (cs.M, cs.K, cs.C)]
+    dense[2] = 0.5 * (dense[2] + dense[2].T)
+    try:
+        for a in dense:
+            np.linalg.cholesky(a)
+    except np.linalg.LinAlgError:
+        return False
+    return True
 
 
 def _groups(groups: Groups) -> str | tuple[tuple[int, ...], ...]:

@@ -50,7 +50,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from wheeliso.control.laws.closed_loop import StabilityResult, check_stability
+from wheeliso.control.laws.closed_loop import StabilityResult, check_stability, dissipative
 from wheeliso.control.laws.law import ClosedLoop, ControlLaw, VelocityFeedback
 from wheeliso.control.piezo.layers import PiezoPlatform, piezo_platform
 from wheeliso.control.piezo.loops import FeedbackLoops
@@ -170,11 +170,13 @@ def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                    StabilityResult, ClosedLoop, tuple[DampingRow, ...], ControllabilityReport]:
     """Stability (at ``W`` and at the impulse speed), the closed loop at ``W``, its
     damping table and the controllability of the first six modes, on the full system.
-    One eigensolution of the closed loop at ``W`` serves its stability and its modes."""
+    One eigensolution of the closed loop at ``W`` serves its stability and its modes; at
+    the impulse speed a :func:`dissipative` loop needs none."""
     closed = law.close(system, loops, W)
     eig = np.linalg.eig(closed.A)
     stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[eig[0]])
-    _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
+    if not dissipative(closed):  # else stable at every speed: no eigensolution needed
+        _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
     table = damping_table(system, closed, labels=MODE_LABELS, after=closed.modes(eig))
     ctrb = controllability(system, W, n_modes=6, B_c=loops.B_a)
     return stab, closed, table, ctrb
