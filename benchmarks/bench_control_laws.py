@@ -25,6 +25,16 @@ the ratio, with the largest difference of the results. Target: under 30 s. One B
 (set before numpy loads: with several threads on a shared machine OpenBLAS thrashes,
 15x slower on 132 x 132 eigenproblems). ``--record`` writes the CPU rows to
 benchmarks/performance.json (benchmarks/perf_record.py). Not a test.
+
+``--floor [DESIGN ...]`` (default: the three control examples) prints instead, per design,
+what a ``wheeliso analyze --no-figures`` run cannot do without (docs/performance.md, the
+control examples' floor): the CPU of importing every module such a run imports, in a fresh
+process (minimum of three; the libraries numpy, scipy.linalg, scipy.sparse.linalg,
+scipy.optimize, orjson, slycot alone beside it), and, in a second fresh process, the CPU
+of the run's LAPACK-level calls (numpy.linalg, scipy.linalg, scipy.sparse.linalg, slycot's
+sb10hd) where they are made, each dense eigensolution with eigenvectors also timed as
+``eigvals`` on the same matrix: the LAPACK floor counts it at that cost. matplotlib's
+floor for the figures is ``benchmarks/drawing_floor.py DESIGN.toml``.
 """
 
 from __future__ import annotations
@@ -35,9 +45,13 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import json  # noqa: E402
+import subprocess  # noqa: E402
 import sys  # noqa: E402
+import tempfile  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 from perf_record import Row, add_record_flag, record  # noqa: E402
@@ -50,6 +64,10 @@ LIMIT_V = 30.0
 
 
 def main() -> int:
+    if sys.argv[1:2] == ["--floor"]:
+        return floor(sys.argv[2:])
+    if sys.argv[1:2] == ["--lapack-child"]:
+        return lapack_child(sys.argv[2], sys.argv[3])
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--speeds", type=int, default=500)
     p.add_argument("--limit", type=float, default=LIMIT_V, metavar="VOLTS",
@@ -264,6 +282,105 @@ def clipped_runs(design: object, result: object, laws: list[object], names: list
         total += cpu
         print(f"  clipped run-up {name:9s} {cpu:6.1f} s CPU ({what})", flush=True)
     return total
+
+
+FLOOR_EXAMPLES = ("zhou_li_2012_control_laws", "zhou_li_2012_actuator_limits",
+                  "zhou_li_2012_intelligent")
+_LIBS = ("numpy", "scipy.linalg", "scipy.sparse.linalg", "scipy.optimize", "orjson", "slycot")
+_MODULES_OF_RUN = """
+import json, sys
+from wheeliso.cli import main
+main(["analyze", sys.argv[1], "--out", sys.argv[2], "--quiet", "--no-figures"])
+print(json.dumps(sorted(m for m in sys.modules if not m.startswith("_"))))
+"""
+
+
+def _import_cpu(names: list[str]) -> float:
+    code = ("import importlib, time\nt = time.process_time()\n"
+            + "".join(f"try: importlib.import_module({n!r})\nexcept Exception: pass\n"
+                      for n in names)
+            + "print(time.process_time() - t)")
+    return min(float(subprocess.run([sys.executable, "-c", code], capture_output=True,
+                                    text=True, check=True).stdout) for _ in range(3))
+
+
+def floor(designs: list[str]) -> int:
+    """``--floor``: the imports and the LAPACK floor of each design (module docstring)."""
+    paths_ = [Path(d) for d in designs] or [ROOT / "examples" / f"{e}.toml"
+                                            for e in FLOOR_EXAMPLES]
+    for design in paths_:
+        with tempfile.TemporaryDirectory() as tmp:
+            run = subprocess.run([sys.executable, "-c", _MODULES_OF_RUN, str(design),
+                                  f"{tmp}/out"], capture_output=True, text=True, check=True)
+            mods = json.loads(run.stdout.strip().splitlines()[-1])
+            libs = [m for m in _LIBS if m in mods]
+            print(f"{design.stem}: imports {_import_cpu(mods):.2f} s CPU ({len(mods)} "
+                  f"modules; the libraries alone {_import_cpu(libs):.2f} s)", flush=True)
+            subprocess.run([sys.executable, __file__, "--lapack-child", str(design),
+                            f"{tmp}/out2"], check=True)
+    return 0
+
+
+def lapack_child(design: str, out: str) -> int:
+    """``--lapack-child``: time the LAPACK-level calls of one run (a fresh process)."""
+    import scipy.linalg
+    import scipy.sparse.linalg
+
+    calls: dict[tuple[str, str], list[float]] = {}
+    eigvals_of_eig = [0.0, 0.0]  # eig's own CPU, and eigvals' on the same matrices
+    busy = [False]
+    eigvals = np.linalg.eigvals
+
+    def wrap(module: Any, name: str) -> None:
+        f = getattr(module, name)
+
+        def timed(*a: Any, **k: Any) -> Any:
+            if busy[0]:
+                return f(*a, **k)
+            busy[0] = True
+            t = time.process_time()
+            try:
+                return f(*a, **k)
+            finally:
+                dt = time.process_time() - t
+                shape = getattr(a[0], "shape", ()) if a else ()
+                row = calls.setdefault((f"{module.__name__}.{name}", str(shape[-2:])),
+                                       [0, 0.0])
+                row[0] += 1
+                row[1] += dt
+                if module is np.linalg and name == "eig":
+                    t = time.process_time()
+                    eigvals(*a)
+                    eigvals_of_eig[0] += time.process_time() - t
+                    eigvals_of_eig[1] += dt
+                busy[0] = False
+
+        setattr(module, name, timed)
+
+    for name in ("eig", "eigvals", "solve", "cholesky", "svd", "lstsq", "inv", "qr", "eigh",
+                 "eigvalsh"):
+        wrap(np.linalg, name)
+    for name in ("expm", "solve_continuous_are", "solve_continuous_lyapunov", "lu_factor",
+                 "lu_solve", "eigh", "schur", "eig", "eigvals", "solve", "cho_factor",
+                 "svd", "qr", "matrix_balance", "hessenberg"):
+        wrap(scipy.linalg, name)
+    for name in ("splu", "spsolve", "eigsh", "eigs"):
+        wrap(scipy.sparse.linalg, name)
+    try:
+        import slycot
+        wrap(slycot, "sb10hd")
+    except ImportError:
+        pass
+    from wheeliso.cli import main as cli
+
+    cli(["analyze", design, "--out", out, "--quiet", "--no-figures"])
+    lapack = sum(v[1] for v in calls.values())
+    eig, as_eigvals = eigvals_of_eig[1], eigvals_of_eig[0]
+    print(f"  LAPACK-level calls {lapack:.2f} s CPU, of which eig with vectors {eig:.2f} s "
+          f"({as_eigvals:.2f} s as eigvals): LAPACK floor {lapack - eig + as_eigvals:.2f} s")
+    for (name, shape), (n, cpu) in sorted(calls.items(), key=lambda kv: -kv[1][1])[:8]:
+        print(f"  {cpu:7.3f} s {n:6d} x {name} {shape}")
+    return 0
 
 
 if __name__ == "__main__":
