@@ -110,7 +110,10 @@ def main(argv: list[str]) -> int:
 
     ff.FigureWriter.save = floor_save  # type: ignore[method-assign]
     with tempfile.TemporaryDirectory() as tmp:
-        code = cli(["analyze", argv[0], "--out", str(Path(tmp) / "out"), "--quiet"])
+        # one process draws every figure: the early drawers are forks whose CPU and whose
+        # saves this patch would not see
+        code = cli(["analyze", argv[0], "--out", str(Path(tmp) / "out"), "--quiet",
+                    "--figure-workers", "1"])
     imp = import_seconds()
     print(f"{'figure':32s} {'axes':>5s} {'empty twin [s]':>15s}")
     for name, n_axes, cpu in rows:
