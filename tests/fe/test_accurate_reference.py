@@ -16,16 +16,29 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from wheeliso.analysis.basis_check import FullSolves
-from wheeliso.analysis.response_solve import modulus_ratios, output_map
+from wheeliso.analysis import basis_check
+from wheeliso.analysis.basis_check import FullSolves, select_by_response
+from wheeliso.analysis.response_solve import dynamic_stiffness, modulus_ratios, output_map
+from wheeliso.design.settings import AnalysisSettings
+from wheeliso.disturbance import check_disturbances
+from wheeliso.errors import InputError
 from wheeliso.fe.model import wheel_on_platform
+from wheeliso.models.modal_basis import mode_set
 from wheeliso.models.pencil import EXTENDED, Pencil
 from wheeliso.papers.zhou_li_2012.designs import zhou_li_2012_platform
+from wheeliso.pipeline import speed_grid
 from wheeliso.units import rpm
 
 pytestmark = pytest.mark.skipif(not EXTENDED, reason="numpy's longdouble is double here")
+DESIGN = zhou_li_2012_platform()
+
+
+@pytest.fixture(scope="module")
+def fine():  # type: ignore[no-untyped-def]
+    return _platform(128)
 
 
 def _platform(elements: int):  # type: ignore[no-untyped-def]
@@ -67,13 +80,13 @@ def test_residual_is_exact_to_extended_round_off() -> None:
     assert worst_dbl > 1e3 * worst_ext  # the test tells the two apart
 
 
-def test_accurate_outputs_agree_with_an_independent_factor() -> None:
+def test_accurate_outputs_agree_with_an_independent_factor(fine) -> None:  # type: ignore[no-untyped-def]
     """Paper's platform at 128 elements per segment (15,342 dofs; the smallest eigenvalue
     of its scaled K 4e-13, docs/fe.md "Where the mesh limits come from"), the imbalance's
     resonance at 643.5 rpm: the direct solve's force at O is 1.2e-2 off (measured), the
     refined one agrees with the refinement from an independent factor to 6e-7, within
     a few of its own last step (the accuracy extended precision leaves, 3.5e-7)."""
-    s = _platform(128)
+    s = fine
     assert s.n_dofs == 15342
     w = float(rpm(643.5))
     solves = FullSolves(s)
@@ -114,3 +127,55 @@ def test_dense_system_is_returned_as_solved() -> None:
     got, moved = FullSolves(dense).accurate(1.0, w)
     assert moved == 0.0
     np.testing.assert_array_equal(got, FullSolves(dense).outputs(1.0, w))
+
+
+def _check_args(speeds: np.ndarray) -> tuple:  # type: ignore[type-arg]
+    return (DESIGN.wheel, check_disturbances(DESIGN.disturbances), speeds,
+            DESIGN.wheel.abs_speed_range)
+
+
+def _old_floor(s, rows, speeds: np.ndarray) -> float:  # type: ignore[no-untyped-def]
+    """The floor the check accepted by before: one refinement step in double written out
+    (SuperLU on ``dynamic_stiffness``'s sum), relative to each panel's largest output."""
+    B = np.asarray(s.B, dtype=complex)
+    panels = basis_check._panels(s.outputs)
+    worst = 0.0
+    for order, F, idx, _ in rows:
+        for i in idx:
+            w = order * speeds[i]
+            Z = sp.csc_array(dynamic_stiffness(s, speeds[i], w), dtype=complex)
+            lu = spla.splu(Z)
+            X = lu.solve(B)
+            Y = output_map(s, w)
+            out, step = Y @ X @ F[i], Y @ lu.solve(B - Z @ X) @ F[i]
+            worst = max(worst, max(float(np.abs(step[p]).max() / np.abs(out[p]).max())
+                                   for p in panels))
+    return worst
+
+
+def test_a_basis_the_old_floor_passed_on_a_fine_mesh_is_refused(fine) -> None:  # type: ignore[no-untyped-def]
+    """128 elements per segment (past the design file's cap; through the API): the 8
+    modes are 1e-2 from the direct solves, within 10 times the old floor (4.9e-3: the old
+    check passed them "at the solver's floor"), 5.5e-3 from the accurate solves (the
+    model solved accurately, the test above; measured): refused, naming the model."""
+    speeds = speed_grid(DESIGN, AnalysisSettings())[::4]
+    red = mode_set(fine, 10).reduction(8)
+    solves = FullSolves(fine)
+    err, rows, _ = basis_check._compared(red, solves, *_check_args(speeds))
+    assert 1e-4 < err <= 10 * _old_floor(fine, rows, speeds)  # the old check's pass
+    with pytest.raises(InputError, match=r"error 0\.005\d* against the full model of 15342 "
+                                         r"dofs solved accurately"):
+        select_by_response([(8, red)], fine, *_check_args(speeds), tol=1e-4, solves=solves)
+
+
+def test_a_basis_within_the_tolerance_of_the_accurate_solves_is_accepted() -> None:
+    """48 elements per segment, the whole sweep: the direct solves are 1.4e-4 off at the
+    speeds compared (measured: docs/fe.md, "Where the mesh limits come from"), the 8
+    modes 1.7e-4 from them and 3.6e-5 from the accurate solves (the model's own error
+    at 16 elements, where the direct solves are accurate, is 3.6e-5 too): accepted."""
+    s = _platform(48)
+    speeds = speed_grid(DESIGN, AnalysisSettings())
+    red = mode_set(s, 10).reduction(8)
+    n, check = select_by_response([(8, red)], s, *_check_args(speeds), tol=1e-4)
+    assert n == 8 and check.accurate and check.errors[0] > 1e-4
+    assert check.error < 1e-4

@@ -1,10 +1,10 @@
 """The FE basis check's floor and its work done once (issue 28 section 2).
 
 Sources: the Rayleigh functional is checked against LAPACK's eigenpairs of a small dense
-problem (an independent solver); the floor logic of both checks by simulating a solver's
-round-off (the reference perturbed, its vectors exact) on the paper's platform, and on a
-fine mesh where ARPACK's own error reaches the tolerance (slow); the reuse by counting
-factorisations and meshes.
+problem (an independent solver); the frequency check's floor and the response check's
+accurate solves by simulating a solver's round-off (the reference perturbed, its vectors
+exact) on the paper's platform, and on a fine mesh where ARPACK's own error reaches the
+tolerance (slow); the reuse by counting factorisations and meshes.
 """
 
 from __future__ import annotations
@@ -168,26 +168,32 @@ def test_the_reduced_sweep_of_the_check_is_the_response_sweep(full) -> None:  # 
         np.testing.assert_allclose(Y, h.outputs, rtol=1e-12, atol=1e-12 * np.abs(Y).max())
 
 
-def test_the_response_check_accepts_at_its_floor_and_refuses_a_small_basis(
+def test_the_response_check_sees_past_the_direct_solves_error_not_a_small_basis(
         full, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[no-untyped-def]
+    """The direct solves given an error of 1e-3 (a solver's round-off simulated; on 128
+    elements per segment it is 1e-2, tests/fe/test_accurate_reference.py): the corrected
+    8 modes, 3.6e-5 from the model (at 462 dofs the direct solves are accurate:
+    tests/fe/test_lazy_accurate.py), pass against the accurate solves, their error theirs;
+    modes alone, 1-6 % off, are refused naming the model's size."""
     sweep = speed_grid(DESIGN, AnalysisSettings())[::4]
     args = (full, DESIGN.wheel, check_disturbances(DESIGN.disturbances), sweep,
             DESIGN.wheel.abs_speed_range)
-    solves = FullSolves(full)
-    solves.outputs(1.0, float(sweep[-1]))
-    floor = np.abs(solves.floor(1.0, float(sweep[-1]))).max()
-    assert 0 < floor < 1e-6 * np.abs(solves.outputs(1.0, float(sweep[-1]))).max()
     corrected = [(8, modal_reduction(full, 8))]
-    with pytest.raises(InputError, match="not reached by the responses"):
-        select_by_response(corrected, *args, tol=1e-6)  # 3e-5 off, floor ~2e-9
-    real = FullSolves.floor
-    monkeypatch.setattr(basis_check.FullSolves, "floor",
-                        lambda self, o, s: real(self, o, s) * 0 + 1e-5 * self.outputs(o, s))
-    n, check = select_by_response(corrected, *args, tol=1e-6)  # a floor of 1e-5: accepted
-    assert n == 8 and check.at_floor and check.error > 1e-6
+    n, clean = select_by_response(corrected, *args, tol=1e-4)
+    assert not clean.accurate and 3e-5 < clean.error < 1e-4
+    real = FullSolves.outputs
+    monkeypatch.setattr(basis_check.FullSolves, "outputs",
+                        lambda self, o, s: real(self, o, s) * (1 + 1e-3))
+    n, check = select_by_response(corrected, *args, tol=1e-4)
+    assert n == 8 and check.accurate and check.errors[0] > 9e-4
+    # the model's error, not 1e-3: the two references differ by the direct solves' own
+    # error at 462 dofs (8e-11 measured at the check's resonances)
+    assert check.error == pytest.approx(clean.error, abs=1e-9)
     alone = [(8, modal_reduction(full, 8, static_correction=False))]
-    with pytest.raises(InputError, match="not reached by the responses"):
-        select_by_response(alone, *args, tol=1e-6)  # 1-6 % off: no floor hides it
+    with pytest.raises(InputError, match=r"not reached by the responses .* full model of "
+                                         r"462 dofs solved accurately") as exc:
+        select_by_response(alone, *args, tol=1e-4)
+    assert "\n" not in str(exc.value) and "docs/fe.md" in str(exc.value)
 
 
 def test_the_build_and_the_modes_factorise_k_once(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -20,23 +20,22 @@ Cost: the reduced model is swept once per harmonic order for every disturbance a
 kept, :attr:`FullSolves.swept`, for later stages on that model), and each full solve is
 kept per (order, speed) for every candidate basis of the check.
 
-The floor. Where a size's error exceeds the tolerance, each direct solve it was compared
-with is followed by one step of iterative refinement with its own factor (kept for it; a
-size within the tolerance needs no floor, and the study's per-design check none): the
-correction ``d = Z^-1 (B - Z X)`` estimates the solve's forward error
-(Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., section 12.1: in
-working precision the correction is the size of the error of ``X``, which grows with the
-condition of ``Z`` on fine meshes). Its outputs ``(Cd(f) + i w Cv - w^2 Ca) d``, relative
-to the panel's largest output like the error itself, are the **floor**: the accuracy to
-which the full model's outputs at O are known. A basis whose error exceeds the tolerance
-but stays within :data:`FLOOR_FACTOR` times the floor has converged to the solver's
-accuracy: its outputs differ from the full model's by no more than the full model's own
-solve can resolve, and it is accepted as such (:attr:`ResponseCheck.at_floor`) rather
-than refused. The floor bounds the direct solves' error, not the basis's:
-:meth:`FullSolves.accurate` solves the full model to working accuracy (refinement with
-an extended-precision residual), and against it the bases that pass at the floor on fine
-meshes are off by more than the tolerance (docs/fe.md, "What a pass at the floor means");
-the check does not use it yet.
+The accurate solves. Where a size's error against the direct solves exceeds the
+tolerance, the full model is solved again at the same speeds and orders to working
+accuracy (:meth:`FullSolves.accurate`: iterative refinement with the factor of the direct
+solve, the residual in extended precision; made only then, and kept for every size after
+it), and the size is accepted if its outputs are within the tolerance of those, the
+accurate solve's own estimate (its last step's outputs, relative as the error is) added
+to the error. On coarse meshes the direct solves are accurate already and nothing
+changes; on fine ones (past about 32 elements per segment on the paper's platform) the
+direct solves' error, which grows with the condition of ``Z``, can exceed the tolerance
+while the basis is right, and the accurate solves tell the two apart. They do not make a
+fine mesh pass: there the modes, from a factor of ``K`` with its round-off, carry an
+error of their own, which no larger basis removes (docs/fe.md, "What a pass at the floor
+means"), and the check refuses, naming the mesh's size and the error reached. (Before
+issue 28 a size within 10 times one refinement step's correction, "the floor", was
+accepted as converged to the solver's accuracy; the floor bounds the direct solves'
+error, not the basis's, and is no longer made.)
 """
 
 from __future__ import annotations
@@ -65,21 +64,14 @@ from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 from wheeliso.wheel import Wheel
 
-__all__ = ["FLOOR_FACTOR", "FullSolves", "ResponseCheck", "response_error",
-           "response_error_and_floor", "select_by_response"]
+__all__ = ["FullSolves", "ResponseCheck", "accurate_error", "response_error",
+           "select_by_response"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 #: Speeds spread evenly over the sweep that are compared besides the peaks.
 SPREAD = 6
-
-#: A basis whose error at O is within this factor of the floor (the full solves' own
-#: forward-error estimate, module docstring) has converged to the solver's accuracy: one
-#: refinement step estimates the error to within a modest factor (Higham, section 12.1),
-#: and a genuinely too-small basis is off by orders of magnitude more (1-6 % with 8 modes
-#: alone on the paper's platform, against a floor of 2e-9 there).
-FLOOR_FACTOR = 10.0
 
 #: Most refinement steps of :meth:`FullSolves.accurate` (three to four reach working
 #: accuracy at 10^5 dofs near the sharpest resonance, docs/fe.md).
@@ -89,24 +81,22 @@ REFINE_STEPS = 8
 @dataclass
 class FullSolves:
     """Direct solves of the full FE model, kept per (order, speed) for every candidate
-    basis of one check: the output phasors for a unit phasor of each input, (p, m), and
-    the outputs of one refinement step's correction (the floor, module docstring), made
-    when asked for (:meth:`floor`: only a size whose error exceeds the tolerance needs
-    it); ``swept``: the reduced model's sweep of the last candidate compared with them
-    (for a later stage on that model:
+    basis of one check: the output phasors for a unit phasor of each input, (p, m), and,
+    when asked for (:meth:`accurate`: only a size whose error against the direct solves
+    exceeds the tolerance needs them), the full model's outputs solved to working accuracy
+    with the last refinement step's outputs (``exact``); ``swept``: the reduced model's
+    sweep of the last candidate compared with them (for a later stage on that model:
     :class:`~wheeliso.analysis.basis_sweep.SweptResponses`).
 
-    The factor of each solve is kept for its refinement step while all the factors kept
-    take at most :data:`KEEP_FACTOR_BYTES`; a solve beyond that makes its refinement
-    step at once with its factor (``eager_floor``, a check that may need its floor) or,
-    with ``eager_floor`` False (a check that needs none: the study's per-design one),
-    none, and a floor asked for later factorises that ``Z`` again (the same numbers)."""
+    The factor of each solve is kept for its refinement while all the factors kept take
+    at most :data:`KEEP_FACTOR_BYTES`; an accurate solve beyond that factorises that ``Z``
+    again (the same numbers)."""
 
     system: SecondOrderSystem
     transfer: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
-    correction: dict[tuple[float, float], ComplexArray] = field(default_factory=dict)
+    exact: dict[tuple[float, float], tuple[ComplexArray, ComplexArray]] = field(
+        default_factory=dict)
     swept: SweptResponses | None = None
-    eager_floor: bool = True
     _pencil: Pencil | None = field(default=None, repr=False)
     _kept: dict[tuple[float, float], tuple[Any, Any, ComplexArray, ComplexArray]] = field(
         default_factory=dict, repr=False)
@@ -123,8 +113,6 @@ class FullSolves:
             if self._kept_bytes + size <= KEEP_FACTOR_BYTES:
                 self._kept[key] = (solve, Z, X, Y)
                 self._kept_bytes += size
-            elif self.eager_floor:
-                self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
         return self.transfer[key]
 
     def _solved(self, order: float, speed: float) -> tuple[Any, Any, ComplexArray, Any, int]:
@@ -138,7 +126,7 @@ class FullSolves:
             z = self._pencil.values(float(speed), w, modulus_ratios(s, [w])[:, 0])
             lu = spla.splu(self._pencil.csc(z))
             solve, size = lu.solve, 24 * (lu.L.nnz + lu.U.nnz) + z.nbytes
-            Z: Any = (self._pencil, z)  # made CSR for a refinement step, if asked
+            Z: Any = (self._pencil, z)  # its entries, for the refinement's residual
         else:
             Z = dynamic_stiffness(s, float(speed), w)
             dense = sla.lu_factor(np.asarray(Z, dtype=complex))
@@ -146,16 +134,6 @@ class FullSolves:
             size = dense[0].nbytes
         X = solve(B)
         return solve, Z, X, output_map(s, w), size + 2 * X.nbytes
-
-    def floor(self, order: float, speed: float) -> ComplexArray:
-        """The outputs of the refinement's correction at (``order``, ``speed``), (p, m)."""
-        key = (float(order), float(speed))
-        self.outputs(order, speed)
-        if key not in self.correction:
-            solve, Z, X, Y = (self._kept[key] if key in self._kept
-                              else self._solved(order, speed)[:4])
-            self.correction[key] = self._refined(solve, Z, X, Y, self.system.B)
-        return self.correction[key]
 
     def accurate(self, order: float, speed: float, *, steps: int = REFINE_STEPS
                  ) -> tuple[ComplexArray, float]:
@@ -166,40 +144,33 @@ class FullSolves:
         kept in it, until a step moves the outputs by less than 1e-12 of their largest or
         stops shrinking them (at most ``steps``). It converges where the factor's backward
         error times the condition of ``Z`` is below 1 (Higham, section 12.1; at 10^5 dofs
-        near a resonance three to four steps, docs/fe.md), where the refinement of
-        :meth:`floor`, its residual in double, stagnates at that residual's round-off.
+        near a resonance three to four steps, docs/fe.md), where the refinement with its
+        residual in double stagnates at that residual's round-off. The outputs and the
+        last step's outputs are kept (``exact``) for :data:`REFINE_STEPS` steps.
         A dense system is returned as solved (small: its round-off is far below)."""
-        solve, Z, X, Y, _ = self._solved(order, speed)
+        out, step = self._accurate(order, speed, steps)
+        return out, float(np.abs(step).max() / max(float(np.abs(out).max()), 1e-300))
+
+    def _accurate(self, order: float, speed: float, steps: int
+                  ) -> tuple[ComplexArray, ComplexArray]:
+        key = (float(order), float(speed))
+        if steps == REFINE_STEPS and key in self.exact:
+            return self.exact[key]
+        self.outputs(order, speed)
+        solve, Z, X, Y = (self._kept[key] if key in self._kept
+                          else self._solved(order, speed)[:4])
         if not isinstance(Z, tuple):
-            return np.asarray(Y @ X), 0.0
-        pencil, z = Z
-        B = np.asarray(self.system.B, dtype=complex)
-        Yx = np.asarray(Y).astype(np.clongdouble)
-        x = np.asarray(X).astype(np.clongdouble)
-        out = Yx @ x
-        moved, last = math.inf, math.inf
-        for _ in range(steps):
-            d = solve(np.asarray(pencil.residual(z, x, B), dtype=complex))
-            x = x + d.astype(np.clongdouble)
-            step = np.asarray(Y @ d)
-            out = Yx @ x
-            moved = float(np.abs(step).max() / max(float(np.abs(out).max()), 1e-300))
-            if moved <= 1e-12 or moved >= 0.5 * last:
-                break
-            last = moved
-        return np.asarray(out, dtype=complex), moved
-
-    @staticmethod
-    def _refined(solve: Any, Z: Any, X: ComplexArray, Y: Any, B: Any) -> ComplexArray:
-        """``Y d``, ``d = Z^-1 (B - Z X)``: one refinement step (module docstring)."""
-        if isinstance(Z, tuple):  # a sparse Z kept as its pencil's entries
-            Z = Z[0].csr(Z[1])
-        return np.asarray(Y @ solve(np.asarray(B, dtype=complex) - Z @ X))
+            got = (self.transfer[key], np.zeros_like(self.transfer[key]))
+        else:
+            got = Z[0].refine(Z[1], solve, X, Y, self.system.B, steps)
+        if steps == REFINE_STEPS:
+            self.exact[key] = got
+        return got
 
 
-#: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the refinement
-#: steps asked for later (a check's every solve to about 2,000 dofs; larger, it refines
-#: as it solves, as memory allows).
+#: Most bytes of factors (and solutions) a :class:`FullSolves` keeps for the accurate
+#: solves asked for later (a check's every solve to about 2,000 dofs; larger, a solve
+#: beyond it is factorised again when its accurate solve is asked for).
 KEEP_FACTOR_BYTES = 16 * 2**20
 
 
@@ -212,33 +183,34 @@ class ResponseCheck:
     n_modes : tuple of int
         Basis sizes tried (modes; each with its residual vectors), in order.
     errors : tuple of float
-        Largest relative error of an output at O at the speeds compared, per size tried
-        (relative to the largest output of its panel there).
+        Largest relative error of an output at O against the full model's direct solves at
+        the speeds compared, per size tried (relative to the largest output of its panel
+        there).
     speeds_rpm : tuple of float
         Spin speeds the full model was solved at (for the last size tried) [rpm].
     n_solves : int
-        Sparse complex factorisations of the full model, over every size tried.
-    floors : tuple of float
-        The full solves' own accuracy at the speeds compared, per size tried, relative as
-        ``errors`` are (module docstring); NaN for a size within the tolerance (its floor
-        is not needed, and not found).
-    at_floor : bool
-        Whether the size chosen passed by the floor: its error is above the tolerance
-        but within :data:`FLOOR_FACTOR` times the floor (converged to the solver's
-        accuracy).
+        Direct solves of the full model (a sparse complex LU each), over every size tried.
+    accurate_errors : tuple of float
+        Per size tried, its largest relative error against the full model solved to
+        working accuracy (:meth:`FullSolves.accurate`) plus that solve's own estimate (its
+        last refinement step's outputs), relative as ``errors`` are; NaN for a size within
+        the tolerance of the direct solves (no accurate solve is made for it).
+    accurate : bool
+        Whether the size chosen passed against the accurate solves: its error against the
+        direct solves exceeds the tolerance, its ``accurate_errors`` entry does not.
     """
 
     n_modes: tuple[int, ...]
     errors: tuple[float, ...]
     speeds_rpm: tuple[float, ...]
     n_solves: int
-    floors: tuple[float, ...] = ()
-    at_floor: bool = False
+    accurate_errors: tuple[float, ...] = ()
+    accurate: bool = False
 
     @property
     def error(self) -> float:
-        """The error of the size chosen (the last tried)."""
-        return self.errors[-1]
+        """The error of the size chosen (the last tried; :attr:`accurate`: by them)."""
+        return self.accurate_errors[-1] if self.accurate else self.errors[-1]
 
 
 def _panels(names: Sequence[str]) -> list[NDArray[np.intp]]:
@@ -285,6 +257,49 @@ def _reduced_harmonics(reduced: SecondOrderSystem, wheel: Wheel,
     return [(k, F, Y) for _, k, F, Y in sweep(reduced, wheel, disturbances, speeds).items]
 
 
+def _relative(red: ComplexArray, full: ComplexArray, panels: list[NDArray[np.intp]],
+              allow: ComplexArray | None = None) -> float:
+    """Largest ``|red - full|`` (plus ``|allow|``) of an output, relative to the largest
+    ``|full|`` of its panel at each speed (rows: speeds)."""
+    worst = 0.0
+    for p in panels:
+        scale = np.abs(full[:, p]).max(axis=1)
+        ok = scale > 0
+        if np.any(ok):
+            dev = np.abs(red[:, p] - full[:, p])
+            if allow is not None:
+                dev = dev + np.abs(allow[:, p])
+            worst = max(worst, float(np.max(dev.max(axis=1)[ok] / scale[ok])))
+    return worst
+
+
+Compared = list[tuple[float, ComplexArray, NDArray[np.intp], ComplexArray]]
+
+
+def _compared(reduced: SecondOrderSystem, solves: FullSolves, wheel: Wheel,
+              disturbances: Sequence[Disturbance], speeds: FloatArray,
+              speed_range: tuple[float, float]
+              ) -> tuple[float, Compared, tuple[float, ...]]:
+    """:func:`response_error` and, per harmonic compared, (order, its input phasors, the
+    grid indices compared, the reduced outputs there)."""
+    if reduced.outputs != solves.system.outputs or reduced.inputs != solves.system.inputs:
+        raise InputError("the reduced model must have the full model's inputs and outputs")
+    panels = _panels(reduced.outputs)
+    worst = 0.0
+    compared: set[float] = set()
+    solves.swept = sweep(reduced, wheel, disturbances, speeds)
+    rows: Compared = []
+    for _, order, F, Y in solves.swept.items:
+        idx = _check_indices(np.abs(Y), speeds, speed_range, panels)
+        if idx.size == 0 or not np.any(F[idx]):
+            continue
+        full = np.array([solves.outputs(order, speeds[i]) @ F[i] for i in idx])
+        compared |= {float(speeds[i]) for i in idx}
+        rows.append((order, F, idx, Y[idx]))
+        worst = max(worst, _relative(Y[idx], full, panels))
+    return worst, rows, tuple(sorted(compared))
+
+
 def response_error(
     reduced: SecondOrderSystem,
     solves: FullSolves,
@@ -295,59 +310,39 @@ def response_error(
 ) -> tuple[float, tuple[float, ...]]:
     """Largest relative error of ``reduced``'s outputs at O against the full model's direct
     solves (``solves``) at the peak speeds of each harmonic of each disturbance, and the
-    speeds compared [rad/s] (no floor: :func:`response_error_and_floor`)."""
-    err, _, compared = response_error_and_floor(reduced, solves, wheel, disturbances,
-                                                speeds, speed_range, tol=math.inf)
+    speeds compared [rad/s] (against the accurate solves: :func:`accurate_error`)."""
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    err, _, compared = _compared(reduced, solves, wheel, disturbances, speeds, speed_range)
     return err, compared
 
 
-def response_error_and_floor(
+def _accurate_error(solves: FullSolves, rows: Compared, speeds: FloatArray,
+                    panels: list[NDArray[np.intp]]) -> float:
+    """The error of the reduced outputs ``rows`` against the accurate solves, plus their
+    own estimate (the last refinement step's outputs; module docstring)."""
+    worst = 0.0
+    for order, F, idx, red in rows:
+        got = [solves._accurate(order, speeds[i], REFINE_STEPS) for i in idx]
+        full = np.array([g[0] @ F[i] for g, i in zip(got, idx, strict=True)])
+        step = np.array([g[1] @ F[i] for g, i in zip(got, idx, strict=True)])
+        worst = max(worst, _relative(red, full, panels, allow=step))
+    return worst
+
+
+def accurate_error(
     reduced: SecondOrderSystem,
     solves: FullSolves,
     wheel: Wheel,
     disturbances: Sequence[Disturbance],
     speeds: FloatArray,
     speed_range: tuple[float, float],
-    tol: float | None = None,
 ) -> tuple[float, float, tuple[float, ...]]:
-    """:func:`response_error` and the floor at the speeds compared (the full solves' own
-    accuracy, relative as the error is; module docstring). ``tol``: the floor is only
-    found where the error exceeds it (NaN where it does not: a size within the tolerance
-    needs no floor); None: always."""
-    if reduced.outputs != solves.system.outputs or reduced.inputs != solves.system.inputs:
-        raise InputError("the reduced model must have the full model's inputs and outputs")
-    panels = _panels(reduced.outputs)
+    """:func:`response_error` and the error against the full model solved to working
+    accuracy (:meth:`FullSolves.accurate`) at the same speeds, its own estimate added."""
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    worst = 0.0
-    compared: set[float] = set()
-    solves.swept = sweep(reduced, wheel, disturbances, speeds)
-    rows = []
-    for _, order, F, Y in solves.swept.items:
-        idx = _check_indices(np.abs(Y), speeds, speed_range, panels)
-        if idx.size == 0 or not np.any(F[idx]):
-            continue
-        full = np.array([solves.outputs(order, speeds[i]) @ F[i] for i in idx])
-        red = Y[idx]
-        compared |= {float(speeds[i]) for i in idx}
-        rows.append((order, F, idx, full))
-        for p in panels:  # relative to the panel's largest output at each speed
-            scale = np.abs(full[:, p]).max(axis=1)
-            ok = scale > 0
-            if np.any(ok):
-                dev = np.abs(red[:, p] - full[:, p]).max(axis=1)
-                worst = max(worst, float(np.max(dev[ok] / scale[ok])))
-    if tol is not None and worst <= tol:
-        return worst, math.nan, tuple(sorted(compared))
-    floor = 0.0
-    for order, F, idx, full in rows:
-        dfull = np.array([solves.floor(order, speeds[i]) @ F[i] for i in idx])
-        for p in panels:
-            scale = np.abs(full[:, p]).max(axis=1)
-            ok = scale > 0
-            if np.any(ok):
-                fl = np.abs(dfull[:, p]).max(axis=1)
-                floor = max(floor, float(np.max(fl[ok] / scale[ok])))
-    return worst, floor, tuple(sorted(compared))
+    err, rows, compared = _compared(reduced, solves, wheel, disturbances, speeds,
+                                    speed_range)
+    return err, _accurate_error(solves, rows, speeds, _panels(reduced.outputs)), compared
 
 
 def select_by_response(
@@ -361,32 +356,44 @@ def select_by_response(
     solves: FullSolves | None = None,
 ) -> tuple[int, ResponseCheck]:
     """The first of ``reductions`` (size, reduced model; smallest first) whose responses at
-    O are within ``tol`` of the full model's (:func:`response_error`), or within
-    :data:`FLOOR_FACTOR` times the floor where that is above ``tol`` (converged to the
-    solver's accuracy), with the check. Raises :class:`InputError` when none is.
-    ``solves``: the full model's solves already made (the same ``full``), kept and added to;
-    its ``swept`` is then the chosen size's reduced sweep."""
+    O are within ``tol`` of the full model's direct solves (:func:`response_error`), or,
+    where they are not, within ``tol`` of the full model solved to working accuracy, its
+    own estimate allowed for (:func:`accurate_error`), with the check. Raises
+    :class:`InputError` when none is. ``solves``: the full model's solves already made
+    (the same ``full``), kept and added to; its ``swept`` is then the chosen size's
+    reduced sweep."""
     if solves is None or solves.system is not full:
         solves = FullSolves(full)
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    panels = _panels(full.outputs)
     sizes: list[int] = []
     errors: list[float] = []
-    floors: list[float] = []
+    accurate: list[float] = []
     compared: tuple[float, ...] = ()
     for n, red in reductions:
-        err, fl, compared = response_error_and_floor(red, solves, wheel, disturbances,
-                                                     speeds, speed_range, tol)
+        err, rows, compared = _compared(red, solves, wheel, disturbances, speeds,
+                                        speed_range)
+        acc = math.nan if err <= tol else _accurate_error(solves, rows, speeds, panels)
         sizes.append(n)
         errors.append(err)
-        floors.append(fl)
-        if err <= tol or err <= FLOOR_FACTOR * fl:
+        accurate.append(acc)
+        if err <= tol or acc <= tol:
             break
     else:
-        raise InputError(
-            f"tol = {tol:g} not reached by the responses at O with up to {sizes[-1]} modes "
-            f"and their residual vectors (error {errors[-1]:.3g}, the full solves' own "
-            f"accuracy {floors[-1]:.2g}); raise the tolerance or lower the highest "
-            "harmonic order"
-        )
+        raise InputError(_refusal(tol, sizes[-1], errors[-1], accurate[-1], full.n_dofs))
     rpm = tuple(float(to_rpm(v)) for v in compared)
     return sizes[-1], ResponseCheck(tuple(sizes), tuple(errors), rpm, len(solves.transfer),
-                                    tuple(floors), at_floor=errors[-1] > tol)
+                                    tuple(accurate), accurate=errors[-1] > tol)
+
+
+def _refusal(tol: float, n: int, err: float, acc: float, n_dofs: int) -> str:
+    """The one-line refusal of :func:`select_by_response`."""
+    head = (f"tol = {tol:g} not reached by the responses at O with up to {n} modes and "
+            "their residual vectors")
+    if math.isnan(acc):  # a size within tol of the direct solves ends the check
+        return f"{head} (error {err:.3g}); raise the tolerance"
+    return (f"{head} (error {acc:.3g} against the full model of {n_dofs} dofs solved "
+            f"accurately, {err:.3g} against its direct solves); raise the tolerance, "
+            "lower the highest harmonic order, or mesh coarser: past about 32 elements "
+            "per segment the modes carry the round-off of K (docs/fe.md, \"Where the mesh "
+            "limits come from\")")

@@ -137,6 +137,30 @@ class Pencil:
             out[:, j] = B2[:, j] - col
         return out.reshape(np.shape(B))
 
+    def refine(self, z: ComplexArray, solve: Any, X: ComplexArray, Y: Any, B: Any,
+               steps: int) -> tuple[ComplexArray, ComplexArray]:
+        """Iterative refinement of ``X`` (``Z X = B``, ``solve`` a factor's solve), the
+        residual by :meth:`residual`, the solution kept in ``longdouble``, until a step
+        moves the outputs ``Y X`` by at most 1e-12 of their largest or by more than half
+        the step before (stagnation), at most ``steps``: the outputs and the last step's
+        (:meth:`wheeliso.analysis.basis_check.FullSolves.accurate`)."""
+        B = np.asarray(B, dtype=complex)
+        Yx = np.asarray(Y).astype(np.clongdouble)
+        x = np.asarray(X).astype(np.clongdouble)
+        out = Yx @ x
+        step = np.zeros(out.shape, dtype=complex)
+        last = np.inf
+        for _ in range(steps):
+            d = solve(np.asarray(self.residual(z, x, B), dtype=complex))
+            x = x + d.astype(np.clongdouble)
+            step = np.asarray(Y @ d)
+            out = Yx @ x
+            moved = float(np.abs(step).max() / max(float(np.abs(out).max()), 1e-300))
+            if moved <= 1e-12 or moved >= 0.5 * last:
+                break
+            last = moved
+        return np.asarray(out, dtype=complex), step
+
 
 def _digest(n: int, clean: list[Any]) -> bytes:
     h = hashlib.blake2b(repr((n, [A.indices.dtype.str for A in clean])).encode(),

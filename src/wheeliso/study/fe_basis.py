@@ -162,7 +162,7 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     tol = design.platform.modal_tolerance
     if err > tol:
         return _full(design, full, speeds, modes=modes)
-    solves = FullSolves(full, eager_floor=False)  # this check needs no floor
+    solves = FullSolves(full)  # against the direct solves only: no accurate solve made
     resp, _ = response_error(small, solves, design.wheel,
                              check_disturbances(design.disturbances), speeds,
                              design.wheel.abs_speed_range)
