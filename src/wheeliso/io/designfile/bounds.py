@@ -66,12 +66,14 @@ MIN_N_BEAMS = 3
 #: Most folded beams (strips that clash are refused by the geometry check anyway).
 MAX_N_BEAMS = 32
 #: Most beam elements per segment, a bound of accuracy, not of cost: the frequencies
-#: converge to 1e-6 by 16 elements, and past 64 the round-off of the assembled stiffness
-#: (the smallest eigenvalue of the scaled K falls as elements^-4) outgrows the
-#: discretisation error: K_A moves by 2e-6 at 64, 5e-4 at 256, 3e-2 at 834 elements per
-#: segment on the paper's 1.5 mm strips, more on thinner ones (docs/fe.md, "Where the
-#: mesh limits come from").
-MAX_ELEMENTS_PER_SEGMENT = 64
+#: converge to 1e-6 by 16 elements, and past 32 the round-off of the assembled stiffness
+#: (the smallest eigenvalue of the scaled K falls as elements^-4) outgrows the basis
+#: check's tolerance (1e-4): on the paper's 1.5 mm strips the direct solves are within
+#: 4.8e-5 of the model solved accurately at 32, 7.8e-5 at 40, 1.4e-4 at 48, 4.6e-4 at 64
+#: elements per segment, and every basis (8 or 40 modes, the modes' own round-off) within
+#: 4.2e-5 of it at 32, 2.1e-4 at 40, 9.8e-5 at 48, 4.6e-4 at 64: the check refuses 40 and
+#: 64 (docs/fe.md, "Where the mesh limits come from").
+MAX_ELEMENTS_PER_SEGMENT = 32
 #: Most beam elements in the whole platform (every beam's segments x elements per
 #: segment; CBARs of a deck), a bound of cost: 16 384 elements are about 98 000 dofs, where
 #: the build and K_A take 0.6 s each, the 40 modes 3 s (12 beams of 5 segments) to 12 s

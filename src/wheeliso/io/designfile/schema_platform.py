@@ -151,11 +151,12 @@ _TEMPLATE: tuple[Key, ...] = (
     Key("elements_per_segment", kind="whole",
         default=default_of(FoldedBeamPlatform, "elements_per_segment"),
         hi=limit("MAX_ELEMENTS_PER_SEGMENT"),
-        why="past 64 round-off outgrows the discretisation error",
-        reason="the frequencies converge to 1e-6 by 16; past 64 the stiffness's round-off "
-               "(condition number ~ elements^4) outgrows the discretisation error "
-               "(K_A moves by 2e-6 at 64, 5e-4 at 256 elements per segment): a bound of "
-               "accuracy, not of cost",
+        why="past 32 round-off outgrows the basis check's tolerance",
+        reason="the frequencies converge to 1e-6 by 16; past 32 the stiffness's round-off "
+               "(condition number ~ elements^4) outgrows the basis check's tolerance "
+               "(the direct solves 4.8e-5 off at 32, 1.4e-4 at 48, 4.6e-4 at 64 elements "
+               "per segment, every basis 2.1e-4 to 4.6e-4 off at 40 and 64: refused): a "
+               "bound of accuracy, not of cost",
         doc="beam elements per segment",
         write=lambda pd: pd.platform.elements_per_segment),
     Key("shear_deformation", kind="flag",
