@@ -1,8 +1,10 @@
 """Benchmark: the whole ``wheeliso analyze`` of the platform example on a fine mesh
 (issue 10, "Speed and memory": under 30 s wall at 64 elements per segment, figures
-included, peak memory under 1 GiB).
+included, peak memory under 1 GiB; since the design file's cap became 32 elements per
+segment, an accuracy bound (docs/fe.md, "Where the mesh limits come from"), measured at
+its finest accepted mesh, 32).
 
-Run: ``PYTHONPATH=src python benchmarks/bench_analyze_fe.py [--elements 16 64]
+Run: ``PYTHONPATH=src python benchmarks/bench_analyze_fe.py [--elements 16 32]
 [--threads 1]``. For each mesh it writes ``examples/zhou_li_2012_platform.toml`` with
 ``elements_per_segment`` replaced into a temporary folder, runs ``python -m wheeliso
 analyze`` on it in a fresh child process with the default figures and with
@@ -60,7 +62,7 @@ def run(args: list[str], threads: int) -> tuple[float, float, float]:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--elements", type=int, nargs="+", default=[4, 16, 64])
+    p.add_argument("--elements", type=int, nargs="+", default=[4, 16, 32])
     p.add_argument("--threads", type=int, default=1)
     args = p.parse_args()
     print(f"{'elements/segment':>16s} {'figures':>8s} {'wall [s]':>9s} {'CPU [s]':>8s} "
@@ -72,7 +74,8 @@ def main() -> int:
                 wall, cpu, rss = run(["analyze", str(cfg), "--out", f"{tmp}/out_{eps}",
                                       "--quiet", "--force", *extra], args.threads)
                 print(f"{eps:16d} {label:>8s} {wall:9.1f} {cpu:8.1f} {rss:15.0f}", flush=True)
-    print(f"targets at 64 elements per segment, figures included: wall < {TARGET_WALL_S:g} s, "
+    print(f"targets at the finest accepted mesh (32 elements per segment), figures "
+          f"included: wall < {TARGET_WALL_S:g} s, "
           f"peak RSS < {TARGET_RSS_MIB:g} MiB")
     return 0
 
