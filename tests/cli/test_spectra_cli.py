@@ -60,8 +60,9 @@ def test_the_run_writes_spectra_csv_and_the_figure(run):
     cfg, out = run
     design, _ = load_design(cfg)
     names = {p.name for p in out.iterdir()}
-    assert {"spectra.csv", "spectra.png"} <= names
-    assert {"spectra.csv", "spectra.png"} <= set(report_files(design))
+    files = {"spectra.csv", "spectra_force.png", "spectra_moment.png"}
+    assert files <= names and "spectra.png" not in names
+    assert files <= set(report_files(design))
 
 
 def test_a_design_without_spectrum_writes_no_spectra(tmp_path):

@@ -15,6 +15,7 @@ from wheeliso.analysis.spectra import design_spectra
 from wheeliso.analysis.spectrum_settings import SpectrumSettings
 from wheeliso.disturbance import Imbalance, read_broadband_psd
 from wheeliso.models.six_dof import reduced_model
+from wheeliso.plot.spectra import plot_spectra
 
 
 @pytest.fixture(scope="module")
@@ -91,3 +92,18 @@ def test_a_couple_transmits_no_force_hard_mounted_and_the_panel_says_so():
     ax_psd, _ = dynamic.plot(quantity="force", legend=False)  # no legend: in the panel
     assert [t.get_text() for t in ax_psd.texts] == [
         "zero, not drawn: Fz on both mounts; Fx, Fy hard-mounted"]
+
+
+def test_one_quantity_is_the_two_columns_of_the_four_that_are_its(spectra):
+    # the report draws the forces and the moments as two figures (spectra_force,
+    # spectra_moment): each the same panels as its two columns of the figure of four
+    every = spectra.plot().axes
+    for k, quantity in enumerate(("force", "moment")):
+        axes = plot_spectra(spectra, quantities=(quantity,)).axes
+        assert len(axes) == 2 * len(spectra.entries)
+        same = [ax for i, ax in enumerate(every) if i % 4 // 2 == k]
+        for ax, ref in zip(axes, same, strict=True):
+            assert ax.get_ylabel() == ref.get_ylabel() and ax.get_title() == ref.get_title()
+            assert [ln.get_label() for ln in ax.lines] == [ln.get_label() for ln in ref.lines]
+            for ln, rl in zip(ax.lines, ref.lines, strict=True):
+                assert np.array_equal(ln.get_ydata(), rl.get_ydata(), equal_nan=True)

@@ -36,7 +36,7 @@ def test_every_file_the_report_writes_comes_from_one_row(cfg):
     # the CSVs: one per row that declares data, then the control-law table
     tables = [n[:-4] for n in names if n.endswith(".csv")]
     laws = ["control_laws"] if design.control is not None and design.control.compare else []
-    assert tables == [f.stem for f in rows if f.data is not None] + laws
+    assert tables == [f.csv[:-4] for f in rows if f.data is not None] + laws
 
 
 def test_the_examples_reach_every_row_but_the_run_up():
@@ -60,7 +60,7 @@ def test_a_finished_run_wrote_the_csv_of_exactly_the_rows_that_declare_data(exam
     # `analyze examples/zhou_li_2012.toml` (tests/conftest.py): the files on disk
     design = load_design(ROOT / "examples" / "zhou_li_2012.toml")[0]
     on_disk = {p.stem for p in example_run.out.glob("*.csv")}
-    assert on_disk == {f.stem for f in figures_of(design) if f.data is not None}
+    assert on_disk == {f.csv[:-4] for f in figures_of(design) if f.data is not None}
     assert {p.stem for p in example_run.out.glob("*.png")} == {
         f.stem for f in figures_of(design)}
 

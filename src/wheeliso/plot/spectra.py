@@ -115,16 +115,19 @@ def _zero_text(zero: dict[str, list[str]]) -> str:
     return "; ".join(f"{', '.join(symbols)} {key}" for key, symbols in by_mounts.items())
 
 
-def plot_spectra(spectra: Spectra, fig: Any = None) -> Any:
-    """One row per entry of ``spectra``: force PSD, its cumulative RMS, moment PSD, its
-    cumulative RMS (:func:`plot_spectrum_comparison`). Returns the figure."""
+def plot_spectra(spectra: Spectra, fig: Any = None, *,
+                 quantities: tuple[str, ...] = ("force", "moment")) -> Any:
+    """One row per entry of ``spectra``: for each of ``quantities`` (``"force"``,
+    ``"moment"``), its PSD and its cumulative RMS (:func:`plot_spectrum_comparison`): four
+    panels a row by default. Returns the figure."""
+    cols = 2 * len(quantities)
     if fig is None:
         from wheeliso.plot.style import fixed_figure
 
-        fig = fixed_figure((17.0, 1.0 + 3.4 * len(spectra.entries)), top=1.0, wspace=0.3,
-                           hspace=0.55)
-    grid = np.atleast_2d(fig.subplots(len(spectra.entries), 4))
+        fig = fixed_figure((1.0 + 4.0 * cols, 1.0 + 3.4 * len(spectra.entries)), top=1.0,
+                           wspace=0.3, hspace=0.55)
+    grid = np.atleast_2d(fig.subplots(len(spectra.entries), cols))
     for row, entry in zip(grid, spectra.entries, strict=True):
-        plot_spectrum_comparison(entry, row[:2], quantity="force")
-        plot_spectrum_comparison(entry, row[2:], quantity="moment")
+        for k, quantity in enumerate(quantities):
+            plot_spectrum_comparison(entry, row[2 * k:2 * k + 2], quantity=quantity)
     return fig

@@ -72,6 +72,14 @@ class ReportFigure:
     data: Callable[[DesignAnalysis, Path], None] | None
     #: What the figure shows and how it was computed (printed under it in ``report.html``).
     caption: str
+    #: The stem of the CSV ``data`` writes, where not the figure's own (two figures drawn
+    #: from one table: ``spectra.csv`` beside ``spectra_force`` and ``spectra_moment``).
+    table: str | None = None
+
+    @property
+    def csv(self) -> str:
+        """The name of the CSV of the figure's curves (with ``data``)."""
+        return f"{self.table or self.stem}.csv"
 
 
 # Every figure the report can write, in writing order (described in the module docstring;
@@ -144,16 +152,23 @@ FIGURES: tuple[ReportFigure, ...] = (
         "covers; waterfall.csv holds every speed); the natural-frequency branches of the "
         "Campbell diagram overlaid, on a logarithmic frequency axis (from half the lowest "
         "natural frequency) so the low crossings get room.")),
+    ReportFigure(  # the spectra in two figures, so that two processes share them
+        "spectra_force", lambda d: d.spectrum is not None,
+        lambda a, log: spectra_figure(a, "force"),
+        lambda a, p: write_spectra_csv(_some(a.spectra), p), table="spectra", caption=(
+        "Spectra of the forces at O, one row per source: the one-sided PSD of each force "
+        "and its cumulative RMS against frequency, on the isolator and hard-mounted (rigid "
+        "base at O). A harmonic disturbance is averaged over the wheel-speed distribution "
+        "(each harmonic's power spread over the frequencies its speeds visit, on a speed "
+        "grid refined at the crossings); a broadband load PSD goes through |H|^2 of the "
+        "model at its speed. An output zero on a mount (e.g. the force of a dynamic "
+        "imbalance, a couple, hard-mounted) is named in its panel's legend, not drawn; "
+        "spectra.csv holds every curve of this figure and the next.")),
     ReportFigure(
-        "spectra", lambda d: d.spectrum is not None, lambda a, log: spectra_figure(a),
-        lambda a, p: write_spectra_csv(_some(a.spectra), p), caption=(
-        "Spectra at O: the one-sided PSD of each force and moment and its cumulative RMS "
-        "against frequency, on the isolator and hard-mounted (rigid base at O). A harmonic "
-        "disturbance is averaged over the wheel-speed distribution (each harmonic's power "
-        "spread over the frequencies its speeds visit, on a speed grid refined at the "
-        "crossings); a broadband load PSD goes through |H|^2 of the model at its speed. An "
-        "output zero on a mount (e.g. the force of a dynamic imbalance, a couple, "
-        "hard-mounted) is named in its panel's legend, not drawn.")),
+        "spectra_moment", lambda d: d.spectrum is not None,
+        lambda a, log: spectra_figure(a, "moment"), None, caption=(
+        "The same for the moments at O (e.g. Mz of an imbalance, zero on both mounts, is "
+        "named in the legend).")),
     ReportFigure(  # the CSV is the record the envelope is taken from
         "run_up", lambda d: d.run_up is not None,
         lambda a, log: run_up_figure(_some(a.run_up), a.design.name, log=log),

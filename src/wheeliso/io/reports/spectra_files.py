@@ -1,4 +1,5 @@
-"""``spectra.csv`` and the spectra figure: the spectra at O as computed by the pipeline.
+"""``spectra.csv`` and the spectra figures (forces, moments): the spectra at O as computed
+by the pipeline.
 
 ``spectra.csv`` is tidy: one row per (source, disturbance, mount, frequency). The sources
 have their own frequency grids (a speed-averaged spectrum spans its harmonics' speeds,
@@ -54,13 +55,15 @@ def write_spectra_csv(spectra: Spectra, path: Path) -> None:
     _write_table(path, SPECTRA_COLUMNS, columns)
 
 
-def spectra_figure(analysis: DesignAnalysis) -> Any:
-    """The figure of ``analysis.spectra``: PSD and cumulative RMS, isolator vs hard mount."""
+def spectra_figure(analysis: DesignAnalysis, quantity: str) -> Any:
+    """The figure of ``analysis.spectra`` of the forces or the moments at O
+    (``quantity``): PSD and cumulative RMS, isolator vs hard mount, one row per source
+    (the report draws the two, so that two processes share them)."""
     from wheeliso.plot.spectra import plot_spectra
     from wheeliso.plot.style import fixed_suptitle
 
     assert analysis.spectra is not None
-    fig = plot_spectra(analysis.spectra)
-    fixed_suptitle(fig, f"Spectra at O, on the isolator and hard-mounted "
-                   f"({analysis.design.name})", 110)
+    fig = plot_spectra(analysis.spectra, quantities=(quantity,))
+    fixed_suptitle(fig, f"Spectra of the {quantity}s at O, on the isolator and "
+                   f"hard-mounted ({analysis.design.name})", 64)
     return fig

@@ -118,8 +118,8 @@ class SpectraSummary(Record):
         lines = ["## Spectra at O: on the isolator and hard-mounted", "",
                  f"Wheel speed distribution of the speed-averaged spectra: {how}. Hard mount: "
                  f"the wheel CoM {self.hard_mount_com_height_above_O_m:g} m above O. "
-                 f"{self.note} The PSDs and cumulative RMS are in `spectra.csv` and "
-                 "`spectra.png`.", ""]
+                 f"{self.note} The PSDs and cumulative RMS are in `spectra.csv`, "
+                 "`spectra_force.png` and `spectra_moment.png`.", ""]
         return lines + [x for e in self.sources for x in e.markdown()]
 
 

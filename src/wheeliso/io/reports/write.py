@@ -36,7 +36,7 @@ def report_files(design: Design, formats: Sequence[str] = DEFAULT_FORMATS, *,
     also ``results.nc`` (:mod:`wheeliso.io.exports.netcdf`).
     """
     figs = figures_of(design)
-    tables = [f.stem + ".csv" for f in figs if f.data is not None]
+    tables = [f.csv for f in figs if f.data is not None]
     tables += ["control_laws.csv"] if compares_laws(design) else []
     tables += [NETCDF_FILE] if netcdf else []
     figures = FigureWriter(formats)
@@ -121,8 +121,8 @@ def _write_data(analysis: DesignAnalysis, folder: Path) -> list[str]:
     names: list[str] = []
     for f in figures_of(analysis.design):
         if f.data is not None:
-            f.data(analysis, folder / f"{f.stem}.csv")
-            names.append(f"{f.stem}.csv")
+            f.data(analysis, folder / f.csv)
+            names.append(f.csv)
     if analysis.control_laws is not None:
         from wheeliso.io.reports.control_laws_files import TABLE_FILE, write_laws_table
 
