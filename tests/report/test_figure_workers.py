@@ -109,3 +109,34 @@ def test_cli_refuses_a_worker_count_out_of_range(value: str, tmp_path: Path,
     assert code == 2
     assert len(err) == 1 and "--figure-workers" in err[0] and value in err[0]
     assert not (tmp_path / "o").exists()
+
+
+@linux
+def test_figures_taken_in_another_order_are_the_same_files_in_writing_order(
+        tmp_path: Path) -> None:
+    # the drawing order (costliest first) changes which process draws what and when,
+    # not the files nor the order of report.html's images
+    stems = [f"f{i}" for i in range(5)]
+    results = {}
+    for name, order, n in (("serial", None, 1), ("reversed", [4, 3, 2, 1, 0], 2)):
+        folder = tmp_path / name
+        folder.mkdir()
+        out = ff.FigureWriter(("png",))
+        with ff.FigurePool(_tiny_figures(False, os.getpid()), stems, folder, out, n,
+                           order=order) as pool:
+            written = pool.finish()
+        results[name] = (written, [s for s, _ in out.images], _files(folder))
+    assert results["reversed"] == results["serial"]
+
+
+def test_the_costliest_figures_are_taken_first_equal_costs_in_writing_order() -> None:
+    from wheeliso.io.designfile.config import load_design
+    from wheeliso.io.reports.figures import drawing_order, figures_of
+
+    root = Path(__file__).resolve().parents[2]
+    figs = figures_of(load_design(root / "examples" / "zhou_li_2012_spectra.toml")[0])
+    stems = [figs[i].stem for i in drawing_order(figs)]
+    # the costs stated in the figure table: spectra 2.0 each, campbell 1.5, the rest 1
+    assert stems == ["spectra_force", "spectra_moment", "campbell", "transmission_static",
+                     "transmission_dynamic"]
+    assert sorted(drawing_order(figs)) == list(range(len(figs)))

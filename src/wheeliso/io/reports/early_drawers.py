@@ -132,8 +132,12 @@ def _take(counter: Any, n: int) -> int:
 def _share(job: tuple[Any, ...], figs: list[Any], counter: Any) -> list[tuple[str, bytes]]:
     """Draw and save the figures taken one by one until none is left; their SVGs."""
     analysis, folder, formats, log = job
+    from wheeliso.io.reports.figures import drawing_order
+
+    order = drawing_order(figs)
     writer = FigureWriter(formats)
-    while (i := _take(counter, len(figs))) < len(figs):
+    while (k := _take(counter, len(figs))) < len(figs):
+        i = order[k]
         writer.save(figs[i].draw(analysis, log), folder / figs[i].stem)
     return writer.images
 

@@ -133,7 +133,7 @@ Draw = Callable[[int], Any]
 
 class FigurePool:
     """Draws figure ``i`` (``draw(i)``) as ``folder / stems[i]`` in ``out``'s formats for
-    every ``i``, with ``workers`` processes (module docstring).
+    every ``i``, with ``workers`` processes (module docstring), taken in ``order``.
 
     With ``workers > 1`` (on Linux) the forks start drawing at once, taking the next
     figure not yet taken, while the caller goes on (writing the CSVs);
@@ -143,8 +143,10 @@ class FigurePool:
     """
 
     def __init__(self, draw: Draw, stems: Sequence[str], folder: Path, out: FigureWriter,
-                 workers: int = 1) -> None:
+                 workers: int = 1, order: Sequence[int] | None = None) -> None:
         self.draw, self.stems, self.folder, self.out = draw, list(stems), folder, out
+        #: The order the processes take the figures in (default: writing order).
+        self.order = list(range(len(self.stems))) if order is None else list(order)
         self.children: list[tuple[Any, Any]] = []
         n = len(self.stems)
         workers = max(1, min(int(workers), n)) if sys.platform.startswith("linux") else 1
@@ -186,7 +188,8 @@ class FigurePool:
     def _draw_taken(self) -> list[tuple[str, bytes]]:
         """Draw and save figures taken one by one until none is left; their SVGs."""
         writer = FigureWriter(self.out.formats)
-        while (i := self._take()) < len(self.stems):
+        while (k := self._take()) < len(self.stems):
+            i = self.order[k]
             writer.save(self.draw(i), self.folder / self.stems[i])
         return writer.images
 

@@ -55,7 +55,8 @@ if TYPE_CHECKING:
     from wheeliso.pipeline import DesignAnalysis
     from wheeliso.spec import Design
 
-__all__ = ["ReportFigure", "FIGURES", "figures_of", "harmonic_table", "compares_laws"]
+__all__ = ["ReportFigure", "FIGURES", "drawing_order", "figures_of", "harmonic_table",
+           "compares_laws"]
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,11 @@ class ReportFigure:
     #: The stem of the CSV ``data`` writes, where not the figure's own (two figures drawn
     #: from one table: ``spectra.csv`` beside ``spectra_force`` and ``spectra_moment``).
     table: str | None = None
+    #: The figure's drawing time, about, in transmission figures (each 0.35 to 0.55 s CPU
+    #: with its SVG; measured on the examples, ``benchmarks/figure_times.py``): the
+    #: drawing processes take the costliest first (:func:`drawing_order`), so that the
+    #: longest figure is not the last one started while the other core waits.
+    cost: float = 1.0
 
     @property
     def csv(self) -> str:
@@ -87,7 +93,7 @@ class ReportFigure:
 FIGURES: tuple[ReportFigure, ...] = (
     ReportFigure(
         "campbell", _always, _draw_campbell,
-        lambda a, p: fd.write_campbell_csv(a.campbell, p), caption=(
+        lambda a, p: fd.write_campbell_csv(a.campbell, p), cost=1.5, caption=(
         "Campbell diagram: the damped natural frequencies against spin speed, full view and "
         "a local view of the low speeds. Branches are tracked from speed to speed by "
         "eigenvector similarity (MAC) and styled by their whirl direction or mode type; the "
@@ -121,7 +127,7 @@ FIGURES: tuple[ReportFigure, ...] = (
         "moment at O.")),
     ReportFigure(
         "platform_3d", _platform, _draw_platform_3d,
-        lambda a, p: fd.write_mesh_csv(_some(a.platform).modes, p), caption=(
+        lambda a, p: fd.write_mesh_csv(_some(a.platform).modes, p), cost=0.8, caption=(
         "The finite element mesh of the platform: the beam elements of the folds "
         "(horizontal and vertical beams), the rigid links from the wheel centre of mass to "
         "the plate nodes, the wheel's outline, the clamped base nodes, the plate centre A "
@@ -134,7 +140,7 @@ FIGURES: tuple[ReportFigure, ...] = (
         "mode's largest translation drawn as 15 % of the platform size.")),
     ReportFigure(
         "transmission_fe_vs_reduced", _platform, _draw_fe_vs_reduced, _write_fe_vs_reduced,
-        caption=(
+        cost=1.6, caption=(
         "Force and moment at O from the FE model (its modal basis) beside the reduced 6-DOF "
         "model built from the platform's equivalent support (Ks and h_AS from the effective "
         "stiffness at A), for the static and the dynamic imbalance, on logarithmic axes; "
@@ -155,7 +161,8 @@ FIGURES: tuple[ReportFigure, ...] = (
     ReportFigure(  # the spectra in two figures, so that two processes share them
         "spectra_force", lambda d: d.spectrum is not None,
         lambda a, log: spectra_figure(a, "force"),
-        lambda a, p: write_spectra_csv(_some(a.spectra), p), table="spectra", caption=(
+        lambda a, p: write_spectra_csv(_some(a.spectra), p), table="spectra", cost=2.0,
+        caption=(
         "Spectra of the forces at O, one row per source: the one-sided PSD of each force "
         "and its cumulative RMS against frequency, on the isolator and hard-mounted (rigid "
         "base at O). A harmonic disturbance is averaged over the wheel-speed distribution "
@@ -166,7 +173,7 @@ FIGURES: tuple[ReportFigure, ...] = (
         "spectra.csv holds every curve of this figure and the next.")),
     ReportFigure(
         "spectra_moment", lambda d: d.spectrum is not None,
-        lambda a, log: spectra_figure(a, "moment"), None, caption=(
+        lambda a, log: spectra_figure(a, "moment"), None, cost=2.0, caption=(
         "The same for the moments at O (e.g. Mz of an imbalance, zero on both mounts, is "
         "named in the legend).")),
     ReportFigure(  # the CSV is the record the envelope is taken from
@@ -338,3 +345,10 @@ FIGURES: tuple[ReportFigure, ...] = (
 def figures_of(design: Design) -> list[ReportFigure]:
     """The figures the report of ``design`` writes, in writing order."""
     return [f for f in FIGURES if f.applies(design)]
+
+
+def drawing_order(figs: list[ReportFigure]) -> list[int]:
+    """The indices of ``figs`` in the order the drawing processes take them: the
+    costliest first (``cost``), equal costs in writing order. The files and the page
+    do not depend on it (each figure is drawn alone, ``report.html`` in writing order)."""
+    return sorted(range(len(figs)), key=lambda i: -figs[i].cost)

@@ -15,7 +15,7 @@ from wheeliso.io.exports.netcdf import NETCDF_FILE
 from wheeliso.io.reports.early_drawers import EarlyDrawers, HandedPool
 from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
 from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigurePool, FigureWriter
-from wheeliso.io.reports.figures import compares_laws, figures_of
+from wheeliso.io.reports.figures import compares_laws, drawing_order, figures_of
 from wheeliso.io.reports.html import REPORT_HTML, html_report
 from wheeliso.io.reports.summary import Summary
 
@@ -104,7 +104,7 @@ def _pool(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *, log: boo
 
     if figs and drawers is not None and drawers.hand(analysis, folder, out.formats, log):
         return HandedPool(drawers, draw, stems, folder, out)
-    return FigurePool(draw, stems, folder, out, workers)
+    return FigurePool(draw, stems, folder, out, workers, drawing_order(figs))
 
 
 def _figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *,
