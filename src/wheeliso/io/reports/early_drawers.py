@@ -7,8 +7,10 @@ analysis instead: it imports matplotlib and the plotting modules on the other co
 the analysis runs, then waits. Once the analysis is done, :meth:`EarlyDrawers.hand`
 sends it (pickled once); the drawer forks ``workers - 1`` siblings of itself (matplotlib
 and the analysis already in their memory), and each takes the next figure not yet
-taken, saves it into the report's staging folder (nowhere else) and hands back the SVG
-for ``report.html``, while the caller writes the summaries and CSVs. The caller draws
+taken (the costliest first), saves it into the report's staging folder (nowhere else)
+and hands back the SVG for ``report.html``, while the caller writes the summaries and
+CSVs: the loop of :class:`~wheeliso.io.reports.figure_files.FigurePool`'s workers
+(:class:`~wheeliso.io.reports.figure_files.SharedFigures`). The caller draws
 only what no process delivered, so the files are the same bytes as drawn in turn
 (tests/report/test_early_drawers.py). Linux only (forks), and only where asked for
 (``workers`` > 1); an analysis that cannot be pickled, or a drawer that failed, is drawn
@@ -23,7 +25,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from wheeliso.io.reports.figure_files import Draw, FigureWriter, complete
+from wheeliso.io.reports.figure_files import Draw, FigureWriter, SharedFigures, collect, complete
 
 if TYPE_CHECKING:
     from wheeliso.pipeline import DesignAnalysis
@@ -90,15 +92,7 @@ class EarlyDrawers:
 
     def images(self) -> dict[str, bytes]:
         """The SVGs the drawers delivered, by stem (a failed drawer delivers none)."""
-        got: dict[str, bytes] = {}
-        for proc, _, res_recv in self.children:
-            try:
-                images = res_recv.recv()
-            except (EOFError, OSError):  # the drawer died without a word
-                images = None
-            proc.join()
-            got.update(images or [])
-        return got
+        return collect([(proc, res_recv) for proc, _, res_recv in self.children])
 
 
 class HandedPool:
@@ -122,37 +116,19 @@ class HandedPool:
         return complete(self.drawers.images(), self.draw, self.stems, self.folder, self.out)
 
 
-def _take(counter: Any, n: int) -> int:
-    with counter.get_lock():
-        i = int(counter.value)
-        counter.value = i + 1
-    return min(i, n)
+def _shared(job: tuple[Any, ...], counter: Any) -> SharedFigures:
+    """The report's figures of the job (the analysis, the staging folder, the formats,
+    ``log``), taken through ``counter``, the costliest first."""
+    from wheeliso.io.reports.figures import drawing_order, figures_of
 
-
-def _share(job: tuple[Any, ...], figs: list[Any], counter: Any) -> list[tuple[str, bytes]]:
-    """Draw and save the figures taken one by one until none is left; their SVGs."""
     analysis, folder, formats, log = job
-    from wheeliso.io.reports.figures import drawing_order
+    figs = figures_of(analysis.design)
 
-    order = drawing_order(figs)
-    writer = FigureWriter(formats)
-    while (k := _take(counter, len(figs))) < len(figs):
-        i = order[k]
-        writer.save(figs[i].draw(analysis, log), folder / figs[i].stem)
-    return writer.images
+    def draw(i: int) -> Any:
+        return figs[i].draw(analysis, log)
 
-
-def _sibling(job: tuple[Any, ...], figs: list[Any], counter: Any, results: Any) -> None:
-    """A fork of the drawer, made once it has the job: its share of the figures."""
-    images: list[tuple[str, bytes]] | None = None
-    try:
-        images = _share(job, figs, counter)
-    except BaseException:  # noqa: BLE001  (drawn by the caller)
-        images = None
-    try:
-        results.send(images)
-    except BaseException:  # noqa: BLE001  (nobody left to tell)
-        pass
+    return SharedFigures(counter, drawing_order(figs), draw, [f.stem for f in figs],
+                         folder, formats)
 
 
 def _drawer(jobs: Any, results: Any, workers: int, callers_ends: tuple[Any, ...]) -> None:
@@ -169,28 +145,14 @@ def _drawer(jobs: Any, results: Any, workers: int, callers_ends: tuple[Any, ...]
         import multiprocessing
 
         from wheeliso.io.reports.figure_files import _warm_up
-        from wheeliso.io.reports.figures import figures_of
 
         _warm_up()
         job = pickle.loads(jobs.recv_bytes())
-        figs = figures_of(job[0].design)
         ctx = multiprocessing.get_context("fork")
-        counter = ctx.Value("i", 0)
-        siblings = []
-        for _ in range(workers - 1):
-            recv, send = ctx.Pipe(duplex=False)
-            proc = ctx.Process(target=_sibling, args=(job, figs, counter, send), daemon=True)
-            proc.start()
-            send.close()
-            siblings.append((proc, recv))
-        images = _share(job, figs, counter)
-        for proc, recv in siblings:
-            try:
-                got = recv.recv()
-            except EOFError:
-                got = None
-            proc.join()
-            images += got or []
+        share = _shared(job, ctx.Value("i", 0))
+        siblings = share.fork(ctx, workers - 1)
+        images = share.draw()
+        images += list(collect(siblings).items())
     except BaseException:  # noqa: BLE001  (EOF: no job came; else drawn by the caller)
         images = None
     try:

@@ -33,8 +33,9 @@ from typing import Any
 
 from wheeliso.errors import InputError
 
-__all__ = ["DEFAULT_FORMATS", "FIGURE_FORMATS", "FigurePool", "FigureWriter", "complete",
-           "default_workers", "parse_formats", "svg_bytes", "MAX_FIGURE_WORKERS"]
+__all__ = ["DEFAULT_FORMATS", "FIGURE_FORMATS", "FigurePool", "FigureWriter", "SharedFigures",
+           "collect", "complete", "default_workers", "parse_formats", "svg_bytes",
+           "MAX_FIGURE_WORKERS"]
 
 #: The figure formats wheeliso writes, in writing order.
 FIGURE_FORMATS = ("png", "svg", "pdf")
@@ -150,7 +151,9 @@ class FigurePool:
         self.children: list[tuple[Any, Any]] = []
         n = len(self.stems)
         workers = max(1, min(int(workers), n)) if sys.platform.startswith("linux") else 1
+        #: The shared counter of the figures taken (``None``: one process, no fork).
         self.next: Any = None
+        self._share: SharedFigures | None = None
         if workers == 1:
             return
         import multiprocessing
@@ -158,12 +161,9 @@ class FigurePool:
         _warm_up()  # imported and loaded once here, before the forks
         ctx = multiprocessing.get_context("fork")
         self.next = ctx.Value("i", 0)
-        for _ in range(workers - 1):
-            recv, send = ctx.Pipe(duplex=False)
-            proc = ctx.Process(target=self._work, args=(send,), daemon=True)
-            proc.start()
-            send.close()
-            self.children.append((proc, recv))
+        self._share = SharedFigures(self.next, self.order, draw, self.stems, folder,
+                                    out.formats)
+        self.children = self._share.fork(ctx, workers - 1)
 
     def __enter__(self) -> FigurePool:
         return self
@@ -176,50 +176,83 @@ class FigurePool:
             proc.join()
         self.children = []
 
-    def _take(self) -> int:
-        """The next figure no process has taken (``len(stems)``: none left)."""
-        if self.next is None:
-            return len(self.stems)
-        with self.next.get_lock():
-            i = int(self.next.value)
-            self.next.value = i + 1
-        return i
+    def finish(self) -> list[str]:
+        """Draw the figures left, collect the workers', and return the names written."""
+        if self._share is None:  # one process: every figure here, in order
+            return [name for i, stem in enumerate(self.stems)
+                    for name in self.out.save(self.draw(i), self.folder / stem)]
+        images = dict(self._share.draw())
+        images.update(collect(self.children))
+        return complete(images, self.draw, self.stems, self.folder, self.out)
 
-    def _draw_taken(self) -> list[tuple[str, bytes]]:
-        """Draw and save figures taken one by one until none is left; their SVGs."""
-        writer = FigureWriter(self.out.formats)
-        while (k := self._take()) < len(self.stems):
+
+class SharedFigures:
+    """Figures ``draw(i)`` -> ``folder / stems[i]`` in ``formats`` that several processes
+    share, each taking the next of ``order`` that none has taken (``counter``: a
+    ``multiprocessing.Value`` made before the forks). The loop of
+    :class:`FigurePool`'s workers and of the early drawers
+    (:mod:`~wheeliso.io.reports.early_drawers`) alike."""
+
+    def __init__(self, counter: Any, order: Sequence[int], draw: Draw, stems: Sequence[str],
+                 folder: Path, formats: Sequence[str]) -> None:
+        self.counter, self.order, self.draw_figure = counter, list(order), draw
+        self.stems, self.folder, self.formats = list(stems), Path(folder), tuple(formats)
+
+    def take(self) -> int:
+        """The next place in ``order`` no process has taken (``len(order)``: none left)."""
+        with self.counter.get_lock():
+            k = int(self.counter.value)
+            self.counter.value = k + 1
+        return min(k, len(self.order))
+
+    def draw(self) -> list[tuple[str, bytes]]:
+        """Draw and save the figures taken one by one until none is left; their SVGs."""
+        writer = FigureWriter(self.formats)
+        while (k := self.take()) < len(self.order):
             i = self.order[k]
-            writer.save(self.draw(i), self.folder / self.stems[i])
+            writer.save(self.draw_figure(i), self.folder / self.stems[i])
         return writer.images
 
-    def _work(self, send: Any) -> None:
-        """A forked worker: the SVGs of the figures it drew through ``send``, or ``None``
-        if drawing failed (the figures it took are then drawn again by :meth:`finish`,
-        which raises what fails)."""
+    def fork(self, ctx: Any, n: int) -> list[tuple[Any, Any]]:
+        """Start ``n`` forks (``ctx``: multiprocessing's fork context), each drawing its
+        share (:meth:`work`); their ``(process, receiving end)`` for :func:`collect`."""
+        children = []
+        for _ in range(n):
+            recv, send = ctx.Pipe(duplex=False)
+            proc = ctx.Process(target=self.work, args=(send,), daemon=True)
+            proc.start()
+            send.close()
+            children.append((proc, recv))
+        return children
+
+    def work(self, send: Any) -> None:
+        """A forked process's share: the SVGs it drew through ``send``, or ``None`` if
+        drawing failed (its figures are then drawn again by the caller, which raises
+        what fails), and ``send`` closed."""
         try:
-            images: list[tuple[str, bytes]] | None = self._draw_taken()
-        except BaseException:  # noqa: BLE001  (reported by drawing again in the parent)
+            images: list[tuple[str, bytes]] | None = self.draw()
+        except BaseException:  # noqa: BLE001  (reported by drawing again in the caller)
             images = None
         try:
             send.send(images)
+        except BaseException:  # noqa: BLE001  (the caller has gone: nobody to tell)
+            pass
         finally:
             send.close()
 
-    def finish(self) -> list[str]:
-        """Draw the figures left, collect the workers', and return the names written."""
-        if self.next is None:  # one process: every figure here, in order
-            return [name for i, stem in enumerate(self.stems)
-                    for name in self.out.save(self.draw(i), self.folder / stem)]
-        images = dict(self._draw_taken())
-        for proc, recv in self.children:
-            try:
-                got = recv.recv()
-            except EOFError:  # the worker died without a word
-                got = None
-            proc.join()
-            images.update(got or [])
-        return complete(images, self.draw, self.stems, self.folder, self.out)
+
+def collect(children: Sequence[tuple[Any, Any]]) -> dict[str, bytes]:
+    """The SVGs, by stem, that the processes ``children`` (``(process, receiving end)``)
+    sent, each joined in turn; one that died without a word or failed sends none."""
+    images: dict[str, bytes] = {}
+    for proc, recv in children:
+        try:
+            got = recv.recv()
+        except (EOFError, OSError):  # the process died without a word
+            got = None
+        proc.join()
+        images.update(got or [])
+    return images
 
 
 def complete(images: dict[str, bytes], draw: Draw, stems: Sequence[str], folder: Path,
