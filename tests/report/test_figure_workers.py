@@ -136,7 +136,7 @@ def test_the_costliest_figures_are_taken_first_equal_costs_in_writing_order() ->
     root = Path(__file__).resolve().parents[2]
     figs = figures_of(load_design(root / "examples" / "zhou_li_2012_spectra.toml")[0])
     stems = [figs[i].stem for i in drawing_order(figs)]
-    # the costs stated in the figure table: spectra 2.0 each, campbell 1.5, the rest 1
-    assert stems == ["spectra_force", "spectra_moment", "campbell", "transmission_static",
-                     "transmission_dynamic"]
+    # the costs stated in the figure table: spectra 1.8 each, transmission 1, campbell 0.8
+    assert stems == ["spectra_force", "spectra_moment", "transmission_static",
+                     "transmission_dynamic", "campbell"]
     assert sorted(drawing_order(figs)) == list(range(len(figs)))

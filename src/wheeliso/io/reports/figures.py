@@ -77,7 +77,8 @@ class ReportFigure:
     #: from one table: ``spectra.csv`` beside ``spectra_force`` and ``spectra_moment``).
     table: str | None = None
     #: The figure's drawing time, about, in transmission figures (each 0.35 to 0.55 s CPU
-    #: with its SVG; measured on the examples, ``benchmarks/figure_times.py``): the
+    #: with its PNG; measured on the examples after matplotlib's import; the spectra's
+    #: with four sources, the FE figures' on the three-fold platform): the
     #: drawing processes take the costliest first (:func:`drawing_order`), so that the
     #: longest figure is not the last one started while the other core waits.
     cost: float = 1.0
@@ -93,7 +94,7 @@ class ReportFigure:
 FIGURES: tuple[ReportFigure, ...] = (
     ReportFigure(
         "campbell", _always, _draw_campbell,
-        lambda a, p: fd.write_campbell_csv(a.campbell, p), cost=1.5, caption=(
+        lambda a, p: fd.write_campbell_csv(a.campbell, p), cost=0.8, caption=(
         "Campbell diagram: the damped natural frequencies against spin speed, full view and "
         "a local view of the low speeds. Branches are tracked from speed to speed by "
         "eigenvector similarity (MAC) and styled by their whirl direction or mode type; the "
@@ -127,14 +128,14 @@ FIGURES: tuple[ReportFigure, ...] = (
         "moment at O.")),
     ReportFigure(
         "platform_3d", _platform, _draw_platform_3d,
-        lambda a, p: fd.write_mesh_csv(_some(a.platform).modes, p), cost=0.8, caption=(
+        lambda a, p: fd.write_mesh_csv(_some(a.platform).modes, p), cost=0.7, caption=(
         "The finite element mesh of the platform: the beam elements of the folds "
         "(horizontal and vertical beams), the rigid links from the wheel centre of mass to "
         "the plate nodes, the wheel's outline, the clamped base nodes, the plate centre A "
         "and the point O of the mounting plane below it.")),
     ReportFigure(
         "mode_shapes", _platform, _draw_mode_shapes,
-        lambda a, p: fd.write_mode_shapes_csv(_some(a.platform).modes, p), caption=(
+        lambda a, p: fd.write_mode_shapes_csv(_some(a.platform).modes, p), cost=1.2, caption=(
         "The lowest undamped mode shapes of the FE model at rest, drawn from the nodal "
         "displacements of each mode over the undeformed mesh (grey), exaggerated: each "
         "mode's largest translation drawn as 15 % of the platform size.")),
@@ -161,7 +162,7 @@ FIGURES: tuple[ReportFigure, ...] = (
     ReportFigure(  # the spectra in two figures, so that two processes share them
         "spectra_force", lambda d: d.spectrum is not None,
         lambda a, log: spectra_figure(a, "force"),
-        lambda a, p: write_spectra_csv(_some(a.spectra), p), table="spectra", cost=2.0,
+        lambda a, p: write_spectra_csv(_some(a.spectra), p), table="spectra", cost=1.8,
         caption=(
         "Spectra of the forces at O, one row per source: the one-sided PSD of each force "
         "and its cumulative RMS against frequency, on the isolator and hard-mounted (rigid "
@@ -173,7 +174,7 @@ FIGURES: tuple[ReportFigure, ...] = (
         "spectra.csv holds every curve of this figure and the next.")),
     ReportFigure(
         "spectra_moment", lambda d: d.spectrum is not None,
-        lambda a, log: spectra_figure(a, "moment"), None, cost=2.0, caption=(
+        lambda a, log: spectra_figure(a, "moment"), None, cost=1.8, caption=(
         "The same for the moments at O (e.g. Mz of an imbalance, zero on both mounts, is "
         "named in the legend).")),
     ReportFigure(  # the CSV is the record the envelope is taken from
