@@ -44,7 +44,10 @@ DEFAULT_FORMATS: tuple[str, ...] = ("png",)
 #: Resolution of the PNG files [dots per inch].
 PNG_DPI = 130
 #: zlib level of the PNG files: 3 encodes about a third faster than PIL's default 6, the
-#: files 0 to 6 % larger (the report's figures, measured).
+#: files 0 to 6 % larger (the report's figures, measured). Measured again on the 17
+#: figures of three examples (spectra, three-fold, uneven), ``savefig`` CPU in all and
+#: bytes: level 0 4.21 s, 101 MB; 1 and 2 4.33 s, 4.0 MB; 3 4.32 s, 3.9 MB; 6 4.75 s,
+#: 3.7 MB: Agg's drawing is the cost, not the encoding, so no lower level gains.
 PNG_COMPRESS_LEVEL = 3
 #: Most processes :func:`default_workers` draws a report's figures with.
 MAX_FIGURE_WORKERS = 4
