@@ -15,7 +15,7 @@ from wheeliso.io.exports.netcdf import NETCDF_FILE
 from wheeliso.io.reports.early_drawers import EarlyDrawers, HandedPool
 from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
 from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigurePool, FigureWriter
-from wheeliso.io.reports.figures import compares_laws, figures_of
+from wheeliso.io.reports.figures import compares_laws, drawing_order, figures_of
 from wheeliso.io.reports.html import REPORT_HTML, html_report
 from wheeliso.io.reports.summary import Summary
 
@@ -36,7 +36,7 @@ def report_files(design: Design, formats: Sequence[str] = DEFAULT_FORMATS, *,
     also ``results.nc`` (:mod:`wheeliso.io.exports.netcdf`).
     """
     figs = figures_of(design)
-    tables = [f.stem + ".csv" for f in figs if f.data is not None]
+    tables = [f.csv for f in figs if f.data is not None]
     tables += ["control_laws.csv"] if compares_laws(design) else []
     tables += [NETCDF_FILE] if netcdf else []
     figures = FigureWriter(formats)
@@ -104,7 +104,7 @@ def _pool(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *, log: boo
 
     if figs and drawers is not None and drawers.hand(analysis, folder, out.formats, log):
         return HandedPool(drawers, draw, stems, folder, out)
-    return FigurePool(draw, stems, folder, out, workers)
+    return FigurePool(draw, stems, folder, out, workers, drawing_order(figs))
 
 
 def _figures(analysis: DesignAnalysis, folder: Path, out: FigureWriter, *,
@@ -121,8 +121,8 @@ def _write_data(analysis: DesignAnalysis, folder: Path) -> list[str]:
     names: list[str] = []
     for f in figures_of(analysis.design):
         if f.data is not None:
-            f.data(analysis, folder / f"{f.stem}.csv")
-            names.append(f"{f.stem}.csv")
+            f.data(analysis, folder / f.csv)
+            names.append(f.csv)
     if analysis.control_laws is not None:
         from wheeliso.io.reports.control_laws_files import TABLE_FILE, write_laws_table
 
