@@ -65,6 +65,18 @@ def test_the_run_writes_spectra_csv_and_the_figure(run):
     assert files <= set(report_files(design))
 
 
+def test_the_report_links_the_shared_csv_under_both_spectra_figures(run):
+    """spectra.csv holds the curves of both spectra figures: each figure's "Files:" line
+    in report.html links it beside the figure's own PNG."""
+    _, out = run
+    page = (out / "report.html").read_text(encoding="utf-8")
+    lines = [ln for ln in page.split("Files: ")[1:] if "spectra_" in ln.split("</figcaption>")[0]]
+    assert len(lines) == 2
+    for line in lines:
+        caption = line.split("</figcaption>")[0]
+        assert '<a href="spectra.csv">' in caption
+
+
 def test_a_design_without_spectrum_writes_no_spectra(tmp_path):
     cfg = tmp_path / "plain.toml"
     cfg.write_text(template_text(), encoding="utf-8")

@@ -174,7 +174,7 @@ FIGURES: tuple[ReportFigure, ...] = (
         "spectra.csv holds every curve of this figure and the next.")),
     ReportFigure(
         "spectra_moment", lambda d: d.spectrum is not None,
-        lambda a, log: spectra_figure(a, "moment"), None, cost=1.8, caption=(
+        lambda a, log: spectra_figure(a, "moment"), None, table="spectra", cost=1.8, caption=(
         "The same for the moments at O (e.g. Mz of an imbalance, zero on both mounts, is "
         "named in the legend).")),
     ReportFigure(  # the CSV is the record the envelope is taken from

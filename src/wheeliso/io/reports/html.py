@@ -111,12 +111,15 @@ def inline_svg(svg: bytes, stem: str) -> str:
 
 
 def _figure(stem: str, svg: bytes, files: Sequence[str],
-            captions: Mapping[str, str] | None = None) -> dict[str, Any]:
+            captions: Mapping[str, str] | None = None,
+            tables: Mapping[str, str] | None = None) -> dict[str, Any]:
     """What the template needs of one figure: its inline SVG, caption (from ``captions``
-    when given, else the report's) and files."""
+    when given, else the report's) and files: its own, and the table it shares with
+    other figures (``tables[stem]``) where that was written."""
     text = caption(stem) if captions is None else captions[stem]
+    shared = (tables or {}).get(stem)
     return {"stem": stem, "caption": text, "svg": inline_svg(svg, stem),
-            "files": [f for f in files if f.rsplit(".", 1)[0] == stem]}
+            "files": [f for f in files if f.rsplit(".", 1)[0] == stem or f == shared]}
 
 
 def _design_groups(resolved: Mapping[str, Any]) -> list[dict[str, Any]]:
@@ -135,7 +138,8 @@ def _design_groups(resolved: Mapping[str, Any]) -> list[dict[str, Any]]:
 def html_report(resolved: Mapping[str, Any] | None, markdown: str,
                 figures: Sequence[tuple[str, bytes]], files: Sequence[str], *,
                 figures_drawn: bool = True, captions: Mapping[str, str] | None = None,
-                lead: str | None = None, command: str = "wheeliso analyze") -> str:
+                lead: str | None = None, command: str = "wheeliso analyze",
+                tables: Mapping[str, str] | None = None) -> str:
     """The text of ``report.html``.
 
     Parameters
@@ -156,6 +160,9 @@ def html_report(resolved: Mapping[str, Any] | None, markdown: str,
         The caption of each figure by stem (default: the analysis report's,
         :mod:`wheeliso.io.reports.captions`); ``lead`` the line under the title and
         ``command`` the command named by a run without figures (another report's).
+    tables : mapping, optional
+        The CSV a figure shares with other figures, by stem (``spectra.csv`` beside
+        ``spectra_force`` and ``spectra_moment``): linked under each of them.
     """
     from jinja2 import Environment, StrictUndefined
     from markdown_it import MarkdownIt
@@ -168,7 +175,7 @@ def html_report(resolved: Mapping[str, Any] | None, markdown: str,
         sections.append(_Section(_slug("Design as resolved", taken), "Design as resolved",
                                  "design", groups=_design_groups(resolved)))
     if figures:
-        figs = [_figure(stem, svg, files, captions) for stem, svg in figures]
+        figs = [_figure(stem, svg, files, captions, tables) for stem, svg in figures]
         sections.append(_Section(_slug("Figures", taken), "Figures", "figures", figures=figs))
     elif not figures_drawn:
         sections.append(_Section(_slug("Figures", taken), "Figures", "markdown", html=(

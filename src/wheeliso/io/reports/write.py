@@ -15,7 +15,7 @@ from wheeliso.io.exports.netcdf import NETCDF_FILE
 from wheeliso.io.reports.early_drawers import EarlyDrawers, HandedPool
 from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
 from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigurePool, FigureWriter
-from wheeliso.io.reports.figures import compares_laws, drawing_order, figures_of
+from wheeliso.io.reports.figures import FIGURES, compares_laws, drawing_order, figures_of
 from wheeliso.io.reports.html import REPORT_HTML, html_report
 from wheeliso.io.reports.summary import Summary
 
@@ -137,6 +137,7 @@ def _write_html(summary: Summary, folder: Path, written: list[str],
     drawn (none with ``--no-figures``: the page says so)."""
     resolved = None if summary.provenance is None else summary.provenance.design_resolved
     text = html_report(resolved, (folder / "summary.md").read_text(encoding="utf-8"),
-                       out.images, written, figures_drawn=bool(out.formats))
+                       out.images, written, figures_drawn=bool(out.formats),
+                       tables={f.stem: f.csv for f in FIGURES if f.table})
     (folder / REPORT_HTML).write_text(text, encoding="utf-8")
     return REPORT_HTML
