@@ -38,6 +38,7 @@ on the machine and its load.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import resource
 import sys
@@ -87,19 +88,21 @@ def well_conditioned(eps: int) -> Any:
 
 
 def clustered(n_segments: int, n_beams: int = 12, eps: int = 64) -> Any:
-    """``n_segments`` segments of ``eps`` elements each, written to the design file as
-    twice as many straight halves of ``eps / 2`` (the same mesh: the design file allows at
-    most 32 elements per segment, ``MAX_ELEMENTS_PER_SEGMENT``)."""
+    """The design file's platform read at 32 elements per segment (its cap,
+    ``MAX_ELEMENTS_PER_SEGMENT``, a bound of the response check's accuracy, not of the
+    modes), then meshed at ``eps`` through the API (``dataclasses.replace``)."""
     data = tomllib.loads(EXAMPLE.read_text(encoding="utf-8"))
     cycle = (("out", 5.0), ("down", 10.0), ("out", 5.0), ("up", 10.0))
-    halves = [{"direction": cycle[i % 4][0], "length_mm": cycle[i % 4][1] / 2}
-              for i in range(n_segments) for _ in range(2)]
     data["platform"].update(
         beam_angles_deg=[360.0 * k / n_beams for k in range(n_beams)], hub_radius_mm=200.0,
-        elements_per_segment=eps // 2, fold={"name": "long", "segment": halves})
+        elements_per_segment=min(eps, 32),
+        fold={"name": "long", "segment": [
+            {"direction": cycle[i % 4][0], "length_mm": cycle[i % 4][1]}
+            for i in range(n_segments)]})
     design, _ = parse_design(data)
     pd = design.platform
-    return wheel_on_platform(pd.platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
+    platform = dataclasses.replace(pd.platform, elements_per_segment=eps)
+    return wheel_on_platform(platform, design.wheel, h_AF=pd.h_AF, h_AO=pd.h_AO,
                              rayleigh=pd.rayleigh)
 
 
