@@ -169,8 +169,10 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
                                      check, n_compare=n_compare, modes=modes)
     except InputError as exc:
         raise InputError(f"platform.modal_basis_tolerance: {exc}") from None
-    log.info("modal basis: %d modes (frequencies: %d; responses at O: error %.2g, %d "
-             "direct solves)", n_modes, n_freq, response.error, response.n_solves)
+    log.info("modal basis: %d modes (frequencies: %d; responses at O: error %.2g%s, %d "
+             "direct solves)", n_modes, n_freq, response.error,
+             " against the full model solved accurately" if response.accurate else "",
+             response.n_solves)
     stages.advance(BASIS_UNITS * speeds.size)
     chosen = modes.reduction(n_modes)
     swept = solves.swept if solves.swept is not None and solves.swept.system is chosen else None

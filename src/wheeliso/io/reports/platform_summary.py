@@ -42,12 +42,18 @@ def isolator_words(rows: dict[str, JsonValue]) -> str:
 
 @dataclass(frozen=True)
 class ResponseCheckRow(Record):
-    """The basis's responses at O against the full model's direct solves."""
+    """The basis's responses at O against the full model's direct solves, and, where a
+    size missed the tolerance against them, against the full model solved accurately
+    (:meth:`wheeliso.analysis.basis_check.FullSolves.accurate`; ``None`` where none was
+    made)."""
 
     candidates: tuple[int, ...]
     max_relative_error_of_outputs_at_O: Numbers
     checked_at_speed_rpm: Numbers
     direct_solves: int
+    max_relative_error_against_accurate_solves: Numbers = ()
+    #: The chosen size passed against the accurate solves, not the direct ones.
+    passed_against_accurate_solves: bool = False
 
 
 @dataclass(frozen=True)
@@ -78,11 +84,19 @@ class ModalBasisRow(Record):
         rc = self.response_check
         if rc is None:
             return text
+        against = ("full model solved accurately (iterative refinement with an "
+                   "extended-precision residual: its direct solves missed the tolerance, "
+                   "docs/fe.md)" if rc.passed_against_accurate_solves else
+                   "full model's direct solves")
+        accurate = ("" if not rc.passed_against_accurate_solves else
+                    f"; against the accurate solves "
+                    f"{fmt(rc.max_relative_error_against_accurate_solves, '.2g')}")
         return text + (
             f", each mode set with its {self.residual_vectors} residual vectors (the static "
-            f"correction); its responses at O within {self.tolerance:g} of the full model's "
-            f"direct solves at {len(rc.checked_at_speed_rpm)} speeds (every peak and a few "
-            f"others; errors {fmt(rc.max_relative_error_of_outputs_at_O, '.2g')} with "
+            f"correction); its responses at O within {self.tolerance:g} of the {against} "
+            f"at {len(rc.checked_at_speed_rpm)} speeds (every peak and a few "
+            f"others; errors {'against the direct solves ' if accurate else ''}"
+            f"{fmt(rc.max_relative_error_of_outputs_at_O, '.2g')}{accurate} with "
             f"{fmt(rc.candidates, 'd')} modes)")
 
 
@@ -182,7 +196,8 @@ class PlatformSummary(Record):
             0 if analysis.system.basis is None else analysis.system.basis.n_residual,
             None if rc is None else ResponseCheckRow(
                 tuple(rc.n_modes), tuple(num(e) for e in rc.errors),
-                tuple(num(v) for v in rc.speeds_rpm), rc.n_solves),
+                tuple(num(v) for v in rc.speeds_rpm), rc.n_solves,
+                tuple(num(e) for e in rc.accurate_errors), rc.accurate),
             _at_floor(conv, pa.n_modes, pd.modal_tolerance))
         k_a = StiffnessAtA(tuple(tuple(num(v) for v in row) for row in eff.K_A), _DOFS,
                            "N/m (translation-translation), N/rad and N m/m (coupling), "
