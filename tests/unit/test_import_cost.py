@@ -29,7 +29,8 @@ HEAVY = ("scipy.optimize", "control", "matplotlib", "dask", "pandas", "xarray",
          "wheeliso.control", "wheeliso.fe")
 
 #: The packages whose ``__init__`` re-exports its modules' names on first use.
-LAZY_PACKAGES = ("wheeliso", "wheeliso.fe", "wheeliso.models", "wheeliso.pipeline")
+LAZY_PACKAGES = ("wheeliso", "wheeliso.control", "wheeliso.fe", "wheeliso.models",
+                 "wheeliso.pipeline")
 
 
 def _loaded(code: str, names: tuple[str, ...], tmp_path: Path) -> list[str]:
