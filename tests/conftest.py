@@ -182,3 +182,24 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     if slow:
         config.hook.pytest_deselected(items=slow)
         items[:] = [item for item in items if item.get_closest_marker("slow") is None]
+
+
+@pytest.fixture
+def count_solves(monkeypatch: pytest.MonkeyPatch) -> Callable[[object], list[int]]:
+    """``count_solves(module)`` replaces ``module.disturbance_response`` by a wrapper that
+    records the number of speeds of each call (its fourth argument) in the list returned,
+    then solves as before: which stage solves what, read by the tests of work not done
+    twice (tests/unit/test_swept_response.py, tests/study/test_peaks_from_check.py)."""
+
+    def patch(module: object) -> list[int]:
+        solved: list[int] = []
+        real = module.disturbance_response  # type: ignore[attr-defined]
+
+        def counted(*args, **kw):  # type: ignore[no-untyped-def]
+            solved.append(int(np.size(args[3])))
+            return real(*args, **kw)
+
+        monkeypatch.setattr(module, "disturbance_response", counted)
+        return solved
+
+    return patch

@@ -5,6 +5,7 @@ operations, so the rows must be equal bit for bit."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -35,17 +36,10 @@ def _variant(f: float) -> Design:
 
 
 def test_rows_read_from_the_check_equal_the_rows_solved_again(
-        monkeypatch: pytest.MonkeyPatch) -> None:
+        monkeypatch: pytest.MonkeyPatch, count_solves: Callable[[object], list[int]]) -> None:
     designs = [_variant(f) for f in (0.97, 1.0, 1.04)]
     nb = nominal_basis(DESIGN, SETTINGS)
-    solved: list[int] = []
-    real = peak_metric.disturbance_response
-
-    def counted(*args, **kw):  # type: ignore[no-untyped-def]
-        solved.append(np.size(args[3]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(peak_metric, "disturbance_response", counted)
+    solved = count_solves(peak_metric)
     new = evaluate(designs, ["peaks"], settings=SETTINGS, nominal=nb)
     reused = list(solved)
     solved.clear()

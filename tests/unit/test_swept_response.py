@@ -8,6 +8,7 @@ system or load, everything is solved."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -63,20 +64,14 @@ def test_rows_read_from_the_sweep_equal_the_rows_solved_again(off: int) -> None:
                disturbance_response(red, DESIGN.wheel, dist, grid))
 
 
-def test_a_sweep_of_another_system_or_load_is_not_read(monkeypatch: pytest.MonkeyPatch
-                                                       ) -> None:
+def test_a_sweep_of_another_system_or_load_is_not_read(
+        count_solves: Callable[[object], list[int]]) -> None:
     speeds = speed_grid(DESIGN, SETTINGS)
     ms = mode_set(design_model(DESIGN), 40)
     red = ms.reduction(8)
     swept = sweep(red, DESIGN.wheel, LOADS[:1], speeds)
-    solved: list[int] = []
     real = basis_sweep.disturbance_response
-
-    def counted(*args, **kw):  # type: ignore[no-untyped-def]
-        solved.append(np.size(args[3]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(basis_sweep, "disturbance_response", counted)
+    solved = count_solves(basis_sweep)
     for system, dist in ((red, LOADS[0]), (ms.reduction(10), LOADS[0]), (red, LOADS[1]),
                          (red, Imbalance("static"))):  # equal, but not the load swept
         solved.clear()
@@ -85,18 +80,12 @@ def test_a_sweep_of_another_system_or_load_is_not_read(monkeypatch: pytest.Monke
         assert solved == ([] if system is red and dist is LOADS[0] else [speeds.size])
 
 
-def test_the_pipeline_reads_the_check_s_sweep(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_pipeline_reads_the_check_s_sweep(
+        monkeypatch: pytest.MonkeyPatch, count_solves: Callable[[object], list[int]]) -> None:
     """``analyze_design`` on an FE design: its responses equal those of the same run
     given no sweep (every speed solved again), with only the critical speeds off the grid
     solved."""
-    solved: list[int] = []
-    real = basis_sweep.disturbance_response
-
-    def counted(*args, **kw):  # type: ignore[no-untyped-def]
-        solved.append(np.size(args[3]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(basis_sweep, "disturbance_response", counted)
+    solved = count_solves(basis_sweep)
     new = analyze_design(DESIGN, SETTINGS)
     reused = list(solved)
     solved.clear()
