@@ -32,7 +32,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, overload
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.analysis.modal import damping_ratio
@@ -49,6 +48,7 @@ from wheeliso.control.piezo.loops import (
     with_rayleigh_damping,
 )
 from wheeliso.errors import InputError, check_finite
+from wheeliso.models.sparse_linalg import to_dense
 from wheeliso.models.system import SecondOrderSystem
 
 if TYPE_CHECKING:  # python-control (and scipy.signal) load only when used
@@ -248,8 +248,7 @@ def dissipative(closed: ClosedLoop) -> bool:
     cs = closed.system
     if cs is None:
         return False
-    dense = [np.asarray(a.toarray() if sp.issparse(a) else a, dtype=float)
-             for a in (cs.M, cs.K, cs.C)]
+    dense = [to_dense(a, name=cs.name) for a in (cs.M, cs.K, cs.C)]
     dense[2] = 0.5 * (dense[2] + dense[2].T)
     try:
         for a in dense:

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
+from wheeliso.models.sparse_linalg import to_dense
 from wheeliso.models.system import SecondOrderSystem
 
 __all__ = ["refine_eigenvalues"]
@@ -60,7 +61,7 @@ def _solver(system: SecondOrderSystem, speed: float
             return np.asarray(splu(T).solve(dTx), dtype=complex), dTx
 
         return sparse
-    Md, Cd, Kd, Gd = (np.asarray(a.toarray() if sp.issparse(a) else a, dtype=float)
+    Md, Cd, Kd, Gd = (to_dense(a, name=system.name)
                       for a in (system.M, system.C, system.K, system.G1))
     Dd = Cd + speed * Gd
 
