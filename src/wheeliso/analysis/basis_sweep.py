@@ -64,7 +64,8 @@ class SweptResponses:
         it has not that disturbance."""
         i = next((i for i, d in enumerate(self.disturbances) if d == disturbance), None)
         if i is None:
-            return None  # the dof phasors are left out: what is kept is read for its outputs
+            return None
+        # the dof phasors are left out: what is kept is read for its outputs
         return SweptResponses(self.system, self.speeds, (disturbance,),
                               tuple((0, k, F, Y) for j, k, F, Y in self.items if j == i))
 
