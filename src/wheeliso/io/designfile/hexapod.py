@@ -91,6 +91,15 @@ def _iso(attr: str, scale: float = 1.0) -> Any:
     return write
 
 
+def _rods(write: Any) -> Any:
+    """A rod's key: written for rods, left out for axial struts (which refuse it)."""
+    return lambda pd: OMIT if pd.platform.struts == "axial" else write(pd)
+
+
+#: The keys only a rod of beam elements reads (refused beside ``struts = "axial"``).
+_ROD_KEYS = ("elements_per_strut", "rod_radius_mm")
+
+
 _ROWS: tuple[Key, ...] = (
     Key("layout", kind="choice", default="cubic", choices=("cubic", "joint_circles"),
         doc="the struts' layout: six edges of a cube, or joint pairs on two circles",
@@ -162,10 +171,12 @@ _ROWS: tuple[Key, ...] = (
         "stiffness k_t of each joint about the strut (the two in series: k_t / 2)",
         write=_iso("joint_torsional_stiffness_N_m_per_rad")),
     Key("elements_per_strut", kind="whole", default=4, lo=1, hi=64,
-        why="the rod's local modes converge long before", doc="rods: beam elements per "
-        "strut", write=_iso("elements_per_strut")),
-    Key("rod_radius_mm", default=0.5, doc="rods: the rod's radius (its bending adds "
-        "k (r / L)^2 across the strut)", write=_iso("rod_radius_m", 1e3), **_MM),
+        why="the rod's local modes converge long before", rule="rods only (an axial "
+        "strut has no mesh)", doc="rods: beam elements per strut",
+        write=_rods(_iso("elements_per_strut"))),
+    Key("rod_radius_mm", default=0.5, rule="rods only", doc="rods: the rod's radius (its "
+        "bending adds k (r / L)^2 across the strut)",
+        write=_rods(_iso("rod_radius_m", 1e3)), **_MM),
 )
 
 #: ``isolator = "hexapod"``: written back, since no other key names a hexapod.
@@ -227,6 +238,19 @@ def _joints(p: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _rod_keys(p: dict[str, Any]) -> None:
+    """Refuse a rod's key beside axial struts: it would be read and have no effect."""
+    struts = read(p, HEXAPOD, "struts")
+    given = [k for k in _ROD_KEYS if k in p]
+    if struts == "axial" and given:
+        value = read(p, HEXAPOD, given[0])  # checked first: its kind and range
+        unit = HEXAPOD[given[0]].unit
+        raise InputError(f"platform.{given[0]} = {value:g}{' ' + unit if unit else ''} "
+                         "needs platform.struts = "
+                         "\"rods\", got 'axial': an ideal strut has no beam elements "
+                         "(drop the key)")
+
+
 def parse_hexapod(p: dict[str, Any], folder: Path | None = None,
                   wheel: Wheel | None = None) -> PlatformDesign:
     """The :class:`~wheeliso.spec.PlatformDesign` of a hexapod ``[platform]`` table."""
@@ -249,6 +273,7 @@ def parse_hexapod(p: dict[str, Any], folder: Path | None = None,
                                   read(p, HEXAPOD, "base_pair_angle_deg"),
                                   read(p, HEXAPOD, "top_pair_angle_deg")))
     k_a = read(p, HEXAPOD, "strut_stiffness_N_per_m")
+    _rod_keys(p)
     iso = Hexapod(geometry, k_a, **_damping(p, k_a, folder), **_joints(p),
                   strut_mass_kg=read(p, HEXAPOD, "strut_mass_kg"),
                   struts=read(p, HEXAPOD, "struts"),
