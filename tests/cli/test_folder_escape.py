@@ -314,7 +314,10 @@ def _build(tmp: Path, case: dict[str, object]) -> Path:
 
 
 @pytest.mark.slow  # runs with --full (the fast run stays under 2 min)
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomize: the same 200 folders on every run (seeded by the test's name), so a CI
+# failure reproduces; database=None keeps no state between runs
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+          derandomize=True, database=None)
 @given(case=_folders())
 def test_no_byte_outside_out_ever_changes(case):
     with tempfile.TemporaryDirectory() as d:

@@ -63,9 +63,10 @@ def test_nastran_notations_still_read():
 
 
 def test_every_finite_float_as_python_writes_it_reads_back():
-    from hypothesis import given
+    from hypothesis import given, settings
     from hypothesis import strategies as st
 
+    @settings(derandomize=True, database=None)  # the same draws on every run
     @given(st.floats(allow_nan=False, allow_infinity=False))
     def check(x: float) -> None:
         assert decimal_number(repr(x)) == x
@@ -75,9 +76,10 @@ def test_every_finite_float_as_python_writes_it_reads_back():
 
 
 def test_no_text_with_a_non_ascii_character_is_a_number():
-    from hypothesis import given
+    from hypothesis import given, settings
     from hypothesis import strategies as st
 
+    @settings(derandomize=True, database=None)  # the same draws on every run
     @given(st.text(min_size=1, max_size=12).filter(lambda t: not t.strip().isascii()))
     def check(text: str) -> None:
         assert decimal_number(text) is None
