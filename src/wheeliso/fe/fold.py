@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from wheeliso.errors import InputError, check_finite, check_positive
 from wheeliso.fe.beam import ElementProperties
+from wheeliso.fe.fold_mesh import mesh_geometry
 from wheeliso.fe.material import STEEL, Material
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.fe.section import RectangularSection
@@ -318,45 +319,34 @@ class GeneralPlatform:
         :meth:`wheeliso.fe.folded_beam.FoldedBeamPlatform.mesh`). Roots are rigid slaves
         of the master; the last station of each beam is clamped. ``tags``: ``"beam"``
         (0-based) and ``"segment"`` (1-based) of each element."""
-        ne = self.elements_per_segment
-        stations = [len(b.fold.segments) * ne + 1 for b in self.beams]
-        # node numbers: station by station, over the beams that reach that station
-        beam_of = np.concatenate([np.full(n, k) for k, n in enumerate(stations)])
-        station = np.concatenate([np.arange(n) for n in stations])
-        number = np.empty(beam_of.size, dtype=np.int64)
-        number[np.lexsort((beam_of, station))] = 1 + np.arange(beam_of.size)
-        starts = np.r_[0, np.cumsum(stations)]
-        index = [number[starts[k]:starts[k + 1]] for k in range(self.n_beams)]
-        nodes = np.zeros((1 + beam_of.size, 3))
-        nodes[0, 2] = float(master_height)
-        j = np.arange(ne)
-        elems, refs, beam_tag, seg_tag, rows = [], [], [], [], []
-        for k, beam in enumerate(self.beams):
-            er, et = beam.frame()
-            pts = self.beam_points(k)
-            for s, seg in enumerate(beam.fold.segments):
-                a, b = pts[s], pts[s + 1]
-                ref = self.reference_vector((b - a) / np.linalg.norm(b - a), er, et)
-                at = index[k][s * ne + j]
-                nodes[at] = a + (b - a) * j[:, None] / ne
-                elems.append(np.column_stack([at, index[k][s * ne + j + 1]]))
-                refs.append(np.broadcast_to(ref, (ne, 3)))
-                beam_tag.append(np.full(ne, k))
-                seg_tag.append(np.full(ne, s + 1))
-                rows.append(self._props(seg, ne))
-            nodes[index[k][-1]] = pts[-1]
-        plate = tuple(int(index[k][0]) for k in range(self.n_beams))
-        base = tuple(int(index[k][-1]) for k in range(self.n_beams))
+        geo = mesh_geometry(self, float(master_height))
+        props: dict[object, ElementProperties] = {}
+        rows = [self._props(seg, self.elements_per_segment, props)
+                for beam in self.beams for seg in beam.fold.segments]
         return FrameMesh(
-            nodes=nodes, elements=np.concatenate(elems).astype(np.int64),
-            reference=np.concatenate(refs), props=_stack(rows), rigid={0: plate},
-            clamped=base, tags={"beam": np.concatenate(beam_tag),
-                                "segment": np.concatenate(seg_tag)},
+            nodes=geo.nodes, elements=geo.elements, reference=geo.reference,
+            props=_stack(rows), rigid={0: geo.plate}, clamped=geo.base,
+            tags={"beam": geo.beam_tag, "segment": geo.segment_tag},
         )
 
-    def _props(self, seg: Segment, n: int) -> ElementProperties:
+    def _props(self, seg: Segment, n: int, made: dict[object, ElementProperties]
+               ) -> ElementProperties:
+        """The segment's element properties; ``made``: those of the segments before, by
+        section and material (a fold's segments mostly share the platform's)."""
+        section, material = self.section_of(seg), self.material_of(seg)
+        try:
+            return made[section, material]
+        except KeyError:
+            pass
+        except TypeError:  # not hashable
+            return self._uniform(section, material, n)
+        made[section, material] = out = self._uniform(section, material, n)
+        return out
+
+    def _uniform(self, section: RectangularSection, material: Material, n: int
+                 ) -> ElementProperties:
         return ElementProperties.uniform(
-            self.section_of(seg), self.material_of(seg), n,
+            section, material, n,
             shear_coefficient=5.0 / 6.0 if self.shear_deformation else None)
 
 
