@@ -87,10 +87,6 @@ class WheelLike(Protocol):
     def spin_inertia(self) -> float: ...  # Ifz of the spinning flywheel [kg m^2]
 
 
-def _skew(r: FloatArray) -> FloatArray:
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
 def _same(A: Any) -> Any:
     return A
 
@@ -119,14 +115,32 @@ def _wheel_properties(wheel: WheelLike) -> tuple[float, FloatArray, float]:
 
 def _base_resultant_map(nodes: FloatArray, clamped: tuple[int, ...], h_AO: float) -> FloatArray:
     """6 x (6 nb) map from base-node forces/moments to the resultant about O (Eq. 8)."""
-    origin = np.array([0.0, 0.0, -h_AO])  # O
+    r = nodes[sorted(clamped)] - np.array([0.0, 0.0, -h_AO])  # from O
+    c = 6 * np.arange(len(clamped))
     P = np.zeros((6, 6 * len(clamped)))
-    for j, node in enumerate(sorted(clamped)):
-        c = 6 * j
-        P[0:3, c:c + 3] = np.eye(3)
-        P[3:6, c:c + 3] = _skew(nodes[node] - origin)  # r x F
-        P[3:6, c + 3:c + 6] = np.eye(3)
+    for i in range(3):
+        P[i, c + i] = P[3 + i, c + 3 + i] = 1.0
+    for i, j, v in ((3, 1, -r[:, 2]), (3, 2, r[:, 1]), (4, 0, r[:, 2]), (4, 2, -r[:, 0]),
+                    (5, 0, -r[:, 1]), (5, 1, r[:, 0])):
+        P[i, c + j] = v  # r x F
     return P
+
+
+def _sparse(shape: tuple[int, int], rows: Any, cols: Any, values: Any) -> sp.csr_array:
+    """The CSR matrix of the entries ``(rows, cols, values)`` (no two at one place), as
+    ``sp.csr_array((values, (rows, cols)), shape)`` makes it (zeros stored), sorted."""
+    rows, cols = np.asarray(rows, dtype=np.intp), np.asarray(cols, dtype=np.intp)
+    order = np.lexsort((cols, rows))
+    indptr = np.zeros(shape[0] + 1, dtype=np.int32)
+    np.cumsum(np.bincount(rows, minlength=shape[0]), out=indptr[1:])
+    return sp.csr_array((np.asarray(values, dtype=float)[order],
+                         cols[order].astype(np.int32), indptr), shape=shape)
+
+
+def _sparse_of(P: FloatArray) -> sp.csr_array:
+    """``sp.csr_array(P)`` of a dense ``P`` (its nonzeros, row by row)."""
+    rows, cols = np.nonzero(P)
+    return _sparse(P.shape, rows, cols, P[rows, cols])
 
 
 def wheel_on_platform(
@@ -326,15 +340,15 @@ def _assembled(mesh: FrameMesh, h_AO: float, include_beam_mass: bool, mass: floa
         check_constrained(q.K, cf.dofs)  # one-line error on a mechanism
     rotor = cf.node_slice(0)
     r = np.arange(rotor.start, rotor.stop)
-    wheel_mass = sp.csr_array((np.array([mass, mass, mass, *inertia]), (r, r)), shape=(n, n))
+    wheel_mass = _sparse((n, n), r, r, [mass, mass, mass, *inertia])
     q = q.map(_same, lambda A: A + wheel_mass)  # Rayleigh's aa acts on the wheel too
     # Zhou & Li (2012) Eq. (7): G[3,4] = Omega Ifz
-    G1 = sp.csr_array(([ifz, -ifz], ([r[3], r[4]], [r[4], r[3]])), shape=(n, n))
+    G1 = _sparse((n, n), [r[3], r[4]], [r[4], r[3]], [ifz, -ifz])
     B = np.zeros((n, 6))
     B[rotor, :] = np.eye(6)
     # Reactions of the clamps on the structure: r_b = K_bq q + C_bq q' + M_bq q'';
     # the base receives -r_b, resolved about O.
-    P = sp.csr_array(_base_resultant_map(mesh.nodes, mesh.clamped, h_AO))
+    P = _sparse_of(_base_resultant_map(mesh.nodes, mesh.clamped, h_AO))
     if not free_base:
         out = parts.map(lambda A: reactions(A, cf.clamped_dofs, T, P))
         return _Model(q, out, G1, B, T, cf.dofs, rotor)
