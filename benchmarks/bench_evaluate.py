@@ -16,7 +16,9 @@ Run: ``PYTHONPATH=src python benchmarks/bench_evaluate.py [--reduced N] [--fe N]
   segment (462 and 3822 dofs), the per-design cost of ``evaluate`` and of the modes stage
   (``mode_set`` of the check's larger size), each the smallest CPU time of
   :data:`ROUNDS` rounds, interleaved; the row is the ratio of the two growths (target
-  <= 1: the batch grows no faster than the modes with the mesh).
+  <= 1: the batch grows no faster than the modes with the mesh). The line also gives the
+  build's cost per design (``design_model``: mesh, assembly, constraints and the
+  mechanism check's factorisation), to read the floor the build sets beside the modes.
 - basis check on a sample: for ``--check`` (default 10) of the FE variants, the
   pipeline's full basis check (candidate reductions against the full FE model's damped
   frequencies at rest, mid-sweep and top): the size it chooses and the error of the
@@ -113,19 +115,22 @@ def refined(d: Design, elements_per_segment: int) -> Design:
         pd.platform, elements_per_segment=elements_per_segment)))
 
 
-def _per_design(designs: list[Design], nb: NominalBasis) -> tuple[float, float]:
-    """CPU seconds per design of ``evaluate`` and of the modes stage (one round)."""
+def _per_design(designs: list[Design], nb: NominalBasis) -> tuple[float, float, float]:
+    """CPU seconds per design of ``evaluate``, of the modes stage and of the build
+    (``design_model``: mesh, assembly, constraints, the mechanism check; one round)."""
     t0 = time.process_time()
     evaluate(designs, nominal=nb)
     batch = time.process_time() - t0
-    modes = 0.0
+    modes = build = 0.0
     for d in designs:
+        t0 = time.process_time()
         full = design_model(d)  # the build is not the modes stage
+        build += time.process_time() - t0
         bigger = [c for c in BASIS_CANDIDATES if c > nb.n_modes]  # fe_basis's check size
         t0 = time.process_time()
         mode_set(full, min(bigger[0] if bigger else nb.n_modes + 8, full.n_dofs))
         modes += time.process_time() - t0
-    return batch / len(designs), modes / len(designs)
+    return batch / len(designs), modes / len(designs), build / len(designs)
 
 
 def growth(nominal: Design, designs: list[Design], settings: AnalysisSettings) -> float:
@@ -137,18 +142,19 @@ def growth(nominal: Design, designs: list[Design], settings: AnalysisSettings) -
         batch = [refined(d, e) for d in designs]
         evaluate(batch[:1], nominal=nb)  # warm
         cases.append((nb, batch))
-    best = [[np.inf, np.inf] for _ in cases]
+    best = [[np.inf, np.inf, np.inf] for _ in cases]
     for _ in range(ROUNDS):  # interleaved: the coarse and fine meshes see the same load
         for b, (nb, batch) in zip(best, cases, strict=True):
-            ev, ms = _per_design(batch, nb)
-            b[0], b[1] = min(b[0], ev), min(b[1], ms)
-    (ev0, ms0), (ev1, ms1) = best
+            b[:] = np.minimum(b, _per_design(batch, nb))
+    (ev0, ms0, bu0), (ev1, ms1, bu1) = best
     ratio = (ev1 / ev0) / (ms1 / ms0)
     lo, hi = GROWTH_MESHES
     print(f"growth {lo} -> {hi} elements per segment: evaluate {1e3 * ev0:.1f} -> "
           f"{1e3 * ev1:.1f} ms/design (x{ev1 / ev0:.2f}), modes {1e3 * ms0:.1f} -> "
           f"{1e3 * ms1:.1f} ms (x{ms1 / ms0:.2f}); ratio {ratio:.2f} (target <= "
-          f"{TARGET_GROWTH:g}: {'meets' if ratio <= TARGET_GROWTH else 'MISSES'})")
+          f"{TARGET_GROWTH:g}: {'meets' if ratio <= TARGET_GROWTH else 'MISSES'}); "
+          f"the build (design_model) {1e3 * bu0:.1f} -> {1e3 * bu1:.1f} ms "
+          f"(x{bu1 / bu0:.2f})")
     return ratio
 
 
