@@ -41,6 +41,7 @@ __all__ = [
     "local_mass",
     "rotation_matrices",
     "global_matrices",
+    "distinct_rows",
 ]
 
 # Index sets of the two bending planes in the 12-dof local vector.
@@ -244,3 +245,12 @@ def global_matrices(
         s = slice(3 * blk, 3 * blk + 3)
         T[:, s, s] = R
     return np.swapaxes(T, 1, 2) @ local @ T  # batched matmul: ~100x the einsum's speed
+
+
+def distinct_rows(*columns: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """The first of each distinct row of ``columns`` side by side (rows equal to the bit,
+    compared as bytes) and each row's distinct row: ``rows == rows[first][inverse]``."""
+    rows = np.ascontiguousarray(np.column_stack(columns), dtype=np.float64)
+    _, first, inverse = np.unique(rows.view(np.dtype((np.void, 8 * rows.shape[1]))),
+                                  return_index=True, return_inverse=True)
+    return np.asarray(first, dtype=np.intp), np.asarray(inverse, dtype=np.intp).reshape(-1)

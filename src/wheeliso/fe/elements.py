@@ -63,6 +63,7 @@ from numpy.typing import ArrayLike, NDArray
 from wheeliso.errors import InputError, check_positive, quoted
 from wheeliso.fe.beam import (
     ElementProperties,
+    distinct_rows,
     global_matrices,
     local_mass,
     local_stiffness,
@@ -121,11 +122,17 @@ class Beams:
         return self.elements
 
     def matrices(self, nodes: FloatArray) -> ElementMatrices:
-        """Consistent stiffness and mass of every beam, rotated to global axes."""
+        """Consistent stiffness and mass of every beam, rotated to global axes; made once
+        per distinct beam (length, properties and rotation equal to the bit, as a segment's
+        mostly are) and copied: each entry is its own beam's arithmetic all the same."""
         L, R = rotation_matrices(nodes[self.elements[:, 0]], nodes[self.elements[:, 1]],
                                  self.reference)
-        return ElementMatrices(K=global_matrices(local_stiffness(self.props, L), R),
-                               M=global_matrices(local_mass(self.props, L), R))
+        p = self.props
+        first, inverse = distinct_rows(L, p.EA, p.EIy, p.EIz, p.GJ, p.rhoA, p.rhoIp, *(
+            () if p.GAy is None or p.GAz is None else (p.GAy, p.GAz)), R.reshape(-1, 9))
+        pu, Lu, Ru = p.take(first), L[first], R[first]
+        return ElementMatrices(K=global_matrices(local_stiffness(pu, Lu), Ru)[inverse],
+                               M=global_matrices(local_mass(pu, Lu), Ru)[inverse])
 
     def rotated(self, rotation: FloatArray) -> Beams:
         """The beams after a rigid rotation (their reference vectors turn)."""
