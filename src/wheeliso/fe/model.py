@@ -54,7 +54,6 @@ from wheeliso.fe.assembly import (
     check_constrained,
     constrain,
 )
-from wheeliso.fe.congruence import congruence, reactions
 from wheeliso.fe.mesh import FrameMesh
 from wheeliso.models.fe_data import FEData, MeshData
 from wheeliso.models.moduli import ModulusTerm
@@ -329,7 +328,7 @@ def _assembled(mesh: FrameMesh, h_AO: float, include_beam_mass: bool, mass: floa
         parts = parts.map(_same, lambda A: A * 0.0)
     cf = _constrained(work)
     T = sp.csr_array(cf.T)
-    q = parts.map(lambda A: congruence(A, T))  # _symmetric(T^T A T); sparse until reduced
+    q = parts.map(lambda A: _symmetric(T.T @ A @ T))  # sparse until the reduction
     n = q.K.shape[0]
     base, dofs = None, cf.dofs
     if free_base:  # the base held, a mechanism is the clamped model's
@@ -350,10 +349,10 @@ def _assembled(mesh: FrameMesh, h_AO: float, include_beam_mass: bool, mass: floa
     # the base receives -r_b, resolved about O.
     P = _sparse_of(_base_resultant_map(mesh.nodes, mesh.clamped, h_AO))
     if not free_base:
-        out = parts.map(lambda A: reactions(A, cf.clamped_dofs, T, P))
+        out = parts.map(lambda A: -(P @ (A[cf.clamped_dofs, :] @ T)).toarray())
         return _Model(q, out, G1, B, T, cf.dofs, rotor)
     at_base = np.array(sorted(6 * c + k for c in mesh.clamped for k in range(6)))
-    out = parts.map(lambda A: reactions(A, at_base, T, P))
+    out = parts.map(lambda A: -(P @ (A[at_base, :] @ T)).toarray())
     return _Model(q, out, G1, B, sp.csr_array(T[:6 * mesh.n_nodes]), dofs, rotor, base)
 
 
