@@ -177,6 +177,8 @@ def _integrate(mod: ClippedModel, u: RunUpInputs,
     r1, ra, rv = (np.flatnonzero(np.any(m != 0, axis=1)) for m in (mod.A1, mod.Aa, mod.V1))
     stack = np.vstack([mod.A0, mod.V0, mod.A1[r1], mod.Aa[ra], mod.V1[rv]])
     c1, c2, c3, c4 = (int(c) for c in np.cumsum([ns, k, r1.size, ra.size]))
+    # a run of rows as a slice (the plant's accelerations): the same sums, less indexing
+    s1, sa = _rows(r1), _rows(ra)
     vu = bool(np.any(mod.Vu != 0))
     count = [0]
     clip = math.isfinite(limit)
@@ -195,19 +197,22 @@ def _integrate(mod: ClippedModel, u: RunUpInputs,
             last[0], last[1] = tk, u.one(tk)
         return last[1]
 
+    B, Vu, Bva = mod.B, mod.Vu, mod.Bva
+
     def rhs(tk: float, x: FloatArray) -> FloatArray:
         W, a, uk = at(tk)
         y = stack @ x
-        dx = y[:c1] + mod.B @ uk
-        dx[r1] += W * y[c2:c3]
+        dx = y[:c1] + B @ uk
+        dx[s1] += W * y[c2:c3]
         if a != 0.0:
-            dx[ra] += a * y[c3:c4]
+            dx[sa] += a * y[c3:c4]
         if clip:
             va = y[c1:c2]
             if vu:
-                va = va + mod.Vu @ uk
-            va[rv] += W * y[c4:]
-            dx += mod.Bva @ (np.minimum(np.maximum(va, -limit), limit) - va)
+                va = va + Vu @ uk
+            if rv.size:
+                va[rv] += W * y[c4:]
+            dx += Bva @ (np.minimum(np.maximum(va, -limit), limit) - va)
         return dx
 
     def jac(tk: float, x: FloatArray) -> FloatArray:
@@ -224,6 +229,13 @@ def _integrate(mod: ClippedModel, u: RunUpInputs,
     if not sol.success:
         raise InputError(f"the clipped run-up failed to integrate: {sol.message}")
     return np.asarray(sol.y.T, dtype=float), count[0]
+
+
+def _rows(rows: NDArray[np.intp]) -> NDArray[np.intp] | slice:
+    """``rows`` (ascending), as a slice when they are one run."""
+    if rows.size and rows[-1] - rows[0] + 1 == rows.size:
+        return slice(int(rows[0]), int(rows[-1]) + 1)
+    return rows
 
 
 def _signals(mod: ClippedModel, profile: SpeedProfile, t: FloatArray, X: FloatArray,

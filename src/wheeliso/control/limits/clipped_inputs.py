@@ -48,6 +48,11 @@ class RunUpInputs:
                                         self.grid.size - 1.0))
         object.__setattr__(self, "_tv", (tuple(float(v) for v in self.profile.times),
                                          tuple(float(v) for v in self.profile.speeds)))
+        # F and Fa of one grid speed side by side, (grid, 2, orders, m): one interpolation
+        # gives both (element by element the same products and sums as on each table)
+        object.__setattr__(self, "_both", np.ascontiguousarray(
+            np.stack([self.table, self.table_a]).transpose(2, 0, 1, 3)))
+        object.__setattr__(self, "_io", 1j * self.orders)
 
     @classmethod
     def build(cls, system: SecondOrderSystem, wheel: Wheel,
@@ -85,10 +90,10 @@ class RunUpInputs:
         k = min(max((W - g0) / dg, 0.0), top)
         i = min(int(k), int(top) - 1)
         f = k - i
-        P = self.table[:, i] * (1 - f) + self.table[:, i + 1] * f
-        if a != 0.0:
-            P = P + a * (self.table_a[:, i] * (1 - f) + self.table_a[:, i + 1] * f)
-        e = np.exp(1j * self.orders * th)
+        both = self._both  # type: ignore[attr-defined]
+        Q = both[i] * (1 - f) + both[i + 1] * f
+        P = Q[0] if a == 0.0 else Q[0] + a * Q[1]
+        e = np.exp(self._io * th)  # type: ignore[attr-defined]
         return W, a, np.asarray((e @ P).real, dtype=float)
 
     def at(self, t: FloatArray) -> FloatArray:
