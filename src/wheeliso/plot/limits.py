@@ -78,18 +78,32 @@ def plot_clipped(sim: ClippedSimulation, *, output: str = "Fx_out", fig: Any = N
         ax.grid(True, alpha=0.3)
     ax2.set_xlim(t[0], t[-1])  # no margin: the top axis maps times inside the run only
     if np.all(np.diff(sim.speeds) > 0):  # a monotonic run-up: its speed on the top axis
-        from scipy.interpolate import interp1d
-
         # continued linearly beyond both ends: the locator proposes speeds outside the
         # run, and clamped they would land on the first or last time, mislabelled
         speed_rpm = np.asarray(to_rpm(sim.speeds), dtype=float)
-        top = ax1.secondary_xaxis("top", functions=(
-            interp1d(t, speed_rpm, fill_value="extrapolate", assume_sorted=True),
-            interp1d(speed_rpm, t, fill_value="extrapolate", assume_sorted=True)))
+        top = ax1.secondary_xaxis("top", functions=(_linear_map(t, speed_rpm),
+                                                    _linear_map(speed_rpm, t)))
         top.set_xlabel("spin speed [rpm]")
     fixed_suptitle(fig, f"{sim.law}; {sim.description}; "
                    f"saturated {100 * sim.saturated_fraction:.0f} % of the time", width=70)
     return fig
+
+
+def _linear_map(x: np.ndarray, y: np.ndarray) -> Any:
+    """``x -> y`` (``x`` increasing) linear between the samples and continued along the
+    end segments: scipy's ``interp1d(x, y, fill_value="extrapolate")`` with the same
+    arithmetic, without importing ``scipy.interpolate`` (0.2 to 0.3 s) for an axis."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+
+    def f(v: Any) -> np.ndarray:
+        v = np.asarray(v, dtype=float)
+        at = v.ravel()
+        hi = np.searchsorted(x, at).clip(1, x.size - 1)
+        lo = hi - 1
+        out = (y[hi] - y[lo]) / (x[hi] - x[lo]) * (at - x[lo]) + y[lo]
+        return out.reshape(v.shape)
+
+    return f
 
 
 #: A score at most this times the best is round-off of a zero (a placement that misses
