@@ -48,3 +48,26 @@ def test_the_panels_name_the_output_and_the_loop_in_plain_words():
     panel = fig.axes[1]
     assert panel.get_ylabel() == "actuator voltage Va [V]"
     assert panel.get_legend().get_title().get_text() == "fold 1, first vertical beam lv1"
+
+
+def test_speed_axis_map_is_scipys_linear_interpolation_bit_for_bit():
+    # The top axis's maps (plot.limits._linear_map) replace scipy's interp1d(kind
+    # "linear", fill_value="extrapolate") so that drawing does not import
+    # scipy.interpolate; the reference is scipy's own interp1d, inside the run, on its
+    # samples and continued beyond both ends, on an uneven grid, to the bit.
+    from scipy.interpolate import interp1d
+
+    from wheeliso.plot.limits import _linear_map
+
+    rng = np.random.default_rng(28)
+    x = np.cumsum(rng.uniform(0.1, 2.0, 300))
+    y = 600.0 + np.cumsum(rng.uniform(0.0, 3.0, 300))
+    for a, b in ((x, y), (y, x)):
+        ref = interp1d(a, b, fill_value="extrapolate", assume_sorted=True)
+        mine = _linear_map(a, b)
+        span = a[-1] - a[0]
+        for v in (rng.uniform(a[0] - 2 * span, a[-1] + 2 * span, 20_000), a,
+                  np.array(a[7]), np.array([[a[0], a[-1]]]), np.array([])):
+            got, want = mine(v), ref(v)
+            assert got.shape == want.shape
+            assert got.tobytes() == want.tobytes()

@@ -3,6 +3,7 @@ damping it assumes and the damping table before/after control (Zhou & Li 2012 Ta
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 
 import numpy as np
@@ -63,6 +64,30 @@ def _six_modes(result: ModalResult) -> NDArray[np.intp]:
     return np.arange(6)
 
 
+#: The modes before control of each reduced system still alive, by speed: the six modes'
+#: indices and refined eigenvalues with the modal result. A Table 4 fit asks for the table
+#: of one Ritz system at one speed with many gains, and the modes before control do not
+#: depend on the gain (a system is frozen: its matrices are never changed in place).
+_BEFORE: weakref.WeakKeyDictionary[
+    SecondOrderSystem, dict[float, tuple[ModalResult, NDArray[np.intp], NDArray[np.complex128]]]]
+_BEFORE = weakref.WeakKeyDictionary()
+
+
+def _before(system: SecondOrderSystem, speed: float
+            ) -> tuple[ModalResult, NDArray[np.intp], NDArray[np.complex128]]:
+    """``modal(system, speed)``, its six lowest modes and their refined eigenvalues; kept
+    for a dense (reduced) system, solved each time for a sparse (full FE) one."""
+    known = None if system.is_sparse else _BEFORE.setdefault(system, {})
+    if known is not None and speed in known:
+        return known[speed]
+    before = modal(system, speed)
+    i0 = _six_modes(before)
+    lam0 = refine_eigenvalues(system, speed, before.eigenvalues[i0], before.shapes[:, i0])
+    if known is not None:
+        known[speed] = (before, i0, lam0)
+    return before, i0, lam0
+
+
 def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
                   labels: Sequence[str], after: ModalResult | None = None
                   ) -> tuple[DampingRow, ...]:
@@ -76,17 +101,14 @@ def damping_table(system: SecondOrderSystem, closed: ClosedLoop, *,
     :func:`~wheeliso.control.study.refine.refine_eigenvalues`, so they keep the digits the
     data have rather than the ``eps ||A||`` of a dense first-order solution; a law with
     states of its own keeps the dense eigenvalues after control."""
-    before = modal(system, closed.speed)
+    before, i0, lam0 = _before(system, float(closed.speed))
     after = closed.modes() if after is None else after
-    i0 = _six_modes(before)
     cand = np.flatnonzero(oscillatory(after.eigenvalues))
     U = energy_factor(system)  # closed loop changes C only: same M
     mac = mac_matrix(U, before.shapes[:, i0], after.shapes[:, cand])
     _, cols = linear_sum_assignment(-mac)
     i1 = cand[cols]
     names = mode_labels([before.types[i] for i in i0], labels)
-    lam0 = refine_eigenvalues(system, closed.speed, before.eigenvalues[i0],
-                              before.shapes[:, i0])
     lam1 = (after.eigenvalues[i1] if closed.system is None else refine_eigenvalues(
         closed.system, closed.speed, after.eigenvalues[i1], after.shapes[:, i1]))
     z0, z1 = damping_ratio(lam0), damping_ratio(lam1)
