@@ -92,7 +92,9 @@ def plot_clipped(sim: ClippedSimulation, *, output: str = "Fx_out", fig: Any = N
 def _linear_map(x: np.ndarray, y: np.ndarray) -> Any:
     """``x -> y`` (``x`` increasing) linear between the samples and continued along the
     end segments: scipy's ``interp1d(x, y, fill_value="extrapolate")`` with the same
-    arithmetic, without importing ``scipy.interpolate`` (0.2 to 0.3 s) for an axis."""
+    arithmetic, without importing ``scipy.interpolate`` for an axis (0.03 s of CPU in a
+    report's drawing process, where scipy.special and scipy.fft are loaded already; 0.2 s
+    beside numpy, scipy.linalg and matplotlib alone)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
 
     def f(v: Any) -> np.ndarray:
