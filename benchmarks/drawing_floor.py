@@ -8,9 +8,10 @@ axes at the same place and of the same kind (2-D or 3-D), with the same scales, 
 title and axis labels, tick labels only where the figure shows them, and no ticks where
 the figure has none, but no curve, marker,
 patch, legend, colour bar content nor annotation. The twin is saved the way a report
-figure is (:class:`wheeliso.io.reports.figure_files.FigureWriter`: lean drawing, PNG at
-``PNG_DPI``, then the report's SVG) and its CPU timed. The import of matplotlib is timed
-in a fresh child process. Printed: each figure's twin CPU, their sum, the import, and the
+figure is (:class:`wheeliso.io.reports.figure_files.FigureWriter`: lean drawing and text,
+PNG at ``PNG_DPI`` by the lean canvas, then the report's SVG) and its CPU timed. The
+import of matplotlib is timed in a fresh child process. Printed: each figure's twin CPU,
+their sum, the import, and the
 floor = import + twins: drawing the run's figures cannot cost less CPU than that with
 matplotlib, whatever is drawn on the axes. ``bench_drawing.py --floor`` runs it for each
 example and prints the smallest ratio that floor allows. One BLAS thread. Not part of the
@@ -91,6 +92,8 @@ def main(argv: list[str]) -> int:
     import wheeliso.io.reports.figure_files as ff
     from wheeliso.cli import main as cli
     from wheeliso.plot.lean import lean_figure
+    from wheeliso.plot.lean_png import LeanCanvasAgg
+    from wheeliso.plot.lean_text import shared_layouts
     from wheeliso.plot.style import plain_log_labels
 
     rows: list[tuple[str, int, float]] = []
@@ -102,9 +105,10 @@ def main(argv: list[str]) -> int:
         twin = empty_twin(fig)
         plain_log_labels(twin)
         lean_figure(twin)
-        twin.savefig(BytesIO(), format="png", dpi=ff.PNG_DPI,
-                     pil_kwargs={"compress_level": ff.PNG_COMPRESS_LEVEL})
-        ff.svg_bytes(twin, stem.name)
+        with shared_layouts():  # as FigureWriter.save draws a figure
+            LeanCanvasAgg(twin)
+            twin.savefig(BytesIO(), format="png", dpi=ff.PNG_DPI)
+            ff.svg_bytes(twin, stem.name)
         rows.append((stem.name, len(fig.axes), time.process_time() - t0))
         return names
 

@@ -43,12 +43,6 @@ FIGURE_FORMATS = ("png", "svg", "pdf")
 DEFAULT_FORMATS: tuple[str, ...] = ("png",)
 #: Resolution of the PNG files [dots per inch].
 PNG_DPI = 130
-#: zlib level of the PNG files: 3 encodes about a third faster than PIL's default 6, the
-#: files 0 to 6 % larger (the report's figures, measured). Measured again on the 17
-#: figures of three examples (spectra, three-fold, uneven), ``savefig`` CPU in all and
-#: bytes: level 0 4.21 s, 101 MB; 1 and 2 4.33 s, 4.0 MB; 3 4.32 s, 3.9 MB; 6 4.75 s,
-#: 3.7 MB: Agg's drawing is the cost, not the encoding, so no lower level gains.
-PNG_COMPRESS_LEVEL = 3
 #: Most processes :func:`default_workers` draws a report's figures with.
 MAX_FIGURE_WORKERS = 4
 
@@ -87,22 +81,30 @@ class FigureWriter:
         Log axes are labelled in plain text (:func:`wheeliso.plot.style.plain_log_labels`),
         every text is drawn as written (:func:`~wheeliso.plot.style.plain_texts`: a ``$``
         in a user's name is no mathtext) and the figure made cheaper to draw
-        (:func:`wheeliso.plot.lean.lean_figure`). The
-        SVG kept for ``report.html`` (:func:`svg_bytes`) is drawn from the same figure
-        after the other formats (its ticks and text layouts already made, so it costs a
-        fraction of the first drawing) and is also the file ``stem.svg`` when SVG is asked.
+        (:func:`wheeliso.plot.lean.lean_figure`), each text laid out once for all texts
+        of the same string and style (:func:`wheeliso.plot.lean_text.shared_layouts`),
+        the PNG drawn and written by :class:`wheeliso.plot.lean_png.LeanCanvasAgg` (the
+        pixels matplotlib draws, written without Pillow's row filters). The SVG kept for
+        ``report.html`` (:func:`svg_bytes`) is drawn from the same figure after the other
+        formats (its ticks and text layouts already made, so it costs a fraction of the
+        first drawing) and is also the file ``stem.svg`` when SVG is asked.
         """
         from wheeliso.plot.lean import lean_figure
+        from wheeliso.plot.lean_png import LeanCanvasAgg
+        from wheeliso.plot.lean_text import shared_layouts
         from wheeliso.plot.style import plain_log_labels, plain_texts
 
         plain_log_labels(fig)
         lean_figure(fig)
         plain_texts(fig)  # after lean_figure: it makes no ticks on the lean axes
-        png = {"dpi": PNG_DPI, "pil_kwargs": {"compress_level": PNG_COMPRESS_LEVEL}}
-        for ext in self.formats:
-            if ext != "svg":
-                fig.savefig(stem.with_suffix(f".{ext}"), **(png if ext == "png" else {}))
-        image = svg_bytes(fig, stem.name)
+        with shared_layouts():
+            for ext in self.formats:
+                if ext == "png":
+                    LeanCanvasAgg(fig)  # the figure's canvas from now on
+                    fig.savefig(stem.with_suffix(".png"), dpi=PNG_DPI)
+                elif ext != "svg":
+                    fig.savefig(stem.with_suffix(f".{ext}"))
+            image = svg_bytes(fig, stem.name)
         if "svg" in self.formats:
             stem.with_suffix(".svg").write_bytes(image)
         self.images.append((stem.name, image))
