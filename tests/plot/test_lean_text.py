@@ -114,3 +114,24 @@ def test_same_pixels_in_a_forked_process_after_the_parent_drew() -> None:
     proc.join()
     assert np.array_equal(child, reference)
     assert not holds_parents_fonts  # the glitch was flaky: checked where it came from
+
+
+def _repeats() -> Figure:
+    """One string ten times, each a whole number of pixels (and a sub-pixel part in
+    turn) from the last, upright and turned a quarter."""
+    fig = Figure(figsize=(4.0, 4.0), dpi=100)  # 400 x 400 px
+    for k in range(10):
+        x = (20 + 17 * k + (k % 3) / 3) / 400  # whole pixels apart, now and then not
+        fig.text(x, 0.1 + 0.035 * k, "repeated 0.125 text", fontsize=8)
+        fig.text(0.7 + 0.02 * k, x, "turned 10\u00b3", rotation=90, fontsize=8)
+    return fig
+
+
+def test_a_glyph_kept_by_its_sub_pixel_place_is_drawn_as_freetype_renders_it() -> None:
+    reference = _agg_pixels(_repeats(), FigureCanvasAgg)
+    lean_text._BITMAPS.clear()
+    with shared_layouts():
+        lean = _agg_pixels(_repeats(), LeanCanvasAgg)
+    glyphs = 10 * (len("repeated 0.125 text") + len("turned 10\u00b3"))
+    assert len(lean_text._BITMAPS) < glyphs / 2  # most glyphs were drawn from a kept one
+    assert np.array_equal(lean, reference)

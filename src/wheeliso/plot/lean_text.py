@@ -12,10 +12,14 @@ In matplotlib 3.11 a third of a report figure's drawing is text, most of it in P
   everything it is computed from (the string, the font, the alignment, rotation and line
   spacing, the figure's dpi, the renderer's kind and dpi and the hinting settings), so a
   repeat is a dictionary look-up.
-- **Glyph by glyph in Python.** The Agg renderer lays a string out again to draw it and
-  computes the same rotation matrix with numpy for each glyph. :class:`LeanRendererAgg`
-  keeps each string's glyph layout and computes the matrix once a string, then renders
-  and blends every glyph by the same FreeType and Agg calls with the same arguments.
+- **Glyph by glyph in Python.** The Agg renderer lays a string out again to draw it,
+  computes the same rotation matrix with numpy for each glyph and has FreeType render
+  every glyph anew. :class:`LeanRendererAgg` keeps each string's glyph layout, computes
+  the matrix once a string, and keeps each rendered glyph by the sub-pixel part of its
+  place (1/64 px): FreeType renders a glyph into the pixel-aligned box of its outline,
+  so the same glyph a whole number of pixels away is the same bitmap moved by those
+  pixels (a third of a report's glyphs come again so). Each glyph is blended by the same
+  Agg call with the same bitmap and place as matplotlib's.
 
 Both leave the pictures as they were (tests/plot/test_lean_text.py compares the pixels and
 the SVG bytes with matplotlib's own drawing). They read a few private names of
@@ -45,6 +49,10 @@ _LAYOUTS: dict[tuple[Any, ...], Any] = {}
 #: A string's glyphs by the font object drawing it (the object held, so its id stays
 #: its own), its size and the layout's settings.
 _GLYPHS: dict[tuple[Any, ...], tuple[Any, list[tuple[Any, int, float, float]]]] = {}
+#: A rendered glyph by its font object (held), its index, the sub-pixel part of its
+#: place (1/64 px), the rotation, size, dpi and hinting: (font, bitmap, left, top), the
+#: bitmap's corner less the whole pixels of its place.
+_BITMAPS: dict[tuple[Any, ...], tuple[Any, Any, int, int]] = {}
 _ORIGINAL_LAYOUT: Any = getattr(Text, "_get_layout", None)
 _DEPTH = [0]
 
@@ -54,6 +62,7 @@ def _forget_glyphs() -> None:
     in the child): the glyphs kept with the parent's objects are dropped (drawn with them,
     a glyph could land in the wrong place). The layouts, plain numbers, stay."""
     _GLYPHS.clear()
+    _BITMAPS.clear()
 
 
 if hasattr(os, "register_at_fork"):
@@ -161,15 +170,25 @@ class LeanRendererAgg(RendererAgg):
         antialiased = gc.get_antialiased()
         mode = RenderMode.NORMAL if antialiased else RenderMode.MONO
         height, dpi = self.height, self.dpi
+        turn = (*matrix.ravel().tolist(), size, dpi, flags)
         for font, glyph_index, dx, dy in glyphs:  # dy is upwards
-            font.set_size(size, dpi)
-            font._set_transform(matrix, [round(0x40 * (x + dx * cos - dy * sin)),
-                                         # FreeType's y is upwards
-                                         round(0x40 * (height - y + dx * sin + dy * cos))])
-            bitmap = font._render_glyph(glyph_index, flags, mode)
-            buffer = bitmap.buffer
-            if not antialiased:
-                buffer *= 0xff
+            px = round(0x40 * (x + dx * cos - dy * sin))
+            py = round(0x40 * (height - y + dx * sin + dy * cos))  # FreeType's y is upwards
+            # the same glyph a whole number of pixels away: the same bitmap, moved
+            key = (id(font), glyph_index, px & 63, py & 63, *turn)
+            kept = _BITMAPS.get(key) if antialiased else None
+            if kept is not None and kept[0] is font:
+                _, buffer, left, top = kept
+                left, top = left + (px >> 6), top + (py >> 6)
+            else:
+                font.set_size(size, dpi)
+                font._set_transform(matrix, [px, py])
+                bitmap = font._render_glyph(glyph_index, flags, mode)
+                buffer, left, top = bitmap.buffer, bitmap.left, bitmap.top
+                if not antialiased:
+                    buffer *= 0xff
+                elif len(_BITMAPS) < MAX_KEPT:
+                    _BITMAPS[key] = (font, buffer, left - (px >> 6), top - (py >> 6))
             # draw_text_image's y is downwards & the bitmap bottom side
             self._renderer.draw_text_image(
-                buffer, bitmap.left, int(height) - bitmap.top + buffer.shape[0], 0, gc)
+                buffer, left, int(height) - top + buffer.shape[0], 0, gc)
