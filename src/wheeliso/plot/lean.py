@@ -21,9 +21,10 @@ Most of the report's drawing time went to matplotlib's tick machinery, not to th
   one, and measures the spine and the tick labels again to place the axis label.
   :func:`lean_ticks` draws an axis' grid lines as one line a group (major, minor), its
   tick marks as one line of markers and its labels as texts kept between drawings, all
-  styled as the group's first ``Tick`` (which holds the ``tick_params`` and ``grid``
-  settings), and places the axis label and offset text by matplotlib's rules from
-  those labels: the same pixels, with a third of the drawing time of a log-log grid.
+  styled once, when first drawn, as the group's first ``Tick`` (which holds the
+  ``tick_params`` and ``grid`` settings), and places the axis label and offset text by
+  matplotlib's rules from those labels: the same pixels, with a third of the drawing
+  time of a log-log grid.
   It reads matplotlib's own rules from a few private attributes (``Axis._autolabelpos``,
   ``Axis._update_offset_text_position``, ``Figure._align_label_groups``,
   ``Spine._adjust_location``, ``Tick._size``, ``Tick._tickdir``), all present from
@@ -188,8 +189,9 @@ class _TickPainter:
     location (:func:`lean_ticks`): each group's (major, minor) grid lines are one line,
     its tick marks one line of markers, styled as the group's first ``Tick`` (which
     holds the ``tick_params`` and ``grid`` settings), and a label is a ``Text`` copied
-    from that tick's label, kept between drawings. The axis label and the offset text are
-    placed from these labels' extents as ``Axis.draw`` places them from its ticks'."""
+    from that tick's label, kept between drawings (styled when first drawn: the figure
+    is complete, :func:`lean_figure`). The axis label and the offset text are placed
+    from these labels' extents as ``Axis.draw`` places them from its ticks'."""
 
     def __init__(self, axis: Any) -> None:
         self.axis = axis
@@ -225,10 +227,10 @@ class _TickPainter:
         from matplotlib.lines import Line2D
 
         line = self.lines.get(key)
-        if line is None:
+        if line is None:  # styled once: the figure is complete (lean_figure)
             line = self.lines[key] = Line2D([], [])
             line.set_figure(proto.figure)  # no axes, as a Tick's lines
-        line.update_from(proto)
+            line.update_from(proto)
         line.set_data(x, y)
         return line
 
@@ -251,12 +253,12 @@ class _TickPainter:
                 px, py = transform.transform(xy)
                 boxes.append(Bbox.from_bounds(px, py, 0.0, 0.0))
                 continue
-            if used == len(pool):
+            if used == len(pool):  # styled once: the figure is complete (lean_figure)
                 pool.append(Text())
                 pool[-1].set_figure(proto.figure)
+                pool[-1].update_from(proto)
             label = pool[used]
             used += 1
-            label.update_from(proto)
             label.set_parse_math(proto.get_parse_math())  # as the ticks' (plain_texts)
             label.set_position(xy)
             label.set_text(text)
