@@ -135,3 +135,14 @@ def test_a_glyph_kept_by_its_sub_pixel_place_is_drawn_as_freetype_renders_it() -
     glyphs = 10 * (len("repeated 0.125 text") + len("turned 10\u00b3"))
     assert len(lean_text._BITMAPS) < glyphs / 2  # most glyphs were drawn from a kept one
     assert np.array_equal(lean, reference)
+
+
+@pytest.mark.filterwarnings("ignore:Glyph 9731")  # the snowman: not in DejaVu Serif
+def test_a_layout_kept_is_not_used_once_the_font_settings_change() -> None:
+    from matplotlib import rc_context
+
+    with shared_layouts():
+        _lean_pixels()  # layouts kept with DejaVu Sans as the sans-serif font
+    with rc_context({"font.sans-serif": ["DejaVu Serif"], "font.family": "sans-serif"}):
+        reference = _agg_pixels(_figure(), FigureCanvasAgg)
+        assert np.array_equal(_lean_pixels(), reference)

@@ -10,8 +10,8 @@ In matplotlib 3.11 a third of a report figure's drawing is text, most of it in P
   figure's tick labels, axis labels and legend entries repeat from panel to panel.
   :func:`shared_layouts` keeps each layout while the figures are saved, keyed by
   everything it is computed from (the string, the font, the alignment, rotation and line
-  spacing, the figure's dpi, the renderer's kind and dpi and the hinting settings), so a
-  repeat is a dictionary look-up.
+  spacing, the figure's dpi, the renderer's kind and dpi, the font and hinting settings
+  as the block starts), so a repeat is a dictionary look-up.
 - **Glyph by glyph in Python.** The Agg renderer lays a string out again to draw it,
   computes the same rotation matrix with numpy for each glyph and has FreeType render
   every glyph anew. :class:`LeanRendererAgg` keeps each string's glyph layout, computes
@@ -80,9 +80,18 @@ def _renderer_key(renderer: Any) -> tuple[Any, ...]:
     """The renderer's kind and resolution: what its text metrics depend on. A
     ``MixedModeRenderer`` (SVG, PDF) measures with the renderer it currently draws with."""
     inner = getattr(renderer, "_renderer", renderer)
-    return (type(renderer), type(inner), getattr(inner, "dpi", None),
-            rcParams["text.hinting"], rcParams["text.hinting_factor"],
-            rcParams["text.kerning_factor"])
+    return (type(renderer), type(inner), getattr(inner, "dpi", None), _FONT_SETTINGS[0])
+
+
+def _font_settings() -> tuple[Any, ...]:
+    """The settings a font is found and measured by (a family such as ``sans-serif`` is a
+    list of names in ``rcParams``): read as a block starts, part of each layout's key."""
+    return tuple((k, str(rcParams[k])) for k in sorted(rcParams)
+                 if k.startswith(("font.", "mathtext.")) or k in _TEXT_SETTINGS)
+
+
+_TEXT_SETTINGS = ("text.hinting", "text.hinting_factor", "text.kerning_factor")
+_FONT_SETTINGS: list[tuple[Any, ...]] = [()]
 
 
 def _layout_key(text: Any, renderer: Any) -> tuple[Any, ...] | None:
@@ -120,6 +129,7 @@ def shared_layouts() -> Iterator[None]:
         yield
         return
     if _DEPTH[0] == 0:
+        _FONT_SETTINGS[0] = _font_settings()
         Text._get_layout = _shared_layout  # type: ignore[attr-defined]
     _DEPTH[0] += 1
     try:
