@@ -93,7 +93,6 @@ def main(argv: list[str]) -> int:
     from wheeliso.cli import main as cli
     from wheeliso.plot.lean import lean_figure
     from wheeliso.plot.lean_png import LeanCanvasAgg
-    from wheeliso.plot.lean_text import shared_layouts
     from wheeliso.plot.style import plain_log_labels
 
     rows: list[tuple[str, int, float]] = []
@@ -105,10 +104,9 @@ def main(argv: list[str]) -> int:
         twin = empty_twin(fig)
         plain_log_labels(twin)
         lean_figure(twin)
-        with shared_layouts():  # as FigureWriter.save draws a figure
-            LeanCanvasAgg(twin)
-            twin.savefig(BytesIO(), format="png", dpi=ff.PNG_DPI)
-            ff.svg_bytes(twin, stem.name)
+        LeanCanvasAgg(twin)  # as FigureWriter.save draws a figure
+        twin.savefig(BytesIO(), format="png", dpi=ff.PNG_DPI)
+        ff.svg_bytes(twin, stem.name)
         rows.append((stem.name, len(fig.axes), time.process_time() - t0))
         return names
 

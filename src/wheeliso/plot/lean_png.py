@@ -10,8 +10,8 @@ zlib at :data:`ZLIB_LEVEL`, as RGB where every pixel is opaque (a figure on its 
 face: the alpha channel says nothing) and as RGBA otherwise, with the chunks
 matplotlib's PNG has (the ``Software`` text, the resolution). A viewer shows the same
 pixels (tests/plot/test_lean_png.py decodes both and compares them).
-:class:`LeanCanvasAgg` is the Agg canvas that draws with
-:class:`~wheeliso.plot.lean_text.LeanRendererAgg` and writes its PNG so.
+:class:`LeanCanvasAgg` is matplotlib's Agg canvas writing its PNG so (the drawing is
+matplotlib's own).
 """
 
 from __future__ import annotations
@@ -22,8 +22,6 @@ from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-from wheeliso.plot.lean_text import LeanRendererAgg
 
 __all__ = ["LeanCanvasAgg", "ZLIB_LEVEL", "png_bytes"]
 
@@ -66,17 +64,8 @@ def png_bytes(rgba: Any, dpi: float, text: dict[str, str] | None = None) -> byte
 
 
 class LeanCanvasAgg(FigureCanvasAgg):
-    """An Agg canvas drawing with :class:`~wheeliso.plot.lean_text.LeanRendererAgg` and
-    writing its PNG with :func:`png_bytes` (metadata as matplotlib writes it: its
-    ``Software`` text unless given, ``None`` values left out)."""
-
-    def get_renderer(self) -> Any:
-        w, h = self.get_width_height(physical=True)
-        key = w, h, self.figure.dpi
-        if self._lastKey != key:
-            self.renderer = LeanRendererAgg(w, h, self.figure.dpi)
-            self._lastKey = key  # type: ignore[assignment]
-        return self.renderer
+    """matplotlib's Agg canvas writing its PNG with :func:`png_bytes` (metadata as
+    matplotlib writes it: its ``Software`` text unless given, ``None`` values left out)."""
 
     def print_png(self, filename_or_obj: Any, *, metadata: dict[str, Any] | None = None,
                   pil_kwargs: dict[str, Any] | None = None, **_: Any) -> None:

@@ -81,30 +81,27 @@ class FigureWriter:
         Log axes are labelled in plain text (:func:`wheeliso.plot.style.plain_log_labels`),
         every text is drawn as written (:func:`~wheeliso.plot.style.plain_texts`: a ``$``
         in a user's name is no mathtext) and the figure made cheaper to draw
-        (:func:`wheeliso.plot.lean.lean_figure`), each text laid out once for all texts
-        of the same string and style (:func:`wheeliso.plot.lean_text.shared_layouts`),
-        the PNG drawn and written by :class:`wheeliso.plot.lean_png.LeanCanvasAgg` (the
-        pixels matplotlib draws, written without Pillow's row filters). The SVG kept for
+        (:func:`wheeliso.plot.lean.lean_figure`), the PNG written by
+        :class:`wheeliso.plot.lean_png.LeanCanvasAgg` (the pixels matplotlib draws,
+        written without Pillow's row filters). The SVG kept for
         ``report.html`` (:func:`svg_bytes`) is drawn from the same figure after the other
         formats (its ticks and text layouts already made, so it costs a fraction of the
         first drawing) and is also the file ``stem.svg`` when SVG is asked.
         """
         from wheeliso.plot.lean import lean_figure
         from wheeliso.plot.lean_png import LeanCanvasAgg
-        from wheeliso.plot.lean_text import shared_layouts
         from wheeliso.plot.style import plain_log_labels, plain_texts
 
         plain_log_labels(fig)
         lean_figure(fig)
         plain_texts(fig)  # after lean_figure: it makes no ticks on the lean axes
-        with shared_layouts():
-            for ext in self.formats:
-                if ext == "png":
-                    LeanCanvasAgg(fig)  # the figure's canvas from now on
-                    fig.savefig(stem.with_suffix(".png"), dpi=PNG_DPI)
-                elif ext != "svg":
-                    fig.savefig(stem.with_suffix(f".{ext}"))
-            image = svg_bytes(fig, stem.name)
+        for ext in self.formats:
+            if ext == "png":
+                LeanCanvasAgg(fig)  # the figure's canvas from now on
+                fig.savefig(stem.with_suffix(".png"), dpi=PNG_DPI)
+            elif ext != "svg":
+                fig.savefig(stem.with_suffix(f".{ext}"))
+        image = svg_bytes(fig, stem.name)
         if "svg" in self.formats:
             stem.with_suffix(".svg").write_bytes(image)
         self.images.append((stem.name, image))
