@@ -24,6 +24,7 @@ from wheeliso import (
     critical_speeds,
     reduced_model,
 )
+from wheeliso.analysis import campbell as campbell_module
 from wheeliso.analysis.critical import XTOL
 from wheeliso.analysis.critical_refine import certified_root
 
@@ -78,15 +79,34 @@ def test_a_jump_of_the_residual_next_to_a_root_is_not_certified():
         1.5, abs=XTOL)
 
 
-def test_a_crossing_that_cannot_be_certified_says_so():
-    # a 112 rad/s grid step over which the Campbell tracking's backward branch falls from
-    # 39.7 to 15.8 rad/s, its shape changing with it: no followed mode is the branch's at
-    # both ends of the bracket, so the crossing is flagged, with the grid's estimate
+def _coarse_case() -> SecondOrderSystem:
+    # a 112 rad/s grid step over which the backward branch falls from 39.7 to 15.8 rad/s,
+    # its shape changing with it (MAC below campbell.MAC_CLEAR from one end to the other)
     wheel = Wheel(flywheel=RigidBody(16.17, (0.01567, 0.01567, 0.02264)),
                   base=RigidBody(0.2083, (2.011e-4, 2.011e-4, 3.429e-4)))
-    sys = reduced_model(wheel, ElasticSupport.proportional(
+    return reduced_model(wheel, ElasticSupport.proportional(
         (1257.0, 1959.0, 2049.0, 1.821, 21.15, 246.2), h_AS=0.0875, h_AF=0.0170,
         h_AO=0.0194, beta=0.0))
+
+
+def test_a_crossing_in_a_step_where_the_branch_changes_shape_is_refined_on_a_finer_path():
+    # the branch is followed over the step bisected (as the tracking follows it): every
+    # crossing of the closed form is found and certified, none flagged
+    sys = _coarse_case()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = critical_speeds(sys, campbell(sys, np.linspace(0.0, 900.0, 9)))
+    want = _closed_form(sys)
+    want = want[want < 900.0]
+    assert all(c.refined for c in got)
+    np.testing.assert_allclose([c.speed for c in got], want, rtol=0, atol=XTOL)
+
+
+def test_a_crossing_that_cannot_be_certified_says_so(monkeypatch):
+    # without the finer path (no bisection: MAX_DEPTH 0), no followed mode is the
+    # branch's at both ends of that step: the crossing is flagged, with the grid's estimate
+    monkeypatch.setattr(campbell_module, "MAX_DEPTH", 0)
+    sys = _coarse_case()
     diag = campbell(sys, np.linspace(0.0, 900.0, 9))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -2,7 +2,10 @@
 
 Modes are followed from one speed to the next by eigenvector similarity (a kinetic-
 energy-weighted modal assurance criterion solved as an assignment problem), not by
-sorting frequencies, so branches keep their identity where their curves cross.
+sorting frequencies, so branches keep their identity where their curves cross. Where a
+match between neighbouring speeds is unclear (MAC below :data:`MAC_CLEAR`: on a coarse
+grid, two branches exchanging their shapes within one step), the modes are followed over
+that step bisected until every match is clear, as a fine grid would follow them.
 """
 
 from __future__ import annotations
@@ -17,11 +20,13 @@ from numpy.typing import ArrayLike, NDArray
 from wheeliso.analysis.modal import (
     MODE_TYPE_ARRAY,
     MODE_TYPES,
+    RowSolver,
     damping_ratio,
     energy_factor,
     row_solver,
     type_codes,
 )
+from wheeliso.analysis.mode_filters import degenerate
 from wheeliso.analysis.nonlinear_modes import pencil, physical_modes_stack, physical_view
 from wheeliso.as_data import AsData
 from wheeliso.errors import InputError
@@ -34,9 +39,8 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 #: Number of speeds solved per batched eigen-call (bounds memory; drives progress). Not
-#: more: a batch's temporaries (about 2 MB for a 6-dof model) are reused from one batch
-#: to the next, where one batch of 1000 speeds frees 5 MB at once, which the allocator
-#: may hand back to the system and fault in again at the next call (4 ms of 30).
+#: more: a batch's temporaries (2 MB for 6 dofs) are reused batch to batch; one batch of
+#: 1000 speeds frees 5 MB, which the allocator may return and fault in again (4 ms of 30).
 CHUNK = 500
 
 
@@ -154,7 +158,91 @@ def _kept(cost: FloatArray) -> NDArray[np.bool_]:
     return np.asarray(keep.reshape(k, -1).all(axis=1))
 
 
-def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
+#: A step between neighbouring speeds is resolved when every mode's match has a MAC of at
+#: least this. Below it (two branches exchanging their shapes within a coarse step, a
+#: whirl turning linear near rest) the modes are followed over the step bisected
+#: (:func:`_sub_path`), as on a fine grid. On 1000 speeds of the examples every step but
+#: the one from rest (degenerate) matches above 0.9999.
+MAC_CLEAR = 0.9
+#: Most bisections of one grid step (a sub-step of 2^-12 of it; the match there is kept).
+MAX_DEPTH = 12
+
+
+def _cost(lam_a: ComplexArray, wt_a: ComplexArray, lam_b: ComplexArray,
+          wt_b: ComplexArray) -> tuple[ComplexArray, FloatArray, FloatArray]:
+    """The inner products ``(k, n, n)`` of the energy-weighted modes at ``k`` speeds with
+    those at the next, their MAC and the tracking cost ``-MAC + 1e-3 |f_a - f_b| / f_a``
+    (frequency proximity breaks ties between (near-)degenerate modes)."""
+    inner = np.conj(wt_a) @ np.swapaxes(wt_b, 1, 2)
+    fa, fb = np.abs(lam_a.imag), np.abs(lam_b.imag)
+    scale = np.maximum(fa[:, :, None], 1e-12)
+    cost = np.abs(fa[:, :, None] - fb[:, None, :])
+    cost *= 1e-3 / scale
+    mac = np.abs(inner)
+    mac *= mac
+    cost -= mac  # in place (arrays of N n^2)
+    return inner, mac, cost
+
+
+#: A mode at a speed of a refined path: (speed, eigenvalues, rows, energy-weighted rows).
+PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
+
+
+def _sub_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
+              depth: int = 0) -> list[PathPoint]:
+    """The speeds strictly inside a step from ``start`` to ``end`` over which the modes
+    are followed where some match has a MAC below :data:`MAC_CLEAR`: the midpoint, and
+    each half's own while unresolved (at most :data:`MAX_DEPTH` deep), in order. Not
+    refined further where the unresolved modes are degenerate at an end (no finer path
+    tells them apart) or the midpoint loses a mode (overdamped there)."""
+    a, b = start[0], end[0]
+    mid = 0.5 * (a + b)
+    if depth == MAX_DEPTH or not a < mid < b:
+        return []
+    lam, vt, wt, count = solve([mid])
+    if count[0] < n:
+        return []
+    m = (mid, lam[0, :n], vt[0, :n], wt[0, :n])
+    out: list[PathPoint] = []
+    for p0, p1 in ((start, m), (m, end)):
+        if p0 is m:
+            out.append(m)
+        if _unresolved(p0, p1):
+            out += _sub_path(solve, n, p0, p1, depth + 1)
+    return out
+
+
+def _unresolved(p0: PathPoint, p1: PathPoint) -> bool:
+    """Whether a match from ``p0`` to ``p1`` has a MAC below :data:`MAC_CLEAR` among
+    modes not degenerate at either end."""
+    _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
+    cols = _assign(cost)[0]
+    low = np.flatnonzero(mac[0, np.arange(cols.size), cols] < MAC_CLEAR)
+    return bool(low.size) and not (degenerate(p0[1], low) or degenerate(p1[1], cols[low]))
+
+
+def _path_cols(path: list[PathPoint]) -> list[NDArray[np.intp]]:
+    """The match of each step of ``path`` (mode ``r`` at one speed is ``cols[r]`` at
+    the next), by :func:`_assign`."""
+    lam = np.stack([p[1] for p in path])
+    wt = np.stack([p[3] for p in path])
+    return list(_assign(_cost(lam[:-1], wt[:-1], lam[1:], wt[1:])[2]))
+
+
+def _through(solve: RowSolver, start: PathPoint, end: PathPoint,
+             cols: NDArray[np.intp]) -> NDArray[np.intp]:
+    """The match ``cols`` of a step from ``start`` to ``end``, or where it is unresolved
+    (:func:`_unresolved`), the matches of its finer path (:func:`_sub_path`) composed."""
+    if not _unresolved(start, end):
+        return cols
+    through = np.arange(cols.size)
+    for c in _path_cols([start, *_sub_path(solve, cols.size, start, end), end]):
+        through = c[through]
+    return through
+
+
+def _track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
+           solve: RowSolver | None = None) -> tuple[NDArray[np.intp], FloatArray]:
     """Permutation ``perm (N, n)`` (branch b at speed i is raw mode ``perm[i, b]``) and
     the phase step ``(N-1, n)`` of each branch from one speed to the next, from the
     energy-weighted modes ``wt (N, n, n_dofs)`` (rows ``(U v)^T``, unit norm).
@@ -162,21 +250,21 @@ def _track(lam: ComplexArray, wt: ComplexArray) -> tuple[NDArray[np.intp], Float
     The similarity of every pair of neighbouring speeds is one batched product. Where
     each mode's own column beats every other by :data:`UNIQUE_MARGIN` the order is kept
     (the unique optimum: each row at its minimum); only the other speeds go to
-    :func:`_assign`.
+    :func:`_assign`. With the grid ``w`` and the modes' ``solve``, a step where a match
+    falls below :data:`MAC_CLEAR` is followed over a finer path (:func:`_through`).
     """
     n_speeds, n = lam.shape
-    inner = np.conj(wt[:-1]) @ np.swapaxes(wt[1:], 1, 2)  # (N-1, n, n), raw order
-    f = np.abs(lam.imag)
-    scale = np.maximum(f[:-1, :, None], 1e-12)
-    # frequency proximity breaks ties between (near-)degenerate modes
-    cost = np.abs(f[:-1, :, None] - f[1:, None, :])
-    cost *= 1e-3 / scale
-    mac = np.abs(inner)
-    mac *= mac
-    cost -= mac  # -MAC + 1e-3 |f_a - f_b| / f_a, in place (arrays of N n^2)
+    inner, mac, cost = _cost(lam[:-1], wt[:-1], lam[1:], wt[1:])  # raw order
     cols = np.broadcast_to(np.arange(n), (n_speeds - 1, n)).copy()
     other = np.flatnonzero(~_kept(cost))
     cols[other] = _assign(cost[other])
+    if solve is not None and w is not None:
+        low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_CLEAR,
+                     axis=1)
+        for i in np.flatnonzero(low):
+            cols[i] = _through(solve, (float(w[i]), lam[i], wt[i], wt[i]),
+                               (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]), cols[i])
+        other = np.union1d(other, np.flatnonzero(low))
     perm = np.empty((n_speeds, n), dtype=np.intp)
     current, start = np.arange(n), 0
     for i in other[np.any(cols[other] != np.arange(n), axis=1)]:  # where modes swap
@@ -197,20 +285,20 @@ def _phases(step: FloatArray) -> ComplexArray:
 
 
 def _modes(system: SecondOrderSystem, w: FloatArray,
-           progress: Callable[[int], None] | None
+           progress: Callable[[int], None] | None, solve: RowSolver | None
            ) -> tuple[ComplexArray, ComplexArray, ComplexArray | None, NDArray[np.intp]]:
     """The modes over the grid with each mode's displacements a row, ``(N, n, n_dofs)``
-    (:func:`~wheeliso.analysis.modal.row_solver`, in batches of :data:`CHUNK` speeds,
-    with the energy-weighted rows); a realisation's physical modes followed over the whole
-    grid at once (no weighted rows: None)."""
-    p = pencil(system) if system.internal_dofs else None
-    if p is not None:
+    (``solve``, :func:`~wheeliso.analysis.modal.row_solver`'s, in batches of
+    :data:`CHUNK` speeds, with the energy-weighted rows); without it, a realisation's
+    physical modes followed over the whole grid at once (no weighted rows: None)."""
+    if solve is None:
+        p = pencil(system)
+        assert p is not None
         lam, vec, count = physical_modes_stack(system, w, p)
         if progress is not None:
             progress(w.size)
         return lam, np.swapaxes(vec, 1, 2), None, count
     n = system.n_dofs
-    solve = row_solver(system)
     if w.size <= CHUNK:  # one batch: its arrays are the result
         out = solve(w)
         if progress is not None:
@@ -284,7 +372,8 @@ def campbell(
         raise InputError(f"speeds must be a 1-D grid of at least 2 values, got shape {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(np.diff(w) <= 0):
         raise InputError("speeds must be finite and strictly increasing")
-    lam, vt, wt, count = _modes(system, w, progress)
+    solve = None if system.internal_dofs and pencil(system) is not None else row_solver(system)
+    lam, vt, wt, count = _modes(system, w, progress, solve)
     if vt.shape[2] != system.n_dofs:  # a realisation: its physical coordinates
         system = physical_view(system)
     # branches: the modes that vibrate at every speed (overdamped ones have no frequency)
@@ -293,7 +382,7 @@ def campbell(
         raise InputError(f"{system.name}: no oscillatory mode at some speed (all overdamped)")
     lam, vt = lam[:, :n_keep], vt[:, :n_keep]
     wt = vt @ energy_factor(system).T if wt is None else wt[:, :n_keep]
-    perm, step = _track(lam, wt)
+    perm, step = _track(lam, wt, w, solve)
     # branches in order of frequency at the first speed; of a degenerate pair
     # (x/y at rest) the one lower at the last speed (backward whirl) first
     f = np.abs(np.take_along_axis(lam[[0, -1]], perm[[0, -1]], axis=1).imag)

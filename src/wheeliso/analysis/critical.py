@@ -3,13 +3,16 @@
 ``k`` is any real order ``> 0``: whole (the imbalance, ``k = 1``; its harmonics) or
 fractional (a harmonic table's ``h = 2.9``, a bearing cage order ``0.4``).
 
-Crossings are bracketed on the Campbell grid and refined by Brent's method on the
-branch followed by eigenvector similarity, or where that jumps between two close modes
-by the mode nearest the branch's chord, to a speed tolerance of :data:`XTOL` = 1e-6 rad/s
-(~1e-5 rpm); a root is reported refined only when certified within it
+Crossings are bracketed on the Campbell grid (where the branch changes its shape over a
+grid step, on the finer path the tracking follows it over there) and refined by Brent's
+method on the branch followed by eigenvector similarity, or where that jumps between two
+close modes by the mode nearest the branch's chord, to a speed tolerance of :data:`XTOL`
+= 1e-6 rad/s (~1e-5 rpm); a root is reported refined only when certified within it
 (:mod:`wheeliso.analysis.critical_refine`), else the grid's estimate is kept with a
-warning. A crossing of a forward-whirl branch (or, without gyroscopic coupling, of
-a radial branch) is excited by imbalance: that is a critical speed in the sense of the
+warning. A refined crossing is typed by the followed mode's shape at the root itself.
+
+A crossing of a forward-whirl branch (or, without gyroscopic coupling, of a radial
+branch) is excited by imbalance: that is a critical speed in the sense of the
 paper (Zhou & Li 2012, section 3.3.2). Backward and axial (translation, rotation) crossings are
 reported too, flagged as not excited by imbalance in an axisymmetric system.
 
@@ -29,8 +32,15 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from wheeliso.analysis.campbell import CampbellResult
-from wheeliso.analysis.critical_refine import XTOL, kept_modes, pencil_root, refine
-from wheeliso.analysis.modal import energy_factor
+from wheeliso.analysis.critical_refine import (
+    XTOL,
+    kept_modes,
+    pencil_root,
+    refine,
+    resolved_step,
+    unresolved_branch,
+)
+from wheeliso.analysis.modal import MODE_TYPES, RowSolver, energy_factor, row_solver, type_codes
 from wheeliso.analysis.nonlinear_modes import pencil
 from wheeliso.disturbance import Disturbance, Harmonic
 from wheeliso.errors import InputError
@@ -80,7 +90,8 @@ class CriticalSpeed:
     branch : int
         Branch index in the Campbell result.
     mode_type : str
-        Type of the branch at the crossing (``forward``, ``backward``, ...).
+        Type of the mode at the crossing (``forward``, ``backward``, ...): of its shape at
+        the root when refined, else of the branch at the bracket's spinning end.
     order : float
         Harmonic order ``k > 0`` of the excitation line (whole or fractional; a
         harmonic ``h`` of a disturbance lies on the line ``k = |h|``).
@@ -200,33 +211,48 @@ def critical_speeds(
     kept = kept_modes(system) if p is None else None  # set up once for every root
     omega = np.abs(diagram.eigenvalues.imag)
     jumped = jumps(omega, w)  # (N - 1, branches), the same for every order's line
+    steps = _Steps(system, U) if p is None else None  # finer paths of unresolved steps
     found: list[CriticalSpeed] = []
+    at_root: list[tuple[int, float, np.ndarray]] = []  # a refined crossing's mode there
     for k in orders:
         g = omega - k * np.abs(w)[:, None]
         for b in range(diagram.n_branches):
             gb = g[:, b]
             for i in _brackets(gb, jumped[:, b]):
-                lo, hi = float(w[i]), float(w[i + 1])
-                if kept is not None:
-                    root = refine(kept, U, diagram, omega, i, b, k)
-                else:
-                    assert p is not None
-                    root = pencil_root(p, diagram.shapes[i, :, b],
-                                       complex(diagram.eigenvalues[i, b]), lo, hi, k)
-                refined = root is not None
-                if root is None:
-                    root = float(lo - gb[i] * (hi - lo) / (gb[i + 1] - gb[i]))
-                    warnings.warn(
-                        f"critical speed near {root * 30 / np.pi:.1f} rpm (branch {b}, k = {k:g})"
-                        " could not be refined: grid interpolation used; refine the speed grid",
-                        stacklevel=2,
-                    )
                 # type at a spinning end of the bracket (at rest every radial mode is
                 # "radial", which would count a backward crossing as imbalance-excited)
-                j = i + 1 if w[i] == 0.0 else i
-                found.append(_make(root, k, b, str(diagram.types[j, b]), refined))
+                grid_type = str(diagram.types[i + 1 if w[i] == 0.0 else i, b])
+                for d, j in _steps(steps, diagram, i, b, k):
+                    lo, hi = float(d.speeds[j]), float(d.speeds[j + 1])
+                    shape = None
+                    if kept is not None:
+                        got = refine(kept, U, d, np.abs(d.eigenvalues.imag), j, b, k)
+                        root, shape = (None, None) if got is None else got
+                    else:
+                        assert p is not None
+                        root = pencil_root(p, diagram.shapes[i, :, b],
+                                           complex(diagram.eigenvalues[i, b]), lo, hi, k)
+                    refined = root is not None
+                    if root is None:
+                        g0, g1 = (abs(d.eigenvalues[j + q, b].imag) - k * abs(d.speeds[j + q])
+                                  for q in (0, 1))
+                        root = float(lo - g0 * (hi - lo) / (g1 - g0))
+                        warnings.warn(
+                            f"critical speed near {root * 30 / np.pi:.1f} rpm (branch {b},"
+                            f" k = {k:g}) could not be refined: grid interpolation used;"
+                            " refine the speed grid", stacklevel=2)
+                    found.append(_make(root, k, b, grid_type, refined))
+                    if shape is not None:
+                        at_root.append((len(found) - 1, root, shape))
             for i in np.nonzero(gb == 0.0)[0]:
                 found.append(_make(float(w[i]), k, b, str(diagram.types[i, b])))
+    _typed_at_roots(system, U, found, at_root)
+    return _merged(found)
+
+
+def _merged(found: list[CriticalSpeed]) -> list[CriticalSpeed]:
+    """``found`` sorted by speed, a crossing of the same type and order as one kept
+    before within ``1e3 XTOL`` of it (the other branch of a degenerate pair) left out."""
     found.sort(key=lambda c: (c.speed, c.order))
     merged: list[CriticalSpeed] = []
     for c in found:
@@ -237,6 +263,54 @@ def critical_speeds(
             continue
         merged.append(c)
     return merged
+
+
+class _Steps:
+    """The finer paths inside unresolved grid steps (:func:`resolved_step`), each made
+    once for every branch and order, with the row solver set up on first use."""
+
+    def __init__(self, system: SecondOrderSystem, U: np.ndarray) -> None:
+        self.system, self.U = system, U
+        self.solve: RowSolver | None = None
+        self.paths: dict[int, CampbellResult | None] = {}
+
+    def path(self, diagram: CampbellResult, i: int) -> CampbellResult | None:
+        if i not in self.paths:
+            if self.solve is None:
+                self.solve = row_solver(self.system)
+            self.paths[i] = resolved_step(self.solve, self.U, diagram, i)
+        return self.paths[i]
+
+
+def _steps(steps: _Steps | None, diagram: CampbellResult, i: int, b: int,
+           k: float) -> list[tuple[CampbellResult, int]]:
+    """The brackets ``(diagram, step)`` to refine branch ``b``'s crossing with ``k |W|``
+    in grid step ``i`` on: that step; or where the branch's shape changes over it
+    (:func:`unresolved_branch`), the steps of the finer path inside it where the branch
+    changes sign, each over which it keeps its shape."""
+    if steps is None or not unresolved_branch(steps.U, diagram, i, b):
+        return [(diagram, i)]
+    sub = steps.path(diagram, i)
+    if sub is None:
+        return [(diagram, i)]
+    g = np.abs(sub.eigenvalues[:, b].imag) - k * np.abs(sub.speeds)
+    return [(sub, int(j)) for j in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)[0]]
+
+
+def _typed_at_roots(system: SecondOrderSystem, U: np.ndarray, found: list[CriticalSpeed],
+                    at_root: list[tuple[int, float, np.ndarray]]) -> None:
+    """Type each refined crossing ``found[i]`` by the followed mode's shape at its root
+    (``U v`` of unit norm), not by the branch's at a grid speed: over a coarse step a
+    branch's whirl may turn (a linear orbit near rest becoming circular, two branches
+    exchanging their shapes), and the crossing is the mode at its own speed. All in one
+    :func:`~wheeliso.analysis.modal.type_codes` call."""
+    if not at_root:
+        return
+    idx, speeds, uv = zip(*at_root, strict=True)
+    v = np.linalg.solve(U, np.stack(uv, axis=1))  # displacements, unit kinetic energy
+    codes = type_codes(system, np.asarray(speeds), v.T[:, :, None])[:, 0]
+    for i, c in zip(idx, codes, strict=True):
+        found[i] = replace(found[i], mode_type=MODE_TYPES[int(c)])
 
 
 def mark_excited(criticals: Iterable[CriticalSpeed], disturbances: Iterable[Disturbance],

@@ -17,15 +17,22 @@ from collections.abc import Callable
 
 import numpy as np
 
-from wheeliso.analysis.campbell import CampbellResult
-from wheeliso.analysis.modal import energy_factor
+from wheeliso.analysis.campbell import (
+    MAC_CLEAR,
+    CampbellResult,
+    PathPoint,
+    _path_cols,
+    _sub_path,
+    _unresolved,
+)
+from wheeliso.analysis.modal import RowSolver, energy_factor
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
 from wheeliso.analysis.nonlinear_modes import Pencil, follow
 from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
 __all__ = ["XTOL", "KeptModes", "certified_root", "kept_modes", "pencil_root", "reference",
-           "refine"]
+           "refine", "resolved_step", "unresolved_branch"]
 
 #: Tolerance of the root refinement [rad/s].
 XTOL = 1e-6
@@ -135,10 +142,11 @@ def certified_root(resid: Residual, lo: float, hi: float, k: float) -> float | N
 
 
 def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.ndarray,
-           i: int, b: int, k: float) -> float | None:
+           i: int, b: int, k: float) -> tuple[float, np.ndarray] | None:
     """The certified root of branch ``b``'s crossing with ``k |W|`` in the grid interval
-    ``i`` (``omega``: the diagram's frequencies [rad/s], ``U``: :func:`energy_factor`),
-    or ``None``. The branch is followed by the MAC with :func:`reference`, then, where
+    ``i`` (``omega``: the diagram's frequencies [rad/s], ``U``: :func:`energy_factor`)
+    and the followed mode's ``U v`` there (unit norm: what types the crossing), or
+    ``None``. The branch is followed by the MAC with :func:`reference`, then, where
     that jumps, by the chord's nearest mode; a root is kept where the modes most like the
     branch at the bracket's two ends have the followed mode's frequency (not so where the
     diagram's branch is no one mode over a coarse step, or a reference is like two)."""
@@ -163,10 +171,51 @@ def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.nd
             continue
         lam, uv = modes(root)
         f = np.abs(lam.imag)
-        m = f[pick(lam, uv, root)]
-        if all(abs(f[e(lam, uv, root)] - m) <= 1e-9 * max(1.0, m) for e in ends):
-            return root
+        j = pick(lam, uv, root)
+        if all(abs(f[e(lam, uv, root)] - f[j]) <= 1e-9 * max(1.0, f[j]) for e in ends):
+            return root, uv[:, j]
     return None
+
+
+def unresolved_branch(U: np.ndarray, diagram: CampbellResult, i: int, b: int) -> bool:
+    """Whether branch ``b``'s shape changes over grid step ``i`` (``U``:
+    :func:`energy_factor`): its kinetic-energy MAC from one end to the other is below
+    :data:`~wheeliso.analysis.campbell.MAC_CLEAR` (the tracking followed it over a finer
+    path there: :func:`resolved_step`)."""
+    a, c = U @ diagram.shapes[i, :, b], U @ diagram.shapes[i + 1, :, b]
+    return bool(abs(np.vdot(a, c)) ** 2 < MAC_CLEAR * np.vdot(a, a).real * np.vdot(c, c).real)
+
+
+def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
+                  i: int) -> CampbellResult | None:
+    """The branches of ``diagram`` over the finer path the tracking follows inside grid
+    step ``i`` (:func:`~wheeliso.analysis.campbell.campbell`: bisected where a match's MAC
+    is below :data:`~wheeliso.analysis.campbell.MAC_CLEAR`), as a diagram from ``speeds[i]``
+    to ``speeds[i + 1]`` (``solve``: the system's
+    :func:`~wheeliso.analysis.modal.row_solver`; no types); ``None`` where the step is
+    resolved or no finer path resolves it. A crossing's bracket on it is a step over
+    which the branch keeps its shape, as on a fine grid."""
+    n = diagram.n_branches
+
+    def point(j: int) -> PathPoint:
+        vt = np.ascontiguousarray(diagram.shapes[j].T)  # branch order, each a row
+        return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
+
+    ends = point(i), point(i + 1)
+    inner = _sub_path(solve, n, *ends) if _unresolved(*ends) else []
+    if not inner:
+        return None
+    path = [ends[0], *inner, ends[1]]
+    order = [np.arange(n)]
+    for cols in _path_cols(path):
+        order.append(cols[order[-1]])
+    if not np.array_equal(order[-1], np.arange(n)):  # not the diagram's match
+        return None
+    lam = np.stack([q[1][o] for q, o in zip(path, order, strict=True)])
+    shapes = np.stack([q[2][o].T for q, o in zip(path, order, strict=True)])
+    return CampbellResult(speeds=np.array([q[0] for q in path]), eigenvalues=lam,
+                          shapes=shapes, types=np.full(lam.shape, "", dtype=str),
+                          labels=diagram.labels, system_name=diagram.system_name)
 
 
 def pencil_root(p: Pencil, ref: np.ndarray, s0: complex, lo: float, hi: float,

@@ -1,7 +1,8 @@
 """Which of a first-order form's eigenpairs are no vibration modes of the physical
 system: rigid-body motions (:func:`rigid_body`) and, on a realisation, the modes of its
 internal coordinates (:func:`internal_share`). :mod:`wheeliso.analysis.modal` uses both and
-re-exports them."""
+re-exports them. Which modes are degenerate, their shapes any mix of each other
+(:func:`degenerate`: no finer speed grid tells them apart, :mod:`wheeliso.analysis.campbell`)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from numpy.typing import NDArray
 
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["INTERNAL_SHARE", "RIGID_MODE_HZ", "RIGID_STRAIN", "internal_share", "rigid_body"]
+__all__ = ["DEGENERATE", "INTERNAL_SHARE", "RIGID_MODE_HZ", "RIGID_STRAIN", "degenerate",
+           "internal_share", "rigid_body"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -77,3 +79,17 @@ def internal_share(system: SecondOrderSystem, lam: ComplexArray,
     e_int, e_phys = energy(idx), energy(phys)
     total = e_int + e_phys
     return np.asarray(np.where(total > 0, e_int / np.where(total > 0, total, 1.0), 0.0))
+
+
+#: Modes within this relative frequency of another are degenerate (an x/y pair at rest):
+#: any mix of them is a mode.
+DEGENERATE = 1e-6
+
+
+def degenerate(lam: ComplexArray, rows: NDArray[np.intp]) -> bool:
+    """Whether a mode of ``rows`` (indices into the eigenvalues ``lam``) has another
+    within :data:`DEGENERATE` of its frequency."""
+    f = np.abs(lam.imag)
+    gap = np.abs(f[rows, None] - f[None, :])
+    gap[np.arange(rows.size), rows] = np.inf
+    return bool(np.any(gap <= DEGENERATE * np.maximum(f[rows, None], 1e-300)))
