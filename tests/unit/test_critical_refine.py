@@ -103,9 +103,9 @@ def test_a_crossing_in_a_step_where_the_branch_changes_shape_is_refined_on_a_fin
 
 
 def test_a_crossing_that_cannot_be_certified_says_so(monkeypatch):
-    # without the finer path (no bisection: MAX_DEPTH 0), no followed mode is the
+    # without the finer path (no bisection: MAX_SOLVES 0), no followed mode is the
     # branch's at both ends of that step: the crossing is flagged, with the grid's estimate
-    monkeypatch.setattr(campbell_module, "MAX_DEPTH", 0)
+    monkeypatch.setattr(campbell_module, "MAX_SOLVES", 0)
     sys = _coarse_case()
     diag = campbell(sys, np.linspace(0.0, 900.0, 9))
     with warnings.catch_warnings(record=True) as caught:

@@ -116,13 +116,11 @@ def test_a_resolved_grid_is_tracked_without_solving_between_its_speeds(paper_sys
     # from rest, where the x/y pairs are degenerate (any mix of a pair is a mode there, so
     # no finer path tells them apart): the grid's solves are all there is
     from wheeliso.analysis import campbell as campbell_module
-    from wheeliso.analysis import critical_refine
 
     def no_path(*args, **kwargs):
         raise AssertionError("a speed solved between grid speeds")
 
     monkeypatch.setattr(campbell_module, "_sub_path", no_path)
-    monkeypatch.setattr(critical_refine, "_sub_path", no_path)
     w = np.linspace(0.0, 6600.0, 1000) * np.pi / 30  # benchmarks/bench_reduced.py's grid
     got = critical_speeds(paper_system, campbell(paper_system, w), orders=(1.0, 2.0))
     assert len(got) == 11 and all(c.refined for c in got)

@@ -164,15 +164,14 @@ def _kept(cost: FloatArray) -> NDArray[np.bool_]:
 #: (:func:`_sub_path`), as on a fine grid. On 1000 speeds of the examples every step but
 #: the one from rest (degenerate) matches above 0.9999.
 MAC_CLEAR = 0.9
-#: Most bisections of one grid step (a sub-step of 2^-12 of it; the match there is kept).
-MAX_DEPTH = 12
+#: Most speeds solved inside one grid step (its bisections; beyond them a match is kept).
+MAX_SOLVES = 64
 
 
 def _cost(lam_a: ComplexArray, wt_a: ComplexArray, lam_b: ComplexArray,
           wt_b: ComplexArray) -> tuple[ComplexArray, FloatArray, FloatArray]:
-    """The inner products ``(k, n, n)`` of the energy-weighted modes at ``k`` speeds with
-    those at the next, their MAC and the tracking cost ``-MAC + 1e-3 |f_a - f_b| / f_a``
-    (frequency proximity breaks ties between (near-)degenerate modes)."""
+    """Inner products ``(k, n, n)`` of the energy-weighted modes at ``k`` speeds with those
+    at the next, their MAC, the cost ``-MAC + 1e-3 |f_a - f_b| / f_a`` (ties: frequency)."""
     inner = np.conj(wt_a) @ np.swapaxes(wt_b, 1, 2)
     fa, fb = np.abs(lam_a.imag), np.abs(lam_b.imag)
     scale = np.maximum(fa[:, :, None], 1e-12)
@@ -189,16 +188,16 @@ PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
 
 
 def _sub_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
-              depth: int = 0) -> list[PathPoint]:
-    """The speeds strictly inside a step from ``start`` to ``end`` over which the modes
-    are followed where some match has a MAC below :data:`MAC_CLEAR`: the midpoint, and
-    each half's own while unresolved (at most :data:`MAX_DEPTH` deep), in order. Not
-    refined further where the unresolved modes are degenerate at an end (no finer path
-    tells them apart) or the midpoint loses a mode (overdamped there)."""
+              budget: list[int]) -> list[PathPoint]:
+    """The speeds inside the step from ``start`` to ``end`` where the modes are followed:
+    the midpoint and each half's own while unresolved (``budget[0]`` solves left in all),
+    in order; none further where the unresolved modes are degenerate at an end (no finer
+    path tells them apart) or the midpoint loses a mode (overdamped there)."""
     a, b = start[0], end[0]
     mid = 0.5 * (a + b)
-    if depth == MAX_DEPTH or not a < mid < b:
+    if budget[0] <= 0 or not a < mid < b:
         return []
+    budget[0] -= 1
     lam, vt, wt, count = solve([mid])
     if count[0] < n:
         return []
@@ -208,35 +207,36 @@ def _sub_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
         if p0 is m:
             out.append(m)
         if _unresolved(p0, p1):
-            out += _sub_path(solve, n, p0, p1, depth + 1)
+            out += _sub_path(solve, n, p0, p1, budget)
     return out
 
 
 def _unresolved(p0: PathPoint, p1: PathPoint) -> bool:
-    """Whether a match from ``p0`` to ``p1`` has a MAC below :data:`MAC_CLEAR` among
-    modes not degenerate at either end."""
+    """Whether a match from ``p0`` to ``p1`` of modes not degenerate there is unclear."""
     _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
     cols = _assign(cost)[0]
     low = np.flatnonzero(mac[0, np.arange(cols.size), cols] < MAC_CLEAR)
     return bool(low.size) and not (degenerate(p0[1], low) or degenerate(p1[1], cols[low]))
 
 
+def _finer(solve: RowSolver, n: int, start: PathPoint, end: PathPoint) -> list[PathPoint]:
+    """The path of the step from ``start`` to ``end``: its ends and, where unresolved,
+    the speeds of :func:`_sub_path` between (at most :data:`MAX_SOLVES`)."""
+    inner = _sub_path(solve, n, start, end, [MAX_SOLVES]) if _unresolved(start, end) else []
+    return [start, *inner, end]
+
+
 def _path_cols(path: list[PathPoint]) -> list[NDArray[np.intp]]:
     """The match of each step of ``path`` (mode ``r`` at one speed is ``cols[r]`` at
     the next), by :func:`_assign`."""
-    lam = np.stack([p[1] for p in path])
-    wt = np.stack([p[3] for p in path])
+    lam, wt = (np.stack([p[j] for p in path]) for j in (1, 3))
     return list(_assign(_cost(lam[:-1], wt[:-1], lam[1:], wt[1:])[2]))
 
 
-def _through(solve: RowSolver, start: PathPoint, end: PathPoint,
-             cols: NDArray[np.intp]) -> NDArray[np.intp]:
-    """The match ``cols`` of a step from ``start`` to ``end``, or where it is unresolved
-    (:func:`_unresolved`), the matches of its finer path (:func:`_sub_path`) composed."""
-    if not _unresolved(start, end):
-        return cols
-    through = np.arange(cols.size)
-    for c in _path_cols([start, *_sub_path(solve, cols.size, start, end), end]):
+def _through(solve: RowSolver, n: int, start: PathPoint, end: PathPoint) -> NDArray[np.intp]:
+    """The match of the step from ``start`` to ``end``, over its :func:`_finer` path."""
+    through = np.arange(n)
+    for c in _path_cols(_finer(solve, n, start, end)):
         through = c[through]
     return through
 
@@ -262,8 +262,8 @@ def _track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
         low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_CLEAR,
                      axis=1)
         for i in np.flatnonzero(low):
-            cols[i] = _through(solve, (float(w[i]), lam[i], wt[i], wt[i]),
-                               (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]), cols[i])
+            cols[i] = _through(solve, n, (float(w[i]), lam[i], wt[i], wt[i]),
+                               (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]))
         other = np.union1d(other, np.flatnonzero(low))
     perm = np.empty((n_speeds, n), dtype=np.intp)
     current, start = np.arange(n), 0

@@ -17,14 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from wheeliso.analysis.campbell import (
-    MAC_CLEAR,
-    CampbellResult,
-    PathPoint,
-    _path_cols,
-    _sub_path,
-    _unresolved,
-)
+from wheeliso.analysis.campbell import MAC_CLEAR, CampbellResult, PathPoint, _finer, _path_cols
 from wheeliso.analysis.modal import RowSolver, energy_factor
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
 from wheeliso.analysis.nonlinear_modes import Pencil, follow
@@ -202,10 +195,9 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
         return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
 
     ends = point(i), point(i + 1)
-    inner = _sub_path(solve, n, *ends) if _unresolved(*ends) else []
-    if not inner:
+    path = _finer(solve, n, *ends)
+    if len(path) == 2:
         return None
-    path = [ends[0], *inner, ends[1]]
     order = [np.arange(n)]
     for cols in _path_cols(path):
         order.append(cols[order[-1]])
