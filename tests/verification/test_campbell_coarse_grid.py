@@ -29,6 +29,7 @@ from scipy.optimize import linear_sum_assignment
 
 from wheeliso import ElasticSupport, RigidBody, Wheel, campbell, critical_speeds, modal
 from wheeliso import reduced_model as reduced
+from wheeliso.analysis.modal import row_solver
 
 #: (flywheel mass, (It, Ip)), base mass, base inertias, support stiffnesses (3 N/m,
 #: 3 N m/rad), h_AS, h_AF, h_AO [m], stiffness-proportional damping [s], top speed W.
@@ -114,13 +115,20 @@ def test_a_resolved_grid_is_tracked_without_solving_between_its_speeds(paper_sys
                                                                        monkeypatch):
     # the paper's design over 1000 speeds: every step matches above MAC_CLEAR but the one
     # from rest, where the x/y pairs are degenerate (any mix of a pair is a mode there, so
-    # no finer path tells them apart): the grid's solves are all there is
+    # no finer path tells them apart), and none is wider than the span / RESOLUTION: the
+    # grid's speeds are all that is solved, by the Campbell diagram and critical speeds
     from wheeliso.analysis import campbell as campbell_module
+    from wheeliso.analysis import critical
 
-    def no_path(*args, **kwargs):
-        raise AssertionError("a speed solved between grid speeds")
+    solved = []
 
-    monkeypatch.setattr(campbell_module, "_sub_path", no_path)
+    def counted(system):
+        solve = row_solver(system)
+        return lambda w: (solved.append(np.size(w)), solve(w))[1]
+
+    monkeypatch.setattr(campbell_module, "row_solver", counted)
+    monkeypatch.setattr(critical, "row_solver", counted)
     w = np.linspace(0.0, 6600.0, 1000) * np.pi / 30  # benchmarks/bench_reduced.py's grid
     got = critical_speeds(paper_system, campbell(paper_system, w), orders=(1.0, 2.0))
     assert len(got) == 11 and all(c.refined for c in got)
+    assert sum(solved) == 1000

@@ -159,11 +159,13 @@ def _kept(cost: FloatArray) -> NDArray[np.bool_]:
 
 
 #: A step between neighbouring speeds is resolved when every mode's match has a MAC of at
-#: least this. Below it (two branches exchanging their shapes within a coarse step, a
-#: whirl turning linear near rest) the modes are followed over the step bisected
-#: (:func:`_sub_path`), as on a fine grid. On 1000 speeds of the examples every step but
-#: the one from rest (degenerate) matches above 0.9999.
+#: least this, and, if wider than the grid's span over :data:`RESOLUTION`, no two modes
+#: change order over it (they cross, or veer: exchange their shapes, within the step).
+#: Else the modes are followed over the step bisected (:func:`_finer`), as on a fine grid.
+#: On 1000 speeds of the examples every step but the one from rest (degenerate) matches
+#: above 0.9999 and none is wide: nothing is solved between grid speeds.
 MAC_CLEAR = 0.9
+RESOLUTION = 512
 #: Most speeds solved inside one grid step (its bisections; beyond them a match is kept).
 MAX_SOLVES = 64
 
@@ -187,43 +189,38 @@ def _cost(lam_a: ComplexArray, wt_a: ComplexArray, lam_b: ComplexArray,
 PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
 
 
-def _sub_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
-              budget: list[int]) -> list[PathPoint]:
-    """The speeds inside the step from ``start`` to ``end`` where the modes are followed:
-    the midpoint and each half's own while unresolved (``budget[0]`` solves left in all),
-    in order; none further where the unresolved modes are degenerate at an end (no finer
-    path tells them apart) or the midpoint loses a mode (overdamped there)."""
-    a, b = start[0], end[0]
-    mid = 0.5 * (a + b)
-    if budget[0] <= 0 or not a < mid < b:
-        return []
-    budget[0] -= 1
-    lam, vt, wt, count = solve([mid])
-    if count[0] < n:
-        return []
-    m = (mid, lam[0, :n], vt[0, :n], wt[0, :n])
-    out: list[PathPoint] = []
-    for p0, p1 in ((start, m), (m, end)):
-        if p0 is m:
-            out.append(m)
-        if _unresolved(p0, p1):
-            out += _sub_path(solve, n, p0, p1, budget)
-    return out
-
-
-def _unresolved(p0: PathPoint, p1: PathPoint) -> bool:
-    """Whether a match from ``p0`` to ``p1`` of modes not degenerate there is unclear."""
+def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
+    """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of modes that are not
+    degenerate at either end (:func:`~wheeliso.analysis.mode_filters.degenerate`: no
+    finer path tells them apart) is unclear, or, over more than ``width``, changes order."""
     _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
     cols = _assign(cost)[0]
-    low = np.flatnonzero(mac[0, np.arange(cols.size), cols] < MAC_CLEAR)
-    return bool(low.size) and not (degenerate(p0[1], low) or degenerate(p1[1], cols[low]))
+    low = mac[0, np.arange(cols.size), cols] < MAC_CLEAR
+    if p1[0] - p0[0] > width:
+        f0, f1 = np.abs(p0[1].imag), np.abs(p1[1].imag)[cols]
+        low |= np.any(np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0, axis=1)
+    return bool(np.any(low & ~degenerate(p0[1]) & ~degenerate(p1[1])[cols]))
 
 
-def _finer(solve: RowSolver, n: int, start: PathPoint, end: PathPoint) -> list[PathPoint]:
-    """The path of the step from ``start`` to ``end``: its ends and, where unresolved,
-    the speeds of :func:`_sub_path` between (at most :data:`MAX_SOLVES`)."""
-    inner = _sub_path(solve, n, start, end, [MAX_SOLVES]) if _unresolved(start, end) else []
-    return [start, *inner, end]
+def _finer(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
+           width: float) -> list[PathPoint]:
+    """The path of the step from ``start`` to ``end``: its ends and, where unresolved
+    (:func:`_unresolved`), its midpoint and each half's own while unresolved, in order (at
+    most :data:`MAX_SOLVES`; none further where the midpoint loses a mode, overdamped)."""
+    budget = [MAX_SOLVES]
+
+    def inside(p0: PathPoint, p1: PathPoint) -> list[PathPoint]:
+        mid = 0.5 * (p0[0] + p1[0])
+        if budget[0] <= 0 or not p0[0] < mid < p1[0] or not _unresolved(p0, p1, width):
+            return []
+        budget[0] -= 1
+        lam, vt, wt, count = solve([mid])
+        if count[0] < n:
+            return []
+        m = (mid, lam[0, :n], vt[0, :n], wt[0, :n])
+        return [*inside(p0, m), m, *inside(m, p1)]
+
+    return [start, *inside(start, end), end]
 
 
 def _path_cols(path: list[PathPoint]) -> list[NDArray[np.intp]]:
@@ -233,10 +230,11 @@ def _path_cols(path: list[PathPoint]) -> list[NDArray[np.intp]]:
     return list(_assign(_cost(lam[:-1], wt[:-1], lam[1:], wt[1:])[2]))
 
 
-def _through(solve: RowSolver, n: int, start: PathPoint, end: PathPoint) -> NDArray[np.intp]:
+def _through(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
+             width: float) -> NDArray[np.intp]:
     """The match of the step from ``start`` to ``end``, over its :func:`_finer` path."""
     through = np.arange(n)
-    for c in _path_cols(_finer(solve, n, start, end)):
+    for c in _path_cols(_finer(solve, n, start, end, width)):
         through = c[through]
     return through
 
@@ -250,8 +248,8 @@ def _track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     The similarity of every pair of neighbouring speeds is one batched product. Where
     each mode's own column beats every other by :data:`UNIQUE_MARGIN` the order is kept
     (the unique optimum: each row at its minimum); only the other speeds go to
-    :func:`_assign`. With the grid ``w`` and the modes' ``solve``, a step where a match
-    falls below :data:`MAC_CLEAR` is followed over a finer path (:func:`_through`).
+    :func:`_assign`. With the grid ``w`` and the modes' ``solve``, an unresolved step
+    (:data:`MAC_CLEAR`) is followed over a finer path (:func:`_through`).
     """
     n_speeds, n = lam.shape
     inner, mac, cost = _cost(lam[:-1], wt[:-1], lam[1:], wt[1:])  # raw order
@@ -259,11 +257,12 @@ def _track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     other = np.flatnonzero(~_kept(cost))
     cols[other] = _assign(cost[other])
     if solve is not None and w is not None:
+        width = (w[-1] - w[0]) / RESOLUTION
         low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_CLEAR,
-                     axis=1)
+                     axis=1) | (np.diff(w) > width)
         for i in np.flatnonzero(low):
             cols[i] = _through(solve, n, (float(w[i]), lam[i], wt[i], wt[i]),
-                               (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]))
+                               (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]), width)
         other = np.union1d(other, np.flatnonzero(low))
     perm = np.empty((n_speeds, n), dtype=np.intp)
     current, start = np.arange(n), 0

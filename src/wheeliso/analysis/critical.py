@@ -98,10 +98,11 @@ class CriticalSpeed:
     refined : bool
         ``True`` when the root is certified within :data:`XTOL` (Brent's last bracket is
         a sign change of the followed mode's residual, and that mode is the branch's at
-        both ends of the grid step: :mod:`wheeliso.analysis.critical_refine`); ``False``
+        both ends of the grid step, or of the step of the finer path inside it where the
+        branch changes its shape: :mod:`wheeliso.analysis.critical_refine`); ``False``
         when the branch could not be followed inside the bracket and the speed is the
-        linear interpolation on the grid (accurate to the grid spacing only; a warning
-        says so).
+        linear interpolation on that step (accurate to its spacing only; a warning says
+        so).
     excitations : tuple of str
         Names of the disturbances found to excite this crossing by :func:`mark_excited`
         (the pipeline marks every crossing with the design's disturbances); empty when

@@ -17,7 +17,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from wheeliso.analysis.campbell import MAC_CLEAR, CampbellResult, PathPoint, _finer, _path_cols
+from wheeliso.analysis.campbell import (
+    MAC_CLEAR,
+    RESOLUTION,
+    CampbellResult,
+    PathPoint,
+    _finer,
+    _path_cols,
+)
 from wheeliso.analysis.modal import RowSolver, energy_factor
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
 from wheeliso.analysis.nonlinear_modes import Pencil, follow
@@ -171,10 +178,14 @@ def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.nd
 
 
 def unresolved_branch(U: np.ndarray, diagram: CampbellResult, i: int, b: int) -> bool:
-    """Whether branch ``b``'s shape changes over grid step ``i`` (``U``:
-    :func:`energy_factor`): its kinetic-energy MAC from one end to the other is below
-    :data:`~wheeliso.analysis.campbell.MAC_CLEAR` (the tracking followed it over a finer
-    path there: :func:`resolved_step`)."""
+    """Whether the tracking may have followed branch ``b`` over a finer path inside grid
+    step ``i`` (:func:`resolved_step`; ``U``: :func:`energy_factor`): the step is wider
+    than the grid's span over :data:`~wheeliso.analysis.campbell.RESOLUTION`, or the
+    branch's kinetic-energy MAC from one end to the other is below
+    :data:`~wheeliso.analysis.campbell.MAC_CLEAR`."""
+    w = diagram.speeds
+    if w[i + 1] - w[i] > (w[-1] - w[0]) / RESOLUTION:
+        return True
     a, c = U @ diagram.shapes[i, :, b], U @ diagram.shapes[i + 1, :, b]
     return bool(abs(np.vdot(a, c)) ** 2 < MAC_CLEAR * np.vdot(a, a).real * np.vdot(c, c).real)
 
@@ -183,7 +194,8 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
                   i: int) -> CampbellResult | None:
     """The branches of ``diagram`` over the finer path the tracking follows inside grid
     step ``i`` (:func:`~wheeliso.analysis.campbell.campbell`: bisected where a match's MAC
-    is below :data:`~wheeliso.analysis.campbell.MAC_CLEAR`), as a diagram from ``speeds[i]``
+    is below :data:`~wheeliso.analysis.campbell.MAC_CLEAR` or, over a wide step, modes
+    change order), as a diagram from ``speeds[i]``
     to ``speeds[i + 1]`` (``solve``: the system's
     :func:`~wheeliso.analysis.modal.row_solver`; no types); ``None`` where the step is
     resolved or no finer path resolves it. A crossing's bracket on it is a step over
@@ -195,7 +207,7 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
         return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
 
     ends = point(i), point(i + 1)
-    path = _finer(solve, n, *ends)
+    path = _finer(solve, n, *ends, (diagram.speeds[-1] - diagram.speeds[0]) / RESOLUTION)
     if len(path) == 2:
         return None
     order = [np.arange(n)]

@@ -86,10 +86,10 @@ def internal_share(system: SecondOrderSystem, lam: ComplexArray,
 DEGENERATE = 1e-6
 
 
-def degenerate(lam: ComplexArray, rows: NDArray[np.intp]) -> bool:
-    """Whether a mode of ``rows`` (indices into the eigenvalues ``lam``) has another
-    within :data:`DEGENERATE` of its frequency."""
+def degenerate(lam: ComplexArray) -> NDArray[np.bool_]:
+    """Per mode of the eigenvalues ``lam`` ``(n,)``, whether another lies within
+    :data:`DEGENERATE` of its frequency."""
     f = np.abs(lam.imag)
-    gap = np.abs(f[rows, None] - f[None, :])
-    gap[np.arange(rows.size), rows] = np.inf
-    return bool(np.any(gap <= DEGENERATE * np.maximum(f[rows, None], 1e-300)))
+    gap = np.abs(f[:, None] - f[None, :])
+    np.fill_diagonal(gap, np.inf)
+    return np.asarray(np.any(gap <= DEGENERATE * np.maximum(f[:, None], 1e-300), axis=1))
