@@ -5,17 +5,19 @@ Cases: damped reduced designs of a random study (2026-12-25: 300 designs drawn a
 tests/property/test_properties.py draws them, on its 9-speed grid from -W to W), given
 here to 4 digits. On them the tracking matched branches crosswise over the grid steps
 next to rest (a whirl turning linear near rest, two branches exchanging their shapes
-within one step), so crossings carried another branch's index and its whirl label, or
-could not be refined; and a crossing was typed by its branch at a grid speed, not at the
-crossing (a whirl can turn within a coarse step).
+within one step, even where the step's end shapes match clearly), so crossings carried
+another branch's index and its whirl label, or could not be refined; and a crossing was
+typed by its branch at a grid speed, not at the crossing (a whirl can turn within a
+coarse step).
 
 References:
 
 - a crossing's type: the mode of ``modal`` at the crossing's own speed whose frequency is
   ``k |W|`` there (one eig at that speed);
-- a crossing's branch: the modes followed here over 4001 speeds, numpy's ``eig`` of the
-  first-order form and the kinetic-energy MAC with scipy's assignment, every step's match
-  above MAC 0.99 (asserted: the followed branches are continuous), numbered as
+- a crossing's branch: the modes followed here over 4001 speeds (16001 where that is too
+  coarse), numpy's ``eig`` of the first-order form and the kinetic-energy MAC with scipy's
+  assignment, every step's match above MAC 0.99 (asserted: the followed branches are
+  continuous), numbered as
   ``campbell`` numbers them (by frequency at the first speed, none degenerate there).
 """
 
@@ -52,6 +54,11 @@ CASES = [
     (2.672, (0.01479, 0.01364), 21.24, (0.007996, 0.01312, 0.006189),
      (8757.0, 74980.0, 1576.0, 6.183, 1.574, 279.1), 0.005707, 0.05401, 0.06181, 2.099e-05,
      990.3),
+    # a veering (a forward whirl rising through a flat mode, 1 rad/s apart at least) inside
+    # one step whose end shapes match crosswise with MACs above 0.9
+    (3.342, (0.1335, 0.1039), 4.617, (0.0005452, 0.05624, 0.05587),
+     (1047.0, 10450.0, 1288.0, 11.73, 1.062, 23.72), -0.04186, 0.04667, 0.08504, 2.27e-05,
+     706.6),
 ]
 
 
@@ -67,19 +74,21 @@ def _followed(system, w):
     """Frequencies [rad/s] (len(w), branches) of the modes followed over ``w`` by the
     kinetic-energy MAC, and the smallest MAC of a match."""
     n = system.n_dofs
-    A = np.stack([system.state_matrices(s)[0] for s in w])
+    A0, A1 = system.state_matrices(0.0)[0], system.state_matrices(1.0)[0]
+    A = A0 + w[:, None, None] * (A1 - A0)  # the first-order form is affine in the speed
     lam, vec = np.linalg.eig(A)
     order = np.argsort(np.where(lam.imag > 0, lam.imag, np.inf), axis=1)[:, :n]
     rows = np.arange(w.size)[:, None]
     lam, v = lam[rows, order], np.swapaxes(vec, 1, 2)[rows, order, :n]  # each mode a row
     v /= np.sqrt(np.einsum("ski,ij,skj->sk", v.conj(), system.M, v).real)[:, :, None]
-    perm, low = [np.arange(n)], 1.0
-    for s in range(1, w.size):
-        prev = v[s - 1, perm[-1]]
-        mac = np.abs(prev.conj() @ system.M @ v[s].T) ** 2
-        cols = linear_sum_assignment(-mac)[1]
-        low = min(low, float(mac[np.arange(n), cols].min()))
-        perm.append(cols)
+    mac = np.abs(np.einsum("sid,de,sje->sij", v[:-1].conj(), system.M, v[1:])) ** 2
+    cols = np.argmax(mac, axis=2)  # mode i at one speed is mode cols[i] at the next
+    for s in np.flatnonzero(np.any(np.sort(cols, axis=1) != np.arange(n), axis=1)):
+        cols[s] = linear_sum_assignment(-mac[s])[1]  # where two pick one: the assignment
+    low = float(np.take_along_axis(mac, cols[:, :, None], axis=2).min())
+    perm = [np.arange(n)]
+    for c in cols:
+        perm.append(c[perm[-1]])
     f = np.abs(lam.imag)[rows, np.array(perm)]
     return f[:, np.argsort(f[0])], low
 
@@ -91,8 +100,11 @@ def test_coarse_crossings_have_the_branch_and_type_of_the_mode_at_their_speed(ca
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # every crossing refined (no warning)
         got = critical_speeds(system, campbell(system, grid))
-    dense = np.linspace(grid[0], grid[-1], 4001)
-    f, low = _followed(system, dense)
+    for size in (4001, 16001):  # the first whose every match is above MAC 0.99
+        dense = np.linspace(grid[0], grid[-1], size)
+        f, low = _followed(system, dense)
+        if low > 0.99:
+            break
     assert low > 0.99
     g = f - np.abs(dense)[:, None]
     want = [(b, i) for b in range(f.shape[1])
