@@ -24,7 +24,7 @@ log = logging.getLogger("wheeliso.models.modal_basis")
 
 __all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "REFERENCE_BLOCKS", "REFERENCE_MODES",
            "REFERENCE_RTOL", "ModalConvergence", "damped_frequencies", "frequencies_at",
-           "oscillatory", "projected_reference", "reference_frequencies"]
+           "modes_of_the_lowest", "oscillatory", "projected_reference", "reference_frequencies"]
 
 
 def oscillatory(lam: ArrayLike, *, max_damping_ratio: float = 0.999) -> NDArray[np.bool_]:
@@ -92,6 +92,22 @@ def _sparse_damped(system: SecondOrderSystem, speed: float, n: int,
     return np.asarray(np.linalg.eigvals(red.state_matrices(speed)[0]), dtype=complex)
 
 
+def modes_of_the_lowest(system: SecondOrderSystem, w2: FloatArray, phi: FloatArray, n: int
+                        ) -> int:
+    """How many of the lowest modes (``w2``, mass-normalised ``phi``) the ``n`` lowest
+    damped frequencies at rest come from (0 with fewer oscillatory ones): each mode's
+    roots of ``lambda^2 + d lambda + omega^2 = 0``, ``d = phi^T C phi`` (exact for
+    proportional damping). Near ``2 / bb`` a stiffness-proportional damping brings a high
+    mode's damped frequency down among the lowest (docs/fe.md, "Nearly overdamped modes
+    among the lowest")."""
+    w = np.sqrt(w2)
+    zeta = np.sum(phi * np.asarray(system.C @ phi), axis=0) / (2 * w)
+    fd = np.where(oscillatory(-zeta * w + 1j * w * np.sqrt(np.abs(1 - zeta**2))),
+                  w * np.sqrt(np.abs(1 - zeta**2)), np.inf)
+    keep = np.argsort(fd, kind="stable")[:n]
+    return 0 if keep.size < n or not np.all(np.isfinite(fd[keep])) else int(keep.max()) + 1
+
+
 #: Above this many dofs a dense system's damped frequencies are found by ARPACK
 #: (shift-invert about 0) rather than by LAPACK on its whole first-order form.
 DENSE_ARPACK_DOFS = 60
@@ -116,11 +132,14 @@ def _dense_damped(system: SecondOrderSystem, speed: float, n: int) -> NDArray[np
 
 def frequencies_at(red: SecondOrderSystem, speeds: FloatArray, n: int) -> FloatArray:
     """:func:`damped_frequencies` of a candidate's frequency model (``M = I``) at every one
-    of ``speeds`` (len(speeds), n): LAPACK on its first-order forms at once where it uses
-    LAPACK (the same matrices :meth:`SecondOrderSystem.state_matrices` makes, ``M^-1 = I``
-    exactly), else one call per speed."""
+    of ``speeds`` (len(speeds), n): LAPACK on its first-order forms at once (the same
+    matrices :meth:`SecondOrderSystem.state_matrices` makes, ``M^-1 = I`` exactly), at
+    any size: ARPACK's eigenvalues nearest 0 (:func:`damped_frequencies` above
+    :data:`DENSE_ARPACK_DOFS`) miss a nearly overdamped mode whose damped frequency is
+    among the lowest (docs/fe.md, "Nearly overdamped modes among the lowest"); else one
+    call per speed."""
     m = red.n_dofs
-    if m > DENSE_ARPACK_DOFS or not np.array_equal(red.M, np.eye(m)):
+    if not np.array_equal(red.M, np.eye(m)):
         return np.array([damped_frequencies(red, s, n) for s in speeds])
     A = np.zeros((speeds.size, 2 * m, 2 * m))
     A[:, :m, m:] = np.eye(m)

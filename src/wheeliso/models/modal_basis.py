@@ -46,6 +46,7 @@ from wheeliso.models.damped import (
     ModalConvergence,
     damped_frequencies,
     frequencies_at,
+    modes_of_the_lowest,
     oscillatory,
     projected_reference,
     reference_frequencies,
@@ -316,11 +317,13 @@ def _reference(modes: ModeSet, speeds: FloatArray, n: int
                ) -> tuple[FloatArray, FloatArray | None]:
     """The full model's ``n`` lowest damped frequencies at ``speeds`` and their own error
     (None where not estimated): a sparse system's projected on its lowest
-    :data:`~wheeliso.models.damped.REFERENCE_MODES` modes (at least ``2 n + 2``) and
+    :data:`~wheeliso.models.damped.REFERENCE_MODES` modes (at least ``2 n + 2``, and
+    every one up to a nearly overdamped mode among the ``n`` lowest) and
     their residual vectors (:func:`~wheeliso.models.damped.projected_reference`), failing
     that on all the mode set's, else :func:`reference_frequencies` (ARPACK, refined)."""
     system, m = modes.system, modes.phi.shape[1]
-    for k in dict.fromkeys((min(max(REFERENCE_MODES, 2 * n + 2), m), m)):
+    need = modes_of_the_lowest(system, modes.w2, modes.phi, n)  # a high mode among them
+    for k in dict.fromkeys((min(max(REFERENCE_MODES, 2 * n + 2, need), m), m)):
         if not system.is_sparse or k + REFERENCE_BLOCKS * modes.static().shape[1] > (
                 REFERENCE_MAX_VECTORS):
             break

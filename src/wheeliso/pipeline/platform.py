@@ -24,6 +24,7 @@ from wheeliso.analysis.modal import RIGID_MODE_HZ, is_wheel_mode, modal
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
+from wheeliso.models.damped import REFERENCE_BLOCKS, REFERENCE_MAX_VECTORS
 from wheeliso.models.modal_basis import (
     ModalConvergence,
     ModeSet,
@@ -34,6 +35,7 @@ from wheeliso.models.modal_basis import (
     oscillatory,
     select_basis,
 )
+from wheeliso.models.overdamped import beyond_the_modes
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline.results import BarePlatform
 from wheeliso.pipeline.stages import (
@@ -141,7 +143,8 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     stages.stage("modal basis: convergence check")
     # a model smaller than the smallest basis (a rigid plate on massless struts: six
     # dofs) is analysed on all its modes, which is the full model exactly
-    candidates = BASIS_CANDIDATES if full.n_dofs >= BASIS_CANDIDATES[0] else (full.n_dofs,)
+    candidates: tuple[int, ...] = (BASIS_CANDIDATES if full.n_dofs >= BASIS_CANDIDATES[0]
+                                   else (full.n_dofs,))
     check = basis_check_speeds(speeds)
     # one factorisation and eigen-solution for every candidate
     modes = _mode_set(full, stiffness)
@@ -154,6 +157,9 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
                          f"vibrates to analyse; lower {damping_keys(design)}")
     # a two-body wheel: every frequency up to its highest own mode (docs/wheel.md)
     n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), n_vibrating)
+    # nearly overdamped modes above the mode set among the lowest damped frequencies:
+    # the mode set grows to carry them, the only candidate that can
+    modes, candidates = _carrying(pd.rayleigh, modes, n_compare, candidates)
     try:
         # candidates tried smallest first, none after the first within tolerance
         n_freq, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
@@ -177,6 +183,43 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     chosen = modes.reduction(n_modes)
     swept = solves.swept if solves.swept is not None and solves.swept.system is chosen else None
     return ChosenBasis(n_modes, chosen, conv, response, swept)
+
+
+def _carrying(rayleigh: tuple[float, float], modes: ModeSet, n: int,
+              candidates: tuple[int, ...]) -> tuple[ModeSet, tuple[int, ...]]:
+    """``modes`` and ``candidates`` as they are, unless the ``n`` lowest damped
+    frequencies at rest include modes above ``modes`` (:func:`beyond_the_modes`): then
+    the lowest modes up to ``2 / bb``, every one of which a basis carrying them holds,
+    the only candidate (no smaller one carries them, and the check would fail after
+    trying them all: 709 s at 95,856 dofs), or, where the check's reference could not
+    be solved on them (more than ``REFERENCE_MAX_VECTORS`` vectors with its blocks),
+    the one-line refusal naming ``platform.rayleigh_beta_s``."""
+    got = beyond_the_modes(modes.system, modes.w2, modes.phi, n)
+    if got is None:
+        return modes, candidates
+    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
+    if got.needed <= min(most, modes.system.n_dofs - 2):
+        log.info("modal basis: %d nearly overdamped modes above the %d lowest are among "
+                 "the %d lowest damped frequencies: the basis takes the %d modes below "
+                 "%.0f Hz", got.count, modes.w2.size, n, got.needed, got.hi_hz)
+        return mode_set(modes.system, got.needed, stiffness=modes.stiffness), (got.needed,)
+    m, one = modes.w2.size, got.count == 1
+    raise InputError(
+        f"platform.rayleigh_beta_s = {rayleigh[1]:g}: {got.count} nearly overdamped "
+        f"mode{'' if one else 's'} above the {m} lowest (undamped {got.lo_hz:.0f} to "
+        f"{got.hi_hz:.0f} Hz, where the damping ratio nears 0.999 at 2/bb) "
+        f"{'has a damped frequency' if one else 'have damped frequencies'} below "
+        f"{got.top_hz:.1f} Hz, the {_ordinal(n)} lowest of those {m}, so a basis carrying "
+        f"the {n} lowest damped frequencies takes every one of the {got.needed} modes "
+        f"below {got.hi_hz:.0f} Hz; the basis check verifies at most {most} (its "
+        f"reference's space, REFERENCE_MAX_VECTORS = {REFERENCE_MAX_VECTORS} vectors "
+        f"with the loads' blocks); allowed: a design whose {n} lowest damped "
+        f"frequencies belong to its {most} lowest modes (fewer equal beams, or another "
+        "damping)")
+
+
+def _ordinal(n: int) -> str:
+    return f"{n}{'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
 
 
 def _vibration_modes_at_rest(modes: ModeSet) -> tuple[int, list[int]]:

@@ -1,0 +1,160 @@
+"""Nearly overdamped modes far above the basis among the lowest damped frequencies.
+
+With Rayleigh damping ``C = aa M + bb K`` a mode's damping ratio ``zeta = aa / 2 omega +
+bb omega / 2`` nears 1 as ``omega`` nears ``2 / bb`` (3183 Hz at ``bb = 1e-4 s``), so its
+damped frequency ``omega (1 - zeta^2)^1/2`` falls back towards 0 there. On a platform of
+many equal long folds (7 beams of 20 segments, 5 and 10 mm, one element each: 804 dofs,
+the smallest of these found to show it) the seventh lowest damped frequency at rest is
+then a mode at 3107 Hz undamped (zeta 0.977, 675 Hz damped), the 41st, above the 40
+lowest modes the pipeline's candidate bases were cut from. Before, the check's reference
+(ARPACK's eigenvalues nearest 0) missed that mode and passed 8 modes, whose seventh
+frequency is 947 Hz. Now the pipeline counts such modes from the eigenvalues
+(pipeline/platform.py, ``beyond_the_modes``: Sylvester's inertia) and takes every mode
+below ``2 / bb`` (41 here), or refuses the design in one line naming
+``platform.rayleigh_beta_s`` where its reference could not verify that many.
+
+The references: LAPACK's ``eigh`` of the dense ``(K, M)`` with the closed-form damped
+frequency of a proportionally damped mode (fast), and LAPACK's ``eigvals`` of the dense
+first-order form, which assumes nothing of the damping (slow). The 25-beam design of
+docs/fe.md (95,856 dofs) failed the same way after 709 s.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+from wheeliso.design.settings import AnalysisSettings
+from wheeliso.errors import InputError
+from wheeliso.io.designfile.config import parse_design
+from wheeliso.models.modal_basis import mode_set, oscillatory
+from wheeliso.models.overdamped import beyond_the_modes, modes_below
+from wheeliso.pipeline import choose_basis, speed_grid
+from wheeliso.pipeline.stages import design_model
+from wheeliso.spec import Design
+
+EXAMPLE = Path(__file__).parents[2] / "examples" / "three_fold_platform.toml"
+
+
+def _design(n_beams: int = 7, n_segments: int = 20, eps: int = 1) -> Design:
+    """The three-fold example with ``n_beams`` beams on a 200 mm hub, each a fold of
+    ``n_segments`` segments (out 5 mm, down 10, out 5, up 10, ...), meshed ``eps``."""
+    data: dict[str, Any] = tomllib.loads(EXAMPLE.read_text(encoding="utf-8"))
+    cycle = (("out", 5.0), ("down", 10.0), ("out", 5.0), ("up", 10.0))
+    data["platform"].update(
+        beam_angles_deg=[360.0 * k / n_beams for k in range(n_beams)], hub_radius_mm=200.0,
+        elements_per_segment=eps,
+        fold={"name": "long", "segment": [
+            {"direction": cycle[i % 4][0], "length_mm": cycle[i % 4][1]}
+            for i in range(n_segments)]})
+    return parse_design(data)[0]
+
+
+@pytest.fixture(scope="module")
+def case() -> tuple[Design, Any, np.ndarray]:
+    design = _design()
+    full = design_model(design)
+    w2 = sla.eigh(full.dense().K, full.dense().M, eigvals_only=True)
+    return design, full, w2
+
+
+def _damped_at_rest(w2: np.ndarray, aa: float, bb: float) -> np.ndarray:
+    """Damped frequency [Hz] of each proportionally damped mode, NaN where overdamped:
+    the roots of ``lambda^2 + (aa + bb omega^2) lambda + omega^2 = 0``."""
+    w = np.sqrt(w2)
+    zeta = aa / (2 * w) + bb * w / 2
+    return np.where(zeta < 0.999, w * np.sqrt(np.abs(1 - zeta**2)), np.nan) / (2 * np.pi)
+
+
+def test_the_seventh_damped_frequency_lies_above_the_forty_lowest_modes(case) -> None:
+    design, full, w2 = case
+    assert design.platform is not None
+    aa, bb = design.platform.rayleigh
+    fd = _damped_at_rest(w2, aa, bb)
+    seventh = int(np.argsort(np.nan_to_num(fd, nan=np.inf), kind="stable")[6])
+    assert seventh >= 40  # the mode of the seventh frequency is not among the 40 lowest
+    own = np.sort(fd[:40][~np.isnan(fd[:40])])[6]  # the 40 modes' own seventh
+    beyond = np.flatnonzero(fd[40:] < own)  # above the 40, damped frequency below it
+    modes = mode_set(full, 40)
+    got = beyond_the_modes(full, modes.w2, modes.phi, 7)
+    assert got is not None
+    assert got.count == beyond.size
+    assert got.top_hz == pytest.approx(own, rel=1e-9)  # both from omega exactly
+    # the inertia count: the modes below a frequency, as LAPACK's eigenvalues say
+    for hz in (got.lo_hz, got.hi_hz, 2000.0):
+        assert modes_below(full, (2 * np.pi * hz) ** 2) == np.count_nonzero(
+            w2 < (2 * np.pi * hz) ** 2)
+
+
+def test_the_pipeline_takes_every_mode_below_the_overdamped_bound(case) -> None:
+    # fails on the code before: 8 modes, their seventh damped frequency 947 Hz
+    design, full, w2 = case
+    assert design.platform is not None
+    aa, bb = design.platform.rayleigh
+    fd = _damped_at_rest(w2, aa, bb)
+    exact = np.sort(fd[~np.isnan(fd)])
+    chosen = choose_basis(design, full, speed_grid(design, AnalysisSettings()))
+    assert chosen.n_modes == exact.size == 41  # every oscillatory mode: all below 2 / bb
+    red = np.linalg.eigvals(chosen.system.state_matrices(0.0)[0])
+    got = np.sort(red.imag[oscillatory(red)])[:7] / (2 * np.pi)
+    # the check's tolerance 1e-4; the basis holds these modes exactly (1e-8 measured)
+    assert got == pytest.approx(exact[:7], rel=1e-6)
+
+
+def test_where_the_check_cannot_verify_that_many_it_refuses_early_in_one_line(
+        case, monkeypatch) -> None:
+    # a reference of at most 60 vectors (8 loads x 3 blocks: 36 modes) cannot hold the 41
+    design, full, _ = case
+    import wheeliso.pipeline.platform as platform
+
+    def never(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a candidate basis was tried")
+
+    monkeypatch.setattr(platform, "select_basis", never)
+    monkeypatch.setattr(platform, "REFERENCE_MAX_VECTORS", 60)
+    with pytest.raises(InputError, match=r"^platform\.rayleigh_beta_s = 0\.0001: 1 nearly "
+                                         r"overdamped mode above the 40 lowest .* every one "
+                                         r"of the 41 modes below 3180 Hz; the basis check "
+                                         r"verifies at most 36 .*; allowed: ") as exc:
+        choose_basis(design, full, speed_grid(design, AnalysisSettings()))
+    assert "\n" not in str(exc.value)
+
+
+def test_a_platform_whose_seventh_frequency_is_in_its_forty_modes_is_not_refused() -> None:
+    # three such beams, meshed 2: the seventh damped frequency at rest (688.55 Hz, zeta
+    # 0.975, by the dense first-order form) is the 21st mode's, among the 40 lowest, so
+    # the candidates of 24 modes and more carry it and the check goes on to them
+    design = _design(n_beams=3, eps=2)
+    full = design_model(design)
+    modes = mode_set(full, 40)
+    assert beyond_the_modes(full, modes.w2, modes.phi, 7) is None
+
+
+@pytest.mark.slow
+def test_the_smallest_candidate_that_carries_it_is_chosen() -> None:
+    design = _design(n_beams=3, eps=2)
+    full = design_model(design)
+    chosen = choose_basis(design, full, speed_grid(design, AnalysisSettings()))
+    assert chosen.n_modes == 24  # the smallest candidate holding the 21st mode
+
+
+@pytest.mark.slow
+def test_what_the_pipeline_reports_is_the_full_models_lowest_frequencies(case) -> None:
+    # the reference: every eigenvalue of the dense first-order form (LAPACK), no
+    # assumption on the damping, at rest and at the top of the sweep; fails on the code
+    # before (8 modes chosen, their seventh damped frequency 947 Hz against 675.47 Hz)
+    design, full, _ = case
+    speeds = speed_grid(design, AnalysisSettings())
+    chosen = choose_basis(design, full, speeds)
+    for speed in (0.0, speeds[-1]):
+        lam = np.linalg.eigvals(full.dense().state_matrices(speed)[0])
+        exact = np.sort(lam.imag[oscillatory(lam)])[:7] / (2 * np.pi)
+        red = np.linalg.eigvals(chosen.system.state_matrices(speed)[0])
+        got = np.sort(red.imag[oscillatory(red)])[:7] / (2 * np.pi)
+        assert got == pytest.approx(exact, rel=1e-4)  # the check's tolerance
+        assert exact[6] == pytest.approx(675.466, abs=1e-3)  # at the top speed too
