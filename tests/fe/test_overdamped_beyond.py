@@ -91,6 +91,17 @@ def test_the_seventh_damped_frequency_lies_above_the_forty_lowest_modes(case) ->
             w2 < (2 * np.pi * hz) ** 2)
 
 
+
+def test_a_damping_other_than_rayleighs_is_not_counted_this_way(case) -> None:
+    # the closed form holds for C = aa M + bb K only: a damper on one dof (a fifth of the
+    # diagonal's mean) is not Rayleigh's, and nothing is counted (the check as before)
+    _, full, _ = case
+    C = full.C.tocsr(copy=True) if hasattr(full.C, "tocsr") else full.C.copy()
+    C[10, 10] += 0.2 * abs(C.diagonal()).mean()
+    modes = mode_set(full, 40)
+    assert beyond_the_modes(full.with_damping(C), modes.w2, modes.phi, 7) is None
+    assert beyond_the_modes(full, modes.w2, modes.phi, 7) is not None
+
 def test_the_pipeline_takes_every_mode_below_the_overdamped_bound(case) -> None:
     # fails on the code before: 8 modes, their seventh damped frequency 947 Hz
     design, full, w2 = case

@@ -62,13 +62,13 @@ def beyond_the_modes(system: SecondOrderSystem, w2: np.ndarray, phi: np.ndarray,
     d = np.sum(phi * np.asarray(system.C @ phi), axis=0)  # aa + bb omega^2 per mode
     aa, bb = np.linalg.lstsq(np.column_stack([np.ones_like(w2), w2]), d, rcond=None)[0]
     z = OVERDAMPED
-    if not (bb > 0 and z * z > aa * bb) or abs(
-            system.C - aa * system.M - bb * system.K).sum() > 1e-10 * abs(system.C).sum():
+    if not (bb > 0 and z * z > aa * bb):
         return None
     hi = (z + math.sqrt(z * z - aa * bb)) / bb  # zeta(omega) = 0.999, the upper root
     zeta = aa / (2 * w) + bb * w / 2
     osc = np.sort(w[zeta < z] * np.sqrt(1 - zeta[zeta < z] ** 2))
-    if osc.size < n or w[-1] >= hi:
+    if osc.size < n or w[-1] >= hi or abs(
+            system.C - aa * system.M - bb * system.K).sum() > 1e-10 * abs(system.C).sum():
         return None
     top = float(osc[n - 1])
 
