@@ -9,7 +9,7 @@ then a mode at 3107 Hz undamped (zeta 0.977, 675 Hz damped), the 41st, above the
 lowest modes the pipeline's candidate bases were cut from. Before, the check's reference
 (ARPACK's eigenvalues nearest 0) missed that mode and passed 8 modes, whose seventh
 frequency is 947 Hz. Now the pipeline counts such modes from the eigenvalues
-(pipeline/platform.py, ``beyond_the_modes``: Sylvester's inertia) and takes every mode
+(models/overdamped.py, ``beyond_the_modes``: Sylvester's inertia) and takes every mode
 below ``2 / bb`` (41 here), or refuses the design in one line naming
 ``platform.rayleigh_beta_s`` where its reference could not verify that many.
 
@@ -39,6 +39,7 @@ from wheeliso.pipeline.stages import design_model
 from wheeliso.spec import Design
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "three_fold_platform.toml"
+RAYLEIGH = (1e-4, 1e-4)  # the example's aa [1/s], bb [s]
 
 
 def _design(n_beams: int = 7, n_segments: int = 20, eps: int = 1) -> Design:
@@ -81,7 +82,7 @@ def test_the_seventh_damped_frequency_lies_above_the_forty_lowest_modes(case) ->
     own = np.sort(fd[:40][~np.isnan(fd[:40])])[6]  # the 40 modes' own seventh
     beyond = np.flatnonzero(fd[40:] < own)  # above the 40, damped frequency below it
     modes = mode_set(full, 40)
-    got = beyond_the_modes(full, modes.w2, modes.phi, 7)
+    got = beyond_the_modes(full, modes.w2, 7, RAYLEIGH)
     assert got is not None
     assert got.count == beyond.size
     assert got.top_hz == pytest.approx(own, rel=1e-9)  # both from omega exactly
@@ -99,8 +100,8 @@ def test_a_damping_other_than_rayleighs_is_not_counted_this_way(case) -> None:
     C = full.C.tocsr(copy=True) if hasattr(full.C, "tocsr") else full.C.copy()
     C[10, 10] += 0.2 * abs(C.diagonal()).mean()
     modes = mode_set(full, 40)
-    assert beyond_the_modes(full.with_damping(C), modes.w2, modes.phi, 7) is None
-    assert beyond_the_modes(full, modes.w2, modes.phi, 7) is not None
+    assert beyond_the_modes(full.with_damping(C), modes.w2, 7, RAYLEIGH) is None
+    assert beyond_the_modes(full, modes.w2, 7, RAYLEIGH) is not None
 
 def test_the_pipeline_takes_every_mode_below_the_overdamped_bound(case) -> None:
     # fails on the code before: 8 modes, their seventh damped frequency 947 Hz
@@ -143,7 +144,7 @@ def test_a_platform_whose_seventh_frequency_is_in_its_forty_modes_is_not_refused
     design = _design(n_beams=3, eps=2)
     full = design_model(design)
     modes = mode_set(full, 40)
-    assert beyond_the_modes(full, modes.w2, modes.phi, 7) is None
+    assert beyond_the_modes(full, modes.w2, 7, RAYLEIGH) is None
 
 
 @pytest.mark.slow

@@ -44,23 +44,23 @@ class Beyond:
 OVERDAMPED = 0.999
 
 
-def beyond_the_modes(system: SecondOrderSystem, w2: np.ndarray, phi: np.ndarray, n: int
-                     ) -> Beyond | None:
-    """Nearly overdamped modes above the mode set (``w2``, mass-normalised ``phi``) of a
-    Rayleigh-damped sparse ``system`` (``C = aa M + bb K`` to round-off, ``aa``, ``bb``
-    fitted on the set) whose damped frequencies at rest, ``omega (1 - zeta^2)^1/2`` with
-    ``zeta = aa / 2 omega + bb omega / 2`` exactly, fall below the ``n``-th lowest of the
-    set's own. ``zeta`` nears 1 as ``omega`` nears ``2 / bb``, so the damped frequency
-    falls back to 0 there, and a mode far above the set can be among the ``n`` lowest,
-    which no basis of the set's modes carries. Counted by Sylvester's law of inertia (the
-    negative pivots of ``L D L^T`` of ``K - x M``, QDLDL: at most two factorisations, none
-    where the set reaches ``2 / bb``). None where there is none, or the damping is not
-    Rayleigh's."""
+def beyond_the_modes(system: SecondOrderSystem, w2: np.ndarray, n: int,
+                     rayleigh: tuple[float, float]) -> Beyond | None:
+    """Nearly overdamped modes above the mode set (``w2``: its ``omega^2``) of a sparse
+    ``system`` damped as ``rayleigh = (aa, bb)`` says (``C = aa M + bb K`` to round-off,
+    checked: ``aa`` cannot be read back from the modes of a fine mesh, where it is below
+    the round-off of ``phi^T C phi``) whose damped frequencies at rest,
+    ``omega (1 - zeta^2)^1/2`` with ``zeta = aa / 2 omega + bb omega / 2`` exactly, fall
+    below the ``n``-th lowest of the set's own. ``zeta`` nears 1 as ``omega`` nears
+    ``2 / bb``, so the damped frequency falls back to 0 there, and a mode far above the
+    set can be among the ``n`` lowest, which no basis of the set's modes carries. Counted
+    by Sylvester's law of inertia (the negative pivots of ``L D L^T`` of ``K - x M``,
+    QDLDL: at most two factorisations, none where the set reaches ``2 / bb``). None where
+    there is none, or the damping is not ``rayleigh``'s."""
     w = np.sqrt(w2)
     if not system.is_sparse or w.size == 0:
         return None
-    d = np.sum(phi * np.asarray(system.C @ phi), axis=0)  # aa + bb omega^2 per mode
-    aa, bb = np.linalg.lstsq(np.column_stack([np.ones_like(w2), w2]), d, rcond=None)[0]
+    aa, bb = (float(v) for v in rayleigh)
     z = OVERDAMPED
     if not (bb > 0 and z * z > aa * bb):
         return None

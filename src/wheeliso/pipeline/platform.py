@@ -194,7 +194,7 @@ def _carrying(rayleigh: tuple[float, float], modes: ModeSet, n: int,
     trying them all: 709 s at 95,856 dofs), or, where the check's reference could not
     be solved on them (more than ``REFERENCE_MAX_VECTORS`` vectors with its blocks),
     the one-line refusal naming ``platform.rayleigh_beta_s``."""
-    got = beyond_the_modes(modes.system, modes.w2, modes.phi, n)
+    got = beyond_the_modes(modes.system, modes.w2, n, rayleigh)
     if got is None:
         return modes, candidates
     most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
