@@ -59,3 +59,18 @@ def test_distinct_rows_tell_signed_zeros_apart() -> None:
     first, inverse = distinct_rows(np.array([0.0, -0.0, 0.0, 1.0]))
     assert sorted(first.tolist()) == [0, 1, 3]  # -0.0 is not 0.0 to the bit
     assert inverse[0] == inverse[2] != inverse[1]
+
+
+@pytest.mark.parametrize("field", ["EA", "EIy", "EIz", "GJ", "rhoA", "rhoIp", "GAy", "GAz"])
+def test_beams_differing_in_one_property_alone_are_told_apart(field: str) -> None:
+    # every other beam of the shear-deformable mesh gets 1.5 times one property (as a
+    # segment of its own section would): geometry and rotation are the same, so only
+    # that property's column can tell the beams apart
+    mesh = FoldedBeamPlatform(elements_per_segment=3, shear_deformation=True).mesh()
+    values = np.array(getattr(mesh.props, field), dtype=float)
+    values[1::2] *= 1.5
+    changed = replace(mesh, props=replace(mesh.props, **{field: values}))
+    assert getattr(changed.beams.props, field).tobytes() == values.tobytes()
+    mats = changed.beams.matrices(changed.nodes)
+    K, M = _beam_by_beam(changed)
+    assert mats.K.tobytes() == K.tobytes() and mats.M.tobytes() == M.tobytes()

@@ -53,6 +53,7 @@ any mesh element)::
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import ClassVar, Protocol
@@ -128,8 +129,9 @@ class Beams:
         L, R = rotation_matrices(nodes[self.elements[:, 0]], nodes[self.elements[:, 1]],
                                  self.reference)
         p = self.props
-        first, inverse = distinct_rows(L, p.EA, p.EIy, p.EIz, p.GJ, p.rhoA, p.rhoIp, *(
-            () if p.GAy is None or p.GAz is None else (p.GAy, p.GAz)), R.reshape(-1, 9))
+        columns = (getattr(p, f.name) for f in dataclasses.fields(p))  # every property
+        first, inverse = distinct_rows(L, *(c for c in columns if c is not None),
+                                       R.reshape(-1, 9))
         pu, Lu, Ru = p.take(first), L[first], R[first]
         return ElementMatrices(K=global_matrices(local_stiffness(pu, Lu), Ru)[inverse],
                                M=global_matrices(local_mass(pu, Lu), Ru)[inverse])

@@ -3,9 +3,10 @@
 A platform's mesh (:meth:`~wheeliso.fe.fold.GeneralPlatform.mesh`) is its nodes, beam
 elements, reference vectors, rigid links, clamps and tags, all fixed by the beams, the
 hub, the width rule and the mesh density, and the elements' properties, fixed by the
-sections and materials. A study's variants of sections and materials share the first:
-:func:`mesh_geometry` makes it once per (geometry, master height) and keeps the most
-recent :data:`KEEP_GEOMETRIES`, read only (the arrays are not writeable).
+sections and materials. A study's variants of the platform-wide section and material
+share the first (a segment's own section is part of its beam, so of the key):
+:func:`mesh_geometry` makes it once per (platform class, geometry, master height) and
+keeps the :data:`KEEP_GEOMETRIES` made last, read only (the arrays are not writeable).
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ def mesh_geometry(platform: GeneralPlatform, master_height: float) -> MeshGeomet
     """The mesh geometry of ``platform`` with the master node at ``master_height`` [m],
     kept for the platforms of the same beams, hub radius, width rule and mesh density; a
     platform whose beams cannot be hashed gets its own every time."""
-    key = (platform.beams, platform.hub_radius, platform.width_orientation,
+    key = (type(platform), platform.beams, platform.hub_radius, platform.width_orientation,
            platform.elements_per_segment, float(master_height))
     try:
         with _LOCK:

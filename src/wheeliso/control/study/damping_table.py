@@ -68,6 +68,8 @@ def _six_modes(result: ModalResult) -> NDArray[np.intp]:
 #: indices and refined eigenvalues with the modal result. A Table 4 fit asks for the table
 #: of one Ritz system at one speed with many gains, and the modes before control do not
 #: depend on the gain (a system is frozen: its matrices are never changed in place).
+#: Speeds kept per system (a study asks for a few; a sweep of many speeds starts over).
+KEEP_SPEEDS = 16
 _BEFORE: weakref.WeakKeyDictionary[
     SecondOrderSystem, dict[float, tuple[ModalResult, NDArray[np.intp], NDArray[np.complex128]]]]
 _BEFORE = weakref.WeakKeyDictionary()
@@ -80,6 +82,8 @@ def _before(system: SecondOrderSystem, speed: float
     known = None if system.is_sparse else _BEFORE.setdefault(system, {})
     if known is not None and speed in known:
         return known[speed]
+    if known is not None and len(known) >= KEEP_SPEEDS:
+        known.clear()  # a system asked at many speeds: kept again from here
     before = modal(system, speed)
     i0 = _six_modes(before)
     lam0 = refine_eigenvalues(system, speed, before.eigenvalues[i0], before.shapes[:, i0])
