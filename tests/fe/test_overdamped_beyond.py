@@ -122,13 +122,14 @@ def test_where_the_check_cannot_verify_that_many_it_refuses_early_in_one_line(
         case, monkeypatch) -> None:
     # a reference of at most 60 vectors (8 loads x 3 blocks: 36 modes) cannot hold the 41
     design, full, _ = case
+    import wheeliso.models.overdamped as overdamped
     import wheeliso.pipeline.platform as platform
 
     def never(*args: object, **kwargs: object) -> None:
         raise AssertionError("a candidate basis was tried")
 
     monkeypatch.setattr(platform, "select_basis", never)
-    monkeypatch.setattr(platform, "REFERENCE_MAX_VECTORS", 60)
+    monkeypatch.setattr(overdamped, "REFERENCE_MAX_VECTORS", 60)
     with pytest.raises(InputError, match=r"^platform\.rayleigh_beta_s = 0\.0001: 1 nearly "
                                          r"overdamped mode above the 40 lowest .* every one "
                                          r"of the 41 modes below 3180 Hz; the basis check "

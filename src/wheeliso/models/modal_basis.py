@@ -51,6 +51,7 @@ from wheeliso.models.damped import (
     projected_reference,
     reference_frequencies,
 )
+from wheeliso.models.overdamped import carrying
 from wheeliso.models.system import ModalBasis, SecondOrderSystem
 
 log = logging.getLogger("wheeliso.models.modal_basis")
@@ -243,24 +244,13 @@ def project_onto_basis(
     fe = None if system.fe is None else system.fe.projected(phi)
     label = _label(size, n_modes)
     return SecondOrderSystem.build(
-        M=np.eye(size),
-        K=0.5 * (K + K.T),
-        C=_project(system.C, phi),
-        G1=0.5 * (G1 - G1.T),
-        dofs=[f"q{i + 1}" for i in range(size)],
-        B=phi.T @ system.B,
-        inputs=system.inputs,
-        Cd=system.Cd @ phi,
-        Cv=system.Cv @ phi,
-        Ca=system.Ca @ phi,
-        outputs=system.outputs,
+        M=np.eye(size), K=0.5 * (K + K.T), C=_project(system.C, phi), G1=0.5 * (G1 - G1.T),
+        dofs=[f"q{i + 1}" for i in range(size)], B=phi.T @ system.B, inputs=system.inputs,
+        Cd=system.Cd @ phi, Cv=system.Cv @ phi, Ca=system.Ca @ phi, outputs=system.outputs,
         rotor_map=rmap,
         wheel_map=None if system.wheel_map is None else system.wheel_map @ phi,
-        wheel_stiffness=system.wheel_stiffness,
-        name=f"{system.name} [{label}]",
-        fe=fe,
-        basis=basis,
-        moduli=tuple(t.projected(phi) for t in system.moduli),
+        wheel_stiffness=system.wheel_stiffness, name=f"{system.name} [{label}]", fe=fe,
+        basis=basis, moduli=tuple(t.projected(phi) for t in system.moduli),
     )
 
 
@@ -283,19 +273,26 @@ def modal_convergence(
     static_correction: bool = True,
     modes: ModeSet | None = None,
     stop_below: float | None = None,
+    rayleigh: tuple[float, float] | None = None,
 ) -> ModalConvergence:
     """Errors of :func:`modal_reduction` frequencies vs the full gyroscopic solution
     (one factorisation of ``K`` for the reference, the modes and the residual vectors;
     ``modes``: the modes already solved, at least ``max(n_modes)`` of them). For a sparse
     system the reference's own error is estimated too (the floor:
     ``ModalConvergence.floor``, ``beyond_floor``). ``stop_below``: the sizes after the
-    first whose error is at most this are not tried (growth, smallest first)."""
+    first whose error is at most this are not tried (growth, smallest first). Nearly
+    overdamped modes above the modes among the ``n_compare`` lowest damped frequencies
+    (damped as ``rayleigh = (aa, bb)`` says, or as read from ``C``) are carried: every
+    mode below ``2 / bb`` the only size, or the one-line refusal
+    (:func:`~wheeliso.models.overdamped.carrying`)."""
     sp = np.atleast_1d(np.asarray(speeds, dtype=float))
     sizes = [int(m) for m in n_modes]
     if not sizes or min(sizes) < 1 or max(sizes) > system.n_dofs:
         raise InputError(f"n_modes must be sizes in [1, {system.n_dofs}], got {list(n_modes)}")
     if modes is None or modes.phi.shape[1] < max(sizes) or modes.system is not system:
         modes = mode_set(system, max(sizes))  # one eigen-solution for every size
+    modes, carried = carrying(modes, n_compare, rayleigh, sizes)
+    sizes = list(carried)
     ref, floor = _reference(modes, sp, n_compare)
     reduced = np.empty((len(sizes), sp.size, n_compare))
     for i, nm in enumerate(sizes):
@@ -363,10 +360,12 @@ def select_basis(
     modes: ModeSet | None = None,
     static_correction: bool = True,
     every: bool = True,
+    rayleigh: tuple[float, float] | None = None,
 ) -> tuple[int, ModalConvergence]:
     """:func:`choose_n_modes` and the convergence check it was chosen by (``modes``: the
     modes already solved, see :func:`modal_convergence`; ``every``: every candidate's
-    error, else the sizes after the first within ``tol`` are not tried: the same choice).
+    error, else the sizes after the first within ``tol`` are not tried: the same choice;
+    ``rayleigh``: as :func:`modal_convergence` takes it, which may carry more modes).
 
     Where no size is within ``tol`` of the reference, the smallest within it once the
     reference's own error is allowed for is chosen (converged to the solver's accuracy:
@@ -379,7 +378,8 @@ def select_basis(
         raise InputError(f"no candidate size in {list(candidates)} fits {system.n_dofs} dofs")
     conv = modal_convergence(system, usable, speeds, n_compare=n_compare, modes=modes,
                              static_correction=static_correction,
-                             stop_below=None if every else tol)
+                             stop_below=None if every else tol, rayleigh=rayleigh)
+    usable = list(conv.n_modes)  # the sizes tried, or the one carrying overdamped modes
     ok = np.flatnonzero(conv.max_error() <= tol)
     if ok.size:
         return usable[int(ok[0])], conv

@@ -11,17 +11,30 @@ them from the eigenvalues, by Sylvester's law of inertia, without solving for th
 
 from __future__ import annotations
 
+import logging
 import math
+import weakref
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import qdldl
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
+from wheeliso.errors import InputError
+from wheeliso.models.damped import REFERENCE_BLOCKS, REFERENCE_MAX_VECTORS
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["OVERDAMPED", "Beyond", "beyond_the_modes", "modes_below"]
+if TYPE_CHECKING:
+    from wheeliso.models.modal_basis import ModeSet
+
+log = logging.getLogger("wheeliso.models.overdamped")
+
+__all__ = ["OVERDAMPED", "Beyond", "beyond_the_modes", "carrying", "modes_below",
+           "rayleigh_of"]
 
 
 @dataclass(frozen=True)
@@ -101,3 +114,85 @@ def modes_below(system: SecondOrderSystem, x: float) -> int | None:
     except ValueError:  # "Error in computing numerical factorization"
         return None
     return int(np.count_nonzero(np.asarray(d) < 0))
+
+
+#: What :func:`carrying` found per mode set, by ``(n, rayleigh)``: the set to check on
+#: (a set it grew maps to itself), so the calls of one check count once.
+_COUNTED: weakref.WeakKeyDictionary[ModeSet, dict[tuple[int, tuple[float, float]], ModeSet]]
+_COUNTED = weakref.WeakKeyDictionary()
+
+
+def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
+             candidates: Sequence[int]) -> tuple[ModeSet, tuple[int, ...]]:
+    """``modes`` and ``candidates`` as they are, unless the ``n`` lowest damped
+    frequencies at rest include modes above ``modes`` (:func:`beyond_the_modes`, damped
+    as ``rayleigh`` says; None: as :func:`rayleigh_of` reads it): then the lowest modes
+    up to ``2 / bb``, every one of which a basis carrying them holds, the only candidate
+    (no smaller one carries them, and a check would fail after trying them all: 709 s at
+    95,856 dofs), or, where the check's reference could not be solved on them (more than
+    ``REFERENCE_MAX_VECTORS`` vectors with its blocks), the one-line refusal naming
+    ``platform.rayleigh_beta_s``. Every path that chooses or certifies an FE basis calls
+    it (the pipeline, :func:`~wheeliso.models.modal_basis.modal_convergence` and so
+    :func:`~wheeliso.models.modal_basis.select_basis`, a study's per-design check)."""
+    pair = rayleigh_of(modes.system) if rayleigh is None else (
+        float(rayleigh[0]), float(rayleigh[1]))
+    if pair is None:
+        return modes, tuple(candidates)
+    seen = _COUNTED.setdefault(modes, {})
+    if (n, pair) in seen:
+        got_set = seen[(n, pair)]
+        return (modes, tuple(candidates)) if got_set is modes else (
+            got_set, (got_set.phi.shape[1],))
+    got = beyond_the_modes(modes.system, modes.w2, n, pair)
+    if got is None:
+        seen[(n, pair)] = modes
+        return modes, tuple(candidates)
+    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
+    if got.needed <= min(most, modes.system.n_dofs - 2):
+        log.info("modal basis: %d nearly overdamped modes above the %d lowest are among "
+                 "the %d lowest damped frequencies: the basis takes the %d modes below "
+                 "%.0f Hz", got.count, modes.w2.size, n, got.needed, got.hi_hz)
+        from wheeliso.models.modal_basis import mode_set
+        grown = mode_set(modes.system, got.needed, stiffness=modes.stiffness)
+        seen[(n, pair)] = grown
+        _COUNTED.setdefault(grown, {})[(n, pair)] = grown
+        return grown, (got.needed,)
+    m, one = modes.w2.size, got.count == 1
+    raise InputError(
+        f"platform.rayleigh_beta_s = {pair[1]:g}: {got.count} nearly overdamped "
+        f"mode{'' if one else 's'} above the {m} lowest (undamped {got.lo_hz:.0f} to "
+        f"{got.hi_hz:.0f} Hz, where the damping ratio nears 0.999 at 2/bb) "
+        f"{'has a damped frequency' if one else 'have damped frequencies'} below "
+        f"{got.top_hz:.1f} Hz, the {_ordinal(n)} lowest of those {m}, so a basis carrying "
+        f"the {n} lowest damped frequencies takes every one of the {got.needed} modes "
+        f"below {got.hi_hz:.0f} Hz; the basis check verifies at most {most} (its "
+        f"reference's space, REFERENCE_MAX_VECTORS = {REFERENCE_MAX_VECTORS} vectors "
+        f"with the loads' blocks); allowed: a design whose {n} lowest damped "
+        f"frequencies belong to its {most} lowest modes (fewer equal beams, or another "
+        "damping)")
+
+
+def _ordinal(n: int) -> str:
+    return f"{n}{'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
+
+
+def rayleigh_of(system: SecondOrderSystem) -> tuple[float, float] | None:
+    """The ``(aa, bb)`` of a sparse ``system``'s damping ``C = aa M + bb K``, fitted on the
+    matrices' entries (least squares on the norm-scaled ``M``, ``K``), for a check not
+    given the design's pair; None for a dense system (or ``M``, ``K`` alike in form).
+    :func:`beyond_the_modes` checks the form to round-off, so a damping that is not
+    Rayleigh's is not counted; ``aa`` is read to the round-off of ``bb K``'s entries,
+    where its share of a mode's damping ratio near ``2 / bb`` (``aa bb / 4``) is nil."""
+    if not system.is_sparse:
+        return None
+    M, K, C = (sp.csr_matrix(A) for A in (system.M, system.K, system.C))
+    nm, nk = float(spla.norm(M)), float(spla.norm(K))
+    if not (nm > 0 and nk > 0):
+        return None
+    mk = float(M.multiply(K).sum()) / (nm * nk)
+    gram = np.array([[1.0, mk], [mk, 1.0]])
+    rhs = np.array([float(M.multiply(C).sum()) / nm, float(K.multiply(C).sum()) / nk])
+    if abs(1 - abs(mk)) < 1e-12:
+        return None
+    a, b = np.linalg.solve(gram, rhs)
+    return float(a) / nm, float(b) / nk

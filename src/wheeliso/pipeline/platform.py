@@ -24,7 +24,6 @@ from wheeliso.analysis.modal import RIGID_MODE_HZ, is_wheel_mode, modal
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.fe.modes import NodalModes, nodal_mode_shapes
-from wheeliso.models.damped import REFERENCE_BLOCKS, REFERENCE_MAX_VECTORS
 from wheeliso.models.modal_basis import (
     ModalConvergence,
     ModeSet,
@@ -35,7 +34,7 @@ from wheeliso.models.modal_basis import (
     oscillatory,
     select_basis,
 )
-from wheeliso.models.overdamped import beyond_the_modes
+from wheeliso.models.overdamped import carrying
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline.results import BarePlatform
 from wheeliso.pipeline.stages import (
@@ -158,13 +157,14 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     # a two-body wheel: every frequency up to its highest own mode (docs/wheel.md)
     n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), n_vibrating)
     # nearly overdamped modes above the mode set among the lowest damped frequencies:
-    # the mode set grows to carry them, the only candidate that can
-    modes, candidates = _carrying(pd.rayleigh, modes, n_compare, candidates)
+    # the mode set grows to carry them, the only candidate that can (counted once: the
+    # checks below are handed the grown set and the same pair)
+    modes, candidates = carrying(modes, n_compare, pd.rayleigh, candidates)
     try:
         # candidates tried smallest first, none after the first within tolerance
         n_freq, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
                                     n_compare=n_compare, candidates=candidates,
-                                    modes=modes, every=False)
+                                    modes=modes, every=False, rayleigh=pd.rayleigh)
         sizes = [c for c in candidates if n_freq <= c <= full.n_dofs]
         n_modes, response = select_by_response(
             ((c, modes.reduction(c)) for c in sizes), full, design.wheel,
@@ -172,7 +172,8 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
             pd.modal_tolerance, solves)
         if n_modes not in conv.n_modes:  # the responses needed more: their frequencies too
             conv = modal_convergence(full, [c for c in candidates if n_compare <= c <= n_modes],
-                                     check, n_compare=n_compare, modes=modes)
+                                     check, n_compare=n_compare, modes=modes,
+                                     rayleigh=pd.rayleigh)
     except InputError as exc:
         raise InputError(f"platform.modal_basis_tolerance: {exc}") from None
     log.info("modal basis: %d modes (frequencies: %d; responses at O: error %.2g%s, %d "
@@ -183,43 +184,6 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     chosen = modes.reduction(n_modes)
     swept = solves.swept if solves.swept is not None and solves.swept.system is chosen else None
     return ChosenBasis(n_modes, chosen, conv, response, swept)
-
-
-def _carrying(rayleigh: tuple[float, float], modes: ModeSet, n: int,
-              candidates: tuple[int, ...]) -> tuple[ModeSet, tuple[int, ...]]:
-    """``modes`` and ``candidates`` as they are, unless the ``n`` lowest damped
-    frequencies at rest include modes above ``modes`` (:func:`beyond_the_modes`): then
-    the lowest modes up to ``2 / bb``, every one of which a basis carrying them holds,
-    the only candidate (no smaller one carries them, and the check would fail after
-    trying them all: 709 s at 95,856 dofs), or, where the check's reference could not
-    be solved on them (more than ``REFERENCE_MAX_VECTORS`` vectors with its blocks),
-    the one-line refusal naming ``platform.rayleigh_beta_s``."""
-    got = beyond_the_modes(modes.system, modes.w2, n, rayleigh)
-    if got is None:
-        return modes, candidates
-    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
-    if got.needed <= min(most, modes.system.n_dofs - 2):
-        log.info("modal basis: %d nearly overdamped modes above the %d lowest are among "
-                 "the %d lowest damped frequencies: the basis takes the %d modes below "
-                 "%.0f Hz", got.count, modes.w2.size, n, got.needed, got.hi_hz)
-        return mode_set(modes.system, got.needed, stiffness=modes.stiffness), (got.needed,)
-    m, one = modes.w2.size, got.count == 1
-    raise InputError(
-        f"platform.rayleigh_beta_s = {rayleigh[1]:g}: {got.count} nearly overdamped "
-        f"mode{'' if one else 's'} above the {m} lowest (undamped {got.lo_hz:.0f} to "
-        f"{got.hi_hz:.0f} Hz, where the damping ratio nears 0.999 at 2/bb) "
-        f"{'has a damped frequency' if one else 'have damped frequencies'} below "
-        f"{got.top_hz:.1f} Hz, the {_ordinal(n)} lowest of those {m}, so a basis carrying "
-        f"the {n} lowest damped frequencies takes every one of the {got.needed} modes "
-        f"below {got.hi_hz:.0f} Hz; the basis check verifies at most {most} (its "
-        f"reference's space, REFERENCE_MAX_VECTORS = {REFERENCE_MAX_VECTORS} vectors "
-        f"with the loads' blocks); allowed: a design whose {n} lowest damped "
-        f"frequencies belong to its {most} lowest modes (fewer equal beams, or another "
-        "damping)")
-
-
-def _ordinal(n: int) -> str:
-    return f"{n}{'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
 
 
 def _vibration_modes_at_rest(modes: ModeSet) -> tuple[int, list[int]]:

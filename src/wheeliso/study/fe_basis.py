@@ -14,7 +14,9 @@ model at its peak speeds (a few sparse complex solves,
 :func:`wheeliso.analysis.basis_check.response_error`). When either error exceeds the
 design's own tolerance, the design gets the pipeline's full check instead, on the
 factorisation of ``K`` and the direct solves the failed check made (the same numbers, not
-solved again). Without a nominal, every design gets the full check. The reduced model's
+solved again); so does a design with nearly overdamped modes above the larger basis among
+its lowest damped frequencies (:func:`wheeliso.models.overdamped.carrying`), which the
+pipeline's check carries. Without a nominal, every design gets the full check. The reduced model's
 sweep of the check that passed is handed on (:attr:`ReducedFE.swept`): the batch's peaks
 metric reads it rather than solving that model again.
 """
@@ -34,6 +36,7 @@ from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
 from wheeliso.models.damped import frequencies_at
 from wheeliso.models.modal_basis import ModeSet, mode_set
+from wheeliso.models.overdamped import carrying
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import (
     BASIS_CANDIDATES,
@@ -150,9 +153,13 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     assert design.platform is not None
     n = nominal.n_modes
     modes = mode_set(full, _next_size(n, full.n_dofs))
+    k = min(nominal.n_compare, n)
+    # nearly overdamped modes above both sizes among the k lowest damped frequencies: no
+    # comparison of the two sees them; the full check carries them (or the refusal)
+    if carrying(modes, k, design.platform.rayleigh, ())[0] is not modes:
+        return _full(design, full, speeds, modes=modes)
     small = modes.reduction(n)
     big = modes.frequency_model(modes.phi.shape[1])  # its frequencies only
-    k = min(nominal.n_compare, n)
     check = basis_check_speeds(speeds)
     try:  # the three speeds' first-order forms at once (the same eigenvalues, batched)
         ref = frequencies_at(big, check, k)
