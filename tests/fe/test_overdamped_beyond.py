@@ -86,10 +86,17 @@ def test_the_seventh_damped_frequency_lies_above_the_forty_lowest_modes(case) ->
     assert got is not None
     assert got.count == beyond.size
     assert got.top_hz == pytest.approx(own, rel=1e-9)  # both from omega exactly
-    # the inertia count: the modes below a frequency, as LAPACK's eigenvalues say
+    # the inertia count: the modes below a shift, as LAPACK's eigenvalues say. Each shift
+    # lies in the widest gap of the eigenvalues near lo, hi and 2000 Hz (lo is the 40th
+    # eigenvalue itself, where the count would be round-off's): half a gap from either
+    # neighbour, far beyond both solvers' error
+    w2 = np.sort(w2)
     for hz in (got.lo_hz, got.hi_hz, 2000.0):
-        assert modes_below(full, (2 * np.pi * hz) ** 2) == np.count_nonzero(
-            w2 < (2 * np.pi * hz) ** 2)
+        k = int(np.searchsorted(w2, (2 * np.pi * hz) ** 2))
+        near = np.arange(max(k - 3, 1), min(k + 4, w2.size))
+        k = int(near[np.argmax((w2[near] - w2[near - 1]) / w2[near])])
+        assert (w2[k] - w2[k - 1]) / w2[k] > 1e-6  # a gap, not a cluster
+        assert modes_below(full, 0.5 * (w2[k - 1] + w2[k])) == k
 
 
 

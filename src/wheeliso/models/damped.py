@@ -102,8 +102,9 @@ def modes_of_the_lowest(system: SecondOrderSystem, w2: FloatArray, phi: FloatArr
     among the lowest")."""
     w = np.sqrt(w2)
     zeta = np.sum(phi * np.asarray(system.C @ phi), axis=0) / (2 * w)
-    fd = np.where(oscillatory(-zeta * w + 1j * w * np.sqrt(np.abs(1 - zeta**2))),
-                  w * np.sqrt(np.abs(1 - zeta**2)), np.inf)
+    # the upper root: complex below critical damping, real (not oscillatory) above it
+    lam = -zeta * w + w * np.sqrt((zeta**2 - 1).astype(complex))
+    fd = np.where(oscillatory(lam), lam.imag, np.inf)
     keep = np.argsort(fd, kind="stable")[:n]
     return 0 if keep.size < n or not np.all(np.isfinite(fd[keep])) else int(keep.max()) + 1
 

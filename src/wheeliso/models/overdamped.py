@@ -148,7 +148,8 @@ def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
         seen[(n, pair)] = modes
         return modes, tuple(candidates)
     most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
-    if got.needed <= min(most, modes.system.n_dofs - 2):
+    limit = min(most, modes.system.n_dofs - 2)
+    if got.needed <= limit:
         log.info("modal basis: %d nearly overdamped modes above the %d lowest are among "
                  "the %d lowest damped frequencies: the basis takes the %d modes below "
                  "%.0f Hz", got.count, modes.w2.size, n, got.needed, got.hi_hz)
@@ -165,11 +166,12 @@ def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
         f"{'has a damped frequency' if one else 'have damped frequencies'} below "
         f"{got.top_hz:.1f} Hz, the {_ordinal(n)} lowest of those {m}, so a basis carrying "
         f"the {n} lowest damped frequencies takes every one of the {got.needed} modes "
-        f"below {got.hi_hz:.0f} Hz; the basis check verifies at most {most} (its "
-        f"reference's space, REFERENCE_MAX_VECTORS = {REFERENCE_MAX_VECTORS} vectors "
-        f"with the loads' blocks); allowed: a design whose {n} lowest damped "
-        f"frequencies belong to its {most} lowest modes (fewer equal beams, or another "
-        "damping)")
+        f"below {got.hi_hz:.0f} Hz; the basis check verifies at most {limit} ("
+        + (f"its reference's space, REFERENCE_MAX_VECTORS = {REFERENCE_MAX_VECTORS} "
+           "vectors with the loads' blocks" if limit == most else
+           f"the model's {modes.system.n_dofs} dofs less two") +
+        f"); allowed: a design whose {n} lowest damped frequencies belong to its "
+        f"{limit} lowest modes (fewer equal beams, or another damping)")
 
 
 def _ordinal(n: int) -> str:
