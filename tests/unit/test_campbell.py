@@ -80,7 +80,7 @@ def test_labels_are_the_most_common_type_and_ties_go_to_the_first_met():
 def test_kept_order_is_the_assignment_the_general_solver_finds():
     # the fast path (each mode's own column beats every other by the margin) must agree
     # with _assign (row-wise best matches or linear_sum_assignment) on every speed pair
-    from wheeliso.analysis.campbell import UNIQUE_MARGIN, _assign, _kept
+    from wheeliso.analysis.campbell_tracking import UNIQUE_MARGIN, _assign, _kept
     rng = np.random.default_rng(7)
     cost = rng.uniform(-1.0, 0.0, (400, 5, 5))
     cost[:200] -= 2.0 * np.eye(5)  # clearly diagonal: the order is kept

@@ -24,7 +24,7 @@ from wheeliso import (
     critical_speeds,
     reduced_model,
 )
-from wheeliso.analysis import campbell as campbell_module
+from wheeliso.analysis import campbell_tracking
 from wheeliso.analysis.critical import XTOL
 from wheeliso.analysis.critical_refine import certified_root
 
@@ -81,7 +81,7 @@ def test_a_jump_of_the_residual_next_to_a_root_is_not_certified():
 
 def _coarse_case() -> SecondOrderSystem:
     # a 112 rad/s grid step over which the backward branch falls from 39.7 to 15.8 rad/s,
-    # its shape changing with it (MAC below campbell.MAC_CLEAR from one end to the other)
+    # its shape changing with it (MAC below campbell_tracking.MAC_CLEAR from one end to the other)
     wheel = Wheel(flywheel=RigidBody(16.17, (0.01567, 0.01567, 0.02264)),
                   base=RigidBody(0.2083, (2.011e-4, 2.011e-4, 3.429e-4)))
     return reduced_model(wheel, ElasticSupport.proportional(
@@ -105,7 +105,7 @@ def test_a_crossing_in_a_step_where_the_branch_changes_shape_is_refined_on_a_fin
 def test_a_crossing_that_cannot_be_certified_says_so(monkeypatch):
     # without the finer path (no bisection: MAX_SOLVES 0), no followed mode is the
     # branch's at both ends of that step: the crossing is flagged, with the grid's estimate
-    monkeypatch.setattr(campbell_module, "MAX_SOLVES", 0)
+    monkeypatch.setattr(campbell_tracking, "MAX_SOLVES", 0)
     sys = _coarse_case()
     diag = campbell(sys, np.linspace(0.0, 900.0, 9))
     with warnings.catch_warnings(record=True) as caught:

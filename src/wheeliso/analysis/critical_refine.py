@@ -17,13 +17,13 @@ from collections.abc import Callable
 
 import numpy as np
 
-from wheeliso.analysis.campbell import (
+from wheeliso.analysis.campbell import CampbellResult
+from wheeliso.analysis.campbell_tracking import (
     MAC_CLEAR,
     RESOLUTION,
-    CampbellResult,
     PathPoint,
-    _finer,
-    _path_cols,
+    finer_path,
+    path_matches,
 )
 from wheeliso.analysis.modal import RowSolver, energy_factor
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
@@ -180,9 +180,9 @@ def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.nd
 def unresolved_branch(U: np.ndarray, diagram: CampbellResult, i: int, b: int) -> bool:
     """Whether the tracking may have followed branch ``b`` over a finer path inside grid
     step ``i`` (:func:`resolved_step`; ``U``: :func:`energy_factor`): the step is wider
-    than the grid's span over :data:`~wheeliso.analysis.campbell.RESOLUTION`, or the
+    than the grid's span over :data:`~wheeliso.analysis.campbell_tracking.RESOLUTION`, or the
     branch's kinetic-energy MAC from one end to the other is below
-    :data:`~wheeliso.analysis.campbell.MAC_CLEAR`."""
+    :data:`~wheeliso.analysis.campbell_tracking.MAC_CLEAR`."""
     w = diagram.speeds
     if w[i + 1] - w[i] > (w[-1] - w[0]) / RESOLUTION:
         return True
@@ -194,7 +194,7 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
                   i: int) -> CampbellResult | None:
     """The branches of ``diagram`` over the finer path the tracking follows inside grid
     step ``i`` (:func:`~wheeliso.analysis.campbell.campbell`: bisected where a match's MAC
-    is below :data:`~wheeliso.analysis.campbell.MAC_CLEAR` or, over a wide step, modes
+    is below :data:`~wheeliso.analysis.campbell_tracking.MAC_CLEAR` or, over a wide step, modes
     change order), as a diagram from ``speeds[i]``
     to ``speeds[i + 1]`` (``solve``: the system's
     :func:`~wheeliso.analysis.modal.row_solver`; no types); ``None`` where the step is
@@ -207,11 +207,11 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
         return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
 
     ends = point(i), point(i + 1)
-    path = _finer(solve, n, *ends, (diagram.speeds[-1] - diagram.speeds[0]) / RESOLUTION)
+    path = finer_path(solve, n, *ends, (diagram.speeds[-1] - diagram.speeds[0]) / RESOLUTION)
     if len(path) == 2:
         return None
     order = [np.arange(n)]
-    for cols in _path_cols(path):
+    for cols in path_matches(path):
         order.append(cols[order[-1]])
     if not np.array_equal(order[-1], np.arange(n)):  # not the diagram's match
         return None

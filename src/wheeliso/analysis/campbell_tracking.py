@@ -1,0 +1,178 @@
+"""Mode tracking of the Campbell diagram (:func:`wheeliso.analysis.campbell.campbell`).
+
+Modes are followed from one speed to the next by eigenvector similarity (a kinetic-
+energy-weighted modal assurance criterion solved as an assignment problem), not by sorting
+frequencies, so branches keep their identity where their curves cross (:func:`track`).
+Where a match between neighbouring speeds is unclear (MAC below :data:`MAC_CLEAR`), or a
+wide step (over :data:`RESOLUTION` of the span) has two modes change order, the modes are
+followed over that step bisected (:func:`finer_path`, :func:`path_matches`), as a fine grid
+would follow them; :mod:`wheeliso.analysis.critical_refine` refines critical speeds on the
+same path.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from wheeliso.analysis.modal import RowSolver
+from wheeliso.analysis.mode_filters import degenerate
+
+__all__ = ["MAC_CLEAR", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
+           "finer_path", "path_matches", "track"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+#: Smallest margin by which each row's best match must beat its second best for the
+#: row-wise best matches to be taken as the assignment without solving it (below it, or
+#: where two rows pick one column, :func:`~scipy.optimize.linear_sum_assignment` decides).
+UNIQUE_MARGIN = 1e-9
+
+
+def _assign(cost: FloatArray) -> NDArray[np.intp]:
+    """The optimal assignment ``(k, n)`` of each of ``k`` cost matrices ``(k, n, n)``: the
+    row-wise best matches where each beats its second best by :data:`UNIQUE_MARGIN` and
+    no two rows pick one column (then they are the unique optimum), else
+    :func:`~scipy.optimize.linear_sum_assignment`."""
+    k, n = cost.shape[:2]
+    cols = np.argmin(cost, axis=2)
+    if n > 1:
+        two = np.partition(cost, 1, axis=2)[:, :, :2]
+        clear = np.all(two[:, :, 1] - two[:, :, 0] > UNIQUE_MARGIN, axis=1)
+    else:
+        clear = np.ones(k, dtype=bool)
+    clear &= np.all(np.sort(cols, axis=1) == np.arange(n), axis=1)
+    for i in np.flatnonzero(~clear):
+        from scipy.optimize import linear_sum_assignment  # only where the matches clash
+
+        cols[i] = linear_sum_assignment(cost[i])[1]
+    return cols
+
+
+def _kept(cost: FloatArray) -> NDArray[np.bool_]:
+    """Per cost matrix ``(k, n, n)``, whether each row's own column beats every other by
+    :data:`UNIQUE_MARGIN`: then the order is the unique optimal assignment (what
+    :func:`_assign` returns, without solving), as between most neighbouring speeds."""
+    k, n = cost.shape[:2]
+    own = np.diagonal(cost, axis1=1, axis2=2)
+    keep = np.greater(cost - own[:, :, None], UNIQUE_MARGIN)
+    keep |= np.eye(n, dtype=bool)
+    return np.asarray(keep.reshape(k, -1).all(axis=1))
+
+
+#: A step between neighbouring speeds is resolved when every mode's match has a MAC of at
+#: least this, and, if wider than the grid's span over :data:`RESOLUTION`, no two modes
+#: change order over it (they cross, or veer: exchange their shapes, within the step).
+#: Else the modes are followed over the step bisected (:func:`finer_path`), as on a fine grid.
+#: On 1000 speeds of the examples every step but the one from rest (degenerate) matches
+#: above 0.9999 and none is wide: nothing is solved between grid speeds.
+MAC_CLEAR = 0.9
+RESOLUTION = 512
+#: Most speeds solved inside one grid step (its bisections; beyond them a match is kept).
+MAX_SOLVES = 64
+
+
+def _cost(lam_a: ComplexArray, wt_a: ComplexArray, lam_b: ComplexArray,
+          wt_b: ComplexArray) -> tuple[ComplexArray, FloatArray, FloatArray]:
+    """Inner products ``(k, n, n)`` of the energy-weighted modes at ``k`` speeds with those
+    at the next, their MAC, the cost ``-MAC + 1e-3 |f_a - f_b| / f_a`` (ties: frequency)."""
+    inner = np.conj(wt_a) @ np.swapaxes(wt_b, 1, 2)
+    fa, fb = np.abs(lam_a.imag), np.abs(lam_b.imag)
+    scale = np.maximum(fa[:, :, None], 1e-12)
+    cost = np.abs(fa[:, :, None] - fb[:, None, :])
+    cost *= 1e-3 / scale
+    mac = np.abs(inner)
+    mac *= mac
+    cost -= mac  # in place (arrays of N n^2)
+    return inner, mac, cost
+
+
+#: A mode at a speed of a refined path: (speed, eigenvalues, rows, energy-weighted rows).
+PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
+
+
+def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
+    """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of modes that are not
+    degenerate at either end (:func:`~wheeliso.analysis.mode_filters.degenerate`: no
+    finer path tells them apart) is unclear, or, over more than ``width``, changes order."""
+    _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
+    cols = _assign(cost)[0]
+    low = mac[0, np.arange(cols.size), cols] < MAC_CLEAR
+    if p1[0] - p0[0] > width:
+        f0, f1 = np.abs(p0[1].imag), np.abs(p1[1].imag)[cols]
+        low |= np.any(np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0, axis=1)
+    return bool(np.any(low & ~degenerate(p0[1]) & ~degenerate(p1[1])[cols]))
+
+
+def finer_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
+           width: float) -> list[PathPoint]:
+    """The path of the step from ``start`` to ``end``: its ends and, where unresolved
+    (:func:`_unresolved`), its midpoint and each half's own while unresolved, in order (at
+    most :data:`MAX_SOLVES`; none further where the midpoint loses a mode, overdamped)."""
+    budget = [MAX_SOLVES]
+
+    def inside(p0: PathPoint, p1: PathPoint) -> list[PathPoint]:
+        mid = 0.5 * (p0[0] + p1[0])
+        if budget[0] <= 0 or not p0[0] < mid < p1[0] or not _unresolved(p0, p1, width):
+            return []
+        budget[0] -= 1
+        lam, vt, wt, count = solve([mid])
+        if count[0] < n:
+            return []
+        m = (mid, lam[0, :n], vt[0, :n], wt[0, :n])
+        return [*inside(p0, m), m, *inside(m, p1)]
+
+    return [start, *inside(start, end), end]
+
+
+def path_matches(path: list[PathPoint]) -> list[NDArray[np.intp]]:
+    """The match of each step of ``path`` (mode ``r`` at one speed is ``cols[r]`` at
+    the next), by :func:`_assign`."""
+    lam, wt = (np.stack([p[j] for p in path]) for j in (1, 3))
+    return list(_assign(_cost(lam[:-1], wt[:-1], lam[1:], wt[1:])[2]))
+
+
+def _through(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
+             width: float) -> NDArray[np.intp]:
+    """The match of the step from ``start`` to ``end``, over its :func:`finer_path` path."""
+    through = np.arange(n)
+    for c in path_matches(finer_path(solve, n, start, end, width)):
+        through = c[through]
+    return through
+
+
+def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
+           solve: RowSolver | None = None) -> tuple[NDArray[np.intp], FloatArray]:
+    """Permutation ``perm (N, n)`` (branch b at speed i is raw mode ``perm[i, b]``) and
+    the phase step ``(N-1, n)`` of each branch from one speed to the next, from the
+    energy-weighted modes ``wt (N, n, n_dofs)`` (rows ``(U v)^T``, unit norm).
+
+    The similarity of every pair of neighbouring speeds is one batched product. Where
+    each mode's own column beats every other by :data:`UNIQUE_MARGIN` the order is kept
+    (the unique optimum: each row at its minimum); only the other speeds go to
+    :func:`_assign`. With the grid ``w`` and the modes' ``solve``, an unresolved step
+    (:data:`MAC_CLEAR`) is followed over a finer path (:func:`_through`).
+    """
+    n_speeds, n = lam.shape
+    inner, mac, cost = _cost(lam[:-1], wt[:-1], lam[1:], wt[1:])  # raw order
+    cols = np.broadcast_to(np.arange(n), (n_speeds - 1, n)).copy()
+    other = np.flatnonzero(~_kept(cost))
+    cols[other] = _assign(cost[other])
+    if solve is not None and w is not None:
+        width = (w[-1] - w[0]) / RESOLUTION
+        low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_CLEAR,
+                     axis=1) | (np.diff(w) > width)
+        for i in np.flatnonzero(low):
+            cols[i] = _through(solve, n, (float(w[i]), lam[i], wt[i], wt[i]),
+                               (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]), width)
+        other = np.union1d(other, np.flatnonzero(low))
+    perm = np.empty((n_speeds, n), dtype=np.intp)
+    current, start = np.arange(n), 0
+    for i in other[np.any(cols[other] != np.arange(n), axis=1)]:  # where modes swap
+        perm[start:i + 1] = current
+        current, start = cols[i][current], int(i) + 1
+    perm[start:] = current
+    rows = np.arange(n_speeds - 1)[:, None]
+    return perm, np.angle(inner[rows, perm[:-1], perm[1:]])
