@@ -94,20 +94,27 @@ PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
 
 
 def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
-    """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of modes that are not
+    """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of the modes a finer path
+    can follow is unclear, or, over more than ``width``, changes order. Left out: modes
     degenerate at either end (:func:`~wheeliso.analysis.mode_filters.degenerate`: no
-    finer path tells them apart) is unclear, or, over more than ``width``, changes order."""
+    finer path tells them apart) and modes with no counterpart at the other end (their
+    MACs with all its modes sum to less than ``1 - MAC_CLEAR``: one leaving the kept
+    modes as another enters, which no finer path matches either)."""
     _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
     cols = _assign(cost)[0]
+    alone = 1.0 - MAC_CLEAR
+    follow = ~degenerate(p0[1]) & (mac[0].sum(axis=1) >= alone)
+    follow &= (~degenerate(p1[1]) & (mac[0].sum(axis=0) >= alone))[cols]
     low = mac[0, np.arange(cols.size), cols] < MAC_CLEAR
     if p1[0] - p0[0] > width:
         f0, f1 = np.abs(p0[1].imag), np.abs(p1[1].imag)[cols]
-        low |= np.any(np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0, axis=1)
-    return bool(np.any(low & ~degenerate(p0[1]) & ~degenerate(p1[1])[cols]))
+        swap = np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0
+        low |= np.any(swap & follow[None, :], axis=1)
+    return bool(np.any(low & follow))
 
 
 def finer_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
-           width: float) -> list[PathPoint]:
+               width: float) -> list[PathPoint]:
     """The path of the step from ``start`` to ``end``: its ends and, where unresolved
     (:func:`_unresolved`), its midpoint and each half's own while unresolved, in order (at
     most :data:`MAX_SOLVES`; none further where the midpoint loses a mode, overdamped)."""
