@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from wheeliso.analysis.modal import RowSolver
 from wheeliso.analysis.mode_filters import degenerate
 
-__all__ = ["MAC_CLEAR", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
+__all__ = ["MAC_CLEAR", "MAC_SURE", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
            "finer_path", "path_matches", "track"]
 
 FloatArray = NDArray[np.float64]
@@ -63,12 +63,16 @@ def _kept(cost: FloatArray) -> NDArray[np.bool_]:
 
 
 #: A step between neighbouring speeds is resolved when every mode's match has a MAC of at
-#: least this, and, if wider than the grid's span over :data:`RESOLUTION`, no two modes
-#: change order over it (they cross, or veer: exchange their shapes, within the step).
-#: Else the modes are followed over the step bisected (:func:`finer_path`), as on a fine grid.
-#: On 1000 speeds of the examples every step but the one from rest (degenerate) matches
-#: above 0.9999 and none is wide: nothing is solved between grid speeds.
+#: least :data:`MAC_CLEAR`, and no two modes change order over it (they cross, or veer:
+#: exchange their shapes, within the step) where the step is wider than the grid's span
+#: over :data:`RESOLUTION` or one of the two matches less than :data:`MAC_SURE` (a veering
+#: narrower than that width, straddled crosswise: the example bus's at 311 rpm matched
+#: with MACs 0.93 and 0.90; two crossing modes that keep their shapes need no finer path).
+#: Else the modes are followed over the step bisected (:func:`finer_path`), as on a fine
+#: grid. On 1000 speeds of the examples every step but the one from rest (degenerate)
+#: matches above 0.9999 and none is wide: nothing is solved between grid speeds.
 MAC_CLEAR = 0.9
+MAC_SURE = 0.99
 RESOLUTION = 512
 #: Most speeds solved inside one grid step (its bisections; beyond them a match is kept).
 MAX_SOLVES = 64
@@ -95,7 +99,8 @@ PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
 
 def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of the modes a finer path
-    can follow is unclear, or, over more than ``width``, changes order. Left out: modes
+    can follow is unclear, or changes order over more than ``width`` or where one of the
+    two matches less than :data:`MAC_SURE`. Left out: modes
     degenerate at either end (:func:`~wheeliso.analysis.mode_filters.degenerate`: no
     finer path tells them apart) and modes with no counterpart at the other end (their
     MACs with all its modes sum to less than ``1 - MAC_CLEAR``: one leaving the kept
@@ -105,10 +110,15 @@ def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     alone = 1.0 - MAC_CLEAR
     follow = ~degenerate(p0[1]) & (mac[0].sum(axis=1) >= alone)
     follow &= (~degenerate(p1[1]) & (mac[0].sum(axis=0) >= alone))[cols]
-    low = mac[0, np.arange(cols.size), cols] < MAC_CLEAR
-    if p1[0] - p0[0] > width:
+    own = mac[0, np.arange(cols.size), cols]
+    low = own < MAC_CLEAR
+    wide = p1[0] - p0[0] > width
+    if wide or np.any((own < MAC_SURE) & follow):
         f0, f1 = np.abs(p0[1].imag), np.abs(p1[1].imag)[cols]
         swap = np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0
+        if not wide:  # a crossing of two modes that keep their shapes needs no finer path
+            unsure = own < MAC_SURE
+            swap &= unsure[:, None] | unsure[None, :]
         low |= np.any(swap & follow[None, :], axis=1)
     return bool(np.any(low & follow))
 
@@ -160,7 +170,8 @@ def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     each mode's own column beats every other by :data:`UNIQUE_MARGIN` the order is kept
     (the unique optimum: each row at its minimum); only the other speeds go to
     :func:`_assign`. With the grid ``w`` and the modes' ``solve``, an unresolved step
-    (:data:`MAC_CLEAR`) is followed over a finer path (:func:`_through`).
+    (:func:`_unresolved`; a step is looked at where a match is below :data:`MAC_SURE` or
+    it is wide) is followed over a finer path (:func:`_through`).
     """
     n_speeds, n = lam.shape
     inner, mac, cost = _cost(lam[:-1], wt[:-1], lam[1:], wt[1:])  # raw order
@@ -169,7 +180,7 @@ def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     cols[other] = _assign(cost[other])
     if solve is not None and w is not None:
         width = (w[-1] - w[0]) / RESOLUTION
-        low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_CLEAR,
+        low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_SURE,
                      axis=1) | (np.diff(w) > width)
         for i in np.flatnonzero(low):
             cols[i] = _through(solve, n, (float(w[i]), lam[i], wt[i], wt[i]),

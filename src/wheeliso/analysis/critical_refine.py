@@ -19,7 +19,7 @@ import numpy as np
 
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.campbell_tracking import (
-    MAC_CLEAR,
+    MAC_SURE,
     RESOLUTION,
     PathPoint,
     finer_path,
@@ -182,20 +182,21 @@ def unresolved_branch(U: np.ndarray, diagram: CampbellResult, i: int, b: int) ->
     step ``i`` (:func:`resolved_step`; ``U``: :func:`energy_factor`): the step is wider
     than the grid's span over :data:`~wheeliso.analysis.campbell_tracking.RESOLUTION`, or the
     branch's kinetic-energy MAC from one end to the other is below
-    :data:`~wheeliso.analysis.campbell_tracking.MAC_CLEAR`."""
+    :data:`~wheeliso.analysis.campbell_tracking.MAC_SURE`."""
     w = diagram.speeds
     if w[i + 1] - w[i] > (w[-1] - w[0]) / RESOLUTION:
         return True
     a, c = U @ diagram.shapes[i, :, b], U @ diagram.shapes[i + 1, :, b]
-    return bool(abs(np.vdot(a, c)) ** 2 < MAC_CLEAR * np.vdot(a, a).real * np.vdot(c, c).real)
+    return bool(abs(np.vdot(a, c)) ** 2 < MAC_SURE * np.vdot(a, a).real * np.vdot(c, c).real)
 
 
 def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
                   i: int) -> CampbellResult | None:
     """The branches of ``diagram`` over the finer path the tracking follows inside grid
     step ``i`` (:func:`~wheeliso.analysis.campbell.campbell`: bisected where a match's MAC
-    is below :data:`~wheeliso.analysis.campbell_tracking.MAC_CLEAR` or, over a wide step, modes
-    change order), as a diagram from ``speeds[i]``
+    is below :data:`~wheeliso.analysis.campbell_tracking.MAC_CLEAR` or modes change order
+    over a wide step or with a match below
+    :data:`~wheeliso.analysis.campbell_tracking.MAC_SURE`), as a diagram from ``speeds[i]``
     to ``speeds[i + 1]`` (``solve``: the system's
     :func:`~wheeliso.analysis.modal.row_solver`; no types); ``None`` where the step is
     resolved or no finer path resolves it. A crossing's bracket on it is a step over
