@@ -2,12 +2,12 @@
 (examples/zhou_li_2012_on_bus.toml: the wheel coupled to zhou_li_2012_bus.nc), followed
 as a fine grid follows it.
 
-Near 311 rpm (32.6 rad/s) the wheel's forward whirl (rising from 9.31
-Hz) meets a flat bus mode at 9.377 Hz and veers, 0.004 Hz apart at closest; the shapes
-exchange within about 0.4 rad/s, less than the example grid's span over RESOLUTION (1.35
-rad/s). Its coarse step (31.4 to 34.6 rad/s), bisected to 0.79 rad/s, matched the two
-modes crosswise (MACs 0.93 and 0.90, just above MAC_CLEAR), so the branches crossed where
-a 16x denser grid has them veer.
+Near 311 rpm (32.6 rad/s) the wheel's forward whirl (rising from 9.31 Hz) meets a flat
+bus mode at 9.377 Hz and veers, 0.004 Hz apart at closest; the shapes exchange within
+about 0.4 rad/s, less than the example grid's span over RESOLUTION (1.35 rad/s). Its
+coarse step (31.4 to 34.6 rad/s), bisected to 0.79 rad/s, matched the two modes
+crosswise (MACs 0.93 and 0.90, just above MAC_CLEAR), so the branches crossed where a 16x
+denser grid has them veer.
 
 Reference: the modes over that step at 1001 speeds (the eigenpairs of ``row_solver``, one
 ``eig`` per speed), followed by the kinetic-energy MAC with scipy's assignment, every

@@ -100,11 +100,12 @@ PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
 def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of the modes a finer path
     can follow is unclear, or changes order over more than ``width`` or where one of the
-    two matches less than :data:`MAC_SURE`. Left out: modes
-    degenerate at either end (:func:`~wheeliso.analysis.mode_filters.degenerate`: no
-    finer path tells them apart) and modes with no counterpart at the other end (their
-    MACs with all its modes sum to less than ``1 - MAC_CLEAR``: one leaving the kept
-    modes as another enters, which no finer path matches either)."""
+    two matches less than :data:`MAC_SURE`. Left out, as modes and as partners in a
+    change of order: modes degenerate at either end
+    (:func:`~wheeliso.analysis.mode_filters.degenerate`: no finer path tells them apart)
+    and modes with no counterpart at the other end (their MACs with all its modes sum to
+    less than ``1 - MAC_CLEAR``: one leaving the kept modes as another enters, which no
+    finer path matches either)."""
     _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
     cols = _assign(cost)[0]
     alone = 1.0 - MAC_CLEAR
