@@ -59,3 +59,24 @@ def test_modes_mixing_their_shapes_within_the_step_are_bisected_until_clear():
                          width=10.0)
     assert sorted(solved) == [0.25, 0.5, 0.75]
     assert [p[0] for p in path] == [0.0, 0.25, 0.5, 0.75, 1.0]
+
+
+def test_a_step_followed_through_two_different_swaps_composes_them_in_order(monkeypatch):
+    # a path of three speeds whose raw modes are reordered twice, differently: each mode's
+    # shape (a unit vector) and frequency stay its own, so where each branch ends is read
+    # off the shapes. Step 1 swaps raw modes 0 and 1, step 2 swaps 1 and 2; the branch
+    # of shape e0 ends as raw mode 2, e1 as 0, e2 as 1: [2, 0, 1] (applying the swaps in
+    # the other order would give [1, 2, 0])
+    eye = np.eye(3)
+
+    def point(speed, order):
+        rows = eye[order].astype(complex)
+        return speed, np.array([10j, 20j, 30j])[order], rows, rows
+
+    path = [point(0.0, [0, 1, 2]), point(0.5, [1, 0, 2]), point(1.0, [1, 2, 0])]
+    assert [c.tolist() for c in ct.path_matches(path)] == [[1, 0, 2], [0, 2, 1]]
+    # every point's order (what critical_refine reads): e0 e1 e2 are raw 0 1 2, then 1 0 2
+    assert [o.tolist() for o in ct.path_orders(path)] == [[0, 1, 2], [1, 0, 2], [2, 0, 1]]
+    monkeypatch.setattr(ct, "finer_path", lambda *args, **kw: path)
+    through = ct._through(None, 3, path[0], path[-1], width=1.0)  # type: ignore[arg-type]
+    assert through.tolist() == [2, 0, 1]

@@ -19,7 +19,7 @@ from wheeliso.analysis.modal import RowSolver
 from wheeliso.analysis.mode_filters import degenerate
 
 __all__ = ["MAC_CLEAR", "MAC_SURE", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
-           "finer_path", "path_matches", "track"]
+           "finer_path", "path_matches", "path_orders", "track"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -152,13 +152,19 @@ def path_matches(path: list[PathPoint]) -> list[NDArray[np.intp]]:
     return list(_assign(_cost(lam[:-1], wt[:-1], lam[1:], wt[1:])[2]))
 
 
+def path_orders(path: list[PathPoint]) -> list[NDArray[np.intp]]:
+    """Per point of ``path``, the raw mode each branch (the order at its first point) is
+    there: the matches of :func:`path_matches` composed step after step."""
+    order = [np.arange(path[0][1].size)]
+    for c in path_matches(path):
+        order.append(c[order[-1]])
+    return order
+
+
 def _through(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
              width: float) -> NDArray[np.intp]:
     """The match of the step from ``start`` to ``end``, over its :func:`finer_path` path."""
-    through = np.arange(n)
-    for c in path_matches(finer_path(solve, n, start, end, width)):
-        through = c[through]
-    return through
+    return path_orders(finer_path(solve, n, start, end, width))[-1]
 
 
 def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,

@@ -23,7 +23,7 @@ from wheeliso.analysis.campbell_tracking import (
     RESOLUTION,
     PathPoint,
     finer_path,
-    path_matches,
+    path_orders,
 )
 from wheeliso.analysis.modal import RowSolver, energy_factor
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
@@ -211,9 +211,7 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
     path = finer_path(solve, n, *ends, (diagram.speeds[-1] - diagram.speeds[0]) / RESOLUTION)
     if len(path) == 2:
         return None
-    order = [np.arange(n)]
-    for cols in path_matches(path):
-        order.append(cols[order[-1]])
+    order = path_orders(path)
     if not np.array_equal(order[-1], np.arange(n)):  # not the diagram's match
         return None
     lam = np.stack([q[1][o] for q, o in zip(path, order, strict=True)])
