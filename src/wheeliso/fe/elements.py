@@ -53,9 +53,8 @@ any mesh element)::
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import ClassVar, Protocol
 
 import numpy as np
@@ -129,9 +128,8 @@ class Beams:
         L, R = rotation_matrices(nodes[self.elements[:, 0]], nodes[self.elements[:, 1]],
                                  self.reference)
         p = self.props
-        columns = (getattr(p, f.name) for f in dataclasses.fields(p))  # every property
-        first, inverse = distinct_rows(L, *(c for c in columns if c is not None),
-                                       R.reshape(-1, 9))
+        columns = [c for f in fields(p) if (c := getattr(p, f.name)) is not None]
+        first, inverse = distinct_rows(L, *columns, R.reshape(-1, 9))
         pu, Lu, Ru = p.take(first), L[first], R[first]
         return ElementMatrices(K=global_matrices(local_stiffness(pu, Lu), Ru)[inverse],
                                M=global_matrices(local_mass(pu, Lu), Ru)[inverse])
