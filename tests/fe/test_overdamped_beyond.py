@@ -21,14 +21,13 @@ docs/fe.md (95,856 dofs) failed the same way after 709 s.
 
 from __future__ import annotations
 
-import tomllib
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import scipy.linalg as sla
 
+from long_folds import long_folds
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.errors import InputError
 from wheeliso.io.designfile.config import parse_design
@@ -38,22 +37,12 @@ from wheeliso.pipeline import choose_basis, speed_grid
 from wheeliso.pipeline.stages import design_model
 from wheeliso.spec import Design
 
-EXAMPLE = Path(__file__).parents[2] / "examples" / "three_fold_platform.toml"
 RAYLEIGH = (1e-4, 1e-4)  # the example's aa [1/s], bb [s]
 
 
 def _design(n_beams: int = 7, n_segments: int = 20, eps: int = 1) -> Design:
-    """The three-fold example with ``n_beams`` beams on a 200 mm hub, each a fold of
-    ``n_segments`` segments (out 5 mm, down 10, out 5, up 10, ...), meshed ``eps``."""
-    data: dict[str, Any] = tomllib.loads(EXAMPLE.read_text(encoding="utf-8"))
-    cycle = (("out", 5.0), ("down", 10.0), ("out", 5.0), ("up", 10.0))
-    data["platform"].update(
-        beam_angles_deg=[360.0 * k / n_beams for k in range(n_beams)], hub_radius_mm=200.0,
-        elements_per_segment=eps,
-        fold={"name": "long", "segment": [
-            {"direction": cycle[i % 4][0], "length_mm": cycle[i % 4][1]}
-            for i in range(n_segments)]})
-    return parse_design(data)[0]
+    """The three-fold example with ``n_beams`` long folds (tests/long_folds.py)."""
+    return parse_design(long_folds(n_beams, n_segments, eps))[0]
 
 
 @pytest.fixture(scope="module")

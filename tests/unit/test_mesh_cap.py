@@ -8,35 +8,16 @@ every beam's segments x ``elements_per_segment``.
 
 from __future__ import annotations
 
-import tomllib
-from pathlib import Path
-from typing import Any
-
 import pytest
 
+from long_folds import long_folds
 from wheeliso.errors import InputError
 from wheeliso.io.designfile.config import parse_design
-
-EXAMPLE = Path(__file__).parents[2] / "examples" / "three_fold_platform.toml"
-
-
-def _general(n_beams: int, n_segments: int, eps: int) -> dict[str, Any]:
-    """The three-fold example with ``n_beams`` beams on a 200 mm hub, each a fold of
-    ``n_segments`` segments (out 5 mm, down 10, out 5, up 10, ...), meshed ``eps``."""
-    data = tomllib.loads(EXAMPLE.read_text(encoding="utf-8"))
-    cycle = (("out", 5.0), ("down", 10.0), ("out", 5.0), ("up", 10.0))
-    data["platform"].update(
-        beam_angles_deg=[360.0 * k / n_beams for k in range(n_beams)], hub_radius_mm=200.0,
-        elements_per_segment=eps,
-        fold={"name": "long", "segment": [
-            {"direction": cycle[i % 4][0], "length_mm": cycle[i % 4][1]}
-            for i in range(n_segments)]})
-    return data
 
 
 def test_a_general_platform_up_to_the_element_bound_is_read() -> None:
     # 25 beams x 20 segments x 32 = 16 000 elements (2560 was the bound before)
-    design, _ = parse_design(_general(25, 20, 32))
+    design, _ = parse_design(long_folds(25, 20, 32))
     assert design.platform is not None
     assert sum(design.platform.platform.segment_counts()) * 32 == 16000
 
@@ -45,16 +26,16 @@ def test_a_general_platform_past_the_element_bound_is_refused_in_one_line() -> N
     # 26 x 20 x 32 = 16 640 > 16 384
     with pytest.raises(InputError, match=r"26 beams .* give 16640 beam elements; at most "
                                          r"16384") as exc:
-        parse_design(_general(26, 20, 32))
+        parse_design(long_folds(26, 20, 32))
     assert "\n" not in str(exc.value)
 
 
 @pytest.mark.parametrize("eps", [33, 64])
 def test_more_elements_per_segment_than_the_accuracy_bound_are_refused(eps: int) -> None:
     # 64, the bound before: the basis check there refuses the paper's platform
-    design, _ = parse_design(_general(3, 5, 32))
+    design, _ = parse_design(long_folds(3, 5, 32))
     assert design.platform is not None
     with pytest.raises(InputError, match=r"elements_per_segment.*32.*past 32 round-off "
                                          r"outgrows the basis check's tolerance") as exc:
-        parse_design(_general(3, 5, eps))
+        parse_design(long_folds(3, 5, eps))
     assert "\n" not in str(exc.value)
