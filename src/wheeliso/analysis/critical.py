@@ -41,7 +41,7 @@ from wheeliso.analysis.critical_refine import (
     unresolved_branch,
 )
 from wheeliso.analysis.modal import MODE_TYPES, RowSolver, energy_factor, row_solver, type_codes
-from wheeliso.analysis.nonlinear_modes import pencil
+from wheeliso.analysis.nonlinear_modes import pencil, physical_view
 from wheeliso.disturbance import Disturbance, Harmonic
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
@@ -206,9 +206,10 @@ def critical_speeds(
             raise InputError(f"orders must be finite numbers > 0, got {orders!r}")
     orders = tuple(sorted({float(k) for k in orders}))
     w = diagram.speeds
-    # a realisation: each branch's eigenvalue followed from the bracket's start (Newton)
+    # a realisation: each branch's mode followed by Newton, typed on its physical view
     p = pencil(system) if system.internal_dofs else None
-    U = energy_factor(system) if p is None else np.zeros((0, 0))
+    typed = system if p is None else physical_view(system)
+    U = energy_factor(typed)
     kept = kept_modes(system) if p is None else None  # set up once for every root
     omega = np.abs(diagram.eigenvalues.imag)
     jumped = jumps(omega, w)  # (N - 1, branches), the same for every order's line
@@ -225,14 +226,10 @@ def critical_speeds(
                 grid_type = str(diagram.types[i + 1 if w[i] == 0.0 else i, b])
                 for d, j in _steps(steps, diagram, i, b, k):
                     lo, hi = float(d.speeds[j]), float(d.speeds[j + 1])
-                    shape = None
-                    if kept is not None:
-                        got = refine(kept, U, d, np.abs(d.eigenvalues.imag), j, b, k)
-                        root, shape = (None, None) if got is None else got
-                    else:
-                        assert p is not None
-                        root = pencil_root(p, diagram.shapes[i, :, b],
-                                           complex(diagram.eigenvalues[i, b]), lo, hi, k)
+                    f = np.abs(d.eigenvalues.imag)
+                    got = (refine(kept, U, d, f, j, b, k) if kept is not None
+                           else pencil_root(p, U, d, f, j, b, k) if p is not None else None)
+                    root, shape = (None, None) if got is None else got
                     refined = root is not None
                     if root is None:
                         g0, g1 = (abs(d.eigenvalues[j + q, b].imag) - k * abs(d.speeds[j + q])
@@ -247,7 +244,7 @@ def critical_speeds(
                         at_root.append((len(found) - 1, root, shape))
             for i in np.nonzero(gb == 0.0)[0]:
                 found.append(_make(float(w[i]), k, b, str(diagram.types[i, b])))
-    _typed_at_roots(system, U, found, at_root)
+    _typed_at_roots(typed, None if kept is None else U, found, at_root)
     return _merged(found)
 
 
@@ -298,17 +295,20 @@ def _steps(steps: _Steps | None, diagram: CampbellResult, i: int, b: int,
     return [(sub, int(j)) for j in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)[0]]
 
 
-def _typed_at_roots(system: SecondOrderSystem, U: np.ndarray, found: list[CriticalSpeed],
+def _typed_at_roots(system: SecondOrderSystem, U: np.ndarray | None,
+                    found: list[CriticalSpeed],
                     at_root: list[tuple[int, float, np.ndarray]]) -> None:
     """Type each refined crossing ``found[i]`` by the followed mode's shape at its root
-    (``U v`` of unit norm), not by the branch's at a grid speed: over a coarse step a
-    branch's whirl may turn (a linear orbit near rest becoming circular, two branches
-    exchanging their shapes), and the crossing is the mode at its own speed. All in one
-    :func:`~wheeliso.analysis.modal.type_codes` call."""
+    (``U v`` of unit norm; with ``U`` None, a realisation's, the displacements ``v`` on
+    ``system``, its physical view), not by the branch's at a grid speed: over a coarse
+    step a branch's whirl may turn (a linear orbit near rest becoming circular, two
+    branches exchanging their shapes), and the crossing is the mode at its own speed. All
+    in one :func:`~wheeliso.analysis.modal.type_codes` call."""
     if not at_root:
         return
     idx, speeds, uv = zip(*at_root, strict=True)
-    v = np.linalg.solve(U, np.stack(uv, axis=1))  # displacements, unit kinetic energy
+    # displacements, unit kinetic energy
+    v = np.stack(uv, axis=1) if U is None else np.linalg.solve(U, np.stack(uv, axis=1))
     codes = type_codes(system, np.asarray(speeds), v.T[:, :, None])[:, 0]
     for i, c in zip(idx, codes, strict=True):
         found[i] = replace(found[i], mode_type=MODE_TYPES[int(c)])

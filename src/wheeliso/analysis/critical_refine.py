@@ -6,9 +6,10 @@ the bracket: first the mode most like the branch (the kinetic-energy MAC), then,
 that one jumps, the mode nearest by frequency to the branch's chord between the grid
 values. A root is kept only when it is certified (:func:`certified_root`): one continuous
 mode's residual changes sign within :data:`XTOL` of it, and the modes most like the
-branch at either end of the bracket are that mode there (on a realisation, followed by
-Newton from the bracket's start, the first test only). Otherwise the caller reports the
-crossing as not refined.
+branch at either end of the bracket are that mode there (on a realisation, the mode
+followed by Newton from either end of the bracket has one frequency at the root).
+Otherwise the caller reports the crossing as not refined. Every certified root comes
+with the followed mode's shape there, which types the crossing.
 """
 
 from __future__ import annotations
@@ -221,8 +222,33 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
                           labels=diagram.labels, system_name=diagram.system_name)
 
 
-def pencil_root(p: Pencil, ref: np.ndarray, s0: complex, lo: float, hi: float,
-                k: float) -> float | None:
-    """The certified root on a realisation: the branch of shape ``ref`` (eigenvalue
-    ``s0`` at ``lo``) followed by Newton from ``s0``."""
-    return certified_root(lambda s: abs(follow(p, s, s0, ref).imag) - k * abs(s), lo, hi, k)
+def pencil_root(p: Pencil, U: np.ndarray, diagram: CampbellResult, omega: np.ndarray,
+                i: int, b: int, k: float) -> tuple[float, np.ndarray] | None:
+    """:func:`refine` on a realisation (``p``: its pencil, ``U``: the
+    :func:`energy_factor` of its physical coordinates): the certified root of branch
+    ``b``'s crossing with ``k |W|`` in grid interval ``i`` and the followed mode's
+    displacements there (physical rows, unit kinetic energy of the full vector, of the
+    eigenvalue in the upper half-plane: Newton may reach the conjugate, whose shape whirls
+    the other way), or ``None``. The branch is followed by Newton from its eigenvalue and
+    :func:`reference` at the bracket's start, or where that fails from its mode at the
+    other end; a root is kept where the mode followed from the other end has its
+    frequency there (not so where one Newton reached another mode: a degenerate pair at
+    rest, a step too coarse)."""
+    lo, hi = float(diagram.speeds[i]), float(diagram.speeds[i + 1])
+    ends = ((complex(diagram.eigenvalues[i, b]), reference(diagram, omega, U, i, b)),
+            (complex(diagram.eigenvalues[i + 1, b]), diagram.shapes[i + 1, :, b]))
+    for (s0, x0), other in (ends, ends[::-1]):
+        def resid(s: float, s0: complex = s0, x0: np.ndarray = x0) -> float:
+            return abs(follow(p, s, s0, x0)[0].imag) - k * abs(s)
+
+        root = certified_root(resid, lo, hi, k)
+        if root is None:
+            continue
+        lam, x = follow(p, root, s0, x0)
+        f = abs(lam.imag)
+        if abs(abs(follow(p, root, *other)[0].imag) - f) > 1e-9 * max(1.0, f):
+            continue
+        if lam.imag < 0:
+            lam, x = lam.conjugate(), x.conj()
+        return root, x / np.sqrt(p.kinetic(np.array([lam]), x[:, None])[0])
+    return None

@@ -351,9 +351,11 @@ def physical_modes_stack(system: SecondOrderSystem, speeds: FloatArray, p: Penci
     return lam, vec, np.minimum(osc.sum(axis=1), keep)
 
 
-def follow(p: Pencil, speed: float, s0: complex, x0: ComplexArray) -> complex:
+def follow(p: Pencil, speed: float, s0: complex, x0: ComplexArray
+           ) -> tuple[complex, ComplexArray]:
     """The eigenvalue at ``speed`` of the physical mode ``s0``, ``x0`` (physical rows) of
-    a neighbouring speed (Newton from there)."""
-    s, _, _ = _newton(p, speed, np.array([s0], dtype=complex),
+    a neighbouring speed (Newton from there), and its physical rows (not normalised; of
+    the eigenvalue Newton reached, which may be the conjugate of the mode's)."""
+    s, x, _ = _newton(p, speed, np.array([s0], dtype=complex),
                       np.asarray(x0, dtype=complex)[None, :p.M.shape[0]])
-    return complex(s[0])
+    return complex(s[0]), x[0]
