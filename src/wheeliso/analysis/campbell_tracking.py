@@ -19,7 +19,7 @@ from wheeliso.analysis.modal import RowSolver
 from wheeliso.analysis.mode_filters import degenerate
 
 __all__ = ["MAC_CLEAR", "MAC_SURE", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
-           "finer_path", "path_matches", "path_orders", "track"]
+           "finer_path", "match_macs", "path_matches", "path_orders", "track", "unsure"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -97,6 +97,24 @@ def _cost(lam_a: ComplexArray, wt_a: ComplexArray, lam_b: ComplexArray,
 PathPoint = tuple[float, ComplexArray, ComplexArray, ComplexArray]
 
 
+def unsure(own: FloatArray, step: FloatArray | float, width: float) -> NDArray[np.bool_]:
+    """Per grid step, whether it may need a finer path: one of its matches' MACs ``own``
+    ``(..., modes)`` below :data:`MAC_SURE`, or the step (its width ``step``) wider than
+    ``width``. The first test of :func:`_unresolved`, so no step outside it is ever
+    bisected: :func:`track` and the critical speeds' refinement
+    (:func:`wheeliso.analysis.critical_refine.unresolved_step`) look for a finer path only
+    where it holds, one rule on the same matches."""
+    return np.asarray(np.any(own < MAC_SURE, axis=-1) | (np.asarray(step) > width))
+
+
+def match_macs(p0: PathPoint, p1: PathPoint) -> FloatArray:
+    """The MACs ``(modes,)`` of the step from ``p0`` to ``p1``'s match (the assignment
+    :func:`track` makes between neighbouring speeds), each mode's with its match."""
+    _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
+    cols = _assign(cost)[0]
+    return np.asarray(mac[0, np.arange(cols.size), cols])
+
+
 def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     """Whether a match from ``p0`` to ``p1`` (:data:`MAC_CLEAR`) of the modes a finer path
     can follow is unclear, or changes order over more than ``width`` or where one of the
@@ -108,18 +126,20 @@ def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     finer path matches either)."""
     _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
     cols = _assign(cost)[0]
+    own = mac[0, np.arange(cols.size), cols]
+    if not unsure(own, p1[0] - p0[0], width):  # every match sure, the step narrow
+        return False
+    wide = p1[0] - p0[0] > width
     alone = 1.0 - MAC_CLEAR
     follow = ~degenerate(p0[1]) & (mac[0].sum(axis=1) >= alone)
     follow &= (~degenerate(p1[1]) & (mac[0].sum(axis=0) >= alone))[cols]
-    own = mac[0, np.arange(cols.size), cols]
     low = own < MAC_CLEAR
-    wide = p1[0] - p0[0] > width
     if wide or np.any((own < MAC_SURE) & follow):
         f0, f1 = np.abs(p0[1].imag), np.abs(p1[1].imag)[cols]
         swap = np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0
         if not wide:  # a crossing of two modes that keep their shapes needs no finer path
-            unsure = own < MAC_SURE
-            swap &= unsure[:, None] | unsure[None, :]
+            shaky = own < MAC_SURE
+            swap &= shaky[:, None] | shaky[None, :]
         low |= np.any(swap & follow[None, :], axis=1)
     return bool(np.any(low & follow))
 
@@ -177,8 +197,8 @@ def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     each mode's own column beats every other by :data:`UNIQUE_MARGIN` the order is kept
     (the unique optimum: each row at its minimum); only the other speeds go to
     :func:`_assign`. With the grid ``w`` and the modes' ``solve``, an unresolved step
-    (:func:`_unresolved`; a step is looked at where a match is below :data:`MAC_SURE` or
-    it is wide) is followed over a finer path (:func:`_through`).
+    (:func:`_unresolved`; a step is looked at where :func:`unsure`: a match below
+    :data:`MAC_SURE` or a wide step) is followed over a finer path (:func:`_through`).
     """
     n_speeds, n = lam.shape
     inner, mac, cost = _cost(lam[:-1], wt[:-1], lam[1:], wt[1:])  # raw order
@@ -187,8 +207,8 @@ def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     cols[other] = _assign(cost[other])
     if solve is not None and w is not None:
         width = (w[-1] - w[0]) / RESOLUTION
-        low = np.any(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols] < MAC_SURE,
-                     axis=1) | (np.diff(w) > width)
+        low = unsure(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols], np.diff(w),
+                     width)
         for i in np.flatnonzero(low):
             cols[i] = _through(solve, n, (float(w[i]), lam[i], wt[i], wt[i]),
                                (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]), width)

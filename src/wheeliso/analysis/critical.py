@@ -38,7 +38,7 @@ from wheeliso.analysis.critical_refine import (
     pencil_root,
     refine,
     resolved_step,
-    unresolved_branch,
+    unresolved_step,
 )
 from wheeliso.analysis.modal import MODE_TYPES, RowSolver, energy_factor, row_solver, type_codes
 from wheeliso.analysis.nonlinear_modes import pencil, physical_view
@@ -264,8 +264,9 @@ def _merged(found: list[CriticalSpeed]) -> list[CriticalSpeed]:
 
 
 class _Steps:
-    """The finer paths inside unresolved grid steps (:func:`resolved_step`), each made
-    once for every branch and order, with the row solver set up on first use."""
+    """The finer paths inside unresolved grid steps (:func:`unresolved_step`,
+    :func:`resolved_step`), each made once for every branch and order, with the row
+    solver set up on first use."""
 
     def __init__(self, system: SecondOrderSystem, U: np.ndarray) -> None:
         self.system, self.U = system, U
@@ -273,22 +274,24 @@ class _Steps:
         self.paths: dict[int, CampbellResult | None] = {}
 
     def path(self, diagram: CampbellResult, i: int) -> CampbellResult | None:
+        """The finer path the tracking followed inside grid step ``i``, or ``None``."""
         if i not in self.paths:
-            if self.solve is None:
-                self.solve = row_solver(self.system)
-            self.paths[i] = resolved_step(self.solve, self.U, diagram, i)
+            if not unresolved_step(self.U, diagram, i):
+                self.paths[i] = None
+            else:
+                if self.solve is None:
+                    self.solve = row_solver(self.system)
+                self.paths[i] = resolved_step(self.solve, self.U, diagram, i)
         return self.paths[i]
 
 
 def _steps(steps: _Steps | None, diagram: CampbellResult, i: int, b: int,
            k: float) -> list[tuple[CampbellResult, int]]:
     """The brackets ``(diagram, step)`` to refine branch ``b``'s crossing with ``k |W|``
-    in grid step ``i`` on: that step; or where the branch's shape changes over it
-    (:func:`unresolved_branch`), the steps of the finer path inside it where the branch
-    changes sign, each over which it keeps its shape."""
-    if steps is None or not unresolved_branch(steps.U, diagram, i, b):
-        return [(diagram, i)]
-    sub = steps.path(diagram, i)
+    in grid step ``i`` on: that step; or where the tracking followed it over a finer path
+    (:meth:`_Steps.path`), the steps of that path where the branch changes sign, each
+    over which it keeps its shape."""
+    sub = None if steps is None else steps.path(diagram, i)
     if sub is None:
         return [(diagram, i)]
     g = np.abs(sub.eigenvalues[:, b].imag) - k * np.abs(sub.speeds)

@@ -20,11 +20,12 @@ import numpy as np
 
 from wheeliso.analysis.campbell import CampbellResult
 from wheeliso.analysis.campbell_tracking import (
-    MAC_SURE,
     RESOLUTION,
     PathPoint,
     finer_path,
+    match_macs,
     path_orders,
+    unsure,
 )
 from wheeliso.analysis.modal import RowSolver, energy_factor
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
@@ -33,7 +34,7 @@ from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
 __all__ = ["XTOL", "KeptModes", "certified_root", "kept_modes", "pencil_root", "reference",
-           "refine", "resolved_step", "unresolved_branch"]
+           "refine", "resolved_step", "unresolved_step"]
 
 #: Tolerance of the root refinement [rad/s].
 XTOL = 1e-6
@@ -178,17 +179,21 @@ def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.nd
     return None
 
 
-def unresolved_branch(U: np.ndarray, diagram: CampbellResult, i: int, b: int) -> bool:
-    """Whether the tracking may have followed branch ``b`` over a finer path inside grid
-    step ``i`` (:func:`resolved_step`; ``U``: :func:`energy_factor`): the step is wider
-    than the grid's span over :data:`~wheeliso.analysis.campbell_tracking.RESOLUTION`, or the
-    branch's kinetic-energy MAC from one end to the other is below
-    :data:`~wheeliso.analysis.campbell_tracking.MAC_SURE`."""
+def _point(diagram: CampbellResult, U: np.ndarray, j: int) -> PathPoint:
+    """Grid speed ``j`` of ``diagram`` as a point of a path (its branches in order)."""
+    vt = np.ascontiguousarray(diagram.shapes[j].T)  # branch order, each a row
+    return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
+
+
+def unresolved_step(U: np.ndarray, diagram: CampbellResult, i: int) -> bool:
+    """Whether the tracking looked for a finer path inside grid step ``i``
+    (:func:`resolved_step`; ``U``: :func:`energy_factor`): the tracking's own test,
+    :func:`~wheeliso.analysis.campbell_tracking.unsure`, on the match of the diagram's
+    modes at the step's two ends (the tracking's modes there, in branch order: the same
+    match)."""
     w = diagram.speeds
-    if w[i + 1] - w[i] > (w[-1] - w[0]) / RESOLUTION:
-        return True
-    a, c = U @ diagram.shapes[i, :, b], U @ diagram.shapes[i + 1, :, b]
-    return bool(abs(np.vdot(a, c)) ** 2 < MAC_SURE * np.vdot(a, a).real * np.vdot(c, c).real)
+    ends = _point(diagram, U, i), _point(diagram, U, i + 1)
+    return bool(unsure(match_macs(*ends), w[i + 1] - w[i], (w[-1] - w[0]) / RESOLUTION))
 
 
 def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
@@ -203,12 +208,7 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
     resolved or no finer path resolves it. A crossing's bracket on it is a step over
     which the branch keeps its shape, as on a fine grid."""
     n = diagram.n_branches
-
-    def point(j: int) -> PathPoint:
-        vt = np.ascontiguousarray(diagram.shapes[j].T)  # branch order, each a row
-        return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
-
-    ends = point(i), point(i + 1)
+    ends = _point(diagram, U, i), _point(diagram, U, i + 1)
     path = finer_path(solve, n, *ends, (diagram.speeds[-1] - diagram.speeds[0]) / RESOLUTION)
     if len(path) == 2:
         return None
