@@ -9,12 +9,15 @@ in a step the tracking bisected would be bracketed over a step on which its bran
 one mode, or the other way round.
 
 Case: the example bus (examples/zhou_li_2012_on_bus.toml: the wheel coupled to
-zhou_li_2012_bus.nc), whose forward whirl veers with a bus mode near 311 rpm within about
-0.4 rad/s (tests/verification/test_campbell_narrow_veering.py): on 600 speeds to 660 rpm
-every step is narrower than the span over RESOLUTION, so only a match below MAC_SURE
-makes a step looked at (the veering's step, and the degenerate pairs' from rest); on 9
-speeds to 6600 rpm every step is wide. Reference: the speeds the tracking's row solver is
-asked for between grid speeds (what it bisected), counted on the solver itself.
+zhou_li_2012_bus.nc), whose wheel whirls veer with bus modes (near 311 rpm within about
+0.4 rad/s: tests/verification/test_campbell_narrow_veering.py). On 514 speeds 7.5 rpm
+apart to 3847.5 rpm every step is narrower than the span over RESOLUTION, so only a match
+below MAC_SURE makes a step looked at; some of the steps bisected match with every MAC
+above MAC_CLEAR (the one from 2812.5 rpm: 0.976 and 0.993), bisected for the change of
+order with a match below MAC_SURE alone, so a side that looked with a lower threshold
+would miss them. On 9 speeds to 6600 rpm every step is wide. Reference: the speeds the
+tracking's row solver is asked for between grid speeds (what it bisected), counted on the
+solver itself.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ import pytest
 
 from wheeliso import campbell, rpm
 from wheeliso.analysis import campbell as campbell_module
-from wheeliso.analysis.campbell_tracking import RESOLUTION
+from wheeliso.analysis.campbell_tracking import MAC_CLEAR, RESOLUTION, match_macs
 from wheeliso.analysis.critical_refine import resolved_step, unresolved_step
 from wheeliso.analysis.modal import energy_factor, row_solver
 from wheeliso.io.designfile.config import load_design
@@ -45,7 +48,13 @@ def bus_system():
                   position_m=[0.0, 0.0, 0.4])
 
 
-@pytest.mark.parametrize(("n", "top_rpm", "narrow"), [(600, 660.0, True), (9, 6600.0, False)],
+def _point(diagram, U, j):
+    """Grid speed ``j`` of ``diagram`` as a path point (rows, energy-weighted rows)."""
+    vt = np.ascontiguousarray(diagram.shapes[j].T)
+    return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
+
+
+@pytest.mark.parametrize(("n", "top_rpm", "narrow"), [(514, 3847.5, True), (9, 6600.0, False)],
                          ids=["narrow steps", "wide steps"])
 def test_the_refinement_follows_the_steps_the_tracking_bisected(bus_system, monkeypatch, n,
                                                                 top_rpm, narrow):
@@ -65,8 +74,10 @@ def test_the_refinement_follows_the_steps_the_tracking_bisected(bus_system, monk
                and resolved_step(solve, U, diagram, i) is not None}
     assert refined == bisected
     width = (w[-1] - w[0]) / RESOLUTION
-    if narrow:  # the veering's step (311 rpm) among them, a narrow one
+    if narrow:  # steps bisected for a change of order alone among them
         assert w[1] - w[0] < width
-        assert int(np.searchsorted(w, rpm(311.0))) - 1 in bisected
+        sure = [i for i in bisected
+                if match_macs(*(_point(diagram, U, j) for j in (i, i + 1))).min() > MAC_CLEAR]
+        assert len(sure) >= 2
     else:
         assert w[1] - w[0] > width and len(bisected) > 2
