@@ -1,0 +1,119 @@
+"""Critical speeds of realisations (viscoelastic designs, models/realisation.py) on a
+coarse speed grid, typed by the mode at the crossing, against a reference that uses no
+code of the Campbell diagram, the critical speeds or the physical modes' Newton iteration.
+
+Cases: random viscoelastic reduced designs (2026-12-25: 120 drawn as
+tests/property/test_properties.py draws the wheel and support, with part of the support's
+stiffness of a fractional-derivative material, realised over the pipeline's band; on
+9 speeds from -W to W), given here to 4 digits. Before, a realisation's crossing was
+typed by its branch at a grid speed: 157 of 2529 crossings were typed otherwise than the
+mode at the root (a whirl that is linear at the root typed backward or forward from the
+bracket's spinning end; a forward whirl typed backward where Newton from a degenerate
+pair at rest reached the other whirl), 61 refined crossings were not those of the 16x
+denser grid; after, none (51 crossings not refined, with a warning, against 14). Here:
+five of the designs with the most types that were wrong (each case fails on the old code).
+
+Reference: the mode at the crossing's own speed whose frequency is ``k |W|`` there, from
+numpy's ``eig`` of the first-order form of every coordinate (physical and internal)
+built here from the matrices, its physical rows at unit kinetic energy of the full
+vector, typed by ``modal.type_codes`` on the physical coordinates (the classification
+itself is tested elsewhere: tests/unit/test_modal.py).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from wheeliso import ElasticSupport, RigidBody, Wheel, campbell, critical_speeds
+from wheeliso import reduced_model as reduced
+from wheeliso.analysis.modal import MODE_TYPES, type_codes
+from wheeliso.analysis.nonlinear_modes import physical_view
+from wheeliso.fe.viscoelastic import FractionalDerivative
+from wheeliso.models.moduli import Modulus, ModulusTerm
+from wheeliso.models.realisation import realise
+from wheeliso.pipeline.time_domain import realisation_band
+
+#: flywheel mass, It, Ip; base mass, inertias; support stiffnesses (3 N/m, 3 N m/rad);
+#: h_AS, h_AF, h_AO [m]; the material's share of the stiffness; its E_inf / E_0, tau [s],
+#: alpha; top speed W [rad/s].
+CASES = [
+    [0.5875, 0.0007249, 0.0004879, 1.979, 0.0001921, 0.04143, 0.04146, 7927, 1709,
+     1.948e+05, 3.344, 3.411, 3.332, -0.03781, 0.09064, 0.06116, 0.3838, 3.223, 0.007241,
+     0.4123, 604.4],
+    [1.419, 0.003406, 0.002047, 1.652, 0.04803, 0.0001833, 0.04795, 2.736e+04, 1.068e+05,
+     8.665e+04, 794.2, 2.637, 5.285, -0.003653, 0.02817, 0.1536, 0.796, 2.657, 0.0001256,
+     0.4786, 862.1],
+    # a forward crossing (54.29 rad/s) typed backward and a backward one forward
+    [3.148, 0.08786, 0.01644, 0.7904, 0.0456, 0.01301, 0.0409, 7.704e+04, 2.313e+04,
+     3.864e+05, 14.85, 1074, 348.9, 0.06106, 0.03783, 0.1477, 0.6191, 1.814, 0.00012,
+     0.8777, 799.5],
+    [0.2928, 0.1346, 0.186, 1.277, 0.08438, 0.05899, 0.06469, 3.481e+05, 6.14e+05,
+     7.239e+04, 25.53, 4003, 5908, 0.002093, 0.008629, 0.1749, 0.5989, 1.484, 0.005021,
+     0.4849, 943.4],
+    [0.4463, 0.01349, 0.001443, 0.2392, 0.006171, 0.004179, 0.009664, 7.721e+04, 3.486e+04,
+     3.095e+04, 9.774, 1.115, 5.883, 0.0538, 0.02006, 0.08021, 0.2022, 3.212, 0.0002907,
+     0.4606, 916.2],
+]
+
+#: The cases of the fast run (the others with --full): the most types wrong, and the
+#: whirls exchanged.
+FAST = (0, 2)
+
+
+def _realised(case):
+    mf, it, ip, mb, bx, by, bz, *k = case[:13]
+    h_as, h_af, h_ao, share, ratio, tau, alpha, top = case[13:]
+    wheel = Wheel(flywheel=RigidBody(mf, (it, it, ip), name="flywheel"),
+                  base=RigidBody(mb, (bx, by, bz), name="base"))
+    s = reduced(wheel, ElasticSupport.proportional(k, h_AS=h_as, h_AF=h_af, h_AO=h_ao,
+                                                   beta=0.0))
+    K = np.asarray(s.K, dtype=float)
+    material = FractionalDerivative(E_0=1.0e6, E_inf=ratio * 1.0e6, tau=tau, alpha=alpha)
+    term = ModulusTerm(K=share * K, modulus=Modulus(material,
+                                                    float(material.modulus(10.0).real), "pad"))
+    s = replace(s, K=(1 - share) * K, moduli=(term,))
+    grid = np.linspace(-top, top, 9)
+    lo, hi = realisation_band(s, grid, (1.0,))
+    return realise(s, f_min_hz=lo, f_max_hz=hi)[0], grid
+
+
+def _mode_at(system, speed, k):
+    """Type of the mode of frequency ``k |speed|`` at ``speed``, its distance to that
+    frequency [rad/s] and the next mode's (numpy eig of every coordinate)."""
+    M, C, K, G = (np.asarray(a, dtype=float) for a in (system.M, system.C, system.K,
+                                                        system.G1))
+    n = M.shape[0]
+    Mi = np.linalg.inv(M)
+    lam, vec = np.linalg.eig(np.block([[np.zeros((n, n)), np.eye(n)],
+                                       [-Mi @ K, -Mi @ (C + speed * G)]]))
+    up = lam.imag > 0
+    lam, v = lam[up], vec[:n, up]
+    d = np.abs(lam.imag - k * abs(speed))
+    j = int(np.argmin(d))
+    x = v[:, j] / np.sqrt((v[:, j].conj() @ M @ v[:, j]).real)
+    phys = np.setdiff1d(np.arange(n), np.asarray(system.internal_dofs))
+    code = type_codes(physical_view(system), [speed], x[phys][None, :, None])[0, 0]
+    return MODE_TYPES[int(code)], float(d[j]), float(np.partition(d, 1)[1])
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, id=f"case{i}", marks=[pytest.mark.slow]
+                                               if i not in FAST else [])
+                                  for i, c in enumerate(CASES)])
+def test_coarse_crossings_of_a_realisation_have_the_type_of_the_mode_at_their_speed(case):
+    system, grid = _realised(case)
+    assert system.internal_dofs
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the physical modes' convergence, unrefined ones
+        got = critical_speeds(system, campbell(system, grid))
+    refined = [c for c in got if c.refined]
+    assert len(refined) >= 8
+    for c in refined:
+        kind, d, gap = _mode_at(system, c.speed, c.order)
+        # Brent's XTOL on the speed, the residual's slope below 10: a frequency within
+        # 1e-5 rad/s of the line; the next mode farther (the reference is one mode)
+        assert d < 1e-5 and gap > 1e-3
+        assert c.mode_type == kind
