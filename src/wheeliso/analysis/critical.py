@@ -9,7 +9,10 @@ method on the branch followed by eigenvector similarity, or where that jumps bet
 close modes by the mode nearest the branch's chord, to a speed tolerance of :data:`XTOL`
 = 1e-6 rad/s (~1e-5 rpm); a root is reported refined only when certified within it
 (:mod:`wheeliso.analysis.critical_refine`), else the grid's estimate is kept with a
-warning. A refined crossing is typed by the followed mode's shape at the root itself.
+warning. A refined crossing is typed by the followed mode's shape at the root itself; on
+a realisation (:mod:`wheeliso.analysis.nonlinear_modes`) too: the branch is followed by
+Newton's method on its physical coordinates from one end of the bracket, certified by the
+mode followed from the other end, and typed by the physical rows of that mode at the root.
 
 A crossing of a forward-whirl branch (or, without gyroscopic coupling, of a radial
 branch) is excited by imbalance: that is a critical speed in the sense of the
