@@ -10,7 +10,7 @@ typed by its branch at a grid speed: 157 of 2529 crossings were typed otherwise 
 mode at the root (a whirl that is linear at the root typed backward or forward from the
 bracket's spinning end; a forward whirl typed backward where Newton from a degenerate
 pair at rest reached the other whirl), 61 refined crossings were not those of the 16x
-denser grid; after, none (51 crossings not refined, with a warning, against 14). Here:
+denser grid; after, none (41 crossings not refined, with a warning, against 14). Here:
 five of the designs with the most types that were wrong (each case fails on the old code).
 
 Reference: the mode at the crossing's own speed whose frequency is ``k |W|`` there, from
@@ -59,9 +59,8 @@ CASES = [
      0.4606, 916.2],
 ]
 
-#: The cases of the fast run (the others with --full): the most types wrong, and the
-#: whirls exchanged.
-FAST = (0, 2)
+#: The cases of the fast run (the others with --full): the whirls exchanged.
+FAST = (2,)
 
 
 def _realised(case):
@@ -117,3 +116,28 @@ def test_coarse_crossings_of_a_realisation_have_the_type_of_the_mode_at_their_sp
         # 1e-5 rad/s of the line; the next mode farther (the reference is one mode)
         assert d < 1e-5 and gap > 1e-3
         assert c.mode_type == kind
+
+
+@pytest.mark.parametrize("steps", [1, None], ids=["straight across", "continued"])
+def test_a_crossing_newton_reaches_from_neither_end_is_refined_on_the_continued_branch(
+        steps, monkeypatch):
+    # CASES[3]: branch 5's crossings (a forward whirl) at +-222.1 rad/s, in the grid's
+    # steps from rest to +-235.9 rad/s, where Newton from either end of the step reaches
+    # another mode at the root; continued over CONTINUATION_STEPS steps inside, the branch reaches
+    # its own mode at the other end, and the crossing is refined on that path; with one
+    # step (Newton straight across) it is not
+    from wheeliso.analysis import critical_refine
+
+    if steps is not None:
+        monkeypatch.setattr(critical_refine, "CONTINUATION_STEPS", steps)
+    system, grid = _realised(CASES[3])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        got = critical_speeds(system, campbell(system, grid))
+    near = [c for c in got if c.branch == 5]
+    assert len(near) == 2 and all(0 < abs(c.speed) < grid[5] for c in near)
+    assert all(c.refined for c in near) == (steps is None)
+    for c in near if steps is None else ():
+        kind, d, gap = _mode_at(system, c.speed, c.order)
+        assert d < 1e-5 and gap > 1e-3
+        assert c.mode_type == kind == "forward"

@@ -33,8 +33,9 @@ from wheeliso.analysis.nonlinear_modes import Pencil, follow
 from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["XTOL", "KeptModes", "certified_root", "kept_modes", "pencil_root", "reference",
-           "refine", "resolved_step", "unresolved_step"]
+__all__ = ["CONTINUATION_STEPS", "XTOL", "KeptModes", "PencilMode", "certified_root",
+           "kept_modes", "pencil_root", "reference", "refine", "resolved_step",
+           "unresolved_step"]
 
 #: Tolerance of the root refinement [rad/s].
 XTOL = 1e-6
@@ -222,6 +223,14 @@ def resolved_step(solve: RowSolver, U: np.ndarray, diagram: CampbellResult,
                           labels=diagram.labels, system_name=diagram.system_name)
 
 
+#: Equal steps a realisation's branch is continued over inside a grid step where Newton
+#: from either end of it reaches another mode (:func:`pencil_root`).
+CONTINUATION_STEPS = 16
+
+#: A mode of a realisation at a speed: (eigenvalue, physical rows).
+PencilMode = tuple[complex, np.ndarray]
+
+
 def pencil_root(p: Pencil, U: np.ndarray, diagram: CampbellResult, omega: np.ndarray,
                 i: int, b: int, k: float) -> tuple[float, np.ndarray] | None:
     """:func:`refine` on a realisation (``p``: its pencil, ``U``: the
@@ -229,15 +238,41 @@ def pencil_root(p: Pencil, U: np.ndarray, diagram: CampbellResult, omega: np.nda
     ``b``'s crossing with ``k |W|`` in grid interval ``i`` and the followed mode's
     displacements there (physical rows, unit kinetic energy of the full vector, of the
     eigenvalue in the upper half-plane: Newton may reach the conjugate, whose shape whirls
-    the other way), or ``None``. The branch is followed by Newton from its eigenvalue and
-    :func:`reference` at the bracket's start, or where that fails from its mode at the
-    other end; a root is kept where the mode followed from the other end has its
-    frequency there (not so where one Newton reached another mode: a degenerate pair at
-    rest, a step too coarse)."""
+    the other way), or ``None``. The branch is followed by Newton from one end of the
+    bracket (:func:`_root_between`: its eigenvalue and :func:`reference` at the start,
+    or its mode at the other end); where neither is certified (one Newton reached another
+    mode: a degenerate pair at rest, a step too coarse), over the branch continued by
+    Newton in :data:`CONTINUATION_STEPS` steps from the start, when that reaches the
+    branch's frequency at the other end: the first of those steps where it crosses."""
     lo, hi = float(diagram.speeds[i]), float(diagram.speeds[i + 1])
-    ends = ((complex(diagram.eigenvalues[i, b]), reference(diagram, omega, U, i, b)),
-            (complex(diagram.eigenvalues[i + 1, b]), diagram.shapes[i + 1, :, b]))
-    for (s0, x0), other in (ends, ends[::-1]):
+    start = complex(diagram.eigenvalues[i, b]), reference(diagram, omega, U, i, b)
+    end = complex(diagram.eigenvalues[i + 1, b]), diagram.shapes[i + 1, :, b]
+    got = _root_between(p, lo, hi, start, end, k)
+    if got is not None:
+        return got
+    speeds = np.linspace(lo, hi, CONTINUATION_STEPS + 1)
+    nodes = [start]
+    for s in speeds[1:]:
+        nodes.append(follow(p, float(s), *nodes[-1]))
+    f = abs(end[0].imag)
+    if abs(abs(nodes[-1][0].imag) - f) > 1e-9 * max(1.0, f):
+        return None
+    g = np.array([abs(q[0].imag) for q in nodes]) - k * np.abs(speeds)
+    for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
+        got = _root_between(p, float(speeds[j]), float(speeds[j + 1]), nodes[j],
+                            nodes[j + 1], k)
+        if got is not None:
+            return got
+    return None
+
+
+def _root_between(p: Pencil, lo: float, hi: float, start: PencilMode, end: PencilMode,
+                  k: float) -> tuple[float, np.ndarray] | None:
+    """The certified root in ``[lo, hi]`` of the mode ``start`` at ``lo`` (``end`` at
+    ``hi``) followed by Newton from ``start``, or where that fails from ``end``, kept
+    where the mode followed from the other one has its frequency there; with its shape
+    (:func:`pencil_root`)."""
+    for (s0, x0), other in ((start, end), (end, start)):
         def resid(s: float, s0: complex = s0, x0: np.ndarray = x0) -> float:
             return abs(follow(p, s, s0, x0)[0].imag) - k * abs(s)
 
