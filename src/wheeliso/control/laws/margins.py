@@ -207,17 +207,35 @@ def disk_margin_from_sensitivity(S: NDArray[np.generic]) -> tuple[float, int]:
     if k == 1:
         peak = np.abs(M[:, 0, 0])
     else:
-        # a diagonal similarity D m D^-1 (Osborne/Parlett-Reinsch balancing, on |m|) per
-        # frequency; the 2-norms (largest singular values) of the whole stack at once
-        scale = np.empty(M.shape[:2])
-        for j, m in enumerate(M):
-            _, (scale[j], _) = scipy.linalg.matrix_balance(np.abs(m), permute=False,
-                                                           separate=True)
-        bal = M / scale[:, :, None] * scale[:, None, :]
-        peak = np.minimum(np.linalg.svd(M, compute_uv=False)[:, 0],
-                          np.linalg.svd(bal, compute_uv=False)[:, 0])
+        peak = _balanced_peaks(M)
     j = int(np.argmax(peak))
     return float(1.0 / peak[j]) if peak[j] > 0 else float("inf"), j
+
+
+def _balanced_peaks(M: ComplexArray) -> FloatArray:
+    """Per frequency, the smaller 2-norm (largest singular value) of ``m`` and of its
+    diagonal similarity ``D m D^-1`` (Osborne/Parlett-Reinsch balancing on ``|m|``),
+    where that can decide the largest over the frequencies.
+
+    The balanced norm is at most the plain one, so it is worked out frequency by frequency
+    in decreasing order of the plain norm, and only until the plain norm falls below the
+    largest value found: every frequency after is below it either way and keeps its plain
+    norm, which cannot change the largest value or where it lies (``np.argmax``'s first
+    index among equals: a skipped frequency is strictly below). The few matrix balancings
+    (each a Python call of ``scipy.linalg.matrix_balance``) replace one per frequency, 5161
+    for the four laws of ``zhou_li_2012_control_laws``."""
+    plain = np.linalg.svd(M, compute_uv=False)[:, 0]
+    peak = plain.copy()
+    best = -np.inf
+    for j in np.argsort(-plain, kind="stable"):
+        if plain[j] < best:
+            break
+        _, (scale, _) = scipy.linalg.matrix_balance(np.abs(M[j]), permute=False,
+                                                    separate=True)
+        bal = M[j] / scale[:, None] * scale[None, :]
+        peak[j] = np.minimum(plain[j], np.linalg.svd(bal[None], compute_uv=False)[0, 0])
+        best = max(best, peak[j])
+    return peak
 
 
 def disk_gain_phase(alpha: float) -> tuple[float, float]:
