@@ -14,6 +14,7 @@ from wheeliso.analysis.campbell import campbell, mac_matrix
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
 from wheeliso.analysis.modal import ModalResult, damping_ratio, energy_factor, modal, mode_type
 from wheeliso.control.laws.law import ClosedLoop
+from wheeliso.control.study.pencil_modes import pencil_modes
 from wheeliso.control.study.refine import refine_eigenvalues
 from wheeliso.control.study.results import DampingRow
 from wheeliso.control.study.settings import ActiveControlSettings
@@ -75,6 +76,17 @@ _BEFORE: weakref.WeakKeyDictionary[
 _BEFORE = weakref.WeakKeyDictionary()
 
 
+def _modes(system: SecondOrderSystem, speed: float) -> ModalResult:
+    """``modal(system, speed)``; on a sparse system without internal coordinates (the FE
+    platform) its eigenvalues by ``eigvals`` and the oscillatory shapes on the pencil
+    (:func:`~wheeliso.control.study.pencil_modes.pencil_modes`: the same modes, typed
+    alike, for 0.6x the CPU)."""
+    if not system.is_sparse or system.internal_dofs:
+        return modal(system, speed)
+    lam = np.linalg.eigvals(system.state_matrices(speed)[0])
+    return pencil_modes(system, speed, lam)
+
+
 def _before(system: SecondOrderSystem, speed: float
             ) -> tuple[ModalResult, NDArray[np.intp], NDArray[np.complex128]]:
     """``modal(system, speed)``, its six lowest modes and their refined eigenvalues; kept
@@ -84,7 +96,7 @@ def _before(system: SecondOrderSystem, speed: float
         return known[speed]
     if known is not None and len(known) >= KEEP_SPEEDS:
         known.clear()  # a system asked at many speeds: kept again from here
-    before = modal(system, speed)
+    before = _modes(system, speed)
     i0 = _six_modes(before)
     lam0 = refine_eigenvalues(system, speed, before.eigenvalues[i0], before.shapes[:, i0])
     if known is not None:

@@ -62,6 +62,7 @@ from wheeliso.control.study.damping_table import (
     forward_critical_speed,
 )
 from wheeliso.control.study.detuned import detuned_case
+from wheeliso.control.study.pencil_modes import pencil_modes
 from wheeliso.control.study.responses import (
     _harmonic_response as _harmonic_response,  # the former helper, kept importable here
 )
@@ -173,11 +174,19 @@ def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
     One eigensolution of the closed loop at ``W`` serves its stability and its modes; at
     the impulse speed a :func:`dissipative` loop needs none."""
     closed = law.close(system, loops, W)
-    eig = np.linalg.eig(closed.A)
-    stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[eig[0]])
+    pencil = closed.system is not None and closed.system.is_sparse and not (
+        closed.system.internal_dofs)
+    if pencil:  # a static law on the FE platform: eigenvalues, the shapes on its pencil
+        assert closed.system is not None
+        lam = np.linalg.eigvals(closed.A)
+        after = pencil_modes(closed.system, W, lam, plant=closed.plant, drop_rigid=False)
+    else:
+        eig = np.linalg.eig(closed.A)
+        lam, after = eig[0], closed.modes(eig)
+    stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[lam])
     if not dissipative(closed):  # else stable at every speed: no eigensolution needed
         _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
-    table = damping_table(system, closed, labels=MODE_LABELS, after=closed.modes(eig))
+    table = damping_table(system, closed, labels=MODE_LABELS, after=after)
     ctrb = controllability(system, W, n_modes=6, B_c=loops.B_a)
     return stab, closed, table, ctrb
 
