@@ -26,6 +26,7 @@ The rebuilt Rayleigh damping is ``aa M + bb K`` of the new matrices. The base re
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Any
@@ -36,7 +37,13 @@ from numpy.typing import NDArray
 
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.control.piezo.materials import DEFAULT_MATERIAL, PiezoMaterial
-from wheeliso.control.piezo.patches import Patch, electrode_name, electrode_terms, patch_elements
+from wheeliso.control.piezo.patches import (
+    ElectrodeTerms,
+    Patch,
+    electrode_name,
+    electrode_terms,
+    patch_elements,
+)
 from wheeliso.control.piezo.section import LaminatedSection, intelligent_section
 from wheeliso.errors import InputError, check_positive
 from wheeliso.models.system import SecondOrderSystem
@@ -269,6 +276,26 @@ def _checked_fe(system: SecondOrderSystem, electrodes: str, Rf: float,
     return fe, aa, bb
 
 
+#: Each electrode's terms by its elements and laminate, per FE data still alive: the
+#: placement ranking laminates many candidates on one platform, and most electrodes
+#: (whole segments, halves) recur in several (83 electrodes, 25 distinct, in
+#: ``zhou_li_2012_actuator_limits``). The terms depend on the FE data's mesh and
+#: expansion only (``piezo_platform`` builds both from it), which are never changed in place.
+_TERMS: weakref.WeakKeyDictionary[Any, dict[tuple[bytes, LaminatedSection], ElectrodeTerms]]
+_TERMS = weakref.WeakKeyDictionary()
+
+
+def _terms(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, elems: NDArray[np.int64],
+           sec: LaminatedSection, inc: dict[str, float]) -> ElectrodeTerms:
+    """:func:`electrode_terms` of ``elems``, computed once per FE data and laminate (the
+    same arrays each time: :func:`_laminate` only reads them)."""
+    known = _TERMS.setdefault(system.fe, {})
+    key = (np.asarray(elems, dtype=np.int64).tobytes(), sec)
+    if key not in known:
+        known[key] = electrode_terms(mesh, X, elems, sec, inc)
+    return known[key]
+
+
 def _laminate(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, sec: LaminatedSection,
               electrode_list: list[tuple[str, str, NDArray[np.int64]]], *, electrodes: str,
               Rf: float, damping: tuple[float, float],
@@ -292,7 +319,7 @@ def _laminate(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, sec: Lamina
                 f"{where} touches the clamped base; piezo layers there "
                 "would change the base reactions (not supported)"
             )
-        t = electrode_terms(mesh, X, elems, sec, inc)
+        t = _terms(system, mesh, X, elems, sec, inc)
         rows += t.rows
         vals_k += t.dk
         vals_m += t.dm
