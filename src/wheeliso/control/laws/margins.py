@@ -235,7 +235,7 @@ def _balanced_peaks(M: ComplexArray) -> FloatArray:
         bal = M[j] / scale[:, None] * scale[None, :]
         peak[j] = np.minimum(plain[j], np.linalg.svd(bal[None], compute_uv=False)[0, 0])
         best = max(best, peak[j])
-    return peak
+    return np.asarray(peak, dtype=np.float64)
 
 
 def disk_gain_phase(alpha: float) -> tuple[float, float]:

@@ -10,7 +10,7 @@ from dataclasses import replace
 
 import numpy as np
 import scipy.linalg
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.errors import InputError
@@ -34,7 +34,8 @@ def project_loops(loops: FeedbackLoops, basis: ArrayLike) -> FeedbackLoops:
 
 
 def control_basis(
-    system: SecondOrderSystem, loops: FeedbackLoops, n_modes: int
+    system: SecondOrderSystem, loops: FeedbackLoops, n_modes: int, *,
+    modes: NDArray[np.float64] | None = None,
 ) -> tuple[SecondOrderSystem, FeedbackLoops]:
     """``system`` and ``loops`` on a Ritz basis: ``n_modes`` undamped modes plus the static
     shapes ``K^-1 B_a`` (actuators) and ``K^-1 B`` (disturbance inputs).
@@ -47,10 +48,12 @@ def control_basis(
     usual mode-acceleration correction) it is 1.34352 / 1.34359 N with 12 / 24 modes
     against 1.34353 N for the full model. The basis is mass-orthonormalised and diagonalises
     ``K`` within its span (dofs ``q1..qN``, ``basis``, ``rotor_map`` projected).
+    ``modes``: the ``n_modes`` undamped mode shapes (n, n_modes), when already solved
+    (``modal_reduction(system, n_modes).basis.vectors[:, :n_modes]``, the same ones).
     """
     if not 1 <= n_modes <= system.n_dofs:
         raise InputError(f"n_modes must be in 1..{system.n_dofs}, got {n_modes}")
-    _, phi = undamped_modes(system, n_modes)
+    phi = undamped_modes(system, n_modes)[1] if modes is None else np.asarray(modes)
     rhs = np.hstack([loops.B_a, system.B])
     static = factorize_spd(system.K, system.dofs, what=system.name).solve(
         rhs) if system.is_sparse else np.linalg.solve(system.K, rhs)

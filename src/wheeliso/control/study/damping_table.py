@@ -27,9 +27,12 @@ __all__ = ["forward_critical_speed", "check_rayleigh", "damping_table", "mode_la
 
 
 def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSettings,
-                           what: str) -> CriticalSpeed:
-    """Lowest forward-whirl, imbalance-excited critical speed (order 1) of ``system``."""
-    red = modal_reduction(system, min(settings.n_modes, system.n_dofs))
+                           what: str, *, reduced: SecondOrderSystem | None = None
+                           ) -> CriticalSpeed:
+    """Lowest forward-whirl, imbalance-excited critical speed (order 1) of ``system``, on
+    its ``modal_reduction`` to ``settings.n_modes`` (``reduced``: that reduction, made)."""
+    red = modal_reduction(system, min(settings.n_modes, system.n_dofs)) if (
+        reduced is None) else reduced
     grid = np.linspace(0.0, settings.critical_search_max, settings.campbell_points)
     found = [c for c in critical_speeds(red, campbell(red, grid))
              if c.excited_by_imbalance and c.mode_type == "forward" and c.speed > 0]
@@ -83,7 +86,7 @@ def _modes(system: SecondOrderSystem, speed: float) -> ModalResult:
     alike, for 0.6x the CPU)."""
     if not system.is_sparse or system.internal_dofs:
         return modal(system, speed)
-    lam = np.linalg.eigvals(system.state_matrices(speed)[0])
+    lam = np.asarray(np.linalg.eigvals(system.state_matrices(speed)[0]), dtype=complex)
     return pencil_modes(system, speed, lam)
 
 

@@ -26,10 +26,11 @@ from numpy.typing import NDArray
 
 from wheeliso.analysis.modal import ModalResult, classify, energy_factor
 from wheeliso.analysis.mode_filters import rigid_body
+from wheeliso.control.laws.law import ClosedLoop
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["pencil_modes", "STEPS"]
+__all__ = ["pencil_modes", "closed_modes", "STEPS"]
 
 ComplexArray = NDArray[np.complex128]
 
@@ -77,3 +78,16 @@ def pencil_modes(system: SecondOrderSystem, speed: float, lam: ComplexArray, *,
     types = classify(plant, [speed], q[None])[0]
     return ModalResult(speed=float(speed), eigenvalues=ev, shapes=q,
                        types=tuple(str(t) for t in types), dofs=plant.dofs)
+
+
+def closed_modes(closed: ClosedLoop) -> tuple[ComplexArray, ModalResult]:
+    """Every eigenvalue of ``closed.A`` and its oscillatory modes
+    (:meth:`~wheeliso.control.laws.law.ClosedLoop.modes`): for a static law on a sparse
+    system, by ``eigvals`` and :func:`pencil_modes` on its second-order closed loop;
+    otherwise from one ``eig``."""
+    cs = closed.system
+    if cs is not None and cs.is_sparse and not cs.internal_dofs:
+        lam = np.asarray(np.linalg.eigvals(closed.A), dtype=complex)
+        return lam, pencil_modes(cs, closed.speed, lam, plant=closed.plant, drop_rigid=False)
+    eig = np.linalg.eig(closed.A)
+    return np.asarray(eig[0], dtype=complex), closed.modes(eig)

@@ -62,7 +62,7 @@ from wheeliso.control.study.damping_table import (
     forward_critical_speed,
 )
 from wheeliso.control.study.detuned import detuned_case
-from wheeliso.control.study.pencil_modes import pencil_modes
+from wheeliso.control.study.pencil_modes import closed_modes
 from wheeliso.control.study.responses import (
     _harmonic_response as _harmonic_response,  # the former helper, kept importable here
 )
@@ -86,6 +86,7 @@ from wheeliso.control.study.results import (
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError
+from wheeliso.models.modal_basis import modal_reduction
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.progress import ProgressLike, Stages
@@ -174,15 +175,7 @@ def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
     One eigensolution of the closed loop at ``W`` serves its stability and its modes; at
     the impulse speed a :func:`dissipative` loop needs none."""
     closed = law.close(system, loops, W)
-    pencil = closed.system is not None and closed.system.is_sparse and not (
-        closed.system.internal_dofs)
-    if pencil:  # a static law on the FE platform: eigenvalues, the shapes on its pencil
-        assert closed.system is not None
-        lam = np.linalg.eigvals(closed.A)
-        after = pencil_modes(closed.system, W, lam, plant=closed.plant, drop_rigid=False)
-    else:
-        eig = np.linalg.eig(closed.A)
-        lam, after = eig[0], closed.modes(eig)
+    lam, after = closed_modes(closed)
     stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[lam])
     if not dissipative(closed):  # else stable at every speed: no eigensolution needed
         _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
@@ -356,9 +349,12 @@ def active_control_study(
     lap("piezo_platform")
 
     crit0 = forward_critical_speed(fe_system, s, "platform without piezo layers")
-    crit1 = forward_critical_speed(system, s, "piezo platform")
+    modes = modal_reduction(system, s.n_modes)  # the Campbell's and the Ritz basis' modes
+    crit1 = forward_critical_speed(system, s, "piezo platform", reduced=modes)
+    assert modes.basis is not None
     W = crit1.speed if s.speed is None else float(s.speed)
-    red, red_loops = control_basis(system, loops, s.n_modes)
+    red, red_loops = control_basis(system, loops, s.n_modes,
+                                   modes=modes.basis.vectors[:, :s.n_modes])
     if s.law_design is not None and not explicit:  # [control] law: designed at W
         law = s.law_design.design(red, red_loops, W)
     lap("critical_speeds")

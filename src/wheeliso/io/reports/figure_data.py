@@ -148,7 +148,7 @@ def _cells(column: Any) -> list[bytes]:
     (each distinct text once)."""
     a = np.asarray(column)
     if a.dtype.kind == "f":
-        return _float_lines(a.reshape(-1, 1)).split(b"\n")[:-1]
+        return bytes(_float_lines(a.reshape(-1, 1))).split(b"\n")[:-1]
     if a.dtype.kind in "iu":
         return [b"%d" % v for v in a.tolist()]
     quoted: dict[str, bytes] = {}
