@@ -14,6 +14,8 @@ from wheeliso.analysis.campbell import campbell, mac_matrix
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
 from wheeliso.analysis.modal import ModalResult, damping_ratio, energy_factor, modal, mode_type
 from wheeliso.control.laws.law import ClosedLoop
+from wheeliso.control.piezo.loops import FeedbackLoops
+from wheeliso.control.study.basis import control_basis
 from wheeliso.control.study.pencil_modes import pencil_modes
 from wheeliso.control.study.refine import refine_eigenvalues
 from wheeliso.control.study.results import DampingRow
@@ -23,7 +25,8 @@ from wheeliso.models.modal_basis import modal_reduction, oscillatory, undamped_m
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 
-__all__ = ["forward_critical_speed", "check_rayleigh", "damping_table", "mode_labels"]
+__all__ = ["forward_critical_speed", "critical_and_basis", "check_rayleigh", "damping_table",
+           "mode_labels"]
 
 
 def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSettings,
@@ -42,6 +45,21 @@ def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSet
             f"{to_rpm(settings.critical_search_max):.0f} rpm; raise it or give speed"
         )
     return found[0]
+
+
+def critical_and_basis(system: SecondOrderSystem, loops: FeedbackLoops,
+                       settings: ActiveControlSettings, what: str
+                       ) -> tuple[CriticalSpeed, SecondOrderSystem, FeedbackLoops]:
+    """:func:`forward_critical_speed` of ``system`` and its control Ritz basis
+    (:func:`~wheeliso.control.study.basis.control_basis`), the ``settings.n_modes``
+    undamped modes solved once for both (``modal_reduction``'s are those of
+    ``undamped_modes``, bit for bit)."""
+    modes = modal_reduction(system, min(settings.n_modes, system.n_dofs))
+    assert modes.basis is not None
+    crit = forward_critical_speed(system, settings, what, reduced=modes)
+    red, red_loops = control_basis(system, loops, settings.n_modes,
+                                   modes=modes.basis.vectors[:, :settings.n_modes])
+    return crit, red, red_loops
 
 
 def check_rayleigh(system: SecondOrderSystem, rayleigh: tuple[float, float]) -> None:

@@ -58,6 +58,7 @@ from wheeliso.control.study.basis import control_basis, project_loops
 from wheeliso.control.study.controllability import ControllabilityReport, controllability
 from wheeliso.control.study.damping_table import (
     check_rayleigh,
+    critical_and_basis,
     damping_table,
     forward_critical_speed,
 )
@@ -86,7 +87,6 @@ from wheeliso.control.study.results import (
 from wheeliso.control.study.settings import ActiveControlSettings
 from wheeliso.disturbance import ImbalanceCase, imbalance_phasor
 from wheeliso.errors import InputError
-from wheeliso.models.modal_basis import modal_reduction
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.progress import ProgressLike, Stages
@@ -349,12 +349,8 @@ def active_control_study(
     lap("piezo_platform")
 
     crit0 = forward_critical_speed(fe_system, s, "platform without piezo layers")
-    modes = modal_reduction(system, s.n_modes)  # the Campbell's and the Ritz basis' modes
-    crit1 = forward_critical_speed(system, s, "piezo platform", reduced=modes)
-    assert modes.basis is not None
+    crit1, red, red_loops = critical_and_basis(system, loops, s, "piezo platform")
     W = crit1.speed if s.speed is None else float(s.speed)
-    red, red_loops = control_basis(system, loops, s.n_modes,
-                                   modes=modes.basis.vectors[:, :s.n_modes])
     if s.law_design is not None and not explicit:  # [control] law: designed at W
         law = s.law_design.design(red, red_loops, W)
     lap("critical_speeds")
