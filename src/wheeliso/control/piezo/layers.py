@@ -278,8 +278,9 @@ def _checked_fe(system: SecondOrderSystem, electrodes: str, Rf: float,
 
 #: Each electrode's terms by its elements and laminate, per FE data still alive: the
 #: placement ranking laminates many candidates on one platform, and most electrodes
-#: (whole segments, halves) recur in several (83 electrodes, 25 distinct, in
-#: ``zhou_li_2012_actuator_limits``). The terms depend on the FE data's mesh and
+#: (whole segments, halves) recur in several: in ``zhou_li_2012_actuator_limits`` the
+#: 15 candidates laminate 83 electrodes, of which 24 are not the study's or an earlier
+#: candidate's (32 distinct with the study's 8). The terms depend on the FE data's mesh and
 #: expansion only (``piezo_platform`` builds both from it), which are never changed in place.
 _TERMS: weakref.WeakKeyDictionary[Any, dict[tuple[bytes, LaminatedSection], ElectrodeTerms]]
 _TERMS = weakref.WeakKeyDictionary()
