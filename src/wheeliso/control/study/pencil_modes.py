@@ -5,7 +5,8 @@ form) before and after control, every eigenvalue (stability) but the shapes of t
 oscillatory modes only (27 to 34 of 924: the stiff beam modes are overdamped), to type
 them and match them by MAC (:func:`~wheeliso.control.study.damping_table.damping_table`).
 A dense ``eig`` with eigenvectors costs 1.7x the ``eigvals`` of the same matrix (0.46
-against 0.27 s); here the eigenvalues come from ``eigvals`` and each oscillatory mode's
+against 0.27 s; with the shapes below and their types, 0.32 s instead of 0.45 s after
+control and 0.34 s instead of 0.51 s for ``modal`` before); here the eigenvalues come from ``eigvals`` and each oscillatory mode's
 shape from its own pencil, ``T(lam) q = (lam^2 M + lam D + K) q = 0`` with
 ``D = C + speed G1``: one sparse LU of ``T`` at the eigenvalue (0.5 ms on that platform)
 and :data:`STEPS` solves with it from a fixed start (inverse iteration). The dense
