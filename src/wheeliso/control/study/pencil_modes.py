@@ -6,10 +6,11 @@ oscillatory modes only (27 to 34 of 924: the stiff beam modes are overdamped), t
 them and match them by MAC (:func:`~wheeliso.control.study.damping_table.damping_table`).
 A dense ``eig`` with eigenvectors costs 1.7x the ``eigvals`` of the same matrix (0.46
 against 0.27 s; with the shapes below and their types, 0.32 s instead of 0.45 s after
-control and 0.34 s instead of 0.51 s for ``modal`` before); here the eigenvalues come from ``eigvals`` and each oscillatory mode's
-shape from its own pencil, ``T(lam) q = (lam^2 M + lam D + K) q = 0`` with
-``D = C + speed G1``: one sparse LU of ``T`` at the eigenvalue (0.5 ms on that platform)
-and :data:`STEPS` solves with it from a fixed start (inverse iteration). The dense
+control and 0.34 s instead of 0.51 s for ``modal`` before); here the eigenvalues come
+from ``eigvals`` and each oscillatory mode's shape from its own pencil,
+``T(lam) q = (lam^2 M + lam D + K) q = 0`` with ``D = C + speed G1``: one sparse LU of
+``T`` at the eigenvalue (0.5 ms on that platform) and :data:`STEPS` solves with it from a
+fixed start (inverse iteration). The dense
 eigenvalue is within about 1e-5 relative of the pencil's (``eps`` times the balanced norm,
 :mod:`~wheeliso.control.study.refine`), and the nearest other mode of the table is 5e-3
 away on the paper's platform, so each solve takes the other modes' share down by about
