@@ -55,3 +55,20 @@ def test_modes_after_control_and_the_table_as_from_eig(paper_control_study):
         assert abs(r.eigenvalue_after_hz - s.eigenvalue_after_hz) <= 5e-10 * abs(
             s.eigenvalue_after_hz)
         assert abs(r.damping_after - s.damping_after) <= 5e-10
+
+
+def test_a_degenerate_pair_at_rest_is_solved_by_eig(paper_control_fe):
+    # the symmetric platform at rest: its radial pairs are degenerate (equal to round-off),
+    # and inverse iteration from one start at both eigenvalues of a pair converges to one
+    # vector (kinetic-energy MAC 1 between the two shapes, measured): such a set is left to
+    # the dense eig, which spans each pair's space (the damping table falls back to modal)
+    from wheeliso.control.study.damping_table import _modes
+
+    system = paper_control_fe
+    lam = np.linalg.eigvals(system.state_matrices(0.0)[0])
+    assert pencil_modes(system, 0.0, lam) is None
+    got, want = _modes(system, 0.0), modal(system, 0.0)
+    U = energy_factor(system)
+    assert got.types == want.types
+    pair = mac_matrix(U, got.shapes[:, :2], got.shapes[:, :2])
+    assert pair[0, 1] < 0.99  # two shapes, not one vector

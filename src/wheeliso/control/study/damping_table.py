@@ -105,7 +105,8 @@ def _modes(system: SecondOrderSystem, speed: float) -> ModalResult:
     if not system.is_sparse or system.internal_dofs:
         return modal(system, speed)
     lam = np.asarray(np.linalg.eigvals(system.state_matrices(speed)[0]), dtype=complex)
-    return pencil_modes(system, speed, lam)
+    got = pencil_modes(system, speed, lam)
+    return modal(system, speed) if got is None else got  # None: a degenerate pair
 
 
 def _before(system: SecondOrderSystem, speed: float

@@ -32,13 +32,20 @@ from wheeliso.control.laws.law import ClosedLoop
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["pencil_modes", "closed_modes", "STEPS"]
+__all__ = ["pencil_modes", "closed_modes", "STEPS", "COLLAPSED"]
 
 ComplexArray = NDArray[np.complex128]
 
 #: Solves of inverse iteration per mode (one LU): each takes the other modes' share down
 #: by |lam - lam_dense| / gap, about 2e-3 on the paper's platform.
 STEPS = 3
+
+#: Kinetic-energy MAC above which two shapes of distinct eigenvalues are taken as one
+#: vector: inverse iteration from one start at the two eigenvalues of a (nearly)
+#: degenerate pair (a symmetric platform at rest) converges to the same vector, which
+#: spans half the pair's space. Distinct modes of the paper's platform at the study's
+#: speed reach 0.15; such a set is solved by the dense ``eig`` instead.
+COLLAPSED = 0.99
 
 
 def _shapes(system: SecondOrderSystem, speed: float, lam: ComplexArray) -> ComplexArray:
@@ -61,19 +68,25 @@ def _shapes(system: SecondOrderSystem, speed: float, lam: ComplexArray) -> Compl
 
 def pencil_modes(system: SecondOrderSystem, speed: float, lam: ComplexArray, *,
                  plant: SecondOrderSystem | None = None, drop_rigid: bool = True
-                 ) -> ModalResult:
+                 ) -> ModalResult | None:
     """The oscillatory modes among the eigenvalues ``lam`` of ``system``'s first-order form
     at ``speed`` [rad/s] (a sparse system without internal coordinates), sorted by
     frequency, the shapes solved on the pencil (module docstring) with unit kinetic
     energy, typed on ``plant`` (default ``system``). ``drop_rigid``: leave out rigid-body
     modes as :func:`~wheeliso.analysis.modal.modal` does (``False``: keep them, as
-    :meth:`~wheeliso.control.laws.law.ClosedLoop.modes` does)."""
+    :meth:`~wheeliso.control.laws.law.ClosedLoop.modes` does). None where two shapes
+    came out as one vector (:data:`COLLAPSED`): the caller solves them by ``eig``."""
     plant = system if plant is None else plant
     keep = np.flatnonzero(oscillatory(lam))
     keep = keep[np.argsort(lam[keep].imag, kind="stable")]
     ev = np.asarray(lam[keep], dtype=complex)
     q = _shapes(system, float(speed), ev)
-    q = q / np.linalg.norm(energy_factor(plant) @ q, axis=0)
+    U = energy_factor(plant)
+    q = q / np.linalg.norm(U @ q, axis=0)
+    w = U @ q  # unit columns: their kinetic-energy MACs
+    alike = np.abs(w.conj().T @ w) ** 2 - np.eye(ev.size)
+    if ev.size > 1 and float(alike.max()) > COLLAPSED:
+        return None
     if drop_rigid:
         alive = ~rigid_body(system, ev[None], q[None])[0]
         ev, q = ev[alive], q[:, alive]
@@ -86,10 +99,12 @@ def closed_modes(closed: ClosedLoop) -> tuple[ComplexArray, ModalResult]:
     """Every eigenvalue of ``closed.A`` and its oscillatory modes
     (:meth:`~wheeliso.control.laws.law.ClosedLoop.modes`): for a static law on a sparse
     system, by ``eigvals`` and :func:`pencil_modes` on its second-order closed loop;
-    otherwise from one ``eig``."""
+    otherwise (or where two shapes came out as one) from one ``eig``."""
     cs = closed.system
     if cs is not None and cs.is_sparse and not cs.internal_dofs:
         lam = np.asarray(np.linalg.eigvals(closed.A), dtype=complex)
-        return lam, pencil_modes(cs, closed.speed, lam, plant=closed.plant, drop_rigid=False)
+        got = pencil_modes(cs, closed.speed, lam, plant=closed.plant, drop_rigid=False)
+        if got is not None:
+            return lam, got
     eig = np.linalg.eig(closed.A)
     return np.asarray(eig[0], dtype=complex), closed.modes(eig)
