@@ -14,6 +14,9 @@ from wheeliso.analysis.campbell import campbell, mac_matrix
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
 from wheeliso.analysis.modal import ModalResult, damping_ratio, energy_factor, modal, mode_type
 from wheeliso.control.laws.law import ClosedLoop
+from wheeliso.control.piezo.loops import FeedbackLoops
+from wheeliso.control.study.basis import control_basis
+from wheeliso.control.study.pencil_modes import pencil_modes
 from wheeliso.control.study.refine import refine_eigenvalues
 from wheeliso.control.study.results import DampingRow
 from wheeliso.control.study.settings import ActiveControlSettings
@@ -22,13 +25,17 @@ from wheeliso.models.modal_basis import modal_reduction, oscillatory, undamped_m
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import to_rpm
 
-__all__ = ["forward_critical_speed", "check_rayleigh", "damping_table", "mode_labels"]
+__all__ = ["forward_critical_speed", "critical_and_basis", "check_rayleigh", "damping_table",
+           "mode_labels"]
 
 
 def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSettings,
-                           what: str) -> CriticalSpeed:
-    """Lowest forward-whirl, imbalance-excited critical speed (order 1) of ``system``."""
-    red = modal_reduction(system, min(settings.n_modes, system.n_dofs))
+                           what: str, *, reduced: SecondOrderSystem | None = None
+                           ) -> CriticalSpeed:
+    """Lowest forward-whirl, imbalance-excited critical speed (order 1) of ``system``, on
+    its ``modal_reduction`` to ``settings.n_modes`` (``reduced``: that reduction, made)."""
+    red = modal_reduction(system, min(settings.n_modes, system.n_dofs)) if (
+        reduced is None) else reduced
     grid = np.linspace(0.0, settings.critical_search_max, settings.campbell_points)
     found = [c for c in critical_speeds(red, campbell(red, grid))
              if c.excited_by_imbalance and c.mode_type == "forward" and c.speed > 0]
@@ -38,6 +45,21 @@ def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSet
             f"{to_rpm(settings.critical_search_max):.0f} rpm; raise it or give speed"
         )
     return found[0]
+
+
+def critical_and_basis(system: SecondOrderSystem, loops: FeedbackLoops,
+                       settings: ActiveControlSettings, what: str
+                       ) -> tuple[CriticalSpeed, SecondOrderSystem, FeedbackLoops]:
+    """:func:`forward_critical_speed` of ``system`` and its control Ritz basis
+    (:func:`~wheeliso.control.study.basis.control_basis`), the ``settings.n_modes``
+    undamped modes solved once for both (``modal_reduction``'s are those of
+    ``undamped_modes``, bit for bit)."""
+    modes = modal_reduction(system, min(settings.n_modes, system.n_dofs))
+    assert modes.basis is not None
+    crit = forward_critical_speed(system, settings, what, reduced=modes)
+    red, red_loops = control_basis(system, loops, settings.n_modes,
+                                   modes=modes.basis.vectors[:, :settings.n_modes])
+    return crit, red, red_loops
 
 
 def check_rayleigh(system: SecondOrderSystem, rayleigh: tuple[float, float]) -> None:
@@ -75,6 +97,18 @@ _BEFORE: weakref.WeakKeyDictionary[
 _BEFORE = weakref.WeakKeyDictionary()
 
 
+def _modes(system: SecondOrderSystem, speed: float) -> ModalResult:
+    """``modal(system, speed)``; on a sparse system without internal coordinates (the FE
+    platform) its eigenvalues by ``eigvals`` and the oscillatory shapes on the pencil
+    (:func:`~wheeliso.control.study.pencil_modes.pencil_modes`: the same modes, typed
+    alike, for 0.6x the CPU)."""
+    if not system.is_sparse or system.internal_dofs:
+        return modal(system, speed)
+    lam = np.asarray(np.linalg.eigvals(system.state_matrices(speed)[0]), dtype=complex)
+    got = pencil_modes(system, speed, lam)
+    return modal(system, speed) if got is None else got  # None: a degenerate pair
+
+
 def _before(system: SecondOrderSystem, speed: float
             ) -> tuple[ModalResult, NDArray[np.intp], NDArray[np.complex128]]:
     """``modal(system, speed)``, its six lowest modes and their refined eigenvalues; kept
@@ -84,7 +118,7 @@ def _before(system: SecondOrderSystem, speed: float
         return known[speed]
     if known is not None and len(known) >= KEEP_SPEEDS:
         known.clear()  # a system asked at many speeds: kept again from here
-    before = modal(system, speed)
+    before = _modes(system, speed)
     i0 = _six_modes(before)
     lam0 = refine_eigenvalues(system, speed, before.eigenvalues[i0], before.shapes[:, i0])
     if known is not None:

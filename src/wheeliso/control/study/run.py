@@ -58,10 +58,12 @@ from wheeliso.control.study.basis import control_basis, project_loops
 from wheeliso.control.study.controllability import ControllabilityReport, controllability
 from wheeliso.control.study.damping_table import (
     check_rayleigh,
+    critical_and_basis,
     damping_table,
     forward_critical_speed,
 )
 from wheeliso.control.study.detuned import detuned_case
+from wheeliso.control.study.pencil_modes import closed_modes
 from wheeliso.control.study.responses import (
     _harmonic_response as _harmonic_response,  # the former helper, kept importable here
 )
@@ -173,11 +175,11 @@ def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
     One eigensolution of the closed loop at ``W`` serves its stability and its modes; at
     the impulse speed a :func:`dissipative` loop needs none."""
     closed = law.close(system, loops, W)
-    eig = np.linalg.eig(closed.A)
-    stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[eig[0]])
+    lam, after = closed_modes(closed)
+    stab = _stability(system, loops, law, [law.gain], W, "gain", eigenvalues=[lam])
     if not dissipative(closed):  # else stable at every speed: no eigensolution needed
         _stability(system, loops, law, [law.gain], s.impulse_speed, "gain (at impulse_speed)")
-    table = damping_table(system, closed, labels=MODE_LABELS, after=closed.modes(eig))
+    table = damping_table(system, closed, labels=MODE_LABELS, after=after)
     ctrb = controllability(system, W, n_modes=6, B_c=loops.B_a)
     return stab, closed, table, ctrb
 
@@ -347,9 +349,8 @@ def active_control_study(
     lap("piezo_platform")
 
     crit0 = forward_critical_speed(fe_system, s, "platform without piezo layers")
-    crit1 = forward_critical_speed(system, s, "piezo platform")
+    crit1, red, red_loops = critical_and_basis(system, loops, s, "piezo platform")
     W = crit1.speed if s.speed is None else float(s.speed)
-    red, red_loops = control_basis(system, loops, s.n_modes)
     if s.law_design is not None and not explicit:  # [control] law: designed at W
         law = s.law_design.design(red, red_loops, W)
     lap("critical_speeds")
