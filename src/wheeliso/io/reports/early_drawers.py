@@ -20,6 +20,7 @@ it blocks on its pipe, which closes.
 
 from __future__ import annotations
 
+import gc
 import pickle
 import sys
 from pathlib import Path
@@ -148,6 +149,10 @@ def _drawer(jobs: Any, results: Any, workers: int, callers_ends: tuple[Any, ...]
 
         _warm_up()
         job = pickle.loads(jobs.recv_bytes())
+        # what this process holds now (modules, the analysis) lives until it ends: out of
+        # the collector's way, so its collections walk only the figures' objects (and a
+        # sibling's do not write into the pages it shares with this process)
+        gc.freeze()
         ctx = multiprocessing.get_context("fork")
         share = _shared(job, ctx.Value("i", 0))
         siblings = share.fork(ctx, workers - 1)

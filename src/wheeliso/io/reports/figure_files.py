@@ -24,10 +24,11 @@ analyze`` forks its drawing process before the analysis instead
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections.abc import Callable, Sequence
-from io import BytesIO
+from io import StringIO
 from pathlib import Path
 from typing import Any
 
@@ -115,10 +116,12 @@ def svg_bytes(fig: Any, name: str) -> bytes:
     figure gives the same bytes, two figures of one page never share an id)."""
     from matplotlib import rc_context
 
-    buf = BytesIO()
+    # into text: matplotlib writes a binary file through a codec writer, a call per
+    # element; the same UTF-8 bytes, encoded once
+    buf = StringIO()
     with rc_context({"svg.fonttype": "none", "svg.hashsalt": f"wheeliso-{name}"}):
         fig.savefig(buf, format="svg", metadata={"Date": None})
-    return buf.getvalue()
+    return buf.getvalue().encode("utf-8")
 
 
 def default_workers() -> int:
@@ -230,7 +233,10 @@ class SharedFigures:
     def work(self, send: Any) -> None:
         """A forked process's share: the SVGs it drew through ``send``, or ``None`` if
         drawing failed (its figures are then drawn again by the caller, which raises
-        what fails), and ``send`` closed."""
+        what fails), and ``send`` closed. What the fork inherited lives until it ends:
+        it is frozen out of the collector's way (``gc.freeze``), so that collections here
+        walk only the figures' objects."""
+        gc.freeze()
         try:
             images: list[tuple[str, bytes]] | None = self.draw()
         except BaseException:  # noqa: BLE001  (reported by drawing again in the caller)

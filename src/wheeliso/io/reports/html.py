@@ -24,7 +24,7 @@ from typing import Any
 from wheeliso._version import __version__
 from wheeliso.io.reports.captions import caption
 
-__all__ = ["REPORT_HTML", "html_report", "inline_svg", "key_unit"]
+__all__ = ["REPORT_HTML", "HtmlPage", "html_report", "inline_svg", "key_unit"]
 
 #: File name of the report.
 REPORT_HTML = "report.html"
@@ -164,29 +164,59 @@ def html_report(resolved: Mapping[str, Any] | None, markdown: str,
         The CSV a figure shares with other figures, by stem (``spectra.csv`` beside
         ``spectra_force`` and ``spectra_moment``): linked under each of them.
     """
-    from jinja2 import Environment, StrictUndefined
-    from markdown_it import MarkdownIt
+    page = HtmlPage(resolved, markdown, captions=captions, lead=lead, command=command,
+                    tables=tables)
+    return page.render(figures, files, figures_drawn=figures_drawn)
 
-    md = MarkdownIt("commonmark", {"html": False}).enable("table")
-    title, parts = _markdown_sections(markdown)
-    taken: set[str] = {"contents"}
-    sections = [_Section(_slug(t, taken), t, "markdown", html=md.render(b)) for t, b in parts]
-    if resolved:
-        sections.append(_Section(_slug("Design as resolved", taken), "Design as resolved",
-                                 "design", groups=_design_groups(resolved)))
-    if figures:
-        figs = [_figure(stem, svg, files, captions, tables) for stem, svg in figures]
-        sections.append(_Section(_slug("Figures", taken), "Figures", "figures", figures=figs))
-    elif not figures_drawn:
-        sections.append(_Section(_slug("Figures", taken), "Figures", "markdown", html=(
-            f"<p>No figures: this run was made with <code>{escape(command)} --no-figures"
-            "</code>. The data behind each figure is in its CSV (section Files).</p>")))
-    sections.append(_Section(_slug("Files", taken), "Files", "files", files=list(files)))
-    pkg = resources.files("wheeliso").joinpath("io", "reports", "templates")
-    env = Environment(autoescape=True, undefined=StrictUndefined, keep_trailing_newline=True)
-    template = env.from_string(pkg.joinpath("report.html.j2").read_text("utf-8"))
-    lead = lead or ("Everything summary.md and summary.json hold, with the figures; "
-                    "written by wheeliso analyze.")
-    return template.render(title=title, lead=lead,
-                           version=__version__, sections=sections,
-                           stylesheet=pkg.joinpath("report.css").read_text("utf-8"))
+
+class HtmlPage:
+    """:func:`html_report` in two steps: what needs neither the figures nor the list of
+    files (importing Jinja2 and markdown-it, the Markdown rendered, the template
+    compiled) when made, the page when :meth:`render` is given them. The report makes it
+    while its figures are being drawn, so that this work is not left until they are
+    (the same text as :func:`html_report`'s)."""
+
+    def __init__(self, resolved: Mapping[str, Any] | None, markdown: str, *,
+                 captions: Mapping[str, str] | None = None, lead: str | None = None,
+                 command: str = "wheeliso analyze",
+                 tables: Mapping[str, str] | None = None) -> None:
+        from jinja2 import Environment, StrictUndefined
+        from markdown_it import MarkdownIt
+
+        md = MarkdownIt("commonmark", {"html": False}).enable("table")
+        self.title, parts = _markdown_sections(markdown)
+        self.taken: set[str] = {"contents"}
+        self.sections = [_Section(_slug(t, self.taken), t, "markdown", html=md.render(b))
+                         for t, b in parts]
+        if resolved:
+            self.sections.append(_Section(_slug("Design as resolved", self.taken),
+                                          "Design as resolved", "design",
+                                          groups=_design_groups(resolved)))
+        self.captions, self.command, self.tables = captions, command, tables
+        self.lead = lead or ("Everything summary.md and summary.json hold, with the "
+                             "figures; written by wheeliso analyze.")
+        pkg = resources.files("wheeliso").joinpath("io", "reports", "templates")
+        env = Environment(autoescape=True, undefined=StrictUndefined,
+                          keep_trailing_newline=True)
+        self.template = env.from_string(pkg.joinpath("report.html.j2").read_text("utf-8"))
+        self.stylesheet = pkg.joinpath("report.css").read_text("utf-8")
+
+    def render(self, figures: Sequence[tuple[str, bytes]], files: Sequence[str], *,
+               figures_drawn: bool = True) -> str:
+        """The page with ``figures`` and ``files`` (:func:`html_report`'s arguments)."""
+        taken = set(self.taken)
+        sections = list(self.sections)
+        if figures:
+            figs = [_figure(stem, svg, files, self.captions, self.tables)
+                    for stem, svg in figures]
+            sections.append(_Section(_slug("Figures", taken), "Figures", "figures",
+                                     figures=figs))
+        elif not figures_drawn:
+            sections.append(_Section(_slug("Figures", taken), "Figures", "markdown", html=(
+                f"<p>No figures: this run was made with <code>{escape(self.command)} "
+                "--no-figures</code>. The data behind each figure is in its CSV (section "
+                "Files).</p>")))
+        sections.append(_Section(_slug("Files", taken), "Files", "files", files=list(files)))
+        return self.template.render(title=self.title, lead=self.lead,
+                                    version=__version__, sections=sections,
+                                    stylesheet=self.stylesheet)

@@ -16,7 +16,7 @@ from wheeliso.io.reports.early_drawers import EarlyDrawers, HandedPool
 from wheeliso.io.reports.figure_data import WATERFALL_COLUMNS
 from wheeliso.io.reports.figure_files import DEFAULT_FORMATS, FigurePool, FigureWriter
 from wheeliso.io.reports.figures import FIGURES, compares_laws, drawing_order, figures_of
-from wheeliso.io.reports.html import REPORT_HTML, html_report
+from wheeliso.io.reports.html import REPORT_HTML, HtmlPage
 from wheeliso.io.reports.summary import Summary
 
 if TYPE_CHECKING:
@@ -75,7 +75,8 @@ def write_report(
         (folder / "summary.json").write_text(
             json.dumps(summary.to_json(), indent=2, allow_nan=False) + "\n",
             encoding="utf-8")
-        (folder / "summary.md").write_text(summary.markdown(), encoding="utf-8")
+        markdown = summary.markdown()
+        (folder / "summary.md").write_text(markdown, encoding="utf-8")
         written += ["summary.json", "summary.md"]
         data = _write_data(analysis, folder)
         written += data
@@ -84,8 +85,9 @@ def write_report(
 
             write_netcdf(analysis, folder / NETCDF_FILE, [folder / n for n in data])
             written.append(NETCDF_FILE)
+        page = _html_page(summary, markdown)  # while the figures are drawn elsewhere
         written += pool.finish()
-    written.append(_write_html(summary, folder, written, out))
+    written.append(_write_html(page, folder, written, out))
     expected = report_files(analysis.design, formats, netcdf=netcdf)
     if written != expected:  # report_files is what output folders are checked against
         raise RuntimeError(f"report wrote {written}, report_files promised {expected}")
@@ -131,13 +133,17 @@ def _write_data(analysis: DesignAnalysis, folder: Path) -> list[str]:
     return names
 
 
-def _write_html(summary: Summary, folder: Path, written: list[str],
-                out: FigureWriter) -> str:
-    """``report.html`` from the summary, its Markdown and the images of the figures just
-    drawn (none with ``--no-figures``: the page says so)."""
+def _html_page(summary: Summary, markdown: str) -> HtmlPage:
+    """``report.html`` from the summary and its Markdown (``summary.md``), made ready for
+    its figures."""
     resolved = None if summary.provenance is None else summary.provenance.design_resolved
-    text = html_report(resolved, (folder / "summary.md").read_text(encoding="utf-8"),
-                       out.images, written, figures_drawn=bool(out.formats),
-                       tables={f.stem: f.csv for f in FIGURES if f.table})
+    return HtmlPage(resolved, markdown,
+                    tables={f.stem: f.csv for f in FIGURES if f.table})
+
+
+def _write_html(page: HtmlPage, folder: Path, written: list[str], out: FigureWriter) -> str:
+    """``report.html`` with the images of the figures just drawn (none with
+    ``--no-figures``: the page says so) and links to the files ``written``."""
+    text = page.render(out.images, written, figures_drawn=bool(out.formats))
     (folder / REPORT_HTML).write_text(text, encoding="utf-8")
     return REPORT_HTML
