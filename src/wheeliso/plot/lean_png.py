@@ -60,7 +60,7 @@ def png_bytes(rgba: Any, dpi: float, text: dict[str, str] | None = None) -> byte
     parts += [_chunk(b"tEXt", k.encode("latin-1") + b"\0" + v.encode("latin-1"))
               for k, v in (text or {}).items()]
     parts += [_chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
-              _chunk(b"IDAT", zlib.compress(rows, ZLIB_LEVEL)),
+              _chunk(b"IDAT", zlib.compress(rows.data, ZLIB_LEVEL)),
               _chunk(b"IEND", b"")]
     return b"".join(parts)
 
