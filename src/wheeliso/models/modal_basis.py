@@ -51,7 +51,7 @@ from wheeliso.models.damped import (
     projected_reference,
     reference_frequencies,
 )
-from wheeliso.models.overdamped import carrying
+from wheeliso.models.overdamped import Carried, carrying
 from wheeliso.models.system import ModalBasis, SecondOrderSystem
 
 log = logging.getLogger("wheeliso.models.modal_basis")
@@ -271,28 +271,30 @@ def modal_convergence(
     *,
     n_compare: int = 6,
     static_correction: bool = True,
-    modes: ModeSet | None = None,
+    modes: ModeSet | Carried | None = None,
     stop_below: float | None = None,
     rayleigh: tuple[float, float] | None = None,
 ) -> ModalConvergence:
     """Errors of :func:`modal_reduction` frequencies vs the full gyroscopic solution
     (one factorisation of ``K`` for the reference, the modes and the residual vectors;
-    ``modes``: the modes already solved, at least ``max(n_modes)`` of them). For a sparse
-    system the reference's own error is estimated too (the floor:
-    ``ModalConvergence.floor``, ``beyond_floor``). ``stop_below``: the sizes after the
-    first whose error is at most this are not tried (growth, smallest first). Nearly
-    overdamped modes above the modes among the ``n_compare`` lowest damped frequencies
-    (damped as ``rayleigh = (aa, bb)`` says, or as read from ``C``) are carried: every
-    mode below ``2 / bb`` the only size, or the one-line refusal
-    (:func:`~wheeliso.models.overdamped.carrying`)."""
+    ``modes``: the modes already solved, at least ``max(n_modes)`` of them, or what
+    :func:`~wheeliso.models.overdamped.carrying` found on them for ``n_compare`` and
+    ``rayleigh``, not counted again). For a sparse system the reference's own error is
+    estimated too (the floor: ``ModalConvergence.floor``, ``beyond_floor``).
+    ``stop_below``: the sizes after the first whose error is at most this are not tried
+    (growth, smallest first). Nearly overdamped modes above the modes among the
+    ``n_compare`` lowest damped frequencies (damped as ``rayleigh = (aa, bb)`` says, or as
+    read from ``C``) are carried: every mode below ``2 / bb`` the only size, or the
+    one-line refusal (:func:`~wheeliso.models.overdamped.carrying`)."""
     sp = np.atleast_1d(np.asarray(speeds, dtype=float))
     sizes = [int(m) for m in n_modes]
     if not sizes or min(sizes) < 1 or max(sizes) > system.n_dofs:
         raise InputError(f"n_modes must be sizes in [1, {system.n_dofs}], got {list(n_modes)}")
-    if modes is None or modes.phi.shape[1] < max(sizes) or modes.system is not system:
-        modes = mode_set(system, max(sizes))  # one eigen-solution for every size
-    modes, carried = carrying(modes, n_compare, rayleigh, sizes)
-    sizes = list(carried)
+    base = modes.modes if isinstance(modes, Carried) else modes
+    if base is None or base.phi.shape[1] < max(sizes) or base.system is not system:
+        base = modes = mode_set(system, max(sizes))  # one eigen-solution for every size
+    carried = carrying(modes or base, n_compare, rayleigh, sizes)
+    modes, sizes = carried.modes, list(carried.candidates)
     ref, floor = _reference(modes, sp, n_compare)
     reduced = np.empty((len(sizes), sp.size, n_compare))
     for i, nm in enumerate(sizes):
@@ -357,7 +359,7 @@ def select_basis(
     speeds: ArrayLike,
     n_compare: int = 6,
     candidates: Sequence[int] = (6, 8, 10, 12, 16, 20, 30, 40),
-    modes: ModeSet | None = None,
+    modes: ModeSet | Carried | None = None,
     static_correction: bool = True,
     every: bool = True,
     rayleigh: tuple[float, float] | None = None,

@@ -13,9 +13,8 @@ from __future__ import annotations
 
 import logging
 import math
-import weakref
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -33,7 +32,7 @@ if TYPE_CHECKING:
 
 log = logging.getLogger("wheeliso.models.overdamped")
 
-__all__ = ["OVERDAMPED", "Beyond", "beyond_the_modes", "carrying", "modes_below",
+__all__ = ["OVERDAMPED", "Beyond", "Carried", "beyond_the_modes", "carrying", "modes_below",
            "rayleigh_of"]
 
 
@@ -116,14 +115,24 @@ def modes_below(system: SecondOrderSystem, x: float) -> int | None:
     return int(np.count_nonzero(np.asarray(d) < 0))
 
 
-#: What :func:`carrying` found per mode set, by ``(n, rayleigh)``: the set to check on
-#: (a set it grew maps to itself), so the calls of one check count once.
-_COUNTED: weakref.WeakKeyDictionary[ModeSet, dict[tuple[int, tuple[float, float]], ModeSet]]
-_COUNTED = weakref.WeakKeyDictionary()
+@dataclass(frozen=True, eq=False)
+class Carried:
+    """What :func:`carrying` found for a check of the ``n`` lowest damped frequencies:
+    ``modes``, the mode set to check on (grown where nearly overdamped modes above it are
+    among them), ``candidates``, the sizes to try, and ``rayleigh``, the pair counted with
+    (None where nothing is counted: a dense system, or a damping given as None and not
+    read as Rayleigh's). Handed to the later checks of the same choice
+    (:func:`~wheeliso.models.modal_basis.modal_convergence`'s ``modes``), which do not
+    count again: the count is carried by the caller, not remembered by the module."""
+
+    modes: ModeSet
+    candidates: tuple[int, ...]
+    n: int
+    rayleigh: tuple[float, float] | None
 
 
-def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
-             candidates: Sequence[int]) -> tuple[ModeSet, tuple[int, ...]]:
+def carrying(modes: ModeSet | Carried, n: int, rayleigh: tuple[float, float] | None,
+             candidates: Sequence[int]) -> Carried:
     """``modes`` and ``candidates`` as they are, unless the ``n`` lowest damped
     frequencies at rest include modes above ``modes`` (:func:`beyond_the_modes`, damped
     as ``rayleigh`` says; None: as :func:`rayleigh_of` reads it): then the lowest modes
@@ -133,20 +142,22 @@ def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
     ``REFERENCE_MAX_VECTORS`` vectors with its blocks), the one-line refusal naming
     ``platform.rayleigh_beta_s``. Every path that chooses or certifies an FE basis calls
     it (the pipeline, :func:`~wheeliso.models.modal_basis.modal_convergence` and so
-    :func:`~wheeliso.models.modal_basis.select_basis`, a study's per-design check)."""
-    pair = rayleigh_of(modes.system) if rayleigh is None else (
-        float(rayleigh[0]), float(rayleigh[1]))
+    :func:`~wheeliso.models.modal_basis.select_basis`, a study's per-design check).
+
+    ``modes`` may be the :class:`Carried` of an earlier call: for the same ``n`` and
+    damping (``rayleigh`` the pair it counted with, or None) nothing is counted again and
+    its mode set is checked on with ``candidates`` as given (the record's own, for a
+    grown set its one size); for another ``n`` or pair its mode set is counted."""
+    if isinstance(modes, Carried):
+        if modes.n == n and (rayleigh is None or _pair(rayleigh) == modes.rayleigh):
+            return replace(modes, candidates=tuple(candidates))
+        modes = modes.modes
+    pair = rayleigh_of(modes.system) if rayleigh is None else _pair(rayleigh)
     if pair is None:
-        return modes, tuple(candidates)
-    seen = _COUNTED.setdefault(modes, {})
-    if (n, pair) in seen:
-        got_set = seen[(n, pair)]
-        return (modes, tuple(candidates)) if got_set is modes else (
-            got_set, (got_set.phi.shape[1],))
+        return Carried(modes, tuple(candidates), n, None)
     got = beyond_the_modes(modes.system, modes.w2, n, pair)
     if got is None:
-        seen[(n, pair)] = modes
-        return modes, tuple(candidates)
+        return Carried(modes, tuple(candidates), n, pair)
     most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
     limit = min(most, modes.system.n_dofs - 2)
     if got.needed <= limit:
@@ -155,9 +166,7 @@ def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
                  "%.0f Hz", got.count, modes.w2.size, n, got.needed, got.hi_hz)
         from wheeliso.models.modal_basis import mode_set
         grown = mode_set(modes.system, got.needed, stiffness=modes.stiffness)
-        seen[(n, pair)] = grown
-        _COUNTED.setdefault(grown, {})[(n, pair)] = grown
-        return grown, (got.needed,)
+        return Carried(grown, (got.needed,), n, pair)
     m, one = modes.w2.size, got.count == 1
     raise InputError(
         f"platform.rayleigh_beta_s = {pair[1]:g}: {got.count} nearly overdamped "
@@ -172,6 +181,10 @@ def carrying(modes: ModeSet, n: int, rayleigh: tuple[float, float] | None,
            f"the model's {modes.system.n_dofs} dofs less two") +
         f"); allowed: a design whose {n} lowest damped frequencies belong to its "
         f"{limit} lowest modes (fewer equal beams, or another damping)")
+
+
+def _pair(rayleigh: tuple[float, float]) -> tuple[float, float]:
+    return float(rayleigh[0]), float(rayleigh[1])
 
 
 def _ordinal(n: int) -> str:

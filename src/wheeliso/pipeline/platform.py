@@ -158,13 +158,14 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
     n_compare = min(max(BASIS_COMPARE, wheel[-1] + 1 if wheel else 0), n_vibrating)
     # nearly overdamped modes above the mode set among the lowest damped frequencies:
     # the mode set grows to carry them, the only candidate that can (counted once: the
-    # checks below are handed the grown set and the same pair)
-    modes, candidates = carrying(modes, n_compare, pd.rayleigh, candidates)
+    # checks below are handed what was carried, for the same count and pair)
+    carried = carrying(modes, n_compare, pd.rayleigh, candidates)
+    modes, candidates = carried.modes, carried.candidates
     try:
         # candidates tried smallest first, none after the first within tolerance
         n_freq, conv = select_basis(full, tol=pd.modal_tolerance, speeds=check,
                                     n_compare=n_compare, candidates=candidates,
-                                    modes=modes, every=False, rayleigh=pd.rayleigh)
+                                    modes=carried, every=False, rayleigh=pd.rayleigh)
         sizes = [c for c in candidates if n_freq <= c <= full.n_dofs]
         n_modes, response = select_by_response(
             ((c, modes.reduction(c)) for c in sizes), full, design.wheel,
@@ -172,7 +173,7 @@ def select_basis_stage(design: Design, full: SecondOrderSystem, speeds: np.ndarr
             pd.modal_tolerance, solves)
         if n_modes not in conv.n_modes:  # the responses needed more: their frequencies too
             conv = modal_convergence(full, [c for c in candidates if n_compare <= c <= n_modes],
-                                     check, n_compare=n_compare, modes=modes,
+                                     check, n_compare=n_compare, modes=carried,
                                      rayleigh=pd.rayleigh)
     except InputError as exc:
         raise InputError(f"platform.modal_basis_tolerance: {exc}") from None

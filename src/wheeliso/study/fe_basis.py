@@ -156,7 +156,7 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     k = min(nominal.n_compare, n)
     # nearly overdamped modes above both sizes among the k lowest damped frequencies: no
     # comparison of the two sees them; the full check carries them (or the refusal)
-    if carrying(modes, k, design.platform.rayleigh, ())[0] is not modes:
+    if carrying(modes, k, design.platform.rayleigh, ()).modes is not modes:
         return _full(design, full, speeds, modes=modes)
     small = modes.reduction(n)
     big = modes.frequency_model(modes.phi.shape[1])  # its frequencies only
