@@ -45,9 +45,9 @@ def counted(monkeypatch) -> list[float]:
     shifts: list[float] = []
     real: Callable[..., Any] = overdamped.modes_below
 
-    def counting(system: Any, x: float) -> Any:
+    def counting(system: Any, x: float, *args: Any) -> Any:
         shifts.append(float(x))
-        return real(system, x)
+        return real(system, x, *args)
 
     monkeypatch.setattr(overdamped, "modes_below", counting)
     return shifts

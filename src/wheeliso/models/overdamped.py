@@ -11,16 +11,19 @@ them from the eigenvalues, by Sylvester's law of inertia, without solving for th
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
+import threading
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import qdldl
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
 from scipy.optimize import brentq
 
 from wheeliso.errors import InputError
@@ -32,8 +35,8 @@ if TYPE_CHECKING:
 
 log = logging.getLogger("wheeliso.models.overdamped")
 
-__all__ = ["OVERDAMPED", "Beyond", "Carried", "beyond_the_modes", "carrying", "modes_below",
-           "rayleigh_of"]
+__all__ = ["ANALYSIS_ENTRIES", "KEEP_ANALYSES", "OVERDAMPED", "Beyond", "Carried", "Inertia",
+           "beyond_the_modes", "carrying", "modes_below", "rayleigh_of"]
 
 
 @dataclass(frozen=True)
@@ -67,7 +70,13 @@ def beyond_the_modes(system: SecondOrderSystem, w2: np.ndarray, n: int,
     ``2 / bb``, so the damped frequency falls back to 0 there, and a mode far above the
     set can be among the ``n`` lowest, which no basis of the set's modes carries. Counted
     by Sylvester's law of inertia (the negative pivots of ``L D L^T`` of ``K - x M``,
-    QDLDL: at most two factorisations, none where the set reaches ``2 / bb``). None where
+    QDLDL, :class:`Inertia`: one symbolic analysis), the modes below ``hi`` (the 0.999
+    point) and below ``lo`` (where the falling branch meets the ``n``-th frequency): none
+    where the set reaches ``2 / bb``; one, at ``hi``, where ``lo`` is at or below the
+    set's top mode (the set's ``m`` modes are the ``m`` lowest, so ``m`` lie below
+    ``lo``) or where at most ``m`` lie below ``hi`` (then ``lo`` is above the top mode,
+    all ``m`` lie below it, and none can lie between ``lo`` and ``hi``: the second count
+    could only find what round-off at the set's top mode puts below ``lo``). None where
     there is none, or the damping is not ``rayleigh``'s."""
     w = np.sqrt(w2)
     if not system.is_sparse or w.size == 0:
@@ -91,28 +100,145 @@ def beyond_the_modes(system: SecondOrderSystem, w2: np.ndarray, n: int,
     if damped(hi) >= top:
         return None
     lo = peak if damped(peak) <= top else float(brentq(lambda v: damped(v) - top, peak, hi))
-    below_hi = modes_below(system, hi * hi)
-    below_lo = w.size if lo <= w[-1] else modes_below(system, lo * lo)
-    if below_hi is None or below_lo is None or below_hi <= below_lo:
+    inertia = Inertia(system.K, system.M)  # one symbolic analysis for both shifts
+    below_hi = modes_below(system, hi * hi, inertia)
+    if below_hi is None:
+        return None
+    if lo <= w[-1]:
+        below_lo: int | None = w.size
+    elif below_hi <= w.size:
+        return None  # the set's w.size modes lie below lo: below_lo >= below_hi
+    else:
+        below_lo = modes_below(system, lo * lo, inertia)
+    if below_lo is None or below_hi <= below_lo:
         return None
     return Beyond(below_hi - below_lo, below_hi, max(lo, float(w[-1])) / (2 * math.pi),
                   hi / (2 * math.pi), top / (2 * math.pi))
 
 
-def modes_below(system: SecondOrderSystem, x: float) -> int | None:
+def modes_below(system: SecondOrderSystem, x: float, inertia: Inertia | None = None
+                ) -> int | None:
     """How many ``omega^2`` of ``K phi = omega^2 M phi`` lie below ``x``: the negative
     pivots of QDLDL's ``L D L^T`` of ``S (K - x M) S`` (``S`` the Jacobi scaling of ``K``;
-    Sylvester's law of inertia). None where QDLDL meets a zero pivot."""
-    K = sp.csc_matrix(system.K)
-    s = 1.0 / np.sqrt(K.diagonal())
-    S = sp.diags(s)
-    A = sp.csc_matrix(S @ (K - x * sp.csc_matrix(system.M)) @ S)
-    A.sort_indices()
-    try:
-        d = qdldl.Solver(A).factors()[1]
-    except ValueError:  # "Error in computing numerical factorization"
-        return None
-    return int(np.count_nonzero(np.asarray(d) < 0))
+    Sylvester's law of inertia; :class:`Inertia`, ``inertia``: the system's, made
+    already). None where QDLDL meets a zero pivot."""
+    return (Inertia(system.K, system.M) if inertia is None else inertia).below(x)
+
+
+#: Symbolic analyses :class:`Inertia` keeps (the most recent), by the digest of ``K``'s
+#: and ``M``'s patterns, each only up to :data:`ANALYSIS_ENTRIES` entries of the upper
+#: triangle (a mesh of about 3 10^4 dofs; its factor is a few MB).
+KEEP_ANALYSES = 2
+ANALYSIS_ENTRIES = 400_000
+_ANALYSES: dict[bytes, _Analysis] = {}
+_LOCK = threading.Lock()
+
+
+@dataclass(eq=False)
+class _Analysis:
+    """The upper triangle of ``K`` and ``M``'s common pattern, CSC (``rows``, ``indptr``;
+    ``cols`` each entry's column), where ``K``'s and ``M``'s upper entries go (``k_at``
+    of ``k_from``, ``m_at`` of ``m_from``) and QDLDL's solver of the first factorisation
+    made on it, whose ordering and elimination tree its :meth:`~qdldl.Solver.update`
+    reuses (``lock``: one factorisation at a time)."""
+
+    rows: NDArray[np.intp]
+    indptr: NDArray[np.intp]
+    cols: NDArray[np.intp]
+    k_at: NDArray[np.intp]
+    k_from: NDArray[np.intp]
+    m_at: NDArray[np.intp]
+    m_from: NDArray[np.intp]
+    solver: Any = None
+    lock: threading.Lock = field(default_factory=threading.Lock)
+
+
+class Inertia:
+    """Sylvester's inertia of ``K - x M`` at any shift ``x``: the negative pivots of
+    QDLDL's ``L D L^T`` of ``S (K - x M) S`` (``S`` the Jacobi scaling of ``K``), its upper
+    triangle made from ``K``'s and ``M``'s entries on their common pattern (the numbers
+    of ``S @ (K - x M) @ S`` by scipy, entry by entry: ``(s_i (k_ij - x m_ij)) s_j``). The
+    ordering (AMD) and elimination tree depend on the pattern alone: they are made at
+    the first factorisation of a pattern and reused by every later one
+    (``qdldl.Solver.update``: the same permutation and arithmetic, so the same pivots to
+    the bit as a new solver's), for the two shifts of a count and for every system of
+    the same patterns (a study's variants of one mesh, :data:`KEEP_ANALYSES`)."""
+
+    def __init__(self, K: Any, M: Any) -> None:
+        Kc, Mc = _clean(K), _clean(M)
+        n = Kc.shape[0]
+        key = _digest(n, Kc, Mc)
+        with _LOCK:
+            got = _ANALYSES.get(key)
+        if got is None:
+            got = _analysis(n, Kc, Mc)
+            if got.rows.size <= ANALYSIS_ENTRIES:
+                with _LOCK:  # threads of one process share the store
+                    while len(_ANALYSES) >= KEEP_ANALYSES:
+                        del _ANALYSES[next(iter(_ANALYSES))]  # the oldest
+                    _ANALYSES[key] = got
+        self._analysis, self._n = got, n
+        self._s = 1.0 / np.sqrt(Kc.diagonal())
+        self._k = np.zeros(got.rows.size)
+        self._k[got.k_at] = Kc.data[got.k_from]
+        self._m = np.zeros(got.rows.size)
+        self._m[got.m_at] = Mc.data[got.m_from]
+
+    def below(self, x: float) -> int | None:
+        """How many eigenvalues of ``(K, M)`` lie below ``x``; None where QDLDL meets a
+        zero pivot (a new solver raises; an update leaves that pivot 0 in ``D``)."""
+        a, s = self._analysis, self._s
+        A = sp.csc_matrix(((s[a.rows] * (self._k - x * self._m)) * s[a.cols], a.rows,
+                           a.indptr), shape=(self._n, self._n))
+        with a.lock:
+            try:
+                if a.solver is None:
+                    a.solver = qdldl.Solver(A, upper=True)
+                else:
+                    a.solver.update(A, upper=True)
+            except (ValueError, RuntimeError):  # "... not quasi-definite"
+                a.solver = None
+                return None
+            d = np.asarray(a.solver.factors()[1])
+        if np.any(d == 0):
+            return None
+        return int(np.count_nonzero(d < 0))
+
+
+def _clean(A: Any) -> Any:
+    """``A`` as CSC, without duplicates or stored zeros (a copy)."""
+    out = sp.csc_matrix(A, copy=True)
+    out.sum_duplicates()
+    out.eliminate_zeros()
+    return out
+
+
+def _digest(n: int, *mats: Any) -> bytes:
+    h = hashlib.blake2b(repr((n, [A.indices.dtype.str for A in mats])).encode(),
+                        digest_size=16)
+    for A in mats:
+        h.update(np.ascontiguousarray(A.indptr, dtype=np.int64).tobytes())
+        h.update(b"|")
+        h.update(np.ascontiguousarray(A.indices, dtype=np.int64).tobytes())
+        h.update(b"/")
+    return h.digest()
+
+
+def _analysis(n: int, K: Any, M: Any) -> _Analysis:
+    """The common upper-triangular pattern of ``K`` and ``M`` (clean CSC) and where each
+    one's upper entries go in it."""
+    def upper(A: Any) -> tuple[NDArray[np.int64], NDArray[np.intp]]:
+        cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
+        keep = np.flatnonzero(A.indices <= cols)
+        return cols[keep] * n + A.indices[keep], keep.astype(np.intp)
+
+    (kk, kf), (mk, mf) = upper(K), upper(M)
+    at = np.union1d(kk, mk)  # sorted column-major positions: CSC order
+    cols = (at // n).astype(np.intp)
+    indptr = np.searchsorted(cols, np.arange(n + 1)).astype(np.intp)
+    return _Analysis((at % n).astype(np.intp), indptr, cols,
+                     np.searchsorted(at, kk).astype(np.intp), kf,
+                     np.searchsorted(at, mk).astype(np.intp), mf)
 
 
 @dataclass(frozen=True, eq=False)
