@@ -16,7 +16,6 @@ import pytest
 import scipy.sparse as sp
 
 import wheeliso.models.damped as damped
-import wheeliso.models.modal_basis as modal_basis
 import wheeliso.models.sparse_linalg as sl
 from wheeliso.analysis import basis_check
 from wheeliso.analysis.basis_check import FullSolves, _reduced_harmonics, select_by_response
@@ -83,7 +82,7 @@ def test_the_rayleigh_functional_recovers_an_eigenvalue_from_its_vector(damping:
 
 def _arpack_route(monkeypatch: pytest.MonkeyPatch) -> None:
     """The reference by ARPACK (the route where the projected one does not converge)."""
-    monkeypatch.setattr(modal_basis, "projected_reference", lambda *a, **kw: None)
+    monkeypatch.setattr(damped, "projected_reference", lambda *a, **kw: None)
 
 
 def _perturbed(monkeypatch: pytest.MonkeyPatch, rel: float) -> None:

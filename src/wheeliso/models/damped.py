@@ -9,7 +9,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.sparse.linalg as spla
@@ -20,11 +20,15 @@ from wheeliso.models.basis_vectors import FloatArray, Stiffness, _positive_defin
 from wheeliso.models.sparse_linalg import lowest_damped_eigenvalues, rayleigh_functional
 from wheeliso.models.system import SecondOrderSystem
 
+if TYPE_CHECKING:
+    from wheeliso.models.modal_basis import ModeSet
+
 log = logging.getLogger("wheeliso.models.modal_basis")
 
 __all__ = ["FLOOR_FACTOR", "REFERENCE_BASIS_MODES", "REFERENCE_BLOCKS", "REFERENCE_MODES",
            "REFERENCE_RTOL", "ModalConvergence", "damped_frequencies", "frequencies_at",
-           "modes_of_the_lowest", "oscillatory", "projected_reference", "reference_frequencies"]
+           "mode_set_reference", "modes_of_the_lowest", "oscillatory", "projected_reference",
+           "reference_frequencies"]
 
 
 def oscillatory(lam: ArrayLike, *, max_damping_ratio: float = 0.999) -> NDArray[np.bool_]:
@@ -313,6 +317,32 @@ def _ritz(P: list[FloatArray], m: int, speed: float, n: int, *, vectors: bool = 
         return None
     keep = keep[np.argsort(lam.imag[keep], kind="stable")][:n]
     return np.asarray(lam[keep]), None if Z is None else np.asarray(Z[:m, keep])
+
+
+def mode_set_reference(modes: ModeSet, speeds: FloatArray, n: int
+                       ) -> tuple[FloatArray, FloatArray | None]:
+    """The reference of :func:`~wheeliso.models.modal_basis.modal_convergence`: the full
+    model's ``n`` lowest damped frequencies at ``speeds`` and their own error (None where
+    not estimated), a sparse system's projected on its lowest :data:`REFERENCE_MODES`
+    modes (at least ``2 n + 2``, and every one up to a nearly overdamped mode among the
+    ``n`` lowest) and their residual vectors (:func:`projected_reference`), failing that
+    on all the mode set's, else :func:`reference_frequencies` (ARPACK, refined)."""
+    system, m = modes.system, modes.phi.shape[1]
+    need = modes_of_the_lowest(system, modes.w2, modes.phi, n)  # a high mode among them
+    for k in dict.fromkeys((min(max(REFERENCE_MODES, 2 * n + 2, need), m), m)):
+        if not system.is_sparse or k + REFERENCE_BLOCKS * modes.static().shape[1] > (
+                REFERENCE_MAX_VECTORS):
+            break
+        blocks = modes.blocks(REFERENCE_BLOCKS) if k == m else modes.blocks_on(
+            k, REFERENCE_BLOCKS)
+        got = projected_reference(system, modes.phi[:, :k], blocks, speeds, n)
+        if got is not None:
+            return got
+    solved = [reference_frequencies(system, s, n, stiffness=modes.stiffness) for s in speeds]
+    ref = np.array([f for f, _ in solved])
+    if any(r is None for _, r in solved):
+        return ref, None
+    return ref, np.abs(ref - np.array([r for _, r in solved])) / ref
 
 
 @dataclass(frozen=True, eq=False)

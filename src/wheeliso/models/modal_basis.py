@@ -40,15 +40,11 @@ from wheeliso.models.basis_vectors import (
 from wheeliso.models.damped import (
     FLOOR_FACTOR,
     REFERENCE_BASIS_MODES,
-    REFERENCE_BLOCKS,
-    REFERENCE_MAX_VECTORS,
-    REFERENCE_MODES,
     ModalConvergence,
     damped_frequencies,
     frequencies_at,
-    modes_of_the_lowest,
+    mode_set_reference,
     oscillatory,
-    projected_reference,
     reference_frequencies,
 )
 from wheeliso.models.overdamped import Carried, carrying
@@ -128,6 +124,8 @@ class ModeSet:
         default_factory=dict, repr=False, compare=False)
     _blocks: list[FloatArray] = field(default_factory=list, repr=False, compare=False)
     _ended: list[bool] = field(default_factory=list, repr=False, compare=False)
+    _matrices: dict[tuple[int, bool], tuple[FloatArray, FloatArray, FloatArray]] = field(
+        default_factory=dict, repr=False, compare=False)
 
     def reduction(self, n_modes: int, *, static_correction: bool = True) -> SecondOrderSystem:
         """:func:`modal_reduction` on the ``n_modes`` lowest of these modes (each made once:
@@ -136,7 +134,8 @@ class ModeSet:
         if key in self._made:
             return self._made[key]
         w2, V, n = self._basis(*key)
-        red = project_onto_basis(self.system, w2, V, n_modes=n)
+        red = project_onto_basis(self.system, w2, V, n_modes=n,
+                                 matrices=self._projected(key, V))
         if sum(map(_size, self._made.values())) + _size(red) <= KEEP_BYTES:
             self._made[key] = red
         return red
@@ -144,13 +143,24 @@ class ModeSet:
     def frequency_model(self, n_modes: int, *, static_correction: bool = True
                         ) -> SecondOrderSystem:
         """The matrices of :meth:`reduction` alone (``M = I``, ``K``, ``C``, ``G1``, the same
-        numbers), for the damped frequencies of the check: no maps, mesh or moduli."""
-        w2, V, n = self._basis(*self._key(n_modes, static_correction))
-        K, G1 = _project(self.system.K, V), _project(self.system.G1, V)
-        return SecondOrderSystem.build(M=np.eye(V.shape[1]), K=0.5 * (K + K.T),
-                                       C=_project(self.system.C, V), G1=0.5 * (G1 - G1.T),
+        numbers, projected once for both), for the damped frequencies of the check: no
+        maps, mesh or moduli."""
+        key = self._key(n_modes, static_correction)
+        w2, V, n = self._basis(*key)
+        K, C, G1 = (A.copy() for A in self._projected(key, V))
+        return SecondOrderSystem.build(M=np.eye(V.shape[1]), K=K, C=C, G1=G1,
                                        dofs=[f"q{i + 1}" for i in range(V.shape[1])],
                                        name=f"{self.system.name} [{_label(V.shape[1], n)}]")
+
+    def _projected(self, key: tuple[int, bool], V: FloatArray
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``K`` (symmetrised), ``C`` and ``G1`` (skew-symmetrised) of the candidate
+        ``key`` projected on its vectors ``V``, made once (:func:`project_onto_basis`'s)."""
+        if key not in self._matrices:
+            K, G1 = _project(self.system.K, V), _project(self.system.G1, V)
+            self._matrices[key] = (0.5 * (K + K.T), _project(self.system.C, V),
+                                   0.5 * (G1 - G1.T))
+        return self._matrices[key]
 
     def _key(self, n_modes: int, static_correction: bool) -> tuple[int, bool]:
         if not 1 <= n_modes <= self.phi.shape[1]:
@@ -175,6 +185,12 @@ class ModeSet:
             self._ended.extend([True] if len(more) < k else [])
             self._blocks[:] = more
         return self._blocks[:k]
+
+    def blocks_on(self, n_modes: int, k: int) -> list[FloatArray]:
+        """The first ``k`` blocks of residual vectors of the loads against the ``n_modes``
+        lowest of these modes (:func:`residual_blocks`, made on each call)."""
+        return residual_blocks(self.system, self.phi[:, :n_modes], self.stiffness,
+                               self.static(), k)
 
     def _basis(self, n_modes: int, static_correction: bool
                ) -> tuple[FloatArray, FloatArray, int | None]:
@@ -223,6 +239,7 @@ def mode_set(system: SecondOrderSystem, n_modes: int, *,
 def project_onto_basis(
     system: SecondOrderSystem, w2: FloatArray, phi: FloatArray, *,
     n_modes: int | None = None,
+    matrices: tuple[FloatArray, FloatArray, FloatArray] | None = None,
 ) -> SecondOrderSystem:
     """The system in the coordinates of the basis ``phi``: ``q = phi p``.
 
@@ -233,18 +250,20 @@ def project_onto_basis(
     system's :attr:`~wheeliso.models.system.SecondOrderSystem.moduli` are projected too
     (``phi^T K_j phi``, ``Cd_j phi``): the reduced model's ``K(f)`` is the projection of
     the full one's at every frequency, while its basis stays the undamped modes of the
-    reference ``K``.
+    reference ``K``. ``matrices``: the projected ``K`` (symmetrised), ``C`` and ``G1``
+    (skew-symmetrised) already made on ``phi`` (:class:`ModeSet`'s), not made again.
     """
     size = phi.shape[1]
-    K = _project(system.K, phi)
-    G1 = _project(system.G1, phi)
+    if matrices is None:
+        K, G1 = _project(system.K, phi), _project(system.G1, phi)
+        matrices = (0.5 * (K + K.T), _project(system.C, phi), 0.5 * (G1 - G1.T))
     rmap = None if system.rotor_map is None else system.rotor_map @ phi
     basis = ModalBasis(vectors=phi, parent_dofs=system.dofs,
                        frequencies_hz=np.sqrt(w2) / (2 * np.pi), n_modes=n_modes)
     fe = None if system.fe is None else system.fe.projected(phi)
     label = _label(size, n_modes)
     return SecondOrderSystem.build(
-        M=np.eye(size), K=0.5 * (K + K.T), C=_project(system.C, phi), G1=0.5 * (G1 - G1.T),
+        M=np.eye(size), K=matrices[0], C=matrices[1], G1=matrices[2],
         dofs=[f"q{i + 1}" for i in range(size)], B=phi.T @ system.B, inputs=system.inputs,
         Cd=system.Cd @ phi, Cv=system.Cv @ phi, Ca=system.Ca @ phi, outputs=system.outputs,
         rotor_map=rmap,
@@ -295,7 +314,7 @@ def modal_convergence(
         base = modes = mode_set(system, max(sizes))  # one eigen-solution for every size
     carried = carrying(modes or base, n_compare, rayleigh, sizes)
     modes, sizes = carried.modes, list(carried.candidates)
-    ref, floor = _reference(modes, sp, n_compare)
+    ref, floor = mode_set_reference(modes, sp, n_compare)
     reduced = np.empty((len(sizes), sp.size, n_compare))
     for i, nm in enumerate(sizes):
         reduced[i] = frequencies_at(modes.frequency_model(nm, static_correction=static_correction),
@@ -310,32 +329,6 @@ def modal_convergence(
     rel = np.abs(reduced - ref[None]) / ref[None]
     return replace(conv, floor=floor,
                    beyond_floor=np.max(rel - FLOOR_FACTOR * floor[None], axis=2))
-
-
-def _reference(modes: ModeSet, speeds: FloatArray, n: int
-               ) -> tuple[FloatArray, FloatArray | None]:
-    """The full model's ``n`` lowest damped frequencies at ``speeds`` and their own error
-    (None where not estimated): a sparse system's projected on its lowest
-    :data:`~wheeliso.models.damped.REFERENCE_MODES` modes (at least ``2 n + 2``, and
-    every one up to a nearly overdamped mode among the ``n`` lowest) and
-    their residual vectors (:func:`~wheeliso.models.damped.projected_reference`), failing
-    that on all the mode set's, else :func:`reference_frequencies` (ARPACK, refined)."""
-    system, m = modes.system, modes.phi.shape[1]
-    need = modes_of_the_lowest(system, modes.w2, modes.phi, n)  # a high mode among them
-    for k in dict.fromkeys((min(max(REFERENCE_MODES, 2 * n + 2, need), m), m)):
-        if not system.is_sparse or k + REFERENCE_BLOCKS * modes.static().shape[1] > (
-                REFERENCE_MAX_VECTORS):
-            break
-        blocks = modes.blocks(REFERENCE_BLOCKS) if k == m else residual_blocks(
-            system, modes.phi[:, :k], modes.stiffness, modes.static(), REFERENCE_BLOCKS)
-        got = projected_reference(system, modes.phi[:, :k], blocks, speeds, n)
-        if got is not None:
-            return got
-    solved = [reference_frequencies(system, s, n, stiffness=modes.stiffness) for s in speeds]
-    ref = np.array([f for f, _ in solved])
-    if any(r is None for _, r in solved):
-        return ref, None
-    return ref, np.abs(ref - np.array([r for _, r in solved])) / ref
 
 
 def choose_n_modes(

@@ -38,7 +38,15 @@ def _as_sparse_matrix(name: str, value: ArrayLike | Matrix, shape: tuple[int, in
 
 
 def _abs_max(a: Matrix) -> float:
-    return float(abs(a).max()) if np.prod(a.shape) else 0.0
+    """The largest ``|entry|`` of a dense or sparse ``a`` (0 for an empty one). A CSR or
+    CSC matrix without duplicate entries reads its stored entries alone: the number
+    scipy's ``abs(a).max()`` gives (the implicit zeros cannot raise a maximum of absolute
+    values), without making ``abs(a)`` and its conversion to COO."""
+    if not np.prod(a.shape):
+        return 0.0
+    if getattr(a, "format", None) in ("csr", "csc") and a.has_canonical_format:
+        return float(np.abs(a.data).max()) if a.nnz else 0.0
+    return float(abs(a).max())
 
 
 def _names(name: str, values: Sequence[str], count: int) -> tuple[str, ...]:
