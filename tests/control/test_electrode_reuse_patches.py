@@ -34,3 +34,18 @@ def test_electrodes_with_a_common_start_are_not_confused(paper_control_fe):
         _same(a, b)
     # the half and the whole segment are different laminations
     assert (sp.csr_array(want[0].system.K) != sp.csr_array(want[1].system.K)).nnz > 0
+
+
+def test_the_kept_terms_are_bounded(paper_control_fe, monkeypatch):
+    # past KEEP_TERMS electrodes of one FE data the store starts again from empty, and a
+    # lamination after that is still the one built with nothing kept
+    fe = paper_control_fe
+    monkeypatch.setattr(layers, "KEEP_TERMS", 2)
+    layers._TERMS.clear()
+    want = layers.piezo_platform(fe, patches=[Patch(0, 2, 0.5, 1.0)])
+    layers._TERMS.clear()
+    for kw in (dict(patches=[Patch(0, 2, 0.0, 0.5)]), dict(pairs=[(0, 2)]),
+               dict(patches=[Patch(0, 2, 0.5, 1.0)])):
+        got = layers.piezo_platform(fe, **kw)
+        assert len(layers._TERMS[fe.fe]) <= 2
+    _same(got, want)

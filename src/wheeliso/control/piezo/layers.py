@@ -285,6 +285,10 @@ def _checked_fe(system: SecondOrderSystem, electrodes: str, Rf: float,
 _TERMS: weakref.WeakKeyDictionary[Any, dict[tuple[bytes, LaminatedSection], ElectrodeTerms]]
 _TERMS = weakref.WeakKeyDictionary()
 
+#: Electrode terms kept per FE data at most (a sweep of layer thickness or material on one
+#: platform would otherwise keep every laminate's): kept again from empty past it.
+KEEP_TERMS = 256
+
 
 def _terms(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, elems: NDArray[np.int64],
            sec: LaminatedSection, inc: dict[str, float]) -> ElectrodeTerms:
@@ -293,6 +297,8 @@ def _terms(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, elems: NDArray
     known = _TERMS.setdefault(system.fe, {})
     key = (np.asarray(elems, dtype=np.int64).tobytes(), sec)
     if key not in known:
+        if len(known) >= KEEP_TERMS:
+            known.clear()
         known[key] = electrode_terms(mesh, X, elems, sec, inc)
     return known[key]
 
