@@ -38,6 +38,16 @@ def test_a_matrix_not_in_canonical_form_is_read_by_scipy() -> None:
     assert not unsorted.has_canonical_format and _abs_max(unsorted) == 3.0
 
 
+
+def test_the_largest_entry_in_size_may_be_negative_and_duplicates_are_summed() -> None:
+    # closed form: |-4| is the largest; the two stored 2 and -2 at (0, 0) are one entry 0
+    negative = sp.csr_matrix(np.array([[0.5, -4.0], [0.0, 1.0]]))
+    assert negative.has_canonical_format and _abs_max(negative) == 4.0
+    assert _abs_max(negative.tocsc()) == 4.0
+    twice = sp.csr_matrix((np.array([2.0, -2.0, 1.0]), np.array([0, 0, 1]),
+                           np.array([0, 2, 3])), shape=(2, 2))
+    assert not twice.has_canonical_format and _abs_max(twice) == 1.0
+
 def _chain(n: int = 6, sparse: bool = False) -> dict[str, Any]:
     K = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
     M = np.eye(n)
