@@ -121,23 +121,32 @@ def test_coarse_crossings_of_a_realisation_have_the_type_of_the_mode_at_their_sp
 @pytest.mark.parametrize("steps", [1, None], ids=["straight across", "continued"])
 def test_a_crossing_newton_reaches_from_neither_end_is_refined_on_the_continued_branch(
         steps, monkeypatch):
-    # CASES[3]: branch 5's crossings (a forward whirl) at +-222.1 rad/s, in the grid's
+    # CASES[3]: branch 5's crossings (a forward whirl) at +-222.3 rad/s, in the grid's
     # steps from rest to +-235.9 rad/s, where Newton from either end of the step reaches
-    # another mode at the root; continued over CONTINUATION_STEPS steps inside, the branch reaches
-    # its own mode at the other end, and the crossing is refined on that path; with one
-    # step (Newton straight across) it is not
+    # another mode at the root; continued over CONTINUATION_STEPS steps inside, the branch
+    # reaches its own mode at the other end, and the crossing is refined on that path; with
+    # one step (Newton straight across) it is not. Refined on the grid step itself
+    # (critical_speeds refines it on the tracking's finer path inside, where Newton from
+    # the ends of a sub-step reaches it)
     from wheeliso.analysis import critical_refine
+    from wheeliso.analysis.modal import energy_factor
+    from wheeliso.analysis.nonlinear_modes import pencil
 
     if steps is not None:
         monkeypatch.setattr(critical_refine, "CONTINUATION_STEPS", steps)
     system, grid = _realised(CASES[3])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        got = critical_speeds(system, campbell(system, grid))
-    near = [c for c in got if c.branch == 5]
-    assert len(near) == 2 and all(0 < abs(c.speed) < grid[5] for c in near)
-    assert all(c.refined for c in near) == (steps is None)
-    for c in near if steps is None else ():
-        kind, d, gap = _mode_at(system, c.speed, c.order)
-        assert d < 1e-5 and gap > 1e-3
-        assert c.mode_type == kind == "forward"
+        d = campbell(system, grid)
+    p, U = pencil(system), energy_factor(physical_view(system))
+    f = np.abs(d.eigenvalues.imag)
+    g = f[:, 5] - np.abs(grid)
+    brackets = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)
+    assert brackets.tolist() == [3, 4]
+    got = [critical_refine.pencil_root(p, U, d, f, int(i), 5, 1.0) for i in brackets]
+    assert all(r is not None for r in got) == (steps is None)
+    for r in got if steps is None else ():
+        assert r is not None
+        kind, dist, gap = _mode_at(system, r[0], 1.0)
+        assert dist < 1e-5 and gap > 1e-3 and 0 < abs(r[0]) < grid[5]
+        assert kind == "forward"

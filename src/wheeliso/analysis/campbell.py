@@ -27,7 +27,13 @@ from wheeliso.analysis.modal import (
     row_solver,
     type_codes,
 )
-from wheeliso.analysis.nonlinear_modes import pencil, physical_modes_stack, physical_view
+from wheeliso.analysis.nonlinear_modes import (
+    Pencil,
+    pencil,
+    physical_modes_stack,
+    physical_rows,
+    physical_view,
+)
 from wheeliso.as_data import AsData
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
@@ -131,16 +137,15 @@ def _phases(step: FloatArray) -> ComplexArray:
 
 
 def _modes(system: SecondOrderSystem, w: FloatArray,
-           progress: Callable[[int], None] | None, solve: RowSolver | None
+           progress: Callable[[int], None] | None, solve: RowSolver | Pencil
            ) -> tuple[ComplexArray, ComplexArray, ComplexArray | None, NDArray[np.intp]]:
     """The modes over the grid with each mode's displacements a row, ``(N, n, n_dofs)``
     (``solve``, :func:`~wheeliso.analysis.modal.row_solver`'s, in batches of
-    :data:`CHUNK` speeds, with the energy-weighted rows); without it, a realisation's
-    physical modes followed over the whole grid at once (no weighted rows: None)."""
-    if solve is None:
-        p = pencil(system)
-        assert p is not None
-        lam, vec, count = physical_modes_stack(system, w, p)
+    :data:`CHUNK` speeds, with the energy-weighted rows); with a realisation's
+    :func:`~wheeliso.analysis.nonlinear_modes.pencil` instead, its physical modes
+    followed over the whole grid at once (no weighted rows: None)."""
+    if isinstance(solve, Pencil):
+        lam, vec, count = physical_modes_stack(system, w, solve)
         if progress is not None:
             progress(w.size)
         return lam, np.swapaxes(vec, 1, 2), None, count
@@ -218,17 +223,27 @@ def campbell(
         raise InputError(f"speeds must be a 1-D grid of at least 2 values, got shape {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(np.diff(w) <= 0):
         raise InputError("speeds must be finite and strictly increasing")
-    solve = None if system.internal_dofs and pencil(system) is not None else row_solver(system)
-    lam, vt, wt, count = _modes(system, w, progress, solve)
-    if vt.shape[2] != system.n_dofs:  # a realisation: its physical coordinates
+    p = pencil(system) if system.internal_dofs else None
+    if p is None:
+        solve = row_solver(system)
+        lam, vt, wt, count = _modes(system, w, progress, solve)
+    else:  # a realisation: its physical coordinates; between grid speeds, continued from them
+        lam, vt, wt, count = _modes(system, w, progress, p)
+        solve = physical_rows(system, p, w, lam, np.swapaxes(vt, 1, 2))
         system = physical_view(system)
     # branches: the modes that vibrate at every speed (overdamped ones have no frequency)
     n_keep = int(count.min())
     if n_keep == 0:
         raise InputError(f"{system.name}: no oscillatory mode at some speed (all overdamped)")
     lam, vt = lam[:, :n_keep], vt[:, :n_keep]
-    wt = vt @ energy_factor(system).T if wt is None else wt[:, :n_keep]
-    perm, step = track(lam, wt, w, solve)
+    if wt is None:  # a realisation: matched on unit rows, its physical shapes' MAC (their
+        # kinetic energy is under one, some in the internal coordinates); phases as before
+        wt = vt @ energy_factor(system).T
+        perm, _ = track(lam, wt / np.linalg.norm(wt, axis=2, keepdims=True), w, solve)
+        inner = np.conj(wt[:-1]) @ np.swapaxes(wt[1:], 1, 2)
+        step = np.angle(inner[np.arange(w.size - 1)[:, None], perm[:-1], perm[1:]])
+    else:
+        perm, step = track(lam, wt[:, :n_keep], w, solve)
     # branches in order of frequency at the first speed; of a degenerate pair
     # (x/y at rest) the one lower at the last speed (backward whirl) first
     f = np.abs(np.take_along_axis(lam[[0, -1]], perm[[0, -1]], axis=1).imag)

@@ -44,7 +44,7 @@ from wheeliso.analysis.critical_refine import (
     unresolved_step,
 )
 from wheeliso.analysis.modal import MODE_TYPES, RowSolver, energy_factor, row_solver, type_codes
-from wheeliso.analysis.nonlinear_modes import pencil, physical_view
+from wheeliso.analysis.nonlinear_modes import Pencil, pencil, physical_rows, physical_view
 from wheeliso.disturbance import Disturbance, Harmonic
 from wheeliso.errors import InputError
 from wheeliso.models.system import SecondOrderSystem
@@ -216,7 +216,7 @@ def critical_speeds(
     kept = kept_modes(system) if p is None else None  # set up once for every root
     omega = np.abs(diagram.eigenvalues.imag)
     jumped = jumps(omega, w)  # (N - 1, branches), the same for every order's line
-    steps = _Steps(system, U) if p is None else None  # finer paths of unresolved steps
+    steps = _Steps(system, U, p)  # finer paths of unresolved steps
     found: list[CriticalSpeed] = []
     at_root: list[tuple[int, float, np.ndarray]] = []  # a refined crossing's mode there
     for k in orders:
@@ -269,10 +269,11 @@ def _merged(found: list[CriticalSpeed]) -> list[CriticalSpeed]:
 class _Steps:
     """The finer paths inside unresolved grid steps (:func:`unresolved_step`,
     :func:`resolved_step`), each made once for every branch and order, with the row
-    solver set up on first use."""
+    solver set up on first use (a realisation's: its physical modes, ``p`` its pencil,
+    continued from rest as the diagram's are)."""
 
-    def __init__(self, system: SecondOrderSystem, U: np.ndarray) -> None:
-        self.system, self.U = system, U
+    def __init__(self, system: SecondOrderSystem, U: np.ndarray, p: Pencil | None) -> None:
+        self.system, self.U, self.p = system, U, p
         self.solve: RowSolver | None = None
         self.paths: dict[int, CampbellResult | None] = {}
 
@@ -283,7 +284,8 @@ class _Steps:
                 self.paths[i] = None
             else:
                 if self.solve is None:
-                    self.solve = row_solver(self.system)
+                    self.solve = (row_solver(self.system) if self.p is None else
+                                  physical_rows(self.system, self.p, diagram.speeds))
                 self.paths[i] = resolved_step(self.solve, self.U, diagram, i)
         return self.paths[i]
 

@@ -181,9 +181,13 @@ def refine(kept: KeptModes, U: np.ndarray, diagram: CampbellResult, omega: np.nd
 
 
 def _point(diagram: CampbellResult, U: np.ndarray, j: int) -> PathPoint:
-    """Grid speed ``j`` of ``diagram`` as a point of a path (its branches in order)."""
+    """Grid speed ``j`` of ``diagram`` as a point of a path (its branches in order; the
+    weighted rows at unit norm, as the tracking's: a realisation's physical shapes have
+    less than unit kinetic energy, the rest in its internal coordinates)."""
     vt = np.ascontiguousarray(diagram.shapes[j].T)  # branch order, each a row
-    return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, vt @ U.T
+    wt = vt @ U.T
+    return float(diagram.speeds[j]), diagram.eigenvalues[j], vt, wt / np.linalg.norm(
+        wt, axis=1, keepdims=True)
 
 
 def unresolved_step(U: np.ndarray, diagram: CampbellResult, i: int) -> bool:

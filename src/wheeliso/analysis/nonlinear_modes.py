@@ -29,16 +29,17 @@ up to :data:`EXTRA_MODES` beyond the ones the mode lists keep.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from wheeliso.models.modal_basis import oscillatory
 from wheeliso.models.system import ModalBasis, SecondOrderSystem
 
-__all__ = ["EXTRA_MODES", "Pencil", "follow", "pencil", "physical_modes_stack",
-           "physical_view"]
+__all__ = ["EXTRA_MODES", "Pencil", "PhysicalRows", "follow", "pencil",
+           "physical_modes_stack", "physical_rows", "physical_view"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -291,22 +292,6 @@ def _step(p: Pencil, speed: float, s: ComplexArray, x: ComplexArray
     return s1, x1, bool(done.all() and not _duplicates(p, s1, x1))
 
 
-def _path(w: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The continuation paths from rest: up through the speeds >= 0, down through the
-    negative ones, with steps at most the largest ``|speed|`` over :data:`MIN_STEPS`."""
-    top = float(np.max(np.abs(w), initial=0.0))
-    h = top / MIN_STEPS if top > 0 else 1.0
-
-    def fill(targets: FloatArray) -> FloatArray:
-        pts = np.unique(np.concatenate([[0.0], targets]))
-        steps = np.maximum(1, np.ceil(np.diff(pts) / h).astype(int))
-        parts = [np.linspace(a, b, m + 1)[1:] for a, b, m in zip(pts[:-1], pts[1:], steps,
-                                                               strict=True)]
-        return np.concatenate([[0.0], *parts]) if parts else np.array([0.0])
-
-    return fill(w[w >= 0.0]), -fill(-w[w < 0.0])[1:]
-
-
 def _kept(system: SecondOrderSystem, n: int) -> int:
     """Modes the lists keep: a basis's modes (not its residual vectors), else all."""
     return n if system.basis is None or system.basis.n_modes is None else min(
@@ -319,36 +304,75 @@ def physical_modes_stack(system: SecondOrderSystem, speeds: FloatArray, p: Penci
     its :func:`pencil` ``p``): eigenvalues ``(N, k)``, physical shapes ``(N, n, k)`` and
     the number of oscillatory modes per speed, ``k`` the modes tracked (the modes kept
     and :data:`EXTRA_MODES` more, at most ``n``)."""
-    w = np.atleast_1d(np.asarray(speeds, dtype=float))
-    n = p.M.shape[0]
-    keep = _kept(system, n)
-    k = min(n, keep + EXTRA_MODES)
-    *rest, ok = _rest(p, k)
-    found: dict[float, tuple[ComplexArray, ComplexArray]] = {0.0: (rest[0], rest[1])}
-    failed: list[float] = [] if ok else [0.0]
-    if not np.any(p.G):  # without gyroscopic coupling T does not depend on the speed
-        found.update({float(v): found[0.0] for v in w})
-    for path in _path(w) if np.any(p.G) else ():
-        s, x = found[0.0]
-        for speed in path:
-            if speed == 0.0:
-                continue
-            s, x, ok = _step(p, float(speed), s, x)
-            found[float(speed)] = (s, x)
-            if not ok:
-                failed.append(float(speed))
-    if failed:
-        warnings.warn(f"{system.name}: the physical modes did not converge at "
-                      f"{len(failed)} speeds (first {failed[0]:.6g} rad/s)", stacklevel=3)
-    lam = np.stack([found[float(v)][0] for v in w])
-    vec = np.stack([found[float(v)][1].T for v in w])
+    lam, vt, _, count = physical_rows(system, p, np.atleast_1d(np.asarray(speeds, dtype=float))
+                                      )(speeds)
+    return lam, np.swapaxes(vt, 1, 2), count
+
+
+def _ordered(p: Pencil, lam: ComplexArray, vec: ComplexArray, keep: int
+             ) -> tuple[ComplexArray, ComplexArray, NDArray[np.intp]]:
+    """Modes ``lam`` (N, k), ``vec`` (N, n, k) sorted by frequency (oscillatory first),
+    the shapes at unit kinetic energy of the full vector, and how many of them count."""
     osc = oscillatory(lam)
     order = np.argsort(np.where(osc, lam.imag, np.inf), axis=1, kind="stable")
     lam = np.take_along_axis(lam, order, axis=1)
     vec = np.take_along_axis(vec, order[:, None, :], axis=2)
-    norms = np.sqrt(np.stack([p.kinetic(lam[i], vec[i]) for i in range(w.size)]))
+    norms = np.sqrt(np.stack([p.kinetic(lam[i], vec[i]) for i in range(lam.shape[0])]))
     vec = vec / np.where(norms > 0, norms, 1.0)[:, None, :]
     return lam, vec, np.minimum(osc.sum(axis=1), keep)
+
+
+#: :func:`physical_rows`'s function, :func:`~wheeliso.analysis.modal.row_solver`'s form.
+PhysicalRows = Callable[[ArrayLike], tuple[ComplexArray, ComplexArray, ComplexArray,
+                                           NDArray[np.intp]]]
+
+
+def physical_rows(system: SecondOrderSystem, p: Pencil, grid: FloatArray,
+                  lam: ComplexArray | None = None, vec: ComplexArray | None = None
+                  ) -> PhysicalRows:
+    """:func:`physical_modes_stack`'s modes at speeds inside ``grid`` (what tracking
+    solves between grid speeds), in :func:`~wheeliso.analysis.modal.row_solver`'s form:
+    eigenvalues, physical rows, the same times ``U^T`` (``U``: the physical ``M``'s
+    Cholesky factor) at unit norm and the count. Each speed's modes are continued from the nearest
+    speed solved so far (the grid's modes ``lam`` (N, k), ``vec`` (N, n, k) where given,
+    else rest, and the speeds of this call: up from rest through those >= 0, down through
+    the others) in equal steps of at most the largest ``|grid|`` over :data:`MIN_STEPS`."""
+    top = float(np.max(np.abs(grid), initial=0.0))
+    h = top / MIN_STEPS if top > 0 else 1.0
+    known: dict[float, tuple[ComplexArray, ComplexArray]] = {}
+    if lam is not None and vec is not None:
+        known.update({float(v): (lam[i], vec[i].T) for i, v in enumerate(grid)})
+    U = np.linalg.cholesky(p.M).T
+    n = p.M.shape[0]
+    keep = _kept(system, n)
+
+    def solve(speeds: ArrayLike) -> tuple[ComplexArray, ComplexArray, ComplexArray,
+                                          NDArray[np.intp]]:
+        w = np.atleast_1d(np.asarray(speeds, dtype=float)).tolist()
+        failed: list[float] = []
+        if not known:
+            s, x, ok = _rest(p, min(n, keep + EXTRA_MODES))
+            known[0.0], failed = (s, x), [] if ok else [0.0]
+        # up from rest through the speeds >= 0, down through the negative ones
+        for v in sorted(set(w), key=lambda v: (v < 0.0, abs(v))):
+            a = min(known, key=lambda u: (abs(u - v), u))  # the nearest solved
+            s, x = known[a]
+            m = int(np.ceil(abs(v - a) / h)) if np.any(p.G) else 0  # T(s) speed-free
+            for speed in np.linspace(a, v, m + 1)[1:]:
+                s, x, ok = _step(p, float(speed), s, x)
+                if not ok:
+                    failed.append(float(speed))
+            known[v] = s, x
+        if failed:
+            warnings.warn(f"{system.name}: the physical modes did not converge at "
+                          f"{len(failed)} speeds (first {failed[0]:.6g} rad/s)", stacklevel=4)
+        ls, vs, count = _ordered(p, np.stack([known[v][0] for v in w]),
+                                 np.stack([known[v][1].T for v in w]), keep)
+        vt = np.swapaxes(vs, 1, 2)
+        wt = vt @ U.T
+        return ls, vt, wt / np.linalg.norm(wt, axis=2, keepdims=True), count
+
+    return solve
 
 
 def follow(p: Pencil, speed: float, s0: complex, x0: ComplexArray
