@@ -5,7 +5,8 @@ energy-weighted modal assurance criterion solved as an assignment problem), not 
 sorting frequencies, so branches keep their identity where their curves cross. Where a
 match between neighbouring speeds is unclear (on a coarse grid, two branches exchanging
 their shapes within one step), the modes are followed over that step bisected until every
-match is clear, as a fine grid would follow them (:mod:`wheeliso.analysis.campbell_tracking`).
+match is clear, as a fine grid would follow them (:mod:`wheeliso.analysis.campbell_tracking`);
+on a realisation, with its physical modes (:mod:`wheeliso.analysis.nonlinear_modes`).
 """
 
 from __future__ import annotations

@@ -7,7 +7,9 @@ Where a match between neighbouring speeds is unclear (MAC below :data:`MAC_CLEAR
 wide step (over :data:`RESOLUTION` of the span) has two modes change order, the modes are
 followed over that step bisected (:func:`finer_path`, :func:`path_matches`), as a fine grid
 would follow them; :mod:`wheeliso.analysis.critical_refine` refines critical speeds on the
-same path.
+same path. A realisation's modes between grid speeds are its physical modes continued from
+the nearest speed solved (:func:`wheeliso.analysis.nonlinear_modes.physical_rows`), and
+its weighted rows are at unit norm (its physical shapes' kinetic energy is under one).
 """
 
 from __future__ import annotations
