@@ -28,6 +28,7 @@ up to :data:`EXTRA_MODES` beyond the ones the mode lists keep.
 
 from __future__ import annotations
 
+import bisect
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -342,9 +343,11 @@ def physical_rows(system: SecondOrderSystem, p: Pencil, grid: FloatArray,
     known: dict[float, tuple[ComplexArray, ComplexArray]] = {}
     if lam is not None and vec is not None:
         known.update({float(v): (lam[i], vec[i].T) for i, v in enumerate(grid)})
+    keys = sorted(known)  # the speeds solved, for the nearest one's lookup
     U = np.linalg.cholesky(p.M).T
     n = p.M.shape[0]
     keep = _kept(system, n)
+    spin = bool(np.any(p.G))  # else T(s) does not depend on the speed
 
     def solve(speeds: ArrayLike) -> tuple[ComplexArray, ComplexArray, ComplexArray,
                                           NDArray[np.intp]]:
@@ -352,16 +355,19 @@ def physical_rows(system: SecondOrderSystem, p: Pencil, grid: FloatArray,
         failed: list[float] = []
         if not known:
             s, x, ok = _rest(p, min(n, keep + EXTRA_MODES))
-            known[0.0], failed = (s, x), [] if ok else [0.0]
+            known[0.0], failed, keys[:] = (s, x), [] if ok else [0.0], [0.0]
         # up from rest through the speeds >= 0, down through the negative ones
         for v in sorted(set(w), key=lambda v: (v < 0.0, abs(v))):
-            a = min(known, key=lambda u: (abs(u - v), u))  # the nearest solved
+            i = bisect.bisect_left(keys, v)  # the nearest solved: one of two neighbours
+            a = min(keys[max(i - 1, 0):i + 1], key=lambda u: (abs(u - v), u))
             s, x = known[a]
-            m = int(np.ceil(abs(v - a) / h)) if np.any(p.G) else 0  # T(s) speed-free
+            m = int(np.ceil(abs(v - a) / h)) if spin else 0
             for speed in np.linspace(a, v, m + 1)[1:]:
                 s, x, ok = _step(p, float(speed), s, x)
                 if not ok:
                     failed.append(float(speed))
+            if v not in known:
+                bisect.insort(keys, v)
             known[v] = s, x
         if failed:
             warnings.warn(f"{system.name}: the physical modes did not converge at "
