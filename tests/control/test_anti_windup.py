@@ -131,6 +131,7 @@ def test_far_limit_the_clipped_lqg_run_is_the_linear_one(lqg):
     np.testing.assert_allclose(sim.output("Fx_out"), exact, atol=1e-5 * np.abs(exact).max())
 
 
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
 def test_clipped_lqg_matches_the_saturated_loop_written_by_hand(lqg):
     system, loops, law = lqg
     demand = np.abs(_run(system, loops, law, 1e9).va_linear).max()

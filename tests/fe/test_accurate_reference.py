@@ -153,6 +153,7 @@ def _old_floor(s, rows, speeds: np.ndarray) -> float:  # type: ignore[no-untyped
     return worst
 
 
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
 def test_a_basis_the_old_floor_passed_on_a_fine_mesh_is_refused(fine) -> None:  # type: ignore[no-untyped-def]
     """128 elements per segment (past the design file's cap; through the API): the 8
     modes are 1e-2 from the direct solves, within 10 times the old floor (4.9e-3: the old

@@ -45,6 +45,7 @@ def test_same_bytes_as_drawn_in_turn(paper_analysis: DesignAnalysis, tmp_path: P
 
 
 @linux
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
 def test_an_analysis_that_cannot_be_pickled_is_drawn_by_the_caller(
         paper_analysis: DesignAnalysis, tmp_path: Path,
         monkeypatch: pytest.MonkeyPatch) -> None:
@@ -61,6 +62,7 @@ def test_an_analysis_that_cannot_be_pickled_is_drawn_by_the_caller(
 
 
 @linux
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
 def test_a_failing_drawer_leaves_its_figures_to_the_caller(
         paper_analysis: DesignAnalysis, tmp_path: Path,
         monkeypatch: pytest.MonkeyPatch) -> None:

@@ -20,6 +20,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from scipy.optimize import linear_sum_assignment
 
 from wheeliso import campbell, rpm
@@ -32,6 +33,7 @@ from wheeliso.structure.modal_file import load_structure
 ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
 def test_a_veering_inside_one_coarse_step_is_followed_as_on_a_fine_grid():
     d = load_design(ROOT / "examples" / "zhou_li_2012_on_bus.toml")[0]
     system = couple(free_base_model(d.wheel, d.support),
