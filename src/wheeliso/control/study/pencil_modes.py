@@ -37,7 +37,7 @@ __all__ = ["pencil_modes", "closed_modes", "STEPS", "COLLAPSED"]
 ComplexArray = NDArray[np.complex128]
 
 #: Solves of inverse iteration per mode (one LU): each takes the other modes' share down
-#: by |lam - lam_dense| / gap, about 2e-3 on the paper's platform.
+#: by ``abs(lam - lam_dense) / gap``, about 2e-3 on the paper's platform.
 STEPS = 3
 
 #: Kinetic-energy MAC above which two shapes of distinct eigenvalues are taken as one
