@@ -17,17 +17,12 @@ coordinates (physical and internal) at its speed.
 from __future__ import annotations
 
 import warnings
-from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from wheeliso import ElasticSupport, RigidBody, Wheel, campbell
-from wheeliso import reduced_model as reduced
-from wheeliso.fe.viscoelastic import FractionalDerivative
-from wheeliso.models.moduli import Modulus, ModulusTerm
-from wheeliso.models.realisation import realise
-from wheeliso.pipeline.time_domain import realisation_band
+from realised_cases import first_order_eig, realised
+from wheeliso import campbell
 
 #: flywheel mass, It, Ip; base mass, inertias; support stiffnesses (3 N/m, 3 N m/rad);
 #: h_AS, h_AF, h_AO [m]; the material's share of the stiffness; its E_inf / E_0, tau [s],
@@ -44,37 +39,16 @@ CASES = [
 ]
 
 
-def _realised(case):
-    mf, it, ip, mb, bx, by, bz, *k = case[:13]
-    h_as, h_af, h_ao, share, ratio, tau, alpha, top = case[13:]
-    wheel = Wheel(flywheel=RigidBody(mf, (it, it, ip), name="flywheel"),
-                  base=RigidBody(mb, (bx, by, bz), name="base"))
-    s = reduced(wheel, ElasticSupport.proportional(k, h_AS=h_as, h_AF=h_af, h_AO=h_ao,
-                                                   beta=0.0))
-    K = np.asarray(s.K, dtype=float)
-    material = FractionalDerivative(E_0=1.0e6, E_inf=ratio * 1.0e6, tau=tau, alpha=alpha)
-    term = ModulusTerm(K=share * K, modulus=Modulus(material,
-                                                    float(material.modulus(10.0).real), "pad"))
-    s = replace(s, K=(1 - share) * K, moduli=(term,))
-    grid = np.linspace(-top, top, 9)
-    lo, hi = realisation_band(s, grid, (1.0,))
-    return realise(s, f_min_hz=lo, f_max_hz=hi)[0], top
-
-
 def _full_eigenvalues(system, speed):
     """numpy's eig of the first-order form of every coordinate (upper half-plane)."""
-    M, C, K, G = (np.asarray(a, dtype=float) for a in (system.M, system.C, system.K,
-                                                        system.G1))
-    n = M.shape[0]
-    Mi = np.linalg.inv(M)
-    lam = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)],
-                                      [-Mi @ K, -Mi @ (C + speed * G)]]))
+    lam = first_order_eig(system, speed)[0]
     return lam[lam.imag > 0]
 
 
 @pytest.mark.parametrize("case", CASES, ids=["case8", "case28"])
 def test_coarse_branches_of_a_realisation_are_those_of_a_dense_grid(case):
-    system, top = _realised(case)
+    system, grid = realised(case)
+    top = grid[-1]
     assert system.internal_dofs
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the physical modes' convergence

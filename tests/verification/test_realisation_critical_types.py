@@ -23,19 +23,14 @@ itself is tested elsewhere: tests/unit/test_modal.py).
 from __future__ import annotations
 
 import warnings
-from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from wheeliso import ElasticSupport, RigidBody, Wheel, campbell, critical_speeds
-from wheeliso import reduced_model as reduced
+from realised_cases import first_order_eig, realised
+from wheeliso import campbell, critical_speeds
 from wheeliso.analysis.modal import MODE_TYPES, type_codes
 from wheeliso.analysis.nonlinear_modes import physical_view
-from wheeliso.fe.viscoelastic import FractionalDerivative
-from wheeliso.models.moduli import Modulus, ModulusTerm
-from wheeliso.models.realisation import realise
-from wheeliso.pipeline.time_domain import realisation_band
 
 #: flywheel mass, It, Ip; base mass, inertias; support stiffnesses (3 N/m, 3 N m/rad);
 #: h_AS, h_AF, h_AO [m]; the material's share of the stiffness; its E_inf / E_0, tau [s],
@@ -63,34 +58,14 @@ CASES = [
 FAST = (2,)
 
 
-def _realised(case):
-    mf, it, ip, mb, bx, by, bz, *k = case[:13]
-    h_as, h_af, h_ao, share, ratio, tau, alpha, top = case[13:]
-    wheel = Wheel(flywheel=RigidBody(mf, (it, it, ip), name="flywheel"),
-                  base=RigidBody(mb, (bx, by, bz), name="base"))
-    s = reduced(wheel, ElasticSupport.proportional(k, h_AS=h_as, h_AF=h_af, h_AO=h_ao,
-                                                   beta=0.0))
-    K = np.asarray(s.K, dtype=float)
-    material = FractionalDerivative(E_0=1.0e6, E_inf=ratio * 1.0e6, tau=tau, alpha=alpha)
-    term = ModulusTerm(K=share * K, modulus=Modulus(material,
-                                                    float(material.modulus(10.0).real), "pad"))
-    s = replace(s, K=(1 - share) * K, moduli=(term,))
-    grid = np.linspace(-top, top, 9)
-    lo, hi = realisation_band(s, grid, (1.0,))
-    return realise(s, f_min_hz=lo, f_max_hz=hi)[0], grid
-
-
 def _mode_at(system, speed, k):
     """Type of the mode of frequency ``k |speed|`` at ``speed``, its distance to that
     frequency [rad/s] and the next mode's (numpy eig of every coordinate)."""
-    M, C, K, G = (np.asarray(a, dtype=float) for a in (system.M, system.C, system.K,
-                                                        system.G1))
+    M = np.asarray(system.M, dtype=float)
     n = M.shape[0]
-    Mi = np.linalg.inv(M)
-    lam, vec = np.linalg.eig(np.block([[np.zeros((n, n)), np.eye(n)],
-                                       [-Mi @ K, -Mi @ (C + speed * G)]]))
+    lam, vec = first_order_eig(system, speed)
     up = lam.imag > 0
-    lam, v = lam[up], vec[:n, up]
+    lam, v = lam[up], vec[:, up]
     d = np.abs(lam.imag - k * abs(speed))
     j = int(np.argmin(d))
     x = v[:, j] / np.sqrt((v[:, j].conj() @ M @ v[:, j]).real)
@@ -103,7 +78,7 @@ def _mode_at(system, speed, k):
                                                if i not in FAST else [])
                                   for i, c in enumerate(CASES)])
 def test_coarse_crossings_of_a_realisation_have_the_type_of_the_mode_at_their_speed(case):
-    system, grid = _realised(case)
+    system, grid = realised(case)
     assert system.internal_dofs
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the physical modes' convergence, unrefined ones
@@ -134,7 +109,7 @@ def test_a_crossing_newton_reaches_from_neither_end_is_refined_on_the_continued_
 
     if steps is not None:
         monkeypatch.setattr(critical_refine, "CONTINUATION_STEPS", steps)
-    system, grid = _realised(CASES[3])
+    system, grid = realised(CASES[3])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         d = campbell(system, grid)

@@ -10,53 +10,31 @@ matrices: its eigenvector of the eigenvalue nearest ``i k |W|``, physical rows."
 from __future__ import annotations
 
 import warnings
-from dataclasses import replace
 
 import numpy as np
 
-from wheeliso import ElasticSupport, RigidBody, Wheel, campbell, critical_speeds
-from wheeliso import reduced_model as reduced
+from realised_cases import first_order_eig, realised
+from wheeliso import campbell, critical_speeds
 from wheeliso.analysis.critical_refine import _root_between
 from wheeliso.analysis.nonlinear_modes import pencil
-from wheeliso.fe.viscoelastic import FractionalDerivative
-from wheeliso.models.moduli import Modulus, ModulusTerm
-from wheeliso.models.realisation import realise
-from wheeliso.pipeline.time_domain import realisation_band
 
-
-def _realised():
-    # tests/verification/test_realisation_critical_types.py's CASES[2] (a random design)
-    wheel = Wheel(flywheel=RigidBody(3.148, (0.08786, 0.08786, 0.01644), name="flywheel"),
-                  base=RigidBody(0.7904, (0.0456, 0.01301, 0.0409), name="base"))
-    k = [7.704e+04, 2.313e+04, 3.864e+05, 14.85, 1074, 348.9]
-    s = reduced(wheel, ElasticSupport.proportional(k, h_AS=0.06106, h_AF=0.03783,
-                                                   h_AO=0.1477, beta=0.0))
-    K = np.asarray(s.K, dtype=float)
-    material = FractionalDerivative(E_0=1.0e6, E_inf=1.814e6, tau=0.00012, alpha=0.8777)
-    term = ModulusTerm(K=0.6191 * K, modulus=Modulus(
-        material, float(material.modulus(10.0).real), "pad"))
-    s = replace(s, K=(1 - 0.6191) * K, moduli=(term,))
-    grid = np.linspace(-799.5, 799.5, 9)
-    lo, hi = realisation_band(s, grid, (1.0,))
-    return realise(s, f_min_hz=lo, f_max_hz=hi)[0], grid
+#: tests/verification/test_realisation_critical_types.py's CASES[2] (a random design)
+CASE = [3.148, 0.08786, 0.01644, 0.7904, 0.0456, 0.01301, 0.0409, 7.704e+04, 2.313e+04,
+        3.864e+05, 14.85, 1074, 348.9, 0.06106, 0.03783, 0.1477, 0.6191, 1.814, 0.00012,
+        0.8777, 799.5]
 
 
 def _mode(system, speed, f):
     """Eigenvalue nearest ``i f`` of the full first-order form at ``speed`` and its
     physical rows."""
-    M, C, K, G = (np.asarray(a, dtype=float) for a in (system.M, system.C, system.K,
-                                                        system.G1))
-    n = M.shape[0]
-    Mi = np.linalg.inv(M)
-    lam, vec = np.linalg.eig(np.block([[np.zeros((n, n)), np.eye(n)],
-                                       [-Mi @ K, -Mi @ (C + speed * G)]]))
+    lam, vec = first_order_eig(system, speed)
     j = int(np.argmin(np.abs(lam - 1j * f)))
-    phys = np.setdiff1d(np.arange(n), np.asarray(system.internal_dofs))
-    return complex(lam[j]), vec[:n, j][phys]
+    phys = np.setdiff1d(np.arange(system.n_dofs), np.asarray(system.internal_dofs))
+    return complex(lam[j]), vec[:, j][phys]
 
 
 def test_a_root_reached_at_the_conjugate_has_the_upper_half_plane_shape():
-    system, grid = _realised()
+    system, grid = realised(CASE)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         found = [c for c in critical_speeds(system, campbell(system, grid))
