@@ -11,7 +11,6 @@ them from the eigenvalues, by Sylvester's law of inertia, without solving for th
 
 from __future__ import annotations
 
-import hashlib
 import logging
 import math
 import threading
@@ -28,6 +27,7 @@ from scipy.optimize import brentq
 
 from wheeliso.errors import InputError
 from wheeliso.models.damped import REFERENCE_BLOCKS, REFERENCE_MAX_VECTORS
+from wheeliso.models.pencil import pattern_digest
 from wheeliso.models.system import SecondOrderSystem
 
 if TYPE_CHECKING:
@@ -167,7 +167,7 @@ class Inertia:
     def __init__(self, K: Any, M: Any) -> None:
         Kc, Mc = _clean(K), _clean(M)
         n = Kc.shape[0]
-        key = _digest(n, Kc, Mc)
+        key = pattern_digest(n, Kc, Mc)
         with _LOCK:
             got = _ANALYSES.get(key)
         if got is None:
@@ -211,17 +211,6 @@ def _clean(A: Any) -> Any:
     out.sum_duplicates()
     out.eliminate_zeros()
     return out
-
-
-def _digest(n: int, *mats: Any) -> bytes:
-    h = hashlib.blake2b(repr((n, [A.indices.dtype.str for A in mats])).encode(),
-                        digest_size=16)
-    for A in mats:
-        h.update(np.ascontiguousarray(A.indptr, dtype=np.int64).tobytes())
-        h.update(b"|")
-        h.update(np.ascontiguousarray(A.indices, dtype=np.int64).tobytes())
-        h.update(b"/")
-    return h.digest()
 
 
 def _analysis(n: int, K: Any, M: Any) -> _Analysis:

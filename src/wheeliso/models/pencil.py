@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 from wheeliso.models.system import SecondOrderSystem
 
-__all__ = ["EXTENDED", "KEEP_PATTERNS", "PATTERN_ENTRIES", "Pencil"]
+__all__ = ["EXTENDED", "KEEP_PATTERNS", "PATTERN_ENTRIES", "Pencil", "pattern_digest"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -73,7 +73,7 @@ class Pencil:
             A.eliminate_zeros()  # every entry left is in the union's pattern
             clean.append(A)
         # a pattern too large to keep is not looked up either (its digest costs time)
-        key = _digest(n, clean) if sum(A.nnz for A in clean) <= PATTERN_ENTRIES else None
+        key = pattern_digest(n, *clean) if sum(A.nnz for A in clean) <= PATTERN_ENTRIES else None
         with _LOCK:
             pattern = None if key is None else _PATTERNS.get(key)
         if pattern is None:
@@ -162,7 +162,11 @@ class Pencil:
         return np.asarray(out, dtype=complex), step
 
 
-def _digest(n: int, clean: list[Any]) -> bytes:
+def pattern_digest(n: int, *clean: Any) -> bytes:
+    """A digest of the sparsity patterns of the canonical sparse matrices ``clean`` of
+    order ``n`` (their index dtypes, ``indptr`` and ``indices``): the key of work that
+    depends on the patterns alone (this module's pencils, the overdamped count's
+    symbolic analyses)."""
     h = hashlib.blake2b(repr((n, [A.indices.dtype.str for A in clean])).encode(),
                         digest_size=16)
     for A in clean:
