@@ -53,3 +53,15 @@ def test_modal_convergence_ignores_a_record_of_another_system() -> None:
     want = w[:2] * np.sqrt(1 - zeta**2) / (2 * np.pi)
     # the modes are the coordinates: every basis holding the two is exact (to round-off)
     assert np.allclose(conv.reference_hz[0], want, rtol=1e-9, atol=0)
+
+
+def test_a_record_of_another_pair_is_counted_again_for_cs_own_damping() -> None:
+    # None means C's damping (bb = 1e-4, read by rayleigh_of): a record counted with
+    # bb = 1e-6 is no count of it, and C's pair grows the set to the five (closed form,
+    # as above)
+    modes = mode_set(_system(W, HEAVY), 4)
+    light = carrying(modes, 2, (AA, LIGHT), (2, 3, 4))
+    assert light.modes is modes
+    own = carrying(light, 2, None, (2, 3, 4))
+    assert own.modes.phi.shape[1] == 5 and own.candidates == (5,)
+    assert own.rayleigh is not None and np.isclose(own.rayleigh[1], HEAVY, rtol=1e-9)

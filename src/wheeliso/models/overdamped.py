@@ -260,14 +260,17 @@ def carrying(modes: ModeSet | Carried, n: int, rayleigh: tuple[float, float] | N
     :func:`~wheeliso.models.modal_basis.select_basis`, a study's per-design check).
 
     ``modes`` may be the :class:`Carried` of an earlier call: for the same ``n`` and
-    damping (``rayleigh`` the pair it counted with, or None) nothing is counted again and
-    its mode set is checked on with ``candidates`` as given (the record's own, for a
-    grown set its one size); for another ``n`` or pair its mode set is counted."""
-    if isinstance(modes, Carried):
-        if modes.n == n and (rayleigh is None or _pair(rayleigh) == modes.rayleigh):
-            return replace(modes, candidates=tuple(candidates))
-        modes = modes.modes
+    damping (``rayleigh``, or for None the pair :func:`rayleigh_of` reads from ``C``,
+    the pair it counted with) nothing is counted again and its mode set is checked on
+    with ``candidates`` as given (the record's own, for a grown set its one size); for
+    another ``n`` or pair (a record of a given pair equal to ``C``'s only to round-off
+    too) its mode set is counted."""
+    record = modes if isinstance(modes, Carried) else None
+    if record is not None:
+        modes = record.modes
     pair = rayleigh_of(modes.system) if rayleigh is None else _pair(rayleigh)
+    if record is not None and record.n == n and pair == record.rayleigh:
+        return replace(record, candidates=tuple(candidates))
     if pair is None:
         return Carried(modes, tuple(candidates), n, None)
     got = beyond_the_modes(modes.system, modes.w2, n, pair)
