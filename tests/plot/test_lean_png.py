@@ -72,3 +72,15 @@ def test_figure_saved_through_the_lean_canvas_shows_matplotlibs_pixels() -> None
     assert np.asarray(a)[:, :, 3].min() == 255  # matplotlib's own: opaque, as RGBA
     assert b.info["Author"] == "a test"
     assert b.info["Software"] == a.info["Software"] and b.info["dpi"] == a.info["dpi"]
+
+
+@pytest.mark.parametrize("shape", [(0, 5, 4), (5, 0, 4), (0, 0, 4)])
+def test_refuses_an_empty_image_as_matplotlib_does(shape: tuple[int, int, int]) -> None:
+    # the PNG specification (IHDR): width and height are 1 to 2^31 - 1; matplotlib's own
+    # writer (Pillow) raises ValueError "cannot write empty image" for a figure of size 0
+    with pytest.raises(ValueError, match=r"cannot write empty image; allowed: height and"):
+        png_bytes(np.zeros(shape, dtype=np.uint8), 72.0)
+    fig = Figure(figsize=(0.0, 2.0))
+    LeanCanvasAgg(fig)
+    with pytest.raises(ValueError, match="cannot write empty image"):
+        fig.savefig(BytesIO(), format="png", dpi=80)

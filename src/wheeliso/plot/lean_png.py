@@ -40,11 +40,15 @@ def png_bytes(rgba: Any, dpi: float, text: dict[str, str] | None = None) -> byte
     """An ``(height, width, 4)`` uint8 RGBA image as PNG bytes: RGB where it is opaque
     everywhere, RGBA otherwise, rows unfiltered, zlib at :data:`ZLIB_LEVEL`; ``dpi`` as
     its ``pHYs`` resolution (pixels per metre, rounded as Pillow rounds) and ``text`` as
-    ``tEXt`` chunks (latin-1)."""
+    ``tEXt`` chunks (latin-1). An empty image (height or width 0, which the PNG format
+    forbids) is refused with a ValueError, as matplotlib (Pillow) refuses it."""
     image = np.asarray(rgba)
     if image.ndim != 3 or image.shape[2] != 4 or image.dtype != np.uint8:
         raise ValueError(f"png_bytes: image of shape {image.shape} and type {image.dtype}; "
                          "allowed: (height, width, 4) uint8")
+    if image.shape[0] == 0 or image.shape[1] == 0:  # the PNG format: at least 1 x 1
+        raise ValueError(f"png_bytes: image of shape {image.shape}: cannot write empty "
+                         "image; allowed: height and width >= 1 (as matplotlib refuses it)")
     height, width, _ = image.shape
     opaque = bool((image[:, :, 3] == 255).all())
     channels = 3 if opaque else 4
