@@ -140,3 +140,16 @@ def test_the_costliest_figures_are_taken_first_equal_costs_in_writing_order() ->
     assert stems == ["spectra_force", "spectra_moment", "transmission_static",
                      "transmission_dynamic", "campbell"]
     assert sorted(drawing_order(figs)) == list(range(len(figs)))
+
+
+@linux
+def test_the_pool_and_its_processes_share_one_counter(tmp_path: Path) -> None:
+    """The counter the pool names is the one its processes take from: after the draw,
+    every figure taken once and the two workers' last takes past the end (each worker
+    takes until it finds none left: ``len(stems)`` taken, then one failed take each)."""
+    with ff.FigurePool(_tiny_figures(False, os.getpid()), ["a", "b", "c"], tmp_path,
+                       ff.FigureWriter(("png",)), 2) as pool:
+        assert pool._share is not None and pool.next is pool._share.counter
+        names = pool.finish()
+    assert names == ["a.png", "b.png", "c.png"]
+    assert pool.next.value == 3 + 2

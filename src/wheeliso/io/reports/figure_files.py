@@ -156,8 +156,6 @@ class FigurePool:
         self.children: list[tuple[Any, Any]] = []
         n = len(self.stems)
         workers = max(1, min(int(workers), n)) if sys.platform.startswith("linux") else 1
-        #: The shared counter of the figures taken (``None``: one process, no fork).
-        self.next: Any = None
         self._share: SharedFigures | None = None
         if workers == 1:
             return
@@ -165,10 +163,15 @@ class FigurePool:
 
         _warm_up()  # imported and loaded once here, before the forks
         ctx = multiprocessing.get_context("fork")
-        self.next = ctx.Value("i", 0)
-        self._share = SharedFigures(self.next, self.order, draw, self.stems, folder,
+        self._share = SharedFigures(ctx.Value("i", 0), self.order, draw, self.stems, folder,
                                     out.formats)
         self.children = self._share.fork(ctx, workers - 1)
+
+    @property
+    def next(self) -> Any:
+        """The shared counter of the figures taken, :class:`SharedFigures`' ``counter``
+        (``None``: one process, no fork)."""
+        return None if self._share is None else self._share.counter
 
     def __enter__(self) -> FigurePool:
         return self
