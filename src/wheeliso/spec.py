@@ -3,7 +3,10 @@
 Nothing here solves anything: a platform design holds its geometry, and its effective
 stiffness and equivalent support at S are derived by the pipeline's stages
 (:func:`wheeliso.pipeline.stages.equivalent_support`) when an analysis needs them. The
-paper's built-in designs live in :mod:`wheeliso.papers.zhou_li_2012`.
+paper's built-in designs live in :mod:`wheeliso.papers.zhou_li_2012`. A platform design
+holds its :class:`~wheeliso.fe.isolator.Isolator` as data (the paper's folded-beam
+geometry by default, a value made at run time): spec sits above ``fe`` in the layers
+(pyproject.toml's import-linter contract), so it imports ``fe`` at module level.
 """
 
 from __future__ import annotations
