@@ -10,6 +10,7 @@ once, none with ``--no-figures``; the CSV behind each figure is written in every
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import pytest
 
@@ -20,6 +21,8 @@ from wheeliso.io.reports.figure_files import FIGURE_FORMATS, parse_formats
 from wheeliso.io.reports.html import inline_svg
 from wheeliso.io.reports.write import report_files
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 STEMS = ("campbell", "transmission_static", "transmission_dynamic")  # the default design's
 CSVS = {f"{s}.csv" for s in STEMS}
@@ -119,3 +122,15 @@ def test_formats_and_no_figures_exclude_each_other(tmp_path):
     with pytest.raises(SystemExit) as exc:
         main(["analyze", "--out", str(tmp_path / "o"), "--no-figures", "--formats", "png"])
     assert exc.value.code == 2
+
+
+@pytest.mark.parametrize("command", ["analyze", "compare"])
+def test_an_empty_format_list_is_refused_not_read_as_the_default(command, tmp_path, capsys):
+    # --formats "" names no format: refused as parse_formats refuses it (above), not
+    # taken for the default png
+    designs = [] if command == "analyze" else [str(EXAMPLES / "zhou_li_2012.toml")] * 2
+    code = main([command, *designs, "--out", str(tmp_path / "o"), "--formats", ""])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "--formats = ''" in err and "png, svg, pdf" in err
+    assert not (tmp_path / "o").exists()

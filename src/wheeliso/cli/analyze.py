@@ -31,7 +31,8 @@ def _analyze(args: argparse.Namespace, argv: list[str]) -> int:
     from wheeliso.io.reports.write import report_files, write_report
     from wheeliso.pipeline import analyze_design, run_size
 
-    formats = () if args.no_figures else parse_formats(args.formats or "png")
+    asked = "png" if args.formats is None else args.formats  # "" names no format: refused
+    formats = () if args.no_figures else parse_formats(asked)
     workers = default_workers() if args.figure_workers is None else args.figure_workers
     if not 1 <= workers <= MAX_FIGURE_WORKERS * 16:
         raise InputError(f"--figure-workers = {workers}: allowed: a whole number in "

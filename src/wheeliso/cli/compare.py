@@ -68,7 +68,8 @@ def run_compare(args: argparse.Namespace, argv: list[str]) -> int:
         compare_size,
     )
 
-    formats = () if args.no_figures else parse_formats(args.formats or "png")
+    asked = "png" if args.formats is None else args.formats  # "" names no format: refused
+    formats = () if args.no_figures else parse_formats(asked)
     if len(args.designs) > MAX_DESIGNS:
         raise InputError(f"compare: {len(args.designs)} design files given; allowed: at "
                          f"most {MAX_DESIGNS}")
