@@ -29,7 +29,14 @@ from wheeliso.io.designfile.schema_wheel import SUPPORT, WHEEL
 from wheeliso.io.designfile.sections import parse_analysis, parse_control, parse_platform
 from wheeliso.io.designfile.spectrum import parse_spectrum
 from wheeliso.io.designfile.structure import parse_pointing, parse_structure
-from wheeliso.io.designfile.values import build, check_keys, check_speed_rpm, kind_of, read_table
+from wheeliso.io.designfile.values import (
+    build,
+    check_keys,
+    check_label,
+    check_speed_rpm,
+    kind_of,
+    read_table,
+)
 from wheeliso.models.support import ElasticSupport
 from wheeliso.papers import LEGACY_REFERENCE, REFERENCES
 from wheeliso.reading import DESIGN_FILE, read_toml
@@ -129,12 +136,7 @@ def parse_design(data: dict[str, Any], *, folder: Path | None = None
             f"{SCHEMA_VERSION} design files), got {kind_of(version)}"
         )
     check_keys(data, _TOP, "")
-    name = data.get("name", "user design")
-    if not isinstance(name, str):
-        raise InputError(f"name must be a string, got {kind_of(name)}")
-    if not name.strip() or len(name) > MAX_NAME_LENGTH or not name.isprintable():
-        raise InputError(f"name must be one printable line of 1 to {MAX_NAME_LENGTH} "
-                         f"characters, got {len(name)} characters: {name[:40]!r}")
+    name = check_label(data.get("name", "user design"), "name", MAX_NAME_LENGTH)
     ref = _reference(data)
 
     # the file's keys over the preset's

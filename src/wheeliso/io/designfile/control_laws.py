@@ -20,9 +20,10 @@ from __future__ import annotations
 from typing import Any
 
 from wheeliso.errors import InputError
+from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
 from wheeliso.io.designfile.schema import read, record
 from wheeliso.io.designfile.schema_laws import LAW_TABLES, LAWS, MAX_DESIGN_MODES
-from wheeliso.io.designfile.values import check_keys, kind_of
+from wheeliso.io.designfile.values import check_keys, check_label, kind_of
 
 __all__ = ["LAWS", "LAW_KEYS", "MAX_COMPARED_LAWS", "MAX_DESIGN_MODES", "parse_law",
            "parse_compare", "law_record", "laws_record"]
@@ -110,8 +111,8 @@ def parse_compare(c: dict[str, Any], velocity: tuple[float, str]) -> tuple[Any, 
             raise InputError(f"{where}.law must be one of {', '.join(LAWS)}, got "
                              f"{kind_of(law) if law is not None else 'nothing'}")
         check_keys(e, LAW_KEYS[law] | {"law", "name"}, f"{where}.")
-        name = e.get("name", law)
-        if not isinstance(name, str) or not name.strip() or name in names:
+        name = check_label(e.get("name", law), f"{where}.name", MAX_NAME_LENGTH)
+        if name in names:
             raise InputError(f"{where}.name must be a unique, non-empty label, got "
                              f"{kind_of(name)} (give `name` when a law appears twice)")
         names.add(name)

@@ -40,7 +40,14 @@ __all__ = [
     "read_height",
     "design_relative_file",
     "named_file",
+    "FORMULA_STARTS",
+    "check_label",
 ]
+
+#: First characters a spreadsheet reads as the start of a formula (OWASP, "CSV
+#: injection": ``=cmd|' /C calc'!A0`` runs a program when the CSV is opened): a label
+#: written into the CSVs (a design's ``name``, a compared law's) may not start with one.
+FORMULA_STARTS = ("=", "+", "-", "@")
 
 
 def check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
@@ -52,6 +59,22 @@ def check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
                 f"unknown key {quoted(where + key)}{hint}; allowed keys: "
                 f"{', '.join(sorted(allowed))}"
             )
+
+
+def check_label(value: Any, key: str, longest: int) -> str:
+    """``value`` as a label the reports and CSVs show: a string of one printable line of
+    1 to ``longest`` characters (no escape sequence reaches a terminal) that does not
+    start with one of :data:`FORMULA_STARTS`."""
+    if not isinstance(value, str):
+        raise InputError(f"{key} must be a string, got {kind_of(value)}")
+    if not value.strip() or len(value) > longest or not value.isprintable():
+        raise InputError(f"{key} must be one printable line of 1 to {longest} "
+                         f"characters, got {len(value)} characters: {value[:40]!r}")
+    if value.lstrip().startswith(FORMULA_STARTS):
+        raise InputError(f"{key} = {quoted(value)} starts with {value.lstrip()[0]!r}, "
+                         "which a spreadsheet opening the CSV files it labels reads as a "
+                         f"formula; allowed: a label not starting with {' '.join(FORMULA_STARTS)}")
+    return value
 
 
 def read_table(data: dict[str, Any], key: str, required: bool) -> dict[str, Any]:
