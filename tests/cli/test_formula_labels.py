@@ -63,3 +63,26 @@ def test_a_compared_laws_name_is_a_label_too(tmp_path, capsys) -> None:
 def test_a_formula_character_inside_a_label_is_text(tmp_path) -> None:
     design, _ = load_design(_named(tmp_path, '"Platform A = B + 2 @ 3000 rpm"'))
     assert design.name == "Platform A = B + 2 @ 3000 rpm"
+
+
+def _general(tmp_path: Path, fold_name: str, material: str) -> Path:
+    text = (EXAMPLES / "three_fold_platform.toml").read_text(encoding="utf-8")
+    for old, new in [('name = "three-fold"', f"name = {fold_name}"),
+                     ('material = "titanium"', f"material = {material}")]:
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = tmp_path / "d.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_a_fold_or_material_name_is_a_label_too(tmp_path, capsys) -> None:
+    # both reach summary.md and report.html ("Layout ..., material ..."): an escape
+    # sequence there would reach a terminal showing the summary
+    err = _refused(_general(tmp_path, '"fold \\u001b]0;x\\u0007"', '"titanium"'), tmp_path,
+                   capsys)
+    assert "platform.fold.name must be one printable line" in err and "\\x1b" in err
+    ti = ('{name = "@SUM(1)", youngs_modulus_Pa = 1.1e11, poisson_ratio = 0.34, '
+          'density_kg_m3 = 4430.0}')
+    err = _refused(_general(tmp_path, '"three-fold"', ti), tmp_path, capsys)
+    assert "platform.material.name = '@SUM(1)' starts with '@'" in err

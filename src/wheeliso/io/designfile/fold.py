@@ -25,13 +25,21 @@ from wheeliso.io.designfile.bounds import (
     MAX_LENGTH_M,
     MAX_MODULUS_PA,
     MAX_N_BEAMS,
+    MAX_NAME_LENGTH,
     MIN_DENSITY_KG_M3,
     MIN_LENGTH_M,
     MIN_MODULUS_PA,
 )
 from wheeliso.io.designfile.schema import read
 from wheeliso.io.designfile.schema_platform import GENERAL, GENERAL_KEYS, material_preset_name
-from wheeliso.io.designfile.values import build, check_keys, kind_of, read_number, read_positive
+from wheeliso.io.designfile.values import (
+    build,
+    check_keys,
+    check_label,
+    kind_of,
+    read_number,
+    read_positive,
+)
 
 __all__ = ["GENERAL_KEYS", "parse_general_platform", "read_material", "general_record",
            "default_h_AO", "control_segments", "general_platform_summary",
@@ -64,9 +72,7 @@ def read_material(value: Any, where: str) -> Material:
         g_mod = read_positive(value, "shear_modulus_Pa", where, None, **modulus)
     density = read_positive(value, "density_kg_m3", where, None, lo=MIN_DENSITY_KG_M3,
                             hi=MAX_DENSITY_KG_M3, unit="kg/m^3")
-    name = value.get("name", "custom")
-    if not isinstance(name, str):
-        raise InputError(f"{where}.name must be text, got {kind_of(name)}")
+    name = check_label(value.get("name", "custom"), f"{where}.name", MAX_NAME_LENGTH)
     return build(where, Material, e_mod, g_mod, density, name=name)
 
 
@@ -108,9 +114,7 @@ def _fold(t: Any, where: str) -> Fold:
     if len(segs) > MAX_FOLD_SEGMENTS:
         raise InputError(f"{where} has {len(segs)} segments; at most {MAX_FOLD_SEGMENTS} (every "
                          "pair of segments is checked for clearance)")
-    name = t.get("name", "custom")
-    if not isinstance(name, str):
-        raise InputError(f"{where}.name must be text, got {kind_of(name)}")
+    name = check_label(t.get("name", "custom"), f"{where}.name", MAX_NAME_LENGTH)
     return Fold(tuple(_segment(s, f"{where}.segment[{i + 1}]") for i, s in enumerate(segs)),
                 name=name)
 
