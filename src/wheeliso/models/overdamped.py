@@ -265,9 +265,9 @@ def carrying(modes: ModeSet | Carried, n: int, rayleigh: tuple[float, float] | N
     with ``candidates`` as given (the record's own, for a grown set its one size); for
     another ``n`` or pair (a record of a given pair equal to ``C``'s only to round-off
     too) its mode set is counted."""
-    record = modes if isinstance(modes, Carried) else None
-    if record is not None:
-        modes = record.modes
+    record: Carried | None = None
+    if isinstance(modes, Carried):
+        record, modes = modes, modes.modes
     pair = rayleigh_of(modes.system) if rayleigh is None else _pair(rayleigh)
     if record is not None and record.n == n and pair == record.rayleigh:
         return replace(record, candidates=tuple(candidates))
