@@ -261,3 +261,13 @@ def test_a_viscoelastic_design_is_evaluated_as_wheeliso_analyze_analyses_it():
     assert np.allclose(got, f, rtol=1e-3)
     peak = full.peaks_in_range["combined"]["Fx_out"].amplitude
     assert row.values["peak_Fx_out_N"] == pytest.approx(peak, rel=1e-3)
+
+
+def test_a_file_key_is_refused_as_not_a_number(tmp_path):
+    """A row of kind "other" (a file name, a table) reads "is not a number" (it read "is a
+    other key", the schema's kind name)."""
+    design = HEXAPOD.parent / "zhou_li_2012_from_bdf.toml"
+    with pytest.raises(InputError) as err:
+        load_study(_study(tmp_path, design, 'key = "platform.bdf"\nvalues = [1.0, 2.0]'))
+    assert ("study.parameters platform.bdf: platform.bdf is not a number; the numeric keys "
+            "of [platform] are ") in str(err.value)

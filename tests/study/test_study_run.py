@@ -228,3 +228,24 @@ def test_progress_gets_one_unit_per_design_and_the_stages(study_file, tmp_path, 
     again: list[int] = []
     rerun = _run(study_file(GRID), tmp_path / "out", progress=again.append, force=True)
     assert sum(again) == rerun.served + rerun.evaluated == 18
+
+
+@pytest.mark.parametrize(("design_stem", "study_name"), [
+    ("=calc", "study.toml"),  # a stem a spreadsheet reads as a formula
+    ("platform", "study\x1b[31m.toml"),  # an escape sequence in the study's file name
+])
+def test_the_best_design_reads_back_whatever_its_files_are_named(tmp_path, design_stem,
+                                                                  study_name):
+    """The written design is named after its base design and the study's file; where
+    those names would not make a label (values.check_label), it gets a plain one and still
+    loads (before: the loader refused the file the study wrote)."""
+    text = PLATFORM.read_text("utf-8")
+    lines = [ln for ln in text.splitlines() if not ln.startswith("name")]
+    design = tmp_path / f"{design_stem}.toml"
+    design.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    study = tmp_path / study_name
+    study.write_text(f'[study]\ndesign = "{design}"\n{GRID}', encoding="utf-8")
+    out = tmp_path / "out"
+    _run(study, out)
+    best, _ = load_design(out / "best_design.toml")
+    assert best.name == "the best design of a wheeliso study"

@@ -76,7 +76,7 @@ def key_row(document: Mapping[str, Any], key: str) -> KeyRow | None:
         what = (f"a list: vary one entry, {key}[0]" if k.kind == "vector" else
                 "a number, not a list" if indexed and k.kind in NUMERIC else
                 f"a {k.kind} key ({', '.join(k.choices)})" if k.choices else
-                f"a {k.kind} key, not a number")
+                "not a number" if k.kind == "other" else f"a {k.kind} key, not a number")
         numbers = ", ".join(numeric_keys(row)) or "none"
         raise InputError(f"study.parameters {key}: {table}.{leaf} is {what}; the numeric "
                          f"keys of [{table}] are {numbers}")
@@ -128,3 +128,4 @@ def check_in_row(row: KeyRow, document: Mapping[str, Any], key: str, label: str,
         unit = "" if row.unit == "-" else f" {row.unit}"
         raise InputError(f"study.parameters {key}: {label} = {v:g}{unit} is outside the "
                          f"key's range: {exc}") from None
+

@@ -17,7 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
+from wheeliso.errors import InputError
 from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
+from wheeliso.io.designfile.values import check_label
 from wheeliso.io.designfile.writer import design_toml
 from wheeliso.io.outfolder.folder import OutputFolder
 from wheeliso.progress import ProgressLike, Stages
@@ -114,18 +116,30 @@ def run_study(study: StudyFile, out: Path, *,
                     served=progress.served, files=tuple(files), out=out)
 
 
+def _best_name(document: dict[str, object], study: StudyFile, label: str) -> str:
+    """The written design's ``name``: the base design's name (a checked label) or its file's
+    stem, then the study's file name; where a file name would not make a label (an escape
+    sequence, a leading ``=``), the label without the file names, so the written design
+    reads back."""
+    base = str(document.get("name", study.design_path.stem))
+    name = f"{base}: {label} design of study {study.path.name}"[:MAX_NAME_LENGTH]
+    try:
+        return check_label(name, "name", MAX_NAME_LENGTH)
+    except InputError:
+        return f"the {label} design of a wheeliso study"
+
+
 def _design_text(study: StudyFile, outcome: StudyOutcome) -> str | None:
     if outcome.best is None:
         return None
     values = [outcome.best[p.key] for p in study.parameters]
     document = dict(study.design_document)
-    base = str(document.get("name", study.design_path.stem))
-    document["name"] = f"{base}: {outcome.best_label} design of study {study.path.name}"[
-        :MAX_NAME_LENGTH]
+    document["name"] = _best_name(document, study, outcome.best_label)
     design, settings = parse_point(document, study.design_path.parent, study.parameters,
                                    values)
     head = "".join(f"# {p.key} = {v!r} {p.unit}\n" for p, v in zip(study.parameters, values,
                                                                    strict=True))
-    return (f"# The {outcome.best_label} design of the {study.kind} study {study.path.name}"
+    shown = study.path.name if study.path.name.isprintable() else ascii(study.path.name)
+    return (f"# The {outcome.best_label} design of the {study.kind} study {shown}"
             f" (wheeliso study), written as {design_file_name(outcome.best_label)}:\n"
             + head + design_toml(design, settings))
