@@ -10,8 +10,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
-from wheeliso.analysis.campbell import campbell, mac_matrix
-from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.analysis.campbell import mac_matrix
+from wheeliso.analysis.critical import CriticalSpeed
+from wheeliso.analysis.critical_lowest import lowest_critical_speed
 from wheeliso.analysis.modal import ModalResult, damping_ratio, energy_factor, modal, mode_type
 from wheeliso.control.laws.law import ClosedLoop
 from wheeliso.control.piezo.loops import FeedbackLoops
@@ -33,18 +34,23 @@ def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSet
                            what: str, *, reduced: SecondOrderSystem | None = None
                            ) -> CriticalSpeed:
     """Lowest forward-whirl, imbalance-excited critical speed (order 1) of ``system``, on
-    its ``modal_reduction`` to ``settings.n_modes`` (``reduced``: that reduction, made)."""
+    its ``modal_reduction`` to ``settings.n_modes`` (``reduced``: that reduction, made):
+    the first such crossing that ``critical_speeds`` finds on the Campbell grid of
+    ``settings.campbell_points`` speeds from rest to ``settings.critical_search_max``,
+    found by :func:`~wheeliso.analysis.critical_lowest.lowest_critical_speed` (the grid
+    scanned by eigenvalues, the diagram made only where a branch meets the line)."""
     red = modal_reduction(system, min(settings.n_modes, system.n_dofs)) if (
         reduced is None) else reduced
     grid = np.linspace(0.0, settings.critical_search_max, settings.campbell_points)
-    found = [c for c in critical_speeds(red, campbell(red, grid))
-             if c.excited_by_imbalance and c.mode_type == "forward" and c.speed > 0]
-    if not found:
+    found = lowest_critical_speed(
+        red, grid, lambda c: c.excited_by_imbalance and c.mode_type == "forward"
+        and c.speed > 0)
+    if found is None:
         raise InputError(
             f"no forward-whirl critical speed of the {what} below critical_search_max = "
             f"{to_rpm(settings.critical_search_max):.0f} rpm; raise it or give speed"
         )
-    return found[0]
+    return found
 
 
 def critical_and_basis(system: SecondOrderSystem, loops: FeedbackLoops,
