@@ -13,22 +13,27 @@ crossing.
 A step from ``Wa`` to ``Wb`` is looked at (:func:`candidate_steps`) when
 
 * the number of oscillatory frequencies below the line differs at its two ends: a net
-  crossing, which needs no assumption (every branch starts above the line at rest, so the
-  first crossing of the grid always shows so); or
+  crossing; or
 * ``d(Wa) + d(Wb) <= L (Wb - Wa)``, with ``d`` the distance from the line to the nearest
   oscillatory frequency and ``L`` a bound on the slope of a branch less the line's: a
   branch on the line at a speed ``s`` of the step is within ``L (s - Wa)`` of it at ``Wa``
-  and ``L (Wb - s)`` at ``Wb``. This finds the steps where one branch crosses down and
-  another up (no net change of the count), which the tracked diagram finds too.
+  and ``L (Wb - s)`` at ``Wb``. This also finds a step where one branch crosses down and
+  another up (no net change of the count), which the tracked diagram finds.
 
-``L = k + SLOPE_MARGIN rho``, ``rho`` the spectral radius of ``M^-1 G1``: an undamped
-gyroscopic branch has ``d omega / d Omega = omega^2 g / (omega^2 m + kappa)`` (``m, g,
-kappa`` = ``x^H (M, i G1, K) x`` of its mode), so ``abs(d omega / d Omega) <= rho`` for
-``K >= 0`` (a flywheel's ``Ip / It``, below 2); :data:`SLOPE_MARGIN` covers light damping.
+Why the first suffices without damping, and what the second is for: an undamped
+gyroscopic branch (``M > 0``, ``K >= 0``) has ``d omega / d Omega = omega^2 g / (omega^2 m
++ kappa)``, ``m, g, kappa`` = ``x^H (M, i G1, K) x`` of its mode, and ``omega Omega g =
+omega^2 m - kappa``, so at ``Omega > 0`` its slope is ``(omega / Omega) (omega^2 - r) /
+(omega^2 + r)`` (``r = kappa / m >= 0``), at most ``omega / Omega``: a branch below the
+line ``k Omega`` is less steep than the line and stays below. Every crossing at
+``Omega > 0`` is then downward, and the count rises by one at each; damping bends this by
+O(zeta), which the distance test covers. The slope is also at most ``rho``, the spectral
+radius of ``M^-1 G1`` (``abs(g) <= rho m``; a flywheel's ``Ip / It``, below 2): ``L = k +
+SLOPE_MARGIN rho``, the margin for damping.
 
 What differs from the whole diagram (a refined root moves by less than ``XTOL`` at most):
-a run's diagram keeps the oscillatory modes of its own speeds (the whole one as many as
-the grid's speed with the fewest has); its tracking may bisect a step where two modes
+a run's diagram keeps the oscillatory modes of its own speeds (the whole diagram keeps at
+every speed as many as the grid's speed with the fewest has); its tracking may bisect a step where two modes
 change order more finely (the width of
 :data:`~wheeliso.analysis.campbell_tracking.RESOLUTION` is of its own, shorter span); and
 a crossing's ``branch`` is its index in the run's diagram (by frequency at the run's first

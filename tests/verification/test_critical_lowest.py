@@ -1,0 +1,201 @@
+"""The lowest accepted critical speed by the eigenvalue scan (analysis/critical_lowest.py).
+
+Independent sources: the whole Campbell diagram and ``critical_speeds`` on the same grid
+(the path the scan replaces: every crossing it finds must be found, with its speed, type
+and refinement); closed forms of undamped gyroscopic systems, where ``omega = k W`` at the
+``W > 0`` with ``(K - W^2 (k^2 M - i k G1)) x = 0``, i.e. ``1 / W^2`` the positive
+eigenvalues of the Hermitian pencil ``(k^2 M - i k G1, K)`` (scipy's ``eigh``; as in
+tests/unit/test_critical_refine.py), and the forward whirl's quadratic in ``W^2`` of a
+rigid rotor on an isotropic support; hand-made eigenvalues for the step test.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from wheeliso import ElasticSupport, SecondOrderSystem, campbell, critical_speeds, reduced_model
+from wheeliso.analysis.critical import XTOL, CriticalSpeed
+from wheeliso.analysis.critical_lowest import (
+    candidate_steps,
+    lowest_critical_speed,
+    slope_bound,
+)
+from wheeliso.control.study.damping_table import forward_critical_speed
+from wheeliso.control.study.settings import ActiveControlSettings
+from wheeliso.errors import InputError
+from wheeliso.models.modal_basis import modal_reduction
+from wheeliso.units import rpm
+
+# Paper data (Table 1, section 3.3.1), as in tests/verification/test_reduced_closed_forms.py
+M_TOT, IT, IP = 6.0, 0.035, 0.040
+KX, KZ, KA, KG = 42816.0, 46056.0, 112.0, 208.0
+
+
+def _support(h_AS: float, beta: float, scale: float = 1.0) -> ElasticSupport:
+    return ElasticSupport.proportional(
+        (scale * KX, scale * KX, KZ, KA, KA, KG), h_AS=h_AS, h_AF=0.02, h_AO=0.055, beta=beta)
+
+
+def _imbalance_forward(c: CriticalSpeed) -> bool:  # the control study's test
+    return c.excited_by_imbalance and c.mode_type == "forward" and c.speed > 0
+
+
+def _one_by_one(system: SecondOrderSystem, grid: np.ndarray) -> list[CriticalSpeed]:
+    """Every crossing, each the lowest one above the one before (at most 50)."""
+    got: list[CriticalSpeed] = []
+    for _ in range(50):
+        last = got[-1].speed if got else -np.inf
+        nxt = lowest_critical_speed(system, grid, lambda c, last=last: c.speed > last)
+        if nxt is None:
+            return got
+        assert nxt.speed > last  # what was asked for
+        got.append(nxt)
+    raise AssertionError("more than 50 crossings")
+
+
+def _same(got: list[CriticalSpeed], want: list[CriticalSpeed], atol: float) -> None:
+    assert [(c.mode_type, c.order, c.refined) for c in got] == [
+        (c.mode_type, c.order, c.refined) for c in want]
+    np.testing.assert_allclose([c.speed for c in got], [c.speed for c in want], rtol=0,
+                               atol=atol)
+
+
+def _pencil_roots(system: SecondOrderSystem, k: float = 1.0) -> np.ndarray:
+    """Every W > 0 [rad/s] where a mode of the undamped ``system`` has omega = k W."""
+    mu = scipy.linalg.eigh(k**2 * system.M - 1j * k * system.G1, system.K, eigvals_only=True)
+    return np.sort(1.0 / np.sqrt(mu[mu > 0]))
+
+
+@pytest.fixture(scope="module")
+def study_systems(paper_control_fe) -> dict[str, SecondOrderSystem]:
+    # the control study's two searches: the bare FE platform and the piezo platform, each
+    # on its 24-mode modal reduction (settings.n_modes)
+    from wheeliso.control.piezo.layers import piezo_platform
+
+    s = ActiveControlSettings()
+    pp = piezo_platform(paper_control_fe, segments=s.segments, beams=s.beams,
+                        sensor_thickness=s.sensor_thickness,
+                        actuator_thickness=s.actuator_thickness, material=s.piezo_material,
+                        Rf=s.Rf, rayleigh=s.rayleigh)
+    return {name: modal_reduction(sys, s.n_modes)
+            for name, sys in (("bare", paper_control_fe), ("piezo", pp.system))}
+
+
+@pytest.mark.parametrize("name", ["bare", "piezo"])
+def test_every_crossing_of_the_study_systems_is_found_as_the_whole_path_finds_it(
+        study_systems, name):
+    red = study_systems[name]
+    s = ActiveControlSettings()
+    grid = np.linspace(0.0, s.critical_search_max, s.campbell_points)
+    want = critical_speeds(red, campbell(red, grid))
+    # backward, axial rotation, forward, axial translation, backward (642 / 681 rpm forward)
+    assert [c.mode_type for c in want][:3] == ["backward", "axial_rotation", "forward"]
+    # the same grid steps, modes and refinement: the same roots, bit for bit here
+    _same(_one_by_one(red, grid), want, atol=0.0)
+    first = next(c for c in want if _imbalance_forward(c))
+    _same([lowest_critical_speed(red, grid, _imbalance_forward)], [first], atol=0.0)
+    got = forward_critical_speed(red, s, name, reduced=red)
+    assert (got.speed, got.mode_type, got.refined) == (first.speed, "forward", True)
+
+
+def test_no_forward_critical_speed_in_range_is_refused(study_systems):
+    red = study_systems["piezo"]
+    s = ActiveControlSettings(critical_search_max=rpm(600.0))  # its forward: 681 rpm
+    with pytest.raises(InputError, match="no forward-whirl critical speed of the piezo "
+                                         "platform below critical_search_max = 600 rpm"):
+        forward_critical_speed(red, s, "piezo platform", reduced=red)
+
+
+def _forward_critical(h1: float, ip: float) -> np.ndarray:
+    # forward circular whirl r = x + i y, phi = beta - i alpha, at omega = W (undamped):
+    # (kx - m W^2)(kb + kx h1^2 - (It - Ip) W^2) - kx^2 h1^2 = 0, a quadratic in W^2
+    roots = np.roots([M_TOT * (IT - ip), -(M_TOT * (KA + KX * h1**2) + KX * (IT - ip)),
+                      KX * KA])
+    return np.sqrt(np.sort(roots[(roots.real > 0) & (np.abs(roots.imag) < 1e-9)].real))
+
+
+@pytest.mark.parametrize("ratio", [1.143, 0.98])
+def test_the_lowest_forward_critical_speeds_are_the_closed_forms(paper_design, ratio):
+    wheel = paper_design.wheel.with_spin_inertia(ratio * IT)
+    system = reduced_model(wheel, _support(0.0223, beta=0.0))
+    grid = rpm(np.linspace(0, 8000, 401))
+    want = _forward_critical(0.0423, ratio * IT)  # one forward crossing for Ip > It, else 2
+    got = [lowest_critical_speed(system, grid, _imbalance_forward)]
+    if ratio < 1:
+        got.append(lowest_critical_speed(
+            system, grid, lambda c: _imbalance_forward(c) and c.speed > got[0].speed + 1.0))
+    # Brent's XTOL; np.roots of the quadratic ~1e-13 relative
+    np.testing.assert_allclose([c.speed for c in got], want, rtol=0, atol=2 * XTOL)
+    assert lowest_critical_speed(  # nothing beyond them
+        system, grid, lambda c: _imbalance_forward(c) and c.speed > want[-1] + 1.0) is None
+
+
+def _perturbed(rng: np.random.Generator, paper_design) -> tuple[SecondOrderSystem, float]:  # type: ignore[no-untyped-def]
+    # spin inertia 0.6-1.19 It (a rigid flywheel has Ip <= Ix + Iy = 0.042 kg m^2)
+    wheel = paper_design.wheel.with_spin_inertia(rng.uniform(0.6, 1.19) * IT)
+    beta = float(rng.choice([0.0, 1e-4, 1e-3]))
+    support = _support(rng.uniform(-0.04, 0.04), beta, scale=rng.uniform(0.5, 2.0))
+    return reduced_model(wheel, support), beta
+
+
+def test_perturbed_rotors_on_coarse_grids_match_the_whole_path_and_the_closed_form(
+        paper_design):
+    # coarse grids (5 to 60 speeds up to 2000-8000 rpm) put several crossings, of either
+    # whirl, in one step (one here: a forward and a backward whirl 3.7e-4 rad/s apart in
+    # a step of 53 rad/s); the scan must find each crossing the whole path finds
+    rng = np.random.default_rng(20261225)
+    checked = 0
+    for _ in range(30):
+        system, beta = _perturbed(rng, paper_design)
+        grid = rpm(np.linspace(0.0, rng.uniform(2000.0, 8000.0), int(rng.integers(5, 61))))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a coarse step's crossing may stay unrefined
+            want = critical_speeds(system, campbell(system, grid))
+            got = _one_by_one(system, grid)
+        # a run's tracking may bisect a step finer than the whole grid's: XTOL apart
+        _same(got, want, atol=2 * XTOL)
+        if beta == 0.0:  # every root below the grid's end is found, each within XTOL
+            roots = _pencil_roots(system)
+            roots = np.unique(np.round(roots[roots < grid[-1]], 6))
+            found = np.array([c.speed for c in got if c.refined])
+            assert all(np.abs(roots - s).min() <= 2 * XTOL for s in found)
+            if all(c.refined for c in got):
+                assert found.size == roots.size
+                checked += 1
+    assert checked >= 5  # the closed-form check ran on enough undamped systems
+
+
+def test_a_step_where_one_branch_crosses_down_and_another_up_is_looked_at():
+    # line omega = W on speeds 1, 2, 3; conjugates and an overdamped pair in every row
+    def row(*f: float) -> list[complex]:
+        return [*(-0.01 + 1j * x for x in f), *(-0.01 - 1j * x for x in f), -50.0, -60.0]
+
+    speeds = np.array([1.0, 2.0, 3.0])
+    # step 1-2: A 0.9 -> 2.1 crosses up, B 1.1 -> 1.9 down (one below the line at both
+    # ends); step 2-3: A and B 2.5 and 6 from the line, nothing crosses
+    lam = np.array([row(0.9, 1.1), row(2.1, 1.9), row(0.5, 9.0)])
+    assert candidate_steps(lam, speeds, 1.0, slope=1.0).tolist() == [True, False]
+    # a steep net crossing (slope 9.5 > the bound): found by the count
+    lam = np.array([row(10.0), row(0.5), row(0.4)])
+    assert candidate_steps(lam, speeds, 1.0, slope=1.0).tolist() == [True, False]
+
+
+def test_the_slope_bound_is_the_spin_to_tilt_inertia_ratio(paper_design):
+    # h1 = 0 decouples tilt from translation: the tilt whirls' slopes tend to Ip / It
+    # (w = [+/- Ip W + sqrt(Ip^2 W^2 + 4 It k)] / (2 It)), the largest M^-1 G1 eigenvalue
+    system = reduced_model(paper_design.wheel, _support(-0.02, beta=1e-4))
+    assert slope_bound(system) == pytest.approx(2.0 * IP / IT, rel=1e-12)  # SLOPE_MARGIN 2
+    assert slope_bound(system.without_gyroscopics()) == 0.0
+
+
+def test_a_bad_grid_or_order_is_refused_as_the_whole_path_refuses_it(paper_system):
+    accept: Callable[[CriticalSpeed], bool] = lambda c: True  # noqa: E731
+    with pytest.raises(InputError, match="strictly increasing"):
+        lowest_critical_speed(paper_system, np.array([0.0, 2.0, 1.0]), accept)
+    with pytest.raises(InputError, match="orders must be finite numbers > 0"):
+        lowest_critical_speed(paper_system, np.array([0.0, 1.0]), accept, order=0.0)
