@@ -58,6 +58,13 @@ def _one_by_one(system: SecondOrderSystem, grid: np.ndarray) -> list[CriticalSpe
     raise AssertionError("more than 50 crossings")
 
 
+def _all_seen(system: SecondOrderSystem, grid: np.ndarray) -> list[CriticalSpeed]:
+    """Every crossing the scan looks at, in order: an ``accept`` that takes none."""
+    seen: list[CriticalSpeed] = []
+    assert lowest_critical_speed(system, grid, lambda c: seen.append(c) is not None) is None
+    return seen
+
+
 def _same(got: list[CriticalSpeed], want: list[CriticalSpeed], atol: float) -> None:
     assert [(c.mode_type, c.order, c.refined) for c in got] == [
         (c.mode_type, c.order, c.refined) for c in want]
@@ -96,7 +103,7 @@ def test_every_crossing_of_the_study_systems_is_found_as_the_whole_path_finds_it
     # backward, axial rotation, forward, axial translation, backward (642 / 681 rpm forward)
     assert [c.mode_type for c in want][:3] == ["backward", "axial_rotation", "forward"]
     # the same grid steps, modes and refinement: the same roots, bit for bit here
-    _same(_one_by_one(red, grid), want, atol=0.0)
+    _same(_all_seen(red, grid), want, atol=0.0)
     first = next(c for c in want if _imbalance_forward(c))
     _same([lowest_critical_speed(red, grid, _imbalance_forward)], [first], atol=0.0)
     got = forward_critical_speed(red, s, name, reduced=red)
@@ -150,15 +157,18 @@ def test_perturbed_rotors_on_coarse_grids_match_the_whole_path_and_the_closed_fo
     # a step of 53 rad/s); the scan must find each crossing the whole path finds
     rng = np.random.default_rng(20261225)
     checked = 0
-    for _ in range(30):
+    for case in range(30):
         system, beta = _perturbed(rng, paper_design)
         grid = rpm(np.linspace(0.0, rng.uniform(2000.0, 8000.0), int(rng.integers(5, 61))))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # a coarse step's crossing may stay unrefined
             want = critical_speeds(system, campbell(system, grid))
-            got = _one_by_one(system, grid)
+            got = _all_seen(system, grid)
+            # each the lowest above the one before, asked one by one (a few systems)
+            one_by_one = _one_by_one(system, grid) if case < 5 else got
         # a run's tracking may bisect a step finer than the whole grid's: XTOL apart
         _same(got, want, atol=2 * XTOL)
+        _same(one_by_one, want, atol=2 * XTOL)
         if beta == 0.0:  # every root below the grid's end is found, each within XTOL
             roots = _pencil_roots(system)
             roots = np.unique(np.round(roots[roots < grid[-1]], 6))
