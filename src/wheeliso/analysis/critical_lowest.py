@@ -33,8 +33,8 @@ SLOPE_MARGIN rho``, the margin for damping.
 
 What differs from the whole diagram (a refined root moves by less than ``XTOL`` at most):
 a run's diagram keeps the oscillatory modes of its own speeds (the whole diagram keeps at
-every speed as many as the grid's speed with the fewest has); its tracking may bisect a step where two modes
-change order more finely (the width of
+every speed as many as the grid's speed with the fewest has); its tracking may bisect a
+step where two modes change order more finely (the width of
 :data:`~wheeliso.analysis.campbell_tracking.RESOLUTION` is of its own, shorter span); and
 a crossing's ``branch`` is its index in the run's diagram (by frequency at the run's first
 speed). A realisation (internal coordinates) gets the whole diagram.
