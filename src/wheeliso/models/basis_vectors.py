@@ -181,15 +181,16 @@ def residual_blocks(system: SecondOrderSystem, phi: FloatArray, stiffness: Stiff
     """The blocks of :func:`residual_vectors` before they are diagonalised: block 1 the
     M-orthonormal part of ``static`` (``K^-1`` of the load shapes) outside ``phi``, block
     ``k + 1`` that of ``K^-1 M`` times block ``k`` outside ``phi`` and the blocks before;
-    ``blocks`` of them, fewer where one is empty (``made``: the first ones, made already)."""
+    ``blocks`` of them, fewer where one is empty (``made``: the first ones, made already).
+    ``K^-1 M`` is applied to a block only where a block follows it (one solve per block
+    after the first, none after the last)."""
     against = [np.asarray(phi, dtype=float), *made]
-    x = static if not made else stiffness.solve(np.asarray(system.M @ made[-1]))
-    for _ in range(blocks - len(made)):
+    for i in range(len(made), blocks):
+        x = static if i == 0 else stiffness.solve(np.asarray(system.M @ against[-1]))
         v = _m_orthonormal(system, x, against)
         if v.shape[1] == 0:
             break
         against.append(v)
-        x = stiffness.solve(np.asarray(system.M @ v))
     return against[1:]
 
 

@@ -34,9 +34,9 @@ from wheeliso.analysis.basis_sweep import SweptResponses
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.models.damped import frequencies_at
+from wheeliso.models.damped import REFERENCE_BLOCKS, REFERENCE_MAX_VECTORS, frequencies_at
 from wheeliso.models.modal_basis import ModeSet, mode_set
-from wheeliso.models.overdamped import carrying
+from wheeliso.models.overdamped import beyond_the_modes, carrying
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import (
     BASIS_CANDIDATES,
@@ -145,6 +145,22 @@ def _full(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
                      response_error=basis.response.error, swept=basis.swept)
 
 
+def _carried(modes: ModeSet, k: int, rayleigh: tuple[float, float]) -> bool:
+    """Whether :func:`~wheeliso.models.overdamped.carrying` would grow ``modes`` for the
+    ``k`` lowest damped frequencies (damped as ``rayleigh`` says), by its count
+    (:func:`~wheeliso.models.overdamped.beyond_the_modes`) without solving the grown set:
+    the full check that follows solves its own mode set and does not read it. Where
+    ``carrying`` refuses (more modes to carry than its check verifies), its refusal."""
+    pair = (float(rayleigh[0]), float(rayleigh[1]))
+    got = beyond_the_modes(modes.system, modes.w2, k, pair)
+    if got is None:
+        return False
+    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
+    if got.needed > min(most, modes.system.n_dofs - 2):
+        carrying(modes, k, pair, ())  # raises its one-line refusal
+    return True
+
+
 def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
               nominal: NominalBasis | None) -> ReducedFE:
     """The reduction of ``full`` (the FE model of ``design``) the batch analyses."""
@@ -156,7 +172,7 @@ def reduce_fe(design: Design, full: SecondOrderSystem, speeds: np.ndarray,
     k = min(nominal.n_compare, n)
     # nearly overdamped modes above both sizes among the k lowest damped frequencies: no
     # comparison of the two sees them; the full check carries them (or the refusal)
-    if carrying(modes, k, design.platform.rayleigh, ()).modes is not modes:
+    if _carried(modes, k, design.platform.rayleigh):
         return _full(design, full, speeds, modes=modes)
     small = modes.reduction(n)
     big = modes.frequency_model(modes.phi.shape[1])  # its frequencies only
