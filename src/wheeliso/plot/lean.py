@@ -166,7 +166,13 @@ def _remember_best(legend: Any) -> None:
 def lean_figure(fig: Any) -> None:
     """Make ``fig`` cheaper to draw without changing its picture beyond sparser minor
     ticks on log axes (colour bars too) over many decades (module docstring). 3-D axes
-    are left as they are. Call it once the figure is complete (limits and scales set)."""
+    are left as they are but for their legends. Call it once the figure is complete
+    (limits and scales set)."""
+    from wheeliso.plot.lean_legend import measure_once
+
+    for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]:
+        if legend is not None:
+            measure_once(legend)  # each box measured once per drawing
     for ax in fig.axes:
         if ax.name != "rectilinear":
             continue
