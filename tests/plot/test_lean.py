@@ -257,3 +257,36 @@ def test_lean_ticks_alone_draw_only_the_ticks_in_view(monkeypatch):
         for axis in (ax.xaxis, ax.yaxis):
             lean_module.lean_ticks(axis)
     assert np.array_equal(_pixels(reference), _pixels(lean))
+
+
+def test_tick_groups_kept_between_drawings_and_located_again_when_the_view_changes(
+        monkeypatch):
+    """The PNG then the SVG of a complete figure: the second drawing reuses the tick
+    locations and labels (each locator asked once); a changed view or size locates them
+    again, with the pixels and the offset text matplotlib's own Ticks give (the
+    reference: lean except for the ticks)."""
+    reference, lean = _log_figure(2.0, offset=True), _log_figure(2.0, offset=True)
+    with monkeypatch.context() as m:
+        m.setattr(lean_module, "lean_ticks", lambda axis: None)
+        lean_figure(reference)
+    lean_figure(lean)
+    painter = lean.axes[1].yaxis._wheeliso_painter
+    calls = []
+    group = painter._group
+    monkeypatch.setattr(painter, "_group", lambda major: (calls.append(major),
+                                                          group(major))[1])
+    assert np.array_equal(_pixels(reference), _pixels(lean))
+    n = len(calls)
+    assert n == 2  # major and minor
+    svg_bytes(lean, "f")  # the same state: nothing located again
+    assert len(calls) == n
+    for change in (lambda fig: fig.axes[1].set_ylim(1e-7, 5e-6),
+                   lambda fig: fig.axes[0].set_xlim(0.2, 0.7),
+                   lambda fig: fig.set_size_inches(6.0, 2.0)):
+        change(reference)
+        change(lean)
+        assert np.array_equal(_pixels(reference), _pixels(lean))
+        assert lean.axes[1].yaxis.offsetText.get_text() == (
+            reference.axes[1].yaxis.offsetText.get_text())
+    assert len(calls) == 3 * n  # the first and third changes are this axis'
+    assert lean.axes[1].yaxis.offsetText.get_text() == "1e\u22126"

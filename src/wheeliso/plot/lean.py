@@ -13,9 +13,10 @@ Most of the report's drawing time went to matplotlib's tick machinery, not to th
   (:data:`SPARSE_SUBS`), instead of 2, 3, ..., 9: the grid still reads, with a quarter
   of the ticks. Spans up to :data:`DENSE_DECADES` keep every minor tick (they may carry
   labels).
-- **Legend placement.** A legend at ``loc="best"`` searches the data for the emptiest
-  corner each time it is drawn or measured (four searches for a PNG and an SVG); the
-  first search's place, as a fraction of the axes, serves the later ones.
+- **Legends** (:mod:`wheeliso.plot.lean_legend`). A legend at ``loc="best"`` searches
+  the data for the emptiest corner each time it is drawn or measured (four searches for
+  a PNG and an SVG); the first search's place, as a fraction of the axes, serves the
+  later ones. Each box of a legend is measured once per drawing.
 - **A Tick object per location.** matplotlib makes a ``Tick`` (three lines, two texts,
   each styled property by property) for every tick location, then draws them one by
   one, and measures the spine and the tick labels again to place the axis label.
@@ -141,34 +142,12 @@ def _fixed_title(ax: Any) -> bool:
     return not formatter.get_offset()
 
 
-def _remember_best(legend: Any) -> None:
-    """Search the place of a ``loc="best"`` legend once: later drawings (or measurings)
-    put it at the same fraction of its anchor box (the axes)."""
-    box = getattr(legend, "_legend_box", None)
-    find = getattr(legend, "_findoffset", None)
-    if getattr(legend, "_loc", None) != 0 or box is None or find is None:  # 0: "best"
-        return
-    memo: list[tuple[float, float]] = []
-
-    def offset(width: float, height: float, xdescent: float, ydescent: float,
-               renderer: Any) -> tuple[float, float]:
-        a = legend.get_bbox_to_anchor()
-        if not memo:
-            x, y = find(width, height, xdescent, ydescent, renderer)
-            memo.append(((x - xdescent - a.x0) / a.width, (y - ydescent - a.y0) / a.height))
-            return x, y
-        fx, fy = memo[0]
-        return a.x0 + a.width * fx + xdescent, a.y0 + a.height * fy + ydescent
-
-    box.set_offset(offset)
-
-
 def lean_figure(fig: Any) -> None:
     """Make ``fig`` cheaper to draw without changing its picture beyond sparser minor
     ticks on log axes (colour bars too) over many decades (module docstring). 3-D axes
     are left as they are but for their legends. Call it once the figure is complete
     (limits and scales set)."""
-    from wheeliso.plot.lean_legend import measure_once
+    from wheeliso.plot.lean_legend import measure_once, remember_best
 
     for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]:
         if legend is not None:
@@ -180,7 +159,7 @@ def lean_figure(fig: Any) -> None:
             _lean_axis(axis)
             lean_ticks(axis)
         if ax.get_legend() is not None:
-            _remember_best(ax.get_legend())
+            remember_best(ax.get_legend())
         if _fixed_title(ax):
             # what ``set_title(..., y=1.0)`` sets, without resetting the title's font
             ax._autotitlepos = False
@@ -203,6 +182,26 @@ class _TickPainter:
         self.axis = axis
         self.lines: dict[tuple[bool, str], Any] = {}
         self.texts: dict[tuple[bool, str], list[Any]] = {}
+        #: (state, both groups, offset text) of the last drawing (:meth:`_located`).
+        self.last: tuple[Any, Any, str] | None = None
+
+    def _state(self) -> tuple[Any, ...]:
+        """What the groups follow from: the axis' view, scale, tick space (its length in
+        tick label sizes, what ``Auto``/``Log``/``MaxNLocator`` divide) and tickers."""
+        axis = self.axis
+        return (tuple(float(v) for v in axis.get_view_interval()), axis.get_scale(),
+                axis.get_tick_space(), axis.get_major_locator(), axis.get_minor_locator(),
+                axis.get_major_formatter(), axis.get_minor_formatter())
+
+    def _located(self) -> tuple[tuple[Any, Any], str]:
+        """Both groups (:meth:`_group`, major first) and the offset text the major
+        formatter then gives, as the last drawing had them while the axis' state is the
+        same (the SVG after the PNG of a complete figure), else located anew."""
+        state = self._state()
+        if self.last is None or self.last[0] != state:
+            groups = (self._group(True), self._group(False))
+            self.last = (state, groups, self.axis.major.formatter.get_offset())
+        return self.last[1], self.last[2]
 
     def _group(self, major: bool) -> tuple[Any, Any] | None:
         """(locations in view, labels) of one group, or ``None`` when it draws nothing."""
@@ -281,8 +280,8 @@ class _TickPainter:
         along_x = axis.axis_name == "x"
         boxes: dict[int, list[Any]] = {1: [], 2: []}
         drawn: list[Any] = []  # a prototype tick of each group with a location in view
-        for major in (True, False):
-            group = self._group(major)
+        groups, offset = self._located()
+        for major, group in zip((True, False), groups, strict=True):
             if group is None:
                 continue
             locs, labels = group
@@ -311,7 +310,7 @@ class _TickPainter:
             self._place_label(boxes, drawn, renderer)
         axis.label.draw(renderer)
         axis._update_offset_text_position(boxes[1], boxes[2])
-        axis.offsetText.set_text(axis.major.formatter.get_offset())
+        axis.offsetText.set_text(offset)
         axis.offsetText.draw(renderer)
         renderer.close_group("matplotlib.axis")
         axis.stale = False
