@@ -102,6 +102,40 @@ def test_titles_stay_where_matplotlib_places_them(kw):
         assert default.axes[1].title.get_position()[1] > 1.0
 
 
+def _shared_x_figure(kind: str) -> Figure:
+    """Two panels on a shared x axis, titled, the upper one's x tick labels hidden (its
+    ticks "unknown" to matplotlib: a tick mark without its label), with its x tick labels
+    on top instead, or its offset text (``+1e5``) above it."""
+    fig = Figure(figsize=(4.0, 4.0))
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    for ax in (top, bottom):
+        ax.plot([1e5 + 1.0, 1e5 + 3.0] if kind == "offset-on-top" else [0.0, 1.0],
+                [0.0, 1.0])
+        ax.set_title("a title")
+    if kind == "offset-on-top":
+        top.xaxis.set_ticks_position("top")
+        top.tick_params(top=False, bottom=True, labeltop=False)
+    top.tick_params(labelbottom=False, labeltop=kind == "labels-on-top")
+    return fig
+
+
+@pytest.mark.parametrize("kind", ["labels-hidden", "labels-on-top", "offset-on-top"])
+def test_titles_over_hidden_tick_labels_stay_where_matplotlib_places_them(kind):
+    default, lean = _shared_x_figure(kind), _shared_x_figure(kind)
+    assert default.axes[0].xaxis.get_ticks_position() == "unknown"
+    lean_figure(lean)
+    for fig in (default, lean):
+        fig.draw_without_rendering()
+    for ax_d, ax_l in zip(default.axes, lean.axes, strict=True):
+        assert ax_l.title.get_window_extent().bounds == pytest.approx(
+            ax_d.title.get_window_extent().bounds, abs=1e-6)
+    # over the tick labels on top matplotlib lifts the title
+    assert (default.axes[0].title.get_position()[1] > 1.0) == (kind == "labels-on-top")
+    # placed without measuring only where nothing of the x axis is on top; an offset
+    # text there (which this matplotlib does not lift the title over) is left to it
+    assert (lean.axes[0]._autotitlepos is False) == (kind == "labels-hidden")
+
+
 def test_svg_has_text_as_text_and_is_reproducible():
     fig = _log_figure(2.0)
     one, two, other = svg_bytes(fig, "a"), svg_bytes(fig, "a"), svg_bytes(fig, "b")

@@ -31,11 +31,10 @@ Most of the report's drawing time went to matplotlib's tick machinery, not to th
   ``Spine._adjust_location``, ``Tick._size``, ``Tick._tickdir``), all present from
   matplotlib 3.8 to 3.11; tests/plot/test_lean.py compares its pixels with matplotlib's
   on every kind of axis, so a change there fails a test, not a figure.
-- **Title placement.** Before drawing, matplotlib measures every tick label of an axes to
-  lift its title above them, needed only where something sits above the axes: ticks on
-  top, a twin or child axes (e.g. a secondary x axis), an offset text (``1e-5``) of the
-  y axis. Elsewhere the title stays where it is drawn anyway (y = 1, the axes' top) and
-  is placed without the measuring.
+- **Title placement** (:mod:`wheeliso.plot.lean_title`). Before drawing, matplotlib
+  measures every tick label of an axes to lift its title above them, needed only where
+  something sits above the axes. Elsewhere the title stays where it is drawn anyway
+  (y = 1, the axes' top) and is placed without the measuring.
 """
 
 from __future__ import annotations
@@ -127,27 +126,13 @@ def _lean_axis(axis: Any) -> None:
         axis.set_minor_locator(InViewLocator(minor))
 
 
-def _fixed_title(ax: Any) -> bool:
-    """Whether ``ax``'s title can stay at y = 1 without measuring its tick labels."""
-    if ax.child_axes or len(ax._twinned_axes.get_siblings(ax)) > 1:
-        return False
-    if ax.xaxis.get_ticks_position() != "bottom" or ax.xaxis.get_label_position() != "bottom":
-        return False
-    formatter = ax.yaxis.get_major_formatter()
-    if ax.yaxis.get_scale() == "log" or not ax.yaxis.offsetText.get_visible():
-        return True
-    if not hasattr(formatter, "get_offset"):
-        return False
-    formatter.set_locs(ax.yaxis.get_major_locator()())
-    return not formatter.get_offset()
-
-
 def lean_figure(fig: Any) -> None:
     """Make ``fig`` cheaper to draw without changing its picture beyond sparser minor
     ticks on log axes (colour bars too) over many decades (module docstring). 3-D axes
     are left as they are but for their legends. Call it once the figure is complete
     (limits and scales set)."""
     from wheeliso.plot.lean_legend import measure_once, remember_best
+    from wheeliso.plot.lean_title import fixed_title
 
     for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]:
         if legend is not None:
@@ -160,7 +145,7 @@ def lean_figure(fig: Any) -> None:
             lean_ticks(axis)
         if ax.get_legend() is not None:
             remember_best(ax.get_legend())
-        if _fixed_title(ax):
+        if fixed_title(ax):
             # what ``set_title(..., y=1.0)`` sets, without resetting the title's font
             ax._autotitlepos = False
 
