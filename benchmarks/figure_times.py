@@ -1,13 +1,15 @@
 """CPU time of each report figure of one ``wheeliso analyze`` run: building it, drawing
 its PNG, drawing the SVG that ``report.html`` holds (issue 11, "Faster drawing").
 
-Run: ``PYTHONPATH=src python benchmarks/figure_times.py DESIGN.toml`` (a fresh process:
-the first figure's build includes importing matplotlib). The run writes into a temporary
-folder, every figure drawn in this process (``--figure-workers 1``). "build" is the CPU
-since the previous figure was saved (the first: since the figures began), so it also
-holds each plotting function's own computing; "PNG" is ``savefig`` of the PNG with the
-lean drawing applied; "SVG" is :func:`svg_bytes`. One BLAS thread. Not part of the test
-suite; ``bench_drawing.py --per-figure`` runs it for each example.
+Run: ``PYTHONPATH=src python benchmarks/figure_times.py DESIGN.toml`` (a fresh process).
+matplotlib and the plotting modules are imported first, as the drawing processes of
+``wheeliso analyze`` import them before drawing (``figure_files._warm_up``), and that CPU
+is printed on its own line, not in the first figure's build. The run writes into a
+temporary folder, every figure drawn in this process (``--figure-workers 1``). "build" is
+the CPU since the previous figure was saved (the first: since the figures began), so it
+also holds each plotting function's own computing; "PNG" is ``savefig`` of the PNG with
+the lean drawing applied; "SVG" is :func:`svg_bytes`. One BLAS thread. Not part of the
+test suite; ``bench_drawing.py --per-figure`` runs it for each example.
 
 ``figure_times.py --path DESIGN.toml`` traces the critical path instead: the run as
 ``wheeliso analyze`` makes it (the early drawing process, its siblings), each stage
@@ -68,10 +70,13 @@ def main(argv: list[str]) -> int:
     ff.svg_bytes, ff.FigureWriter.save, ff.FigurePool.finish = (
         timed_svg, timed_save, timed_finish)
     start = time.process_time()
+    ff._warm_up()
+    warm = time.process_time() - start
     with tempfile.TemporaryDirectory() as tmp:
         code = cli(["analyze", argv[0], "--out", str(Path(tmp) / "out"), "--quiet",
                     "--figure-workers", "1"])
     total = time.process_time() - start
+    print(f"matplotlib warm-up (imports, font list): {warm:.3f} s CPU")
     print(f"{'figure':32s} {'build [s]':>10s} {'PNG [s]':>8s} {'SVG [s]':>8s}")
     for name, build, png, svg in rows:
         print(f"{name:32s} {build:10.3f} {png:8.3f} {svg:8.3f}")
