@@ -41,7 +41,6 @@ two differ only by the saturation.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -54,6 +53,7 @@ from wheeliso.as_data import AsData
 from wheeliso.control.laws.law import ControlLaw
 from wheeliso.control.limits.clipped_inputs import RunUpInputs
 from wheeliso.control.limits.clipped_model import ClippedModel, clipped_model
+from wheeliso.control.limits.clipped_rhs import dynamics
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.disturbance import Disturbance, SpeedProfile
 from wheeliso.errors import InputError, check_positive
@@ -171,71 +171,12 @@ def _integrate(mod: ClippedModel, u: RunUpInputs,
     """States at ``t`` of the run with ``limit`` (inf: linear) and the evaluations used."""
     from scipy.integrate import solve_ivp
 
-    ns, k = mod.A0.shape[0], mod.V0.shape[0]
-    # one product gives A0 x, V0 x and the non-zero rows of A1 x, Aa x, V1 x (X' and Va
-    # are affine in W, W'; only the plant's accelerations depend on them)
-    r1, ra, rv = (np.flatnonzero(np.any(m != 0, axis=1)) for m in (mod.A1, mod.Aa, mod.V1))
-    stack = np.vstack([mod.A0, mod.V0, mod.A1[r1], mod.Aa[ra], mod.V1[rv]])
-    c1, c2, c3, c4 = (int(c) for c in np.cumsum([ns, k, r1.size, ra.size]))
-    # a run of rows as a slice (the plant's accelerations): the same sums, less indexing
-    s1, sa = _rows(r1), _rows(ra)
-    vu = bool(np.any(mod.Vu != 0))
-    count = [0]
-    clip = math.isfinite(limit)
-    last: list[Any] = [None, None]  # the integrator asks for several values at one time
-
-    def at(tk: float) -> tuple[float, float, FloatArray]:
-        count[0] += 1
-        if count[0] > MAX_SOLVER_EVALUATIONS:
-            raise InputError(f"the clipped run-up needs more than {MAX_SOLVER_EVALUATIONS} "
-                             "solver evaluations (MAX_SOLVER_EVALUATIONS): shorten the run "
-                             "(control.clipped_duration_s) or raise the limit "
-                             "(control.voltage_limit_V); a law whose own states see the "
-                             "commanded voltage (an LQG observer with control.anti_windup "
-                             "= false) may chatter when clipped")
-        if last[0] != tk:
-            last[0], last[1] = tk, u.one(tk)
-        return last[1]
-
-    B, Vu, Bva = mod.B, mod.Vu, mod.Bva
-
-    def rhs(tk: float, x: FloatArray) -> FloatArray:
-        W, a, uk = at(tk)
-        y = stack @ x
-        dx = y[:c1] + B @ uk
-        dx[s1] += W * y[c2:c3]
-        if a != 0.0:
-            dx[sa] += a * y[c3:c4]
-        if clip:
-            va = y[c1:c2]
-            if vu:
-                va = va + Vu @ uk
-            if rv.size:
-                va[rv] += W * y[c4:]
-            dx += Bva @ (np.minimum(np.maximum(va, -limit), limit) - va)
-        return dx
-
-    def jac(tk: float, x: FloatArray) -> FloatArray:
-        W, a, uk = at(tk)
-        A = mod.A0 + W * mod.A1 + a * mod.Aa
-        if not clip:
-            return A
-        V = mod.V0 + W * mod.V1
-        cut = np.abs(V @ x + mod.Vu @ uk) > limit  # d sat / d Va = 0 there
-        return np.asarray(A - mod.Bva[:, cut] @ V[cut], dtype=float)
-
+    rhs, jac, count = dynamics(mod, u, limit, MAX_SOLVER_EVALUATIONS)
     sol = solve_ivp(rhs, (float(t[0]), float(t[-1])), x0, method=method, t_eval=t,
                     rtol=rtol, atol=atol, jac=jac)
     if not sol.success:
         raise InputError(f"the clipped run-up failed to integrate: {sol.message}")
     return np.asarray(sol.y.T, dtype=float), count[0]
-
-
-def _rows(rows: NDArray[np.intp]) -> NDArray[np.intp] | slice:
-    """``rows`` (ascending), as a slice when they are one run."""
-    if rows.size and rows[-1] - rows[0] + 1 == rows.size:
-        return slice(int(rows[0]), int(rows[-1]) + 1)
-    return rows
 
 
 def _signals(mod: ClippedModel, profile: SpeedProfile, t: FloatArray, X: FloatArray,
