@@ -101,10 +101,14 @@ def _modal_form(A: FloatArray, B: FloatArray, C: FloatArray
 
 
 def _response(A: FloatArray, B: FloatArray, C: FloatArray, w: FloatArray) -> ComplexArray:
-    """``C (i w I - A)^-1 B`` on the grid ``w``, shape (n_w, p, m), by one eigensolution."""
+    """``C (i w I - A)^-1 B`` on the grid ``w``, shape (n_w, p, m), by one eigensolution:
+    ``left diag(1 / (i w - lam))`` at every frequency stacked into one ``(n_w p, n)``
+    matrix, times ``right`` in one product."""
     lam, left, right = _modal_form(A, B, C)
     inv = 1.0 / (1j * w[:, None] - lam[None, :])
-    return np.einsum("pk,wk,km->wpm", left, inv, right)
+    scaled = left[None, :, :] * inv[:, None, :]
+    p, n = left.shape
+    return (scaled.reshape(w.size * p, n) @ right).reshape(w.size, p, right.shape[1])
 
 
 def _negative_siso(A: FloatArray, B: FloatArray, C: FloatArray, w: FloatArray
