@@ -81,3 +81,20 @@ def test_free_steps_within_round_off_of_the_stepwise_and_exact_solutions(pulse_s
     exact = np.array([scipy.linalg.expm(A * (t[i] - t[p])) @ X_ref[p] for i in k])
     assert np.abs(X[k] - exact).max() <= 2e-12 * scale
     assert np.abs(X_ref[k] - exact).max() <= 2e-12 * scale
+
+
+@pytest.mark.parametrize("steps", [1, 2, 31, 32, 33, 64, 65, 100])
+def test_every_state_of_a_free_march_is_marched_whatever_the_block_count(steps):
+    """Free responses of fewer steps than a block, exactly one or two blocks and a block
+    and a bit (``FREE_BLOCK = 32``): every state, the last included, within round-off
+    of the stepwise recurrence (1e-12 of the largest, the bound above; a state left out
+    is zero, off by the whole state)."""
+    A, B, rng = _lightly_damped()
+    n = A.shape[0]
+    t = np.arange(steps + 1) * 1e-3
+    x0 = rng.standard_normal(n)
+    U = np.zeros((t.size, 2))
+    X, _ = state_response(A, B, np.eye(n), np.zeros((n, 2)), t, U, x0=x0)
+    X_ref, _ = _stepwise(A, B, np.eye(n), np.zeros((n, 2)), t, U, x0, "zoh")
+    assert np.all(np.abs(X_ref[1:]).max(axis=1) > 0)
+    assert np.abs(X - X_ref).max() <= 1e-12 * np.abs(X_ref).max()

@@ -221,17 +221,18 @@ def _march(X: FloatArray, Phi: FloatArray, P0: FloatArray, P1: FloatArray) -> No
     _free_march(X[forced:], Phi)
 
 
-#: Steps of one product of :func:`_free_march`.
+#: Steps of one block of :func:`_free_march`.
 FREE_BLOCK = 32
 
 
 def _free_march(X: FloatArray, Phi: FloatArray) -> None:
-    """``X[k+1] = Phi X[k]`` in place, :data:`FREE_BLOCK` steps at a time: the powers
-    ``Phi^1 .. Phi^b`` stacked into one ``(b n, n)`` matrix take a block's first state to
-    its next ``b`` in one product (the same ``n^2`` operations per step, a Python step
-    per block instead of per sample). The rounding differs from step-by-step products by
-    that of the powers, ``~ b eps`` relative (tests/control/test_state_march.py bounds
-    both against the exact ``expm(A t_k) x0``)."""
+    """``X[k+1] = Phi X[k]`` in place, :data:`FREE_BLOCK` (``b``) steps at a time: each
+    block's first state takes the block before's by one product with ``Phi^b``, then the
+    states between, ``Phi^1 .. Phi^(b-1)`` times the first states of all blocks, come
+    from one matrix-matrix product (the same ``n^2`` operations per step as step by step,
+    in BLAS-3 instead of a matrix-vector product per block). The rounding differs from
+    step-by-step products by that of the powers, ``~ b eps`` relative
+    (tests/control/test_state_march.py bounds both against the exact ``expm(A t_k) x0``)."""
     steps = X.shape[0] - 1
     if steps <= 0:
         return
@@ -240,10 +241,17 @@ def _free_march(X: FloatArray, Phi: FloatArray) -> None:
     powers[0] = Phi
     for i in range(1, b):
         np.matmul(Phi, powers[i - 1], out=powers[i])
-    stack = powers.reshape(b * n, n)
-    for k in range(0, steps, b):
-        m = min(b, steps - k)
-        X[k + 1:k + 1 + m] = (stack[:m * n] @ X[k]).reshape(m, n)
+    firsts = np.arange(0, steps, b)  # each block's first state; the block's others follow
+    for k in range(b, steps + 1, b):  # the next block's first state (or the last state)
+        np.matmul(powers[b - 1], X[k - b], out=X[k])
+    if b > 1:
+        inner = (X[firsts] @ powers[:b - 1].reshape((b - 1) * n, n).T).reshape(
+            firsts.size, b - 1, n)
+        full = steps // b  # blocks of b steps: their b - 1 states between
+        X[(firsts[:full, None] + np.arange(1, b)).ravel()] = inner[:full].reshape(-1, n)
+        m = steps - full * b
+        if m:  # a last, shorter block: all its m states from the products
+            X[full * b + 1:] = inner[full, :m]
 
 
 def harmonic_steady_state(
