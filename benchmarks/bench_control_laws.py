@@ -21,7 +21,9 @@ law's closed-loop sweep and steady imbalance response closed and solved speed by
 against the batched line in speed (:mod:`wheeliso.control.laws.speed_sweep`), and the
 per-loop margins by python-control's ``stability_margins`` on an FRD (its spline) against
 :func:`~wheeliso.control.laws.margins.loop_margins` (exact crossovers): CPU of each and
-the ratio, with the largest difference of the results. Target: under 30 s. One BLAS thread
+the ratio, with the largest difference of the results; and the sixth round's (issue 28,
+docs/performance.md): the clipped run-up's right-hand side per evaluation, the free march
+of a time record, the disk margin's plant response. Target: under 30 s. One BLAS thread
 (set before numpy loads: with several threads on a shared machine OpenBLAS thrashes,
 15x slower on 132 x 132 eigenproblems). ``--record`` writes the CPU rows to
 benchmarks/performance.json (benchmarks/perf_record.py). Not a test.
@@ -110,6 +112,8 @@ def main() -> int:
         paths(result, [r.law for r in cmp.laws], [r.name for r in cmp.laws], speeds,
               design.wheel)
         study_paths(result, design)
+        round6_paths(result, design, [r.law for r in cmp.laws], [r.name for r in cmp.laws],
+                     args.limit or None)
     clipped_cpu = clipped_runs(design, result, [r.law for r in cmp.laws],
                                [r.name for r in cmp.laws], args.limit or None,
                                not args.no_anti_windup)
@@ -212,6 +216,117 @@ def study_paths(result: object, design: object) -> None:
     np.linalg.eigvals(full.A)
     print(f"  the study's duplicate eigensolution ({full.n_states} states) no longer made: "
           f"{time.process_time() - t0:.2f} s")
+
+
+def _old_rhs(mod: Any, u: Any, limit: float) -> Any:
+    """The clipped run-up's right-hand side as it was before issue 28's sixth round."""
+    ns, k = mod.A0.shape[0], mod.V0.shape[0]
+    r1, ra = (np.flatnonzero(np.any(m != 0, axis=1)) for m in (mod.A1, mod.Aa))
+    rv = np.flatnonzero(np.any(mod.V1 != 0, axis=1))
+    stack = np.vstack([mod.A0, mod.V0, mod.A1[r1], mod.Aa[ra], mod.V1[rv]])
+    c1, c2, c3, c4 = (int(c) for c in np.cumsum([ns, k, r1.size, ra.size]))
+    vu = bool(np.any(mod.Vu != 0))
+    last: list[Any] = [None, None]  # u at the last time, as the library keeps it
+
+    def rhs(tk: float, x: np.ndarray) -> np.ndarray:
+        if last[0] != tk:
+            last[0], last[1] = tk, u.one(tk)
+        W, a, uk = last[1]
+        y = stack @ x
+        dx = y[:c1] + mod.B @ uk
+        dx[r1] += W * y[c2:c3]
+        if a != 0.0:
+            dx[ra] += a * y[c3:c4]
+        va = y[c1:c2]
+        if vu:
+            va = va + mod.Vu @ uk
+        if rv.size:
+            va[rv] += W * y[c4:]
+        dx += mod.Bva @ (np.minimum(np.maximum(va, -limit), limit) - va)
+        return dx
+
+    return rhs
+
+
+def _old_free_march(X: np.ndarray, Phi: np.ndarray, b: int = 32) -> None:
+    """The free march before issue 28's sixth round: one matrix-vector product per block."""
+    steps, n = X.shape[0] - 1, Phi.shape[0]
+    powers = [Phi]
+    for _ in range(1, b):
+        powers.append(Phi @ powers[-1])
+    stack = np.concatenate(powers)
+    for k in range(0, steps, b):
+        m = min(b, steps - k)
+        X[k + 1:k + 1 + m] = (stack[:m * n] @ X[k]).reshape(m, n)
+
+
+def _cpu(f: Any, repeat: int = 3) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.process_time()
+        f()
+        best = min(best, time.process_time() - t)
+    return best
+
+
+def round6_paths(result: object, design: object, laws: list[object], names: list[str],
+                 limit: float | None) -> None:
+    """Issue 28's sixth round in one process, old / new (minimum of three): the clipped
+    run-up's right-hand side per evaluation (the same values bit for bit), the free march
+    of a 30 000-step record and the disk margin's modal response (round-off apart)."""
+    from wheeliso.analysis.run_up import run_up_disturbances
+    from wheeliso.control.laws import margins as mg
+    from wheeliso.control.laws.law import plant_state_space
+    from wheeliso.control.laws.output_feedback import closed_matrices
+    from wheeliso.control.laws.time_response import _free_march, discretise
+    from wheeliso.control.limits.clipped import _start
+    from wheeliso.control.limits.clipped_inputs import RunUpInputs
+    from wheeliso.control.limits.clipped_model import clipped_model
+    from wheeliso.control.limits.clipped_rhs import dynamics
+    from wheeliso.disturbance.speed_profile import SpeedProfile
+
+    system, loops = result.modal_system, result.modal_loops  # type: ignore[attr-defined]
+    s, W = result.settings, float(result.speed)  # type: ignore[attr-defined]
+    lim = s.actuator_limit if limit is None else limit
+    profile = SpeedProfile.ramp(0.9 * W, 1.1 * W, s.clipped_duration)
+    dists = run_up_disturbances(design.disturbances)  # type: ignore[attr-defined]
+    u = RunUpInputs.build(system, design.wheel, dists, profile)  # type: ignore[attr-defined]
+    print("issue 28, sixth round (CPU, old / new = ratio):")
+    mods = []
+    for name, law in zip(names, laws, strict=True):
+        mod = clipped_model(system, loops, law, profile.max_abs_speed, True)  # type: ignore[arg-type]
+        mods.append(mod)
+        x0 = _start(law, system, loops, design.wheel, dists, 0.9 * W,  # type: ignore[arg-type, attr-defined]
+                    mod.A0.shape[0], "steady")
+        xs = [f * x0 for f in np.linspace(0.2, 3.0, 200)]  # unclipped to clipped
+        old, new = _old_rhs(mod, u, lim), dynamics(mod, u, lim, 10**9)[0]
+        same = all(old(0.3, x).tobytes() == new(0.3, x).tobytes() for x in xs)
+        a, b = (_cpu(lambda f=f, xs=xs: [f(0.3, x) for x in xs], 9) / len(xs) * 1e6
+                for f in (old, new))
+        print(f"  {name:9s} clipped run-up right-hand side: {a:5.1f} / {b:5.1f} us per "
+              f"evaluation = {a / b:4.2f}x (the same values bit for bit: {same})")
+    mod = mods[0]
+    Phi = discretise(mod.A0 + W * mod.A1, mod.B, 1e-4)[0]
+    X0, X1 = np.zeros((30001, Phi.shape[0])), np.zeros((30001, Phi.shape[0]))
+    X0[0] = X1[0] = np.random.default_rng(0).standard_normal(Phi.shape[0])
+    a, b = _cpu(lambda: _old_free_march(X0, Phi)), _cpu(lambda: _free_march(X1, Phi))
+    d = float(np.abs(X1 - X0).max() / np.abs(X0).max())
+    print(f"  free march of 30 000 steps, {Phi.shape[0]} states: {a:.3f} / {b:.3f} s = "
+          f"{a / b:4.2f}x (within {d:.1e} of the largest state)")
+    for name, law in zip(names, laws, strict=True):
+        of = mg.as_output_feedback(law, loops)  # type: ignore[arg-type]
+        p = plant_state_space(system, loops, W)  # type: ignore[arg-type]
+        w = mg.frequency_grid(np.linalg.eigvals(closed_matrices(p, of)[0]))
+        lam, left, right = mg._modal_form(p.A, p.B_va, of.sensor_rows(p))
+        inv = 1.0 / (1j * w[:, None] - lam[None, :])
+        r_old = np.einsum("pk,wk,km->wpm", left, inv, right)
+        r_new = mg._response(p.A, p.B_va, of.sensor_rows(p), w)
+        a = _cpu(lambda le=left, iv=inv, ri=right: np.einsum("pk,wk,km->wpm", le, iv, ri))
+        b = _cpu(lambda le=left, iv=inv, ri=right: (le[None] * iv[:, None]).reshape(
+            -1, ri.shape[0]) @ ri)
+        d = float(np.abs(r_new - r_old).max() / np.abs(r_old).max())
+        print(f"  {name:9s} disk margin's plant response on {w.size} frequencies: "
+              f"{a:.4f} / {b:.4f} s = {a / b:4.1f}x (within {d:.1e} of its largest)")
 
 
 def paths(result: object, laws: list[object], names: list[str], speeds: np.ndarray,
