@@ -21,6 +21,7 @@ gains with speed) is closed at every speed as before.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -53,18 +54,32 @@ def _ends(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
 
 
 def _stacks(ends: tuple[ClosedLoop, ClosedLoop, float, float], s: FloatArray,
-            chunk: int) -> Iterator[tuple[slice, FloatArray, FloatArray, FloatArray,
-                                          FloatArray]]:
+            chunk: int, w: FloatArray | None = None
+            ) -> Iterator[tuple[slice, Any, FloatArray, FloatArray, FloatArray]]:
     """``(rows, A, B, C, D)`` per chunk of speeds ``s``: stacks of the closed loop's
-    matrices on the line through its two end closings ``ends`` (:func:`_ends`)."""
+    matrices on the line through its two end closings ``ends`` (:func:`_ends`). With the
+    frequencies ``w`` (one per speed), ``i w I - A`` (complex) instead of ``A``: its real
+    part ``-(t dA) - A_lo`` formed in place, the same doubles as negating ``A`` made as
+    above (and its zero signs: those of ``-A.astype(complex) + 1j w I``)."""
     a, b, lo, hi = ends
     t = (s - lo) / (hi - lo)
     lines = [(x, y - x) for x, y in ((a.A, b.A), (a.B, b.B), (a.C, b.C), (a.D, b.D))]
+    n = a.A.shape[0]
+    idx = np.arange(n)
     for i in range(0, s.size, chunk):
         rows = slice(i, min(i + chunk, s.size))
         ti = t[rows, None, None]
-        out = []
-        for x0, dx in lines:
+        out: list[Any] = []
+        for j, (x0, dx) in enumerate(lines):
+            if j == 0 and w is not None:
+                Z = np.empty((ti.shape[0], n, n), dtype=complex)
+                re = Z.real
+                np.multiply(-ti, dx, out=re)
+                re -= x0
+                Z.imag[...] = -0.0
+                Z[:, idx, idx] += 1j * w[rows, None]
+                out.append(Z)
+                continue
             m = ti * dx
             m += x0
             out.append(m)
@@ -123,11 +138,8 @@ def sweep_steady_state(system: SecondOrderSystem, loops: FeedbackLoops, law: Con
         ends = _ends(system, loops, law, s)
         names = ends[0].outputs
         y = np.empty((s.size, len(names)), dtype=complex)
-        for rows_, A, B, C, D in _stacks(ends, s, chunk):
+        for rows_, Z, B, C, D in _stacks(ends, s, chunk, w):  # Z = i w I - A
             U = F[rows_, :, None]
-            Z = -A.astype(complex)
-            idx = np.arange(A.shape[1])
-            Z[:, idx, idx] += 1j * w[rows_, None]
             X = np.linalg.solve(Z, B @ U)
             y[rows_] = (C @ X + D @ U)[:, :, 0]
     Y = np.zeros((s_all.size, len(names)), dtype=complex)
