@@ -8,9 +8,12 @@ plant's accelerations depend on them), then ``B u`` and the speed terms are adde
 order. What makes an evaluation cheap is only where the results go: the product lands in
 a buffer made once (its row blocks are views of it), the speed terms are formed in
 buffers of their own and added in place, and the clipping correction is skipped when no
-actuator is clipped (then ``sat(Va) - Va`` is exactly zero and so is its image). The
-integrator therefore sees the same numbers as from the plain formula and takes the same
-steps (tests/control/test_clipped_rhs.py).
+actuator is clipped (then ``sat(Va) - Va`` is exactly zero and so is its image, whose
+addition could only turn a derivative of ``-0.0`` into ``+0.0``). The integrator
+therefore sees the same numbers as before this arrangement and takes the same steps: the
+run-ups of ``zhou_li_2012_actuator_limits`` and of the four laws of
+``benchmarks/bench_control_laws.py`` gave the same states to the bit
+(tests/control/test_clipped_rhs.py checks the values against the formula written out).
 """
 
 from __future__ import annotations
