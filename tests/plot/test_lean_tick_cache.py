@@ -83,3 +83,34 @@ def test_a_legend_changed_between_drawings_by_one_renderer_is_measured_anew():
     after = _png(lean)
     assert lean.canvas.get_renderer() is lean.canvas.get_renderer()  # kept
     assert np.array_equal(_png(default), after)
+
+
+#: Each changes what the x axis' major formatter writes without replacing a ticker: the
+#: kept tick groups (keyed by view, scale, tick space and the tickers' identities) miss it.
+IN_PLACE = {
+    "set_powerlimits": lambda ax: ax.xaxis.get_major_formatter().set_powerlimits((-3, 3)),
+    "set_useOffset": lambda ax: ax.yaxis.get_major_formatter().set_useOffset(False),
+}
+
+
+@pytest.mark.xfail(strict=True, reason="review2: _TickPainter._located keeps the labels "
+                   "of a formatter changed in place (its key holds the formatter's identity)")
+@pytest.mark.parametrize("name", list(IN_PLACE))
+def test_a_formatter_changed_in_place_between_drawings_is_drawn_as_matplotlib_draws_it(
+        monkeypatch, name):
+    def make() -> Figure:
+        fig = Figure(figsize=(4.0, 3.0))
+        fig.add_subplot().plot([0.0, 20000.0], [1000.001, 1000.002])  # offsets on both
+        return fig
+
+    reference, lean = make(), make()
+    with monkeypatch.context() as m:
+        m.setattr(lean_module, "lean_ticks", lambda axis: None)
+        lean_figure(reference)
+    lean_figure(lean)
+    before = _png(lean)
+    assert np.array_equal(_png(reference), before)
+    for fig in (reference, lean):
+        IN_PLACE[name](fig.axes[0])
+    assert not np.array_equal(before, _png(reference))  # the change shows
+    assert np.array_equal(_png(reference), _png(lean))
