@@ -42,10 +42,10 @@ def case() -> tuple[Any, Any]:
 
 
 def _limit(monkeypatch: pytest.MonkeyPatch, most: int) -> None:
-    """Both counts' reference space set so that at most ``most`` modes are verified (the
-    8 load shapes' three blocks take 24 of its vectors)."""
-    for module in (overdamped, fe_basis):
-        monkeypatch.setattr(module, "REFERENCE_MAX_VECTORS", most + 24)
+    """The reference space set so that at most ``most`` modes are verified (the 8 load
+    shapes' three blocks take 24 of its vectors); both counts read it through
+    ``overdamped.carried_limit``."""
+    monkeypatch.setattr(overdamped, "REFERENCE_MAX_VECTORS", most + 24)
 
 
 def test_the_count_is_carryings_on_a_design_that_carries(case) -> None:

@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 log = logging.getLogger("wheeliso.models.overdamped")
 
 __all__ = ["ANALYSIS_ENTRIES", "KEEP_ANALYSES", "OVERDAMPED", "Beyond", "Carried", "Inertia",
-           "beyond_the_modes", "carrying", "modes_below", "rayleigh_of"]
+           "beyond_the_modes", "carried_limit", "carrying", "modes_below", "rayleigh_of"]
 
 
 @dataclass(frozen=True)
@@ -246,6 +246,15 @@ class Carried:
     rayleigh: tuple[float, float] | None
 
 
+def carried_limit(modes: ModeSet) -> tuple[int, int]:
+    """``(most, limit)``: the modes the basis check's reference space holds beside the
+    loads' blocks (``REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS x`` the load columns) and the
+    most :func:`carrying` grows a set to, that bounded by the model's dofs less two; past
+    ``limit`` it refuses. A study's per-design check asks the same bound."""
+    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
+    return most, min(most, modes.system.n_dofs - 2)
+
+
 def carrying(modes: ModeSet | Carried, n: int, rayleigh: tuple[float, float] | None,
              candidates: Sequence[int]) -> Carried:
     """``modes`` and ``candidates`` as they are, unless the ``n`` lowest damped
@@ -276,8 +285,7 @@ def carrying(modes: ModeSet | Carried, n: int, rayleigh: tuple[float, float] | N
     got = beyond_the_modes(modes.system, modes.w2, n, pair)
     if got is None:
         return Carried(modes, tuple(candidates), n, pair)
-    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
-    limit = min(most, modes.system.n_dofs - 2)
+    most, limit = carried_limit(modes)
     if got.needed <= limit:
         log.info("modal basis: %d nearly overdamped modes above the %d lowest are among "
                  "the %d lowest damped frequencies: the basis takes the %d modes below "

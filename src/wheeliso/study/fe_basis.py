@@ -34,9 +34,9 @@ from wheeliso.analysis.basis_sweep import SweptResponses
 from wheeliso.design.settings import AnalysisSettings
 from wheeliso.disturbance import check_disturbances
 from wheeliso.errors import InputError
-from wheeliso.models.damped import REFERENCE_BLOCKS, REFERENCE_MAX_VECTORS, frequencies_at
+from wheeliso.models.damped import frequencies_at
 from wheeliso.models.modal_basis import ModeSet, mode_set
-from wheeliso.models.overdamped import beyond_the_modes, carrying
+from wheeliso.models.overdamped import beyond_the_modes, carried_limit, carrying
 from wheeliso.models.system import SecondOrderSystem
 from wheeliso.pipeline import (
     BASIS_CANDIDATES,
@@ -155,8 +155,7 @@ def _carried(modes: ModeSet, k: int, rayleigh: tuple[float, float]) -> bool:
     got = beyond_the_modes(modes.system, modes.w2, k, pair)
     if got is None:
         return False
-    most = REFERENCE_MAX_VECTORS - REFERENCE_BLOCKS * modes.static().shape[1]
-    if got.needed > min(most, modes.system.n_dofs - 2):
+    if got.needed > carried_limit(modes)[1]:
         carrying(modes, k, pair, ())  # raises its one-line refusal
     return True
 
