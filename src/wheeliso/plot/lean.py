@@ -130,7 +130,12 @@ def lean_figure(fig: Any) -> None:
     """Make ``fig`` cheaper to draw without changing its picture beyond sparser minor
     ticks on log axes (colour bars too) over many decades (module docstring). 3-D axes
     are left as they are but for their legends. Call it once the figure is complete
-    (limits and scales set)."""
+    (limits and scales set): an axis' tick labels are kept from one drawing to the next
+    while its view, scale, tick space and tickers are the same objects, so a ticker
+    changed in place afterwards (``set_powerlimits``, a ``FuncFormatter`` reading other
+    state, ``axes.unicode_minus`` changed, a category added at fixed limits) keeps the
+    last drawing's labels (tests/plot/test_lean_tick_cache.py records it; the report
+    changes nothing between a figure's PNG and its SVG)."""
     from wheeliso.plot.lean_legend import measure_once, remember_best
     from wheeliso.plot.lean_title import fixed_title
 
