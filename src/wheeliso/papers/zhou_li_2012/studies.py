@@ -23,6 +23,7 @@ from wheeliso.analysis.critical import critical_speeds, imbalance_critical_rpm
 from wheeliso.analysis.modal import modal
 from wheeliso.analysis.wheel_modes import WheelModes, wheel_mode_list, wheel_mode_study
 from wheeliso.design.criteria import Criterion, check_criteria
+from wheeliso.errors import InputError
 from wheeliso.fe.folded_beam import LAYOUTS, FoldedBeamPlatform
 from wheeliso.models.modal_basis import undamped_modes
 from wheeliso.models.six_dof import reduced_model
@@ -35,6 +36,8 @@ from wheeliso.units import rpm, to_rpm
 from wheeliso.wheel import Wheel
 
 if TYPE_CHECKING:
+    from wheeliso.fe.modes import NodalModes
+    from wheeliso.fe.stiffness import EffectiveStiffness
     from wheeliso.papers.zhou_li_2012.control_fit import ZhouLi2012Control
     from wheeliso.pipeline import DesignAnalysis
 
@@ -154,10 +157,13 @@ def ratio_098_transverse_critical_speeds(wheel: Wheel, support: ElasticSupport
     return _imbalance_critical_rpm(ratio_098_wheels(wheel)[1], support)
 
 
-def layout_study(platform: PlatformDesign) -> tuple[LayoutRow, ...]:
+def layout_study(platform: PlatformDesign, *, effective: EffectiveStiffness | None = None
+                 ) -> tuple[LayoutRow, ...]:
     """``Ks`` and ``h_AS`` of every fold layout of ``platform`` beside the paper's.
 
-    Each reading is computed from the same stated inputs, nothing tuned.
+    Each reading is computed from the same stated inputs, nothing tuned. ``effective``:
+    ``effective_stiffness(platform.platform)`` if already computed (the pipeline's), the
+    row of the platform's own layout.
     """
     from wheeliso.fe.stiffness import effective_stiffness  # platform designs only
 
@@ -165,7 +171,8 @@ def layout_study(platform: PlatformDesign) -> tuple[LayoutRow, ...]:
     rows = []
     template = FoldedBeamPlatform.of(platform.platform, "the paper's layout study")
     for name in LAYOUTS:
-        eff = effective_stiffness(template.with_layout(name))
+        eff = (effective if effective is not None and name == template.layout
+               else effective_stiffness(template.with_layout(name)))
         ours = (*(float(k) for k in eff.Ks), float(eff.h_AS))
         rows.append(LayoutRow(
             layout=name, Ks=ours[:6], h_AS=ours[6], residual=float(eff.residual),
@@ -174,13 +181,16 @@ def layout_study(platform: PlatformDesign) -> tuple[LayoutRow, ...]:
     return tuple(rows)
 
 
-def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8, 16, 32, 64)
-               ) -> tuple[MeshRow, ...]:
+def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8, 16, 32, 64),
+               design_modes: NodalModes | None = None) -> tuple[MeshRow, ...]:
     """Undamped frequencies at rest (Table 3 FEM column) vs mesh density and beam mass.
 
     One FE model per entry of ``refinements`` (with beam mass) and one at the design's
     mesh without beam mass. Up to 64 elements per segment (7662 dofs, the design-file
-    bound): the sparse path solves each in well under a second.
+    bound): the sparse path solves each in well under a second. ``design_modes``: the
+    undamped modes at rest of the design's own FE model (``design_model(design)``, as the
+    pipeline's :func:`~wheeliso.pipeline.platform.platform_modes` solves them), the row of
+    its mesh and beam mass when they hold as many modes as the study asks for.
     """
     pd = design.platform
     if pd is None:
@@ -191,12 +201,25 @@ def mesh_study(design: Design, *, refinements: tuple[int, ...] = (1, 2, 4, 8, 16
     template = FoldedBeamPlatform.of(pd.platform, "the paper's mesh study")
     cases = [(n, True) for n in refinements] + [(template.elements_per_segment, False)]
     for n, mass in cases:
+        if (design_modes is not None and n == template.elements_per_segment
+                and mass == pd.include_beam_mass):
+            rows.append(_design_row(n, mass, design_modes))
+            continue
         fe = wheel_on_platform(template.with_elements_per_segment(n), design.wheel,
                                h_AF=pd.h_AF, h_AO=pd.h_AO, rayleigh=pd.rayleigh,
                                include_beam_mass=mass)
         w2, _ = undamped_modes(fe, min(len(p.TABLE3_FEM_HZ), fe.n_dofs))
         rows.append(MeshRow(n, mass, tuple(float(f) for f in np.sqrt(w2) / (2 * np.pi))))
     return tuple(rows)
+
+
+def _design_row(n: int, mass: bool, modes: NodalModes) -> MeshRow:
+    """The mesh study's row of the design's model from its modes at rest (``frequencies_hz``
+    is ``sqrt(omega^2) / 2 pi``, the same floats as the study's own solve)."""
+    if len(modes.frequencies_hz) != len(p.TABLE3_FEM_HZ) or np.any(modes.eigenvalues.real):
+        raise InputError(f"design_modes: {len(p.TABLE3_FEM_HZ)} undamped modes at rest "
+                         f"needed, got {len(modes.frequencies_hz)}")
+    return MeshRow(n, mass, tuple(float(f) for f in modes.frequencies_hz))
 
 
 #: Where the Table 2 study's model comes from, as the design's verdict names it.
@@ -257,6 +280,10 @@ def run_studies(design: Design, support: ElasticSupport,
     if design.platform is None:
         return ZhouLi2012Studies(ratio, ratio_098_transverse_critical_rpm=raised,
                                  control=control, table2=table2)
-    return ZhouLi2012Studies(ratio, layout_study(design.platform), mesh_study(design),
+    pa = None if analysis is None else analysis.platform
+    effective = None if pa is None else pa.effective
+    modes = None if pa is None else (pa.modes if pa.bare is None else pa.bare.modes)
+    return ZhouLi2012Studies(ratio, layout_study(design.platform, effective=effective),
+                             mesh_study(design, design_modes=modes),
                              ratio_098_transverse_critical_rpm=raised, control=control,
                              table2=table2)
