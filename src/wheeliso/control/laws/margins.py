@@ -45,7 +45,8 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 __all__ = ["LoopMargin", "DiskMargin", "as_output_feedback", "frequency_grid",
-           "crossover_margins", "loop_margins", "disk_margin", "disk_margin_from_sensitivity",
+           "crossover_margins", "loop_margins", "disk_margin", "margins_at",
+           "disk_margin_from_sensitivity",
            "disk_gain_phase"]
 
 
@@ -165,10 +166,28 @@ def _loop_transfer(p: LoopPlant, law: OutputFeedback, w: FloatArray) -> ComplexA
 def loop_margins(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                  speed: float) -> tuple[LoopMargin, ...]:
     """Gain and phase margins of every loop at ``speed`` [rad/s] (module docstring)."""
+    return _loop_margins(*_closed_at(system, loops, law, speed), loops)
+
+
+def margins_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
+               speed: float) -> tuple[tuple[LoopMargin, ...], DiskMargin]:
+    """:func:`loop_margins` and :func:`disk_margin` at one ``speed`` [rad/s], on one
+    plant and one eigensolution of the closed loop (the same floats as each alone)."""
+    at = _closed_at(system, loops, law, speed)
+    return _loop_margins(*at, loops), _disk_margin(*at, speed)
+
+
+def _closed_at(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
+               speed: float) -> tuple[OutputFeedback, LoopPlant, NDArray[np.generic]]:
+    """``law`` as output feedback, the plant at ``speed`` and the closed loop's poles."""
     of = as_output_feedback(law, loops)
     p = plant_state_space(system, loops, speed)
-    A_all = closed_matrices(p, of)[0]
-    w = frequency_grid(np.linalg.eigvals(A_all))
+    return of, p, np.linalg.eigvals(closed_matrices(p, of)[0])
+
+
+def _loop_margins(of: OutputFeedback, p: LoopPlant, lam: NDArray[np.generic],
+                  loops: FeedbackLoops) -> tuple[LoopMargin, ...]:
+    w = frequency_grid(lam)
     Z = of.sensor_rows(p)
     out = []
     for i, name in enumerate(loops.names):
@@ -253,9 +272,11 @@ def disk_gain_phase(alpha: float) -> tuple[float, float]:
 def disk_margin(system: SecondOrderSystem, loops: FeedbackLoops, law: ControlLaw,
                 speed: float) -> DiskMargin:
     """The multi-loop symmetric disk margin at ``speed`` [rad/s] (0 if unstable)."""
-    of = as_output_feedback(law, loops)
-    p = plant_state_space(system, loops, speed)
-    lam = np.linalg.eigvals(closed_matrices(p, of)[0])
+    return _disk_margin(*_closed_at(system, loops, law, speed), speed)
+
+
+def _disk_margin(of: OutputFeedback, p: LoopPlant, lam: NDArray[np.generic],
+                 speed: float) -> DiskMargin:
     if not lam.real.max() < 0:
         return DiskMargin(float(speed), 0.0, float("nan"), 0.0, 0.0)
     w = frequency_grid(lam)

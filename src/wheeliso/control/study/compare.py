@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from wheeliso.as_data import AsData
 from wheeliso.control.laws.law import ControlLaw, VelocityFeedback
 from wheeliso.control.laws.lqg import LQGDesign, noise_rms
-from wheeliso.control.laws.margins import DiskMargin, LoopMargin, disk_margin, loop_margins
+from wheeliso.control.laws.margins import DiskMargin, LoopMargin, disk_margin, margins_at
 from wheeliso.control.laws.output_feedback import OutputFeedback
 from wheeliso.control.laws.speed_sweep import sweep_eigenvalues, sweep_steady_state
 from wheeliso.control.piezo.loops import FeedbackLoops
@@ -304,13 +304,13 @@ def evaluate_law(d: LawDesign, system: SecondOrderSystem, loops: FeedbackLoops,
     fx_crit, va_crit = steady_sweep(system, loops, law, [critical_speed], wheel, case)
     worst = float(speeds[int(np.nanargmin(sweep.min_damping))])
     noise = None
+    margins, disk_design = margins_at(system, loops, law, design_speed)
     if isinstance(d, LQGDesign) and isinstance(law, OutputFeedback) and sweep.stable:
         noise = noise_rms(system, loops, law, design_speed, d.sensor_noise)
     return LawResult(
         name=d.name, description=law.describe(), law=law, sweep=sweep, Fx_out_N=fx,
         Va_V=va, Fx_out_at_critical_N=float(fx_crit[0]), Va_at_critical_V=float(va_crit.max()),
-        margins=loop_margins(system, loops, law, design_speed),
-        disk_design=disk_margin(system, loops, law, design_speed),
+        margins=margins, disk_design=disk_design,
         disk_worst=disk_margin(system, loops, law, worst), noise_rms_N=noise)
 
 
