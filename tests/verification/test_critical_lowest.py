@@ -209,3 +209,74 @@ def test_a_bad_grid_or_order_is_refused_as_the_whole_path_refuses_it(paper_syste
         lowest_critical_speed(paper_system, np.array([0.0, 2.0, 1.0]), accept)
     with pytest.raises(InputError, match="orders must be finite numbers > 0"):
         lowest_critical_speed(paper_system, np.array([0.0, 1.0]), accept, order=0.0)
+
+
+def test_the_distance_test_scales_with_the_step_width():
+    # line omega = W on speeds 2, 4, 6 (steps of 2, bound L = 1: a step is looked at when
+    # d(Wa) + d(Wb) <= 2); one frequency above the line at each speed, no count change
+    def row(x: float) -> list[complex]:
+        return [-0.01 + 1j * x, -0.01 - 1j * x, -50.0, -60.0]
+
+    speeds = np.array([2.0, 4.0, 6.0])
+    # step 2-4: distances 0.9 and 0.9, sum 1.8 <= 2 (not <= 1: the width counts);
+    # step 4-6: 0.9 and 3.0, sum 3.9 > 2
+    lam = np.array([row(2.9), row(4.9), row(9.0)])
+    assert candidate_steps(lam, speeds, 1.0, slope=1.0).tolist() == [True, False]
+    # order 2 (line 4, 8, 12): distances 1.1, 3.1, 3.0, both sums above 2
+    assert candidate_steps(lam, speeds, 2.0, slope=1.0).tolist() == [False, False]
+
+
+@pytest.mark.parametrize("order", [0.4, 2.9])
+def test_crossings_of_another_order_are_the_pencils_roots(paper_design, order):
+    # the undamped rotor of the closed-form test: every W > 0 where a branch meets
+    # omega = order W is a positive eigenvalue's 1 / sqrt of the pencil (module docstring);
+    # the scan finds each one (refined, Brent's XTOL) as the whole path finds it
+    system = reduced_model(paper_design.wheel, _support(0.0223, beta=0.0))
+    grid = rpm(np.linspace(0, 8000, 401))
+    want = critical_speeds(system, campbell(system, grid), orders=(order,))
+    seen: list[CriticalSpeed] = []
+    assert lowest_critical_speed(system, grid, lambda c: seen.append(c) is not None,
+                                 order=order) is None
+    _same(seen, want, atol=2 * XTOL)
+    roots = _pencil_roots(system, order)
+    roots = np.unique(np.round(roots[roots < grid[-1]], 6))
+    assert roots.size >= 2 and all(c.refined and c.order == order for c in seen)
+    np.testing.assert_allclose(sorted({round(c.speed, 6) for c in seen}), roots, rtol=0,
+                               atol=2e-6)
+    first = lowest_critical_speed(system, grid, lambda c: True, order=order)
+    assert first is not None and abs(first.speed - roots[0]) <= 2 * XTOL
+
+
+@pytest.mark.parametrize("step", [14, 15, 16, 31])
+def test_a_run_across_two_scan_batches_is_looked_at_whole(paper_design, step):
+    # the forward crossing of the closed-form test (Ip = 1.143 It) put inside grid step
+    # `step` of a grid from above rest (speeds `step` and `step` + 1 straddle it, at the
+    # middle): on this fine grid the steps about it are looked at too (their ends near the
+    # line), a run across the batches of SCAN_CHUNK = 16 speeds (steps 15, 31 join them)
+    wheel = paper_design.wheel.with_spin_inertia(1.143 * IT)
+    system = reduced_model(wheel, _support(0.0223, beta=0.0))
+    root = float(_forward_critical(0.0423, 1.143 * IT)[0])
+    h = root / 40.0
+    grid = root + (np.arange(48) - step - 0.5) * h
+    assert grid[0] > 0 and grid[step] < root < grid[step + 1]
+    got = lowest_critical_speed(system, grid, _imbalance_forward)
+    assert got is not None and got.refined
+    assert abs(got.speed - root) <= 2 * XTOL  # Brent's XTOL; np.roots ~1e-13 relative
+
+
+@pytest.mark.parametrize("step", [15, 31])
+def test_a_crossing_alone_in_the_step_joining_two_scan_batches_is_found(paper_design,
+                                                                       step):
+    # order 2.9, steeper than any branch (slopes 0 .. Ip / It = 1.14): on a grid of
+    # spacing root / (step + 1) the steps beside the crossing's are not looked at, so the
+    # step joining two batches (15: speeds 15 and 16) is the only one, and must be; the
+    # lowest root (the pencil's) put in its middle, the grid from above rest
+    system = reduced_model(paper_design.wheel, _support(0.0223, beta=0.0))
+    root = float(_pencil_roots(system, 2.9)[0])
+    h = root / (step + 1)
+    grid = root + (np.arange(48) - step - 0.5) * h
+    assert grid[0] > 0 and grid[step] < root < grid[step + 1]
+    got = lowest_critical_speed(system, grid, lambda c: True, order=2.9)
+    assert got is not None and got.refined and abs(got.speed - root) <= 2 * XTOL
+    want = critical_speeds(system, campbell(system, grid), orders=(2.9,))[0]
+    _same([got], [want], atol=2 * XTOL)
