@@ -280,3 +280,27 @@ def test_a_crossing_alone_in_the_step_joining_two_scan_batches_is_found(paper_de
     assert got is not None and got.refined and abs(got.speed - root) <= 2 * XTOL
     want = critical_speeds(system, campbell(system, grid), orders=(2.9,))[0]
     _same([got], [want], atol=2 * XTOL)
+
+
+def test_a_heavily_damped_rotor_needs_the_slope_bound_and_matches_the_whole_path(
+        paper_design):
+    # the undamped rotor above with a heavy non-proportional damping (a random positive
+    # C, norm 0.41 sqrt(max K max M)): modes turn oscillatory along the grid (3 to 5) and
+    # two forward crossings at 138 and 139 rad/s share a step with no change of the count
+    # below the line, found by the distance test only (with L = k alone they are missed);
+    # the scan finds what the whole path finds on the same grid, the same 5 crossings
+    base = reduced_model(paper_design.wheel, _support(0.0223, beta=0.0))
+    rng = np.random.default_rng(179)
+    A = rng.normal(size=(6, 6))
+    C = A @ A.T
+    c = rng.uniform(0.1, 1.0) * np.sqrt(np.asarray(base.K).max() * np.asarray(base.M).max())
+    system = base.with_damping(c * C / np.linalg.norm(C))
+    grid = np.linspace(0.0, 308.6076929501267, 33)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # crossings of modes turning oscillatory: unrefined
+        want = critical_speeds(system, campbell(system, grid), orders=(0.5,))
+        seen: list[CriticalSpeed] = []
+        assert lowest_critical_speed(system, grid, lambda c: seen.append(c) is not None,
+                                     order=0.5) is None
+    assert len(want) == 5 and sum(c.mode_type == "forward" for c in want) == 4
+    _same(seen, want, atol=2 * XTOL)
