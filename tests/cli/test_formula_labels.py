@@ -86,3 +86,14 @@ def test_a_fold_or_material_name_is_a_label_too(tmp_path, capsys) -> None:
           'density_kg_m3 = 4430.0}')
     err = _refused(_general(tmp_path, '"three-fold"', ti), tmp_path, capsys)
     assert "platform.material.name = '@SUM(1)' starts with '@'" in err
+
+
+@pytest.mark.parametrize("name, message", [
+    (' =cmd', "name = ' =cmd' starts with '='"),  # a leading blank hides no formula
+    ('"   "', "name must be one printable line of 1 to 200 characters, got 3 characters"),
+    ('"' + "x" * 201 + '"', "of 1 to 200 characters, got 201"),  # MAX_NAME_LENGTH
+    ("12", "name must be a string, got"),
+])
+def test_a_blank_long_or_non_text_name_is_refused(name, message, tmp_path, capsys) -> None:
+    value = f'" {name[1:]}"' if name.startswith(" ") else name
+    assert message in _refused(_named(tmp_path, value), tmp_path, capsys)

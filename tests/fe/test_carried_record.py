@@ -65,3 +65,14 @@ def test_a_record_of_another_pair_is_counted_again_for_cs_own_damping() -> None:
     own = carrying(light, 2, None, (2, 3, 4))
     assert own.modes.phi.shape[1] == 5 and own.candidates == (5,)
     assert own.rayleigh is not None and np.isclose(own.rayleigh[1], HEAVY, rtol=1e-9)
+
+
+def test_a_record_for_another_count_is_counted_again() -> None:
+    # C's pair (bb = 1e-4): the fifth mode's damped frequency at rest is 19960 sqrt(1 -
+    # zeta^2) = 1262 rad/s (zeta = 0.998, closed form above), between the first (1000)
+    # and the second (1500): the lowest one is in the four modes, the two lowest are not
+    modes = mode_set(_system(W, HEAVY), 4)
+    one = carrying(modes, 1, (AA, HEAVY), (2, 3, 4))
+    assert one.modes is modes and one.candidates == (2, 3, 4) and one.n == 1
+    two = carrying(one, 2, (AA, HEAVY), (2, 3, 4))  # a record of n = 1 is no count of 2
+    assert two.modes.phi.shape[1] == 5 and two.candidates == (5,) and two.n == 2
