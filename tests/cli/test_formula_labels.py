@@ -97,3 +97,16 @@ def test_a_fold_or_material_name_is_a_label_too(tmp_path, capsys) -> None:
 def test_a_blank_long_or_non_text_name_is_refused(name, message, tmp_path, capsys) -> None:
     value = f'" {name[1:]}"' if name.startswith(" ") else name
     assert message in _refused(_named(tmp_path, value), tmp_path, capsys)
+
+
+def test_a_placement_candidates_name_is_a_label_too(tmp_path, capsys) -> None:
+    # it labels a row of placements.csv (review1: it was only a non-empty string)
+    text = (EXAMPLES / "zhou_li_2012_actuator_limits.toml").read_text(encoding="utf-8")
+    head = "placement = true\n"
+    assert head in text
+    path = tmp_path / "d.toml"
+    path.write_text(text.replace(head, head + "placement_candidates = [{name = \"" + DDE
+                                 .replace('"', '\\"') + "\", patches = [[0, 1]]}]\n", 1),
+                    encoding="utf-8")
+    err = _refused(path, tmp_path, capsys)
+    assert "control.placement_candidates[0].name = " in err and "starts with '='" in err

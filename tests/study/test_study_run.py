@@ -230,12 +230,14 @@ def test_progress_gets_one_unit_per_design_and_the_stages(study_file, tmp_path, 
     assert sum(again) == rerun.served + rerun.evaluated == 18
 
 
-@pytest.mark.parametrize(("design_stem", "study_name"), [
-    ("=calc", "study.toml"),  # a stem a spreadsheet reads as a formula
-    ("platform", "study\x1b[31m.toml"),  # an escape sequence in the study's file name
+@pytest.mark.parametrize(("design_stem", "study_name", "name"), [
+    # a stem a spreadsheet reads as a formula: the label without it
+    ("=calc", "study.toml", "the best design of study study.toml"),
+    # an escape sequence in the study's file name: shown as ascii() spells it
+    ("platform", "study\x1b[31m.toml", "platform: best design of study 'study\\x1b[31m.toml'"),
 ])
 def test_the_best_design_reads_back_whatever_its_files_are_named(tmp_path, design_stem,
-                                                                  study_name):
+                                                                  study_name, name):
     """The written design is named after its base design and the study's file; where
     those names would not make a label (values.check_label), it gets a plain one and still
     loads (before: the loader refused the file the study wrote)."""
@@ -248,4 +250,4 @@ def test_the_best_design_reads_back_whatever_its_files_are_named(tmp_path, desig
     out = tmp_path / "out"
     _run(study, out)
     best, _ = load_design(out / "best_design.toml")
-    assert best.name == "the best design of a wheeliso study"
+    assert best.name == name

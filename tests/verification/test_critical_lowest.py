@@ -195,6 +195,20 @@ def test_a_step_where_one_branch_crosses_down_and_another_up_is_looked_at():
     assert candidate_steps(lam, speeds, 1.0, slope=1.0).tolist() == [True, False]
 
 
+def test_a_step_where_a_mode_turns_overdamped_is_looked_at():
+    # line omega = W on speeds 1, 2, 3; step 1-2: a mode far above the line (9 -> 8) and
+    # one far from it turning overdamped (5 -> a real pair): no count below the line
+    # changes and every distance is large, but no slope bound holds beside such a mode
+    # (review1); step 2-3: nothing changes
+    def row(*f: float, real: int = 0) -> list[complex]:
+        pairs = [*(-0.01 + 1j * x for x in f), *(-0.01 - 1j * x for x in f)]
+        return [*pairs, *([-40.0, -45.0] * real), -50.0, -60.0]
+
+    speeds = np.array([1.0, 2.0, 3.0])
+    lam = np.array([row(9.0, 5.0), row(8.0, real=1), row(9.5, real=1)])
+    assert candidate_steps(lam, speeds, 1.0, slope=1.0).tolist() == [True, False]
+
+
 def test_the_slope_bound_is_the_spin_to_tilt_inertia_ratio(paper_design):
     # h1 = 0 decouples tilt from translation: the tilt whirls' slopes tend to Ip / It
     # (w = [+/- Ip W + sqrt(Ip^2 W^2 + 4 It k)] / (2 It)), the largest M^-1 G1 eigenvalue

@@ -14,6 +14,9 @@ A step from ``Wa`` to ``Wb`` is looked at (:func:`candidate_steps`) when
 
 * the number of oscillatory frequencies below the line differs at its two ends: a net
   crossing; or
+* the number of oscillatory frequencies differs at its two ends: a mode turns
+  oscillatory or overdamped there, where no bound holds on a branch's slope (a reviewer
+  measured 7.3 ``rho`` beside such a mode); or
 * ``d(Wa) + d(Wb) <= L (Wb - Wa)``, with ``d`` the distance from the line to the nearest
   oscillatory frequency and ``L`` a bound on the slope of a branch less the line's: a
   branch on the line at a speed ``s`` of the step is within ``L (s - Wa)`` of it at ``Wa``
@@ -31,9 +34,16 @@ O(zeta), which the distance test covers. The slope is also at most ``rho``, the 
 radius of ``M^-1 G1`` (``abs(g) <= rho m``; a flywheel's ``Ip / It``, below 2): ``L = k +
 SLOPE_MARGIN rho``, the margin for damping.
 
+The distance test's margin is an assumption for damped systems, not a proof: ``L`` bounds
+the undamped slopes and :data:`SLOPE_MARGIN` covers light damping (a reviewer's fuzz of
+about 550 damped, weakly gyroscopic and negative-stiffness rotors found no crossing the
+whole path has and the scan misses).
+
 What differs from the whole diagram (a refined root moves by less than ``XTOL`` at most):
 a run's diagram keeps the oscillatory modes of its own speeds (the whole diagram keeps at
-every speed as many as the grid's speed with the fewest has); its tracking may bisect a
+every speed as many as the grid's speed with the fewest has, so where modes turn
+overdamped along the grid the scan may find a crossing the whole diagram drops, never
+one fewer on the examples or that fuzz); its tracking may bisect a
 step where two modes change order more finely (the width of
 :data:`~wheeliso.analysis.campbell_tracking.RESOLUTION` is of its own, shorter span); and
 a crossing's ``branch`` is its index in the run's diagram (by frequency at the run's first
@@ -86,10 +96,11 @@ def candidate_steps(lam: NDArray[np.complex128], speeds: NDArray[np.float64], or
     line = order * np.abs(speeds)
     f = np.where(oscillatory(lam), np.abs(lam.imag), np.nan)
     below = np.sum(f < line[:, None], axis=1)
+    kept = np.sum(~np.isnan(f), axis=1)  # a mode turning (non-)oscillatory: no bound there
     gap = np.abs(f - line[:, None])
     d = np.min(np.where(np.isnan(gap), np.inf, gap), axis=1)
     near = d[:-1] + d[1:] <= slope * np.diff(speeds)
-    return np.asarray((below[:-1] != below[1:]) | near)
+    return np.asarray((below[:-1] != below[1:]) | (kept[:-1] != kept[1:]) | near)
 
 
 def _runs(flags: NDArray[np.bool_]) -> Iterator[tuple[int, int]]:

@@ -128,4 +128,3 @@ def check_in_row(row: KeyRow, document: Mapping[str, Any], key: str, label: str,
         unit = "" if row.unit == "-" else f" {row.unit}"
         raise InputError(f"study.parameters {key}: {label} = {v:g}{unit} is outside the "
                          f"key's range: {exc}") from None
-

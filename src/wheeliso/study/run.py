@@ -122,11 +122,12 @@ def _best_name(document: dict[str, object], study: StudyFile, label: str) -> str
     sequence, a leading ``=``), the label without the file names, so the written design
     reads back."""
     base = str(document.get("name", study.design_path.stem))
-    name = f"{base}: {label} design of study {study.path.name}"[:MAX_NAME_LENGTH]
+    shown = study.path.name if study.path.name.isprintable() else ascii(study.path.name)
+    name = f"{base}: {label} design of study {shown}"[:MAX_NAME_LENGTH]
     try:
         return check_label(name, "name", MAX_NAME_LENGTH)
-    except InputError:
-        return f"the {label} design of a wheeliso study"
+    except InputError:  # a file stem that is no label
+        return f"the {label} design of study {shown}"[:MAX_NAME_LENGTH]
 
 
 def _design_text(study: StudyFile, outcome: StudyOutcome) -> str | None:

@@ -38,7 +38,9 @@ def forward_critical_speed(system: SecondOrderSystem, settings: ActiveControlSet
     the first such crossing that ``critical_speeds`` finds on the Campbell grid of
     ``settings.campbell_points`` speeds from rest to ``settings.critical_search_max``,
     found by :func:`~wheeliso.analysis.critical_lowest.lowest_critical_speed` (the grid
-    scanned by eigenvalues, the diagram made only where a branch meets the line)."""
+    scanned by eigenvalues, the diagram made only where a branch meets the line; where
+    modes turn overdamped along the grid it may find a crossing the whole diagram drops,
+    as its module docstring says)."""
     red = modal_reduction(system, min(settings.n_modes, system.n_dofs)) if (
         reduced is None) else reduced
     grid = np.linspace(0.0, settings.critical_search_max, settings.campbell_points)

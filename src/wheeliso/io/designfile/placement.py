@@ -24,8 +24,9 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from wheeliso.errors import InputError, quoted
+from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
 from wheeliso.io.designfile.schema import read
-from wheeliso.io.designfile.values import check_keys, kind_of
+from wheeliso.io.designfile.values import check_keys, check_label, kind_of
 
 if TYPE_CHECKING:
     from wheeliso.control.piezo.patches import Patch, Placement
@@ -59,9 +60,8 @@ def _candidate(e: Any, i: int) -> Placement:
         raise InputError(f"{where} must be a table ([[control.placement_candidates]]), got "
                          f"{kind_of(e)}")
     check_keys(e, CANDIDATE.names, f"{where}.")
-    name, ps = e.get("name", f"candidate {i}"), e.get("patches")
-    if not isinstance(name, str) or not name.strip():
-        raise InputError(f"{where}.name must be a non-empty string, got {kind_of(name)}")
+    name = check_label(e.get("name", f"candidate {i}"), f"{where}.name", MAX_NAME_LENGTH)
+    ps = e.get("patches")
     if not isinstance(ps, list) or not 1 <= len(ps) <= MAX_PLACEMENT_PATCHES:
         raise InputError(f"{where}.patches must be a list of 1..{MAX_PLACEMENT_PATCHES} "
                          f"patches (MAX_PLACEMENT_PATCHES), got "

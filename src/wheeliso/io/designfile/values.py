@@ -66,14 +66,16 @@ def check_label(value: Any, key: str, longest: int) -> str:
     1 to ``longest`` characters (no escape sequence reaches a terminal) that does not
     start with one of :data:`FORMULA_STARTS`."""
     if not isinstance(value, str):
-        raise InputError(f"{key} must be a string, got {kind_of(value)}")
+        raise InputError(f"{key} must be a string, got {kind_of(value)}; allowed: one "
+                         f"printable line of 1 to {longest} characters")
     if not value.strip() or len(value) > longest or not value.isprintable():
         raise InputError(f"{key} must be one printable line of 1 to {longest} "
                          f"characters, got {len(value)} characters: {value[:40]!r}")
     if value.lstrip().startswith(FORMULA_STARTS):
         raise InputError(f"{key} = {quoted(value)} starts with {value.lstrip()[0]!r}, "
                          "which a spreadsheet opening the CSV files it labels reads as a "
-                         f"formula; allowed: a label not starting with {' '.join(FORMULA_STARTS)}")
+                         f"formula; allowed: a label not starting with {' '.join(FORMULA_STARTS)}"
+                         " (e.g. 'case -10 C' for '-10 C case')")
     return value
 
 
