@@ -53,7 +53,7 @@ from wheeliso.as_data import AsData
 from wheeliso.control.laws.law import ControlLaw
 from wheeliso.control.limits.clipped_inputs import RunUpInputs
 from wheeliso.control.limits.clipped_model import ClippedModel, clipped_model
-from wheeliso.control.limits.clipped_rhs import dynamics
+from wheeliso.control.limits.clipped_rhs import Function, dynamics
 from wheeliso.control.piezo.loops import FeedbackLoops
 from wheeliso.disturbance import Disturbance, SpeedProfile
 from wheeliso.errors import InputError, check_positive
@@ -168,15 +168,44 @@ class ClippedSimulation(AsData):
 def _integrate(mod: ClippedModel, u: RunUpInputs,
                t: FloatArray, x0: FloatArray, limit: float, method: str, rtol: float,
                atol: FloatArray) -> tuple[FloatArray, int]:
-    """States at ``t`` of the run with ``limit`` (inf: linear) and the evaluations used."""
-    from scipy.integrate import solve_ivp
-
+    """States at ``t`` of the run with ``limit`` (inf: linear) and the evaluations used:
+    LSODA through ``scipy.integrate.odeint``, any other method through ``solve_ivp``
+    (module docstring)."""
     rhs, jac, count = dynamics(mod, u, limit, MAX_SOLVER_EVALUATIONS)
-    sol = solve_ivp(rhs, (float(t[0]), float(t[-1])), x0, method=method, t_eval=t,
-                    rtol=rtol, atol=atol, jac=jac)
-    if not sol.success:
-        raise InputError(f"the clipped run-up failed to integrate: {sol.message}")
-    return np.asarray(sol.y.T, dtype=float), count[0]
+    if method == "LSODA":
+        X = _odepack(rhs, jac, t, x0, rtol, atol)
+    else:
+        from scipy.integrate import solve_ivp
+
+        sol = solve_ivp(rhs, (float(t[0]), float(t[-1])), x0, method=method, t_eval=t,
+                        rtol=rtol, atol=atol, jac=jac)
+        if not sol.success:
+            raise InputError(f"the clipped run-up failed to integrate: {sol.message}")
+        X = np.asarray(sol.y.T, dtype=float)
+    finite = np.isfinite(X).all(axis=1)
+    if not finite.all():
+        raise InputError("the clipped run-up failed to integrate: non-finite states from "
+                         f"t = {t[np.argmin(finite)]:.6g} s (the start or the model holds "
+                         "inf or nan)")
+    return X, count[0]
+
+
+def _odepack(rhs: Function, jac: Function, t: FloatArray, x0: FloatArray, rtol: float,
+             atol: FloatArray) -> FloatArray:
+    """ODEPACK's LSODA from ``x0`` at ``t[0]`` to each ``t`` (its own interpolation), with
+    the full Jacobian ``jac``; no step count of its own per sample (``mxstep``): the
+    evaluation bound of :func:`~wheeliso.control.limits.clipped_rhs.dynamics` governs."""
+    import warnings
+
+    from scipy.integrate import ODEintWarning, odeint
+
+    with warnings.catch_warnings():  # a failure is raised below, with its message
+        warnings.simplefilter("ignore", ODEintWarning)
+        X, info = odeint(rhs, x0, t, Dfun=jac, rtol=rtol, atol=atol, tfirst=True,
+                         full_output=True, mxstep=MAX_SOLVER_EVALUATIONS)
+    if info["message"] != "Integration successful.":
+        raise InputError(f"the clipped run-up failed to integrate: {info['message']}")
+    return np.asarray(X, dtype=float)
 
 
 def _signals(mod: ClippedModel, profile: SpeedProfile, t: FloatArray, X: FloatArray,
