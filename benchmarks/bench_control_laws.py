@@ -23,7 +23,9 @@ per-loop margins by python-control's ``stability_margins`` on an FRD (its spline
 :func:`~wheeliso.control.laws.margins.loop_margins` (exact crossovers): CPU of each and
 the ratio, with the largest difference of the results; and the sixth round's (issue 28,
 docs/performance.md): the clipped run-up's right-hand side per evaluation, the free march
-of a time record, the disk margin's plant response. Target: under 30 s. One BLAS thread
+of a time record, the disk margin's plant response; and the seventh's: the clipped run of
+each law integrated by ``solve_ivp``'s LSODA (before) and by ODEPACK's through ``odeint``
+(now). Target: under 30 s. One BLAS thread
 (set before numpy loads: with several threads on a shared machine OpenBLAS thrashes,
 15x slower on 132 x 132 eigenproblems). ``--record`` writes the CPU rows to
 benchmarks/performance.json (benchmarks/perf_record.py). Not a test.
@@ -114,6 +116,8 @@ def main() -> int:
         study_paths(result, design)
         round6_paths(result, design, [r.law for r in cmp.laws], [r.name for r in cmp.laws],
                      args.limit or None)
+        integrator_paths(result, design, [r.law for r in cmp.laws],
+                         [r.name for r in cmp.laws], args.limit or None)
     clipped_cpu = clipped_runs(design, result, [r.law for r in cmp.laws],
                                [r.name for r in cmp.laws], args.limit or None,
                                not args.no_anti_windup)
@@ -359,6 +363,66 @@ def paths(result: object, laws: list[object], names: list[str], speeds: np.ndarr
         dpm = max(abs(a - b) for a, b in zip(old, new, strict=True))
         print(f"  {name:9s} loop margins: {t1 - t0:5.2f} / {t2 - t1:5.2f} s "
               f"= {(t1 - t0) / (t2 - t1):4.1f}x (phase margins within {dpm:.2g} deg)")
+
+
+def _old_integrate(mod: Any, u: Any, t: np.ndarray, x0: np.ndarray, limit: float,
+                   rtol: float, atol: np.ndarray) -> np.ndarray:
+    """The clipped run-up's integration before issue 28's seventh round: ``solve_ivp``'s
+    LSODA with ``t_eval`` (the same ODEPACK code, the same right-hand side, Jacobian and
+    tolerances)."""
+    from scipy.integrate import solve_ivp
+
+    from wheeliso.control.limits.clipped_rhs import dynamics
+
+    rhs, jac, _ = dynamics(mod, u, limit, 10**9)
+    sol = solve_ivp(rhs, (float(t[0]), float(t[-1])), x0, method="LSODA", t_eval=t,
+                    rtol=rtol, atol=atol, jac=jac)
+    assert sol.success, sol.message
+    return np.asarray(sol.y.T, dtype=float)
+
+
+def integrator_paths(result: object, design: object, laws: list[object], names: list[str],
+                     limit: float | None) -> None:
+    """Issue 28's seventh round, old / new alternately (minimum of two each): the clipped
+    run of each law's run-up integrated by ``solve_ivp``'s LSODA against ODEPACK's LSODA
+    through ``odeint`` (:func:`wheeliso.control.limits.clipped._integrate`), with the
+    largest difference of the states over their group's steady amplitude (the scale of
+    the per-state ``atol``)."""
+    from wheeliso.analysis.run_up import run_up_disturbances, run_up_samples
+    from wheeliso.control.limits import clipped as cl
+    from wheeliso.control.limits.clipped_inputs import RunUpInputs
+    from wheeliso.control.limits.clipped_model import clipped_model
+    from wheeliso.disturbance.speed_profile import SpeedProfile
+
+    system, loops = result.modal_system, result.modal_loops  # type: ignore[attr-defined]
+    s, W = result.settings, float(result.speed)  # type: ignore[attr-defined]
+    lim = s.actuator_limit if limit is None else limit
+    lo, hi = s.clipped_speeds or (0.9 * W, 1.1 * W)
+    profile = SpeedProfile.ramp(lo, hi, s.clipped_duration)
+    dists = run_up_disturbances(design.disturbances)  # type: ignore[attr-defined]
+    u = RunUpInputs.build(system, design.wheel, dists, profile)  # type: ignore[attr-defined]
+    t = np.linspace(profile.start, profile.times[-1],
+                    run_up_samples(profile, dists, design.wheel, 32))  # type: ignore[attr-defined]
+    print(f"issue 28, seventh round (CPU of the clipped run at {lim:.3g} V, old solve_ivp "
+          "LSODA / new odeint LSODA = ratio):")
+    for name, law in zip(names, laws, strict=True):
+        mod = clipped_model(system, loops, law, profile.max_abs_speed, s.anti_windup)  # type: ignore[arg-type]
+        x0 = cl._start(law, system, loops, design.wheel, dists, float(profile.speeds[0]),  # type: ignore[arg-type, attr-defined]
+                       mod.A0.shape[0], "steady")
+        tol = cl._state_scale(mod, u, system.n_dofs) * cl.ATOL_RELATIVE
+        got: dict[str, list[float]] = {"old": [], "new": []}
+        out: dict[str, np.ndarray] = {}
+        for which in ("old", "new", "new", "old"):
+            c = time.process_time()
+            out[which] = (_old_integrate(mod, u, t, x0, lim, cl.DEFAULT_RTOL, tol)
+                          if which == "old" else
+                          cl._integrate(mod, u, t, x0, lim, "LSODA", cl.DEFAULT_RTOL, tol)[0])
+            got[which].append(time.process_time() - c)
+        a, b = min(got["old"]), min(got["new"])
+        d = float((np.abs(out["new"] - out["old"]).max(axis=0)
+                   / (tol / cl.ATOL_RELATIVE)).max())  # over its group's steady amplitude
+        print(f"  {name:9s} clipped run: {a:5.2f} / {b:5.2f} s = {a / b:4.2f}x "
+              f"(states within {d:.1e} of their scale)", flush=True)
 
 
 def clipped_runs(design: object, result: object, laws: list[object], names: list[str],

@@ -23,8 +23,11 @@ at :data:`MAX_SOLVER_EVALUATIONS` with an error that says so. The spin follows a
 adds ``W' G1`` to the stiffness; each harmonic of the disturbances runs on the phase
 ``h theta(t)`` with its amplitude at ``W(t)`` plus the acceleration term.
 
-Integrator: ``scipy.integrate.solve_ivp`` with ``method="LSODA"`` (switches between
-Adams and BDF: the Ritz basis's static shapes are stiff, the response itself is not) and
+Integrator: ODEPACK's LSODA (switches between Adams and BDF: the Ritz basis's static
+shapes are stiff, the response itself is not) through ``scipy.integrate.odeint``, which
+steps to each output sample and interpolates there in compiled code (``solve_ivp`` with
+``method="LSODA"`` and ``t_eval`` runs the same code from a Python loop: 15-45 % more CPU
+for the same accuracy; ``method`` names another ``solve_ivp`` method to use that), with
 its Jacobian given (``A`` minus the saturated channels' feedback), relative tolerance
 ``rtol = 1e-7`` and, by default, an absolute tolerance per state of
 :data:`ATOL_RELATIVE` ``= 1e-8`` times the largest steady harmonic amplitude of its
@@ -280,8 +283,10 @@ def clipped_run_up(system: SecondOrderSystem, loops: FeedbackLoops, law: Control
     initial : {"steady", "rest"}
         The linear closed loop's steady state at the first speed, or rest.
     method, rtol, atol
-        Of ``scipy.integrate.solve_ivp`` (module docstring); ``atol=None``: per state,
-        :data:`ATOL_RELATIVE` times the largest steady amplitude of its group.
+        ``"LSODA"``: ODEPACK's through ``scipy.integrate.odeint``; any other
+        ``scipy.integrate.solve_ivp`` method through it (module docstring);
+        ``atol=None``: per state, :data:`ATOL_RELATIVE` times the largest steady
+        amplitude of its group.
     anti_windup : bool
         Drive the law's own states with the applied voltage (its ``B_windup``); ``False``:
         with the commanded one.
