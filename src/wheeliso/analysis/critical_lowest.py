@@ -59,6 +59,7 @@ from numpy.typing import NDArray
 
 from wheeliso.analysis.campbell import campbell
 from wheeliso.analysis.critical import CriticalSpeed, critical_speeds
+from wheeliso.analysis.modal import state_line
 from wheeliso.errors import InputError
 from wheeliso.models.damped import oscillatory
 from wheeliso.models.system import SecondOrderSystem
@@ -125,12 +126,8 @@ def lowest_critical_speed(system: SecondOrderSystem, speeds: NDArray[np.float64]
     if system.internal_dofs or not plain:  # a realisation, or campbell's refusal
         return _accepted(system, w, k, accept)
     L = k + slope_bound(system)
-    dense = system.dense()  # the first-order form of row_solver, eigenvalues only
-    n = dense.n_dofs
-    A0 = dense.state_matrices(0.0)[0]
-    dA = np.zeros_like(A0)
-    dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
-    lam = np.empty((w.size, 2 * n), dtype=complex)
+    A0, dA = state_line(system.dense())  # the first-order form of row_solver
+    lam = np.empty((w.size, A0.shape[0]), dtype=complex)
     done, start = 0, 0  # speeds solved; first step not in a run looked at
     while done < w.size:
         stop = min(done + SCAN_CHUNK, w.size)

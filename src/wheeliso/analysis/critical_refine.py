@@ -27,7 +27,7 @@ from wheeliso.analysis.campbell_tracking import (
     path_orders,
     unsure,
 )
-from wheeliso.analysis.modal import RowSolver, energy_factor
+from wheeliso.analysis.modal import RowSolver, energy_factor, state_line
 from wheeliso.analysis.mode_filters import INTERNAL_SHARE, internal_share, rigid_body
 from wheeliso.analysis.nonlinear_modes import Pencil, follow
 from wheeliso.models.damped import oscillatory
@@ -58,9 +58,7 @@ def kept_modes(system: SecondOrderSystem) -> KeptModes:
     reference's norm."""
     dense = system.dense()
     n = dense.n_dofs
-    A0 = dense.state_matrices(0.0)[0]
-    dA = np.zeros_like(A0)
-    dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
+    A0, dA = state_line(dense)
     U = energy_factor(dense)
     modes = n if system.basis is None or system.basis.n_modes is None else (
         system.basis.n_modes)

@@ -67,7 +67,7 @@ __all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "MODE_TYPE_A
            "mode_type", "mode_type_name",
            "LOCAL_SHARE", "WHIRL_THRESHOLD", "WHEEL_MODE_TYPES", "WHEEL_SHARE",
            "is_wheel_mode", "INTERNAL_SHARE", "internal_share", "mode_solver", "ModeSolver",
-           "row_solver", "RowSolver", "type_codes", "MODE_TYPE_ARRAY",
+           "row_solver", "RowSolver", "state_line", "type_codes", "MODE_TYPE_ARRAY",
            "RIGID_MODE_HZ", "RIGID_STRAIN", "rigid_body"]
 
 #: The wheel's own modes (two-body wheel): relative rocking and radial translation, each
@@ -229,6 +229,15 @@ def mode_solver(system: SecondOrderSystem) -> ModeSolver:
     return solve
 
 
+def state_line(dense: SecondOrderSystem) -> tuple[np.ndarray, np.ndarray]:
+    """``(A0, dA)``: the first-order matrix of the dense system ``dense`` at a speed ``W``
+    [rad/s] is ``A0 + W dA`` (``dA``: ``-M^-1 G1`` in its velocity block, zero elsewhere)."""
+    A0 = dense.state_matrices(0.0)[0]
+    dA = np.zeros_like(A0)
+    dA[dense.n_dofs:, dense.n_dofs:] = -np.linalg.solve(dense.M, dense.G1)
+    return A0, dA
+
+
 def row_solver(system: SecondOrderSystem) -> RowSolver:
     """:func:`mode_solver`'s modes of a system solved in full (no realisation of
     :func:`~wheeliso.models.realisation.realise`'s form), each mode's displacements a
@@ -236,9 +245,7 @@ def row_solver(system: SecondOrderSystem) -> RowSolver:
     Campbell's one pass over the eigenvectors."""
     dense = system.dense()  # the dense first-order form (bounded: MAX_DENSE_DOFS)
     n = dense.n_dofs
-    A0 = dense.state_matrices(0.0)[0]
-    dA = np.zeros_like(A0)
-    dA[n:, n:] = -np.linalg.solve(dense.M, dense.G1)
+    A0, dA = state_line(dense)
     UT = np.asarray(energy_factor(dense).T, dtype=complex)  # one complex product below
     modes = n if system.basis is None or system.basis.n_modes is None else (
         system.basis.n_modes)
