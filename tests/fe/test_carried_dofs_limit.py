@@ -20,12 +20,9 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-import wheeliso.models.modal_basis as modal_basis
-from wheeliso.errors import InputError
+from carried_checks import grows_as_carrying, refuses_as_carrying
 from wheeliso.models.modal_basis import mode_set
-from wheeliso.models.overdamped import carrying
 from wheeliso.models.system import SecondOrderSystem
-from wheeliso.study import fe_basis
 
 N, STIFF = 14, 1.0e6  # masses, spring stiffness [N/m]
 LIMIT = N - 2
@@ -49,18 +46,8 @@ def test_the_count_refuses_where_carrying_does_at_the_dofs_limit(monkeypatch, ne
     omega = 2 * math.sqrt(STIFF) * math.sin(needed * math.pi / (2 * (N + 1)))
     pair = (0.0, 2 * 0.999 / (1.0005 * omega))  # 2 / bb between modes j and j + 1
     modes = mode_set(_chain(pair[1]), 3)
-    if needed <= LIMIT:
-        grown: list[int] = []  # the sets modal_basis.mode_set solves (carrying grows by it)
-        solve = modal_basis.mode_set
-        monkeypatch.setattr(modal_basis, "mode_set", lambda system, n, **kw: (
-            grown.append(n), solve(system, n, **kw))[1])
-        assert fe_basis._carried(modes, 1, pair) and grown == []  # counted, none solved
-        assert carrying(modes, 1, pair, ()).candidates == (needed,)
-        assert grown == [needed]
+    if needed <= LIMIT:  # counted, none solved; carrying grows the set to it
+        assert grows_as_carrying(monkeypatch, modes, 1, pair) == (needed,)
         return
-    with pytest.raises(InputError) as theirs:
-        carrying(modes, 1, pair, ())
-    with pytest.raises(InputError) as ours:
-        fe_basis._carried(modes, 1, pair)
-    assert str(ours.value) == str(theirs.value)
-    assert f"verifies at most {LIMIT} (the model's {N} dofs less two)" in str(ours.value)
+    refusal = refuses_as_carrying(modes, 1, pair)
+    assert f"verifies at most {LIMIT} (the model's {N} dofs less two)" in refusal

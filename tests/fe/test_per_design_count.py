@@ -18,10 +18,9 @@ from typing import Any
 import pytest
 from test_overdamped_beyond import _design
 
-import wheeliso.models.modal_basis as modal_basis
 import wheeliso.models.overdamped as overdamped
+from carried_checks import counting, grows_as_carrying, refuses_as_carrying
 from wheeliso.design.settings import AnalysisSettings
-from wheeliso.errors import InputError
 from wheeliso.models.modal_basis import mode_set
 from wheeliso.models.overdamped import carrying
 from wheeliso.papers.zhou_li_2012 import zhou_li_2012_platform
@@ -64,37 +63,15 @@ def test_the_count_is_carryings_on_a_design_that_does_not() -> None:
     assert not fe_basis._carried(modes, 7, RAYLEIGH)
 
 
-def _counting(monkeypatch: pytest.MonkeyPatch) -> list[int]:
-    """The sizes of the sets ``carrying`` grows (made by ``modal_basis.mode_set``, imported
-    when it grows), from now on."""
-    grown: list[int] = []
-    solve = modal_basis.mode_set
-
-    def counted(system: Any, n_modes: int, **kw: Any) -> Any:
-        grown.append(n_modes)
-        return solve(system, n_modes, **kw)
-
-    monkeypatch.setattr(modal_basis, "mode_set", counted)
-    return grown
-
-
 @pytest.mark.parametrize("most", [NEEDED, NEEDED - 1])
 def test_the_refusal_is_carryings_on_both_sides_of_its_limit(case, monkeypatch, most) -> None:
     _, full = case
     _limit(monkeypatch, most)
     modes = mode_set(full, 10)
-    grown = _counting(monkeypatch)
     if most >= NEEDED:  # carrying grows the set: the count says so, solving none
-        assert fe_basis._carried(modes, 7, RAYLEIGH) and grown == []
-        assert carrying(modes, 7, RAYLEIGH, ()).candidates == (NEEDED,)
-        assert grown == [NEEDED]
+        assert grows_as_carrying(monkeypatch, modes, 7, RAYLEIGH) == (NEEDED,)
         return
-    with pytest.raises(InputError) as theirs:
-        carrying(modes, 7, RAYLEIGH, ())
-    with pytest.raises(InputError) as ours:
-        fe_basis._carried(modes, 7, RAYLEIGH)
-    assert str(ours.value) == str(theirs.value)
-    assert f"verifies at most {most} " in str(ours.value)
+    assert f"verifies at most {most} " in refuses_as_carrying(modes, 7, RAYLEIGH)
 
 
 def test_the_grown_set_is_solved_once_by_the_full_check(case, monkeypatch) -> None:
@@ -102,7 +79,7 @@ def test_the_grown_set_is_solved_once_by_the_full_check(case, monkeypatch) -> No
     # the full check grows its own 40-mode set to the 41 once; the per-design count
     # used to grow its 10-mode set to 41 too, a second ARPACK run nothing read
     design, full = case
-    grown = _counting(monkeypatch)
+    grown = counting(monkeypatch)
     speeds = speed_grid(design, AnalysisSettings())
     red = reduce_fe(design, full, speeds, NominalBasis(n_modes=8, n_compare=7))
     assert red.full_check and red.n_modes == NEEDED
