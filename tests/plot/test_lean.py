@@ -85,16 +85,21 @@ def test_few_decades_keep_every_minor_tick():
     assert mantissas == set(range(2, 10))
 
 
-@pytest.mark.parametrize("kw", [{}, {"offset": True}, {"secondary": True}],
-                         ids=["plain", "offset-text", "secondary-x-axis"])
-def test_titles_stay_where_matplotlib_places_them(kw):
-    default, lean = _log_figure(2.0, **kw), _log_figure(2.0, **kw)
+def _same_title_places(default: Figure, lean: Figure) -> None:
+    """``lean`` made lean, both drawn: every axes' title where matplotlib puts it."""
     lean_figure(lean)
     for fig in (default, lean):
         fig.draw_without_rendering()
     for ax_d, ax_l in zip(default.axes, lean.axes, strict=True):
         assert ax_l.title.get_window_extent().bounds == pytest.approx(
             ax_d.title.get_window_extent().bounds, abs=1e-6)
+
+
+@pytest.mark.parametrize("kw", [{}, {"offset": True}, {"secondary": True}],
+                         ids=["plain", "offset-text", "secondary-x-axis"])
+def test_titles_stay_where_matplotlib_places_them(kw):
+    default, lean = _log_figure(2.0, **kw), _log_figure(2.0, **kw)
+    _same_title_places(default, lean)
     # where something sits above the axes matplotlib lifts the title, and so does lean
     if kw.get("secondary"):  # over the top tick labels
         assert default.axes[0].title.get_position()[1] > 1.0
@@ -123,12 +128,7 @@ def _shared_x_figure(kind: str) -> Figure:
 def test_titles_over_hidden_tick_labels_stay_where_matplotlib_places_them(kind):
     default, lean = _shared_x_figure(kind), _shared_x_figure(kind)
     assert default.axes[0].xaxis.get_ticks_position() == "unknown"
-    lean_figure(lean)
-    for fig in (default, lean):
-        fig.draw_without_rendering()
-    for ax_d, ax_l in zip(default.axes, lean.axes, strict=True):
-        assert ax_l.title.get_window_extent().bounds == pytest.approx(
-            ax_d.title.get_window_extent().bounds, abs=1e-6)
+    _same_title_places(default, lean)
     # over the tick labels on top matplotlib lifts the title
     assert (default.axes[0].title.get_position()[1] > 1.0) == (kind == "labels-on-top")
     # placed without measuring only where nothing of the x axis is on top; an offset
