@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.analysis.modal import RowSolver
-from wheeliso.analysis.mode_filters import degenerate
+from wheeliso.analysis.mode_filters import DEGENERATE, degenerate
 
 __all__ = ["MAC_CLEAR", "MAC_SURE", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
            "finer_path", "match_macs", "path_matches", "path_orders", "track", "unsure"]
@@ -146,6 +146,43 @@ def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     return bool(np.any(low & follow))
 
 
+def _degenerate_rows(lam: ComplexArray) -> NDArray[np.bool_]:
+    """:func:`~wheeliso.analysis.mode_filters.degenerate` of each row ``(k, n)`` of
+    ``lam`` at once (the same differences and comparisons, element by element)."""
+    f = np.abs(lam.imag)
+    gap = np.abs(f[:, :, None] - f[:, None, :])
+    gap[:, np.arange(f.shape[1]), np.arange(f.shape[1])] = np.inf
+    return np.asarray(np.any(gap <= DEGENERATE * np.maximum(f[:, :, None], 1e-300), axis=2))
+
+
+def _unresolved_steps(lam0: ComplexArray, lam1: ComplexArray, mac: FloatArray,
+                      cols: NDArray[np.intp], steps: FloatArray, width: float
+                      ) -> NDArray[np.bool_]:
+    """:func:`_unresolved` of ``k`` steps at once, from the matches :func:`track` made:
+    the eigenvalues ``lam0`` and ``lam1`` ``(k, n)`` at each step's ends, the MACs ``mac``
+    ``(k, n, n)``, the assignment ``cols`` ``(k, n)`` and the widths ``steps`` ``(k,)``.
+    The same tests on the same numbers, step by step (tests/analysis/test_batched_verdicts.py
+    compares them with :func:`_unresolved`); only a step where it holds needs
+    :func:`finer_path`, any other keeps its match (the one :func:`finer_path`'s two-point
+    path would give)."""
+    own = np.take_along_axis(mac, cols[:, :, None], axis=2)[:, :, 0]
+    alone = 1.0 - MAC_CLEAR
+    follow = ~_degenerate_rows(lam0) & (mac.sum(axis=2) >= alone)
+    follow &= np.take_along_axis(~_degenerate_rows(lam1) & (mac.sum(axis=1) >= alone),
+                                 cols, axis=1)
+    wide = steps > width
+    shaky = own < MAC_SURE
+    low = own < MAC_CLEAR
+    swapped = wide | np.any(shaky & follow, axis=1)
+    if np.any(swapped):
+        f0 = np.abs(lam0.imag)
+        f1 = np.take_along_axis(np.abs(lam1.imag), cols, axis=1)
+        swap = (f0[:, :, None] - f0[:, None, :]) * (f1[:, :, None] - f1[:, None, :]) < 0
+        swap &= (wide[:, None, None] | shaky[:, :, None] | shaky[:, None, :])
+        low |= swapped[:, None] & np.any(swap & follow[:, None, :], axis=2)
+    return np.asarray(unsure(own, steps, width) & np.any(low & follow, axis=1))
+
+
 def finer_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,
                width: float) -> list[PathPoint]:
     """The path of the step from ``start`` to ``end``: its ends and, where unresolved
@@ -200,7 +237,9 @@ def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
     (the unique optimum: each row at its minimum); only the other speeds go to
     :func:`_assign`. With the grid ``w`` and the modes' ``solve``, an unresolved step
     (:func:`_unresolved`; a step is looked at where :func:`unsure`: a match below
-    :data:`MAC_SURE` or a wide step) is followed over a finer path (:func:`_through`).
+    :data:`MAC_SURE` or a wide step) is followed over a finer path (:func:`_through`);
+    the steps looked at are judged together (:func:`_unresolved_steps`, on the matches
+    already made), as on 501 speeds, where every step is wider than ``width``.
     """
     n_speeds, n = lam.shape
     inner, mac, cost = _cost(lam[:-1], wt[:-1], lam[1:], wt[1:])  # raw order
@@ -211,7 +250,11 @@ def track(lam: ComplexArray, wt: ComplexArray, w: FloatArray | None = None,
         width = (w[-1] - w[0]) / RESOLUTION
         low = unsure(mac[np.arange(n_speeds - 1)[:, None], np.arange(n), cols], np.diff(w),
                      width)
-        for i in np.flatnonzero(low):
+        look = np.flatnonzero(low)
+        steps = np.diff(w)[look]
+        opened = _unresolved_steps(lam[look], lam[look + 1], mac[look], cols[look], steps,
+                                   width)
+        for i in look[opened]:
             cols[i] = _through(solve, n, (float(w[i]), lam[i], wt[i], wt[i]),
                                (float(w[i + 1]), lam[i + 1], wt[i + 1], wt[i + 1]), width)
         other = np.union1d(other, np.flatnonzero(low))

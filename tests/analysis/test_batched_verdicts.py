@@ -1,0 +1,78 @@
+"""The batched step verdicts of the Campbell tracking (campbell_tracking._unresolved_steps)
+against the single-step rule they replace in track (campbell_tracking._unresolved, whose
+cases tests/unit/test_campbell_tracking.py checks in closed form): the same verdict on
+every step of grids that hold each of the rule's cases."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wheeliso.analysis import campbell_tracking as ct
+
+
+def _grid(kind: str, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues ``(N, 4)`` and unit shape rows ``(N, 4, 4)`` of four modes over
+    ``speeds`` in [0, 1]: ``veer`` turns modes 2 and 3 into each other (angle 3 s: MACs
+    cos^2 of the step's angle); ``cross`` has modes 1 and 2 change order at s = 0.5 with
+    fixed shapes; ``alone`` swaps mode 4's shape for a fifth direction at s = 0.5 (no
+    counterpart across that step); ``enter`` makes mode 4's new shape hold 0.09 of the old
+    while mode 3's holds 0.05 of it (mode 4 has a counterpart looking forward, its match
+    none looking back); ``pair`` makes modes 1 and 2 degenerate at rest, their
+    shapes turning into each other (angle 20 s)."""
+    N = speeds.size
+    f = np.tile([10.0, 20.0, 30.0, 40.0], (N, 1))
+    rows = np.tile(np.eye(4, 5), (N, 1, 1)).astype(complex)
+    if kind == "veer":
+        c, t = np.cos(3 * speeds), np.sin(3 * speeds)
+        rows[:, 1, 1], rows[:, 1, 2], rows[:, 2, 1], rows[:, 2, 2] = c, t, -t, c
+        f[:, 1] = 20.0 + 5 * speeds
+    elif kind == "cross":
+        f[:, 0] = 10.0 + 20 * speeds
+    elif kind == "alone":
+        rows[speeds >= 0.5, 3] = np.eye(5)[4]
+    elif kind == "enter":  # mode 4's match across s = 0.5 loads it, not the other way
+        late = speeds >= 0.5
+        rows[late, 3] = 0.3 * np.eye(5)[3] + np.sqrt(0.91) * np.eye(5)[4]
+        rows[late, 2] = np.sqrt(0.95) * np.eye(5)[2] + np.sqrt(0.05) * np.eye(5)[3]
+    elif kind == "pair":
+        f[:, 1] = 10.0 + 3 * speeds
+        c, t = np.cos(20 * speeds), np.sin(20 * speeds)
+        rows[:, 0, :2] = np.stack([c, t], axis=1)
+        rows[:, 1, :2] = np.stack([-t, c], axis=1)
+    lam = -0.01 * f + 1j * f
+    return lam, rows
+
+
+KINDS = ("veer", "cross", "alone", "enter", "pair")
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("n_speeds", [5, 40, 700])
+def test_the_batched_verdicts_are_the_single_step_rule(kind: str, n_speeds: int) -> None:
+    w = np.linspace(0.0, 1.0, n_speeds)
+    lam, wt = _grid(kind, w)
+    _, mac, cost = ct._cost(lam[:-1], wt[:-1], lam[1:], wt[1:])
+    cols = ct._assign(cost)
+    for width in (1.0 / ct.RESOLUTION, 10.0):  # steps wide (but at 700 speeds), narrow
+        got = ct._unresolved_steps(lam[:-1], lam[1:], mac, cols, np.diff(w), width)
+        want = [ct._unresolved((w[i], lam[i], wt[i], wt[i]),
+                               (w[i + 1], lam[i + 1], wt[i + 1], wt[i + 1]), width)
+                for i in range(n_speeds - 1)]
+        assert got.tolist() == want
+
+
+def test_the_cases_hold_both_verdicts() -> None:
+    # the comparison above is not vacuous: across its cases some steps are unresolved
+    # and some resolved, wide and narrow
+    seen = set()
+    for kind in KINDS:
+        for n_speeds in (5, 40, 700):
+            w = np.linspace(0.0, 1.0, n_speeds)
+            lam, wt = _grid(kind, w)
+            _, mac, cost = ct._cost(lam[:-1], wt[:-1], lam[1:], wt[1:])
+            cols = ct._assign(cost)
+            for width in (1.0 / ct.RESOLUTION, 10.0):
+                seen.update((bool(v), width < 1) for v in ct._unresolved_steps(
+                    lam[:-1], lam[1:], mac, cols, np.diff(w), width))
+    assert seen == {(True, True), (True, False), (False, True), (False, False)}
