@@ -64,10 +64,9 @@ from wheeliso.models.system import SecondOrderSystem
 from wheeliso.units import spin_speeds
 
 __all__ = ["ModalResult", "modal", "MODE_TYPES", "MODE_TYPE_NAMES", "MODE_TYPE_ALIASES",
-           "mode_type", "mode_type_name",
-           "LOCAL_SHARE", "WHIRL_THRESHOLD", "WHEEL_MODE_TYPES", "WHEEL_SHARE",
-           "is_wheel_mode", "INTERNAL_SHARE", "internal_share", "mode_solver", "ModeSolver",
-           "row_solver", "RowSolver", "state_line", "type_codes", "MODE_TYPE_ARRAY",
+           "mode_type", "mode_type_name", "LOCAL_SHARE", "WHIRL_THRESHOLD", "WHEEL_MODE_TYPES",
+           "WHEEL_SHARE", "is_wheel_mode", "INTERNAL_SHARE", "internal_share", "mode_solver",
+           "ModeSolver", "row_solver", "RowSolver", "state_line", "type_codes", "MODE_TYPE_ARRAY",
            "RIGID_MODE_HZ", "RIGID_STRAIN", "rigid_body"]
 
 #: The wheel's own modes (two-body wheel): relative rocking and radial translation, each
@@ -84,18 +83,12 @@ MODE_TYPE_ALIASES: dict[str, str] = {"axial": "axial_translation",
 #: Display name of each mode type in reports and figures (the paper's words): the one
 #: place they are defined.
 MODE_TYPE_NAMES: dict[str, str] = {
-    "forward": "forward whirl",
-    "backward": "backward whirl",
-    "radial": "radial",
-    "axial_translation": AXIAL_TRANSLATION,
-    "axial_rotation": AXIAL_ROTATION,
-    "local": "local",
-    "wheel_rocking_forward": "wheel rocking, forward whirl",
-    "wheel_rocking_backward": "wheel rocking, backward whirl",
-    "wheel_rocking": "wheel rocking",
+    "forward": "forward whirl", "backward": "backward whirl", "radial": "radial",
+    "axial_translation": AXIAL_TRANSLATION, "axial_rotation": AXIAL_ROTATION,
+    "local": "local", "wheel_rocking_forward": "wheel rocking, forward whirl",
+    "wheel_rocking_backward": "wheel rocking, backward whirl", "wheel_rocking": "wheel rocking",
     "wheel_radial_forward": "wheel radial, forward whirl",
-    "wheel_radial_backward": "wheel radial, backward whirl",
-    "wheel_radial": "wheel radial",
+    "wheel_radial_backward": "wheel radial, backward whirl", "wheel_radial": "wheel radial",
     "wheel_axial": "wheel axial",
 }
 #: Below this share of kinetic energy at the rotor point a mode is "local".
@@ -238,6 +231,16 @@ def state_line(dense: SecondOrderSystem) -> tuple[np.ndarray, np.ndarray]:
     return A0, dA
 
 
+def _eig_distinct(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.linalg.eig`` of the stack ``A``, each distinct matrix (by its bytes) solved once:
+    the same doubles (without a speed term, ``dA = 0``, the stack repeats its matrices)."""
+    first: dict[bytes, int] = {}
+    rows = np.array([first.setdefault(a.tobytes(), i) for i, a in enumerate(A)])
+    reps, at = np.unique(rows, return_inverse=True)
+    lam, vec = np.linalg.eig(A[reps])
+    return lam[at], vec[at]
+
+
 def row_solver(system: SecondOrderSystem) -> RowSolver:
     """:func:`mode_solver`'s modes of a system solved in full (no realisation of
     :func:`~wheeliso.models.realisation.realise`'s form), each mode's displacements a
@@ -255,7 +258,7 @@ def row_solver(system: SecondOrderSystem) -> RowSolver:
         w = np.atleast_1d(np.asarray(speeds, dtype=float))
         A = np.multiply(w[:, None, None], dA[None])
         A += A0
-        lam, vec = np.linalg.eig(A)
+        lam, vec = np.linalg.eig(A) if dA.any() else _eig_distinct(A)
         osc = oscillatory(lam) & ~rigid_body(system, lam, vec[:, :n, :])
         if system.internal_dofs:
             osc &= internal_share(system, lam, vec[:, :n, :]) <= INTERNAL_SHARE
