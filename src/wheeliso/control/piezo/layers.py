@@ -282,7 +282,7 @@ def _checked_fe(system: SecondOrderSystem, electrodes: str, Rf: float,
 #: 15 candidates laminate 83 electrodes, of which 24 are not the study's or an earlier
 #: candidate's (32 distinct with the study's 8). The terms depend on the FE data's mesh and
 #: expansion only (``piezo_platform`` builds both from it), which are never changed in place.
-_TERMS: weakref.WeakKeyDictionary[Any, dict[tuple[bytes, LaminatedSection], ElectrodeTerms]]
+_TERMS: weakref.WeakKeyDictionary[Any, dict[tuple[bytes, LaminatedSection], list[Any]]]
 _TERMS = weakref.WeakKeyDictionary()
 
 #: Electrode terms kept per FE data at most (a sweep of layer thickness or material on one
@@ -291,16 +291,23 @@ KEEP_TERMS = 256
 
 
 def _terms(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, elems: NDArray[np.int64],
-           sec: LaminatedSection, inc: dict[str, float]) -> ElectrodeTerms:
-    """:func:`electrode_terms` of ``elems``, computed once per FE data and laminate (the
-    same arrays each time: :func:`_laminate` only reads them)."""
+           sec: LaminatedSection, inc: dict[str, float], *, opened: bool
+           ) -> tuple[ElectrodeTerms, tuple[sp.csr_array, sp.csr_array] | None]:
+    """:func:`electrode_terms` of ``elems`` and, when ``opened``, the two stiffness terms
+    of the open electrode, ``k_a k_a^T / kff_a`` and ``k_s k_s^T / kff_s``, each computed
+    once per FE data and laminate (the same arrays each time: :func:`_laminate` only
+    reads them)."""
     known = _TERMS.setdefault(system.fe, {})
     key = (np.asarray(elems, dtype=np.int64).tobytes(), sec)
     if key not in known:
         if len(known) >= KEEP_TERMS:
             known.clear()
-        known[key] = electrode_terms(mesh, X, elems, sec, inc)
-    return known[key]
+        known[key] = [electrode_terms(mesh, X, elems, sec, inc), None]
+    entry = known[key]
+    t = entry[0]
+    if opened and entry[1] is None:
+        entry[1] = (_outer(t.k_a) / t.kff_a, _outer(t.k_s) / t.kff_s)
+    return t, entry[1] if opened else None
 
 
 def _laminate(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, sec: LaminatedSection,
@@ -326,12 +333,12 @@ def _laminate(system: SecondOrderSystem, mesh: Any, X: sp.csr_array, sec: Lamina
                 f"{where} touches the clamped base; piezo layers there "
                 "would change the base reactions (not supported)"
             )
-        t = _terms(system, mesh, X, elems, sec, inc)
+        t, open_terms = _terms(system, mesh, X, elems, sec, inc, opened=electrodes == "open")
         rows += t.rows
         vals_k += t.dk
         vals_m += t.dm
-        if electrodes == "open":
-            dK_open = dK_open + _outer(t.k_a) / t.kff_a + _outer(t.k_s) / t.kff_s
+        if open_terms is not None:  # added in this order, as each electrode's were
+            dK_open = dK_open + open_terms[0] + open_terms[1]
         S_rows.append(Rf * t.k_s)
         B_cols.append(t.k_a)
         names.append(name)
