@@ -25,7 +25,9 @@ the ratio, with the largest difference of the results; and the sixth round's (is
 docs/performance.md): the clipped run-up's right-hand side per evaluation, the free march
 of a time record, the disk margin's plant response; and the seventh's: the clipped run of
 each law integrated by ``solve_ivp``'s LSODA (before) and by ODEPACK's through ``odeint``
-(now). Target: under 30 s. One BLAS thread
+(now); and the eighth's: a Campbell's tracking with its step verdicts one by one and
+batched, and a Campbell without gyroscopic term solved at every speed and once per
+distinct matrix. Target: under 30 s. One BLAS thread
 (set before numpy loads: with several threads on a shared machine OpenBLAS thrashes,
 15x slower on 132 x 132 eigenproblems). ``--record`` writes the CPU rows to
 benchmarks/performance.json (benchmarks/perf_record.py). Not a test.
@@ -118,6 +120,7 @@ def main() -> int:
                      args.limit or None)
         integrator_paths(result, design, [r.law for r in cmp.laws],
                          [r.name for r in cmp.laws], args.limit or None)
+        campbell_paths(result, speeds)
     clipped_cpu = clipped_runs(design, result, [r.law for r in cmp.laws],
                                [r.name for r in cmp.laws], args.limit or None,
                                not args.no_anti_windup)
@@ -423,6 +426,49 @@ def integrator_paths(result: object, design: object, laws: list[object], names: 
                    / (tol / cl.ATOL_RELATIVE)).max())  # over its group's steady amplitude
         print(f"  {name:9s} clipped run: {a:5.2f} / {b:5.2f} s = {a / b:4.2f}x "
               f"(states within {d:.1e} of their scale)", flush=True)
+
+
+def campbell_paths(result: object, speeds: np.ndarray) -> None:
+    """Issue 28's eighth round, old / new alternately (minimum of three each), on the
+    study's Ritz system over ``speeds`` (500 by default: every step wider than the span
+    over ``RESOLUTION``, as in ``zhou_li_2012_control_laws``' Campbells): the tracking
+    with each step looked at judged by :func:`~wheeliso.analysis.campbell_tracking._through`
+    one by one (old: ``_unresolved_steps`` made to open every step, which is what the loop
+    did) against the batched verdicts, and the Campbell without gyroscopic term with
+    ``np.linalg.eig`` at every speed (old) against each distinct matrix solved once; the
+    diagrams compared bit for bit."""
+    from wheeliso.analysis import campbell_tracking as ct
+    from wheeliso.analysis import modal as md
+    from wheeliso.analysis.campbell import campbell
+
+    system = result.modal_system  # type: ignore[attr-defined]
+    plain = system.without_gyroscopics()
+    batched, distinct = ct._unresolved_steps, md._eig_distinct
+
+    def every_step(*a: Any) -> np.ndarray:
+        return np.ones(len(a[4]), dtype=bool)
+
+    print(f"issue 28, eighth round (CPU of a Campbell of {system.n_dofs} dofs at "
+          f"{speeds.size} speeds, old / new = ratio):")
+    for what, sysm, attr, old_f, new_f in (
+            ("tracking's step verdicts", system, "_unresolved_steps", every_step, batched),
+            ("no gyroscopic term, eig", plain, "_eig_distinct", np.linalg.eig, distinct)):
+        mod = ct if attr == "_unresolved_steps" else md
+        got: dict[str, list[float]] = {"old": [], "new": []}
+        out: dict[str, Any] = {}
+        for which in ("old", "new", "new", "old", "old", "new"):
+            setattr(mod, attr, old_f if which == "old" else new_f)
+            try:
+                c = time.process_time()
+                out[which] = campbell(sysm, speeds)
+                got[which].append(time.process_time() - c)
+            finally:
+                setattr(mod, attr, new_f)
+        a, b = min(got["old"]), min(got["new"])
+        same = all(np.array_equal(getattr(out["old"], k), getattr(out["new"], k))
+                   for k in ("eigenvalues", "shapes", "types"))
+        print(f"  {what:26s} {a:5.3f} / {b:5.3f} s = {a / b:5.1f}x "
+              f"(the same diagram bit for bit: {same})", flush=True)
 
 
 def clipped_runs(design: object, result: object, laws: list[object], names: list[str],
