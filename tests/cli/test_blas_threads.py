@@ -83,3 +83,36 @@ def test_a_bad_override_is_one_line_naming_the_variable(inside, value, capsys):
     assert errors[0].startswith("wheeliso: error: WHEELISO_BLAS_THREADS = ")
     assert "from 1 to 1024, or 'auto'" in errors[0]
     assert len(errors[0]) < 200  # a long value is cut, not echoed whole
+
+
+_LATE_LOAD = """
+import json, os, sys
+import scipy.linalg
+from threadpoolctl import threadpool_info
+from wheeliso.cli.threads import blas_policy
+loaded = {i["filepath"] for i in threadpool_info()}
+with blas_policy():
+    import slycot  # its own OpenBLAS build, loaded only now
+    late = [i for i in threadpool_info() if i["filepath"] not in loaded]
+print(json.dumps([[i["num_threads"] for i in late], "OPENBLAS_NUM_THREADS" in os.environ]))
+"""
+
+
+def test_a_blas_library_loaded_inside_a_command_runs_one_thread_too():
+    """slycot brings its own OpenBLAS, loaded when an H2 design imports it, after the
+    policy's threadpoolctl call: it reads OPENBLAS_NUM_THREADS as it loads (a fresh
+    process with 2 threads of BLAS's own; without the variable it came up at 2)."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("slycot")
+    env = {k: v for k, v in os.environ.items() if k not in _BLAS_VARS}
+    out = subprocess.run([sys.executable, "-c", _LATE_LOAD], env=env, check=True,
+                         capture_output=True, text=True).stdout
+    late, left = json.loads(out)
+    if not late:
+        pytest.skip("slycot shares a BLAS library already loaded here")
+    assert late == [1] * len(late)
+    assert not left  # the variable is gone once the command returns

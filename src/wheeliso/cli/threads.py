@@ -7,7 +7,10 @@ On such matrices a second OpenBLAS thread costs more in synchronisation than it 
 on a busy machine much more (README, "Performance"). So every ``wheeliso`` command runs
 with one BLAS thread, set once here (:func:`blas_policy`, entered by
 :func:`wheeliso.cli.main`) with threadpoolctl, for every BLAS library loaded (numpy's and
-scipy's OpenBLAS are two), and restored when the command returns.
+scipy's OpenBLAS are two), and restored when the command returns. A BLAS library loaded
+later in the command (slycot's own OpenBLAS, loaded by an H2 design) reads its count from
+``OPENBLAS_NUM_THREADS`` as it loads, so the policy sets that variable for the command's
+duration too (and restores it): such a library stays at that count after the command.
 
 The override is the environment variable ``WHEELISO_BLAS_THREADS``: a whole number of
 threads (1 to 1024), or ``auto`` for BLAS's own choice. Without it, a user who set
@@ -31,6 +34,8 @@ BLAS_THREADS_ENV = "WHEELISO_BLAS_THREADS"
 #: BLAS's own variables: set by the user, they are kept when the override is unset.
 _BLAS_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 _MAX_THREADS = 1024
+#: What an OpenBLAS loaded inside a command reads its thread count from.
+_LATE_ENV = "OPENBLAS_NUM_THREADS"
 
 
 def blas_threads(environ: Mapping[str, str] | None = None) -> int | None:
@@ -65,5 +70,13 @@ def blas_policy(environ: Mapping[str, str] | None = None) -> Iterator[int | None
     import scipy.linalg  # noqa: F401
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=n, user_api="blas"):
-        yield n
+    before = os.environ.get(_LATE_ENV)
+    os.environ[_LATE_ENV] = str(n)  # for a BLAS library the command loads later
+    try:
+        with threadpool_limits(limits=n, user_api="blas"):
+            yield n
+    finally:
+        if before is None:
+            os.environ.pop(_LATE_ENV, None)
+        else:
+            os.environ[_LATE_ENV] = before
