@@ -91,3 +91,37 @@ def test_no_process_without_being_asked() -> None:
     early = ed.EarlyDrawers(1)
     assert not early.active and early.children == []
     assert not early.hand(None, Path("."), ("png",), True)  # type: ignore[arg-type]
+
+
+
+@linux
+def test_the_job_travels_with_its_arrays_out_of_band() -> None:
+    """The handover (``_dumps``, ``_send``, ``_receive``): every array back equal to the
+    byte and of its dtype and shape (C and Fortran order, a strided view, none at all,
+    integers), the other objects as sent, and the large arrays outside the pickle proper
+    (its head stays far below their 8 MB)."""
+    import multiprocessing
+
+    import numpy as np
+
+    rng = np.random.default_rng(28)
+    big = rng.standard_normal((1000, 1000))
+    job = ({"big": big, "fortran": np.asfortranarray(big[:7, :5]), "view": big[::3, 1],
+            "empty": np.zeros((0, 4)), "ints": np.arange(10, dtype=np.int32)},
+           Path("staging"), ("png", "svg"), True)
+    head, buffers = ed._dumps(job)
+    assert len(head) < 100_000 and sum(b.nbytes for b in buffers) >= big.nbytes
+    ctx = multiprocessing.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    sender = ctx.Process(target=ed._send, args=(send, head, buffers))
+    sender.start()  # a pipe holds 64 kB: the sender in a process of its own
+    got = ed._receive(recv)
+    sender.join()
+    assert sender.exitcode == 0
+    arrays = job[0]
+    assert got[1:] == job[1:] and set(got[0]) == set(arrays)
+    for name, a in arrays.items():
+        b = got[0][name]
+        assert b.dtype == a.dtype and b.shape == a.shape, name
+        assert np.array_equal(a, b) and a.tobytes() == b.tobytes(), name
+    assert got[0]["fortran"].flags.f_contiguous

@@ -5,11 +5,13 @@ is done and matplotlib imported, so a short run waits for that import (0.4 to 0.
 before any figure is drawn. :class:`EarlyDrawers` forks one drawing process before the
 analysis instead: it imports matplotlib and the plotting modules on the other core while
 the analysis runs, then waits. Once the analysis is done, :meth:`EarlyDrawers.hand`
-sends it (pickled once); the drawer forks ``workers - 1`` siblings of itself (matplotlib
-and the analysis already in their memory), and each takes the next figure not yet
-taken (the costliest first), saves it into the report's staging folder (nowhere else)
-and hands back the SVG for ``report.html``, while the caller writes the summaries and
-CSVs: the loop of :class:`~wheeliso.io.reports.figure_files.FigurePool`'s workers
+sends it (pickled once, its arrays out of band: sent from their own memory and read into
+memory of their own, not copied through one blob); the drawer forks ``workers - 1``
+siblings of itself (matplotlib and the analysis already in their memory), and each
+takes the next figure not yet taken (the costliest first), saves it into the report's
+staging folder (nowhere else) and hands back the SVG for ``report.html``, while the
+caller writes the summaries and CSVs: the loop of
+:class:`~wheeliso.io.reports.figure_files.FigurePool`'s workers
 (:class:`~wheeliso.io.reports.figure_files.SharedFigures`). The caller draws
 only what no process delivered, so the files are the same bytes as drawn in turn
 (tests/report/test_early_drawers.py). Linux only (forks), and only where asked for
@@ -82,13 +84,12 @@ class EarlyDrawers:
         if not self.children:
             return False
         try:
-            blob = pickle.dumps((analysis, Path(folder), tuple(formats), bool(log)),
-                                protocol=pickle.HIGHEST_PROTOCOL)
+            head, buffers = _dumps((analysis, Path(folder), tuple(formats), bool(log)))
         except Exception:  # noqa: BLE001  (drawn by the caller instead)
             self.__exit__()
             return False
         for _, job_send, _ in self.children:
-            job_send.send_bytes(blob)
+            _send(job_send, head, buffers)
         return True
 
     def images(self) -> dict[str, bytes]:
@@ -115,6 +116,35 @@ class HandedPool:
     def finish(self) -> list[str]:
         """Collect the drawers' SVGs, draw what is missing, return the names written."""
         return complete(self.drawers.images(), self.draw, self.stems, self.folder, self.out)
+
+
+def _dumps(job: tuple[Any, ...]) -> tuple[bytes, list[memoryview]]:
+    """``job`` pickled with its large arrays out of band (pickle protocol 5): the pickle
+    proper and the arrays' own memory, not copied into it (a control example's analysis
+    holds 60 MB of time records; copying them into one blob and out of it again in the
+    drawer took 0.25 s of the 0.4 s the handover cost)."""
+    buffers: list[pickle.PickleBuffer] = []
+    head = pickle.dumps(job, protocol=5, buffer_callback=buffers.append)
+    return head, [b.raw() for b in buffers]
+
+
+def _send(conn: Any, head: bytes, buffers: list[memoryview]) -> None:
+    """Send a job of :func:`_dumps` through the pipe ``conn`` (for :func:`_receive`)."""
+    conn.send([b.nbytes for b in buffers])
+    conn.send_bytes(head)
+    for b in buffers:
+        conn.send_bytes(b)
+
+
+def _receive(conn: Any) -> Any:
+    """The job :func:`_send` sent through ``conn``, each array read straight into memory
+    of its own (no blob to copy it out of)."""
+    sizes = conn.recv()
+    head = conn.recv_bytes()
+    buffers = [bytearray(size) for size in sizes]
+    for buf in buffers:
+        conn.recv_bytes_into(buf)
+    return pickle.loads(head, buffers=buffers)
 
 
 def _shared(job: tuple[Any, ...], counter: Any) -> SharedFigures:
@@ -148,7 +178,7 @@ def _drawer(jobs: Any, results: Any, workers: int, callers_ends: tuple[Any, ...]
         from wheeliso.io.reports.figure_files import _warm_up
 
         _warm_up()
-        job = pickle.loads(jobs.recv_bytes())
+        job = _receive(jobs)
         # what this process holds now (modules, the analysis) lives until it ends: out of
         # the collector's way, so its collections walk only the figures' objects (and a
         # sibling's do not write into the pages it shares with this process)
