@@ -251,7 +251,9 @@ def _actuator_voltages(ax: Any, resp: ControlledResponse) -> None:
     if len(groups) > MAX_VOLTAGE_LINES:  # too many to tell apart: the largest and a bound
         big = int(np.argmax(np.max(np.abs(V), axis=0)))
         bound = np.max(np.abs(V), axis=1)
-        ax.fill_between(resp.t, -bound, bound, color="0.85", linewidth=0,
+        # a polygon of every sample (40 000 vertices, 1 MB of SVG): rasterized in the
+        # vector formats, the PNG the same
+        ax.fill_between(resp.t, -bound, bound, color="0.85", linewidth=0, rasterized=True,
                         label=f"largest |Va| of the {len(va)} loops")
         ax.plot(resp.t, V[:, big], color="tab:purple", linewidth=0.8,
                 label=f"largest loop: {loop_label(va[big][3:])}")
