@@ -4,7 +4,11 @@ its PNG, drawing the SVG that ``report.html`` holds (issue 11, "Faster drawing")
 Run: ``PYTHONPATH=src python benchmarks/figure_times.py DESIGN.toml`` (a fresh process).
 matplotlib and the plotting modules are imported first, as the drawing processes of
 ``wheeliso analyze`` import them before drawing (``figure_files._warm_up``), and that CPU
-is printed on its own line, not in the first figure's build. The run writes into a
+is printed on its own line, not in the first figure's build. Before it, the modules the
+``wheeliso analyze`` process holds when it forks its drawer are imported (the pipeline and
+the report writer, with numpy and scipy; their CPU printed on a line of its own): the
+run imports them anyway, and the plotting modules import some of them (``plot.style``
+reads ``analysis.modal``), so timing the warm-up first would count them as drawing. The run writes into a
 temporary folder, every figure drawn in this process (``--figure-workers 1``). "build" is
 the CPU since the previous figure was saved (the first: since the figures began), so it
 also holds each plotting function's own computing; "PNG" is ``savefig`` of the PNG with
@@ -70,12 +74,18 @@ def main(argv: list[str]) -> int:
     ff.svg_bytes, ff.FigureWriter.save, ff.FigurePool.finish = (
         timed_svg, timed_save, timed_finish)
     start = time.process_time()
+    import wheeliso.io.reports.write  # noqa: F401  (what the run's process holds at the fork)
+    import wheeliso.pipeline  # noqa: F401
+
+    held = time.process_time()
     ff._warm_up()
-    warm = time.process_time() - start
+    warm = time.process_time() - held
     with tempfile.TemporaryDirectory() as tmp:
         code = cli(["analyze", argv[0], "--out", str(Path(tmp) / "out"), "--quiet",
                     "--figure-workers", "1"])
     total = time.process_time() - start
+    print(f"the run's own modules (pipeline, report writer; imported anyway): "
+          f"{held - start:.3f} s CPU")
     print(f"matplotlib warm-up (imports, font list): {warm:.3f} s CPU")
     print(f"{'figure':32s} {'build [s]':>10s} {'PNG [s]':>8s} {'SVG [s]':>8s}")
     for name, build, png, svg in rows:
