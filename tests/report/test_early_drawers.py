@@ -125,3 +125,30 @@ def test_the_job_travels_with_its_arrays_out_of_band() -> None:
         assert b.dtype == a.dtype and b.shape == a.shape, name
         assert np.array_equal(a, b) and a.tobytes() == b.tobytes(), name
     assert got[0]["fortran"].flags.f_contiguous
+
+
+@linux
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
+def test_a_drawer_that_failed_before_its_job_leaves_the_figures_to_the_caller(
+        paper_analysis: DesignAnalysis, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Its warm-up failed, so it ended before the job came: handing it the job finds its
+    pipe broken (or the job unread), and the caller draws every figure, the same bytes
+    as drawn in turn (the handover used to raise the broken pipe into the run)."""
+    serial = _report(paper_analysis, tmp_path / "serial", None)
+    parent, warm_up = os.getpid(), ff._warm_up
+
+    def fail_in_the_drawer() -> None:
+        if os.getpid() != parent:
+            raise ImportError("no matplotlib here")
+        warm_up()
+
+    monkeypatch.setattr(ff, "_warm_up", fail_in_the_drawer)  # the fork inherits it
+    with ed.EarlyDrawers(2) as early:
+        (proc, _, _), = early.children
+        proc.join(timeout=60.0)  # it ends at once, having sent that it drew nothing
+        assert not proc.is_alive()
+        (tmp_path / "failed").mkdir()
+        written, _ = write_report(paper_analysis, tmp_path / "failed", formats=("png", "svg"),
+                                  figure_workers=2, drawers=early)
+    assert (written, _files(tmp_path / "failed")) == serial

@@ -79,17 +79,18 @@ class EarlyDrawers:
     def hand(self, analysis: DesignAnalysis, folder: Path, formats: tuple[str, ...],
              log: bool) -> bool:
         """Send the drawers their job (the analysis, the staging folder, the formats);
-        false, and the drawers ended, where there are none or the analysis cannot be
-        pickled."""
+        false, and the drawers ended, where there are none, the analysis cannot be
+        pickled or a drawer has already ended (its pipe broken: it failed before the job
+        came)."""
         if not self.children:
             return False
         try:
             head, buffers = _dumps((analysis, Path(folder), tuple(formats), bool(log)))
+            for _, job_send, _ in self.children:
+                _send(job_send, head, buffers)
         except Exception:  # noqa: BLE001  (drawn by the caller instead)
             self.__exit__()
             return False
-        for _, job_send, _ in self.children:
-            _send(job_send, head, buffers)
         return True
 
     def images(self) -> dict[str, bytes]:
