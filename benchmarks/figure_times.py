@@ -8,10 +8,11 @@ is printed on its own line, not in the first figure's build. Before it, the modu
 ``wheeliso analyze`` process holds when it forks its drawer are imported (the pipeline and
 the report writer, with numpy and scipy; their CPU printed on a line of its own): the
 run imports them anyway, and the plotting modules import some of them (``plot.style``
-reads ``analysis.modal``), so timing the warm-up first would count them as drawing. The run writes into a
-temporary folder, every figure drawn in this process (``--figure-workers 1``). "build" is
-the CPU since the previous figure was saved (the first: since the figures began), so it
-also holds each plotting function's own computing; "PNG" is ``savefig`` of the PNG with
+reads ``analysis.modal``), so timing the warm-up first would count them as drawing. The
+run writes into a temporary folder, every figure drawn in this process
+(``--figure-workers 1``). "build" is the CPU since the previous figure was saved (the
+first: since the figures began), so it also holds each plotting function's own
+computing; "PNG" is ``savefig`` of the PNG with
 the lean drawing applied; "SVG" is :func:`svg_bytes`. One BLAS thread. Not part of the
 test suite; ``bench_drawing.py --per-figure`` runs it for each example.
 
