@@ -91,3 +91,64 @@ def test_no_process_without_being_asked() -> None:
     early = ed.EarlyDrawers(1)
     assert not early.active and early.children == []
     assert not early.hand(None, Path("."), ("png",), True)  # type: ignore[arg-type]
+
+
+
+@linux
+def test_the_job_travels_with_its_arrays_out_of_band() -> None:
+    """The handover (``_dumps``, ``_send``, ``_receive``): every array back equal to the
+    byte and of its dtype and shape (C and Fortran order, a strided view, none at all,
+    integers), the other objects as sent, and the large arrays outside the pickle proper
+    (its head stays far below their 8 MB)."""
+    import multiprocessing
+
+    import numpy as np
+
+    rng = np.random.default_rng(28)
+    big = rng.standard_normal((1000, 1000))
+    job = ({"big": big, "fortran": np.asfortranarray(big[:7, :5]), "view": big[::3, 1],
+            "empty": np.zeros((0, 4)), "ints": np.arange(10, dtype=np.int32)},
+           Path("staging"), ("png", "svg"), True)
+    head, buffers = ed._dumps(job)
+    assert len(head) < 100_000 and sum(b.nbytes for b in buffers) >= big.nbytes
+    ctx = multiprocessing.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    sender = ctx.Process(target=ed._send, args=(send, head, buffers))
+    sender.start()  # a pipe holds 64 kB: the sender in a process of its own
+    got = ed._receive(recv)
+    sender.join()
+    assert sender.exitcode == 0
+    arrays = job[0]
+    assert got[1:] == job[1:] and set(got[0]) == set(arrays)
+    for name, a in arrays.items():
+        b = got[0][name]
+        assert b.dtype == a.dtype and b.shape == a.shape, name
+        assert np.array_equal(a, b) and a.tobytes() == b.tobytes(), name
+    assert got[0]["fortran"].flags.f_contiguous
+
+
+@linux
+@pytest.mark.slow  # in the full suite (CI): keeps the fast run under 2 min
+def test_a_drawer_that_failed_before_its_job_leaves_the_figures_to_the_caller(
+        paper_analysis: DesignAnalysis, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Its warm-up failed, so it ended before the job came: handing it the job finds its
+    pipe broken (or the job unread), and the caller draws every figure, the same bytes
+    as drawn in turn (the handover used to raise the broken pipe into the run)."""
+    serial = _report(paper_analysis, tmp_path / "serial", None)
+    parent, warm_up = os.getpid(), ff._warm_up
+
+    def fail_in_the_drawer() -> None:
+        if os.getpid() != parent:
+            raise ImportError("no matplotlib here")
+        warm_up()
+
+    monkeypatch.setattr(ff, "_warm_up", fail_in_the_drawer)  # the fork inherits it
+    with ed.EarlyDrawers(2) as early:
+        (proc, _, _), = early.children
+        proc.join(timeout=60.0)  # it ends at once, having sent that it drew nothing
+        assert not proc.is_alive()
+        (tmp_path / "failed").mkdir()
+        written, _ = write_report(paper_analysis, tmp_path / "failed", formats=("png", "svg"),
+                                  figure_workers=2, drawers=early)
+    assert (written, _files(tmp_path / "failed")) == serial
