@@ -56,8 +56,11 @@ def test_study_law_ppf_takes_its_table_and_multiplier_gains():
     (lambda c: c["compare"][2].update(voltage_weight=1.0),
      r"unknown key 'control\.compare\[2\]\.voltage_weight'; did you mean "
      r"'voltage_weight_per_V2'"),
-    (lambda c: c["compare"].append({"law": "velocity"}),
-     r"control\.compare\[4\]\.name must be a unique"),
+    (lambda c: c["compare"].append({"law": "velocity"}),  # its name: its law's
+     r"^control\.compare\[4\]\.name = 'velocity' \(its law's, by default\) repeats the name "
+     r"of control\.compare\[0\]; allowed: a label no other compared law has"),
+    (lambda c: c["compare"].append({"law": "ppf", "name": c["compare"][2].get("name", "lqg")}),
+     r"^control\.compare\[4\]\.name = 'lqg' repeats the name of control\.compare\[2\]; "),
     (lambda c: c["compare"].append({"gain": 3.0}),
      r"control\.compare\[4\]\.law must be one of velocity, ppf, lqg, h2, got nothing"),
     (lambda c: c["compare"][3].update(sensor_noise_V2_s=-1.0),

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, quoted
 from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
 from wheeliso.io.designfile.schema import read, record
 from wheeliso.io.designfile.schema_laws import LAW_TABLES, LAWS, MAX_DESIGN_MODES
@@ -103,7 +103,8 @@ def parse_compare(c: dict[str, Any], velocity: tuple[float, str]) -> tuple[Any, 
     if len(entries) > MAX_COMPARED_LAWS:
         raise InputError(f"control.compare has {len(entries)} laws; at most "
                          f"MAX_COMPARED_LAWS = {MAX_COMPARED_LAWS} (each sweeps every speed)")
-    out, names = [], set()
+    out: list[Any] = []
+    names: dict[str, int] = {}
     for i, e in enumerate(entries):
         where = f"control.compare[{i}]"
         law = e.get("law")
@@ -113,9 +114,11 @@ def parse_compare(c: dict[str, Any], velocity: tuple[float, str]) -> tuple[Any, 
         check_keys(e, LAW_KEYS[law] | {"law", "name"}, f"{where}.")
         name = check_label(e.get("name", law), f"{where}.name", MAX_NAME_LENGTH)
         if name in names:
-            raise InputError(f"{where}.name must be a unique, non-empty label, got "
-                             f"{kind_of(name)} (give `name` when a law appears twice)")
-        names.add(name)
+            given = "" if "name" in e else " (its law's, by default)"
+            raise InputError(f"{where}.name = {quoted(name)}{given} repeats the name of "
+                             f"control.compare[{names[name]}]; allowed: a label no other "
+                             "compared law has (give `name` when a law appears twice)")
+        names[name] = i
         out.append(_law_table(law, e, where, velocity, name))
     return tuple(out)
 
