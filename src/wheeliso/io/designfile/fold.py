@@ -30,6 +30,7 @@ from wheeliso.io.designfile.bounds import (
     MIN_LENGTH_M,
     MIN_MODULUS_PA,
 )
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.designfile.schema import read
 from wheeliso.io.designfile.schema_platform import GENERAL, GENERAL_KEYS, material_preset_name
 from wheeliso.io.designfile.values import (
@@ -310,4 +311,4 @@ def general_platform_markdown(p: dict[str, Any]) -> str:
     angles = ", ".join(f"{a:g}" for a in p["beam_angles_deg"])
     return (f"; beams at {angles} deg ({'/'.join(map(str, p['segments_per_beam']))} "
             f"segments), hub radius {p['hub_radius_m'] * 1e3:.4g} mm, material "
-            f"{' and '.join(p['materials'])}")
+            f"{' and '.join(md_text(str(m)) for m in p['materials'])}")

@@ -34,6 +34,7 @@ from wheeliso.io.designfile.fold import (
     general_platform_summary,
 )
 from wheeliso.io.designfile.hexapod import HEXAPOD, hexapod_record, parse_hexapod
+from wheeliso.io.designfile.markdown_text import md_code
 from wheeliso.io.designfile.mounts import (
     MOUNTS,
     mounts_record,
@@ -75,7 +76,7 @@ def generic_summary(iso: Isolator) -> Table:
 
 def generic_words(p: Mapping[str, Any]) -> str:
     """``summary.md``'s words of :func:`generic_summary`'s rows."""
-    return f"{str(p['description']).capitalize()} (`{p['layout']}`)"
+    return f"{str(p['description']).capitalize()} ({md_code(str(p['layout']))})"
 
 
 @dataclass(frozen=True)
@@ -150,7 +151,7 @@ def _beam_summary(g: Any) -> Table:
 
 
 def _beam_words(p: Mapping[str, Any]) -> str:
-    return (f"Layout `{p['layout']}`, {p['n_beams']} folded beams, "
+    return (f"Layout {md_code(str(p['layout']))}, {p['n_beams']} folded beams, "
             f"{p['elements_per_segment']} elements per segment")
 
 
@@ -168,7 +169,8 @@ def _mesh_summary(m: Any) -> Table:
 
 
 def _mesh_words(p: Mapping[str, Any]) -> str:
-    return f"Read from the Nastran deck `{p.get('bdf')}`: {p['n_beams']} plate nodes"
+    return (f"Read from the Nastran deck {md_code(str(p.get('bdf')))}: {p['n_beams']} "
+            "plate nodes")
 
 
 def _parse_beams(p: Table, folder: Path | None, wheel: Wheel | None) -> PlatformDesign:

@@ -39,6 +39,7 @@ from wheeliso.errors import InputError
 from wheeliso.fe.mount_set import Mount, axial_shear, mount_set_stiffness
 from wheeliso.fe.mounts import MountSet, ring_of_mounts
 from wheeliso.fe.viscoelastic import ConstantLoss, FractionalDerivative, Prony
+from wheeliso.io.designfile.markdown_text import md_code
 from wheeliso.io.designfile.moduli import material_written, parse_material
 from wheeliso.io.designfile.schema import Table, check_table, in_unit, read, record
 from wheeliso.io.designfile.schema_mounts import (
@@ -241,5 +242,5 @@ def mounts_words(p: Any) -> str:
     """``summary.md``'s opening words of a mount set's platform line."""
     material = p.get("material")
     tail = "" if material is None else f" of a {str(material).replace('_', ' ')} material"
-    return f"{p.get('n_mounts')} mounts (`{p.get('layout')}`){tail}"
+    return f"{p.get('n_mounts')} mounts ({md_code(str(p.get('layout')))}){tail}"
 

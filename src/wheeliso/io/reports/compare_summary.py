@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from wheeliso._version import __version__
 from wheeliso.analysis.modal import mode_type_name
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record, key
 from wheeliso.pipeline.compare import Comparison, DesignColumn
@@ -191,7 +192,7 @@ class CompareSummary(Record):
                  "## Designs", "", "| design | file | model | working range [rpm] |",
                  "|---|---|---|---|"]
         lines += [f"| {_cell(d.name)}"
-                  + ("" if d.name == d.design else f" (named {_cell(d.design)!r} in its file)")
+                  + ("" if d.name == d.design else f" (named '{_cell(d.design)}' in its file)")
                   + f" | {_cell(d.source)} | {_cell(d.model)} | {_range(d.speed_range_rpm)} |"
                   for d in self.designs]
         lines += ["", "## Side by side", "",
@@ -207,8 +208,8 @@ class CompareSummary(Record):
 
 
 def _cell(text: str) -> str:
-    """Text in a Markdown table cell (``|`` escaped, one line)."""
-    return " ".join(text.replace("|", "\\|").split())
+    """Text in a Markdown table cell, shown as written (:func:`md_text`, ``|`` escaped)."""
+    return md_text(text)
 
 
 def _f(x: float | None, spec: str = ".4g") -> str:

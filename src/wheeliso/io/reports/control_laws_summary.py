@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.units import to_rpm
 
@@ -151,16 +152,16 @@ class LawsSummary(Record):
         for r in self.laws:
             dm = r.disk_margin
             lines.append(
-                f"| {r.law} | {r.peak_Fx_out_N:.4g} | {r.Fx_out_at_critical_N:.4g} | "
+                f"| {md_text(r.law)} | {r.peak_Fx_out_N:.4g} | {r.Fx_out_at_critical_N:.4g} | "
                 f"{r.max_Va_V:.3g} | {r.min_damping_ratio:.3g} | "
                 f"{r.worst_speed_rpm:.0f} | {'yes' if r.stable_over_speed_range else 'NO'} | "
                 f"{_fmt(r.gain_margin_dB, '.3g')} | {_fmt(r.phase_margin_deg, '.3g')} | "
                 f"{_fmt(dm.design_speed.alpha, '.3g')} / {_fmt(dm.worst_speed.alpha, '.3g')} |")
         lines += ["", _MARGIN_WORDS, ""]
         for r in self.laws:
-            lines.append(f"- **{r.law}**: {r.description}")
+            lines.append(f"- **{md_text(r.law)}**: {r.description}")
             if r.sensor_noise_rms_N:
                 rms = ", ".join(f"{k} {v:.3g} N" for k, v in r.sensor_noise_rms_N.items())
                 lines.append(f"  RMS force at O from the assumed sensor noise alone: {rms}.")
-        lines += [f"- **{sk.law}**: {sk.reason}" for sk in self.skipped]
+        lines += [f"- **{md_text(sk.law)}**: {sk.reason}" for sk in self.skipped]
         return lines + [""]

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wheeliso.analysis.modal import mode_type_name
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS, output_channel
 from wheeliso.units import to_rpm
@@ -180,7 +181,7 @@ class ControlSummary(Record):
         lines = [
             "## Active control", "",
             f"Piezo sensor/actuator layers on the {beams}, {len(self.loop_names)} "
-            f"feedback loop(s) ({self.loops}), material {self.material}, "
+            f"feedback loop(s) ({self.loops}), material {md_text(self.material)}, "
             f"Rf = {self.Rf_ohm:.3g} Ohm, {self.law}; evaluated at {w:.1f} rpm ({where}).", "",
             f"Critical speed (forward whirl, imbalance-excited) without / with the piezo "
             f"layers: {self.critical_speed_without_piezo_rpm:.1f} / "

@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from wheeliso.design.criteria import Criterion, DesignVerdict
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.modes_summary import num
 from wheeliso.io.reports.record import Record
 
@@ -93,7 +94,7 @@ class Verdict(Record):
                  "| model | criterion | threshold | value | margin | verdict |",
                  "|---|---|---|---|---|---|"]
         for m in self.models:
-            model = m.model + ("" if m.counted else " (not counted: criteria.apply_to)")
+            model = md_text(m.model) + ("" if m.counted else " (not counted: criteria.apply_to)")
             for c in m.criteria:
                 u = c.unit
                 note = f" ({c.note})" if c.note else ""
@@ -113,5 +114,5 @@ def verdict_lines(verdict: Verdict) -> list[str]:
                     f"selects: {k} of the {n} evaluated)"]
         return ["verdict: pass (every criterion on "
                 + ("the model evaluated)" if n == 1 else f"each of the {n} models evaluated)")]
-    return [f"verdict: fail: {f.key} on the {f.model}: {f.shortfall}"
+    return [f"verdict: fail: {f.key} on the {md_text(f.model)}: {f.shortfall}"
             for f in verdict.failures]

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record, key
 from wheeliso.units import to_rpm
 
@@ -182,7 +183,7 @@ class PlacementSummary(Record):
             z = "" if r.min_damping_ratio is None else f"{r.min_damping_ratio:.4f}"
             missed = ", ".join(r.missed) or "none"
             span = f" {r.spans()} |" if spans else ""
-            lines.append(f"| {r.rank} | {r.placement} | {len(r.pairs)} |{span} "
+            lines.append(f"| {r.rank} | {md_text(r.placement)} | {len(r.pairs)} |{span} "
                          f"{r.score:.3e} | {z} | {missed} |")
         if spans:
             lines += ["", "Spans: fractions of each segment from its plate-side end "

@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
+from wheeliso.io.designfile.markdown_text import md_code
 from wheeliso.io.reports.criteria_summary import fmt
 from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record
@@ -144,7 +145,7 @@ class HarmonicPeakTable(Record):
 
     def markdown(self, name: str) -> list[str]:
         lo, hi = self.speed_range_rpm
-        lines = [f"## Peak per output at O: harmonic table `{name}`", "",
+        lines = [f"## Peak per output at O: harmonic table {md_code(name)}", "",
                  f"Over the working speed range, abs(speed) {lo:g} to {hi:g} rpm: the largest "
                  "single sinusoid of each output, where and which harmonic causes it, and the "
                  "peak of the bound on the output's instantaneous value (the sum of the "

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record, key
 
@@ -152,7 +153,7 @@ class PointingSummary(Record):
     def markdown(self) -> list[str]:
         modes = ", ".join(f"{x:.4g}" for x in self.elastic_modes_at_rest_hz if x is not None)
         out = ["## On the spacecraft: line of sight", "",
-               f"The isolated wheel on {self.structure} at node"
+               f"The isolated wheel on {md_text(self.structure)} at node"
                f"{'s' if len(self.interface_nodes) > 1 else ''} "
                f"{', '.join(f'`{n}`' for n in self.interface_nodes)}: "
                f"{self.n_dofs} dofs ({self.n_structure_modes} structure modes). Lowest "

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from wheeliso._version import __version__
+from wheeliso.io.designfile.markdown_text import md_code, md_text
 from wheeliso.io.reports.control_laws_summary import LawsSummary
 from wheeliso.io.reports.control_summary import ControlSummary
 from wheeliso.io.reports.criteria_summary import CriterionRow, Verdict, fmt, verdict_lines
@@ -108,9 +109,10 @@ class Provenance(Record):
     def markdown(self) -> list[str]:
         pkgs = ", ".join(f"{k} {v}" for k, v in self.package_versions.items())
         return [f"Provenance: wheeliso {self.wheeliso_version}, Python {self.python_version}, "
-                f"{pkgs}. Command: `{self.command}`. Design file: {self.design_file} "
-                f"(SHA-256 `{self.design_file_sha256[:16]}...`); the design as resolved, every "
-                "default filled in, is in `summary.json` under `provenance.design_resolved`.",
+                f"{pkgs}. Command: {md_code(self.command)}. Design file: "
+                f"{md_text(self.design_file)} (SHA-256 "
+                f"`{self.design_file_sha256[:16]}...`); the design as resolved, every default "
+                "filled in, is in `summary.json` under `provenance.design_resolved`.",
                 ""]
 
 
@@ -202,8 +204,8 @@ class Summary(Record):
         """``summary.md``."""
         w = self.wheel
         lines = [
-            f"# wheeliso analysis: {self.design}", "",
-            f"Model: {self.model}. Wheel: {w.kind}, {w.mass_kg:g} kg, "
+            f"# wheeliso analysis: {md_text(self.design)}", "",
+            f"Model: {md_text(self.model)}. Wheel: {w.kind}, {w.mass_kg:g} kg, "
             f"Ifz/(Ifx+Ibx) = {w.inertia_ratio_Ifz_over_Ifx_plus_Ibx:.4g}, "
             f"Us = {w.static_imbalance_g_cm:g} g cm, Ud = {w.dynamic_imbalance_g_cm2:g} "
             f"g cm^2. Working speed range {fmt(w.speed_range_rpm, 'g')} rpm "

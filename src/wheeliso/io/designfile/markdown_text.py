@@ -1,0 +1,67 @@
+"""Text from the user (a design's, fold's, material's or law's name, a file's path) as it
+goes into ``summary.md`` and ``compare.md``: shown as written by any CommonMark renderer
+(report.html's markdown-it, GitHub's), never read as Markdown or raw HTML.
+
+Every summary writer (``wheeliso.io.reports.*summary*``, and the isolators' words of
+:mod:`wheeliso.io.designfile.isolators`, hence its place here, below the reports) puts
+such text through :func:`md_text` (running text and table cells) or :func:`md_code` (a
+code span); the text wheeliso writes itself goes in as it is.
+Only the characters that would start Markdown there are escaped (CommonMark 0.31, 2.4:
+a backslash before ASCII punctuation shows it as written), so a plain name such as
+``Zhou & Li (2012) MWA on folded-beam platform`` is written unchanged and
+``A<B> & C`` is written ``A\\<B> & C``.
+"""
+
+from __future__ import annotations
+
+import re
+
+__all__ = ["md_text", "md_code"]
+
+#: Characters escaped wherever they stand: a backslash, code spans, emphasis, table cell
+#: ends, (GFM) strikethrough.
+_ALWAYS = frozenset("\\`*|~")
+
+#: An entity or numeric character reference (CommonMark 6.2): ``&amp;`` would show as
+#: ``&``, so its ``&`` is escaped; an ``&`` before anything else is text.
+_ENTITY = re.compile(r"&(?:#[0-9]{1,7}|#[xX][0-9a-fA-F]{1,6}|[A-Za-z][A-Za-z0-9]{0,31});")
+
+#: A line starting like a heading, a block quote, a list item or a setext underline.
+_BLOCK_START = re.compile(r"[#>+=-]|[0-9]{1,9}[.)]")
+
+
+def _active(s: str, i: int) -> bool:
+    """Whether ``s[i]`` would start Markdown or HTML in running text."""
+    ch, nxt = s[i], s[i + 1:i + 2]
+    if ch in _ALWAYS:
+        return True
+    if ch == "_":  # emphasis, unless inside a word (CommonMark 6.4: ``a_b_c`` is text)
+        return not (i > 0 and s[i - 1].isalnum() and nxt.isalnum())
+    if ch == "<":  # raw HTML, an HTML comment, an autolink
+        return nxt.isascii() and (nxt.isalpha() or nxt in "/!?")
+    if ch == "&":
+        return _ENTITY.match(s, i) is not None
+    if ch == "]":  # an inline link or image, a reference or its definition
+        return nxt in ("(", "[", ":")
+    return False
+
+
+def md_text(s: str) -> str:
+    """``s`` on one line, escaped where it would start Markdown or raw HTML, so that a
+    CommonMark renderer shows it as written; its runs of white space become one blank."""
+    s = " ".join(s.split())
+    out = ["\\" + ch if _active(s, i) else ch for i, ch in enumerate(s)]
+    start = _BLOCK_START.match(s)
+    if start:  # the text may begin a line: escape the punctuation that would open a block
+        j = start.end() - 1
+        out[j] = "\\" + s[j]
+    return "".join(out)
+
+
+def md_code(s: str) -> str:
+    """``s`` on one line as a code span (shown as written, no escape needed): fenced by
+    one backtick more than the longest run of backticks in it (CommonMark 6.1)."""
+    s = " ".join(s.split())
+    fence = "`" * (max((len(r) for r in re.findall("`+", s)), default=0) + 1)
+    pad = " " if s.startswith("`") or s.endswith("`") else ""
+    return f"{fence}{pad}{s}{pad}{fence}"
