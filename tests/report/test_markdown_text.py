@@ -128,3 +128,23 @@ def test_compared_designs_names_reach_compare_md_as_written(paper_design) -> Non
                           replace(design, name=f"two {HOSTILE}")],
                          AnalysisSettings(n_speeds=41))
     _as_written(CompareSummary.of(comparison).markdown(), f"one {HOSTILE}", f"two {HOSTILE}")
+
+
+def test_a_csv_files_name_reaches_summary_md_as_written(tmp_path) -> None:
+    # a table's description names its file ("broadband PSD <name>.csv"): a file name is
+    # anyone's text too; one with an escape sequence is written as its escape
+    text = (EXAMPLES / "zhou_li_2012_spectra.toml").read_text(encoding="utf-8")
+    head, rows = text.split("[[disturbance.broadband_psd]]", 1)
+    cols = "frequency_hz,Fx_N2_per_Hz,Fy_N2_per_Hz,Fz_N2_per_Hz,Tx_N2_m2_per_Hz,Ty_N2_m2_per_Hz"
+    psd = [cols, "1,1e-7,1e-7,1e-7,1e-9,1e-9", "1000,1e-7,1e-7,1e-7,1e-9,1e-9"]
+    name = "psd <img src=x onerror=alert(1)> *e* \x1b]0;t\x07.csv"
+    (tmp_path / name).write_text("\n".join(psd) + "\n", encoding="utf-8")
+    assert "\n[" not in rows.replace("[[disturbance.broadband_psd]]", "")  # its last table
+    path = tmp_path / "d.toml"
+    toml = name.replace("\x1b", "\\u001b").replace("\x07", "\\u0007")
+    path.write_text(head + f'broadband_psd_csv = "{toml}"\n', encoding="utf-8")
+    out = tmp_path / "o"
+    assert main(["analyze", str(path), "--out", str(out), "--no-figures", "--quiet"]) == 0
+    summary = (out / "summary.md").read_text(encoding="utf-8")
+    assert "\x1b" not in summary and "\x07" not in summary
+    _as_written(summary, "broadband PSD psd <img src=x onerror=alert(1)> *e* \\x1b]0;t\\x07.csv")

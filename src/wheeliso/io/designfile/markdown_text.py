@@ -46,10 +46,20 @@ def _active(s: str, i: int) -> bool:
     return False
 
 
-def md_text(s: str) -> str:
-    """``s`` on one line, escaped where it would start Markdown or raw HTML, so that a
-    CommonMark renderer shows it as written; its runs of white space become one blank."""
+def _one_line(s: str) -> str:
+    """``s`` on one printable line: runs of white space one blank, any other character
+    that is not printable (an escape sequence in a file's name) written as its escape."""
     s = " ".join(s.split())
+    if s.isprintable():
+        return s
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in s)
+
+
+def md_text(s: str) -> str:
+    """``s`` on one printable line (:func:`_one_line`), escaped where it would start
+    Markdown or raw HTML, so that a CommonMark renderer shows it as written."""
+    s = _one_line(s)
     out = ["\\" + ch if _active(s, i) else ch for i, ch in enumerate(s)]
     start = _BLOCK_START.match(s)
     if start:  # the text may begin a line: escape the punctuation that would open a block
@@ -60,8 +70,9 @@ def md_text(s: str) -> str:
 
 def md_code(s: str) -> str:
     """``s`` on one line as a code span (shown as written, no escape needed): fenced by
-    one backtick more than the longest run of backticks in it (CommonMark 6.1)."""
-    s = " ".join(s.split())
+    one backtick more than the longest run of backticks in it (CommonMark 6.1); not for
+    a table cell, where ``|`` ends the cell even inside a code span."""
+    s = _one_line(s)
     fence = "`" * (max((len(r) for r in re.findall("`+", s)), default=0) + 1)
     pad = " " if s.startswith("`") or s.endswith("`") else ""
     return f"{fence}{pad}{s}{pad}{fence}"

@@ -9,6 +9,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
 from wheeliso.units import to_rpm
@@ -108,7 +109,7 @@ class RunUpSummary(Record):
         crit = ", ".join(f"{c:.1f}" for c in self.critical_speeds_rpm) or "none in range"
         lines = [
             "## Run-up transient", "",
-            f"{self.description}: {p.from_rpm:g} -> {p.to_rpm:g} rpm in "
+            f"{md_text(self.description)}: {p.from_rpm:g} -> {p.to_rpm:g} rpm in "
             f"{p.duration_s:g} s ({p.points} profile points), from "
             f"{'the steady state' if self.initial_state == 'steady' else 'rest'}; "
             f"{self.samples} samples of {self.time_step_s:.4g} s ({self.samples_per_period} "

@@ -7,6 +7,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import output_channel
 from wheeliso.units import to_rpm
@@ -69,7 +70,7 @@ class SpectrumSource(Record):
                  else f"broadband, at {self.speed_rpm:g} rpm")
         lo, hi = self.frequency_range_hz
         rms = self.rms
-        return [f"**{self.description}** ({where}; {lo:.4g} to {hi:.4g} Hz)", "",
+        return [f"**{md_text(self.description)}** ({where}; {lo:.4g} to {hi:.4g} Hz)", "",
                 "| RMS | " + " | ".join(head) + " |", "|---" * (len(keys) + 1) + "|",
                 "| on the isolator | " + " | ".join(
                     _fmt(rms[k].isolator, ".4g") for k in keys) + " |",
