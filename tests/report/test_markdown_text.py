@@ -5,7 +5,7 @@ reached summary.md as raw HTML, which GitHub renders; report.html escaped it).
 
 Source of every expected value: the renderer, markdown-it-py in CommonMark mode with raw
 HTML on (stricter than report.html's, which has it off) plus GFM tables and strikethrough,
-an implementation independent of :mod:`wheeliso.io.designfile.markdown_text`: what it
+an implementation independent of :mod:`wheeliso.user_text`: what it
 shows must be the name, and it must make no element of the name's.
 """
 
@@ -22,7 +22,6 @@ from markdown_it import MarkdownIt
 
 from wheeliso.cli import main
 from wheeliso.design.settings import AnalysisSettings
-from wheeliso.io.designfile.markdown_text import md_code, md_text
 from wheeliso.io.reports.compare_summary import CompareSummary
 from wheeliso.io.reports.control_laws_summary import (
     DiskMarginRow,
@@ -32,6 +31,7 @@ from wheeliso.io.reports.control_laws_summary import (
 )
 from wheeliso.io.reports.limits_summary import PlacementRowSummary, PlacementSummary
 from wheeliso.pipeline.compare import compare
+from wheeliso.user_text import md_code, md_text
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 MD = MarkdownIt("commonmark", {"html": True}).enable(["table", "strikethrough"])

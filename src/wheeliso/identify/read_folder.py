@@ -3,8 +3,10 @@
 A folder is read file by file: its entries ending in ``.csv``, ``.h5`` or ``.hdf5`` (any
 case), sorted by name, at most :data:`MAX_RECORD_FILES` of them; other files, hidden ones
 and subfolders are left alone (not searched). A symbolic link named like a record is
-refused, never followed. A CSV file is one record
-(:mod:`~wheeliso.identify.read_csv`), an HDF5 file one or more
+refused, never followed; so is a record file whose name is not a label
+(:func:`wheeliso.user_text.check_text`: one printable line, not starting like a
+spreadsheet formula), since its name labels the record in messages and written records.
+A CSV file is one record (:mod:`~wheeliso.identify.read_csv`), an HDF5 file one or more
 (:mod:`~wheeliso.identify.read_hdf5`, imported only when one is met).
 """
 
@@ -18,9 +20,10 @@ from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.identify.read_csv import read_record
 from wheeliso.identify.records import Record, TestData
 from wheeliso.reading import MAX_QUOTED_PATH
+from wheeliso.user_text import check_text
 
-__all__ = ["HDF5_SUFFIXES", "MAX_FOLDER_ENTRIES", "MAX_RECORD_FILES", "MAX_TEST_SAMPLES",
-           "read_path"]
+__all__ = ["HDF5_SUFFIXES", "MAX_FOLDER_ENTRIES", "MAX_RECORD_FILES", "MAX_RECORD_NAME",
+           "MAX_TEST_SAMPLES", "read_path"]
 
 #: Most record files in a folder (a test of 50 speeds has 50).
 MAX_RECORD_FILES = 500
@@ -31,10 +34,18 @@ MAX_FOLDER_ENTRIES = 10_000
 MAX_TEST_SAMPLES = 20_000_000
 #: Suffixes of HDF5 record files.
 HDF5_SUFFIXES = (".h5", ".hdf5")
+#: Longest record file name (most file systems allow 255 bytes).
+MAX_RECORD_NAME = 255
 
 
 def _name(p: Path) -> str:
     return quoted(excerpt(str(p), MAX_QUOTED_PATH), MAX_QUOTED_PATH)
+
+
+def _labelled(p: Path) -> Path:
+    """``p``, its file name checked as a label (refused in one line naming it)."""
+    check_text(p.name, "test record file name", MAX_RECORD_NAME)
+    return p
 
 
 def _record_files(folder: Path, name: str) -> list[Path]:
@@ -51,7 +62,7 @@ def _record_files(folder: Path, name: str) -> list[Path]:
             if entry.is_symlink():
                 raise InputError(f"test record {where} is a symbolic link; wheeliso reads "
                                  "no link it did not make: put the file itself there")
-            files.append(folder / entry.name)
+            files.append(_labelled(folder / entry.name))
     if not files:
         raise InputError(f"test folder {name} holds no record file (*.csv, *.h5, *.hdf5)")
     if len(files) > MAX_RECORD_FILES:
@@ -80,7 +91,7 @@ def read_path(path: Path) -> TestData:
     if stat.S_ISLNK(st.st_mode):
         raise InputError(f"test {name} is a symbolic link; wheeliso reads no link it did "
                          "not make: name the file or folder itself")
-    files = _record_files(path, name) if stat.S_ISDIR(st.st_mode) else [path]
+    files = _record_files(path, name) if stat.S_ISDIR(st.st_mode) else [_labelled(path)]
     records: list[Record] = []
     total = 0
     for p in files:

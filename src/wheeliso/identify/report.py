@@ -13,6 +13,7 @@ from wheeliso.disturbance.table import HarmonicTable
 from wheeliso.identify.command import Identification
 from wheeliso.identify.fit import LINE_HALF_WIDTH_BINS, NOISE_MARGIN
 from wheeliso.identify.report_modes import wheel_modes_markdown
+from wheeliso.user_text import md_code
 
 __all__ = ["TABLE_FILE", "identification_markdown", "residual_csv", "residual_file",
            "table_csv"]
@@ -84,7 +85,7 @@ def identification_markdown(ident: Identification, figures: Sequence[str] = ()) 
     st = ident.settings
     lines = [
         "# Identification of a wheel's disturbance", "",
-        f"Test: `{ident.source}`. {len(wf.speeds_rpm)} speeds, "
+        f"Test: {md_code(ident.source)}. {len(wf.speeds_rpm)} speeds, "
         f"{min(wf.speeds_rpm):g} .. {max(wf.speeds_rpm):g} rpm; channels "
         f"{', '.join(wf.channels)}; Welch segment {wf.segment_s:g} s (bins "
         f"{s.frequency_step_hz:.4g} Hz apart).", "",

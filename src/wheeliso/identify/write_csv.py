@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wheeliso.errors import InputError, quoted
+from wheeliso.errors import InputError, excerpt, quoted
 from wheeliso.identify.records import CHANNEL_UNITS, Record, TestData
 
 __all__ = ["record_file_name", "write_test"]
@@ -27,6 +27,13 @@ def record_file_name(record: Record, index: int) -> str:
     return f"run_up_{index}.csv"
 
 
+def _comment(name: str) -> str:
+    """A record's name as the comment line shows it: one printable line
+    (:func:`~wheeliso.errors.excerpt`), ``,`` and ``;`` as blanks, so that a spreadsheet
+    opening the file splits no cell off it (one starting ``=cmd|...`` would be a formula)."""
+    return excerpt(name, 200).replace(",", " ").replace(";", " ")
+
+
 def _write(record: Record, path: Path) -> None:
     n = record.n_samples
     cols = [np.arange(n) / record.sample_rate_hz, *record.data.T]
@@ -38,7 +45,7 @@ def _write(record: Record, path: Path) -> None:
     fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0),
                  0o644)
     with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-        f.write(f"# wheeliso test record: {record.name}\n{meta}{','.join(head)}\n")
+        f.write(f"# wheeliso test record: {_comment(record.name)}\n{meta}{','.join(head)}\n")
         np.savetxt(f, np.column_stack(cols), delimiter=",", fmt="%.10g")
 
 

@@ -30,7 +30,6 @@ from wheeliso.io.designfile.bounds import (
     MIN_LENGTH_M,
     MIN_MODULUS_PA,
 )
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.designfile.schema import read
 from wheeliso.io.designfile.schema_platform import GENERAL, GENERAL_KEYS, material_preset_name
 from wheeliso.io.designfile.values import (
@@ -41,6 +40,7 @@ from wheeliso.io.designfile.values import (
     read_number,
     read_positive,
 )
+from wheeliso.user_text import md_text
 
 __all__ = ["GENERAL_KEYS", "parse_general_platform", "read_material", "general_record",
            "default_h_AO", "control_segments", "general_platform_summary",

@@ -34,7 +34,6 @@ from wheeliso.io.designfile.fold import (
     general_platform_summary,
 )
 from wheeliso.io.designfile.hexapod import HEXAPOD, hexapod_record, parse_hexapod
-from wheeliso.io.designfile.markdown_text import md_code
 from wheeliso.io.designfile.mounts import (
     MOUNTS,
     mounts_record,
@@ -51,6 +50,7 @@ from wheeliso.io.designfile.schema_platform import (
     MESH,
     MOUNTING,
 )
+from wheeliso.user_text import md_code
 
 if TYPE_CHECKING:
     from wheeliso.fe.isolator import Isolator

@@ -39,7 +39,6 @@ from wheeliso.errors import InputError
 from wheeliso.fe.mount_set import Mount, axial_shear, mount_set_stiffness
 from wheeliso.fe.mounts import MountSet, ring_of_mounts
 from wheeliso.fe.viscoelastic import ConstantLoss, FractionalDerivative, Prony
-from wheeliso.io.designfile.markdown_text import md_code
 from wheeliso.io.designfile.moduli import material_written, parse_material
 from wheeliso.io.designfile.schema import Table, check_table, in_unit, read, record
 from wheeliso.io.designfile.schema_mounts import (
@@ -53,6 +52,7 @@ from wheeliso.io.designfile.schema_platform import ISOLATOR, MOUNTING
 from wheeliso.io.designfile.values import kind_of
 from wheeliso.models.moduli import Modulus
 from wheeliso.spec import PlatformDesign
+from wheeliso.user_text import md_code
 
 if TYPE_CHECKING:
     from wheeliso.wheel import Wheel

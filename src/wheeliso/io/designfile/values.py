@@ -21,6 +21,7 @@ from wheeliso.io.designfile.bounds import (
     MAX_SPEED_RPM,
 )
 from wheeliso.reading import MAX_QUOTED_PATH
+from wheeliso.user_text import FORMULA_STARTS, check_text
 
 __all__ = [
     "check_keys",
@@ -44,11 +45,6 @@ __all__ = [
     "check_label",
 ]
 
-#: First characters a spreadsheet reads as the start of a formula (OWASP, "CSV
-#: injection": ``=cmd|' /C calc'!A0`` runs a program when the CSV is opened): a label
-#: written into the CSVs (a design's ``name``, a compared law's) may not start with one.
-FORMULA_STARTS = ("=", "+", "-", "@")
-
 
 def check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
     for key in table:
@@ -62,21 +58,13 @@ def check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
 
 
 def check_label(value: Any, key: str, longest: int) -> str:
-    """``value`` as a label the reports and CSVs show: a string of one printable line of
-    1 to ``longest`` characters (no escape sequence reaches a terminal) that does not
-    start with one of :data:`FORMULA_STARTS`."""
+    """``value`` as a label the reports and CSVs show: a string that
+    :func:`wheeliso.user_text.check_text` takes (one printable line of 1 to ``longest``
+    characters not starting with one of :data:`FORMULA_STARTS`)."""
     if not isinstance(value, str):
         raise InputError(f"{key} must be a string, got {kind_of(value)}; allowed: one "
                          f"printable line of 1 to {longest} characters")
-    if not value.strip() or len(value) > longest or not value.isprintable():
-        raise InputError(f"{key} must be one printable line of 1 to {longest} "
-                         f"characters, got {len(value)} characters: {value[:40]!r}")
-    if value.lstrip().startswith(FORMULA_STARTS):
-        raise InputError(f"{key} = {quoted(value)} starts with {value.lstrip()[0]!r}, "
-                         "which a spreadsheet opening the CSV files it labels reads as a "
-                         f"formula; allowed: a label not starting with {' '.join(FORMULA_STARTS)}"
-                         " (e.g. 'case -10 C' for '-10 C case')")
-    return value
+    return check_text(value, key, longest)
 
 
 def read_table(data: dict[str, Any], key: str, required: bool) -> dict[str, Any]:

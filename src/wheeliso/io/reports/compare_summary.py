@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 from wheeliso._version import __version__
 from wheeliso.analysis.modal import mode_type_name
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record, key
 from wheeliso.pipeline.compare import Comparison, DesignColumn
+from wheeliso.user_text import md_text
 
 __all__ = ["COMPARE_SCHEMA_VERSION", "DEFINITIONS", "CompareSummary", "DesignSummary"]
 

@@ -12,9 +12,9 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.units import to_rpm
+from wheeliso.user_text import md_text
 
 if TYPE_CHECKING:  # the control path's types; imported only when it runs
     from wheeliso.control.study.compare import LawComparison, LawResult

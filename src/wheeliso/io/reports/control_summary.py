@@ -16,10 +16,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wheeliso.analysis.modal import mode_type_name
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS, output_channel
 from wheeliso.units import to_rpm
+from wheeliso.user_text import md_text
 
 if TYPE_CHECKING:  # the control path's types; imported only when it runs
     from wheeliso.control.study.results import ActiveControlResult

@@ -6,9 +6,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from wheeliso.design.criteria import Criterion, DesignVerdict
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.modes_summary import num
 from wheeliso.io.reports.record import Record
+from wheeliso.user_text import md_text
 
 __all__ = ["CriterionRow", "Failure", "ModelCriteriaRow", "Verdict", "fmt", "verdict_lines"]
 

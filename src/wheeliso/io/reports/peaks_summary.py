@@ -6,12 +6,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from wheeliso.analysis.harmonic_peaks import HarmonicPeaks
-from wheeliso.io.designfile.markdown_text import md_code
 from wheeliso.io.reports.criteria_summary import fmt
 from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.pipeline import DesignAnalysis
+from wheeliso.user_text import md_code
 
 __all__ = ["ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "HarmonicPeak", "HarmonicPeakTable", "Peak",
            "PeakTable", "is_roundoff", "peak_table", "peaks_markdown"]

@@ -12,9 +12,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record, key
+from wheeliso.user_text import md_text
 
 if TYPE_CHECKING:
     from wheeliso.pipeline.coupled import CoupledAnalysis

@@ -9,10 +9,10 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from wheeliso.io.designfile.markdown_text import md_text
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import OUTPUT_NAMES, output_channel
 from wheeliso.units import to_rpm
+from wheeliso.user_text import md_text
 
 if TYPE_CHECKING:
     from wheeliso.analysis.run_up import RunUpResult

@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 from wheeliso._version import __version__
-from wheeliso.io.designfile.markdown_text import md_code, md_text
 from wheeliso.io.reports.control_laws_summary import LawsSummary
 from wheeliso.io.reports.control_summary import ControlSummary
 from wheeliso.io.reports.criteria_summary import CriterionRow, Verdict, fmt, verdict_lines
@@ -49,6 +48,7 @@ from wheeliso.io.reports.wheel_modes_summary import WheelModesSummary
 from wheeliso.pipeline import DesignAnalysis
 from wheeliso.reading import InputKind, label, read_input
 from wheeliso.units import to_g_cm, to_g_cm2
+from wheeliso.user_text import md_code, md_text
 
 __all__ = ["DIFFERENCE_ROUNDOFF_NOTE", "ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "SUMMARY_FILE",
            "SUMMARY_SCHEMA_VERSION", "Provenance", "Summary", "SummaryError", "peak_table",
