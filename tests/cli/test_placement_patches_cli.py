@@ -73,7 +73,9 @@ def test_the_resolved_design_reads_back_with_patch_candidates():
     ("placement_candidates", [{"name": "x", "patches": [[0, 2]] * 161}],
      r"1..160 patches \(MAX_PLACEMENT_PATCHES\)"),
     ("placement_candidates", [{"name": "x", "patch": [[0, 2]]}], r"unknown key.*patch"),
-    ("placement_candidates", [ROOTS, ROOTS], r"names must differ"),
+    ("placement_candidates", [ROOTS, {"name": "x", "patches": [[0, 2]]}, ROOTS],
+     r"^control\.placement_candidates\[2\]\.name = 'root halves' repeats the name of "
+     r"control\.placement_candidates\[0\]; allowed: a label no other candidate has$"),
     ("placement_candidates", [{"name": f"c{i}", "patches": [[0, 2]]} for i in range(56)],
      r"65 candidate placements .*at most 64 \(MAX_PLACEMENTS"),
 ])

@@ -95,9 +95,13 @@ def parse_placement(c: dict[str, Any], template: Any,
         raise InputError(f"control.placement_candidates has {len(entries)} candidates; at "
                          f"most {MAX_PLACEMENTS} (MAX_PLACEMENTS)")
     cands = tuple(_candidate(e, i) for i, e in enumerate(entries))
-    names = [p.name for p in cands]
-    if len(set(names)) != len(names):
-        raise InputError(f"control.placement_candidates names must differ, got {names}")
+    first: dict[str, int] = {}
+    for i, p in enumerate(cands):
+        if p.name in first:
+            raise InputError(f"control.placement_candidates[{i}].name = {quoted(p.name)} "
+                             "repeats the name of control.placement_candidates"
+                             f"[{first[p.name]}]; allowed: a label no other candidate has")
+        first[p.name] = i
     out["placement_candidates"] = cands
     _check_patches_exist(cands, template)  # placement on or off: a patch names a segment
     strips = None if template is None else template.strips()
