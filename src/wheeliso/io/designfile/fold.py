@@ -56,6 +56,10 @@ _MM: dict[str, Any] = {"lo": MIN_LENGTH_M * 1e3, "hi": MAX_LENGTH_M * 1e3, "unit
 def read_material(value: Any, where: str) -> Material:
     """A preset name (``"titanium"``) or a table of E, G or nu, density."""
     if isinstance(value, str):
+        if value not in MATERIALS:  # quoted short: a design file's string may be 4 kB
+            raise InputError(f"{where} = {quoted(value)} is not a material preset; allowed: "
+                             f"{', '.join(MATERIALS)} (or a table with youngs_modulus_Pa, "
+                             "shear_modulus_Pa or poisson_ratio, density_kg_m3)")
         return material_preset(value, where)
     if not isinstance(value, dict):
         raise InputError(f"{where} must be a preset name ({', '.join(MATERIALS)}) or a table, "
