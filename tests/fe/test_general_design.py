@@ -133,6 +133,8 @@ def _with(path: Path, edit) -> dict:
     # a string of 4 kB (MAX_TOML_STRING) is quoted short, as every value (errors.quoted)
     (lambda p: p.update(material="x" * 4000),
      "platform.material = '" + "x" * 40 + "'... (4000 characters) is not a material preset"),
+    (lambda p: p.update(beam_angles_deg="\x1b]0;x\x07"),  # escaped and quoted, not raw
+     "angles in [-360, 360] deg, got '\\x1b]0;x\\x07'"),
     (lambda p: p.update(n_beams=4), "platform.n_beams = 4 but platform.beam_angles_deg lists 3"),
     (lambda p: p.update(beam=[{"index": 3}]), "platform.beam[1].index must be a beam index"),
     (lambda p: p.update(layout="paper"), "platform.layout and [platform.fold] both give"),

@@ -132,7 +132,7 @@ def _angles(p: dict[str, Any], n_default: int) -> list[float]:
             or not all(isinstance(v, int | float) and not isinstance(v, bool)
                        and math.isfinite(v) and -360.0 <= v <= 360.0 for v in a)):
         raise InputError(f"platform.beam_angles_deg must be a list of 1 to {MAX_N_BEAMS} "
-                         f"angles in [-360, 360] deg, got {str(a)[:80]}")
+                         f"angles in [-360, 360] deg, got {quoted(a, 80)}")
     if "n_beams" in p and p["n_beams"] != len(a):
         raise InputError(f"platform.n_beams = {p['n_beams']!r} but platform.beam_angles_deg "
                          f"lists {len(a)} angles; give one of them")
