@@ -134,7 +134,7 @@ def _angles(p: dict[str, Any], n_default: int) -> list[float]:
         raise InputError(f"platform.beam_angles_deg must be a list of 1 to {MAX_N_BEAMS} "
                          f"angles in [-360, 360] deg, got {quoted(a, 80)}")
     if "n_beams" in p and p["n_beams"] != len(a):
-        raise InputError(f"platform.n_beams = {p['n_beams']!r} but platform.beam_angles_deg "
+        raise InputError(f"platform.n_beams = {quoted(p['n_beams'])} but platform.beam_angles_deg "
                          f"lists {len(a)} angles; give one of them")
     return [float(v) for v in a]
 
