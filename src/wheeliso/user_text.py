@@ -48,9 +48,11 @@ def check_text(value: str, key: str, longest: int) -> str:
     return value
 
 
-#: Characters escaped wherever they stand: a backslash, code spans, emphasis, table cell
-#: ends, (GFM) strikethrough.
-_ALWAYS = frozenset("\\`*|~")
+#: Characters escaped wherever they stand: a backslash, a code span, a table cell's end.
+_ALWAYS = frozenset("\\`|")
+#: Delimiters of emphasis and (GFM) strikethrough: inert between two blanks, which neither
+#: opens nor closes a span (CommonMark 6.2, "flanking"), e.g. ``sqrt(2)/120 * R1``.
+_FLANKED = frozenset("*_~")
 
 #: An entity or numeric character reference (CommonMark 6.2): ``&amp;`` would show as
 #: ``&``, so its ``&`` is escaped; an ``&`` before anything else is text.
@@ -65,8 +67,12 @@ def _active(s: str, i: int) -> bool:
     ch, nxt = s[i], s[i + 1:i + 2]
     if ch in _ALWAYS:
         return True
-    if ch == "_":  # emphasis, unless inside a word (CommonMark 6.4: ``a_b_c`` is text)
-        return not (i > 0 and s[i - 1].isalnum() and nxt.isalnum())
+    if ch in _FLANKED:
+        prev = s[i - 1] if i > 0 else ""  # an end: the text around it is not known
+        if prev == " " and nxt == " ":
+            return False
+        # inside a word ``_`` is text (CommonMark 6.2: ``a_b_c``); ``*`` and ``~`` are not
+        return not (ch == "_" and prev.isalnum() and nxt.isalnum())
     if ch == "<":  # raw HTML, an HTML comment, an autolink
         return nxt.isascii() and (nxt.isalpha() or nxt in "/!?")
     if ch == "&":

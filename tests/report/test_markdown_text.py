@@ -148,3 +148,36 @@ def test_a_csv_files_name_reaches_summary_md_as_written(tmp_path) -> None:
     summary = (out / "summary.md").read_text(encoding="utf-8")
     assert "\x1b" not in summary and "\x07" not in summary
     _as_written(summary, "broadband PSD psd <img src=x onerror=alert(1)> *e* \\x1b]0;t\\x07.csv")
+
+
+def _on_bus(tmp_path: Path, first_los: str) -> Path:
+    for name in ("zhou_li_2012_on_bus.toml", "zhou_li_2012_bus.nc"):
+        (tmp_path / name).write_bytes((EXAMPLES / name).read_bytes())
+    csv = (EXAMPLES / "zhou_li_2012_telescope_los.csv").read_text(encoding="utf-8")
+    assert "\ntip," in csv
+    (tmp_path / "zhou_li_2012_telescope_los.csv").write_text(
+        csv.replace("\ntip,", f"\n{first_los},", 1), encoding="utf-8")
+    return tmp_path / "zhou_li_2012_on_bus.toml"
+
+
+def test_a_line_of_sights_name_from_its_csv_reaches_summary_md_as_written(tmp_path) -> None:
+    # the sensitivity CSV names the lines of sight: the LOS table, the requirements and
+    # the criteria rows ("APE of the line of sight ...") show the name as written
+    los = "tip <b>x</b> *e* [l](javascript:1)"
+    out = tmp_path / "o"
+    assert main(["analyze", str(_on_bus(tmp_path, los)), "--out", str(out), "--no-figures",
+                 "--quiet"]) == 0
+    summary = (out / "summary.md").read_text(encoding="utf-8")
+    _as_written(summary, f"APE of the line of sight {los}")
+    assert summary.count(md_text(los)) >= 4  # the criteria, the LOS and requirement rows
+
+
+def test_a_line_of_sight_named_like_a_formula_is_refused(tmp_path, capsys) -> None:
+    # it labels rows of the pointing CSVs: the label rule of a design's names
+    out = tmp_path / "o"
+    code = main(["analyze", str(_on_bus(tmp_path, "=cmd|' /C calc'!A0")), "--out", str(out),
+                 "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and not out.exists()
+    assert ("pointing.sensitivity: line of sight 1 = '=cmd|\\' /C calc\\'!A0' starts with '='"
+            in err[0]), err[0]

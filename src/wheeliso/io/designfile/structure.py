@@ -31,6 +31,7 @@ from typing import Any
 from wheeliso.analysis.pointing_budget import PointingBudget, requirement
 from wheeliso.analysis.pointing_settings import PointingSettings
 from wheeliso.errors import InputError, quoted
+from wheeliso.io.designfile.bounds import MAX_NAME_LENGTH
 from wheeliso.io.designfile.schema import check_table, read
 from wheeliso.io.designfile.schema_structure import (
     POINTING,
@@ -38,7 +39,13 @@ from wheeliso.io.designfile.schema_structure import (
     STRUCTURE,
     WHEEL_PLACE,
 )
-from wheeliso.io.designfile.values import check_keys, design_relative_file, kind_of, read_table
+from wheeliso.io.designfile.values import (
+    check_keys,
+    check_label,
+    design_relative_file,
+    kind_of,
+    read_table,
+)
 from wheeliso.structure.coupling import MIN_SPEED_RATIO
 from wheeliso.structure.mounting import MAX_WHEELS, StructureMounting, WheelPlace
 
@@ -201,6 +208,8 @@ def parse_pointing(data: dict[str, Any], folder: Path | None,
         los = read_line_of_sight(path)
     except InputError as exc:
         raise InputError(f"pointing.sensitivity: {exc}") from None
+    for i, los_name in enumerate(los.los_names):  # they label rows of the CSVs, summary.md
+        check_label(los_name, f"pointing.sensitivity: line of sight {i + 1}", MAX_NAME_LENGTH)
     _check_dofs(los, structure)
     return PointingSettings(los, _requirements(p, los.los_names), str(name),
                             str(path.resolve()))

@@ -97,9 +97,10 @@ class Verdict(Record):
             model = md_text(m.model) + ("" if m.counted else " (not counted: criteria.apply_to)")
             for c in m.criteria:
                 u = c.unit
-                note = f" ({c.note})" if c.note else ""
-                lines.append(f"| {model} | {c.description}{note} | {fmt(c.threshold)} {u} | "
-                             f"{fmt(c.value)} {u} | {fmt(c.margin)} {u} | "
+                note = f" ({md_text(c.note)})" if c.note else ""
+                lines.append(f"| {model} | {md_text(c.description)}{note} | "
+                             f"{fmt(c.threshold)} {u} | {fmt(c.value)} {u} | "
+                             f"{fmt(c.margin)} {u} | "
                              f"**{c.verdict}** |")
         return lines + [x for line in verdict_lines(self) for x in ("", line)]
 
@@ -114,5 +115,5 @@ def verdict_lines(verdict: Verdict) -> list[str]:
                     f"selects: {k} of the {n} evaluated)"]
         return ["verdict: pass (every criterion on "
                 + ("the model evaluated)" if n == 1 else f"each of the {n} models evaluated)")]
-    return [f"verdict: fail: {f.key} on the {md_text(f.model)}: {f.shortfall}"
+    return [f"verdict: fail: {f.key} on the {md_text(f.model)}: {md_text(f.shortfall)}"
             for f in verdict.failures]

@@ -169,13 +169,14 @@ class PointingSummary(Record):
         out += [f"Sources: {self.sources}.", "",
                 "| LOS | worst peak [µrad] | at [rpm] | speed-averaged RMS [µrad] | "
                 "broadband RMS [µrad] |", "|---|---|---|---|---|",
-                *(f"| {r.los} | {_f(r.worst_peak_urad)} | {_f(r.worst_speed_rpm)} | "
+                *(f"| {md_text(r.los)} | {_f(r.worst_peak_urad)} | {_f(r.worst_speed_rpm)} | "
                   f"{_f(r.speed_averaged_rms_urad)} | {_f(r.broadband_rms_urad)} |"
                   for r in self.los), "",
                 "| requirement | LOS | value [µrad] | limit [µrad] | margin [µrad] | "
                 "worst at [rpm] | verdict |", "|---|---|---|---|---|---|---|",
-                *(f"| {r.requirement} ({r.confidence:g}) | {r.los} | {_f(r.value_urad)} | "
-                  f"{_f(r.limit_urad)} | {_f(r.margin_urad)} | {_f(r.worst_speed_rpm)} | "
+                *(f"| {r.requirement} ({r.confidence:g}) | {md_text(r.los)} | "
+                  f"{_f(r.value_urad)} | {_f(r.limit_urad)} | {_f(r.margin_urad)} | "
+                  f"{_f(r.worst_speed_rpm)} | "
                   f"**{r.verdict}** |" for r in self.requirements), "",
                 f"Pointing budget: **{'pass' if self.passes_all else 'fail'}** (its "
                 "verdicts count in the design's verdict and `--strict`).", "",
@@ -190,11 +191,13 @@ class PointingSummary(Record):
                          for a, b, w in self.speed_distribution or ())
         return [f"Speed-distributed sources ({bins}): {self.distributed_sources}.", "",
                 "| LOS | speed-distributed harmonics RMS [µrad] |", "|---|---|",
-                *(f"| {r.los} | {_f(r.speed_distributed_rms_urad)} |" for r in self.los), "",
+                *(f"| {md_text(r.los)} | {_f(r.speed_distributed_rms_urad)} |"
+                  for r in self.los), "",
                 "| requirement | LOS | sigma [µrad] | value [µrad] | limit [µrad] | "
                 "margin [µrad] | verdict |", "|---|---|---|---|---|---|---|",
-                *(f"| {r.requirement} ({r.confidence:g}) | {r.los} | {_f(r.sigma_urad)} | "
-                  f"{_f(r.value_urad)} | {_f(r.limit_urad)} | {_f(r.margin_urad)} | "
+                *(f"| {r.requirement} ({r.confidence:g}) | {md_text(r.los)} | "
+                  f"{_f(r.sigma_urad)} | {_f(r.value_urad)} | {_f(r.limit_urad)} | "
+                  f"{_f(r.margin_urad)} | "
                   f"**{r.verdict}** |" for r in rows), ""]
 
 
