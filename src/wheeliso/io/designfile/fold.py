@@ -40,6 +40,7 @@ from wheeliso.io.designfile.values import (
     read_number,
     read_positive,
 )
+from wheeliso.user_text import md_text
 
 __all__ = ["GENERAL_KEYS", "parse_general_platform", "read_material", "general_record",
            "default_h_AO", "control_segments", "general_platform_summary",
@@ -55,6 +56,10 @@ _MM: dict[str, Any] = {"lo": MIN_LENGTH_M * 1e3, "hi": MAX_LENGTH_M * 1e3, "unit
 def read_material(value: Any, where: str) -> Material:
     """A preset name (``"titanium"``) or a table of E, G or nu, density."""
     if isinstance(value, str):
+        if value not in MATERIALS:  # quoted short: a design file's string may be 4 kB
+            raise InputError(f"{where} = {quoted(value)} is not a material preset; allowed: "
+                             f"{', '.join(MATERIALS)} (or a table with youngs_modulus_Pa, "
+                             "shear_modulus_Pa or poisson_ratio, density_kg_m3)")
         return material_preset(value, where)
     if not isinstance(value, dict):
         raise InputError(f"{where} must be a preset name ({', '.join(MATERIALS)}) or a table, "
@@ -127,9 +132,9 @@ def _angles(p: dict[str, Any], n_default: int) -> list[float]:
             or not all(isinstance(v, int | float) and not isinstance(v, bool)
                        and math.isfinite(v) and -360.0 <= v <= 360.0 for v in a)):
         raise InputError(f"platform.beam_angles_deg must be a list of 1 to {MAX_N_BEAMS} "
-                         f"angles in [-360, 360] deg, got {str(a)[:80]}")
+                         f"angles in [-360, 360] deg, got {quoted(a, 80)}")
     if "n_beams" in p and p["n_beams"] != len(a):
-        raise InputError(f"platform.n_beams = {p['n_beams']!r} but platform.beam_angles_deg "
+        raise InputError(f"platform.n_beams = {quoted(p['n_beams'])} but platform.beam_angles_deg "
                          f"lists {len(a)} angles; give one of them")
     return [float(v) for v in a]
 
@@ -310,4 +315,4 @@ def general_platform_markdown(p: dict[str, Any]) -> str:
     angles = ", ".join(f"{a:g}" for a in p["beam_angles_deg"])
     return (f"; beams at {angles} deg ({'/'.join(map(str, p['segments_per_beam']))} "
             f"segments), hub radius {p['hub_radius_m'] * 1e3:.4g} mm, material "
-            f"{' and '.join(p['materials'])}")
+            f"{' and '.join(md_text(str(m)) for m in p['materials'])}")

@@ -52,6 +52,7 @@ from wheeliso.io.designfile.schema_platform import ISOLATOR, MOUNTING
 from wheeliso.io.designfile.values import kind_of
 from wheeliso.models.moduli import Modulus
 from wheeliso.spec import PlatformDesign
+from wheeliso.user_text import md_code
 
 if TYPE_CHECKING:
     from wheeliso.wheel import Wheel
@@ -241,5 +242,5 @@ def mounts_words(p: Any) -> str:
     """``summary.md``'s opening words of a mount set's platform line."""
     material = p.get("material")
     tail = "" if material is None else f" of a {str(material).replace('_', ' ')} material"
-    return f"{p.get('n_mounts')} mounts (`{p.get('layout')}`){tail}"
+    return f"{p.get('n_mounts')} mounts ({md_code(str(p.get('layout')))}){tail}"
 

@@ -19,6 +19,7 @@ from wheeliso.analysis.modal import mode_type_name
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS, output_channel
 from wheeliso.units import to_rpm
+from wheeliso.user_text import md_text
 
 if TYPE_CHECKING:  # the control path's types; imported only when it runs
     from wheeliso.control.study.results import ActiveControlResult
@@ -180,7 +181,7 @@ class ControlSummary(Record):
         lines = [
             "## Active control", "",
             f"Piezo sensor/actuator layers on the {beams}, {len(self.loop_names)} "
-            f"feedback loop(s) ({self.loops}), material {self.material}, "
+            f"feedback loop(s) ({self.loops}), material {md_text(self.material)}, "
             f"Rf = {self.Rf_ohm:.3g} Ohm, {self.law}; evaluated at {w:.1f} rpm ({where}).", "",
             f"Critical speed (forward whirl, imbalance-excited) without / with the piezo "
             f"layers: {self.critical_speed_without_piezo_rpm:.1f} / "

@@ -11,6 +11,7 @@ from wheeliso.io.reports.modes_summary import num, rpm
 from wheeliso.io.reports.record import Record
 from wheeliso.models.outputs import TRANSMITTED_OUTPUTS
 from wheeliso.pipeline import DesignAnalysis
+from wheeliso.user_text import md_code
 
 __all__ = ["ROUNDOFF_NOTE", "ROUNDOFF_RTOL", "HarmonicPeak", "HarmonicPeakTable", "Peak",
            "PeakTable", "is_roundoff", "peak_table", "peaks_markdown"]
@@ -144,7 +145,7 @@ class HarmonicPeakTable(Record):
 
     def markdown(self, name: str) -> list[str]:
         lo, hi = self.speed_range_rpm
-        lines = [f"## Peak per output at O: harmonic table `{name}`", "",
+        lines = [f"## Peak per output at O: harmonic table {md_code(name)}", "",
                  f"Over the working speed range, abs(speed) {lo:g} to {hi:g} rpm: the largest "
                  "single sinusoid of each output, where and which harmonic causes it, and the "
                  "peak of the bound on the output's instantaneous value (the sum of the "
