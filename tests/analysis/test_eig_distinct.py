@@ -53,3 +53,21 @@ def test_the_row_solver_of_a_system_without_gyroscopics_is_the_stack_solved_whol
     got = md.row_solver(plain)(w)
     assert got[0].shape == (w.size, plain.n_dofs)
     assert np.array_equal(got[0][-2], got[0][-1])  # two positive speeds: one matrix
+
+
+def test_an_empty_stack_is_solved_as_in_one_call() -> None:
+    # no speeds: numpy.linalg.eig of a (0, n, n) stack returns (0, n) and (0, n, n); the
+    # distinct solves did the same before the indices of an empty list were floats
+    lam, vec = md._eig_distinct(np.zeros((0, 4, 4)))
+    want_lam, want_vec = np.linalg.eig(np.zeros((0, 4, 4)))
+    assert _same(lam, want_lam) and _same(vec, want_vec)
+
+
+def test_the_row_solver_without_gyroscopics_at_no_speeds_is_empty_as_with_them() -> None:
+    # the expected shapes are those of the same model with its gyroscopic term (plain eig)
+    d = zhou_li_2012()
+    model = reduced_model(d.wheel, d.support)
+    want = md.row_solver(model)([])
+    got = md.row_solver(model.without_gyroscopics())([])
+    assert [g.shape for g in got] == [w.shape for w in want] == [
+        (0, 6), (0, 6, 6), (0, 6, 6), (0,)]

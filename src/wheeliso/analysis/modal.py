@@ -235,7 +235,7 @@ def _eig_distinct(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.linalg.eig`` of the stack ``A``, each distinct matrix (by its bytes) solved once:
     the same doubles (without a speed term, ``dA = 0``, the stack repeats its matrices)."""
     first: dict[bytes, int] = {}
-    rows = np.array([first.setdefault(a.tobytes(), i) for i, a in enumerate(A)])
+    rows = np.array([first.setdefault(a.tobytes(), i) for i, a in enumerate(A)], dtype=np.intp)
     reps, at = np.unique(rows, return_inverse=True)
     lam, vec = np.linalg.eig(A[reps])
     return lam[at], vec[at]
