@@ -76,3 +76,44 @@ def test_the_cases_hold_both_verdicts() -> None:
                 seen.update((bool(v), width < 1) for v in ct._unresolved_steps(
                     lam[:-1], lam[1:], mac, cols, np.diff(w), width))
     assert seen == {(True, True), (True, False), (False, True), (False, False)}
+
+
+def test_degenerate_rows_on_the_threshold() -> None:
+    # frequencies in exact binary fractions: 15625.015625 - 15625 = 0.015625 = 1e-6 * 15625
+    # (the lower mode's own threshold: degenerate, <=) and 15625 - 15624.984375 = 0.015625
+    # = 1e-6 * 15625 (the higher mode's: degenerate; the lower one's threshold is smaller:
+    # not); the third mode is far from both
+    lam = 1j * np.array([[15625.0, 15625.015625, 3.0], [15624.984375, 15625.0, 3.0]])
+    want = [[True, True, False], [False, True, False]]
+    assert ct._degenerate_rows(lam).tolist() == want
+    assert [ct.degenerate(row).tolist() for row in lam] == want
+
+
+def test_a_step_as_wide_as_the_width_is_not_wide() -> None:
+    # 513 integer speeds: every step is exactly (w[-1] - w[0]) / 512; modes 1 and 2 cross
+    # between speeds 255 and 256 keeping their shapes while modes 3 and 4 turn by an angle
+    # of MAC 0.95 per step. The rule: a crossing of modes that keep their shapes needs no
+    # finer path unless the step is wider than the width, so no step is unresolved; with
+    # a width just under the step, the crossing step is (the change of order is judged)
+    w = np.arange(513.0)
+    f = np.tile([10.0, 20.0, 30.0, 40.0], (w.size, 1))
+    f[:, 0] = 15.0 + 10.0 * (w + 0.5) / 512  # 20 at 255.5, under 30 throughout
+    a = np.arccos(np.sqrt(0.95)) * w
+    rows = np.tile(np.eye(4), (w.size, 1, 1)).astype(complex)
+    rows[:, 2, 2], rows[:, 2, 3], rows[:, 3, 2], rows[:, 3, 3] = (
+        np.cos(a), np.sin(a), -np.sin(a), np.cos(a))
+    lam = -0.01 * f + 1j * f
+    _, mac, cost = ct._cost(lam[:-1], rows[:-1], lam[1:], rows[1:])
+    cols = ct._assign(cost)
+    width = (w[-1] - w[0]) / ct.RESOLUTION
+    assert width == 1.0 and np.all(np.diff(w) == width)
+    got = ct._unresolved_steps(lam[:-1], lam[1:], mac, cols, np.diff(w), width)
+    assert not got.any()
+    narrower = ct._unresolved_steps(lam[:-1], lam[1:], mac, cols, np.diff(w), 0.999)
+    assert np.flatnonzero(narrower).tolist() == [255]
+    for width_ in (width, 0.999):
+        assert ct._unresolved_steps(lam[:-1], lam[1:], mac, cols, np.diff(w), width_)[
+            250:260].tolist() == [ct._unresolved((w[i], lam[i], rows[i], rows[i]),
+                                                 (w[i + 1], lam[i + 1], rows[i + 1],
+                                                  rows[i + 1]), width_)
+                                  for i in range(250, 260)]
