@@ -117,3 +117,59 @@ def test_a_step_as_wide_as_the_width_is_not_wide() -> None:
                                                  (w[i + 1], lam[i + 1], rows[i + 1],
                                                   rows[i + 1]), width_)
                                   for i in range(250, 260)]
+
+
+def _one_step(rows0: np.ndarray, rows1: np.ndarray, f0: list[float], f1: list[float]
+              ) -> tuple[bool, bool]:
+    """The batched and the single-step verdict of one narrow step between unit shape rows
+    ``rows0`` and ``rows1`` of modes of frequencies ``f0`` and ``f1``."""
+    lam = [-0.01 * np.array(f) + 1j * np.array(f) for f in (f0, f1)]
+    _, mac, cost = ct._cost(lam[0][None], rows0[None], lam[1][None], rows1[None])
+    cols = ct._assign(cost)
+    got = ct._unresolved_steps(lam[0][None], lam[1][None], mac, cols, np.array([1.0]), 10.0)
+    return bool(got[0]), ct._unresolved((0.0, lam[0], rows0, rows0),
+                                        (1.0, lam[1], rows1, rows1), 10.0)
+
+
+def test_a_mode_whose_macs_sum_to_exactly_one_minus_mac_clear_is_followed() -> None:
+    # x^2 + y^2 == 1 - MAC_CLEAR in doubles (found by search; checked below): mode 4's
+    # MACs with the modes at the other end sum to exactly 1 - MAC_CLEAR both ways, which
+    # is not "less than": it has a counterpart, so its own MAC x^2 (under MAC_CLEAR)
+    # leaves the step unresolved
+    x, y = 0.17795540617506417, 0.2614036599075612
+    assert abs(complex(x)) ** 2 + abs(complex(y)) ** 2 == 1.0 - ct.MAC_CLEAR
+    rows0 = np.eye(4, 5, dtype=complex)
+    rows1 = rows0.copy()
+    rows1[2, 2:4] = np.sqrt(1 - y * y), y
+    rows1[3] = [0.0, 0.0, y, x, np.sqrt(1 - x * x - y * y)]
+    f = [10.0, 20.0, 30.0, 40.0]
+    assert _one_step(rows0, rows1, f, f) == (True, True)
+
+
+def test_a_crossing_pair_matched_at_exactly_mac_sure_is_sure() -> None:
+    # mode 1's MAC is x^2 == MAC_SURE exactly (not below it: sure), mode 2's is 1; they
+    # change order over a narrow step while mode 3 matches at 0.95 (the step is looked
+    # at): a crossing of two sure modes needs no finer path
+    x = 0.99498743710662
+    assert abs(complex(x)) ** 2 == ct.MAC_SURE
+    rows0 = np.eye(3, 5, dtype=complex)
+    rows1 = rows0.copy()
+    rows1[0, [0, 3]] = x, np.sqrt(1 - x * x)
+    rows1[2, [2, 4]] = np.sqrt(0.95), np.sqrt(0.05)
+    assert _one_step(rows0, rows1, [10.0, 20.0, 30.0], [25.0, 20.0, 30.0]) == (False, False)
+    # and the same crossing with mode 1 just below MAC_SURE is unresolved
+    rows1[0, [0, 3]] = np.nextafter(x, 0), np.sqrt(1 - x * x)
+    assert _one_step(rows0, rows1, [10.0, 20.0, 30.0], [25.0, 20.0, 30.0]) == (True, True)
+
+
+def test_modes_degenerate_at_the_steps_end_are_left_out() -> None:
+    # modes 1 and 2 turn into each other by 1 rad over the step (MACs cos^2 1 = 0.29) and
+    # are degenerate at its end (20 and 20 + 1e-7: within DEGENERATE): no finer path
+    # tells them apart, so the step is resolved; 1e-3 apart at the end, it is not
+    c, s = np.cos(1.0), np.sin(1.0)
+    rows0 = np.eye(3, dtype=complex)
+    rows1 = rows0.copy()
+    rows1[:2, :2] = [[c, s], [-s, c]]
+    for gap, want in ((1e-7, False), (1e-3, True)):
+        assert _one_step(rows0, rows1, [10.0, 20.0, 30.0], [20.0, 20.0 + gap, 30.0]) == (
+            want, want)
