@@ -173,3 +173,16 @@ def test_modes_degenerate_at_the_steps_end_are_left_out() -> None:
     for gap, want in ((1e-7, False), (1e-3, True)):
         assert _one_step(rows0, rows1, [10.0, 20.0, 30.0], [20.0, 20.0 + gap, 30.0]) == (
             want, want)
+
+
+def test_a_partner_left_out_does_not_unresolve_a_change_of_order() -> None:
+    # mode 1 (MAC 0.95: looked at) passes mode 2 (shape kept), which is degenerate with
+    # mode 3 at the step's start: left out, as a mode and as a partner in a change of
+    # order, so the step is resolved; with mode 3 away from it, the change of order counts
+    c = np.sqrt(0.95)
+    rows0 = np.eye(4, 5, dtype=complex)
+    rows1 = rows0.copy()
+    rows1[0, [0, 4]] = c, np.sqrt(0.05)
+    for f3, want in ((20.0 + 1e-7, False), (21.0, True)):
+        assert _one_step(rows0, rows1, [10.0, 20.0, f3, 40.0], [25.0, 20.0, 21.0, 40.0]) == (
+            want, want)

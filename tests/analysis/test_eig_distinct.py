@@ -71,3 +71,20 @@ def test_the_row_solver_without_gyroscopics_at_no_speeds_is_empty_as_with_them()
     got = md.row_solver(model.without_gyroscopics())([])
     assert [g.shape for g in got] == [w.shape for w in want] == [
         (0, 6), (0, 6, 6), (0, 6, 6), (0,)]
+
+
+def test_matrices_that_differ_past_their_first_row_or_in_a_sign_are_distinct() -> None:
+    # the key is the whole matrix, bit for bit: a change in the last row only, or one
+    # entry's sign only, is another matrix with other eigenvalues
+    rng = np.random.default_rng(5)
+    A = rng.standard_normal((5, 5))
+    last = A.copy()
+    last[-1, -1] += 1.0
+    sign = A.copy()
+    sign[2, 3] = -sign[2, 3]
+    stack = np.stack([A, last, sign, A])
+    lam, vec = md._eig_distinct(stack)
+    want_lam, want_vec = np.linalg.eig(stack)
+    assert _same(lam, want_lam) and _same(vec, want_vec)
+    assert not np.array_equal(np.sort_complex(lam[0]), np.sort_complex(lam[1]))
+    assert not np.array_equal(np.sort_complex(lam[0]), np.sort_complex(lam[2]))
