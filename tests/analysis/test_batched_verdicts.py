@@ -19,7 +19,7 @@ def _grid(kind: str, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     counterpart across that step); ``enter`` makes mode 4's new shape hold 0.09 of the old
     while mode 3's holds 0.05 of it (mode 4 has a counterpart looking forward, its match
     none looking back); ``pair`` makes modes 1 and 2 degenerate at rest, their
-    shapes turning into each other (angle 20 s)."""
+    shapes turning into each other (angle 20 s); ``late`` the same degenerate at s = 1."""
     N = speeds.size
     f = np.tile([10.0, 20.0, 30.0, 40.0], (N, 1))
     rows = np.tile(np.eye(4, 5), (N, 1, 1)).astype(complex)
@@ -40,11 +40,16 @@ def _grid(kind: str, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         c, t = np.cos(20 * speeds), np.sin(20 * speeds)
         rows[:, 0, :2] = np.stack([c, t], axis=1)
         rows[:, 1, :2] = np.stack([-t, c], axis=1)
+    elif kind == "late":
+        f[:, 1] = 10.0 + 3 * (1.0 - speeds)
+        c, t = np.cos(20 * speeds), np.sin(20 * speeds)
+        rows[:, 0, :2] = np.stack([c, t], axis=1)
+        rows[:, 1, :2] = np.stack([-t, c], axis=1)
     lam = -0.01 * f + 1j * f
     return lam, rows
 
 
-KINDS = ("veer", "cross", "alone", "enter", "pair")
+KINDS = ("veer", "cross", "alone", "enter", "pair", "late")
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -186,3 +191,36 @@ def test_a_partner_left_out_does_not_unresolve_a_change_of_order() -> None:
     for f3, want in ((20.0 + 1e-7, False), (21.0, True)):
         assert _one_step(rows0, rows1, [10.0, 20.0, f3, 40.0], [25.0, 20.0, 21.0, 40.0]) == (
             want, want)
+
+
+def test_track_follows_finer_paths_over_the_steps_the_single_step_rule_opens(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # track on the grids above (modes solved between grid speeds from the same closed
+    # forms) sends to a finer path exactly the steps _unresolved opens (some on 5 speeds)
+    opened: list[float] = []
+    through = ct._through
+
+    def recorded(solve_, n, start, end, width):  # noqa: ANN001, ANN202
+        opened.append(start[0])
+        return through(solve_, n, start, end, width)
+
+    monkeypatch.setattr(ct, "_through", recorded)
+    total = 0
+    for kind in KINDS:
+        for n_speeds in (5, 40):
+            def solve(speeds, kind=kind):  # noqa: ANN001, ANN202
+                s = np.atleast_1d(np.asarray(speeds, dtype=float))
+                lam_s, wt_s = _grid(kind, s)
+                return lam_s, wt_s, wt_s, np.full(s.size, 4)
+
+            w = np.linspace(0.0, 1.0, n_speeds)
+            lam, wt = _grid(kind, w)
+            opened.clear()
+            ct.track(lam, wt, w, solve)
+            width = (w[-1] - w[0]) / ct.RESOLUTION
+            want = [w[i] for i in range(w.size - 1) if ct._unresolved(
+                (w[i], lam[i], wt[i], wt[i]), (w[i + 1], lam[i + 1], wt[i + 1], wt[i + 1]),
+                width)]
+            assert opened == want, (kind, n_speeds)
+            total += len(want)
+    assert total >= 3
