@@ -224,3 +224,29 @@ def test_track_follows_finer_paths_over_the_steps_the_single_step_rule_opens(
             assert opened == want, (kind, n_speeds)
             total += len(want)
     assert total >= 3
+
+
+def test_counterparts_are_looked_for_forward_from_the_start_and_back_from_the_end() -> None:
+    # mode 4 at the start holds 0.09 of its match (mode 4 at the end, which also holds
+    # 0.05 of mode 3): its MACs forward sum to 0.09, under 1 - MAC_CLEAR, so it has no
+    # counterpart and its low MAC leaves the step resolved (mode 3: MAC 0.95, no change
+    # of order); the end's sums back (0.14) are not the start's
+    rows0 = np.eye(4, 5, dtype=complex)
+    rows1 = rows0.copy()
+    rows1[3] = [0.0, 0.0, np.sqrt(0.05), 0.3, np.sqrt(1 - 0.05 - 0.09)]
+    rows1[2, [2, 4]] = np.sqrt(0.95), np.sqrt(0.05)
+    f = [10.0, 20.0, 30.0, 40.0]
+    assert _one_step(rows0, rows1, f, f) == (False, False)
+
+
+def test_the_ends_degeneracy_is_taken_through_the_match() -> None:
+    # modes 1 and 2 exchange raw places over the step (mode 1 is raw mode 2 at the end,
+    # MAC 0.8; mode 2 is raw mode 1, MAC 1); at the end raw modes 1 and 3 are degenerate
+    # (30 and 30 + 1e-7): mode 1's match is not, so its low MAC leaves the step unresolved
+    rows0 = np.eye(3, 4, dtype=complex)
+    rows1 = np.zeros((3, 4), dtype=complex)
+    rows1[0, 1] = 1.0
+    rows1[1, [0, 3]] = np.sqrt(0.8), np.sqrt(0.2)
+    rows1[2, 2] = 1.0
+    assert _one_step(rows0, rows1, [10.0, 20.0, 30.0], [30.0, 10.0, 30.0 + 1e-7]) == (
+        True, True)
