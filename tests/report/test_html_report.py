@@ -88,3 +88,36 @@ def test_markdown_cannot_inject_html():
                                       ("name", "")])
 def test_units_are_read_off_the_keys(key, unit):
     assert key_unit(key) == unit
+
+
+def test_the_title_shows_the_design_name_as_written_and_html_escaped(tmp_path):
+    # summary.md writes the name escaped for Markdown (A\<b> ...); report.html's <title>
+    # and <h1> must show it as the design file writes it (source: the name itself),
+    # HTML-escaped once (source: html.escape), never as a tag or with a backslash added
+    from html import escape
+
+    from wheeliso.cli import main
+
+    name = r"A<b>B</b> & C *e* 2\3 \\ \* `c`"
+    text = (ROOT / "examples" / "zhou_li_2012.toml").read_text(encoding="utf-8")
+    plain = 'name = "Zhou & Li (2012) MWA on folded-beam platform"'
+    assert plain in text
+    toml = name.replace("\\", "\\\\")
+    (tmp_path / "d.toml").write_text(text.replace(plain, f'name = "{toml}"', 1),
+                                     encoding="utf-8")
+    out = tmp_path / "o"
+    assert main(["analyze", str(tmp_path / "d.toml"), "--out", str(out), "--no-figures",
+                 "--quiet"]) == 0
+    html = (out / "report.html").read_text(encoding="utf-8")
+    shown = "wheeliso analysis: A&lt;b&gt;B&lt;/b&gt; &amp; C *e* 2\\3 \\\\ \\* `c`"
+    assert shown == escape(f"wheeliso analysis: {name}")
+    assert f"<title>{shown}</title>" in html and f"<h1>{shown}</h1>" in html
+    assert "<b>B" not in html
+
+
+def test_a_headings_code_span_is_shown_as_its_text():
+    # a "##" heading holding a code span (peaks_summary: "harmonic table `name`"): the
+    # contents and the <h2> show the name, without the backticks
+    html = html_report(None, "# t\n\n## Table `a\\b <i>`\n\nx\n", [], [])
+    assert '<li><a href="#table-a-b-i">Table a\\b &lt;i&gt;</a></li>' in html
+    assert "<h2>Table a\\b &lt;i&gt;</h2>" in html

@@ -17,7 +17,7 @@ from __future__ import annotations
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from html import escape
+from html import escape, unescape
 from importlib import resources
 from typing import Any
 
@@ -67,16 +67,25 @@ def _slug(title: str, taken: set[str]) -> str:
     return slug
 
 
-def _markdown_sections(markdown: str) -> tuple[str, list[tuple[str, str]]]:
-    """The title (``# ...``) and the ``(heading, body)`` pairs of the ``##`` sections; the
-    text before the first ``##`` is the section "Overview"."""
+def _heading_text(md: Any, heading: str) -> str:
+    """A heading's Markdown as the text a renderer shows (``A\\<B> & C`` -> ``A<B> & C``:
+    its escapes undone, its code spans and emphasis plain text), for the page's
+    ``<title>``, ``<h1>``, ``<h2>`` and contents, which the template HTML-escapes."""
+    return unescape(re.sub(r"<[^>]*>", "", md.renderInline(heading)))
+
+
+def _markdown_sections(markdown: str, md: Any) -> tuple[str, list[tuple[str, str]]]:
+    """The title (``# ...``) and the ``(heading, body)`` pairs of the ``##`` sections, the
+    headings as text (:func:`_heading_text`, by the renderer ``md``); the text before the
+    first ``##`` is the section "Overview"."""
     lines = markdown.splitlines()
-    title = lines[0][2:].strip() if lines and lines[0].startswith("# ") else "wheeliso report"
+    title = (_heading_text(md, lines[0][2:].strip())
+             if lines and lines[0].startswith("# ") else "wheeliso report")
     body = lines[1:] if lines and lines[0].startswith("# ") else lines
     sections: list[tuple[str, list[str]]] = [("Overview", [])]
     for line in body:
         if line.startswith("## "):
-            sections.append((line[3:].strip(), []))
+            sections.append((_heading_text(md, line[3:].strip()), []))
         else:
             sections[-1][1].append(line)
     return title, [(t, "\n".join(b).strip()) for t, b in sections if "\n".join(b).strip()]
@@ -184,7 +193,7 @@ class HtmlPage:
         from markdown_it import MarkdownIt
 
         md = MarkdownIt("commonmark", {"html": False}).enable("table")
-        self.title, parts = _markdown_sections(markdown)
+        self.title, parts = _markdown_sections(markdown, md)
         self.taken: set[str] = {"contents"}
         self.sections = [_Section(_slug(t, self.taken), t, "markdown", html=md.render(b))
                          for t, b in parts]
