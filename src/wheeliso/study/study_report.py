@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from wheeliso.study.seam import PASSES_ALL, POINT_COLUMN, Parameter, StudyOutcome
+from wheeliso.user_text import md_code, md_text
 
 __all__ = ["StudyContext", "fixed_files", "write_study_files"]
 
@@ -87,10 +88,10 @@ def study_markdown(outcome: StudyOutcome, parameters: Sequence[Parameter],
             f"{context.seed} (drawn: add `seed = {context.seed}` to [study] to repeat it)")
     if context.kind == "grid":
         seed += "; a grid draws nothing"
-    lines = [f"# Study ({context.kind}): {context.design_name}", "",
-             f"- study file: `{context.study_path}` (SHA-256 with its base design "
+    lines = [f"# Study ({context.kind}): {md_text(context.design_name)}", "",
+             f"- study file: {md_code(context.study_path)} (SHA-256 with its base design "
              f"{context.study_sha256[:16]}...)",
-             f"- base design: `{context.design_path}`", f"- seed: {seed}",
+             f"- base design: {md_code(context.design_path)}", f"- seed: {seed}",
              f"- executor: {context.executor}",
              f"- designs: {context.evaluated} evaluated in this run, {context.served} "
              f"served from the results file; {context.elapsed_s:.1f} s", "",
