@@ -94,6 +94,12 @@ def test_which_disturbances_drive_the_run():
                                                             r"revolutions, less than one"),
     ("[run_up]\nfrom_rpm = 0\nto_rpm = 6000\nduration_s = 1e4\n",
      r"needs 32000001 samples .* at most 2000000 \(MAX_RUN_UP_SAMPLES\); shorten the run"),
+    # 3200 samples a second (the line above): 3.2e303 for 1e300 s, shown to 3 digits, not
+    # as its 304 digits; past 1.8e308 the count is inf (no OverflowError)
+    ("[run_up]\nfrom_rpm = 0\nto_rpm = 6000\nduration_s = 1e300\n",
+     r"needs 3\.2e\+303 samples \(the duration 1e\+300 s .* at most 2000000"),
+    ("[run_up]\nfrom_rpm = 0\nto_rpm = 6000\nduration_s = 1e308\n",
+     r"needs inf samples \(the duration 1e\+308 s .* at most 2000000"),
     (RAMP + "samples_per_period = 4\n", r"run_up.samples_per_period must be a whole number "
                                         r"in \[8, 1024\]"),
     (RAMP + 'initial_state = "moving"\n', r"run_up.initial_state must be one of steady, rest"),

@@ -185,15 +185,17 @@ def run_up_samples(profile: SpeedProfile, disturbances: Sequence[Disturbance], w
                          f"less than one period of its lowest harmonic ({1 / h_min:g} "
                          "revolutions): no envelope; lengthen the run")
     # whole steps of at most the rule's dt; 1e-12 keeps round-off from adding a step
-    steps = math.ceil(profile.duration * samples_per_period * top / (2.0 * math.pi)
-                      * (1.0 - 1e-12))
-    n = max(steps, 1) + 1
+    steps = profile.duration * samples_per_period * top / (2.0 * math.pi) * (1.0 - 1e-12)
+    # a count beyond 1e15 (duration_s = 1e300, or inf past 1.8e308) stays a float
+    n: float = max(math.ceil(steps), 1) + 1 if steps < 1e15 else steps + 1.0
     if n > MAX_RUN_UP_SAMPLES:
-        raise InputError(f"the run-up needs {n} samples (the duration {profile.duration:g} s "
+        shown = f"{n}" if n < 1e9 else f"{n:.3g}"  # not 300 digits
+        raise InputError(f"the run-up needs {shown} samples (the duration "
+                         f"{profile.duration:g} s "
                          f"x samples_per_period {samples_per_period} x the highest "
                          f"excitation frequency {top / (2 * math.pi):.4g} Hz); at most "
                          f"{MAX_RUN_UP_SAMPLES} (MAX_RUN_UP_SAMPLES)")
-    return n
+    return int(n)
 
 
 def _harmonic_arrays(system: SecondOrderSystem, wheel: Wheel,
