@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from wheeliso.cli.terminal import EXIT_OK, log
+from wheeliso.cli.terminal import EXIT_OK, log, shown_path
 from wheeliso.errors import InputError
 
 
@@ -89,7 +89,7 @@ def _write_one(path: Path, write: Any, *, force: bool, argv: list[str], command:
             raise folder.write_failed(exc) from None
         folder.commit([name])
     log.info("wrote %s", path)
-    print(f"wrote {path}")
+    print(f"wrote {shown_path(path)}")
 
 
 def _presets(name: str | None) -> int:

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from wheeliso.cli.commands import _out_folder
-from wheeliso.cli.terminal import _EXIT_PLAIN, EXIT_OK, log
+from wheeliso.cli.terminal import _EXIT_PLAIN, EXIT_OK, log, shown_path
 from wheeliso.errors import InputError
 
 __all__ = ["identify_parser", "run_identify"]
@@ -207,7 +207,8 @@ def run_identify(args: argparse.Namespace, argv: list[str]) -> int:
                  ", ".join(removed))
     if not args.quiet:
         print(_summary(ident))
-        print(f"wrote {out}/: {len(files)} files (identification.md, harmonics.csv, ...)")
+        print(f"wrote {shown_path(out)}/: {len(files)} files (identification.md, "
+              "harmonics.csv, ...)")
     return EXIT_OK
 
 

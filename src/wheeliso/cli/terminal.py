@@ -12,7 +12,7 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, excerpt
 
 EXIT_OK = 0
 EXIT_CRITERIA = 1
@@ -38,6 +38,15 @@ _EXIT_PLAIN = "exit status:\n  0    success\n" + _EXIT_COMMON
 log = logging.getLogger("wheeliso")
 
 
+def shown_path(path: Any) -> str:
+    """``path`` as a line on the terminal shows it: as given when printable, else with
+    every character that is not (an escape sequence in an explicit ``--out``) written as
+    its escape (:func:`~wheeliso.errors.excerpt`, never cut), so none reaches the
+    terminal."""
+    text = str(path)
+    return text if text.isprintable() else excerpt(text, 10 * len(text))
+
+
 def end_of_run(args: argparse.Namespace, out: Any, removed: Sequence[str], table: str,
                written: Sequence[str], failed: Sequence[str], report: str) -> int:
     """The end of a run that wrote a report into ``out`` (``analyze``, ``compare``): the
@@ -49,7 +58,7 @@ def end_of_run(args: argparse.Namespace, out: Any, removed: Sequence[str], table
                  ", ".join(removed))
     if not args.quiet:
         print(table)
-        print(f"wrote {out}/: {', '.join(written)}")
+        print(f"wrote {shown_path(out)}/: {', '.join(written)}")
     if failed and args.strict:
         log.error("--strict: design criteria fail: %s (see %s)", "; ".join(failed),
                   out / report)

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from contextlib import AbstractContextManager
 from pathlib import Path
 
-from wheeliso.errors import InputError
+from wheeliso.errors import InputError, excerpt
 from wheeliso.study.executors import (
     SCHEDULER_TIMEOUT_S,
     Executor,
@@ -94,7 +94,8 @@ def run_command(study_path: Path, out: Path, *, serial: bool = False,
             print(f"{k}: {v:.6g}")
         print(f"{run.evaluated} designs evaluated, {run.served} served from the results "
               f"file; seed {run.seed}")
-        print(f"wrote {out}/: {', '.join(run.files)} (see {STUDY_MD})")
+        shown = str(out) if str(out).isprintable() else excerpt(str(out), 10 * len(str(out)))
+        print(f"wrote {shown}/: {', '.join(run.files)} (see {STUDY_MD})")
     return 0
 
 
