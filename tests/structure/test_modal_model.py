@@ -39,6 +39,10 @@ def test_valid_structure_is_read_only_and_indexed() -> None:
 # (field overrides, words the one-line error must hold)
 BAD = [
     (dict(name=""), "name"),
+    # the label rule (wheeliso.user_text.check_text): it labels CSV rows and reports
+    (dict(name="=SUM(A1)"), "ModalStructure name = '=SUM(A1)' starts with '='"),
+    (dict(name="@bus"), "ModalStructure name = '@bus' starts with '@'"),
+    (dict(name="bus\x1b[31m"), "ModalStructure name must be one printable line"),
     (dict(frequencies_hz=np.array([0.0, -1.0, 40.0])), "frequencies_hz[1] = -1.0"),
     (dict(frequencies_hz=np.array([0.0, 40.0, 12.0])), "ascending"),
     (dict(frequencies_hz=np.array([0.0, np.nan, 40.0])), "frequencies_hz[1] = nan"),

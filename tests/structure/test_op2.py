@@ -170,3 +170,31 @@ def test_cli_convert(op2_file: Path, tmp_path: Path, monkeypatch: pytest.MonkeyP
     rc = main(["structure", "convert", str(op2_file), "--interface", "999",
                "--damping", "0.01", "--out", str(tmp_path / "y.nc")])
     assert rc == 2 and "grid 999" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("options", "words"), [
+    (["--damping", "1.5"], "--damping must be a ratio in [0, 1), got 1.5"),
+    (["--damping", "0.01", "--name", "=cmd|' /C calc'!A0"],
+     "--name = '=cmd|\\' /C calc\\'!A0' starts with '='"),
+    (["--damping", "0.01", "--name", "-10 C bus"], "--name = '-10 C bus' starts with '-'"),
+    (["--damping", "0.01", "--name", "bus\x1b[31m"], "--name must be one printable line"),
+])
+def test_cli_convert_checks_its_options_before_the_op2_is_read(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+        options: list[str], words: str) -> None:
+    # the OP2 is not one and no pyNastran venv is named: reading it would be refused
+    # otherwise, so the option's own line shows that nothing was read
+    op2 = tmp_path / "bus.op2"
+    op2.write_bytes(b"not an OP2")
+    monkeypatch.setenv("WHEELISO_NASTRAN_PYTHON", str(tmp_path / "no-python"))
+    rc = main(["structure", "convert", str(op2), "--interface", "101", *options,
+               "--out", str(tmp_path / "bus.nc")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and words in err[0], err
+    assert "\x1b" not in err[0] and not (tmp_path / "bus.nc").exists()
+
+
+def test_convert_op2_checks_the_damping_before_the_op2_is_read(tmp_path: Path) -> None:
+    with pytest.raises(InputError, match=r"^damping must be a ratio in \[0, 1\), got 1.5$"):
+        convert_op2(tmp_path / "missing.op2", tmp_path / "x.nc", interface=[101], outputs=[],
+                    damping=1.5, python=str(tmp_path / "no-python"))

@@ -73,16 +73,23 @@ def run_structure(args: argparse.Namespace, argv: list[str]) -> int:
 def _convert(args: argparse.Namespace, argv: list[str]) -> int:
     from wheeliso.cli.commands import _write_one
     from wheeliso.structure.modal_file import save_structure
+    from wheeliso.structure.modal_model import _MAX_NAME
     from wheeliso.structure.op2 import (
         RIGID_BODY_HZ,
+        _check_damping,
         _label,
         read_op2_tables,
         structure_from_tables,
     )
+    from wheeliso.user_text import check_text
 
+    # every option before the OP2 is read (one line naming the option)
     rigid = RIGID_BODY_HZ if args.rigid_below is None else args.rigid_below
     if not 0.0 <= rigid < 1.0:
         raise InputError(f"--rigid-below {quoted(rigid)} [Hz]: must be in [0, 1)")
+    _check_damping(args.damping, "--damping")
+    if args.name:
+        check_text(args.name, "--name", _MAX_NAME)
     grids = list(dict.fromkeys([*args.interface, *args.outputs]))
     tables = read_op2_tables(Path(args.op2), grids, args.subcase)
     s = structure_from_tables(tables, interface=[str(g) for g in args.interface],

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.errors import InputError, quoted
+from wheeliso.user_text import check_text
 
 FloatArray = NDArray[np.float64]
 
@@ -92,7 +93,8 @@ class ModalStructure:
     Attributes
     ----------
     name : str
-        A label (1-200 printable characters).
+        A label (1-200 printable characters, one line, not starting like a spreadsheet
+        formula: :func:`wheeliso.user_text.check_text`).
     frequencies_hz : ndarray, shape (N,)
         Natural frequencies [Hz], >= 0 and ascending; rigid-body modes at 0.
     damping_ratios : ndarray, shape (N,)
@@ -131,10 +133,9 @@ class ModalStructure:
     residual_flexibility: FloatArray | None = None
 
     def __post_init__(self) -> None:
-        if (not isinstance(self.name, str) or not 1 <= len(self.name) <= _MAX_NAME
-                or not self.name.isprintable()):
-            raise InputError(f"ModalStructure name must be 1-{_MAX_NAME} printable "
-                             f"characters, got {quoted(self.name)}")
+        if not isinstance(self.name, str):
+            raise InputError(f"ModalStructure name must be a string, got {quoted(self.name)}")
+        check_text(self.name, "ModalStructure name", _MAX_NAME)  # the label rule
         f = self._set("frequencies_hz", _array("frequencies_hz", self.frequencies_hz, 1))
         n = f.shape[0]
         if not 1 <= n <= MAX_MODES:

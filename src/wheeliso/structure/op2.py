@@ -151,6 +151,12 @@ def _frequencies(lam: np.ndarray, rigid_below_hz: float, name: str) -> np.ndarra
     return np.where(rigid, 0.0, f)
 
 
+def _check_damping(damping: float, key: str = "damping") -> None:
+    """``damping`` (given as ``key``) is every elastic mode's damping ratio: in [0, 1)."""
+    if not 0.0 <= damping < 1.0 or not math.isfinite(damping):
+        raise InputError(f"{key} must be a ratio in [0, 1), got {quoted(damping)}")
+
+
 def structure_from_tables(tables: dict[str, Any], *, interface: Sequence[str],
                           outputs: Sequence[str], damping: float, name: str = "",
                           rigid_below_hz: float = RIGID_BODY_HZ,
@@ -192,8 +198,7 @@ def structure_from_tables(tables: dict[str, Any], *, interface: Sequence[str],
     except (KeyError, TypeError, ValueError) as exc:
         raise InputError(f"{source}: the reader's tables are damaged ({type(exc).__name__})"
                          ) from None
-    if not 0.0 <= damping < 1.0 or not math.isfinite(damping):
-        raise InputError(f"damping must be a ratio in [0, 1), got {quoted(damping)}")
+    _check_damping(damping)
     freq = _frequencies(lam, rigid_below_hz, source)
     from wheeliso.structure.modal_file import structure_or_refusal
 
@@ -213,6 +218,7 @@ def convert_op2(path: str | Path, out: str | Path, *, interface: Sequence[int],
     ends in ``.csv``) at the ``interface`` and ``outputs`` grids; returns the structure."""
     from wheeliso.structure.modal_file import save_structure
 
+    _check_damping(damping)  # before the OP2 is read
     grids = list(dict.fromkeys([*interface, *outputs]))
     tables = read_op2_tables(path, grids, subcase, python)
     s = structure_from_tables(tables, interface=[str(g) for g in interface],
