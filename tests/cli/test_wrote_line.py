@@ -36,3 +36,15 @@ def test_a_printable_path_is_named_as_given(tmp_path, capsys):
     # a backslash and a quote are printable: not escaped (only what a terminal acts on is)
     assert main(["init-config", str(tmp_path / "a\\b 'c'.toml")]) == 0
     assert capsys.readouterr().out == f"wrote {tmp_path}/a\\b 'c'.toml\n"
+
+
+def test_log_lines_name_an_unprintable_path_by_its_escapes(tmp_path, capsys):
+    # -v logs "wrote <file>", --strict "(see <out>/summary.md)": stderr as the "wrote" line
+    assert main(["init-config", str(tmp_path / f"{ODD}.toml"), "-v"]) == 0
+    assert f"wheeliso: info: wrote {tmp_path}/{SHOWN}.toml\n" in capsys.readouterr().err
+    out = tmp_path / ODD
+    assert main(["analyze", str(ROOT / "examples" / "zhou_li_2012.toml"), "--out", str(out),
+                 "--no-figures", "--quiet", "--strict"]) == 1  # the paper design fails
+    err = capsys.readouterr().err
+    assert "\x1b" not in err and "\x07" not in err
+    assert f"(see {tmp_path}/{SHOWN}/summary.md)" in err

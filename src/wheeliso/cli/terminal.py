@@ -119,7 +119,8 @@ def _one_line(text: str) -> str:
 
 class _Formatter(logging.Formatter):
     def format(self, record: logging.LogRecord) -> str:
-        text = f"wheeliso: {record.levelname.lower()}: {record.getMessage()}"
+        # a path in the message (--out) as the "wrote" line shows it: no escape sequence
+        text = f"wheeliso: {record.levelname.lower()}: {shown_path(record.getMessage())}"
         if record.exc_info:
             text += "\n" + self.formatException(record.exc_info)
         return text
