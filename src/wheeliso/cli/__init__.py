@@ -22,7 +22,7 @@ from wheeliso.cli.analyze import _analyze
 from wheeliso.cli.commands import _export, _init_config, _presets, _recover, _study
 from wheeliso.cli.compare import run_compare
 from wheeliso.cli.identify import run_identify
-from wheeliso.cli.parser import _parser, _unrecognized
+from wheeliso.cli.parser import _parser, _unrecognized, signed_values
 from wheeliso.cli.structure import run_structure
 from wheeliso.cli.terminal import (
     EXIT_CRITERIA,
@@ -46,7 +46,7 @@ __all__ = ["main", "command", "EXIT_OK", "EXIT_CRITERIA", "EXIT_INPUT", "EXIT_IN
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wheeliso`` command; returns the exit status."""
-    args_list = list(sys.argv[1:] if argv is None else argv)
+    args_list = signed_values(list(sys.argv[1:] if argv is None else argv))
     parser = _parser()
     args, unknown = parser.parse_known_args(args_list)
     if unknown:

@@ -34,6 +34,24 @@ def _whole(text: str) -> int:
     return int(t)
 
 
+#: The options whose value may be a negative number (a speed of either sign).
+_SIGNED = ("--speed",)
+_NEGATIVE = re.compile(r"-(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
+def signed_values(argv: list[str]) -> list[str]:
+    """``argv`` with ``--speed -3e3`` written ``--speed=-3e3``: argparse reads a token
+    starting with ``-`` as an option unless it looks like ``-3000`` or ``-3.5``, so a
+    negative speed in exponent form stopped with "expected one argument"."""
+    out: list[str] = []
+    for tok in argv:
+        if out and out[-1] in _SIGNED and _NEGATIVE.fullmatch(tok):
+            out[-1] = f"{out[-1]}={tok}"
+        else:
+            out.append(tok)
+    return out
+
+
 def _parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     verbosity = common.add_mutually_exclusive_group()
