@@ -2,7 +2,8 @@
 
 :func:`save_structure` writes netCDF-3 through xarray's scipy engine (as ``analyze
 --netcdf`` and the results' ``save`` do: no HDF5 library; the ``netcdf`` extra brings
-xarray), or the CSV variant (:mod:`wheeliso.structure.modal_csv`) when the path ends in
+xarray), :func:`load_structure` reads it with scipy's reader under that engine (no xarray
+imported), or the CSV variant (:mod:`wheeliso.structure.modal_csv`) when the path ends in
 ``.csv``. :func:`load_structure` tells the two apart from the file's first bytes.
 
 The netCDF file (docs/structure.md, "The file"): dimensions ``mode`` (N), ``node``,
@@ -40,6 +41,7 @@ import errno
 import io
 import os
 import stat
+import struct
 from pathlib import Path
 from typing import Any
 
@@ -269,39 +271,93 @@ def _nodes_attr(ds: Any, key: str, name: str) -> tuple[str, ...]:
     return tuple(text.split())
 
 
+class _Netcdf3:
+    """A netCDF-3 file read by scipy's own reader (``scipy.io.netcdf_file``, the reader
+    under xarray's scipy engine, without importing xarray: 0.5 s of a run): its global
+    ``attrs``, dimension ``sizes`` and ``variables`` (name -> :class:`_Var`), read whole.
+    The attributes are read from the reader's own table (``_attributes``, as xarray's
+    scipy backend reads them): a file's attribute named like one of the reader's fields
+    (``data``, ``dimensions``) cannot stand in for it."""
+
+    def __init__(self, raw: bytes) -> None:
+        from scipy.io import netcdf_file
+
+        f = netcdf_file(io.BytesIO(raw), "r", mmap=False, maskandscale=False)
+        try:
+            _unshadowed(f._attributes, "a global attribute")
+            self.attrs = _texts(f._attributes)
+            self.variables = {k: _Var(k, v) for k, v in f.variables.items()}
+            self.sizes = {d: n if n is not None else _record_count(self.variables, d)
+                          for d, n in f.dimensions.items()}
+        finally:
+            f.close()
+
+
+class _Var:
+    """One variable of a :class:`_Netcdf3`: ``dims``, ``attrs`` and its ``values``."""
+
+    def __init__(self, var: str, v: Any) -> None:
+        _unshadowed(v._attributes, f"variable {var!r}'s attribute")
+        self.dims = tuple(v.dimensions)
+        self.attrs = _texts(v._attributes)
+        self.values = np.asarray(v.data)
+
+
+#: The reader's fields a file's attribute of the same name would stand in for.
+_READER_FIELDS = frozenset({"data", "dimensions", "variables", "shape"})
+
+
+def _unshadowed(attrs: dict[str, Any], what: str) -> None:
+    """Refuse an attribute named like a field of scipy's reader (its value would be read
+    in place of the field's), as a damaged file."""
+    clash = sorted(_READER_FIELDS & set(attrs))
+    if clash:
+        raise ValueError(f"{what} is named {clash[0]!r}")
+
+
+def _texts(attrs: dict[str, Any]) -> dict[str, Any]:
+    """netCDF-3 text attributes (bytes) as str, undecodable bytes replaced (as xarray)."""
+    return {k: v.decode("utf-8", "replace") if isinstance(v, bytes) else v
+            for k, v in attrs.items()}
+
+
+def _record_count(variables: dict[str, _Var], dim: str) -> int:
+    """The length of the unlimited dimension ``dim``: its variables' records."""
+    return next((v.values.shape[v.dims.index(dim)] for v in variables.values()
+                 if dim in v.dims), 0)
+
+
 def _from_netcdf(raw: bytes, name: str) -> ModalStructure:
-    xr = _xarray("load_structure()")
     try:
-        ds = xr.open_dataset(io.BytesIO(raw), engine="scipy", decode_cf=False,
-                             mask_and_scale=False, decode_times=False)
-    except (OSError, ValueError, TypeError, IndexError, KeyError, MemoryError) as exc:
+        ds = _Netcdf3(raw)
+    except (OSError, ValueError, TypeError, IndexError, KeyError, MemoryError,
+            struct.error, OverflowError) as exc:
         raise InputError(f"{name}: not a readable netCDF-3 file ({type(exc).__name__})"
                          ) from None
-    with ds:
-        if ds.attrs.get("format") != FORMAT:
-            raise InputError(f"{name}: not a structure file (attribute 'format' must be "
-                             f"{FORMAT!r})")
-        sizes = dict(ds.sizes)
-        for dim, cap, const in (("mode", MAX_MODES, "MAX_MODES"),
-                                ("node", MAX_NODES, "MAX_NODES")):
-            if sizes.get(dim, 0) > cap:
-                raise InputError(f"{name}: dimension {dim!r} has {sizes[dim]} entries; at "
-                                 f"most {cap} ({const})")
-        if sizes.get("axis") != 3:
-            raise InputError(f"{name}: dimension 'axis' must have 3 entries (x y z)")
-        if "node" not in ds.variables:
-            raise InputError(f"{name}: coordinate 'node' (the node names) is missing")
-        try:
-            arrays = {var: _variable(ds, var, name) for var in _DIMS}
-        except InputError:
-            raise
-        except (ValueError, TypeError, IndexError, OSError, MemoryError) as exc:
-            raise InputError(f"{name}: a damaged netCDF-3 file ({type(exc).__name__})"
-                             ) from None
-        fields = dict(
-            name=ds.attrs.get("name", ""), node_names=_char_names(ds.variables["node"], name),
-            interface_nodes=_nodes_attr(ds, "interface_nodes", name),
-            output_nodes=_nodes_attr(ds, "output_nodes", name))
+    if ds.attrs.get("format") != FORMAT:
+        raise InputError(f"{name}: not a structure file (attribute 'format' must be "
+                         f"{FORMAT!r})")
+    sizes = ds.sizes
+    for dim, cap, const in (("mode", MAX_MODES, "MAX_MODES"),
+                            ("node", MAX_NODES, "MAX_NODES")):
+        if sizes.get(dim, 0) > cap:
+            raise InputError(f"{name}: dimension {dim!r} has {sizes[dim]} entries; at "
+                             f"most {cap} ({const})")
+    if sizes.get("axis") != 3:
+        raise InputError(f"{name}: dimension 'axis' must have 3 entries (x y z)")
+    if "node" not in ds.variables:
+        raise InputError(f"{name}: coordinate 'node' (the node names) is missing")
+    try:
+        arrays = {var: _variable(ds, var, name) for var in _DIMS}
+    except InputError:
+        raise
+    except (ValueError, TypeError, IndexError, OSError, MemoryError) as exc:
+        raise InputError(f"{name}: a damaged netCDF-3 file ({type(exc).__name__})"
+                         ) from None
+    fields = dict(
+        name=ds.attrs.get("name", ""), node_names=_char_names(ds.variables["node"], name),
+        interface_nodes=_nodes_attr(ds, "interface_nodes", name),
+        output_nodes=_nodes_attr(ds, "output_nodes", name))
     shapes = np.concatenate([arrays["translation_shape"], arrays["rotation_shape"]],
                             axis=1)
     return structure_or_refusal(name, dict(
