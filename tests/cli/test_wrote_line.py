@@ -48,3 +48,22 @@ def test_log_lines_name_an_unprintable_path_by_its_escapes(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "\x1b" not in err and "\x07" not in err
     assert f"(see {tmp_path}/{SHOWN}/summary.md)" in err
+
+
+def test_a_traceback_in_the_log_shows_a_values_escapes():
+    # -v logs an internal error's traceback: an exception message holding an escape
+    # sequence (a user's value in it) reaches stderr by its escapes, line by line
+    import logging
+
+    from wheeliso.cli.terminal import _Formatter
+
+    try:
+        raise RuntimeError(f"bad value {ODD}")
+    except RuntimeError:
+        record = logging.LogRecord("wheeliso", logging.DEBUG, __file__, 1,
+                                   "traceback of the internal error:", None,
+                                   exc_info=__import__("sys").exc_info())
+    text = _Formatter().format(record)
+    assert "\x1b" not in text and "\x07" not in text
+    assert f"RuntimeError: bad value {SHOWN}" in text
+    assert text.splitlines()[1] == "Traceback (most recent call last):"

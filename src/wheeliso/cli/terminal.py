@@ -121,8 +121,9 @@ class _Formatter(logging.Formatter):
     def format(self, record: logging.LogRecord) -> str:
         # a path in the message (--out) as the "wrote" line shows it: no escape sequence
         text = f"wheeliso: {record.levelname.lower()}: {shown_path(record.getMessage())}"
-        if record.exc_info:
-            text += "\n" + self.formatException(record.exc_info)
+        if record.exc_info:  # each line of the traceback by the same rule (a value in it)
+            text += "\n" + "\n".join(shown_path(line) for line in
+                                     self.formatException(record.exc_info).splitlines())
         return text
 
 
