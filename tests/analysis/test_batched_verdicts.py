@@ -1,7 +1,9 @@
-"""The batched step verdicts of the Campbell tracking (campbell_tracking._unresolved_steps)
-against the single-step rule they replace in track (campbell_tracking._unresolved, whose
-cases tests/unit/test_campbell_tracking.py checks in closed form): the same verdict on
-every step of grids that hold each of the rule's cases."""
+"""The batched step verdicts of the Campbell tracking (campbell_tracking._unresolved_steps,
+where the rule is written once) against the single step the finer paths judge
+(campbell_tracking._unresolved, the same rule on one step, whose cases
+tests/unit/test_campbell_tracking.py checks in closed form): the same verdict on every
+step of grids that hold each of the rule's cases, and the rule's thresholds by their
+words."""
 
 from __future__ import annotations
 
@@ -90,7 +92,7 @@ def test_degenerate_rows_on_the_threshold() -> None:
     # not); the third mode is far from both
     lam = 1j * np.array([[15625.0, 15625.015625, 3.0], [15624.984375, 15625.0, 3.0]])
     want = [[True, True, False], [False, True, False]]
-    assert ct._degenerate_rows(lam).tolist() == want
+    assert ct.degenerate(lam).tolist() == want  # the stack at once
     assert [ct.degenerate(row).tolist() for row in lam] == want
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wheeliso.analysis.modal import RowSolver
-from wheeliso.analysis.mode_filters import DEGENERATE, degenerate
+from wheeliso.analysis.mode_filters import degenerate
 
 __all__ = ["MAC_CLEAR", "MAC_SURE", "MAX_SOLVES", "RESOLUTION", "UNIQUE_MARGIN", "PathPoint",
            "finer_path", "match_macs", "path_matches", "path_orders", "track", "unsure"]
@@ -127,49 +127,26 @@ def _unresolved(p0: PathPoint, p1: PathPoint, width: float) -> bool:
     less than ``1 - MAC_CLEAR``: one leaving the kept modes as another enters, which no
     finer path matches either)."""
     _, mac, cost = _cost(p0[1][None], p0[3][None], p1[1][None], p1[3][None])
-    cols = _assign(cost)[0]
-    own = mac[0, np.arange(cols.size), cols]
-    if not unsure(own, p1[0] - p0[0], width):  # every match sure, the step narrow
-        return False
-    wide = p1[0] - p0[0] > width
-    alone = 1.0 - MAC_CLEAR
-    follow = ~degenerate(p0[1]) & (mac[0].sum(axis=1) >= alone)
-    follow &= (~degenerate(p1[1]) & (mac[0].sum(axis=0) >= alone))[cols]
-    low = own < MAC_CLEAR
-    if wide or np.any((own < MAC_SURE) & follow):
-        f0, f1 = np.abs(p0[1].imag), np.abs(p1[1].imag)[cols]
-        swap = np.subtract.outer(f0, f0) * np.subtract.outer(f1, f1) < 0
-        if not wide:  # a crossing of two modes that keep their shapes needs no finer path
-            shaky = own < MAC_SURE
-            swap &= shaky[:, None] | shaky[None, :]
-        low |= np.any(swap & follow[None, :], axis=1)
-    return bool(np.any(low & follow))
-
-
-def _degenerate_rows(lam: ComplexArray) -> NDArray[np.bool_]:
-    """:func:`~wheeliso.analysis.mode_filters.degenerate` of each row ``(k, n)`` of
-    ``lam`` at once (the same differences and comparisons, element by element)."""
-    f = np.abs(lam.imag)
-    gap = np.abs(f[:, :, None] - f[:, None, :])
-    gap[:, np.arange(f.shape[1]), np.arange(f.shape[1])] = np.inf
-    return np.asarray(np.any(gap <= DEGENERATE * np.maximum(f[:, :, None], 1e-300), axis=2))
+    return bool(_unresolved_steps(p0[1][None], p1[1][None], mac, _assign(cost),
+                                  np.array([p1[0] - p0[0]]), width)[0])
 
 
 def _unresolved_steps(lam0: ComplexArray, lam1: ComplexArray, mac: FloatArray,
                       cols: NDArray[np.intp], steps: FloatArray, width: float
                       ) -> NDArray[np.bool_]:
-    """:func:`_unresolved` of ``k`` steps at once, from the matches :func:`track` made:
-    the eigenvalues ``lam0`` and ``lam1`` ``(k, n)`` at each step's ends, the MACs ``mac``
-    ``(k, n, n)``, the assignment ``cols`` ``(k, n)`` and the widths ``steps`` ``(k,)``.
-    The same tests on the same numbers, step by step (tests/analysis/test_batched_verdicts.py
-    compares them with :func:`_unresolved`); only a step where it holds needs
-    :func:`finer_path`, any other keeps its match (the one :func:`finer_path`'s two-point
-    path would give)."""
+    """:func:`_unresolved`'s rule for ``k`` steps at once (the one place it is written),
+    from the matches made: the eigenvalues ``lam0`` and ``lam1`` ``(k, n)`` at each step's
+    ends, the MACs ``mac`` ``(k, n, n)``, the assignment ``cols`` ``(k, n)`` and the widths
+    ``steps`` ``(k,)``. Only a step where it holds needs :func:`finer_path`; any other
+    keeps its match (the one :func:`finer_path`'s two-point path would give)."""
     own = np.take_along_axis(mac, cols[:, :, None], axis=2)[:, :, 0]
+    looked = unsure(own, steps, width)
+    if not np.any(looked):  # every match sure, every step narrow
+        return looked
     alone = 1.0 - MAC_CLEAR
-    follow = ~_degenerate_rows(lam0) & (mac.sum(axis=2) >= alone)
-    follow &= np.take_along_axis(~_degenerate_rows(lam1) & (mac.sum(axis=1) >= alone),
-                                 cols, axis=1)
+    follow = ~degenerate(lam0) & (mac.sum(axis=2) >= alone)
+    follow &= np.take_along_axis(~degenerate(lam1) & (mac.sum(axis=1) >= alone), cols,
+                                 axis=1)
     wide = steps > width
     shaky = own < MAC_SURE
     low = own < MAC_CLEAR
@@ -180,7 +157,7 @@ def _unresolved_steps(lam0: ComplexArray, lam1: ComplexArray, mac: FloatArray,
         swap = (f0[:, :, None] - f0[:, None, :]) * (f1[:, :, None] - f1[:, None, :]) < 0
         swap &= (wide[:, None, None] | shaky[:, :, None] | shaky[:, None, :])
         low |= swapped[:, None] & np.any(swap & follow[:, None, :], axis=2)
-    return np.asarray(unsure(own, steps, width) & np.any(low & follow, axis=1))
+    return np.asarray(looked & np.any(low & follow, axis=1))
 
 
 def finer_path(solve: RowSolver, n: int, start: PathPoint, end: PathPoint,

@@ -87,9 +87,11 @@ DEGENERATE = 1e-6
 
 
 def degenerate(lam: ComplexArray) -> NDArray[np.bool_]:
-    """Per mode of the eigenvalues ``lam`` ``(n,)``, whether another lies within
-    :data:`DEGENERATE` of its frequency."""
+    """Per mode of the eigenvalues ``lam`` ``(..., n)`` (a row of a stack each), whether
+    another of its row lies within :data:`DEGENERATE` of its frequency."""
     f = np.abs(lam.imag)
-    gap = np.abs(f[:, None] - f[None, :])
-    np.fill_diagonal(gap, np.inf)
-    return np.asarray(np.any(gap <= DEGENERATE * np.maximum(f[:, None], 1e-300), axis=1))
+    gap = np.abs(f[..., :, None] - f[..., None, :])
+    diagonal = np.arange(f.shape[-1])
+    gap[..., diagonal, diagonal] = np.inf
+    return np.asarray(np.any(gap <= DEGENERATE * np.maximum(f[..., :, None], 1e-300),
+                             axis=-1))
