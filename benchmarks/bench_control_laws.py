@@ -61,6 +61,7 @@ from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 from perf_record import Row, add_record_flag, record  # noqa: E402
+from perf_record import best_cpu as _cpu  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_control_laws.toml"
@@ -265,15 +266,6 @@ def _old_free_march(X: np.ndarray, Phi: np.ndarray, b: int = 32) -> None:
     for k in range(0, steps, b):
         m = min(b, steps - k)
         X[k + 1:k + 1 + m] = (stack[:m * n] @ X[k]).reshape(m, n)
-
-
-def _cpu(f: Any, repeat: int = 3) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t = time.process_time()
-        f()
-        best = min(best, time.process_time() - t)
-    return best
 
 
 def round6_paths(result: object, design: object, laws: list[object], names: list[str],

@@ -26,12 +26,12 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import argparse  # noqa: E402
 import csv  # noqa: E402
 import tempfile  # noqa: E402
-import time  # noqa: E402
-from collections.abc import Callable, Sequence  # noqa: E402
+from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
+from perf_record import best_cpu as _cpu  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "zhou_li_2012_actuator_limits.toml"
@@ -56,15 +56,6 @@ def floor(columns: Sequence[Any]) -> list[str]:
 
 def binary(path: Path, columns: Sequence[Any]) -> None:
     np.save(path, np.column_stack([np.asarray(c, dtype=float) for c in columns]))
-
-
-def _cpu(fn: Callable[[], object], repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t)
-    return best
 
 
 def records() -> list[tuple[str, tuple[str, ...], tuple[Any, ...]]]:

@@ -23,7 +23,7 @@ import json
 import os
 import platform
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -44,6 +44,16 @@ class Row:
         if self.target is None:
             return None
         return self.value <= self.target if self.better == "lower" else self.value >= self.target
+
+
+def best_cpu(fn: Callable[[], object], repeat: int = 3) -> float:
+    """The smallest CPU time (``time.process_time``) of ``repeat`` calls of ``fn`` [s]."""
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.process_time()
+        fn()
+        best = min(best, time.process_time() - t)
+    return best
 
 
 def add_record_flag(parser: argparse.ArgumentParser) -> None:
