@@ -16,15 +16,20 @@ goes in as it is. Only the characters that would start Markdown there are escape
 (CommonMark 0.31, 2.4: a backslash before ASCII punctuation shows it as written), so a
 plain name such as ``Zhou & Li (2012) MWA on folded-beam platform`` is written unchanged
 and ``A<B> & C`` is written ``A\\<B> & C``.
+
+:func:`shown_path`: a path (an explicit ``--out``) as a terminal line shows it, every
+unprintable character by its escape (the command line's and the study command's
+"wrote ..." lines, the log lines).
 """
 
 from __future__ import annotations
 
 import re
+from typing import Any
 
-from wheeliso.errors import InputError, quoted
+from wheeliso.errors import InputError, excerpt, quoted
 
-__all__ = ["FORMULA_STARTS", "check_text", "md_text", "md_code"]
+__all__ = ["FORMULA_STARTS", "check_text", "md_text", "md_code", "shown_path"]
 
 #: First characters a spreadsheet reads as the start of a formula (OWASP, "CSV
 #: injection": ``=cmd|' /C calc'!A0`` runs a program when the CSV is opened): a label
@@ -112,3 +117,12 @@ def md_code(s: str) -> str:
     fence = "`" * (max((len(r) for r in re.findall("`+", s)), default=0) + 1)
     pad = " " if s.startswith("`") or s.endswith("`") else ""
     return f"{fence}{pad}{s}{pad}{fence}"
+
+
+def shown_path(path: Any) -> str:
+    """``path`` as a line on the terminal shows it: as given when printable, else with
+    every character that is not (an escape sequence in an explicit ``--out``) written as
+    its escape (:func:`~wheeliso.errors.excerpt`, never cut), so none reaches the
+    terminal."""
+    text = str(path)
+    return text if text.isprintable() else excerpt(text, 10 * len(text))

@@ -12,7 +12,8 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any
 
-from wheeliso.errors import InputError, excerpt
+from wheeliso.errors import InputError
+from wheeliso.user_text import shown_path
 
 EXIT_OK = 0
 EXIT_CRITERIA = 1
@@ -36,15 +37,6 @@ _EXIT_TEXT = """exit status:
 _EXIT_PLAIN = "exit status:\n  0    success\n" + _EXIT_COMMON
 
 log = logging.getLogger("wheeliso")
-
-
-def shown_path(path: Any) -> str:
-    """``path`` as a line on the terminal shows it: as given when printable, else with
-    every character that is not (an escape sequence in an explicit ``--out``) written as
-    its escape (:func:`~wheeliso.errors.excerpt`, never cut), so none reaches the
-    terminal."""
-    text = str(path)
-    return text if text.isprintable() else excerpt(text, 10 * len(text))
 
 
 def end_of_run(args: argparse.Namespace, out: Any, removed: Sequence[str], table: str,

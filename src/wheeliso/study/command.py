@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from contextlib import AbstractContextManager
 from pathlib import Path
 
-from wheeliso.errors import InputError, excerpt
+from wheeliso.errors import InputError
 from wheeliso.study.executors import (
     SCHEDULER_TIMEOUT_S,
     Executor,
@@ -33,6 +33,7 @@ from wheeliso.study.study_file import (
     study_metric_columns,
 )
 from wheeliso.study.study_report import STUDY_MD
+from wheeliso.user_text import shown_path
 
 __all__ = ["MAX_WORKERS", "run_command"]
 
@@ -94,8 +95,7 @@ def run_command(study_path: Path, out: Path, *, serial: bool = False,
             print(f"{k}: {v:.6g}")
         print(f"{run.evaluated} designs evaluated, {run.served} served from the results "
               f"file; seed {run.seed}")
-        shown = str(out) if str(out).isprintable() else excerpt(str(out), 10 * len(str(out)))
-        print(f"wrote {shown}/: {', '.join(run.files)} (see {STUDY_MD})")
+        print(f"wrote {shown_path(out)}/: {', '.join(run.files)} (see {STUDY_MD})")
     return 0
 
 
