@@ -29,7 +29,7 @@ from typing import Any
 
 from wheeliso.errors import InputError, excerpt, quoted
 
-__all__ = ["FORMULA_STARTS", "check_text", "md_text", "md_code", "shown_path"]
+__all__ = ["FORMULA_STARTS", "check_text", "md_text", "md_code", "one_line", "shown_path"]
 
 #: First characters a spreadsheet reads as the start of a formula (OWASP, "CSV
 #: injection": ``=cmd|' /C calc'!A0`` runs a program when the CSV is opened): a label
@@ -87,7 +87,7 @@ def _active(s: str, i: int) -> bool:
     return False
 
 
-def _one_line(s: str) -> str:
+def one_line(s: str) -> str:
     """``s`` on one printable line: runs of white space one blank, any other character
     that is not printable (an escape sequence in a file's name) written as its escape."""
     s = " ".join(s.split())
@@ -98,9 +98,9 @@ def _one_line(s: str) -> str:
 
 
 def md_text(s: str) -> str:
-    """``s`` on one printable line (:func:`_one_line`), escaped where it would start
+    """``s`` on one printable line (:func:`one_line`), escaped where it would start
     Markdown or raw HTML, so that a CommonMark renderer shows it as written."""
-    s = _one_line(s)
+    s = one_line(s)
     out = ["\\" + ch if _active(s, i) else ch for i, ch in enumerate(s)]
     start = _BLOCK_START.match(s)
     if start:  # the text may begin a line: escape the punctuation that would open a block
@@ -113,7 +113,7 @@ def md_code(s: str) -> str:
     """``s`` on one line as a code span (shown as written, no escape needed): fenced by
     one backtick more than the longest run of backticks in it (CommonMark 6.1); not for
     a table cell, where ``|`` ends the cell even inside a code span."""
-    s = _one_line(s)
+    s = one_line(s)
     fence = "`" * (max((len(r) for r in re.findall("`+", s)), default=0) + 1)
     pad = " " if s.startswith("`") or s.endswith("`") else ""
     return f"{fence}{pad}{s}{pad}{fence}"

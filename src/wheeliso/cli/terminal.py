@@ -13,7 +13,7 @@ from types import FrameType
 from typing import Any
 
 from wheeliso.errors import InputError
-from wheeliso.user_text import shown_path
+from wheeliso.user_text import one_line, shown_path
 
 EXIT_OK = 0
 EXIT_CRITERIA = 1
@@ -102,8 +102,7 @@ def _printable_stdout() -> Iterator[None]:
 
 def _one_line(text: str) -> str:
     """``text`` as one printable line of at most :data:`MAX_MESSAGE` characters."""
-    text = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
-                   for c in " ".join(text.split()))
+    text = one_line(text)
     if len(text) > MAX_MESSAGE:
         text = f"{text[:MAX_MESSAGE]}... (cut at {MAX_MESSAGE} of {len(text)} characters)"
     return text
